@@ -1,0 +1,116 @@
+# cdsr top-level build. Each directory that builds something has a module.mk
+# that this file includes; a module adds its programs, libraries and tests with
+# the macros below, so adding a module never means editing this file.
+#
+#   make            every program into build/bin, lcmtypes into build/
+#   make test       unit tests, then integration tests over a real LCM bus
+#   make demo       the main job: launch the pipeline on a classroom, ask for regions
+#   make bench      one figure a line: name value unit (reports, never fails)
+#   make eval       the paper's Tables 1 and 2 on our dataset
+#   make SAN=address test   (or SAN=undefined) the same with a sanitizer
+
+.DEFAULT_GOAL := all
+SHELL := /bin/bash
+
+BUILD := build
+ifneq ($(SAN),)
+BUILD := build/san-$(SAN)
+SAN_FLAGS := -fsanitize=$(SAN) -fno-omit-frame-pointer -fno-sanitize-recover=all
+endif
+BIN := $(BUILD)/bin
+OBJ := $(BUILD)/obj
+GEN := build/lcmtypes
+
+CC  := gcc
+CXX := g++
+OPT ?= -O2
+DEPFLAGS = -MMD -MP
+PKGS := lcm glib-2.0
+PKG_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
+PKG_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null)
+CPPFLAGS := -Ilib -I$(GEN) -I. -D_DEFAULT_SOURCE -D_GNU_SOURCE
+CFLAGS   := -std=c11 -Wall -Wextra -g $(OPT) $(SAN_FLAGS) $(PKG_CFLAGS)
+CXXFLAGS := -std=c++17 -Wall -Wextra -g $(OPT) $(SAN_FLAGS) -I/usr/include/eigen3
+LDFLAGS  := $(SAN_FLAGS)
+LDLIBS   := -lm -lpthread
+
+ALL_PROGRAMS :=
+UNIT_TESTS :=
+INTEGRATION_TESTS :=
+BENCHES :=
+
+# $(call objs,SOURCES): the object files of some .c/.cpp sources.
+objs = $(patsubst %.cpp,$(OBJ)/%.o,$(patsubst %.c,$(OBJ)/%.o,$(1)))
+
+# $(eval $(call library,NAME,SOURCES)): a static library $(BUILD)/lib/libNAME.a
+define library
+LIB_$(1) := $(BUILD)/lib/lib$(1).a
+$(BUILD)/lib/lib$(1).a: $(call objs,$(2))
+	@mkdir -p $$(@D)
+	rm -f $$@ && ar rcs $$@ $$^
+endef
+
+# $(eval $(call program,NAME,SOURCES,LIBRARY_FILES,LINK_FLAGS)): $(BIN)/NAME.
+# Linked with g++ so that a library with a C++ adapter needs nothing special.
+define program
+ALL_PROGRAMS += $(BIN)/$(1)
+$(BIN)/$(1): $(call objs,$(2)) $(3)
+	@mkdir -p $$(@D)
+	$(CXX) $(LDFLAGS) -o $$@ $(call objs,$(2)) $(3) $(4) $(LDLIBS)
+endef
+
+# $(eval $(call unit_test,NAME,SOURCES,LIBRARY_FILES,LINK_FLAGS)): a cmocka
+# test $(BIN)/test-NAME, run by `make test` and alone by `make test-NAME`.
+define unit_test
+UNIT_TESTS += $(BIN)/test-$(1)
+$(eval $(call program,test-$(1),$(2),$(3),$(4) -lcmocka))
+.PHONY: test-$(1)
+test-$(1): $(BIN)/test-$(1)
+	@tools/cdsr-test-run --bin $(BIN) $(BIN)/test-$(1)
+endef
+
+# $(eval $(call integration_test,NAME,SCRIPT)): a shell test over the real bus,
+# run by `make test` after every unit test, and alone by `make itest-NAME`.
+define integration_test
+INTEGRATION_TESTS += $(2)
+.PHONY: itest-$(1)
+itest-$(1): all
+	@tools/cdsr-test-run --bin $(BIN) $(2)
+endef
+
+include lcmtypes/module.mk
+include $(sort $(wildcard lib/module.mk services/*/module.mk tools/module.mk test/*/module.mk))
+
+$(OBJ)/%.o: %.c $(LCM_C_HEADERS_STAMP)
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(CFLAGS) $(DEPFLAGS) -c $< -o $@
+
+$(OBJ)/%.o: %.cpp $(LCM_C_HEADERS_STAMP)
+	@mkdir -p $(@D)
+	$(CXX) $(CPPFLAGS) $(CXXFLAGS) $(DEPFLAGS) -c $< -o $@
+
+.PHONY: all deps test unit-test integration-test demo bench eval clean library figures
+all: $(ALL_PROGRAMS) $(LCM_JAR)
+
+deps:
+	@tools/cdsr-deps
+
+# Unit tests first: they are fast and say where a failure is. Integration tests
+# start real processes on a real bus, one at a time. The runner prints one
+# closing line, "N passed, N failed", and fails when anything failed.
+unit-test: all
+	@tools/cdsr-test-run --bin $(BIN) $(UNIT_TESTS)
+integration-test: all
+	@tools/cdsr-test-run --bin $(BIN) $(INTEGRATION_TESTS)
+test: deps
+	@$(MAKE) --no-print-directory all
+	@tools/cdsr-test-run --bin $(BIN) $(UNIT_TESTS) $(INTEGRATION_TESTS)
+
+bench: deps
+	@$(MAKE) --no-print-directory all
+	@tools/cdsr-bench $(BIN) $(BENCHES)
+
+clean:
+	rm -rf build
+
+-include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)

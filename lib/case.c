@@ -1,0 +1,223 @@
+#include "case.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void cdsr_case_init(cdsr_case_t *c) { memset(c, 0, sizeof *c); }
+
+void cdsr_case_clear(cdsr_case_t *c)
+{
+    free(c->facts);
+    free(c->anchors);
+    cdsr_case_init(c);
+}
+
+/* Doubles *cap until it holds need items; -1 past max or on no memory. */
+static int grow(void **items, int *cap, int need, size_t size, int max)
+{
+    if (need <= *cap)
+        return 0;
+    if (need > max)
+        return -1;
+    int ncap = *cap ? *cap : 64;
+    while (ncap < need)
+        ncap *= 2;
+    if (ncap > max)
+        ncap = max;
+    void *p = realloc(*items, (size_t)ncap * size);
+    if (!p)
+        return -1;
+    *items = p;
+    *cap = ncap;
+    return 0;
+}
+
+int cdsr_case_add_fact(cdsr_case_t *c, const char *text, bool has_strength, double strength)
+{
+    if (strlen(text) >= CDSR_CASE_FACT_MAX)
+        return -1;
+    if (grow((void **)&c->facts, &c->facts_cap, c->nfacts + 1, sizeof *c->facts, CDSR_CASE_MAX_FACTS) != 0)
+        return -1;
+    cdsr_case_fact_t *f = &c->facts[c->nfacts++];
+    strcpy(f->text, text);
+    f->has_strength = has_strength;
+    f->strength = has_strength ? strength : 0.0;
+    return 0;
+}
+
+int cdsr_case_add_anchor(cdsr_case_t *c, const char *entity, const char *function, cdsr_vec2_t p)
+{
+    if (strlen(entity) >= CDSR_CASE_NAME_MAX || strlen(function) >= CDSR_CASE_NAME_MAX)
+        return -1;
+    if (grow((void **)&c->anchors, &c->anchors_cap, c->nanchors + 1, sizeof *c->anchors, CDSR_CASE_MAX_ANCHORS) != 0)
+        return -1;
+    cdsr_case_anchor_t *a = &c->anchors[c->nanchors++];
+    strcpy(a->entity, entity);
+    strcpy(a->function, function);
+    a->point = p;
+    return 0;
+}
+
+const cdsr_case_anchor_t *cdsr_case_find_anchor(const cdsr_case_t *c, const char *entity, const char *function)
+{
+    for (int i = 0; i < c->nanchors; i++)
+        if (strcmp(c->anchors[i].entity, entity) == 0 && strcmp(c->anchors[i].function, function) == 0)
+            return &c->anchors[i];
+    return NULL;
+}
+
+int cdsr_case_write(const cdsr_case_t *c, FILE *f)
+{
+    if (c->room[0])
+        fprintf(f, ";@roomentity %s\n", c->room);
+    if (c->room_polygon.n > 0) {
+        fprintf(f, ";@room");
+        for (int i = 0; i < c->room_polygon.n; i++)
+            fprintf(f, " %.17g %.17g", c->room_polygon.v[i].x, c->room_polygon.v[i].y);
+        fprintf(f, "\n");
+    }
+    for (int i = 0; i < c->nanchors; i++) {
+        const cdsr_case_anchor_t *a = &c->anchors[i];
+        fprintf(f, ";@anchor %s %s %.17g %.17g\n", a->entity, a->function, a->point.x, a->point.y);
+    }
+    for (int i = 0; i < c->nfacts; i++) {
+        const cdsr_case_fact_t *fa = &c->facts[i];
+        if (fa->has_strength)
+            fprintf(f, "%s %.6g\n", fa->text, fa->strength);
+        else
+            fprintf(f, "%s\n", fa->text);
+    }
+    return ferror(f) ? -1 : 0;
+}
+
+static int fail(char *err, const char *name, int line, int col, const char *what)
+{
+    snprintf(err, CDSR_CASE_ERROR_MAX, "%s:%d:%d: %s", name, line, col, what);
+    return -1;
+}
+
+static int read_directive(cdsr_case_t *c, char *s, const char *name, int line, char *err)
+{
+    char *save = NULL;
+    char *word = strtok_r(s, " \t\r\n", &save);
+    if (!word)
+        return 0;
+    if (strcmp(word, "roomentity") == 0) {
+        char *e = strtok_r(NULL, " \t\r\n", &save);
+        if (!e || strlen(e) >= CDSR_CASE_NAME_MAX)
+            return fail(err, name, line, 3, "expected a room entity name after ;@roomentity");
+        strcpy(c->room, e);
+        return 0;
+    }
+    if (strcmp(word, "anchor") == 0) {
+        char *e = strtok_r(NULL, " \t\r\n", &save), *fn = strtok_r(NULL, " \t\r\n", &save);
+        char *xs = strtok_r(NULL, " \t\r\n", &save), *ys = strtok_r(NULL, " \t\r\n", &save);
+        char *end1 = NULL, *end2 = NULL;
+        if (!e || !fn || !xs || !ys)
+            return fail(err, name, line, 3, "expected ;@anchor ENTITY FUNCTION X Y");
+        double x = strtod(xs, &end1), y = strtod(ys, &end2);
+        if (*end1 || *end2 || !isfinite(x) || !isfinite(y))
+            return fail(err, name, line, 3, "anchor coordinates must be finite numbers");
+        if (cdsr_case_add_anchor(c, e, fn, (cdsr_vec2_t){x, y}) != 0)
+            return fail(err, name, line, 3, "anchor names too long or too many anchors");
+        return 0;
+    }
+    if (strcmp(word, "room") == 0) {
+        c->room_polygon.n = 0;
+        for (;;) {
+            char *xs = strtok_r(NULL, " \t\r\n", &save);
+            if (!xs)
+                break;
+            char *ys = strtok_r(NULL, " \t\r\n", &save), *end1 = NULL, *end2 = NULL;
+            if (!ys)
+                return fail(err, name, line, 3, "room polygon has an odd number of coordinates");
+            double x = strtod(xs, &end1), y = strtod(ys, &end2);
+            if (*end1 || *end2 || !isfinite(x) || !isfinite(y))
+                return fail(err, name, line, 3, "room coordinates must be finite numbers");
+            if (c->room_polygon.n >= CDSR_POLYGON_MAX)
+                return fail(err, name, line, 3, "room polygon has more than CDSR_POLYGON_MAX vertices");
+            c->room_polygon.v[c->room_polygon.n++] = (cdsr_vec2_t){x, y};
+        }
+        return 0;
+    }
+    return 0; /* an unknown directive is a comment, for forward compatibility */
+}
+
+int cdsr_case_read(cdsr_case_t *c, FILE *f, const char *name, char *err)
+{
+    char buf[4096];
+    int line = 0;
+    while (fgets(buf, sizeof buf, f)) {
+        line++;
+        size_t len = strlen(buf);
+        if (len == sizeof buf - 1 && buf[len - 1] != '\n')
+            return fail(err, name, line, (int)len, "line longer than 4095 characters");
+        while (len > 0 && (buf[len - 1] == '\n' || buf[len - 1] == '\r'))
+            buf[--len] = '\0';
+        char *s = buf;
+        while (isspace((unsigned char)*s))
+            s++;
+        if (*s == '\0')
+            continue;
+        if (*s == ';') {
+            if (s[1] == '@' && read_directive(c, s + 2, name, line, err) != 0)
+                return -1;
+            continue;
+        }
+        if (*s != '(')
+            return fail(err, name, line, (int)(s - buf) + 1, "expected '(' to start a fact");
+        int depth = 0;
+        char *p = s;
+        for (; *p; p++) {
+            if (*p == '(')
+                depth++;
+            else if (*p == ')' && --depth == 0)
+                break;
+            else if (*p == ';')
+                break;
+        }
+        if (depth != 0 || *p != ')')
+            return fail(err, name, line, (int)(p - buf) + 1, "unbalanced parentheses: expected ')'");
+        size_t flen = (size_t)(p - s) + 1;
+        if (flen >= CDSR_CASE_FACT_MAX)
+            return fail(err, name, line, 1, "fact longer than CDSR_CASE_FACT_MAX characters");
+        char fact[CDSR_CASE_FACT_MAX];
+        memcpy(fact, s, flen);
+        fact[flen] = '\0';
+        char *rest = p + 1;
+        while (isspace((unsigned char)*rest))
+            rest++;
+        bool has = false;
+        double strength = 0.0;
+        if (*rest && *rest != ';') {
+            char *end = NULL;
+            errno = 0;
+            strength = strtod(rest, &end);
+            while (end && isspace((unsigned char)*end))
+                end++;
+            if (end == rest || (end && *end && *end != ';') || !isfinite(strength) || strength < 0.0 || strength > 1.0)
+                return fail(err, name, line, (int)(rest - buf) + 1, "expected a strength in [0, 1] after the fact");
+            has = true;
+        }
+        if (cdsr_case_add_fact(c, fact, has, strength) != 0)
+            return fail(err, name, line, 1, "too many facts");
+    }
+    if (ferror(f))
+        return fail(err, name, line, 0, "read error");
+    return 0;
+}
+
+int cdsr_case_load(cdsr_case_t *c, const char *path, char *err)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        snprintf(err, CDSR_CASE_ERROR_MAX, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    int rc = cdsr_case_read(c, f, path, err);
+    fclose(f);
+    return rc;
+}

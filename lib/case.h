@@ -1,0 +1,66 @@
+/* A case as it travels between modules: facts in the notation of DESIGN.md
+ * ("(xPlusYZero Desk1 Desk2)" with an optional strength), the anchor table
+ * (function, entity) -> point, and the room polygon. cdsr-qsr makes one,
+ * cdsr-sme parses its facts into its own structures, the library stores
+ * them as text.
+ *
+ * The text form is the fact notation plus two kinds of directive lines that
+ * a plain fact reader takes for comments:
+ *     ;@anchor ENTITY FUNCTION X Y
+ *     ;@room X1 Y1 X2 Y2 ...
+ * so a case file is both a valid list of facts and a complete case.
+ *
+ * Ownership: the caller owns a cdsr_case_t; cdsr_case_init() makes it empty,
+ * the _add functions grow it, cdsr_case_clear() frees what it holds. */
+#ifndef CDSR_CASE_H
+#define CDSR_CASE_H
+
+#include <stdbool.h>
+#include <stdio.h>
+
+#include "geom.h"
+
+#define CDSR_CASE_FACT_MAX 256        /* characters of one fact, with the NUL */
+#define CDSR_CASE_NAME_MAX 64
+#define CDSR_CASE_MAX_FACTS 1000000
+#define CDSR_CASE_MAX_ANCHORS 1000000
+#define CDSR_CASE_ERROR_MAX 512
+
+typedef struct {
+    char text[CDSR_CASE_FACT_MAX];    /* "(xPlusYZero Desk1 Desk2)" */
+    bool has_strength;
+    double strength;                  /* in [0, 1] when has_strength */
+} cdsr_case_fact_t;
+
+typedef struct {
+    char entity[CDSR_CASE_NAME_MAX];
+    char function[CDSR_CASE_NAME_MAX];
+    cdsr_vec2_t point;
+} cdsr_case_anchor_t;
+
+typedef struct {
+    char room[CDSR_CASE_NAME_MAX];    /* the room's entity name */
+    int nfacts, facts_cap;
+    cdsr_case_fact_t *facts;
+    int nanchors, anchors_cap;
+    cdsr_case_anchor_t *anchors;
+    cdsr_polygon_t room_polygon;
+} cdsr_case_t;
+
+void cdsr_case_init(cdsr_case_t *c);
+void cdsr_case_clear(cdsr_case_t *c);
+/* Returns 0, or -1 when a bound is reached or the text is too long. */
+int cdsr_case_add_fact(cdsr_case_t *c, const char *text, bool has_strength, double strength);
+int cdsr_case_add_anchor(cdsr_case_t *c, const char *entity, const char *function, cdsr_vec2_t p);
+/* The anchor's point, or NULL. Linear; callers that look up many build an index. */
+const cdsr_case_anchor_t *cdsr_case_find_anchor(const cdsr_case_t *c, const char *entity, const char *function);
+
+/* Writes the text form. Returns 0 or -1 on a write error. */
+int cdsr_case_write(const cdsr_case_t *c, FILE *f);
+/* Reads the text form: one fact a line, balanced parentheses, an optional
+ * strength after it; ';' comments; the directives above. name stands for the
+ * file in errors ("name:line:col: ..."). Returns 0 or -1 with err set. */
+int cdsr_case_read(cdsr_case_t *c, FILE *f, const char *name, char *err);
+int cdsr_case_load(cdsr_case_t *c, const char *path, char *err);
+
+#endif

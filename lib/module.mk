@@ -1,0 +1,12 @@
+# lib/: code more than one process needs.
+#   cdsr_core     geometry, world files, maps, cases: no LCM, no C++
+#   cdsr_runtime  the service runtime and message validation (LCM)
+CORE_SRCS := lib/geom.c lib/map.c lib/case.c $(wildcard lib/world*.c)
+$(eval $(call library,cdsr_core,$(CORE_SRCS)))
+
+RUNTIME_SRCS := lib/log.c lib/runtime.c lib/validate.c
+$(eval $(call library,cdsr_runtime,$(RUNTIME_SRCS)))
+
+# What a service process links after its own library.
+SERVICE_LIBS := $(LIB_cdsr_runtime) $(LIB_cdsr_lcmtypes) $(LIB_cdsr_core)
+SERVICE_LDFLAGS := $(PKG_LIBS)
