@@ -1,3 +1,4 @@
 # Unit tests of lib/ (cdsr_core).
 $(eval $(call unit_test,geom,test/core/test_geom.c,$(LIB_cdsr_core)))
 $(eval $(call unit_test,case,test/core/test_case.c,$(LIB_cdsr_core)))
+$(eval $(call unit_test,runtime,test/core/test_runtime.c,$(SERVICE_LIBS),$(SERVICE_LDFLAGS)))

@@ -1,0 +1,152 @@
+/* The runtime's option parsing and the message validators. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "runtime.h"
+#include "validate.h"
+
+static void test_common_options_are_taken_out(void **state)
+{
+    (void)state;
+    unsetenv("LCM_DEFAULT_URL");
+    char *argv[] = {"cdsr-x", "--world", "a.world", "--lcm-url", "udpm://239.1.2.3:7000?ttl=0", "--log-level=warn", "-v", NULL};
+    int argc = 7;
+    cdsr_runtime_options_t o;
+    char err[256] = "";
+    assert_int_equal(cdsr_runtime_parse_options(&o, &argc, argv, err, sizeof err), 0);
+    assert_int_equal(argc, 4);
+    assert_string_equal(argv[1], "--world");
+    assert_string_equal(argv[2], "a.world");
+    assert_string_equal(argv[3], "-v");
+    assert_null(argv[4]);
+    assert_string_equal(o.lcm_url, "udpm://239.1.2.3:7000?ttl=0&recv_buf_size=4194304");
+    assert_int_equal(o.log_level, CDSR_LOG_WARN);
+}
+
+static void test_url_from_environment_then_default(void **state)
+{
+    (void)state;
+    cdsr_runtime_options_t o;
+    char err[256];
+    char *argv1[] = {"x", NULL};
+    int argc = 1;
+    setenv("LCM_DEFAULT_URL", "udpm://239.9.9.9:7667?ttl=1&recv_buf_size=1000", 1);
+    assert_int_equal(cdsr_runtime_parse_options(&o, &argc, argv1, err, sizeof err), 0);
+    assert_string_equal(o.lcm_url, "udpm://239.9.9.9:7667?ttl=1&recv_buf_size=1000");
+    unsetenv("LCM_DEFAULT_URL");
+    argc = 1;
+    assert_int_equal(cdsr_runtime_parse_options(&o, &argc, argv1, err, sizeof err), 0);
+    assert_string_equal(o.lcm_url, "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304");
+    char out[128];
+    cdsr_runtime_url_resolve("udpm://239.1.1.1:1", out, sizeof out);
+    assert_string_equal(out, "udpm://239.1.1.1:1?recv_buf_size=4194304");
+    cdsr_runtime_url_resolve("file:///tmp/x.log?mode=w", out, sizeof out);
+    assert_string_equal(out, "file:///tmp/x.log?mode=w");
+}
+
+static void test_help_version_and_errors(void **state)
+{
+    (void)state;
+    cdsr_runtime_options_t o;
+    char err[256] = "";
+    char *a1[] = {"x", "--version", NULL};
+    int argc = 2;
+    assert_int_equal(cdsr_runtime_parse_options(&o, &argc, a1, err, sizeof err), CDSR_RUNTIME_VERSION);
+    char *a2[] = {"x", "--version", "--help", NULL};
+    argc = 3;
+    assert_int_equal(cdsr_runtime_parse_options(&o, &argc, a2, err, sizeof err), CDSR_RUNTIME_HELP);
+    char *a3[] = {"x", "--log-level", "loud", NULL};
+    argc = 3;
+    assert_int_equal(cdsr_runtime_parse_options(&o, &argc, a3, err, sizeof err), -1);
+    assert_string_equal(err, "--log-level takes debug, info, warn or error, not 'loud'");
+    char *a4[] = {"x", "--lcm-url", NULL};
+    argc = 2;
+    assert_int_equal(cdsr_runtime_parse_options(&o, &argc, a4, err, sizeof err), -1);
+    assert_string_equal(err, "--lcm-url needs a URL");
+}
+
+static void test_laser_validation(void **state)
+{
+    (void)state;
+    float ranges[3] = {1.0f, 2.0f, 3.0f};
+    cdsr_laser_t m = {.utime = 1, .nranges = 3, .ranges = ranges, .rad0 = -0.1f, .radstep = 0.1f, .range_max = 30};
+    char why[256];
+    assert_int_equal(cdsr_validate_laser(&m, why, sizeof why), 0);
+    ranges[1] = NAN;
+    assert_int_equal(cdsr_validate_laser(&m, why, sizeof why), -1);
+    assert_string_equal(why, "ranges[1] is nan");
+    ranges[1] = 2.0f;
+    m.nranges = 0;
+    assert_int_equal(cdsr_validate_laser(&m, why, sizeof why), -1);
+    assert_string_equal(why, "nranges 0 not in 1..4096");
+    m.nranges = 3;
+    m.radstep = 0;
+    assert_int_equal(cdsr_validate_laser(&m, why, sizeof why), -1);
+}
+
+static void test_pose_and_map_validation(void **state)
+{
+    (void)state;
+    cdsr_pose_t p = {.utime = 1, .x = 1, .y = 2, .theta = 0.5, .cov = {0.1, 0, 0, 0, 0.1, 0, 0, 0, 0.01}};
+    char why[256];
+    assert_int_equal(cdsr_validate_pose(&p, why, sizeof why), 0);
+    p.theta = INFINITY;
+    assert_int_equal(cdsr_validate_pose(&p, why, sizeof why), -1);
+    p.theta = 0;
+    p.cov[4] = -1;
+    assert_int_equal(cdsr_validate_pose(&p, why, sizeof why), -1);
+    assert_string_equal(why, "cov[4] (a variance) is negative");
+
+    double fx[3] = {0, 1, 0}, fy[3] = {0, 0, 1};
+    cdsr_map_object_t o = {.object_id = "Desk1", .type = "Desk", .nfootprint = 3, .footprint_x = fx, .footprint_y = fy};
+    cdsr_map_t m = {.nsegments = 0, .nobjects = 1, .objects = &o};
+    assert_int_equal(cdsr_validate_map(&m, why, sizeof why), 0);
+    o.nfootprint = 2;
+    assert_int_equal(cdsr_validate_map(&m, why, sizeof why), -1);
+    assert_string_equal(why, "objects[0]: footprint needs 3..64 finite vertices");
+    o.nfootprint = 3;
+    fx[2] = NAN;
+    assert_int_equal(cdsr_validate_map(&m, why, sizeof why), -1);
+}
+
+static void test_query_and_case_validation(void **state)
+{
+    (void)state;
+    char why[256];
+    cdsr_region_query_t q = {.query_id = 7, .request = CDSR_REGION_QUERY_T_FIND, .region_type = "FrontRegion", .base_room = ""};
+    assert_int_equal(cdsr_validate_region_query(&q, why, sizeof why), 0);
+    q.region_type = "";
+    assert_int_equal(cdsr_validate_region_query(&q, why, sizeof why), -1);
+    assert_string_equal(why, "region_type is empty");
+    q.region_type = "FrontRegion";
+    q.request = 9;
+    assert_int_equal(cdsr_validate_region_query(&q, why, sizeof why), -1);
+
+    char *args[2] = {"Desk1", "Desk2"};
+    cdsr_fact_t f = {.predicate = "xPlusYZero", .nargs = 2, .args = args, .has_strength = 1, .strength = 1.5};
+    cdsr_qsr_case_t c = {.room = "Room", .nfacts = 1, .facts = &f};
+    assert_int_equal(cdsr_validate_qsr_case(&c, why, sizeof why), -1);
+    assert_string_equal(why, "facts[0]: strength 1.5 not in [0, 1]");
+    f.strength = 0.5;
+    assert_int_equal(cdsr_validate_qsr_case(&c, why, sizeof why), 0);
+    c.nroom = 2;
+    assert_int_equal(cdsr_validate_qsr_case(&c, why, sizeof why), -1);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_common_options_are_taken_out),
+        cmocka_unit_test(test_url_from_environment_then_default),
+        cmocka_unit_test(test_help_version_and_errors),
+        cmocka_unit_test(test_laser_validation),
+        cmocka_unit_test(test_pose_and_map_validation),
+        cmocka_unit_test(test_query_and_case_validation),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
