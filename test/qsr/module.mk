@@ -1,0 +1,2 @@
+# Unit tests of lib/anchor (anchor functions) and services/qsr (cdsr_qsr).
+$(eval $(call unit_test,anchor,test/qsr/test_anchor.c,$(LIB_cdsr_core)))
