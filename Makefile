@@ -79,7 +79,11 @@ itest-$(1): all
 endef
 
 include lcmtypes/module.mk
-include $(sort $(wildcard lib/module.mk services/*/module.mk tools/module.mk test/*/module.mk))
+# Order matters: a module may name the libraries of the ones before it.
+include $(sort $(wildcard lib/module.mk))
+include $(sort $(wildcard services/*/module.mk))
+include $(sort $(wildcard tools/module.mk tools/*/module.mk))
+include $(sort $(wildcard test/*/module.mk))
 
 $(OBJ)/%.o: %.c $(LCM_C_HEADERS_STAMP)
 	@mkdir -p $(@D)

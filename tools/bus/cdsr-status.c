@@ -1,0 +1,160 @@
+/* cdsr-status: listens to the CDSR_STATUS heartbeats and prints one line per
+ * process heard, or waits until named processes have all been heard. The
+ * launcher uses it for `status` and to know a service is up. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cdsr_status_t.h"
+#include "runtime.h"
+#include "validate.h"
+
+#define MAX_SERVICES 32
+
+typedef struct {
+    cdsr_runtime_t *rt;
+    int nheard;
+    cdsr_status_t heard[MAX_SERVICES];
+    char names[MAX_SERVICES][64];
+    char errors[MAX_SERVICES][256];
+} status_state_t;
+
+static void on_status(status_state_t *st, const cdsr_status_t *m)
+{
+    int i = 0;
+    while (i < st->nheard && strcmp(st->names[i], m->name) != 0)
+        i++;
+    if (i == st->nheard) {
+        if (st->nheard == MAX_SERVICES)
+            return;
+        st->nheard++;
+    }
+    st->heard[i] = *m;
+    snprintf(st->names[i], sizeof st->names[i], "%s", m->name);
+    snprintf(st->errors[i], sizeof st->errors[i], "%s", m->last_error);
+    st->heard[i].name = st->names[i];
+    st->heard[i].last_error = st->errors[i];
+}
+
+CDSR_RUNTIME_HANDLER(handle_status, cdsr_status_t, status_state_t, cdsr_validate_status, on_status)
+
+static int heard(const status_state_t *st, const char *name)
+{
+    for (int i = 0; i < st->nheard; i++)
+        if (strcmp(st->names[i], name) == 0)
+            return 1;
+    return 0;
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: cdsr-status [--seconds S] [--wait NAME[,NAME...] [--timeout S]] [options]\n"
+            "Listens to CDSR_STATUS and prints one line per process heard:\n"
+            "  NAME pid PID uptime S rss KB in N out N invalid N dropped N [error: ...]\n"
+            "  --seconds S   how long to listen (default 1.5)\n"
+            "  --wait NAMES  stop as soon as every named process has been heard\n"
+            "  --timeout S   with --wait: give up after S seconds (default 10)\n"
+            "  --quiet       print nothing (use the exit code)\n"
+            "exit codes: 0 heard what was asked for, 1 a --wait name was not heard,\n"
+            "            2 bad usage, 4 the bus could not be opened\n%s",
+            cdsr_runtime_options_help());
+}
+
+typedef struct {
+    status_state_t *st;
+    double deadline_s;
+    char *wait[MAX_SERVICES];
+    int nwait;
+    int64_t start_us;
+} tick_state_t;
+
+static int tick(void *user, int64_t now_us)
+{
+    tick_state_t *t = user;
+    if (t->nwait > 0) {
+        int all = 1;
+        for (int i = 0; i < t->nwait; i++)
+            all &= heard(t->st, t->wait[i]);
+        if (all)
+            return 1;
+    }
+    return (now_us - t->start_us) / 1e6 >= t->deadline_s;
+}
+
+int main(int argc, char **argv)
+{
+    cdsr_runtime_options_t opt;
+    char err[512];
+    int rc = cdsr_runtime_parse_options(&opt, &argc, argv, err, sizeof err);
+    if (rc == CDSR_RUNTIME_HELP || rc == CDSR_RUNTIME_VERSION) {
+        if (rc == CDSR_RUNTIME_HELP)
+            usage(stdout);
+        else
+            printf("cdsr-status %s\n", CDSR_VERSION);
+        return 0;
+    }
+    if (rc < 0) {
+        fprintf(stderr, "cdsr-status: %s\n", err);
+        return 2;
+    }
+    double seconds = 1.5, timeout = 10.0;
+    int quiet = 0;
+    char *wait_list = NULL;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--seconds") == 0 && i + 1 < argc)
+            seconds = atof(argv[++i]);
+        else if (strcmp(argv[i], "--timeout") == 0 && i + 1 < argc)
+            timeout = atof(argv[++i]);
+        else if (strcmp(argv[i], "--wait") == 0 && i + 1 < argc)
+            wait_list = argv[++i];
+        else if (strcmp(argv[i], "--quiet") == 0)
+            quiet = 1;
+        else {
+            fprintf(stderr, "cdsr-status: unknown argument '%s' (see --help)\n", argv[i]);
+            return 2;
+        }
+    }
+    if (!(seconds > 0) || !(timeout > 0)) {
+        fprintf(stderr, "cdsr-status: --seconds and --timeout must be positive\n");
+        return 2;
+    }
+    opt.log_level = CDSR_LOG_WARN;
+    static status_state_t st;
+    st.rt = cdsr_runtime_create("cdsr-status", &opt, err, sizeof err);
+    if (!st.rt) {
+        fprintf(stderr, "cdsr-status: %s\n", err);
+        return 4;
+    }
+    tick_state_t t = {.st = &st, .deadline_s = wait_list ? timeout : seconds, .start_us = 0};
+    for (char *save = NULL, *w = wait_list ? strtok_r(wait_list, ",", &save) : NULL; w && t.nwait < MAX_SERVICES;
+         w = strtok_r(NULL, ",", &save))
+        t.wait[t.nwait++] = w;
+    cdsr_runtime_subscribe(st.rt, "CDSR_STATUS", handle_status, &st);
+    /* The runtime's own heartbeat is not wanted from a listening tool. */
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    t.start_us = (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+    cdsr_runtime_run(st.rt, tick, &t, 20);
+    int missing = 0;
+    for (int i = 0; i < t.nwait; i++)
+        if (!heard(&st, t.wait[i])) {
+            missing = 1;
+            if (!quiet)
+                printf("%s not heard\n", t.wait[i]);
+        }
+    if (!quiet) {
+        for (int i = 0; i < st.nheard; i++) {
+            const cdsr_status_t *s = &st.heard[i];
+            if (strcmp(s->name, "cdsr-status") == 0)
+                continue;
+            printf("%-10s pid %d uptime %.1f s rss %lld kB in %lld out %lld invalid %lld dropped %lld%s%s\n", s->name,
+                   s->pid, s->uptime_us / 1e6, (long long)s->rss_kb, (long long)s->msgs_in, (long long)s->msgs_out,
+                   (long long)s->invalid, (long long)s->dropped, s->last_error[0] ? " error: " : "", s->last_error);
+        }
+    }
+    cdsr_runtime_destroy(st.rt);
+    return missing ? 1 : 0;
+}
