@@ -1,0 +1,30 @@
+# Shared by the integration tests: a private bus, a private run directory,
+# TAP-style checks, and a cleanup that stops whatever a test started.
+set -u
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+BIN=${BIN:-$ROOT/build/bin}
+case $BIN in /*) ;; *) BIN=$ROOT/$BIN ;; esac
+export CDSR_BIN=$BIN
+# A port of its own, so that tests run at the same time do not hear each other.
+export LCM_DEFAULT_URL="udpm://239.255.76.67:$((20000 + RANDOM % 20000))?ttl=0&recv_buf_size=4194304"
+export CDSR_RUN_DIR=$(mktemp -d /tmp/cdsr-itest.XXXXXX)
+FAILED=0
+
+ok() { echo "ok - $*"; }
+not_ok() { echo "not ok - $*"; FAILED=1; }
+check() { local what=$1; shift; if "$@"; then ok "$what"; else not_ok "$what"; fi; }
+
+cleanup_pipeline() {
+  "$ROOT/tools/cdsr-launch" stop >/dev/null 2>&1 || true
+}
+
+finish() {
+  cleanup_pipeline
+  if [ "$FAILED" -ne 0 ]; then
+    echo "# logs kept in $CDSR_RUN_DIR"
+    for f in "$CDSR_RUN_DIR"/*.log; do [ -f "$f" ] && { echo "# --- $f"; tail -n 15 "$f" | sed 's/^/# /'; }; done
+  else
+    rm -rf "$CDSR_RUN_DIR"
+  fi
+  exit "$FAILED"
+}

@@ -1,0 +1,3 @@
+# Integration tests over a real LCM bus: real processes, started by the launcher.
+$(eval $(call integration_test,pipeline,test/integration/pipeline.sh))
+$(eval $(call integration_test,spy,test/integration/spy.sh))
