@@ -28,3 +28,13 @@ finish() {
   fi
   exit "$FAILED"
 }
+
+# Multicast must reach this host's own sockets; as root, try the usual fix.
+if ! "$BIN/cdsr-status" --wait cdsr-status --timeout 2 --quiet 2>/dev/null; then
+  echo "# LCM multicast does not work on this host"
+  if [ "$(id -u)" -eq 0 ] && ip route add 224.0.0.0/4 dev lo 2>/dev/null; then
+    echo "# added the route: ip route add 224.0.0.0/4 dev lo"
+  else
+    echo "# could not add the route; as root: ip route add 224.0.0.0/4 dev lo"
+  fi
+fi
