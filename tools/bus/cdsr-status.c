@@ -7,6 +7,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cdsr_sim_status_t.h"
 #include "cdsr_status_t.h"
 #include "runtime.h"
 #include "validate.h"
@@ -19,6 +20,8 @@ typedef struct {
     cdsr_status_t heard[MAX_SERVICES];
     char names[MAX_SERVICES][64];
     char errors[MAX_SERVICES][256];
+    int tour_done;
+    int show_progress;
 } status_state_t;
 
 static void on_status(status_state_t *st, const cdsr_status_t *m)
@@ -40,6 +43,18 @@ static void on_status(status_state_t *st, const cdsr_status_t *m)
 
 CDSR_RUNTIME_HANDLER(handle_status, cdsr_status_t, status_state_t, cdsr_validate_status, on_status)
 
+static void on_sim_status(status_state_t *st, const cdsr_sim_status_t *m)
+{
+    static const char *const states[] = {"waiting", "running", "paused", "done", "teleop"};
+    if (st->show_progress)
+        fprintf(stderr, "\rtour %5.1f%%  waypoint %d/%d  scans %lld  sim time %.1f s  %-8s", 100.0 * m->progress,
+                m->waypoint, m->nwaypoints, (long long)m->scans, m->utime / 1e6, states[m->state]);
+    if (m->state == CDSR_SIM_STATUS_T_DONE)
+        st->tour_done = 1;
+}
+
+CDSR_RUNTIME_HANDLER(handle_sim_status, cdsr_sim_status_t, status_state_t, cdsr_validate_sim_status, on_sim_status)
+
 static int heard(const status_state_t *st, const char *name)
 {
     for (int i = 0; i < st->nheard; i++)
@@ -58,7 +73,10 @@ static void usage(FILE *f)
             "  --wait NAMES  stop as soon as every named process has been heard\n"
             "  --timeout S   with --wait: give up after S seconds (default 10)\n"
             "  --quiet       print nothing (use the exit code)\n"
-            "exit codes: 0 heard what was asked for, 1 a --wait name was not heard,\n"
+            "  --wait-tour   show the simulator's tour progress (SIM_STATUS) on stderr and\n"
+            "                stop when the tour is done (or after --timeout, default 10)\n"
+            "exit codes: 0 heard what was asked for, 1 a --wait name was not heard or\n"
+            "            the tour did not finish in time,\n"
             "            2 bad usage, 4 the bus could not be opened\n%s",
             cdsr_runtime_options_help());
 }
@@ -68,12 +86,15 @@ typedef struct {
     double deadline_s;
     char *wait[MAX_SERVICES];
     int nwait;
+    int wait_tour;
     int64_t start_us;
 } tick_state_t;
 
 static int tick(void *user, int64_t now_us)
 {
     tick_state_t *t = user;
+    if (t->wait_tour && t->st->tour_done)
+        return 1;
     if (t->nwait > 0) {
         int all = 1;
         for (int i = 0; i < t->nwait; i++)
@@ -101,7 +122,7 @@ int main(int argc, char **argv)
         return 2;
     }
     double seconds = 1.5, timeout = 10.0;
-    int quiet = 0;
+    int quiet = 0, wait_tour = 0;
     char *wait_list = NULL;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--seconds") == 0 && i + 1 < argc)
@@ -112,6 +133,8 @@ int main(int argc, char **argv)
             wait_list = argv[++i];
         else if (strcmp(argv[i], "--quiet") == 0)
             quiet = 1;
+        else if (strcmp(argv[i], "--wait-tour") == 0)
+            wait_tour = 1;
         else {
             fprintf(stderr, "cdsr-status: unknown argument '%s' (see --help)\n", argv[i]);
             return 2;
@@ -128,17 +151,28 @@ int main(int argc, char **argv)
         fprintf(stderr, "cdsr-status: %s\n", err);
         return 4;
     }
-    tick_state_t t = {.st = &st, .deadline_s = wait_list ? timeout : seconds, .start_us = 0};
+    tick_state_t t = {.st = &st, .deadline_s = (wait_list || wait_tour) ? timeout : seconds, .wait_tour = wait_tour};
+    st.show_progress = wait_tour && !quiet;
     for (char *save = NULL, *w = wait_list ? strtok_r(wait_list, ",", &save) : NULL; w && t.nwait < MAX_SERVICES;
          w = strtok_r(NULL, ",", &save))
         t.wait[t.nwait++] = w;
     cdsr_runtime_subscribe(st.rt, "CDSR_STATUS", handle_status, &st);
+    if (wait_tour)
+        cdsr_runtime_subscribe(st.rt, "SIM_STATUS", handle_sim_status, &st);
     /* The runtime's own heartbeat is not wanted from a listening tool. */
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     t.start_us = (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
     cdsr_runtime_run(st.rt, tick, &t, 20);
-    int missing = 0;
+    int missing = wait_tour && !st.tour_done;
+    if (st.show_progress)
+        fprintf(stderr, "\n");
+    if (wait_tour) {
+        if (!quiet && !st.tour_done)
+            printf("the tour did not finish in %.0f s\n", timeout);
+        cdsr_runtime_destroy(st.rt);
+        return missing;
+    }
     for (int i = 0; i < t.nwait; i++)
         if (!heard(&st, t.wait[i])) {
             missing = 1;
