@@ -1,0 +1,54 @@
+/* The EKF over the robot pose and line landmarks (ekf.cpp, Eigen), behind a
+ * C interface so no C++ type leaks out. State: (x, y, theta, rho_1,
+ * alpha_1, ..., rho_n, alpha_n), landmarks in the map frame; a landmark's
+ * rho may go negative ((-rho, alpha) is the same line as (rho, alpha + pi)).
+ * Observations are lines in the robot frame with rho >= 0.
+ *
+ * Ownership: cdsr_slam_ekf_new() allocates, cdsr_slam_ekf_free() releases. */
+#ifndef CDSR_SLAM_EKF_H
+#define CDSR_SLAM_EKF_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct cdsr_slam_ekf cdsr_slam_ekf_t;
+
+cdsr_slam_ekf_t *cdsr_slam_ekf_new(int max_landmarks, const double pose[3], const double cov[9]);
+void cdsr_slam_ekf_free(cdsr_slam_ekf_t *e);
+
+int cdsr_slam_ekf_nlandmarks(const cdsr_slam_ekf_t *e);
+void cdsr_slam_ekf_pose(const cdsr_slam_ekf_t *e, double pose[3], double cov[9]);
+void cdsr_slam_ekf_landmark(const cdsr_slam_ekf_t *e, int i, double z[2], double cov[4]);
+
+/* Moves the robot by u (robot frame) with the increment's covariance Q. */
+void cdsr_slam_ekf_predict(cdsr_slam_ekf_t *e, const double u[3], const double Q[9]);
+
+/* Predicted observation of landmark i (robot frame, rho >= 0), the
+ * innovation z - zhat (angle wrapped) and its squared Mahalanobis distance
+ * given the measurement covariance R. */
+double cdsr_slam_ekf_gate(const cdsr_slam_ekf_t *e, int i, const double z[2], const double R[4],
+                          double innov[2]);
+
+/* One batch update with k observations z[2j..] of landmarks lm[j].
+ * Returns 0, or -1 when the innovation covariance is not positive definite
+ * (the state is then unchanged). */
+int cdsr_slam_ekf_update(cdsr_slam_ekf_t *e, int k, const int *lm, const double *z, const double *R);
+
+/* Adds the observed line z (robot frame) as a landmark; returns its index,
+ * or -1 when the state is full. */
+int cdsr_slam_ekf_add(cdsr_slam_ekf_t *e, const double z[2], const double R[4]);
+
+/* Squared Mahalanobis distance between landmarks i and j as lines (either
+ * sign convention); *flip says j matches i as (-rho, alpha + pi). */
+double cdsr_slam_ekf_landmark_chi2(const cdsr_slam_ekf_t *e, int i, int j, int *flip);
+
+/* Fuses landmark j into i (an exact constraint update), then removes j; the
+ * landmarks after j move down by one. Returns 0, or -1. */
+int cdsr_slam_ekf_merge(cdsr_slam_ekf_t *e, int i, int j);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,271 @@
+/* Line extraction: split-and-merge, then a weighted total-least-squares fit
+ * of each segment in Hessian normal form with its covariance. */
+#include "slam.h"
+#include "slam_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+
+typedef struct {
+    double x, y;     /* robot frame */
+    double r, beam;  /* range, beam direction in the robot frame */
+    int index;
+} point_t;
+
+void cdsr_slam_params_default(cdsr_slam_params_t *p)
+{
+    *p = (cdsr_slam_params_t){
+        .range_min = 0.05,
+        .range_use_max = 30.0,
+        .max_gap = 0.3,
+        .gap_factor = 4.0,
+        .split_dist = 0.06,
+        .min_points = 8,
+        .min_length = 0.4,
+        .range_sigma = 0.01,
+        .bearing_sigma = 0.0005,
+        .line_sigma_rho_min = 0.01,
+        .line_sigma_alpha_min = 0.005,
+        .odo_sigma_xy_per_m = 0.05,
+        .odo_sigma_th_per_rad = 0.05,
+        .odo_sigma_th_per_m = 0.02,
+        .odo_sigma_xy_min = 0.002,
+        .odo_sigma_th_min = 0.002,
+        .gate_chi2 = 9.21,
+        .new_chi2 = 30.0,
+        .assoc_max_gap = 1.5,
+        .new_min_points = 12,
+        .new_min_length = 0.6,
+        .merge_chi2 = 9.21,
+        .extent_join_gap = 0.4,
+        .object_assoc_dist = 0.8,
+        .map_change_dist = 0.05,
+    };
+}
+
+/* Total least squares over pts[i0..i1], weighted when w != NULL. */
+static void tls(const point_t *pts, int i0, int i1, const double *w, double *rho, double *alpha,
+                double *mx_out, double *my_out, double *sw_out)
+{
+    double sw = 0, mx = 0, my = 0;
+    for (int i = i0; i <= i1; i++) {
+        double wi = w ? w[i - i0] : 1.0;
+        sw += wi;
+        mx += wi * pts[i].x;
+        my += wi * pts[i].y;
+    }
+    mx /= sw;
+    my /= sw;
+    double sxx = 0, syy = 0, sxy = 0;
+    for (int i = i0; i <= i1; i++) {
+        double wi = w ? w[i - i0] : 1.0;
+        double dx = pts[i].x - mx, dy = pts[i].y - my;
+        sxx += wi * dx * dx;
+        syy += wi * dy * dy;
+        sxy += wi * dx * dy;
+    }
+    /* The normal is the direction of least spread. */
+    double a = 0.5 * atan2(-2.0 * sxy, syy - sxx);
+    double r = mx * cos(a) + my * sin(a);
+    if (r < 0) {
+        r = -r;
+        a += M_PI;
+    }
+    *alpha = cdsr_angle_wrap(a);
+    *rho = r;
+    *mx_out = mx;
+    *my_out = my;
+    *sw_out = sw;
+}
+
+static double chord_farthest(const point_t *pts, int i0, int i1, int *at)
+{
+    double ax = pts[i0].x, ay = pts[i0].y;
+    double dx = pts[i1].x - ax, dy = pts[i1].y - ay;
+    double len = hypot(dx, dy);
+    double best = -1;
+    *at = i0;
+    if (len < 1e-12)
+        return 0;
+    for (int i = i0 + 1; i < i1; i++) {
+        double d = fabs((pts[i].x - ax) * dy - (pts[i].y - ay) * dx) / len;
+        if (d > best) {
+            best = d;
+            *at = i;
+        }
+    }
+    return best;
+}
+
+static double max_residual(const point_t *pts, int i0, int i1)
+{
+    double rho, alpha, mx, my, sw;
+    tls(pts, i0, i1, NULL, &rho, &alpha, &mx, &my, &sw);
+    double c = cos(alpha), s = sin(alpha), m = 0;
+    for (int i = i0; i <= i1; i++) {
+        double d = fabs(pts[i].x * c + pts[i].y * s - rho);
+        if (d > m)
+            m = d;
+    }
+    return m;
+}
+
+/* The weighted fit of pts[i0..i1] and its covariance; returns 0, or -1 when
+ * the segment is degenerate or too short. */
+static int fit_line(const cdsr_slam_params_t *p, const point_t *pts, int i0, int i1, cdsr_slam_line_t *out)
+{
+    double w[CDSR_SLAM_MAX_BEAMS];
+    double rho, alpha, mx, my, sw;
+    tls(pts, i0, i1, NULL, &rho, &alpha, &mx, &my, &sw);
+    /* Each point's noise across the line: range noise along the beam and
+     * bearing noise across it, projected on the line's normal. */
+    double sr2 = p->range_sigma * p->range_sigma, sb2 = p->bearing_sigma * p->bearing_sigma;
+    for (int i = i0; i <= i1; i++) {
+        double inc = pts[i].beam - alpha;
+        double c = cos(inc), s = sin(inc);
+        double var = sr2 * c * c + pts[i].r * pts[i].r * sb2 * s * s;
+        w[i - i0] = 1.0 / (var > 1e-12 ? var : 1e-12);
+    }
+    tls(pts, i0, i1, w, &rho, &alpha, &mx, &my, &sw);
+    double c = cos(alpha), s = sin(alpha);
+    /* Along-line coordinate t = p . d, d = (-sin, cos). */
+    double tbar = -mx * s + my * c;
+    double stt = 0, chi2 = 0;
+    for (int i = i0; i <= i1; i++) {
+        double t = -pts[i].x * s + pts[i].y * c - tbar;
+        double res = pts[i].x * c + pts[i].y * s - rho;
+        stt += w[i - i0] * t * t;
+        chi2 += w[i - i0] * res * res;
+    }
+    if (stt <= 0)
+        return -1;
+    int n = i1 - i0 + 1;
+    /* Residuals larger than the noise model says (walls are not perfectly
+     * flat, beams not perfectly modelled) widen the covariance. */
+    double scale = n > 2 ? chi2 / (n - 2) : 1.0;
+    if (scale < 1.0)
+        scale = 1.0;
+    double va = scale / stt;
+    double vd = scale / sw;
+    out->rho = rho;
+    out->alpha = alpha;
+    out->cov[0] = vd + tbar * tbar * va + p->line_sigma_rho_min * p->line_sigma_rho_min;
+    out->cov[1] = out->cov[2] = tbar * va;
+    out->cov[3] = va + p->line_sigma_alpha_min * p->line_sigma_alpha_min;
+    double t0 = -pts[i0].x * s + pts[i0].y * c, t1 = -pts[i1].x * s + pts[i1].y * c;
+    out->a = (cdsr_vec2_t){rho * c - t0 * s, rho * s + t0 * c};
+    out->b = (cdsr_vec2_t){rho * c - t1 * s, rho * s + t1 * c};
+    out->npoints = n;
+    out->first = pts[i0].index;
+    out->last = pts[i1].index;
+    if (fabs(t1 - t0) < p->min_length)
+        return -1;
+    return 0;
+}
+
+int cdsr_slam_scan_check(const cdsr_slam_scan_t *scan, char *err, size_t errlen)
+{
+    if (scan->nranges < 1 || scan->nranges > CDSR_SLAM_MAX_BEAMS) {
+        snprintf(err, errlen, "scan: nranges %d outside 1..%d", scan->nranges, CDSR_SLAM_MAX_BEAMS);
+        return -1;
+    }
+    if (!scan->ranges) {
+        snprintf(err, errlen, "scan: ranges is NULL");
+        return -1;
+    }
+    if (!isfinite(scan->angle_min) || !isfinite(scan->angle_step) || !(scan->angle_step > 0) ||
+        !isfinite(scan->range_max) || !(scan->range_max > 0)) {
+        snprintf(err, errlen, "scan: angle_min/angle_step/range_max not finite and positive");
+        return -1;
+    }
+    return 0;
+}
+
+int cdsr_slam_extract(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *scan,
+                      cdsr_pose2_t sensor, cdsr_slam_line_t *lines, int max_lines,
+                      char *err, size_t errlen)
+{
+    if (cdsr_slam_scan_check(scan, err, errlen) < 0)
+        return -1;
+    if (max_lines < 0 || max_lines > CDSR_SLAM_MAX_LINES) {
+        snprintf(err, errlen, "extract: max_lines %d outside 0..%d", max_lines, CDSR_SLAM_MAX_LINES);
+        return -1;
+    }
+    point_t pts[CDSR_SLAM_MAX_BEAMS];
+    int npts = 0;
+    double rmax = scan->range_max < p->range_use_max ? scan->range_max : p->range_use_max;
+    double cs = cos(sensor.theta), ss = sin(sensor.theta);
+    for (int i = 0; i < scan->nranges; i++) {
+        double r = scan->ranges[i];
+        if (!isfinite(r) || r <= p->range_min || r >= rmax || r >= scan->range_max)
+            continue;
+        double a = scan->angle_min + i * scan->angle_step;
+        double lx = r * cos(a), ly = r * sin(a);
+        pts[npts] = (point_t){sensor.x + cs * lx - ss * ly, sensor.y + ss * lx + cs * ly, r,
+                              a + sensor.theta, i};
+        npts++;
+    }
+    /* Segments as index ranges into pts; a stack of ranges still to split. */
+    int seg0[CDSR_SLAM_MAX_BEAMS], seg1[CDSR_SLAM_MAX_BEAMS], nseg = 0;
+    int st0[CDSR_SLAM_MAX_BEAMS], st1[CDSR_SLAM_MAX_BEAMS];
+    int c0 = 0;
+    while (c0 < npts) {
+        int c1 = c0;
+        while (c1 + 1 < npts) {
+            double gap = hypot(pts[c1 + 1].x - pts[c1].x, pts[c1 + 1].y - pts[c1].y);
+            int missed = pts[c1 + 1].index - pts[c1].index;
+            double spacing = p->gap_factor * pts[c1].r * scan->angle_step * missed;
+            if (gap > p->max_gap && gap > spacing)
+                break;
+            c1++;
+        }
+        int first_of_cluster = nseg;
+        if (c1 - c0 + 1 >= p->min_points) {
+            /* Iterative end-point fit; ranges pop left first so segments
+             * come out in beam order. */
+            int nst = 0;
+            st0[nst] = c0;
+            st1[nst] = c1;
+            nst++;
+            while (nst > 0) {
+                nst--;
+                int i0 = st0[nst], i1 = st1[nst];
+                int at = i0;
+                double d = i1 - i0 >= 2 ? chord_farthest(pts, i0, i1, &at) : 0;
+                if (d > p->split_dist && at > i0 && at < i1) {
+                    st0[nst] = at + 1;
+                    st1[nst] = i1;
+                    nst++;
+                    st0[nst] = i0;
+                    st1[nst] = at;
+                    nst++;
+                } else {
+                    seg0[nseg] = i0;
+                    seg1[nseg] = i1;
+                    nseg++;
+                }
+            }
+            /* Merge neighbours that one line fits within split_dist. */
+            int k = first_of_cluster;
+            for (int j = first_of_cluster + 1; j < nseg; j++) {
+                if (max_residual(pts, seg0[k], seg1[j]) <= p->split_dist) {
+                    seg1[k] = seg1[j];
+                } else {
+                    k++;
+                    seg0[k] = seg0[j];
+                    seg1[k] = seg1[j];
+                }
+            }
+            nseg = k + 1;
+        }
+        c0 = c1 + 1;
+    }
+    int n = 0;
+    for (int j = 0; j < nseg && n < max_lines; j++) {
+        if (seg1[j] - seg0[j] + 1 < p->min_points)
+            continue;
+        if (fit_line(p, pts, seg0[j], seg1[j], &lines[n]) == 0)
+            n++;
+    }
+    return n;
+}

@@ -1,0 +1,206 @@
+/* cdsr-slam-replay: runs cdsr_slam over a dataset's scans file and reports
+ * the trajectory, a picture of the map and, with ground truth, the ATE. */
+#include "png.h"
+#include "scans_file.h"
+#include "slam.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: cdsr-slam-replay FILE.scans.txt [-o TRAJ.txt] [--png MAP.png] [--gt FILE.gt.txt]\n"
+            "                        [--points] [--odometry]\n"
+            "Runs the line SLAM over every scan of FILE (format: ../shared/datasets/README.md).\n"
+            "  -o TRAJ.txt    the estimated robot pose per scan: utime_us x y theta\n"
+            "  --png MAP.png  the map: segments black, objects green, trajectory blue\n"
+            "  --points       also draw every scan's points (grey) at the estimated pose\n"
+            "  --odometry     use raw odometry instead of the estimate for the picture and -o\n"
+            "  --gt FILE      ground truth (utime_us x y theta per scan): prints the ATE\n"
+            "                 (RMSE after a best-fit rigid 2D alignment) of estimate and odometry\n"
+            "Prints 'name value unit' lines. Exit: 0 ok, 1 error, 2 usage.\n");
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+static void draw(const char *path, const cdsr_slam_t *slam, const cdsr_slam_scans_t *sc,
+                 const cdsr_pose2_t *traj, int points)
+{
+    int nseg = cdsr_slam_segments(slam, NULL, 0);
+    cdsr_slam_segment_t *segs = malloc(sizeof *segs * (size_t)(nseg + 1));
+    cdsr_map_t *map = cdsr_map_new();
+    if (!segs || !map) {
+        fprintf(stderr, "cdsr-slam-replay: out of memory for the picture\n");
+        free(segs);
+        cdsr_map_free(map);
+        return;
+    }
+    cdsr_slam_segments(slam, segs, nseg);
+    cdsr_slam_export(slam, map);
+    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+#define GROW(px, py)                                                                                       \
+    do {                                                                                                   \
+        x0 = fmin(x0, px);                                                                                 \
+        y0 = fmin(y0, py);                                                                                 \
+        x1 = fmax(x1, px);                                                                                 \
+        y1 = fmax(y1, py);                                                                                 \
+    } while (0)
+    for (int i = 0; i < nseg; i++) {
+        GROW(segs[i].seg.a.x, segs[i].seg.a.y);
+        GROW(segs[i].seg.b.x, segs[i].seg.b.y);
+    }
+    for (int i = 0; i < sc->n; i++)
+        GROW(traj[i].x, traj[i].y);
+    double span = fmax(x1 - x0, y1 - y0) + 2.0;
+    double scale = fmin(50.0, 2000.0 / span); /* pixels per metre */
+    int w = (int)((x1 - x0 + 2.0) * scale) + 1, h = (int)((y1 - y0 + 2.0) * scale) + 1;
+    cdsr_slam_img_t *img = cdsr_slam_img_new(w, h);
+    if (!img) {
+        fprintf(stderr, "cdsr-slam-replay: cannot make a %dx%d picture\n", w, h);
+        free(segs);
+        cdsr_map_free(map);
+        return;
+    }
+#define PX(x) (((x) - x0 + 1.0) * scale)
+#define PY(y) (h - 1 - ((y) - y0 + 1.0) * scale)
+    if (points) {
+        for (int i = 0; i < sc->n; i++) {
+            const cdsr_slam_scan_t *s = &sc->scans[i].scan;
+            for (int k = 0; k < s->nranges; k++) {
+                double r = s->ranges[k];
+                if (r <= 0.05 || r >= s->range_max || r > 30)
+                    continue;
+                double a = s->angle_min + k * s->angle_step;
+                cdsr_vec2_t p = cdsr_pose2_to_world(traj[i], (cdsr_vec2_t){sc->sensor.x + r * cos(a),
+                                                                            sc->sensor.y + r * sin(a)});
+                cdsr_slam_img_line(img, PX(p.x), PY(p.y), PX(p.x), PY(p.y), 0xb0b0b0);
+            }
+        }
+    }
+    for (int i = 1; i < sc->n; i++)
+        cdsr_slam_img_line(img, PX(traj[i - 1].x), PY(traj[i - 1].y), PX(traj[i].x), PY(traj[i].y), 0x2060ff);
+    for (int i = 0; i < nseg; i++)
+        cdsr_slam_img_line(img, PX(segs[i].seg.a.x), PY(segs[i].seg.a.y), PX(segs[i].seg.b.x),
+                           PY(segs[i].seg.b.y), 0x000000);
+    for (int i = 0; i < map->nobjects; i++) {
+        const cdsr_polygon_t *f = &map->objects[i].footprint;
+        for (int k = 0; k < f->n; k++) {
+            cdsr_vec2_t a = f->v[k], b = f->v[(k + 1) % f->n];
+            cdsr_slam_img_line(img, PX(a.x), PY(a.y), PX(b.x), PY(b.y), 0x00a000);
+        }
+    }
+    char err[256];
+    if (cdsr_slam_img_write_png(img, path, err, sizeof err) < 0)
+        fprintf(stderr, "cdsr-slam-replay: %s\n", err);
+    cdsr_slam_img_free(img);
+    free(segs);
+    cdsr_map_free(map);
+}
+
+int main(int argc, char **argv)
+{
+    const char *in = NULL, *out = NULL, *png = NULL, *gt = NULL;
+    int points = 0, use_odom = 0;
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            usage(stdout);
+            return 0;
+        } else if (!strcmp(argv[i], "-o") && i + 1 < argc) {
+            out = argv[++i];
+        } else if (!strcmp(argv[i], "--png") && i + 1 < argc) {
+            png = argv[++i];
+        } else if (!strcmp(argv[i], "--gt") && i + 1 < argc) {
+            gt = argv[++i];
+        } else if (!strcmp(argv[i], "--points")) {
+            points = 1;
+        } else if (!strcmp(argv[i], "--odometry")) {
+            use_odom = 1;
+        } else if (argv[i][0] != '-' && !in) {
+            in = argv[i];
+        } else {
+            usage(stderr);
+            return 2;
+        }
+    }
+    if (!in) {
+        usage(stderr);
+        return 2;
+    }
+    char err[512];
+    cdsr_slam_scans_t sc;
+    if (cdsr_slam_scans_read(in, &sc, err, sizeof err) < 0) {
+        fprintf(stderr, "cdsr-slam-replay: %s\n", err);
+        return 1;
+    }
+    cdsr_slam_t *slam = cdsr_slam_new(NULL, sc.sensor, err, sizeof err);
+    cdsr_pose2_t *est = malloc(sizeof *est * (size_t)(sc.n + 1));
+    cdsr_pose2_t *odo = malloc(sizeof *odo * (size_t)(sc.n + 1));
+    if (!slam || !est || !odo) {
+        fprintf(stderr, "cdsr-slam-replay: %s\n", slam ? "out of memory" : err);
+        return 1;
+    }
+    int failed = 0;
+    double t0 = now_s();
+    for (int i = 0; i < sc.n; i++) {
+        if (cdsr_slam_process(slam, &sc.scans[i].scan, sc.scans[i].odom, err, sizeof err) < 0) {
+            fprintf(stderr, "cdsr-slam-replay: scan %d: %s\n", i, err);
+            failed++;
+        }
+        est[i] = cdsr_slam_pose(slam);
+        odo[i] = sc.scans[i].odom;
+    }
+    double dt = now_s() - t0;
+    cdsr_pose2_t *traj = use_odom ? odo : est;
+    printf("slam_replay_scans %d scans\n", sc.n);
+    printf("slam_replay_failed %d scans\n", failed);
+    printf("slam_replay_landmarks %d lines\n", cdsr_slam_nlandmarks(slam));
+    printf("slam_replay_segments %d segments\n", cdsr_slam_segments(slam, NULL, 0));
+    printf("slam_replay_hz %.0f scans/s\n", sc.n / (dt > 0 ? dt : 1e-9));
+    int rc = 0;
+    if (out) {
+        FILE *f = fopen(out, "w");
+        if (!f) {
+            perror(out);
+            rc = 1;
+        } else {
+            for (int i = 0; i < sc.n; i++)
+                fprintf(f, "%lld %.6f %.6f %.6f\n", (long long)sc.scans[i].utime, traj[i].x, traj[i].y,
+                        traj[i].theta);
+            if (fclose(f) != 0)
+                rc = 1;
+        }
+    }
+    if (gt) {
+        cdsr_slam_traj_t g;
+        if (cdsr_slam_traj_read(gt, &g, err, sizeof err) < 0) {
+            fprintf(stderr, "cdsr-slam-replay: %s\n", err);
+            rc = 1;
+        } else if (g.n != sc.n) {
+            fprintf(stderr, "cdsr-slam-replay: %s has %d poses for %d scans\n", gt, g.n, sc.n);
+            rc = 1;
+        } else {
+            double m, a;
+            cdsr_slam_ate(est, g.pose, sc.n, &m, &a);
+            printf("slam_ate_m %.4f m\nslam_ate_deg %.3f deg\n", m, a * 180 / M_PI);
+            cdsr_slam_ate(odo, g.pose, sc.n, &m, &a);
+            printf("odometry_ate_m %.4f m\nodometry_ate_deg %.3f deg\n", m, a * 180 / M_PI);
+        }
+        cdsr_slam_traj_free(&g);
+    }
+    if (png)
+        draw(png, slam, &sc, traj, points);
+    free(est);
+    free(odo);
+    cdsr_slam_free(slam);
+    cdsr_slam_scans_free(&sc);
+    return rc;
+}

@@ -1,0 +1,235 @@
+/* Dataset reader and trajectory error; see scans_file.h. */
+#include "scans_file.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static char *slurp(const char *path, char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        return NULL;
+    }
+    size_t cap = 1 << 20, len = 0;
+    char *buf = malloc(cap);
+    while (buf) {
+        size_t got = fread(buf + len, 1, cap - len - 1, f);
+        len += got;
+        if (len + 1 < cap)
+            break;
+        char *nb = realloc(buf, cap * 2);
+        if (!nb) {
+            free(buf);
+            buf = NULL;
+            break;
+        }
+        buf = nb;
+        cap *= 2;
+    }
+    fclose(f);
+    if (!buf) {
+        snprintf(err, errlen, "%s: out of memory", path);
+        return NULL;
+    }
+    buf[len] = '\0';
+    return buf;
+}
+
+int cdsr_slam_scans_read(const char *path, cdsr_slam_scans_t *out, char *err, size_t errlen)
+{
+    memset(out, 0, sizeof *out);
+    char *buf = slurp(path, err, errlen);
+    if (!buf)
+        return -1;
+    size_t cap = 1024, rcap = 1 << 18, rn = 0;
+    out->scans = malloc(cap * sizeof *out->scans);
+    out->ranges = malloc(rcap * sizeof *out->ranges);
+    size_t *roff = malloc(cap * sizeof *roff);
+    int lineno = 0, rc = -1;
+    char *save = NULL;
+    if (!out->scans || !out->ranges || !roff) {
+        snprintf(err, errlen, "%s: out of memory", path);
+        goto done;
+    }
+    for (char *line = strtok_r(buf, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
+        lineno++;
+        if (line[0] == '#') {
+            double x, y;
+            if (sscanf(line, "#SENSOR_POSE %lf %lf", &x, &y) == 2)
+                out->sensor = (cdsr_pose2_t){x, y, 0.0};
+            continue;
+        }
+        char *p = line, *end;
+        while (*p == ' ' || *p == '\t' || *p == '\r')
+            p++;
+        if (!*p)
+            continue;
+        if ((size_t)out->n >= cap) {
+            if (cap >= CDSR_SLAM_FILE_MAX_SCANS) {
+                snprintf(err, errlen, "%s:%d: more than %d scans", path, lineno, CDSR_SLAM_FILE_MAX_SCANS);
+                goto done;
+            }
+            cap *= 2;
+            void *a = realloc(out->scans, cap * sizeof *out->scans), *b = realloc(roff, cap * sizeof *roff);
+            if (a)
+                out->scans = a;
+            if (b)
+                roff = b;
+            if (!a || !b) {
+                snprintf(err, errlen, "%s: out of memory", path);
+                goto done;
+            }
+        }
+        cdsr_slam_file_scan_t *s = &out->scans[out->n];
+        double v[7];
+        s->utime = strtoll(p, &end, 10);
+        if (end == p)
+            goto bad;
+        p = end;
+        for (int k = 0; k < 7; k++) {
+            v[k] = strtod(p, &end);
+            if (end == p)
+                goto bad;
+            p = end;
+        }
+        int nr = (int)v[3];
+        if (v[3] != nr || nr < 1 || nr > CDSR_SLAM_MAX_BEAMS) {
+            snprintf(err, errlen, "%s:%d: n = %g outside 1..%d", path, lineno, v[3], CDSR_SLAM_MAX_BEAMS);
+            goto done;
+        }
+        if (rn + (size_t)nr > rcap) {
+            while (rn + (size_t)nr > rcap)
+                rcap *= 2;
+            float *nrg = realloc(out->ranges, rcap * sizeof *nrg);
+            if (!nrg) {
+                snprintf(err, errlen, "%s: out of memory", path);
+                goto done;
+            }
+            out->ranges = nrg;
+        }
+        for (int k = 0; k < nr; k++) {
+            double r = strtod(p, &end);
+            if (end == p) {
+                snprintf(err, errlen, "%s:%d: %d ranges declared, %d given", path, lineno, nr, k);
+                goto done;
+            }
+            p = end;
+            out->ranges[rn + k] = (float)r;
+        }
+        s->odom = (cdsr_pose2_t){v[0], v[1], v[2]};
+        s->scan = (cdsr_slam_scan_t){s->utime, nr, NULL, v[4], v[5], v[6]};
+        roff[out->n] = rn;
+        rn += nr;
+        out->n++;
+        continue;
+    bad:
+        snprintf(err, errlen, "%s:%d: expected utime odom_x odom_y odom_theta n angle_min angle_step max_range",
+                 path, lineno);
+        goto done;
+    }
+    for (int i = 0; i < out->n; i++)
+        out->scans[i].scan.ranges = out->ranges + roff[i];
+    rc = 0;
+done:
+    free(roff);
+    free(buf);
+    if (rc < 0)
+        cdsr_slam_scans_free(out);
+    return rc;
+}
+
+void cdsr_slam_scans_free(cdsr_slam_scans_t *s)
+{
+    free(s->scans);
+    free(s->ranges);
+    memset(s, 0, sizeof *s);
+}
+
+int cdsr_slam_traj_read(const char *path, cdsr_slam_traj_t *out, char *err, size_t errlen)
+{
+    memset(out, 0, sizeof *out);
+    char *buf = slurp(path, err, errlen);
+    if (!buf)
+        return -1;
+    int cap = 0, lineno = 0;
+    char *save = NULL;
+    for (char *line = strtok_r(buf, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
+        lineno++;
+        if (line[0] == '#' || strspn(line, " \t\r") == strlen(line))
+            continue;
+        if (out->n >= cap) {
+            cap = cap ? 2 * cap : 1024;
+            void *a = realloc(out->utime, (size_t)cap * sizeof *out->utime);
+            if (a)
+                out->utime = a;
+            void *b = realloc(out->pose, (size_t)cap * sizeof *out->pose);
+            if (b)
+                out->pose = b;
+            if (!a || !b || cap > CDSR_SLAM_FILE_MAX_SCANS) {
+                snprintf(err, errlen, "%s:%d: out of memory or more than %d poses", path, lineno,
+                         CDSR_SLAM_FILE_MAX_SCANS);
+                goto fail;
+            }
+        }
+        long long t;
+        cdsr_pose2_t *q = &out->pose[out->n];
+        if (sscanf(line, "%lld %lf %lf %lf", &t, &q->x, &q->y, &q->theta) != 4) {
+            snprintf(err, errlen, "%s:%d: expected utime x y theta", path, lineno);
+            goto fail;
+        }
+        out->utime[out->n++] = t;
+    }
+    free(buf);
+    return 0;
+fail:
+    free(buf);
+    cdsr_slam_traj_free(out);
+    return -1;
+}
+
+void cdsr_slam_traj_free(cdsr_slam_traj_t *t)
+{
+    free(t->utime);
+    free(t->pose);
+    memset(t, 0, sizeof *t);
+}
+
+int cdsr_slam_ate(const cdsr_pose2_t *est, const cdsr_pose2_t *gt, int n, double *rmse_m, double *rmse_rad)
+{
+    if (n < 1)
+        return -1;
+    /* Closed-form 2D rigid fit (Horn/Umeyama without scale). */
+    double ex = 0, ey = 0, gx = 0, gy = 0;
+    for (int i = 0; i < n; i++) {
+        ex += est[i].x;
+        ey += est[i].y;
+        gx += gt[i].x;
+        gy += gt[i].y;
+    }
+    ex /= n;
+    ey /= n;
+    gx /= n;
+    gy /= n;
+    double sc = 0, ss = 0;
+    for (int i = 0; i < n; i++) {
+        double ax = est[i].x - ex, ay = est[i].y - ey, bx = gt[i].x - gx, by = gt[i].y - gy;
+        sc += ax * bx + ay * by;
+        ss += ax * by - ay * bx;
+    }
+    double th = atan2(ss, sc), c = cos(th), s = sin(th);
+    double e2 = 0, a2 = 0;
+    for (int i = 0; i < n; i++) {
+        double ax = est[i].x - ex, ay = est[i].y - ey;
+        double px = gx + c * ax - s * ay, py = gy + s * ax + c * ay;
+        e2 += (px - gt[i].x) * (px - gt[i].x) + (py - gt[i].y) * (py - gt[i].y);
+        double da = cdsr_angle_wrap(est[i].theta + th - gt[i].theta);
+        a2 += da * da;
+    }
+    *rmse_m = sqrt(e2 / n);
+    *rmse_rad = sqrt(a2 / n);
+    return 0;
+}

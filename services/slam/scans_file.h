@@ -1,0 +1,41 @@
+/* Reader of the datasets' NAME.scans.txt and NAME.gt.txt files (format in
+ * their headers, ../shared/datasets/README.md), for the replay and bench.
+ * Ownership: cdsr_slam_scans_read() allocates, cdsr_slam_scans_free() frees. */
+#ifndef CDSR_SLAM_SCANS_FILE_H
+#define CDSR_SLAM_SCANS_FILE_H
+
+#include "slam.h"
+
+#define CDSR_SLAM_FILE_MAX_SCANS 1000000
+
+typedef struct {
+    int64_t utime;
+    cdsr_pose2_t odom;
+    cdsr_slam_scan_t scan;   /* ranges point into the file's storage */
+} cdsr_slam_file_scan_t;
+
+typedef struct {
+    cdsr_pose2_t sensor;     /* #SENSOR_POSE x y (yaw is already in the beam angles) */
+    int n;
+    cdsr_slam_file_scan_t *scans;
+    float *ranges;
+} cdsr_slam_scans_t;
+
+typedef struct {
+    int n;
+    int64_t *utime;
+    cdsr_pose2_t *pose;
+} cdsr_slam_traj_t;
+
+/* Returns 0, or -1 with "file:line: what" in err. */
+int cdsr_slam_scans_read(const char *path, cdsr_slam_scans_t *out, char *err, size_t errlen);
+void cdsr_slam_scans_free(cdsr_slam_scans_t *s);
+/* Lines "utime x y theta"; '#' lines are comments. */
+int cdsr_slam_traj_read(const char *path, cdsr_slam_traj_t *out, char *err, size_t errlen);
+void cdsr_slam_traj_free(cdsr_slam_traj_t *t);
+
+/* RMSE of the positions of est against gt after the rigid 2D motion that
+ * fits est onto gt best (least squares); also the heading RMSE after it. */
+int cdsr_slam_ate(const cdsr_pose2_t *est, const cdsr_pose2_t *gt, int n, double *rmse_m, double *rmse_rad);
+
+#endif

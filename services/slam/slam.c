@@ -1,0 +1,492 @@
+/* The SLAM loop of slam.h: predict, associate, update, add, merge, and the
+ * bookkeeping of each landmark's observed extent. Objects are in objects.c. */
+#include "slam.h"
+#include "ekf.h"
+#include "slam_internal.h"
+#include "slam_objects.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* An observed piece of a landmark's line, kept as two map-frame points so
+ * it can be projected again on the line as the estimate moves. */
+typedef struct {
+    cdsr_vec2_t a, b;
+} piece_t;
+
+typedef struct {
+    int npieces;
+    piece_t pieces[CDSR_SLAM_MAX_EXTENTS];
+    int observations;
+    /* The span last counted as published, for map_version. */
+    cdsr_vec2_t pub_a, pub_b;
+    int pub_npieces;
+} landmark_t;
+
+struct cdsr_slam {
+    cdsr_slam_params_t p;
+    cdsr_pose2_t sensor;
+    cdsr_slam_ekf_t *ekf;
+    int started;
+    cdsr_pose2_t last_odom;
+    int64_t last_utime;
+    landmark_t lm[CDSR_SLAM_MAX_LANDMARKS];
+    cdsr_slam_objects_t objects;
+    cdsr_slam_stats_t stats;
+    uint64_t version;
+    int pub_nlandmarks;
+};
+
+/* b expressed in the frame of a. */
+static cdsr_pose2_t between(cdsr_pose2_t a, cdsr_pose2_t b)
+{
+    double c = cos(a.theta), s = sin(a.theta);
+    double dx = b.x - a.x, dy = b.y - a.y;
+    return (cdsr_pose2_t){c * dx + s * dy, -s * dx + c * dy, cdsr_angle_wrap(b.theta - a.theta)};
+}
+
+static int check_params(const cdsr_slam_params_t *p, char *err, size_t errlen)
+{
+    const struct {
+        const char *name;
+        double v;
+    } pos[] = {
+        {"max_gap", p->max_gap},         {"split_dist", p->split_dist},
+        {"range_sigma", p->range_sigma}, {"bearing_sigma", p->bearing_sigma},
+        {"gate_chi2", p->gate_chi2},     {"new_chi2", p->new_chi2},
+        {"merge_chi2", p->merge_chi2},   {"range_use_max", p->range_use_max},
+        {"object_assoc_dist", p->object_assoc_dist},
+    };
+    for (size_t i = 0; i < sizeof pos / sizeof pos[0]; i++)
+        if (!(pos[i].v > 0) || !isfinite(pos[i].v)) {
+            snprintf(err, errlen, "params: %s must be finite and > 0 (is %g)", pos[i].name, pos[i].v);
+            return -1;
+        }
+    if (p->min_points < 3 || p->new_min_points < p->min_points) {
+        snprintf(err, errlen, "params: need 3 <= min_points <= new_min_points");
+        return -1;
+    }
+    if (p->new_chi2 < p->gate_chi2) {
+        snprintf(err, errlen, "params: new_chi2 must be >= gate_chi2");
+        return -1;
+    }
+    return 0;
+}
+
+cdsr_slam_t *cdsr_slam_new(const cdsr_slam_params_t *p, cdsr_pose2_t sensor_pose, char *err,
+                           size_t errlen)
+{
+    cdsr_slam_params_t def;
+    if (!p) {
+        cdsr_slam_params_default(&def);
+        p = &def;
+    }
+    if (check_params(p, err, errlen) < 0)
+        return NULL;
+    cdsr_slam_t *s = calloc(1, sizeof *s);
+    if (!s) {
+        snprintf(err, errlen, "slam: out of memory");
+        return NULL;
+    }
+    s->p = *p;
+    s->sensor = sensor_pose;
+    double pose[3] = {0, 0, 0}, cov[9] = {0};
+    s->ekf = cdsr_slam_ekf_new(CDSR_SLAM_MAX_LANDMARKS, pose, cov);
+    if (!s->ekf) {
+        free(s);
+        snprintf(err, errlen, "slam: out of memory for the EKF");
+        return NULL;
+    }
+    return s;
+}
+
+void cdsr_slam_free(cdsr_slam_t *s)
+{
+    if (!s)
+        return;
+    cdsr_slam_ekf_free(s->ekf);
+    free(s);
+}
+
+/* Landmark i's line: foot point and direction. */
+static void line_frame(const cdsr_slam_t *s, int i, cdsr_vec2_t *foot, cdsr_vec2_t *dir)
+{
+    double z[2], cov[4];
+    cdsr_slam_ekf_landmark(s->ekf, i, z, cov);
+    double c = cos(z[1]), sn = sin(z[1]);
+    *foot = (cdsr_vec2_t){z[0] * c, z[0] * sn};
+    *dir = (cdsr_vec2_t){-sn, c};
+}
+
+static void interval(cdsr_vec2_t dir, cdsr_vec2_t a, cdsr_vec2_t b, double *t0, double *t1)
+{
+    double u = cdsr_vec2_dot(a, dir), v = cdsr_vec2_dot(b, dir);
+    *t0 = u < v ? u : v;
+    *t1 = u < v ? v : u;
+}
+
+/* Distance along landmark i's line from [t0, t1] to its nearest piece. */
+static double extent_gap(const cdsr_slam_t *s, int i, double t0, double t1)
+{
+    cdsr_vec2_t foot, dir;
+    line_frame(s, i, &foot, &dir);
+    double best = INFINITY;
+    for (int k = 0; k < s->lm[i].npieces; k++) {
+        double u0, u1;
+        interval(dir, s->lm[i].pieces[k].a, s->lm[i].pieces[k].b, &u0, &u1);
+        double g = t0 > u1 ? t0 - u1 : (u0 > t1 ? u0 - t1 : 0.0);
+        if (g < best)
+            best = g;
+    }
+    return best;
+}
+
+/* Adds the map-frame piece ab to landmark i: the pieces are re-projected on
+ * the current line, sorted, and joined where closer than extent_join_gap. */
+static void add_piece(cdsr_slam_t *s, int i, cdsr_vec2_t a, cdsr_vec2_t b)
+{
+    landmark_t *L = &s->lm[i];
+    cdsr_vec2_t foot, dir;
+    line_frame(s, i, &foot, &dir);
+    double t0[CDSR_SLAM_MAX_EXTENTS + 1], t1[CDSR_SLAM_MAX_EXTENTS + 1];
+    int n = 0;
+    for (int k = 0; k < L->npieces; k++, n++)
+        interval(dir, L->pieces[k].a, L->pieces[k].b, &t0[n], &t1[n]);
+    interval(dir, a, b, &t0[n], &t1[n]);
+    n++;
+    /* Insertion sort by start: n is small. */
+    for (int k = 1; k < n; k++) {
+        double u0 = t0[k], u1 = t1[k];
+        int j = k - 1;
+        while (j >= 0 && t0[j] > u0) {
+            t0[j + 1] = t0[j];
+            t1[j + 1] = t1[j];
+            j--;
+        }
+        t0[j + 1] = u0;
+        t1[j + 1] = u1;
+    }
+    int m = 0;
+    for (int k = 1; k < n; k++) {
+        if (t0[k] <= t1[m] + s->p.extent_join_gap) {
+            if (t1[k] > t1[m])
+                t1[m] = t1[k];
+        } else {
+            m++;
+            t0[m] = t0[k];
+            t1[m] = t1[k];
+        }
+    }
+    m++;
+    while (m > CDSR_SLAM_MAX_EXTENTS) {
+        /* Too many pieces: join the two closest. */
+        int bk = 0;
+        for (int k = 1; k + 1 < m; k++)
+            if (t0[k + 1] - t1[k] < t0[bk + 1] - t1[bk])
+                bk = k;
+        t1[bk] = t1[bk + 1];
+        for (int k = bk + 1; k + 1 < m; k++) {
+            t0[k] = t0[k + 1];
+            t1[k] = t1[k + 1];
+        }
+        m--;
+    }
+    for (int k = 0; k < m; k++) {
+        L->pieces[k].a = (cdsr_vec2_t){foot.x + t0[k] * dir.x, foot.y + t0[k] * dir.y};
+        L->pieces[k].b = (cdsr_vec2_t){foot.x + t1[k] * dir.x, foot.y + t1[k] * dir.y};
+    }
+    L->npieces = m;
+}
+
+/* The line's piece in the map frame as seen from pose. */
+static void piece_in_map(cdsr_pose2_t pose, const cdsr_slam_line_t *ln, cdsr_vec2_t *a, cdsr_vec2_t *b)
+{
+    *a = cdsr_pose2_to_world(pose, ln->a);
+    *b = cdsr_pose2_to_world(pose, ln->b);
+}
+
+static void remove_landmark_meta(cdsr_slam_t *s, int j, int n)
+{
+    memmove(&s->lm[j], &s->lm[j + 1], (size_t)(n - j - 1) * sizeof s->lm[0]);
+}
+
+/* Merges every pair among the touched landmarks and the rest that have
+ * become the same line with extents that meet. */
+static void merge_pass(cdsr_slam_t *s, unsigned char *touched)
+{
+    int n = cdsr_slam_ekf_nlandmarks(s->ekf);
+    for (int i = 0; i < n; i++) {
+        if (!touched[i])
+            continue;
+        for (int j = 0; j < n; j++) {
+            if (j == i)
+                continue;
+            int flip;
+            double d2 = cdsr_slam_ekf_landmark_chi2(s->ekf, i, j, &flip);
+            if (!(d2 < s->p.merge_chi2))
+                continue;
+            cdsr_vec2_t foot, dir;
+            line_frame(s, i, &foot, &dir);
+            double gap = INFINITY;
+            for (int k = 0; k < s->lm[j].npieces; k++) {
+                double t0, t1;
+                interval(dir, s->lm[j].pieces[k].a, s->lm[j].pieces[k].b, &t0, &t1);
+                double g = extent_gap(s, i, t0, t1);
+                if (g < gap)
+                    gap = g;
+            }
+            if (gap > s->p.extent_join_gap)
+                continue;
+            int keep = i < j ? i : j, drop = i < j ? j : i;
+            if (cdsr_slam_ekf_merge(s->ekf, keep, drop) < 0)
+                continue;
+            landmark_t gone = s->lm[drop];
+            s->lm[keep].observations += gone.observations;
+            touched[keep] = 1;
+            remove_landmark_meta(s, drop, n);
+            memmove(&touched[drop], &touched[drop + 1], (size_t)(n - drop - 1));
+            n--;
+            for (int k = 0; k < gone.npieces; k++)
+                add_piece(s, keep, gone.pieces[k].a, gone.pieces[k].b);
+            s->stats.merged++;
+            /* Indices moved: start this landmark's scan again. */
+            i = keep;
+            j = -1;
+        }
+    }
+}
+
+/* Whether the map moved enough since it was last counted as changed. */
+static void update_version(cdsr_slam_t *s)
+{
+    int n = cdsr_slam_ekf_nlandmarks(s->ekf);
+    int changed = n != s->pub_nlandmarks || cdsr_slam_objects_changed(&s->objects, s->p.map_change_dist);
+    cdsr_vec2_t a[CDSR_SLAM_MAX_LANDMARKS], b[CDSR_SLAM_MAX_LANDMARKS];
+    for (int i = 0; i < n; i++) {
+        const landmark_t *L = &s->lm[i];
+        cdsr_vec2_t foot, dir;
+        line_frame(s, i, &foot, &dir);
+        double lo = INFINITY, hi = -INFINITY;
+        for (int k = 0; k < L->npieces; k++) {
+            double t0, t1;
+            interval(dir, L->pieces[k].a, L->pieces[k].b, &t0, &t1);
+            lo = t0 < lo ? t0 : lo;
+            hi = t1 > hi ? t1 : hi;
+        }
+        a[i] = (cdsr_vec2_t){foot.x + lo * dir.x, foot.y + lo * dir.y};
+        b[i] = (cdsr_vec2_t){foot.x + hi * dir.x, foot.y + hi * dir.y};
+        if (!changed && (L->npieces != L->pub_npieces || cdsr_vec2_dist(a[i], L->pub_a) > s->p.map_change_dist ||
+                         cdsr_vec2_dist(b[i], L->pub_b) > s->p.map_change_dist))
+            changed = 1;
+    }
+    if (!changed)
+        return;
+    s->version++;
+    s->pub_nlandmarks = n;
+    for (int i = 0; i < n; i++) {
+        s->lm[i].pub_a = a[i];
+        s->lm[i].pub_b = b[i];
+        s->lm[i].pub_npieces = s->lm[i].npieces;
+    }
+    cdsr_slam_objects_mark_published(&s->objects);
+}
+
+static void motion_noise(const cdsr_slam_params_t *p, cdsr_pose2_t u, double Q[9])
+{
+    double d = hypot(u.x, u.y);
+    double sxy = p->odo_sigma_xy_per_m * d;
+    double sth = p->odo_sigma_th_per_rad * fabs(u.theta) + p->odo_sigma_th_per_m * d;
+    if (sxy < p->odo_sigma_xy_min)
+        sxy = p->odo_sigma_xy_min;
+    if (sth < p->odo_sigma_th_min)
+        sth = p->odo_sigma_th_min;
+    memset(Q, 0, 9 * sizeof Q[0]);
+    Q[0] = Q[4] = sxy * sxy;
+    Q[8] = sth * sth;
+}
+
+int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t odom, char *err,
+                      size_t errlen)
+{
+    if (!isfinite(odom.x) || !isfinite(odom.y) || !isfinite(odom.theta)) {
+        snprintf(err, errlen, "odometry: pose not finite");
+        return -1;
+    }
+    cdsr_slam_line_t lines[CDSR_SLAM_MAX_LINES];
+    int nl = cdsr_slam_extract(&s->p, scan, s->sensor, lines, CDSR_SLAM_MAX_LINES, err, errlen);
+    if (nl < 0)
+        return -1;
+    memset(&s->stats, 0, sizeof s->stats);
+    s->stats.lines = nl;
+    if (!s->started) {
+        /* The map frame is the odometry frame at the first scan. */
+        double pose[3] = {odom.x, odom.y, cdsr_angle_wrap(odom.theta)}, cov[9] = {0};
+        cdsr_slam_ekf_free(s->ekf);
+        s->ekf = cdsr_slam_ekf_new(CDSR_SLAM_MAX_LANDMARKS, pose, cov);
+        if (!s->ekf) {
+            snprintf(err, errlen, "slam: out of memory for the EKF");
+            return -1;
+        }
+        s->started = 1;
+    } else {
+        cdsr_pose2_t u = between(s->last_odom, odom);
+        double uu[3] = {u.x, u.y, u.theta}, Q[9];
+        motion_noise(&s->p, u, Q);
+        cdsr_slam_ekf_predict(s->ekf, uu, Q);
+    }
+    s->last_odom = odom;
+    s->last_utime = scan->utime;
+
+    /* Association against the predicted state. */
+    int n = cdsr_slam_ekf_nlandmarks(s->ekf);
+    cdsr_pose2_t pose = cdsr_slam_pose(s);
+    int match[CDSR_SLAM_MAX_LINES];
+    int mk = 0, mlm[CDSR_SLAM_MAX_LINES];
+    double mz[2 * CDSR_SLAM_MAX_LINES], mR[4 * CDSR_SLAM_MAX_LINES];
+    for (int j = 0; j < nl; j++) {
+        double z[2] = {lines[j].rho, lines[j].alpha};
+        cdsr_vec2_t a, b;
+        piece_in_map(pose, &lines[j], &a, &b);
+        double best = INFINITY;
+        int bi = -1;
+        for (int i = 0; i < n; i++) {
+            double innov[2];
+            double d2 = cdsr_slam_ekf_gate(s->ekf, i, z, lines[j].cov, innov);
+            if (!(d2 < s->p.new_chi2) || d2 >= best)
+                continue;
+            cdsr_vec2_t foot, dir;
+            line_frame(s, i, &foot, &dir);
+            double t0, t1;
+            interval(dir, a, b, &t0, &t1);
+            if (extent_gap(s, i, t0, t1) > s->p.assoc_max_gap)
+                continue;
+            best = d2;
+            bi = i;
+        }
+        match[j] = -2; /* rejected */
+        if (bi >= 0 && best < s->p.gate_chi2) {
+            match[j] = bi;
+            mlm[mk] = bi;
+            mz[2 * mk] = z[0];
+            mz[2 * mk + 1] = z[1];
+            memcpy(&mR[4 * mk], lines[j].cov, sizeof lines[j].cov);
+            mk++;
+        } else if (bi < 0 && lines[j].npoints >= s->p.new_min_points &&
+                   cdsr_vec2_dist(lines[j].a, lines[j].b) >= s->p.new_min_length) {
+            match[j] = -1; /* new */
+        }
+    }
+    if (mk > 0 && cdsr_slam_ekf_update(s->ekf, mk, mlm, mz, mR) < 0) {
+        /* A numerically bad batch: keep the prediction, drop the matches. */
+        for (int j = 0; j < nl; j++)
+            if (match[j] >= 0)
+                match[j] = -2;
+        mk = 0;
+    }
+    pose = cdsr_slam_pose(s);
+    unsigned char touched[CDSR_SLAM_MAX_LANDMARKS] = {0};
+    for (int j = 0; j < nl; j++) {
+        cdsr_vec2_t a, b;
+        piece_in_map(pose, &lines[j], &a, &b);
+        int i = match[j];
+        if (i == -1) {
+            double z[2] = {lines[j].rho, lines[j].alpha};
+            i = cdsr_slam_ekf_add(s->ekf, z, lines[j].cov);
+            if (i < 0) {
+                s->stats.rejected++;
+                continue;
+            }
+            memset(&s->lm[i], 0, sizeof s->lm[i]);
+            s->stats.added++;
+        } else if (i >= 0) {
+            s->stats.matched++;
+        } else {
+            s->stats.rejected++;
+            continue;
+        }
+        s->lm[i].observations++;
+        add_piece(s, i, a, b);
+        touched[i] = 1;
+    }
+    merge_pass(s, touched);
+    update_version(s);
+    return 0;
+}
+
+int cdsr_slam_detections(cdsr_slam_t *s, const cdsr_slam_detection_t *d, int n, char *err, size_t errlen)
+{
+    int rc = cdsr_slam_objects_fuse(&s->objects, cdsr_slam_pose(s), d, n, s->p.object_assoc_dist, err,
+                                    errlen);
+    update_version(s);
+    return rc;
+}
+
+cdsr_pose2_t cdsr_slam_pose(const cdsr_slam_t *s)
+{
+    double pose[3], cov[9];
+    cdsr_slam_ekf_pose(s->ekf, pose, cov);
+    return (cdsr_pose2_t){pose[0], pose[1], pose[2]};
+}
+
+void cdsr_slam_pose_cov(const cdsr_slam_t *s, double cov[9])
+{
+    double pose[3];
+    cdsr_slam_ekf_pose(s->ekf, pose, cov);
+}
+
+cdsr_slam_stats_t cdsr_slam_last_stats(const cdsr_slam_t *s) { return s->stats; }
+int cdsr_slam_nlandmarks(const cdsr_slam_t *s) { return cdsr_slam_ekf_nlandmarks(s->ekf); }
+int64_t cdsr_slam_last_utime(const cdsr_slam_t *s) { return s->last_utime; }
+uint64_t cdsr_slam_map_version(const cdsr_slam_t *s) { return s->version; }
+
+int cdsr_slam_segments(const cdsr_slam_t *s, cdsr_slam_segment_t *out, int max)
+{
+    int n = cdsr_slam_ekf_nlandmarks(s->ekf), total = 0;
+    for (int i = 0; i < n; i++) {
+        double z[2], cov[4];
+        cdsr_slam_ekf_landmark(s->ekf, i, z, cov);
+        if (z[0] < 0) {
+            /* Publish rho >= 0; alpha + pi leaves the covariance as is
+             * except for the sign of the cross term. */
+            z[0] = -z[0];
+            z[1] = cdsr_angle_wrap(z[1] + M_PI);
+            cov[1] = -cov[1];
+            cov[2] = -cov[2];
+        }
+        cdsr_vec2_t foot, dir;
+        line_frame(s, i, &foot, &dir);
+        for (int k = 0; k < s->lm[i].npieces; k++, total++) {
+            if (total >= max)
+                continue;
+            double t0, t1;
+            interval(dir, s->lm[i].pieces[k].a, s->lm[i].pieces[k].b, &t0, &t1);
+            cdsr_slam_segment_t *o = &out[total];
+            o->seg.a = (cdsr_vec2_t){foot.x + t0 * dir.x, foot.y + t0 * dir.y};
+            o->seg.b = (cdsr_vec2_t){foot.x + t1 * dir.x, foot.y + t1 * dir.y};
+            o->rho = z[0];
+            o->alpha = z[1];
+            memcpy(o->cov, cov, sizeof o->cov);
+            o->observations = s->lm[i].observations;
+        }
+    }
+    return total;
+}
+
+int cdsr_slam_export(const cdsr_slam_t *s, cdsr_map_t *map)
+{
+    static const int max = CDSR_MAP_MAX_SEGMENTS;
+    cdsr_slam_segment_t *segs = malloc(sizeof *segs * (size_t)max);
+    if (!segs)
+        return -1;
+    int total = cdsr_slam_segments(s, segs, max);
+    map->nsegments = total < max ? total : max;
+    for (int i = 0; i < map->nsegments; i++)
+        map->segments[i] = segs[i].seg;
+    free(segs);
+    int rc = cdsr_slam_objects_export(&s->objects, map);
+    return total > max || rc < 0 ? -1 : 0;
+}
+
+const cdsr_slam_objects_t *cdsr_slam_objects(const cdsr_slam_t *s) { return &s->objects; }

@@ -1,0 +1,175 @@
+/* cdsr_slam: line-feature SLAM with recognised objects placed in the map.
+ * No LCM in here: main.c decodes messages and calls these functions, and the
+ * replay and benchmark programs call them on recorded scans.
+ *
+ * Pipeline per scan:
+ *  1. Line extraction (lines.c): split-and-merge (iterative end-point fit) on
+ *     clusters of consecutive returns, then a weighted total-least-squares
+ *     fit of each segment in Hessian normal form rho = x cos(a) + y sin(a)
+ *     with its 2x2 covariance from the range/bearing noise.
+ *  2. EKF prediction with the odometry increment as the motion model.
+ *  3. Data association by Mahalanobis gating (chi-square, 2 dof) against the
+ *     line landmarks, with a check that the observed piece lies near the
+ *     landmark's observed extent; one batch EKF update with every match;
+ *     unmatched reliable lines become new landmarks; landmarks that have
+ *     become the same line (chi-square on their difference, extents close)
+ *     are merged.
+ *  4. Each landmark keeps the intervals of its line actually observed; the
+ *     map's segments are those intervals, with collinear overlapping pieces
+ *     joined into long walls.
+ *  5. Detections (robot frame) are moved into the map frame with the current
+ *     pose and fused with an object of the same type nearby, or added.
+ *
+ * Why an EKF rather than a pose graph: the maps here are rooms and a floor
+ * of corridors, tens to a few hundred lines, so the full covariance is small
+ * (state <= 3 + 2 * CDSR_SLAM_MAX_LANDMARKS) and one batch update per scan
+ * stays well under a millisecond; it gives the pose and landmark covariances
+ * the gating needs at every scan without a separate marginalisation step,
+ * and it is a simple, incremental, deterministic function of its inputs.
+ * The cost grows with the square of the number of landmarks, which is why
+ * the number of landmarks is bounded.
+ *
+ * Determinism: every function is a pure function of its inputs (no clock,
+ * no randomness, no threads), so a replay gives the same map to the bit.
+ *
+ * Ownership: cdsr_slam_new() allocates a cdsr_slam_t, cdsr_slam_free()
+ * releases it; every other function writes into caller-owned memory. */
+#ifndef CDSR_SLAM_H
+#define CDSR_SLAM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "geom.h"
+#include "map.h"
+
+#define CDSR_SLAM_MAX_BEAMS 4096        /* beams in one scan */
+#define CDSR_SLAM_MAX_LINES 256         /* lines extracted from one scan */
+#define CDSR_SLAM_MAX_LANDMARKS 400     /* line landmarks in the state */
+#define CDSR_SLAM_MAX_EXTENTS 16        /* observed intervals per landmark */
+#define CDSR_SLAM_MAX_DETECTIONS 256    /* detections in one message */
+#define CDSR_SLAM_MAX_OBJECTS CDSR_MAP_MAX_OBJECTS
+
+typedef struct {
+    /* Line extraction. */
+    double range_min;        /* returns below this are invalid [m], 0.05 */
+    double range_use_max;    /* returns beyond this are not used [m], 30 */
+    double max_gap;          /* a cluster breaks where neighbours are farther apart [m], 0.3 */
+    double gap_factor;       /* ... or more than this times the beam spacing at that range, 4 */
+    double split_dist;       /* split where a point is farther from the chord [m], 0.06 */
+    int min_points;          /* fewest points in a line, 8 */
+    double min_length;       /* shortest line [m], 0.4 */
+    double range_sigma;      /* range noise [m], 0.01 */
+    double bearing_sigma;    /* bearing noise [rad], 0.0005 */
+    double line_sigma_rho_min;   /* added to every line's rho std. dev. [m], 0.01 */
+    double line_sigma_alpha_min; /* ... and alpha std. dev. [rad], 0.005 */
+    /* Motion model: std. dev. of each odometry increment. */
+    double odo_sigma_xy_per_m;   /* translation noise per metre moved, 0.05 */
+    double odo_sigma_th_per_rad; /* heading noise per radian turned, 0.05 */
+    double odo_sigma_th_per_m;   /* heading noise per metre moved [rad/m], 0.02 */
+    double odo_sigma_xy_min;     /* per step floor [m], 0.002 */
+    double odo_sigma_th_min;     /* per step floor [rad], 0.002 */
+    /* Association and landmarks. */
+    double gate_chi2;        /* match when d^2 is below this (99 %, 2 dof), 9.21 */
+    double new_chi2;         /* a new landmark only when every d^2 exceeds this, 30 */
+    double assoc_max_gap;    /* observed piece at most this far beyond the landmark's extent [m], 1.5 */
+    int new_min_points;      /* a new landmark needs this many points, 12 */
+    double new_min_length;   /* ... and this length [m], 0.6 */
+    double merge_chi2;       /* landmarks merge when their difference's d^2 is below this, 9.21 */
+    double extent_join_gap;  /* collinear pieces closer than this join [m], 0.4 */
+    /* Objects. */
+    double object_assoc_dist;/* same type within this distance is the same object [m], 0.8 */
+    /* Publishing: the map counts as changed when a landmark or object is
+     * added or removed or a segment end moved more than this [m], 0.05. */
+    double map_change_dist;
+} cdsr_slam_params_t;
+
+/* One scan, beams in the sensor frame: beam i at angle_min + i * angle_step. */
+typedef struct {
+    int64_t utime;
+    int nranges;             /* 1..CDSR_SLAM_MAX_BEAMS */
+    const float *ranges;     /* metres; <= range_min or >= range_max: no return */
+    double angle_min, angle_step, range_max;
+} cdsr_slam_scan_t;
+
+/* One extracted line, in the robot frame. */
+typedef struct {
+    double rho, alpha;       /* rho >= 0, alpha in (-pi, pi] */
+    double cov[4];           /* (rho, alpha) row-major */
+    cdsr_vec2_t a, b;        /* first and last point projected on the line */
+    int npoints;
+    int first, last;         /* beam indices */
+} cdsr_slam_line_t;
+
+/* One detection, as cdsr_detection_t carries it. */
+typedef struct {
+    int32_t id;
+    char object_id[CDSR_NAME_MAX];
+    char type[CDSR_NAME_MAX];
+    cdsr_pose2_t pose;       /* robot frame */
+    cdsr_polygon_t footprint;/* object frame, 3..CDSR_MAP_FOOTPRINT_MAX vertices */
+} cdsr_slam_detection_t;
+
+/* One published segment with its line's parameters (map frame). */
+typedef struct {
+    cdsr_segment_t seg;
+    double rho, alpha, cov[4];
+    int observations;
+} cdsr_slam_segment_t;
+
+/* What the last call to cdsr_slam_process() did. */
+typedef struct {
+    int lines;               /* extracted */
+    int matched;             /* associated with a landmark */
+    int added;               /* became new landmarks */
+    int rejected;            /* neither (ambiguous, or too short to start one) */
+    int merged;              /* landmark pairs merged */
+} cdsr_slam_stats_t;
+
+typedef struct cdsr_slam cdsr_slam_t;
+
+void cdsr_slam_params_default(cdsr_slam_params_t *p);
+
+/* Lines of one scan in the robot frame, the sensor at sensor_pose on the
+ * robot. Writes at most max_lines (<= CDSR_SLAM_MAX_LINES) lines; returns
+ * their number, or -1 with a message in err for a bad scan. */
+int cdsr_slam_extract(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *scan,
+                      cdsr_pose2_t sensor_pose, cdsr_slam_line_t *lines, int max_lines,
+                      char *err, size_t errlen);
+
+/* A SLAM instance; p is copied (NULL: defaults). NULL with a message in err
+ * when the parameters are invalid or memory runs out. */
+cdsr_slam_t *cdsr_slam_new(const cdsr_slam_params_t *p, cdsr_pose2_t sensor_pose,
+                           char *err, size_t errlen);
+void cdsr_slam_free(cdsr_slam_t *s);
+
+/* Folds in one scan taken at odometry pose odom (odometry frame). The map
+ * frame is the odometry frame at the first scan. Returns 0, or -1 with a
+ * message (bad scan, non-finite odometry); the state is then unchanged. */
+int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t odom,
+                      char *err, size_t errlen);
+
+/* Folds in detections (robot frame) seen at the current pose. Returns 0, or
+ * -1 when n or a detection is invalid (nothing is fused then). */
+int cdsr_slam_detections(cdsr_slam_t *s, const cdsr_slam_detection_t *d, int n,
+                         char *err, size_t errlen);
+
+cdsr_pose2_t cdsr_slam_pose(const cdsr_slam_t *s);
+void cdsr_slam_pose_cov(const cdsr_slam_t *s, double cov[9]);
+cdsr_slam_stats_t cdsr_slam_last_stats(const cdsr_slam_t *s);
+int cdsr_slam_nlandmarks(const cdsr_slam_t *s);
+int64_t cdsr_slam_last_utime(const cdsr_slam_t *s);
+
+/* Increases every time the map changes meaningfully (see map_change_dist). */
+uint64_t cdsr_slam_map_version(const cdsr_slam_t *s);
+
+/* The map's segments; writes at most max; returns how many there are in all
+ * (so a return above max means the output was cut). */
+int cdsr_slam_segments(const cdsr_slam_t *s, cdsr_slam_segment_t *out, int max);
+
+/* The map: segments and objects (footprints in the map frame). Returns 0, or
+ * -1 when a bound of cdsr_map_t was exceeded (the map then holds the first
+ * CDSR_MAP_MAX_* of each). */
+int cdsr_slam_export(const cdsr_slam_t *s, cdsr_map_t *map);
+
+#endif
