@@ -97,5 +97,49 @@ void cdsr_world_free(cdsr_world_t *world);
 /* Lookups; NULL / -1 when absent. */
 int cdsr_world_find_object(const cdsr_world_t *world, const char *id);
 const cdsr_world_region_t *cdsr_world_find_region(const cdsr_world_t *world, const char *type);
+int cdsr_world_find_group(const cdsr_world_t *world, const char *name);
+
+/* --- The type library (data/types.txt; data/README.md says how it is
+ * found). Units as in the files: metres; poses in the structs above are
+ * metres and radians (the files say degrees). Polygons above are stored
+ * counter-clockwise. */
+#define CDSR_WORLD_MAX_TYPES 128
+
+typedef struct {
+    char name[CDSR_NAME_MAX];     /* "Desk" */
+    double depth, width;          /* along the heading, across it */
+    bool laser_visible;
+} cdsr_world_type_t;
+
+/* A plain value: the caller owns it, nothing to free. */
+typedef struct {
+    char path[256];               /* where it was read from, "" when built in memory */
+    int ntypes;
+    cdsr_world_type_t types[CDSR_WORLD_MAX_TYPES];
+} cdsr_world_types_t;
+
+/* Reads a library of `type` statements into *out (err as for worlds). */
+cdsr_world_status_t cdsr_world_types_load(const char *path, cdsr_world_types_t *out, char *err);
+cdsr_world_status_t cdsr_world_types_parse(const char *text, const char *name, cdsr_world_types_t *out, char *err);
+const cdsr_world_type_t *cdsr_world_types_find(const cdsr_world_types_t *types, const char *name);
+/* The library cdsr_world_load(world_path) would use, into out (size n):
+ * 0 when one was found, -1 when none exists. */
+int cdsr_world_types_locate(const char *world_path, char *out, size_t n);
+
+/* Parses text with the given library (NULL: only types defined in the text). */
+cdsr_world_status_t cdsr_world_parse_with_types(const char *text, const char *name, const cdsr_world_types_t *types,
+                                                cdsr_world_t **out, char *err);
+
+/* --- Anchor points on the world's true geometry (lib/anchor.h). */
+/* The areas of an entity: the room entity's outline, an object's
+ * footprint, a group's members' footprints. Fills polys (up to max) and
+ * returns their count, or -1 when entity names none of these. */
+int cdsr_world_entity_polygons(const cdsr_world_t *world, const char *entity, const cdsr_polygon_t **polys, int max);
+/* The point of "(XMaxYMostFn Desk1)": 0, or -1 when malformed or unknown. */
+int cdsr_world_anchor_point(const cdsr_world_t *world, const char *expr, cdsr_vec2_t *out);
+/* A taught region's polygon: its segments' endpoints in order, a point
+ * equal to the one before (or, last, to the first) dropped. 0, or -1 when
+ * an anchor cannot be evaluated or fewer than 3 points remain. */
+int cdsr_world_region_polygon(const cdsr_world_t *world, const cdsr_world_region_t *region, cdsr_polygon_t *out);
 
 #endif
