@@ -1,0 +1,2 @@
+# Unit tests of tools/eval.
+$(eval $(call unit_test,eval-overlap,test/eval/test_overlap.c,$(LIB_cdsr_eval_overlap) $(LIB_cdsr_core),$(EVAL_CGAL_LDFLAGS)))
