@@ -4,7 +4,9 @@
 #include "slam_internal.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
+#include <string.h>
 
 typedef struct {
     double x, y;     /* robot frame */
@@ -26,11 +28,11 @@ void cdsr_slam_params_default(cdsr_slam_params_t *p)
         .bearing_sigma = 0.0005,
         .line_sigma_rho_min = 0.01,
         .line_sigma_alpha_min = 0.005,
-        .odo_sigma_xy_per_m = 0.05,
-        .odo_sigma_th_per_rad = 0.05,
-        .odo_sigma_th_per_m = 0.02,
-        .odo_sigma_xy_min = 0.002,
-        .odo_sigma_th_min = 0.002,
+        .odo_sigma_xy_per_m = 0.1,
+        .odo_sigma_th_per_rad = 0.1,
+        .odo_sigma_th_per_m = 0.03,
+        .odo_sigma_xy_min = 0.005,
+        .odo_sigma_th_min = 0.003,
         .gate_chi2 = 9.21,
         .new_chi2 = 30.0,
         .assoc_max_gap = 1.5,
@@ -41,6 +43,40 @@ void cdsr_slam_params_default(cdsr_slam_params_t *p)
         .object_assoc_dist = 0.8,
         .map_change_dist = 0.05,
     };
+}
+
+#define P_(f) {#f, offsetof(cdsr_slam_params_t, f), 0}
+#define PI_(f) {#f, offsetof(cdsr_slam_params_t, f), 1}
+static const struct {
+    const char *name;
+    size_t off;
+    int is_int;
+} param_table[] = {
+    P_(range_min), P_(range_use_max), P_(max_gap), P_(gap_factor), P_(split_dist), PI_(min_points),
+    P_(min_length), P_(range_sigma), P_(bearing_sigma), P_(line_sigma_rho_min), P_(line_sigma_alpha_min),
+    P_(odo_sigma_xy_per_m), P_(odo_sigma_th_per_rad), P_(odo_sigma_th_per_m), P_(odo_sigma_xy_min),
+    P_(odo_sigma_th_min), P_(gate_chi2), P_(new_chi2), P_(assoc_max_gap), PI_(new_min_points),
+    P_(new_min_length), P_(merge_chi2), P_(extent_join_gap), P_(object_assoc_dist), P_(map_change_dist),
+};
+
+int cdsr_slam_params_set(cdsr_slam_params_t *p, const char *name, double value)
+{
+    for (size_t i = 0; i < sizeof param_table / sizeof param_table[0]; i++) {
+        if (strcmp(param_table[i].name, name) != 0)
+            continue;
+        if (!isfinite(value))
+            return -1;
+        char *base = (char *)p + param_table[i].off;
+        if (param_table[i].is_int) {
+            if (value != (int)value)
+                return -1;
+            *(int *)base = (int)value;
+        } else {
+            *(double *)base = value;
+        }
+        return 0;
+    }
+    return -1;
 }
 
 /* Total least squares over pts[i0..i1], weighted when w != NULL. */
@@ -108,6 +144,37 @@ static double max_residual(const point_t *pts, int i0, int i1)
             m = d;
     }
     return m;
+}
+
+static double dist_to(const point_t *q, double rho, double alpha)
+{
+    return fabs(q->x * cos(alpha) + q->y * sin(alpha) - rho);
+}
+
+/* Segments [lo, *a1] and [*b0, hi] meet at *a1 + 1 == *b0; the boundary may
+ * move by up to R points either way to the position that best splits the
+ * points around it between the two lines (fitted away from the boundary). */
+static void refine_boundary(const point_t *pts, int *a1, int *b0, int lo, int hi)
+{
+    enum { R = 3 };
+    if (*a1 - R - 2 < lo || *b0 + R + 2 > hi)
+        return;
+    double ra, aa, rb, ab, mx, my, sw;
+    tls(pts, lo, *a1 - R, NULL, &ra, &aa, &mx, &my, &sw);
+    tls(pts, *b0 + R, hi, NULL, &rb, &ab, &mx, &my, &sw);
+    int best = *a1;
+    double bcost = INFINITY;
+    for (int cut = *a1 - R; cut <= *a1 + R; cut++) {
+        double c = 0;
+        for (int i = *a1 - R; i <= *b0 + R; i++)
+            c += i <= cut ? dist_to(&pts[i], ra, aa) : dist_to(&pts[i], rb, ab);
+        if (c < bcost) {
+            bcost = c;
+            best = cut;
+        }
+    }
+    *a1 = best;
+    *b0 = best + 1;
 }
 
 /* The weighted fit of pts[i0..i1] and its covariance; returns 0, or -1 when
@@ -205,6 +272,41 @@ int cdsr_slam_extract(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *scan,
                               a + sensor.theta, i};
         npts++;
     }
+    /* A scan all the way round has no first beam: start it where the
+     * clusters would break anyway (the widest gap) or, in a closed room,
+     * at the sharpest corner, so that no wall is cut in two at beam 0. */
+    if (npts > 2 * p->min_points && scan->angle_step * scan->nranges >= 2 * M_PI - 1e-6) {
+        int start = 0;
+        double widest = -1;
+        for (int i = 0; i < npts; i++) {
+            const point_t *u = &pts[(i + npts - 1) % npts], *v = &pts[i];
+            double g = hypot(v->x - u->x, v->y - u->y);
+            if (g > widest) {
+                widest = g;
+                start = i;
+            }
+        }
+        const point_t *u = &pts[(start + npts - 1) % npts];
+        if (widest <= p->max_gap || widest <= p->gap_factor * u->r * scan->angle_step) {
+            int w = p->min_points / 2 > 1 ? p->min_points / 2 : 1;
+            double sharpest = -1;
+            for (int i = 0; i < npts; i++) {
+                const point_t *a = &pts[(i + npts - w) % npts], *b = &pts[(i + w) % npts], *c = &pts[i];
+                double dx = b->x - a->x, dy = b->y - a->y, len = hypot(dx, dy);
+                double d = len > 0 ? fabs((c->x - a->x) * dy - (c->y - a->y) * dx) / len : 0;
+                if (d > sharpest) {
+                    sharpest = d;
+                    start = i;
+                }
+            }
+        }
+        if (start > 0) {
+            point_t tmp[CDSR_SLAM_MAX_BEAMS];
+            for (int i = 0; i < npts; i++)
+                tmp[i] = pts[(start + i) % npts];
+            memcpy(pts, tmp, sizeof pts[0] * (size_t)npts);
+        }
+    }
     /* Segments as index ranges into pts; a stack of ranges still to split. */
     int seg0[CDSR_SLAM_MAX_BEAMS], seg1[CDSR_SLAM_MAX_BEAMS], nseg = 0;
     int st0[CDSR_SLAM_MAX_BEAMS], st1[CDSR_SLAM_MAX_BEAMS];
@@ -213,7 +315,7 @@ int cdsr_slam_extract(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *scan,
         int c1 = c0;
         while (c1 + 1 < npts) {
             double gap = hypot(pts[c1 + 1].x - pts[c1].x, pts[c1 + 1].y - pts[c1].y);
-            int missed = pts[c1 + 1].index - pts[c1].index;
+            int missed = (pts[c1 + 1].index - pts[c1].index + scan->nranges) % scan->nranges;
             double spacing = p->gap_factor * pts[c1].r * scan->angle_step * missed;
             if (gap > p->max_gap && gap > spacing)
                 break;
@@ -257,6 +359,11 @@ int cdsr_slam_extract(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *scan,
                 }
             }
             nseg = k + 1;
+            /* The split point is the farthest from a chord, which at a corner
+             * may be a point just past it: move each boundary to where the
+             * points near it fit the neighbouring lines best. */
+            for (int j = first_of_cluster; j + 1 < nseg; j++)
+                refine_boundary(pts, &seg1[j], &seg0[j + 1], seg0[j], seg1[j + 1]);
         }
         c0 = c1 + 1;
     }

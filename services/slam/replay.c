@@ -14,12 +14,13 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: cdsr-slam-replay FILE.scans.txt [-o TRAJ.txt] [--png MAP.png] [--gt FILE.gt.txt]\n"
-            "                        [--points] [--odometry]\n"
+            "                        [--points] [--odometry] [--set NAME=VALUE]...\n"
             "Runs the line SLAM over every scan of FILE (format: ../shared/datasets/README.md).\n"
             "  -o TRAJ.txt    the estimated robot pose per scan: utime_us x y theta\n"
             "  --png MAP.png  the map: segments black, objects green, trajectory blue\n"
             "  --points       also draw every scan's points (grey) at the estimated pose\n"
             "  --odometry     use raw odometry instead of the estimate for the picture and -o\n"
+            "  --set N=V      a parameter of cdsr_slam_params_t by field name (slam.h)\n"
             "  --gt FILE      ground truth (utime_us x y theta per scan): prints the ATE\n"
             "                 (RMSE after a best-fit rigid 2D alignment) of estimate and odometry\n"
             "Prints 'name value unit' lines. Exit: 0 ok, 1 error, 2 usage.\n");
@@ -110,6 +111,8 @@ int main(int argc, char **argv)
 {
     const char *in = NULL, *out = NULL, *png = NULL, *gt = NULL;
     int points = 0, use_odom = 0;
+    cdsr_slam_params_t params;
+    cdsr_slam_params_default(&params);
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             usage(stdout);
@@ -120,6 +123,13 @@ int main(int argc, char **argv)
             png = argv[++i];
         } else if (!strcmp(argv[i], "--gt") && i + 1 < argc) {
             gt = argv[++i];
+        } else if (!strcmp(argv[i], "--set") && i + 1 < argc) {
+            char name[64];
+            double v;
+            if (sscanf(argv[++i], "%63[^=]=%lf", name, &v) != 2 || cdsr_slam_params_set(&params, name, v) < 0) {
+                fprintf(stderr, "cdsr-slam-replay: bad --set %s\n", argv[i]);
+                return 2;
+            }
         } else if (!strcmp(argv[i], "--points")) {
             points = 1;
         } else if (!strcmp(argv[i], "--odometry")) {
@@ -141,7 +151,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "cdsr-slam-replay: %s\n", err);
         return 1;
     }
-    cdsr_slam_t *slam = cdsr_slam_new(NULL, sc.sensor, err, sizeof err);
+    cdsr_slam_t *slam = cdsr_slam_new(&params, sc.sensor, err, sizeof err);
     cdsr_pose2_t *est = malloc(sizeof *est * (size_t)(sc.n + 1));
     cdsr_pose2_t *odo = malloc(sizeof *odo * (size_t)(sc.n + 1));
     if (!slam || !est || !odo) {

@@ -129,6 +129,9 @@ typedef struct {
 typedef struct cdsr_slam cdsr_slam_t;
 
 void cdsr_slam_params_default(cdsr_slam_params_t *p);
+/* Sets the parameter of that field name (e.g. "split_dist"); returns 0, or
+ * -1 for an unknown name, a non-finite value or a fraction for an int. */
+int cdsr_slam_params_set(cdsr_slam_params_t *p, const char *name, double value);
 
 /* Lines of one scan in the robot frame, the sensor at sensor_pose on the
  * robot. Writes at most max_lines (<= CDSR_SLAM_MAX_LINES) lines; returns

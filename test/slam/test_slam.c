@@ -1,0 +1,325 @@
+/* cdsr_slam: extraction on synthetic polygon scans, the EKF on a noiseless
+ * tour, gating, object fusion and rejection of bad input. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "services/slam/slam.h"
+
+/* A scan of the inside of polygon room from the sensor at sensor (robot
+ * frame) on the robot at pose, n beams over [a0, a0 + (n-1) step]. */
+static void raycast(const cdsr_polygon_t *room, cdsr_pose2_t pose, cdsr_pose2_t sensor, int n, double a0,
+                    double step, float *ranges)
+{
+    cdsr_vec2_t o = cdsr_pose2_to_world(pose, (cdsr_vec2_t){sensor.x, sensor.y});
+    for (int i = 0; i < n; i++) {
+        double a = pose.theta + sensor.theta + a0 + i * step;
+        double dx = cos(a), dy = sin(a), best = 80.0;
+        for (int k = 0; k < room->n; k++) {
+            cdsr_vec2_t p = room->v[k], q = room->v[(k + 1) % room->n];
+            double ex = q.x - p.x, ey = q.y - p.y;
+            double den = dx * ey - dy * ex;
+            if (fabs(den) < 1e-12)
+                continue;
+            double t = ((p.x - o.x) * ey - (p.y - o.y) * ex) / den;
+            double u = ((p.x - o.x) * dy - (p.y - o.y) * dx) / den;
+            if (t > 0 && u >= 0 && u <= 1 && t < best)
+                best = t;
+        }
+        ranges[i] = (float)best;
+    }
+}
+
+static double line_rho(cdsr_vec2_t p, cdsr_vec2_t q, double *alpha)
+{
+    /* The line through p and q in Hessian normal form, rho >= 0. */
+    double a = atan2(q.y - p.y, q.x - p.x) + M_PI / 2;
+    double r = p.x * cos(a) + p.y * sin(a);
+    if (r < 0) {
+        r = -r;
+        a += M_PI;
+    }
+    *alpha = cdsr_angle_wrap(a);
+    return r;
+}
+
+static const cdsr_polygon_t pentagon = {5, {{-2, -1.5}, {3, -2}, {4, 1}, {1, 3.5}, {-2.5, 2}}};
+
+static void test_extract_recovers_polygon_sides(void **state)
+{
+    (void)state;
+    cdsr_slam_params_t p;
+    cdsr_slam_params_default(&p);
+    enum { N = 1081 };
+    float r[N];
+    cdsr_pose2_t sensor = {0.2, 0.0, 0.0};
+    double a0 = -M_PI, step = 2 * M_PI / N;
+    raycast(&pentagon, (cdsr_pose2_t){0, 0, 0}, sensor, N, a0, step, r);
+    cdsr_slam_scan_t scan = {1, N, r, a0, step, 80.0};
+    cdsr_slam_line_t lines[CDSR_SLAM_MAX_LINES];
+    char err[256];
+    int n = cdsr_slam_extract(&p, &scan, sensor, lines, CDSR_SLAM_MAX_LINES, err, sizeof err);
+    assert_int_equal(n, 5);
+    /* The robot is at the origin, so robot frame = polygon frame. */
+    for (int k = 0; k < 5; k++) {
+        double alpha, rho = line_rho(pentagon.v[k], pentagon.v[(k + 1) % 5], &alpha);
+        int found = 0;
+        for (int j = 0; j < n; j++)
+            if (fabs(lines[j].rho - rho) < 0.01 && fabs(cdsr_angle_wrap(lines[j].alpha - alpha)) < 0.5 * M_PI / 180)
+                found++;
+        assert_int_equal(found, 1);
+    }
+    for (int j = 0; j < n; j++) {
+        assert_true(lines[j].cov[0] > 0 && lines[j].cov[3] > 0);
+        assert_true(lines[j].cov[0] * lines[j].cov[3] > lines[j].cov[1] * lines[j].cov[2]);
+    }
+}
+
+static void test_extract_rectangle_from_rotated_robot(void **state)
+{
+    (void)state;
+    cdsr_slam_params_t p;
+    cdsr_slam_params_default(&p);
+    enum { N = 361 };
+    float r[N];
+    cdsr_pose2_t sensor = {0, 0, 0};
+    cdsr_polygon_t box = {4, {{-3, -2}, {3, -2}, {3, 2}, {-3, 2}}};
+    /* Facing +y: the 180-degree scan sees the walls at x = +-3 and y = 2,
+     * which in the robot frame are rho 3 at alpha -90 and 90 degrees and
+     * rho 2 at alpha 0. */
+    double a0 = -M_PI / 2, step = M_PI / (N - 1);
+    raycast(&box, (cdsr_pose2_t){0, 0, M_PI / 2}, sensor, N, a0, step, r);
+    cdsr_slam_scan_t scan = {1, N, r, a0, step, 80.0};
+    cdsr_slam_line_t lines[CDSR_SLAM_MAX_LINES];
+    char err[256];
+    int n = cdsr_slam_extract(&p, &scan, sensor, lines, CDSR_SLAM_MAX_LINES, err, sizeof err);
+    assert_int_equal(n, 3);
+    double want[3][2] = {{3, -M_PI / 2}, {2, 0}, {3, M_PI / 2}};
+    for (int k = 0; k < 3; k++) {
+        assert_float_equal(lines[k].rho, want[k][0], 0.01);
+        assert_float_equal(cdsr_angle_wrap(lines[k].alpha - want[k][1]), 0.0, 0.5 * M_PI / 180);
+    }
+}
+
+/* An L-shaped room and a tour through it. */
+static const cdsr_polygon_t lroom = {6, {{-1, -1}, {8, -1}, {8, 5}, {4, 5}, {4, 2}, {-1, 2}}};
+
+static cdsr_pose2_t tour(int i)
+{
+    /* Along the bottom arm, then up into the tall part, turning. */
+    if (i < 40)
+        return (cdsr_pose2_t){0.15 * i, 0.3, 0.0};
+    double t = (i - 40) * 0.05;
+    return (cdsr_pose2_t){6.0, 0.3 + 0.1 * (i - 40), t > M_PI / 2 ? M_PI / 2 : t};
+}
+
+static void test_noiseless_tour_returns_true_poses(void **state)
+{
+    (void)state;
+    enum { N = 361 };
+    float r[N];
+    cdsr_pose2_t sensor = {0.2, 0, 0};
+    double a0 = -M_PI / 2, step = M_PI / (N - 1);
+    char err[256];
+    cdsr_slam_t *s = cdsr_slam_new(NULL, sensor, err, sizeof err);
+    assert_non_null(s);
+    for (int i = 0; i < 75; i++) {
+        cdsr_pose2_t truth = tour(i);
+        raycast(&lroom, truth, sensor, N, a0, step, r);
+        cdsr_slam_scan_t scan = {1000 * i, N, r, a0, step, 80.0};
+        assert_int_equal(cdsr_slam_process(s, &scan, truth, err, sizeof err), 0);
+        cdsr_pose2_t e = cdsr_slam_pose(s);
+        assert_float_equal(e.x, truth.x, 1e-3);
+        assert_float_equal(e.y, truth.y, 1e-3);
+        assert_float_equal(cdsr_angle_wrap(e.theta - truth.theta), 0.0, 1e-3);
+        cdsr_slam_stats_t st = cdsr_slam_last_stats(s);
+        /* Nothing is rejected but a first glimpse too short to start a landmark. */
+        assert_true(st.matched + st.added + st.rejected == st.lines);
+        assert_true(st.rejected <= 1);
+    }
+    /* Every landmark is one of the room's walls, and no wall is two. */
+    cdsr_slam_segment_t segs[64];
+    int nseg = cdsr_slam_segments(s, segs, 64);
+    int per_wall[6] = {0};
+    for (int j = 0; j < nseg; j++) {
+        int wall = -1;
+        for (int k = 0; k < lroom.n; k++) {
+            double alpha, rho = line_rho(lroom.v[k], lroom.v[(k + 1) % lroom.n], &alpha);
+            if (fabs(segs[j].rho - rho) < 1e-3 && fabs(cdsr_angle_wrap(segs[j].alpha - alpha)) < 1e-3)
+                wall = k;
+        }
+        assert_true(wall >= 0);
+        per_wall[wall]++;
+    }
+    int walls = 0;
+    for (int k = 0; k < 6; k++)
+        walls += per_wall[k] > 0;
+    assert_int_equal(cdsr_slam_nlandmarks(s), walls);
+    assert_true(walls >= 5);
+    cdsr_slam_free(s);
+}
+
+static cdsr_slam_t *box_map(double odo_sigma)
+{
+    cdsr_slam_params_t p;
+    cdsr_slam_params_default(&p);
+    p.odo_sigma_xy_min = odo_sigma;
+    p.odo_sigma_th_min = odo_sigma;
+    char err[256];
+    cdsr_slam_t *s = cdsr_slam_new(&p, (cdsr_pose2_t){0, 0, 0}, err, sizeof err);
+    return s;
+}
+
+static void box_scan(cdsr_pose2_t truth, float *r, cdsr_slam_scan_t *scan)
+{
+    enum { N = 721 };
+    cdsr_polygon_t box = {4, {{-3, -2}, {3, -2}, {3, 2}, {-3, 2}}};
+    double a0 = -M_PI, step = 2 * M_PI / N;
+    raycast(&box, truth, (cdsr_pose2_t){0, 0, 0}, N, a0, step, r);
+    *scan = (cdsr_slam_scan_t){1, N, r, a0, step, 80.0};
+}
+
+static void test_gating_rejects_wrong_association(void **state)
+{
+    (void)state;
+    float r[721];
+    cdsr_slam_scan_t scan;
+    char err[256];
+    cdsr_slam_t *s = box_map(0.001);
+    box_scan((cdsr_pose2_t){0, 0, 0}, r, &scan);
+    assert_int_equal(cdsr_slam_process(s, &scan, (cdsr_pose2_t){0, 0, 0}, err, sizeof err), 0);
+    assert_int_equal(cdsr_slam_nlandmarks(s), 4);
+    /* The robot really moved 0.5 m along x, the odometry says it did not
+     * (and is sure to a millimetre): the walls x = +-3 are now predicted
+     * 0.5 m off, far outside the gate, so only the two walls along x match
+     * and the pose is not dragged. */
+    box_scan((cdsr_pose2_t){0.5, 0, 0}, r, &scan);
+    assert_int_equal(cdsr_slam_process(s, &scan, (cdsr_pose2_t){0, 0, 0}, err, sizeof err), 0);
+    cdsr_slam_stats_t st = cdsr_slam_last_stats(s);
+    assert_int_equal(st.lines, 4);
+    assert_int_equal(st.matched, 2);
+    assert_float_equal(cdsr_slam_pose(s).x, 0.0, 0.01);
+    cdsr_slam_free(s);
+
+    /* The same 0.5 m with a vague odometry (0.5 m std. dev.) is within the
+     * gate: all four match and the pose moves to the truth. */
+    s = box_map(0.5);
+    box_scan((cdsr_pose2_t){0, 0, 0}, r, &scan);
+    assert_int_equal(cdsr_slam_process(s, &scan, (cdsr_pose2_t){0, 0, 0}, err, sizeof err), 0);
+    box_scan((cdsr_pose2_t){0.5, 0, 0}, r, &scan);
+    assert_int_equal(cdsr_slam_process(s, &scan, (cdsr_pose2_t){0, 0, 0}, err, sizeof err), 0);
+    st = cdsr_slam_last_stats(s);
+    assert_int_equal(st.matched, 4);
+    assert_float_equal(cdsr_slam_pose(s).x, 0.5, 0.01);
+    cdsr_slam_free(s);
+}
+
+static cdsr_slam_detection_t desk(double x, double y, double th, const char *type)
+{
+    cdsr_slam_detection_t d;
+    memset(&d, 0, sizeof d);
+    d.id = 7;
+    strcpy(d.object_id, "Desk3");
+    strcpy(d.type, type);
+    d.pose = (cdsr_pose2_t){x, y, th};
+    cdsr_polygon_box(&d.footprint, (cdsr_pose2_t){0, 0, 0}, 0.6, 0.3);
+    return d;
+}
+
+static void test_object_fusion_averages(void **state)
+{
+    (void)state;
+    float r[721];
+    cdsr_slam_scan_t scan;
+    char err[256];
+    cdsr_slam_t *s = box_map(0.001);
+    /* Robot at (1, 0) facing +y (the map frame is the first odometry pose). */
+    box_scan((cdsr_pose2_t){1, 0, M_PI / 2}, r, &scan);
+    assert_int_equal(cdsr_slam_process(s, &scan, (cdsr_pose2_t){1, 0, M_PI / 2}, err, sizeof err), 0);
+    /* A desk 1 m ahead seen twice: (1.1, 0) and (0.9, 0.2) in the robot
+     * frame, headings 0.1 and -0.1; in the map (1, 1.1) and (0.8, 0.9),
+     * mean (0.9, 1.0), heading pi/2. */
+    cdsr_slam_detection_t d[3] = {desk(1.1, 0, 0.1, "Desk"), desk(0.9, 0.2, -0.1, "Desk"),
+                                  desk(1.0, 0.1, 0, "Chair")};
+    assert_int_equal(cdsr_slam_detections(s, d, 1, err, sizeof err), 0);
+    assert_int_equal(cdsr_slam_detections(s, d + 1, 2, err, sizeof err), 0);
+    cdsr_map_t *map = cdsr_map_new();
+    assert_int_equal(cdsr_slam_export(s, map), 0);
+    assert_int_equal(map->nobjects, 2); /* the chair is another object */
+    assert_string_equal(map->objects[0].type, "Desk");
+    assert_string_equal(map->objects[0].id, "Desk3");
+    assert_int_equal(map->objects[0].observations, 2);
+    assert_float_equal(map->objects[0].pose.x, 0.9, 1e-9);
+    assert_float_equal(map->objects[0].pose.y, 1.0, 1e-9);
+    assert_float_equal(map->objects[0].pose.theta, M_PI / 2, 1e-9);
+    /* Footprint 1.2 x 0.6 turned by 90 degrees about (0.9, 1.0). */
+    const cdsr_polygon_t *f = &map->objects[0].footprint;
+    assert_int_equal(f->n, 4);
+    double x0 = 9, x1 = -9, y0 = 9, y1 = -9;
+    for (int k = 0; k < f->n; k++) {
+        x0 = fmin(x0, f->v[k].x), x1 = fmax(x1, f->v[k].x);
+        y0 = fmin(y0, f->v[k].y), y1 = fmax(y1, f->v[k].y);
+    }
+    assert_float_equal(x0, 0.6, 1e-9);
+    assert_float_equal(x1, 1.2, 1e-9);
+    assert_float_equal(y0, 0.4, 1e-9);
+    assert_float_equal(y1, 1.6, 1e-9);
+    /* A desk 2 m from the first is a new object. */
+    cdsr_slam_detection_t far = desk(3.0, 0, 0, "Desk");
+    assert_int_equal(cdsr_slam_detections(s, &far, 1, err, sizeof err), 0);
+    assert_int_equal(cdsr_slam_export(s, map), 0);
+    assert_int_equal(map->nobjects, 3);
+    cdsr_map_free(map);
+    cdsr_slam_free(s);
+}
+
+static void test_bad_input_is_refused(void **state)
+{
+    (void)state;
+    float r[721];
+    cdsr_slam_scan_t scan;
+    char err[256];
+    cdsr_slam_t *s = box_map(0.001);
+    box_scan((cdsr_pose2_t){0, 0, 0}, r, &scan);
+    assert_int_equal(cdsr_slam_process(s, &scan, (cdsr_pose2_t){0, 0, 0}, err, sizeof err), 0);
+    cdsr_pose2_t before = cdsr_slam_pose(s);
+    assert_int_equal(cdsr_slam_process(s, &scan, (cdsr_pose2_t){NAN, 0, 0}, err, sizeof err), -1);
+    assert_non_null(strstr(err, "odometry"));
+    cdsr_slam_scan_t bad = scan;
+    bad.nranges = CDSR_SLAM_MAX_BEAMS + 1;
+    assert_int_equal(cdsr_slam_process(s, &bad, (cdsr_pose2_t){1, 0, 0}, err, sizeof err), -1);
+    assert_non_null(strstr(err, "nranges"));
+    bad = scan;
+    bad.angle_step = NAN;
+    assert_int_equal(cdsr_slam_process(s, &bad, (cdsr_pose2_t){1, 0, 0}, err, sizeof err), -1);
+    cdsr_pose2_t after = cdsr_slam_pose(s);
+    assert_memory_equal(&before, &after, sizeof before);
+    cdsr_slam_detection_t d[2] = {desk(1, 0, 0, "Desk"), desk(NAN, 0, 0, "Desk")};
+    assert_int_equal(cdsr_slam_detections(s, d, 2, err, sizeof err), -1);
+    assert_non_null(strstr(err, "detections[1]"));
+    d[1] = desk(1, 0, 0, "Desk");
+    d[1].footprint.n = 2;
+    assert_int_equal(cdsr_slam_detections(s, d, 2, err, sizeof err), -1);
+    cdsr_map_t *map = cdsr_map_new();
+    cdsr_slam_export(s, map);
+    assert_int_equal(map->nobjects, 0); /* a bad message fuses nothing */
+    cdsr_map_free(map);
+    cdsr_slam_free(s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_extract_recovers_polygon_sides),
+        cmocka_unit_test(test_extract_rectangle_from_rotated_robot),
+        cmocka_unit_test(test_noiseless_tour_returns_true_poses),
+        cmocka_unit_test(test_gating_rejects_wrong_association),
+        cmocka_unit_test(test_object_fusion_averages),
+        cmocka_unit_test(test_bad_input_is_refused),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
