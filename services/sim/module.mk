@@ -9,3 +9,5 @@ SIM_LDFLAGS := -lbox2d
 
 $(eval $(call program,cdsr-bench-sim,services/sim/bench_sim.c,$(LIB_cdsr_sim) $(LIB_cdsr_core),$(SIM_LDFLAGS)))
 BENCHES += $(BIN)/cdsr-bench-sim
+
+$(eval $(call program,cdsr-sim,services/sim/main.c,$(LIB_cdsr_sim) $(SERVICE_LIBS),$(SIM_LDFLAGS) $(SERVICE_LDFLAGS)))

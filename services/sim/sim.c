@@ -245,6 +245,14 @@ bool cdsr_sim_tour(cdsr_sim_t *sim)
     return true;
 }
 
+bool cdsr_sim_stop(cdsr_sim_t *sim)
+{
+    if (sim->state == CDSR_SIM_DONE)
+        return false;
+    sim->state = CDSR_SIM_DONE;
+    return true;
+}
+
 /* The tour follower: turn towards the next waypoint on the spot when far
  * off its bearing, else drive at it while correcting the heading. Sets
  * DONE when the last waypoint is reached. */
@@ -296,6 +304,8 @@ static void update_progress(cdsr_sim_t *sim)
             sim->progress = 1.0;
         return;
     }
+    if (sim->waypoint >= sim->world->nwaypoints)
+        return;
     double done = 0.0;
     for (int i = 0; i < sim->waypoint; i++)
         done += sim->leg_len[i];

@@ -145,13 +145,16 @@ int cdsr_sim_check_tour(const cdsr_world_t *world, double radius, char *err, siz
 /* Commands, as SIM_CMD gives them. start: WAITING -> RUNNING (a tour with no
  * waypoints is DONE at once); pause/resume: RUNNING|TELEOP <-> PAUSED;
  * teleop: drive with (v, omega), clamped to the limits, until tour();
- * tour: back to the tour from where the robot is. Return false when the
+ * tour: back to the tour from where the robot is; stop: see below. Return false when the
  * command does not apply in the current state (and nothing changes). */
 bool cdsr_sim_start(cdsr_sim_t *sim);
 bool cdsr_sim_pause(cdsr_sim_t *sim);
 bool cdsr_sim_resume(cdsr_sim_t *sim);
 bool cdsr_sim_teleop(cdsr_sim_t *sim, double v, double omega);
 bool cdsr_sim_tour(cdsr_sim_t *sim);
+/* Ends the tour where the robot stands: any state but DONE -> DONE
+ * (teleop still works afterwards). */
+bool cdsr_sim_stop(cdsr_sim_t *sim);
 
 /* One tick: when RUNNING or TELEOP, moves the robot for one laser period
  * and fills frame (all of it); returns true. In any other state nothing
