@@ -1,0 +1,43 @@
+/* A raster canvas for the renderer: the only part that touches OpenCV
+ * (canvas.cpp). Coordinates are pixels as doubles (x right, y down), drawn
+ * anti-aliased with sub-pixel precision. No C++ type crosses this header.
+ *
+ * Ownership: cdsr_canvas_new() returns a canvas the caller frees with
+ * cdsr_canvas_free(). */
+#ifndef CDSR_RENDER_CANVAS_H
+#define CDSR_RENDER_CANVAS_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct cdsr_canvas cdsr_canvas_t;
+typedef struct {
+    unsigned char r, g, b;
+} cdsr_rgb_t;
+
+/* NULL when the size is not in 1..16384 or memory runs out. */
+cdsr_canvas_t *cdsr_canvas_new(int width, int height, cdsr_rgb_t background);
+void cdsr_canvas_free(cdsr_canvas_t *c);
+
+void cdsr_canvas_line(cdsr_canvas_t *c, double x0, double y0, double x1, double y1, cdsr_rgb_t colour,
+                      int thickness);
+/* xy holds n points (x0 y0 x1 y1 ...). */
+void cdsr_canvas_polyline(cdsr_canvas_t *c, const double *xy, int n, int closed, cdsr_rgb_t colour, int thickness);
+/* Fills the polygon, blended: alpha 1 is opaque. */
+void cdsr_canvas_fill(cdsr_canvas_t *c, const double *xy, int n, cdsr_rgb_t colour, double alpha);
+void cdsr_canvas_rect(cdsr_canvas_t *c, double x0, double y0, double x1, double y1, cdsr_rgb_t colour, int filled);
+void cdsr_canvas_circle(cdsr_canvas_t *c, double x, double y, double radius, cdsr_rgb_t colour, int filled);
+/* Text with its baseline's left end at (x, y); size 1 is about 22 px high. */
+void cdsr_canvas_text(cdsr_canvas_t *c, double x, double y, const char *text, double size, cdsr_rgb_t colour,
+                      int bold);
+/* The width and height (above the baseline) text would take. */
+void cdsr_canvas_text_size(const char *text, double size, int bold, int *width, int *height);
+/* 0, or -1 when the file cannot be written. */
+int cdsr_canvas_save_png(const cdsr_canvas_t *c, const char *path);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
