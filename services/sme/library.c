@@ -1,0 +1,381 @@
+#include "library.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "library_fact.h"
+
+void cdsr_library_init(cdsr_library_t *lib) { memset(lib, 0, sizeof *lib); }
+
+void cdsr_library_entry_free(cdsr_library_entry_t *e)
+{
+    cdsr_case_clear(&e->room);
+    free(e->regions);
+    e->regions = NULL;
+    e->nregions = 0;
+}
+
+void cdsr_library_free(cdsr_library_t *lib)
+{
+    for (int i = 0; i < lib->nentries; i++) {
+        cdsr_library_entry_free(lib->entries[i]);
+        free(lib->entries[i]);
+    }
+    free(lib->entries);
+    cdsr_library_init(lib);
+}
+
+const cdsr_library_entry_t *cdsr_library_find(const cdsr_library_t *lib, const char *name)
+{
+    for (int i = 0; i < lib->nentries; i++)
+        if (strcmp(lib->entries[i]->name, name) == 0)
+            return lib->entries[i];
+    return NULL;
+}
+
+const cdsr_library_region_t *cdsr_library_entry_region(const cdsr_library_entry_t *e, const char *type)
+{
+    for (int i = 0; i < e->nregions; i++)
+        if (strcmp(e->regions[i].type, type) == 0)
+            return &e->regions[i];
+    return NULL;
+}
+
+static int cmp_str(const void *a, const void *b) { return strcmp(*(const char *const *)a, *(const char *const *)b); }
+
+int cdsr_library_types(const cdsr_library_t *lib, const char **types, int max)
+{
+    int n = 0, cap = 0;
+    const char **all = NULL;
+    for (int i = 0; i < lib->nentries; i++)
+        for (int j = 0; j < lib->entries[i]->nregions; j++) {
+            if (n == cap) {
+                cap = cap ? 2 * cap : 64;
+                const char **p = realloc(all, (size_t)cap * sizeof *all);
+                if (!p) {
+                    free(all);
+                    return 0;
+                }
+                all = p;
+            }
+            all[n++] = lib->entries[i]->regions[j].type;
+        }
+    if (n > 0)
+        qsort(all, (size_t)n, sizeof *all, cmp_str);
+    int k = 0;
+    for (int i = 0; i < n; i++) {
+        if (i > 0 && strcmp(all[i], all[i - 1]) == 0)
+            continue;
+        if (k < max)
+            types[k] = all[i];
+        k++;
+    }
+    free(all);
+    return k;
+}
+
+/* Whether the room case has entity: in its anchor table, or as a symbol of
+ * one of its facts (a hand-written case may have no anchors). */
+static bool case_has_entity(const cdsr_case_t *c, const char *entity)
+{
+    if (strcmp(c->room, entity) == 0)
+        return true;
+    for (int i = 0; i < c->nanchors; i++)
+        if (strcmp(c->anchors[i].entity, entity) == 0)
+            return true;
+    size_t n = strlen(entity);
+    for (int i = 0; i < c->nfacts; i++) {
+        const char *t = c->facts[i].text;
+        for (const char *p = strstr(t, entity); p; p = strstr(p + 1, entity)) {
+            char before = p > t ? p[-1] : ' ', after = p[n];
+            if ((before == ' ' || before == '(') && (after == ' ' || after == ')'))
+                return true;
+        }
+    }
+    return false;
+}
+
+/* Only region facts are taken apart: the room's own facts pass through
+ * untouched, whatever their shape. */
+static bool is_region_fact(const char *text)
+{
+    const char *p = text;
+    while (*p == ' ' || *p == '(')
+        p++;
+    size_t n = strcspn(p, " ()\t");
+    return (n == 10 && strncmp(p, "regionType", 10) == 0) || (n == 15 && strncmp(p, "boundarySegment", 15) == 0);
+}
+
+/* Checks a region against its room: names, segment count, anchors. */
+static int check_region(const cdsr_library_region_t *r, const cdsr_case_t *room, char *err, size_t errlen)
+{
+    if (!cdsr_fact_name_ok(r->type)) {
+        snprintf(err, errlen, "region type '%s' is not a name ([A-Za-z0-9_.-], 1..63 characters)", r->type);
+        return CDSR_LIBRARY_EBAD;
+    }
+    if (!cdsr_fact_name_ok(r->entity)) {
+        snprintf(err, errlen, "region entity '%s' is not a name", r->entity);
+        return CDSR_LIBRARY_EBAD;
+    }
+    if (r->nsegments < 2) {
+        snprintf(err, errlen, "region %s (%s) has %d boundarySegment facts: at least 2 are needed for an area",
+                 r->entity, r->type, r->nsegments);
+        return CDSR_LIBRARY_EBAD;
+    }
+    for (int i = 0; i < r->nsegments; i++) {
+        const char *ends[2] = {r->from[i], r->to[i]};
+        for (int k = 0; k < 2; k++) {
+            char fn[CDSR_FACT_ARG_MAX], ent[CDSR_FACT_ARG_MAX];
+            if (cdsr_fact_anchor(ends[k], fn, ent, sizeof fn) != 0) {
+                snprintf(err, errlen,
+                         "region %s segment %d: '%s' is not an anchor expression (FUNCTION ENTITY) with a function "
+                         "{X,Y}{Max,Min,Mid}{Y,X}{Most,Fewest}Fn",
+                         r->entity, i + 1, ends[k]);
+                return CDSR_LIBRARY_EBAD;
+            }
+            if (!case_has_entity(room, ent)) {
+                snprintf(err, errlen, "region %s segment %d: anchor entity %s is not in the room's case", r->entity,
+                         i + 1, ent);
+                return CDSR_LIBRARY_EBAD;
+            }
+        }
+    }
+    return CDSR_LIBRARY_OK;
+}
+
+static cdsr_library_region_t *find_region_by_entity(cdsr_library_entry_t *e, const char *entity)
+{
+    for (int i = 0; i < e->nregions; i++)
+        if (strcmp(e->regions[i].entity, entity) == 0)
+            return &e->regions[i];
+    return NULL;
+}
+
+static int alloc_regions(cdsr_library_entry_t *e)
+{
+    if (!e->regions)
+        e->regions = calloc(CDSR_LIBRARY_MAX_REGIONS, sizeof *e->regions);
+    return e->regions ? 0 : -1;
+}
+
+int cdsr_library_entry_from_case(cdsr_library_entry_t *e, const char *name, const cdsr_case_t *c, char *err,
+                                 size_t errlen)
+{
+    memset(e, 0, sizeof *e);
+    cdsr_case_init(&e->room);
+    if (!cdsr_fact_name_ok(name)) {
+        snprintf(err, errlen, "library entry name '%s' is not a name ([A-Za-z0-9_.-], 1..63 characters)", name);
+        return CDSR_LIBRARY_EBAD;
+    }
+    strcpy(e->name, name);
+    if (alloc_regions(e) != 0) {
+        snprintf(err, errlen, "out of memory");
+        return CDSR_LIBRARY_ELIMIT;
+    }
+    strcpy(e->room.room, c->room);
+    e->room.room_polygon = c->room_polygon;
+    int rc = CDSR_LIBRARY_OK;
+    for (int i = 0; i < c->nanchors && rc == 0; i++)
+        if (cdsr_case_add_anchor(&e->room, c->anchors[i].entity, c->anchors[i].function, c->anchors[i].point) != 0) {
+            snprintf(err, errlen, "anchor %d: too many anchors", i + 1);
+            rc = CDSR_LIBRARY_ELIMIT;
+        }
+    /* Two passes: regionType facts name the regions, then boundarySegment
+     * facts (anywhere in the case) are added to theirs in order. */
+    for (int pass = 0; pass < 3 && rc == 0; pass++) {
+        for (int i = 0; i < c->nfacts && rc == 0; i++) {
+            const cdsr_case_fact_t *f = &c->facts[i];
+            bool region_fact = is_region_fact(f->text);
+            cdsr_fact_parts_t parts;
+            char why[256];
+            if (pass == 0 && region_fact)
+                continue;
+            if (pass > 0 && !region_fact)
+                continue;
+            if (region_fact && cdsr_fact_split(f->text, &parts, why, sizeof why) != 0) {
+                snprintf(err, errlen, "fact %d: %s", i + 1, why);
+                rc = CDSR_LIBRARY_EBAD;
+                break;
+            }
+            if (pass == 0) {
+                if (cdsr_case_add_fact(&e->room, f->text, f->has_strength, f->strength) != 0) {
+                    snprintf(err, errlen, "fact %d: too many facts", i + 1);
+                    rc = CDSR_LIBRARY_ELIMIT;
+                }
+            } else if (pass == 1 && strcmp(parts.functor, "regionType") == 0) {
+                if (parts.nargs != 2 || parts.args[0][0] == '(' || parts.args[1][0] == '(') {
+                    snprintf(err, errlen, "fact %d: expected (regionType REGION TYPE): %s", i + 1, f->text);
+                    rc = CDSR_LIBRARY_EBAD;
+                } else if (find_region_by_entity(e, parts.args[0]) ||
+                           cdsr_library_entry_region(e, parts.args[1])) {
+                    snprintf(err, errlen, "fact %d: a second region %s or a second region of type %s", i + 1,
+                             parts.args[0], parts.args[1]);
+                    rc = CDSR_LIBRARY_EBAD;
+                } else if (e->nregions >= CDSR_LIBRARY_MAX_REGIONS) {
+                    snprintf(err, errlen, "fact %d: more than %d regions", i + 1, CDSR_LIBRARY_MAX_REGIONS);
+                    rc = CDSR_LIBRARY_ELIMIT;
+                } else if (strlen(parts.args[0]) >= CDSR_LIBRARY_NAME_MAX ||
+                           strlen(parts.args[1]) >= CDSR_LIBRARY_NAME_MAX) {
+                    snprintf(err, errlen, "fact %d: region name or type longer than %d characters", i + 1,
+                             CDSR_LIBRARY_NAME_MAX - 1);
+                    rc = CDSR_LIBRARY_EBAD;
+                } else {
+                    cdsr_library_region_t *r = &e->regions[e->nregions++];
+                    memset(r, 0, sizeof *r);
+                    strcpy(r->entity, parts.args[0]);
+                    strcpy(r->type, parts.args[1]);
+                }
+            } else if (pass == 2 && strcmp(parts.functor, "boundarySegment") == 0) {
+                cdsr_library_region_t *r = parts.nargs == 3 ? find_region_by_entity(e, parts.args[0]) : NULL;
+                if (parts.nargs != 3) {
+                    snprintf(err, errlen, "fact %d: expected (boundarySegment REGION FROM TO): %s", i + 1, f->text);
+                    rc = CDSR_LIBRARY_EBAD;
+                } else if (!r) {
+                    snprintf(err, errlen, "fact %d: region %s has no regionType fact", i + 1, parts.args[0]);
+                    rc = CDSR_LIBRARY_EBAD;
+                } else if (r->nsegments >= CDSR_TRANSFER_MAX_SEGMENTS) {
+                    snprintf(err, errlen, "fact %d: region %s has more than %d boundary segments", i + 1, r->entity,
+                             CDSR_TRANSFER_MAX_SEGMENTS);
+                    rc = CDSR_LIBRARY_ELIMIT;
+                } else {
+                    /* cdsr_fact_split bounds each argument by CDSR_FACT_ARG_MAX. */
+                    strcpy(r->from[r->nsegments], parts.args[1]);
+                    strcpy(r->to[r->nsegments], parts.args[2]);
+                    r->nsegments++;
+                }
+            }
+        }
+    }
+    for (int i = 0; i < e->nregions && rc == 0; i++)
+        rc = check_region(&e->regions[i], &e->room, err, errlen);
+    if (rc != 0)
+        cdsr_library_entry_free(e);
+    return rc;
+}
+
+static int add_region_facts(const cdsr_library_region_t *r, cdsr_case_t *out)
+{
+    char buf[CDSR_CASE_FACT_MAX];
+    snprintf(buf, sizeof buf, "(regionType %s %s)", r->entity, r->type);
+    if (cdsr_case_add_fact(out, buf, false, 0) != 0)
+        return -1;
+    for (int i = 0; i < r->nsegments; i++) {
+        int n = snprintf(buf, sizeof buf, "(boundarySegment %s %s %s)", r->entity, r->from[i], r->to[i]);
+        if (n < 0 || (size_t)n >= sizeof buf || cdsr_case_add_fact(out, buf, false, 0) != 0)
+            return -1;
+    }
+    return 0;
+}
+
+int cdsr_library_entry_case(const cdsr_library_entry_t *e, const cdsr_library_region_t *region, cdsr_case_t *out)
+{
+    cdsr_case_init(out);
+    strcpy(out->room, e->room.room);
+    out->room_polygon = e->room.room_polygon;
+    for (int i = 0; i < e->room.nanchors; i++)
+        if (cdsr_case_add_anchor(out, e->room.anchors[i].entity, e->room.anchors[i].function,
+                                 e->room.anchors[i].point) != 0)
+            return -1;
+    for (int i = 0; i < e->room.nfacts; i++)
+        if (cdsr_case_add_fact(out, e->room.facts[i].text, e->room.facts[i].has_strength,
+                               e->room.facts[i].strength) != 0)
+            return -1;
+    for (int i = 0; i < e->nregions; i++)
+        if ((!region || region == &e->regions[i]) && add_region_facts(&e->regions[i], out) != 0)
+            return -1;
+    return 0;
+}
+
+static int by_name(const void *a, const void *b)
+{
+    const cdsr_library_entry_t *const *x = a, *const *y = b;
+    return strcmp((*x)->name, (*y)->name);
+}
+
+static int insert_entry(cdsr_library_t *lib, cdsr_library_entry_t *e)
+{
+    if (lib->nentries >= CDSR_LIBRARY_MAX_ENTRIES)
+        return -1;
+    cdsr_library_entry_t **p = realloc(lib->entries, (size_t)(lib->nentries + 1) * sizeof *p);
+    if (!p)
+        return -1;
+    lib->entries = p;
+    lib->entries[lib->nentries++] = e;
+    qsort(lib->entries, (size_t)lib->nentries, sizeof *lib->entries, by_name);
+    return 0;
+}
+
+int cdsr_library_load(cdsr_library_t *lib, const char *dir, char *err, size_t errlen)
+{
+    cdsr_library_free(lib);
+    if (strlen(dir) >= sizeof lib->dir - CDSR_LIBRARY_NAME_MAX - 16) {
+        snprintf(err, errlen, "library directory path too long");
+        return CDSR_LIBRARY_EBAD;
+    }
+    strcpy(lib->dir, dir);
+    DIR *d = opendir(dir);
+    if (!d) {
+        if (errno == ENOENT)
+            return CDSR_LIBRARY_OK;
+        snprintf(err, errlen, "%s: %s", dir, strerror(errno));
+        return CDSR_LIBRARY_EIO;
+    }
+    int rc = CDSR_LIBRARY_OK;
+    struct dirent *de;
+    while (rc == 0 && (de = readdir(d)) != NULL) {
+        const char *fn = de->d_name;
+        size_t n = strlen(fn);
+        char path[CDSR_LIBRARY_PATH_MAX + 300];
+        snprintf(path, sizeof path, "%s/%s", dir, fn);
+        if (fn[0] == '.') {
+            /* A write interrupted before its rename. */
+            if (n > 4 && strcmp(fn + n - 4, ".tmp") == 0)
+                unlink(path);
+            continue;
+        }
+        if (n <= 5 || strcmp(fn + n - 5, ".case") != 0)
+            continue;
+        char name[CDSR_LIBRARY_NAME_MAX];
+        if (n - 5 >= sizeof name) {
+            snprintf(err, errlen, "%s: file name too long for a library entry", path);
+            rc = CDSR_LIBRARY_EBAD;
+            break;
+        }
+        memcpy(name, fn, n - 5);
+        name[n - 5] = '\0';
+        cdsr_case_t c;
+        cdsr_case_init(&c);
+        char why[CDSR_CASE_ERROR_MAX];
+        if (cdsr_case_load(&c, path, why) != 0) {
+            snprintf(err, errlen, "%s", why);
+            rc = CDSR_LIBRARY_EBAD;
+        } else {
+            cdsr_library_entry_t *e = calloc(1, sizeof *e);
+            char why2[CDSR_LIBRARY_ERROR_MAX];
+            int r = e ? cdsr_library_entry_from_case(e, name, &c, why2, sizeof why2) : CDSR_LIBRARY_ELIMIT;
+            if (r != 0) {
+                snprintf(err, errlen, "%s: %s", path, e ? why2 : "out of memory");
+                free(e);
+                rc = r;
+            } else if (insert_entry(lib, e) != 0) {
+                snprintf(err, errlen, "%s: more than %d library entries", path, CDSR_LIBRARY_MAX_ENTRIES);
+                cdsr_library_entry_free(e);
+                free(e);
+                rc = CDSR_LIBRARY_ELIMIT;
+            }
+        }
+        cdsr_case_clear(&c);
+    }
+    closedir(d);
+    if (rc != 0) {
+        char keep[CDSR_LIBRARY_PATH_MAX];
+        strcpy(keep, lib->dir);
+        cdsr_library_free(lib);
+        strcpy(lib->dir, keep);
+    }
+    return rc;
+}

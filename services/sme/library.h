@@ -1,0 +1,108 @@
+/* The case library: the taught rooms cdsr-sme transfers regions from.
+ *
+ * On disk a library is a directory (default data/library/) of text files,
+ * one a room, DIR/NAME.case, in the case notation of lib/case.h: the
+ * room's facts, anchor table (;@anchor) and polygon (;@room), followed by
+ * its taught regions as (regionType R T) and (boundarySegment R FROM TO)
+ * facts. data/library/README.md documents the format. A file is thus also a
+ * valid base case for cdsr-match.
+ *
+ * Writes are atomic: the new text goes to DIR/.NAME.case.tmp, is fsync'd,
+ * renamed over DIR/NAME.case, and the directory is fsync'd; a crash at any
+ * moment leaves the old or the new file, never a torn one. Leftover .tmp
+ * files (a crash between write and rename) are ignored and removed at load.
+ *
+ * Bounds: CDSR_LIBRARY_MAX_ENTRIES rooms, CDSR_LIBRARY_MAX_REGIONS region
+ * types per room, CDSR_TRANSFER_MAX_SEGMENTS boundary segments per region,
+ * the fact and anchor bounds of lib/case.h. Exceeding one is an error.
+ *
+ * Ownership: cdsr_library_t is the caller's; cdsr_library_init() makes it
+ * empty, cdsr_library_free() releases everything it holds. Entry and region
+ * pointers stay valid until the next teach or free. */
+#ifndef CDSR_LIBRARY_H
+#define CDSR_LIBRARY_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "case.h"
+#include "transfer_poly.h"
+
+#define CDSR_LIBRARY_MAX_ENTRIES 1024
+#define CDSR_LIBRARY_MAX_REGIONS 64
+#define CDSR_LIBRARY_NAME_MAX 64
+#define CDSR_LIBRARY_PATH_MAX 1024
+#define CDSR_LIBRARY_ERROR_MAX 1024
+#define CDSR_LIBRARY_DEFAULT_DIR "data/library"
+
+/* Status codes of the functions below. */
+enum {
+    CDSR_LIBRARY_OK = 0,
+    CDSR_LIBRARY_EBAD = -1,     /* the request or a file is malformed: message says where */
+    CDSR_LIBRARY_ENOROOM = -2,  /* teach without a room case for a room not in the library */
+    CDSR_LIBRARY_ELIMIT = -3,   /* a bound above would be exceeded */
+    CDSR_LIBRARY_EIO = -4,      /* the directory or a file could not be read or written */
+};
+
+typedef struct {
+    char entity[CDSR_LIBRARY_NAME_MAX];   /* the region entity, "CDSR9" */
+    char type[CDSR_LIBRARY_NAME_MAX];     /* "FrontRegion" */
+    int nsegments;
+    char from[CDSR_TRANSFER_MAX_SEGMENTS][CDSR_TRANSFER_EXPR_MAX];
+    char to[CDSR_TRANSFER_MAX_SEGMENTS][CDSR_TRANSFER_EXPR_MAX];
+} cdsr_library_region_t;
+
+typedef struct {
+    char name[CDSR_LIBRARY_NAME_MAX];     /* "classroom-a": the file's name without .case */
+    cdsr_case_t room;                     /* the room's facts without the region facts */
+    int nregions;
+    cdsr_library_region_t *regions;       /* CDSR_LIBRARY_MAX_REGIONS of them, allocated */
+} cdsr_library_entry_t;
+
+typedef struct {
+    char dir[CDSR_LIBRARY_PATH_MAX];
+    int nentries;
+    cdsr_library_entry_t **entries;       /* sorted by name */
+} cdsr_library_t;
+
+void cdsr_library_init(cdsr_library_t *lib);
+void cdsr_library_free(cdsr_library_t *lib);
+
+/* Loads every DIR/NAME.case (a directory that does not exist is an empty
+ * library, made at the first write). Returns a status; on error the library
+ * is empty and err names the file, line and what is wrong. */
+int cdsr_library_load(cdsr_library_t *lib, const char *dir, char *err, size_t errlen);
+
+const cdsr_library_entry_t *cdsr_library_find(const cdsr_library_t *lib, const char *name);
+const cdsr_library_region_t *cdsr_library_entry_region(const cdsr_library_entry_t *e, const char *type);
+/* The region types the library knows, sorted, each once: up to max names
+ * into types (pointers into the library). Returns how many there are. */
+int cdsr_library_types(const cdsr_library_t *lib, const char **types, int max);
+
+/* Splits a case read from a library file (or made by QSR plus taught
+ * regions) into an entry. Returns a status, err naming the fact. */
+int cdsr_library_entry_from_case(cdsr_library_entry_t *e, const char *name, const cdsr_case_t *c, char *err,
+                                 size_t errlen);
+void cdsr_library_entry_free(cdsr_library_entry_t *e);
+/* The room's facts plus one region's (or every region's, region NULL):
+ * the base case of a transfer, or what the entry's file holds. out is
+ * initialised here; the caller clears it. */
+int cdsr_library_entry_case(const cdsr_library_entry_t *e, const cdsr_library_region_t *region, cdsr_case_t *out);
+
+/* Adds or replaces the region of `type` in room `name` and writes that
+ * room's file atomically. room: the room's case (without region facts; any
+ * there are ignored), or NULL to keep the library's (ENOROOM when there is
+ * none). facts: the region's regionType (optional; generated when absent)
+ * and boundarySegment facts in the notation. Checks that every anchor
+ * expression is (FUNCTION ENTITY) with a lib/anchor.h function and an entity
+ * of the room. When a new room case replaces an old one, the other regions
+ * whose anchor entities it lacks are dropped (msg says which). The library
+ * in memory changes only when the file was written. Returns a status; msg
+ * says what happened or what is wrong. */
+int cdsr_library_teach(cdsr_library_t *lib, const char *name, const cdsr_case_t *room, const char *type,
+                       const char *const *facts, int nfacts, char *msg, size_t msglen);
+
+/* Writes one entry's file atomically into lib->dir (made when missing). */
+int cdsr_library_write_entry(const cdsr_library_t *lib, const cdsr_library_entry_t *e, char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,31 @@
+/* Reading the few facts the library and the transfer need to take apart:
+ * (regionType R T), (boundarySegment R FROM TO) and anchor expressions
+ * (FUNCTION ENTITY). Not a general parser (services/sme/sme.h has one):
+ * a fact is split into its functor and its top-level arguments, each either
+ * a symbol or a nested expression printed back with single spaces. */
+#ifndef CDSR_LIBRARY_FACT_H
+#define CDSR_LIBRARY_FACT_H
+
+#include <stddef.h>
+
+#define CDSR_FACT_MAX_ARGS 8
+#define CDSR_FACT_ARG_MAX 128       /* one argument's text, with the NUL */
+
+typedef struct {
+    char functor[CDSR_FACT_ARG_MAX];
+    int nargs;
+    char args[CDSR_FACT_MAX_ARGS][CDSR_FACT_ARG_MAX];
+} cdsr_fact_parts_t;
+
+/* Splits "(f a (g b) c)". Returns 0, or -1 with err saying what is wrong
+ * and at which character. */
+int cdsr_fact_split(const char *text, cdsr_fact_parts_t *out, char *err, size_t errlen);
+/* "(YMaxXFewestFn Room3)" -> function and entity; 0, or -1 when the text is
+ * not an expression of one symbol applied to one symbol, or the function is
+ * not an anchor function of lib/anchor.h. */
+int cdsr_fact_anchor(const char *expr, char *function, char *entity, size_t n);
+/* A name usable as an entity, region type or library entry name:
+ * [A-Za-z0-9_.-], 1..63 characters, not starting with '.' or '-'. */
+int cdsr_fact_name_ok(const char *s);
+
+#endif

@@ -1,0 +1,248 @@
+#include "transfer_poly.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static bool same_point(cdsr_vec2_t a, cdsr_vec2_t b) { return cdsr_vec2_dist(a, b) <= CDSR_TRANSFER_EPS; }
+
+static int push(cdsr_polygon_t *p, cdsr_vec2_t q)
+{
+    if (p->n > 0 && same_point(p->v[p->n - 1], q))
+        return 0;
+    if (p->n >= CDSR_POLYGON_MAX)
+        return -1;
+    p->v[p->n++] = q;
+    return 0;
+}
+
+int cdsr_transfer_chain(const cdsr_transfer_segment_t *segs, int n, cdsr_polygon_t *out, char *err, size_t errlen)
+{
+    out->n = 0;
+    if (n < 1 || n > CDSR_TRANSFER_MAX_SEGMENTS) {
+        snprintf(err, errlen, "%d boundary segments: expected 1..%d", n, CDSR_TRANSFER_MAX_SEGMENTS);
+        return -1;
+    }
+    bool used[CDSR_TRANSFER_MAX_SEGMENTS] = {false};
+    const char *end = NULL;
+    for (int k = 0; k < n; k++) {
+        int pick = -1;
+        bool reversed = false;
+        if (end) {
+            for (int i = 0; i < n && pick < 0; i++)
+                if (!used[i] && strcmp(segs[i].from, end) == 0)
+                    pick = i;
+            for (int i = 0; i < n && pick < 0; i++)
+                if (!used[i] && strcmp(segs[i].to, end) == 0) {
+                    pick = i;
+                    reversed = true;
+                }
+        }
+        for (int i = 0; i < n && pick < 0; i++)
+            if (!used[i])
+                pick = i;
+        used[pick] = true;
+        const cdsr_transfer_segment_t *s = &segs[pick];
+        cdsr_vec2_t a = reversed ? s->b : s->a, b = reversed ? s->a : s->b;
+        if (push(out, a) != 0 || push(out, b) != 0) {
+            snprintf(err, errlen, "the chained polygon has more than %d vertices", CDSR_POLYGON_MAX);
+            return -1;
+        }
+        end = reversed ? s->from : s->to;
+    }
+    if (out->n > 1 && same_point(out->v[0], out->v[out->n - 1]))
+        out->n--;
+    return 0;
+}
+
+/* |sin| of the turn at b is below this: b is on the line through a and c. */
+#define COLLINEAR_SIN 1e-9
+
+static bool collinear(cdsr_vec2_t a, cdsr_vec2_t b, cdsr_vec2_t c)
+{
+    cdsr_vec2_t u = cdsr_vec2_sub(b, a), w = cdsr_vec2_sub(c, b);
+    double lu = hypot(u.x, u.y), lw = hypot(w.x, w.y);
+    if (lu <= CDSR_TRANSFER_EPS || lw <= CDSR_TRANSFER_EPS)
+        return true;
+    return fabs(cdsr_vec2_cross(u, w)) <= COLLINEAR_SIN * lu * lw;
+}
+
+static void remove_at(cdsr_polygon_t *p, int i)
+{
+    memmove(&p->v[i], &p->v[i + 1], (size_t)(p->n - i - 1) * sizeof p->v[0]);
+    p->n--;
+}
+
+void cdsr_transfer_clean(cdsr_polygon_t *p)
+{
+    bool changed = true;
+    while (changed && p->n >= 3) {
+        changed = false;
+        for (int i = 0; i < p->n && p->n >= 3; i++) {
+            cdsr_vec2_t a = p->v[(i + p->n - 1) % p->n], b = p->v[i], c = p->v[(i + 1) % p->n];
+            if (collinear(a, b, c)) {
+                remove_at(p, i);
+                changed = true;
+                i--;
+            }
+        }
+    }
+    if (p->n == 2 && same_point(p->v[0], p->v[1]))
+        p->n = 1;
+}
+
+static int cmp_xy(const void *pa, const void *pb)
+{
+    const cdsr_vec2_t *a = pa, *b = pb;
+    if (a->x != b->x)
+        return a->x < b->x ? -1 : 1;
+    return (a->y > b->y) - (a->y < b->y);
+}
+
+void cdsr_transfer_convex_hull(const cdsr_polygon_t *p, cdsr_polygon_t *out)
+{
+    cdsr_vec2_t pts[CDSR_POLYGON_MAX];
+    int n = p->n;
+    memcpy(pts, p->v, (size_t)n * sizeof pts[0]);
+    qsort(pts, (size_t)n, sizeof pts[0], cmp_xy);
+    cdsr_vec2_t h[2 * CDSR_POLYGON_MAX];
+    int k = 0;
+    /* Monotone chain: lower hull left to right, upper hull right to left;
+     * a non-left turn pops, so collinear points are not kept. */
+    for (int i = 0; i < n; i++) {
+        while (k >= 2 && cdsr_vec2_cross(cdsr_vec2_sub(h[k - 1], h[k - 2]), cdsr_vec2_sub(pts[i], h[k - 2])) <= 1e-12)
+            k--;
+        h[k++] = pts[i];
+    }
+    for (int i = n - 2, lo = k + 1; i >= 0; i--) {
+        while (k >= lo && cdsr_vec2_cross(cdsr_vec2_sub(h[k - 1], h[k - 2]), cdsr_vec2_sub(pts[i], h[k - 2])) <= 1e-12)
+            k--;
+        h[k++] = pts[i];
+    }
+    out->n = 0;
+    for (int i = 0; i < k - 1 && out->n < CDSR_POLYGON_MAX; i++)
+        out->v[out->n++] = h[i];
+    if (n == 1)
+        out->v[out->n++] = pts[0];
+}
+
+bool cdsr_transfer_is_convex(const cdsr_polygon_t *p)
+{
+    int sign = 0;
+    for (int i = 0; i < p->n; i++) {
+        cdsr_vec2_t a = p->v[i], b = p->v[(i + 1) % p->n], c = p->v[(i + 2) % p->n];
+        double t = cdsr_vec2_cross(cdsr_vec2_sub(b, a), cdsr_vec2_sub(c, b));
+        int s = (t > 1e-12) - (t < -1e-12);
+        if (s == 0)
+            continue;
+        if (sign == 0)
+            sign = s;
+        else if (s != sign)
+            return false;
+    }
+    return true;
+}
+
+/* The first pair of non-adjacent edges that share a point, as edge start
+ * indices i < j; false when the polygon is simple. */
+static bool find_crossing(const cdsr_polygon_t *p, int *ei, int *ej)
+{
+    int n = p->n;
+    for (int i = 0; i < n; i++)
+        for (int j = i + 2; j < n; j++) {
+            if (i == 0 && j == n - 1)
+                continue;
+            if (cdsr_segments_intersect(p->v[i], p->v[i + 1], p->v[j], p->v[(j + 1) % n])) {
+                *ei = i;
+                *ej = j;
+                return true;
+            }
+        }
+    return false;
+}
+
+int cdsr_transfer_make_simple(cdsr_polygon_t *p)
+{
+    cdsr_transfer_clean(p);
+    /* No area test yet: a bow tie's signed area is zero until uncrossed. */
+    if (p->n < 3)
+        return -1;
+    int how = CDSR_SIMPLE_ALREADY;
+    int limit = 4 * p->n * p->n;
+    int i, j;
+    while (find_crossing(p, &i, &j)) {
+        if (limit-- <= 0) {
+            cdsr_polygon_t h;
+            cdsr_transfer_convex_hull(p, &h);
+            *p = h;
+            how = CDSR_SIMPLE_HULL;
+            break;
+        }
+        /* Edges (vi, vi+1) and (vj, vj+1) become (vi, vj) and (vi+1, vj+1). */
+        for (int a = i + 1, b = j; a < b; a++, b--) {
+            cdsr_vec2_t t = p->v[a];
+            p->v[a] = p->v[b];
+            p->v[b] = t;
+        }
+        cdsr_transfer_clean(p);
+        how = CDSR_SIMPLE_UNTANGLED;
+        if (p->n < 3)
+            return -1;
+    }
+    if (p->n < 3 || cdsr_polygon_area(p) <= CDSR_TRANSFER_EPS)
+        return -1;
+    cdsr_polygon_make_ccw(p);
+    return how;
+}
+
+/* Which side of the directed line ab q is on: > 0 left. */
+static double side(cdsr_vec2_t a, cdsr_vec2_t b, cdsr_vec2_t q)
+{
+    return cdsr_vec2_cross(cdsr_vec2_sub(b, a), cdsr_vec2_sub(q, a));
+}
+
+static cdsr_vec2_t line_cross(cdsr_vec2_t p, cdsr_vec2_t q, cdsr_vec2_t a, cdsr_vec2_t b)
+{
+    double sp = side(a, b, p), sq = side(a, b, q);
+    double t = sp / (sp - sq);
+    return (cdsr_vec2_t){p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)};
+}
+
+int cdsr_transfer_clip(const cdsr_polygon_t *subject, const cdsr_polygon_t *room, cdsr_polygon_t *out)
+{
+    cdsr_polygon_t clip;
+    if (cdsr_transfer_is_convex(room)) {
+        clip = *room;
+        cdsr_transfer_clean(&clip);
+    } else {
+        cdsr_transfer_convex_hull(room, &clip);
+    }
+    cdsr_polygon_make_ccw(&clip);
+    cdsr_polygon_t cur = *subject, next;
+    for (int e = 0; e < clip.n && cur.n > 0; e++) {
+        cdsr_vec2_t a = clip.v[e], b = clip.v[(e + 1) % clip.n];
+        next.n = 0;
+        for (int i = 0; i < cur.n; i++) {
+            cdsr_vec2_t p = cur.v[i], q = cur.v[(i + 1) % cur.n];
+            double sp = side(a, b, p), sq = side(a, b, q);
+            bool pin = sp >= 0, qin = sq >= 0;
+            /* One vertex and at most one crossing per subject edge; the
+             * subject has at most CDSR_POLYGON_MAX vertices and each clip
+             * edge adds at most one net vertex, so stop at the bound. */
+            if (pin && next.n < CDSR_POLYGON_MAX)
+                next.v[next.n++] = p;
+            if (pin != qin && sp != 0 && sq != 0 && next.n < CDSR_POLYGON_MAX)
+                next.v[next.n++] = line_cross(p, q, a, b);
+        }
+        cur = next;
+    }
+    cdsr_transfer_clean(&cur);
+    if (cur.n < 3 || cdsr_polygon_area(&cur) <= CDSR_TRANSFER_EPS) {
+        out->n = 0;
+        return -1;
+    }
+    cdsr_polygon_make_ccw(&cur);
+    *out = cur;
+    return 0;
+}

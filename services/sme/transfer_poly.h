@@ -1,0 +1,66 @@
+/* The geometry of a region transfer: the boundary segments a transfer
+ * yields, as points, chained into a polygon, made simple and clipped to the
+ * room. Plain functions on value types (lib/geom.h); no allocation.
+ *
+ * Why a chain is built from expressions first: candidate inferences need not
+ * come out in the order the region was taught, but the anchor expression at
+ * the end of one segment is, by construction, the one at the start of the
+ * next (data/README.md, "region"). Where no expression links two segments
+ * the input order is kept, which is the rule the world parser applies to a
+ * manually encoded region, so a transferred and a taught region made of the
+ * same segments give the same polygon. */
+#ifndef CDSR_TRANSFER_POLY_H
+#define CDSR_TRANSFER_POLY_H
+
+#include <stddef.h>
+
+#include "geom.h"
+
+#define CDSR_TRANSFER_EXPR_MAX 128   /* an anchor expression, "(YMaxXFewestFn Room)" */
+#define CDSR_TRANSFER_MAX_SEGMENTS 64
+/* Two anchor points closer than this (metres) are one vertex. */
+#define CDSR_TRANSFER_EPS 1e-9
+
+typedef struct {
+    char from[CDSR_TRANSFER_EXPR_MAX], to[CDSR_TRANSFER_EXPR_MAX];
+    cdsr_vec2_t a, b;                /* the points of from and to */
+} cdsr_transfer_segment_t;
+
+/* How cdsr_transfer_make_simple() got a simple polygon. */
+typedef enum {
+    CDSR_SIMPLE_ALREADY = 0,   /* it was simple */
+    CDSR_SIMPLE_UNTANGLED,     /* crossing edges were uncrossed (2-opt), every vertex kept */
+    CDSR_SIMPLE_HULL,          /* untangling did not converge: its convex hull */
+} cdsr_simple_how_t;
+
+/* Chains n segments (1..CDSR_TRANSFER_MAX_SEGMENTS) into the vertex
+ * sequence of a polygon: starts with segment 0, then repeatedly takes the
+ * first unused segment whose `from` is the current end's expression, else
+ * one whose `to` is (reversed), else the next unused one in order; a point
+ * equal to the one before it, or at the end to the first, is dropped.
+ * Returns 0, or -1 with err set (bad n, too many vertices). The result may
+ * self-intersect or be degenerate. */
+int cdsr_transfer_chain(const cdsr_transfer_segment_t *segs, int n, cdsr_polygon_t *out, char *err, size_t errlen);
+
+/* Drops repeated and collinear vertices (including spikes). */
+void cdsr_transfer_clean(cdsr_polygon_t *p);
+
+/* Makes p simple and counter-clockwise: cleans it, then while two edges
+ * cross reverses the vertices between them (each reversal shortens the
+ * perimeter, so it ends), falling back to the convex hull after a bounded
+ * number of steps. Returns how, or -1 when p has fewer than 3 distinct
+ * vertices or no area. */
+int cdsr_transfer_make_simple(cdsr_polygon_t *p);
+
+/* The convex hull of p's vertices, CCW, without collinear points. */
+void cdsr_transfer_convex_hull(const cdsr_polygon_t *p, cdsr_polygon_t *out);
+/* True when p is convex (either winding; collinear vertices allowed). */
+bool cdsr_transfer_is_convex(const cdsr_polygon_t *p);
+
+/* subject ∩ room, CCW and cleaned (Sutherland-Hodgman). The room must be
+ * convex for that; a room that is not is replaced by its convex hull (the
+ * room of a QSR case is the convex hull of the map anyway). Returns 0, or -1
+ * when the intersection has no area (out is then empty). */
+int cdsr_transfer_clip(const cdsr_polygon_t *subject, const cdsr_polygon_t *room, cdsr_polygon_t *out);
+
+#endif

@@ -1,0 +1,3 @@
+# Tests of region transfer, the case library and cdsr-sme (issue 8).
+$(eval $(call unit_test,transfer-poly,test/transfer/test_poly.c,$(LIB_cdsr_library) $(LIB_cdsr_core)))
+$(eval $(call unit_test,library,test/transfer/test_library.c,$(LIB_cdsr_library) $(LIB_cdsr_core)))
