@@ -127,4 +127,29 @@ int cdsr_canvas_save_png(const cdsr_canvas_t *c, const char *path)
     }
 }
 
+cdsr_canvas_t *cdsr_canvas_load(const char *path)
+{
+    try {
+        cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
+        if (img.empty())
+            return nullptr;
+        cdsr_canvas_t *c = new cdsr_canvas_t;
+        c->img = img;
+        return c;
+    } catch (...) {
+        return nullptr;
+    }
+}
+
+int cdsr_canvas_width(const cdsr_canvas_t *c) { return c->img.cols; }
+int cdsr_canvas_height(const cdsr_canvas_t *c) { return c->img.rows; }
+
+cdsr_rgb_t cdsr_canvas_get(const cdsr_canvas_t *c, int x, int y)
+{
+    if (x < 0 || y < 0 || x >= c->img.cols || y >= c->img.rows)
+        return cdsr_rgb_t{0, 0, 0};
+    cv::Vec3b p = c->img.at<cv::Vec3b>(y, x);
+    return cdsr_rgb_t{p[2], p[1], p[0]};
+}
+
 } // extern "C"

@@ -36,6 +36,13 @@ void cdsr_canvas_text_size(const char *text, double size, int bold, int *width, 
 /* 0, or -1 when the file cannot be written. */
 int cdsr_canvas_save_png(const cdsr_canvas_t *c, const char *path);
 
+/* Reading back (tests): an image file as a canvas, NULL when unreadable. */
+cdsr_canvas_t *cdsr_canvas_load(const char *path);
+int cdsr_canvas_width(const cdsr_canvas_t *c);
+int cdsr_canvas_height(const cdsr_canvas_t *c);
+/* The pixel at (x, y); black outside the image. */
+cdsr_rgb_t cdsr_canvas_get(const cdsr_canvas_t *c, int x, int y);
+
 #ifdef __cplusplus
 }
 #endif

@@ -2,8 +2,10 @@
 # `make figures` renders every data/worlds/*.world into build/figures/:
 # NAME.png (taught regions) and NAME-TYPE.png per region type (taught region
 # and annotations of TYPE).
-RENDER_SRCS := tools/render/main.c tools/render/render.c tools/render/overlay.c tools/render/canvas.cpp
-$(eval $(call program,cdsr-render,$(RENDER_SRCS),$(LIB_cdsr_core),-lopencv_imgcodecs -lopencv_imgproc -lopencv_core))
+RENDER_LIB_SRCS := tools/render/render.c tools/render/overlay.c tools/render/canvas.cpp
+$(eval $(call library,cdsr_render,$(RENDER_LIB_SRCS)))
+RENDER_LDFLAGS := -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
+$(eval $(call program,cdsr-render,tools/render/main.c,$(LIB_cdsr_render) $(LIB_cdsr_core),$(RENDER_LDFLAGS)))
 
 $(OBJ)/tools/render/canvas.o: CXXFLAGS += -I/usr/include/opencv4
 
