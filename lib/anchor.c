@@ -116,25 +116,21 @@ static void finish(const chooser_t *c, double lo, double hi, cdsr_vec2_t *out)
     *out = c->fn.axis == 0 ? (cdsr_vec2_t){mid, other} : (cdsr_vec2_t){other, mid};
 }
 
-int cdsr_anchor_eval_polygons(const cdsr_polygon_t *const *polys, int npolys, cdsr_anchor_fn_t fn, double band,
-                              cdsr_vec2_t *out)
+/* fn on polys, given the extents along the band axis (lo, hi) and the
+ * picked axis (its span only sets the tie tolerance). */
+static void eval_with_extent(const cdsr_polygon_t *const *polys, int npolys, cdsr_anchor_fn_t fn, double band,
+                             double lo, double hi, double aspan, cdsr_vec2_t *out)
 {
-    if (!(band >= 0.0 && band <= 1.0))
-        return -1;
-    int a = fn.axis, b = 1 - a;
-    double lo = 0, hi = 0, alo = 0, ahi = 0;
-    if (!extent(polys, npolys, b, &lo, &hi))
-        return -1;
-    extent(polys, npolys, a, &alo, &ahi);
+    int b = 1 - fn.axis;
     chooser_t c;
-    setup(&c, fn, band, lo, hi, ahi - alo);
+    setup(&c, fn, band, lo, hi, aspan);
     /* The band's region is bounded by pieces of the polygons' edges and the
      * band line, so its extreme points are vertices inside the band or
      * points where an edge crosses the band line. */
     for (int k = 0; k < npolys; k++) {
         const cdsr_polygon_t *p = polys[k];
         for (int i = 0; i < p->n; i++) {
-            cdsr_vec2_t u = p->v[i], w = p->v[(i + 1) % p->n];
+            cdsr_vec2_t u = p->v[i], w = p->v[i + 1 < p->n ? i + 1 : 0];
             double ub = coord(u, b), wb = coord(w, b);
             if (in_band(&c, ub))
                 offer(&c, u);
@@ -151,6 +147,37 @@ int cdsr_anchor_eval_polygons(const cdsr_polygon_t *const *polys, int npolys, cd
         }
     }
     finish(&c, lo, hi, out);
+}
+
+int cdsr_anchor_eval_polygons(const cdsr_polygon_t *const *polys, int npolys, cdsr_anchor_fn_t fn, double band,
+                              cdsr_vec2_t *out)
+{
+    if (!(band >= 0.0 && band <= 1.0))
+        return -1;
+    int a = fn.axis, b = 1 - a;
+    double lo = 0, hi = 0, alo = 0, ahi = 0;
+    if (!extent(polys, npolys, b, &lo, &hi))
+        return -1;
+    extent(polys, npolys, a, &alo, &ahi);
+    eval_with_extent(polys, npolys, fn, band, lo, hi, ahi - alo, out);
+    return 0;
+}
+
+int cdsr_anchor_eval_all(const cdsr_polygon_t *const *polys, int npolys, double band,
+                         cdsr_vec2_t out[CDSR_ANCHOR_NFUNCTIONS])
+{
+    if (!(band >= 0.0 && band <= 1.0))
+        return -1;
+    double lo[2] = {0, 0}, hi[2] = {0, 0};
+    if (!extent(polys, npolys, 0, &lo[0], &hi[0]))
+        return -1;
+    extent(polys, npolys, 1, &lo[1], &hi[1]);
+    for (int i = 0; i < CDSR_ANCHOR_NFUNCTIONS; i++) {
+        cdsr_anchor_fn_t fn;
+        cdsr_anchor_function(i, &fn);
+        int a = fn.axis, b = 1 - a;
+        eval_with_extent(polys, npolys, fn, band, lo[b], hi[b], hi[a] - lo[a], &out[i]);
+    }
     return 0;
 }
 

@@ -1,0 +1,146 @@
+/* cdsr-qsr as a library (no LCM): from a metric map (lib/map.h) to a case of
+ * qualitative facts (lib/case.h), following the paper's "Qualitative Spatial
+ * Representation Extraction" and "Representing CDSRs".
+ *
+ * What a case holds, in order:
+ *   (isa ROOM Room)                    the room entity (options.room_entity)
+ *   (isa ID TYPE)                      every map object; its entity name is its map id
+ *   (isa GROUP TYPEGroup)              every group, e.g. (isa Group1 DeskGroup)
+ *   (groupMember GROUP ID)             its members
+ *   (REL LANDMARK NEIGHBOUR) S         directional relations with strength S
+ * plus the anchor table (all 12 functions of lib/anchor.h for the room, every
+ * object and every group) and the room polygon.
+ *
+ * The room is the convex hull of the map's segment endpoints, as in the
+ * paper (of the objects' footprints when the map has no segment yet);
+ * d_max is its diameter.
+ *
+ * Adjacency: two objects are adjacent when their cells in a Voronoi diagram
+ * share a boundary. The sites are footprint samples, not centroids: points
+ * along every footprint edge (at most sample_spacing apart), each labelled by
+ * its object, so an object's cell is the union of its samples' cells and
+ * approximates the Voronoi cell of the whole footprint. With centroids a long
+ * object (a whiteboard, a row of cupboards, a long table) has one site in its
+ * middle, and a desk near its end gets separated from it by any object nearer
+ * that middle; with samples the whiteboard is adjacent to what is in front of
+ * every part of it. The room's outline, sampled the same way, bounds the
+ * diagram: without it objects on the outside of the layout would be adjacent
+ * through unbounded cells that lie outside the room. Cells that share less
+ * than min_shared metres of boundary (corner contacts, e.g. diagonal desks
+ * of a perfect grid whose cells meet in one point) do not count: they appear
+ * or vanish with a millimetre of noise.
+ *
+ * Directional relations (paper, Eq. 1): for a landmark L and an adjacent
+ * neighbour N, with d the distance between their centroids and theta the
+ * angle between the relation's canonical vector and N - L,
+ *     s = (1 - theta / 90) * (1 - d / d_max)   when theta <= 90, else 0.
+ * Facts with s = 0 are never emitted; options drop those under `floor` and
+ * keep only the `per_pair` strongest of each ordered (L, N) pair.
+ *
+ * Groups: adjacent objects of the same type form a group (connected
+ * components of the same-type adjacency graph with two or more members).
+ * A group takes part in relations like an object: its location is the mean
+ * of its members' centroids, and it is related both ways (as landmark and as
+ * neighbour) to every non-member object adjacent to one of its members and
+ * to every other group with a member adjacent to one of its members.
+ * Members are not related to their own group. A group's points, for its
+ * anchors, are its members' footprints.
+ *
+ * Group names: when options.names is a world, a computed group whose members
+ * are exactly a world `group` statement's members takes that group's name
+ * (the world's taught regions refer to it); every other group gets a fresh
+ * name Group1, Group2, ... that no object, world group or the room uses.
+ *
+ * Ownership: nothing is kept between calls; extract fills a case the caller
+ * owns (cdsr_case_clear frees it). Not thread-safe only in that options and
+ * map must not change during a call. */
+#ifndef CDSR_QSR_H
+#define CDSR_QSR_H
+
+#include <stdbool.h>
+
+#include "case.h"
+#include "geom.h"
+#include "map.h"
+#include "qsr_cgal.h"
+#include "world.h"
+
+#define CDSR_QSR_NRELATIONS 8
+#define CDSR_QSR_ERROR_MAX 512
+/* One extraction accepts more than a map holds (CDSR_MAP_MAX_*): merged
+ * maps and the benchmark's 20000 objects go through cdsr_qsr_input_t. */
+#define CDSR_QSR_MAX_OBJECTS 100000
+#define CDSR_QSR_MAX_SEGMENTS 1000000
+
+/* What an extraction reads: a map's segments and objects, borrowed. */
+typedef struct {
+    int nsegments;
+    const cdsr_segment_t *segments;
+    int nobjects;
+    const cdsr_map_object_t *objects;
+} cdsr_qsr_input_t;
+
+/* The input that borrows map's arrays. */
+cdsr_qsr_input_t cdsr_qsr_input_of_map(const cdsr_map_t *map);
+
+typedef cdsr_qsr_cgal_pair_t cdsr_qsr_pair_t;
+
+typedef struct {
+    double floor;             /* drop relations with s < floor; default 0 (keep every s > 0) */
+    int per_pair;             /* the strongest this many of each ordered pair; 0 = all; default 1 */
+    double sample_spacing;    /* metres between footprint samples, > 0; default 0.5 */
+    double min_shared;        /* metres of shared Voronoi boundary for adjacency; default 0.01 */
+    double band;              /* anchor band fraction; default CDSR_ANCHOR_BAND (5%) */
+    bool group_relations;     /* relate groups as above; default true */
+    char room_entity[CDSR_NAME_MAX]; /* default "Room" */
+    const cdsr_world_t *names; /* optional (NULL): groups named after this world's */
+} cdsr_qsr_options_t;
+
+typedef struct {
+    double d_max;             /* metres */
+    int nobjects, ngroups;
+    int npairs;               /* adjacent object pairs */
+    int nrelations;           /* directional facts emitted */
+    int nnamed;               /* groups that took a world group's name */
+    int nunmatched;           /* world groups no computed group equals */
+    char unmatched[CDSR_NAME_MAX]; /* the first of them */
+} cdsr_qsr_report_t;
+
+void cdsr_qsr_options_default(cdsr_qsr_options_t *opt);
+/* The defaults, with the world's room entity name and its groups' names. */
+void cdsr_qsr_options_from_world(cdsr_qsr_options_t *opt, const cdsr_world_t *world);
+
+/* "xZeroYPlus", "xPlusYPlus", ... in the paper's order (canonical vectors
+ * <0,1>, <1,1>, <1,0>, <1,-1>, <0,-1>, <-1,-1>, <-1,0>, <-1,1>); NULL when
+ * r is out of range. */
+const char *cdsr_qsr_relation_name(int r);
+/* Eq. 1 for relation r of a neighbour at offset from the landmark's centroid;
+ * 0 when the offset is zero or d >= d_max. */
+double cdsr_qsr_strength(int r, cdsr_vec2_t offset, double d_max);
+/* All eight at once, s[r] for relation r. */
+void cdsr_qsr_strengths(cdsr_vec2_t offset, double d_max, double s[CDSR_QSR_NRELATIONS]);
+
+/* The room polygon (CCW hull, see above). Returns 0, or -1 with err when the
+ * hull has fewer than 3 or more than CDSR_POLYGON_MAX vertices. */
+int cdsr_qsr_room(const cdsr_qsr_input_t *in, cdsr_polygon_t *room, char *err);
+/* Voronoi adjacency of the objects (labels = object indices) inside room
+ * (NULL: unbounded). Returns the number of pairs with *pairs malloc'd
+ * (caller frees), or -1 with err. */
+int cdsr_qsr_adjacency(const cdsr_qsr_input_t *in, const cdsr_polygon_t *room, double sample_spacing,
+                       double min_shared, cdsr_qsr_pair_t **pairs, char *err);
+
+/* The whole case of map into out (which is cleared first). report may be
+ * NULL. Returns 0, or -1 with err naming the bad object or bound; out is
+ * then empty. Object ids must be unique names [A-Za-z0-9_-]+ and types
+ * likewise; footprints need >= 1 finite vertex. */
+int cdsr_qsr_extract(const cdsr_map_t *map, const cdsr_qsr_options_t *opt, cdsr_case_t *out,
+                     cdsr_qsr_report_t *report, char *err);
+/* The same on borrowed arrays, up to CDSR_QSR_MAX_OBJECTS / _SEGMENTS. */
+int cdsr_qsr_extract_input(const cdsr_qsr_input_t *in, const cdsr_qsr_options_t *opt, cdsr_case_t *out,
+                           cdsr_qsr_report_t *report, char *err);
+
+/* Appends the world's taught regions as facts: (regionType NAME TYPE) and
+ * (boundarySegment NAME FROM TO) for each boundary. Returns 0 or -1 with err. */
+int cdsr_qsr_add_regions(cdsr_case_t *c, const cdsr_world_t *world, char *err);
+
+#endif

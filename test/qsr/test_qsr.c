@@ -1,0 +1,567 @@
+/* cdsr_qsr on maps built in code, against values worked out by hand. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "anchor.h"
+#include "services/qsr/qsr.h"
+
+/* ---- helpers ---- */
+
+static void add_wall_box(cdsr_map_t *m, double w, double h)
+{
+    cdsr_vec2_t c[4] = {{0, 0}, {w, 0}, {w, h}, {0, h}};
+    for (int i = 0; i < 4; i++)
+        m->segments[m->nsegments++] = (cdsr_segment_t){c[i], c[(i + 1) % 4]};
+}
+
+static void add_object(cdsr_map_t *m, const char *id, const char *type, double x, double y, double hx, double hy)
+{
+    cdsr_map_object_t *o = &m->objects[m->nobjects++];
+    memset(o, 0, sizeof *o);
+    snprintf(o->id, sizeof o->id, "%s", id);
+    snprintf(o->type, sizeof o->type, "%s", type);
+    o->pose = (cdsr_pose2_t){x, y, 0};
+    cdsr_polygon_box(&o->footprint, o->pose, hx, hy);
+    o->observations = 1;
+}
+
+static bool has_pair(const cdsr_qsr_pair_t *p, int n, int a, int b)
+{
+    for (int i = 0; i < n; i++)
+        if (p[i].a == a && p[i].b == b)
+            return true;
+    return false;
+}
+
+/* The fact with this text, or NULL. */
+static const cdsr_case_fact_t *fact(const cdsr_case_t *c, const char *text)
+{
+    for (int i = 0; i < c->nfacts; i++)
+        if (strcmp(c->facts[i].text, text) == 0)
+            return &c->facts[i];
+    return NULL;
+}
+
+static int count_prefix(const cdsr_case_t *c, const char *prefix)
+{
+    int n = 0;
+    for (int i = 0; i < c->nfacts; i++)
+        if (strncmp(c->facts[i].text, prefix, strlen(prefix)) == 0)
+            n++;
+    return n;
+}
+
+/* Relations (facts with a strength) from a to b. */
+static int count_between(const cdsr_case_t *c, const char *a, const char *b)
+{
+    char tail[160];
+    snprintf(tail, sizeof tail, " %s %s)", a, b);
+    int n = 0;
+    for (int i = 0; i < c->nfacts; i++) {
+        size_t lt = strlen(tail), lf = strlen(c->facts[i].text);
+        if (c->facts[i].has_strength && lf > lt && strcmp(c->facts[i].text + lf - lt, tail) == 0)
+            n++;
+    }
+    return n;
+}
+
+static void assert_strength(const cdsr_case_t *c, const char *text, double s)
+{
+    const cdsr_case_fact_t *f = fact(c, text);
+    if (!f)
+        fail_msg("missing fact %s", text);
+    assert_true(f->has_strength);
+    if (fabs(f->strength - s) > 1e-9)
+        fail_msg("%s: strength %.12g, expected %.12g", text, f->strength, s);
+}
+
+/* ---- Eq. 1 ---- */
+
+/* 45 degrees at d_max / 2: xPlusYPlus is on the direction (1 * 0.5),
+ * xPlusYZero and xZeroYPlus are 45 degrees off ((1 - 45/90) * 0.5), every
+ * other canonical vector is 90 degrees or more away. */
+static void test_strength_45_degrees_half_dmax(void **state)
+{
+    (void)state;
+    double d_max = 10.0;
+    double a = 5.0 / sqrt(2.0);
+    cdsr_vec2_t off = {a, a};
+    const double expect[8] = {0.25, 0.5, 0.25, 0, 0, 0, 0, 0};
+    for (int r = 0; r < 8; r++)
+        assert_float_equal(cdsr_qsr_strength(r, off, d_max), expect[r], 1e-12);
+    assert_string_equal(cdsr_qsr_relation_name(1), "xPlusYPlus");
+    assert_string_equal(cdsr_qsr_relation_name(7), "xMinusYPlus");
+    assert_null(cdsr_qsr_relation_name(8));
+    /* Straight left at d_max / 4: xMinusYZero 0.75, its neighbours 0.375. */
+    cdsr_vec2_t left = {-2.5, 0};
+    assert_float_equal(cdsr_qsr_strength(6, left, d_max), 0.75, 1e-12);
+    assert_float_equal(cdsr_qsr_strength(5, left, d_max), 0.375, 1e-12);
+    assert_float_equal(cdsr_qsr_strength(7, left, d_max), 0.375, 1e-12);
+    assert_float_equal(cdsr_qsr_strength(2, left, d_max), 0.0, 1e-12);
+    /* Beyond d_max and at the landmark itself there is no relation. */
+    cdsr_vec2_t far = {0, 11}, zero = {0, 0};
+    assert_float_equal(cdsr_qsr_strength(0, far, d_max), 0.0, 0);
+    assert_float_equal(cdsr_qsr_strength(0, zero, d_max), 0.0, 0);
+}
+
+/* The same through the whole extraction: a 10 x 10 room (d_max = 10 sqrt 2),
+ * two small boxes 5 sqrt 2 = d_max / 2 apart on the diagonal. */
+static void test_extract_45_degrees(void **state)
+{
+    (void)state;
+    cdsr_map_t *m = cdsr_map_new();
+    add_wall_box(m, 10, 10);
+    add_object(m, "BoxA", "Box", 2.5, 2.5, 0.1, 0.1);
+    add_object(m, "BinB", "Bin", 7.5, 7.5, 0.1, 0.1);
+    cdsr_qsr_options_t opt;
+    cdsr_qsr_options_default(&opt);
+    opt.per_pair = 0;
+    cdsr_case_t c;
+    cdsr_case_init(&c);
+    cdsr_qsr_report_t rep;
+    char err[CDSR_QSR_ERROR_MAX] = "";
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, &rep, err), 0);
+    assert_float_equal(rep.d_max, 10 * sqrt(2.0), 1e-12);
+    assert_int_equal(rep.npairs, 1);
+    assert_int_equal(rep.ngroups, 0);
+    assert_strength(&c, "(xPlusYPlus BoxA BinB)", 0.5);
+    assert_strength(&c, "(xPlusYZero BoxA BinB)", 0.25);
+    assert_strength(&c, "(xZeroYPlus BoxA BinB)", 0.25);
+    assert_strength(&c, "(xMinusYMinus BinB BoxA)", 0.5);
+    assert_strength(&c, "(xMinusYZero BinB BoxA)", 0.25);
+    assert_strength(&c, "(xZeroYMinus BinB BoxA)", 0.25);
+    assert_int_equal(count_between(&c, "BoxA", "BinB"), 3);
+    assert_int_equal(count_between(&c, "BinB", "BoxA"), 3);
+    assert_int_equal(rep.nrelations, 6);
+    assert_non_null(fact(&c, "(isa Room Room)"));
+    assert_non_null(fact(&c, "(isa BoxA Box)"));
+    assert_int_equal(c.nfacts, 3 + 6);
+    /* The default keeps only the strongest of each ordered pair; a floor
+     * above 0.25 keeps the 0.5 ones only as well. */
+    opt.per_pair = 1;
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, &rep, err), 0);
+    assert_int_equal(rep.nrelations, 2);
+    assert_strength(&c, "(xPlusYPlus BoxA BinB)", 0.5);
+    opt.per_pair = 0;
+    opt.floor = 0.3;
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, &rep, err), 0);
+    assert_int_equal(rep.nrelations, 2);
+    assert_null(fact(&c, "(xPlusYZero BoxA BinB)"));
+    cdsr_case_clear(&c);
+    cdsr_map_free(m);
+}
+
+/* ---- adjacency and groups ---- */
+
+/* Four 1.2 x 0.6 desks in a row at x = 2, 4, 6, 8, y = 3, in a 10 x 6 room:
+ * each touches only its neighbours in the row. */
+static cdsr_map_t *row_of_desks(double y)
+{
+    cdsr_map_t *m = cdsr_map_new();
+    add_wall_box(m, 10, 6);
+    for (int i = 0; i < 4; i++) {
+        char id[16];
+        snprintf(id, sizeof id, "Desk%d", i + 1);
+        add_object(m, id, "Desk", 2 + 2 * i, y, 0.6, 0.3);
+    }
+    return m;
+}
+
+static void test_row_of_four_desks(void **state)
+{
+    (void)state;
+    cdsr_map_t *m = row_of_desks(3);
+    cdsr_qsr_input_t in = cdsr_qsr_input_of_map(m);
+    cdsr_polygon_t room;
+    char err[CDSR_QSR_ERROR_MAX] = "";
+    assert_int_equal(cdsr_qsr_room(&in, &room, err), 0);
+    assert_int_equal(room.n, 4);
+    assert_float_equal(cdsr_polygon_area(&room), 60, 1e-9);
+    cdsr_qsr_pair_t *pairs = NULL;
+    int np = cdsr_qsr_adjacency(&in, &room, 0.5, 0.01, &pairs, err);
+    assert_int_equal(np, 3);
+    assert_true(has_pair(pairs, np, 0, 1));
+    assert_true(has_pair(pairs, np, 1, 2));
+    assert_true(has_pair(pairs, np, 2, 3));
+    /* Desks 2 m apart share the middle of the line x = 3 between them,
+     * from y = 7.45 / 5.4 (where the bottom wall's samples become nearer)
+     * to 24.95 / 5.4 (the top wall's): about 3.24 m. */
+    assert_true(pairs[0].shared > 2.9 && pairs[0].shared < 3.6);
+    free(pairs);
+
+    cdsr_qsr_options_t opt;
+    cdsr_qsr_options_default(&opt);
+    cdsr_case_t c;
+    cdsr_case_init(&c);
+    cdsr_qsr_report_t rep;
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, &rep, err), 0);
+    assert_int_equal(rep.ngroups, 1);
+    assert_non_null(fact(&c, "(isa Group1 DeskGroup)"));
+    assert_int_equal(count_prefix(&c, "(groupMember Group1 "), 4);
+    for (int i = 1; i <= 4; i++) {
+        char t[64];
+        snprintf(t, sizeof t, "(groupMember Group1 Desk%d)", i);
+        assert_non_null(fact(&c, t));
+    }
+    /* d_max = sqrt(10^2 + 6^2); neighbours 2 m apart straight along x. */
+    double s = 1.0 - 2.0 / sqrt(136.0);
+    assert_strength(&c, "(xPlusYZero Desk1 Desk2)", s);
+    assert_strength(&c, "(xMinusYZero Desk2 Desk1)", s);
+    assert_strength(&c, "(xPlusYZero Desk3 Desk4)", s);
+    assert_null(fact(&c, "(xPlusYZero Desk1 Desk3)"));
+    assert_int_equal(rep.nrelations, 6);
+    /* Anchors: 12 for the room, each desk and the group. The group's
+     * leftmost band is Desk1's left side, its top band every desk's top. */
+    assert_int_equal(c.nanchors, 12 * 6);
+    const cdsr_case_anchor_t *a = cdsr_case_find_anchor(&c, "Group1", "YMinXFewestFn");
+    assert_non_null(a);
+    assert_float_equal(a->point.x, 1.4, 1e-12);
+    assert_float_equal(a->point.y, 2.7, 1e-12);
+    a = cdsr_case_find_anchor(&c, "Group1", "XMaxYMostFn");
+    assert_float_equal(a->point.x, 8.6, 1e-12);
+    assert_float_equal(a->point.y, 3.3, 1e-12);
+    a = cdsr_case_find_anchor(&c, "Group1", "YMidXFewestFn");
+    assert_float_equal(a->point.x, 1.4, 1e-12);
+    assert_float_equal(a->point.y, 3.0, 1e-12);
+    a = cdsr_case_find_anchor(&c, "Room", "YMaxXMostFn");
+    assert_float_equal(a->point.x, 10, 1e-12);
+    assert_float_equal(a->point.y, 6, 1e-12);
+    a = cdsr_case_find_anchor(&c, "Desk3", "XMinYFewestFn");
+    assert_float_equal(a->point.x, 5.4, 1e-12);
+    assert_float_equal(a->point.y, 2.7, 1e-12);
+    assert_string_equal(c.room, "Room");
+    assert_int_equal(c.room_polygon.n, 4);
+    cdsr_case_clear(&c);
+    cdsr_map_free(m);
+}
+
+/* A 9 m whiteboard along the top wall over the row (desks at y = 5): every
+ * desk faces part of it, so every desk is adjacent to it. With centroids the
+ * end desks would not be: Desk1's centroid (2, 5) is nearer Desk2's (4, 5)
+ * than the board's (5, 5.8) wherever it is as near the board as Desk2. */
+static void test_long_whiteboard_is_adjacent_to_every_desk(void **state)
+{
+    (void)state;
+    cdsr_map_t *m = row_of_desks(5);
+    add_object(m, "Whiteboard1", "Whiteboard", 5, 5.8, 4.5, 0.05);
+    cdsr_qsr_options_t opt;
+    cdsr_qsr_options_default(&opt);
+    cdsr_case_t c;
+    cdsr_case_init(&c);
+    cdsr_qsr_report_t rep;
+    char err[CDSR_QSR_ERROR_MAX] = "";
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, &rep, err), 0);
+    assert_int_equal(rep.npairs, 3 + 4);
+    assert_int_equal(rep.ngroups, 1);
+    for (int i = 1; i <= 4; i++) {
+        char a[32];
+        snprintf(a, sizeof a, "Desk%d", i);
+        assert_int_equal(count_between(&c, a, "Whiteboard1"), 1);
+        assert_int_equal(count_between(&c, "Whiteboard1", a), 1);
+    }
+    /* The group (mean of the desks' centroids: (5, 5)) has the board 0.8
+     * straight above it. */
+    double s = 1.0 - 0.8 / sqrt(136.0);
+    assert_strength(&c, "(xZeroYPlus Group1 Whiteboard1)", s);
+    assert_strength(&c, "(xZeroYMinus Whiteboard1 Group1)", s);
+    assert_int_equal(count_between(&c, "Group1", "Desk1"), 0);
+    cdsr_case_clear(&c);
+    cdsr_map_free(m);
+}
+
+/* A row of chairs between two rows of desks splits the desks into two
+ * groups; each desk group relates to the chairs and to the chair group. */
+static void test_groups_split_by_another_type(void **state)
+{
+    (void)state;
+    cdsr_map_t *m = cdsr_map_new();
+    add_wall_box(m, 10, 9);
+    add_object(m, "DeskA", "Desk", 3, 2, 0.6, 0.3);
+    add_object(m, "DeskB", "Desk", 5, 2, 0.6, 0.3);
+    add_object(m, "ChairA", "Chair", 3, 4.5, 0.25, 0.25);
+    add_object(m, "ChairB", "Chair", 5, 4.5, 0.25, 0.25);
+    add_object(m, "DeskC", "Desk", 3, 7, 0.6, 0.3);
+    add_object(m, "DeskD", "Desk", 5, 7, 0.6, 0.3);
+    cdsr_qsr_options_t opt;
+    cdsr_qsr_options_default(&opt);
+    cdsr_case_t c;
+    cdsr_case_init(&c);
+    cdsr_qsr_report_t rep;
+    char err[CDSR_QSR_ERROR_MAX] = "";
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, &rep, err), 0);
+    assert_int_equal(rep.ngroups, 3);
+    assert_non_null(fact(&c, "(isa Group1 DeskGroup)"));
+    assert_non_null(fact(&c, "(groupMember Group1 DeskA)"));
+    assert_non_null(fact(&c, "(groupMember Group1 DeskB)"));
+    assert_non_null(fact(&c, "(isa Group2 ChairGroup)"));
+    assert_non_null(fact(&c, "(groupMember Group3 DeskD)"));
+    /* Group1 at (4, 2), the chairs at (3, 4.5), (5, 4.5), Group2 at (4, 4.5). */
+    double s = 1.0 - 2.5 / sqrt(181.0);
+    assert_strength(&c, "(xZeroYPlus Group1 Group2)", s);
+    assert_strength(&c, "(xZeroYMinus Group2 Group1)", s);
+    assert_int_equal(count_between(&c, "Group1", "ChairA"), 1);
+    assert_int_equal(count_between(&c, "ChairB", "Group3"), 1);
+    /* The chairs separate the desk rows: no Group1 - Group3 relation. */
+    assert_int_equal(count_between(&c, "Group1", "Group3"), 0);
+    cdsr_case_clear(&c);
+    cdsr_map_free(m);
+}
+
+/* ---- group names from a world ---- */
+
+static cdsr_world_t *world_row(void)
+{
+    cdsr_world_t *w = calloc(1, sizeof *w);
+    strcpy(w->name, "row");
+    strcpy(w->room_entity, "Room3");
+    cdsr_vec2_t c[4] = {{0, 0}, {10, 0}, {10, 6}, {0, 6}};
+    w->outline.n = 4;
+    for (int i = 0; i < 4; i++) {
+        w->outline.v[i] = c[i];
+        w->walls[w->nwalls++] = (cdsr_segment_t){c[i], c[(i + 1) % 4]};
+    }
+    for (int i = 0; i < 4; i++) {
+        cdsr_world_object_t *o = &w->objects[w->nobjects++];
+        snprintf(o->id, sizeof o->id, "Desk%d", i + 1);
+        strcpy(o->type, "Desk");
+        o->pose = (cdsr_pose2_t){2 + 2 * i, 3, 0};
+        cdsr_polygon_box(&o->footprint, o->pose, 0.6, 0.3);
+    }
+    return w;
+}
+
+static void test_group_takes_world_name(void **state)
+{
+    (void)state;
+    cdsr_world_t *w = world_row();
+    cdsr_world_group_t *g = &w->groups[w->ngroups++];
+    strcpy(g->name, "Front");
+    strcpy(g->type, "Desk");
+    g->nmembers = 4;
+    for (int i = 0; i < 4; i++)
+        g->members[i] = 3 - i;
+    cdsr_map_t *m = cdsr_map_new();
+    assert_int_equal(cdsr_map_from_world(m, w), 0);
+    cdsr_qsr_options_t opt;
+    cdsr_qsr_options_from_world(&opt, w);
+    cdsr_case_t c;
+    cdsr_case_init(&c);
+    cdsr_qsr_report_t rep;
+    char err[CDSR_QSR_ERROR_MAX] = "";
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, &rep, err), 0);
+    assert_int_equal(rep.nnamed, 1);
+    assert_int_equal(rep.nunmatched, 0);
+    assert_non_null(fact(&c, "(isa Front DeskGroup)"));
+    assert_non_null(fact(&c, "(isa Room3 Room)"));
+    assert_string_equal(c.room, "Room3");
+    assert_non_null(cdsr_case_find_anchor(&c, "Front", "YMinXFewestFn"));
+    assert_non_null(cdsr_case_find_anchor(&c, "Room3", "YMinXFewestFn"));
+
+    /* A world group of three of the four desks matches nothing: the
+     * computed group gets a fresh name, skipping an object called Group1. */
+    g->nmembers = 3;
+    strcpy(m->objects[0].id, "Group1");
+    strcpy(w->objects[0].id, "Group1");
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, &rep, err), 0);
+    assert_int_equal(rep.nnamed, 0);
+    assert_int_equal(rep.nunmatched, 1);
+    assert_string_equal(rep.unmatched, "Front");
+    assert_non_null(fact(&c, "(isa Group2 DeskGroup)"));
+    assert_non_null(fact(&c, "(groupMember Group2 Group1)"));
+    assert_null(fact(&c, "(isa Front DeskGroup)"));
+    cdsr_case_clear(&c);
+    cdsr_map_free(m);
+    free(w);
+}
+
+/* ---- a classroom like the paper's top room ---- */
+
+/* Distinct arguments of every fact, atoms and (Fn E) terms alike: how the
+ * paper counts "entities" (8 desks, the group, the room, their types, the
+ * CDSR, its type and the anchor terms of its boundary). */
+static int count_entities(const cdsr_case_t *c)
+{
+    char (*seen)[CDSR_CASE_FACT_MAX] = calloc((size_t)c->nfacts * 8, sizeof *seen);
+    int n = 0;
+    for (int i = 0; i < c->nfacts; i++) {
+        const char *s = c->facts[i].text + 1;
+        while (*s && *s != ' ')
+            s++;                       /* the predicate */
+        while (*s == ' ') {
+            s++;
+            const char *b = s;
+            int depth = 0;
+            while (*s && (depth > 0 || (*s != ' ' && *s != ')'))) {
+                depth += *s == '(' ? 1 : *s == ')' ? -1 : 0;
+                s++;
+            }
+            char arg[CDSR_CASE_FACT_MAX];
+            snprintf(arg, sizeof arg, "%.*s", (int)(s - b), b);
+            int k = 0;
+            while (k < n && strcmp(seen[k], arg) != 0)
+                k++;
+            if (k == n)
+                strcpy(seen[n++], arg);
+        }
+    }
+    free(seen);
+    return n;
+}
+
+static void test_paper_sized_classroom(void **state)
+{
+    (void)state;
+    /* Two rows of four 0.6 x 1.2 desks, 1.7 m apart along y and 1.6 m between rows, in
+     * an 8 x 7 room, taught with the front region of the paper's Fig. 2. */
+    cdsr_world_t *w = calloc(1, sizeof *w);
+    strcpy(w->room_entity, "Room3");
+    cdsr_vec2_t c4[4] = {{0, 0}, {8, 0}, {8, 7}, {0, 7}};
+    for (int i = 0; i < 4; i++)
+        w->walls[w->nwalls++] = (cdsr_segment_t){c4[i], c4[(i + 1) % 4]};
+    for (int r = 0; r < 2; r++)
+        for (int k = 0; k < 4; k++) {
+            cdsr_world_object_t *o = &w->objects[w->nobjects++];
+            snprintf(o->id, sizeof o->id, "Desk%d", w->nobjects);
+            strcpy(o->type, "Desk");
+            o->pose = (cdsr_pose2_t){3.0 + 1.6 * r, 1.0 + 1.7 * k, 0};
+            cdsr_polygon_box(&o->footprint, o->pose, 0.3, 0.6);
+        }
+    cdsr_world_group_t *g = &w->groups[w->ngroups++];
+    strcpy(g->name, "Group1");
+    strcpy(g->type, "Desk");
+    g->nmembers = 8;
+    for (int i = 0; i < 8; i++)
+        g->members[i] = i;
+    cdsr_world_region_t *reg = &w->regions[w->nregions++];
+    strcpy(reg->name, "CDSR9");
+    strcpy(reg->type, "FrontRegion");
+    const char *bs[5][2] = {
+        {"(YMaxXFewestFn Room3)", "(YMinXFewestFn Room3)"},
+        {"(YMinXFewestFn Room3)", "(YMinXFewestFn Group1)"},
+        {"(YMinXFewestFn Group1)", "(YMidXFewestFn Group1)"},
+        {"(YMidXFewestFn Group1)", "(YMaxXFewestFn Group1)"},
+        {"(YMaxXFewestFn Group1)", "(YMaxXFewestFn Room3)"},
+    };
+    for (int b = 0; b < 5; b++) {
+        strcpy(reg->boundary[b].anchor_from, bs[b][0]);
+        strcpy(reg->boundary[b].anchor_to, bs[b][1]);
+    }
+    reg->nboundary = 5;
+
+    cdsr_map_t *m = cdsr_map_new();
+    assert_int_equal(cdsr_map_from_world(m, w), 0);
+    cdsr_qsr_options_t opt;
+    cdsr_qsr_options_from_world(&opt, w);
+    cdsr_case_t c;
+    cdsr_case_init(&c);
+    cdsr_qsr_report_t rep;
+    char err[CDSR_QSR_ERROR_MAX] = "";
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, &rep, err), 0);
+    assert_int_equal(cdsr_qsr_add_regions(&c, w, err), 0);
+    /* The 2 x 4 grid: 6 pairs along the rows and 4 across; the diagonal
+     * cells of a perfect grid meet in a point and do not count. */
+    assert_int_equal(rep.npairs, 10);
+    assert_int_equal(rep.ngroups, 1);
+    assert_int_equal(rep.nnamed, 1);
+    assert_int_equal(rep.nrelations, 20);
+    assert_int_equal(count_prefix(&c, "(regionType "), 1);
+    assert_int_equal(count_prefix(&c, "(boundarySegment "), 5);
+    /* 1 + 8 + 1 isa, 8 members, 20 relations, 6 region facts: 44, near the
+     * paper's 50 (its grid was not perfect, so some diagonals counted). */
+    assert_int_equal(c.nfacts, 44);
+    assert_int_equal(count_entities(&c), 20);
+    /* Every anchor the region uses is in the table. */
+    assert_non_null(cdsr_case_find_anchor(&c, "Group1", "YMidXFewestFn"));
+    assert_non_null(cdsr_case_find_anchor(&c, "Room3", "YMaxXFewestFn"));
+    /* The front-left corner of the group: Desk1's lower left corner. */
+    const cdsr_case_anchor_t *a = cdsr_case_find_anchor(&c, "Group1", "YMinXFewestFn");
+    assert_float_equal(a->point.x, 2.7, 1e-12);
+    assert_float_equal(a->point.y, 0.4, 1e-12);
+    cdsr_case_clear(&c);
+    cdsr_map_free(m);
+    free(w);
+}
+
+/* ---- errors ---- */
+
+static void test_bad_maps_are_refused(void **state)
+{
+    (void)state;
+    cdsr_qsr_options_t opt;
+    cdsr_qsr_options_default(&opt);
+    cdsr_case_t c;
+    cdsr_case_init(&c);
+    char err[CDSR_QSR_ERROR_MAX] = "";
+
+    cdsr_map_t *m = cdsr_map_new();
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, NULL, err), -1);
+    assert_non_null(strstr(err, "room"));
+    cdsr_map_free(m);
+
+    m = row_of_desks(3);
+    strcpy(m->objects[2].id, "Desk1");
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, NULL, err), -1);
+    assert_non_null(strstr(err, "Desk1"));
+    assert_non_null(strstr(err, "twice"));
+    assert_int_equal(c.nfacts, 0);
+
+    strcpy(m->objects[2].id, "Desk 3");
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, NULL, err), -1);
+    assert_non_null(strstr(err, "index 2"));
+
+    strcpy(m->objects[2].id, "Desk3");
+    m->objects[1].footprint.v[0].x = NAN;
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, NULL, err), -1);
+    assert_non_null(strstr(err, "Desk2"));
+    m->objects[1].footprint.v[0].x = 3.4;
+
+    m->objects[3].footprint.n = 0;
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, NULL, err), -1);
+    assert_non_null(strstr(err, "Desk4"));
+    m->objects[3].footprint.n = 4;
+
+    opt.sample_spacing = 0;
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, NULL, err), -1);
+    assert_non_null(strstr(err, "sample_spacing"));
+    cdsr_qsr_options_default(&opt);
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, NULL, err), 0);
+    cdsr_case_clear(&c);
+    cdsr_map_free(m);
+}
+
+/* Without segments the room is the hull of the footprints. */
+static void test_room_from_footprints(void **state)
+{
+    (void)state;
+    cdsr_map_t *m = row_of_desks(3);
+    m->nsegments = 0;
+    cdsr_qsr_input_t in = cdsr_qsr_input_of_map(m);
+    cdsr_polygon_t room;
+    char err[CDSR_QSR_ERROR_MAX] = "";
+    assert_int_equal(cdsr_qsr_room(&in, &room, err), 0);
+    assert_int_equal(room.n, 4);
+    assert_float_equal(cdsr_polygon_area(&room), (8.6 - 1.4) * 0.6, 1e-9);
+    cdsr_map_free(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_strength_45_degrees_half_dmax),
+        cmocka_unit_test(test_extract_45_degrees),
+        cmocka_unit_test(test_row_of_four_desks),
+        cmocka_unit_test(test_long_whiteboard_is_adjacent_to_every_desk),
+        cmocka_unit_test(test_groups_split_by_another_type),
+        cmocka_unit_test(test_group_takes_world_name),
+        cmocka_unit_test(test_paper_sized_classroom),
+        cmocka_unit_test(test_bad_maps_are_refused),
+        cmocka_unit_test(test_room_from_footprints),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
