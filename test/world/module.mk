@@ -22,3 +22,6 @@ fuzz-world: build/fuzz/fuzz-world
 	build/fuzz/fuzz-world -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=10 -rss_limit_mb=1024 \
 	  -dict=test/fuzz/world.dict -artifact_prefix=build/fuzz/ -print_final_stats=1 \
 	  build/fuzz/corpus-world test/world/good test/world/broken $(wildcard data/worlds)
+
+$(eval $(call program,cdsr-bench-world,test/world/bench_world.c,$(LIB_cdsr_core)))
+BENCHES += $(BIN)/cdsr-bench-world
