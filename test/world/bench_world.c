@@ -1,8 +1,6 @@
 /* cdsr-bench-world: how long reading a world file takes, and its anchors.
  * Prints `name value unit` lines (make bench). Run from the repository
- * root; uses the .world files in data/worlds, else those in test/world/good.
-
-
+ * root; uses the .world files in data/worlds, else those in test/world/good. */
 #include <glob.h>
 #include <stdio.h>
 #include <stdlib.h>
