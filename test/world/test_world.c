@@ -199,6 +199,27 @@ static void test_order_free_and_doors(void **state)
                              "library was found; see data/README.md)");
 }
 
+/* A door on a 45-degree wall, its centre given 0.14 m off the wall: the
+ * gap is centred on the centre's projection, (6, 5), and is 1.414 m long,
+ * so it runs from (6.5, 4.5) to (5.5, 5.5). */
+static void test_angled_door(void **state)
+{
+    (void)state;
+    char err[CDSR_WORLD_ERROR_MAX];
+    cdsr_world_t *w;
+    const char *text = "room pentagon\nkind test\n"
+                       "outline 0 0 8 0 8 3 4 7 0 7\n"
+                       "door 6.1 5.1 1.41421356237\n";
+    if (cdsr_world_parse_with_types(text, "mem", NULL, &w, err) != CDSR_WORLD_OK)
+        fail_msg("%s", err);
+    assert_int_equal(w->nwalls, 6);
+    assert_segment(w->walls[1], 8, 0, 8, 3);
+    assert_segment(w->walls[2], 8, 3, 6.5, 4.5);
+    assert_segment(w->walls[3], 5.5, 5.5, 4, 7);
+    assert_segment(w->walls[4], 4, 7, 0, 7);
+    cdsr_world_free(w);
+}
+
 static void test_io_error(void **state)
 {
     (void)state;
@@ -353,7 +374,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_small_classroom),   cmocka_unit_test(test_anchor_points),
-        cmocka_unit_test(test_order_free_and_doors), cmocka_unit_test(test_io_error),
+        cmocka_unit_test(test_order_free_and_doors), cmocka_unit_test(test_angled_door),
+        cmocka_unit_test(test_io_error),
         cmocka_unit_test(test_type_library),      cmocka_unit_test(test_broken_corpus),
         cmocka_unit_test(test_dataset_parses),
     };
