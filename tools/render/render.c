@@ -148,9 +148,21 @@ static void draw_object(const view_t *v, const cdsr_polygon_t *fp, cdsr_pose2_t 
     cdsr_canvas_line(v->c, x0 + 0.55 * (x1 - x0), y0 + 0.55 * (y1 - y0), x1, y1, OBJ_LINE, 1);
 }
 
-static void label_at(const view_t *v, cdsr_vec2_t p, const char *text, double size)
+/* An object's id at its centre, shrunk (down to a legible minimum) to fit
+ * the footprint's width, so rows of chairs stay readable. */
+static void label_object(const view_t *v, const cdsr_polygon_t *fp, const char *text, double size)
 {
+    double lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < fp->n; i++) {
+        lo = fmin(lo, fp->v[i].x);
+        hi = fmax(hi, fp->v[i].x);
+    }
+    double room = (hi - lo) * v->s * 0.95;
     int tw, th;
+    cdsr_canvas_text_size(text, size, 0, &tw, &th);
+    if (tw > room && tw > 0)
+        size = fmax(size * room / tw, 0.26);
+    cdsr_vec2_t p = cdsr_polygon_centroid(fp);
     cdsr_canvas_text_size(text, size, 0, &tw, &th);
     double x, y;
     px(v, p, &x, &y);
@@ -326,7 +338,7 @@ static void draw(const view_t *v, const cdsr_world_t *w, const cdsr_render_optio
     if (o->labels) {
         double size = v->s >= 70 ? 0.45 : v->s >= 50 ? 0.38 : 0.32;
         for (int i = 0; i < w->nobjects; i++)
-            label_at(v, cdsr_polygon_centroid(&w->objects[i].footprint), w->objects[i].id, size);
+            label_object(v, &w->objects[i].footprint, w->objects[i].id, size);
     }
     if (o->tour)
         draw_tour(v, w);
