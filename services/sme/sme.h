@@ -124,6 +124,8 @@ typedef struct {
     double max_score;        /* cap on one MH's score; 1.0 */
     bool use_strengths;      /* local score x (1 - |s_base - s_target|) for fact MHs; true */
     bool match_functions;    /* allow non-identical functions to match under matched parents; true */
+    bool match_attributes;   /* let identical attributes match (literal similarity); false
+                                is SME's analogy rules, where attributes never match; true */
     /* Pragmatic constraints. Each named item must exist in its case, else
      * cdsr_sme_match fails with CDSR_SME_ECONSTRAINT. A mapping that breaks
      * one is not returned. Arrays are the caller's, read during the call. */
@@ -162,10 +164,12 @@ typedef struct {
     double score;         /* this MH's score within the mapping */
 } cdsr_sme_corr_t;
 
-/* Correspondences: expressions first (base fact order), then entities. */
+/* Correspondences: expressions first, then entities, each in the order
+ * they first appear in the base. */
 int cdsr_sme_mapping_ncorrespondences(const cdsr_sme_mapping_t *m);
 const cdsr_sme_corr_t *cdsr_sme_mapping_correspondence(const cdsr_sme_mapping_t *m, int i);
-/* The target item a base item (entity name or expression text) maps to, or NULL. */
+/* The target item a base item (entity name or expression text) maps to, or
+ * NULL. Linear in the correspondences. */
 const char *cdsr_sme_mapping_target_of(const cdsr_sme_mapping_t *m, const char *base_item);
 /* The base item a target item maps from, or NULL. */
 const char *cdsr_sme_mapping_base_of(const cdsr_sme_mapping_t *m, const char *target_item);

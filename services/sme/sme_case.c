@@ -1,0 +1,917 @@
+/* Cases: interning of entities, functors and expressions, the s-expression
+ * parser, functor declarations, and printing. */
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sme_internal.h"
+
+int sme_errf(char *err, int code, const char *fmt, ...)
+{
+    if (err) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(err, CDSR_SME_ERROR_MAX, fmt, ap);
+        va_end(ap);
+    }
+    return code;
+}
+
+uint64_t sme_hash_bytes(const void *p, size_t n, uint64_t h)
+{
+    const unsigned char *s = p;
+    h ^= 0xcbf29ce484222325ULL;
+    for (size_t i = 0; i < n; i++)
+        h = (h ^ s[i]) * 0x100000001b3ULL;
+    return sme_mix64(h);
+}
+
+/* Doubles *cap until need fits. */
+static int grow(void **p, int *cap, int need, size_t size)
+{
+    if (need <= *cap)
+        return 0;
+    int n = *cap ? *cap : 16;
+    while (n < need)
+        n *= 2;
+    void *q = realloc(*p, (size_t)n * size);
+    if (!q)
+        return -1;
+    *p = q;
+    *cap = n;
+    return 0;
+}
+
+int sme_pool_add(sme_pool_t *p, const char *s, size_t n, int *off)
+{
+    if (p->len + n + 1 > (size_t)INT32_MAX)
+        return -1;
+    if (p->len + n + 1 > p->cap) {
+        size_t c = p->cap ? p->cap : 1024;
+        while (c < p->len + n + 1)
+            c *= 2;
+        char *b = realloc(p->buf, c);
+        if (!b)
+            return -1;
+        p->buf = b;
+        p->cap = c;
+    }
+    memcpy(p->buf + p->len, s, n);
+    p->buf[p->len + n] = '\0';
+    *off = (int)p->len;
+    p->len += n + 1;
+    return 0;
+}
+
+/* ---- vocabulary ---- */
+
+cdsr_sme_vocab_t *cdsr_sme_vocab_new(void) { return calloc(1, sizeof(cdsr_sme_vocab_t)); }
+
+void cdsr_sme_vocab_free(cdsr_sme_vocab_t *v)
+{
+    if (!v)
+        return;
+    free(v->decls);
+    free(v);
+}
+
+void cdsr_sme_vocab_require_declarations(cdsr_sme_vocab_t *v, bool required) { v->required = required; }
+
+static const sme_decl_t *vocab_find(const cdsr_sme_vocab_t *v, const char *name)
+{
+    for (int i = 0; i < v->n; i++)
+        if (strcmp(v->decls[i].name, name) == 0)
+            return &v->decls[i];
+    return NULL;
+}
+
+static const char *kind_name(int k)
+{
+    return k == CDSR_SME_FUNCTION ? "function" : k == CDSR_SME_ATTRIBUTE ? "attribute" : "relation";
+}
+
+int cdsr_sme_vocab_declare(cdsr_sme_vocab_t *v, const char *functor, cdsr_sme_kind_t kind, int arity, char *err)
+{
+    if (!v || !functor || !*functor)
+        return sme_errf(err, CDSR_SME_EARG, "declare: no functor name");
+    if (strlen(functor) >= CDSR_SME_MAX_NAME)
+        return sme_errf(err, CDSR_SME_ELIMIT, "declare: functor name longer than %d characters", CDSR_SME_MAX_NAME - 1);
+    if (kind != CDSR_SME_RELATION && kind != CDSR_SME_FUNCTION && kind != CDSR_SME_ATTRIBUTE)
+        return sme_errf(err, CDSR_SME_EARG, "declare %s: unknown kind %d", functor, (int)kind);
+    if (kind == CDSR_SME_ATTRIBUTE) {
+        if (arity != -1 && arity != 1)
+            return sme_errf(err, CDSR_SME_EVOCAB, "declare %s: an attribute takes one argument, not %d", functor, arity);
+        arity = 1;
+    }
+    if (arity < -1 || arity > CDSR_SME_MAX_ARITY)
+        return sme_errf(err, CDSR_SME_ELIMIT, "declare %s: arity %d outside -1..%d", functor, arity, CDSR_SME_MAX_ARITY);
+    const sme_decl_t *d = vocab_find(v, functor);
+    if (d) {
+        if (d->kind != (int)kind || d->arity != arity)
+            return sme_errf(err, CDSR_SME_EVOCAB, "declare %s: already declared as %s of arity %d", functor,
+                            kind_name(d->kind), d->arity);
+        return 0;
+    }
+    if (v->n >= CDSR_SME_MAX_ITEMS)
+        return sme_errf(err, CDSR_SME_ELIMIT, "declare: more than %d declarations", CDSR_SME_MAX_ITEMS);
+    if (grow((void **)&v->decls, &v->cap, v->n + 1, sizeof *v->decls) != 0)
+        return sme_errf(err, CDSR_SME_ENOMEM, "declare: out of memory");
+    sme_decl_t *nd = &v->decls[v->n++];
+    strcpy(nd->name, functor);
+    nd->kind = (int)kind;
+    nd->arity = arity;
+    return 0;
+}
+
+/* One declaration line "relation NAME ARITY" | "function NAME ARITY" |
+ * "attribute NAME" | "declarations-required". */
+static int declare_line(cdsr_sme_vocab_t *v, const char *line, const char *name, int lineno, char *err)
+{
+    char kind[32], fn[CDSR_SME_MAX_NAME + 1], extra[8];
+    int arity = -1;
+    char msg[CDSR_SME_ERROR_MAX];
+    int n = sscanf(line, "%31s %128s %d %7s", kind, fn, &arity, extra);
+    if (n >= 1 && strcmp(kind, "declarations-required") == 0 && n == 1) {
+        v->required = true;
+        return 0;
+    }
+    int k = strcmp(kind, "relation") == 0 ? CDSR_SME_RELATION
+            : strcmp(kind, "function") == 0 ? CDSR_SME_FUNCTION
+            : strcmp(kind, "attribute") == 0 ? CDSR_SME_ATTRIBUTE : -1;
+    if (n < 1 || k < 0)
+        return sme_errf(err, CDSR_SME_EVOCAB, "%s:%d:1: expected relation, function, attribute or declarations-required",
+                        name, lineno);
+    if (n < 2 || (k != CDSR_SME_ATTRIBUTE && n < 3) || n > 3 || (k == CDSR_SME_ATTRIBUTE && n > 2))
+        return sme_errf(err, CDSR_SME_EVOCAB, "%s:%d:1: expected '%s NAME%s'", name, lineno, kind,
+                        k == CDSR_SME_ATTRIBUTE ? "" : " ARITY");
+    int rc = cdsr_sme_vocab_declare(v, fn, (cdsr_sme_kind_t)k, k == CDSR_SME_ATTRIBUTE ? 1 : arity, msg);
+    if (rc != 0)
+        return sme_errf(err, rc, "%s:%d:1: %s", name, lineno, msg);
+    return 0;
+}
+
+int cdsr_sme_vocab_load(cdsr_sme_vocab_t *v, const char *path, char *err)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return sme_errf(err, CDSR_SME_EIO, "%s: %s", path, strerror(errno));
+    char buf[1024];
+    int line = 0, rc = 0;
+    while (rc == 0 && fgets(buf, sizeof buf, f)) {
+        line++;
+        char *s = buf;
+        while (isspace((unsigned char)*s))
+            s++;
+        char *c = strpbrk(s, "#;");
+        if (c)
+            *c = '\0';
+        if (*s)
+            rc = declare_line(v, s, path, line, err);
+    }
+    fclose(f);
+    return rc;
+}
+
+static int vocab_copy(cdsr_sme_vocab_t *dst, const cdsr_sme_vocab_t *src)
+{
+    memset(dst, 0, sizeof *dst);
+    if (!src)
+        return 0;
+    dst->required = src->required;
+    if (src->n) {
+        dst->decls = malloc((size_t)src->n * sizeof *dst->decls);
+        if (!dst->decls)
+            return -1;
+        memcpy(dst->decls, src->decls, (size_t)src->n * sizeof *dst->decls);
+        dst->n = dst->cap = src->n;
+    }
+    return 0;
+}
+
+/* ---- case construction ---- */
+
+cdsr_sme_case_t *cdsr_sme_case_new(const cdsr_sme_vocab_t *vocab)
+{
+    cdsr_sme_case_t *c = calloc(1, sizeof *c);
+    if (!c)
+        return NULL;
+    if (vocab_copy(&c->vocab, vocab) != 0) {
+        free(c);
+        return NULL;
+    }
+    return c;
+}
+
+void cdsr_sme_case_free(cdsr_sme_case_t *c)
+{
+    if (!c)
+        return;
+    free(c->vocab.decls);
+    free(c->pool.buf);
+    free(c->functors);
+    free(c->fn_hash);
+    free(c->items);
+    free(c->args);
+    free(c->item_hash);
+    free(c->facts);
+    free(c);
+}
+
+int cdsr_sme_case_nfacts(const cdsr_sme_case_t *c) { return c->nfacts; }
+int cdsr_sme_case_nentities(const cdsr_sme_case_t *c) { return c->nentities; }
+
+static uint64_t atom_hash(int type, const char *s, size_t n) { return sme_hash_bytes(s, n, (uint64_t)type + 1); }
+
+static uint64_t expr_hash(int fn, const int *args, int nargs)
+{
+    uint64_t h = sme_mix64((uint64_t)fn * 0x9e3779b97f4a7c15ULL + 77);
+    for (int i = 0; i < nargs; i++)
+        h = sme_mix64(h ^ ((uint64_t)(uint32_t)args[i] + 0x632be59bd9b4e019ULL * (uint64_t)(i + 1)));
+    return h;
+}
+
+static uint64_t item_hash_of(const cdsr_sme_case_t *c, int i)
+{
+    const sme_item_t *it = &c->items[i];
+    if (it->type == ITEM_EXPR)
+        return expr_hash(it->fn, c->args + it->args, it->nargs);
+    const char *s = c->pool.buf + it->text;
+    return atom_hash(it->type, s, strlen(s));
+}
+
+static int rehash_items(cdsr_sme_case_t *c, size_t cap)
+{
+    uint32_t *t = calloc(cap, sizeof *t);
+    if (!t)
+        return -1;
+    for (int i = 0; i < c->nitems; i++) {
+        size_t h = (size_t)item_hash_of(c, i) & (cap - 1);
+        while (t[h])
+            h = (h + 1) & (cap - 1);
+        t[h] = (uint32_t)i + 1;
+    }
+    free(c->item_hash);
+    c->item_hash = t;
+    c->item_hash_cap = cap;
+    return 0;
+}
+
+/* Looks an atom up; returns its index or -1. */
+static int find_atom(const cdsr_sme_case_t *c, int type, const char *s, size_t n)
+{
+    if (!c->item_hash_cap)
+        return -1;
+    size_t m = c->item_hash_cap - 1, h = (size_t)atom_hash(type, s, n) & m;
+    for (; c->item_hash[h]; h = (h + 1) & m) {
+        const sme_item_t *it = &c->items[c->item_hash[h] - 1];
+        const char *t = c->pool.buf + it->text;
+        if (it->type == type && strncmp(t, s, n) == 0 && t[n] == '\0')
+            return (int)c->item_hash[h] - 1;
+    }
+    return -1;
+}
+
+static int find_expr(const cdsr_sme_case_t *c, int fn, const int *args, int nargs)
+{
+    if (!c->item_hash_cap)
+        return -1;
+    size_t m = c->item_hash_cap - 1, h = (size_t)expr_hash(fn, args, nargs) & m;
+    for (; c->item_hash[h]; h = (h + 1) & m) {
+        const sme_item_t *it = &c->items[c->item_hash[h] - 1];
+        if (it->type == ITEM_EXPR && it->fn == fn && it->nargs == nargs &&
+            memcmp(c->args + it->args, args, (size_t)nargs * sizeof *args) == 0)
+            return (int)c->item_hash[h] - 1;
+    }
+    return -1;
+}
+
+/* Appends an item (already known not to exist) and indexes it. */
+static int new_item(cdsr_sme_case_t *c, const sme_item_t *it)
+{
+    if (c->nitems >= CDSR_SME_MAX_ITEMS)
+        return -1;
+    if (grow((void **)&c->items, &c->items_cap, c->nitems + 1, sizeof *c->items) != 0)
+        return -1;
+    c->items[c->nitems] = *it;
+    int idx = c->nitems++;
+    if ((size_t)c->nitems * 2 > c->item_hash_cap) {
+        if (rehash_items(c, c->item_hash_cap ? c->item_hash_cap * 2 : 256) != 0) {
+            c->nitems--;
+            return -1;
+        }
+    } else {
+        size_t m = c->item_hash_cap - 1, h = (size_t)item_hash_of(c, idx) & m;
+        while (c->item_hash[h])
+            h = (h + 1) & m;
+        c->item_hash[h] = (uint32_t)idx + 1;
+    }
+    return idx;
+}
+
+int sme_case_find_functor(const cdsr_sme_case_t *c, const char *name)
+{
+    if (!c->fn_hash_cap)
+        return -1;
+    size_t m = c->fn_hash_cap - 1, h = (size_t)sme_hash_bytes(name, strlen(name), 9) & m;
+    for (; c->fn_hash[h]; h = (h + 1) & m)
+        if (strcmp(sme_fname(c, (int)c->fn_hash[h] - 1), name) == 0)
+            return (int)c->fn_hash[h] - 1;
+    return -1;
+}
+
+static int add_functor(cdsr_sme_case_t *c, const char *name, int kind, int arity, int line)
+{
+    if (grow((void **)&c->functors, &c->functors_cap, c->nfunctors + 1, sizeof *c->functors) != 0)
+        return -1;
+    sme_functor_t *f = &c->functors[c->nfunctors];
+    if (sme_pool_add(&c->pool, name, strlen(name), &f->name) != 0)
+        return -1;
+    f->kind = kind;
+    f->arity = arity;
+    f->first_line = line;
+    int idx = c->nfunctors++;
+    if ((size_t)c->nfunctors * 2 > c->fn_hash_cap) {
+        size_t cap = c->fn_hash_cap ? c->fn_hash_cap * 2 : 64;
+        uint32_t *t = calloc(cap, sizeof *t);
+        if (!t)
+            return -1;
+        for (int i = 0; i < c->nfunctors; i++) {
+            const char *s = sme_fname(c, i);
+            size_t h = (size_t)sme_hash_bytes(s, strlen(s), 9) & (cap - 1);
+            while (t[h])
+                h = (h + 1) & (cap - 1);
+            t[h] = (uint32_t)i + 1;
+        }
+        free(c->fn_hash);
+        c->fn_hash = t;
+        c->fn_hash_cap = cap;
+    } else {
+        size_t m = c->fn_hash_cap - 1, h = (size_t)sme_hash_bytes(name, strlen(name), 9) & m;
+        while (c->fn_hash[h])
+            h = (h + 1) & m;
+        c->fn_hash[h] = (uint32_t)idx + 1;
+    }
+    return idx;
+}
+
+/* ---- the s-expression parser ---- */
+
+typedef struct {
+    cdsr_sme_case_t *c;
+    const char *s;       /* the fact's text */
+    size_t pos;
+    const char *name;    /* file, for errors */
+    int line, col0;      /* where s starts: line, and column of s[0] */
+    int lines_in_s;      /* s may span lines: track them */
+    char *err;
+    char tmp[4096];      /* canonical text of the expression being built */
+} parser_t;
+
+static void where(const parser_t *p, size_t pos, int *line, int *col)
+{
+    int l = p->line, c = p->col0;
+    for (size_t i = 0; i < pos && p->s[i]; i++) {
+        if (p->s[i] == '\n') {
+            l++;
+            c = 1;
+        } else {
+            c++;
+        }
+    }
+    *line = l;
+    *col = c;
+}
+
+static int perr(parser_t *p, size_t pos, int code, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
+static int perr(parser_t *p, size_t pos, int code, const char *fmt, ...)
+{
+    char msg[CDSR_SME_ERROR_MAX];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    int line, col;
+    where(p, pos, &line, &col);
+    if (line < 0) /* a fact of a lib/case.h case: line is -(fact number) */
+        return sme_errf(p->err, code, "%s: fact %d, col %d: %s", p->name, -line, col, msg);
+    return sme_errf(p->err, code, "%s:%d:%d: %s", p->name, line, col, msg);
+}
+
+static void skip_space(parser_t *p)
+{
+    while (p->s[p->pos] && isspace((unsigned char)p->s[p->pos]))
+        p->pos++;
+}
+
+static bool atom_char(char ch) { return ch && !isspace((unsigned char)ch) && ch != '(' && ch != ')' && ch != ';' && ch != '"'; }
+
+/* Resolves (or creates) the functor of an expression at pos. */
+static int functor_for(parser_t *p, const char *name, int nargs, size_t pos, int *out)
+{
+    cdsr_sme_case_t *c = p->c;
+    int line, col;
+    where(p, pos, &line, &col);
+    int fn = sme_case_find_functor(c, name);
+    if (fn >= 0) {
+        sme_functor_t *f = &c->functors[fn];
+        if (f->arity < 0) {
+            f->arity = nargs;
+            f->first_line = line;
+        } else if (f->arity != nargs) {
+            return perr(p, pos, CDSR_SME_EVOCAB, "arity mismatch: %s takes %d argument%s (%s %d), here %d", name,
+                        f->arity, f->arity == 1 ? "" : "s", f->first_line < 0 ? "fact" : "line",
+                        f->first_line < 0 ? -f->first_line : f->first_line, nargs);
+        }
+        *out = fn;
+        return 0;
+    }
+    const sme_decl_t *d = vocab_find(&c->vocab, name);
+    int kind, arity;
+    if (d) {
+        kind = d->kind;
+        arity = d->arity;
+        if (arity >= 0 && arity != nargs)
+            return perr(p, pos, CDSR_SME_EVOCAB, "arity mismatch: %s is declared with %d argument%s, here %d", name,
+                        arity, arity == 1 ? "" : "s", nargs);
+    } else {
+        if (c->vocab.required)
+            return perr(p, pos, CDSR_SME_EVOCAB, "undeclared functor %s (declarations are required)", name);
+        size_t n = strlen(name);
+        kind = n > 2 && strcmp(name + n - 2, "Fn") == 0 ? CDSR_SME_FUNCTION : CDSR_SME_RELATION;
+    }
+    fn = add_functor(c, name, kind, nargs, line);
+    if (fn < 0)
+        return perr(p, pos, CDSR_SME_ENOMEM, "out of memory");
+    *out = fn;
+    return 0;
+}
+
+/* Parses one term at p->pos; appends its canonical text to tmp at *tlen;
+ * returns its item in *out. */
+static int parse_term(parser_t *p, int depth, size_t *tlen, int *out)
+{
+    cdsr_sme_case_t *c = p->c;
+    skip_space(p);
+    size_t start = p->pos;
+    char ch = p->s[p->pos];
+    if (ch == '\0')
+        return perr(p, start, CDSR_SME_EPARSE, "unbalanced parentheses: expected ')' before the end");
+    if (ch == ')')
+        return perr(p, start, CDSR_SME_EPARSE, "unexpected ')'");
+    if (ch == '"')
+        return perr(p, start, CDSR_SME_EPARSE, "strings are not supported");
+    if (ch != '(') {
+        size_t e = p->pos;
+        while (atom_char(p->s[e]))
+            e++;
+        size_t n = e - p->pos;
+        if (n >= CDSR_SME_MAX_NAME)
+            return perr(p, start, CDSR_SME_ELIMIT, "symbol longer than %d characters", CDSR_SME_MAX_NAME - 1);
+        char buf[CDSR_SME_MAX_NAME];
+        memcpy(buf, p->s + p->pos, n);
+        buf[n] = '\0';
+        char *end = NULL;
+        double v = strtod(buf, &end);
+        int type = (end && *end == '\0' && n > 0 && (isdigit((unsigned char)buf[0]) || buf[0] == '-' || buf[0] == '+' || buf[0] == '.'))
+                       ? ITEM_NUMBER : ITEM_ENTITY;
+        if (type == ITEM_NUMBER && !isfinite(v))
+            return perr(p, start, CDSR_SME_EPARSE, "number %s is not finite", buf);
+        int it = find_atom(c, type, buf, n);
+        if (it < 0) {
+            sme_item_t ni = {.type = (uint8_t)type, .fact = -1, .strength = 1.0, .number = type == ITEM_NUMBER ? v : 0};
+            if (sme_pool_add(&c->pool, buf, n, &ni.text) != 0 || (it = new_item(c, &ni)) < 0)
+                return perr(p, start, CDSR_SME_ELIMIT, "more than %d items in the case, or out of memory", CDSR_SME_MAX_ITEMS);
+            if (type == ITEM_ENTITY)
+                c->nentities++;
+        }
+        if (*tlen + n + 2 >= sizeof p->tmp)
+            return perr(p, start, CDSR_SME_ELIMIT, "expression longer than %zu characters", sizeof p->tmp - 2);
+        memcpy(p->tmp + *tlen, buf, n);
+        *tlen += n;
+        p->tmp[*tlen] = '\0';
+        p->pos = e;
+        *out = it;
+        return 0;
+    }
+    if (depth >= CDSR_SME_MAX_DEPTH)
+        return perr(p, start, CDSR_SME_ELIMIT, "expressions nested deeper than %d", CDSR_SME_MAX_DEPTH);
+    p->pos++;
+    skip_space(p);
+    size_t fpos = p->pos;
+    if (p->s[fpos] == ')')
+        return perr(p, fpos, CDSR_SME_EPARSE, "empty expression ()");
+    if (p->s[fpos] == '(')
+        return perr(p, fpos, CDSR_SME_EPARSE, "expected a functor symbol, found an expression");
+    if (!atom_char(p->s[fpos]))
+        return perr(p, fpos, p->s[fpos] ? CDSR_SME_EPARSE : CDSR_SME_EPARSE,
+                    p->s[fpos] ? "expected a functor symbol" : "unbalanced parentheses: expected ')' before the end");
+    size_t fe = fpos;
+    while (atom_char(p->s[fe]))
+        fe++;
+    size_t fn_len = fe - fpos;
+    if (fn_len >= CDSR_SME_MAX_NAME)
+        return perr(p, fpos, CDSR_SME_ELIMIT, "functor longer than %d characters", CDSR_SME_MAX_NAME - 1);
+    char fname[CDSR_SME_MAX_NAME];
+    memcpy(fname, p->s + fpos, fn_len);
+    fname[fn_len] = '\0';
+    if (isdigit((unsigned char)fname[0]) || ((fname[0] == '-' || fname[0] == '+') && isdigit((unsigned char)fname[1])))
+        return perr(p, fpos, CDSR_SME_EPARSE, "a number cannot be a functor");
+    p->pos = fe;
+    size_t tstart = *tlen;
+    if (*tlen + fn_len + 3 >= sizeof p->tmp)
+        return perr(p, start, CDSR_SME_ELIMIT, "expression longer than %zu characters", sizeof p->tmp - 2);
+    p->tmp[(*tlen)++] = '(';
+    memcpy(p->tmp + *tlen, fname, fn_len);
+    *tlen += fn_len;
+    int args[CDSR_SME_MAX_ARITY];
+    int nargs = 0, height = 0;
+    for (;;) {
+        skip_space(p);
+        char a = p->s[p->pos];
+        if (a == ')') {
+            p->pos++;
+            break;
+        }
+        if (a == '\0')
+            return perr(p, p->pos, CDSR_SME_EPARSE, "unbalanced parentheses: expected ')' to close the '(' at col %d",
+                        (int)start + p->col0);
+        if (nargs >= CDSR_SME_MAX_ARITY)
+            return perr(p, p->pos, CDSR_SME_ELIMIT, "more than %d arguments", CDSR_SME_MAX_ARITY);
+        if (*tlen + 2 >= sizeof p->tmp)
+            return perr(p, start, CDSR_SME_ELIMIT, "expression too long");
+        p->tmp[(*tlen)++] = ' ';
+        int rc = parse_term(p, depth + 1, tlen, &args[nargs]);
+        if (rc != 0)
+            return rc;
+        int h = c->items[args[nargs]].height;
+        if (h > height)
+            height = h;
+        nargs++;
+    }
+    if (nargs == 0)
+        return perr(p, fpos, CDSR_SME_EVOCAB, "%s has no arguments", fname);
+    int fn = -1;
+    int rc = functor_for(p, fname, nargs, fpos, &fn);
+    if (rc != 0)
+        return rc;
+    if (c->functors[fn].kind == CDSR_SME_ATTRIBUTE && nargs != 1)
+        return perr(p, fpos, CDSR_SME_EVOCAB, "arity mismatch: attribute %s takes 1 argument, here %d", fname, nargs);
+    p->tmp[(*tlen)++] = ')';
+    p->tmp[*tlen] = '\0';
+    int it = find_expr(c, fn, args, nargs);
+    if (it < 0) {
+        if (grow((void **)&c->args, &c->args_cap, c->nargs + nargs, sizeof *c->args) != 0)
+            return perr(p, start, CDSR_SME_ENOMEM, "out of memory");
+        sme_item_t ni = {.type = ITEM_EXPR, .height = (uint8_t)(height + 1), .nargs = (uint16_t)nargs, .fn = fn,
+                         .args = c->nargs, .fact = -1, .strength = 1.0};
+        memcpy(c->args + c->nargs, args, (size_t)nargs * sizeof *args);
+        c->nargs += nargs;
+        if (sme_pool_add(&c->pool, p->tmp + tstart, *tlen - tstart, &ni.text) != 0 || (it = new_item(c, &ni)) < 0) {
+            c->nargs -= nargs;
+            return perr(p, start, CDSR_SME_ELIMIT, "more than %d items in the case, or out of memory", CDSR_SME_MAX_ITEMS);
+        }
+    }
+    *out = it;
+    return 0;
+}
+
+/* Parses one fact; line < 0 means "fact -line" of a lib/case.h case. */
+static int add_fact_at(cdsr_sme_case_t *c, const char *text, double strength, const char *name, int line, int col,
+                       char *err)
+{
+    parser_t *p = malloc(sizeof *p);
+    if (!p)
+        return sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
+    *p = (parser_t){.c = c, .s = text, .name = name ? name : "fact", .line = line, .col0 = col, .err = err};
+    int rc;
+    if (!(strength >= 0.0 && strength <= 1.0)) {
+        rc = perr(p, 0, CDSR_SME_EARG, "strength %g outside [0, 1]", strength);
+        goto out;
+    }
+    skip_space(p);
+    if (p->s[p->pos] != '(') {
+        rc = perr(p, p->pos, CDSR_SME_EPARSE, p->s[p->pos] ? "expected '(' to start a fact" : "empty fact");
+        goto out;
+    }
+    size_t tlen = 0;
+    size_t start = p->pos;
+    /* Undo on error so a failed fact leaves no half-interned state visible
+     * as facts (interned atoms stay; they are harmless). */
+    int it;
+    rc = parse_term(p, 0, &tlen, &it);
+    if (rc != 0)
+        goto out;
+    skip_space(p);
+    if (p->s[p->pos] == ')') {
+        rc = perr(p, p->pos, CDSR_SME_EPARSE, "unbalanced parentheses: unexpected ')'");
+        goto out;
+    }
+    if (p->s[p->pos] && p->s[p->pos] != ';') {
+        rc = perr(p, p->pos, CDSR_SME_EPARSE, "unexpected text after the fact");
+        goto out;
+    }
+    sme_item_t *ii = &c->items[it];
+    if (c->functors[ii->fn].kind == CDSR_SME_FUNCTION) {
+        rc = perr(p, start, CDSR_SME_EVOCAB, "a fact cannot be a function term (%s)", sme_fname(c, ii->fn));
+        goto out;
+    }
+    if (ii->fact >= 0) { /* a repeated fact adds nothing */
+        rc = 0;
+        goto out;
+    }
+    if (c->nfacts >= CDSR_SME_MAX_ITEMS || grow((void **)&c->facts, &c->facts_cap, c->nfacts + 1, sizeof *c->facts) != 0) {
+        rc = perr(p, start, CDSR_SME_ELIMIT, "too many facts");
+        goto out;
+    }
+    ii->fact = c->nfacts;
+    ii->strength = strength;
+    c->facts[c->nfacts++] = it;
+    rc = 0;
+out:
+    free(p);
+    return rc;
+}
+
+int cdsr_sme_case_add_fact(cdsr_sme_case_t *c, const char *text, double strength, const char *name, int line, char *err)
+{
+    if (!c || !text)
+        return sme_errf(err, CDSR_SME_EARG, "add_fact: no case or text");
+    return add_fact_at(c, text, strength, name, line > 0 ? line : 1, 1, err);
+}
+
+/* Blanks ';' comments inside a multi-line fact, so the parser sees only
+ * the fact and columns stay where they were. */
+static void strip_comments(char *b)
+{
+    bool in_comment = false;
+    for (; *b; b++) {
+        if (*b == '\n')
+            in_comment = false;
+        else if (*b == ';')
+            in_comment = true;
+        if (in_comment)
+            *b = ' ';
+    }
+}
+
+/* Parses the text form: facts (possibly spanning lines), an optional
+ * strength after each, ';' comments, ';@' declarations. */
+static int parse_text(cdsr_sme_case_t *c, const char *text, const char *name, char *err)
+{
+    const char *s = text;
+    int line = 1;
+    char *buf = NULL;
+    size_t bcap = 0;
+    int rc = 0;
+    while (*s && rc == 0) {
+        /* one logical line: skip blanks */
+        while (*s == ' ' || *s == '\t' || *s == '\r')
+            s++;
+        if (*s == '\n') {
+            s++;
+            line++;
+            continue;
+        }
+        if (!*s)
+            break;
+        const char *eol = strchr(s, '\n');
+        if (!eol)
+            eol = s + strlen(s);
+        if (*s == ';') {
+            if (s[1] == '@') {
+                size_t n = (size_t)(eol - s - 2);
+                char d[512];
+                if (n >= sizeof d)
+                    n = sizeof d - 1;
+                memcpy(d, s + 2, n);
+                d[n] = '\0';
+                char kw[32] = "";
+                sscanf(d, "%31s", kw);
+                if (strcmp(kw, "relation") == 0 || strcmp(kw, "function") == 0 || strcmp(kw, "attribute") == 0 ||
+                    strcmp(kw, "declarations-required") == 0)
+                    rc = declare_line(&c->vocab, d, name, line, err);
+                /* other directives (;@anchor, ;@room, ...) belong to lib/case.h */
+            }
+            s = eol;
+            continue;
+        }
+        int col = 1;
+        for (const char *q = s; q > text && q[-1] != '\n'; q--)
+            col++;
+        if (*s != '(') {
+            rc = sme_errf(err, CDSR_SME_EPARSE, "%s:%d:%d: expected '(' to start a fact", name, line, col);
+            break;
+        }
+        /* find the end of the fact: balanced parentheses, possibly over lines */
+        int depth = 0, l2 = line;
+        const char *q = s;
+        for (; *q; q++) {
+            if (*q == '\n')
+                l2++;
+            else if (*q == ';') { /* comment inside an open fact: skip to end of line */
+                while (q[1] && q[1] != '\n')
+                    q++;
+            } else if (*q == '(')
+                depth++;
+            else if (*q == ')' && --depth == 0)
+                break;
+        }
+        if (!*q) { /* let the parser report where */
+            size_t n = (size_t)(q - s);
+            if (n + 1 > bcap) {
+                bcap = n + 1;
+                char *nb = realloc(buf, bcap);
+                if (!nb) {
+                    rc = sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
+                    break;
+                }
+                buf = nb;
+            }
+            memcpy(buf, s, n);
+            buf[n] = '\0';
+            strip_comments(buf);
+            rc = add_fact_at(c, buf, 1.0, name, line, col, err);
+            if (rc == 0)
+                rc = sme_errf(err, CDSR_SME_EPARSE, "%s:%d:%d: unbalanced parentheses: expected ')'", name, line, col);
+            break;
+        }
+        size_t n = (size_t)(q - s) + 1;
+        if (n + 1 > bcap) {
+            bcap = n + 1;
+            char *nb = realloc(buf, bcap);
+            if (!nb) {
+                rc = sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
+                break;
+            }
+            buf = nb;
+        }
+        memcpy(buf, s, n);
+        buf[n] = '\0';
+        strip_comments(buf);
+        /* the strength, on the same line as the closing parenthesis */
+        const char *r = q + 1;
+        while (*r == ' ' || *r == '\t' || *r == '\r')
+            r++;
+        double strength = 1.0;
+        if (*r && *r != '\n' && *r != ';') {
+            char *end = NULL;
+            strength = strtod(r, &end);
+            const char *e = end;
+            while (e && (*e == ' ' || *e == '\t' || *e == '\r'))
+                e++;
+            int scol = 1;
+            for (const char *t = r; t > text && t[-1] != '\n'; t--)
+                scol++;
+            if (end == r || (*e && *e != '\n' && *e != ';') || !isfinite(strength) || strength < 0.0 || strength > 1.0) {
+                rc = sme_errf(err, CDSR_SME_EPARSE, "%s:%d:%d: expected a strength in [0, 1] after the fact", name, l2,
+                              scol);
+                break;
+            }
+            r = e;
+        }
+        rc = add_fact_at(c, buf, strength, name, line, col, err);
+        while (*r && *r != '\n')
+            r++;
+        line = l2;
+        s = r;
+    }
+    free(buf);
+    return rc;
+}
+
+int cdsr_sme_case_parse(const char *text, const char *name, const cdsr_sme_vocab_t *vocab, cdsr_sme_case_t **out,
+                        char *err)
+{
+    *out = NULL;
+    if (!text)
+        return sme_errf(err, CDSR_SME_EARG, "parse: no text");
+    cdsr_sme_case_t *c = cdsr_sme_case_new(vocab);
+    if (!c)
+        return sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
+    int rc = parse_text(c, text, name ? name : "case", err);
+    if (rc != 0) {
+        cdsr_sme_case_free(c);
+        return rc;
+    }
+    *out = c;
+    return 0;
+}
+
+int cdsr_sme_case_load(const char *path, const cdsr_sme_vocab_t *vocab, cdsr_sme_case_t **out, char *err)
+{
+    *out = NULL;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return sme_errf(err, CDSR_SME_EIO, "%s: %s", path, strerror(errno));
+    size_t cap = 65536, n = 0;
+    char *buf = malloc(cap);
+    int rc = 0;
+    while (buf) {
+        size_t got = fread(buf + n, 1, cap - n - 1, f);
+        n += got;
+        if (n < cap - 1)
+            break;
+        if (cap > (size_t)1 << 30) {
+            rc = sme_errf(err, CDSR_SME_ELIMIT, "%s: larger than 1 GiB", path);
+            break;
+        }
+        char *nb = realloc(buf, cap * 2);
+        if (!nb) {
+            free(buf);
+            buf = NULL;
+            break;
+        }
+        buf = nb;
+        cap *= 2;
+    }
+    bool bad = ferror(f);
+    fclose(f);
+    if (!buf)
+        return sme_errf(err, CDSR_SME_ENOMEM, "%s: out of memory", path);
+    if (rc == 0 && bad)
+        rc = sme_errf(err, CDSR_SME_EIO, "%s: read error", path);
+    if (rc == 0 && memchr(buf, '\0', n))
+        rc = sme_errf(err, CDSR_SME_EPARSE, "%s: contains a NUL byte", path);
+    if (rc == 0) {
+        buf[n] = '\0';
+        rc = cdsr_sme_case_parse(buf, path, vocab, out, err);
+    }
+    free(buf);
+    return rc;
+}
+
+int cdsr_sme_case_from_case(const cdsr_case_t *src, const char *name, const cdsr_sme_vocab_t *vocab,
+                            cdsr_sme_case_t **out, char *err)
+{
+    *out = NULL;
+    cdsr_sme_case_t *c = cdsr_sme_case_new(vocab);
+    if (!c)
+        return sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
+    for (int i = 0; i < src->nfacts; i++) {
+        const cdsr_case_fact_t *f = &src->facts[i];
+        int rc = add_fact_at(c, f->text, f->has_strength ? f->strength : 1.0, name ? name : "case", -(i + 1), 1, err);
+        if (rc != 0) {
+            cdsr_sme_case_free(c);
+            return rc;
+        }
+    }
+    *out = c;
+    return 0;
+}
+
+int sme_case_find_item(const cdsr_sme_case_t *c, const char *text)
+{
+    while (isspace((unsigned char)*text))
+        text++;
+    if (*text != '(') {
+        size_t n = strlen(text);
+        while (n && isspace((unsigned char)text[n - 1]))
+            n--;
+        int it = find_atom(c, ITEM_ENTITY, text, n);
+        return it >= 0 ? it : find_atom(c, ITEM_NUMBER, text, n);
+    }
+    /* An expression: parse it against a scratch copy would intern; instead
+     * compare with canonical texts after normalising the whitespace. */
+    char norm[4096];
+    size_t n = 0;
+    bool space = false;
+    for (const char *s = text; *s && n + 2 < sizeof norm; s++) {
+        if (isspace((unsigned char)*s)) {
+            space = true;
+            continue;
+        }
+        if (space && n > 0 && norm[n - 1] != '(' && *s != ')')
+            norm[n++] = ' ';
+        space = false;
+        norm[n++] = *s;
+    }
+    norm[n] = '\0';
+    for (int i = 0; i < c->nitems; i++)
+        if (c->items[i].type == ITEM_EXPR && strcmp(sme_text(c, i), norm) == 0)
+            return i;
+    return -1;
+}
+
+int cdsr_sme_case_write(const cdsr_sme_case_t *c, FILE *f)
+{
+    for (int i = 0; i < c->vocab.n; i++) {
+        const sme_decl_t *d = &c->vocab.decls[i];
+        if (d->kind == CDSR_SME_ATTRIBUTE)
+            fprintf(f, ";@attribute %s\n", d->name);
+        else
+            fprintf(f, ";@%s %s %d\n", kind_name(d->kind), d->name, d->arity);
+    }
+    if (c->vocab.required)
+        fprintf(f, ";@declarations-required\n");
+    for (int i = 0; i < c->nfacts; i++) {
+        const sme_item_t *it = &c->items[c->facts[i]];
+        if (it->strength != 1.0)
+            fprintf(f, "%s %.6g\n", sme_text(c, c->facts[i]), it->strength);
+        else
+            fprintf(f, "%s\n", sme_text(c, c->facts[i]));
+    }
+    return ferror(f) ? CDSR_SME_EIO : 0;
+}

@@ -1,0 +1,117 @@
+/* Internal structures of the SME library, shared by its .c files only. */
+#ifndef CDSR_SME_INTERNAL_H
+#define CDSR_SME_INTERNAL_H
+
+#include <stdint.h>
+
+#include "sme.h"
+
+enum { ITEM_ENTITY = 0, ITEM_NUMBER = 1, ITEM_EXPR = 2 };
+
+/* NUL-separated strings addressed by offset, so a whole pool can be copied
+ * into a result with one memcpy and its offsets stay valid. */
+typedef struct {
+    char *buf;
+    size_t len, cap;
+} sme_pool_t;
+
+int sme_pool_add(sme_pool_t *p, const char *s, size_t n, int *off);
+
+typedef struct {
+    char name[CDSR_SME_MAX_NAME];
+    int kind;     /* cdsr_sme_kind_t */
+    int arity;    /* -1: any */
+} sme_decl_t;
+
+struct cdsr_sme_vocab {
+    sme_decl_t *decls;
+    int n, cap;
+    bool required;
+};
+
+typedef struct {
+    int name;       /* pool offset */
+    int kind;
+    int arity;
+    int first_line; /* where its arity was fixed, for errors */
+} sme_functor_t;
+
+typedef struct {
+    uint8_t type;    /* ITEM_* */
+    uint8_t height;  /* 0 for atoms, 1 + max of the arguments' for expressions */
+    uint16_t nargs;
+    int fn;          /* EXPR: functor index */
+    int text;        /* pool offset: name, number text, or canonical expression text */
+    int args;        /* EXPR: offset into case->args */
+    int fact;        /* index of the first fact that is this item, or -1 */
+    double strength; /* facts: their strength; else 1 */
+    double number;
+} sme_item_t;
+
+struct cdsr_sme_case {
+    cdsr_sme_vocab_t vocab;   /* the caller's vocabulary, copied, plus the case's declarations */
+    sme_pool_t pool;
+    sme_functor_t *functors;
+    int nfunctors, functors_cap;
+    uint32_t *fn_hash; size_t fn_hash_cap;     /* functor index + 1, 0 empty */
+    sme_item_t *items;
+    int nitems, items_cap;
+    int *args;
+    int nargs, args_cap;
+    uint32_t *item_hash; size_t item_hash_cap; /* item index + 1, 0 empty */
+    int *facts;
+    int nfacts, facts_cap;
+    int nentities;
+};
+
+static inline const char *sme_text(const cdsr_sme_case_t *c, int item) { return c->pool.buf + c->items[item].text; }
+static inline const char *sme_fname(const cdsr_sme_case_t *c, int fn) { return c->pool.buf + c->functors[fn].name; }
+/* The item named by text (an entity name or an expression), or -1. */
+int sme_case_find_item(const cdsr_sme_case_t *c, const char *text);
+/* The functor index of a name, or -1. */
+int sme_case_find_functor(const cdsr_sme_case_t *c, const char *name);
+
+uint64_t sme_hash_bytes(const void *p, size_t n, uint64_t h);
+static inline uint64_t sme_mix64(uint64_t x)
+{
+    x ^= x >> 33; x *= 0xff51afd7ed558ccdULL;
+    x ^= x >> 33; x *= 0xc4ceb9fe1a85ec53ULL;
+    x ^= x >> 33;
+    return x;
+}
+
+int sme_errf(char *err, int code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+
+/* ---- results ---- */
+
+typedef struct {
+    cdsr_sme_corr_t *corrs; int ncorrs;
+    cdsr_sme_inference_t *infs; int ninfs;
+    double score;
+    int ntarget_facts;
+    /* name -> correspondence lookups: open-addressed on the item text */
+    int *by_base, *by_target; size_t lookup_cap;
+} sme_mapping_data_t;
+
+struct cdsr_sme_mapping {
+    sme_mapping_data_t d;
+};
+
+/* A bump allocator: everything a result owns lives in its chunks. */
+typedef struct sme_chunk {
+    struct sme_chunk *next;
+    size_t used, cap;
+    max_align_t data[];
+} sme_chunk_t;
+
+void *sme_arena_alloc(sme_chunk_t **arena, size_t n);
+void sme_arena_free(sme_chunk_t *arena);
+
+struct cdsr_sme_result {
+    sme_chunk_t *arena;
+    cdsr_sme_mapping_t *mappings;
+    int nmappings;
+    cdsr_sme_stats_t stats;
+};
+
+#endif

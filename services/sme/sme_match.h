@@ -1,0 +1,67 @@
+/* The state of one match, shared by sme_match.c (MHs, consistency, kernels),
+ * sme_merge.c (greedy merge) and sme_result.c (mappings, inferences). */
+#ifndef CDSR_SME_MATCH_H
+#define CDSR_SME_MATCH_H
+
+#include "sme_internal.h"
+
+enum { MH_ENTITY = 0, MH_EXPR = 1, MH_FUNCTION = 2 /* non-identical functions */ };
+
+typedef struct {
+    int b, t;          /* base item, target item */
+    uint8_t type;      /* MH_* */
+    uint8_t consistent;
+    int kid0, nkids;   /* argument MHs: kids[kid0 .. kid0 + nkids) */
+    double local;      /* local score */
+} sme_mh_t;
+
+typedef struct {
+    int root;
+    int m0, n;         /* its MHs, parents first: kmhs[m0 .. m0 + n) */
+    double score;      /* score of the kernel alone */
+    int above;         /* parents of the root's base item in the base */
+} sme_kernel_t;
+
+/* One global mapping while it is being built and scored. */
+typedef struct {
+    int *mhs; int n;   /* its MHs in ascending id order */
+    double *mh_score;  /* parallel to mhs */
+    double score;
+    int seed;          /* the kernel it started from */
+} sme_gmap_t;
+
+typedef struct {
+    const cdsr_sme_case_t *base, *target;
+    cdsr_sme_options_t opt;
+    int *fmap;                         /* base functor -> target functor or -1 */
+    uint64_t *map_key; int *map_val; size_t map_cap;
+    sme_mh_t *mhs; int nmhs, mhs_cap;
+    int *kids; int nkids, kids_cap;
+    /* constraints */
+    int *req_t_of_b, *req_b_of_t;
+    uint64_t *excl; int nexcl;
+    int *must; int nmust;              /* base items that must be mapped */
+    /* scratch for consistency and kernels */
+    int *bstamp, *bmark, *tstamp, *tmark, *visit, stamp;
+    int *stack, *scratch;
+    double *acc;
+    sme_kernel_t *kernels; int nkernels, kernels_cap;
+    int *kmhs; int nkmhs, kmhs_cap;
+    int *inv0, *inv;                   /* MH -> kernels holding it below the root */
+    int *base_npar;
+    long nroots;
+    /* merge state */
+    uint8_t *in_map, *kstate, *kused;
+    int *bpart, *tpart, *need, *freeq, *mlist;
+    int nmlist, nfreeq;
+    double *gain;
+    struct { double g; int m; } *heap; int nheap, heap_cap;
+    sme_gmap_t *gmaps; int ngmaps;
+} sme_ctx_t;
+
+int sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err);
+void sme_merge_free(sme_ctx_t *x);
+/* Builds the result's mappings from x->gmaps (in sme_result.c). */
+int sme_build_result(sme_ctx_t *x, cdsr_sme_result_t **out, char *err);
+
+#endif

@@ -1,0 +1,327 @@
+/* Greedy merge of kernels into global mappings (after Forbus, Ferguson &
+ * Gentner 1994), with one change that matters for flat, repetitive cases
+ * such as grids of desks: when kernels tie on score, SME v4 takes them in
+ * an arbitrary order and can lock in correspondences that leave the rest of
+ * the structure unmappable. Here a mapping grows from its seed kernel along
+ * shared correspondences: the next kernel is one that needs only one new
+ * MH, chosen for the MH whose addition completes the most kernel score
+ * (a one-step lookahead); kernels whose MHs are all present join for free.
+ * When nothing connected remains, the best remaining consistent kernel (by
+ * score) seeds a new part of the same mapping, as in plain greedy merge.
+ * Every step is O(log MHs) amortised per MH and kernel membership, so one
+ * mapping costs O(MHs log MHs). */
+#include <stdlib.h>
+#include <string.h>
+
+#include "sme_match.h"
+
+enum { K_FREE = 0, K_ADDED = 1, K_DEAD = 2 };
+
+void sme_merge_free(sme_ctx_t *x)
+{
+    free(x->in_map);
+    free(x->kstate);
+    free(x->kused);
+    free(x->bpart);
+    free(x->tpart);
+    free(x->need);
+    free(x->freeq);
+    free(x->mlist);
+    free(x->gain);
+    free(x->heap);
+    for (int i = 0; i < x->ngmaps; i++) {
+        free(x->gmaps[i].mhs);
+        free(x->gmaps[i].mh_score);
+    }
+    free(x->gmaps);
+}
+
+static int heap_push(sme_ctx_t *x, double g, int m)
+{
+    if (x->nheap >= x->heap_cap) {
+        int cap = x->heap_cap ? x->heap_cap * 2 : 1024;
+        void *h = realloc(x->heap, (size_t)cap * sizeof *x->heap);
+        if (!h)
+            return -1;
+        x->heap = h;
+        x->heap_cap = cap;
+    }
+    int i = x->nheap++;
+    /* ties: the lower MH id first, for determinism */
+    while (i > 0) {
+        int p = (i - 1) / 2;
+        if (x->heap[p].g > g || (x->heap[p].g == g && x->heap[p].m < m))
+            break;
+        x->heap[i] = x->heap[p];
+        i = p;
+    }
+    x->heap[i].g = g;
+    x->heap[i].m = m;
+    return 0;
+}
+
+static void heap_pop(sme_ctx_t *x, double *g, int *m)
+{
+    *g = x->heap[0].g;
+    *m = x->heap[0].m;
+    double lg = x->heap[--x->nheap].g;
+    int lm = x->heap[x->nheap].m;
+    int i = 0;
+    for (;;) {
+        int c = 2 * i + 1;
+        if (c >= x->nheap)
+            break;
+        if (c + 1 < x->nheap &&
+            (x->heap[c + 1].g > x->heap[c].g || (x->heap[c + 1].g == x->heap[c].g && x->heap[c + 1].m < x->heap[c].m)))
+            c++;
+        if (lg > x->heap[c].g || (lg == x->heap[c].g && lm < x->heap[c].m))
+            break;
+        x->heap[i] = x->heap[c];
+        i = c;
+    }
+    if (x->nheap > 0) {
+        x->heap[i].g = lg;
+        x->heap[i].m = lm;
+    }
+}
+
+/* Can MH m join the mapping without breaking one-to-one? */
+static bool mh_ok(const sme_ctx_t *x, int m)
+{
+    if (x->in_map[m])
+        return true;
+    const sme_mh_t *h = &x->mhs[m];
+    return x->bpart[h->b] < 0 && x->tpart[h->t] < 0;
+}
+
+static bool kernel_ok(const sme_ctx_t *x, int k)
+{
+    const sme_kernel_t *K = &x->kernels[k];
+    for (int i = 0; i < K->n; i++)
+        if (!mh_ok(x, x->kmhs[K->m0 + i]))
+            return false;
+    return true;
+}
+
+static int add_kernel_to_map(sme_ctx_t *x, int k)
+{
+    const sme_kernel_t *K = &x->kernels[k];
+    x->kstate[k] = K_ADDED;
+    for (int i = 0; i < K->n; i++) {
+        int m = x->kmhs[K->m0 + i];
+        if (x->in_map[m])
+            continue;
+        x->in_map[m] = 1;
+        x->bpart[x->mhs[m].b] = x->mhs[m].t;
+        x->tpart[x->mhs[m].t] = x->mhs[m].b;
+        x->mlist[x->nmlist++] = m;
+        for (int j = x->inv0[m]; j < x->inv0[m + 1]; j++) {
+            int k2 = x->inv[j];
+            if (x->kstate[k2] != K_FREE)
+                continue;
+            int left = --x->need[k2];
+            if (left == 0) {
+                x->freeq[x->nfreeq++] = k2;
+            } else if (left == 1) {
+                const sme_kernel_t *K2 = &x->kernels[k2];
+                for (int q = 0; q < K2->n; q++) {
+                    int e = x->kmhs[K2->m0 + q];
+                    if (e != K2->root && !x->in_map[e]) {
+                        x->gain[e] += K2->score;
+                        if (heap_push(x, x->gain[e], e) != 0)
+                            return -1;
+                        break;
+                    }
+                }
+            }
+        }
+    }
+    return 0;
+}
+
+/* Grows the mapping along shared MHs until nothing connected can join. */
+static int grow(sme_ctx_t *x)
+{
+    for (;;) {
+        while (x->nfreeq) {
+            int k = x->freeq[--x->nfreeq];
+            if (x->kstate[k] != K_FREE)
+                continue;
+            if (!kernel_ok(x, k)) {
+                x->kstate[k] = K_DEAD;
+                continue;
+            }
+            if (add_kernel_to_map(x, k) != 0)
+                return -1;
+        }
+        if (!x->nheap)
+            return 0;
+        double g;
+        int e;
+        heap_pop(x, &g, &e);
+        if (g != x->gain[e] || x->in_map[e] || !mh_ok(x, e))
+            continue;
+        for (int j = x->inv0[e]; j < x->inv0[e + 1]; j++) {
+            int k = x->inv[j];
+            if (x->kstate[k] != K_FREE || x->need[k] != 1)
+                continue;
+            if (!kernel_ok(x, k)) {
+                x->kstate[k] = K_DEAD;
+                continue;
+            }
+            if (add_kernel_to_map(x, k) != 0)
+                return -1;
+            break;
+        }
+    }
+}
+
+static bool kernel_has_base_item(const sme_ctx_t *x, int k, int b)
+{
+    const sme_kernel_t *K = &x->kernels[k];
+    for (int i = 0; i < K->n; i++)
+        if (x->mhs[x->kmhs[K->m0 + i]].b == b)
+            return true;
+    return false;
+}
+
+/* Adds the seed, grows, satisfies must-map items where it can, then fills
+ * in every remaining consistent kernel. Returns 1 when the mapping meets
+ * every constraint, 0 when it does not, -1 on no memory. */
+static int build_one(sme_ctx_t *x, int seed)
+{
+    memset(x->in_map, 0, (size_t)x->nmhs);
+    memset(x->kstate, 0, (size_t)x->nkernels);
+    memset(x->gain, 0, (size_t)x->nmhs * sizeof *x->gain);
+    memset(x->bpart, 0xff, ((size_t)x->base->nitems + 1) * sizeof *x->bpart);
+    memset(x->tpart, 0xff, ((size_t)x->target->nitems + 1) * sizeof *x->tpart);
+    for (int k = 0; k < x->nkernels; k++)
+        x->need[k] = x->kernels[k].n - 1;
+    x->nmlist = x->nfreeq = x->nheap = 0;
+    if (add_kernel_to_map(x, seed) != 0 || grow(x) != 0)
+        return -1;
+    for (int i = 0; i < x->nmust; i++) {
+        int b = x->must[i];
+        if (x->bpart[b] >= 0)
+            continue;
+        for (int k = 0; k < x->nkernels; k++) {
+            if (x->kstate[k] != K_FREE || !kernel_has_base_item(x, k, b) || !kernel_ok(x, k))
+                continue;
+            if (add_kernel_to_map(x, k) != 0 || grow(x) != 0)
+                return -1;
+            break;
+        }
+    }
+    for (int k = 0; k < x->nkernels; k++) {
+        if (x->kstate[k] != K_FREE)
+            continue;
+        if (!kernel_ok(x, k)) {
+            x->kstate[k] = K_DEAD;
+            continue;
+        }
+        if (add_kernel_to_map(x, k) != 0 || grow(x) != 0)
+            return -1;
+    }
+    for (int i = 0; i < x->nmust; i++)
+        if (x->bpart[x->must[i]] < 0)
+            return 0;
+    return 1;
+}
+
+/* Scores the current mapping (trickle-down among its own MHs) and keeps it
+ * unless an identical one is already kept. */
+static int keep_mapping(sme_ctx_t *x, int seed)
+{
+    int n = 0;
+    for (int m = 0; m < x->nmhs; m++)
+        if (x->in_map[m]) {
+            x->acc[m] = x->mhs[m].local;
+            n++;
+        }
+    int *mhs = malloc(((size_t)n + 1) * sizeof *mhs);
+    double *sc = malloc(((size_t)n + 1) * sizeof *sc);
+    if (!mhs || !sc) {
+        free(mhs);
+        free(sc);
+        return -1;
+    }
+    double total = 0;
+    int j = n;
+    for (int m = x->nmhs - 1; m >= 0; m--) {
+        if (!x->in_map[m])
+            continue;
+        double s = x->acc[m];
+        if (s > x->opt.max_score)
+            s = x->opt.max_score;
+        total += s;
+        const sme_mh_t *h = &x->mhs[m];
+        for (int k = 0; k < h->nkids; k++)
+            x->acc[x->kids[h->kid0 + k]] += x->opt.trickle_down * s;
+        mhs[--j] = m;
+        sc[j] = s;
+    }
+    for (int i = 0; i < x->ngmaps; i++)
+        if (x->gmaps[i].n == n && memcmp(x->gmaps[i].mhs, mhs, (size_t)n * sizeof *mhs) == 0) {
+            free(mhs);
+            free(sc);
+            return 0;
+        }
+    sme_gmap_t *g = &x->gmaps[x->ngmaps++];
+    g->mhs = mhs;
+    g->mh_score = sc;
+    g->n = n;
+    g->score = total;
+    g->seed = seed;
+    return 0;
+}
+
+int sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
+{
+    size_t nm = (size_t)x->nmhs + 1, nk = (size_t)x->nkernels + 1;
+    int attempts = x->opt.max_mappings * (x->nmust ? 2 : 1);
+    x->in_map = malloc(nm);
+    x->kstate = malloc(nk);
+    x->kused = calloc(nk, 1);
+    x->bpart = malloc(((size_t)x->base->nitems + 1) * sizeof *x->bpart);
+    x->tpart = malloc(((size_t)x->target->nitems + 1) * sizeof *x->tpart);
+    x->need = malloc(nk * sizeof *x->need);
+    x->freeq = malloc(nk * sizeof *x->freeq);
+    x->mlist = malloc(nm * sizeof *x->mlist);
+    x->gain = malloc(nm * sizeof *x->gain);
+    x->gmaps = calloc((size_t)attempts + 1, sizeof *x->gmaps);
+    if (!x->in_map || !x->kstate || !x->kused || !x->bpart || !x->tpart || !x->need || !x->freeq || !x->mlist ||
+        !x->gain || !x->gmaps)
+        return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+    /* Seeds: the best kernels not yet in an earlier mapping; with must-map
+     * items, also the best unused kernels that hold them. */
+    for (int a = 0; a < attempts; a++) {
+        bool by_must = a >= x->opt.max_mappings;
+        int seed = -1;
+        for (int k = 0; k < x->nkernels && seed < 0; k++) {
+            if (x->kused[k])
+                continue;
+            if (by_must) {
+                for (int i = 0; i < x->nmust && seed < 0; i++)
+                    if (kernel_has_base_item(x, k, x->must[i]))
+                        seed = k;
+            } else {
+                seed = k;
+            }
+        }
+        if (seed < 0) {
+            if (by_must)
+                break;
+            a = x->opt.max_mappings - 1; /* no more plain seeds: go on with must-map seeds */
+            continue;
+        }
+        int ok = build_one(x, seed);
+        if (ok < 0)
+            return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+        for (int k = 0; k < x->nkernels; k++)
+            if (x->kstate[k] == K_ADDED)
+                x->kused[k] = 1;
+        if (ok && keep_mapping(x, seed) != 0)
+            return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+    }
+    return sme_build_result(x, out, err);
+}

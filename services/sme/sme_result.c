@@ -1,0 +1,389 @@
+/* Results: the mappings a match keeps, their correspondences and candidate
+ * inferences, accessors, and the text and JSON reports. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "sme_match.h"
+
+void *sme_arena_alloc(sme_chunk_t **arena, size_t n)
+{
+    n = (n + sizeof(max_align_t) - 1) / sizeof(max_align_t) * sizeof(max_align_t);
+    sme_chunk_t *c = *arena;
+    if (!c || c->used + n > c->cap) {
+        size_t cap = n > 65536 ? n : 65536;
+        c = malloc(sizeof *c + cap);
+        if (!c)
+            return NULL;
+        c->next = *arena;
+        c->used = 0;
+        c->cap = cap;
+        *arena = c;
+    }
+    void *p = (char *)c->data + c->used;
+    c->used += n;
+    return p;
+}
+
+void sme_arena_free(sme_chunk_t *arena)
+{
+    while (arena) {
+        sme_chunk_t *n = arena->next;
+        free(arena);
+        arena = n;
+    }
+}
+
+void cdsr_sme_result_free(cdsr_sme_result_t *r)
+{
+    if (!r)
+        return;
+    sme_arena_free(r->arena);
+    free(r);
+}
+
+void cdsr_sme_result_stats(const cdsr_sme_result_t *r, cdsr_sme_stats_t *s) { *s = r->stats; }
+int cdsr_sme_result_nmappings(const cdsr_sme_result_t *r) { return r->nmappings; }
+
+const cdsr_sme_mapping_t *cdsr_sme_result_mapping(const cdsr_sme_result_t *r, int i)
+{
+    return i >= 0 && i < r->nmappings ? &r->mappings[i] : NULL;
+}
+
+double cdsr_sme_mapping_score(const cdsr_sme_mapping_t *m) { return m->d.score; }
+int cdsr_sme_mapping_ncorrespondences(const cdsr_sme_mapping_t *m) { return m->d.ncorrs; }
+int cdsr_sme_mapping_ntarget_facts(const cdsr_sme_mapping_t *m) { return m->d.ntarget_facts; }
+int cdsr_sme_mapping_ninferences(const cdsr_sme_mapping_t *m) { return m->d.ninfs; }
+
+const cdsr_sme_corr_t *cdsr_sme_mapping_correspondence(const cdsr_sme_mapping_t *m, int i)
+{
+    return i >= 0 && i < m->d.ncorrs ? &m->d.corrs[i] : NULL;
+}
+
+const cdsr_sme_inference_t *cdsr_sme_mapping_inference(const cdsr_sme_mapping_t *m, int i)
+{
+    return i >= 0 && i < m->d.ninfs ? &m->d.infs[i] : NULL;
+}
+
+const char *cdsr_sme_mapping_target_of(const cdsr_sme_mapping_t *m, const char *base_item)
+{
+    for (int i = 0; i < m->d.ncorrs; i++)
+        if (strcmp(m->d.corrs[i].base, base_item) == 0)
+            return m->d.corrs[i].target;
+    return NULL;
+}
+
+const char *cdsr_sme_mapping_base_of(const cdsr_sme_mapping_t *m, const char *target_item)
+{
+    for (int i = 0; i < m->d.ncorrs; i++)
+        if (strcmp(m->d.corrs[i].target, target_item) == 0)
+            return m->d.corrs[i].base;
+    return NULL;
+}
+
+int cdsr_sme_term_format(const cdsr_sme_term_t *t, char *buf, size_t n)
+{
+    size_t len = 0;
+#define PUT(s)                                                                                                         \
+    do {                                                                                                               \
+        const char *s_ = (s);                                                                                          \
+        size_t l_ = strlen(s_);                                                                                        \
+        if (buf && len < n)                                                                                            \
+            memcpy(buf + len, s_, len + l_ < n ? l_ : n - len);                                                        \
+        len += l_;                                                                                                     \
+    } while (0)
+    if (t->kind != CDSR_SME_TERM_EXPR) {
+        PUT(t->name);
+    } else {
+        PUT("(");
+        PUT(t->name);
+        for (int i = 0; i < t->nargs; i++) {
+            PUT(" ");
+            int l = cdsr_sme_term_format(&t->args[i], buf && len < n ? buf + len : NULL, buf && len < n ? n - len : 0);
+            len += (size_t)l;
+        }
+        PUT(")");
+    }
+#undef PUT
+    if (buf && n)
+        buf[len < n ? len : n - 1] = '\0';
+    return (int)len;
+}
+
+/* ---- building ---- */
+
+typedef struct {
+    sme_ctx_t *x;
+    cdsr_sme_result_t *r;
+    const char *bp, *tp;   /* the cases' pools, copied into the result */
+} builder_t;
+
+static int fill_target(builder_t *B, cdsr_sme_term_t *out, int t)
+{
+    const cdsr_sme_case_t *T = B->x->target;
+    const sme_item_t *it = &T->items[t];
+    memset(out, 0, sizeof *out);
+    if (it->type != ITEM_EXPR) {
+        out->kind = it->type == ITEM_NUMBER ? CDSR_SME_TERM_NUMBER : CDSR_SME_TERM_ENTITY;
+        out->name = B->tp + it->text;
+        out->number = it->number;
+        return 0;
+    }
+    out->kind = CDSR_SME_TERM_EXPR;
+    out->name = B->tp + T->functors[it->fn].name;
+    out->nargs = it->nargs;
+    cdsr_sme_term_t *args = sme_arena_alloc(&B->r->arena, (size_t)it->nargs * sizeof *args);
+    if (!args)
+        return -1;
+    for (int i = 0; i < it->nargs; i++)
+        if (fill_target(B, &args[i], T->args[it->args + i]) != 0)
+            return -1;
+    out->args = args;
+    return 0;
+}
+
+static int fill_inference(builder_t *B, cdsr_sme_term_t *out, int b, int *nsk)
+{
+    const sme_ctx_t *x = B->x;
+    if (x->bpart[b] >= 0)
+        return fill_target(B, out, x->bpart[b]);
+    const cdsr_sme_case_t *C = x->base;
+    const sme_item_t *it = &C->items[b];
+    memset(out, 0, sizeof *out);
+    if (it->type == ITEM_ENTITY) {
+        const char *name = B->bp + it->text;
+        size_t n = strlen(name) + 12;
+        char *s = sme_arena_alloc(&B->r->arena, n);
+        if (!s)
+            return -1;
+        snprintf(s, n, "(:skolem %s)", name);
+        out->kind = CDSR_SME_TERM_SKOLEM;
+        out->name = s;
+        out->base_name = name;
+        (*nsk)++;
+        return 0;
+    }
+    if (it->type == ITEM_NUMBER) {
+        out->kind = CDSR_SME_TERM_NUMBER;
+        out->name = B->bp + it->text;
+        out->number = it->number;
+        return 0;
+    }
+    out->kind = CDSR_SME_TERM_EXPR;
+    out->name = B->bp + C->functors[it->fn].name;
+    out->nargs = it->nargs;
+    cdsr_sme_term_t *args = sme_arena_alloc(&B->r->arena, (size_t)it->nargs * sizeof *args);
+    if (!args)
+        return -1;
+    for (int i = 0; i < it->nargs; i++)
+        if (fill_inference(B, &args[i], C->args[it->args + i], nsk) != 0)
+            return -1;
+    out->args = args;
+    return 0;
+}
+
+/* Does some argument or sub-expression of base item b take part in the mapping? */
+static bool grounded(const sme_ctx_t *x, int b)
+{
+    const sme_item_t *it = &x->base->items[b];
+    for (int i = 0; i < it->nargs; i++) {
+        int a = x->base->args[it->args + i];
+        if (x->bpart[a] >= 0)
+            return true;
+        if (x->base->items[a].type == ITEM_EXPR && grounded(x, a))
+            return true;
+    }
+    return false;
+}
+
+static const sme_ctx_t *corr_ctx;
+
+static int corr_cmp(const void *a, const void *b)
+{
+    const sme_mh_t *p = &corr_ctx->mhs[*(const int *)a], *q = &corr_ctx->mhs[*(const int *)b];
+    int pe = p->type == MH_ENTITY, qe = q->type == MH_ENTITY;
+    if (pe != qe)
+        return pe - qe;
+    return (p->b > q->b) - (p->b < q->b);
+}
+
+static int build_mapping(builder_t *B, const sme_gmap_t *g, cdsr_sme_mapping_t *out)
+{
+    sme_ctx_t *x = B->x;
+    sme_mapping_data_t *d = &out->d;
+    memset(d, 0, sizeof *d);
+    d->score = g->score;
+    memset(x->bpart, 0xff, ((size_t)x->base->nitems + 1) * sizeof *x->bpart);
+    for (int i = 0; i < g->n; i++) {
+        const sme_mh_t *h = &x->mhs[g->mhs[i]];
+        x->bpart[h->b] = h->t;
+        x->acc[g->mhs[i]] = g->mh_score[i];
+        if (h->type != MH_ENTITY && x->target->items[h->t].fact >= 0)
+            d->ntarget_facts++;
+    }
+    int *order = malloc(((size_t)g->n + 1) * sizeof *order);
+    if (!order)
+        return -1;
+    memcpy(order, g->mhs, (size_t)g->n * sizeof *order);
+    corr_ctx = x;
+    qsort(order, (size_t)g->n, sizeof *order, corr_cmp);
+    d->corrs = sme_arena_alloc(&B->r->arena, ((size_t)g->n + 1) * sizeof *d->corrs);
+    if (!d->corrs) {
+        free(order);
+        return -1;
+    }
+    for (int i = 0; i < g->n; i++) {
+        const sme_mh_t *h = &x->mhs[order[i]];
+        cdsr_sme_corr_t *c = &d->corrs[i];
+        c->base = B->bp + x->base->items[h->b].text;
+        c->target = B->tp + x->target->items[h->t].text;
+        c->is_entity = h->type == MH_ENTITY;
+        c->score = x->acc[order[i]];
+    }
+    d->ncorrs = g->n;
+    free(order);
+    /* candidate inferences: base facts outside the mapping that no other
+     * base expression contains, grounded in the mapping */
+    const cdsr_sme_case_t *C = x->base;
+    int n = 0;
+    for (int f = 0; f < C->nfacts; f++) {
+        int b = C->facts[f];
+        if (x->base_npar[b] == 0 && x->bpart[b] < 0 && grounded(x, b))
+            n++;
+    }
+    d->infs = sme_arena_alloc(&B->r->arena, ((size_t)n + 1) * sizeof *d->infs);
+    cdsr_sme_term_t *terms = sme_arena_alloc(&B->r->arena, ((size_t)n + 1) * sizeof *terms);
+    if (!d->infs || !terms)
+        return -1;
+    for (int f = 0; f < C->nfacts; f++) {
+        int b = C->facts[f];
+        if (x->base_npar[b] != 0 || x->bpart[b] >= 0 || !grounded(x, b))
+            continue;
+        cdsr_sme_inference_t *inf = &d->infs[d->ninfs];
+        cdsr_sme_term_t *t = &terms[d->ninfs];
+        int nsk = 0;
+        if (fill_inference(B, t, b, &nsk) != 0)
+            return -1;
+        int len = cdsr_sme_term_format(t, NULL, 0);
+        char *s = sme_arena_alloc(&B->r->arena, (size_t)len + 1);
+        if (!s)
+            return -1;
+        cdsr_sme_term_format(t, s, (size_t)len + 1);
+        inf->expr = t;
+        inf->text = s;
+        inf->base_text = B->bp + C->items[b].text;
+        inf->strength = C->items[b].strength;
+        inf->nskolems = nsk;
+        d->ninfs++;
+    }
+    return 0;
+}
+
+int sme_build_result(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
+{
+    cdsr_sme_result_t *r = calloc(1, sizeof *r);
+    if (!r)
+        return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+    r->stats.mhs = x->nmhs;
+    r->stats.kernels = x->nkernels;
+    r->stats.root_mhs = x->nroots;
+    /* best first; equal scores keep the order they were made in */
+    int order[2 * CDSR_SME_MAX_MAPPINGS + 1];
+    int n = 0;
+    for (int i = 0; i < x->ngmaps; i++) {
+        int j = n++;
+        while (j > 0 && x->gmaps[order[j - 1]].score < x->gmaps[i].score) {
+            order[j] = order[j - 1];
+            j--;
+        }
+        order[j] = i;
+    }
+    int keep = 0;
+    while (keep < n && keep < x->opt.max_mappings && x->gmaps[order[keep]].score >= x->opt.cutoff * x->gmaps[order[0]].score)
+        keep++;
+    builder_t B = {.x = x, .r = r};
+    char *bp = sme_arena_alloc(&r->arena, x->base->pool.len + 1);
+    char *tp = sme_arena_alloc(&r->arena, x->target->pool.len + 1);
+    r->mappings = sme_arena_alloc(&r->arena, ((size_t)keep + 1) * sizeof *r->mappings);
+    if (!bp || !tp || !r->mappings) {
+        cdsr_sme_result_free(r);
+        return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+    }
+    if (x->base->pool.len)
+        memcpy(bp, x->base->pool.buf, x->base->pool.len);
+    if (x->target->pool.len)
+        memcpy(tp, x->target->pool.buf, x->target->pool.len);
+    B.bp = bp;
+    B.tp = tp;
+    for (int i = 0; i < keep; i++) {
+        if (build_mapping(&B, &x->gmaps[order[i]], &r->mappings[i]) != 0) {
+            cdsr_sme_result_free(r);
+            return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+        }
+        r->nmappings++;
+    }
+    *out = r;
+    return 0;
+}
+
+/* ---- reports ---- */
+
+int cdsr_sme_result_print(const cdsr_sme_result_t *r, FILE *f)
+{
+    fprintf(f, "%d mapping%s (%ld match hypotheses, %ld kernels)\n", r->nmappings, r->nmappings == 1 ? "" : "s",
+            r->stats.mhs, r->stats.kernels);
+    for (int i = 0; i < r->nmappings; i++) {
+        const sme_mapping_data_t *d = &r->mappings[i].d;
+        fprintf(f, "\nmapping %d: score %.6g, %d correspondences, %d target facts mapped, %d candidate inferences\n",
+                i + 1, d->score, d->ncorrs, d->ntarget_facts, d->ninfs);
+        for (int c = 0; c < d->ncorrs; c++)
+            fprintf(f, "  %s <-> %s  %.6g\n", d->corrs[c].base, d->corrs[c].target, d->corrs[c].score);
+        if (d->ninfs)
+            fprintf(f, " candidate inferences:\n");
+        for (int c = 0; c < d->ninfs; c++)
+            fprintf(f, "  %s  from %s\n", d->infs[c].text, d->infs[c].base_text);
+    }
+    return ferror(f) ? CDSR_SME_EIO : 0;
+}
+
+static void json_str(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\')
+            fprintf(f, "\\%c", c);
+        else if (c < 0x20)
+            fprintf(f, "\\u%04x", c);
+        else
+            fputc(c, f);
+    }
+    fputc('"', f);
+}
+
+int cdsr_sme_result_print_json(const cdsr_sme_result_t *r, FILE *f)
+{
+    fprintf(f, "{\"match_hypotheses\":%ld,\"kernels\":%ld,\"mappings\":[", r->stats.mhs, r->stats.kernels);
+    for (int i = 0; i < r->nmappings; i++) {
+        const sme_mapping_data_t *d = &r->mappings[i].d;
+        fprintf(f, "%s{\"score\":%.17g,\"target_facts\":%d,\"correspondences\":[", i ? "," : "", d->score,
+                d->ntarget_facts);
+        for (int c = 0; c < d->ncorrs; c++) {
+            fprintf(f, "%s{\"base\":", c ? "," : "");
+            json_str(f, d->corrs[c].base);
+            fprintf(f, ",\"target\":");
+            json_str(f, d->corrs[c].target);
+            fprintf(f, ",\"entity\":%s,\"score\":%.17g}", d->corrs[c].is_entity ? "true" : "false", d->corrs[c].score);
+        }
+        fprintf(f, "],\"inferences\":[");
+        for (int c = 0; c < d->ninfs; c++) {
+            fprintf(f, "%s{\"inference\":", c ? "," : "");
+            json_str(f, d->infs[c].text);
+            fprintf(f, ",\"from\":");
+            json_str(f, d->infs[c].base_text);
+            fprintf(f, ",\"skolems\":%d,\"strength\":%.17g}", d->infs[c].nskolems, d->infs[c].strength);
+        }
+        fprintf(f, "]}");
+    }
+    fprintf(f, "]}\n");
+    return ferror(f) ? CDSR_SME_EIO : 0;
+}
