@@ -307,12 +307,20 @@ static void draw(const view_t *v, const cdsr_world_t *w, const cdsr_render_optio
         cdsr_canvas_fill(v->c, xy, poly_px(v, &items[i].poly, xy), items[i].colour, FILL_ALPHA);
     for (int i = 0; i < w->nobjects; i++)
         draw_object(v, &w->objects[i].footprint, w->objects[i].pose, w->objects[i].laser_visible);
+    for (int i = 0; i < nitems; i++) {
+        if (items[i].kind == ITEM_ANNOTATION)
+            dashed_poly(v, &items[i].poly, items[i].colour, 2);
+        else
+            cdsr_canvas_polyline(v->c, xy, poly_px(v, &items[i].poly, xy), 1, items[i].colour, 2);
+    }
+    /* Walls over the regions' outlines: a region along a wall must not hide it. */
     for (int i = 0; i < w->nwalls; i++) {
         double x0, y0, x1, y1;
         px(v, w->walls[i].a, &x0, &y0);
         px(v, w->walls[i].b, &x1, &y1);
         cdsr_canvas_line(v->c, x0, y0, x1, y1, BLACK, v->s > 40 ? 3 : 2);
     }
+    /* The map over the world, to see where SLAM went wrong. */
     if (o->map) {
         for (int i = 0; i < o->map->nsegments; i++) {
             double x0, y0, x1, y1;
@@ -324,10 +332,6 @@ static void draw(const view_t *v, const cdsr_world_t *w, const cdsr_render_optio
             dashed_poly(v, &o->map->objects[i].footprint, MAP, 1);
     }
     for (int i = 0; i < nitems; i++) {
-        if (items[i].kind == ITEM_ANNOTATION)
-            dashed_poly(v, &items[i].poly, items[i].colour, 2);
-        else
-            cdsr_canvas_polyline(v->c, xy, poly_px(v, &items[i].poly, xy), 1, items[i].colour, 2);
         if (items[i].kind == ITEM_TAUGHT)
             for (int k = 0; k < items[i].poly.n; k++) {
                 double x, y;
