@@ -17,6 +17,7 @@ void cdsr_qsr_options_default(cdsr_qsr_options_t *opt)
     opt->floor = 0.0;
     opt->per_pair = 1;
     opt->sample_spacing = 0.5;
+    opt->room_spacing = 1.0;
     opt->min_shared = 0.01;
     opt->band = CDSR_ANCHOR_BAND;
     opt->group_relations = true;
@@ -525,9 +526,9 @@ int cdsr_qsr_extract_input(const cdsr_qsr_input_t *map, const cdsr_qsr_options_t
         fail(c, "options: the room entity '%s' is not a name [A-Za-z][A-Za-z0-9_-]*", opt->room_entity);
         goto done;
     }
-    if (!(opt->sample_spacing > 0.0) || !(opt->band >= 0.0 && opt->band <= 1.0) || !isfinite(opt->floor) ||
+    if (!(opt->sample_spacing > 0.0) || !(opt->room_spacing > 0.0) || !(opt->band >= 0.0 && opt->band <= 1.0) || !isfinite(opt->floor) ||
         !(opt->min_shared >= 0.0)) {
-        fail(c, "options: sample_spacing must be > 0, band in 0..1, floor finite, min_shared >= 0");
+        fail(c, "options: sample_spacing and room_spacing must be > 0, band in 0..1, floor finite, min_shared >= 0");
         goto done;
     }
     if (check_map(c) != 0)
@@ -548,7 +549,8 @@ int cdsr_qsr_extract_input(const cdsr_qsr_input_t *map, const cdsr_qsr_options_t
     for (int i = 0; i < n; i++)
         c->centroid[i] = cdsr_polygon_centroid(&map->objects[i].footprint);
 
-    int npairs = cdsr_qsr_adjacency(map, &out->room_polygon, opt->sample_spacing, opt->min_shared, &pairs, err);
+    int npairs = cdsr_qsr_adjacency(map, &out->room_polygon, opt->sample_spacing, opt->room_spacing,
+                                    opt->min_shared, &pairs, err);
     if (npairs < 0)
         goto done;
     c->rep->npairs = npairs;

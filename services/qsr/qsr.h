@@ -23,7 +23,7 @@
  * object (a whiteboard, a row of cupboards, a long table) has one site in its
  * middle, and a desk near its end gets separated from it by any object nearer
  * that middle; with samples the whiteboard is adjacent to what is in front of
- * every part of it. The room's outline, sampled the same way, bounds the
+ * every part of it. The room's outline, sampled room_spacing apart, bounds the
  * diagram: without it objects on the outside of the layout would be adjacent
  * through unbounded cells that lie outside the room. Cells that share less
  * than min_shared metres of boundary (corner contacts, e.g. diagonal desks
@@ -89,6 +89,8 @@ typedef struct {
     double floor;             /* drop relations with s < floor; default 0 (keep every s > 0) */
     int per_pair;             /* the strongest this many of each ordered pair; 0 = all; default 1 */
     double sample_spacing;    /* metres between footprint samples, > 0; default 0.5 */
+    double room_spacing;      /* metres between the room outline's samples, > 0; default 1.0
+                               * (they only bound the diagram; fewer is faster) */
     double min_shared;        /* metres of shared Voronoi boundary for adjacency; default 0.01 */
     double band;              /* anchor band fraction; default CDSR_ANCHOR_BAND (5%) */
     bool group_relations;     /* relate groups as above; default true */
@@ -124,10 +126,11 @@ void cdsr_qsr_strengths(cdsr_vec2_t offset, double d_max, double s[CDSR_QSR_NREL
  * hull has fewer than 3 or more than CDSR_POLYGON_MAX vertices. */
 int cdsr_qsr_room(const cdsr_qsr_input_t *in, cdsr_polygon_t *room, char *err);
 /* Voronoi adjacency of the objects (labels = object indices) inside room
- * (NULL: unbounded). Returns the number of pairs with *pairs malloc'd
+ * (NULL: unbounded), footprints sampled sample_spacing and the room
+ * room_spacing apart. Returns the number of pairs with *pairs malloc'd
  * (caller frees), or -1 with err. */
 int cdsr_qsr_adjacency(const cdsr_qsr_input_t *in, const cdsr_polygon_t *room, double sample_spacing,
-                       double min_shared, cdsr_qsr_pair_t **pairs, char *err);
+                       double room_spacing, double min_shared, cdsr_qsr_pair_t **pairs, char *err);
 
 /* The whole case of map into out (which is cleared first). report may be
  * NULL. Returns 0, or -1 with err naming the bad object or bound; out is

@@ -82,12 +82,13 @@ static int sample_polygon(const cdsr_polygon_t *p, double spacing, cdsr_vec2_t *
     return k;
 }
 
-int cdsr_qsr_adjacency(const cdsr_qsr_input_t *map, const cdsr_polygon_t *room, double sample_spacing, double min_shared,
-                       cdsr_qsr_pair_t **pairs, char *err)
+int cdsr_qsr_adjacency(const cdsr_qsr_input_t *map, const cdsr_polygon_t *room, double sample_spacing,
+                       double room_spacing, double min_shared, cdsr_qsr_pair_t **pairs, char *err)
 {
     *pairs = NULL;
-    if (!(sample_spacing > 0.0)) {
-        snprintf(err, CDSR_QSR_ERROR_MAX, "adjacency: sample spacing %g is not > 0", sample_spacing);
+    if (!(sample_spacing > 0.0) || !(room_spacing > 0.0)) {
+        snprintf(err, CDSR_QSR_ERROR_MAX, "adjacency: sample spacings %g, %g are not > 0", sample_spacing,
+                 room_spacing);
         return -1;
     }
     /* A sample count is bounded by a polygon's perimeter over the spacing;
@@ -97,7 +98,7 @@ int cdsr_qsr_adjacency(const cdsr_qsr_input_t *map, const cdsr_polygon_t *room, 
     for (int i = 0; i < map->nobjects; i++)
         total += sample_polygon(&map->objects[i].footprint, sample_spacing, NULL);
     if (room)
-        total += sample_polygon(room, sample_spacing, NULL);
+        total += sample_polygon(room, room_spacing, NULL);
     if (total > max_sites) {
         snprintf(err, CDSR_QSR_ERROR_MAX, "adjacency: %.0f footprint samples at spacing %g exceed %.0f", total,
                  sample_spacing, max_sites);
@@ -120,7 +121,7 @@ int cdsr_qsr_adjacency(const cdsr_qsr_input_t *map, const cdsr_polygon_t *room, 
         k += m;
     }
     if (room) {
-        int m = sample_polygon(room, sample_spacing, sites + k);
+        int m = sample_polygon(room, room_spacing, sites + k);
         for (int j = 0; j < m; j++)
             labels[k + j] = -1;
         k += m;

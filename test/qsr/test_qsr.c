@@ -184,7 +184,7 @@ static void test_row_of_four_desks(void **state)
     assert_int_equal(room.n, 4);
     assert_float_equal(cdsr_polygon_area(&room), 60, 1e-9);
     cdsr_qsr_pair_t *pairs = NULL;
-    int np = cdsr_qsr_adjacency(&in, &room, 0.5, 0.01, &pairs, err);
+    int np = cdsr_qsr_adjacency(&in, &room, 0.5, 1.0, 0.01, &pairs, err);
     assert_int_equal(np, 3);
     assert_true(has_pair(pairs, np, 0, 1));
     assert_true(has_pair(pairs, np, 1, 2));
