@@ -48,17 +48,33 @@ double cdsr_rng_uniform(cdsr_rng_t *r)
     return (double)(cdsr_rng_next(r) >> 11) * 0x1.0p-53;
 }
 
+/* Marsaglia's polar method: a pair of normals for one log and one sqrt,
+ * no trigonometry (the laser draws one per beam, so this is hot). */
 double cdsr_rng_normal(cdsr_rng_t *r)
 {
     if (r->have_spare) {
         r->have_spare = false;
         return r->spare;
     }
-    double u1 = 1.0 - cdsr_rng_uniform(r); /* (0, 1]: log stays finite */
-    double u2 = cdsr_rng_uniform(r);
-    double rad = sqrt(-2.0 * log(u1));
-    double ang = 2.0 * M_PI * u2;
-    r->spare = rad * sin(ang);
+    double u, v, s;
+    do {
+        u = 2.0 * cdsr_rng_uniform(r) - 1.0;
+        v = 2.0 * cdsr_rng_uniform(r) - 1.0;
+        s = u * u + v * v;
+    } while (s >= 1.0 || s == 0.0);
+    double k = sqrt(-2.0 * log(s) / s);
+    r->spare = v * k;
     r->have_spare = true;
-    return rad * cos(ang);
+    return u * k;
+}
+
+int64_t cdsr_rng_geometric(cdsr_rng_t *r, double p)
+{
+    if (p <= 0.0)
+        return INT64_MAX;
+    if (p >= 1.0)
+        return 0;
+    double u = 1.0 - cdsr_rng_uniform(r); /* (0, 1] */
+    double g = floor(log(u) / log1p(-p));
+    return g > 9.0e18 ? INT64_MAX : (int64_t)g;
 }

@@ -19,13 +19,19 @@ void cdsr_sim_scan(cdsr_sim_t *sim, cdsr_pose2_t pose, float *ranges)
     }
     float rmax = (float)o->laser_range_max;
     cdsr_b2_fan(sim->b2, pose.x, pose.y, dirs, n, o->laser_range_max, ranges);
-    /* Noise after the casts; every beam draws the same number of variates
-     * whatever it hit, so one beam's outcome never shifts another's noise. */
+    /* Noise after the casts. Every beam draws one normal whatever it hit,
+     * so one beam's outcome never shifts another's noise; dropouts come from
+     * their own stream as gaps between dropped beams, running on across
+     * scans, one draw per dropout. */
     for (int i = 0; i < n; i++) {
-        double u = cdsr_rng_uniform(&sim->rng_laser);
         double g = cdsr_rng_normal(&sim->rng_laser);
+        bool drop = sim->next_dropout == 0;
+        if (drop)
+            sim->next_dropout = cdsr_rng_geometric(&sim->rng_drop, o->laser_dropout);
+        else if (sim->next_dropout != INT64_MAX)
+            sim->next_dropout--;
         float r = ranges[i];
-        if (r >= rmax || u < o->laser_dropout) {
+        if (r >= rmax || drop) {
             ranges[i] = rmax;
             continue;
         }

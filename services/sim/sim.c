@@ -158,6 +158,8 @@ int cdsr_sim_create(const cdsr_world_t *world, const cdsr_sim_options_t *opt, cd
     cdsr_rng_seed(&sim->rng_laser, opt->seed, 1);
     cdsr_rng_seed(&sim->rng_odom, opt->seed, 2);
     cdsr_rng_seed(&sim->rng_det, opt->seed, 3);
+    cdsr_rng_seed(&sim->rng_drop, opt->seed, 4);
+    sim->next_dropout = cdsr_rng_geometric(&sim->rng_drop, opt->laser_dropout);
 
     cdsr_vec2_t prev = {world->tour_start.x, world->tour_start.y};
     for (int i = 0; i < world->nwaypoints; i++) {

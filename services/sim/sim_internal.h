@@ -10,7 +10,8 @@ struct cdsr_sim {
     const cdsr_world_t *world;
     cdsr_sim_options_t opt;
     cdsr_b2_t *b2;
-    cdsr_rng_t rng_laser, rng_odom, rng_det;
+    cdsr_rng_t rng_laser, rng_odom, rng_det, rng_drop;
+    int64_t next_dropout;         /* beams (counted over all scans) until the next dropout */
     double *beam_dirs;            /* 2*laser_beams: unit vectors in the robot frame */
     double *fan_dirs;             /* 2*laser_beams: the same rotated to the scan's heading */
     float rad0, radstep;

@@ -1,6 +1,7 @@
 /* cdsr_sim: laser against analytic distances, the recogniser's field of
  * view and occlusion, odometry noise against its own covariance, the tour
  * follower, tour validation and determinism. */
+#include <glob.h>
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -523,6 +524,71 @@ static void test_rng_moments_and_streams(void **state)
     assert_int_equal(same, 0);
 }
 
+/* Every room of the dataset: its tour loads, is driven to the end without
+ * the robot touching anything, the laser sees the room, and the recogniser
+ * sees most of the furniture at some point of the tour. */
+static void test_data_worlds_tours(void **state)
+{
+    (void)state;
+    glob_t g;
+    if (glob("data/worlds/*.world", 0, NULL, &g) != 0) {
+        skip();
+        return;
+    }
+    cdsr_sim_frame_t *f = cdsr_sim_frame_new();
+    for (size_t k = 0; k < g.gl_pathc; k++) {
+        cdsr_world_t *w = NULL;
+        char err[CDSR_WORLD_ERROR_MAX + CDSR_SIM_ERROR_MAX];
+        if (cdsr_world_load(g.gl_pathv[k], &w, err) != CDSR_WORLD_OK)
+            fail_msg("%s", err);
+        if (w->nwaypoints == 0) {
+            cdsr_world_free(w);
+            continue;
+        }
+        cdsr_sim_options_t o;
+        cdsr_sim_options_default(&o);
+        cdsr_sim_t *sim = make_sim(w, &o);
+        /* The full scan at the start: a closed room returns most beams. */
+        float *r = calloc(CDSR_SIM_MAX_BEAMS, sizeof *r);
+        cdsr_sim_scan(sim, w->tour_start, r);
+        int returns = 0;
+        for (int i = 0; i < o.laser_beams; i++) {
+            assert_true(r[i] >= 0 && r[i] <= o.laser_range_max);
+            returns += r[i] < o.laser_range_max;
+        }
+        free(r);
+        cdsr_sim_free(sim);
+        o.laser_beams = 1;
+        sim = make_sim(w, &o);
+        cdsr_sim_start(sim);
+        bool *seen = calloc((size_t)w->nobjects, sizeof *seen);
+        double closest = INFINITY;
+        long ticks = 0;
+        while (cdsr_sim_tick(sim, f)) {
+            closest = fmin(closest, dist_to_objects_and_walls(w, (cdsr_vec2_t){f->truth.x, f->truth.y}));
+            for (int i = 0; i < f->ndetections; i++)
+                seen[f->detections[i].id] = true;
+            if (++ticks > 200000)
+                fail_msg("%s: the tour does not end", g.gl_pathv[k]);
+        }
+        int nseen = 0;
+        for (int i = 0; i < w->nobjects; i++)
+            nseen += seen[i];
+        printf("# %s: %ld ticks, %.1f m, closest approach %.3f m, %d/%d beams return at the start, "
+               "%d/%d objects recognised\n", g.gl_pathv[k], ticks, cdsr_sim_tour_length(sim), closest, returns,
+               1081, nseen, w->nobjects);
+        assert_int_equal(cdsr_sim_state(sim), CDSR_SIM_DONE);
+        assert_true(closest > o.robot_radius - 0.01);
+        assert_true(returns > 1081 * 0.9);
+        assert_true(nseen * 2 >= w->nobjects);
+        free(seen);
+        cdsr_sim_free(sim);
+        cdsr_world_free(w);
+    }
+    cdsr_sim_frame_free(f);
+    globfree(&g);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -539,6 +605,7 @@ int main(void)
         cmocka_unit_test(test_teleop_bumper_and_commands),
         cmocka_unit_test(test_bad_options_named),
         cmocka_unit_test(test_rng_moments_and_streams),
+        cmocka_unit_test(test_data_worlds_tours),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
