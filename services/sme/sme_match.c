@@ -436,8 +436,8 @@ static int find_kernels(sme_ctx_t *x)
 
 static const sme_ctx_t *sort_ctx;
 
-/* Best first: score, then systematicity above the root, then base and target
- * order (determinism). */
+/* Best first: score, then systematicity above the root, then structural
+ * evidence, then base and target order (determinism). */
 static int kernel_cmp(const void *a, const void *b)
 {
     const sme_kernel_t *p = a, *q = b;
@@ -445,17 +445,21 @@ static int kernel_cmp(const void *a, const void *b)
         return p->score > q->score ? -1 : 1;
     if (p->above != q->above)
         return p->above > q->above ? -1 : 1;
+    if (p->evidence != q->evidence)
+        return p->evidence > q->evidence ? -1 : 1;
     const sme_mh_t *u = &sort_ctx->mhs[p->root], *v = &sort_ctx->mhs[q->root];
     if (u->b != v->b)
         return u->b < v->b ? -1 : 1;
     return (u->t > v->t) - (u->t < v->t);
 }
 
-/* Inverted index: for every MH, the kernels that hold it below their root. */
+/* Inverted index: for every MH, the kernels that hold it below their root,
+ * in kernel order. */
 static int index_kernels(sme_ctx_t *x)
 {
-    sort_ctx = x;
-    qsort(x->kernels, (size_t)x->nkernels, sizeof *x->kernels, kernel_cmp);
+    free(x->inv0);
+    free(x->inv);
+    x->inv = NULL;
     x->inv0 = calloc((size_t)x->nmhs + 1, sizeof *x->inv0);
     if (!x->inv0)
         return -1;
@@ -485,6 +489,63 @@ static int index_kernels(sme_ctx_t *x)
         }
     free(fill);
     return 0;
+}
+
+/* Structural evidence, to order kernels that tie on score. Kernels that
+ * share MHs support each other: a kernel's evidence is its score times the
+ * evidence of its MHs, an MH's the sum over the kernels holding it, iterated
+ * (a power iteration on the kernel-MH graph, normalised each round). After
+ * r rounds an MH's evidence counts the weighted walks of length r through
+ * connected, identically related structure, so MHs deep inside the largest
+ * consistently connected region score highest: for two grids of desks, the
+ * pairs at the centre of a placement of the target grid that fits wholly in
+ * the base. Seeding the merge there lets it grow the complete mapping where
+ * an arbitrary seed would leave it split. O(rounds x kernel sizes). */
+#define EVIDENCE_ROUNDS 12
+
+static int kernel_evidence(sme_ctx_t *x)
+{
+    double *ev = malloc(((size_t)x->nmhs + 1) * sizeof *ev);
+    if (!ev)
+        return -1;
+    for (int m = 0; m < x->nmhs; m++)
+        ev[m] = 1.0;
+    for (int round = 0; round < EVIDENCE_ROUNDS; round++) {
+        for (int k = 0; k < x->nkernels; k++) {
+            sme_kernel_t *K = &x->kernels[k];
+            double s = 0;
+            for (int i = 0; i < K->n; i++) {
+                int m = x->kmhs[K->m0 + i];
+                if (m != K->root)
+                    s += ev[m];
+            }
+            K->evidence = K->score * s;
+        }
+        double top = 0;
+        for (int m = 0; m < x->nmhs; m++) {
+            double s = 0;
+            for (int j = x->inv0[m]; j < x->inv0[m + 1]; j++)
+                s += x->kernels[x->inv[j]].evidence;
+            ev[m] = s;
+            if (s > top)
+                top = s;
+        }
+        if (top <= 0)
+            break;
+        for (int m = 0; m < x->nmhs; m++)
+            ev[m] /= top;
+    }
+    free(ev);
+    return 0;
+}
+
+static int rank_kernels(sme_ctx_t *x)
+{
+    if (index_kernels(x) != 0 || kernel_evidence(x) != 0)
+        return -1;
+    sort_ctx = x;
+    qsort(x->kernels, (size_t)x->nkernels, sizeof *x->kernels, kernel_cmp);
+    return index_kernels(x);
 }
 
 /* ---- setup and teardown ---- */
@@ -645,7 +706,7 @@ int cdsr_sme_match(const cdsr_sme_case_t *base, const cdsr_sme_case_t *target, c
     }
     if (rc == 0) {
         check_consistency(&x);
-        if (find_kernels(&x) != 0 || index_kernels(&x) != 0)
+        if (find_kernels(&x) != 0 || rank_kernels(&x) != 0)
             rc = sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     }
     if (rc == 0)

@@ -20,6 +20,7 @@ typedef struct {
     int m0, n;         /* its MHs, parents first: kmhs[m0 .. m0 + n) */
     double score;      /* score of the kernel alone */
     int above;         /* parents of the root's base item in the base */
+    double evidence;   /* structural evidence from kernels around it (see sme_match.c) */
 } sme_kernel_t;
 
 /* One global mapping while it is being built and scored. */
