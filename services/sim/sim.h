@@ -12,13 +12,14 @@
  * - Laser: Hokuyo UTM-30LX-like, 270 deg, 1081 beams, 30 m, 40 Hz, mounted
  *   at the robot centre. Each beam is a Box2D ray cast (closest hit); the
  *   return is corrupted by Gaussian noise of sd laser_sigma +
- *   laser_sigma_per_m * range, and with probability laser_dropout it is lost
- *   and reported as range_max (a "no return").
+ *   laser_sigma_per_m * range, and with probability laser_dropout (each beam
+ *   independently) it is lost and reported as range_max (a "no return").
+ *   A beam that hits nothing within range_max is also reported as range_max.
  * - Odometry: the true motion of each tick, decomposed into rotation,
  *   translation, rotation (rot1, trans, rot2, the usual odometry model),
  *   each corrupted by zero-mean Gaussian noise whose VARIANCE grows linearly
- *   with the motion:  var(rot) = odom_rr*|rot| + odom_rt*|trans|,
- *   var(trans) = odom_tt*|trans| + odom_tr*(|rot1|+|rot2|).
+ *   with the motion:  var(rot1) = odom_rr*|rot1| + odom_rt*|trans|/2 (rot2
+ *   the same), var(trans) = odom_tt*|trans| + odom_tr*(|rot1|+|rot2|).
  *   Linear (not quadratic) in the motion so the drift per metre does not
  *   depend on the tick rate. The noisy motion is integrated into a pose, and
  *   its covariance propagated to first order. The odometry frame starts at
@@ -42,6 +43,12 @@
  * swept by the robot's radius must not touch a wall or any object's footprint
  * (furniture the laser does not see included: a robot cannot drive through
  * a desk either); the error names the waypoint and what is in the way.
+ *
+ * On the bus (services/sim/main.c, the cdsr-sim process) each tick becomes
+ * ODOMETRY, LASER, DETECTIONS (camera ticks), SIM_TRUTH with one utime.
+ * --speed max paces by acknowledgement: at most --window (4) scans beyond
+ * the newest utime acknowledged on POSE; after --ack-timeout (500 ms) with
+ * no acknowledgement the window is released, so it never floods the bus.
  *
  * Ownership: cdsr_sim_create() returns a simulator freed with cdsr_sim_free().
  * It keeps a pointer to the world, which must outlive it. Frames are the
