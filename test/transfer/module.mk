@@ -1,3 +1,4 @@
 # Tests of region transfer, the case library and cdsr-sme (issue 8).
 $(eval $(call unit_test,transfer-poly,test/transfer/test_poly.c,$(LIB_cdsr_library) $(LIB_cdsr_core)))
 $(eval $(call unit_test,library,test/transfer/test_library.c,$(LIB_cdsr_library) $(LIB_cdsr_core)))
+$(eval $(call unit_test,transfer,test/transfer/test_transfer.c,$(TRANSFER_LIBS) $(LIB_cdsr_core)))

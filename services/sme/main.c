@@ -1,0 +1,316 @@
+/* cdsr-sme: the region-transfer process. Keeps the latest QSR_CASE as the
+ * current room, answers REGION_QUERY (find a region type by analogy with
+ * the case library, or list the types) and REGION_TEACH (add or replace a
+ * taught region, written to the library atomically) with REGION_RESULT.
+ * The work is in transfer.h and library.h; this file decodes, validates,
+ * calls and encodes. */
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cdsr_qsr_case_t.h"
+#include "cdsr_region_query_t.h"
+#include "cdsr_region_result_t.h"
+#include "cdsr_region_teach_t.h"
+#include "library.h"
+#include "runtime.h"
+#include "transfer.h"
+#include "transfer_msg.h"
+#include "validate.h"
+
+_Static_assert(CDSR_TRANSFER_OK == CDSR_REGION_RESULT_T_OK && CDSR_TRANSFER_NO_TARGET_CASE == CDSR_REGION_RESULT_T_NO_TARGET_CASE &&
+                   CDSR_TRANSFER_UNKNOWN_REGION_TYPE == CDSR_REGION_RESULT_T_UNKNOWN_REGION_TYPE &&
+                   CDSR_TRANSFER_NO_TAUGHT_ROOM == CDSR_REGION_RESULT_T_NO_TAUGHT_ROOM &&
+                   CDSR_TRANSFER_NO_MAPPING == CDSR_REGION_RESULT_T_NO_MAPPING &&
+                   CDSR_TRANSFER_TIMED_OUT == CDSR_REGION_RESULT_T_TIMED_OUT &&
+                   CDSR_TRANSFER_BAD_REQUEST == CDSR_REGION_RESULT_T_BAD_REQUEST &&
+                   CDSR_TRANSFER_INTERNAL_ERROR == CDSR_REGION_RESULT_T_INTERNAL_ERROR,
+               "transfer statuses are region_result_t's");
+
+typedef struct {
+    cdsr_runtime_t *rt;
+    cdsr_library_t lib;
+    cdsr_case_t current;        /* the latest QSR_CASE */
+    bool have_current;
+    cdsr_transfer_options_t topt;
+    int64_t queries, teaches;
+} state_t;
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: cdsr-sme [options]\n"
+            "The region-transfer service: subscribes QSR_CASE (the current room), REGION_QUERY\n"
+            "and REGION_TEACH; publishes REGION_RESULT.\n"
+            "\n"
+            "  --library DIR      the case library (default %s; made at the first teach)\n"
+            "  --choose RULE      among several bases: best (the best structural score, default)\n"
+            "                     or first (the first base, in name order, that transfers)\n"
+            "  --mappings N       SME mappings tried per base, 1..64 (default 3)\n"
+            "  --budget-ms MS     stop trying further bases after MS ms (default 1500; 0 = none);\n"
+            "                     a query with no success by then answers TIMED_OUT\n"
+            "  --no-strengths     SME ignores fact strengths\n"
+            "%s"
+            "\n"
+            "Exit status: 0 stopped by SIGINT/SIGTERM; 1 the bus failed; 2 bad options;\n"
+            "3 the library could not be loaded (the message names file and line).\n",
+            CDSR_LIBRARY_DEFAULT_DIR, cdsr_runtime_options_help());
+}
+
+static void publish(state_t *s, cdsr_region_result_t *r)
+{
+    r->utime = cdsr_runtime_now_us();
+    if (cdsr_region_result_t_publish(cdsr_runtime_lcm(s->rt), "REGION_RESULT", r) == 0)
+        cdsr_runtime_count_out(s->rt);
+    else
+        cdsr_runtime_error(s->rt, "publish REGION_RESULT failed");
+}
+
+static void answer_find(state_t *s, const cdsr_region_query_t *q)
+{
+    cdsr_case_t given;
+    const cdsr_case_t *target = s->have_current ? &s->current : NULL;
+    char err[512];
+    cdsr_transfer_result_t *tr = calloc(1, sizeof *tr);
+    cdsr_region_result_t r = {.query_id = q->query_id, .region_type = (char *)q->region_type, .base_room = ""};
+    if (!tr) {
+        r.status = CDSR_TRANSFER_INTERNAL_ERROR;
+        r.message = "out of memory";
+        publish(s, &r);
+        return;
+    }
+    cdsr_case_init(&given);
+    if (q->has_target) {
+        if (cdsr_casemsg_to_case(&q->target, &given, err, sizeof err) != 0) {
+            r.status = CDSR_TRANSFER_BAD_REQUEST;
+            r.message = err;
+            publish(s, &r);
+            free(tr);
+            return;
+        }
+        target = &given;
+    }
+    cdsr_transfer_find(&s->lib, target, q->region_type, q->base_room, &s->topt, tr);
+    double xs[CDSR_POLYGON_MAX], ys[CDSR_POLYGON_MAX];
+    if (tr->status == CDSR_TRANSFER_OK)
+        for (int i = 0; i < tr->polygon.n; i++) {
+            xs[i] = tr->polygon.v[i].x;
+            ys[i] = tr->polygon.v[i].y;
+        }
+    r.status = tr->status;
+    r.message = tr->message;
+    r.npoints = tr->status == CDSR_TRANSFER_OK ? tr->polygon.n : 0;
+    r.xs = xs;
+    r.ys = ys;
+    r.base_room = tr->base_room;
+    r.mapping_rank = tr->mapping_rank;
+    r.score = tr->score;
+    r.ncorrespondences = tr->ncorrespondences;
+    r.ninferences = tr->ninferences;
+    r.elapsed_us = tr->elapsed_us;
+    publish(s, &r);
+    if (tr->status == CDSR_TRANSFER_OK)
+        CDSR_DEBUG("query %lld %s: %s", (long long)q->query_id, q->region_type, tr->message);
+    else
+        CDSR_INFO("query %lld %s: %s: %s", (long long)q->query_id, q->region_type,
+                  cdsr_transfer_status_name(tr->status), tr->message);
+    cdsr_case_clear(&given);
+    free(tr);
+}
+
+static void answer_list(state_t *s, const cdsr_region_query_t *q)
+{
+    const char *types[CDSR_REGION_RESULT_T_MAX_TYPES];
+    int n = cdsr_library_types(&s->lib, types, CDSR_REGION_RESULT_T_MAX_TYPES);
+    char msg[128];
+    snprintf(msg, sizeof msg, "%d region types in %d taught rooms%s", n, s->lib.nentries,
+             n > CDSR_REGION_RESULT_T_MAX_TYPES ? " (list truncated to MAX_TYPES)" : "");
+    cdsr_region_result_t r = {.query_id = q->query_id,
+                              .status = CDSR_TRANSFER_OK,
+                              .message = msg,
+                              .region_type = "",
+                              .base_room = "",
+                              .mapping_rank = -1,
+                              .ntypes = n < CDSR_REGION_RESULT_T_MAX_TYPES ? n : CDSR_REGION_RESULT_T_MAX_TYPES,
+                              .types = (char **)types};
+    publish(s, &r);
+}
+
+static void on_query(state_t *s, const cdsr_region_query_t *q)
+{
+    s->queries++;
+    if (q->request == CDSR_REGION_QUERY_T_LIST_TYPES)
+        answer_list(s, q);
+    else
+        answer_find(s, q);
+}
+
+static void on_teach(state_t *s, const cdsr_region_teach_t *t)
+{
+    s->teaches++;
+    char msg[CDSR_LIBRARY_ERROR_MAX] = "";
+    cdsr_region_result_t r = {.query_id = t->request_id, .region_type = t->region_type, .base_room = t->room_name,
+                              .mapping_rank = -1, .message = msg};
+    cdsr_case_t given;
+    cdsr_case_init(&given);
+    const cdsr_case_t *room = NULL;
+    if (t->use_current_room) {
+        if (!s->have_current) {
+            r.status = CDSR_TRANSFER_NO_TARGET_CASE;
+            snprintf(msg, sizeof msg, "teach with the current room, but no QSR_CASE has been received yet");
+            publish(s, &r);
+            return;
+        }
+        room = &s->current;
+    } else {
+        if (cdsr_casemsg_to_case(&t->room_case, &given, msg, sizeof msg) != 0) {
+            r.status = CDSR_TRANSFER_BAD_REQUEST;
+            publish(s, &r);
+            return;
+        }
+        room = &given;
+    }
+    char (*texts)[CDSR_CASE_FACT_MAX] = calloc((size_t)t->nregion_facts, sizeof *texts);
+    const char **facts = calloc((size_t)t->nregion_facts, sizeof *facts);
+    int rc = texts && facts ? 0 : -1;
+    for (int i = 0; i < t->nregion_facts && rc == 0; i++) {
+        if (cdsr_casemsg_fact_text(&t->region_facts[i], texts[i], sizeof texts[i]) != 0) {
+            snprintf(msg, sizeof msg, "region_facts[%d] longer than %d characters", i, CDSR_CASE_FACT_MAX - 1);
+            rc = CDSR_LIBRARY_EBAD;
+        }
+        facts[i] = texts[i];
+    }
+    if (rc == 0)
+        rc = cdsr_library_teach(&s->lib, t->room_name, room, t->region_type, facts, t->nregion_facts, msg,
+                                sizeof msg);
+    else if (rc == -1)
+        snprintf(msg, sizeof msg, "out of memory");
+    r.status = rc == CDSR_LIBRARY_OK      ? CDSR_TRANSFER_OK
+               : rc == CDSR_LIBRARY_EBAD || rc == CDSR_LIBRARY_ELIMIT || rc == CDSR_LIBRARY_ENOROOM
+                   ? CDSR_TRANSFER_BAD_REQUEST
+                   : CDSR_TRANSFER_INTERNAL_ERROR;
+    publish(s, &r);
+    if (r.status == CDSR_TRANSFER_OK)
+        CDSR_INFO("teach %lld: %s", (long long)t->request_id, msg);
+    else
+        cdsr_runtime_error(s->rt, "teach %lld refused: %s", (long long)t->request_id, msg);
+    free(texts);
+    free(facts);
+    cdsr_case_clear(&given);
+}
+
+static void on_case(state_t *s, const cdsr_qsr_case_t *m)
+{
+    cdsr_case_t c;
+    char err[512];
+    if (cdsr_casemsg_to_case(m, &c, err, sizeof err) != 0) {
+        cdsr_runtime_invalid(s->rt, "QSR_CASE", err);
+        return;
+    }
+    cdsr_case_clear(&s->current);
+    s->current = c;
+    s->have_current = true;
+}
+
+CDSR_RUNTIME_HANDLER(handle_case, cdsr_qsr_case_t, state_t, cdsr_validate_qsr_case, on_case)
+CDSR_RUNTIME_HANDLER(handle_query, cdsr_region_query_t, state_t, cdsr_validate_region_query, on_query)
+CDSR_RUNTIME_HANDLER(handle_teach, cdsr_region_teach_t, state_t, cdsr_validate_region_teach, on_teach)
+
+int main(int argc, char **argv)
+{
+    char err[CDSR_LIBRARY_ERROR_MAX];
+    cdsr_runtime_options_t ropt;
+    int rc = cdsr_runtime_parse_options(&ropt, &argc, argv, err, sizeof err);
+    if (rc == CDSR_RUNTIME_HELP) {
+        usage(stdout);
+        return 0;
+    }
+    if (rc == CDSR_RUNTIME_VERSION) {
+        printf("cdsr-sme %s\n", CDSR_VERSION);
+        return 0;
+    }
+    if (rc != 0) {
+        fprintf(stderr, "cdsr-sme: %s\n", err);
+        return 2;
+    }
+    cdsr_log_init("cdsr-sme", ropt.log_level);
+    static state_t st;
+    state_t *s = &st;
+    cdsr_transfer_options_default(&s->topt);
+    s->topt.budget_us = 1500 * 1000;
+    const char *libdir = CDSR_LIBRARY_DEFAULT_DIR;
+    static const struct option longopts[] = {
+        {"library", required_argument, NULL, 'l'},   {"choose", required_argument, NULL, 'c'},
+        {"mappings", required_argument, NULL, 'm'},  {"budget-ms", required_argument, NULL, 'b'},
+        {"no-strengths", no_argument, NULL, 's'},    {NULL, 0, NULL, 0}};
+    int o;
+    while ((o = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
+        char *end = NULL;
+        switch (o) {
+        case 'l':
+            libdir = optarg;
+            break;
+        case 'c':
+            if (strcmp(optarg, "best") == 0)
+                s->topt.choice = CDSR_TRANSFER_CHOOSE_BEST_SCORE;
+            else if (strcmp(optarg, "first") == 0)
+                s->topt.choice = CDSR_TRANSFER_CHOOSE_FIRST;
+            else {
+                fprintf(stderr, "cdsr-sme: --choose %s: expected best or first\n", optarg);
+                return 2;
+            }
+            break;
+        case 'm':
+            s->topt.max_mappings = (int)strtol(optarg, &end, 10);
+            if (*end || s->topt.max_mappings < 1 || s->topt.max_mappings > 64) {
+                fprintf(stderr, "cdsr-sme: --mappings %s: expected 1..64\n", optarg);
+                return 2;
+            }
+            break;
+        case 'b': {
+            double ms = strtod(optarg, &end);
+            if (*end || !(ms >= 0) || ms > 3.6e6) {
+                fprintf(stderr, "cdsr-sme: --budget-ms %s: expected 0..3600000\n", optarg);
+                return 2;
+            }
+            s->topt.budget_us = (int64_t)(ms * 1000);
+            break;
+        }
+        case 's':
+            s->topt.use_strengths = false;
+            break;
+        default:
+            usage(stderr);
+            return 2;
+        }
+    }
+    if (optind < argc) {
+        fprintf(stderr, "cdsr-sme: unexpected argument %s (see --help)\n", argv[optind]);
+        return 2;
+    }
+    cdsr_library_init(&s->lib);
+    if (cdsr_library_load(&s->lib, libdir, err, sizeof err) != 0) {
+        CDSR_ERROR("library: %s", err);
+        return 3;
+    }
+    cdsr_case_init(&s->current);
+    s->rt = cdsr_runtime_create("cdsr-sme", &ropt, err, sizeof err);
+    if (!s->rt) {
+        CDSR_ERROR("%s", err);
+        return 1;
+    }
+    cdsr_runtime_subscribe(s->rt, "QSR_CASE", handle_case, s);
+    cdsr_runtime_subscribe(s->rt, "REGION_QUERY", handle_query, s);
+    cdsr_runtime_subscribe(s->rt, "REGION_TEACH", handle_teach, s);
+    const char *types[8];
+    int nt = cdsr_library_types(&s->lib, types, 8);
+    CDSR_INFO("ready: library %s, %d taught rooms, %d region types; choose %s, budget %lld ms", libdir,
+              s->lib.nentries, nt, s->topt.choice == CDSR_TRANSFER_CHOOSE_FIRST ? "first" : "best",
+              (long long)(s->topt.budget_us / 1000));
+    rc = cdsr_runtime_run(s->rt, NULL, s, 100);
+    cdsr_runtime_destroy(s->rt);
+    cdsr_library_free(&s->lib);
+    cdsr_case_clear(&s->current);
+    return rc == 0 ? 0 : 1;
+}

@@ -1,0 +1,430 @@
+#include "transfer.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "library_fact.h"
+#include "sme.h"
+
+void cdsr_transfer_options_default(cdsr_transfer_options_t *o)
+{
+    memset(o, 0, sizeof *o);
+    o->choice = CDSR_TRANSFER_CHOOSE_BEST_SCORE;
+    o->max_mappings = 3;
+    o->use_strengths = true;
+}
+
+const char *cdsr_transfer_status_name(int status)
+{
+    static const char *names[] = {"ok", "no-target-case", "unknown-region-type", "no-taught-room",
+                                  "no-mapping", "timed-out", "bad-request", "internal-error"};
+    return status >= 0 && status <= CDSR_TRANSFER_INTERNAL_ERROR ? names[status] : "unknown-status";
+}
+
+static int64_t now_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+/* Appends to a result's message, keeping it NUL-terminated when full. */
+static void note(cdsr_transfer_result_t *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void note(cdsr_transfer_result_t *r, const char *fmt, ...)
+{
+    size_t len = strlen(r->message);
+    if (len + 1 >= sizeof r->message)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(r->message + len, sizeof r->message - len, fmt, ap);
+    va_end(ap);
+}
+
+static bool is_region_fact(const char *t)
+{
+    return strncmp(t, "(regionType ", 12) == 0 || strncmp(t, "(boundarySegment ", 17) == 0;
+}
+
+static bool mentions(const cdsr_case_t *c, const char *sym)
+{
+    size_t n = strlen(sym);
+    for (int i = 0; i < c->nfacts; i++)
+        for (const char *p = strstr(c->facts[i].text, sym); p; p = strstr(p + 1, sym)) {
+            char b = p > c->facts[i].text ? p[-1] : ' ', a = p[n];
+            if ((b == ' ' || b == '(') && (a == ' ' || a == ')'))
+                return true;
+        }
+    return false;
+}
+
+/* The target as SME sees it: its facts without any region facts of its
+ * own, plus (regionType <fresh> type). */
+static int make_target(const cdsr_case_t *target, const char *type, cdsr_sme_case_t **out, char *err)
+{
+    cdsr_case_t t;
+    cdsr_case_init(&t);
+    strcpy(t.room, target->room);
+    for (int i = 0; i < target->nfacts; i++)
+        if (!is_region_fact(target->facts[i].text) &&
+            cdsr_case_add_fact(&t, target->facts[i].text, target->facts[i].has_strength,
+                               target->facts[i].strength) != 0) {
+            cdsr_case_clear(&t);
+            snprintf(err, CDSR_SME_ERROR_MAX, "target: too many facts");
+            return CDSR_SME_ELIMIT;
+        }
+    char fresh[64] = "QueryRegion";
+    for (int k = 2; mentions(&t, fresh); k++)
+        snprintf(fresh, sizeof fresh, "QueryRegion%d", k);
+    int rc = cdsr_sme_case_from_case(&t, "target", NULL, out, err);
+    cdsr_case_clear(&t);
+    if (rc != 0)
+        return rc;
+    char fact[CDSR_CASE_FACT_MAX];
+    snprintf(fact, sizeof fact, "(regionType %s %s)", fresh, type);
+    rc = cdsr_sme_case_add_fact(*out, fact, 1.0, "query", 1, err);
+    if (rc != 0) {
+        cdsr_sme_case_free(*out);
+        *out = NULL;
+    }
+    return rc;
+}
+
+/* One mapping's inferences -> the region's segments in the target, or a
+ * reason it cannot (why). */
+static int segments_of_mapping(const cdsr_sme_mapping_t *m, const cdsr_library_region_t *region,
+                               const cdsr_case_t *target, cdsr_transfer_segment_t *segs, char *why, size_t whylen)
+{
+    bool have[CDSR_TRANSFER_MAX_SEGMENTS] = {false};
+    int n = cdsr_sme_mapping_ninferences(m);
+    for (int i = 0; i < n; i++) {
+        const cdsr_sme_inference_t *inf = cdsr_sme_mapping_inference(m, i);
+        cdsr_fact_parts_t bp;
+        char err[256];
+        if (cdsr_fact_split(inf->base_text, &bp, err, sizeof err) != 0 || strcmp(bp.functor, "boundarySegment") != 0 ||
+            bp.nargs != 3 || strcmp(bp.args[0], region->entity) != 0)
+            continue;
+        int seg = -1;
+        for (int s = 0; s < region->nsegments && seg < 0; s++)
+            if (!have[s] && strcmp(region->from[s], bp.args[1]) == 0 && strcmp(region->to[s], bp.args[2]) == 0)
+                seg = s;
+        const cdsr_sme_term_t *e = inf->expr;
+        if (seg < 0 || !e || e->kind != CDSR_SME_TERM_EXPR || e->nargs != 3)
+            continue;
+        cdsr_transfer_segment_t *out = &segs[seg];
+        for (int k = 0; k < 2; k++) {
+            const cdsr_sme_term_t *a = &e->args[1 + k];
+            if (a->kind != CDSR_SME_TERM_EXPR || a->nargs != 1) {
+                snprintf(why, whylen, "inference %s: argument %d is not an anchor expression", inf->text, k + 2);
+                return -1;
+            }
+            const cdsr_sme_term_t *ent = &a->args[0];
+            if (ent->kind == CDSR_SME_TERM_SKOLEM) {
+                snprintf(why, whylen, "anchor entity %s is unmapped in %s", ent->base_name ? ent->base_name : "?",
+                         inf->text);
+                return -1;
+            }
+            if (ent->kind != CDSR_SME_TERM_ENTITY) {
+                snprintf(why, whylen, "inference %s: anchor of a non-entity", inf->text);
+                return -1;
+            }
+            const cdsr_case_anchor_t *an = cdsr_case_find_anchor(target, ent->name, a->name);
+            if (!an) {
+                snprintf(why, whylen, "the target has no anchor (%s %s)", a->name, ent->name);
+                return -1;
+            }
+            char *expr = k == 0 ? out->from : out->to;
+            snprintf(expr, CDSR_TRANSFER_EXPR_MAX, "(%s %s)", a->name, ent->name);
+            if (k == 0)
+                out->a = an->point;
+            else
+                out->b = an->point;
+        }
+        have[seg] = true;
+    }
+    for (int s = 0; s < region->nsegments; s++)
+        if (!have[s]) {
+            snprintf(why, whylen, "no candidate inference for segment %s %s", region->from[s], region->to[s]);
+            return -1;
+        }
+    return 0;
+}
+
+/* Polygon of the segments into r; -1 with why when it has no area. */
+static int polygon_of(const cdsr_transfer_segment_t *segs, int n, const cdsr_case_t *target,
+                      cdsr_transfer_result_t *r, char *why, size_t whylen)
+{
+    cdsr_polygon_t p;
+    if (cdsr_transfer_chain(segs, n, &p, why, whylen) != 0)
+        return -1;
+    int how = cdsr_transfer_make_simple(&p);
+    if (how < 0) {
+        snprintf(why, whylen, "the transferred segments enclose no area (%d distinct points)", p.n);
+        return -1;
+    }
+    r->simple_how = how;
+    r->clipped = target->room_polygon.n >= 3;
+    if (r->clipped) {
+        cdsr_polygon_t c;
+        if (cdsr_transfer_clip(&p, &target->room_polygon, &c) != 0) {
+            snprintf(why, whylen, "the transferred polygon lies outside the room");
+            return -1;
+        }
+        p = c;
+    }
+    r->polygon = p;
+    return 0;
+}
+
+/* The region's anchor entities, each once. */
+static int anchor_entities(const cdsr_library_region_t *region, char names[][CDSR_FACT_ARG_MAX], int max)
+{
+    int n = 0;
+    for (int s = 0; s < region->nsegments; s++)
+        for (int k = 0; k < 2; k++) {
+            char fn[CDSR_FACT_ARG_MAX], ent[CDSR_FACT_ARG_MAX];
+            if (cdsr_fact_anchor(k ? region->to[s] : region->from[s], fn, ent, sizeof fn) != 0)
+                continue;
+            bool seen = false;
+            for (int i = 0; i < n; i++)
+                seen |= strcmp(names[i], ent) == 0;
+            if (!seen && n < max)
+                strcpy(names[n++], ent);
+        }
+    return n;
+}
+
+static int from_base(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
+                     const cdsr_case_t *target, const cdsr_sme_case_t *starget, const cdsr_transfer_options_t *opt,
+                     cdsr_transfer_result_t *r)
+{
+    char err[CDSR_SME_ERROR_MAX] = "";
+    cdsr_case_t bc;
+    if (cdsr_library_entry_case(base, region, &bc) != 0) {
+        cdsr_case_clear(&bc);
+        note(r, "base %s: exceeds the case bounds; ", base->name);
+        return CDSR_TRANSFER_INTERNAL_ERROR;
+    }
+    cdsr_sme_case_t *sbase = NULL;
+    int rc = cdsr_sme_case_from_case(&bc, base->name, NULL, &sbase, err);
+    cdsr_case_clear(&bc);
+    if (rc != 0) {
+        note(r, "base %s: SME refused the case: %s; ", base->name, err);
+        return CDSR_TRANSFER_INTERNAL_ERROR;
+    }
+    char names[2 * CDSR_TRANSFER_MAX_SEGMENTS][CDSR_FACT_ARG_MAX];
+    const char *must[2 * CDSR_TRANSFER_MAX_SEGMENTS];
+    int nmust = anchor_entities(region, names, 2 * CDSR_TRANSFER_MAX_SEGMENTS);
+    for (int i = 0; i < nmust; i++)
+        must[i] = names[i];
+    cdsr_sme_options_t so;
+    cdsr_sme_options_default(&so);
+    so.max_mappings = opt->max_mappings;
+    so.use_strengths = opt->use_strengths;
+    so.must_map = must;
+    so.nmust_map = nmust;
+    cdsr_sme_result_t *res = NULL;
+    rc = cdsr_sme_match(sbase, starget, &so, &res, err);
+    cdsr_sme_case_free(sbase);
+    if (rc == CDSR_SME_ECONSTRAINT) {
+        /* An anchor entity with no facts in the base cannot be mapped. */
+        note(r, "base %s: %s; ", base->name, err);
+        return CDSR_TRANSFER_NO_MAPPING;
+    }
+    if (rc != 0) {
+        note(r, "base %s: SME failed: %s; ", base->name, err);
+        return CDSR_TRANSFER_INTERNAL_ERROR;
+    }
+    int nm = cdsr_sme_result_nmappings(res);
+    if (nm == 0)
+        note(r, "base %s: no mapping maps every anchor entity; ", base->name);
+    int status = CDSR_TRANSFER_NO_MAPPING;
+    for (int i = 0; i < nm; i++) {
+        const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(res, i);
+        cdsr_transfer_segment_t segs[CDSR_TRANSFER_MAX_SEGMENTS];
+        char why[512] = "";
+        r->mappings_tried++;
+        cdsr_transfer_result_t trial = *r;
+        if (segments_of_mapping(m, region, target, segs, why, sizeof why) == 0 &&
+            polygon_of(segs, region->nsegments, target, &trial, why, sizeof why) == 0) {
+            *r = trial;
+            snprintf(r->base_room, sizeof r->base_room, "%s", base->name);
+            r->mapping_rank = i;
+            r->score = cdsr_sme_mapping_score(m);
+            r->ncorrespondences = cdsr_sme_mapping_ncorrespondences(m);
+            r->ninferences = cdsr_sme_mapping_ninferences(m);
+            r->nsegments = region->nsegments;
+            memcpy(r->segments, segs, (size_t)region->nsegments * sizeof segs[0]);
+            status = CDSR_TRANSFER_OK;
+            break;
+        }
+        note(r, "base %s mapping %d: %s; ", base->name, i, why);
+    }
+    cdsr_sme_result_free(res);
+    return status;
+}
+
+static void result_init(cdsr_transfer_result_t *r, const char *type)
+{
+    memset(r, 0, sizeof *r);
+    snprintf(r->region_type, sizeof r->region_type, "%s", type ? type : "");
+    r->mapping_rank = -1;
+}
+
+int cdsr_transfer_from_base(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
+                            const cdsr_case_t *target, const cdsr_transfer_options_t *opt,
+                            cdsr_transfer_result_t *out)
+{
+    int64_t t0 = now_us();
+    cdsr_transfer_options_t def;
+    if (!opt) {
+        cdsr_transfer_options_default(&def);
+        opt = &def;
+    }
+    result_init(out, region->type);
+    if (!target) {
+        out->status = CDSR_TRANSFER_NO_TARGET_CASE;
+        snprintf(out->message, sizeof out->message, "no target case");
+        return out->status;
+    }
+    char err[CDSR_SME_ERROR_MAX] = "";
+    cdsr_sme_case_t *st = NULL;
+    if (make_target(target, region->type, &st, err) != 0) {
+        out->status = CDSR_TRANSFER_BAD_REQUEST;
+        snprintf(out->message, sizeof out->message, "the target case is malformed: %s", err);
+        return out->status;
+    }
+    out->bases_tried = 1;
+    out->status = from_base(base, region, target, st, opt, out);
+    cdsr_sme_case_free(st);
+    out->elapsed_us = now_us() - t0;
+    return out->status;
+}
+
+int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, const char *type, const char *base_room,
+                       const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *out)
+{
+    int64_t t0 = now_us();
+    cdsr_transfer_options_t def;
+    if (!opt) {
+        cdsr_transfer_options_default(&def);
+        opt = &def;
+    }
+    result_init(out, type);
+    bool named = base_room && base_room[0];
+    if (!type || !cdsr_fact_name_ok(type) || (named && !cdsr_fact_name_ok(base_room)) || opt->max_mappings < 1 ||
+        opt->max_mappings > CDSR_SME_MAX_MAPPINGS) {
+        out->status = CDSR_TRANSFER_BAD_REQUEST;
+        snprintf(out->message, sizeof out->message,
+                 "bad request: a region type and base room are names ([A-Za-z0-9_.-], 1..63 characters); "
+                 "max mappings 1..%d",
+                 CDSR_SME_MAX_MAPPINGS);
+        return out->status;
+    }
+    if (!target) {
+        out->status = CDSR_TRANSFER_NO_TARGET_CASE;
+        snprintf(out->message, sizeof out->message, "no target case: no QSR_CASE received yet and none given");
+        return out->status;
+    }
+    if (lib->nentries == 0) {
+        out->status = CDSR_TRANSFER_NO_TAUGHT_ROOM;
+        snprintf(out->message, sizeof out->message, "the library (%.900s) has no taught rooms", lib->dir);
+        return out->status;
+    }
+    int ncand = 0;
+    for (int i = 0; i < lib->nentries; i++)
+        if (cdsr_library_entry_region(lib->entries[i], type))
+            ncand++;
+    if (ncand == 0) {
+        out->status = CDSR_TRANSFER_UNKNOWN_REGION_TYPE;
+        snprintf(out->message, sizeof out->message, "no taught room has a %s; known types:", type);
+        const char *types[64];
+        int nt = cdsr_library_types(lib, types, 64);
+        for (int i = 0; i < nt && i < 64; i++)
+            note(out, " %s", types[i]);
+        return out->status;
+    }
+    if (named) {
+        const cdsr_library_entry_t *e = cdsr_library_find(lib, base_room);
+        if (!e || !cdsr_library_entry_region(e, type)) {
+            out->status = CDSR_TRANSFER_NO_TAUGHT_ROOM;
+            snprintf(out->message, sizeof out->message, "%s %s", base_room,
+                     e ? "has no taught region of that type" : "is not in the library");
+            return out->status;
+        }
+    }
+    char err[CDSR_SME_ERROR_MAX] = "";
+    cdsr_sme_case_t *st = NULL;
+    if (make_target(target, type, &st, err) != 0) {
+        out->status = CDSR_TRANSFER_BAD_REQUEST;
+        snprintf(out->message, sizeof out->message, "the target case is malformed: %s", err);
+        return out->status;
+    }
+    cdsr_transfer_result_t best, trial;
+    bool have = false, timed_out = false;
+    int internal = 0;
+    char failures[CDSR_TRANSFER_MESSAGE_MAX] = "";
+    int tried = 0, mappings = 0;
+    for (int i = 0; i < lib->nentries; i++) {
+        const cdsr_library_entry_t *e = lib->entries[i];
+        const cdsr_library_region_t *region = cdsr_library_entry_region(e, type);
+        if (!region || (named && strcmp(e->name, base_room) != 0) ||
+            (opt->exclude_base && strcmp(e->name, opt->exclude_base) == 0))
+            continue;
+        if (opt->budget_us > 0 && now_us() - t0 >= opt->budget_us && tried > 0) {
+            timed_out = true;
+            break;
+        }
+        result_init(&trial, type);
+        int s = from_base(e, region, target, st, opt, &trial);
+        tried++;
+        mappings += trial.mappings_tried;
+        size_t fl = strlen(failures);
+        snprintf(failures + fl, sizeof failures - fl, "%s", trial.message);
+        internal += s == CDSR_TRANSFER_INTERNAL_ERROR;
+        if (s == CDSR_TRANSFER_OK && (!have || trial.score > best.score)) {
+            best = trial;
+            have = true;
+        }
+        if (have && opt->choice == CDSR_TRANSFER_CHOOSE_FIRST)
+            break;
+        if (opt->budget_us > 0 && now_us() - t0 >= opt->budget_us) {
+            timed_out = i + 1 < lib->nentries;
+            break;
+        }
+    }
+    cdsr_sme_case_free(st);
+    if (have) {
+        *out = best;
+        out->message[0] = '\0';
+        note(out, "from %s, mapping %d of its best (score %.4g)", best.base_room, best.mapping_rank, best.score);
+        if (best.simple_how == CDSR_SIMPLE_UNTANGLED)
+            note(out, ", crossing segments uncrossed");
+        else if (best.simple_how == CDSR_SIMPLE_HULL)
+            note(out, ", the convex hull of its crossing segments");
+        if (tried > 1)
+            note(out, "; %d bases tried, chosen by %s", tried,
+                 opt->choice == CDSR_TRANSFER_CHOOSE_FIRST ? "first success" : "best structural score");
+        if (timed_out)
+            note(out, "; time budget reached before every base was tried");
+        if (failures[0])
+            note(out, "; fallbacks: %s", failures);
+        out->status = CDSR_TRANSFER_OK;
+    } else {
+        out->status = timed_out ? CDSR_TRANSFER_TIMED_OUT
+                      : internal == tried ? CDSR_TRANSFER_INTERNAL_ERROR
+                                 : CDSR_TRANSFER_NO_MAPPING;
+        snprintf(out->message, sizeof out->message, "%s%s",
+                 timed_out                 ? "time budget reached before a base succeeded: "
+                 : out->status == CDSR_TRANSFER_INTERNAL_ERROR ? "SME refused every base: "
+                                           : "no mapping covered the anchors: ",
+                 failures);
+    }
+    out->bases_tried = tried;
+    out->mappings_tried = mappings;
+    out->elapsed_us = now_us() - t0;
+    return out->status;
+}

@@ -1,0 +1,94 @@
+/* Region transfer (paper, "Analogical Transfer of Spatial Regions"): find a
+ * region type in a target room by analogy with the library's taught rooms.
+ *
+ * For each base room that has a region of the type (every one, or the one
+ * named), SME matches the base (its facts plus that region's regionType and
+ * boundarySegment facts) with the target (its facts plus
+ * (regionType <fresh> TYPE)), with the pragmatic constraint that the
+ * entities of the region's anchor points must be mapped. The candidate
+ * inferences from the region's boundarySegment facts are about target
+ * entities; their anchor expressions are looked up in the target's anchor
+ * table, the segments chained into a polygon, made simple and clipped to
+ * the target room (transfer_poly.h). When a mapping leaves an anchor entity
+ * unmapped (a skolem), lacks an inference or the target lacks the anchor,
+ * or the polygon has no area, the next mapping is tried, then the next
+ * base; the result's message says which fallbacks happened.
+ *
+ * Choosing among bases: by default every candidate base is tried and the
+ * successful transfer with the best structural score (the mapping's SME
+ * score) wins, ties going to the first in library order (names sorted);
+ * CDSR_TRANSFER_CHOOSE_FIRST stops at the first base that succeeds.
+ *
+ * A library with no LCM in it; the evaluation calls it directly. Nothing
+ * is allocated that outlives a call; a result is a plain value. */
+#ifndef CDSR_TRANSFER_H
+#define CDSR_TRANSFER_H
+
+#include <stdint.h>
+
+#include "case.h"
+#include "library.h"
+#include "transfer_poly.h"
+
+/* Statuses: the same values as lcmtypes/region_result_t.lcm. */
+enum {
+    CDSR_TRANSFER_OK = 0,
+    CDSR_TRANSFER_NO_TARGET_CASE = 1,      /* target NULL: no QSR_CASE yet and none given */
+    CDSR_TRANSFER_UNKNOWN_REGION_TYPE = 2, /* no library room has the type (the library is not empty) */
+    CDSR_TRANSFER_NO_TAUGHT_ROOM = 3,      /* the library is empty, or the named base room is absent or lacks the type */
+    CDSR_TRANSFER_NO_MAPPING = 4,          /* every base and mapping failed: the message says how */
+    CDSR_TRANSFER_TIMED_OUT = 5,           /* the time budget ran out before any base succeeded */
+    CDSR_TRANSFER_BAD_REQUEST = 6,         /* malformed region type, base room name or target case */
+    CDSR_TRANSFER_INTERNAL_ERROR = 7,      /* SME refused every base case (limits, arity clashes) */
+};
+
+typedef enum {
+    CDSR_TRANSFER_CHOOSE_BEST_SCORE = 0,
+    CDSR_TRANSFER_CHOOSE_FIRST = 1,
+} cdsr_transfer_choice_t;
+
+#define CDSR_TRANSFER_MESSAGE_MAX 1024
+
+typedef struct {
+    cdsr_transfer_choice_t choice;    /* CDSR_TRANSFER_CHOOSE_BEST_SCORE */
+    int max_mappings;                 /* SME mappings per base, 1..64; 3 */
+    bool use_strengths;               /* SME's strength factor; true */
+    int64_t budget_us;                /* stop trying bases after this long; 0 = no limit */
+    const char *exclude_base;         /* a library room never used as base (e.g. the target itself); NULL */
+} cdsr_transfer_options_t;
+
+void cdsr_transfer_options_default(cdsr_transfer_options_t *o);
+
+typedef struct {
+    int status;
+    char message[CDSR_TRANSFER_MESSAGE_MAX];
+    char region_type[CDSR_LIBRARY_NAME_MAX];
+    cdsr_polygon_t polygon;           /* CCW, simple, clipped to the room (status OK) */
+    char base_room[CDSR_LIBRARY_NAME_MAX];
+    int mapping_rank;                 /* 0 = the base's best mapping */
+    double score;                     /* that mapping's structural score */
+    int ncorrespondences, ninferences;
+    int simple_how;                   /* cdsr_simple_how_t of the polygon */
+    bool clipped;                     /* the target had a room polygon to clip to */
+    int nsegments;                    /* the transferred segments, target anchor expressions */
+    cdsr_transfer_segment_t segments[CDSR_TRANSFER_MAX_SEGMENTS];
+    int bases_tried, mappings_tried;
+    int64_t elapsed_us;
+} cdsr_transfer_result_t;
+
+/* Finds type in target by analogy with the library (base_room NULL or ""
+ * for every room that has it). Returns out->status. */
+int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, const char *type, const char *base_room,
+                       const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *out);
+
+/* One base: the entry's region transferred into target, trying its
+ * mappings in order. Returns out->status (OK, NO_MAPPING or
+ * INTERNAL_ERROR). */
+int cdsr_transfer_from_base(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
+                            const cdsr_case_t *target, const cdsr_transfer_options_t *opt,
+                            cdsr_transfer_result_t *out);
+
+/* The status's name, "ok", "no-target-case", ... */
+const char *cdsr_transfer_status_name(int status);
+
+#endif

@@ -1,0 +1,404 @@
+/* Region transfer over SME: the paper's Figure 3, polygons computed by
+ * hand, fallbacks between bases, and every error status. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "services/sme/library.h"
+#include "services/sme/sme.h"
+#include "services/sme/transfer.h"
+
+static void add_facts(cdsr_case_t *c, const char *const *facts)
+{
+    for (int i = 0; facts[i]; i++)
+        assert_int_equal(cdsr_case_add_fact(c, facts[i], false, 0), 0);
+}
+
+/* The anchors of an axis-aligned box [x0,x1] x [y0,y1] (data/README.md:
+ * for a rectangle (YMaxXFewestFn E) is its top-left corner, etc.). */
+static void box_anchors(cdsr_case_t *c, const char *e, double x0, double y0, double x1, double y1)
+{
+    struct { const char *fn; double x, y; } a[] = {
+        {"XMaxYMostFn", x1, y1},   {"XMinYMostFn", x0, y1},   {"XMaxYFewestFn", x1, y0}, {"XMinYFewestFn", x0, y0},
+        {"YMaxXMostFn", x1, y1},   {"YMinXMostFn", x1, y0},   {"YMaxXFewestFn", x0, y1}, {"YMinXFewestFn", x0, y0},
+        {"XMidYMostFn", (x0 + x1) / 2, y1}, {"XMidYFewestFn", (x0 + x1) / 2, y0},
+        {"YMidXMostFn", x1, (y0 + y1) / 2}, {"YMidXFewestFn", x0, (y0 + y1) / 2},
+    };
+    for (size_t i = 0; i < sizeof a / sizeof a[0]; i++)
+        assert_int_equal(cdsr_case_add_anchor(c, e, a[i].fn, (cdsr_vec2_t){a[i].x, a[i].y}), 0);
+}
+
+/* The paper's Figure 3: six base expressions, three target ones. */
+static const char *fig3_base[] = {
+    "(group Desk1 Desk2)",
+    "(xMinusYZero Desk1 Desk2)",
+    "(xMinusYZero Desk3 Desk4)",
+    "(isa Desk3 Desk)",
+    "(regionType CDSR1 FrontRegion)",
+    "(boundarySegment CDSR1 (XMinYMostFn Desk1) (XMaxYMostFn Desk2))",
+    NULL,
+};
+static const char *fig3_target[] = {
+    "(group Desk11 Desk12)",
+    "(xMinusYZero Desk11 Desk12)",
+    NULL,
+};
+
+/* Target layout: Desk12 left of Desk11, as xMinusYZero says. */
+static void fig3_target_case(cdsr_case_t *t, double room_h)
+{
+    cdsr_case_init(t);
+    strcpy(t->room, "Room7");
+    add_facts(t, fig3_target);
+    box_anchors(t, "Desk11", 3, 1, 4, 2);
+    box_anchors(t, "Desk12", 1, 1, 2, 2);
+    t->room_polygon = (cdsr_polygon_t){.n = 4, .v = {{0, 0}, {5, 0}, {5, room_h}, {0, room_h}}};
+}
+
+static void fig3_base_case(cdsr_case_t *b)
+{
+    cdsr_case_init(b);
+    strcpy(b->room, "Room3");
+    add_facts(b, fig3_base);
+    box_anchors(b, "Desk1", 3, 1, 4, 2);
+    box_anchors(b, "Desk2", 1, 1, 2, 2);
+    box_anchors(b, "Desk3", 3, 4, 4, 5);
+    box_anchors(b, "Desk4", 1, 4, 2, 5);
+}
+
+/* SME on Figure 3 with the target's (regionType CDSR2 FrontRegion): the
+ * correspondences Desk1-Desk11, Desk2-Desk12, CDSR1-CDSR2 and exactly one
+ * candidate inference, the boundarySegment about the target's desks. */
+static void test_figure3_inference(void **state)
+{
+    (void)state;
+    char err[CDSR_SME_ERROR_MAX];
+    cdsr_sme_case_t *b = NULL, *t = NULL;
+    char btext[1024] = "", ttext[1024] = "";
+    for (int i = 0; fig3_base[i]; i++)
+        strcat(strcat(btext, fig3_base[i]), "\n");
+    for (int i = 0; fig3_target[i]; i++)
+        strcat(strcat(ttext, fig3_target[i]), "\n");
+    strcat(ttext, "(regionType CDSR2 FrontRegion)\n");
+    assert_int_equal(cdsr_sme_case_parse(btext, "base", NULL, &b, err), 0);
+    assert_int_equal(cdsr_sme_case_parse(ttext, "target", NULL, &t, err), 0);
+    cdsr_sme_options_t o;
+    cdsr_sme_options_default(&o);
+    const char *must[] = {"Desk1", "Desk2"};
+    o.must_map = must;
+    o.nmust_map = 2;
+    cdsr_sme_result_t *r = NULL;
+    assert_int_equal(cdsr_sme_match(b, t, &o, &r, err), 0);
+    assert_true(cdsr_sme_result_nmappings(r) >= 1);
+    const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(r, 0);
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "Desk1"), "Desk11");
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "Desk2"), "Desk12");
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "CDSR1"), "CDSR2");
+    assert_null(cdsr_sme_mapping_target_of(m, "Desk3"));
+    assert_int_equal(cdsr_sme_mapping_ninferences(m), 1);
+    assert_string_equal(cdsr_sme_mapping_inference(m, 0)->text,
+                        "(boundarySegment CDSR2 (XMinYMostFn Desk11) (XMaxYMostFn Desk12))");
+    cdsr_sme_result_free(r);
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+}
+
+/* The same through the transfer: that one segment runs from Desk11's
+ * top-left (3,2) to Desk12's top-right (2,2); a line has no area, so the
+ * only mapping fails and the status says so. */
+static void test_figure3_transfer_single_segment(void **state)
+{
+    (void)state;
+    cdsr_case_t base, target;
+    fig3_base_case(&base);
+    fig3_target_case(&target, 3);
+    cdsr_library_entry_t e;
+    char err[CDSR_LIBRARY_ERROR_MAX];
+    /* The loader wants 2 segments; build the entry by hand for this one. */
+    cdsr_case_t roomonly;
+    cdsr_case_init(&roomonly);
+    for (int i = 0; i < 4; i++)
+        cdsr_case_add_fact(&roomonly, fig3_base[i], false, 0);
+    roomonly.anchors = base.anchors;
+    roomonly.nanchors = base.nanchors;
+    cdsr_library_region_t reg = {.entity = "CDSR1", .type = "FrontRegion", .nsegments = 1};
+    strcpy(reg.from[0], "(XMinYMostFn Desk1)");
+    strcpy(reg.to[0], "(XMaxYMostFn Desk2)");
+    memset(&e, 0, sizeof e);
+    strcpy(e.name, "fig3");
+    e.room = roomonly;
+    e.nregions = 1;
+    e.regions = &reg;
+    cdsr_transfer_result_t *r = malloc(sizeof *r);
+    assert_int_equal(cdsr_transfer_from_base(&e, &reg, &target, NULL, r), CDSR_TRANSFER_NO_MAPPING);
+    assert_non_null(strstr(r->message, "enclose no area"));
+    (void)err;
+    free(r);
+    roomonly.anchors = NULL;
+    roomonly.nanchors = 0;
+    cdsr_case_clear(&roomonly);
+    cdsr_case_clear(&base);
+    cdsr_case_clear(&target);
+}
+
+/* Figure 3 with the region closed around the gap between the two desks:
+ * (XMinYMostFn Desk1) -> (XMaxYMostFn Desk2) -> (XMaxYFewestFn Desk2) ->
+ * (XMinYFewestFn Desk1) -> back. In the target: (3,2) (2,2) (2,1) (3,1),
+ * the unit square [2,3] x [1,2]. In a room only 1.5 high it is clipped to
+ * [2,3] x [1,1.5]: area 0.5. */
+static const char *gap_region[] = {
+    "(regionType CDSR1 FrontRegion)",
+    "(boundarySegment CDSR1 (XMinYMostFn Desk1) (XMaxYMostFn Desk2))",
+    "(boundarySegment CDSR1 (XMaxYMostFn Desk2) (XMaxYFewestFn Desk2))",
+    "(boundarySegment CDSR1 (XMaxYFewestFn Desk2) (XMinYFewestFn Desk1))",
+    "(boundarySegment CDSR1 (XMinYFewestFn Desk1) (XMinYMostFn Desk1))",
+    NULL,
+};
+
+static void gap_entry(cdsr_library_entry_t *e, const char *name)
+{
+    cdsr_case_t b;
+    cdsr_case_init(&b);
+    strcpy(b.room, "Room3");
+    for (int i = 0; i < 4; i++)
+        cdsr_case_add_fact(&b, fig3_base[i], false, 0);
+    add_facts(&b, gap_region);
+    box_anchors(&b, "Desk1", 3, 1, 4, 2);
+    box_anchors(&b, "Desk2", 1, 1, 2, 2);
+    char err[CDSR_LIBRARY_ERROR_MAX];
+    assert_int_equal(cdsr_library_entry_from_case(e, name, &b, err, sizeof err), 0);
+    cdsr_case_clear(&b);
+}
+
+static void test_figure3_closed_region(void **state)
+{
+    (void)state;
+    cdsr_library_entry_t e;
+    gap_entry(&e, "fig3");
+    cdsr_case_t target;
+    fig3_target_case(&target, 3);
+    cdsr_transfer_result_t *r = malloc(sizeof *r);
+    assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &target, NULL, r), CDSR_TRANSFER_OK);
+    assert_int_equal(r->polygon.n, 4);
+    assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 1.0, 1e-9);
+    for (int i = 0; i < 4; i++) {
+        assert_true(r->polygon.v[i].x >= 2 - 1e-9 && r->polygon.v[i].x <= 3 + 1e-9);
+        assert_true(r->polygon.v[i].y >= 1 - 1e-9 && r->polygon.v[i].y <= 2 + 1e-9);
+    }
+    assert_int_equal(r->nsegments, 4);
+    assert_string_equal(r->segments[0].from, "(XMinYMostFn Desk11)");
+    assert_string_equal(r->segments[0].to, "(XMaxYMostFn Desk12)");
+    assert_float_equal(r->segments[0].a.x, 3, 0);
+    assert_float_equal(r->segments[0].b.x, 2, 0);
+    assert_int_equal(r->mapping_rank, 0);
+    assert_true(r->score > 0);
+    assert_int_equal(r->ninferences, 4);
+    assert_true(r->ncorrespondences >= 5); /* 2 facts + the regionType, 3 entities */
+    assert_true(r->clipped);
+    /* A lower room clips it. */
+    cdsr_case_clear(&target);
+    fig3_target_case(&target, 1.5);
+    assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &target, NULL, r), CDSR_TRANSFER_OK);
+    assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 0.5, 1e-9);
+    /* A target without Desk11's anchors: the mapping cannot place the region. */
+    cdsr_case_clear(&target);
+    cdsr_case_init(&target);
+    add_facts(&target, fig3_target);
+    box_anchors(&target, "Desk12", 1, 1, 2, 2);
+    assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &target, NULL, r), CDSR_TRANSFER_NO_MAPPING);
+    assert_non_null(strstr(r->message, "no anchor (XMinYMostFn Desk11)"));
+    free(r);
+    cdsr_case_clear(&target);
+    cdsr_library_entry_free(&e);
+}
+
+/* A library of two bases: "a-chairs" anchors its region on a chair the
+ * target does not have (no mapping can map it), "b-desks" is Figure 3's
+ * closed region. The find falls back to b-desks and says so. */
+static void two_base_library(cdsr_library_t *lib)
+{
+    cdsr_library_init(lib);
+    strcpy(lib->dir, "(in memory)");
+    cdsr_library_entry_t *a = calloc(1, sizeof *a), *b = calloc(1, sizeof *b);
+    cdsr_case_t c;
+    cdsr_case_init(&c);
+    strcpy(c.room, "RoomA");
+    const char *facts[] = {"(isa Chair1 Chair)", "(xPlusYZero Chair1 Chair2)", "(regionType RA FrontRegion)",
+                           "(boundarySegment RA (XMinYMostFn Chair1) (XMaxYMostFn Chair2))",
+                           "(boundarySegment RA (XMaxYMostFn Chair2) (XMaxYFewestFn Chair1))", NULL};
+    add_facts(&c, facts);
+    box_anchors(&c, "Chair1", 0, 0, 1, 1);
+    box_anchors(&c, "Chair2", 2, 0, 3, 1);
+    char err[CDSR_LIBRARY_ERROR_MAX];
+    assert_int_equal(cdsr_library_entry_from_case(a, "a-chairs", &c, err, sizeof err), 0);
+    cdsr_case_clear(&c);
+    gap_entry(b, "b-desks");
+    lib->entries = calloc(2, sizeof *lib->entries);
+    lib->entries[0] = a;
+    lib->entries[1] = b;
+    lib->nentries = 2;
+}
+
+static void test_fallback_to_next_base(void **state)
+{
+    (void)state;
+    cdsr_library_t lib;
+    two_base_library(&lib);
+    cdsr_case_t target;
+    fig3_target_case(&target, 3);
+    cdsr_transfer_result_t *r = malloc(sizeof *r);
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, NULL, r), CDSR_TRANSFER_OK);
+    assert_string_equal(r->base_room, "b-desks");
+    assert_int_equal(r->bases_tried, 2);
+    assert_non_null(strstr(r->message, "a-chairs"));
+    assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 1.0, 1e-9);
+    /* Named base: only that one. */
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", "a-chairs", NULL, r), CDSR_TRANSFER_NO_MAPPING);
+    assert_int_equal(r->bases_tried, 1);
+    assert_int_equal(r->polygon.n, 0);
+    /* Excluded: a-chairs never tried. */
+    cdsr_transfer_options_t o;
+    cdsr_transfer_options_default(&o);
+    o.exclude_base = "a-chairs";
+    o.choice = CDSR_TRANSFER_CHOOSE_FIRST;
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_OK);
+    assert_int_equal(r->bases_tried, 1);
+    free(r);
+    cdsr_case_clear(&target);
+    cdsr_library_free(&lib);
+}
+
+/* Of two bases that both transfer, the better structural score wins by
+ * default; "first" takes library order. c-more-desks has the same desks
+ * plus one more mapped fact (xPlusYZero Desk2 Desk1 <-> the target's),
+ * so its mapping scores higher. */
+static void test_choice_by_score(void **state)
+{
+    (void)state;
+    cdsr_library_t lib;
+    two_base_library(&lib);
+    cdsr_library_entry_t *c = calloc(1, sizeof *c);
+    cdsr_case_t cc;
+    cdsr_case_init(&cc);
+    strcpy(cc.room, "Room3");
+    for (int i = 0; i < 4; i++)
+        cdsr_case_add_fact(&cc, fig3_base[i], false, 0);
+    cdsr_case_add_fact(&cc, "(xPlusYZero Desk2 Desk1)", false, 0);
+    add_facts(&cc, gap_region);
+    box_anchors(&cc, "Desk1", 3, 1, 4, 2);
+    box_anchors(&cc, "Desk2", 1, 1, 2, 2);
+    char err[CDSR_LIBRARY_ERROR_MAX];
+    assert_int_equal(cdsr_library_entry_from_case(c, "c-more-desks", &cc, err, sizeof err), 0);
+    cdsr_case_clear(&cc);
+    lib.entries = realloc(lib.entries, 3 * sizeof *lib.entries);
+    lib.entries[2] = c;
+    lib.nentries = 3;
+    cdsr_case_t target;
+    fig3_target_case(&target, 3);
+    cdsr_case_add_fact(&target, "(xPlusYZero Desk12 Desk11)", false, 0);
+    cdsr_transfer_result_t *r = malloc(sizeof *r), *r2 = malloc(sizeof *r2);
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, NULL, r), CDSR_TRANSFER_OK);
+    assert_string_equal(r->base_room, "c-more-desks");
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", "b-desks", NULL, r2), CDSR_TRANSFER_OK);
+    assert_true(r->score > r2->score);
+    cdsr_transfer_options_t o;
+    cdsr_transfer_options_default(&o);
+    o.choice = CDSR_TRANSFER_CHOOSE_FIRST;
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_OK);
+    /* With that fact a-chairs transfers too: (xPlusYZero Chair1 Chair2)
+     * maps Chair1 -> Desk12, Chair2 -> Desk11, so its region is (1,2)
+     * (4,2) (2,1): area |(-6 + 0 + 3)| / 2 = 1.5; first in order, it wins
+     * under "first" though its score is lower. */
+    assert_string_equal(r->base_room, "a-chairs");
+    assert_int_equal(r->bases_tried, 1);
+    assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 1.5, 1e-9);
+    assert_true(r->score < r2->score);
+    free(r);
+    free(r2);
+    cdsr_case_clear(&target);
+    cdsr_library_free(&lib);
+}
+
+/* Every error status, each from a cause. */
+static void test_error_statuses(void **state)
+{
+    (void)state;
+    cdsr_library_t lib, empty;
+    two_base_library(&lib);
+    cdsr_library_init(&empty);
+    cdsr_case_t target;
+    fig3_target_case(&target, 3);
+    cdsr_transfer_result_t *r = malloc(sizeof *r);
+
+    assert_int_equal(cdsr_transfer_find(&lib, NULL, "FrontRegion", NULL, NULL, r), CDSR_TRANSFER_NO_TARGET_CASE);
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "KitchenRegion", NULL, NULL, r),
+                     CDSR_TRANSFER_UNKNOWN_REGION_TYPE);
+    assert_non_null(strstr(r->message, "FrontRegion")); /* lists the known types */
+    assert_int_equal(cdsr_transfer_find(&empty, &target, "FrontRegion", NULL, NULL, r), CDSR_TRANSFER_NO_TAUGHT_ROOM);
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", "z-room", NULL, r), CDSR_TRANSFER_NO_TAUGHT_ROOM);
+    assert_non_null(strstr(r->message, "not in the library"));
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "Front Region", NULL, NULL, r), CDSR_TRANSFER_BAD_REQUEST);
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "", NULL, NULL, r), CDSR_TRANSFER_BAD_REQUEST);
+
+    /* No mapping: a target with nothing in common. */
+    cdsr_case_t bare;
+    cdsr_case_init(&bare);
+    cdsr_case_add_fact(&bare, "(isa Bed1 Bed)", false, 0);
+    assert_int_equal(cdsr_transfer_find(&lib, &bare, "FrontRegion", NULL, NULL, r), CDSR_TRANSFER_NO_MAPPING);
+    assert_non_null(strstr(r->message, "a-chairs"));
+    assert_non_null(strstr(r->message, "b-desks"));
+
+    /* Timed out: a 1 us budget is gone after the first base (a-chairs,
+     * which fails), so b-desks is never tried. */
+    cdsr_transfer_options_t o;
+    cdsr_transfer_options_default(&o);
+    o.budget_us = 1;
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_TIMED_OUT);
+    assert_int_equal(r->bases_tried, 1);
+
+    /* A malformed target case is a bad request. */
+    cdsr_case_add_fact(&bare, "(xPlusYZero Bed1", false, 0);
+    assert_int_equal(cdsr_transfer_find(&lib, &bare, "FrontRegion", NULL, NULL, r), CDSR_TRANSFER_BAD_REQUEST);
+
+    /* Internal: SME refuses the base (a functor with two arities). */
+    cdsr_library_t bad;
+    cdsr_library_init(&bad);
+    cdsr_library_entry_t *e = calloc(1, sizeof *e);
+    cdsr_case_t c;
+    cdsr_case_init(&c);
+    const char *facts[] = {"(group Desk1 Desk2)", "(group Desk1)", "(regionType R FrontRegion)",
+                           "(boundarySegment R (XMinYMostFn Desk1) (XMaxYMostFn Desk2))",
+                           "(boundarySegment R (XMaxYMostFn Desk2) (XMaxYFewestFn Desk1))", NULL};
+    add_facts(&c, facts);
+    char err[CDSR_LIBRARY_ERROR_MAX];
+    assert_int_equal(cdsr_library_entry_from_case(e, "clash", &c, err, sizeof err), 0);
+    bad.entries = calloc(1, sizeof *bad.entries);
+    bad.entries[0] = e;
+    bad.nentries = 1;
+    assert_int_equal(cdsr_transfer_find(&bad, &target, "FrontRegion", NULL, NULL, r), CDSR_TRANSFER_INTERNAL_ERROR);
+    assert_non_null(strstr(r->message, "clash"));
+
+    free(r);
+    cdsr_case_clear(&c);
+    cdsr_case_clear(&bare);
+    cdsr_case_clear(&target);
+    cdsr_library_free(&bad);
+    cdsr_library_free(&lib);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_figure3_inference),
+        cmocka_unit_test(test_figure3_transfer_single_segment),
+        cmocka_unit_test(test_figure3_closed_region),
+        cmocka_unit_test(test_fallback_to_next_base),
+        cmocka_unit_test(test_choice_by_score),
+        cmocka_unit_test(test_error_statuses),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

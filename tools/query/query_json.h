@@ -1,0 +1,30 @@
+/* JSON for cdsr-query: a result for --json, and the one line a query and
+ * its answer make in the query log. */
+#ifndef CDSR_QUERY_JSON_H
+#define CDSR_QUERY_JSON_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "cdsr_region_result_t.h"
+
+/* A JSON string literal of s (quotes, escapes). */
+void cdsr_json_string(FILE *f, const char *s);
+/* The result as one JSON object (no newline). area is the polygon's area. */
+void cdsr_json_result(FILE *f, const cdsr_region_result_t *r, double area);
+
+typedef struct {
+    int64_t query_id;
+    const char *request;        /* "find", "list", "teach" */
+    const char *region_type;
+    const char *base_room;      /* "" for any */
+    const char *target_case;    /* a file, or NULL for the current room */
+    const char *room_name;      /* teach: the library entry */
+} cdsr_json_query_t;
+
+/* One log line: {"utime":...,"query":{...},"outcome":...,"roundtrip_us":...,"result":{...}|null}\n.
+ * outcome: "answered" or "timeout". */
+void cdsr_json_log_line(FILE *f, int64_t utime, const cdsr_json_query_t *q, const char *outcome, int64_t roundtrip_us,
+                        const cdsr_region_result_t *r, double area);
+
+#endif
