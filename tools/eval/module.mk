@@ -1,8 +1,34 @@
 # tools/eval: cdsr-eval, the paper's Tables 1 and 2 on our dataset.
 #   cdsr_eval_overlap  exact polygon overlap (CGAL, the module's only C++)
+#   cdsr_eval          statistics, tables and report formats (no CGAL)
+#   cdsr_eval_protocol map sources (truth, sim -> SLAM in process), the protocol, figures
+#   cdsr-eval          the program; `make eval` runs it on both map sources
 EVAL_OVERLAP_SRCS := tools/eval/overlap.cpp
 $(eval $(call library,cdsr_eval_overlap,$(EVAL_OVERLAP_SRCS)))
 EVAL_CGAL_LDFLAGS := -lgmp -lmpfr
-#   cdsr_eval          statistics, tables and report formats (no CGAL)
+
 EVAL_REPORT_SRCS := tools/eval/stats.c tools/eval/results.c tools/eval/paper.c tools/eval/report.c
 $(eval $(call library,cdsr_eval,$(EVAL_REPORT_SRCS)))
+
+EVAL_PROTOCOL_SRCS := tools/eval/source.c tools/eval/pipeline.c tools/eval/protocol.c tools/eval/figure.c
+$(eval $(call library,cdsr_eval_protocol,$(EVAL_PROTOCOL_SRCS)))
+
+# tools/query and tools/render are included after this file, so their
+# libraries are named by path here (the library macro's naming rule).
+EVAL_LIBS := $(LIB_cdsr_eval_protocol) $(LIB_cdsr_eval) $(LIB_cdsr_eval_overlap) \
+             $(BUILD)/lib/libcdsr_transfer.a $(BUILD)/lib/libcdsr_library.a $(LIB_cdsr_sme) \
+             $(LIB_cdsr_qsr) $(LIB_cdsr_sim) $(LIB_cdsr_slam) $(BUILD)/lib/libcdsr_render.a $(LIB_cdsr_core)
+EVAL_LDFLAGS := $(EVAL_CGAL_LDFLAGS) -lbox2d -lz -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
+$(eval $(call program,cdsr-eval,tools/eval/main.c,$(EVAL_LIBS),$(EVAL_LDFLAGS)))
+
+# make eval: both map sources, tables on stdout, JSON, CSV, Markdown and
+# figures under build/eval/, then the README's results section.
+EVAL_OUT := $(BUILD)/eval
+eval: all $(BIN)/cdsr-eval
+	@mkdir -p $(EVAL_OUT)
+	@for s in truth pipeline; do \
+	  echo "== cdsr-eval --source $$s"; \
+	  $(BIN)/cdsr-eval --source $$s --json $(EVAL_OUT)/$$s.json --csv $(EVAL_OUT)/$$s.csv \
+	    --markdown $(EVAL_OUT)/$$s.md --figures $(EVAL_OUT)/figures-$$s || exit 1; \
+	done
+	@tools/eval/readme-results --eval $(EVAL_OUT)

@@ -1,0 +1,318 @@
+/* cdsr-eval: the paper's evaluation (Tables 1 and 2) on our dataset. */
+#include <dirent.h>
+#include <errno.h>
+#include <getopt.h>
+#include <stdarg.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "figure.h"
+#include "protocol.h"
+#include "report.h"
+#include "results.h"
+#include "source.h"
+
+static const char USAGE[] =
+    "usage: cdsr-eval [options]\n"
+    "\n"
+    "Runs the evaluation of the paper (section \"Evaluation\"; DESIGN.md, \"Evaluation\n"
+    "protocol\"): every (room, region type) with annotations is a problem instance;\n"
+    "its region is transferred from every other room where the type is taught, and\n"
+    "from the base the query path chooses itself; the room's own taught region and\n"
+    "the whole room are the paper's comparisons. Precision and recall against each\n"
+    "annotator's polygon use exact intersection areas (CGAL). Prints Table 1 and\n"
+    "Table 2 with the paper's numbers beside ours.\n"
+    "\n"
+    "  --source truth|pipeline  where the maps come from: the world's true geometry,\n"
+    "                      or sim -> SLAM -> QSR on each room's tour (default truth)\n"
+    "  --worlds DIR        the dataset (default data/worlds)\n"
+    "  --targets DIR       evaluate the rooms in DIR as targets, with the taught rooms\n"
+    "                      of the library as bases (targets need no taught regions)\n"
+    "  --library DIR       the bases in --targets mode: a directory of world files\n"
+    "                      (built with the same source) or of .case files (a case\n"
+    "                      library, as cdsr-sme loads); default data/worlds\n"
+    "  --json FILE         the summary as JSON\n"
+    "  --csv FILE          one row per (instance, base, annotator)\n"
+    "  --markdown FILE     the tables as Markdown (for README.md)\n"
+    "  --figures DIR       one PNG per instance, like the paper's Figure 4\n"
+    "  --sample-sd         tables show the sample sigma (n - 1); default population\n"
+    "  --worst N           list the N worst instances (default 5)\n"
+    "  --seed N            the simulator's seed for --source pipeline (default 1)\n"
+    "  --quiet             no progress line on stderr\n"
+    "  --help              this text\n"
+    "\n"
+    "Exit status: 0 done (rooms that failed to load or map are listed and left out);\n"
+    "1 an output could not be written or the run failed; 2 bad usage.\n";
+
+typedef struct {
+    bool tty, quiet;
+    const char *phase;
+    double t0;
+} progress_t;
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+static void progress_line(progress_t *pg, bool final, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static void progress_line(progress_t *pg, bool final, const char *fmt, ...)
+{
+    if (pg->quiet) return;
+    char buf[400];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    if (pg->tty) fprintf(stderr, "\r\033[K[%5.1f s] %s: %s%s", now_s() - pg->t0, pg->phase, buf, final ? "\n" : "");
+    else if (final) fprintf(stderr, "[%5.1f s] %s: %s\n", now_s() - pg->t0, pg->phase, buf);
+}
+
+static void on_room(void *user, const cdsr_eval_room_t *room, int i, int n, double p)
+{
+    progress_t *pg = user;
+    const char *name = room->world ? room->world->name : room->path;
+    if (p >= 1.0)
+        progress_line(pg, !pg->tty || i + 1 == n, "room %d/%d %s %s (%.1f s)", i + 1, n, name,
+                      room->ok ? "mapped" : "FAILED", room->seconds);
+    else
+        progress_line(pg, false, "room %d/%d %s %3.0f%%", i + 1, n, name, 100 * p);
+}
+
+static void on_instance_progress(void *user, int i, int n, const char *room, const char *type)
+{
+    progress_t *pg = user;
+    if (i == n) progress_line(pg, true, "%d instances evaluated", n);
+    else if (pg->tty) progress_line(pg, false, "instance %d/%d %s %s", i + 1, n, room, type);
+}
+
+typedef struct {
+    progress_t *pg;
+    const char *dir;
+    cdsr_eval_source_t source;
+    int written, failed;
+} figures_t;
+
+static void on_instance(void *user, const cdsr_eval_instance_view_t *v)
+{
+    figures_t *f = user;
+    if (!f->dir) return;
+    char path[2048], err[1024] = "";
+    if (cdsr_eval_figure(v, f->source, f->dir, path, sizeof path, err, sizeof err) == 0) f->written++;
+    else {
+        f->failed++;
+        fprintf(stderr, "cdsr-eval: figure: %s\n", err);
+    }
+}
+
+typedef struct {
+    progress_t *pg;
+    figures_t *fig;
+} run_user_t;
+
+static void run_progress(void *user, int i, int n, const char *room, const char *type)
+{
+    on_instance_progress(((run_user_t *)user)->pg, i, n, room, type);
+}
+
+static void run_instance(void *user, const cdsr_eval_instance_view_t *v)
+{
+    on_instance(((run_user_t *)user)->fig, v);
+}
+
+static int has_suffix_files(const char *dir, const char *suffix)
+{
+    DIR *d = opendir(dir);
+    if (!d) return -1;
+    int n = 0;
+    struct dirent *de;
+    size_t sl = strlen(suffix);
+    while ((de = readdir(d))) {
+        size_t len = strlen(de->d_name);
+        if (len > sl && strcmp(de->d_name + len - sl, suffix) == 0 && de->d_name[0] != '.') n++;
+    }
+    closedir(d);
+    return n;
+}
+
+static int write_file(const char *path, int (*fn)(const cdsr_eval_results_t *, const cdsr_eval_report_options_t *, FILE *),
+                      const cdsr_eval_results_t *res, const cdsr_eval_report_options_t *ro)
+{
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        fprintf(stderr, "cdsr-eval: %s: %s\n", path, strerror(errno));
+        return -1;
+    }
+    int rc = fn ? fn(res, ro, f) : cdsr_eval_report_csv(res, f);
+    if (fclose(f) != 0) rc = -1;
+    if (rc) fprintf(stderr, "cdsr-eval: %s: write error\n", path);
+    return rc;
+}
+
+static void list_failures(const cdsr_eval_rooms_t *rooms, const char *what, FILE *f)
+{
+    for (int i = 0; i < rooms->nrooms; i++) {
+        const cdsr_eval_room_t *r = &rooms->rooms[i];
+        if (!r->ok) fprintf(f, "left out (%s): %s: %s\n", what, r->path, r->error);
+        else if (r->base_notes[0]) fprintf(f, "note: %s: %s\n", r->world->name, r->base_notes);
+    }
+}
+
+int main(int argc, char **argv)
+{
+    enum { O_SOURCE = 1, O_WORLDS, O_TARGETS, O_LIBRARY, O_JSON, O_CSV, O_MD, O_FIGURES, O_SAMPLE, O_WORST, O_SEED,
+           O_QUIET, O_HELP };
+    static const struct option longopts[] = {
+        {"source", required_argument, 0, O_SOURCE},   {"worlds", required_argument, 0, O_WORLDS},
+        {"targets", required_argument, 0, O_TARGETS}, {"library", required_argument, 0, O_LIBRARY},
+        {"json", required_argument, 0, O_JSON},       {"csv", required_argument, 0, O_CSV},
+        {"markdown", required_argument, 0, O_MD},     {"figures", required_argument, 0, O_FIGURES},
+        {"sample-sd", no_argument, 0, O_SAMPLE},      {"worst", required_argument, 0, O_WORST},
+        {"seed", required_argument, 0, O_SEED},       {"quiet", no_argument, 0, O_QUIET},
+        {"help", no_argument, 0, O_HELP},             {0, 0, 0, 0}};
+    const char *worlds = "data/worlds", *targets_dir = NULL, *library_dir = NULL, *json = NULL, *csv = NULL,
+               *md = NULL, *figures = NULL;
+    cdsr_eval_source_t source = CDSR_EVAL_SOURCE_TRUTH;
+    cdsr_eval_report_options_t ro;
+    cdsr_eval_report_options_default(&ro);
+    cdsr_eval_pipeline_options_t po;
+    cdsr_eval_pipeline_options_default(&po);
+    progress_t pg = {isatty(2), false, "eval", now_s()};
+    int c;
+    char *end;
+    while ((c = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
+        switch (c) {
+        case O_SOURCE:
+            if (cdsr_eval_source_parse(optarg, &source) != 0) {
+                fprintf(stderr, "cdsr-eval: --source: expected truth or pipeline, got '%s'\n", optarg);
+                return 2;
+            }
+            break;
+        case O_WORLDS: worlds = optarg; break;
+        case O_TARGETS: targets_dir = optarg; break;
+        case O_LIBRARY: library_dir = optarg; break;
+        case O_JSON: json = optarg; break;
+        case O_CSV: csv = optarg; break;
+        case O_MD: md = optarg; break;
+        case O_FIGURES: figures = optarg; break;
+        case O_SAMPLE: ro.sample_sd = true; break;
+        case O_WORST:
+            ro.worst = (int)strtol(optarg, &end, 10);
+            if (*end || ro.worst < 0 || ro.worst > 1000) {
+                fprintf(stderr, "cdsr-eval: --worst: expected 0..1000, got '%s'\n", optarg);
+                return 2;
+            }
+            break;
+        case O_SEED:
+            errno = 0;
+            po.seed = strtoull(optarg, &end, 10);
+            if (*end || errno || optarg[0] == '-') {
+                fprintf(stderr, "cdsr-eval: --seed: expected a number, got '%s'\n", optarg);
+                return 2;
+            }
+            break;
+        case O_QUIET: pg.quiet = true; break;
+        case O_HELP: fputs(USAGE, stdout); return 0;
+        default: fputs(USAGE, stderr); return 2;
+        }
+    }
+    if (optind < argc) {
+        fprintf(stderr, "cdsr-eval: unexpected argument '%s'\n", argv[optind]);
+        return 2;
+    }
+    if (library_dir && !targets_dir) {
+        fprintf(stderr, "cdsr-eval: --library goes with --targets\n");
+        return 2;
+    }
+    if (figures && mkdir(figures, 0777) != 0 && errno != EEXIST) {
+        fprintf(stderr, "cdsr-eval: --figures %s: %s\n", figures, strerror(errno));
+        return 1;
+    }
+    char err[CDSR_EVAL_ERROR_MAX] = "";
+    const char *sname = cdsr_eval_source_name(source);
+    char phase[64];
+    snprintf(phase, sizeof phase, "eval %s", sname);
+    pg.phase = phase;
+
+    /* The bases, and the targets (the same rooms unless --targets). */
+    cdsr_eval_rooms_t bases, targets;
+    memset(&bases, 0, sizeof bases);
+    memset(&targets, 0, sizeof targets);
+    cdsr_library_t lib;
+    cdsr_library_init(&lib);
+    bool bases_are_cases = false;
+    const char *bdir = targets_dir ? (library_dir ? library_dir : "data/worlds") : worlds;
+    int rc = 1;
+    if (targets_dir && has_suffix_files(bdir, ".world") <= 0 && has_suffix_files(bdir, ".case") > 0)
+        bases_are_cases = true;
+    if (bases_are_cases) {
+        if (cdsr_library_load(&lib, bdir, err, sizeof err) != CDSR_LIBRARY_OK) {
+            fprintf(stderr, "cdsr-eval: library %s: %s\n", bdir, err);
+            goto out;
+        }
+    } else {
+        if (cdsr_eval_rooms_load(&bases, bdir, err, sizeof err) < 0) {
+            fprintf(stderr, "cdsr-eval: %s\n", err);
+            goto out;
+        }
+        cdsr_eval_rooms_build(&bases, source, &po, on_room, &pg);
+        if (cdsr_eval_library_of_rooms(&bases, &lib, err, sizeof err) < 0) {
+            fprintf(stderr, "cdsr-eval: %s\n", err);
+            goto out;
+        }
+    }
+    const cdsr_eval_rooms_t *tgt = &bases;
+    if (targets_dir) {
+        if (cdsr_eval_rooms_load(&targets, targets_dir, err, sizeof err) < 0) {
+            fprintf(stderr, "cdsr-eval: %s\n", err);
+            goto out;
+        }
+        cdsr_eval_rooms_build(&targets, source, &po, on_room, &pg);
+        tgt = &targets;
+    }
+    if (lib.nentries == 0) {
+        fprintf(stderr, "cdsr-eval: no taught room to transfer from in %s\n", bdir);
+        goto out;
+    }
+
+    cdsr_eval_results_t res;
+    cdsr_eval_results_init(&res, sname);
+    figures_t fig = {&pg, figures, source, 0, 0};
+    run_user_t ru = {&pg, &fig};
+    cdsr_eval_run_options_t opt = {bases_are_cases ? NULL : &bases, run_instance, run_progress, &ru};
+    int ninst = cdsr_eval_run(tgt, &lib, &opt, &res, err, sizeof err);
+    if (ninst < 0) {
+        fprintf(stderr, "cdsr-eval: %s\n", err);
+        cdsr_eval_results_clear(&res);
+        goto out;
+    }
+    char title[1024];
+    snprintf(title, sizeof title, "cdsr-eval: targets %s, bases %s (%d taught rooms)", targets_dir ? targets_dir : worlds,
+             bdir, lib.nentries);
+    ro.title = title;
+    rc = 0;
+    if (cdsr_eval_report_text(&res, &ro, stdout) != 0) rc = 1;
+    if (!bases_are_cases) list_failures(&bases, "base", stdout);
+    if (targets_dir) list_failures(&targets, "target", stdout);
+    if (json && write_file(json, cdsr_eval_report_json, &res, &ro)) rc = 1;
+    if (csv && write_file(csv, NULL, &res, &ro)) rc = 1;
+    if (md && write_file(md, cdsr_eval_report_markdown, &res, &ro)) rc = 1;
+    if (figures) {
+        progress_line(&pg, true, "%d figures in %s%s", fig.written, figures, fig.failed ? " (some failed)" : "");
+        if (fig.failed) rc = 1;
+    }
+    progress_line(&pg, true, "done");
+    cdsr_eval_results_clear(&res);
+out:
+    cdsr_library_free(&lib);
+    cdsr_eval_rooms_free(&bases);
+    cdsr_eval_rooms_free(&targets);
+    return rc;
+}

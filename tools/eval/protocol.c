@@ -1,0 +1,467 @@
+#include "protocol.h"
+
+#include <dirent.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "overlap.h"
+#include "services/qsr/qsr.h"
+#include "services/sme/library_fact.h"
+#include "services/sme/transfer.h"
+#include "services/sme/transfer_poly.h"
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+static int by_path(const void *a, const void *b)
+{
+    return strcmp(((const cdsr_eval_room_t *)a)->path, ((const cdsr_eval_room_t *)b)->path);
+}
+
+int cdsr_eval_rooms_load(cdsr_eval_rooms_t *rooms, const char *dir, char *err, size_t errlen)
+{
+    memset(rooms, 0, sizeof *rooms);
+    DIR *d = opendir(dir);
+    if (!d) {
+        snprintf(err, errlen, "%s: cannot read the directory", dir);
+        return -1;
+    }
+    int cap = 0;
+    struct dirent *de;
+    while ((de = readdir(d))) {
+        size_t len = strlen(de->d_name);
+        if (len < 7 || strcmp(de->d_name + len - 6, ".world") != 0 || de->d_name[0] == '.') continue;
+        if (rooms->nrooms == CDSR_EVAL_MAX_ROOMS) {
+            snprintf(err, errlen, "%s: more than %d world files", dir, CDSR_EVAL_MAX_ROOMS);
+            closedir(d);
+            cdsr_eval_rooms_free(rooms);
+            return -1;
+        }
+        if (rooms->nrooms == cap) {
+            cap = cap ? 2 * cap : 32;
+            cdsr_eval_room_t *grown = realloc(rooms->rooms, (size_t)cap * sizeof *grown);
+            if (!grown) {
+                snprintf(err, errlen, "out of memory");
+                closedir(d);
+                cdsr_eval_rooms_free(rooms);
+                return -1;
+            }
+            rooms->rooms = grown;
+        }
+        cdsr_eval_room_t *r = &rooms->rooms[rooms->nrooms++];
+        memset(r, 0, sizeof *r);
+        cdsr_case_init(&r->kase);
+        snprintf(r->path, sizeof r->path, "%s/%s", dir, de->d_name);
+    }
+    closedir(d);
+    if (rooms->nrooms > 0) qsort(rooms->rooms, (size_t)rooms->nrooms, sizeof *rooms->rooms, by_path);
+    for (int i = 0; i < rooms->nrooms; i++) {
+        cdsr_eval_room_t *r = &rooms->rooms[i];
+        char werr[CDSR_WORLD_ERROR_MAX] = "";
+        if (cdsr_world_load(r->path, &r->world, werr) != CDSR_WORLD_OK) {
+            r->world = NULL;
+            snprintf(r->error, sizeof r->error, "%s", werr);
+        }
+    }
+    return rooms->nrooms;
+}
+
+void cdsr_eval_rooms_free(cdsr_eval_rooms_t *rooms)
+{
+    for (int i = 0; i < rooms->nrooms; i++) {
+        cdsr_world_free(rooms->rooms[i].world);
+        cdsr_map_free(rooms->rooms[i].map);
+        cdsr_case_clear(&rooms->rooms[i].kase);
+    }
+    free(rooms->rooms);
+    memset(rooms, 0, sizeof *rooms);
+}
+
+typedef struct {
+    cdsr_eval_room_progress_fn fn;
+    void *user;
+    const cdsr_eval_room_t *room;
+    int i, n;
+} tour_progress_t;
+
+static void on_tour(void *user, double p)
+{
+    tour_progress_t *t = user;
+    t->fn(t->user, t->room, t->i, t->n, p);
+}
+
+int cdsr_eval_rooms_build(cdsr_eval_rooms_t *rooms, cdsr_eval_source_t source, const cdsr_eval_pipeline_options_t *po,
+                          cdsr_eval_room_progress_fn progress, void *user)
+{
+    int built = 0;
+    cdsr_eval_pipeline_options_t opt;
+    if (po) opt = *po;
+    else cdsr_eval_pipeline_options_default(&opt);
+    for (int i = 0; i < rooms->nrooms; i++) {
+        cdsr_eval_room_t *r = &rooms->rooms[i];
+        if (progress) progress(user, r, i, rooms->nrooms, 0.0);
+        if (!r->world) continue;
+        double t0 = now_s();
+        if (!r->map) r->map = cdsr_map_new();
+        if (!r->map) {
+            snprintf(r->error, sizeof r->error, "out of memory");
+            continue;
+        }
+        tour_progress_t tp = {progress, user, r, i, rooms->nrooms};
+        opt.progress = progress ? on_tour : NULL;
+        opt.user = &tp;
+        int rc;
+        if (source == CDSR_EVAL_SOURCE_PIPELINE)
+            rc = cdsr_eval_pipeline_map(r->world, &opt, r->map, &r->pipeline, r->error, sizeof r->error);
+        else
+            rc = cdsr_eval_map(r->world, source, &opt, r->map, r->error, sizeof r->error);
+        cdsr_case_clear(&r->kase);
+        if (rc == 0) rc = cdsr_eval_case_of_map(r->world, r->map, &r->kase, r->error, sizeof r->error);
+        else cdsr_case_init(&r->kase);
+        r->ok = rc == 0;
+        built += r->ok;
+        r->seconds = now_s() - t0;
+        if (progress) progress(user, r, i, rooms->nrooms, 1.0);
+    }
+    return built;
+}
+
+static int by_entry_name(const void *a, const void *b)
+{
+    const cdsr_library_entry_t *const *x = a, *const *y = b;
+    return strcmp((*x)->name, (*y)->name);
+}
+
+/* Whether every anchor of region is in c; why names the first missing one. */
+static bool anchors_present(const cdsr_world_region_t *region, const cdsr_case_t *c, char *why, size_t whylen)
+{
+    for (int s = 0; s < region->nboundary; s++)
+        for (int k = 0; k < 2; k++) {
+            const char *expr = k ? region->boundary[s].anchor_to : region->boundary[s].anchor_from;
+            char fn[CDSR_FACT_ARG_MAX], ent[CDSR_FACT_ARG_MAX];
+            if (cdsr_fact_anchor(expr, fn, ent, sizeof fn) != 0) {
+                snprintf(why, whylen, "%s: not an anchor expression", expr);
+                return false;
+            }
+            if (!cdsr_case_find_anchor(c, ent, fn)) {
+                snprintf(why, whylen, "%s: %s is not an entity of the case", expr, ent);
+                return false;
+            }
+        }
+    return true;
+}
+
+static void note_base(cdsr_eval_room_t *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void note_base(cdsr_eval_room_t *r, const char *fmt, ...)
+{
+    size_t len = strlen(r->base_notes);
+    if (len + 3 >= sizeof r->base_notes) return;
+    if (len) {
+        strcpy(r->base_notes + len, "; ");
+        len += 2;
+    }
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(r->base_notes + len, sizeof r->base_notes - len, fmt, ap);
+    va_end(ap);
+}
+
+/* The room's case plus those of its taught regions whose anchors it has. */
+static int base_case(cdsr_eval_room_t *r, cdsr_case_t *c)
+{
+    for (int k = 0; k < r->kase.nfacts; k++) {
+        const cdsr_case_fact_t *f = &r->kase.facts[k];
+        if (cdsr_case_add_fact(c, f->text, f->has_strength, f->strength) != 0) return -1;
+    }
+    for (int k = 0; k < r->kase.nanchors; k++) {
+        const cdsr_case_anchor_t *a = &r->kase.anchors[k];
+        if (cdsr_case_add_anchor(c, a->entity, a->function, a->point) != 0) return -1;
+    }
+    snprintf(c->room, sizeof c->room, "%s", r->kase.room);
+    c->room_polygon = r->kase.room_polygon;
+    int n = 0;
+    for (int g = 0; g < r->world->nregions; g++) {
+        const cdsr_world_region_t *region = &r->world->regions[g];
+        char why[256], fact[CDSR_CASE_FACT_MAX];
+        if (!anchors_present(region, &r->kase, why, sizeof why)) {
+            note_base(r, "%s left out as a base: %s", region->type, why);
+            continue;
+        }
+        snprintf(fact, sizeof fact, "(regionType %s %s)", region->name, region->type);
+        if (cdsr_case_add_fact(c, fact, false, 0) != 0) return -1;
+        for (int s = 0; s < region->nboundary; s++) {
+            int len = snprintf(fact, sizeof fact, "(boundarySegment %s %s %s)", region->name,
+                               region->boundary[s].anchor_from, region->boundary[s].anchor_to);
+            if (len >= (int)sizeof fact || cdsr_case_add_fact(c, fact, false, 0) != 0) return -1;
+        }
+        n++;
+    }
+    return n;
+}
+
+int cdsr_eval_library_of_rooms(cdsr_eval_rooms_t *rooms, cdsr_library_t *lib, char *err, size_t errlen)
+{
+    cdsr_library_init(lib);
+    for (int i = 0; i < rooms->nrooms; i++) {
+        cdsr_eval_room_t *r = &rooms->rooms[i];
+        r->base_notes[0] = '\0';
+        if (!r->ok || r->world->nregions == 0) continue;
+        if (cdsr_library_find(lib, r->world->name)) {
+            snprintf(err, errlen, "%s: room name %s is used by another world too", r->path, r->world->name);
+            goto fail;
+        }
+        if (lib->nentries >= CDSR_LIBRARY_MAX_ENTRIES) {
+            snprintf(err, errlen, "more than %d taught rooms", CDSR_LIBRARY_MAX_ENTRIES);
+            goto fail;
+        }
+        cdsr_case_t c;
+        cdsr_case_init(&c);
+        char e[CDSR_LIBRARY_ERROR_MAX] = "";
+        int rc = -1, nregions = base_case(r, &c);
+        if (nregions == 0) {
+            cdsr_case_clear(&c);
+            continue;
+        }
+        cdsr_library_entry_t *entry = NULL;
+        cdsr_library_entry_t **grown = NULL;
+        if (nregions < 0) goto done;
+        entry = calloc(1, sizeof *entry);
+        grown = realloc(lib->entries, (size_t)(lib->nentries + 1) * sizeof *grown);
+        if (grown) lib->entries = grown;
+        if (!entry || !grown) {
+            free(entry);
+            snprintf(e, sizeof e, "out of memory");
+            goto done;
+        }
+        if (cdsr_library_entry_from_case(entry, r->world->name, &c, e, sizeof e) != CDSR_LIBRARY_OK) {
+            free(entry);
+            goto done;
+        }
+        lib->entries[lib->nentries++] = entry;
+        rc = 0;
+    done:
+        cdsr_case_clear(&c);
+        if (rc != 0) {
+            snprintf(err, errlen, "%s: as a base: %s", r->path, e[0] ? e : "a case bound was reached");
+            goto fail;
+        }
+    }
+    if (lib->nentries > 0) qsort(lib->entries, (size_t)lib->nentries, sizeof *lib->entries, by_entry_name);
+    return lib->nentries;
+fail:
+    cdsr_library_free(lib);
+    return -1;
+}
+
+int cdsr_eval_manual_polygon(const cdsr_world_region_t *region, const cdsr_case_t *c, cdsr_polygon_t *out,
+                             char *why, size_t whylen)
+{
+    out->n = 0;
+    if (region->nboundary < 1 || region->nboundary > CDSR_TRANSFER_MAX_SEGMENTS) {
+        snprintf(why, whylen, "%d boundary segments", region->nboundary);
+        return -1;
+    }
+    cdsr_transfer_segment_t segs[CDSR_TRANSFER_MAX_SEGMENTS];
+    for (int s = 0; s < region->nboundary; s++) {
+        const char *ends[2] = {region->boundary[s].anchor_from, region->boundary[s].anchor_to};
+        cdsr_vec2_t *pts[2] = {&segs[s].a, &segs[s].b};
+        snprintf(segs[s].from, sizeof segs[s].from, "%s", ends[0]);
+        snprintf(segs[s].to, sizeof segs[s].to, "%s", ends[1]);
+        for (int k = 0; k < 2; k++) {
+            char fn[CDSR_FACT_ARG_MAX], ent[CDSR_FACT_ARG_MAX];
+            if (cdsr_fact_anchor(ends[k], fn, ent, sizeof fn) != 0) {
+                snprintf(why, whylen, "not an anchor expression: %s", ends[k]);
+                return -1;
+            }
+            const cdsr_case_anchor_t *a = cdsr_case_find_anchor(c, ent, fn);
+            if (!a) {
+                snprintf(why, whylen, "anchor %s is not in the case", ends[k]);
+                return -1;
+            }
+            *pts[k] = a->point;
+        }
+    }
+    cdsr_polygon_t p;
+    if (cdsr_transfer_chain(segs, region->nboundary, &p, why, whylen) != 0) return -1;
+    if (cdsr_transfer_make_simple(&p) < 0) {
+        snprintf(why, whylen, "the segments enclose no area");
+        return -1;
+    }
+    if (c->room_polygon.n >= 3) {
+        cdsr_polygon_t clipped;
+        if (cdsr_transfer_clip(&p, &c->room_polygon, &clipped) != 0) {
+            snprintf(why, whylen, "the region lies outside the room");
+            return -1;
+        }
+        p = clipped;
+    }
+    *out = p;
+    return 0;
+}
+
+/* One row per annotation of type: found (NULL: no polygon, status why)
+ * against each. Writes the mean p and r over them into *mp, *mr. */
+static int compare(cdsr_eval_results_t *res, const cdsr_world_t *w, const char *type, cdsr_eval_kind_t kind,
+                   const char *base, const cdsr_polygon_t *found, const char *status, double *mp, double *mr,
+                   char *err, size_t errlen)
+{
+    double found_area = 0;
+    char st[CDSR_EVAL_STATUS_MAX];
+    snprintf(st, sizeof st, "%s", found ? "ok" : status);
+    if (found) {
+        /* A found polygon CGAL refuses is a failed transfer, not a failed run. */
+        if (cdsr_overlap_area(found, found, &found_area) != CDSR_OVERLAP_OK || found_area <= 0) {
+            snprintf(st, sizeof st, "invalid polygon (%d vertices)", found->n);
+            found = NULL;
+            found_area = 0;
+        }
+    }
+    double sp = 0, sr = 0;
+    int n = 0;
+    for (int a = 0; a < w->nannotations; a++) {
+        const cdsr_world_annotation_t *ann = &w->annotations[a];
+        if (strcmp(ann->region_type, type) != 0) continue;
+        cdsr_eval_row_t row;
+        memset(&row, 0, sizeof row);
+        snprintf(row.room, sizeof row.room, "%s", w->name);
+        snprintf(row.region_type, sizeof row.region_type, "%s", type);
+        row.kind = kind;
+        snprintf(row.base, sizeof row.base, "%s", base);
+        snprintf(row.annotator, sizeof row.annotator, "%s", ann->annotator);
+        snprintf(row.status, sizeof row.status, "%s", st);
+        row.truth_area = cdsr_polygon_area(&ann->polygon);
+        if (found) {
+            if (cdsr_overlap_area(found, &ann->polygon, &row.overlap_area) != CDSR_OVERLAP_OK) {
+                snprintf(err, errlen, "%s: annotation %s %s: CGAL refuses the polygon", w->path, type, ann->annotator);
+                return -1;
+            }
+            row.has_polygon = true;
+            row.found_area = found_area;
+        }
+        cdsr_eval_pr_from_areas(row.overlap_area, row.found_area, row.truth_area, &row.p, &row.r);
+        if (cdsr_eval_results_add(res, &row) != 0) {
+            snprintf(err, errlen, "out of memory for results");
+            return -1;
+        }
+        sp += row.p;
+        sr += row.r;
+        n++;
+    }
+    if (mp) *mp = n ? sp / n : 0;
+    if (mr) *mr = n ? sr / n : 0;
+    return 0;
+}
+
+static void transfer_status(const cdsr_transfer_result_t *t, char *buf, size_t n)
+{
+    snprintf(buf, n, "%s", cdsr_transfer_status_name(t->status));
+}
+
+/* The distinct annotated region types of w, in file order. */
+static int annotated_types(const cdsr_world_t *w, const char *types[], int max)
+{
+    int n = 0;
+    for (int a = 0; a < w->nannotations; a++) {
+        int seen = 0;
+        for (int k = 0; k < n && !seen; k++) seen = strcmp(types[k], w->annotations[a].region_type) == 0;
+        if (!seen && n < max) types[n++] = w->annotations[a].region_type;
+    }
+    return n;
+}
+
+static const cdsr_eval_room_t *room_named(const cdsr_eval_rooms_t *rooms, const char *name)
+{
+    if (!rooms) return NULL;
+    for (int i = 0; i < rooms->nrooms; i++)
+        if (rooms->rooms[i].world && strcmp(rooms->rooms[i].world->name, name) == 0) return &rooms->rooms[i];
+    return NULL;
+}
+
+int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, const cdsr_eval_run_options_t *o,
+                  cdsr_eval_results_t *res, char *err, size_t errlen)
+{
+    int total = 0, done = 0;
+    for (int i = 0; i < targets->nrooms; i++) {
+        const char *types[CDSR_WORLD_MAX_ANNOTATIONS];
+        if (targets->rooms[i].ok) total += annotated_types(targets->rooms[i].world, types, CDSR_WORLD_MAX_ANNOTATIONS);
+    }
+    cdsr_transfer_result_t *t = malloc(sizeof *t);
+    cdsr_eval_instance_view_t *view = malloc(sizeof *view);
+    if (!t || !view) {
+        free(t);
+        free(view);
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    int rc = 0;
+    for (int i = 0; i < targets->nrooms && rc == 0; i++) {
+        const cdsr_eval_room_t *room = &targets->rooms[i];
+        if (!room->ok) continue;
+        const cdsr_world_t *w = room->world;
+        const char *types[CDSR_WORLD_MAX_ANNOTATIONS];
+        int ntypes = annotated_types(w, types, CDSR_WORLD_MAX_ANNOTATIONS);
+        for (int k = 0; k < ntypes && rc == 0; k++) {
+            const char *type = types[k];
+            if (o && o->progress) o->progress(o->user, done, total, w->name, type);
+            char st[CDSR_EVAL_STATUS_MAX];
+            cdsr_transfer_options_t topt;
+            cdsr_transfer_options_default(&topt);
+            topt.exclude_base = w->name;
+            /* transferred: every other taught room with the type */
+            for (int b = 0; b < lib->nentries && rc == 0; b++) {
+                const cdsr_library_entry_t *e = lib->entries[b];
+                if (strcmp(e->name, w->name) == 0) continue;
+                const cdsr_library_region_t *region = cdsr_library_entry_region(e, type);
+                if (!region) continue;
+                cdsr_transfer_from_base(e, region, &room->kase, &topt, t);
+                transfer_status(t, st, sizeof st);
+                rc = compare(res, w, type, CDSR_EVAL_TRANSFERRED, e->name, t->status == CDSR_TRANSFER_OK ? &t->polygon : NULL,
+                             st, NULL, NULL, err, errlen);
+            }
+            if (rc) break;
+            /* chosen: the query path picks the base */
+            memset(view, 0, sizeof *view);
+            view->target = room;
+            view->region_type = type;
+            cdsr_transfer_find(lib, &room->kase, type, NULL, &topt, t);
+            transfer_status(t, st, sizeof st);
+            if (t->status == CDSR_TRANSFER_OK) {
+                view->has_chosen = true;
+                view->chosen = t->polygon;
+                view->base = room_named(o ? o->bases : NULL, t->base_room);
+            }
+            char chosen_base[CDSR_NAME_MAX];
+            snprintf(chosen_base, sizeof chosen_base, "%s", t->status == CDSR_TRANSFER_OK ? t->base_room : "");
+            view->base_name = chosen_base;
+            rc = compare(res, w, type, CDSR_EVAL_CHOSEN, chosen_base, view->has_chosen ? &view->chosen : NULL, st,
+                         &view->p, &view->r, err, errlen);
+            if (rc) break;
+            /* manual: the room's own taught region */
+            const cdsr_world_region_t *own = cdsr_world_find_region(w, type);
+            if (own) {
+                char why[CDSR_EVAL_STATUS_MAX] = "";
+                view->has_manual = cdsr_eval_manual_polygon(own, &room->kase, &view->manual, why, sizeof why) == 0;
+                rc = compare(res, w, type, CDSR_EVAL_MANUAL, w->name, view->has_manual ? &view->manual : NULL, why,
+                             NULL, NULL, err, errlen);
+                if (rc) break;
+            }
+            /* room */
+            rc = compare(res, w, type, CDSR_EVAL_ROOM, "", room->kase.room_polygon.n >= 3 ? &room->kase.room_polygon : NULL,
+                         "no room polygon", NULL, NULL, err, errlen);
+            if (rc) break;
+            if (o && o->on_instance) o->on_instance(o->user, view);
+            done++;
+        }
+    }
+    if (o && o->progress && rc == 0) o->progress(o->user, done, total, "", "");
+    free(t);
+    free(view);
+    return rc ? -1 : done;
+}
