@@ -152,7 +152,9 @@ int cdsr_sim_check_tour(const cdsr_world_t *world, double radius, char *err, siz
 /* Commands, as SIM_CMD gives them. start: WAITING -> RUNNING (a tour with no
  * waypoints is DONE at once); pause/resume: RUNNING|TELEOP <-> PAUSED;
  * teleop: drive with (v, omega), clamped to the limits, until tour();
- * tour: back to the tour from where the robot is; stop: see below. Return false when the
+ * tour: back to the tour from where the robot is (the leg from there to the
+ * next waypoint is driven straight and was not validated: the tour follower
+ * has no bumper); stop: see below. Return false when the
  * command does not apply in the current state (and nothing changes). */
 bool cdsr_sim_start(cdsr_sim_t *sim);
 bool cdsr_sim_pause(cdsr_sim_t *sim);
