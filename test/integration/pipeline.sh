@@ -5,7 +5,7 @@
 source "$(dirname "$0")/lib.sh"
 trap finish EXIT
 LOGDIR=$CDSR_RUN_DIR/bus
-WORLD=$ROOT/data/worlds/classroom-a.world
+WORLD=$ROOT/data/worlds/classroom-rows16.world
 
 check "cdsr-launch start brings the pipeline up" "$ROOT/tools/cdsr-launch" start --world "$WORLD" --log "$LOGDIR"
 status=$("$ROOT/tools/cdsr-launch" status); echo "$status" | sed 's/^/# /'

@@ -6,7 +6,7 @@ XPID=""
 trap '[ -n "$XPID" ] && kill $XPID 2>/dev/null; finish' EXIT
 SHOT=${CDSR_SPY_SHOT:-$ROOT/build/spy.png}
 
-check "cdsr-launch start" "$ROOT/tools/cdsr-launch" start --world "$ROOT/data/worlds/classroom-a.world"
+check "cdsr-launch start" "$ROOT/tools/cdsr-launch" start --world "$ROOT/data/worlds/classroom-rows16.world"
 display=:$((100 + RANDOM % 800))
 Xvfb "$display" -screen 0 1024x700x24 >/dev/null 2>&1 & XPID=$!
 sleep 1
