@@ -21,6 +21,7 @@ void cdsr_qsr_options_default(cdsr_qsr_options_t *opt)
     opt->min_shared = 0.01;
     opt->band = CDSR_ANCHOR_BAND;
     opt->group_relations = true;
+    opt->add_world_groups = true;
     strcpy(opt->room_entity, "Room");
     opt->names = NULL;
 }
@@ -93,9 +94,11 @@ static void nameset_put(nameset_t *s, const char *key, int val)
 
 typedef struct {
     char name[CDSR_NAME_MAX];
+    const char *type;         /* the members' type */
     int nmembers;
     int first;                /* into members[] */
     cdsr_vec2_t location;     /* mean of the members' centroids */
+    bool declared;            /* a world group added as given, not computed */
 } group_t;
 
 typedef struct {
@@ -107,10 +110,12 @@ typedef struct {
     double d_max;
     cdsr_vec2_t *centroid;    /* per object */
     int *adj_start, *adj;     /* adjacency lists, CSR */
-    int *group_of;            /* per object: its group or -1 */
-    int ngroups;
+    int *group_of;            /* per object: its computed group or -1 */
+    int ngroups, ngroups_cap, nmembers_cap;
     group_t *groups;
     int *members;             /* group members, grouped */
+    int nmem;                 /* members[] in use */
+    int *in_start, *in;       /* per object: the groups it is in, CSR */
 } ctx_t;
 
 static bool valid_name(const char *s)
@@ -263,8 +268,14 @@ static int build_groups(ctx_t *c)
     int *size = calloc((size_t)(n > 0 ? n : 1), sizeof *size);
     int *root_group = malloc((size_t)(n > 0 ? n : 1) * sizeof *root_group);
     c->group_of = malloc((size_t)(n > 0 ? n : 1) * sizeof *c->group_of);
-    c->groups = calloc((size_t)(n / 2 + 1), sizeof *c->groups);
-    c->members = malloc((size_t)(n > 0 ? n : 1) * sizeof *c->members);
+    /* Room for the computed groups (at most n / 2) and every world group. */
+    const cdsr_world_t *w = c->opt->names;
+    c->ngroups_cap = n / 2 + 1 + (w ? w->ngroups : 0);
+    c->nmembers_cap = n + 1;
+    for (int k = 0; w && k < w->ngroups; k++)
+        c->nmembers_cap += w->groups[k].nmembers;
+    c->groups = calloc((size_t)c->ngroups_cap, sizeof *c->groups);
+    c->members = malloc((size_t)c->nmembers_cap * sizeof *c->members);
     if (!parent || !size || !root_group || !c->group_of || !c->groups || !c->members) {
         free(parent);
         free(size);
@@ -297,6 +308,7 @@ static int build_groups(ctx_t *c)
             group_t *g = &c->groups[c->ngroups];
             root_group[r] = c->ngroups++;
             g->first = nmem;
+            g->type = m->objects[i].type;
             nmem += size[r];
         }
         int gi = root_group[r];
@@ -306,6 +318,7 @@ static int build_groups(ctx_t *c)
         g->location.x += c->centroid[i].x;
         g->location.y += c->centroid[i].y;
     }
+    c->nmem = nmem;
     for (int g = 0; g < c->ngroups; g++) {
         c->groups[g].location.x /= c->groups[g].nmembers;
         c->groups[g].location.y /= c->groups[g].nmembers;
@@ -316,11 +329,53 @@ static int build_groups(ctx_t *c)
     return 0;
 }
 
+static int cmp_int(const void *a, const void *b)
+{
+    int x = *(const int *)a, y = *(const int *)b;
+    return (x > y) - (x < y);
+}
+
+/* A world group no computed group equals, added as given: the members the
+ * map has, in index order, each once. False when fewer than 2 are left. */
+static bool add_declared(ctx_t *c, const cdsr_world_group_t *wg, const nameset_t *ids)
+{
+    const cdsr_world_t *w = c->opt->names;
+    group_t *g = &c->groups[c->ngroups];
+    memset(g, 0, sizeof *g);
+    g->first = c->nmem;
+    int *mem = c->members + g->first;
+    for (int j = 0; j < wg->nmembers; j++) {
+        int wi = wg->members[j];
+        int mi = wi >= 0 && wi < w->nobjects ? nameset_find(ids, w->objects[wi].id) : -1;
+        if (mi >= 0)
+            mem[g->nmembers++] = mi;
+    }
+    qsort(mem, (size_t)g->nmembers, sizeof *mem, cmp_int);
+    int k = 0;
+    for (int j = 0; j < g->nmembers; j++)
+        if (k == 0 || mem[k - 1] != mem[j])
+            mem[k++] = mem[j];
+    g->nmembers = k;
+    if (k < 2)
+        return false;
+    snprintf(g->name, sizeof g->name, "%s", wg->name);
+    g->type = wg->type[0] ? wg->type : c->map->objects[mem[0]].type;
+    g->declared = true;
+    for (int j = 0; j < k; j++) {
+        g->location.x += c->centroid[mem[j]].x / k;
+        g->location.y += c->centroid[mem[j]].y / k;
+    }
+    c->nmem += k;
+    c->ngroups++;
+    return true;
+}
+
 static int name_groups(ctx_t *c)
 {
     const cdsr_qsr_input_t *m = c->map;
     const cdsr_world_t *w = c->opt->names;
     int nw = w ? w->ngroups : 0;
+    int ncomputed = c->ngroups;
     nameset_t ids, used;
     if (nameset_init(&ids, m->nobjects) != 0 || nameset_init(&used, m->nobjects + nw + c->ngroups + 1) != 0) {
         nameset_free(&ids);
@@ -358,13 +413,14 @@ static int name_groups(ctx_t *c)
         if (ok && c->groups[g].nmembers == wg->nmembers && !c->groups[g].name[0]) {
             snprintf(c->groups[g].name, sizeof c->groups[g].name, "%s", wg->name);
             c->rep->nnamed++;
-        } else {
-            if (c->rep->nunmatched++ == 0)
-                snprintf(c->rep->unmatched, sizeof c->rep->unmatched, "%s", wg->name);
+        } else if (c->opt->add_world_groups && add_declared(c, wg, &ids)) {
+            c->rep->nadded++;
+        } else if (c->rep->nunmatched++ == 0) {
+            snprintf(c->rep->unmatched, sizeof c->rep->unmatched, "%s", wg->name);
         }
     }
     int next = 1;
-    for (int g = 0; g < c->ngroups; g++) {
+    for (int g = 0; g < ncomputed; g++) {
         if (c->groups[g].name[0])
             continue;
         do
@@ -378,6 +434,30 @@ done:
     return rc;
 }
 
+/* Per object, the groups it is in (computed and declared). */
+static int build_memberships(ctx_t *c)
+{
+    int n = c->map->nobjects;
+    c->in_start = calloc((size_t)n + 1, sizeof *c->in_start);
+    c->in = malloc((size_t)(c->nmem + 1) * sizeof *c->in);
+    int *fill = malloc((size_t)(n + 1) * sizeof *fill);
+    if (!c->in_start || !c->in || !fill) {
+        free(fill);
+        return fail(c, "groups: out of memory for %d memberships", c->nmem);
+    }
+    for (int g = 0; g < c->ngroups; g++)
+        for (int k = 0; k < c->groups[g].nmembers; k++)
+            c->in_start[c->members[c->groups[g].first + k] + 1]++;
+    for (int i = 0; i < n; i++)
+        c->in_start[i + 1] += c->in_start[i];
+    memcpy(fill, c->in_start, (size_t)n * sizeof *fill);
+    for (int g = 0; g < c->ngroups; g++)
+        for (int k = 0; k < c->groups[g].nmembers; k++)
+            c->in[fill[c->members[c->groups[g].first + k]]++] = g;
+    free(fill);
+    return 0;
+}
+
 static int emit_entities(ctx_t *c)
 {
     const cdsr_qsr_input_t *m = c->map;
@@ -388,8 +468,7 @@ static int emit_entities(ctx_t *c)
             return -1;
     for (int g = 0; g < c->ngroups; g++) {
         const group_t *gr = &c->groups[g];
-        const char *type = m->objects[c->members[gr->first]].type;
-        if (add_fact(c, false, 0, "(isa %s %sGroup)%s", gr->name, type, "") != 0)
+        if (add_fact(c, false, 0, "(isa %s %sGroup)%s", gr->name, gr->type, "") != 0)
             return -1;
         for (int k = 0; k < gr->nmembers; k++)
             if (add_fact(c, false, 0, "(groupMember %s %s)%s", gr->name, m->objects[c->members[gr->first + k]].id,
@@ -397,12 +476,6 @@ static int emit_entities(ctx_t *c)
                 return -1;
     }
     return 0;
-}
-
-static int cmp_int(const void *a, const void *b)
-{
-    int x = *(const int *)a, y = *(const int *)b;
-    return (x > y) - (x < y);
 }
 
 static int emit_relations(ctx_t *c)
@@ -417,33 +490,45 @@ static int emit_relations(ctx_t *c)
     if (!c->opt->group_relations || c->ngroups == 0)
         return 0;
     int n = m->nobjects;
+    int *mstamp = malloc((size_t)n * sizeof *mstamp);   /* member of group g */
     int *ostamp = malloc((size_t)n * sizeof *ostamp), *olist = malloc((size_t)n * sizeof *olist);
     int *gstamp = malloc((size_t)c->ngroups * sizeof *gstamp), *glist = malloc((size_t)c->ngroups * sizeof *glist);
     int rc = 0;
-    if (!ostamp || !olist || !gstamp || !glist) {
+    if (!mstamp || !ostamp || !olist || !gstamp || !glist) {
         rc = fail(c, "groups: out of memory relating %d groups", c->ngroups);
         goto done;
     }
     for (int i = 0; i < n; i++)
-        ostamp[i] = -1;
+        mstamp[i] = ostamp[i] = -1;
     for (int g = 0; g < c->ngroups; g++)
         gstamp[g] = -1;
     for (int g = 0; g < c->ngroups && rc == 0; g++) {
         const group_t *gr = &c->groups[g];
+        for (int k = 0; k < gr->nmembers; k++)
+            mstamp[c->members[gr->first + k]] = g;
         int no = 0, ng = 0;
         for (int k = 0; k < gr->nmembers; k++) {
             int i = c->members[gr->first + k];
             for (int q = c->adj_start[i]; q < c->adj_start[i + 1]; q++) {
-                int j = c->adj[q], h = c->group_of[j];
-                if (h == g)
+                int j = c->adj[q];
+                if (mstamp[j] == g)
                     continue;
                 if (ostamp[j] != g) {
                     ostamp[j] = g;
                     olist[no++] = j;
                 }
-                if (h >= 0 && gstamp[h] != g) {
+                /* Groups that share a member (a declared subgroup and its
+                 * computed group) are not in a direction from each other. */
+                for (int t = c->in_start[j]; t < c->in_start[j + 1]; t++) {
+                    int h = c->in[t];
+                    if (gstamp[h] == g)
+                        continue;
                     gstamp[h] = g;
-                    glist[ng++] = h;
+                    bool disjoint = true;
+                    for (int x = 0; x < c->groups[h].nmembers && disjoint; x++)
+                        disjoint = mstamp[c->members[c->groups[h].first + x]] != g;
+                    if (disjoint)
+                        glist[ng++] = h;
                 }
             }
         }
@@ -460,6 +545,7 @@ static int emit_relations(ctx_t *c)
             rc = relate(c, gr->name, gr->location, c->groups[glist[k]].name, c->groups[glist[k]].location);
     }
 done:
+    free(mstamp);
     free(ostamp);
     free(olist);
     free(gstamp);
@@ -556,8 +642,10 @@ int cdsr_qsr_extract_input(const cdsr_qsr_input_t *map, const cdsr_qsr_options_t
     c->rep->npairs = npairs;
     if (build_adjacency(c, pairs, npairs) != 0 || build_groups(c) != 0)
         goto done;
+    if (name_groups(c) != 0 || build_memberships(c) != 0)
+        goto done;
     c->rep->ngroups = c->ngroups;
-    if (name_groups(c) != 0 || emit_entities(c) != 0 || emit_relations(c) != 0 || emit_anchors(c) != 0)
+    if (emit_entities(c) != 0 || emit_relations(c) != 0 || emit_anchors(c) != 0)
         goto done;
     rc = 0;
 done:
@@ -570,6 +658,8 @@ done:
     free(c->group_of);
     free(c->groups);
     free(c->members);
+    free(c->in_start);
+    free(c->in);
     return rc;
 }
 

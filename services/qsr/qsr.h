@@ -48,8 +48,15 @@
  *
  * Group names: when options.names is a world, a computed group whose members
  * are exactly a world `group` statement's members takes that group's name
- * (the world's taught regions refer to it); every other group gets a fresh
- * name Group1, Group2, ... that no object, world group or the room uses.
+ * (the world's taught regions refer to it); every other computed group gets
+ * a fresh name Group1, Group2, ... that no object, world group or the room
+ * uses. A world group that equals no computed group (the front rows of a
+ * block of desks: a part of a connected set) is added as given, with the
+ * members the map has, when add_world_groups is set and at least two are
+ * there, so the regions taught on it keep their anchors. Such a group may
+ * share members with a computed one; groups that share a member are not
+ * related to each other (neither is in a direction from the other), and an
+ * object is related to every group it is not a member of.
  *
  * Ownership: nothing is kept between calls; extract fills a case the caller
  * owns (cdsr_case_clear frees it). Not thread-safe only in that options and
@@ -94,6 +101,7 @@ typedef struct {
     double min_shared;        /* metres of shared Voronoi boundary for adjacency; default 0.01 */
     double band;              /* anchor band fraction; default CDSR_ANCHOR_BAND (5%) */
     bool group_relations;     /* relate groups as above; default true */
+    bool add_world_groups;    /* with names: add world groups no computed group equals; default true */
     char room_entity[CDSR_NAME_MAX]; /* default "Room" */
     const cdsr_world_t *names; /* optional (NULL): groups named after this world's */
 } cdsr_qsr_options_t;
@@ -103,8 +111,9 @@ typedef struct {
     int nobjects, ngroups;
     int npairs;               /* adjacent object pairs */
     int nrelations;           /* directional facts emitted */
-    int nnamed;               /* groups that took a world group's name */
-    int nunmatched;           /* world groups no computed group equals */
+    int nnamed;               /* computed groups that took a world group's name */
+    int nadded;               /* world groups added as given (add_world_groups) */
+    int nunmatched;           /* world groups neither equal to a computed one nor added */
     char unmatched[CDSR_NAME_MAX]; /* the first of them */
 } cdsr_qsr_report_t;
 

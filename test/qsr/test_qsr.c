@@ -363,18 +363,42 @@ static void test_group_takes_world_name(void **state)
     assert_non_null(cdsr_case_find_anchor(&c, "Front", "YMinXFewestFn"));
     assert_non_null(cdsr_case_find_anchor(&c, "Room3", "YMinXFewestFn"));
 
-    /* A world group of three of the four desks matches nothing: the
-     * computed group gets a fresh name, skipping an object called Group1. */
+    /* A world group of three of the four desks (Desk2..Desk4) equals no
+     * computed group: it is added as given, and the computed group gets a
+     * fresh name, skipping an object called Group1. */
     g->nmembers = 3;
     strcpy(m->objects[0].id, "Group1");
     strcpy(w->objects[0].id, "Group1");
     assert_int_equal(cdsr_qsr_extract(m, &opt, &c, &rep, err), 0);
     assert_int_equal(rep.nnamed, 0);
-    assert_int_equal(rep.nunmatched, 1);
-    assert_string_equal(rep.unmatched, "Front");
+    assert_int_equal(rep.nadded, 1);
+    assert_int_equal(rep.nunmatched, 0);
+    assert_int_equal(rep.ngroups, 2);
     assert_non_null(fact(&c, "(isa Group2 DeskGroup)"));
     assert_non_null(fact(&c, "(groupMember Group2 Group1)"));
+    assert_non_null(fact(&c, "(isa Front DeskGroup)"));
+    assert_int_equal(count_prefix(&c, "(groupMember Front "), 3);
+    assert_null(fact(&c, "(groupMember Front Group1)"));
+    /* Front (at the mean of (4,3), (6,3), (8,3)) has its one non-member
+     * neighbour, the object Group1 at (2, 3), 4 m straight to its left; it
+     * shares members with Group2, so the two are not related. */
+    assert_strength(&c, "(xMinusYZero Front Group1)", 1.0 - 4.0 / sqrt(136.0));
+    assert_strength(&c, "(xPlusYZero Group1 Front)", 1.0 - 4.0 / sqrt(136.0));
+    assert_int_equal(count_between(&c, "Front", "Group2"), 0);
+    assert_int_equal(count_between(&c, "Group2", "Front"), 0);
+    const cdsr_case_anchor_t *a = cdsr_case_find_anchor(&c, "Front", "YMinXFewestFn");
+    assert_non_null(a);
+    assert_float_equal(a->point.x, 3.4, 1e-12);
+    assert_float_equal(a->point.y, 2.7, 1e-12);
+
+    /* Without adding, it is reported and left out. */
+    opt.add_world_groups = false;
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, &rep, err), 0);
+    assert_int_equal(rep.nadded, 0);
+    assert_int_equal(rep.nunmatched, 1);
+    assert_string_equal(rep.unmatched, "Front");
     assert_null(fact(&c, "(isa Front DeskGroup)"));
+    assert_non_null(fact(&c, "(isa Group2 DeskGroup)"));
     cdsr_case_clear(&c);
     cdsr_map_free(m);
     free(w);
