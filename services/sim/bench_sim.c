@@ -8,7 +8,8 @@
  * beforehand. Prints `name value unit` lines:
  *   sim_scan_rate_hz, box2d_raw_rate_hz, sim_vs_raw (a / b, target >= 0.8),
  *   sim_tick_rate_hz (a whole tick: motion, odometry, scan, detections),
- *   odom_drift_pct (final odometry position error / tour length, default noise).
+ *   odom_drift_pct (final odometry position error / tour length, default
+ *   noise, the mean of 10 seeds).
  * Exit status: 0, or 1 when no room could be set up. Never fails on a figure. */
 #include <glob.h>
 #include <math.h>
@@ -138,29 +139,41 @@ int main(int argc, char **argv)
     while (nticks < 2000 && cdsr_sim_tick(sim, f))
         nticks++;
     double tick_s = now_s() - t0;
-    /* Poses: the whole tour driven by a one-beam twin (the same motion and
-     * odometry noise: each sensor has its own random stream), sampled evenly. */
+    /* Poses: the whole tour driven by a one-beam twin (the same motion:
+     * each sensor has its own random stream), sampled evenly. The twin also
+     * gives the odometry drift, averaged over 10 seeds (one run says little). */
     cdsr_sim_options_t lean = opt;
     lean.laser_beams = 1;
-    cdsr_sim_t *twin = NULL;
-    if (cdsr_sim_create(w, &lean, &twin, err, sizeof err) != 0) {
-        fprintf(stderr, "cdsr-bench-sim: %s\n", err);
-        return 1;
-    }
+    lean.cam_rate_hz = 0.1;
     cdsr_sim_frame_t *g = cdsr_sim_frame_new();
     cdsr_pose2_t *trail = malloc(sizeof *trail * 200000);
     int ntrail = 0;
-    cdsr_sim_start(twin);
-    while (ntrail < 200000 && cdsr_sim_tick(twin, g))
-        trail[ntrail++] = g->truth;
+    double drift_sum = 0;
+    const int seeds = 10;
+    for (int s = 0; s < seeds; s++) {
+        cdsr_sim_t *twin = NULL;
+        lean.seed = opt.seed + (uint64_t)s;
+        if (cdsr_sim_create(w, &lean, &twin, err, sizeof err) != 0) {
+            fprintf(stderr, "cdsr-bench-sim: %s\n", err);
+            return 1;
+        }
+        cdsr_sim_start(twin);
+        int nt = 0;
+        while (nt < 200000 && cdsr_sim_tick(twin, g)) {
+            if (s == 0)
+                trail[ntrail++] = g->truth;
+            nt++;
+        }
+        drift_sum += hypot(g->odom.x - g->truth.x, g->odom.y - g->truth.y);
+        cdsr_sim_free(twin);
+    }
     if (ntrail < 2 || nticks < 1) {
         fprintf(stderr, "cdsr-bench-sim: the tour of %s gave no scans\n", w->path);
         return 1;
     }
-    double drift = hypot(g->odom.x - g->truth.x, g->odom.y - g->truth.y);
+    double drift = drift_sum / seeds;
     double tour_len = cdsr_sim_tour_length(sim);
     cdsr_sim_frame_free(g);
-    cdsr_sim_free(twin);
     cdsr_pose2_t poses[NPOSES];
     for (int i = 0; i < NPOSES; i++)
         poses[i] = trail[(long)i * (ntrail - 1) / (NPOSES - 1)];
@@ -208,7 +221,7 @@ int main(int argc, char **argv)
     printf("sim_vs_raw %.3f ratio\n", sim_hz / raw_hz);
     printf("sim_tick_rate_hz %.1f Hz\n", nticks / tick_s);
     printf("odom_drift_pct %.2f %%\n", tour_len > 0 ? 100.0 * drift / tour_len : 0.0);
-    fprintf(stderr, "cdsr-bench-sim: %s room, %d ticks on a %.1f m tour, final odometry error %.3f m\n",
+    fprintf(stderr, "cdsr-bench-sim: %s room, %d ticks on a %.1f m tour, final odometry error %.3f m (mean of 10 seeds)\n",
             from_file ? "file" : "synthetic", ntrail, tour_len, drift);
     free(ranges);
     free(rays);
