@@ -536,8 +536,7 @@ static int parse_term(parser_t *p, int depth, size_t *tlen, int *out)
             break;
         }
         if (a == '\0')
-            return perr(p, p->pos, CDSR_SME_EPARSE, "unbalanced parentheses: expected ')' to close the '(' at col %d",
-                        (int)start + p->col0);
+            return perr(p, start, CDSR_SME_EPARSE, "unbalanced parentheses: this '(' is never closed");
         if (nargs >= CDSR_SME_MAX_ARITY)
             return perr(p, p->pos, CDSR_SME_ELIMIT, "more than %d arguments", CDSR_SME_MAX_ARITY);
         if (*tlen + 2 >= sizeof p->tmp)
@@ -756,6 +755,13 @@ static int parse_text(cdsr_sme_case_t *c, const char *text, const char *name, ch
         while (*r == ' ' || *r == '\t' || *r == '\r')
             r++;
         double strength = 1.0;
+        if (*r == ')') {
+            int ecol = 1;
+            for (const char *t = r; t > text && t[-1] != '\n'; t--)
+                ecol++;
+            rc = sme_errf(err, CDSR_SME_EPARSE, "%s:%d:%d: unbalanced parentheses: unexpected ')'", name, l2, ecol);
+            break;
+        }
         if (*r && *r != '\n' && *r != ';') {
             char *end = NULL;
             strength = strtod(r, &end);

@@ -1,0 +1,754 @@
+/* Unit tests of the Structure-Mapping Engine (services/sme): known answers
+ * from the SME papers and the cdsr paper, pragmatic constraints, strengths,
+ * malformed cases. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "services/sme/sme.h"
+
+static cdsr_sme_case_t *parse(const char *text)
+{
+    cdsr_sme_case_t *c = NULL;
+    char err[CDSR_SME_ERROR_MAX] = "";
+    int rc = cdsr_sme_case_parse(text, "t.case", NULL, &c, err);
+    if (rc != 0)
+        fail_msg("parse failed: %s", err);
+    return c;
+}
+
+static cdsr_sme_result_t *match(const cdsr_sme_case_t *b, const cdsr_sme_case_t *t, const cdsr_sme_options_t *o)
+{
+    cdsr_sme_result_t *r = NULL;
+    char err[CDSR_SME_ERROR_MAX] = "";
+    int rc = cdsr_sme_match(b, t, o, &r, err);
+    if (rc != 0)
+        fail_msg("match failed: %s", err);
+    return r;
+}
+
+static int find_inference(const cdsr_sme_mapping_t *m, const char *text)
+{
+    for (int i = 0; i < cdsr_sme_mapping_ninferences(m); i++)
+        if (strcmp(cdsr_sme_mapping_inference(m, i)->text, text) == 0)
+            return i;
+    return -1;
+}
+
+static int expect_error(const char *text, const cdsr_sme_vocab_t *v, char *err)
+{
+    cdsr_sme_case_t *c = NULL;
+    err[0] = '\0';
+    int rc = cdsr_sme_case_parse(text, "t.case", v, &c, err);
+    assert_null(c);
+    return rc;
+}
+
+/* A classroom case like ../shared/bench-cases: rows x cols desks with all
+ * eight directional relations between neighbours, a group, a room. */
+static char *classroom(int rows, int cols, const char *desk, const char *group, const char *room, bool base)
+{
+    static const struct { int dx, dy; const char *name; } dirs[8] = {
+        {0, 1, "xZeroYPlus"},    {1, 1, "xPlusYPlus"},     {1, 0, "xPlusYZero"},   {1, -1, "xPlusYMinus"},
+        {0, -1, "xZeroYMinus"}, {-1, -1, "xMinusYMinus"}, {-1, 0, "xMinusYZero"}, {-1, 1, "xMinusYPlus"}};
+    size_t cap = 1 << 16, n = 0;
+    char *s = malloc(cap);
+#define OUT(...) (n += (size_t)snprintf(s + n, cap - n, __VA_ARGS__))
+    for (int i = 1; i <= rows * cols; i++)
+        OUT("(isa %s%d Desk)\n", desk, i);
+    for (int i = 1; i <= rows * cols; i++)
+        OUT("(groupMember %s %s%d)\n", group, desk, i);
+    OUT("(isa %s DeskGroup)\n(isa %s Room)\n", group, room);
+    for (int r = 0; r < rows; r++)
+        for (int c = 0; c < cols; c++)
+            for (int d = 0; d < 8; d++) {
+                int r2 = r + dirs[d].dy, c2 = c + dirs[d].dx;
+                if (r2 >= 0 && r2 < rows && c2 >= 0 && c2 < cols)
+                    OUT("(%s %s%d %s%d)\n", dirs[d].name, desk, r * cols + c + 1, desk, r2 * cols + c2 + 1);
+            }
+    if (base) {
+        OUT("(regionType CDSR9 FrontRegion)\n");
+        OUT("(boundarySegment CDSR9 (YMaxXFewestFn %s) (YMinXFewestFn %s))\n", room, room);
+        OUT("(boundarySegment CDSR9 (YMinXFewestFn %s) (YMinXFewestFn %s))\n", room, group);
+        OUT("(boundarySegment CDSR9 (YMinXFewestFn %s) (YMaxXFewestFn %s))\n", group, group);
+        OUT("(boundarySegment CDSR9 (YMaxXFewestFn %s) (YMaxXFewestFn %s))\n", group, room);
+    } else {
+        OUT("(regionType CDSR2 FrontRegion)\n");
+    }
+#undef OUT
+    return s;
+}
+
+/* n facts, all binary and mapped, SME v4 defaults, strengths off:
+ * each contributes 0.0005 (its own MH) + 2 x 8 x 0.0005 (trickled to its two
+ * argument MHs) = 0.0085; 37 target facts: 0.3145. */
+static void test_score_formula_classroom(void **state)
+{
+    (void)state;
+    char *bt = classroom(2, 4, "Desk", "Group1", "Room3", true), *tt = classroom(2, 3, "TDesk", "Group2", "Room7", false);
+    cdsr_sme_case_t *b = parse(bt), *t = parse(tt);
+    assert_int_equal(cdsr_sme_case_nfacts(t), 37);
+    cdsr_sme_options_t o;
+    cdsr_sme_options_default(&o);
+    o.use_strengths = false;
+    cdsr_sme_result_t *r = match(b, t, &o);
+    assert_true(cdsr_sme_result_nmappings(r) >= 1);
+    const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(r, 0);
+    assert_float_equal(cdsr_sme_mapping_score(m), 37 * 0.0005 * 17, 1e-12);
+    assert_float_equal(cdsr_sme_mapping_score(m), 0.3145, 1e-12);
+    assert_int_equal(cdsr_sme_mapping_ntarget_facts(m), 37);
+    /* the room and group anchors come over: four boundarySegment inferences */
+    assert_true(find_inference(m, "(boundarySegment CDSR2 (YMaxXFewestFn Room7) (YMinXFewestFn Room7))") >= 0);
+    assert_true(find_inference(m, "(boundarySegment CDSR2 (YMinXFewestFn Group2) (YMaxXFewestFn Group2))") >= 0);
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "Group1"), "Group2");
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "Room3"), "Room7");
+    assert_string_equal(cdsr_sme_mapping_base_of(m, "CDSR2"), "CDSR9");
+    cdsr_sme_result_free(r);
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+    free(bt);
+    free(tt);
+}
+
+/* The same at 20 desks (4x5 base, 3x5 target: 109 facts, 0.9265), and a
+ * larger pair where SME v4's greedy merge is partial but ours is complete
+ * (5x8 base, 5x6 target: 241 facts, 2.0485). */
+static void test_score_formula_larger(void **state)
+{
+    (void)state;
+    struct { int br, bc, tr, tc, facts; } sizes[] = {{4, 5, 3, 5, 109}, {5, 8, 5, 6, 241}};
+    for (int i = 0; i < 2; i++) {
+        char *bt = classroom(sizes[i].br, sizes[i].bc, "Desk", "Group1", "Room3", true);
+        char *tt = classroom(sizes[i].tr, sizes[i].tc, "TDesk", "Group2", "Room7", false);
+        cdsr_sme_case_t *b = parse(bt), *t = parse(tt);
+        assert_int_equal(cdsr_sme_case_nfacts(t), sizes[i].facts);
+        cdsr_sme_result_t *r = match(b, t, NULL); /* no strengths in the case: same with them on */
+        const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(r, 0);
+        assert_non_null(m);
+        assert_float_equal(cdsr_sme_mapping_score(m), sizes[i].facts * 0.0085, 1e-9);
+        assert_int_equal(cdsr_sme_mapping_ntarget_facts(m), sizes[i].facts);
+        cdsr_sme_result_free(r);
+        cdsr_sme_case_free(b);
+        cdsr_sme_case_free(t);
+        free(bt);
+        free(tt);
+    }
+}
+
+/* Arity enters the formula: a unary and a ternary fact, 0.0005 x (1 + 8)
+ * + 0.0005 x (1 + 24) = 0.017. */
+static void test_score_formula_arity(void **state)
+{
+    (void)state;
+    cdsr_sme_case_t *b = parse("(p a)\n(q a b c)\n"), *t = parse("(p x)\n(q x y z)\n");
+    cdsr_sme_result_t *r = match(b, t, NULL);
+    assert_int_equal(cdsr_sme_result_nmappings(r), 1);
+    const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(r, 0);
+    assert_float_equal(cdsr_sme_mapping_score(m), 0.017, 1e-12);
+    assert_int_equal(cdsr_sme_mapping_ncorrespondences(m), 5);
+    /* a's MH gets trickle-down from both parents: 8 x (0.0005 + 0.0005) */
+    bool seen = false;
+    for (int i = 0; i < cdsr_sme_mapping_ncorrespondences(m); i++) {
+        const cdsr_sme_corr_t *c = cdsr_sme_mapping_correspondence(m, i);
+        if (strcmp(c->base, "a") == 0) {
+            assert_string_equal(c->target, "x");
+            assert_true(c->is_entity);
+            assert_float_equal(c->score, 0.008, 1e-12);
+            seen = true;
+        }
+    }
+    assert_true(seen);
+    cdsr_sme_result_free(r);
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+}
+
+/* The cdsr paper's Figure 3: six base expressions, three target ones. */
+static void test_paper_figure3(void **state)
+{
+    (void)state;
+    cdsr_sme_case_t *b = parse("(group Desk1 Desk2)\n"
+                               "(xMinusYZero Desk1 Desk2)\n"
+                               "(xMinusYZero Desk3 Desk4)\n"
+                               "(regionType CDSR1 FrontRegion)\n"
+                               "(boundarySegment CDSR1 (XMaxYMostFn Desk1) (XMinYMostFn Desk2))\n"
+                               "(touches Desk3 Desk4)\n");
+    cdsr_sme_case_t *t = parse("(group Desk11 Desk12)\n"
+                               "(xMinusYZero Desk11 Desk12)\n"
+                               "(regionType CDSR2 FrontRegion)\n");
+    cdsr_sme_result_t *r = match(b, t, NULL);
+    /* the mapping of the other xMinusYZero (with regionType) scores 2/3 of
+     * the best, below the 0.8 cut-off */
+    assert_int_equal(cdsr_sme_result_nmappings(r), 1);
+    const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(r, 0);
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "Desk1"), "Desk11");
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "Desk2"), "Desk12");
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "CDSR1"), "CDSR2");
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "(xMinusYZero Desk1 Desk2)"), "(xMinusYZero Desk11 Desk12)");
+    assert_null(cdsr_sme_mapping_target_of(m, "Desk3"));
+    assert_null(cdsr_sme_mapping_target_of(m, "(xMinusYZero Desk3 Desk4)"));
+    assert_int_equal(cdsr_sme_mapping_ntarget_facts(m), 3);
+    assert_float_equal(cdsr_sme_mapping_score(m), 3 * 0.0085, 1e-12);
+    /* exactly one inference; none for the entirely unmapped expressions */
+    assert_int_equal(cdsr_sme_mapping_ninferences(m), 1);
+    const cdsr_sme_inference_t *inf = cdsr_sme_mapping_inference(m, 0);
+    assert_string_equal(inf->text, "(boundarySegment CDSR2 (XMaxYMostFn Desk11) (XMinYMostFn Desk12))");
+    assert_string_equal(inf->base_text, "(boundarySegment CDSR1 (XMaxYMostFn Desk1) (XMinYMostFn Desk2))");
+    assert_int_equal(inf->nskolems, 0);
+    const cdsr_sme_term_t *e = inf->expr;
+    assert_int_equal(e->kind, CDSR_SME_TERM_EXPR);
+    assert_int_equal(e->nargs, 3);
+    assert_int_equal(e->args[1].kind, CDSR_SME_TERM_EXPR);
+    assert_string_equal(e->args[1].name, "XMaxYMostFn");
+    assert_int_equal(e->args[1].args[0].kind, CDSR_SME_TERM_ENTITY);
+    assert_string_equal(e->args[1].args[0].name, "Desk11");
+    cdsr_sme_result_free(r);
+    /* with no cut-off the second mapping appears, scored 2/3 of the first */
+    cdsr_sme_options_t o;
+    cdsr_sme_options_default(&o);
+    o.cutoff = 0;
+    r = match(b, t, &o);
+    assert_int_equal(cdsr_sme_result_nmappings(r), 2);
+    m = cdsr_sme_result_mapping(r, 1);
+    assert_float_equal(cdsr_sme_mapping_score(m), 2 * 0.0085, 1e-12);
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "Desk3"), "Desk11");
+    cdsr_sme_result_free(r);
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+}
+
+static const char *WATER = ";@function pressure 1\n;@function diameter 1\n"
+                           ";@attribute clear\n;@attribute liquid\n;@attribute flat-top\n"
+                           "(cause (greater (pressure beaker) (pressure vial)) (flow beaker vial water pipe))\n"
+                           "(greater (diameter beaker) (diameter vial))\n"
+                           "(clear beaker)\n(liquid water)\n(flat-top water)\n";
+static const char *HEAT = ";@function temperature 1\n;@attribute liquid\n;@attribute flat-top\n"
+                          "(greater (temperature coffee) (temperature ice-cube))\n"
+                          "(flow coffee ice-cube heat bar)\n"
+                          "(liquid coffee)\n(flat-top coffee)\n";
+
+static void check_water_heat(const cdsr_sme_mapping_t *m)
+{
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "beaker"), "coffee");
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "vial"), "ice-cube");
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "water"), "heat");
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "pipe"), "bar");
+    /* pressure, not diameter, aligns with temperature: it is the one in the
+     * causal structure */
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "(pressure beaker)"), "(temperature coffee)");
+    assert_null(cdsr_sme_mapping_target_of(m, "(diameter beaker)"));
+    int i = find_inference(m, "(cause (greater (temperature coffee) (temperature ice-cube)) (flow coffee ice-cube heat bar))");
+    assert_true(i >= 0);
+    assert_int_equal(cdsr_sme_mapping_inference(m, i)->nskolems, 0);
+}
+
+/* Falkenhainer, Forbus & Gentner 1989: water flow -> heat flow. The
+ * temperature difference is inferred to cause the heat flow. */
+static void test_water_heat(void **state)
+{
+    (void)state;
+    cdsr_sme_case_t *b = parse(WATER), *t = parse(HEAT);
+    cdsr_sme_options_t o;
+    cdsr_sme_options_default(&o);
+    o.match_attributes = false; /* SME's analogy rules */
+    cdsr_sme_result_t *r = match(b, t, &o);
+    assert_true(cdsr_sme_result_nmappings(r) >= 1);
+    const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(r, 0);
+    check_water_heat(m);
+    /* flow (4 args) + greater with two function MHs:
+     * flow 0.0005 + 4 x 0.004; greater 0.0005, fn MHs 0.0002 + 0.004 each,
+     * entity MHs under them 8 x 0.0042 each; beaker and vial also get 0.004 from flow */
+    double expect = (0.0005 + 4 * 0.004) + (0.0005 + 2 * 0.0042 + 2 * 8 * 0.0042);
+    assert_float_equal(cdsr_sme_mapping_score(m), expect, 1e-12);
+    cdsr_sme_result_free(r);
+    /* literal similarity (attributes match): the liquid/flat-top overlap maps
+     * water to coffee in a weaker mapping; the analogy still wins */
+    r = match(b, t, NULL);
+    check_water_heat(cdsr_sme_result_mapping(r, 0));
+    cdsr_sme_result_free(r);
+    cdsr_sme_case_free(b);
+    /* the diameter fact first: pressure still wins, by the causal structure
+     * above it, not by the order of the facts */
+    b = parse(";@function pressure 1\n;@function diameter 1\n"
+              "(greater (diameter beaker) (diameter vial))\n"
+              "(cause (greater (pressure beaker) (pressure vial)) (flow beaker vial water pipe))\n");
+    r = match(b, t, &o);
+    check_water_heat(cdsr_sme_result_mapping(r, 0));
+    cdsr_sme_result_free(r);
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+}
+
+/* Falkenhainer, Forbus & Gentner 1989: solar system -> Rutherford atom. The
+ * attraction (with the mass difference) is inferred to cause the revolution. */
+static void test_solar_rutherford(void **state)
+{
+    (void)state;
+    cdsr_sme_case_t *b = parse(";@function mass 1\n;@function temperature 1\n;@function gravity 2\n"
+                               "(cause (and (greater (mass sun) (mass planet)) (attracts sun planet)) (revolve-around planet sun))\n"
+                               "(greater (temperature sun) (temperature planet))\n"
+                               "(cause (gravity (mass sun) (mass planet)) (attracts sun planet))\n");
+    cdsr_sme_case_t *t = parse(";@function mass 1\n;@function charge 1\n"
+                               "(greater (mass nucleus) (mass electron))\n"
+                               "(attracts nucleus electron)\n"
+                               "(revolve-around electron nucleus)\n"
+                               "(cause (opposite-sign (charge nucleus) (charge electron)) (attracts nucleus electron))\n");
+    cdsr_sme_result_t *r = match(b, t, NULL);
+    const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(r, 0);
+    assert_non_null(m);
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "sun"), "nucleus");
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "planet"), "electron");
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "(attracts sun planet)"), "(attracts nucleus electron)");
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "(greater (mass sun) (mass planet))"),
+                        "(greater (mass nucleus) (mass electron))");
+    assert_int_equal(cdsr_sme_mapping_ntarget_facts(m), 3);
+    assert_true(find_inference(m, "(cause (and (greater (mass nucleus) (mass electron)) (attracts nucleus electron)) "
+                                  "(revolve-around electron nucleus))") >= 0);
+    assert_true(find_inference(m, "(cause (gravity (mass nucleus) (mass electron)) (attracts nucleus electron))") >= 0);
+    assert_true(find_inference(m, "(greater (temperature nucleus) (temperature electron))") >= 0);
+    cdsr_sme_result_free(r);
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+}
+
+/* A base built so that the best mapping uses B, and a constraint forces A. */
+static const char *PRAG_BASE = "(on A X)\n(on B Y)\n(red B)\n(big Y)\n";
+static const char *PRAG_TARGET = "(on P Q)\n(red P)\n(big Q)\n";
+
+static void test_pragmatic_must_map(void **state)
+{
+    (void)state;
+    cdsr_sme_case_t *b = parse(PRAG_BASE), *t = parse(PRAG_TARGET);
+    cdsr_sme_result_t *r = match(b, t, NULL);
+    assert_int_equal(cdsr_sme_result_nmappings(r), 1);
+    const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(r, 0);
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "B"), "P");
+    assert_float_equal(cdsr_sme_mapping_score(m), 0.0085 + 2 * 0.0045, 1e-12);
+    cdsr_sme_result_free(r);
+
+    cdsr_sme_options_t o;
+    cdsr_sme_options_default(&o);
+    const char *must[] = {"A"};
+    o.must_map = must;
+    o.nmust_map = 1;
+    r = match(b, t, &o);
+    assert_int_equal(cdsr_sme_result_nmappings(r), 1);
+    m = cdsr_sme_result_mapping(r, 0);
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "A"), "P");
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "X"), "Q");
+    assert_null(cdsr_sme_mapping_target_of(m, "B"));
+    assert_float_equal(cdsr_sme_mapping_score(m), 0.0085, 1e-12);
+    /* B's facts touch nothing mapped: no inferences */
+    assert_int_equal(cdsr_sme_mapping_ninferences(m), 0);
+    cdsr_sme_result_free(r);
+
+    /* the same through a required correspondence */
+    cdsr_sme_options_default(&o);
+    cdsr_sme_pair_t req = {"A", "P"};
+    o.required = &req;
+    o.nrequired = 1;
+    r = match(b, t, &o);
+    assert_int_equal(cdsr_sme_result_nmappings(r), 1);
+    assert_string_equal(cdsr_sme_mapping_target_of(cdsr_sme_result_mapping(r, 0), "A"), "P");
+    cdsr_sme_result_free(r);
+
+    /* a must-map entity that cannot map: no mapping at all */
+    cdsr_sme_case_t *b2 = parse("(on A X)\n(under Z A)\n");
+    cdsr_sme_options_default(&o);
+    const char *must2[] = {"Z"};
+    o.must_map = must2;
+    o.nmust_map = 1;
+    r = match(b2, t, &o);
+    assert_int_equal(cdsr_sme_result_nmappings(r), 0);
+    cdsr_sme_result_free(r);
+    cdsr_sme_case_free(b2);
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+}
+
+static void test_pragmatic_excluded(void **state)
+{
+    (void)state;
+    cdsr_sme_case_t *b = parse(PRAG_BASE), *t = parse(PRAG_TARGET);
+    cdsr_sme_options_t o;
+    cdsr_sme_options_default(&o);
+    o.cutoff = 0;
+    cdsr_sme_result_t *r = match(b, t, &o);
+    assert_int_equal(cdsr_sme_result_nmappings(r), 2);
+    assert_string_equal(cdsr_sme_mapping_target_of(cdsr_sme_result_mapping(r, 0), "B"), "P");
+    assert_string_equal(cdsr_sme_mapping_target_of(cdsr_sme_result_mapping(r, 1), "A"), "P");
+    cdsr_sme_result_free(r);
+    cdsr_sme_pair_t exc = {"B", "P"};
+    o.excluded = &exc;
+    o.nexcluded = 1;
+    r = match(b, t, &o);
+    /* the B mapping is gone; (big Y)<->(big Q) alone is a mapping now */
+    for (int i = 0; i < cdsr_sme_result_nmappings(r); i++)
+        assert_null(cdsr_sme_mapping_target_of(cdsr_sme_result_mapping(r, i), "B"));
+    assert_string_equal(cdsr_sme_mapping_target_of(cdsr_sme_result_mapping(r, 0), "A"), "P");
+    cdsr_sme_result_free(r);
+    /* an excluded expression correspondence */
+    cdsr_sme_pair_t exc2 = {"(on B Y)", "(on P Q)"};
+    o.excluded = &exc2;
+    r = match(b, t, &o);
+    for (int i = 0; i < cdsr_sme_result_nmappings(r); i++)
+        assert_null(cdsr_sme_mapping_target_of(cdsr_sme_result_mapping(r, i), "(on B Y)"));
+    cdsr_sme_result_free(r);
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+}
+
+/* A constraint naming an item missing from its case is an error. */
+static void test_pragmatic_missing_item(void **state)
+{
+    (void)state;
+    cdsr_sme_case_t *b = parse(PRAG_BASE), *t = parse(PRAG_TARGET);
+    cdsr_sme_options_t o;
+    cdsr_sme_options_default(&o);
+    const char *must[] = {"Nowhere"};
+    o.must_map = must;
+    o.nmust_map = 1;
+    cdsr_sme_result_t *r = NULL;
+    char err[CDSR_SME_ERROR_MAX] = "";
+    assert_int_equal(cdsr_sme_match(b, t, &o, &r, err), CDSR_SME_ECONSTRAINT);
+    assert_null(r);
+    assert_non_null(strstr(err, "Nowhere"));
+    cdsr_sme_options_default(&o);
+    cdsr_sme_pair_t exc = {"B", "Q2"};
+    o.excluded = &exc;
+    o.nexcluded = 1;
+    assert_int_equal(cdsr_sme_match(b, t, &o, &r, err), CDSR_SME_ECONSTRAINT);
+    assert_non_null(strstr(err, "Q2"));
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+}
+
+/* Of two otherwise identical target facts, the one whose strength is closer
+ * to the base fact's wins; the local score is scaled by 1 - |sb - st|. */
+static void test_strengths(void **state)
+{
+    (void)state;
+    cdsr_sme_case_t *b = parse("(xPlusYZero a b) 0.9\n");
+    cdsr_sme_case_t *t = parse("(xPlusYZero x y) 0.3\n(xPlusYZero u v) 0.85\n");
+    cdsr_sme_result_t *r = match(b, t, NULL);
+    const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(r, 0);
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "a"), "u");
+    assert_float_equal(cdsr_sme_mapping_score(m), 0.0005 * (1 - 0.05) * 17, 1e-12);
+    cdsr_sme_result_free(r);
+    /* reversed order in the file: the same winner */
+    cdsr_sme_case_t *t2 = parse("(xPlusYZero u v) 0.85\n(xPlusYZero x y) 0.3\n");
+    r = match(b, t2, NULL);
+    assert_string_equal(cdsr_sme_mapping_target_of(cdsr_sme_result_mapping(r, 0), "a"), "u");
+    cdsr_sme_result_free(r);
+    /* strengths off: a tie, both scored alike */
+    cdsr_sme_options_t o;
+    cdsr_sme_options_default(&o);
+    o.use_strengths = false;
+    o.cutoff = 0;
+    r = match(b, t, &o);
+    assert_int_equal(cdsr_sme_result_nmappings(r), 2);
+    assert_float_equal(cdsr_sme_mapping_score(cdsr_sme_result_mapping(r, 0)), 0.0085, 1e-12);
+    assert_float_equal(cdsr_sme_mapping_score(cdsr_sme_result_mapping(r, 1)), 0.0085, 1e-12);
+    cdsr_sme_result_free(r);
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+    cdsr_sme_case_free(t2);
+}
+
+/* Unmapped base entities in an inference are skolems. */
+static void test_skolems(void **state)
+{
+    (void)state;
+    cdsr_sme_case_t *b = parse("(r a b)\n(s b c)\n(t c d)\n"), *t = parse("(r x y)\n");
+    cdsr_sme_result_t *r = match(b, t, NULL);
+    const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(r, 0);
+    /* (s b c) is grounded through b; (t c d) touches nothing mapped */
+    assert_int_equal(cdsr_sme_mapping_ninferences(m), 1);
+    const cdsr_sme_inference_t *inf = cdsr_sme_mapping_inference(m, 0);
+    assert_string_equal(inf->text, "(s y (:skolem c))");
+    assert_int_equal(inf->nskolems, 1);
+    assert_int_equal(inf->expr->args[0].kind, CDSR_SME_TERM_ENTITY);
+    assert_int_equal(inf->expr->args[1].kind, CDSR_SME_TERM_SKOLEM);
+    assert_string_equal(inf->expr->args[1].base_name, "c");
+    char buf[8];
+    assert_int_equal(cdsr_sme_term_format(inf->expr, buf, sizeof buf), (int)strlen("(s y (:skolem c))"));
+    assert_string_equal(buf, "(s y (:");
+    cdsr_sme_result_free(r);
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+}
+
+/* One-to-one inside an MH: (r a a) cannot map to (r x y). */
+static void test_inconsistent_mh(void **state)
+{
+    (void)state;
+    cdsr_sme_case_t *b = parse("(r a a)\n"), *t = parse("(r x y)\n");
+    cdsr_sme_result_t *r = match(b, t, NULL);
+    assert_int_equal(cdsr_sme_result_nmappings(r), 0);
+    cdsr_sme_stats_t s;
+    cdsr_sme_result_stats(r, &s);
+    assert_int_equal(s.kernels, 0);
+    cdsr_sme_result_free(r);
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+}
+
+static void test_malformed(void **state)
+{
+    (void)state;
+    char err[CDSR_SME_ERROR_MAX];
+    assert_int_equal(expect_error("(isa Desk1 Desk)\n(isa Desk2 Desk\n", NULL, err), CDSR_SME_EPARSE);
+    assert_non_null(strstr(err, "t.case:2:"));
+    assert_non_null(strstr(err, "unbalanced"));
+    assert_int_equal(expect_error("(isa Desk1 Desk))\n", NULL, err), CDSR_SME_EPARSE);
+    assert_non_null(strstr(err, "t.case:1:17"));
+    assert_int_equal(expect_error("; c\n(xPlusYZero a b)\n  (xPlusYZero a b c)\n", NULL, err), CDSR_SME_EVOCAB);
+    assert_non_null(strstr(err, "t.case:3:4"));
+    assert_non_null(strstr(err, "arity mismatch"));
+    assert_int_equal(expect_error("(r (YMaxFn a) b)\n(r (YMaxFn a b) b)\n", NULL, err), CDSR_SME_EVOCAB);
+    assert_non_null(strstr(err, "t.case:2:5"));
+    assert_int_equal(expect_error("Desk1\n", NULL, err), CDSR_SME_EPARSE);
+    assert_int_equal(expect_error("()\n", NULL, err), CDSR_SME_EPARSE);
+    assert_int_equal(expect_error("(r a b) 1.5\n", NULL, err), CDSR_SME_EPARSE);
+    assert_non_null(strstr(err, "t.case:1:9"));
+    assert_int_equal(expect_error("(YMaxXFewestFn Room3)\n", NULL, err), CDSR_SME_EVOCAB);
+    /* declarations: required, and an attribute's arity */
+    cdsr_sme_vocab_t *v = cdsr_sme_vocab_new();
+    assert_int_equal(cdsr_sme_vocab_declare(v, "isa", CDSR_SME_RELATION, 2, err), 0);
+    cdsr_sme_vocab_require_declarations(v, true);
+    assert_int_equal(expect_error("(isa a b)\n(groupMember g a)\n", v, err), CDSR_SME_EVOCAB);
+    assert_non_null(strstr(err, "t.case:2:2"));
+    assert_non_null(strstr(err, "undeclared functor groupMember"));
+    assert_int_equal(expect_error("(isa a b c)\n", v, err), CDSR_SME_EVOCAB);
+    assert_int_equal(cdsr_sme_vocab_declare(v, "isa", CDSR_SME_FUNCTION, 2, err), CDSR_SME_EVOCAB);
+    cdsr_sme_vocab_free(v);
+    assert_int_equal(expect_error(";@attribute red\n(red a b)\n", NULL, err), CDSR_SME_EVOCAB);
+    assert_non_null(strstr(err, "t.case:2:"));
+    /* limits: nesting, arity, symbol length */
+    char deep[512] = "(r a)";
+    for (int i = 0; i < CDSR_SME_MAX_DEPTH + 1; i++) {
+        char tmp[512];
+        snprintf(tmp, sizeof tmp, "(r %s)", deep);
+        strcpy(deep, tmp);
+    }
+    assert_int_equal(expect_error(deep, NULL, err), CDSR_SME_ELIMIT);
+    assert_int_equal(expect_error("(r a b c d e f g h i j k l m n o p q)\n", NULL, err), CDSR_SME_ELIMIT);
+    char longname[CDSR_SME_MAX_NAME + 16] = "(r ";
+    memset(longname + 3, 'x', CDSR_SME_MAX_NAME);
+    strcpy(longname + 3 + CDSR_SME_MAX_NAME, ")");
+    assert_int_equal(expect_error(longname, NULL, err), CDSR_SME_ELIMIT);
+}
+
+/* A match that would exceed CDSR_SME_MAX_MHS is refused before it is made. */
+static void test_mh_limit(void **state)
+{
+    (void)state;
+    int n = 3000; /* 3000 x 3000 candidate pairs x 3 > 8 M */
+    char *text = malloc((size_t)n * 32);
+    size_t len = 0;
+    for (int i = 0; i < n; i++)
+        len += (size_t)sprintf(text + len, "(near e%d f%d)\n", i, i);
+    cdsr_sme_case_t *b = parse(text), *t = parse(text);
+    cdsr_sme_result_t *r = NULL;
+    char err[CDSR_SME_ERROR_MAX] = "";
+    assert_int_equal(cdsr_sme_match(b, t, NULL, &r, err), CDSR_SME_ELIMIT);
+    assert_null(r);
+    assert_non_null(strstr(err, "limit"));
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+    free(text);
+}
+
+/* lib/case.h cases parse too, with errors naming the fact. */
+static void test_from_case(void **state)
+{
+    (void)state;
+    cdsr_case_t c;
+    cdsr_case_init(&c);
+    assert_int_equal(cdsr_case_add_fact(&c, "(xPlusYZero Desk1 Desk2)", true, 0.75), 0);
+    assert_int_equal(cdsr_case_add_fact(&c, "(isa Desk1 Desk)", false, 0), 0);
+    cdsr_sme_case_t *s = NULL;
+    char err[CDSR_SME_ERROR_MAX] = "";
+    assert_int_equal(cdsr_sme_case_from_case(&c, "room", NULL, &s, err), 0);
+    assert_int_equal(cdsr_sme_case_nfacts(s), 2);
+    assert_int_equal(cdsr_sme_case_nentities(s), 3);
+    char *buf = NULL;
+    size_t n = 0;
+    FILE *f = open_memstream(&buf, &n);
+    assert_int_equal(cdsr_sme_case_write(s, f), 0);
+    fclose(f);
+    assert_string_equal(buf, "(xPlusYZero Desk1 Desk2) 0.75\n(isa Desk1 Desk)\n");
+    /* what it writes parses back to the same */
+    cdsr_sme_case_t *s2 = parse(buf);
+    assert_int_equal(cdsr_sme_case_nfacts(s2), 2);
+    free(buf);
+    cdsr_sme_case_free(s);
+    cdsr_sme_case_free(s2);
+    assert_int_equal(cdsr_case_add_fact(&c, "(isa Desk2 Desk Chair)", false, 0), 0);
+    assert_int_equal(cdsr_sme_case_from_case(&c, "room", NULL, &s, err), CDSR_SME_EVOCAB);
+    assert_null(s);
+    assert_non_null(strstr(err, "room: fact 3, col 2"));
+    cdsr_case_clear(&c);
+}
+
+/* Multi-line facts, comments, canonical spacing, repeated facts. */
+static void test_parse_forms(void **state)
+{
+    (void)state;
+    cdsr_sme_case_t *c = parse("; a comment\n"
+                               "(boundarySegment CDSR9\n"
+                               "   (YMaxXFewestFn Room3)   ; the top\n"
+                               "   (YMinXFewestFn Room3)) 0.5\n"
+                               "(isa  Room3   Room)\n"
+                               "(isa Room3 Room)\n");
+    assert_int_equal(cdsr_sme_case_nfacts(c), 2);
+    char *buf = NULL;
+    size_t n = 0;
+    FILE *f = open_memstream(&buf, &n);
+    cdsr_sme_case_write(c, f);
+    fclose(f);
+    assert_string_equal(buf, "(boundarySegment CDSR9 (YMaxXFewestFn Room3) (YMinXFewestFn Room3)) 0.5\n"
+                             "(isa Room3 Room)\n");
+    free(buf);
+    cdsr_sme_case_free(c);
+}
+
+/* Same cases, same answer, in the same order. */
+static void test_deterministic(void **state)
+{
+    (void)state;
+    char *bt = classroom(4, 5, "Desk", "Group1", "Room3", true), *tt = classroom(3, 5, "TDesk", "Group2", "Room7", false);
+    cdsr_sme_case_t *b = parse(bt), *t = parse(tt);
+    cdsr_sme_result_t *r1 = match(b, t, NULL), *r2 = match(b, t, NULL);
+    assert_int_equal(cdsr_sme_result_nmappings(r1), cdsr_sme_result_nmappings(r2));
+    for (int i = 0; i < cdsr_sme_result_nmappings(r1); i++) {
+        const cdsr_sme_mapping_t *a = cdsr_sme_result_mapping(r1, i), *c = cdsr_sme_result_mapping(r2, i);
+        assert_true(cdsr_sme_mapping_score(a) == cdsr_sme_mapping_score(c));
+        assert_int_equal(cdsr_sme_mapping_ncorrespondences(a), cdsr_sme_mapping_ncorrespondences(c));
+        for (int k = 0; k < cdsr_sme_mapping_ncorrespondences(a); k++) {
+            assert_string_equal(cdsr_sme_mapping_correspondence(a, k)->base, cdsr_sme_mapping_correspondence(c, k)->base);
+            assert_string_equal(cdsr_sme_mapping_correspondence(a, k)->target, cdsr_sme_mapping_correspondence(c, k)->target);
+        }
+        assert_int_equal(cdsr_sme_mapping_ninferences(a), cdsr_sme_mapping_ninferences(c));
+        for (int k = 0; k < cdsr_sme_mapping_ninferences(a); k++)
+            assert_string_equal(cdsr_sme_mapping_inference(a, k)->text, cdsr_sme_mapping_inference(c, k)->text);
+    }
+    /* results outlive their cases */
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+    assert_string_equal(cdsr_sme_mapping_target_of(cdsr_sme_result_mapping(r1, 0), "Room3"), "Room7");
+    cdsr_sme_result_free(r1);
+    cdsr_sme_result_free(r2);
+    free(bt);
+    free(tt);
+}
+
+/* Fact order does not decide whether the complete grid mapping is found. */
+static void test_order_independent_complete(void **state)
+{
+    (void)state;
+    char *bt = classroom(5, 8, "Desk", "Group1", "Room3", true), *tt = classroom(5, 6, "TDesk", "Group2", "Room7", false);
+    /* reverse the target's lines */
+    size_t n = strlen(tt);
+    char *rev = malloc(n + 2);
+    size_t o = 0;
+    for (size_t end = n; end > 0;) {
+        size_t start = end - 1;
+        while (start > 0 && tt[start - 1] != '\n')
+            start--;
+        memcpy(rev + o, tt + start, end - start);
+        o += end - start;
+        end = start;
+    }
+    rev[o] = '\0';
+    cdsr_sme_case_t *b = parse(bt), *t = parse(rev);
+    cdsr_sme_result_t *r = match(b, t, NULL);
+    assert_float_equal(cdsr_sme_mapping_score(cdsr_sme_result_mapping(r, 0)), 241 * 0.0085, 1e-9);
+    cdsr_sme_result_free(r);
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+    free(bt);
+    free(tt);
+    free(rev);
+}
+
+static void test_options_checked(void **state)
+{
+    (void)state;
+    cdsr_sme_case_t *b = parse("(r a b)\n"), *t = parse("(r x y)\n");
+    cdsr_sme_options_t o;
+    cdsr_sme_options_default(&o);
+    o.max_mappings = 0;
+    cdsr_sme_result_t *r = NULL;
+    char err[CDSR_SME_ERROR_MAX];
+    assert_int_equal(cdsr_sme_match(b, t, &o, &r, err), CDSR_SME_EARG);
+    cdsr_sme_options_default(&o);
+    o.cutoff = 1.5;
+    assert_int_equal(cdsr_sme_match(b, t, &o, &r, err), CDSR_SME_EARG);
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+}
+
+/* The benchmark files, when present, as the README reports them. */
+static void test_bench_cases(void **state)
+{
+    (void)state;
+    const char *dir = "../shared/bench-cases";
+    static const struct { int n; double score; } want[] = {{8, 0.3145}, {20, 0.9265}, {40, 2.0485}, {60, 3.1705}};
+    for (int i = 0; i < 4; i++) {
+        char bp[256], tp[256], err[CDSR_SME_ERROR_MAX];
+        snprintf(bp, sizeof bp, "%s/classroom-%d-base.case", dir, want[i].n);
+        snprintf(tp, sizeof tp, "%s/classroom-%d-target.case", dir, want[i].n);
+        cdsr_sme_case_t *b = NULL, *t = NULL;
+        if (cdsr_sme_case_load(bp, NULL, &b, err) != 0) {
+            print_message("skipping %s: %s\n", bp, err);
+            continue;
+        }
+        assert_int_equal(cdsr_sme_case_load(tp, NULL, &t, err), 0);
+        cdsr_sme_result_t *r = match(b, t, NULL);
+        const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(r, 0);
+        assert_float_equal(cdsr_sme_mapping_score(m), want[i].score, 1e-9);
+        int segs = 0;
+        for (int k = 0; k < cdsr_sme_mapping_ninferences(m); k++)
+            if (strncmp(cdsr_sme_mapping_inference(m, k)->text, "(boundarySegment CDSR2 ", 23) == 0) {
+                segs++;
+                assert_int_equal(cdsr_sme_mapping_inference(m, k)->nskolems, 0);
+            }
+        assert_int_equal(segs, 5);
+        cdsr_sme_result_free(r);
+        cdsr_sme_case_free(b);
+        cdsr_sme_case_free(t);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_score_formula_classroom),
+        cmocka_unit_test(test_score_formula_larger),
+        cmocka_unit_test(test_score_formula_arity),
+        cmocka_unit_test(test_paper_figure3),
+        cmocka_unit_test(test_water_heat),
+        cmocka_unit_test(test_solar_rutherford),
+        cmocka_unit_test(test_pragmatic_must_map),
+        cmocka_unit_test(test_pragmatic_excluded),
+        cmocka_unit_test(test_pragmatic_missing_item),
+        cmocka_unit_test(test_strengths),
+        cmocka_unit_test(test_skolems),
+        cmocka_unit_test(test_inconsistent_mh),
+        cmocka_unit_test(test_malformed),
+        cmocka_unit_test(test_mh_limit),
+        cmocka_unit_test(test_from_case),
+        cmocka_unit_test(test_parse_forms),
+        cmocka_unit_test(test_deterministic),
+        cmocka_unit_test(test_order_independent_complete),
+        cmocka_unit_test(test_options_checked),
+        cmocka_unit_test(test_bench_cases),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
