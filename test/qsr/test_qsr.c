@@ -237,6 +237,25 @@ static void test_row_of_four_desks(void **state)
     assert_float_equal(a->point.y, 2.7, 1e-12);
     assert_string_equal(c.room, "Room");
     assert_int_equal(c.room_polygon.n, 4);
+
+    /* The text form reads back as the same case. */
+    FILE *f = tmpfile();
+    assert_int_equal(cdsr_case_write(&c, f), 0);
+    rewind(f);
+    cdsr_case_t back;
+    cdsr_case_init(&back);
+    char rerr[CDSR_CASE_ERROR_MAX] = "";
+    assert_int_equal(cdsr_case_read(&back, f, "row.case", rerr), 0);
+    fclose(f);
+    assert_int_equal(back.nfacts, c.nfacts);
+    for (int i = 0; i < c.nfacts; i++) {
+        assert_string_equal(back.facts[i].text, c.facts[i].text);
+        assert_float_equal(back.facts[i].strength, c.facts[i].strength, 1e-6);
+    }
+    assert_int_equal(back.nanchors, c.nanchors);
+    assert_string_equal(back.room, "Room");
+    assert_int_equal(back.room_polygon.n, 4);
+    cdsr_case_clear(&back);
     cdsr_case_clear(&c);
     cdsr_map_free(m);
 }
