@@ -1,0 +1,8 @@
+# make demo: the main job (tools/demo/cdsr-demo), and cdsr-score, which it
+# (tools/eval is included after this file, so its library is named by path.)
+# uses to judge each answer against the room's annotations.
+$(eval $(call program,cdsr-score,tools/demo/cdsr-score.c,$(BUILD)/lib/libcdsr_eval_overlap.a $(LIB_cdsr_core),-lgmp -lmpfr))
+
+demo: deps
+	@$(MAKE) --no-print-directory all
+	@tools/demo/cdsr-demo
