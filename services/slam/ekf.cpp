@@ -179,6 +179,21 @@ void cdsr_slam_ekf_predict(cdsr_slam_ekf_t *e, const double u[3], const double Q
     }
 }
 
+void cdsr_slam_ekf_predict_all(const cdsr_slam_ekf_t *e, double *zhat)
+{
+    double x = e->X(0), y = e->X(1), th = e->X(2);
+    for (int l = 3, i = 0; l < e->n; l += 2, i++) {
+        double rho = e->X(l), al = e->X(l + 1);
+        double rr = rho - (x * std::cos(al) + y * std::sin(al)), ar = al - th;
+        if (rr < 0) {
+            rr = -rr;
+            ar += M_PI;
+        }
+        zhat[2 * i] = rr;
+        zhat[2 * i + 1] = wrap(ar);
+    }
+}
+
 double cdsr_slam_ekf_gate(const cdsr_slam_ekf_t *e, int i, const double z[2], const double R[4],
                           double innov[2])
 {
@@ -222,6 +237,29 @@ int cdsr_slam_ekf_update(cdsr_slam_ekf_t *e, int k, const int *lm, const double 
     int rc = update_rows(e, m, rows, nu, S);
     delete[] rows;
     return rc;
+}
+
+int cdsr_slam_ekf_update_pose(cdsr_slam_ekf_t *e, const double z[3], const double R[9], double max_d2, double *d2)
+{
+    Row rows[3] = {Row{{0, 0, 0, 0, 0}, {1, 0, 0, 0, 0}, 1}, Row{{1, 0, 0, 0, 0}, {1, 0, 0, 0, 0}, 1},
+                   Row{{2, 0, 0, 0, 0}, {1, 0, 0, 0, 0}, 1}};
+    VectorXd nu(3);
+    nu << z[0] - e->X(0), z[1] - e->X(1), wrap(z[2] - e->X(2));
+    MatrixXd S(3, 3);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            S(i, j) = R[3 * i + j] + e->P(i, j);
+    Eigen::LLT<MatrixXd> llt(S);
+    if (llt.info() != Eigen::Success)
+        return -1;
+    *d2 = nu.dot(llt.solve(nu));
+    if (!(*d2 < max_d2))
+        return 0;
+    MatrixXd Rm(3, 3);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            Rm(i, j) = R[3 * i + j];
+    return update_rows(e, 3, rows, nu, Rm) == 0 ? 1 : -1;
 }
 
 int cdsr_slam_ekf_add(cdsr_slam_ekf_t *e, const double z[2], const double R[4])

@@ -30,10 +30,18 @@ void cdsr_slam_ekf_predict(cdsr_slam_ekf_t *e, const double u[3], const double Q
 double cdsr_slam_ekf_gate(const cdsr_slam_ekf_t *e, int i, const double z[2], const double R[4],
                           double innov[2]);
 
+/* Every landmark's predicted observation, zhat[2i..2i+1] (rho >= 0). */
+void cdsr_slam_ekf_predict_all(const cdsr_slam_ekf_t *e, double *zhat);
+
 /* One batch update with k observations z[2j..] of landmarks lm[j].
  * Returns 0, or -1 when the innovation covariance is not positive definite
  * (the state is then unchanged). */
 int cdsr_slam_ekf_update(cdsr_slam_ekf_t *e, int k, const int *lm, const double *z, const double *R);
+
+/* Updates with a direct measurement z of the robot pose (covariance R);
+ * writes its squared Mahalanobis distance to *d2 and applies it only when
+ * below max_d2. Returns 1 applied, 0 gated out, -1 numerical failure. */
+int cdsr_slam_ekf_update_pose(cdsr_slam_ekf_t *e, const double z[3], const double R[9], double max_d2, double *d2);
 
 /* Adds the observed line z (robot frame) as a landmark; returns its index,
  * or -1 when the state is full. */

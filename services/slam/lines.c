@@ -28,18 +28,36 @@ void cdsr_slam_params_default(cdsr_slam_params_t *p)
         .bearing_sigma = 0.0005,
         .line_sigma_rho_min = 0.01,
         .line_sigma_alpha_min = 0.005,
+        .bow_sigmas = 2.0,
+        .bow_min = 0.005,
         .odo_sigma_xy_per_m = 0.1,
         .odo_sigma_th_per_rad = 0.1,
         .odo_sigma_th_per_m = 0.03,
         .odo_sigma_xy_min = 0.005,
         .odo_sigma_th_min = 0.003,
+        .gate_max_dalpha = 0.35,
+        .gate_max_drho = 2.0,
+        .max_updates = 10,
         .gate_chi2 = 9.21,
         .new_chi2 = 30.0,
         .assoc_max_gap = 1.5,
         .new_min_points = 12,
-        .new_min_length = 0.6,
+        .new_min_length = 1.0,
         .merge_chi2 = 9.21,
         .extent_join_gap = 0.4,
+        .icp_enable = 1,
+        .icp_cell = 0.15,
+        .icp_normal_radius = 0.3,
+        .icp_max_iter = 10,
+        .icp_stride = 2,
+        .icp_search_cells = 2,
+        .icp_huber = 0.05,
+        .icp_min_points = 40,
+        .icp_sigma_min = 0.01,
+        .icp_cov_scale = 30.0,
+        .icp_gate_chi2 = 30.0,
+        .icp_key_dist = 0.3,
+        .icp_key_angle = 0.15,
         .object_assoc_dist = 0.8,
         .map_change_dist = 0.05,
     };
@@ -53,10 +71,12 @@ static const struct {
     int is_int;
 } param_table[] = {
     P_(range_min), P_(range_use_max), P_(max_gap), P_(gap_factor), P_(split_dist), PI_(min_points),
-    P_(min_length), P_(range_sigma), P_(bearing_sigma), P_(line_sigma_rho_min), P_(line_sigma_alpha_min),
+    P_(min_length), P_(range_sigma), P_(bearing_sigma), P_(line_sigma_rho_min), P_(line_sigma_alpha_min), P_(bow_sigmas), P_(bow_min),
     P_(odo_sigma_xy_per_m), P_(odo_sigma_th_per_rad), P_(odo_sigma_th_per_m), P_(odo_sigma_xy_min),
-    P_(odo_sigma_th_min), P_(gate_chi2), P_(new_chi2), P_(assoc_max_gap), PI_(new_min_points),
-    P_(new_min_length), P_(merge_chi2), P_(extent_join_gap), P_(object_assoc_dist), P_(map_change_dist),
+    P_(odo_sigma_th_min), P_(gate_max_dalpha), P_(gate_max_drho), PI_(max_updates), P_(gate_chi2), P_(new_chi2), P_(assoc_max_gap), PI_(new_min_points),
+    P_(new_min_length), P_(merge_chi2), P_(extent_join_gap), P_(object_assoc_dist), PI_(icp_enable), P_(icp_cell), P_(icp_normal_radius), PI_(icp_max_iter),
+    PI_(icp_stride), PI_(icp_search_cells), P_(icp_huber), PI_(icp_min_points), P_(icp_sigma_min), P_(icp_cov_scale),
+    P_(icp_gate_chi2), P_(icp_key_dist), P_(icp_key_angle), P_(map_change_dist),
 };
 
 int cdsr_slam_params_set(cdsr_slam_params_t *p, const char *name, double value)
@@ -207,6 +227,25 @@ static int fit_line(const cdsr_slam_params_t *p, const point_t *pts, int i0, int
     if (stt <= 0)
         return -1;
     int n = i1 - i0 + 1;
+    /* A wall is straight, an arc is not: the chord of a curved surface
+     * moves as the robot does. Compare the mean residual of the middle
+     * third with that of the outer thirds (a bow shows as a difference). */
+    if (n >= 9) {
+        double mid = 0, ends = 0, wm = 0, we = 0;
+        for (int i = i0; i <= i1; i++) {
+            double res = pts[i].x * c + pts[i].y * s - rho, wi = w[i - i0];
+            if (3 * (i - i0) >= n && 3 * (i - i0) < 2 * n) {
+                mid += wi * res;
+                wm += wi;
+            } else {
+                ends += wi * res;
+                we += wi;
+            }
+        }
+        double bow = fabs(mid / wm - ends / we), sd = sqrt(1.0 / wm + 1.0 / we);
+        if (bow > p->bow_sigmas * sd && bow > p->bow_min)
+            return -1;
+    }
     /* Residuals larger than the noise model says (walls are not perfectly
      * flat, beams not perfectly modelled) widen the covariance. */
     double scale = n > 2 ? chi2 / (n - 2) : 1.0;

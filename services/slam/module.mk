@@ -1,9 +1,14 @@
 # services/slam: the line-feature SLAM library (no LCM), its LCM process,
 # the dataset replay and the benchmark.
-SLAM_SRCS := services/slam/lines.c services/slam/slam.c services/slam/objects.c \
+SLAM_SRCS := services/slam/lines.c services/slam/slam.c services/slam/objects.c services/slam/icp.c \
              services/slam/ekf.cpp services/slam/scans_file.c services/slam/png.c
 $(eval $(call library,cdsr_slam,$(SLAM_SRCS)))
 
 $(eval $(call program,cdsr-slam-replay,services/slam/replay.c,$(LIB_cdsr_slam) $(LIB_cdsr_core),-lz))
 $(eval $(call program,cdsr-bench-slam,services/slam/bench.c,$(LIB_cdsr_slam) $(LIB_cdsr_core),-lz))
 BENCHES += $(BIN)/cdsr-bench-slam
+
+# The EKF's covariance update is a dense rank-k update: let the compiler use
+# the machine's vector units for it (AVX2/FMA). -Wno-array-bounds: GCC 12
+# reports false out-of-bounds reads inside Eigen's AVX packet loads.
+$(OBJ)/services/slam/ekf.o: CXXFLAGS += -O3 -mavx2 -mfma -Wno-array-bounds

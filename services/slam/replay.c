@@ -14,11 +14,12 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: cdsr-slam-replay FILE.scans.txt [-o TRAJ.txt] [--png MAP.png] [--gt FILE.gt.txt]\n"
-            "                        [--points] [--odometry] [--set NAME=VALUE]...\n"
+            "                        [--points] [--draw-gt] [--odometry] [--set NAME=VALUE]...\n"
             "Runs the line SLAM over every scan of FILE (format: ../shared/datasets/README.md).\n"
             "  -o TRAJ.txt    the estimated robot pose per scan: utime_us x y theta\n"
             "  --png MAP.png  the map: segments black, objects green, trajectory blue\n"
             "  --points       also draw every scan's points (grey) at the estimated pose\n"
+            "  --draw-gt      draw points and trajectory at the ground-truth poses\n"
             "  --odometry     use raw odometry instead of the estimate for the picture and -o\n"
             "  --set N=V      a parameter of cdsr_slam_params_t by field name (slam.h)\n"
             "  --gt FILE      ground truth (utime_us x y theta per scan): prints the ATE\n"
@@ -29,7 +30,7 @@ static void usage(FILE *f)
 static double now_s(void)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
@@ -110,7 +111,7 @@ static void draw(const char *path, const cdsr_slam_t *slam, const cdsr_slam_scan
 int main(int argc, char **argv)
 {
     const char *in = NULL, *out = NULL, *png = NULL, *gt = NULL;
-    int points = 0, use_odom = 0;
+    int points = 0, use_odom = 0, draw_gt = 0;
     cdsr_slam_params_t params;
     cdsr_slam_params_default(&params);
     for (int i = 1; i < argc; i++) {
@@ -132,6 +133,8 @@ int main(int argc, char **argv)
             }
         } else if (!strcmp(argv[i], "--points")) {
             points = 1;
+        } else if (!strcmp(argv[i], "--draw-gt")) {
+            draw_gt = 1;
         } else if (!strcmp(argv[i], "--odometry")) {
             use_odom = 1;
         } else if (argv[i][0] != '-' && !in) {
@@ -174,7 +177,7 @@ int main(int argc, char **argv)
     printf("slam_replay_failed %d scans\n", failed);
     printf("slam_replay_landmarks %d lines\n", cdsr_slam_nlandmarks(slam));
     printf("slam_replay_segments %d segments\n", cdsr_slam_segments(slam, NULL, 0));
-    printf("slam_replay_hz %.0f scans/s\n", sc.n / (dt > 0 ? dt : 1e-9));
+    printf("slam_replay_hz %.0f scans/s (CPU time)\n", sc.n / (dt > 0 ? dt : 1e-9));
     int rc = 0;
     if (out) {
         FILE *f = fopen(out, "w");
@@ -206,8 +209,18 @@ int main(int argc, char **argv)
         }
         cdsr_slam_traj_free(&g);
     }
-    if (png)
+    if (png && draw_gt) {
+        cdsr_slam_traj_t g;
+        if (gt && cdsr_slam_traj_read(gt, &g, err, sizeof err) == 0 && g.n == sc.n) {
+            draw(png, slam, &sc, g.pose, points);
+            cdsr_slam_traj_free(&g);
+        } else {
+            fprintf(stderr, "cdsr-slam-replay: --draw-gt needs a matching --gt\n");
+            rc = 1;
+        }
+    } else if (png) {
         draw(png, slam, &sc, traj, points);
+    }
     free(est);
     free(odo);
     cdsr_slam_free(slam);

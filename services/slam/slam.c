@@ -2,6 +2,7 @@
  * bookkeeping of each landmark's observed extent. Objects are in objects.c. */
 #include "slam.h"
 #include "ekf.h"
+#include "icp.h"
 #include "slam_internal.h"
 #include "slam_objects.h"
 
@@ -29,6 +30,10 @@ struct cdsr_slam {
     cdsr_slam_params_t p;
     cdsr_pose2_t sensor;
     cdsr_slam_ekf_t *ekf;
+    cdsr_slam_icp_t *icp;
+    cdsr_pose2_t last_key;
+    int have_key;
+    double icp_xy[2 * CDSR_SLAM_MAX_BEAMS], icp_nxy[2 * CDSR_SLAM_MAX_BEAMS];
     int started;
     cdsr_pose2_t last_odom;
     int64_t last_utime;
@@ -94,9 +99,10 @@ cdsr_slam_t *cdsr_slam_new(const cdsr_slam_params_t *p, cdsr_pose2_t sensor_pose
     s->sensor = sensor_pose;
     double pose[3] = {0, 0, 0}, cov[9] = {0};
     s->ekf = cdsr_slam_ekf_new(CDSR_SLAM_MAX_LANDMARKS, pose, cov);
-    if (!s->ekf) {
-        free(s);
-        snprintf(err, errlen, "slam: out of memory for the EKF");
+    s->icp = cdsr_slam_icp_new(p->icp_cell);
+    if (!s->ekf || !s->icp) {
+        cdsr_slam_free(s);
+        snprintf(err, errlen, "slam: out of memory for the EKF or the point map");
         return NULL;
     }
     return s;
@@ -107,6 +113,7 @@ void cdsr_slam_free(cdsr_slam_t *s)
     if (!s)
         return;
     cdsr_slam_ekf_free(s->ekf);
+    cdsr_slam_icp_free(s->icp);
     free(s);
 }
 
@@ -339,12 +346,26 @@ int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t
     s->last_odom = odom;
     s->last_utime = scan->utime;
 
+    int npts = 0;
+    if (s->p.icp_enable) {
+        npts = cdsr_slam_icp_points(&s->p, scan, s->sensor, s->icp_xy, s->icp_nxy);
+        cdsr_pose2_t guess = cdsr_slam_pose(s), got;
+        double R[9], d2;
+        if (cdsr_slam_icp_npoints(s->icp) > 0 &&
+            cdsr_slam_icp_align(s->icp, &s->p, guess, s->icp_xy, npts, &got, R) == 0) {
+            double z[3] = {got.x, got.y, got.theta};
+            s->stats.icp = cdsr_slam_ekf_update_pose(s->ekf, z, R, s->p.icp_gate_chi2, &d2) == 1;
+        }
+    }
+
     /* Association against the predicted state. */
     int n = cdsr_slam_ekf_nlandmarks(s->ekf);
     cdsr_pose2_t pose = cdsr_slam_pose(s);
     int match[CDSR_SLAM_MAX_LINES];
-    int mk = 0, mlm[CDSR_SLAM_MAX_LINES];
+    int mk = 0, mlm[CDSR_SLAM_MAX_LINES], mline[CDSR_SLAM_MAX_LINES];
     double mz[2 * CDSR_SLAM_MAX_LINES], mR[4 * CDSR_SLAM_MAX_LINES];
+    double zhat[2 * CDSR_SLAM_MAX_LANDMARKS];
+    cdsr_slam_ekf_predict_all(s->ekf, zhat);
     for (int j = 0; j < nl; j++) {
         double z[2] = {lines[j].rho, lines[j].alpha};
         cdsr_vec2_t a, b;
@@ -352,6 +373,10 @@ int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t
         double best = INFINITY;
         int bi = -1;
         for (int i = 0; i < n; i++) {
+            /* A cheap bound first: most landmarks face another way. */
+            if (fabs(cdsr_angle_wrap(z[1] - zhat[2 * i + 1])) > s->p.gate_max_dalpha ||
+                fabs(z[0] - zhat[2 * i]) > s->p.gate_max_drho)
+                continue;
             double innov[2];
             double d2 = cdsr_slam_ekf_gate(s->ekf, i, z, lines[j].cov, innov);
             if (!(d2 < s->p.new_chi2) || d2 >= best)
@@ -368,15 +393,33 @@ int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t
         match[j] = -2; /* rejected */
         if (bi >= 0 && best < s->p.gate_chi2) {
             match[j] = bi;
+            mline[mk] = j;
             mlm[mk] = bi;
             mz[2 * mk] = z[0];
             mz[2 * mk + 1] = z[1];
             memcpy(&mR[4 * mk], lines[j].cov, sizeof lines[j].cov);
             mk++;
+            s->stats.d2_sum += best;
         } else if (bi < 0 && lines[j].npoints >= s->p.new_min_points &&
                    cdsr_vec2_dist(lines[j].a, lines[j].b) >= s->p.new_min_length) {
             match[j] = -1; /* new */
+        } else if (bi >= 0) {
+            s->stats.ambiguous++;
         }
+    }
+    /* The update costs the state size squared times the matches: keep the
+     * lines with the most points; the others still extend their landmarks. */
+    while (mk > s->p.max_updates) {
+        int worst = 0;
+        for (int k = 1; k < mk; k++)
+            if (lines[mline[k]].npoints < lines[mline[worst]].npoints)
+                worst = k;
+        int tail = mk - worst - 1;
+        memmove(&mline[worst], &mline[worst + 1], sizeof mline[0] * (size_t)tail);
+        memmove(&mlm[worst], &mlm[worst + 1], sizeof mlm[0] * (size_t)tail);
+        memmove(&mz[2 * worst], &mz[2 * worst + 2], sizeof mz[0] * 2 * (size_t)tail);
+        memmove(&mR[4 * worst], &mR[4 * worst + 4], sizeof mR[0] * 4 * (size_t)tail);
+        mk--;
     }
     if (mk > 0 && cdsr_slam_ekf_update(s->ekf, mk, mlm, mz, mR) < 0) {
         /* A numerically bad batch: keep the prediction, drop the matches. */
@@ -411,6 +454,15 @@ int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t
         touched[i] = 1;
     }
     merge_pass(s, touched);
+    if (s->p.icp_enable) {
+        pose = cdsr_slam_pose(s);
+        if (!s->have_key || hypot(pose.x - s->last_key.x, pose.y - s->last_key.y) > s->p.icp_key_dist ||
+            fabs(cdsr_angle_wrap(pose.theta - s->last_key.theta)) > s->p.icp_key_angle) {
+            cdsr_slam_icp_insert(s->icp, pose, s->icp_xy, s->icp_nxy, npts);
+            s->last_key = pose;
+            s->have_key = 1;
+        }
+    }
     update_version(s);
     return 0;
 }

@@ -63,6 +63,8 @@ typedef struct {
     double bearing_sigma;    /* bearing noise [rad], 0.0005 */
     double line_sigma_rho_min;   /* added to every line's rho std. dev. [m], 0.01 */
     double line_sigma_alpha_min; /* ... and alpha std. dev. [rad], 0.005 */
+    double bow_sigmas;       /* a line is curved, and dropped, when its middle third's mean */
+    double bow_min;          /* residual differs from its ends' by this many std. devs., 4, and metres, 0.01 */
     /* Motion model: std. dev. of each odometry increment. */
     double odo_sigma_xy_per_m;   /* translation noise per metre moved, 0.05 */
     double odo_sigma_th_per_rad; /* heading noise per radian turned, 0.05 */
@@ -70,13 +72,30 @@ typedef struct {
     double odo_sigma_xy_min;     /* per step floor [m], 0.002 */
     double odo_sigma_th_min;     /* per step floor [rad], 0.002 */
     /* Association and landmarks. */
+    double gate_max_dalpha;  /* landmarks farther than this in angle are not tested [rad], 0.35 */
+    double gate_max_drho;    /* ... or in rho [m], 2.0 */
+    int max_updates;         /* matched lines in one update, most points first, 10 */
     double gate_chi2;        /* match when d^2 is below this (99 %, 2 dof), 9.21 */
     double new_chi2;         /* a new landmark only when every d^2 exceeds this, 30 */
     double assoc_max_gap;    /* observed piece at most this far beyond the landmark's extent [m], 1.5 */
     int new_min_points;      /* a new landmark needs this many points, 12 */
-    double new_min_length;   /* ... and this length [m], 0.6 */
+    double new_min_length;   /* ... and this length [m], 1.0 */
     double merge_chi2;       /* landmarks merge when their difference's d^2 is below this, 9.21 */
     double extent_join_gap;  /* collinear pieces closer than this join [m], 0.4 */
+    /* Scan-to-map matching (icp.h): a pose measurement from the points. */
+    int icp_enable;          /* 1 */
+    double icp_cell;         /* point map cell [m], 0.15 */
+    double icp_normal_radius;/* neighbours for a point's normal [m], 0.3 */
+    int icp_max_iter;        /* 10 */
+    int icp_stride;          /* use every n-th point, 2 */
+    int icp_search_cells;    /* first iterations look this many cells around a point, 2 */
+    double icp_huber;        /* residual where the weight starts falling [m], 0.05 */
+    int icp_min_points;      /* fewest matched points for a measurement, 40 */
+    double icp_sigma_min;    /* floor of the residual std. dev. [m], 0.01 */
+    double icp_cov_scale;    /* covariance inflation for correlated points, 10 */
+    double icp_gate_chi2;    /* measurement refused beyond this d^2 (3 dof), 30 */
+    double icp_key_dist;     /* points join the map after this much motion [m], 0.3 */
+    double icp_key_angle;    /* ... or turn [rad], 0.15 */
     /* Objects. */
     double object_assoc_dist;/* same type within this distance is the same object [m], 0.8 */
     /* Publishing: the map counts as changed when a landmark or object is
@@ -123,7 +142,10 @@ typedef struct {
     int matched;             /* associated with a landmark */
     int added;               /* became new landmarks */
     int rejected;            /* neither (ambiguous, or too short to start one) */
+    int ambiguous;           /* ... of which a landmark was near but outside the gate */
+    double d2_sum;           /* sum of the matched lines' squared Mahalanobis distances */
     int merged;              /* landmark pairs merged */
+    int icp;                 /* 1 when the scan-to-map pose measurement was applied */
 } cdsr_slam_stats_t;
 
 typedef struct cdsr_slam cdsr_slam_t;

@@ -125,7 +125,12 @@ static void test_noiseless_tour_returns_true_poses(void **state)
     cdsr_pose2_t sensor = {0.2, 0, 0};
     double a0 = -M_PI / 2, step = M_PI / (N - 1);
     char err[256];
-    cdsr_slam_t *s = cdsr_slam_new(NULL, sensor, err, sizeof err);
+    /* The EKF over lines alone (the point matching's grid would add its
+     * own quantisation). */
+    cdsr_slam_params_t p;
+    cdsr_slam_params_default(&p);
+    p.icp_enable = 0;
+    cdsr_slam_t *s = cdsr_slam_new(&p, sensor, err, sizeof err);
     assert_non_null(s);
     for (int i = 0; i < 75; i++) {
         cdsr_pose2_t truth = tour(i);

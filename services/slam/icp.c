@@ -1,0 +1,229 @@
+/* Point map on a hashed grid and point-to-line ICP (Gauss-Newton, Huber). */
+#include "icp.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define TABLE_BITS 19
+
+typedef struct {
+    int32_t ix, iy;
+    float x, y, nx, ny;
+} cell_t;
+
+struct cdsr_slam_icp {
+    double cell;
+    int n;
+    cell_t *pts;
+    int32_t *table; /* index into pts, -1 empty; 2x the points, linear probing */
+};
+
+static uint32_t hash(int32_t ix, int32_t iy)
+{
+    uint32_t h = (uint32_t)ix * 73856093u ^ (uint32_t)iy * 19349663u;
+    return (h * 2654435761u) >> (32 - TABLE_BITS);
+}
+
+cdsr_slam_icp_t *cdsr_slam_icp_new(double cell)
+{
+    cdsr_slam_icp_t *m = calloc(1, sizeof *m);
+    if (!m)
+        return NULL;
+    m->cell = cell;
+    m->pts = malloc(sizeof *m->pts * CDSR_SLAM_ICP_MAX_POINTS);
+    m->table = malloc(sizeof *m->table << TABLE_BITS);
+    if (!m->pts || !m->table) {
+        cdsr_slam_icp_free(m);
+        return NULL;
+    }
+    memset(m->table, 0xff, sizeof *m->table << TABLE_BITS);
+    return m;
+}
+
+void cdsr_slam_icp_free(cdsr_slam_icp_t *m)
+{
+    if (!m)
+        return;
+    free(m->pts);
+    free(m->table);
+    free(m);
+}
+
+int cdsr_slam_icp_npoints(const cdsr_slam_icp_t *m) { return m->n; }
+
+static const cell_t *find(const cdsr_slam_icp_t *m, int32_t ix, int32_t iy, uint32_t *slot)
+{
+    uint32_t h = hash(ix, iy), mask = (1u << TABLE_BITS) - 1;
+    for (;; h = (h + 1) & mask) {
+        int32_t k = m->table[h];
+        if (k < 0) {
+            if (slot)
+                *slot = h;
+            return NULL;
+        }
+        if (m->pts[k].ix == ix && m->pts[k].iy == iy)
+            return &m->pts[k];
+    }
+}
+
+int cdsr_slam_icp_points(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *scan, cdsr_pose2_t sensor,
+                         double *xy, double *nxy)
+{
+    double rmax = scan->range_max < p->range_use_max ? scan->range_max : p->range_use_max;
+    double cs = cos(sensor.theta), ss = sin(sensor.theta);
+    double px[CDSR_SLAM_MAX_BEAMS], py[CDSR_SLAM_MAX_BEAMS];
+    int np = 0;
+    for (int i = 0; i < scan->nranges; i++) {
+        double r = scan->ranges[i];
+        if (!isfinite(r) || r <= p->range_min || r >= rmax)
+            continue;
+        double a = scan->angle_min + i * scan->angle_step;
+        double lx = r * cos(a), ly = r * sin(a);
+        px[np] = sensor.x + cs * lx - ss * ly;
+        py[np] = sensor.y + ss * lx + cs * ly;
+        np++;
+    }
+    /* Normal from the neighbours within icp_normal_radius (scan order). */
+    int n = 0;
+    double rad2 = p->icp_normal_radius * p->icp_normal_radius;
+    for (int i = 0; i < np; i++) {
+        double mx = 0, my = 0;
+        int k = 0, lo = i, hi = i;
+        while (lo > 0 && i - lo < 4 && (px[lo - 1] - px[i]) * (px[lo - 1] - px[i]) + (py[lo - 1] - py[i]) * (py[lo - 1] - py[i]) < rad2)
+            lo--;
+        while (hi + 1 < np && hi - i < 4 && (px[hi + 1] - px[i]) * (px[hi + 1] - px[i]) + (py[hi + 1] - py[i]) * (py[hi + 1] - py[i]) < rad2)
+            hi++;
+        if (hi - lo < 2)
+            continue;
+        for (int j = lo; j <= hi; j++, k++) {
+            mx += px[j];
+            my += py[j];
+        }
+        mx /= k;
+        my /= k;
+        double sxx = 0, syy = 0, sxy = 0;
+        for (int j = lo; j <= hi; j++) {
+            sxx += (px[j] - mx) * (px[j] - mx);
+            syy += (py[j] - my) * (py[j] - my);
+            sxy += (px[j] - mx) * (py[j] - my);
+        }
+        double a = 0.5 * atan2(-2.0 * sxy, syy - sxx);
+        xy[2 * n] = px[i];
+        xy[2 * n + 1] = py[i];
+        nxy[2 * n] = cos(a);
+        nxy[2 * n + 1] = sin(a);
+        n++;
+    }
+    return n;
+}
+
+void cdsr_slam_icp_insert(cdsr_slam_icp_t *m, cdsr_pose2_t pose, const double *xy, const double *nxy, int n)
+{
+    double c = cos(pose.theta), s = sin(pose.theta);
+    for (int i = 0; i < n && m->n < CDSR_SLAM_ICP_MAX_POINTS; i++) {
+        double x = pose.x + c * xy[2 * i] - s * xy[2 * i + 1];
+        double y = pose.y + s * xy[2 * i] + c * xy[2 * i + 1];
+        int32_t ix = (int32_t)floor(x / m->cell), iy = (int32_t)floor(y / m->cell);
+        uint32_t slot;
+        if (find(m, ix, iy, &slot))
+            continue;
+        m->table[slot] = m->n;
+        m->pts[m->n++] = (cell_t){ix, iy, (float)x, (float)y, (float)(c * nxy[2 * i] - s * nxy[2 * i + 1]),
+                                  (float)(s * nxy[2 * i] + c * nxy[2 * i + 1])};
+    }
+}
+
+static int solve3(const double A[9], const double b[3], double x[3])
+{
+    double det = A[0] * (A[4] * A[8] - A[5] * A[7]) - A[1] * (A[3] * A[8] - A[5] * A[6]) +
+                 A[2] * (A[3] * A[7] - A[4] * A[6]);
+    if (!(fabs(det) > 1e-18))
+        return -1;
+    double inv[9] = {A[4] * A[8] - A[5] * A[7], A[2] * A[7] - A[1] * A[8], A[1] * A[5] - A[2] * A[4],
+                     A[5] * A[6] - A[3] * A[8], A[0] * A[8] - A[2] * A[6], A[2] * A[3] - A[0] * A[5],
+                     A[3] * A[7] - A[4] * A[6], A[1] * A[6] - A[0] * A[7], A[0] * A[4] - A[1] * A[3]};
+    for (int i = 0; i < 3; i++)
+        x[i] = (inv[3 * i] * b[0] + inv[3 * i + 1] * b[1] + inv[3 * i + 2] * b[2]) / det;
+    return 0;
+}
+
+int cdsr_slam_icp_align(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, cdsr_pose2_t guess,
+                        const double *xy, int n, cdsr_pose2_t *out, double cov[9])
+{
+    cdsr_pose2_t x = guess;
+    double H[9] = {0}, sse = 0;
+    int used = 0;
+    for (int it = 0; it < p->icp_max_iter; it++) {
+        int win = it < 2 ? p->icp_search_cells : 1;
+        double g[3] = {0, 0, 0};
+        memset(H, 0, sizeof H);
+        sse = 0;
+        used = 0;
+        double c = cos(x.theta), s = sin(x.theta);
+        for (int i = 0; i < n; i += p->icp_stride) {
+            double lx = xy[2 * i], ly = xy[2 * i + 1];
+            double wx = x.x + c * lx - s * ly, wy = x.y + s * lx + c * ly;
+            int32_t ix = (int32_t)floor(wx / m->cell), iy = (int32_t)floor(wy / m->cell);
+            const cell_t *best = NULL;
+            double bd = INFINITY;
+            for (int dx = -win; dx <= win; dx++)
+                for (int dy = -win; dy <= win; dy++) {
+                    const cell_t *q = find(m, ix + dx, iy + dy, NULL);
+                    if (!q)
+                        continue;
+                    double d = (q->x - wx) * (q->x - wx) + (q->y - wy) * (q->y - wy);
+                    if (d < bd) {
+                        bd = d;
+                        best = q;
+                    }
+                }
+            if (!best)
+                continue;
+            double r = best->nx * (wx - best->x) + best->ny * (wy - best->y);
+            double J[3] = {best->nx, best->ny, best->nx * (-s * lx - c * ly) + best->ny * (c * lx - s * ly)};
+            double ar = fabs(r), w = ar <= p->icp_huber ? 1.0 : p->icp_huber / ar;
+            for (int a = 0; a < 3; a++) {
+                g[a] += w * J[a] * r;
+                for (int b = 0; b < 3; b++)
+                    H[3 * a + b] += w * J[a] * J[b];
+            }
+            sse += w * r * r;
+            used++;
+        }
+        if (used < p->icp_min_points)
+            return -1;
+        double Hd[9];
+        memcpy(Hd, H, sizeof H);
+        /* A little damping keeps a corridor's unconstrained direction put. */
+        for (int a = 0; a < 3; a++)
+            Hd[4 * a] += 1e-3 * (H[0] + H[4] + H[8]) / 3 + 1e-9;
+        double d[3], mg[3] = {-g[0], -g[1], -g[2]};
+        if (solve3(Hd, mg, d) < 0)
+            return -1;
+        x.x += d[0];
+        x.y += d[1];
+        x.theta = cdsr_angle_wrap(x.theta + d[2]);
+        if (fabs(d[0]) + fabs(d[1]) < 5e-4 && fabs(d[2]) < 5e-5)
+            break;
+    }
+    /* Residual scale, floored, times an inflation for the correlation
+     * between neighbouring points and cells. */
+    double s2 = used > 3 ? sse / (used - 3) : 1.0;
+    if (s2 < p->icp_sigma_min * p->icp_sigma_min)
+        s2 = p->icp_sigma_min * p->icp_sigma_min;
+    s2 *= p->icp_cov_scale;
+    double Hr[9];
+    memcpy(Hr, H, sizeof H);
+    for (int a = 0; a < 3; a++)
+        Hr[4 * a] += 1e-6 * (H[0] + H[4] + H[8]) + 1e-9;
+    for (int k = 0; k < 3; k++) {
+        double e[3] = {k == 0, k == 1, k == 2}, col[3];
+        if (solve3(Hr, e, col) < 0)
+            return -1;
+        for (int a = 0; a < 3; a++)
+            cov[3 * a + k] = col[a] * s2;
+    }
+    *out = x;
+    return 0;
+}

@@ -1,0 +1,32 @@
+/* Scan-to-map matching for cdsr_slam: a point map (one point and normal per
+ * grid cell, from keyframe scans) and point-to-line ICP of a scan against
+ * it. Its result is a pose measurement for the EKF: the lines alone are few
+ * and short in open or curved places, where the points still constrain the
+ * pose. Ownership: cdsr_slam_icp_new() allocates, _free() releases. */
+#ifndef CDSR_SLAM_ICP_H
+#define CDSR_SLAM_ICP_H
+
+#include "slam.h"
+
+#define CDSR_SLAM_ICP_MAX_POINTS (1 << 18)  /* map points; more are not stored */
+
+typedef struct cdsr_slam_icp cdsr_slam_icp_t;
+
+cdsr_slam_icp_t *cdsr_slam_icp_new(double cell);
+void cdsr_slam_icp_free(cdsr_slam_icp_t *m);
+int cdsr_slam_icp_npoints(const cdsr_slam_icp_t *m);
+
+/* The valid returns of scan in the robot frame (at most CDSR_SLAM_MAX_BEAMS),
+ * with each point's normal from its neighbours; returns how many. */
+int cdsr_slam_icp_points(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *scan, cdsr_pose2_t sensor,
+                         double *xy, double *nxy);
+
+/* Adds the points (robot frame) seen from pose to cells still empty. */
+void cdsr_slam_icp_insert(cdsr_slam_icp_t *m, cdsr_pose2_t pose, const double *xy, const double *nxy, int n);
+
+/* Aligns the points from the initial guess; writes the pose and its 3x3
+ * covariance. Returns 0, or -1 when too few points matched. */
+int cdsr_slam_icp_align(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, cdsr_pose2_t guess,
+                        const double *xy, int n, cdsr_pose2_t *out, double cov[9]);
+
+#endif
