@@ -26,7 +26,13 @@ void cdsr_qsr_strengths(cdsr_vec2_t offset, double d_max, double s[CDSR_QSR_NREL
     double phi = atan2(offset.y, offset.x) * (180.0 / M_PI);
     for (int r = 0; r < CDSR_QSR_NRELATIONS; r++) {
         /* Relation r's canonical vector points at 90 - 45 r degrees. */
-        double theta = fabs(remainder(phi - (90.0 - 45.0 * r), 360.0));
+        double canonical = 90.0 - 45.0 * r;
+        if (canonical <= -180.0)
+            canonical += 360.0;
+        /* Both in [-180, 180], so the difference is within one turn. */
+        double theta = fabs(phi - canonical);
+        if (theta > 180.0)
+            theta = 360.0 - theta;
         if (theta <= 90.0)
             s[r] = (1.0 - theta / 90.0) * near;
     }

@@ -104,6 +104,19 @@ static void test_strength_45_degrees_half_dmax(void **state)
     assert_float_equal(cdsr_qsr_strength(5, left, d_max), 0.375, 1e-12);
     assert_float_equal(cdsr_qsr_strength(7, left, d_max), 0.375, 1e-12);
     assert_float_equal(cdsr_qsr_strength(2, left, d_max), 0.0, 1e-12);
+    /* All around the compass, against theta from the dot product with the
+     * canonical vectors <0,1>, <1,1>, <1,0>, ... <-1,1>. */
+    static const double cv[8][2] = {{0, 1}, {1, 1}, {1, 0}, {1, -1}, {0, -1}, {-1, -1}, {-1, 0}, {-1, 1}};
+    for (int k = 0; k < 720; k++) {
+        double phi = k * M_PI / 360.0, d = 0.1 + 9.0 * k / 720.0;
+        cdsr_vec2_t o = {d * cos(phi), d * sin(phi)};
+        for (int r = 0; r < 8; r++) {
+            double cosang = (o.x * cv[r][0] + o.y * cv[r][1]) / (d * hypot(cv[r][0], cv[r][1]));
+            double theta = acos(fmax(-1.0, fmin(1.0, cosang))) * 180.0 / M_PI;
+            double want = theta <= 90.0 ? (1.0 - theta / 90.0) * (1.0 - d / d_max) : 0.0;
+            assert_float_equal(cdsr_qsr_strength(r, o, d_max), want, 1e-9);
+        }
+    }
     /* Beyond d_max and at the landmark itself there is no relation. */
     cdsr_vec2_t far = {0, 11}, zero = {0, 0};
     assert_float_equal(cdsr_qsr_strength(0, far, d_max), 0.0, 0);
