@@ -58,9 +58,14 @@
  * related to each other (neither is in a direction from the other), and an
  * object is related to every group it is not a member of.
  *
- * Ownership: nothing is kept between calls; extract fills a case the caller
- * owns (cdsr_case_clear frees it). Not thread-safe only in that options and
- * map must not change during a call. */
+ * Defaults (cdsr_qsr_options_default) keep the strongest relation of each
+ * ordered pair: an 8-desk 2 x 4 classroom then gives a case of the paper's
+ * size (44 facts with its 6 region facts, 20 entities; the paper has 50).
+ * per_pair = 0 keeps every s > 0 (up to 3 a pair).
+ *
+ * Ownership: nothing is kept between calls and there is no global state, so
+ * calls on different cases may run in parallel; extract fills a case the
+ * caller owns (cdsr_case_clear frees it). */
 #ifndef CDSR_QSR_H
 #define CDSR_QSR_H
 
