@@ -9,7 +9,19 @@
 
 #include "library_fact.h"
 
-void cdsr_library_init(cdsr_library_t *lib) { memset(lib, 0, sizeof *lib); }
+/* Generations are unique across libraries and frees, so a cache keyed by
+ * one never mistakes a new library for an old one. */
+static long next_generation(void)
+{
+    static long g;
+    return ++g;
+}
+
+void cdsr_library_init(cdsr_library_t *lib)
+{
+    memset(lib, 0, sizeof *lib);
+    lib->generation = next_generation();
+}
 
 void cdsr_library_entry_free(cdsr_library_entry_t *e)
 {
@@ -305,9 +317,12 @@ static int insert_entry(cdsr_library_t *lib, cdsr_library_entry_t *e)
         return -1;
     lib->entries = p;
     lib->entries[lib->nentries++] = e;
+    lib->generation = next_generation();
     qsort(lib->entries, (size_t)lib->nentries, sizeof *lib->entries, by_name);
     return 0;
 }
+
+void cdsr_library_touch(cdsr_library_t *lib) { lib->generation = next_generation(); }
 
 int cdsr_library_load(cdsr_library_t *lib, const char *dir, char *err, size_t errlen)
 {

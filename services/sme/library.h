@@ -63,6 +63,7 @@ typedef struct {
     char dir[CDSR_LIBRARY_PATH_MAX];
     int nentries;
     cdsr_library_entry_t **entries;       /* sorted by name */
+    long generation;                      /* changes at every load and teach (for caches) */
 } cdsr_library_t;
 
 void cdsr_library_init(cdsr_library_t *lib);
@@ -101,6 +102,9 @@ int cdsr_library_entry_case(const cdsr_library_entry_t *e, const cdsr_library_re
  * says what happened or what is wrong. */
 int cdsr_library_teach(cdsr_library_t *lib, const char *name, const cdsr_case_t *room, const char *type,
                        const char *const *facts, int nfacts, char *msg, size_t msglen);
+
+/* Marks the library changed (a new generation), after editing it by hand. */
+void cdsr_library_touch(cdsr_library_t *lib);
 
 /* Writes one entry's file atomically into lib->dir (made when missing). */
 int cdsr_library_write_entry(const cdsr_library_t *lib, const cdsr_library_entry_t *e, char *err, size_t errlen);

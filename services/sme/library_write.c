@@ -183,6 +183,7 @@ int cdsr_library_teach(cdsr_library_t *lib, const char *name, const cdsr_case_t 
     }
     int rc = region_from_facts(r, type, facts, nfacts, msg, msglen);
     const cdsr_library_entry_t *old = cdsr_library_find(lib, name);
+    bool replaced = old && cdsr_library_entry_region(old, type);
     if (rc == 0 && !room && !old) {
         snprintf(msg, msglen, "room %s is not in the library and no room case was given", name);
         rc = CDSR_LIBRARY_ENOROOM;
@@ -306,7 +307,8 @@ int cdsr_library_teach(cdsr_library_t *lib, const char *name, const cdsr_case_t 
         }
         lib->entries[k] = e;
     }
-    snprintf(msg, msglen, "%s %s region %s of %s (%d segments)%s%s", old ? "replaced or added" : "added", type,
+    cdsr_library_touch(lib);
+    snprintf(msg, msglen, "%s %s region %s of %s (%d segments)%s%s", replaced ? "replaced" : "added", type,
              e->regions[e->nregions - 1].entity, name, e->regions[e->nregions - 1].nsegments,
              dropped[0] ? "; dropped regions whose anchors the new room case lacks:" : "", dropped);
     return CDSR_LIBRARY_OK;

@@ -34,6 +34,7 @@ typedef struct {
     cdsr_case_t current;        /* the latest QSR_CASE */
     bool have_current;
     cdsr_transfer_options_t topt;
+    int64_t case_key;           /* names the current room for the transfer cache */
     int64_t queries, teaches;
 } state_t;
 
@@ -51,6 +52,8 @@ static void usage(FILE *f)
             "  --budget-ms MS     stop trying further bases after MS ms (default 1500; 0 = none);\n"
             "                     a query with no success by then answers TIMED_OUT\n"
             "  --no-strengths     SME ignores fact strengths\n"
+            "  --exclude-base ROOM never use library room ROOM as a base (e.g. the room being\n"
+            "                     shown, so that its own taught regions do not answer)\n"
             "%s"
             "\n"
             "Exit status: 0 stopped by SIGINT/SIGTERM; 1 the bus failed; 2 bad options;\n"
@@ -91,7 +94,11 @@ static void answer_find(state_t *s, const cdsr_region_query_t *q)
         }
         target = &given;
     }
-    cdsr_transfer_find(&s->lib, target, q->region_type, q->base_room, &s->topt, tr);
+    /* The current room's parsed SME case is cached; a case given in the
+     * query is used once. */
+    cdsr_transfer_options_t topt = s->topt;
+    topt.target_key = q->has_target ? 0 : s->case_key;
+    cdsr_transfer_find(&s->lib, target, q->region_type, q->base_room, &topt, tr);
     double xs[CDSR_POLYGON_MAX], ys[CDSR_POLYGON_MAX];
     if (tr->status == CDSR_TRANSFER_OK)
         for (int i = 0; i < tr->polygon.n; i++) {
@@ -211,6 +218,7 @@ static void on_case(state_t *s, const cdsr_qsr_case_t *m)
     cdsr_case_clear(&s->current);
     s->current = c;
     s->have_current = true;
+    s->case_key++;
 }
 
 CDSR_RUNTIME_HANDLER(handle_case, cdsr_qsr_case_t, state_t, cdsr_validate_qsr_case, on_case)
@@ -243,7 +251,8 @@ int main(int argc, char **argv)
     static const struct option longopts[] = {
         {"library", required_argument, NULL, 'l'},   {"choose", required_argument, NULL, 'c'},
         {"mappings", required_argument, NULL, 'm'},  {"budget-ms", required_argument, NULL, 'b'},
-        {"no-strengths", no_argument, NULL, 's'},    {NULL, 0, NULL, 0}};
+        {"no-strengths", no_argument, NULL, 's'},    {"exclude-base", required_argument, NULL, 'x'},
+        {NULL, 0, NULL, 0}};
     int o;
     while ((o = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
         char *end = NULL;
@@ -280,6 +289,9 @@ int main(int argc, char **argv)
         case 's':
             s->topt.use_strengths = false;
             break;
+        case 'x':
+            s->topt.exclude_base = optarg;
+            break;
         default:
             usage(stderr);
             return 2;
@@ -295,6 +307,11 @@ int main(int argc, char **argv)
         return 3;
     }
     cdsr_case_init(&s->current);
+    s->topt.cache = cdsr_transfer_cache_new();
+    if (!s->topt.cache) {
+        CDSR_ERROR("out of memory");
+        return 1;
+    }
     s->rt = cdsr_runtime_create("cdsr-sme", &ropt, err, sizeof err);
     if (!s->rt) {
         CDSR_ERROR("%s", err);
@@ -310,6 +327,7 @@ int main(int argc, char **argv)
               (long long)(s->topt.budget_us / 1000));
     rc = cdsr_runtime_run(s->rt, NULL, s, 100);
     cdsr_runtime_destroy(s->rt);
+    cdsr_transfer_cache_free(s->topt.cache);
     cdsr_library_free(&s->lib);
     cdsr_case_clear(&s->current);
     return rc == 0 ? 0 : 1;

@@ -8,6 +8,7 @@
 
 #include "library_fact.h"
 #include "sme.h"
+#include "transfer_cache.h"
 
 void cdsr_transfer_options_default(cdsr_transfer_options_t *o)
 {
@@ -63,7 +64,7 @@ static bool mentions(const cdsr_case_t *c, const char *sym)
 
 /* The target as SME sees it: its facts without any region facts of its
  * own, plus (regionType <fresh> type). */
-static int make_target(const cdsr_case_t *target, const char *type, cdsr_sme_case_t **out, char *err)
+int cdsr_transfer_make_target(const cdsr_case_t *target, const char *type, cdsr_sme_case_t **out, char *err)
 {
     cdsr_case_t t;
     cdsr_case_init(&t);
@@ -198,19 +199,13 @@ static int anchor_entities(const cdsr_library_region_t *region, char names[][CDS
 }
 
 static int from_base(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
-                     const cdsr_case_t *target, const cdsr_sme_case_t *starget, const cdsr_transfer_options_t *opt,
-                     cdsr_transfer_result_t *r)
+                     const cdsr_case_t *target, const cdsr_sme_case_t *starget, cdsr_transfer_cache_t *cache,
+                     long generation, const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
 {
     char err[CDSR_SME_ERROR_MAX] = "";
-    cdsr_case_t bc;
-    if (cdsr_library_entry_case(base, region, &bc) != 0) {
-        cdsr_case_clear(&bc);
-        note(r, "base %s: exceeds the case bounds; ", base->name);
-        return CDSR_TRANSFER_INTERNAL_ERROR;
-    }
-    cdsr_sme_case_t *sbase = NULL;
-    int rc = cdsr_sme_case_from_case(&bc, base->name, NULL, &sbase, err);
-    cdsr_case_clear(&bc);
+    const cdsr_sme_case_t *sbase = NULL;
+    bool owned = false;
+    int rc = cdsr_transfer_base_case(cache, generation, base, region, &sbase, &owned, err);
     if (rc != 0) {
         note(r, "base %s: SME refused the case: %s; ", base->name, err);
         return CDSR_TRANSFER_INTERNAL_ERROR;
@@ -228,7 +223,8 @@ static int from_base(const cdsr_library_entry_t *base, const cdsr_library_region
     so.nmust_map = nmust;
     cdsr_sme_result_t *res = NULL;
     rc = cdsr_sme_match(sbase, starget, &so, &res, err);
-    cdsr_sme_case_free(sbase);
+    if (owned)
+        cdsr_sme_case_free((cdsr_sme_case_t *)sbase);
     if (rc == CDSR_SME_ECONSTRAINT) {
         /* An anchor entity with no facts in the base cannot be mapped. */
         note(r, "base %s: %s; ", base->name, err);
@@ -292,13 +288,13 @@ int cdsr_transfer_from_base(const cdsr_library_entry_t *base, const cdsr_library
     }
     char err[CDSR_SME_ERROR_MAX] = "";
     cdsr_sme_case_t *st = NULL;
-    if (make_target(target, region->type, &st, err) != 0) {
+    if (cdsr_transfer_make_target(target, region->type, &st, err) != 0) {
         out->status = CDSR_TRANSFER_BAD_REQUEST;
         snprintf(out->message, sizeof out->message, "the target case is malformed: %s", err);
         return out->status;
     }
     out->bases_tried = 1;
-    out->status = from_base(base, region, target, st, opt, out);
+    out->status = from_base(base, region, target, st, NULL, 0, opt, out);
     cdsr_sme_case_free(st);
     out->elapsed_us = now_us() - t0;
     return out->status;
@@ -357,8 +353,9 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
         }
     }
     char err[CDSR_SME_ERROR_MAX] = "";
-    cdsr_sme_case_t *st = NULL;
-    if (make_target(target, type, &st, err) != 0) {
+    const cdsr_sme_case_t *st = NULL;
+    bool st_owned = false;
+    if (cdsr_transfer_target_case(opt->cache, opt->target_key, target, type, &st, &st_owned, err) != 0) {
         out->status = CDSR_TRANSFER_BAD_REQUEST;
         snprintf(out->message, sizeof out->message, "the target case is malformed: %s", err);
         return out->status;
@@ -379,7 +376,7 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
             break;
         }
         result_init(&trial, type);
-        int s = from_base(e, region, target, st, opt, &trial);
+        int s = from_base(e, region, target, st, opt->cache, lib->generation, opt, &trial);
         tried++;
         mappings += trial.mappings_tried;
         size_t fl = strlen(failures);
@@ -396,7 +393,8 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
             break;
         }
     }
-    cdsr_sme_case_free(st);
+    if (st_owned)
+        cdsr_sme_case_free((cdsr_sme_case_t *)st);
     if (have) {
         *out = best;
         out->message[0] = '\0';

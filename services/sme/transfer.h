@@ -49,7 +49,18 @@ typedef enum {
 
 #define CDSR_TRANSFER_MESSAGE_MAX 1024
 
+/* Parsed SME cases kept between queries: a base's per (library
+ * generation, room, region type), the target's per (target_key, type). A
+ * long-running caller (cdsr-sme) keeps one; NULL caches nothing. Not
+ * thread-safe. */
+typedef struct cdsr_transfer_cache cdsr_transfer_cache_t;
+cdsr_transfer_cache_t *cdsr_transfer_cache_new(void);
+void cdsr_transfer_cache_free(cdsr_transfer_cache_t *c);
+
 typedef struct {
+    cdsr_transfer_cache_t *cache;     /* NULL */
+    int64_t target_key;               /* with a cache: names the target case; a new key for a new
+                                         case, 0 = do not cache this target; 0 */
     cdsr_transfer_choice_t choice;    /* CDSR_TRANSFER_CHOOSE_BEST_SCORE */
     int max_mappings;                 /* SME mappings per base, 1..64; 3 */
     bool use_strengths;               /* SME's strength factor; true */

@@ -390,6 +390,51 @@ static void test_error_statuses(void **state)
     cdsr_library_free(&lib);
 }
 
+/* With a cache the answers are the same; a new library generation or a new
+ * target key is seen: after the base's region is replaced by hand (and the
+ * library touched) the cached base is not reused. */
+static void test_cache(void **state)
+{
+    (void)state;
+    cdsr_library_t lib;
+    two_base_library(&lib);
+    cdsr_case_t target;
+    fig3_target_case(&target, 3);
+    cdsr_transfer_options_t o;
+    cdsr_transfer_options_default(&o);
+    o.cache = cdsr_transfer_cache_new();
+    o.target_key = 1;
+    cdsr_transfer_result_t *r = malloc(sizeof *r);
+    for (int k = 0; k < 3; k++) {
+        assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_OK);
+        assert_string_equal(r->base_room, "b-desks");
+        assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 1.0, 1e-9);
+    }
+    /* A new target under a new key: a lower room clips to area 0.5. */
+    cdsr_case_clear(&target);
+    fig3_target_case(&target, 1.5);
+    o.target_key = 2;
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_OK);
+    assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 0.5, 1e-9);
+    /* b-desks' region replaced by hand: renamed CDSR7 and cut to its first
+     * two segments, the triangle (3,2) (2,2) (2,1) of area 0.5. A stale
+     * cached base would still say CDSR1, whose inferences do not name the
+     * new region: the find would fail. */
+    cdsr_case_clear(&target);
+    fig3_target_case(&target, 3);
+    o.target_key = 3;
+    cdsr_library_region_t *reg = &lib.entries[1]->regions[0];
+    strcpy(reg->entity, "CDSR7");
+    reg->nsegments = 2;
+    cdsr_library_touch(&lib);
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_OK);
+    assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 0.5, 1e-9);
+    cdsr_transfer_cache_free(o.cache);
+    free(r);
+    cdsr_case_clear(&target);
+    cdsr_library_free(&lib);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -399,6 +444,7 @@ int main(void)
         cmocka_unit_test(test_fallback_to_next_base),
         cmocka_unit_test(test_choice_by_score),
         cmocka_unit_test(test_error_statuses),
+        cmocka_unit_test(test_cache),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

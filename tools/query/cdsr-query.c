@@ -31,6 +31,8 @@ static void usage(FILE *f)
             "       cdsr-query [options] --list             the region types the library knows\n"
             "       cdsr-query [options] --teach ROOM REGION_TYPE (--segment 'FROM TO')... | --region-file FILE\n"
             "                                               teach (add or replace) a region of library room ROOM\n"
+            "       cdsr-query [options] --send-case FILE   publish FILE as QSR_CASE (the current room) and exit,\n"
+            "                                               for tests and demos without cdsr-qsr\n"
             "\n"
             "Publishes REGION_QUERY (or REGION_TEACH) and waits for cdsr-sme's REGION_RESULT.\n"
             "\n"
@@ -176,6 +178,34 @@ static int region_facts(const char *type, char **segments, int nseg, const char 
     return 0;
 }
 
+/* --send-case: one QSR_CASE and out. */
+static int send_case_file(const cdsr_runtime_options_t *ropt, const char *file)
+{
+    cdsr_case_t c;
+    cdsr_case_init(&c);
+    char err[CDSR_CASE_ERROR_MAX + 256];
+    cdsr_qsr_case_t m;
+    if (cdsr_case_load(&c, file, err) != 0 || cdsr_casemsg_from_case(&c, &m, err, sizeof err) != 0) {
+        fprintf(stderr, "cdsr-query: %s\n", err);
+        cdsr_case_clear(&c);
+        return EXIT_USAGE;
+    }
+    cdsr_case_clear(&c);
+    char url[CDSR_URL_MAX];
+    cdsr_runtime_url_resolve(ropt->lcm_url, url, sizeof url);
+    lcm_t *lcm = lcm_create(url);
+    m.utime = cdsr_runtime_now_us();
+    int rc = lcm ? cdsr_qsr_case_t_publish(lcm, "QSR_CASE", &m) : -1;
+    cdsr_casemsg_free(&m);
+    if (lcm)
+        lcm_destroy(lcm);
+    if (rc != 0) {
+        fprintf(stderr, "cdsr-query: cannot publish on the LCM bus %s\n", url);
+        return EXIT_BUS;
+    }
+    return EXIT_OK;
+}
+
 int main(int argc, char **argv)
 {
     char err[1024];
@@ -195,6 +225,7 @@ int main(int argc, char **argv)
     }
     double timeout = 2.0;
     bool json = false, list = false, teach = false, nolog = false;
+    const char *send_case = NULL;
     const char *base = "", *target_file = NULL, *region_file = NULL, *log_path = NULL, *teach_room = NULL;
     char *segments[MAX_SEGMENTS];
     int nseg = 0;
@@ -205,7 +236,8 @@ int main(int argc, char **argv)
         {"base", required_argument, NULL, 'b'},        {"target-case", required_argument, NULL, 'c'},
         {"segment", required_argument, NULL, 's'},     {"region-file", required_argument, NULL, 'r'},
         {"log", required_argument, NULL, 'g'},         {"no-log", no_argument, NULL, 'n'},
-        {"id", required_argument, NULL, 'i'},          {NULL, 0, NULL, 0}};
+        {"id", required_argument, NULL, 'i'},          {"send-case", required_argument, NULL, 'S'},
+        {NULL, 0, NULL, 0}};
     int o;
     while ((o = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
         char *end = NULL;
@@ -230,6 +262,7 @@ int main(int argc, char **argv)
             segments[nseg++] = optarg;
             break;
         case 'r': region_file = optarg; break;
+        case 'S': send_case = optarg; break;
         case 'g': log_path = optarg; break;
         case 'n': nolog = true; break;
         case 'i':
@@ -244,6 +277,8 @@ int main(int argc, char **argv)
             return EXIT_USAGE;
         }
     }
+    if (send_case)
+        return send_case_file(&ropt, send_case);
     const char *type = optind < argc ? argv[optind] : "";
     if ((list && (optind != argc || teach)) || (!list && optind != argc - 1)) {
         fprintf(stderr, "cdsr-query: expected one REGION_TYPE, or --list alone (see --help)\n");

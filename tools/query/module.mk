@@ -8,10 +8,11 @@
 #   cdsr-sme          the LCM process: QSR_CASE, REGION_QUERY, REGION_TEACH -> REGION_RESULT
 #   cdsr-query        the command line
 #   cdsr-library      builds a library from world files (make library)
+#   cdsr-bench-query  query and bare LCM round trips over a real bus
 LIBRARY_SRCS := services/sme/library.c services/sme/library_write.c services/sme/library_fact.c \
                 services/sme/transfer_poly.c
 $(eval $(call library,cdsr_library,$(LIBRARY_SRCS)))
-$(eval $(call library,cdsr_transfer,services/sme/transfer.c))
+$(eval $(call library,cdsr_transfer,services/sme/transfer.c services/sme/transfer_cache.c))
 # cdsr_case_t <-> cdsr_qsr_case_t and fact text <-> cdsr_fact_t (LCM types, no bus)
 $(eval $(call library,cdsr_casemsg,services/sme/transfer_msg.c))
 
@@ -19,9 +20,15 @@ TRANSFER_LIBS := $(LIB_cdsr_transfer) $(LIB_cdsr_library) $(LIB_cdsr_sme)
 
 $(eval $(call program,cdsr-sme,services/sme/main.c,$(LIB_cdsr_casemsg) $(TRANSFER_LIBS) $(SERVICE_LIBS),$(SERVICE_LDFLAGS)))
 $(eval $(call program,cdsr-query,tools/query/cdsr-query.c tools/query/query_json.c,$(LIB_cdsr_casemsg) $(LIB_cdsr_library) $(SERVICE_LIBS),$(SERVICE_LDFLAGS)))
+$(eval $(call program,cdsr-library,tools/query/cdsr-library.c,$(LIB_cdsr_library) $(LIB_cdsr_qsr) $(LIB_cdsr_core),$(QSR_LDFLAGS)))
+$(eval $(call program,cdsr-bench-query,tools/query/bench_query.c tools/query/bench_room.c,$(LIB_cdsr_casemsg) $(LIB_cdsr_library) $(SERVICE_LIBS),$(SERVICE_LDFLAGS)))
+BENCHES += $(BIN)/cdsr-bench-query
 
 # make library: the shipped library, from every world's true geometry and
 # taught regions. LIBRARY_EXCLUDE names worlds (file names without
 # .world) left out, e.g. a demo's room. The directory is rebuilt whole.
 LIBRARY_DIR ?= data/library
 LIBRARY_EXCLUDE ?=
+library: $(BIN)/cdsr-library
+	$(BIN)/cdsr-library --out $(LIBRARY_DIR) $(addprefix --exclude ,$(LIBRARY_EXCLUDE)) \
+	    $(sort $(wildcard data/worlds/*.world))

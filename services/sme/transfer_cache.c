@@ -1,0 +1,118 @@
+#include "transfer_cache.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define CACHE_BASES 256
+#define CACHE_TARGETS 64
+
+typedef struct {
+    char entry[CDSR_LIBRARY_NAME_MAX], type[CDSR_LIBRARY_NAME_MAX];
+    cdsr_sme_case_t *c;
+} slot_t;
+
+struct cdsr_transfer_cache {
+    long generation;
+    int nbases;
+    slot_t bases[CACHE_BASES];
+    int64_t target_key;
+    int ntargets;
+    slot_t targets[CACHE_TARGETS];
+};
+
+cdsr_transfer_cache_t *cdsr_transfer_cache_new(void) { return calloc(1, sizeof(cdsr_transfer_cache_t)); }
+
+static void drop(slot_t *s, int *n)
+{
+    for (int i = 0; i < *n; i++)
+        cdsr_sme_case_free(s[i].c);
+    *n = 0;
+}
+
+void cdsr_transfer_cache_free(cdsr_transfer_cache_t *c)
+{
+    if (!c)
+        return;
+    drop(c->bases, &c->nbases);
+    drop(c->targets, &c->ntargets);
+    free(c);
+}
+
+static int build_base(const cdsr_library_entry_t *e, const cdsr_library_region_t *r, cdsr_sme_case_t **out, char *err)
+{
+    cdsr_case_t bc;
+    if (cdsr_library_entry_case(e, r, &bc) != 0) {
+        cdsr_case_clear(&bc);
+        snprintf(err, CDSR_SME_ERROR_MAX, "the base exceeds the case bounds");
+        return CDSR_SME_ELIMIT;
+    }
+    int rc = cdsr_sme_case_from_case(&bc, e->name, NULL, out, err);
+    cdsr_case_clear(&bc);
+    return rc;
+}
+
+/* Keeps c in the table when there is room; a full table is emptied first
+ * (it only fills with more rooms x types than a library has). */
+static void keep(slot_t *tab, int *n, int max, const char *entry, const char *type, cdsr_sme_case_t *c)
+{
+    if (*n >= max)
+        drop(tab, n);
+    snprintf(tab[*n].entry, sizeof tab[*n].entry, "%s", entry);
+    snprintf(tab[*n].type, sizeof tab[*n].type, "%s", type);
+    tab[*n].c = c;
+    (*n)++;
+}
+
+int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *e,
+                            const cdsr_library_region_t *r, const cdsr_sme_case_t **out, bool *owned, char *err)
+{
+    if (cache) {
+        if (cache->generation != generation) {
+            drop(cache->bases, &cache->nbases);
+            cache->generation = generation;
+        }
+        for (int i = 0; i < cache->nbases; i++)
+            if (strcmp(cache->bases[i].entry, e->name) == 0 && strcmp(cache->bases[i].type, r->type) == 0) {
+                *out = cache->bases[i].c;
+                *owned = false;
+                return 0;
+            }
+    }
+    cdsr_sme_case_t *c = NULL;
+    int rc = build_base(e, r, &c, err);
+    if (rc != 0)
+        return rc;
+    *out = c;
+    *owned = cache == NULL;
+    if (cache)
+        keep(cache->bases, &cache->nbases, CACHE_BASES, e->name, r->type, c);
+    return 0;
+}
+
+int cdsr_transfer_target_case(cdsr_transfer_cache_t *cache, int64_t key, const cdsr_case_t *target, const char *type,
+                              const cdsr_sme_case_t **out, bool *owned, char *err)
+{
+    bool use = cache && key != 0;
+    if (use) {
+        if (cache->target_key != key) {
+            drop(cache->targets, &cache->ntargets);
+            cache->target_key = key;
+        }
+        for (int i = 0; i < cache->ntargets; i++)
+            if (strcmp(cache->targets[i].type, type) == 0) {
+                *out = cache->targets[i].c;
+                *owned = false;
+                return 0;
+            }
+    }
+    cdsr_sme_case_t *c = NULL;
+    int rc = cdsr_transfer_make_target(target, type, &c, err);
+    if (rc != 0)
+        return rc;
+    *out = c;
+    *owned = !use;
+    if (use)
+        keep(cache->targets, &cache->ntargets, CACHE_TARGETS, "", type, c);
+    return 0;
+}

@@ -1,0 +1,20 @@
+/* Inside the transfer: the cache of parsed SME cases (transfer.h). */
+#ifndef CDSR_TRANSFER_CACHE_H
+#define CDSR_TRANSFER_CACHE_H
+
+#include "sme.h"
+#include "transfer.h"
+
+/* The SME case of a base (its room facts plus that region's), from the
+ * cache when it holds it for this library generation, else built (and kept
+ * when cache is not NULL). *owned says whether the caller must free it. */
+int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *e,
+                            const cdsr_library_region_t *r, const cdsr_sme_case_t **out, bool *owned, char *err);
+/* The same for the target with (regionType <fresh> type) added; key 0 is
+ * never cached. */
+int cdsr_transfer_target_case(cdsr_transfer_cache_t *cache, int64_t key, const cdsr_case_t *target, const char *type,
+                              const cdsr_sme_case_t **out, bool *owned, char *err);
+/* Builds the target's SME case (what the cache keeps). */
+int cdsr_transfer_make_target(const cdsr_case_t *target, const char *type, cdsr_sme_case_t **out, char *err);
+
+#endif

@@ -1,0 +1,249 @@
+/* cdsr-bench-query: the round trip of a region query over a real LCM bus to
+ * a running cdsr-sme with a warm pipeline (its current room already
+ * received), against the bare LCM round trip of a PING/PONG between two
+ * processes on the same bus, measured interleaved in the same run. The
+ * room is paper-size: a base of 8 desks (2 x 4) with its FrontRegion, a
+ * target of 6 (2 x 3), as in the paper's worked example.
+ *
+ * Prints `name value unit` lines; the target is query p50 <= 2 x LCM p50. */
+#include <errno.h>
+#include <lcm/lcm.h>
+#include <limits.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "bench_room.h"
+#include "cdsr_ping_t.h"
+#include "cdsr_qsr_case_t.h"
+#include "cdsr_region_query_t.h"
+#include "cdsr_region_result_t.h"
+#include "runtime.h"
+#include "services/sme/library.h"
+#include "services/sme/transfer_msg.h"
+
+#define ROUNDS 400
+
+static int64_t mono_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+typedef struct {
+    int64_t want;
+    int got;
+    int status;
+    int64_t sme_us;
+} waiter_t;
+
+static void on_result(const lcm_recv_buf_t *rb, const char *ch, const cdsr_region_result_t *m, void *u)
+{
+    (void)rb;
+    (void)ch;
+    waiter_t *w = u;
+    if (m->query_id == w->want) {
+        w->got = 1;
+        w->status = m->status;
+        w->sme_us = m->elapsed_us;
+    }
+}
+
+static void on_pong(const lcm_recv_buf_t *rb, const char *ch, const cdsr_ping_t *m, void *u)
+{
+    (void)rb;
+    (void)ch;
+    waiter_t *w = u;
+    if (m->seq == w->want)
+        w->got = 1;
+}
+
+static void on_ping(const lcm_recv_buf_t *rb, const char *ch, const cdsr_ping_t *m, void *u)
+{
+    (void)rb;
+    (void)ch;
+    cdsr_ping_t_publish((lcm_t *)u, "PONG", m);
+}
+
+/* The ponger: echoes every PING as a PONG until killed. */
+static void pong_loop(const char *url)
+{
+    lcm_t *l = lcm_create(url);
+    if (!l)
+        _exit(1);
+    cdsr_ping_t_subscribe(l, "PING", on_ping, l);
+    for (;;)
+        lcm_handle(l);
+}
+
+/* Handles messages until w->got or timeout; 0 when it came. */
+static int wait_for(lcm_t *l, waiter_t *w, int64_t timeout_us)
+{
+    int64_t end = mono_us() + timeout_us;
+    while (!w->got) {
+        int64_t left = end - mono_us();
+        if (left <= 0)
+            return -1;
+        lcm_handle_timeout(l, (int)(left / 1000) + 1);
+    }
+    return 0;
+}
+
+static int cmp64(const void *a, const void *b)
+{
+    int64_t x = *(const int64_t *)a, y = *(const int64_t *)b;
+    return (x > y) - (x < y);
+}
+
+static double pct(int64_t *v, int n, double p)
+{
+    qsort(v, (size_t)n, sizeof *v, cmp64);
+    int i = (int)(p * (n - 1) + 0.5);
+    return (double)v[i];
+}
+
+static pid_t spawn(char *const argv[])
+{
+    pid_t pid = fork();
+    if (pid == 0) {
+        execv(argv[0], argv);
+        _exit(127);
+    }
+    return pid;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc > 1 && strcmp(argv[1], "--help") == 0) {
+        printf("usage: cdsr-bench-query\n"
+               "Starts cdsr-sme (next to this program) with a one-room library on a private bus,\n"
+               "sends it the current room, then times %d region queries and %d bare PING/PONG\n"
+               "round trips between two processes, interleaved. Prints name value unit lines.\n"
+               "Exit status: 0 measured; 1 a process did not come up or answer.\n",
+               ROUNDS, ROUNDS);
+        return 0;
+    }
+    char dir[] = "/tmp/cdsr-bench-query-XXXXXX";
+    if (!mkdtemp(dir)) {
+        perror("mkdtemp");
+        return 1;
+    }
+    char err[CDSR_LIBRARY_ERROR_MAX];
+    cdsr_case_t base, target;
+    if (cdsr_bench_classroom(&base, 2, 4, "Desk", "Room3", "Group1", true) != 0 ||
+        cdsr_bench_classroom(&target, 2, 3, "TDesk", "Room7", "Group2", false) != 0) {
+        fprintf(stderr, "cdsr-bench-query: the bench rooms exceed a bound\n");
+        return 1;
+    }
+    cdsr_library_t lib;
+    cdsr_library_init(&lib);
+    snprintf(lib.dir, sizeof lib.dir, "%s", dir);
+    cdsr_library_entry_t e;
+    if (cdsr_library_entry_from_case(&e, "paper-top", &base, err, sizeof err) != 0 ||
+        cdsr_library_write_entry(&lib, &e, err, sizeof err) != 0) {
+        fprintf(stderr, "cdsr-bench-query: %s\n", err);
+        return 1;
+    }
+    cdsr_library_entry_free(&e);
+
+    char url[CDSR_URL_MAX];
+    srand((unsigned)(getpid() ^ time(NULL)));
+    snprintf(url, sizeof url, "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304", 20000 + rand() % 20000);
+    char sme_path[PATH_MAX];
+    snprintf(sme_path, sizeof sme_path, "%s", argv[0]);
+    char *slash = strrchr(sme_path, '/');
+    snprintf(slash ? slash + 1 : sme_path, sizeof sme_path - (size_t)(slash ? slash + 1 - sme_path : 0), "cdsr-sme");
+    char *sme_argv[] = {sme_path, "--library", dir, "--lcm-url", url, "--log-level", "warn", NULL};
+    pid_t sme = spawn(sme_argv);
+    pid_t ponger = fork();
+    if (ponger == 0)
+        pong_loop(url);
+    lcm_t *l = lcm_create(url);
+    int status = 1;
+    if (!l || sme < 0 || ponger < 0) {
+        fprintf(stderr, "cdsr-bench-query: cannot start (bus %s)\n", url);
+        goto out;
+    }
+    waiter_t w = {0};
+    cdsr_region_result_t_subscribe(l, "REGION_RESULT", on_result, &w);
+    cdsr_ping_t_subscribe(l, "PONG", on_pong, &w);
+
+    cdsr_qsr_case_t tm;
+    if (cdsr_casemsg_from_case(&target, &tm, err, sizeof err) != 0) {
+        fprintf(stderr, "cdsr-bench-query: %s\n", err);
+        goto out;
+    }
+    int64_t id = 1;
+    /* Warm up: until cdsr-sme answers a FIND with ok, it has the room. */
+    int warm = 0;
+    for (int tries = 0; tries < 100 && !warm; tries++) {
+        cdsr_qsr_case_t_publish(l, "QSR_CASE", &tm);
+        cdsr_region_query_t q = {.query_id = id, .request = CDSR_REGION_QUERY_T_FIND, .region_type = "FrontRegion",
+                                 .base_room = "", .target = {.room = ""}};
+        w = (waiter_t){.want = id++};
+        cdsr_region_query_t_publish(l, "REGION_QUERY", &q);
+        if (wait_for(l, &w, 100000) == 0 && w.status == 0)
+            warm = 1;
+    }
+    cdsr_casemsg_free(&tm);
+    if (!warm) {
+        fprintf(stderr, "cdsr-bench-query: cdsr-sme (%s) did not answer ok on %s\n", sme_path, url);
+        goto out;
+    }
+    static int64_t q_rtt[ROUNDS], l_rtt[ROUNDS], s_us[ROUNDS];
+    for (int i = 0; i < ROUNDS; i++) {
+        cdsr_ping_t p = {.utime = mono_us(), .seq = id};
+        w = (waiter_t){.want = id++};
+        int64_t t0 = mono_us();
+        cdsr_ping_t_publish(l, "PING", &p);
+        if (wait_for(l, &w, 1000000) != 0) {
+            fprintf(stderr, "cdsr-bench-query: PONG %d lost\n", i);
+            goto out;
+        }
+        l_rtt[i] = mono_us() - t0;
+        cdsr_region_query_t q = {.query_id = id, .request = CDSR_REGION_QUERY_T_FIND, .region_type = "FrontRegion",
+                                 .base_room = "", .target = {.room = ""}};
+        w = (waiter_t){.want = id++};
+        t0 = mono_us();
+        cdsr_region_query_t_publish(l, "REGION_QUERY", &q);
+        if (wait_for(l, &w, 2000000) != 0 || w.status != 0) {
+            fprintf(stderr, "cdsr-bench-query: query %d %s\n", i, w.got ? "failed" : "lost");
+            goto out;
+        }
+        q_rtt[i] = mono_us() - t0;
+        s_us[i] = w.sme_us;
+    }
+    double q50 = pct(q_rtt, ROUNDS, 0.5), q99 = pct(q_rtt, ROUNDS, 0.99);
+    double l50 = pct(l_rtt, ROUNDS, 0.5), l99 = pct(l_rtt, ROUNDS, 0.99);
+    double s50 = pct(s_us, ROUNDS, 0.5);
+    printf("query_roundtrip_us_p50 %.1f us\n", q50);
+    printf("query_roundtrip_us_p99 %.1f us\n", q99);
+    printf("lcm_roundtrip_us_p50 %.1f us\n", l50);
+    printf("lcm_roundtrip_us_p99 %.1f us\n", l99);
+    printf("query_in_sme_us_p50 %.1f us\n", s50);
+    printf("query_over_lcm_p50 %.2f ratio\n", q50 / l50);
+    status = 0;
+out:
+    if (sme > 0) {
+        kill(sme, SIGTERM);
+        waitpid(sme, NULL, 0);
+    }
+    if (ponger > 0) {
+        kill(ponger, SIGKILL);
+        waitpid(ponger, NULL, 0);
+    }
+    if (l)
+        lcm_destroy(l);
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    if (system(cmd) != 0)
+        fprintf(stderr, "cdsr-bench-query: could not remove %s\n", dir);
+    cdsr_case_clear(&base);
+    cdsr_case_clear(&target);
+    return status;
+}

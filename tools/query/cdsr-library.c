@@ -1,0 +1,214 @@
+/* cdsr-library: builds a case library from world files, the way `make
+ * library` ships data/library: each world's case is cdsr-qsr's extraction
+ * from its true geometry (no robot, no noise) plus its taught regions. */
+#include <dirent.h>
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "anchor.h"
+#include "case.h"
+#include "map.h"
+#include "services/qsr/qsr.h"
+#include "services/sme/library.h"
+#include "world.h"
+
+#define MAX_EXCLUDE 64
+#define MAX_WORLDS 1024
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: cdsr-library --out DIR [--exclude NAME]... WORLD...\n"
+               "Writes DIR/NAME.case for each world file that has taught regions: the case of\n"
+               "its true geometry (cdsr-qsr) with the regions as regionType/boundarySegment\n"
+               "facts (format: data/library/README.md). NAME is the world's room name. Other\n"
+               "*.case files in DIR are removed, so DIR is the library of exactly these worlds.\n"
+               "\n"
+               "  --out DIR        the library directory (made when missing)\n"
+               "  --exclude NAME   leave out the world whose room name or file name (without\n"
+               "                   .world) is NAME; repeatable\n"
+               "  --quiet          no line per room\n"
+               "\n"
+               "Exit status: 0 written; 1 a world, its case or a write failed (message says\n"
+               "which); 2 bad usage.\n");
+}
+
+static const char *stem(const char *path, char *buf, size_t n)
+{
+    const char *b = strrchr(path, '/');
+    b = b ? b + 1 : path;
+    snprintf(buf, n, "%s", b);
+    char *dot = strrchr(buf, '.');
+    if (dot && strcmp(dot, ".world") == 0)
+        *dot = '\0';
+    return buf;
+}
+
+static bool case_has_anchor_entity(const cdsr_case_t *c, const char *e)
+{
+    for (int i = 0; i < c->nanchors; i++)
+        if (strcmp(c->anchors[i].entity, e) == 0)
+            return true;
+    return false;
+}
+
+/* A world may teach regions on groups cdsr-qsr does not form from
+ * adjacency (the front rows: a subset of one connected block of desks).
+ * Such a group is added as QSR would describe one, (isa G TYPEGroup) and
+ * (groupMember G M), with its anchors from its members' footprints, so the
+ * taught region keeps its entities; relations are not invented for it. */
+static int add_world_groups(cdsr_case_t *c, const cdsr_world_t *w, bool quiet, char *err, size_t errlen)
+{
+    for (int g = 0; g < w->ngroups; g++) {
+        const cdsr_world_group_t *grp = &w->groups[g];
+        if (case_has_anchor_entity(c, grp->name))
+            continue;
+        char fact[CDSR_CASE_FACT_MAX];
+        snprintf(fact, sizeof fact, "(isa %s %sGroup)", grp->name, grp->type);
+        if (cdsr_case_add_fact(c, fact, false, 0) != 0)
+            goto full;
+        for (int m = 0; m < grp->nmembers; m++) {
+            snprintf(fact, sizeof fact, "(groupMember %s %s)", grp->name, w->objects[grp->members[m]].id);
+            if (cdsr_case_add_fact(c, fact, false, 0) != 0)
+                goto full;
+        }
+        const cdsr_polygon_t *polys[CDSR_WORLD_MAX_GROUP_MEMBERS];
+        int np = cdsr_world_entity_polygons(w, grp->name, polys, CDSR_WORLD_MAX_GROUP_MEMBERS);
+        for (int k = 0; k < CDSR_ANCHOR_NFUNCTIONS && np > 0; k++) {
+            cdsr_anchor_fn_t fn;
+            cdsr_vec2_t p;
+            if (cdsr_anchor_function(k, &fn) != 0 || cdsr_anchor_eval_polygons(polys, np, fn, CDSR_ANCHOR_BAND, &p) != 0)
+                continue;
+            if (cdsr_case_add_anchor(c, grp->name, cdsr_anchor_name(k), p) != 0)
+                goto full;
+        }
+        if (!quiet)
+            printf("  %s: world group %s (%d members) added: cdsr-qsr does not form it\n", w->name, grp->name,
+                   grp->nmembers);
+    }
+    return 0;
+full:
+    snprintf(err, errlen, "the case bounds are exceeded adding the world's groups");
+    return -1;
+}
+
+int main(int argc, char **argv)
+{
+    const char *out = NULL;
+    const char *exclude[MAX_EXCLUDE];
+    int nexclude = 0;
+    bool quiet = false;
+    static const struct option longopts[] = {{"out", required_argument, NULL, 'o'},
+                                             {"exclude", required_argument, NULL, 'x'},
+                                             {"quiet", no_argument, NULL, 'q'},
+                                             {"help", no_argument, NULL, 'h'},
+                                             {NULL, 0, NULL, 0}};
+    int o;
+    while ((o = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
+        switch (o) {
+        case 'o': out = optarg; break;
+        case 'x':
+            if (nexclude >= MAX_EXCLUDE) {
+                fprintf(stderr, "cdsr-library: more than %d --exclude\n", MAX_EXCLUDE);
+                return 2;
+            }
+            exclude[nexclude++] = optarg;
+            break;
+        case 'q': quiet = true; break;
+        case 'h': usage(stdout); return 0;
+        default: usage(stderr); return 2;
+        }
+    }
+    if (!out || optind >= argc) {
+        usage(stderr);
+        return 2;
+    }
+    cdsr_library_t lib;
+    cdsr_library_init(&lib);
+    snprintf(lib.dir, sizeof lib.dir, "%s", out);
+    char written[MAX_WORLDS][CDSR_LIBRARY_NAME_MAX];
+    int nwritten = 0, status = 0;
+    cdsr_map_t *map = cdsr_map_new();
+    if (!map) {
+        fprintf(stderr, "cdsr-library: out of memory\n");
+        return 1;
+    }
+    for (int i = optind; i < argc && status == 0; i++) {
+        char werr[CDSR_WORLD_ERROR_MAX], sbuf[256];
+        cdsr_world_t *w = NULL;
+        if (cdsr_world_load(argv[i], &w, werr) != CDSR_WORLD_OK) {
+            fprintf(stderr, "cdsr-library: %s\n", werr);
+            status = 1;
+            break;
+        }
+        bool skip = false;
+        for (int k = 0; k < nexclude; k++)
+            skip |= strcmp(exclude[k], w->name) == 0 || strcmp(exclude[k], stem(argv[i], sbuf, sizeof sbuf)) == 0;
+        if (skip || w->nregions == 0) {
+            if (!quiet)
+                printf("%-32s %s\n", w->name, skip ? "excluded" : "no taught regions: left out");
+            cdsr_world_free(w);
+            continue;
+        }
+        char err[CDSR_LIBRARY_ERROR_MAX];
+        cdsr_case_t c;
+        cdsr_case_init(&c);
+        cdsr_qsr_options_t qo;
+        cdsr_qsr_options_from_world(&qo, w);
+        cdsr_qsr_report_t rep;
+        if (cdsr_map_from_world(map, w) != 0) {
+            fprintf(stderr, "cdsr-library: %s: the world exceeds a map bound\n", argv[i]);
+            status = 1;
+        } else if (cdsr_qsr_extract(map, &qo, &c, &rep, err) != 0 || cdsr_qsr_add_regions(&c, w, err) != 0) {
+            fprintf(stderr, "cdsr-library: %s: %s\n", argv[i], err);
+            status = 1;
+        } else if (add_world_groups(&c, w, quiet, err, sizeof err) != 0) {
+            fprintf(stderr, "cdsr-library: %s: %s\n", argv[i], err);
+            status = 1;
+        } else {
+            cdsr_library_entry_t e;
+            if (cdsr_library_entry_from_case(&e, w->name, &c, err, sizeof err) != 0 ||
+                cdsr_library_write_entry(&lib, &e, err, sizeof err) != 0) {
+                fprintf(stderr, "cdsr-library: %s: %s\n", argv[i], err);
+                status = 1;
+            } else {
+                if (!quiet)
+                    printf("%-32s %4d facts %4d anchors %2d regions\n", e.name, e.room.nfacts, e.room.nanchors,
+                           e.nregions);
+                if (nwritten < MAX_WORLDS)
+                    snprintf(written[nwritten++], CDSR_LIBRARY_NAME_MAX, "%s", e.name);
+                cdsr_library_entry_free(&e);
+            }
+        }
+        cdsr_case_clear(&c);
+        cdsr_world_free(w);
+    }
+    cdsr_map_free(map);
+    if (status != 0)
+        return status;
+    /* Rebuilt whole: a room no longer among the worlds leaves the library. */
+    DIR *d = opendir(out);
+    struct dirent *de;
+    while (d && (de = readdir(d)) != NULL) {
+        size_t n = strlen(de->d_name);
+        if (n <= 5 || strcmp(de->d_name + n - 5, ".case") != 0 || de->d_name[0] == '.')
+            continue;
+        bool keep = false;
+        for (int k = 0; k < nwritten; k++)
+            keep |= strlen(written[k]) == n - 5 && strncmp(written[k], de->d_name, n - 5) == 0;
+        if (!keep) {
+            char path[CDSR_LIBRARY_PATH_MAX + 300];
+            snprintf(path, sizeof path, "%s/%s", out, de->d_name);
+            unlink(path);
+            if (!quiet)
+                printf("removed %s\n", path);
+        }
+    }
+    if (d)
+        closedir(d);
+    if (!quiet)
+        printf("%d rooms in %s\n", nwritten, out);
+    return 0;
+}
