@@ -260,8 +260,6 @@ def design_islands24(name, seed):
     r.group("Group2", "Desk", front)
     r.group("Group3", "Desk", back)
     encode(r, "Group1", "Group2", "Group3")
-    # one person counts only the middle island of the back column as "rows"
-    annotate(r, [front, front, front],
-             [back, back, islands[(7.6, 5.15)]], 7.6)
+    annotate(r, [front, front, front], [back, back, back], 7.6)
     r.plan_tour((9.8, 9.6, 270))
     return r

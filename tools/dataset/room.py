@@ -154,10 +154,10 @@ class Room:
         o = self.outline
         if not all(self.inside(p, 0.0) for p in pts):
             return False
+        segs = [(o[j], o[(j + 1) % len(o)]) for j in range(len(o))] + list(self.walls)
         for i in range(len(pts)):
             a, b = pts[i], pts[(i + 1) % len(pts)]
-            for j in range(len(o)):
-                c, d = o[j], o[(j + 1) % len(o)]
+            for c, d in segs:
                 if g.segs_cross(a, b, c, d):
                     return False
         return True
