@@ -94,7 +94,8 @@ typedef struct {
 static void on_tour(void *user, double p)
 {
     tour_progress_t *t = user;
-    t->fn(t->user, t->room, t->i, t->n, p);
+    /* 1.0 is the caller's: the room is built only when the case is made. */
+    t->fn(t->user, t->room, t->i, t->n, p < 0.999 ? p : 0.999);
 }
 
 int cdsr_eval_rooms_build(cdsr_eval_rooms_t *rooms, cdsr_eval_source_t source, const cdsr_eval_pipeline_options_t *po,
@@ -254,6 +255,7 @@ int cdsr_eval_library_of_rooms(cdsr_eval_rooms_t *rooms, cdsr_library_t *lib, ch
         }
     }
     if (lib->nentries > 0) qsort(lib->entries, (size_t)lib->nentries, sizeof *lib->entries, by_entry_name);
+    cdsr_library_touch(lib);
     return lib->nentries;
 fail:
     cdsr_library_free(lib);
@@ -394,9 +396,11 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
     }
     cdsr_transfer_result_t *t = malloc(sizeof *t);
     cdsr_eval_instance_view_t *view = malloc(sizeof *view);
-    if (!t || !view) {
+    cdsr_transfer_cache_t *cache = cdsr_transfer_cache_new();
+    if (!t || !view || !cache) {
         free(t);
         free(view);
+        cdsr_transfer_cache_free(cache);
         snprintf(err, errlen, "out of memory");
         return -1;
     }
@@ -414,33 +418,48 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
             cdsr_transfer_options_t topt;
             cdsr_transfer_options_default(&topt);
             topt.exclude_base = w->name;
-            /* transferred: every other taught room with the type */
+            topt.cache = cache;
+            topt.target_key = i + 1;
+            /* transferred: every other taught room with the type. The chosen
+             * base is the query path's rule (transfer.h) applied to these same
+             * transfers: the best structural score among the successful ones,
+             * ties to the first in library order, which is the order of this
+             * loop; cdsr_transfer_find() would run every match a second time.
+             * test/eval checks that the two agree. */
+            memset(view, 0, sizeof *view);
+            view->target = room;
+            view->region_type = type;
+            int ncand = 0;
+            bool have = false;
+            double best_score = 0;
+            char chosen_base[CDSR_NAME_MAX] = "", chosen_status[CDSR_EVAL_STATUS_MAX] = "no-mapping";
             for (int b = 0; b < lib->nentries && rc == 0; b++) {
                 const cdsr_library_entry_t *e = lib->entries[b];
                 if (strcmp(e->name, w->name) == 0) continue;
                 const cdsr_library_region_t *region = cdsr_library_entry_region(e, type);
                 if (!region) continue;
+                ncand++;
                 cdsr_transfer_from_base(e, region, &room->kase, &topt, t);
                 transfer_status(t, st, sizeof st);
-                rc = compare(res, w, type, CDSR_EVAL_TRANSFERRED, e->name, t->status == CDSR_TRANSFER_OK ? &t->polygon : NULL,
-                             st, NULL, NULL, err, errlen);
+                bool ok = t->status == CDSR_TRANSFER_OK;
+                rc = compare(res, w, type, CDSR_EVAL_TRANSFERRED, e->name, ok ? &t->polygon : NULL, st, NULL, NULL,
+                             err, errlen);
+                if (ok && (!have || t->score > best_score)) {
+                    have = true;
+                    best_score = t->score;
+                    view->chosen = t->polygon;
+                    snprintf(chosen_base, sizeof chosen_base, "%s", e->name);
+                }
+                if (!ok && t->status == CDSR_TRANSFER_INTERNAL_ERROR) snprintf(chosen_status, sizeof chosen_status, "%s", st);
             }
             if (rc) break;
-            /* chosen: the query path picks the base */
-            memset(view, 0, sizeof *view);
-            view->target = room;
-            view->region_type = type;
-            cdsr_transfer_find(lib, &room->kase, type, NULL, &topt, t);
-            transfer_status(t, st, sizeof st);
-            if (t->status == CDSR_TRANSFER_OK) {
-                view->has_chosen = true;
-                view->chosen = t->polygon;
-                view->base = room_named(o ? o->bases : NULL, t->base_room);
-            }
-            char chosen_base[CDSR_NAME_MAX];
-            snprintf(chosen_base, sizeof chosen_base, "%s", t->status == CDSR_TRANSFER_OK ? t->base_room : "");
+            if (ncand == 0) snprintf(chosen_status, sizeof chosen_status, "%s", lib->nentries ?
+                                     cdsr_transfer_status_name(CDSR_TRANSFER_UNKNOWN_REGION_TYPE) :
+                                     cdsr_transfer_status_name(CDSR_TRANSFER_NO_TAUGHT_ROOM));
+            view->has_chosen = have;
             view->base_name = chosen_base;
-            rc = compare(res, w, type, CDSR_EVAL_CHOSEN, chosen_base, view->has_chosen ? &view->chosen : NULL, st,
+            view->base = have ? room_named(o ? o->bases : NULL, chosen_base) : NULL;
+            rc = compare(res, w, type, CDSR_EVAL_CHOSEN, chosen_base, have ? &view->chosen : NULL, chosen_status,
                          &view->p, &view->r, err, errlen);
             if (rc) break;
             /* manual: the room's own taught region */
@@ -463,5 +482,6 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
     if (o && o->progress && rc == 0) o->progress(o->user, done, total, "", "");
     free(t);
     free(view);
+    cdsr_transfer_cache_free(cache);
     return rc ? -1 : done;
 }
