@@ -19,6 +19,7 @@ void cdsr_slam_params_default(cdsr_slam_params_t *p)
     *p = (cdsr_slam_params_t){
         .range_min = 0.05,
         .range_use_max = 30.0,
+        .line_range_max = 30.0,
         .max_gap = 0.3,
         .gap_factor = 4.0,
         .split_dist = 0.06,
@@ -70,7 +71,7 @@ static const struct {
     size_t off;
     int is_int;
 } param_table[] = {
-    P_(range_min), P_(range_use_max), P_(max_gap), P_(gap_factor), P_(split_dist), PI_(min_points),
+    P_(range_min), P_(range_use_max), P_(line_range_max), P_(max_gap), P_(gap_factor), P_(split_dist), PI_(min_points),
     P_(min_length), P_(range_sigma), P_(bearing_sigma), P_(line_sigma_rho_min), P_(line_sigma_alpha_min), P_(bow_sigmas), P_(bow_min),
     P_(odo_sigma_xy_per_m), P_(odo_sigma_th_per_rad), P_(odo_sigma_th_per_m), P_(odo_sigma_xy_min),
     P_(odo_sigma_th_min), P_(gate_max_dalpha), P_(gate_max_drho), PI_(max_updates), P_(gate_chi2), P_(new_chi2), P_(assoc_max_gap), PI_(new_min_points),
@@ -299,7 +300,7 @@ int cdsr_slam_extract(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *scan,
     }
     point_t pts[CDSR_SLAM_MAX_BEAMS];
     int npts = 0;
-    double rmax = scan->range_max < p->range_use_max ? scan->range_max : p->range_use_max;
+    double rmax = scan->range_max < p->line_range_max ? scan->range_max : p->line_range_max;
     double cs = cos(sensor.theta), ss = sin(sensor.theta);
     for (int i = 0; i < scan->nranges; i++) {
         double r = scan->ranges[i];

@@ -12,3 +12,5 @@ BENCHES += $(BIN)/cdsr-bench-slam
 # the machine's vector units for it (AVX2/FMA). -Wno-array-bounds: GCC 12
 # reports false out-of-bounds reads inside Eigen's AVX packet loads.
 $(OBJ)/services/slam/ekf.o: CXXFLAGS += -O3 -mavx2 -mfma -Wno-array-bounds
+
+$(eval $(call program,cdsr-slam,services/slam/main.c,$(LIB_cdsr_slam) $(SERVICE_LIBS),$(SERVICE_LDFLAGS) -lz))

@@ -19,6 +19,7 @@ static void usage(FILE *f)
             "  -o TRAJ.txt    the estimated robot pose per scan: utime_us x y theta\n"
             "  --png MAP.png  the map: segments black, objects green, trajectory blue\n"
             "  --points       also draw every scan's points (grey) at the estimated pose\n"
+            "  --box X0,Y0,X1,Y1  draw only this part of the map (metres)\n"
             "  --draw-gt      draw points and trajectory at the ground-truth poses\n"
             "  --odometry     use raw odometry instead of the estimate for the picture and -o\n"
             "  --set N=V      a parameter of cdsr_slam_params_t by field name (slam.h)\n"
@@ -33,6 +34,9 @@ static double now_s(void)
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
+
+static double box[4];
+static int have_box;
 
 static void draw(const char *path, const cdsr_slam_t *slam, const cdsr_slam_scans_t *sc,
                  const cdsr_pose2_t *traj, int points)
@@ -62,8 +66,14 @@ static void draw(const char *path, const cdsr_slam_t *slam, const cdsr_slam_scan
     }
     for (int i = 0; i < sc->n; i++)
         GROW(traj[i].x, traj[i].y);
+    if (have_box) {
+        x0 = box[0];
+        y0 = box[1];
+        x1 = box[2];
+        y1 = box[3];
+    }
     double span = fmax(x1 - x0, y1 - y0) + 2.0;
-    double scale = fmin(50.0, 2000.0 / span); /* pixels per metre */
+    double scale = fmin(100.0, 2000.0 / span); /* pixels per metre */
     int w = (int)((x1 - x0 + 2.0) * scale) + 1, h = (int)((y1 - y0 + 2.0) * scale) + 1;
     cdsr_slam_img_t *img = cdsr_slam_img_new(w, h);
     if (!img) {
@@ -133,6 +143,13 @@ int main(int argc, char **argv)
             }
         } else if (!strcmp(argv[i], "--points")) {
             points = 1;
+        } else if (!strcmp(argv[i], "--box") && i + 1 < argc) {
+            if (sscanf(argv[++i], "%lf,%lf,%lf,%lf", &box[0], &box[1], &box[2], &box[3]) != 4 ||
+                !(box[2] > box[0]) || !(box[3] > box[1])) {
+                fprintf(stderr, "cdsr-slam-replay: --box wants X0,Y0,X1,Y1\n");
+                return 2;
+            }
+            have_box = 1;
         } else if (!strcmp(argv[i], "--draw-gt")) {
             draw_gt = 1;
         } else if (!strcmp(argv[i], "--odometry")) {
@@ -161,13 +178,18 @@ int main(int argc, char **argv)
         fprintf(stderr, "cdsr-slam-replay: %s\n", slam ? "out of memory" : err);
         return 1;
     }
-    int failed = 0;
+    int failed = 0, icp_applied = 0;
+    long matched = 0, lines = 0;
     double t0 = now_s();
     for (int i = 0; i < sc.n; i++) {
         if (cdsr_slam_process(slam, &sc.scans[i].scan, sc.scans[i].odom, err, sizeof err) < 0) {
             fprintf(stderr, "cdsr-slam-replay: scan %d: %s\n", i, err);
             failed++;
         }
+        cdsr_slam_stats_t st = cdsr_slam_last_stats(slam);
+        icp_applied += st.icp;
+        matched += st.matched;
+        lines += st.lines;
         est[i] = cdsr_slam_pose(slam);
         odo[i] = sc.scans[i].odom;
     }
@@ -175,6 +197,8 @@ int main(int argc, char **argv)
     cdsr_pose2_t *traj = use_odom ? odo : est;
     printf("slam_replay_scans %d scans\n", sc.n);
     printf("slam_replay_failed %d scans\n", failed);
+    printf("slam_replay_icp_applied %d scans\n", icp_applied);
+    printf("slam_replay_lines_matched %.1f %%\n", lines ? 100.0 * matched / lines : 0.0);
     printf("slam_replay_landmarks %d lines\n", cdsr_slam_nlandmarks(slam));
     printf("slam_replay_segments %d segments\n", cdsr_slam_segments(slam, NULL, 0));
     printf("slam_replay_hz %.0f scans/s (CPU time)\n", sc.n / (dt > 0 ? dt : 1e-9));

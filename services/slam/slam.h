@@ -53,7 +53,8 @@
 typedef struct {
     /* Line extraction. */
     double range_min;        /* returns below this are invalid [m], 0.05 */
-    double range_use_max;    /* returns beyond this are not used [m], 30 */
+    double range_use_max;    /* returns beyond this are not matched [m], 30 */
+    double line_range_max;   /* ... nor make lines [m], 30 */
     double max_gap;          /* a cluster breaks where neighbours are farther apart [m], 0.3 */
     double gap_factor;       /* ... or more than this times the beam spacing at that range, 4 */
     double split_dist;       /* split where a point is farther from the chord [m], 0.06 */

@@ -1,0 +1,286 @@
+/* cdsr-slam: the SLAM process. Subscribes LASER, ODOMETRY and DETECTIONS,
+ * publishes POSE after every scan (with the scan's utime: the simulator
+ * paces itself on it) and MAP when the map changed, at most once per
+ * --map-period of sim time. This file decodes, validates, calls and
+ * encodes; the work is in slam.h. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* The MAP message types share their C names with lib/map.h. */
+#define cdsr_map_t cdsr_map_msg_t
+#define cdsr_map_object_t cdsr_map_object_msg_t
+#include "cdsr_detections_t.h"
+#include "cdsr_laser_t.h"
+#include "cdsr_map_t.h"
+#include "cdsr_pose_t.h"
+#include "validate.h"
+#undef cdsr_map_t
+#undef cdsr_map_object_t
+
+#include "runtime.h"
+#include "slam.h"
+#include "slam_objects.h"
+
+enum { EXIT_BUS = 1, EXIT_USAGE = 2, EXIT_SETUP = 3 };
+
+typedef struct {
+    cdsr_runtime_t *rt;
+    cdsr_slam_t *slam;
+    int have_odom;
+    cdsr_pose_t odom;
+    int64_t map_period_us;
+    int64_t last_map_utime;
+    int map_sent;
+    uint64_t sent_version;
+    int64_t scans, odom_mismatch, scan_errors;
+    cdsr_slam_segment_t *segs;     /* CDSR_MAP_MAX_SEGMENTS, for MAP */
+    cdsr_slam_detection_t dets[CDSR_SLAM_MAX_DETECTIONS];
+} state_t;
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: cdsr-slam [options]\n"
+            "Line-feature SLAM: subscribes LASER, ODOMETRY, DETECTIONS; publishes POSE (every\n"
+            "scan, the scan's utime) and MAP (line segments and placed objects, when changed).\n"
+            "\n"
+            "  --map-period MS     least sim time between two MAP messages (default 250)\n"
+            "  --sensor X,Y,YAW    the laser's pose on the robot (default 0,0,0: the centre)\n"
+            "  --set NAME=VALUE    a parameter of cdsr_slam_params_t by its field name\n"
+            "                      (services/slam/slam.h), e.g. --set split_dist=0.05\n"
+            "%s"
+            "\n"
+            "Exit status: 0 stopped by SIGINT/SIGTERM; 1 the bus failed; 2 bad options;\n"
+            "3 the SLAM could not be set up.\n",
+            cdsr_runtime_options_help());
+}
+
+static void publish_pose(state_t *s, int64_t utime)
+{
+    cdsr_pose2_t p = cdsr_slam_pose(s->slam);
+    cdsr_pose_t m = {.utime = utime, .x = p.x, .y = p.y, .theta = p.theta};
+    cdsr_slam_pose_cov(s->slam, m.cov);
+    if (cdsr_pose_t_publish(cdsr_runtime_lcm(s->rt), "POSE", &m) == 0)
+        cdsr_runtime_count_out(s->rt);
+    else
+        cdsr_runtime_error(s->rt, "publish POSE failed");
+}
+
+static void publish_map(state_t *s, int64_t utime)
+{
+    int total = cdsr_slam_segments(s->slam, s->segs, CDSR_MAP_MAX_SEGMENTS);
+    if (total > CDSR_MAP_MAX_SEGMENTS) {
+        cdsr_runtime_error(s->rt, "MAP: %d segments, only the first %d sent", total, CDSR_MAP_MAX_SEGMENTS);
+        total = CDSR_MAP_MAX_SEGMENTS;
+    }
+    const cdsr_slam_objects_t *objs = cdsr_slam_objects(s->slam);
+    int nobj = objs->n < CDSR_MAP_MAX_OBJECTS ? objs->n : CDSR_MAP_MAX_OBJECTS;
+    cdsr_map_msg_t m = {.utime = utime, .nsegments = total, .nobjects = nobj};
+    m.segments = calloc((size_t)total + 1, sizeof *m.segments);
+    m.objects = calloc((size_t)nobj + 1, sizeof *m.objects);
+    /* One block for every footprint coordinate. */
+    double *fp = calloc((size_t)nobj * 2 * CDSR_MAP_FOOTPRINT_MAX + 1, sizeof *fp);
+    if (!m.segments || !m.objects || !fp) {
+        cdsr_runtime_error(s->rt, "MAP: out of memory");
+        goto done;
+    }
+    for (int i = 0; i < total; i++) {
+        const cdsr_slam_segment_t *g = &s->segs[i];
+        cdsr_map_segment_t *o = &m.segments[i];
+        o->x0 = g->seg.a.x;
+        o->y0 = g->seg.a.y;
+        o->x1 = g->seg.b.x;
+        o->y1 = g->seg.b.y;
+        o->rho = g->rho;
+        o->alpha = g->alpha;
+        memcpy(o->cov, g->cov, sizeof o->cov);
+        o->observations = g->observations;
+    }
+    for (int i = 0; i < nobj; i++) {
+        const cdsr_slam_object_t *src = &objs->o[i];
+        cdsr_map_object_msg_t *o = &m.objects[i];
+        cdsr_pose2_t pose = cdsr_slam_object_pose(src);
+        cdsr_polygon_t poly;
+        cdsr_polygon_transform(&poly, &src->footprint, pose);
+        o->id = src->rid;
+        o->object_id = (char *)src->object_id;
+        o->type = (char *)src->type;
+        o->x = pose.x;
+        o->y = pose.y;
+        o->theta = pose.theta;
+        o->nfootprint = poly.n;
+        o->footprint_x = fp + (size_t)i * 2 * CDSR_MAP_FOOTPRINT_MAX;
+        o->footprint_y = o->footprint_x + CDSR_MAP_FOOTPRINT_MAX;
+        for (int k = 0; k < poly.n; k++) {
+            o->footprint_x[k] = poly.v[k].x;
+            o->footprint_y[k] = poly.v[k].y;
+        }
+        o->observations = src->count;
+    }
+    if (cdsr_map_t_publish(cdsr_runtime_lcm(s->rt), "MAP", &m) == 0) {
+        cdsr_runtime_count_out(s->rt);
+        s->map_sent = 1;
+        s->last_map_utime = utime;
+        s->sent_version = cdsr_slam_map_version(s->slam);
+    } else {
+        cdsr_runtime_error(s->rt, "publish MAP failed");
+    }
+done:
+    free(m.segments);
+    free(m.objects);
+    free(fp);
+}
+
+static void maybe_publish_map(state_t *s, int64_t utime)
+{
+    if (s->map_sent && cdsr_slam_map_version(s->slam) == s->sent_version)
+        return;
+    if (s->map_sent && utime - s->last_map_utime < s->map_period_us && utime >= s->last_map_utime)
+        return;
+    publish_map(s, utime);
+}
+
+static void on_odometry(state_t *s, const cdsr_pose_t *m)
+{
+    s->odom = *m;
+    s->have_odom = 1;
+}
+
+static void on_laser(state_t *s, const cdsr_laser_t *m)
+{
+    if (!s->have_odom) {
+        /* Without odometry there is no motion model yet: skip, but still
+         * acknowledge so that a paced simulator goes on. */
+        cdsr_runtime_error(s->rt, "LASER at %lld before any ODOMETRY: skipped", (long long)m->utime);
+        publish_pose(s, m->utime);
+        return;
+    }
+    if (s->odom.utime != m->utime)
+        s->odom_mismatch++;
+    cdsr_slam_scan_t scan = {m->utime, m->nranges, m->ranges, m->rad0, m->radstep, m->range_max};
+    char err[256];
+    cdsr_pose2_t odom = {s->odom.x, s->odom.y, s->odom.theta};
+    if (cdsr_slam_process(s->slam, &scan, odom, err, sizeof err) != 0) {
+        s->scan_errors++;
+        cdsr_runtime_error(s->rt, "LASER at %lld: %s", (long long)m->utime, err);
+    } else {
+        s->scans++;
+    }
+    publish_pose(s, m->utime);
+    maybe_publish_map(s, m->utime);
+}
+
+static void on_detections(state_t *s, const cdsr_detections_t *m)
+{
+    if (m->ndetections > CDSR_SLAM_MAX_DETECTIONS) {
+        cdsr_runtime_invalid(s->rt, "DETECTIONS", "more detections than cdsr-slam takes");
+        return;
+    }
+    for (int i = 0; i < m->ndetections; i++) {
+        const cdsr_detection_t *d = &m->detections[i];
+        cdsr_slam_detection_t *o = &s->dets[i];
+        memset(o, 0, sizeof *o);
+        o->id = d->id;
+        snprintf(o->object_id, sizeof o->object_id, "%s", d->object_id);
+        snprintf(o->type, sizeof o->type, "%s", d->type);
+        o->pose = (cdsr_pose2_t){d->x, d->y, d->theta};
+        int nf = d->nfootprint > CDSR_POLYGON_MAX ? CDSR_POLYGON_MAX : d->nfootprint;
+        o->footprint.n = d->nfootprint;
+        for (int k = 0; k < nf; k++)
+            o->footprint.v[k] = (cdsr_vec2_t){d->footprint_x[k], d->footprint_y[k]};
+        if (strlen(d->object_id) >= sizeof o->object_id || strlen(d->type) >= sizeof o->type) {
+            cdsr_runtime_invalid(s->rt, "DETECTIONS", "a name is longer than CDSR_NAME_MAX");
+            return;
+        }
+    }
+    char err[256];
+    if (cdsr_slam_detections(s->slam, s->dets, m->ndetections, err, sizeof err) != 0) {
+        cdsr_runtime_invalid(s->rt, "DETECTIONS", err);
+        return;
+    }
+    maybe_publish_map(s, m->utime);
+}
+
+CDSR_RUNTIME_HANDLER(handle_odometry, cdsr_pose_t, state_t, cdsr_validate_pose, on_odometry)
+CDSR_RUNTIME_HANDLER(handle_laser, cdsr_laser_t, state_t, cdsr_validate_laser, on_laser)
+CDSR_RUNTIME_HANDLER(handle_detections, cdsr_detections_t, state_t, cdsr_validate_detections, on_detections)
+
+int main(int argc, char **argv)
+{
+    char err[512];
+    cdsr_runtime_options_t opt;
+    int rc = cdsr_runtime_parse_options(&opt, &argc, argv, err, sizeof err);
+    if (rc == CDSR_RUNTIME_HELP) {
+        usage(stdout);
+        return 0;
+    }
+    if (rc == CDSR_RUNTIME_VERSION) {
+        printf("cdsr-slam %s\n", CDSR_VERSION);
+        return 0;
+    }
+    if (rc < 0) {
+        fprintf(stderr, "cdsr-slam: %s\n", err);
+        usage(stderr);
+        return EXIT_USAGE;
+    }
+    cdsr_slam_params_t params;
+    cdsr_slam_params_default(&params);
+    cdsr_pose2_t sensor = {0, 0, 0};
+    double period_ms = 250;
+    for (int i = 1; i < argc; i++) {
+        char name[64], *end;
+        double v;
+        if (!strcmp(argv[i], "--map-period") && i + 1 < argc) {
+            errno = 0;
+            period_ms = strtod(argv[++i], &end);
+            if (errno || *end || !(period_ms >= 0) || !isfinite(period_ms)) {
+                fprintf(stderr, "cdsr-slam: bad --map-period %s\n", argv[i]);
+                return EXIT_USAGE;
+            }
+        } else if (!strcmp(argv[i], "--sensor") && i + 1 < argc) {
+            if (sscanf(argv[++i], "%lf,%lf,%lf", &sensor.x, &sensor.y, &sensor.theta) != 3 ||
+                !isfinite(sensor.x) || !isfinite(sensor.y) || !isfinite(sensor.theta)) {
+                fprintf(stderr, "cdsr-slam: bad --sensor %s (X,Y,YAW)\n", argv[i]);
+                return EXIT_USAGE;
+            }
+        } else if (!strcmp(argv[i], "--set") && i + 1 < argc) {
+            if (sscanf(argv[++i], "%63[^=]=%lf", name, &v) != 2 || cdsr_slam_params_set(&params, name, v) != 0) {
+                fprintf(stderr, "cdsr-slam: bad --set %s\n", argv[i]);
+                return EXIT_USAGE;
+            }
+        } else {
+            fprintf(stderr, "cdsr-slam: unknown argument %s\n", argv[i]);
+            usage(stderr);
+            return EXIT_USAGE;
+        }
+    }
+    static state_t s;
+    s.map_period_us = (int64_t)(period_ms * 1000.0);
+    s.slam = cdsr_slam_new(&params, sensor, err, sizeof err);
+    s.segs = malloc(sizeof *s.segs * CDSR_MAP_MAX_SEGMENTS);
+    if (!s.slam || !s.segs) {
+        fprintf(stderr, "cdsr-slam: %s\n", s.slam ? "out of memory" : err);
+        return EXIT_SETUP;
+    }
+    s.rt = cdsr_runtime_create("cdsr-slam", &opt, err, sizeof err);
+    if (!s.rt) {
+        fprintf(stderr, "cdsr-slam: %s\n", err);
+        return EXIT_BUS;
+    }
+    cdsr_runtime_subscribe(s.rt, "ODOMETRY", handle_odometry, &s);
+    cdsr_runtime_subscribe(s.rt, "LASER", handle_laser, &s);
+    cdsr_runtime_subscribe(s.rt, "DETECTIONS", handle_detections, &s);
+    CDSR_INFO("running: map period %.0f ms sim time, sensor (%g, %g, %g)", period_ms, sensor.x, sensor.y,
+              sensor.theta);
+    rc = cdsr_runtime_run(s.rt, NULL, &s, 100);
+    CDSR_INFO("stopped: %lld scans, %lld failed, %lld without odometry of the same utime, %d landmarks",
+              (long long)s.scans, (long long)s.scan_errors, (long long)s.odom_mismatch,
+              cdsr_slam_nlandmarks(s.slam));
+    cdsr_runtime_destroy(s.rt);
+    cdsr_slam_free(s.slam);
+    free(s.segs);
+    return rc == 0 ? 0 : EXIT_BUS;
+}
