@@ -1,5 +1,9 @@
 /* cdsr-qsr: the QSR process. Subscribes MAP, turns each map into a case of
- * qualitative facts (qsr.h) and publishes it as QSR_CASE. With --world FILE
+ * qualitative facts (qsr.h) and publishes it as QSR_CASE. The handler only
+ * validates and converts; a 10 ms tick extracts the latest map, so a burst
+ * of MAPs (a replayed log at full speed) costs one extraction per tick and
+ * a MAP that a newer one replaces before the tick is counted, not turned
+ * into a case. With --world FILE
  * --print it does the same once for the world's true geometry and prints
  * the case text, without a bus. This file decodes, validates, calls and
  * encodes; the work is in qsr.h. */
@@ -31,8 +35,11 @@ typedef struct {
     cdsr_runtime_t *rt;
     cdsr_qsr_options_t opt;
     cdsr_map_t *map;            /* the latest MAP, converted */
+    cdsr_map_t *scratch;        /* where the next one is converted */
+    bool pending;               /* map not yet extracted */
+    int64_t pending_utime;
     cdsr_case_t c;
-    int64_t cases;
+    int64_t cases, replaced;
 } state_t;
 
 static void usage(FILE *f)
@@ -100,25 +107,43 @@ static void handle_map(const lcm_recv_buf_t *rbuf, const char *channel, void *us
         return;
     }
     char why[256] = "";
-    if (cdsr_validate_map(&msg, why, sizeof why) != 0 || cdsr_qsr_map_from_msg(&msg, s->map, why, sizeof why) != 0) {
+    /* Converted into the pending map only when valid: a bad MAP leaves the
+     * previous one in place. */
+    if (cdsr_validate_map(&msg, why, sizeof why) != 0 || cdsr_qsr_map_from_msg(&msg, s->scratch, why, sizeof why) != 0) {
         cdsr_runtime_invalid(s->rt, channel, why);
         cdsr_map_t_decode_cleanup(&msg);
         return;
     }
+    cdsr_map_t *t = s->map;
+    s->map = s->scratch;
+    s->scratch = t;
     cdsr_runtime_count_in(s->rt);
-    int64_t utime = msg.utime;
+    if (s->pending)
+        s->replaced++;
+    s->pending = true;
+    s->pending_utime = msg.utime;
     cdsr_map_t_decode_cleanup(&msg);
+}
 
+static int tick(void *user, int64_t now_us)
+{
+    (void)now_us;
+    state_t *s = user;
+    if (!s->pending)
+        return 0;
+    s->pending = false;
     char err[CDSR_QSR_ERROR_MAX];
     cdsr_qsr_report_t rep;
     if (cdsr_qsr_extract(s->map, &s->opt, &s->c, &rep, err) != 0) {
-        cdsr_runtime_error(s->rt, "MAP at %lld: no case: %s", (long long)utime, err);
-        return;
+        cdsr_runtime_error(s->rt, "MAP at %lld: no case: %s", (long long)s->pending_utime, err);
+        return 0;
     }
     s->cases++;
-    CDSR_DEBUG("case %lld: %d objects, %d groups, %d pairs, %d facts, d_max %.2f m", (long long)s->cases,
-               rep.nobjects, rep.ngroups, rep.npairs, s->c.nfacts, rep.d_max);
-    publish_case(s, utime);
+    CDSR_DEBUG("case %lld: %d objects, %d groups, %d pairs, %d facts, d_max %.2f m (%lld MAPs replaced so far)",
+               (long long)s->cases, rep.nobjects, rep.ngroups, rep.npairs, s->c.nfacts, rep.d_max,
+               (long long)s->replaced);
+    publish_case(s, s->pending_utime);
+    return 0;
 }
 
 /* --world FILE --print: the case of the world's true geometry, as text. */
@@ -255,9 +280,12 @@ int main(int argc, char **argv)
     }
 
     s->map = cdsr_map_new();
+    s->scratch = cdsr_map_new();
     cdsr_case_init(&s->c);
-    if (!s->map) {
+    if (!s->map || !s->scratch) {
         fprintf(stderr, "cdsr-qsr: out of memory\n");
+        cdsr_map_free(s->map);
+        cdsr_map_free(s->scratch);
         cdsr_world_free(world);
         return EXIT_BUS;
     }
@@ -266,15 +294,17 @@ int main(int argc, char **argv)
     if (!s->rt) {
         fprintf(stderr, "cdsr-qsr: %s\n", rerr);
         cdsr_map_free(s->map);
+        cdsr_map_free(s->scratch);
         cdsr_world_free(world);
         return EXIT_BUS;
     }
     cdsr_runtime_subscribe(s->rt, "MAP", handle_map, s);
     CDSR_INFO("listening on MAP%s%s", world ? ", names from " : "", world ? world_path : "");
-    rc = cdsr_runtime_run(s->rt, NULL, s, 100) == 0 ? 0 : EXIT_BUS;
+    rc = cdsr_runtime_run(s->rt, tick, s, 10) == 0 ? 0 : EXIT_BUS;
     cdsr_runtime_destroy(s->rt);
     cdsr_case_clear(&s->c);
     cdsr_map_free(s->map);
+    cdsr_map_free(s->scratch);
     cdsr_world_free(world);
     return rc;
 }

@@ -1,5 +1,6 @@
 /* cdsr-qsr-probe: drives a running cdsr-qsr over the bus for the bus test.
- * Publishes the MAP of a world's true geometry (each after an invalid MAP
+ * Once cdsr-qsr's heartbeat is heard (it subscribes before its first one),
+ * publishes the MAP of a world's true geometry (each after an invalid MAP
  * with --bad-first) every 300 ms until a QSR_CASE comes back, then compares that
  * case with the one the library makes directly, and prints `key value`
  * lines: received, utime, facts, anchors, entities, room_points, same,
@@ -30,6 +31,7 @@
 #include "world.h"
 
 typedef struct {
+    bool heard;                 /* a cdsr-qsr heartbeat: it has subscribed */
     bool received;
     int64_t utime;
     cdsr_case_t got;
@@ -66,8 +68,10 @@ static void on_status(const lcm_recv_buf_t *rbuf, const char *channel, const cds
     (void)rbuf;
     (void)channel;
     probe_t *p = user;
-    if (strcmp(m->name, "cdsr-qsr") == 0)
+    if (strcmp(m->name, "cdsr-qsr") == 0) {
+        p->heard = true;
         p->invalid = m->invalid;
+    }
 }
 
 /* lib/map.h map -> MAP message; arrays point into the storage given. */
@@ -177,11 +181,11 @@ int main(int argc, char **argv)
         fprintf(stderr, "cdsr-qsr-probe: no LCM\n");
         return 2;
     }
-    cdsr_qsr_case_t_subscribe(lcm, "QSR_CASE", on_case, &p);
-    cdsr_status_t_subscribe(lcm, "CDSR_STATUS", on_status, &p);
+    cdsr_qsr_case_t_subscription_t *sub_case = cdsr_qsr_case_t_subscribe(lcm, "QSR_CASE", on_case, &p);
+    cdsr_status_t_subscription_t *sub_status = cdsr_status_t_subscribe(lcm, "CDSR_STATUS", on_status, &p);
     double start = now_s(), next = start, received_at = 0;
     while (now_s() - start < timeout) {
-        if (!p.received && now_s() >= next) {
+        if (p.heard && !p.received && now_s() >= next) {
             /* Before every good one: the first may go out before cdsr-qsr
              * has subscribed, and then so does its good MAP. */
             if (bad_first) {
@@ -221,8 +225,27 @@ int main(int argc, char **argv)
     printf("entities %d\n", p.nentities);
     printf("room_points %d\n", p.got.room_polygon.n);
     printf("want_facts %d\n", want.nfacts);
-    printf("same %d\n", p.received && same_case(&p.got, &want));
+    bool same = p.received && same_case(&p.got, &want);
+    printf("same %d\n", same);
+    /* For a failing test: both cases as text, to diff. */
+    const char *dump = getenv("CDSR_PROBE_DUMP");
+    if (!same && dump) {
+        char name[512];
+        snprintf(name, sizeof name, "%s.got", dump);
+        FILE *f = fopen(name, "w");
+        if (f) {
+            cdsr_case_write(&p.got, f);
+            fclose(f);
+        }
+        snprintf(name, sizeof name, "%s.want", dump);
+        if ((f = fopen(name, "w"))) {
+            cdsr_case_write(&want, f);
+            fclose(f);
+        }
+    }
     printf("invalid %lld\n", p.invalid);
+    cdsr_qsr_case_t_unsubscribe(lcm, sub_case);
+    cdsr_status_t_unsubscribe(lcm, sub_status);
     lcm_destroy(lcm);
     cdsr_case_clear(&p.got);
     cdsr_case_clear(&want);

@@ -25,7 +25,7 @@ val() { sed -n "s/^$1 //p" "$2"; }
 "$BIN/cdsr-qsr" --world "$W" 2> "$CDSR_RUN_DIR/cdsr-qsr.log" &
 qsr=$!
 P=$CDSR_RUN_DIR/probe.txt
-"$BIN/cdsr-qsr-probe" --world "$W" --bad-first --timeout 20 > "$P"
+CDSR_PROBE_DUMP=$CDSR_RUN_DIR/case "$BIN/cdsr-qsr-probe" --world "$W" --bad-first --timeout 20 > "$P"
 check "a MAP on the bus gets a QSR_CASE back" test $? = 0
 sed 's/^/# /' "$P"
 check "the case validates and keeps the MAP's utime" test "$(val valid "$P")/$(val utime "$P")" = "1/4242"
