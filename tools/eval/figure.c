@@ -4,33 +4,9 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "png_stack.h"
 #include "report.h"
-#include "tools/render/canvas.h"
 #include "tools/render/render.h"
-
-static const cdsr_rgb_t WHITE = {255, 255, 255};
-
-/* Copies src onto dst at row y0, a run of equal pixels at a time (the
- * canvas has no blit; most of a picture is long runs of background). */
-static void paste(cdsr_canvas_t *dst, const cdsr_canvas_t *src, int y0)
-{
-    int w = cdsr_canvas_width(src), h = cdsr_canvas_height(src);
-    for (int y = 0; y < h; y++) {
-        int x = 0;
-        while (x < w) {
-            cdsr_rgb_t c = cdsr_canvas_get(src, x, y);
-            int x1 = x + 1;
-            while (x1 < w) {
-                cdsr_rgb_t d = cdsr_canvas_get(src, x1, y);
-                if (d.r != c.r || d.g != c.g || d.b != c.b) break;
-                x1++;
-            }
-            if (c.r != WHITE.r || c.g != WHITE.g || c.b != WHITE.b)
-                cdsr_canvas_rect(dst, x, y0 + y, x1 - 1, y0 + y, c, 1);
-            x = x1;
-        }
-    }
-}
 
 int cdsr_eval_figure(const cdsr_eval_instance_view_t *v, cdsr_eval_source_t source, const char *dir, char *path,
                      size_t pathlen, char *err, size_t errlen)
@@ -83,36 +59,16 @@ int cdsr_eval_figure(const cdsr_eval_instance_view_t *v, cdsr_eval_source_t sour
     o.tour = false;
     o.title = btitle;
     int rc = -1;
-    cdsr_canvas_t *top = NULL, *bottom = NULL, *both = NULL;
     if (cdsr_render_world(v->base->world, &o, top_path, rerr) != 0) {
         snprintf(err, errlen, "%s: %s", path, rerr);
         goto done;
     }
-    top = cdsr_canvas_load(top_path);
-    bottom = cdsr_canvas_load(bottom_path);
-    if (!top || !bottom) {
-        snprintf(err, errlen, "%s: cannot read back the panels", path);
-        goto done;
-    }
-    int wt = cdsr_canvas_width(top), wb = cdsr_canvas_width(bottom);
-    int ht = cdsr_canvas_height(top), hb = cdsr_canvas_height(bottom);
-    both = cdsr_canvas_new(wt > wb ? wt : wb, ht + hb + 8, WHITE);
-    if (!both) {
-        snprintf(err, errlen, "%s: picture too large", path);
-        goto done;
-    }
-    paste(both, top, 0);
-    cdsr_canvas_line(both, 0, ht + 4, (wt > wb ? wt : wb) - 1, ht + 4, (cdsr_rgb_t){120, 120, 120}, 1);
-    paste(both, bottom, ht + 8);
-    if (cdsr_canvas_save_png(both, path) != 0) {
-        snprintf(err, errlen, "%s: cannot write", path);
+    if (cdsr_eval_png_stack(top_path, bottom_path, path) != 0) {
+        snprintf(err, errlen, "%s: cannot stack the panels into it", path);
         goto done;
     }
     rc = 0;
 done:
-    cdsr_canvas_free(top);
-    cdsr_canvas_free(bottom);
-    cdsr_canvas_free(both);
     unlink(top_path);
     unlink(bottom_path);
     return rc;

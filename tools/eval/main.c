@@ -43,6 +43,9 @@ static const char USAGE[] =
     "  --sample-sd         tables show the sample sigma (n - 1); default population\n"
     "  --worst N           list the N worst instances (default 5)\n"
     "  --seed N            the simulator's seed for --source pipeline (default 1)\n"
+    "  --check-chosen      also ask the query path (cdsr_transfer_find) for every\n"
+    "                      instance and fail when it answers another base than the\n"
+    "                      chosen column (which applies its rule to the per-base runs)\n"
     "  --quiet             no progress line on stderr\n"
     "  --help              this text\n"
     "\n"
@@ -168,7 +171,7 @@ static void list_failures(const cdsr_eval_rooms_t *rooms, const char *what, FILE
 int main(int argc, char **argv)
 {
     enum { O_SOURCE = 1, O_WORLDS, O_TARGETS, O_LIBRARY, O_JSON, O_CSV, O_MD, O_FIGURES, O_SAMPLE, O_WORST, O_SEED,
-           O_QUIET, O_HELP };
+           O_QUIET, O_HELP, O_CHECK };
     static const struct option longopts[] = {
         {"source", required_argument, 0, O_SOURCE},   {"worlds", required_argument, 0, O_WORLDS},
         {"targets", required_argument, 0, O_TARGETS}, {"library", required_argument, 0, O_LIBRARY},
@@ -176,7 +179,8 @@ int main(int argc, char **argv)
         {"markdown", required_argument, 0, O_MD},     {"figures", required_argument, 0, O_FIGURES},
         {"sample-sd", no_argument, 0, O_SAMPLE},      {"worst", required_argument, 0, O_WORST},
         {"seed", required_argument, 0, O_SEED},       {"quiet", no_argument, 0, O_QUIET},
-        {"help", no_argument, 0, O_HELP},             {0, 0, 0, 0}};
+        {"help", no_argument, 0, O_HELP},             {"check-chosen", no_argument, 0, O_CHECK},
+        {0, 0, 0, 0}};
     const char *worlds = "data/worlds", *targets_dir = NULL, *library_dir = NULL, *json = NULL, *csv = NULL,
                *md = NULL, *figures = NULL;
     cdsr_eval_source_t source = CDSR_EVAL_SOURCE_TRUTH;
@@ -185,6 +189,7 @@ int main(int argc, char **argv)
     cdsr_eval_pipeline_options_t po;
     cdsr_eval_pipeline_options_default(&po);
     progress_t pg = {isatty(2), false, "eval", now_s()};
+    bool check_chosen = false;
     int c;
     char *end;
     while ((c = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -219,6 +224,7 @@ int main(int argc, char **argv)
             }
             break;
         case O_QUIET: pg.quiet = true; break;
+        case O_CHECK: check_chosen = true; break;
         case O_HELP: fputs(USAGE, stdout); return 0;
         default: fputs(USAGE, stderr); return 2;
         }
@@ -286,7 +292,7 @@ int main(int argc, char **argv)
     cdsr_eval_results_init(&res, sname);
     figures_t fig = {&pg, figures, source, 0, 0};
     run_user_t ru = {&pg, &fig};
-    cdsr_eval_run_options_t opt = {bases_are_cases ? NULL : &bases, run_instance, run_progress, &ru};
+    cdsr_eval_run_options_t opt = {bases_are_cases ? NULL : &bases, run_instance, run_progress, &ru, check_chosen, 0};
     int ninst = cdsr_eval_run(tgt, &lib, &opt, &res, err, sizeof err);
     if (ninst < 0) {
         fprintf(stderr, "cdsr-eval: %s\n", err);
@@ -307,6 +313,11 @@ int main(int argc, char **argv)
     if (figures) {
         progress_line(&pg, true, "%d figures in %s%s", fig.written, figures, fig.failed ? " (some failed)" : "");
         if (fig.failed) rc = 1;
+    }
+    if (check_chosen) {
+        printf("check: the query path agrees with the chosen column on %d of %d instances\n",
+               ninst - opt.chosen_disagreements, ninst);
+        if (opt.chosen_disagreements) rc = 1;
     }
     progress_line(&pg, true, "done");
     cdsr_eval_results_clear(&res);

@@ -10,7 +10,8 @@ EVAL_CGAL_LDFLAGS := -lgmp -lmpfr
 EVAL_REPORT_SRCS := tools/eval/stats.c tools/eval/results.c tools/eval/paper.c tools/eval/report.c
 $(eval $(call library,cdsr_eval,$(EVAL_REPORT_SRCS)))
 
-EVAL_PROTOCOL_SRCS := tools/eval/source.c tools/eval/pipeline.c tools/eval/protocol.c tools/eval/figure.c
+EVAL_PROTOCOL_SRCS := tools/eval/source.c tools/eval/pipeline.c tools/eval/protocol.c tools/eval/figure.c \
+                      tools/eval/png_stack.cpp
 $(eval $(call library,cdsr_eval_protocol,$(EVAL_PROTOCOL_SRCS)))
 
 # tools/query and tools/render are included after this file, so their
@@ -19,6 +20,7 @@ EVAL_LIBS := $(LIB_cdsr_eval_protocol) $(LIB_cdsr_eval) $(LIB_cdsr_eval_overlap)
              $(BUILD)/lib/libcdsr_transfer.a $(BUILD)/lib/libcdsr_library.a $(LIB_cdsr_sme) \
              $(LIB_cdsr_qsr) $(LIB_cdsr_sim) $(LIB_cdsr_slam) $(BUILD)/lib/libcdsr_render.a $(LIB_cdsr_core)
 EVAL_LDFLAGS := $(EVAL_CGAL_LDFLAGS) -lbox2d -lz -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
+$(OBJ)/tools/eval/png_stack.o: CXXFLAGS += -I/usr/include/opencv4
 $(eval $(call program,cdsr-eval,tools/eval/main.c,$(EVAL_LIBS),$(EVAL_LDFLAGS)))
 
 # make eval: both map sources, tables on stdout, JSON, CSV, Markdown and

@@ -386,10 +386,26 @@ static const cdsr_eval_room_t *room_named(const cdsr_eval_rooms_t *rooms, const 
     return NULL;
 }
 
-int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, const cdsr_eval_run_options_t *o,
+/* Whether the query path, asked itself, answers the chosen base and polygon. */
+static bool query_agrees(const cdsr_library_t *lib, const cdsr_eval_room_t *room, const char *type,
+                         const cdsr_transfer_options_t *topt, const cdsr_eval_instance_view_t *view,
+                         cdsr_transfer_result_t *t)
+{
+    cdsr_transfer_find(lib, &room->kase, type, NULL, topt, t);
+    bool ok = t->status == CDSR_TRANSFER_OK;
+    if (ok != view->has_chosen) return false;
+    if (!ok) return true;
+    if (strcmp(t->base_room, view->base_name) != 0 || t->polygon.n != view->chosen.n) return false;
+    for (int i = 0; i < t->polygon.n; i++)
+        if (t->polygon.v[i].x != view->chosen.v[i].x || t->polygon.v[i].y != view->chosen.v[i].y) return false;
+    return true;
+}
+
+int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, cdsr_eval_run_options_t *o,
                   cdsr_eval_results_t *res, char *err, size_t errlen)
 {
     int total = 0, done = 0;
+    if (o) o->chosen_disagreements = 0;
     for (int i = 0; i < targets->nrooms; i++) {
         const char *types[CDSR_WORLD_MAX_ANNOTATIONS];
         if (targets->rooms[i].ok) total += annotated_types(targets->rooms[i].world, types, CDSR_WORLD_MAX_ANNOTATIONS);
@@ -475,6 +491,12 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
             rc = compare(res, w, type, CDSR_EVAL_ROOM, "", room->kase.room_polygon.n >= 3 ? &room->kase.room_polygon : NULL,
                          "no room polygon", NULL, NULL, err, errlen);
             if (rc) break;
+            if (o && o->check_chosen && !query_agrees(lib, room, type, &topt, view, t)) {
+                o->chosen_disagreements++;
+                fprintf(stderr, "cdsr-eval: %s %s: the query path answers %s, the evaluation chose %s\n", w->name,
+                        type, t->status == CDSR_TRANSFER_OK ? t->base_room : cdsr_transfer_status_name(t->status),
+                        view->has_chosen ? view->base_name : "nothing");
+            }
             if (o && o->on_instance) o->on_instance(o->user, view);
             done++;
         }

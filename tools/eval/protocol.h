@@ -102,12 +102,14 @@ typedef struct {
     cdsr_eval_instance_fn on_instance; /* may be NULL */
     cdsr_eval_instance_progress_fn progress; /* may be NULL */
     void *user;
+    bool check_chosen;                 /* also ask cdsr_transfer_find() and count disagreements */
+    int chosen_disagreements;          /* out: instances where it answered another base or polygon */
 } cdsr_eval_run_options_t;
 
 /* Evaluates every instance of the built target rooms against lib, adding
  * rows to res. Returns the number of instances, or -1 with err (out of
  * memory, a polygon CGAL refuses). */
-int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, const cdsr_eval_run_options_t *o,
+int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, cdsr_eval_run_options_t *o,
                   cdsr_eval_results_t *res, char *err, size_t errlen);
 
 #endif
