@@ -606,6 +606,36 @@ static void test_room_from_footprints(void **state)
     cdsr_map_free(m);
 }
 
+/* Degenerate site sets: points in a line (a 1-D triangulation), one
+ * object, none. */
+static void test_adjacency_degenerate(void **state)
+{
+    (void)state;
+    cdsr_map_t *m = cdsr_map_new();
+    for (int i = 0; i < 3; i++) {
+        cdsr_map_object_t *o = &m->objects[m->nobjects++];
+        snprintf(o->id, sizeof o->id, "P%d", i);
+        strcpy(o->type, "Post");
+        o->footprint.n = 1;
+        o->footprint.v[0] = (cdsr_vec2_t){2.0 * i, 1.0};
+    }
+    cdsr_qsr_input_t in = cdsr_qsr_input_of_map(m);
+    cdsr_qsr_pair_t *pairs = NULL;
+    char err[CDSR_QSR_ERROR_MAX] = "";
+    int np = cdsr_qsr_adjacency(&in, NULL, 0.5, 1.0, 0.01, &pairs, err);
+    assert_int_equal(np, 2);
+    assert_true(has_pair(pairs, np, 0, 1));
+    assert_true(has_pair(pairs, np, 1, 2));
+    free(pairs);
+    in.nobjects = 1;
+    assert_int_equal(cdsr_qsr_adjacency(&in, NULL, 0.5, 1.0, 0.01, &pairs, err), 0);
+    assert_null(pairs);
+    in.nobjects = 0;
+    assert_int_equal(cdsr_qsr_adjacency(&in, NULL, 0.5, 1.0, 0.01, &pairs, err), 0);
+    assert_int_equal(cdsr_qsr_adjacency(&in, NULL, 0, 1.0, 0.01, &pairs, err), -1);
+    cdsr_map_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -618,6 +648,7 @@ int main(void)
         cmocka_unit_test(test_paper_sized_classroom),
         cmocka_unit_test(test_bad_maps_are_refused),
         cmocka_unit_test(test_room_from_footprints),
+        cmocka_unit_test(test_adjacency_degenerate),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
