@@ -209,14 +209,14 @@ def design_seminar6(name, seed):
 def design_hall40(name, seed):
     """40 desks in 7 tight rows of pairs; a pillar juts from the side wall
     and the back corner is cut off, so the outline is not a rectangle."""
-    L, W = 12.0, 11.0
-    outline = [(0, 0), (6.0, 0), (6.0, 0.45), (6.5, 0.45), (6.5, 0), (L, 0), (L, 9.6), (10.6, W), (0, W)]
+    L, W = 12.0, 11.4
+    outline = [(0, 0), (6.0, 0), (6.0, 0.45), (6.5, 0.45), (6.5, 0), (L, 0), (L, 10.0), (10.6, W), (0, W)]
     r = Room(name, "classroom", outline, seed)
-    r.doors += [(0.0, 10.3, 0.9), (9.0, W, 1.0)]
+    r.doors += [(0.0, 10.7, 0.9), (9.0, W, 1.0)]
     xs = [2.6 + 1.25 * k for k in range(7)]
-    rows = desk_rows(r, xs[:6], [1.6, 2.8, 4.9, 6.1, 8.2, 9.4], chairs=2)
-    rows += desk_rows(r, xs[6:], [1.6, 2.8, 4.9, 6.1], chairs=2)
-    front_furniture(r, 5.5, (1.3, 2.4))
+    rows = desk_rows(r, xs[:6], [1.65, 2.85, 5.1, 6.3, 8.55, 9.75], chairs=2)
+    rows += desk_rows(r, xs[6:], [1.65, 2.85, 5.1, 6.3], chairs=2)
+    front_furniture(r, 5.7, (1.3, 2.4))
     clutter(r, [("Bin1", "Bin", 0.3, 0.3, 0), ("Cupboard1", "Cupboard", 11.74, 0.65, 180),
                 ("Cupboard2", "Cupboard", 11.74, 1.7, 180), ("Bookshelf1", "Bookshelf", 0.2, 8.5, 0),
                 ("Bin2", "Bin", 11.75, 8.9, 0)])

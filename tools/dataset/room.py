@@ -14,8 +14,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 TYPES_TXT = os.path.join(HERE, "..", "..", "data", "types.txt")
 
 GRID = 0.05         # tour planning grid (m)
-GRID_CLEAR = 0.44   # a cell centre this far from every obstacle is free
-LOS_CLEAR = 0.41    # a straight tour leg keeps this far from every obstacle
+GRID_CLEAR = 0.46   # a cell centre this far from every obstacle is free
+LOS_CLEAR = 0.44    # a straight tour leg keeps this far from every obstacle
 MIN_CLEAR = 0.40    # what the dataset promises (robot 0.5 m across)
 
 
@@ -181,7 +181,7 @@ class Room:
             d = min(d, g.seg_poly_dist(a, b, p))
         return d
 
-    def plan_tour(self, start, spacing=1.8, extra_goals=()):
+    def plan_tour(self, start, spacing=1.7, extra_goals=()):
         """A path from start through a lattice of points covering the free
         floor, legs kept clear of every footprint and wall."""
         x0, y0, x1, y1 = self.bounds()
@@ -242,7 +242,7 @@ class Room:
             row = []
             x = x0 + spacing / 2
             while x < x1:
-                c = nearest_free((x, y), 0.8)
+                c = nearest_free((x, y), 1.2)
                 if c and c in reach:
                     row.append(c)
                 x += spacing
