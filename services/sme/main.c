@@ -52,6 +52,8 @@ static void usage(FILE *f)
             "  --budget-ms MS     stop trying further bases after MS ms (default 1500; 0 = none);\n"
             "                     a query with no success by then answers TIMED_OUT\n"
             "  --no-strengths     SME ignores fact strengths\n"
+            "  --no-type-guard    let an anchor entity map to a target entity of another type\n"
+            "                     (the paper's setting; the guard is on by default)\n"
             "  --exclude-base ROOM never use library room ROOM as a base (e.g. the room being\n"
             "                     shown, so that its own taught regions do not answer)\n"
             "%s"
@@ -252,6 +254,7 @@ int main(int argc, char **argv)
         {"library", required_argument, NULL, 'l'},   {"choose", required_argument, NULL, 'c'},
         {"mappings", required_argument, NULL, 'm'},  {"budget-ms", required_argument, NULL, 'b'},
         {"no-strengths", no_argument, NULL, 's'},    {"exclude-base", required_argument, NULL, 'x'},
+        {"no-type-guard", no_argument, NULL, 'g'},
         {NULL, 0, NULL, 0}};
     int o;
     while ((o = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -291,6 +294,9 @@ int main(int argc, char **argv)
             break;
         case 'x':
             s->topt.exclude_base = optarg;
+            break;
+        case 'g':
+            s->topt.type_guard = false;
             break;
         default:
             usage(stderr);

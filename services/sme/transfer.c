@@ -16,6 +16,7 @@ void cdsr_transfer_options_default(cdsr_transfer_options_t *o)
     o->choice = CDSR_TRANSFER_CHOOSE_BEST_SCORE;
     o->max_mappings = 3;
     o->use_strengths = true;
+    o->type_guard = true;
 }
 
 const char *cdsr_transfer_status_name(int status)
@@ -198,6 +199,68 @@ static int anchor_entities(const cdsr_library_region_t *region, char names[][CDS
     return n;
 }
 
+/* (isa E T) facts of a case, in order: 0 and the pairs malloc'd into *out
+ * (count *n), or -1 out of memory. */
+typedef struct {
+    char e[CDSR_FACT_ARG_MAX], t[CDSR_FACT_ARG_MAX];
+} isa_t;
+
+static int isa_facts(const cdsr_case_t *c, isa_t **out, int *n)
+{
+    *n = 0;
+    *out = malloc(((size_t)c->nfacts + 1) * sizeof **out);
+    if (!*out)
+        return -1;
+    for (int i = 0; i < c->nfacts; i++) {
+        if (strncmp(c->facts[i].text, "(isa ", 5) != 0)
+            continue;
+        cdsr_fact_parts_t p;
+        char err[64];
+        if (cdsr_fact_split(c->facts[i].text, &p, err, sizeof err) != 0 || p.nargs != 2 || p.args[0][0] == '(' ||
+            p.args[1][0] == '(')
+            continue;
+        strcpy((*out)[*n].e, p.args[0]);
+        strcpy((*out)[*n].t, p.args[1]);
+        (*n)++;
+    }
+    return 0;
+}
+
+/* The type guard's excluded pairs: each must-map entity against every
+ * target entity whose type differs. Pointers into the isa tables. */
+static int type_exclusions(const cdsr_case_t *base, const cdsr_case_t *target, const char *const *must, int nmust,
+                           isa_t **bi, isa_t **ti, cdsr_sme_pair_t **pairs, int *npairs)
+{
+    int nb = 0, nt = 0;
+    *pairs = NULL;
+    *npairs = 0;
+    if (isa_facts(base, bi, &nb) != 0 || isa_facts(target, ti, &nt) != 0)
+        return -1;
+    *pairs = malloc(((size_t)nmust * (size_t)nt + 1) * sizeof **pairs);
+    if (!*pairs)
+        return -1;
+    for (int m = 0; m < nmust; m++) {
+        const char *type = NULL;
+        for (int i = 0; i < nb && !type; i++)
+            if (strcmp((*bi)[i].e, must[m]) == 0)
+                type = (*bi)[i].t;
+        if (!type)
+            continue;
+        for (int j = 0; j < nt; j++) {
+            /* A target entity with several types is excluded only when none is the type. */
+            bool same = false;
+            for (int k = 0; k < nt && !same; k++)
+                same = strcmp((*ti)[k].e, (*ti)[j].e) == 0 && strcmp((*ti)[k].t, type) == 0;
+            bool first = true;
+            for (int k = 0; k < j && first; k++)
+                first = strcmp((*ti)[k].e, (*ti)[j].e) != 0;
+            if (!same && first)
+                (*pairs)[(*npairs)++] = (cdsr_sme_pair_t){must[m], (*ti)[j].e};
+        }
+    }
+    return 0;
+}
+
 static int from_base(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
                      const cdsr_case_t *target, const cdsr_sme_case_t *starget, cdsr_transfer_cache_t *cache,
                      long generation, const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
@@ -221,8 +284,25 @@ static int from_base(const cdsr_library_entry_t *base, const cdsr_library_region
     so.use_strengths = opt->use_strengths;
     so.must_map = must;
     so.nmust_map = nmust;
+    isa_t *bi = NULL, *ti = NULL;
+    cdsr_sme_pair_t *excl = NULL;
+    int nexcl = 0;
+    if (opt->type_guard && type_exclusions(&base->room, target, must, nmust, &bi, &ti, &excl, &nexcl) != 0) {
+        free(bi);
+        free(ti);
+        free(excl);
+        if (owned)
+            cdsr_sme_case_free((cdsr_sme_case_t *)sbase);
+        note(r, "base %s: out of memory; ", base->name);
+        return CDSR_TRANSFER_INTERNAL_ERROR;
+    }
+    so.excluded = excl;
+    so.nexcluded = nexcl;
     cdsr_sme_result_t *res = NULL;
     rc = cdsr_sme_match(sbase, starget, &so, &res, err);
+    free(excl);
+    free(bi);
+    free(ti);
     if (owned)
         cdsr_sme_case_free((cdsr_sme_case_t *)sbase);
     if (rc == CDSR_SME_ECONSTRAINT) {

@@ -5,7 +5,8 @@
  * named), SME matches the base (its facts plus that region's regionType and
  * boundarySegment facts) with the target (its facts plus
  * (regionType <fresh> TYPE)), with the pragmatic constraint that the
- * entities of the region's anchor points must be mapped. The candidate
+ * entities of the region's anchor points must be mapped (and, with the
+ * type guard, to entities of their own type). The candidate
  * inferences from the region's boundarySegment facts are about target
  * entities; their anchor expressions are looked up in the target's anchor
  * table, the segments chained into a polygon, made simple and clipped to
@@ -64,6 +65,11 @@ typedef struct {
     cdsr_transfer_choice_t choice;    /* CDSR_TRANSFER_CHOOSE_BEST_SCORE */
     int max_mappings;                 /* SME mappings per base, 1..64; 3 */
     bool use_strengths;               /* SME's strength factor; true */
+    bool type_guard;                  /* an anchor entity with (isa E T) may only map to a target
+                                         entity of type T (or of none): excluded correspondences
+                                         against every other typed one; true (beyond the paper,
+                                         where (isa Group2 DeskGroup) could pair a group with a
+                                         desk through the type symbols) */
     int64_t budget_us;                /* stop trying bases after this long; 0 = no limit */
     const char *exclude_base;         /* a library room never used as base (e.g. the target itself); NULL */
 } cdsr_transfer_options_t;

@@ -435,6 +435,44 @@ static void test_cache(void **state)
     cdsr_library_free(&lib);
 }
 
+/* The type guard: the region is anchored on chair A; the target has only
+ * desks. Without the guard SME maps A to desk X through (left A B) and the
+ * type symbols (Chair <-> Desk), and the region lands on X: the triangle
+ * (3,2) (4,2) (4,1) of X's box [3,4] x [1,2], area 0.5. With it, A may
+ * only map to a Chair: no mapping. */
+static void test_type_guard(void **state)
+{
+    (void)state;
+    cdsr_case_t b, t;
+    cdsr_case_init(&b);
+    cdsr_case_init(&t);
+    const char *bf[] = {"(isa A Chair)", "(isa B Desk)", "(left A B)", "(regionType R FrontRegion)",
+                        "(boundarySegment R (XMinYMostFn A) (XMaxYMostFn A))",
+                        "(boundarySegment R (XMaxYMostFn A) (XMaxYFewestFn A))", NULL};
+    const char *tf[] = {"(isa X Desk)", "(isa Y Desk)", "(left X Y)", NULL};
+    add_facts(&b, bf);
+    add_facts(&t, tf);
+    box_anchors(&b, "A", 0, 0, 1, 1);
+    box_anchors(&t, "X", 3, 1, 4, 2);
+    box_anchors(&t, "Y", 1, 1, 2, 2);
+    cdsr_library_entry_t e;
+    char err[CDSR_LIBRARY_ERROR_MAX];
+    assert_int_equal(cdsr_library_entry_from_case(&e, "chairs", &b, err, sizeof err), 0);
+    cdsr_transfer_options_t o;
+    cdsr_transfer_options_default(&o);
+    assert_true(o.type_guard);
+    cdsr_transfer_result_t *r = malloc(sizeof *r);
+    assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &t, &o, r), CDSR_TRANSFER_NO_MAPPING);
+    o.type_guard = false;
+    assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &t, &o, r), CDSR_TRANSFER_OK);
+    assert_string_equal(r->segments[0].from, "(XMinYMostFn X)");
+    assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 0.5, 1e-9);
+    free(r);
+    cdsr_library_entry_free(&e);
+    cdsr_case_clear(&b);
+    cdsr_case_clear(&t);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -445,6 +483,7 @@ int main(void)
         cmocka_unit_test(test_choice_by_score),
         cmocka_unit_test(test_error_statuses),
         cmocka_unit_test(test_cache),
+        cmocka_unit_test(test_type_guard),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
