@@ -434,23 +434,64 @@ static int find_kernels(sme_ctx_t *x)
     return rc;
 }
 
-static const sme_ctx_t *sort_ctx;
+/* Kernel order, best first: score, then systematicity above the root, then
+ * structural evidence, then creation order (base item, then target item:
+ * determinism). A merge sort on compact keys: qsort's indirect calls on
+ * whole kernels were most of a small match's time. */
+typedef struct {
+    double score, island, evidence;
+    int above, idx;
+} kkey_t;
 
-/* Best first: score, then systematicity above the root, then structural
- * evidence, then base and target order (determinism). */
-static int kernel_cmp(const void *a, const void *b)
+static inline bool kkey_before(const kkey_t *p, const kkey_t *q)
 {
-    const sme_kernel_t *p = a, *q = b;
     if (p->score != q->score)
-        return p->score > q->score ? -1 : 1;
+        return p->score > q->score;
     if (p->above != q->above)
-        return p->above > q->above ? -1 : 1;
+        return p->above > q->above;
+    if (p->island != q->island)
+        return p->island > q->island;
     if (p->evidence != q->evidence)
-        return p->evidence > q->evidence ? -1 : 1;
-    const sme_mh_t *u = &sort_ctx->mhs[p->root], *v = &sort_ctx->mhs[q->root];
-    if (u->b != v->b)
-        return u->b < v->b ? -1 : 1;
-    return (u->t > v->t) - (u->t < v->t);
+        return p->evidence > q->evidence;
+    return p->idx < q->idx;
+}
+
+static int sort_kernels(sme_ctx_t *x)
+{
+    int n = x->nkernels;
+    kkey_t *a = malloc(((size_t)n + 1) * sizeof *a), *b = malloc(((size_t)n + 1) * sizeof *b);
+    sme_kernel_t *sorted = malloc(((size_t)n + 1) * sizeof *sorted);
+    if (!a || !b || !sorted) {
+        free(a);
+        free(b);
+        free(sorted);
+        return -1;
+    }
+    for (int i = 0; i < n; i++)
+        a[i] = (kkey_t){x->kernels[i].score, x->kernels[i].island, x->kernels[i].evidence, x->kernels[i].above, i};
+    for (int w = 1; w < n; w *= 2) {
+        for (int lo = 0; lo < n; lo += 2 * w) {
+            int mid = lo + w < n ? lo + w : n, hi = lo + 2 * w < n ? lo + 2 * w : n;
+            int i = lo, j = mid, k = lo;
+            while (i < mid && j < hi)
+                b[k++] = kkey_before(&a[j], &a[i]) ? a[j++] : a[i++];
+            while (i < mid)
+                b[k++] = a[i++];
+            while (j < hi)
+                b[k++] = a[j++];
+        }
+        kkey_t *t = a;
+        a = b;
+        b = t;
+    }
+    for (int i = 0; i < n; i++)
+        sorted[i] = x->kernels[a[i].idx];
+    free(x->kernels);
+    x->kernels = sorted;
+    x->kernels_cap = n + 1;
+    free(a);
+    free(b);
+    return 0;
 }
 
 /* Inverted index: for every MH, the kernels that hold it below their root,
@@ -501,50 +542,181 @@ static int index_kernels(sme_ctx_t *x)
  * pairs at the centre of a placement of the target grid that fits wholly in
  * the base. Seeding the merge there lets it grow the complete mapping where
  * an arbitrary seed would leave it split. O(rounds x kernel sizes). */
-#define EVIDENCE_ROUNDS 12
+#define EVIDENCE_ROUNDS 4
 
 static int kernel_evidence(sme_ctx_t *x)
 {
     double *ev = malloc(((size_t)x->nmhs + 1) * sizeof *ev);
-    if (!ev)
+    double *kev = malloc(((size_t)x->nkernels + 1) * sizeof *kev);
+    if (!ev || !kev) {
+        free(ev);
+        free(kev);
         return -1;
-    for (int m = 0; m < x->nmhs; m++)
-        ev[m] = 1.0;
+    }
+    /* An MH shared by far more kernels than most (Desk<->Desk under every
+     * isa) joins everything to everything; left at full weight it would
+     * swamp the local structure in a few rounds, so its weight is brought
+     * down to that of an MH of average sharing. */
+    double *w = malloc(((size_t)x->nmhs + 1) * sizeof *w);
+    if (!w) {
+        free(ev);
+        free(kev);
+        return -1;
+    }
+    long total = 0, shared = 0;
+    for (int m = 0; m < x->nmhs; m++) {
+        int d = x->inv0[m + 1] - x->inv0[m];
+        total += d;
+        shared += d > 0;
+    }
+    double mean = shared ? (double)total / (double)shared : 1.0;
+    for (int m = 0; m < x->nmhs; m++) {
+        int d = x->inv0[m + 1] - x->inv0[m];
+        w[m] = d > mean ? mean / d : 1.0;
+        ev[m] = w[m];
+    }
     for (int round = 0; round < EVIDENCE_ROUNDS; round++) {
         for (int k = 0; k < x->nkernels; k++) {
-            sme_kernel_t *K = &x->kernels[k];
+            const sme_kernel_t *K = &x->kernels[k];
+            const int *km = x->kmhs + K->m0;
             double s = 0;
-            for (int i = 0; i < K->n; i++) {
-                int m = x->kmhs[K->m0 + i];
-                if (m != K->root)
-                    s += ev[m];
-            }
-            K->evidence = K->score * s;
+            for (int i = 0; i < K->n; i++)
+                if (km[i] != K->root)
+                    s += ev[km[i]];
+            kev[k] = K->score * s;
         }
         double top = 0;
         for (int m = 0; m < x->nmhs; m++) {
             double s = 0;
             for (int j = x->inv0[m]; j < x->inv0[m + 1]; j++)
-                s += x->kernels[x->inv[j]].evidence;
+                s += kev[x->inv[j]];
             ev[m] = s;
             if (s > top)
                 top = s;
         }
         if (top <= 0)
             break;
+        double scale = 1.0 / top;
         for (int m = 0; m < x->nmhs; m++)
-            ev[m] /= top;
+            ev[m] *= scale * w[m];
     }
+    free(w);
+    for (int k = 0; k < x->nkernels; k++)
+        x->kernels[k].evidence = kev[k];
     free(ev);
+    free(kev);
+    return 0;
+}
+
+/* Islands: kernels joined through the MHs they share, leaving out MHs
+ * shared far more widely than most (4x the mean: Desk<->Desk under every
+ * isa), which would join everything. An island is a region of mutually
+ * supporting local matches, such as one placement of a grid of desks on
+ * another; a kernel in the heaviest island is the best seed among equals,
+ * since growing from it can reach that whole region. Union-find,
+ * O(kernel sizes). */
+static int find_islands(sme_ctx_t *x)
+{
+    int n = x->nkernels;
+    int *parent = malloc(((size_t)n + 1) * sizeof *parent);
+    double *weight = calloc((size_t)n + 1, sizeof *weight);
+    if (!parent || !weight) {
+        free(parent);
+        free(weight);
+        return -1;
+    }
+    for (int k = 0; k < n; k++)
+        parent[k] = k;
+    long total = 0, shared = 0;
+    for (int m = 0; m < x->nmhs; m++) {
+        int d = x->inv0[m + 1] - x->inv0[m];
+        total += d;
+        shared += d > 0;
+    }
+    double limit = shared ? 4.0 * (double)total / (double)shared : 0;
+    for (int m = 0; m < x->nmhs; m++) {
+        int d = x->inv0[m + 1] - x->inv0[m];
+        if (d < 2 || d > limit)
+            continue;
+        int r0 = x->inv[x->inv0[m]];
+        while (parent[r0] != r0)
+            r0 = parent[r0] = parent[parent[r0]];
+        for (int j = x->inv0[m] + 1; j < x->inv0[m + 1]; j++) {
+            int r = x->inv[j];
+            while (parent[r] != r)
+                r = parent[r] = parent[parent[r]];
+            if (r != r0) {
+                if (r < r0) {
+                    parent[r0] = r;
+                    r0 = r;
+                } else {
+                    parent[r] = r0;
+                }
+            }
+        }
+    }
+    for (int k = 0; k < n; k++) {
+        int r = k;
+        while (parent[r] != r)
+            r = parent[r];
+        parent[k] = r;
+    }
+    /* An island's weight bounds what one consistent mapping can take from
+     * it: each base fact and each target fact counts once (its best
+     * kernel), and the smaller side is the bound. Kernels that all pair
+     * different base facts with one target fact weigh one fact, not many. */
+    double *wb = calloc((size_t)n + 1, sizeof *wb);
+    size_t cap = 16;
+    while (cap < (size_t)n * 2 + 2)
+        cap *= 2;
+    uint64_t *keys = malloc(cap * sizeof *keys);
+    double *best = malloc(cap * sizeof *best);
+    if (!wb || !keys || !best) {
+        free(parent);
+        free(weight);
+        free(wb);
+        free(keys);
+        free(best);
+        return -1;
+    }
+    for (int side = 0; side < 2; side++) {
+        double *acc = side ? wb : weight;
+        memset(keys, 0xff, cap * sizeof *keys);
+        for (int k = 0; k < n; k++) {
+            const sme_mh_t *h = &x->mhs[x->kernels[k].root];
+            uint64_t key = ((uint64_t)(uint32_t)parent[k] << 32) | (uint32_t)(side ? h->b : h->t);
+            size_t i = (size_t)sme_mix64(key) & (cap - 1);
+            while (keys[i] != UINT64_MAX && keys[i] != key)
+                i = (i + 1) & (cap - 1);
+            double sc = x->kernels[k].score;
+            if (keys[i] == UINT64_MAX) {
+                keys[i] = key;
+                best[i] = sc;
+                acc[parent[k]] += sc;
+            } else if (sc > best[i]) {
+                acc[parent[k]] += sc - best[i];
+                best[i] = sc;
+            }
+        }
+    }
+    for (int k = 0; k < n; k++) {
+        int r = parent[k];
+        x->kernels[k].island = weight[r] < wb[r] ? weight[r] : wb[r];
+    }
+    free(parent);
+    free(weight);
+    free(wb);
+    free(keys);
+    free(best);
     return 0;
 }
 
 static int rank_kernels(sme_ctx_t *x)
 {
-    if (index_kernels(x) != 0 || kernel_evidence(x) != 0)
+    if (index_kernels(x) != 0 || find_islands(x) != 0 || kernel_evidence(x) != 0)
         return -1;
-    sort_ctx = x;
-    qsort(x->kernels, (size_t)x->nkernels, sizeof *x->kernels, kernel_cmp);
+    if (sort_kernels(x) != 0)
+        return -1;
     return index_kernels(x);
 }
 

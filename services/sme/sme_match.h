@@ -16,11 +16,12 @@ typedef struct {
 } sme_mh_t;
 
 typedef struct {
+    double score;      /* score of the kernel alone */
+    double evidence;   /* structural evidence from kernels around it (see sme_match.c) */
+    double island;     /* total score of the kernels connected to it (see sme_match.c) */
     int root;
     int m0, n;         /* its MHs, parents first: kmhs[m0 .. m0 + n) */
-    double score;      /* score of the kernel alone */
     int above;         /* parents of the root's base item in the base */
-    double evidence;   /* structural evidence from kernels around it (see sme_match.c) */
 } sme_kernel_t;
 
 /* One global mapping while it is being built and scored. */
