@@ -30,6 +30,16 @@
  *
  * Determinism. The same cases and options give the same mappings, in the
  * same order, with the same correspondences and inferences in the same order.
+ * cdsr_sme_match only reads its cases and keeps no global state, so
+ * matches may run in parallel threads.
+ *
+ * Mappings. Kernels (maximal consistent structures under root MHs) are
+ * merged greedily as in Forbus, Ferguson & Gentner 1994, best kernel first;
+ * among kernels of equal score, one whose root sits under more base
+ * structure, then one in a heavier island of connected kernels, is taken
+ * first, and a mapping grows along shared correspondences before it takes
+ * an unconnected kernel (sme_merge.c says why). For the benchmark grids
+ * this finds the complete mapping at every size where one exists.
  */
 #ifndef CDSR_SME_H
 #define CDSR_SME_H

@@ -195,52 +195,39 @@ static bool grounded(const sme_ctx_t *x, int b)
     return false;
 }
 
-static const sme_ctx_t *corr_ctx;
-
-static int corr_cmp(const void *a, const void *b)
-{
-    const sme_mh_t *p = &corr_ctx->mhs[*(const int *)a], *q = &corr_ctx->mhs[*(const int *)b];
-    int pe = p->type == MH_ENTITY, qe = q->type == MH_ENTITY;
-    if (pe != qe)
-        return pe - qe;
-    return (p->b > q->b) - (p->b < q->b);
-}
-
 static int build_mapping(builder_t *B, const sme_gmap_t *g, cdsr_sme_mapping_t *out)
 {
     sme_ctx_t *x = B->x;
     sme_mapping_data_t *d = &out->d;
     memset(d, 0, sizeof *d);
     d->score = g->score;
-    memset(x->bpart, 0xff, ((size_t)x->base->nitems + 1) * sizeof *x->bpart);
+    /* one-to-one: each base item is in at most one MH of the mapping, so
+     * base order needs no sort */
+    int nb = x->base->nitems;
+    int *bmh = x->bpart; /* reused below as base item -> target item */
+    memset(bmh, 0xff, ((size_t)nb + 1) * sizeof *bmh);
     for (int i = 0; i < g->n; i++) {
         const sme_mh_t *h = &x->mhs[g->mhs[i]];
-        x->bpart[h->b] = h->t;
-        x->acc[g->mhs[i]] = g->mh_score[i];
+        bmh[h->b] = i;
         if (h->type != MH_ENTITY && x->target->items[h->t].fact >= 0)
             d->ntarget_facts++;
     }
-    int *order = malloc(((size_t)g->n + 1) * sizeof *order);
-    if (!order)
-        return -1;
-    memcpy(order, g->mhs, (size_t)g->n * sizeof *order);
-    corr_ctx = x;
-    qsort(order, (size_t)g->n, sizeof *order, corr_cmp);
     d->corrs = sme_arena_alloc(&B->r->arena, ((size_t)g->n + 1) * sizeof *d->corrs);
-    if (!d->corrs) {
-        free(order);
+    if (!d->corrs)
         return -1;
-    }
-    for (int i = 0; i < g->n; i++) {
-        const sme_mh_t *h = &x->mhs[order[i]];
-        cdsr_sme_corr_t *c = &d->corrs[i];
-        c->base = B->bp + x->base->items[h->b].text;
-        c->target = B->tp + x->target->items[h->t].text;
-        c->is_entity = h->type == MH_ENTITY;
-        c->score = x->acc[order[i]];
-    }
-    d->ncorrs = g->n;
-    free(order);
+    for (int pass = 0; pass < 2; pass++)
+        for (int b = 0; b < nb; b++) {
+            if (bmh[b] < 0 || (x->base->items[b].type == ITEM_EXPR) != (pass == 0))
+                continue;
+            const sme_mh_t *h = &x->mhs[g->mhs[bmh[b]]];
+            cdsr_sme_corr_t *c = &d->corrs[d->ncorrs++];
+            c->base = B->bp + x->base->items[h->b].text;
+            c->target = B->tp + x->target->items[h->t].text;
+            c->is_entity = h->type == MH_ENTITY;
+            c->score = g->mh_score[bmh[b]];
+        }
+    for (int b = 0; b < nb; b++)
+        bmh[b] = bmh[b] >= 0 ? x->mhs[g->mhs[bmh[b]]].t : -1;
     /* candidate inferences: base facts outside the mapping that no other
      * base expression contains, grounded in the mapping */
     const cdsr_sme_case_t *C = x->base;
