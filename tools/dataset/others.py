@@ -26,9 +26,11 @@ def at_wall(r, oid, otype, wall, along, facing_in=True, size=None, at=None, gap=
 
 
 def zones(r, spec):
-    """spec: region type -> (rect x0 y0 x1 y1, ann3 polygon)."""
+    """spec: region type -> (rect x0 y0 x1 y1, ann3 polygon[, ann2 polygon
+    when that person reads the region differently])."""
     X0, Y0, X1, Y1 = r.bounds()
-    for rtype, ((x0, y0, x1, y1), alt) in spec.items():
+    for rtype, (rect, alt, *other) in spec.items():
+        x0, y0, x1, y1 = rect
         r.draw(rtype, "ann1", [(x0 + 0.1, y0 + 0.1), (x1 - 0.1, y0 + 0.1), (x1 - 0.1, y1 - 0.1), (x0 + 0.1, y1 - 0.1)])
         # a person who draws generously: 0.2 m beyond the zone, but not
         # through a wall
@@ -40,7 +42,7 @@ def zones(r, spec):
             if r.poly_inside([(t[0], t[1]), (t[2], t[1]), (t[2], t[3]), (t[0], t[3])]):
                 gx0, gy0, gx1, gy1 = t
         g = [(gx0, gy0), (gx1, gy0), (gx1, gy1), (gx0, gy1)]
-        r.draw(rtype, "ann2", g)
+        r.draw(rtype, "ann2", other[0] if other else g)
         r.draw(rtype, "ann3", alt, wobble=0.1)
 
 
@@ -81,9 +83,13 @@ def studio_corners(name, seed):
                                        ("XMaxYMostFn", "Bookshelf1"), ("XMaxYMostFn", "OfficeChair1"),
                                        ("XMinYMostFn", "OfficeDesk1")])
     zones(r, {
-        "KitchenRegion": ((0.0, 3.0, 4.7, 6.0), [(0.1, 5.9), (4.7, 5.9), (4.6, 4.9), (3.6, 3.0), (0.3, 2.9)]),
+        # ann2: the kitchen is the counters, the dining table is not in it
+        "KitchenRegion": ((0.0, 3.0, 4.7, 6.0), [(0.1, 5.9), (4.7, 5.9), (4.6, 4.9), (3.6, 3.0), (0.3, 2.9)],
+                          [(0.05, 4.6), (4.7, 4.6), (4.7, 5.95), (0.05, 5.95)]),
         "LivingRegion": ((4.6, 2.5, 8.0, 6.0), [(4.3, 3.9), (5.5, 2.7), (7.9, 2.5), (7.9, 5.9), (4.4, 5.3)]),
-        "SleepingRegion": ((5.5, 0.0, 8.0, 2.5), [(5.3, 0.1), (7.9, 0.1), (7.9, 2.2), (5.5, 2.4)]),
+        # ann2: the wardrobe belongs to the bedroom
+        "SleepingRegion": ((5.5, 0.0, 8.0, 2.5), [(5.3, 0.1), (7.9, 0.1), (7.9, 2.2), (5.5, 2.4)],
+                           [(3.9, 0.05), (7.95, 0.05), (7.95, 2.5), (3.9, 1.2)]),
         "OfficeRegion": ((0.0, 0.0, 2.3, 2.8), [(0.1, 0.1), (2.1, 0.1), (2.3, 1.8), (1.2, 2.9), (0.1, 2.8)]),
     })
     r.plan_tour((3.0, 0.8, 90))
@@ -125,7 +131,8 @@ def studio_ell(name, seed):
                                        ("XMaxYMostFn", "OfficeDesk1"), ("XMaxYMostFn", "OfficeChair1"),
                                        ("XMinYMostFn", "OfficeChair1"), ("XMinYMostFn", "Bookshelf1")])
     zones(r, {
-        "KitchenRegion": ((0.0, 1.8, 3.0, 7.0), [(0.1, 1.7), (1.6, 1.8), (3.0, 3.6), (3.0, 5.8), (2.0, 6.9), (0.1, 6.9)]),
+        "KitchenRegion": ((0.0, 1.8, 3.0, 7.0), [(0.1, 1.7), (1.6, 1.8), (3.0, 3.6), (3.0, 5.8), (2.0, 6.9), (0.1, 6.9)],
+                          [(0.05, 1.8), (1.5, 1.8), (1.5, 6.95), (0.05, 6.95)]),
         "LivingRegion": ((2.9, 3.6, 5.95, 7.0), [(2.8, 4.0), (5.5, 3.5), (5.9, 4.4), (5.9, 6.9), (3.1, 6.9)]),
         "SleepingRegion": ((6.2, 0.0, 9.0, 4.45), [(6.1, 0.3), (8.9, 0.1), (8.9, 4.35), (7.0, 4.35), (6.3, 3.0)]),
         "OfficeRegion": ((1.9, 0.0, 5.2, 2.0), [(2.0, 0.1), (5.3, 0.1), (5.1, 1.8), (3.0, 2.2)]),
@@ -172,10 +179,13 @@ def studio_long(name, seed):
                                          ("XMinYMostFn", "Wardrobe1"), ("XMinYMostFn", "Bed1"),
                                          ("XMinYFewestFn", "Bed1")])
     zones(r, {
-        "KitchenRegion": ((0.0, 0.5, 3.8, 5.5), [(0.1, 0.4), (2.2, 0.5), (3.8, 2.0), (3.7, 4.2), (2.5, 5.4), (0.1, 5.4)]),
+        "KitchenRegion": ((0.0, 0.5, 3.8, 5.5), [(0.1, 0.4), (2.2, 0.5), (3.8, 2.0), (3.7, 4.2), (2.5, 5.4), (0.1, 5.4)],
+                          [(0.05, 0.6), (1.0, 0.6), (1.0, 5.45), (0.05, 5.45)]),
         "LivingRegion": ((3.8, 0.2, 6.8, 5.5), [(3.6, 2.5), (4.4, 0.3), (6.7, 0.3), (6.6, 3.5), (6.3, 5.4), (4.6, 5.4)]),
         "OfficeRegion": ((6.6, 3.4, 9.6, 5.5), [(6.5, 5.4), (9.6, 5.4), (9.0, 4.2), (7.7, 3.4), (6.6, 3.9)]),
-        "SleepingRegion": ((8.6, 0.0, 11.0, 5.0), [(8.8, 0.3), (10.9, 0.1), (10.9, 5.3), (9.9, 5.0), (8.7, 2.8)]),
+        # ann2: the bed and what is round it, not the wardrobe
+        "SleepingRegion": ((8.6, 0.0, 11.0, 5.0), [(8.8, 0.3), (10.9, 0.1), (10.9, 5.3), (9.9, 5.0), (8.7, 2.8)],
+                           [(8.5, 0.05), (10.95, 0.05), (10.95, 3.0), (8.5, 3.0)]),
     })
     r.plan_tour((3.6, 0.8, 90))
     return r
@@ -218,7 +228,8 @@ def studio_partition(name, seed):
                                        ("XMinYFewestFn", "OfficeDesk1")])
     zones(r, {
         "SleepingRegion": ((4.6, 4.0, 7.5, 7.5), [(4.6, 5.0), (6.7, 3.6), (7.4, 3.6), (7.4, 7.4), (4.6, 7.4)]),
-        "KitchenRegion": ((0.0, 0.0, 3.6, 3.1), [(0.1, 0.1), (3.8, 0.1), (3.5, 3.0), (1.0, 3.3), (0.1, 2.4)]),
+        "KitchenRegion": ((0.0, 0.0, 3.6, 3.1), [(0.1, 0.1), (3.8, 0.1), (3.5, 3.0), (1.0, 3.3), (0.1, 2.4)],
+                          [(0.05, 0.05), (3.5, 0.05), (3.5, 1.3), (1.0, 1.3), (1.0, 2.3), (0.05, 2.3)]),
         "LivingRegion": ((4.2, 0.0, 7.5, 3.5), [(4.0, 0.2), (7.4, 0.1), (7.4, 3.2), (6.0, 3.6), (4.2, 3.4)]),
         "OfficeRegion": ((0.0, 4.3, 2.8, 7.5), [(0.1, 4.1), (1.9, 4.3), (2.8, 6.3), (2.6, 7.4), (0.1, 7.4)]),
     })
@@ -257,7 +268,9 @@ def meeting_board(name, seed):
                                         ("YMinXMostFn", "Group1"), ("YMaxXMostFn", "Group1"),
                                         ("XMaxYMostFn", "Group1"), ("YMaxXFewestFn", "Group1")])
     zones(r, {
-        "PresentationRegion": ((0.0, 0.7, 2.7, 5.3), [(0.1, 0.5), (2.9, 1.5), (2.9, 4.5), (0.1, 5.6)]),
+        # ann2: where the speaker stands, by the screen
+        "PresentationRegion": ((0.0, 0.7, 2.7, 5.3), [(0.1, 0.5), (2.9, 1.5), (2.9, 4.5), (0.1, 5.6)],
+                               [(0.05, 1.5), (2.2, 1.5), (2.2, 4.5), (0.05, 4.5)]),
         "MeetingRegion": ((3.0, 1.4, 7.1, 4.6), [(3.3, 1.6), (6.2, 1.6), (7.0, 2.6), (7.0, 3.4), (6.2, 4.4), (3.3, 4.4)]),
     })
     r.plan_tour((7.0, 0.8, 90))
@@ -382,7 +395,8 @@ def lab_teaching(name, seed):
                                         ("YMaxXMostFn", "Group3"), ("XMaxYMostFn", "MeetingTable1"),
                                         ("XMinYMostFn", "MeetingTable1"), ("YMaxXFewestFn", "Group3")])
     zones(r, {
-        "PresentationRegion": ((0.0, 0.4, 2.6, 8.6), [(0.1, 1.0), (2.6, 1.4), (2.7, 7.5), (0.1, 8.2)]),
+        "PresentationRegion": ((0.0, 0.4, 2.6, 8.6), [(0.1, 1.0), (2.6, 1.4), (2.7, 7.5), (0.1, 8.2)],
+                               [(0.05, 2.5), (2.0, 2.5), (2.0, 7.3), (0.05, 7.3)]),
         "WorkstationRegion": ((2.5, 1.0, 7.0, 8.0), [(2.5, 1.5), (6.6, 1.0), (7.0, 7.6), (2.6, 7.9)]),
         "MeetingRegion": ((7.6, 0.2, 11.0, 4.1), [(7.5, 2.2), (8.4, 0.3), (10.9, 0.3), (10.9, 4.2), (8.2, 4.0)]),
     })
