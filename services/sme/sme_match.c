@@ -176,7 +176,8 @@ static int new_mh(sme_ctx_t *x, int b, int t, int type, const int *kids, int nki
     m->kid0 = x->nkids;
     m->nkids = nkids;
     m->local = local;
-    memcpy(x->kids + x->nkids, kids, (size_t)nkids * sizeof *kids);
+    if (nkids)
+        memcpy(x->kids + x->nkids, kids, (size_t)nkids * sizeof *kids);
     x->nkids += nkids;
     return id;
 }
