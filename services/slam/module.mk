@@ -14,3 +14,4 @@ BENCHES += $(BIN)/cdsr-bench-slam
 $(OBJ)/services/slam/ekf.o: CXXFLAGS += -O3 -mavx2 -mfma -Wno-array-bounds
 
 $(eval $(call program,cdsr-slam,services/slam/main.c,$(LIB_cdsr_slam) $(SERVICE_LIBS),$(SERVICE_LDFLAGS) -lz))
+$(eval $(call program,cdsr-slam-eval,services/slam/eval.c,$(LIB_cdsr_slam) $(SERVICE_LIBS),$(SERVICE_LDFLAGS) -lz))

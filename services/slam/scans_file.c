@@ -198,11 +198,11 @@ void cdsr_slam_traj_free(cdsr_slam_traj_t *t)
     memset(t, 0, sizeof *t);
 }
 
-int cdsr_slam_ate(const cdsr_pose2_t *est, const cdsr_pose2_t *gt, int n, double *rmse_m, double *rmse_rad)
+int cdsr_slam_align(const cdsr_pose2_t *est, const cdsr_pose2_t *gt, int n, cdsr_pose2_t *T)
 {
     if (n < 1)
         return -1;
-    /* Closed-form 2D rigid fit (Horn/Umeyama without scale). */
+    /* Closed-form 2D rigid fit of the positions (Horn/Umeyama, no scale). */
     double ex = 0, ey = 0, gx = 0, gy = 0;
     for (int i = 0; i < n; i++) {
         ex += est[i].x;
@@ -221,12 +221,21 @@ int cdsr_slam_ate(const cdsr_pose2_t *est, const cdsr_pose2_t *gt, int n, double
         ss += ax * by - ay * bx;
     }
     double th = atan2(ss, sc), c = cos(th), s = sin(th);
+    /* gt = R est + t, t = g - R e. */
+    *T = (cdsr_pose2_t){gx - (c * ex - s * ey), gy - (s * ex + c * ey), th};
+    return 0;
+}
+
+int cdsr_slam_ate(const cdsr_pose2_t *est, const cdsr_pose2_t *gt, int n, double *rmse_m, double *rmse_rad)
+{
+    cdsr_pose2_t T;
+    if (cdsr_slam_align(est, gt, n, &T) < 0)
+        return -1;
     double e2 = 0, a2 = 0;
     for (int i = 0; i < n; i++) {
-        double ax = est[i].x - ex, ay = est[i].y - ey;
-        double px = gx + c * ax - s * ay, py = gy + s * ax + c * ay;
-        e2 += (px - gt[i].x) * (px - gt[i].x) + (py - gt[i].y) * (py - gt[i].y);
-        double da = cdsr_angle_wrap(est[i].theta + th - gt[i].theta);
+        cdsr_vec2_t p = cdsr_pose2_to_world(T, (cdsr_vec2_t){est[i].x, est[i].y});
+        e2 += (p.x - gt[i].x) * (p.x - gt[i].x) + (p.y - gt[i].y) * (p.y - gt[i].y);
+        double da = cdsr_angle_wrap(est[i].theta + T.theta - gt[i].theta);
         a2 += da * da;
     }
     *rmse_m = sqrt(e2 / n);

@@ -36,6 +36,9 @@ void cdsr_slam_traj_free(cdsr_slam_traj_t *t);
 
 /* RMSE of the positions of est against gt after the rigid 2D motion that
  * fits est onto gt best (least squares); also the heading RMSE after it. */
+/* The rigid motion T (a pose: gt = T (+) est) that fits est's positions onto
+ * gt's best in least squares; 0, or -1 when n < 1. */
+int cdsr_slam_align(const cdsr_pose2_t *est, const cdsr_pose2_t *gt, int n, cdsr_pose2_t *T);
 int cdsr_slam_ate(const cdsr_pose2_t *est, const cdsr_pose2_t *gt, int n, double *rmse_m, double *rmse_rad);
 
 #endif

@@ -219,6 +219,25 @@ static void remove_landmark_meta(cdsr_slam_t *s, int j, int n)
     memmove(&s->lm[j], &s->lm[j + 1], (size_t)(n - j - 1) * sizeof s->lm[0]);
 }
 
+static int same_line(const cdsr_slam_t *s, int i, int j)
+{
+    double zi[2], zj[2], c[4];
+    cdsr_slam_ekf_landmark(s->ekf, i, zi, c);
+    cdsr_slam_ekf_landmark(s->ekf, j, zj, c);
+    double da = fabs(cdsr_angle_wrap(zi[1] - zj[1]));
+    if (da > M_PI / 2)
+        da = M_PI - da;
+    if (da > s->p.merge_dalpha)
+        return 0;
+    double ci = cos(zi[1]), si = sin(zi[1]);
+    for (int k = 0; k < s->lm[j].npieces; k++) {
+        cdsr_vec2_t a = s->lm[j].pieces[k].a, b = s->lm[j].pieces[k].b;
+        if (fabs(a.x * ci + a.y * si - zi[0]) > s->p.merge_dist || fabs(b.x * ci + b.y * si - zi[0]) > s->p.merge_dist)
+            return 0;
+    }
+    return s->lm[j].npieces > 0;
+}
+
 /* Merges every pair among the touched landmarks and the rest that have
  * become the same line with extents that meet. */
 static void merge_pass(cdsr_slam_t *s, unsigned char *touched)
@@ -232,7 +251,11 @@ static void merge_pass(cdsr_slam_t *s, unsigned char *touched)
                 continue;
             int flip;
             double d2 = cdsr_slam_ekf_landmark_chi2(s->ekf, i, j, &flip);
-            if (!(d2 < s->p.merge_chi2))
+            /* The same line statistically, or plainly: every end of j's
+             * pieces within merge_dist of i's line and the directions
+             * within merge_dalpha (two confident estimates of one wall,
+             * one made while the pose was off, never pass the test). */
+            if (!(d2 < s->p.merge_chi2) && !same_line(s, i, j))
                 continue;
             cdsr_vec2_t foot, dir;
             line_frame(s, i, &foot, &dir);

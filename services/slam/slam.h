@@ -62,8 +62,8 @@ typedef struct {
     double min_length;       /* shortest line [m], 0.4 */
     double range_sigma;      /* range noise [m], 0.01 */
     double bearing_sigma;    /* bearing noise [rad], 0.0005 */
-    double line_sigma_rho_min;   /* added to every line's rho std. dev. [m], 0.01 */
-    double line_sigma_alpha_min; /* ... and alpha std. dev. [rad], 0.005 */
+    double line_sigma_rho_min;   /* added to every line's rho std. dev. [m], 0.03 */
+    double line_sigma_alpha_min; /* ... and alpha std. dev. [rad], 0.015 */
     double bow_sigmas;       /* a line is curved, and dropped, when its middle third's mean */
     double bow_min;          /* residual differs from its ends' by this many std. devs., 4, and metres, 0.01 */
     /* Motion model: std. dev. of each odometry increment. */
@@ -82,6 +82,8 @@ typedef struct {
     int new_min_points;      /* a new landmark needs this many points, 12 */
     double new_min_length;   /* ... and this length [m], 1.0 */
     double merge_chi2;       /* landmarks merge when their difference's d^2 is below this, 9.21 */
+    double merge_dist;       /* ... or when j's pieces lie this close to i's line [m], 0.05 */
+    double merge_dalpha;     /* ... and their directions differ less than this [rad], 0.03 */
     double extent_join_gap;  /* collinear pieces closer than this join [m], 0.4 */
     /* Scan-to-map matching (icp.h): a pose measurement from the points. */
     int icp_enable;          /* 1 */
@@ -93,12 +95,12 @@ typedef struct {
     double icp_huber;        /* residual where the weight starts falling [m], 0.05 */
     int icp_min_points;      /* fewest matched points for a measurement, 40 */
     double icp_sigma_min;    /* floor of the residual std. dev. [m], 0.01 */
-    double icp_cov_scale;    /* covariance inflation for correlated points, 10 */
+    double icp_cov_scale;    /* covariance inflation for correlated points, 30 */
     double icp_gate_chi2;    /* measurement refused beyond this d^2 (3 dof), 30 */
     double icp_key_dist;     /* points join the map after this much motion [m], 0.3 */
     double icp_key_angle;    /* ... or turn [rad], 0.15 */
     /* Objects. */
-    double object_assoc_dist;/* same type within this distance is the same object [m], 0.8 */
+    double object_assoc_dist;/* same type within this distance is the same object [m], 0.3 */
     /* Publishing: the map counts as changed when a landmark or object is
      * added or removed or a segment end moved more than this [m], 0.05. */
     double map_change_dist;
