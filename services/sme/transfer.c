@@ -106,6 +106,8 @@ static int segments_of_mapping(const cdsr_sme_mapping_t *m, const cdsr_library_r
         const cdsr_sme_inference_t *inf = cdsr_sme_mapping_inference(m, i);
         cdsr_fact_parts_t bp;
         char err[256];
+        if (strncmp(inf->base_text, "(boundarySegment ", 17) != 0)
+            continue;
         if (cdsr_fact_split(inf->base_text, &bp, err, sizeof err) != 0 || strcmp(bp.functor, "boundarySegment") != 0 ||
             bp.nargs != 3 || strcmp(bp.args[0], region->entity) != 0)
             continue;
@@ -298,48 +300,54 @@ static int from_base(const cdsr_library_entry_t *base, const cdsr_library_region
     }
     so.excluded = excl;
     so.nexcluded = nexcl;
-    cdsr_sme_result_t *res = NULL;
-    rc = cdsr_sme_match(sbase, starget, &so, &res, err);
+    /* One match with every mapping asked for: asking for one first and
+     * the rest on failure is twice as fast, but SME's first greedy
+     * mapping is not always its best-scoring one (the truth-map
+     * evaluation's chosen-base precision fell from .51 to .47). */
+    int status = CDSR_TRANSFER_NO_MAPPING;
+    so.max_mappings = opt->max_mappings;
+    do { /* break: this base is done */
+        cdsr_sme_result_t *res = NULL;
+        rc = cdsr_sme_match(sbase, starget, &so, &res, err);
+        if (rc == CDSR_SME_ECONSTRAINT) {
+            /* An anchor entity with no facts in the base cannot be mapped. */
+            note(r, "base %s: %s; ", base->name, err);
+            break;
+        }
+        if (rc != 0) {
+            note(r, "base %s: SME failed: %s; ", base->name, err);
+            status = CDSR_TRANSFER_INTERNAL_ERROR;
+            break;
+        }
+        int nm = cdsr_sme_result_nmappings(res);
+        if (nm == 0)
+            note(r, "base %s: no mapping maps every anchor entity; ", base->name);
+        for (int i = 0; i < nm; i++) {
+            const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(res, i);
+            cdsr_transfer_segment_t segs[CDSR_TRANSFER_MAX_SEGMENTS];
+            char why[512] = "";
+            r->mappings_tried++;
+            if (segments_of_mapping(m, region, target, segs, why, sizeof why) == 0 &&
+                polygon_of(segs, region->nsegments, target, r, why, sizeof why) == 0) {
+                snprintf(r->base_room, sizeof r->base_room, "%s", base->name);
+                r->mapping_rank = i;
+                r->score = cdsr_sme_mapping_score(m);
+                r->ncorrespondences = cdsr_sme_mapping_ncorrespondences(m);
+                r->ninferences = cdsr_sme_mapping_ninferences(m);
+                r->nsegments = region->nsegments;
+                memcpy(r->segments, segs, (size_t)region->nsegments * sizeof segs[0]);
+                status = CDSR_TRANSFER_OK;
+                break;
+            }
+            note(r, "base %s mapping %d: %s; ", base->name, i, why);
+        }
+        cdsr_sme_result_free(res);
+    } while (0);
     free(excl);
     free(bi);
     free(ti);
     if (owned)
         cdsr_sme_case_free((cdsr_sme_case_t *)sbase);
-    if (rc == CDSR_SME_ECONSTRAINT) {
-        /* An anchor entity with no facts in the base cannot be mapped. */
-        note(r, "base %s: %s; ", base->name, err);
-        return CDSR_TRANSFER_NO_MAPPING;
-    }
-    if (rc != 0) {
-        note(r, "base %s: SME failed: %s; ", base->name, err);
-        return CDSR_TRANSFER_INTERNAL_ERROR;
-    }
-    int nm = cdsr_sme_result_nmappings(res);
-    if (nm == 0)
-        note(r, "base %s: no mapping maps every anchor entity; ", base->name);
-    int status = CDSR_TRANSFER_NO_MAPPING;
-    for (int i = 0; i < nm; i++) {
-        const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(res, i);
-        cdsr_transfer_segment_t segs[CDSR_TRANSFER_MAX_SEGMENTS];
-        char why[512] = "";
-        r->mappings_tried++;
-        cdsr_transfer_result_t trial = *r;
-        if (segments_of_mapping(m, region, target, segs, why, sizeof why) == 0 &&
-            polygon_of(segs, region->nsegments, target, &trial, why, sizeof why) == 0) {
-            *r = trial;
-            snprintf(r->base_room, sizeof r->base_room, "%s", base->name);
-            r->mapping_rank = i;
-            r->score = cdsr_sme_mapping_score(m);
-            r->ncorrespondences = cdsr_sme_mapping_ncorrespondences(m);
-            r->ninferences = cdsr_sme_mapping_ninferences(m);
-            r->nsegments = region->nsegments;
-            memcpy(r->segments, segs, (size_t)region->nsegments * sizeof segs[0]);
-            status = CDSR_TRANSFER_OK;
-            break;
-        }
-        note(r, "base %s mapping %d: %s; ", base->name, i, why);
-    }
-    cdsr_sme_result_free(res);
     return status;
 }
 
