@@ -181,7 +181,7 @@ class Room:
             d = min(d, g.seg_poly_dist(a, b, p))
         return d
 
-    def plan_tour(self, start, spacing=1.7, extra_goals=()):
+    def plan_tour(self, start, spacing=1.7):
         """A path from start through a lattice of points covering the free
         floor, legs kept clear of every footprint and wall."""
         x0, y0, x1, y1 = self.bounds()
@@ -251,10 +251,6 @@ class Room:
             rows.append(row)
             y += spacing
         goals = [c for row in rows for c in row]
-        for p in extra_goals:
-            c = nearest_free(p, 0.5)
-            if c and c in reach:
-                goals.append(c)
         # visit goals nearest-first; each leg is simplified on its own so
         # that no goal is cut away
         cur = s
@@ -315,7 +311,7 @@ class Room:
         return out[::-1]
 
     # -- whole-room transforms ---------------------------------------------
-    def transformed(self, name, mirror=False, rot=0.0, seed_note=""):
+    def transformed(self, name, mirror=False, rot=0.0):
         """A copy of this room mirrored (y -> -y in the design frame) and then
         rotated by rot degrees; everything moves, and the taught regions are
         re-encoded with the anchors that name the same points in the new frame."""
