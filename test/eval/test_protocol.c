@@ -78,7 +78,7 @@ static void load(cdsr_eval_rooms_t *rooms, cdsr_library_t *lib)
     assert_int_equal(cdsr_eval_rooms_load(rooms, dir, err, sizeof err), 3);
     for (int i = 0; i < 3; i++)
         if (!rooms->rooms[i].world) fail_msg("%s", rooms->rooms[i].error);
-    assert_int_equal(cdsr_eval_rooms_build(rooms, CDSR_EVAL_SOURCE_TRUTH, NULL, NULL, NULL), 3);
+    assert_int_equal(cdsr_eval_rooms_build(rooms, CDSR_EVAL_SOURCE_TRUTH, NULL, 1, NULL, NULL), 3);
     int n = cdsr_eval_library_of_rooms(rooms, lib, err, sizeof err);
     if (n < 0) fail_msg("%s", err);
     assert_int_equal(n, 3);

@@ -43,9 +43,13 @@ static const char USAGE[] =
     "  --sample-sd         tables show the sample sigma (n - 1); default population\n"
     "  --worst N           list the N worst instances (default 5)\n"
     "  --seed N            the simulator's seed for --source pipeline (default 1)\n"
+    "  --jobs N            build the rooms' maps with N threads (default 1; the\n"
+    "                      results do not depend on it)\n"
     "  --check-chosen      also ask the query path (cdsr_transfer_find) for every\n"
     "                      instance and fail when it answers another base than the\n"
     "                      chosen column (which applies its rule to the per-base runs)\n"
+    "  --case-out DIR      write each room's case (the QSR of its map, lib/case.h text)\n"
+    "                      to DIR/NAME.case\n"
     "  --quiet             no progress line on stderr\n"
     "  --help              this text\n"
     "\n"
@@ -82,9 +86,10 @@ static void on_room(void *user, const cdsr_eval_room_t *room, int i, int n, doub
 {
     progress_t *pg = user;
     const char *name = room->world ? room->world->name : room->path;
-    if (p >= 1.0)
-        progress_line(pg, !pg->tty || i + 1 == n, "room %d/%d %s %s (%.1f s)", i + 1, n, name,
-                      room->ok ? "mapped" : "FAILED", room->seconds);
+    if (p >= 1.0 && !room->ok)
+        progress_line(pg, true, "room %d/%d %s FAILED: %s", i + 1, n, name, room->error);
+    else if (p >= 1.0)
+        progress_line(pg, !pg->tty || i + 1 == n, "room %d/%d %s mapped (%.1f s)", i + 1, n, name, room->seconds);
     else
         progress_line(pg, false, "room %d/%d %s %3.0f%%", i + 1, n, name, 100 * p);
 }
@@ -159,6 +164,29 @@ static int write_file(const char *path, int (*fn)(const cdsr_eval_results_t *, c
     return rc;
 }
 
+/* Each built room's case into DIR/NAME.case; -1 when one cannot be written. */
+static int write_cases(const cdsr_eval_rooms_t *rooms, const char *dir)
+{
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
+        fprintf(stderr, "cdsr-eval: --case-out %s: %s\n", dir, strerror(errno));
+        return -1;
+    }
+    for (int i = 0; i < rooms->nrooms; i++) {
+        const cdsr_eval_room_t *r = &rooms->rooms[i];
+        if (!r->ok) continue;
+        char path[2048];
+        snprintf(path, sizeof path, "%s/%s.case", dir, r->world->name);
+        FILE *f = fopen(path, "w");
+        int rc = f ? cdsr_case_write(&r->kase, f) : -1;
+        if (f && fclose(f) != 0) rc = -1;
+        if (rc) {
+            fprintf(stderr, "cdsr-eval: %s: cannot write\n", path);
+            return -1;
+        }
+    }
+    return 0;
+}
+
 static void list_failures(const cdsr_eval_rooms_t *rooms, const char *what, FILE *f)
 {
     for (int i = 0; i < rooms->nrooms; i++) {
@@ -171,7 +199,7 @@ static void list_failures(const cdsr_eval_rooms_t *rooms, const char *what, FILE
 int main(int argc, char **argv)
 {
     enum { O_SOURCE = 1, O_WORLDS, O_TARGETS, O_LIBRARY, O_JSON, O_CSV, O_MD, O_FIGURES, O_SAMPLE, O_WORST, O_SEED,
-           O_QUIET, O_HELP, O_CHECK };
+           O_QUIET, O_HELP, O_CHECK, O_JOBS, O_CASE_OUT };
     static const struct option longopts[] = {
         {"source", required_argument, 0, O_SOURCE},   {"worlds", required_argument, 0, O_WORLDS},
         {"targets", required_argument, 0, O_TARGETS}, {"library", required_argument, 0, O_LIBRARY},
@@ -180,6 +208,7 @@ int main(int argc, char **argv)
         {"sample-sd", no_argument, 0, O_SAMPLE},      {"worst", required_argument, 0, O_WORST},
         {"seed", required_argument, 0, O_SEED},       {"quiet", no_argument, 0, O_QUIET},
         {"help", no_argument, 0, O_HELP},             {"check-chosen", no_argument, 0, O_CHECK},
+        {"jobs", required_argument, 0, O_JOBS},       {"case-out", required_argument, 0, O_CASE_OUT},
         {0, 0, 0, 0}};
     const char *worlds = "data/worlds", *targets_dir = NULL, *library_dir = NULL, *json = NULL, *csv = NULL,
                *md = NULL, *figures = NULL;
@@ -190,6 +219,8 @@ int main(int argc, char **argv)
     cdsr_eval_pipeline_options_default(&po);
     progress_t pg = {isatty(2), false, "eval", now_s()};
     bool check_chosen = false;
+    int jobs = 1;
+    const char *case_out = NULL;
     int c;
     char *end;
     while ((c = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -225,6 +256,14 @@ int main(int argc, char **argv)
             break;
         case O_QUIET: pg.quiet = true; break;
         case O_CHECK: check_chosen = true; break;
+        case O_CASE_OUT: case_out = optarg; break;
+        case O_JOBS:
+            jobs = (int)strtol(optarg, &end, 10);
+            if (*end || jobs < 1 || jobs > CDSR_EVAL_MAX_JOBS) {
+                fprintf(stderr, "cdsr-eval: --jobs: expected 1..%d, got '%s'\n", CDSR_EVAL_MAX_JOBS, optarg);
+                return 2;
+            }
+            break;
         case O_HELP: fputs(USAGE, stdout); return 0;
         default: fputs(USAGE, stderr); return 2;
         }
@@ -268,7 +307,7 @@ int main(int argc, char **argv)
             fprintf(stderr, "cdsr-eval: %s\n", err);
             goto out;
         }
-        cdsr_eval_rooms_build(&bases, source, &po, on_room, &pg);
+        cdsr_eval_rooms_build(&bases, source, &po, jobs, on_room, &pg);
         if (cdsr_eval_library_of_rooms(&bases, &lib, err, sizeof err) < 0) {
             fprintf(stderr, "cdsr-eval: %s\n", err);
             goto out;
@@ -280,7 +319,7 @@ int main(int argc, char **argv)
             fprintf(stderr, "cdsr-eval: %s\n", err);
             goto out;
         }
-        cdsr_eval_rooms_build(&targets, source, &po, on_room, &pg);
+        cdsr_eval_rooms_build(&targets, source, &po, jobs, on_room, &pg);
         tgt = &targets;
     }
     if (lib.nentries == 0) {
@@ -307,6 +346,7 @@ int main(int argc, char **argv)
     if (cdsr_eval_report_text(&res, &ro, stdout) != 0) rc = 1;
     if (!bases_are_cases) list_failures(&bases, "base", stdout);
     if (targets_dir) list_failures(&targets, "target", stdout);
+    if (case_out && write_cases(tgt, case_out)) rc = 1;
     if (json && write_file(json, cdsr_eval_report_json, &res, &ro)) rc = 1;
     if (csv && write_file(csv, NULL, &res, &ro)) rc = 1;
     if (md && write_file(md, cdsr_eval_report_markdown, &res, &ro)) rc = 1;

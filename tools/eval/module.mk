@@ -24,13 +24,21 @@ $(OBJ)/tools/eval/png_stack.o: CXXFLAGS += -I/usr/include/opencv4
 $(eval $(call program,cdsr-eval,tools/eval/main.c,$(EVAL_LIBS),$(EVAL_LDFLAGS)))
 
 # make eval: both map sources, tables on stdout, JSON, CSV, Markdown and
-# figures under build/eval/, then the README's results section.
+# figures under build/eval/, then the README's results section. The
+# pipeline run (the long one: a simulated tour per room) builds its maps on
+# two threads and runs beside the truth run; each one's tables go to
+# build/eval/SOURCE.txt and are printed when both are done.
 EVAL_OUT := $(BUILD)/eval
+EVAL_ARGS = --json $(EVAL_OUT)/$$s.json --csv $(EVAL_OUT)/$$s.csv --markdown $(EVAL_OUT)/$$s.md \
+            --figures $(EVAL_OUT)/figures-$$s --case-out $(EVAL_OUT)/cases-$$s
 eval: all $(BIN)/cdsr-eval
 	@mkdir -p $(EVAL_OUT)
-	@for s in truth pipeline; do \
-	  echo "== cdsr-eval --source $$s"; \
-	  $(BIN)/cdsr-eval --source $$s --json $(EVAL_OUT)/$$s.json --csv $(EVAL_OUT)/$$s.csv \
-	    --markdown $(EVAL_OUT)/$$s.md --figures $(EVAL_OUT)/figures-$$s || exit 1; \
-	done
+	@rm -rf $(EVAL_OUT)/figures-truth $(EVAL_OUT)/figures-pipeline
+	@start=$$(date +%s); \
+	s=pipeline; $(BIN)/cdsr-eval --source pipeline --jobs 2 $(EVAL_ARGS) > $(EVAL_OUT)/pipeline.txt & pid=$$!; \
+	s=truth; $(BIN)/cdsr-eval --source truth --quiet $(EVAL_ARGS) > $(EVAL_OUT)/truth.txt; rt=$$?; \
+	wait $$pid; rp=$$?; \
+	for s in truth pipeline; do echo; echo "== cdsr-eval --source $$s"; cat $(EVAL_OUT)/$$s.txt; done; \
+	echo; echo "make eval: both sources in $$(( $$(date +%s) - start )) s; outputs in $(EVAL_OUT)/"; \
+	test $$rt = 0 && test $$rp = 0
 	@tools/eval/readme-results --eval $(EVAL_OUT)

@@ -1,6 +1,7 @@
 #include "protocol.h"
 
 #include <dirent.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -98,39 +99,88 @@ static void on_tour(void *user, double p)
     t->fn(t->user, t->room, t->i, t->n, p < 0.999 ? p : 0.999);
 }
 
-int cdsr_eval_rooms_build(cdsr_eval_rooms_t *rooms, cdsr_eval_source_t source, const cdsr_eval_pipeline_options_t *po,
-                          cdsr_eval_room_progress_fn progress, void *user)
+static void build_one(cdsr_eval_room_t *r, cdsr_eval_source_t source, cdsr_eval_pipeline_options_t opt,
+                      tour_progress_t *tp)
 {
-    int built = 0;
+    if (!r->world) return;
+    double t0 = now_s();
+    if (!r->map) r->map = cdsr_map_new();
+    if (!r->map) {
+        snprintf(r->error, sizeof r->error, "out of memory");
+        return;
+    }
+    opt.progress = tp ? on_tour : NULL;
+    opt.user = tp;
+    int rc;
+    if (source == CDSR_EVAL_SOURCE_PIPELINE)
+        rc = cdsr_eval_pipeline_map(r->world, &opt, r->map, &r->pipeline, r->error, sizeof r->error);
+    else
+        rc = cdsr_eval_map(r->world, source, &opt, r->map, r->error, sizeof r->error);
+    cdsr_case_clear(&r->kase);
+    if (rc == 0) rc = cdsr_eval_case_of_map(r->world, r->map, &r->kase, r->error, sizeof r->error);
+    else cdsr_case_init(&r->kase);
+    r->ok = rc == 0;
+    r->seconds = now_s() - t0;
+}
+
+typedef struct {
+    cdsr_eval_rooms_t *rooms;
+    cdsr_eval_source_t source;
+    cdsr_eval_pipeline_options_t opt;
+    cdsr_eval_room_progress_fn progress;
+    void *user;
+    pthread_mutex_t lock;
+    int next, finished;
+} pool_t;
+
+/* A worker: takes the next unbuilt room until none is left. Rooms share
+ * nothing (each has its own simulator, SLAM, map and case), so only the
+ * index and the progress callback are under the lock. */
+static void *worker(void *arg)
+{
+    pool_t *pool = arg;
+    for (;;) {
+        pthread_mutex_lock(&pool->lock);
+        int i = pool->next++;
+        pthread_mutex_unlock(&pool->lock);
+        if (i >= pool->rooms->nrooms) return NULL;
+        cdsr_eval_room_t *r = &pool->rooms->rooms[i];
+        build_one(r, pool->source, pool->opt, NULL);
+        pthread_mutex_lock(&pool->lock);
+        int k = pool->finished++;
+        if (pool->progress) pool->progress(pool->user, r, k, pool->rooms->nrooms, 1.0);
+        pthread_mutex_unlock(&pool->lock);
+    }
+}
+
+int cdsr_eval_rooms_build(cdsr_eval_rooms_t *rooms, cdsr_eval_source_t source, const cdsr_eval_pipeline_options_t *po,
+                          int jobs, cdsr_eval_room_progress_fn progress, void *user)
+{
     cdsr_eval_pipeline_options_t opt;
     if (po) opt = *po;
     else cdsr_eval_pipeline_options_default(&opt);
-    for (int i = 0; i < rooms->nrooms; i++) {
-        cdsr_eval_room_t *r = &rooms->rooms[i];
-        if (progress) progress(user, r, i, rooms->nrooms, 0.0);
-        if (!r->world) continue;
-        double t0 = now_s();
-        if (!r->map) r->map = cdsr_map_new();
-        if (!r->map) {
-            snprintf(r->error, sizeof r->error, "out of memory");
-            continue;
-        }
-        tour_progress_t tp = {progress, user, r, i, rooms->nrooms};
-        opt.progress = progress ? on_tour : NULL;
-        opt.user = &tp;
-        int rc;
-        if (source == CDSR_EVAL_SOURCE_PIPELINE)
-            rc = cdsr_eval_pipeline_map(r->world, &opt, r->map, &r->pipeline, r->error, sizeof r->error);
-        else
-            rc = cdsr_eval_map(r->world, source, &opt, r->map, r->error, sizeof r->error);
-        cdsr_case_clear(&r->kase);
-        if (rc == 0) rc = cdsr_eval_case_of_map(r->world, r->map, &r->kase, r->error, sizeof r->error);
-        else cdsr_case_init(&r->kase);
-        r->ok = rc == 0;
-        built += r->ok;
-        r->seconds = now_s() - t0;
-        if (progress) progress(user, r, i, rooms->nrooms, 1.0);
+    if (jobs > rooms->nrooms) jobs = rooms->nrooms;
+    if (jobs > CDSR_EVAL_MAX_JOBS) jobs = CDSR_EVAL_MAX_JOBS;
+    pthread_t threads[CDSR_EVAL_MAX_JOBS];
+    int started = 0;
+    if (jobs > 1) {
+        pool_t pool = {rooms, source, opt, progress, user, PTHREAD_MUTEX_INITIALIZER, 0, 0};
+        while (started < jobs && pthread_create(&threads[started], NULL, worker, &pool) == 0) started++;
+        /* No thread at all: fall through to building them here. */
+        for (int t = 0; t < started; t++) pthread_join(threads[t], NULL);
+        pthread_mutex_destroy(&pool.lock);
     }
+    if (started == 0) {
+        for (int i = 0; i < rooms->nrooms; i++) {
+            cdsr_eval_room_t *r = &rooms->rooms[i];
+            if (progress) progress(user, r, i, rooms->nrooms, 0.0);
+            tour_progress_t tp = {progress, user, r, i, rooms->nrooms};
+            build_one(r, source, opt, progress ? &tp : NULL);
+            if (progress) progress(user, r, i, rooms->nrooms, 1.0);
+        }
+    }
+    int built = 0;
+    for (int i = 0; i < rooms->nrooms; i++) built += rooms->rooms[i].ok;
     return built;
 }
 

@@ -65,10 +65,15 @@ void cdsr_eval_rooms_free(cdsr_eval_rooms_t *rooms);
 /* Called as rooms are built: room i of n, phase progress 0..1. */
 typedef void (*cdsr_eval_room_progress_fn)(void *user, const cdsr_eval_room_t *room, int i, int n, double progress);
 
-/* Builds every loaded room's map and case from source. A room that fails
- * keeps ok = false and its error. Returns the number built. */
+#define CDSR_EVAL_MAX_JOBS 64
+
+/* Builds every loaded room's map and case from source, with up to jobs
+ * threads (1..CDSR_EVAL_MAX_JOBS; each room is independent, so the result
+ * does not depend on it). A room that fails keeps ok = false and its
+ * error. progress is called under a lock; with one job also during a
+ * room's tour. Returns the number built. */
 int cdsr_eval_rooms_build(cdsr_eval_rooms_t *rooms, cdsr_eval_source_t source, const cdsr_eval_pipeline_options_t *po,
-                          cdsr_eval_room_progress_fn progress, void *user);
+                          int jobs, cdsr_eval_room_progress_fn progress, void *user);
 
 /* A library of the built rooms that have taught regions (lib is
  * initialised here; the caller frees it with cdsr_library_free). A taught
