@@ -41,7 +41,7 @@ static void usage(FILE *f)
             "  --base ROOM        transfer from this library room only\n"
             "  --target-case FILE the target (or, with --teach, the room) as a case file (facts,\n"
             "                     ;@anchor, ;@room: lib/case.h) instead of the current room, the\n"
-            "                     latest QSR_CASE cdsr-sme has\n"
+            "                     latest QSR_CASE cdsr-sme has (--room-case is the same option)\n"
             "  --segment 'F T'    a boundary segment from anchor F to anchor T, e.g.\n"
             "                     '(YMaxXFewestFn Room) (YMinXFewestFn Room)'; in order, at least 2\n"
             "  --region-file FILE the region's regionType/boundarySegment facts in the notation\n"
@@ -234,6 +234,7 @@ int main(int argc, char **argv)
         {"timeout", required_argument, NULL, 't'},     {"json", no_argument, NULL, 'j'},
         {"list", no_argument, NULL, 'L'},              {"teach", required_argument, NULL, 'T'},
         {"base", required_argument, NULL, 'b'},        {"target-case", required_argument, NULL, 'c'},
+        {"room-case", required_argument, NULL, 'c'},
         {"segment", required_argument, NULL, 's'},     {"region-file", required_argument, NULL, 'r'},
         {"log", required_argument, NULL, 'g'},         {"no-log", no_argument, NULL, 'n'},
         {"id", required_argument, NULL, 'i'},          {"send-case", required_argument, NULL, 'S'},
