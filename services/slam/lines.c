@@ -47,6 +47,7 @@ void cdsr_slam_params_default(cdsr_slam_params_t *p)
         .merge_chi2 = 9.21,
         .merge_dist = 0.05,
         .merge_dalpha = 0.03,
+        .extent_shrink = 0.05,
         .extent_join_gap = 0.4,
         .icp_enable = 1,
         .icp_cell = 0.15,
@@ -77,7 +78,7 @@ static const struct {
     P_(min_length), P_(range_sigma), P_(bearing_sigma), P_(line_sigma_rho_min), P_(line_sigma_alpha_min), P_(bow_sigmas), P_(bow_min),
     P_(odo_sigma_xy_per_m), P_(odo_sigma_th_per_rad), P_(odo_sigma_th_per_m), P_(odo_sigma_xy_min),
     P_(odo_sigma_th_min), P_(gate_max_dalpha), P_(gate_max_drho), PI_(max_updates), P_(gate_chi2), P_(new_chi2), P_(assoc_max_gap), PI_(new_min_points),
-    P_(new_min_length), P_(merge_chi2), P_(merge_dist), P_(merge_dalpha), P_(extent_join_gap), P_(object_assoc_dist), PI_(icp_enable), P_(icp_cell), P_(icp_normal_radius), PI_(icp_max_iter),
+    P_(new_min_length), P_(merge_chi2), P_(merge_dist), P_(merge_dalpha), P_(extent_shrink), P_(extent_join_gap), P_(object_assoc_dist), PI_(icp_enable), P_(icp_cell), P_(icp_normal_radius), PI_(icp_max_iter),
     PI_(icp_stride), PI_(icp_search_cells), P_(icp_huber), PI_(icp_min_points), P_(icp_sigma_min), P_(icp_cov_scale),
     P_(icp_gate_chi2), P_(icp_key_dist), P_(icp_key_angle), P_(map_change_dist),
 };

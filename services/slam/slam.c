@@ -473,7 +473,12 @@ int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t
             continue;
         }
         s->lm[i].observations++;
-        add_piece(s, i, a, b);
+        /* The map's extent is the union of what was seen, and a union of
+         * many noisy ends overshoots by their spread: take each piece in
+         * by extent_shrink at both ends (a short piece stays a point). */
+        double len = cdsr_vec2_dist(a, b), k = len > 2 * s->p.extent_shrink ? s->p.extent_shrink / len : 0.5;
+        cdsr_vec2_t a2 = {a.x + k * (b.x - a.x), a.y + k * (b.y - a.y)}, b2 = {b.x + k * (a.x - b.x), b.y + k * (a.y - b.y)};
+        add_piece(s, i, a2, b2);
         touched[i] = 1;
     }
     merge_pass(s, touched);

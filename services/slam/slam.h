@@ -7,7 +7,14 @@
  *     clusters of consecutive returns, then a weighted total-least-squares
  *     fit of each segment in Hessian normal form rho = x cos(a) + y sin(a)
  *     with its 2x2 covariance from the range/bearing noise.
- *  2. EKF prediction with the odometry increment as the motion model.
+ *  2. EKF prediction with the odometry increment as the motion model, then
+ *     an EKF update with a pose measurement from scan-to-map matching
+ *     (icp.h: point-to-line ICP of the scan's points against a grid of
+ *     points from earlier keyframes, covariance from its Hessian). Lines
+ *     alone are too few and too biased where walls are short, curved or,
+ *     in a grid-based simulator, stair-stepped; the points constrain the
+ *     pose there, and the lines still carry the map (icp_enable = 0 turns
+ *     the matching off).
  *  3. Data association by Mahalanobis gating (chi-square, 2 dof) against the
  *     line landmarks, with a check that the observed piece lies near the
  *     landmark's observed extent; one batch EKF update with every match;
@@ -84,6 +91,7 @@ typedef struct {
     double merge_chi2;       /* landmarks merge when their difference's d^2 is below this, 9.21 */
     double merge_dist;       /* ... or when j's pieces lie this close to i's line [m], 0.05 */
     double merge_dalpha;     /* ... and their directions differ less than this [rad], 0.03 */
+    double extent_shrink;    /* each observed piece is taken in by this at both ends [m], 0.05 */
     double extent_join_gap;  /* collinear pieces closer than this join [m], 0.4 */
     /* Scan-to-map matching (icp.h): a pose measurement from the points. */
     int icp_enable;          /* 1 */
