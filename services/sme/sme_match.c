@@ -436,25 +436,26 @@ static int find_kernels(sme_ctx_t *x)
 }
 
 /* Kernel order, best first: score, then systematicity above the root, then
- * structural evidence, then creation order (base item, then target item:
- * determinism). A merge sort on compact keys: qsort's indirect calls on
- * whole kernels were most of a small match's time. */
+ * island weight, then structural evidence, then creation order (base item,
+ * then target item: determinism). The tie-breakers are packed into one
+ * integer (above: 8 bits, island and evidence: 28 bits each, relative to
+ * their largest values), so a stable merge sort compares two integers. */
 typedef struct {
-    double score, island, evidence;
-    int above, idx;
+    uint64_t score, ties;
+    int idx;
 } kkey_t;
 
 static inline bool kkey_before(const kkey_t *p, const kkey_t *q)
 {
-    if (p->score != q->score)
-        return p->score > q->score;
-    if (p->above != q->above)
-        return p->above > q->above;
-    if (p->island != q->island)
-        return p->island > q->island;
-    if (p->evidence != q->evidence)
-        return p->evidence > q->evidence;
-    return p->idx < q->idx;
+    return p->score != q->score ? p->score > q->score : p->ties > q->ties;
+}
+
+static uint64_t quantise(double v, double top, int bits)
+{
+    if (!(top > 0) || !(v > 0))
+        return 0;
+    double q = v / top * (double)((1u << bits) - 1);
+    return q >= (double)((1u << bits) - 1) ? (1u << bits) - 1 : (uint64_t)q;
 }
 
 static int sort_kernels(sme_ctx_t *x)
@@ -468,8 +469,21 @@ static int sort_kernels(sme_ctx_t *x)
         free(sorted);
         return -1;
     }
-    for (int i = 0; i < n; i++)
-        a[i] = (kkey_t){x->kernels[i].score, x->kernels[i].island, x->kernels[i].evidence, x->kernels[i].above, i};
+    double top_island = 0, top_ev = 0;
+    for (int i = 0; i < n; i++) {
+        if (x->kernels[i].island > top_island)
+            top_island = x->kernels[i].island;
+        if (x->kernels[i].evidence > top_ev)
+            top_ev = x->kernels[i].evidence;
+    }
+    for (int i = 0; i < n; i++) {
+        const sme_kernel_t *K = &x->kernels[i];
+        uint64_t bits;
+        double sc = K->score;
+        memcpy(&bits, &sc, sizeof bits); /* non-negative doubles order like their bits */
+        uint64_t above = K->above > 255 ? 255 : (uint64_t)K->above;
+        a[i] = (kkey_t){bits, above << 56 | quantise(K->island, top_island, 28) << 28 | quantise(K->evidence, top_ev, 28), i};
+    }
     for (int w = 1; w < n; w *= 2) {
         for (int lo = 0; lo < n; lo += 2 * w) {
             int mid = lo + w < n ? lo + w : n, hi = lo + 2 * w < n ? lo + 2 * w : n;
