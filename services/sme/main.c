@@ -14,6 +14,7 @@
 #include "cdsr_region_result_t.h"
 #include "cdsr_region_teach_t.h"
 #include "library.h"
+#include "case_msg.h"
 #include "runtime.h"
 #include "transfer.h"
 #include "transfer_msg.h"
@@ -87,7 +88,7 @@ static void answer_find(state_t *s, const cdsr_region_query_t *q)
     }
     cdsr_case_init(&given);
     if (q->has_target) {
-        if (cdsr_casemsg_to_case(&q->target, &given, err, sizeof err) != 0) {
+        if (cdsr_case_from_msg(&q->target, &given, err) != 0) {
             r.status = CDSR_TRANSFER_BAD_REQUEST;
             r.message = err;
             publish(s, &r);
@@ -173,7 +174,7 @@ static void on_teach(state_t *s, const cdsr_region_teach_t *t)
         }
         room = &s->current;
     } else {
-        if (cdsr_casemsg_to_case(&t->room_case, &given, msg, sizeof msg) != 0) {
+        if (cdsr_case_from_msg(&t->room_case, &given, msg) != 0) {
             r.status = CDSR_TRANSFER_BAD_REQUEST;
             publish(s, &r);
             return;
@@ -213,7 +214,7 @@ static void on_case(state_t *s, const cdsr_qsr_case_t *m)
 {
     cdsr_case_t c;
     char err[512];
-    if (cdsr_casemsg_to_case(m, &c, err, sizeof err) != 0) {
+    if (cdsr_case_from_msg(m, &c, err) != 0) {
         cdsr_runtime_invalid(s->rt, "QSR_CASE", err);
         return;
     }

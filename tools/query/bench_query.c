@@ -22,6 +22,7 @@
 #include "cdsr_qsr_case_t.h"
 #include "cdsr_region_query_t.h"
 #include "cdsr_region_result_t.h"
+#include "case_msg.h"
 #include "runtime.h"
 #include "services/sme/library.h"
 #include "services/sme/transfer_msg.h"
@@ -174,7 +175,7 @@ int main(int argc, char **argv)
     cdsr_ping_t_subscribe(l, "PONG", on_pong, &w);
 
     cdsr_qsr_case_t tm;
-    if (cdsr_casemsg_from_case(&target, &tm, err, sizeof err) != 0) {
+    if (cdsr_case_to_msg(&target, cdsr_runtime_now_us(), &tm, err) != 0) {
         fprintf(stderr, "cdsr-bench-query: %s\n", err);
         goto out;
     }
@@ -190,7 +191,7 @@ int main(int argc, char **argv)
         if (wait_for(l, &w, 100000) == 0 && w.status == 0)
             warm = 1;
     }
-    cdsr_casemsg_free(&tm);
+    cdsr_case_msg_free(&tm);
     if (!warm) {
         fprintf(stderr, "cdsr-bench-query: cdsr-sme (%s) did not answer ok on %s\n", sme_path, url);
         goto out;

@@ -17,6 +17,7 @@
 #include "cdsr_region_teach_t.h"
 #include "geom.h"
 #include "query_json.h"
+#include "case_msg.h"
 #include "runtime.h"
 #include "services/sme/library_fact.h"
 #include "services/sme/transfer_msg.h"
@@ -185,7 +186,7 @@ static int send_case_file(const cdsr_runtime_options_t *ropt, const char *file)
     cdsr_case_init(&c);
     char err[CDSR_CASE_ERROR_MAX + 256];
     cdsr_qsr_case_t m;
-    if (cdsr_case_load(&c, file, err) != 0 || cdsr_casemsg_from_case(&c, &m, err, sizeof err) != 0) {
+    if (cdsr_case_load(&c, file, err) != 0 || cdsr_case_to_msg(&c, cdsr_runtime_now_us(), &m, err) != 0) {
         fprintf(stderr, "cdsr-query: %s\n", err);
         cdsr_case_clear(&c);
         return EXIT_USAGE;
@@ -196,7 +197,7 @@ static int send_case_file(const cdsr_runtime_options_t *ropt, const char *file)
     lcm_t *lcm = lcm_create(url);
     m.utime = cdsr_runtime_now_us();
     int rc = lcm ? cdsr_qsr_case_t_publish(lcm, "QSR_CASE", &m) : -1;
-    cdsr_casemsg_free(&m);
+    cdsr_case_msg_free(&m);
     if (lcm)
         lcm_destroy(lcm);
     if (rc != 0) {
@@ -311,7 +312,7 @@ int main(int argc, char **argv)
             fprintf(stderr, "cdsr-query: %s\n", cerr);
             return EXIT_USAGE;
         }
-        if (cdsr_casemsg_from_case(&tcase, &tmsg, err, sizeof err) != 0) {
+        if (cdsr_case_to_msg(&tcase, cdsr_runtime_now_us(), &tmsg, err) != 0) {
             fprintf(stderr, "cdsr-query: %s: %s\n", target_file, err);
             return EXIT_USAGE;
         }
@@ -404,7 +405,7 @@ int main(int argc, char **argv)
     for (int i = 0; i < nfacts; i++)
         cdsr_casemsg_fact_free(&facts[i]);
     if (have_tmsg)
-        cdsr_casemsg_free(&tmsg);
+        cdsr_case_msg_free(&tmsg);
     cdsr_case_clear(&tcase);
     return exit_code;
 }
