@@ -3,3 +3,4 @@ $(eval $(call unit_test,eval-overlap,test/eval/test_overlap.c,$(LIB_cdsr_eval_ov
 $(eval $(call unit_test,eval-report,test/eval/test_report.c,$(LIB_cdsr_eval) $(LIB_cdsr_core)))
 # The protocol links what cdsr-eval links (EVAL_LIBS, tools/eval/module.mk).
 $(eval $(call unit_test,eval-protocol,test/eval/test_protocol.c,$(EVAL_LIBS),$(EVAL_LDFLAGS)))
+$(eval $(call integration_test,eval,test/eval/eval.sh))
