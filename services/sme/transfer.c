@@ -351,11 +351,32 @@ static int from_base(const cdsr_library_entry_t *base, const cdsr_library_region
     return status;
 }
 
+/* Every field a transfer reads or reports, without clearing the large
+ * arrays (polygon, segments): their counts say what is valid. */
 static void result_init(cdsr_transfer_result_t *r, const char *type)
 {
-    memset(r, 0, sizeof *r);
+    r->status = CDSR_TRANSFER_OK;
+    r->message[0] = '\0';
     snprintf(r->region_type, sizeof r->region_type, "%s", type ? type : "");
+    r->polygon.n = 0;
+    r->base_room[0] = '\0';
     r->mapping_rank = -1;
+    r->score = 0;
+    r->ncorrespondences = r->ninferences = 0;
+    r->simple_how = CDSR_SIMPLE_ALREADY;
+    r->clipped = false;
+    r->nsegments = 0;
+    r->bases_tried = r->mappings_tried = 0;
+    r->elapsed_us = 0;
+}
+
+/* Whether a library entry is a base this query may use. */
+static const cdsr_library_region_t *candidate(const cdsr_library_entry_t *e, const char *type, const char *named,
+                                              const cdsr_transfer_options_t *opt)
+{
+    if ((named && strcmp(e->name, named) != 0) || (opt->exclude_base && strcmp(e->name, opt->exclude_base) == 0))
+        return NULL;
+    return cdsr_library_entry_region(e, type);
 }
 
 int cdsr_transfer_from_base(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
@@ -448,48 +469,55 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
         snprintf(out->message, sizeof out->message, "the target case is malformed: %s", err);
         return out->status;
     }
-    cdsr_transfer_result_t best, trial;
+    /* Two result buffers, swapped rather than copied (each is ~25 KB). */
+    cdsr_transfer_result_t *buf = malloc(2 * sizeof *buf);
+    if (!buf) {
+        if (st_owned)
+            cdsr_sme_case_free((cdsr_sme_case_t *)st);
+        out->status = CDSR_TRANSFER_INTERNAL_ERROR;
+        snprintf(out->message, sizeof out->message, "out of memory");
+        return out->status;
+    }
+    cdsr_transfer_result_t *trial = &buf[0], *best = &buf[1];
     bool have = false, timed_out = false;
     int internal = 0;
     char failures[CDSR_TRANSFER_MESSAGE_MAX] = "";
     int tried = 0, mappings = 0;
+    const char *only = named ? base_room : NULL;
     for (int i = 0; i < lib->nentries; i++) {
         const cdsr_library_entry_t *e = lib->entries[i];
-        const cdsr_library_region_t *region = cdsr_library_entry_region(e, type);
-        if (!region || (named && strcmp(e->name, base_room) != 0) ||
-            (opt->exclude_base && strcmp(e->name, opt->exclude_base) == 0))
+        const cdsr_library_region_t *region = candidate(e, type, only, opt);
+        if (!region)
             continue;
         if (opt->budget_us > 0 && now_us() - t0 >= opt->budget_us && tried > 0) {
             timed_out = true;
             break;
         }
-        result_init(&trial, type);
-        int s = from_base(e, region, target, st, opt->cache, lib->generation, opt, &trial);
+        result_init(trial, type);
+        int s = from_base(e, region, target, st, opt->cache, lib->generation, opt, trial);
         tried++;
-        mappings += trial.mappings_tried;
+        mappings += trial->mappings_tried;
         size_t fl = strlen(failures);
-        snprintf(failures + fl, sizeof failures - fl, "%s", trial.message);
+        snprintf(failures + fl, sizeof failures - fl, "%s", trial->message);
         internal += s == CDSR_TRANSFER_INTERNAL_ERROR;
-        if (s == CDSR_TRANSFER_OK && (!have || trial.score > best.score)) {
+        if (s == CDSR_TRANSFER_OK && (!have || trial->score > best->score)) {
+            cdsr_transfer_result_t *t = best;
             best = trial;
+            trial = t;
             have = true;
         }
         if (have && opt->choice == CDSR_TRANSFER_CHOOSE_FIRST)
             break;
-        if (opt->budget_us > 0 && now_us() - t0 >= opt->budget_us) {
-            timed_out = i + 1 < lib->nentries;
-            break;
-        }
     }
     if (st_owned)
         cdsr_sme_case_free((cdsr_sme_case_t *)st);
     if (have) {
-        *out = best;
+        *out = *best;
         out->message[0] = '\0';
-        note(out, "from %s, mapping %d of its best (score %.4g)", best.base_room, best.mapping_rank, best.score);
-        if (best.simple_how == CDSR_SIMPLE_UNTANGLED)
+        note(out, "from %s, mapping %d of its best (score %.4g)", best->base_room, best->mapping_rank, best->score);
+        if (best->simple_how == CDSR_SIMPLE_UNTANGLED)
             note(out, ", crossing segments uncrossed");
-        else if (best.simple_how == CDSR_SIMPLE_HULL)
+        else if (best->simple_how == CDSR_SIMPLE_HULL)
             note(out, ", the convex hull of its crossing segments");
         if (tried > 1)
             note(out, "; %d bases tried, chosen by %s", tried,
@@ -499,6 +527,10 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
         if (failures[0])
             note(out, "; fallbacks: %s", failures);
         out->status = CDSR_TRANSFER_OK;
+    } else if (tried == 0) {
+        out->status = CDSR_TRANSFER_NO_TAUGHT_ROOM;
+        snprintf(out->message, sizeof out->message, "the only rooms with a %.64s are excluded as bases (%.64s)", type,
+                 opt->exclude_base ? opt->exclude_base : "");
     } else {
         out->status = timed_out ? CDSR_TRANSFER_TIMED_OUT
                       : internal == tried ? CDSR_TRANSFER_INTERNAL_ERROR
@@ -509,6 +541,7 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
                                            : "no mapping covered the anchors: ",
                  failures);
     }
+    free(buf);
     out->bases_tried = tried;
     out->mappings_tried = mappings;
     out->elapsed_us = now_us() - t0;

@@ -360,6 +360,19 @@ static void test_error_statuses(void **state)
     assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_TIMED_OUT);
     assert_int_equal(r->bases_tried, 1);
 
+    /* Every room that has the type excluded: no taught room left. */
+    cdsr_library_t one;
+    cdsr_library_init(&one);
+    one.entries = calloc(1, sizeof *one.entries);
+    one.entries[0] = calloc(1, sizeof **one.entries);
+    gap_entry(one.entries[0], "only");
+    one.nentries = 1;
+    cdsr_transfer_options_default(&o);
+    o.exclude_base = "only";
+    assert_int_equal(cdsr_transfer_find(&one, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_NO_TAUGHT_ROOM);
+    assert_non_null(strstr(r->message, "excluded"));
+    cdsr_library_free(&one);
+
     /* A malformed target case is a bad request. */
     cdsr_case_add_fact(&bare, "(xPlusYZero Bed1", false, 0);
     assert_int_equal(cdsr_transfer_find(&lib, &bare, "FrontRegion", NULL, NULL, r), CDSR_TRANSFER_BAD_REQUEST);
