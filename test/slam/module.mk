@@ -1,2 +1,6 @@
 # Unit tests of cdsr_slam (services/slam).
 $(eval $(call unit_test,slam,test/slam/test_slam.c,$(LIB_cdsr_slam) $(LIB_cdsr_core),-lz))
+
+# The bus test: bad messages counted, then a simulated tour and its accuracy.
+$(eval $(call program,cdsr-slam-probe,test/slam/probe.c,$(SERVICE_LIBS),$(SERVICE_LDFLAGS)))
+$(eval $(call integration_test,slam-bus,test/slam/slam_bus.sh))
