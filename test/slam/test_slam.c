@@ -316,6 +316,119 @@ static void test_bad_input_is_refused(void **state)
     cdsr_slam_free(s);
 }
 
+static void test_scan_matching_recovers_a_shift(void **state)
+{
+    (void)state;
+    cdsr_slam_params_t p;
+    cdsr_slam_params_default(&p);
+    p.min_length = 100; /* no lines: the pose comes from the points alone */
+    p.new_min_length = 100;
+    p.odo_sigma_xy_min = 0.3;
+    p.odo_sigma_th_min = 0.1;
+    char err[256];
+    cdsr_slam_t *s = cdsr_slam_new(&p, (cdsr_pose2_t){0, 0, 0}, err, sizeof err);
+    assert_non_null(s);
+    float r[721];
+    cdsr_slam_scan_t scan;
+    box_scan((cdsr_pose2_t){0, 0, 0}, r, &scan);
+    assert_int_equal(cdsr_slam_process(s, &scan, (cdsr_pose2_t){0, 0, 0}, err, sizeof err), 0);
+    /* Moved by (0.12, -0.07, 0.03) while the odometry says nothing. */
+    box_scan((cdsr_pose2_t){0.12, -0.07, 0.03}, r, &scan);
+    assert_int_equal(cdsr_slam_process(s, &scan, (cdsr_pose2_t){0, 0, 0}, err, sizeof err), 0);
+    assert_int_equal(cdsr_slam_last_stats(s).icp, 1);
+    assert_int_equal(cdsr_slam_nlandmarks(s), 0);
+    cdsr_pose2_t e = cdsr_slam_pose(s);
+    assert_float_equal(e.x, 0.12, 0.01);
+    assert_float_equal(e.y, -0.07, 0.01);
+    assert_float_equal(e.theta, 0.03, 0.003);
+    cdsr_slam_free(s);
+}
+
+/* Like raycast(), against free segments (walls with gaps). */
+static void raycast_segs(const cdsr_segment_t *w, int nw, cdsr_pose2_t pose, int n, double a0, double step,
+                         float *ranges)
+{
+    for (int i = 0; i < n; i++) {
+        double a = pose.theta + a0 + i * step, dx = cos(a), dy = sin(a), best = 80.0;
+        for (int k = 0; k < nw; k++) {
+            double ex = w[k].b.x - w[k].a.x, ey = w[k].b.y - w[k].a.y, den = dx * ey - dy * ex;
+            if (fabs(den) < 1e-12)
+                continue;
+            double t = ((w[k].a.x - pose.x) * ey - (w[k].a.y - pose.y) * ex) / den;
+            double u = ((w[k].a.x - pose.x) * dy - (w[k].a.y - pose.y) * dx) / den;
+            if (t > 0 && u >= 0 && u <= 1 && t < best)
+                best = t;
+        }
+        ranges[i] = (float)best;
+    }
+}
+
+/* A 10 x 4 m room whose wall y = 2 has a gap of `gap` metres at x = 1; the
+ * robot drives along it. Returns how many map segments lie on y = 2. */
+static int wall_pieces(double gap, int *landmarks_on_line)
+{
+    cdsr_segment_t w[5] = {{{-5, -2}, {5, -2}}, {{5, -2}, {5, 2}}, {{5, 2}, {1 + gap, 2}},
+                           {{1, 2}, {-5, 2}},   {{-5, 2}, {-5, -2}}};
+    enum { N = 1081 };
+    float r[N];
+    double a0 = -M_PI, step = 2 * M_PI / N;
+    char err[256];
+    cdsr_slam_t *s = cdsr_slam_new(NULL, (cdsr_pose2_t){0, 0, 0}, err, sizeof err);
+    for (int i = 0; i < 30; i++) {
+        cdsr_pose2_t pose = {-3 + 0.2 * i, 0, 0};
+        raycast_segs(w, 5, pose, N, a0, step, r);
+        cdsr_slam_scan_t scan = {i, N, r, a0, step, 80.0};
+        cdsr_slam_process(s, &scan, pose, err, sizeof err);
+    }
+    cdsr_slam_segment_t segs[64];
+    int n = cdsr_slam_segments(s, segs, 64), on = 0;
+    double last_rho = -1;
+    *landmarks_on_line = 0;
+    for (int j = 0; j < n; j++)
+        if (fabs(segs[j].seg.a.y - 2) < 0.01 && fabs(segs[j].seg.b.y - 2) < 0.01) {
+            on++;
+            if (segs[j].rho != last_rho)
+                (*landmarks_on_line)++;
+            last_rho = segs[j].rho;
+        }
+    cdsr_slam_free(s);
+    return on;
+}
+
+static void test_collinear_pieces_join_into_long_walls(void **state)
+{
+    (void)state;
+    int lms;
+    /* A 0.2 m gap (a pillar's shadow, a seam) joins: one wall. */
+    assert_int_equal(wall_pieces(0.2, &lms), 1);
+    assert_int_equal(lms, 1);
+    /* A 1 m door stays a gap: two segments of one line. */
+    assert_int_equal(wall_pieces(1.0, &lms), 2);
+    assert_int_equal(lms, 1);
+}
+
+static void test_map_version_counts_changes(void **state)
+{
+    (void)state;
+    float r[721];
+    cdsr_slam_scan_t scan;
+    char err[256];
+    cdsr_slam_t *s = box_map(0.001);
+    assert_int_equal(cdsr_slam_map_version(s), 0);
+    box_scan((cdsr_pose2_t){0, 0, 0}, r, &scan);
+    assert_int_equal(cdsr_slam_process(s, &scan, (cdsr_pose2_t){0, 0, 0}, err, sizeof err), 0);
+    uint64_t v = cdsr_slam_map_version(s);
+    assert_true(v > 0);
+    /* The same scan again changes nothing worth a MAP. */
+    assert_int_equal(cdsr_slam_process(s, &scan, (cdsr_pose2_t){0, 0, 0}, err, sizeof err), 0);
+    assert_int_equal(cdsr_slam_map_version(s), v);
+    /* A new object does. */
+    cdsr_slam_detection_t d = desk(1, 0, 0, "Desk");
+    assert_int_equal(cdsr_slam_detections(s, &d, 1, err, sizeof err), 0);
+    assert_int_equal(cdsr_slam_map_version(s), v + 1);
+    cdsr_slam_free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -325,6 +438,9 @@ int main(void)
         cmocka_unit_test(test_gating_rejects_wrong_association),
         cmocka_unit_test(test_object_fusion_averages),
         cmocka_unit_test(test_bad_input_is_refused),
+        cmocka_unit_test(test_scan_matching_recovers_a_shift),
+        cmocka_unit_test(test_collinear_pieces_join_into_long_walls),
+        cmocka_unit_test(test_map_version_counts_changes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
