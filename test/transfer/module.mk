@@ -3,3 +3,4 @@ $(eval $(call unit_test,transfer-poly,test/transfer/test_poly.c,$(LIB_cdsr_libra
 $(eval $(call unit_test,library,test/transfer/test_library.c,$(LIB_cdsr_library) $(LIB_cdsr_core)))
 $(eval $(call unit_test,transfer,test/transfer/test_transfer.c,$(TRANSFER_LIBS) $(LIB_cdsr_core)))
 $(eval $(call integration_test,teach-restart,test/transfer/teach_restart.sh))
+$(eval $(call unit_test,query-msg,test/transfer/test_msg.c tools/query/query_json.c,$(LIB_cdsr_casemsg) $(LIB_cdsr_library) $(LIB_cdsr_core)))
