@@ -256,6 +256,13 @@ static int build_mhs(sme_ctx_t *x, char *err)
                         "match: these cases could make up to %.0f match hypotheses, above the limit of %d", estimate,
                         CDSR_SME_MAX_MHS);
     }
+    /* size the MH map once for the likely count, so it rarely rehashes */
+    while ((double)x->map_cap < estimate && x->map_cap < ((size_t)1 << 22))
+        if (map_grow(x) != 0) {
+            free(start);
+            free(list);
+            return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+        }
     int rc = 0;
     for (int b = 0; b < B->nitems && rc == 0; b++) {
         const sme_item_t *bi = &B->items[b];
@@ -630,99 +637,140 @@ static int kernel_evidence(sme_ctx_t *x)
  * another; a kernel in the heaviest island is the best seed among equals,
  * since growing from it can reach that whole region. Union-find,
  * O(kernel sizes). */
-static int find_islands(sme_ctx_t *x)
+/* An MH held by more than 4x the mean number of kernels (over MHs held by
+ * any) is a hub. */
+static double hub_limit(const sme_ctx_t *x)
 {
-    int n = x->nkernels;
-    int *parent = malloc(((size_t)n + 1) * sizeof *parent);
-    double *weight = calloc((size_t)n + 1, sizeof *weight);
-    if (!parent || !weight) {
-        free(parent);
-        free(weight);
-        return -1;
-    }
-    for (int k = 0; k < n; k++)
-        parent[k] = k;
     long total = 0, shared = 0;
     for (int m = 0; m < x->nmhs; m++) {
         int d = x->inv0[m + 1] - x->inv0[m];
         total += d;
         shared += d > 0;
     }
-    double limit = shared ? 4.0 * (double)total / (double)shared : 0;
-    for (int m = 0; m < x->nmhs; m++) {
-        int d = x->inv0[m + 1] - x->inv0[m];
-        if (d < 2 || d > limit)
-            continue;
-        int r0 = x->inv[x->inv0[m]];
-        while (parent[r0] != r0)
-            r0 = parent[r0] = parent[parent[r0]];
-        for (int j = x->inv0[m] + 1; j < x->inv0[m + 1]; j++) {
-            int r = x->inv[j];
-            while (parent[r] != r)
-                r = parent[r] = parent[parent[r]];
-            if (r != r0) {
-                if (r < r0) {
-                    parent[r0] = r;
-                    r0 = r;
-                } else {
-                    parent[r] = r0;
-                }
+    return shared ? 4.0 * (double)total / (double)shared : 0;
+}
+
+static int uf_find(int *parent, int r)
+{
+    while (parent[r] != r)
+        r = parent[r] = parent[parent[r]];
+    return r;
+}
+
+int sme_islands(sme_ctx_t *x, const uint8_t *active, double *island)
+{
+    int n = x->nkernels, nact = 0;
+    int *list = malloc(((size_t)n + 1) * sizeof *list);
+    int *parent = malloc(((size_t)n + 1) * sizeof *parent);
+    int *rep = malloc(((size_t)x->nmhs + 1) * sizeof *rep);
+    if (!list || !parent || !rep) {
+        free(list);
+        free(parent);
+        free(rep);
+        return -1;
+    }
+    for (int k = 0; k < n; k++)
+        if (!active || active[k]) {
+            list[nact++] = k;
+            parent[k] = k;
+        }
+    /* kernels that share a non-hub MH below their roots join; rep[m] is
+     * the first such kernel seen for MH m */
+    for (int i = 0; i < nact; i++) {
+        const sme_kernel_t *K = &x->kernels[list[i]];
+        for (int q = 0; q < K->n; q++)
+            rep[x->kmhs[K->m0 + q]] = -1;
+    }
+    for (int i = 0; i < nact; i++) {
+        int k = list[i];
+        const sme_kernel_t *K = &x->kernels[k];
+        for (int q = 0; q < K->n; q++) {
+            int m = x->kmhs[K->m0 + q];
+            if (m == K->root || x->hub[m])
+                continue;
+            if (rep[m] < 0) {
+                rep[m] = k;
+                continue;
+            }
+            int a = uf_find(parent, k), b = uf_find(parent, rep[m]);
+            if (a != b) {
+                if (a < b)
+                    parent[b] = a;
+                else
+                    parent[a] = b;
             }
         }
     }
-    for (int k = 0; k < n; k++) {
-        int r = k;
-        while (parent[r] != r)
-            r = parent[r];
-        parent[k] = r;
-    }
+    for (int i = 0; i < nact; i++)
+        parent[list[i]] = uf_find(parent, list[i]);
     /* An island's weight bounds what one consistent mapping can take from
      * it: each base fact and each target fact counts once (its best
      * kernel), and the smaller side is the bound. Kernels that all pair
      * different base facts with one target fact weigh one fact, not many. */
-    double *wb = calloc((size_t)n + 1, sizeof *wb);
+    double *wt = calloc((size_t)n + 1, sizeof *wt), *wb = calloc((size_t)n + 1, sizeof *wb);
     size_t cap = 16;
-    while (cap < (size_t)n * 2 + 2)
+    while (cap < (size_t)nact * 2 + 2)
         cap *= 2;
     uint64_t *keys = malloc(cap * sizeof *keys);
     double *best = malloc(cap * sizeof *best);
-    if (!wb || !keys || !best) {
-        free(parent);
-        free(weight);
-        free(wb);
-        free(keys);
-        free(best);
-        return -1;
-    }
+    int rc = -1;
+    if (!wt || !wb || !keys || !best)
+        goto out;
     for (int side = 0; side < 2; side++) {
-        double *acc = side ? wb : weight;
+        double *acc = side ? wb : wt;
         memset(keys, 0xff, cap * sizeof *keys);
-        for (int k = 0; k < n; k++) {
+        for (int i = 0; i < nact; i++) {
+            int k = list[i];
             const sme_mh_t *h = &x->mhs[x->kernels[k].root];
             uint64_t key = ((uint64_t)(uint32_t)parent[k] << 32) | (uint32_t)(side ? h->b : h->t);
-            size_t i = (size_t)sme_mix64(key) & (cap - 1);
-            while (keys[i] != UINT64_MAX && keys[i] != key)
-                i = (i + 1) & (cap - 1);
+            size_t j = (size_t)sme_mix64(key) & (cap - 1);
+            while (keys[j] != UINT64_MAX && keys[j] != key)
+                j = (j + 1) & (cap - 1);
             double sc = x->kernels[k].score;
-            if (keys[i] == UINT64_MAX) {
-                keys[i] = key;
-                best[i] = sc;
+            if (keys[j] == UINT64_MAX) {
+                keys[j] = key;
+                best[j] = sc;
                 acc[parent[k]] += sc;
-            } else if (sc > best[i]) {
-                acc[parent[k]] += sc - best[i];
-                best[i] = sc;
+            } else if (sc > best[j]) {
+                acc[parent[k]] += sc - best[j];
+                best[j] = sc;
             }
         }
     }
-    for (int k = 0; k < n; k++) {
-        int r = parent[k];
-        x->kernels[k].island = weight[r] < wb[r] ? weight[r] : wb[r];
+    for (int i = 0; i < nact; i++) {
+        int r = parent[list[i]];
+        island[list[i]] = wt[r] < wb[r] ? wt[r] : wb[r];
     }
+    rc = 0;
+out:
+    free(list);
     free(parent);
-    free(weight);
+    free(rep);
+    free(wt);
     free(wb);
     free(keys);
     free(best);
+    return rc;
+}
+
+static int find_islands(sme_ctx_t *x)
+{
+    double *w = malloc(((size_t)x->nkernels + 1) * sizeof *w);
+    x->hub = calloc((size_t)x->nmhs + 1, 1);
+    if (!w || !x->hub) {
+        free(w);
+        return -1;
+    }
+    double limit = hub_limit(x);
+    for (int m = 0; m < x->nmhs; m++)
+        x->hub[m] = x->inv0[m + 1] - x->inv0[m] > limit;
+    if (sme_islands(x, NULL, w) != 0) {
+        free(w);
+        return -1;
+    }
+    for (int k = 0; k < x->nkernels; k++)
+        x->kernels[k].island = w[k];
+    free(w);
     return 0;
 }
 
@@ -761,6 +809,7 @@ void sme_ctx_free(sme_ctx_t *x)
     free(x->inv0);
     free(x->inv);
     free(x->base_npar);
+    free(x->hub);
     sme_merge_free(x);
     memset(x, 0, sizeof *x);
 }

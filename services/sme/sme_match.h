@@ -51,9 +51,11 @@ typedef struct {
     int *kmhs; int nkmhs, kmhs_cap;
     int *inv0, *inv;                   /* MH -> kernels holding it below the root */
     int *base_npar;
+    uint8_t *hub;                      /* MHs shared by far more kernels than most */
     long nroots;
     /* merge state */
-    uint8_t *in_map, *kstate, *kused;
+    uint8_t *in_map, *kstate, *kused, *active;
+    double *isl;
     int *bpart, *tpart, *need, *freeq, *mlist;
     int nmlist, nfreeq;
     double *gain;
@@ -62,6 +64,9 @@ typedef struct {
 } sme_ctx_t;
 
 int sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err);
+/* Island weights (sme_match.c) of the kernels with active[k] set (all
+ * when active is NULL), into island[k]; -1 on no memory. */
+int sme_islands(sme_ctx_t *x, const uint8_t *active, double *island);
 void sme_merge_free(sme_ctx_t *x);
 /* Builds the result's mappings from x->gmaps (in sme_result.c). */
 int sme_build_result(sme_ctx_t *x, cdsr_sme_result_t **out, char *err);

@@ -17,6 +17,10 @@
 
 enum { K_FREE = 0, K_ADDED = 1, K_DEAD = 2 };
 
+/* How many unconnected parts of a mapping are seeded by island weight; the
+ * rest follow rank order. Each costs O(kernel sizes). */
+#define RESEED_BY_ISLAND 4
+
 void sme_merge_free(sme_ctx_t *x)
 {
     free(x->in_map);
@@ -29,6 +33,8 @@ void sme_merge_free(sme_ctx_t *x)
     free(x->mlist);
     free(x->gain);
     free(x->heap);
+    free(x->active);
+    free(x->isl);
     for (int i = 0; i < x->ngmaps; i++) {
         free(x->gmaps[i].mhs);
         free(x->gmaps[i].mh_score);
@@ -123,15 +129,26 @@ static int add_kernel_to_map(sme_ctx_t *x, int k)
             if (left == 0) {
                 x->freeq[x->nfreeq++] = k2;
             } else if (left == 1) {
+                /* only structure joined to the mapping by a specific
+                 * correspondence leads growth; a kernel that touches it
+                 * only through a widely shared MH (Desk<->Desk) would
+                 * pick its missing MH at random */
                 const sme_kernel_t *K2 = &x->kernels[k2];
+                int missing = -1;
+                bool joined = false;
                 for (int q = 0; q < K2->n; q++) {
                     int e = x->kmhs[K2->m0 + q];
-                    if (e != K2->root && !x->in_map[e]) {
-                        x->gain[e] += K2->score;
-                        if (heap_push(x, x->gain[e], e) != 0)
-                            return -1;
-                        break;
-                    }
+                    if (e == K2->root)
+                        continue;
+                    if (!x->in_map[e])
+                        missing = e;
+                    else if (!x->hub[e])
+                        joined = true;
+                }
+                if (joined && missing >= 0) {
+                    x->gain[missing] += K2->score;
+                    if (heap_push(x, x->gain[missing], missing) != 0)
+                        return -1;
                 }
             }
         }
@@ -212,6 +229,34 @@ static int build_one(sme_ctx_t *x, int seed)
             break;
         }
     }
+    /* Unconnected parts: the first few new seeds come from the heaviest
+     * island among the kernels still consistent with the mapping (what is
+     * left of a grid after one placement is another placement, not the
+     * globally best-ranked leftovers); after that, rank order. */
+    for (int round = 0; round < RESEED_BY_ISLAND; round++) {
+        int nact = 0;
+        for (int k = 0; k < x->nkernels; k++) {
+            x->active[k] = 0;
+            if (x->kstate[k] != K_FREE)
+                continue;
+            if (!kernel_ok(x, k)) {
+                x->kstate[k] = K_DEAD;
+                continue;
+            }
+            x->active[k] = 1;
+            nact++;
+        }
+        if (!nact)
+            break;
+        if (sme_islands(x, x->active, x->isl) != 0)
+            return -1;
+        int seed = -1;
+        for (int k = 0; k < x->nkernels; k++)
+            if (x->active[k] && (seed < 0 || x->isl[k] > x->isl[seed]))
+                seed = k;
+        if (add_kernel_to_map(x, seed) != 0 || grow(x) != 0)
+            return -1;
+    }
     for (int k = 0; k < x->nkernels; k++) {
         if (x->kstate[k] != K_FREE)
             continue;
@@ -289,8 +334,10 @@ int sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
     x->mlist = malloc(nm * sizeof *x->mlist);
     x->gain = malloc(nm * sizeof *x->gain);
     x->gmaps = calloc((size_t)attempts + 1, sizeof *x->gmaps);
+    x->active = malloc(nk);
+    x->isl = malloc(nk * sizeof *x->isl);
     if (!x->in_map || !x->kstate || !x->kused || !x->bpart || !x->tpart || !x->need || !x->freeq || !x->mlist ||
-        !x->gain || !x->gmaps)
+        !x->gain || !x->gmaps || !x->active || !x->isl)
         return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     /* Seeds: the best kernels not yet in an earlier mapping; with must-map
      * items, also the best unused kernels that hold them. */
