@@ -4,3 +4,5 @@ $(eval $(call unit_test,eval-report,test/eval/test_report.c,$(LIB_cdsr_eval) $(L
 # The protocol links what cdsr-eval links (EVAL_LIBS, tools/eval/module.mk).
 $(eval $(call unit_test,eval-protocol,test/eval/test_protocol.c,$(EVAL_LIBS),$(EVAL_LDFLAGS)))
 $(eval $(call integration_test,eval,test/eval/eval.sh))
+$(eval $(call program,cdsr-eval-grab-case,test/eval/grab_case.c,$(SERVICE_LIBS),$(SERVICE_LDFLAGS)))
+$(eval $(call integration_test,eval-lcm,test/eval/eval_lcm.sh))

@@ -43,6 +43,8 @@ static const char USAGE[] =
     "  --sample-sd         tables show the sample sigma (n - 1); default population\n"
     "  --worst N           list the N worst instances (default 5)\n"
     "  --seed N            the simulator's seed for --source pipeline (default 1)\n"
+    "  --tour-until-us T   --source pipeline: stop each tour after the frame at sim time\n"
+    "                      T us (to compare with a map a cdsr-slam process published)\n"
     "  --jobs N            build the rooms' maps with N threads (default 1; the\n"
     "                      results do not depend on it)\n"
     "  --check-chosen      also ask the query path (cdsr_transfer_find) for every\n"
@@ -199,7 +201,7 @@ static void list_failures(const cdsr_eval_rooms_t *rooms, const char *what, FILE
 int main(int argc, char **argv)
 {
     enum { O_SOURCE = 1, O_WORLDS, O_TARGETS, O_LIBRARY, O_JSON, O_CSV, O_MD, O_FIGURES, O_SAMPLE, O_WORST, O_SEED,
-           O_QUIET, O_HELP, O_CHECK, O_JOBS, O_CASE_OUT };
+           O_QUIET, O_HELP, O_CHECK, O_JOBS, O_CASE_OUT, O_UNTIL };
     static const struct option longopts[] = {
         {"source", required_argument, 0, O_SOURCE},   {"worlds", required_argument, 0, O_WORLDS},
         {"targets", required_argument, 0, O_TARGETS}, {"library", required_argument, 0, O_LIBRARY},
@@ -209,7 +211,7 @@ int main(int argc, char **argv)
         {"seed", required_argument, 0, O_SEED},       {"quiet", no_argument, 0, O_QUIET},
         {"help", no_argument, 0, O_HELP},             {"check-chosen", no_argument, 0, O_CHECK},
         {"jobs", required_argument, 0, O_JOBS},       {"case-out", required_argument, 0, O_CASE_OUT},
-        {0, 0, 0, 0}};
+        {"tour-until-us", required_argument, 0, O_UNTIL}, {0, 0, 0, 0}};
     const char *worlds = "data/worlds", *targets_dir = NULL, *library_dir = NULL, *json = NULL, *csv = NULL,
                *md = NULL, *figures = NULL;
     cdsr_eval_source_t source = CDSR_EVAL_SOURCE_TRUTH;
@@ -257,6 +259,14 @@ int main(int argc, char **argv)
         case O_QUIET: pg.quiet = true; break;
         case O_CHECK: check_chosen = true; break;
         case O_CASE_OUT: case_out = optarg; break;
+        case O_UNTIL:
+            errno = 0;
+            po.until_us = strtoll(optarg, &end, 10);
+            if (*end || errno || po.until_us <= 0) {
+                fprintf(stderr, "cdsr-eval: --tour-until-us: expected a positive number, got '%s'\n", optarg);
+                return 2;
+            }
+            break;
         case O_JOBS:
             jobs = (int)strtol(optarg, &end, 10);
             if (*end || jobs < 1 || jobs > CDSR_EVAL_MAX_JOBS) {

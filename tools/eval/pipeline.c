@@ -74,13 +74,14 @@ int cdsr_eval_pipeline_map(const cdsr_world_t *world, const cdsr_eval_pipeline_o
             }
             st.detections += frame->ndetections;
         }
+        if (o->until_us > 0 && frame->utime >= o->until_us) break;
         double p = cdsr_sim_progress(sim);
         if (o->progress && p - last_report >= 0.02) {
             o->progress(o->user, p);
             last_report = p;
         }
     }
-    if (cdsr_sim_state(sim) != CDSR_SIM_DONE) {
+    if (o->until_us <= 0 && cdsr_sim_state(sim) != CDSR_SIM_DONE) {
         snprintf(err, errlen, "%s: the simulator stopped before the tour's end", world->path);
         goto done;
     }

@@ -37,6 +37,8 @@ typedef void (*cdsr_eval_progress_fn)(void *user, double progress);
 typedef struct {
     uint64_t seed;                 /* the simulator's seed; 1 */
     int64_t max_ticks;             /* a tour longer than this is an error; 400000 (10000 s at 40 Hz) */
+    int64_t until_us;              /* stop after the frame at this sim time (0: the whole tour); for
+                                      comparing with the last map a cdsr-slam process published */
     cdsr_eval_progress_fn progress;/* may be NULL */
     void *user;
 } cdsr_eval_pipeline_options_t;

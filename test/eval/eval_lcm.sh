@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# The evaluation's in-process pipeline (sim -> SLAM -> QSR as libraries) must
+# build the case the LCM processes build: one room's tour through cdsr-sim,
+# cdsr-slam and cdsr-qsr (with the world's group names, as cdsr-eval uses
+# them) on a private bus; the last QSR_CASE after the tour against
+# cdsr-eval --source pipeline --case-out for the same room and seed, with the
+# tour cut at that case's utime (--tour-until-us): cdsr-slam publishes its map
+# only when it changed by more than its threshold, so its last MAP may be
+# older than the tour's end. Then, as a note, how far the final in-process
+# case (the one the evaluation scores) is from it.
+source "$(dirname "$0")/../integration/lib.sh"
+trap finish EXIT
+cd "$ROOT"
+export CDSR_TYPES=$ROOT/data/types.txt
+ROOM=${CDSR_EVAL_LCM_ROOM:-classroom-seminar6}
+W=data/worlds/$ROOM.world
+if [ ! -f "$W" ]; then W=$(ls data/worlds/*.world | head -1); ROOM=$(basename "$W" .world); fi
+D=$CDSR_RUN_DIR
+mkdir -p "$D/worlds"
+cp "$W" "$D/worlds/"
+
+CDSR_SIM_ARGS="--no-autostart" CDSR_QSR_ARGS="--world $ROOT/$W" "$ROOT/tools/cdsr-launch" start --world "$ROOT/$W" --speed max > "$D/launch.txt" 2>&1
+check "the pipeline comes up" test $? = 0
+"$BIN/cdsr-eval-grab-case" --out "$D/bus.case" --timeout 150 --settle 3 > "$D/grab.txt"
+check "a final QSR_CASE arrives after the tour" test $? = 0
+sed 's/^/# /' "$D/grab.txt"
+"$ROOT/tools/cdsr-launch" stop > /dev/null 2>&1
+utime=$(sed -n 's/^utime //p' "$D/grab.txt")
+name=$(sed -n 's/^room //p' "$W")
+"$BIN/cdsr-eval" --source pipeline --worlds "$D/worlds" --case-out "$D/cut" --tour-until-us "${utime:-1}" --quiet \
+  > "$D/eval-cut.txt" 2> "$D/eval-cut.err"
+check "cdsr-eval builds the case in process up to sim time $utime us" test -s "$D/cut/$name.case"
+"$BIN/cdsr-eval" --source pipeline --worlds "$D/worlds" --case-out "$D/final" --quiet > "$D/eval.txt" 2> "$D/eval.err"
+check "cdsr-eval builds the case of the whole tour" test -s "$D/final/$name.case"
+
+cat > "$D/cmp.py" <<'PY'
+import sys
+def read(path):
+    facts, anchors, room = {}, {}, []
+    for line in open(path):
+        line = line.rstrip("\n")
+        if line.startswith(";@anchor "):
+            _, ent, fn, x, y = line.split()
+            anchors[(ent, fn)] = (float(x), float(y))
+        elif line.startswith(";@room "):
+            v = list(map(float, line.split()[1:]))
+            room = list(zip(v[0::2], v[1::2]))
+        elif line.startswith("("):
+            depth, end = 0, 0
+            for i, ch in enumerate(line):
+                depth += ch == "("
+                depth -= ch == ")"
+                if depth == 0:
+                    end = i + 1
+                    break
+            rest = line[end:].strip()
+            facts[line[:end]] = float(rest) if rest else None
+    return facts, anchors, room
+a, b = read(sys.argv[1]), read(sys.argv[2])
+print("facts_a", len(a[0])); print("facts_b", len(b[0]))
+print("only_inproc", len(set(a[0]) - set(b[0]))); print("only_bus", len(set(b[0]) - set(a[0])))
+common = set(a[0]) & set(b[0])
+ds = [abs((a[0][k] or 1) - (b[0][k] or 1)) for k in common]
+print("max_strength_diff", max(ds) if ds else 0)
+ka = set(a[1]) & set(b[1])
+da = [max(abs(a[1][k][0] - b[1][k][0]), abs(a[1][k][1] - b[1][k][1])) for k in ka]
+print("anchors_missing", len(set(a[1]) ^ set(b[1])))
+print("max_anchor_diff", max(da) if da else 0)
+for k in sorted(set(a[0]) - set(b[0]))[:5]: print("# only in process:", k)
+for k in sorted(set(b[0]) - set(a[0]))[:5]: print("# only on the bus:", k)
+PY
+python3 "$D/cmp.py" "$D/cut/$name.case" "$D/bus.case" > "$D/cmp.txt"
+sed 's/^/# /' "$D/cmp.txt" | grep -v '^# # ' ; grep '^# ' "$D/cmp.txt"
+val() { sed -n "s/^$1 //p" "$D/cmp.txt"; }
+check "the same facts in process and over the bus" test "$(val only_inproc)/$(val only_bus)" = "0/0"
+check "the same strengths (within 1e-9)" python3 -c "assert float('$(val max_strength_diff)') <= 1e-9"
+check "the same anchor points (within 1e-9 m)" python3 -c "assert $(val anchors_missing) == 0 and float('$(val max_anchor_diff)') <= 1e-9"
+python3 "$D/cmp.py" "$D/final/$name.case" "$D/bus.case" > "$D/final.txt"
+echo "# note: the tour ends at $(sed -n 's/.*tour done: \(.*\) of sim time/\1/p' "$D/cdsr-sim.log"); the last MAP cdsr-slam published is at $utime us;"
+echo "# the whole tour's case against it: strengths differ by up to $(sed -n 's/^max_strength_diff //p' "$D/final.txt"), anchors by up to $(sed -n 's/^max_anchor_diff //p' "$D/final.txt") m"
