@@ -20,6 +20,7 @@ enum { K_FREE = 0, K_ADDED = 1, K_DEAD = 2 };
 /* How many unconnected parts of a mapping are seeded by island weight; the
  * rest follow rank order. Each costs O(kernel sizes). */
 #define RESEED_BY_ISLAND 4
+#define RESEED_MIN_KERNELS 16
 
 void sme_merge_free(sme_ctx_t *x)
 {
@@ -246,8 +247,8 @@ static int build_one(sme_ctx_t *x, int seed)
             x->active[k] = 1;
             nact++;
         }
-        if (!nact)
-            break;
+        if (nact < RESEED_MIN_KERNELS)
+            break; /* too few left for islands to matter */
         if (sme_islands(x, x->active, x->isl) != 0)
             return -1;
         int seed = -1;
