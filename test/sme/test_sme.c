@@ -726,6 +726,34 @@ static void test_bench_cases(void **state)
     }
 }
 
+/* The project vocabulary declares everything the classroom cases use. */
+static void test_project_vocabulary(void **state)
+{
+    (void)state;
+    cdsr_sme_vocab_t *v = cdsr_sme_vocab_new();
+    char err[CDSR_SME_ERROR_MAX] = "";
+    assert_int_equal(cdsr_sme_vocab_load(v, "services/sme/cdsr.vocab", err), 0);
+    cdsr_sme_vocab_require_declarations(v, true);
+    char *bt = classroom(2, 4, "Desk", "Group1", "Room3", true);
+    cdsr_sme_case_t *c = NULL;
+    assert_int_equal(cdsr_sme_case_parse(bt, "t.case", v, &c, err), 0);
+    cdsr_sme_case_free(c);
+    assert_int_equal(expect_error("(isa a b)\n(nearTo a b)\n", v, err), CDSR_SME_EVOCAB);
+    assert_non_null(strstr(err, "nearTo"));
+    free(bt);
+    cdsr_sme_vocab_free(v);
+    /* a bad vocabulary line names its file and line */
+    FILE *f = fopen("build/test-sme.vocab", "w");
+    assert_non_null(f);
+    fputs("relation r 2\nfunctoid f 1\n", f);
+    fclose(f);
+    v = cdsr_sme_vocab_new();
+    assert_int_equal(cdsr_sme_vocab_load(v, "build/test-sme.vocab", err), CDSR_SME_EVOCAB);
+    assert_non_null(strstr(err, "build/test-sme.vocab:2:"));
+    cdsr_sme_vocab_free(v);
+    remove("build/test-sme.vocab");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -749,6 +777,7 @@ int main(void)
         cmocka_unit_test(test_order_independent_complete),
         cmocka_unit_test(test_options_checked),
         cmocka_unit_test(test_bench_cases),
+        cmocka_unit_test(test_project_vocabulary),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
