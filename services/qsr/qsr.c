@@ -178,14 +178,18 @@ static double diameter(const cdsr_polygon_t *p)
     return best;
 }
 
-static int add_fact(ctx_t *c, bool has_strength, double s, const char *fmt, const char *a, const char *b,
-                    const char *d)
+static int add_fact(ctx_t *c, bool has_strength, double s, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+static int add_fact(ctx_t *c, bool has_strength, double s, const char *fmt, ...)
 {
     char text[CDSR_CASE_FACT_MAX];
-    int len = snprintf(text, sizeof text, fmt, a, b, d);
+    va_list ap;
+    va_start(ap, fmt);
+    int len = vsnprintf(text, sizeof text, fmt, ap);
+    va_end(ap);
     if (len < 0 || len >= (int)sizeof text || cdsr_case_add_fact(c->out, text, has_strength, s) != 0) {
-        snprintf(c->err, CDSR_QSR_ERROR_MAX, "case: cannot add fact about %s (too long, or %d facts reached)", b,
-                 CDSR_CASE_MAX_FACTS);
+        snprintf(c->err, CDSR_QSR_ERROR_MAX, "case: cannot add %.80s (longer than %d characters, or %d facts)",
+                 text, CDSR_CASE_FACT_MAX - 1, CDSR_CASE_MAX_FACTS);
         return -1;
     }
     return 0;
@@ -461,18 +465,17 @@ static int build_memberships(ctx_t *c)
 static int emit_entities(ctx_t *c)
 {
     const cdsr_qsr_input_t *m = c->map;
-    if (add_fact(c, false, 0, "(isa %s %s)%s", c->opt->room_entity, "Room", "") != 0)
+    if (add_fact(c, false, 0, "(isa %s Room)", c->opt->room_entity) != 0)
         return -1;
     for (int i = 0; i < m->nobjects; i++)
-        if (add_fact(c, false, 0, "(isa %s %s)%s", m->objects[i].id, m->objects[i].type, "") != 0)
+        if (add_fact(c, false, 0, "(isa %s %s)", m->objects[i].id, m->objects[i].type) != 0)
             return -1;
     for (int g = 0; g < c->ngroups; g++) {
         const group_t *gr = &c->groups[g];
-        if (add_fact(c, false, 0, "(isa %s %sGroup)%s", gr->name, gr->type, "") != 0)
+        if (add_fact(c, false, 0, "(isa %s %sGroup)", gr->name, gr->type) != 0)
             return -1;
         for (int k = 0; k < gr->nmembers; k++)
-            if (add_fact(c, false, 0, "(groupMember %s %s)%s", gr->name, m->objects[c->members[gr->first + k]].id,
-                         "") != 0)
+            if (add_fact(c, false, 0, "(groupMember %s %s)", gr->name, m->objects[c->members[gr->first + k]].id) != 0)
                 return -1;
     }
     return 0;
