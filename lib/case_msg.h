@@ -27,7 +27,7 @@ int cdsr_case_to_msg(const cdsr_case_t *c, int64_t utime, cdsr_qsr_case_t *msg, 
 void cdsr_case_msg_free(cdsr_qsr_case_t *msg);
 
 /* The case of a message (which should have passed cdsr_validate_qsr_case).
- * out is cleared first. Returns 0, or -1 with err when a fact is too long
+ * out must be initialised (cdsr_case_init) or hold a case; it is cleared first. Returns 0, or -1 with err when a fact is too long
  * for a case, the room has more than CDSR_POLYGON_MAX points, or memory runs
  * out; out is then empty. */
 int cdsr_case_from_msg(const cdsr_qsr_case_t *msg, cdsr_case_t *out, char *err);

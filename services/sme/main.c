@@ -214,6 +214,7 @@ static void on_case(state_t *s, const cdsr_qsr_case_t *m)
 {
     cdsr_case_t c;
     char err[512];
+    cdsr_case_init(&c);
     if (cdsr_case_from_msg(m, &c, err) != 0) {
         cdsr_runtime_invalid(s->rt, "QSR_CASE", err);
         return;
