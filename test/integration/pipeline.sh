@@ -10,7 +10,7 @@ WORLD=$ROOT/data/worlds/classroom-rows16.world
 check "cdsr-launch start brings the pipeline up" "$ROOT/tools/cdsr-launch" start --world "$WORLD" --log "$LOGDIR"
 status=$("$ROOT/tools/cdsr-launch" status); echo "$status" | sed 's/^/# /'
 for s in cdsr-sim cdsr-slam cdsr-qsr cdsr-sme; do
-  check "status shows $s up" grep -q "^up   $s pid" <<<"$status"
+  check "status shows $s up" grep -Eq "^up +$s +pid" <<<"$status"
 done
 pids=$(cat "$CDSR_RUN_DIR"/cdsr-*.pid)
 sleep 3

@@ -20,8 +20,8 @@ static void usage(FILE *f)
 {
     fprintf(f, "usage: cdsr-logcheck LOG [--require CH,CH...] [--require-status NAME,NAME...]\n"
                "Decodes every event of an lcm-logger log by its channel's cdsr type and\n"
-               "prints: CHANNEL TYPE COUNT [UNDECODABLE]. Channels that are not cdsr's are\n"
-               "counted as unknown.\n"
+               "prints: CHANNEL TYPE COUNT [UNDECODABLE]. A channel that is not cdsr's is\n"
+               "undecodable, except LCM's own LCM_SELF_TEST.\n"
                "exit codes: 0 all decoded and everything required present, 1 otherwise,\n"
                "            2 bad usage or unreadable log\n");
 }
@@ -69,7 +69,9 @@ int main(int argc, char **argv)
         if (i < nseen) {
             seen[i].count++;
             const cdsr_channel_t *c = cdsr_channel_find(ev->channel);
-            if (!c || c->decode_check(ev->data, (int)ev->datalen) < 0)
+            /* LCM_SELF_TEST is LCM's own start-up probe (every udpm
+             * lcm_create sends one): not a cdsr message. */
+            if ((!c && strcmp(ev->channel, "LCM_SELF_TEST") != 0) || (c && c->decode_check(ev->data, (int)ev->datalen) < 0))
                 seen[i].undecodable++;
         }
         if (strcmp(ev->channel, "CDSR_STATUS") == 0) {
