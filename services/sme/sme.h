@@ -26,7 +26,8 @@
  * hypotheses) are at most sum over shared functors of base uses x target
  * uses plus the entity pairs they imply; a match that would make more than
  * CDSR_SME_MAX_MHS is refused with CDSR_SME_ELIMIT before allocating them.
- * Time is about O(MHs log MHs).
+ * A match takes about 220 bytes per MH (measured: 1.6 M MHs, 356 MB; the
+ * 100-desk benchmark, 65 k MHs, 18 MB) and time about O(MHs log MHs).
  *
  * Determinism. The same cases and options give the same mappings, in the
  * same order, with the same correspondences and inferences in the same order.
@@ -55,7 +56,7 @@
 #define CDSR_SME_MAX_ARITY 16          /* arguments of one expression */
 #define CDSR_SME_MAX_DEPTH 32          /* nesting of expressions */
 #define CDSR_SME_MAX_NAME 128          /* characters of a symbol, with the NUL */
-#define CDSR_SME_MAX_MHS 8000000       /* match hypotheses in one match */
+#define CDSR_SME_MAX_MHS 4000000       /* match hypotheses in one match (~900 MB) */
 #define CDSR_SME_MAX_MAPPINGS 64       /* the most mappings a match may ask for */
 
 /* Status codes: 0 is success, every error is negative. */

@@ -548,7 +548,7 @@ static void test_malformed(void **state)
 static void test_mh_limit(void **state)
 {
     (void)state;
-    int n = 3000; /* 3000 x 3000 candidate pairs x 3 > 8 M */
+    int n = 3000; /* 3000 x 3000 candidate pairs x 3 > CDSR_SME_MAX_MHS */
     char *text = malloc((size_t)n * 32);
     size_t len = 0;
     for (int i = 0; i < n; i++)
