@@ -23,9 +23,9 @@
  * Memory and limits. A case holds O(characters of its text) memory and at
  * most CDSR_SME_MAX_ITEMS items (entities + expressions, nested ones
  * included). A match holds O(MHs + items) memory, where MHs (match
- * hypotheses) are at most sum over shared functors of base uses x target
- * uses plus the entity pairs they imply; a match that would make more than
- * CDSR_SME_MAX_MHS is refused with CDSR_SME_ELIMIT before allocating them.
+ * hypotheses) are bounded by the sum over shared functors of base uses x
+ * target uses x (1 + arity); a match whose bound exceeds CDSR_SME_MAX_MHS
+ * is refused with CDSR_SME_ELIMIT before anything is allocated for it.
  * A match takes about 220 bytes per MH (measured: 1.6 M MHs, 356 MB; the
  * 100-desk benchmark, 65 k MHs, 18 MB) and time about O(MHs log MHs).
  *
