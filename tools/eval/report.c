@@ -101,6 +101,7 @@ static int put_padded(FILE *f, const char *s, int width)
     for (const unsigned char *p = (const unsigned char *)s; *p; p++)
         if ((*p & 0xC0) != 0x80) cols++;
     if (fputs(s, f) < 0) return -1;
+    if (width > 0 && cols >= width) return fputc(' ', f) == EOF ? -1 : 0;
     for (; cols < width; cols++)
         if (fputc(' ', f) == EOF) return -1;
     return 0;
@@ -108,7 +109,7 @@ static int put_padded(FILE *f, const char *s, int width)
 
 static int text_row(FILE *f, const char *label, const char *who, char cells[CDSR_EVAL_NKINDS][CELL_MAX])
 {
-    if (put_padded(f, label, 12) || put_padded(f, who, 7)) return -1;
+    if (put_padded(f, label, 14) || put_padded(f, who, 7)) return -1;
     for (int k = 0; k < CDSR_EVAL_NKINDS; k++)
         if (put_padded(f, cells[k], k + 1 < CDSR_EVAL_NKINDS ? 28 : 0)) return -1;
     return fputc('\n', f) == EOF ? -1 : 0;
