@@ -25,6 +25,7 @@ static void usage(FILE *f)
             "  --trickle-down X       trickle-down factor (default 8)\n"
             "  --same-functor X       local score of identical functors (default 0.0005)\n"
             "  --same-function X      local score of non-identical functions (default 0.0002)\n"
+            "  --max-score X          cap on one match hypothesis's score (default 0: none)\n"
             "  --no-function-matches  never match non-identical functions\n"
             "  --no-attributes        never match attributes (SME's analogy rules)\n"
             "  --vocab FILE           functor declarations (relation NAME ARITY, function NAME ARITY,\n"
@@ -127,6 +128,12 @@ int main(int argc, char **argv)
                 return 2;
             }
             o.same_function = v;
+        } else if (strcmp(a, "--max-score") == 0 && has_next) {
+            if (number(argv[++i], &v) != 0) {
+                fprintf(stderr, "cdsr-match: --max-score takes a number\n");
+                return 2;
+            }
+            o.max_score = v;
         } else if (strcmp(a, "--vocab") == 0 && has_next) {
             vocab_path = argv[++i];
         } else if (strcmp(a, "--must-map") == 0 && has_next) {

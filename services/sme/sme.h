@@ -132,7 +132,7 @@ typedef struct {
     double trickle_down;     /* child score += this x parent score; 8 */
     double same_functor;     /* local score of an MH of identical functors; 0.0005 */
     double same_function;    /* local score of an MH of non-identical functions; 0.0002 */
-    double max_score;        /* cap on one MH's score; 1.0 */
+    double max_score;        /* cap on one MH's score, 0 for none; 0 (SME v4's default) */
     bool use_strengths;      /* local score x (1 - |s_base - s_target|) for fact MHs; true */
     bool match_functions;    /* allow non-identical functions to match under matched parents; true */
     bool match_attributes;   /* let identical attributes match (literal similarity); false

@@ -19,7 +19,7 @@ void cdsr_sme_options_default(cdsr_sme_options_t *o)
     o->trickle_down = 8.0;
     o->same_functor = 0.0005;
     o->same_function = 0.0002;
-    o->max_score = 1.0;
+    o->max_score = 0; /* none, as SME v4 */
     o->use_strengths = true;
     o->match_functions = true;
     o->match_attributes = true;
@@ -379,7 +379,7 @@ static int add_kernel(sme_ctx_t *x, int root)
     for (int i = 0; i < n; i++) {
         const sme_mh_t *h = &x->mhs[dst[i]];
         double s = x->acc[dst[i]];
-        if (s > x->opt.max_score)
+        if (x->opt.max_score > 0 && s > x->opt.max_score)
             s = x->opt.max_score;
         score += s;
         for (int k = 0; k < h->nkids; k++)
@@ -880,8 +880,8 @@ static int check_options(const cdsr_sme_options_t *o, char *err)
         return sme_errf(err, CDSR_SME_EARG, "trickle_down %g must be finite and >= 0", o->trickle_down);
     if (!(o->same_functor >= 0 && isfinite(o->same_functor)) || !(o->same_function >= 0 && isfinite(o->same_function)))
         return sme_errf(err, CDSR_SME_EARG, "local scores must be finite and >= 0");
-    if (!(o->max_score > 0 && isfinite(o->max_score)))
-        return sme_errf(err, CDSR_SME_EARG, "max_score %g must be finite and > 0", o->max_score);
+    if (!(o->max_score >= 0 && isfinite(o->max_score)))
+        return sme_errf(err, CDSR_SME_EARG, "max_score %g must be finite and >= 0", o->max_score);
     if (o->nrequired < 0 || o->nexcluded < 0 || o->nmust_map < 0 || (o->nrequired && !o->required) ||
         (o->nexcluded && !o->excluded) || (o->nmust_map && !o->must_map))
         return sme_errf(err, CDSR_SME_EARG, "constraint arrays and counts disagree");

@@ -297,7 +297,7 @@ static int keep_mapping(sme_ctx_t *x, int seed)
         if (!x->in_map[m])
             continue;
         double s = x->acc[m];
-        if (s > x->opt.max_score)
+        if (x->opt.max_score > 0 && s > x->opt.max_score)
             s = x->opt.max_score;
         total += s;
         const sme_mh_t *h = &x->mhs[m];

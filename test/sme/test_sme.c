@@ -677,6 +677,31 @@ static void test_order_independent_complete(void **state)
     free(rev);
 }
 
+/* SME v4 puts no cap on an MH's score by default; max_score sets one. */
+static void test_max_score(void **state)
+{
+    (void)state;
+    /* (g (h (f a))) nested three deep: a's MH gets 8^3 x 0.0005 = 0.256 and
+     * more with a larger trickle-down; cap it */
+    cdsr_sme_case_t *b = parse("(p (q (r (s a))))\n"), *t = parse("(p (q (r (s x))))\n");
+    cdsr_sme_options_t o;
+    cdsr_sme_options_default(&o);
+    o.trickle_down = 20;
+    cdsr_sme_result_t *r = match(b, t, &o);
+    const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(r, 0);
+    /* p 0.0005, q 0.0005 + 20 x 0.0005 = 0.0105, r 0.0005 + 0.21 = 0.2105,
+     * s 0.0005 + 4.21 = 4.2105, a 84.21 */
+    assert_float_equal(cdsr_sme_mapping_score(m), 0.0005 + 0.0105 + 0.2105 + 4.2105 + 84.21, 1e-9);
+    cdsr_sme_result_free(r);
+    o.max_score = 1.0;
+    r = match(b, t, &o);
+    /* s capped at 1, so a gets 20 and is capped at 1 too */
+    assert_float_equal(cdsr_sme_mapping_score(cdsr_sme_result_mapping(r, 0)), 0.0005 + 0.0105 + 0.2105 + 1 + 1, 1e-9);
+    cdsr_sme_result_free(r);
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+}
+
 static void test_options_checked(void **state)
 {
     (void)state;
@@ -775,6 +800,7 @@ int main(void)
         cmocka_unit_test(test_parse_forms),
         cmocka_unit_test(test_deterministic),
         cmocka_unit_test(test_order_independent_complete),
+        cmocka_unit_test(test_max_score),
         cmocka_unit_test(test_options_checked),
         cmocka_unit_test(test_bench_cases),
         cmocka_unit_test(test_project_vocabulary),
