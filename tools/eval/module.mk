@@ -23,6 +23,9 @@ EVAL_LDFLAGS := $(EVAL_CGAL_LDFLAGS) -lbox2d -lz -lopencv_imgcodecs -lopencv_img
 $(OBJ)/tools/eval/png_stack.o: CXXFLAGS += -I/usr/include/opencv4
 $(eval $(call program,cdsr-eval,tools/eval/main.c,$(EVAL_LIBS),$(EVAL_LDFLAGS)))
 
+$(eval $(call program,cdsr-bench-eval,tools/eval/bench_eval.c,$(EVAL_LIBS),$(EVAL_LDFLAGS)))
+BENCHES += $(BIN)/cdsr-bench-eval
+
 # make eval: both map sources, tables on stdout, JSON, CSV, Markdown and
 # figures under build/eval/, then the README's results section. The
 # pipeline run (the long one: a simulated tour per room) builds its maps on
