@@ -90,6 +90,8 @@ static int cmp_u64(const void *a, const void *b)
 
 static bool pair_allowed(const sme_ctx_t *x, int b, int t)
 {
+    if (!x->constrained)
+        return true;
     if (x->req_t_of_b[b] >= 0 && x->req_t_of_b[b] != t)
         return false;
     if (x->req_b_of_t[t] >= 0 && x->req_b_of_t[t] != b)
@@ -166,13 +168,19 @@ static int new_mh(sme_ctx_t *x, int b, int t, int type, const int *kids, int nki
         x->kids_cap = cap;
     }
     int id = x->nmhs;
-    if (map_put(x, b, t, id) != 0)
+    /* only what can be an argument is ever looked up: entities and
+     * expressions that occur inside other base expressions */
+    if ((type == MH_ENTITY || x->base_npar[b] > 0) && map_put(x, b, t, id) != 0)
         return -1;
     sme_mh_t *m = &x->mhs[x->nmhs++];
     m->b = b;
     m->t = t;
     m->type = (uint8_t)type;
     m->consistent = 1;
+    m->flat = 1;
+    for (int i = 0; i < nkids; i++)
+        if (x->mhs[kids[i]].type != MH_ENTITY)
+            m->flat = 0;
     m->kid0 = x->nkids;
     m->nkids = nkids;
     m->local = local;
@@ -319,6 +327,16 @@ static void check_consistency(sme_ctx_t *x)
         if (h->type == MH_ENTITY)
             continue;
         bool ok = true;
+        if (h->flat) { /* the common case: pairwise, no walk */
+            const int *k = x->kids + h->kid0;
+            for (int i = 0; i < h->nkids && ok; i++)
+                for (int j = i + 1; j < h->nkids && ok; j++) {
+                    const sme_mh_t *p = &x->mhs[k[i]], *q = &x->mhs[k[j]];
+                    ok = (p->b == q->b) == (p->t == q->t);
+                }
+            h->consistent = ok;
+            continue;
+        }
         for (int i = 0; i < h->nkids && ok; i++)
             ok = x->mhs[x->kids[h->kid0 + i]].consistent;
         if (ok) {
@@ -351,7 +369,21 @@ static int add_kernel(sme_ctx_t *x, int root)
         x->kernels = k;
         x->kernels_cap = cap;
     }
-    int n = collect(x, root);
+    int n;
+    if (x->mhs[root].flat) { /* root and its distinct argument MHs */
+        const sme_mh_t *h = &x->mhs[root];
+        x->scratch[0] = root;
+        n = 1;
+        for (int i = 0; i < h->nkids; i++) {
+            int k = x->kids[h->kid0 + i], j = 1;
+            while (j < n && x->scratch[j] != k)
+                j++;
+            if (j == n)
+                x->scratch[n++] = k;
+        }
+    } else {
+        n = collect(x, root);
+    }
     if (x->nkmhs + n > x->kmhs_cap) {
         int cap = x->kmhs_cap ? x->kmhs_cap : 1024;
         while (cap < x->nkmhs + n)
@@ -861,6 +893,7 @@ static int setup_constraints(sme_ctx_t *x, char *err)
         x->excl[x->nexcl++] = pair_key(b, t);
     }
     qsort(x->excl, (size_t)x->nexcl, sizeof *x->excl, cmp_u64);
+    x->constrained = o->nrequired > 0 || x->nexcl > 0;
     for (int i = 0; i < o->nmust_map; i++) {
         int b = resolve_item(x->base, o->must_map[i], "must-map entity", "base", err);
         if (b < 0)

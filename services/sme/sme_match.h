@@ -11,6 +11,7 @@ typedef struct {
     int b, t;          /* base item, target item */
     uint8_t type;      /* MH_* */
     uint8_t consistent;
+    uint8_t flat;      /* every argument MH is an entity MH */
     int kid0, nkids;   /* argument MHs: kids[kid0 .. kid0 + nkids) */
     double local;      /* local score */
 } sme_mh_t;
@@ -43,6 +44,7 @@ typedef struct {
     int *req_t_of_b, *req_b_of_t;
     uint64_t *excl; int nexcl;
     int *must; int nmust;              /* base items that must be mapped */
+    bool constrained;                  /* any required or excluded pair */
     /* scratch for consistency and kernels */
     int *bstamp, *bmark, *tstamp, *tmark, *visit, stamp;
     int *stack, *scratch;
