@@ -361,8 +361,8 @@ int cdsr_eval_manual_polygon(const cdsr_world_region_t *region, const cdsr_case_
 /* One row per annotation of type: found (NULL: no polygon, status why)
  * against each. Writes the mean p and r over them into *mp, *mr. */
 static int compare(cdsr_eval_results_t *res, const cdsr_world_t *w, const char *type, cdsr_eval_kind_t kind,
-                   const char *base, const cdsr_polygon_t *found, const char *status, double *mp, double *mr,
-                   char *err, size_t errlen)
+                   const char *base, const cdsr_polygon_t *found, const char *status, const char *detail, double *mp,
+                   double *mr, char *err, size_t errlen)
 {
     double found_area = 0;
     char st[CDSR_EVAL_STATUS_MAX];
@@ -388,6 +388,7 @@ static int compare(cdsr_eval_results_t *res, const cdsr_world_t *w, const char *
         snprintf(row.base, sizeof row.base, "%s", base);
         snprintf(row.annotator, sizeof row.annotator, "%s", ann->annotator);
         snprintf(row.status, sizeof row.status, "%s", st);
+        snprintf(row.detail, sizeof row.detail, "%s", detail ? detail : "");
         row.truth_area = cdsr_polygon_area(&ann->polygon);
         if (found) {
             if (cdsr_overlap_area(found, &ann->polygon, &row.overlap_area) != CDSR_OVERLAP_OK) {
@@ -508,8 +509,8 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
                 cdsr_transfer_from_base(e, region, &room->kase, &topt, t);
                 transfer_status(t, st, sizeof st);
                 bool ok = t->status == CDSR_TRANSFER_OK;
-                rc = compare(res, w, type, CDSR_EVAL_TRANSFERRED, e->name, ok ? &t->polygon : NULL, st, NULL, NULL,
-                             err, errlen);
+                rc = compare(res, w, type, CDSR_EVAL_TRANSFERRED, e->name, ok ? &t->polygon : NULL, st, t->message,
+                             NULL, NULL, err, errlen);
                 if (ok && (!have || t->score > best_score)) {
                     have = true;
                     best_score = t->score;
@@ -526,7 +527,7 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
             view->base_name = chosen_base;
             view->base = have ? room_named(o ? o->bases : NULL, chosen_base) : NULL;
             rc = compare(res, w, type, CDSR_EVAL_CHOSEN, chosen_base, have ? &view->chosen : NULL, chosen_status,
-                         &view->p, &view->r, err, errlen);
+                         NULL, &view->p, &view->r, err, errlen);
             if (rc) break;
             /* manual: the room's own taught region */
             const cdsr_world_region_t *own = cdsr_world_find_region(w, type);
@@ -534,12 +535,12 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
                 char why[CDSR_EVAL_STATUS_MAX] = "";
                 view->has_manual = cdsr_eval_manual_polygon(own, &room->kase, &view->manual, why, sizeof why) == 0;
                 rc = compare(res, w, type, CDSR_EVAL_MANUAL, w->name, view->has_manual ? &view->manual : NULL, why,
-                             NULL, NULL, err, errlen);
+                             why, NULL, NULL, err, errlen);
                 if (rc) break;
             }
             /* room */
             rc = compare(res, w, type, CDSR_EVAL_ROOM, "", room->kase.room_polygon.n >= 3 ? &room->kase.room_polygon : NULL,
-                         "no room polygon", NULL, NULL, err, errlen);
+                         "no room polygon", NULL, NULL, NULL, err, errlen);
             if (rc) break;
             if (o && o->check_chosen && !query_agrees(lib, room, type, &topt, view, t)) {
                 o->chosen_disagreements++;

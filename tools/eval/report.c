@@ -352,7 +352,7 @@ static int csv_field(FILE *f, const char *s)
 
 int cdsr_eval_report_csv(const cdsr_eval_results_t *res, FILE *f)
 {
-    int rc = fputs("source,room,region_type,kind,base,annotator,status,p,r,found_area,truth_area,overlap_area\n", f) < 0;
+    int rc = fputs("source,room,region_type,kind,base,annotator,status,p,r,found_area,truth_area,overlap_area,detail\n", f) < 0;
     for (int i = 0; i < res->nrows; i++) {
         const cdsr_eval_row_t *row = &res->rows[i];
         const char *fields[] = {res->source, row->room, row->region_type, cdsr_eval_kind_name(row->kind),
@@ -361,8 +361,10 @@ int cdsr_eval_report_csv(const cdsr_eval_results_t *res, FILE *f)
             rc |= csv_field(f, fields[k]);
             rc |= fputc(',', f) == EOF;
         }
-        rc |= fprintf(f, "%.6f,%.6f,%.6f,%.6f,%.6f\n", row->p, row->r, row->found_area, row->truth_area,
+        rc |= fprintf(f, "%.6f,%.6f,%.6f,%.6f,%.6f,", row->p, row->r, row->found_area, row->truth_area,
                       row->overlap_area) < 0;
+        rc |= csv_field(f, row->detail);
+        rc |= fputc('\n', f) == EOF;
     }
     return rc ? -1 : 0;
 }

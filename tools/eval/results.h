@@ -29,6 +29,7 @@ typedef enum {
 const char *cdsr_eval_kind_name(cdsr_eval_kind_t k);
 
 #define CDSR_EVAL_STATUS_MAX 96
+#define CDSR_EVAL_DETAIL_MAX 256
 #define CDSR_EVAL_MAX_ROWS 1000000
 #define CDSR_EVAL_MAX_TYPES 64
 
@@ -39,6 +40,7 @@ typedef struct {
     char base[CDSR_NAME_MAX];          /* base room; the room itself for manual; "" for room */
     char annotator[CDSR_NAME_MAX];
     char status[CDSR_EVAL_STATUS_MAX]; /* "ok", or why there is no polygon */
+    char detail[CDSR_EVAL_DETAIL_MAX]; /* the transfer's message (which mapping, fallbacks), maybe cut */
     bool has_polygon;
     double found_area, truth_area, overlap_area;   /* m² */
     double p, r;
