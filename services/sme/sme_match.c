@@ -586,16 +586,14 @@ static int index_kernels(sme_ctx_t *x)
     return 0;
 }
 
-/* Structural evidence, to order kernels that tie on score. Kernels that
- * share MHs support each other: a kernel's evidence is its score times the
- * evidence of its MHs, an MH's the sum over the kernels holding it, iterated
- * (a power iteration on the kernel-MH graph, normalised each round). After
- * r rounds an MH's evidence counts the weighted walks of length r through
- * connected, identically related structure, so MHs deep inside the largest
- * consistently connected region score highest: for two grids of desks, the
- * pairs at the centre of a placement of the target grid that fits wholly in
- * the base. Seeding the merge there lets it grow the complete mapping where
- * an arbitrary seed would leave it split. O(rounds x kernel sizes). */
+/* Structural evidence, the last tie-breaker before creation order. Kernels
+ * that share MHs support each other: a kernel's evidence is its score times
+ * the evidence of its MHs, an MH's the sum over the kernels holding it,
+ * iterated (a power iteration on the kernel-MH graph, normalised each
+ * round, with widely shared MHs damped). After r rounds an MH's evidence
+ * counts weighted walks of length r through connected, identically related
+ * structure, so among kernels of one island it prefers those deep inside
+ * it. O(rounds x kernel sizes). */
 #define EVIDENCE_ROUNDS 4
 
 static int kernel_evidence(sme_ctx_t *x)

@@ -1,13 +1,20 @@
 /* Greedy merge of kernels into global mappings (after Forbus, Ferguson &
- * Gentner 1994), with one change that matters for flat, repetitive cases
- * such as grids of desks: when kernels tie on score, SME v4 takes them in
- * an arbitrary order and can lock in correspondences that leave the rest of
- * the structure unmappable. Here a mapping grows from its seed kernel along
- * shared correspondences: the next kernel is one that needs only one new
- * MH, chosen for the MH whose addition completes the most kernel score
- * (a one-step lookahead); kernels whose MHs are all present join for free.
- * When nothing connected remains, the best remaining consistent kernel (by
- * score) seeds a new part of the same mapping, as in plain greedy merge.
+ * Gentner 1994), with changes that matter for flat, repetitive cases such
+ * as grids of desks: when kernels tie on score, SME v4 takes them in an
+ * arbitrary order and can lock in correspondences that leave the rest of
+ * the structure unmappable (at 40 desks it maps 135 of 241 target facts).
+ *  - The seed is the best kernel by score, then by base structure above
+ *    it, then by the weight of its island (sme_match.c).
+ *  - A mapping grows from its seed along shared correspondences: the next
+ *    kernel is one that needs only one new MH, chosen for the MH whose
+ *    addition completes the most kernel score (a one-step lookahead), and
+ *    only kernels joined to the mapping by a specific MH count (not one
+ *    shared by nearly everything, like Desk<->Desk). Kernels whose MHs are
+ *    all present join for free.
+ *  - When nothing connected remains, the heaviest island still consistent
+ *    with the mapping seeds its next part (a few times), then the remaining
+ *    consistent kernels join in rank order, as in plain greedy merge.
+ * Mapping i > 1 starts from the best kernel that no earlier mapping holds.
  * Every step is O(log MHs) amortised per MH and kernel membership, so one
  * mapping costs O(MHs log MHs). */
 #include <stdlib.h>
