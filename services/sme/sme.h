@@ -56,6 +56,7 @@
 #define CDSR_SME_MAX_ARITY 16          /* arguments of one expression */
 #define CDSR_SME_MAX_DEPTH 32          /* nesting of expressions */
 #define CDSR_SME_MAX_NAME 128          /* characters of a symbol, with the NUL */
+#define CDSR_SME_MAX_FACT_TEXT 4096    /* characters of one fact, printed canonically, with the NUL */
 #define CDSR_SME_MAX_MHS 4000000       /* match hypotheses in one match (~900 MB) */
 #define CDSR_SME_MAX_MAPPINGS 64       /* the most mappings a match may ask for */
 

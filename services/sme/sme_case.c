@@ -367,7 +367,7 @@ typedef struct {
     int line, col0;      /* where s starts: line, and column of s[0] */
     int lines_in_s;      /* s may span lines: track them */
     char *err;
-    char tmp[4096];      /* canonical text of the expression being built */
+    char tmp[CDSR_SME_MAX_FACT_TEXT]; /* canonical text of the expression being built */
 } parser_t;
 
 static void where(const parser_t *p, size_t pos, int *line, int *col)
@@ -881,7 +881,7 @@ int sme_case_find_item(const cdsr_sme_case_t *c, const char *text)
     }
     /* An expression: parse it against a scratch copy would intern; instead
      * compare with canonical texts after normalising the whitespace. */
-    char norm[4096];
+    char norm[CDSR_SME_MAX_FACT_TEXT];
     size_t n = 0;
     bool space = false;
     for (const char *s = text; *s && n + 2 < sizeof norm; s++) {

@@ -542,6 +542,20 @@ static void test_malformed(void **state)
     memset(longname + 3, 'x', CDSR_SME_MAX_NAME);
     strcpy(longname + 3 + CDSR_SME_MAX_NAME, ")");
     assert_int_equal(expect_error(longname, NULL, err), CDSR_SME_ELIMIT);
+    /* a fact longer than CDSR_SME_MAX_FACT_TEXT: 16 x 16 arguments of 20 characters */
+    char *big = malloc(8192);
+    size_t n = (size_t)sprintf(big, "(r");
+    for (int i = 0; i < 16; i++) {
+        n += (size_t)sprintf(big + n, " (f");
+        for (int j = 0; j < 16; j++)
+            n += (size_t)sprintf(big + n, " entity%02d%02dxxxxxxxxxx", i, j);
+        n += (size_t)sprintf(big + n, ")");
+    }
+    sprintf(big + n, ")\n");
+    assert_true(strlen(big) > CDSR_SME_MAX_FACT_TEXT);
+    assert_int_equal(expect_error(big, NULL, err), CDSR_SME_ELIMIT);
+    assert_non_null(strstr(err, "longer than"));
+    free(big);
 }
 
 /* A match that would exceed CDSR_SME_MAX_MHS is refused before it is made. */
