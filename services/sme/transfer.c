@@ -1,12 +1,14 @@
 #include "transfer.h"
 
 #include <stdarg.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
 #include "library_fact.h"
+#include "orient.h"
 #include "sme.h"
 #include "transfer_cache.h"
 
@@ -17,6 +19,9 @@ void cdsr_transfer_options_default(cdsr_transfer_options_t *o)
     o->max_mappings = 3;
     o->use_strengths = true;
     o->type_guard = true;
+    o->orientations = true;
+    o->orient_tries = 1;
+    o->score_norm = CDSR_TRANSFER_NORM_MAX_FACTS;
 }
 
 const char *cdsr_transfer_status_name(int status)
@@ -263,14 +268,35 @@ static int type_exclusions(const cdsr_case_t *base, const cdsr_case_t *target, c
     return 0;
 }
 
-static int from_base(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
-                     const cdsr_case_t *target, const cdsr_sme_case_t *starget, cdsr_transfer_cache_t *cache,
-                     long generation, const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
+/* The score bases are compared by (transfer.h, cdsr_transfer_norm_t). */
+static double normalised(int norm, double score, const cdsr_sme_case_t *base, const cdsr_sme_case_t *target)
+{
+    double nb = cdsr_sme_case_nfacts(base), nt = cdsr_sme_case_nfacts(target);
+    switch (norm) {
+    case CDSR_TRANSFER_NORM_SQRT_FACTS: return nb > 0 && nt > 0 ? score / sqrt(nb * nt) : score;
+    case CDSR_TRANSFER_NORM_BASE_FACTS: return nb > 0 ? score / nb : score;
+    case CDSR_TRANSFER_NORM_TARGET_FACTS: return nt > 0 ? score / nt : score;
+    case CDSR_TRANSFER_NORM_MAX_FACTS: return nb > 0 && nt > 0 ? score / fmax(nb, nt) : score;
+    default: return score;
+    }
+}
+
+/* One orientation variant of a base (orient.h): taught is the region as
+ * taught, its anchors renamed for the variant here. */
+static int from_variant(const cdsr_library_entry_t *base, const cdsr_library_region_t *taught, int variant,
+                        const cdsr_case_t *target, const cdsr_sme_case_t *starget, cdsr_transfer_cache_t *cache,
+                        long generation, const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
 {
     char err[CDSR_SME_ERROR_MAX] = "";
     const cdsr_sme_case_t *sbase = NULL;
     bool owned = false;
-    int rc = cdsr_transfer_base_case(cache, generation, base, region, &sbase, &owned, err);
+    cdsr_library_region_t turned;
+    if (cdsr_orient_region(variant, taught, &turned) != 0) {
+        note(r, "base %s: an anchor expression is too long to turn; ", base->name);
+        return CDSR_TRANSFER_INTERNAL_ERROR;
+    }
+    const cdsr_library_region_t *region = &turned;
+    int rc = cdsr_transfer_base_case(cache, generation, base, taught, variant, &sbase, &owned, err);
     if (rc != 0) {
         note(r, "base %s: SME refused the case: %s; ", base->name, err);
         return CDSR_TRANSFER_INTERNAL_ERROR;
@@ -331,10 +357,12 @@ static int from_base(const cdsr_library_entry_t *base, const cdsr_library_region
                 polygon_of(segs, region->nsegments, target, r, why, sizeof why) == 0) {
                 snprintf(r->base_room, sizeof r->base_room, "%s", base->name);
                 r->mapping_rank = i;
-                r->score = cdsr_sme_mapping_score(m);
+                r->sme_score = cdsr_sme_mapping_score(m);
+                r->score = normalised(opt->score_norm, r->sme_score, sbase, starget);
                 r->ncorrespondences = cdsr_sme_mapping_ncorrespondences(m);
                 r->ninferences = cdsr_sme_mapping_ninferences(m);
                 r->nsegments = region->nsegments;
+                r->orientation = variant;
                 memcpy(r->segments, segs, (size_t)region->nsegments * sizeof segs[0]);
                 status = CDSR_TRANSFER_OK;
                 break;
@@ -351,6 +379,57 @@ static int from_base(const cdsr_library_entry_t *base, const cdsr_library_region
     return status;
 }
 
+static void result_init(cdsr_transfer_result_t *r, const char *type);
+
+/* A base: its orientation variants (only the identity when the options
+ * say so or the base has no directional facts), the opt->orient_tries best
+ * by pre-score (orient.h) matched, the best SME score winning, ties to the
+ * better pre-score. Only the first tried variant's failures are noted: a
+ * turned base failing is expected. tprof: the target's profile (NULL
+ * without orientations). */
+static int from_base(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
+                     const cdsr_case_t *target, const cdsr_orient_profile_t *tprof, const cdsr_sme_case_t *starget,
+                     cdsr_transfer_cache_t *cache, long generation, const cdsr_transfer_options_t *opt,
+                     cdsr_transfer_result_t *r)
+{
+    if (!tprof || !cdsr_orient_case_has_directions(&base->room))
+        return from_variant(base, region, 0, target, starget, cache, generation, opt, r);
+    int order[CDSR_ORIENT_NVARIANTS];
+    double pre[CDSR_ORIENT_NVARIANTS];
+    cdsr_orient_profile_t *bprof = cdsr_orient_profile_new(&base->room);
+    cdsr_transfer_result_t *trial = malloc(sizeof *trial);
+    if (!trial || !bprof) {
+        free(trial);
+        cdsr_orient_profile_free(bprof);
+        note(r, "base %s: out of memory; ", base->name);
+        return CDSR_TRANSFER_INTERNAL_ERROR;
+    }
+    cdsr_orient_rank(bprof, tprof, pre, order);
+    cdsr_orient_profile_free(bprof);
+    int ntry = opt->orient_tries < 1 ? 1 : opt->orient_tries > CDSR_ORIENT_NVARIANTS ? CDSR_ORIENT_NVARIANTS
+                                                                                      : opt->orient_tries;
+    int status = CDSR_TRANSFER_NO_MAPPING, mappings = 0;
+    bool have = false;
+    for (int i = 0; i < ntry; i++) {
+        cdsr_transfer_result_t *into = i == 0 ? r : trial;
+        if (into == trial)
+            result_init(trial, region->type);
+        int s = from_variant(base, region, order[i], target, starget, cache, generation, opt, into);
+        mappings += into->mappings_tried;
+        if (i == 0)
+            status = s;
+        if (s == CDSR_TRANSFER_OK && (!have || trial->score > r->score)) {
+            if (into == trial)
+                *r = *trial;
+            have = true;
+            status = CDSR_TRANSFER_OK;
+        }
+    }
+    free(trial);
+    r->mappings_tried = mappings;
+    return status;
+}
+
 /* Every field a transfer reads or reports, without clearing the large
  * arrays (polygon, segments): their counts say what is valid. */
 static void result_init(cdsr_transfer_result_t *r, const char *type)
@@ -361,11 +440,12 @@ static void result_init(cdsr_transfer_result_t *r, const char *type)
     r->polygon.n = 0;
     r->base_room[0] = '\0';
     r->mapping_rank = -1;
-    r->score = 0;
+    r->score = r->sme_score = 0;
     r->ncorrespondences = r->ninferences = 0;
     r->simple_how = CDSR_SIMPLE_ALREADY;
     r->clipped = false;
     r->nsegments = 0;
+    r->orientation = 0;
     r->bases_tried = r->mappings_tried = 0;
     r->elapsed_us = 0;
 }
@@ -403,7 +483,9 @@ int cdsr_transfer_from_base(const cdsr_library_entry_t *base, const cdsr_library
         return out->status;
     }
     out->bases_tried = 1;
-    out->status = from_base(base, region, target, st, NULL, 0, opt, out);
+    cdsr_orient_profile_t *tprof = opt->orientations ? cdsr_orient_profile_new(target) : NULL;
+    out->status = from_base(base, region, target, tprof, st, NULL, 0, opt, out);
+    cdsr_orient_profile_free(tprof);
     cdsr_sme_case_free(st);
     out->elapsed_us = now_us() - t0;
     return out->status;
@@ -479,6 +561,8 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
         return out->status;
     }
     cdsr_transfer_result_t *trial = &buf[0], *best = &buf[1];
+    /* Out of memory for the profile: the bases as taught only. */
+    cdsr_orient_profile_t *tprof = opt->orientations ? cdsr_orient_profile_new(target) : NULL;
     bool have = false, timed_out = false;
     int internal = 0;
     char failures[CDSR_TRANSFER_MESSAGE_MAX] = "";
@@ -494,7 +578,7 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
             break;
         }
         result_init(trial, type);
-        int s = from_base(e, region, target, st, opt->cache, lib->generation, opt, trial);
+        int s = from_base(e, region, target, tprof, st, opt->cache, lib->generation, opt, trial);
         tried++;
         mappings += trial->mappings_tried;
         size_t fl = strlen(failures);
@@ -509,12 +593,15 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
         if (have && opt->choice == CDSR_TRANSFER_CHOOSE_FIRST)
             break;
     }
+    cdsr_orient_profile_free(tprof);
     if (st_owned)
         cdsr_sme_case_free((cdsr_sme_case_t *)st);
     if (have) {
         *out = *best;
         out->message[0] = '\0';
         note(out, "from %s, mapping %d of its best (score %.4g)", best->base_room, best->mapping_rank, best->score);
+        if (best->orientation != 0)
+            note(out, ", the base turned %s", cdsr_orient_variant_name(best->orientation));
         if (best->simple_how == CDSR_SIMPLE_UNTANGLED)
             note(out, ", crossing segments uncrossed");
         else if (best->simple_how == CDSR_SIMPLE_HULL)

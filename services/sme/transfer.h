@@ -48,6 +48,19 @@ typedef enum {
     CDSR_TRANSFER_CHOOSE_FIRST = 1,
 } cdsr_transfer_choice_t;
 
+/* What a base's mapping score is divided by before bases are compared
+ * (SME's raw score grows with the base, so the biggest room would win):
+ * nothing, sqrt(base facts x target facts) (a stand-in for the geometric
+ * mean of the two cases' self-match scores), the base's facts, the
+ * target's facts, or the larger of the two. */
+typedef enum {
+    CDSR_TRANSFER_NORM_RAW = 0,
+    CDSR_TRANSFER_NORM_SQRT_FACTS = 1,
+    CDSR_TRANSFER_NORM_BASE_FACTS = 2,
+    CDSR_TRANSFER_NORM_TARGET_FACTS = 3,
+    CDSR_TRANSFER_NORM_MAX_FACTS = 4,
+} cdsr_transfer_norm_t;
+
 #define CDSR_TRANSFER_MESSAGE_MAX 1024
 
 /* Parsed SME cases kept between queries: a base's per (library
@@ -72,6 +85,12 @@ typedef struct {
                                          desk through the type symbols) */
     int64_t budget_us;                /* stop trying bases after this long; 0 = no limit */
     const char *exclude_base;         /* a library room never used as base (e.g. the target itself); NULL */
+    bool orientations;                /* also try each base turned by 90, 180, 270 degrees and mirrored
+                                         (orient.h), its best-scoring orientation standing for it; true
+                                         (beyond the paper, whose directions are absolute) */
+    int orient_tries;                 /* how many of a base's 8 orientations SME matches, those with the
+                                         best structural pre-score first (orient.h), 1..8; 1 */
+    cdsr_transfer_norm_t score_norm;  /* how base scores are compared; CDSR_TRANSFER_NORM_MAX_FACTS */
 } cdsr_transfer_options_t;
 
 void cdsr_transfer_options_default(cdsr_transfer_options_t *o);
@@ -83,9 +102,12 @@ typedef struct {
     cdsr_polygon_t polygon;           /* CCW, simple, clipped to the room (status OK) */
     char base_room[CDSR_LIBRARY_NAME_MAX];
     int mapping_rank;                 /* 0 = the base's best mapping */
-    double score;                     /* that mapping's structural score */
+    double score;                     /* the score bases are compared by: sme_score normalised
+                                         (options' score_norm) */
+    double sme_score;                 /* the mapping's structural score, as SME gives it */
     int ncorrespondences, ninferences;
     int simple_how;                   /* cdsr_simple_how_t of the polygon */
+    int orientation;                  /* the base's orientation variant (orient.h), 0 = as taught */
     bool clipped;                     /* the target had a room polygon to clip to */
     int nsegments;                    /* the transferred segments, target anchor expressions */
     cdsr_transfer_segment_t segments[CDSR_TRANSFER_MAX_SEGMENTS];

@@ -1,14 +1,17 @@
 #include "transfer_cache.h"
 
+#include "orient.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#define CACHE_BASES 256
+#define CACHE_BASES 2048 /* rooms x region types x 8 orientations */
 #define CACHE_TARGETS 64
 
 typedef struct {
     char entry[CDSR_LIBRARY_NAME_MAX], type[CDSR_LIBRARY_NAME_MAX];
+    int variant;
     cdsr_sme_case_t *c;
 } slot_t;
 
@@ -39,10 +42,11 @@ void cdsr_transfer_cache_free(cdsr_transfer_cache_t *c)
     free(c);
 }
 
-static int build_base(const cdsr_library_entry_t *e, const cdsr_library_region_t *r, cdsr_sme_case_t **out, char *err)
+static int build_base(const cdsr_library_entry_t *e, const cdsr_library_region_t *r, int variant,
+                      cdsr_sme_case_t **out, char *err)
 {
     cdsr_case_t bc;
-    if (cdsr_library_entry_case(e, r, &bc) != 0) {
+    if (cdsr_library_entry_case(e, r, &bc) != 0 || cdsr_orient_case(variant, &bc) != 0) {
         cdsr_case_clear(&bc);
         snprintf(err, CDSR_SME_ERROR_MAX, "the base exceeds the case bounds");
         return CDSR_SME_ELIMIT;
@@ -54,18 +58,20 @@ static int build_base(const cdsr_library_entry_t *e, const cdsr_library_region_t
 
 /* Keeps c in the table when there is room; a full table is emptied first
  * (it only fills with more rooms x types than a library has). */
-static void keep(slot_t *tab, int *n, int max, const char *entry, const char *type, cdsr_sme_case_t *c)
+static void keep(slot_t *tab, int *n, int max, const char *entry, const char *type, int variant, cdsr_sme_case_t *c)
 {
     if (*n >= max)
         drop(tab, n);
     snprintf(tab[*n].entry, sizeof tab[*n].entry, "%s", entry);
     snprintf(tab[*n].type, sizeof tab[*n].type, "%s", type);
+    tab[*n].variant = variant;
     tab[*n].c = c;
     (*n)++;
 }
 
 int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *e,
-                            const cdsr_library_region_t *r, const cdsr_sme_case_t **out, bool *owned, char *err)
+                            const cdsr_library_region_t *r, int variant, const cdsr_sme_case_t **out, bool *owned,
+                            char *err)
 {
     if (cache) {
         if (cache->generation != generation) {
@@ -73,20 +79,21 @@ int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const
             cache->generation = generation;
         }
         for (int i = 0; i < cache->nbases; i++)
-            if (strcmp(cache->bases[i].entry, e->name) == 0 && strcmp(cache->bases[i].type, r->type) == 0) {
+            if (strcmp(cache->bases[i].entry, e->name) == 0 && strcmp(cache->bases[i].type, r->type) == 0 &&
+                cache->bases[i].variant == variant) {
                 *out = cache->bases[i].c;
                 *owned = false;
                 return 0;
             }
     }
     cdsr_sme_case_t *c = NULL;
-    int rc = build_base(e, r, &c, err);
+    int rc = build_base(e, r, variant, &c, err);
     if (rc != 0)
         return rc;
     *out = c;
     *owned = cache == NULL;
     if (cache)
-        keep(cache->bases, &cache->nbases, CACHE_BASES, e->name, r->type, c);
+        keep(cache->bases, &cache->nbases, CACHE_BASES, e->name, r->type, variant, c);
     return 0;
 }
 
@@ -113,6 +120,6 @@ int cdsr_transfer_target_case(cdsr_transfer_cache_t *cache, int64_t key, const c
     *out = c;
     *owned = !use;
     if (use)
-        keep(cache->targets, &cache->ntargets, CACHE_TARGETS, "", type, c);
+        keep(cache->targets, &cache->ntargets, CACHE_TARGETS, "", type, 0, c);
     return 0;
 }

@@ -5,11 +5,13 @@
 #include "sme.h"
 #include "transfer.h"
 
-/* The SME case of a base (its room facts plus that region's), from the
- * cache when it holds it for this library generation, else built (and kept
- * when cache is not NULL). *owned says whether the caller must free it. */
+/* The SME case of a base (its room facts plus that region's, turned by
+ * orientation variant, orient.h; r is the region as taught), from the cache
+ * when it holds it for this library generation, else built (and kept when
+ * cache is not NULL). *owned says whether the caller must free it. */
 int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *e,
-                            const cdsr_library_region_t *r, const cdsr_sme_case_t **out, bool *owned, char *err);
+                            const cdsr_library_region_t *r, int variant, const cdsr_sme_case_t **out, bool *owned,
+                            char *err);
 /* The same for the target with (regionType <fresh> type) added; key 0 is
  * never cached. */
 int cdsr_transfer_target_case(cdsr_transfer_cache_t *cache, int64_t key, const cdsr_case_t *target, const char *type,

@@ -216,10 +216,13 @@ static void test_figure3_closed_region(void **state)
     cdsr_library_entry_free(&e);
 }
 
-/* A library of two bases: "a-chairs" anchors its region on a chair the
- * target does not have (no mapping can map it), "b-desks" is Figure 3's
- * closed region. The find falls back to b-desks and says so. */
-static void two_base_library(cdsr_library_t *lib)
+/* A library of two bases: "a-chairs" anchors its region on a chair known
+ * only by its type, which the target does not have (no mapping can map it,
+ * in any orientation), or (chairs_map) on Chair1 and Chair2, whose
+ * (xPlusYZero Chair1 Chair2) maps to the target's xPlusYZero, or mirrored
+ * to its xMinusYZero; "b-desks" is Figure 3's closed region. The find
+ * falls back to b-desks and says so. */
+static void chairs_library(cdsr_library_t *lib, bool chairs_map)
 {
     cdsr_library_init(lib);
     strcpy(lib->dir, "(in memory)");
@@ -227,12 +230,17 @@ static void two_base_library(cdsr_library_t *lib)
     cdsr_case_t c;
     cdsr_case_init(&c);
     strcpy(c.room, "RoomA");
-    const char *facts[] = {"(isa Chair1 Chair)", "(xPlusYZero Chair1 Chair2)", "(regionType RA FrontRegion)",
-                           "(boundarySegment RA (XMinYMostFn Chair1) (XMaxYMostFn Chair2))",
-                           "(boundarySegment RA (XMaxYMostFn Chair2) (XMaxYFewestFn Chair1))", NULL};
-    add_facts(&c, facts);
+    const char *facts[] = {"(isa Chair1 Chair)", "(isa Chair3 Chair)", "(xPlusYZero Chair1 Chair2)",
+                           "(regionType RA FrontRegion)",
+                           "(boundarySegment RA (XMinYMostFn Chair3) (XMaxYMostFn Chair2))",
+                           "(boundarySegment RA (XMaxYMostFn Chair2) (XMaxYFewestFn Chair3))", NULL};
+    const char *mapping[] = {"(isa Chair1 Chair)", "(xPlusYZero Chair1 Chair2)", "(regionType RA FrontRegion)",
+                             "(boundarySegment RA (XMinYMostFn Chair1) (XMaxYMostFn Chair2))",
+                             "(boundarySegment RA (XMaxYMostFn Chair2) (XMaxYFewestFn Chair1))", NULL};
+    add_facts(&c, chairs_map ? mapping : facts);
     box_anchors(&c, "Chair1", 0, 0, 1, 1);
     box_anchors(&c, "Chair2", 2, 0, 3, 1);
+    box_anchors(&c, "Chair3", 4, 0, 5, 1);
     char err[CDSR_LIBRARY_ERROR_MAX];
     assert_int_equal(cdsr_library_entry_from_case(a, "a-chairs", &c, err, sizeof err), 0);
     cdsr_case_clear(&c);
@@ -242,6 +250,8 @@ static void two_base_library(cdsr_library_t *lib)
     lib->entries[1] = b;
     lib->nentries = 2;
 }
+
+static void two_base_library(cdsr_library_t *lib) { chairs_library(lib, false); }
 
 static void test_fallback_to_next_base(void **state)
 {
@@ -280,7 +290,7 @@ static void test_choice_by_score(void **state)
 {
     (void)state;
     cdsr_library_t lib;
-    two_base_library(&lib);
+    chairs_library(&lib, true);
     cdsr_library_entry_t *c = calloc(1, sizeof *c);
     cdsr_case_t cc;
     cdsr_case_init(&cc);
@@ -301,12 +311,27 @@ static void test_choice_by_score(void **state)
     fig3_target_case(&target, 3);
     cdsr_case_add_fact(&target, "(xPlusYZero Desk12 Desk11)", false, 0);
     cdsr_transfer_result_t *r = malloc(sizeof *r), *r2 = malloc(sizeof *r2);
-    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, NULL, r), CDSR_TRANSFER_OK);
-    assert_string_equal(r->base_room, "c-more-desks");
-    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", "b-desks", NULL, r2), CDSR_TRANSFER_OK);
-    assert_true(r->score > r2->score);
     cdsr_transfer_options_t o;
     cdsr_transfer_options_default(&o);
+    o.score_norm = CDSR_TRANSFER_NORM_RAW;
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_OK);
+    assert_string_equal(r->base_room, "c-more-desks");
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", "b-desks", &o, r2), CDSR_TRANSFER_OK);
+    assert_true(r->score > r2->score);
+    assert_float_equal(r->score, r->sme_score, 0);
+    /* By default the score is divided by the larger case's facts: the
+     * target's 4 (3 + the query's regionType), c-more-desks's 10 (5 + 5
+     * region facts), a-chairs's 5. a-chairs maps half of c-more-desks's
+     * raw score with half its facts: a tie, which goes to library order. */
+    double raw_c = r->sme_score;
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", "c-more-desks", NULL, r2), CDSR_TRANSFER_OK);
+    assert_float_equal(r2->score, raw_c / 10, 1e-12);
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, NULL, r), CDSR_TRANSFER_OK);
+    assert_string_equal(r->base_room, "a-chairs");
+    assert_float_equal(r->score, r->sme_score / 5, 1e-12);
+    assert_float_equal(r->sme_score, raw_c / 2, 1e-12);
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", "b-desks", &o, r2), CDSR_TRANSFER_OK);
+    o.score_norm = CDSR_TRANSFER_NORM_RAW;
     o.choice = CDSR_TRANSFER_CHOOSE_FIRST;
     assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_OK);
     /* With that fact a-chairs transfers too: (xPlusYZero Chair1 Chair2)

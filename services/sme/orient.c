@@ -1,0 +1,299 @@
+#include "orient.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "anchor.h"
+
+static const char *const variant_names[CDSR_ORIENT_NVARIANTS] = {
+    "identity", "rot90", "rot180", "rot270", "mirror", "mirror-rot90", "mirror-rot180", "mirror-rot270",
+};
+
+static const char *const direction_names[8] = {
+    "xPlusYZero", "xPlusYPlus", "xZeroYPlus", "xMinusYPlus", "xMinusYZero", "xMinusYMinus", "xZeroYMinus", "xPlusYMinus",
+};
+
+const char *cdsr_orient_variant_name(int v)
+{
+    return v >= 0 && v < CDSR_ORIENT_NVARIANTS ? variant_names[v] : NULL;
+}
+
+cdsr_vec2_t cdsr_orient_point(int v, cdsr_vec2_t p)
+{
+    if (v & 4)
+        p.x = -p.x;
+    for (int r = 0; r < (v & 3); r++)
+        p = (cdsr_vec2_t){-p.y, p.x};
+    return p;
+}
+
+const char *cdsr_orient_direction_name(int k) { return k >= 0 && k < 8 ? direction_names[k] : NULL; }
+
+int cdsr_orient_direction_index(const char *name)
+{
+    for (int k = 0; k < 8; k++)
+        if (strcmp(name, direction_names[k]) == 0)
+            return k;
+    return -1;
+}
+
+/* A direction index (45k degrees) under v: the mirror takes angle a to
+ * 180 - a, each quarter turn adds 90. */
+static int turn(int v, int k)
+{
+    if (v & 4)
+        k = 4 - k;
+    k += 2 * (v & 3);
+    return ((k % 8) + 8) % 8;
+}
+
+/* An anchor function as two axis directions (even indices: 0 +x, 2 +y,
+ * 4 -x, 6 -y): the band's end, and the pick's (-1 for Mid). */
+static void fn_directions(cdsr_anchor_fn_t fn, int *band, int *pick)
+{
+    int b = 1 - fn.axis;
+    *band = b == 0 ? (fn.most ? 0 : 4) : (fn.most ? 2 : 6);
+    if (fn.pick == CDSR_ANCHOR_MID)
+        *pick = -1;
+    else
+        *pick = fn.axis == 0 ? (fn.pick == CDSR_ANCHOR_MAX ? 0 : 4) : (fn.pick == CDSR_ANCHOR_MAX ? 2 : 6);
+}
+
+static const char *fn_name(int band, int pick)
+{
+    int b = (band / 2) % 2; /* 0, 4 -> x; 2, 6 -> y */
+    int a = 1 - b;
+    char name[32];
+    snprintf(name, sizeof name, "%c%s%c%sFn", a == 0 ? 'X' : 'Y',
+             pick < 0 ? "Mid" : (pick == 0 || pick == 2) ? "Max" : "Min", b == 0 ? 'X' : 'Y',
+             (band == 0 || band == 2) ? "Most" : "Fewest");
+    int i = cdsr_anchor_parse(name, NULL);
+    return i < 0 ? NULL : cdsr_anchor_name(i);
+}
+
+const char *cdsr_orient_name(int v, const char *name)
+{
+    int k = cdsr_orient_direction_index(name);
+    if (k >= 0)
+        return direction_names[turn(v, k)];
+    cdsr_anchor_fn_t fn;
+    if (cdsr_anchor_parse(name, &fn) < 0)
+        return NULL;
+    int band, pick;
+    fn_directions(fn, &band, &pick);
+    return fn_name(turn(v, band), pick < 0 ? -1 : turn(v, pick));
+}
+
+static bool name_char(char c)
+{
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.' ||
+           c == '-';
+}
+
+int cdsr_orient_text(int v, const char *in, char *out, size_t outlen)
+{
+    size_t n = 0;
+    for (const char *p = in; *p;) {
+        const char *s = p, *rep = NULL;
+        size_t len = 1;
+        if (name_char(*p)) {
+            while (name_char(*p))
+                p++;
+            len = (size_t)(p - s);
+            char tok[64];
+            if (len < sizeof tok) {
+                memcpy(tok, s, len);
+                tok[len] = '\0';
+                rep = cdsr_orient_name(v, tok);
+            }
+        } else
+            p++;
+        size_t rl = rep ? strlen(rep) : len;
+        if (n + rl + 1 > outlen)
+            return -1;
+        memcpy(out + n, rep ? rep : s, rl);
+        n += rl;
+    }
+    out[n] = '\0';
+    return 0;
+}
+
+int cdsr_orient_case(int v, cdsr_case_t *c)
+{
+    if (v == 0)
+        return 0;
+    for (int i = 0; i < c->nfacts; i++) {
+        char t[CDSR_CASE_FACT_MAX];
+        if (cdsr_orient_text(v, c->facts[i].text, t, sizeof t) != 0)
+            return -1;
+        strcpy(c->facts[i].text, t);
+    }
+    return 0;
+}
+
+int cdsr_orient_region(int v, const cdsr_library_region_t *in, cdsr_library_region_t *out)
+{
+    if (out != in)
+        *out = *in;
+    for (int s = 0; s < in->nsegments; s++) {
+        char a[CDSR_TRANSFER_EXPR_MAX], b[CDSR_TRANSFER_EXPR_MAX];
+        if (cdsr_orient_text(v, in->from[s], a, sizeof a) != 0 || cdsr_orient_text(v, in->to[s], b, sizeof b) != 0)
+            return -1;
+        strcpy(out->from[s], a);
+        strcpy(out->to[s], b);
+    }
+    return 0;
+}
+
+bool cdsr_orient_case_has_directions(const cdsr_case_t *c)
+{
+    for (int i = 0; i < c->nfacts; i++) {
+        const char *t = c->facts[i].text;
+        if (t[0] == '(' && t[1] == 'x' && (strncmp(t + 2, "Plus", 4) == 0 || strncmp(t + 2, "Minus", 5) == 0 ||
+                                           strncmp(t + 2, "Zero", 4) == 0))
+            return true;
+    }
+    return false;
+}
+
+/* --- profiles --- */
+
+#include <stdlib.h>
+
+typedef struct {
+    char e[CDSR_CASE_NAME_MAX], t[CDSR_CASE_NAME_MAX];
+} typing_t;
+
+typedef struct {
+    char ta[CDSR_CASE_NAME_MAX], tb[CDSR_CASE_NAME_MAX];
+    double w[8];
+} pair_t;
+
+struct cdsr_orient_profile {
+    int n;
+    pair_t *pairs; /* sorted by (ta, tb) */
+};
+
+static int by_entity(const void *a, const void *b) { return strcmp(((const typing_t *)a)->e, ((const typing_t *)b)->e); }
+
+static int by_types(const void *a, const void *b)
+{
+    const pair_t *x = a, *y = b;
+    int c = strcmp(x->ta, y->ta);
+    return c ? c : strcmp(x->tb, y->tb);
+}
+
+/* The next symbol of a fact after p into out (at most n - 1 characters);
+ * the position after it, or NULL when there is none. */
+static const char *symbol(const char *p, char *out, size_t n)
+{
+    while (*p == ' ' || *p == '(')
+        p++;
+    size_t k = 0;
+    while (name_char(*p)) {
+        if (k + 1 < n)
+            out[k++] = *p;
+        p++;
+    }
+    out[k] = '\0';
+    return k ? p : NULL;
+}
+
+static const char *type_of(const typing_t *tab, int n, const char *e)
+{
+    typing_t key;
+    snprintf(key.e, sizeof key.e, "%s", e);
+    const typing_t *t = bsearch(&key, tab, (size_t)n, sizeof *tab, by_entity);
+    return t ? t->t : "";
+}
+
+cdsr_orient_profile_t *cdsr_orient_profile_new(const cdsr_case_t *c)
+{
+    cdsr_orient_profile_t *p = calloc(1, sizeof *p);
+    typing_t *tab = malloc(((size_t)c->nfacts + 1) * sizeof *tab);
+    pair_t *raw = malloc(((size_t)c->nfacts + 1) * sizeof *raw);
+    if (!p || !tab || !raw) {
+        free(p);
+        free(tab);
+        free(raw);
+        return NULL;
+    }
+    int nt = 0, nr = 0;
+    for (int i = 0; i < c->nfacts; i++) {
+        char f[CDSR_CASE_NAME_MAX], a[CDSR_CASE_NAME_MAX], b[CDSR_CASE_NAME_MAX];
+        const char *q = symbol(c->facts[i].text, f, sizeof f);
+        if (q && strcmp(f, "isa") == 0 && (q = symbol(q, a, sizeof a)) && symbol(q, b, sizeof b)) {
+            strcpy(tab[nt].e, a);
+            strcpy(tab[nt].t, b);
+            nt++;
+        }
+    }
+    /* An entity with several types counts under one of them. */
+    qsort(tab, (size_t)nt, sizeof *tab, by_entity);
+    for (int i = 0; i < c->nfacts; i++) {
+        char f[CDSR_CASE_NAME_MAX], a[CDSR_CASE_NAME_MAX], b[CDSR_CASE_NAME_MAX];
+        const char *q = symbol(c->facts[i].text, f, sizeof f);
+        int k = q ? cdsr_orient_direction_index(f) : -1;
+        if (k < 0 || !(q = symbol(q, a, sizeof a)) || !symbol(q, b, sizeof b))
+            continue;
+        pair_t *r = &raw[nr++];
+        memset(r->w, 0, sizeof r->w);
+        snprintf(r->ta, sizeof r->ta, "%s", type_of(tab, nt, a));
+        snprintf(r->tb, sizeof r->tb, "%s", type_of(tab, nt, b));
+        r->w[k] = c->facts[i].has_strength ? c->facts[i].strength : 1.0;
+    }
+    free(tab);
+    qsort(raw, (size_t)nr, sizeof *raw, by_types);
+    int n = 0;
+    for (int i = 0; i < nr; i++) {
+        if (n > 0 && by_types(&raw[n - 1], &raw[i]) == 0) {
+            for (int k = 0; k < 8; k++)
+                raw[n - 1].w[k] += raw[i].w[k];
+        } else
+            raw[n++] = raw[i];
+    }
+    p->n = n;
+    p->pairs = raw;
+    return p;
+}
+
+void cdsr_orient_profile_free(cdsr_orient_profile_t *p)
+{
+    if (!p)
+        return;
+    free(p->pairs);
+    free(p);
+}
+
+void cdsr_orient_rank(const cdsr_orient_profile_t *base, const cdsr_orient_profile_t *target,
+                      double score[CDSR_ORIENT_NVARIANTS], int order[CDSR_ORIENT_NVARIANTS])
+{
+    for (int v = 0; v < CDSR_ORIENT_NVARIANTS; v++)
+        score[v] = 0;
+    for (int i = 0, j = 0; i < base->n && j < target->n;) {
+        int c = by_types(&base->pairs[i], &target->pairs[j]);
+        if (c < 0) {
+            i++;
+            continue;
+        }
+        if (c > 0) {
+            j++;
+            continue;
+        }
+        for (int v = 0; v < CDSR_ORIENT_NVARIANTS; v++)
+            for (int k = 0; k < 8; k++) {
+                double wb = base->pairs[i].w[k], wt = target->pairs[j].w[turn(v, k)];
+                score[v] += wb < wt ? wb : wt;
+            }
+        i++;
+        j++;
+    }
+    for (int v = 0; v < CDSR_ORIENT_NVARIANTS; v++)
+        order[v] = v;
+    for (int a = 1; a < CDSR_ORIENT_NVARIANTS; a++) /* insertion sort: stable, ties to the lower variant */
+        for (int b = a; b > 0 && score[order[b]] > score[order[b - 1]]; b--) {
+            int t = order[b];
+            order[b] = order[b - 1];
+            order[b - 1] = t;
+        }
+}
