@@ -21,6 +21,7 @@ void cdsr_qsr_options_default(cdsr_qsr_options_t *opt)
     opt->min_shared = 0.01;
     opt->band = CDSR_ANCHOR_BAND;
     opt->group_relations = true;
+    opt->canonical_frame = true;
     opt->add_world_groups = true;
     strcpy(opt->room_entity, "Room");
     opt->names = NULL;
@@ -601,8 +602,41 @@ int cdsr_qsr_extract(const cdsr_map_t *map, const cdsr_qsr_options_t *opt, cdsr_
     return cdsr_qsr_extract_input(&in, opt, out, report, err);
 }
 
+static int extract_in_frame(const cdsr_qsr_input_t *map, const cdsr_qsr_options_t *opt, cdsr_case_t *out,
+                            cdsr_qsr_report_t *report, char *err);
+
 int cdsr_qsr_extract_input(const cdsr_qsr_input_t *map, const cdsr_qsr_options_t *opt, cdsr_case_t *out,
                            cdsr_qsr_report_t *report, char *err)
+{
+    double angle = opt->canonical_frame ? cdsr_qsr_frame_angle(map) : 0.0;
+    if (angle == 0.0) {
+        int rc = extract_in_frame(map, opt, out, report, err);
+        if (rc == 0 && report)
+            report->frame_angle = 0.0;
+        return rc;
+    }
+    cdsr_qsr_input_t turned;
+    cdsr_segment_t *segs = NULL;
+    cdsr_map_object_t *objs = NULL;
+    if (cdsr_qsr_frame_turn(map, -angle, &turned, &segs, &objs) != 0) {
+        cdsr_case_clear(out);
+        snprintf(err, CDSR_QSR_ERROR_MAX, "map: out of memory turning %d objects to the room's frame",
+                 map->nobjects);
+        return -1;
+    }
+    int rc = extract_in_frame(&turned, opt, out, report, err);
+    free(segs);
+    free(objs);
+    if (rc == 0) {
+        cdsr_qsr_frame_turn_case(out, angle);
+        if (report)
+            report->frame_angle = angle;
+    }
+    return rc;
+}
+
+static int extract_in_frame(const cdsr_qsr_input_t *map, const cdsr_qsr_options_t *opt, cdsr_case_t *out,
+                            cdsr_qsr_report_t *report, char *err)
 {
     cdsr_qsr_report_t local_report;
     ctx_t ctx = {.map = map, .opt = opt, .out = out, .rep = report ? report : &local_report, .err = err};

@@ -109,6 +109,8 @@ typedef struct {
     bool add_world_groups;    /* with names: add world groups no computed group equals; default true */
     char room_entity[CDSR_NAME_MAX]; /* default "Room" */
     const cdsr_world_t *names; /* optional (NULL): groups named after this world's */
+    bool canonical_frame;     /* relations and anchor functions in the room's own frame (below);
+                                 default true */
 } cdsr_qsr_options_t;
 
 typedef struct {
@@ -120,6 +122,8 @@ typedef struct {
     int nadded;               /* world groups added as given (add_world_groups) */
     int nunmatched;           /* world groups neither equal to a computed one nor added */
     char unmatched[CDSR_NAME_MAX]; /* the first of them */
+    double frame_angle;       /* radians: the room's dominant wall direction, which the extraction
+                                 turned to the x axis (0 for an axis-aligned room) */
 } cdsr_qsr_report_t;
 
 void cdsr_qsr_options_default(cdsr_qsr_options_t *opt);
@@ -145,6 +149,24 @@ int cdsr_qsr_room(const cdsr_qsr_input_t *in, cdsr_polygon_t *room, char *err);
  * (caller frees), or -1 with err. */
 int cdsr_qsr_adjacency(const cdsr_qsr_input_t *in, const cdsr_polygon_t *room, double sample_spacing,
                        double room_spacing, double min_shared, cdsr_qsr_pair_t **pairs, char *err);
+
+/* The room's canonical frame (canonical_frame): a room built at an angle
+ * to the map's axes is described as it stands, not diagonally. The angle
+ * is the length-weighted circular mean of the segments' directions folded
+ * mod 90 degrees (of the objects' sides when there is no segment), in
+ * [-45, 45] degrees; below 2 degrees it is 0 (a few diagonal pieces of
+ * furniture tilt an axis-aligned room's mean slightly). The extraction turns the map
+ * by -angle, computes everything there, and turns the anchor points and
+ * the room polygon back by +angle, so they are map points as always; the
+ * relations and the anchor functions' names are those of the turned room.
+ * The angle of in: */
+double cdsr_qsr_frame_angle(const cdsr_qsr_input_t *in);
+/* in turned by angle (CCW, about the origin) into out, over arrays malloc'd
+ * into *segs and *objs (caller frees): 0, or -1 out of memory. */
+int cdsr_qsr_frame_turn(const cdsr_qsr_input_t *in, double angle, cdsr_qsr_input_t *out, cdsr_segment_t **segs,
+                        cdsr_map_object_t **objs);
+/* A case's anchor points and room polygon turned by angle. */
+void cdsr_qsr_frame_turn_case(cdsr_case_t *kase, double angle);
 
 /* The whole case of map into out (which is cleared first). report may be
  * NULL. Returns 0, or -1 with err naming the bad object or bound; out is

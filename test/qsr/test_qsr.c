@@ -636,6 +636,92 @@ static void test_adjacency_degenerate(void **state)
     cdsr_map_free(m);
 }
 
+/* ---- the room's canonical frame ---- */
+
+static cdsr_vec2_t rot(cdsr_vec2_t p, double a)
+{
+    return (cdsr_vec2_t){cos(a) * p.x - sin(a) * p.y, sin(a) * p.x + cos(a) * p.y};
+}
+
+/* A 10 x 6 room with a whiteboard and five desks set irregularly (no
+ * Voronoi ties), and the same map turned by angle about the origin. */
+static void frame_room(cdsr_map_t *m, double angle)
+{
+    memset(m, 0, sizeof *m);
+    add_wall_box(m, 10, 6);
+    add_object(m, "Whiteboard1", "Whiteboard", 5, 5.8, 1.5, 0.1);
+    add_object(m, "Desk1", "Desk", 2.1, 3.9, 0.6, 0.4);
+    add_object(m, "Desk2", "Desk", 5.0, 4.1, 0.6, 0.4);
+    add_object(m, "Desk3", "Desk", 6.6, 3.8, 0.6, 0.4);
+    add_object(m, "Desk4", "Desk", 3.2, 1.7, 0.6, 0.4);
+    add_object(m, "Desk5", "Desk", 7.4, 1.9, 0.6, 0.4);
+    for (int i = 0; i < m->nsegments; i++)
+        m->segments[i] = (cdsr_segment_t){rot(m->segments[i].a, angle), rot(m->segments[i].b, angle)};
+    for (int i = 0; i < m->nobjects; i++)
+        for (int k = 0; k < m->objects[i].footprint.n; k++)
+            m->objects[i].footprint.v[k] = rot(m->objects[i].footprint.v[k], angle);
+}
+
+/* Turned by 30 degrees, the room is described as it stands: the same facts
+ * and strengths as the axis-aligned room, its anchors the axis-aligned
+ * room's turned back into the map; without the frame the facts differ. */
+static void test_canonical_frame(void **state)
+{
+    (void)state;
+    const double a = 30.0 * M_PI / 180.0;
+    cdsr_map_t *m0 = cdsr_map_new(), *m1 = cdsr_map_new();
+    frame_room(m0, 0);
+    frame_room(m1, a);
+    cdsr_qsr_options_t o;
+    cdsr_qsr_options_default(&o);
+    cdsr_case_t c0, c1, c2;
+    cdsr_case_init(&c0);
+    cdsr_case_init(&c1);
+    cdsr_case_init(&c2);
+    cdsr_qsr_report_t r0, r1;
+    char err[CDSR_QSR_ERROR_MAX];
+    assert_int_equal(cdsr_qsr_extract(m0, &o, &c0, &r0, err), 0);
+    assert_int_equal(cdsr_qsr_extract(m1, &o, &c1, &r1, err), 0);
+    assert_float_equal(r0.frame_angle, 0, 0);
+    assert_float_equal(r1.frame_angle, a, 1e-9);
+    assert_int_equal(c0.nfacts, c1.nfacts);
+    assert_true(c0.nfacts > 12);
+    for (int i = 0; i < c0.nfacts; i++) {
+        assert_string_equal(c0.facts[i].text, c1.facts[i].text);
+        assert_float_equal(c0.facts[i].strength, c1.facts[i].strength, 1e-9);
+    }
+    assert_int_equal(c0.nanchors, c1.nanchors);
+    for (int i = 0; i < c0.nanchors; i++) {
+        cdsr_vec2_t t = rot(c0.anchors[i].point, a);
+        assert_string_equal(c0.anchors[i].function, c1.anchors[i].function);
+        assert_float_equal(t.x, c1.anchors[i].point.x, 1e-9);
+        assert_float_equal(t.y, c1.anchors[i].point.y, 1e-9);
+    }
+    /* The whiteboard's top-right corner (6.5, 5.9), turned into the map. */
+    const cdsr_case_anchor_t *wb = cdsr_case_find_anchor(&c1, "Whiteboard1", "XMaxYMostFn");
+    assert_non_null(wb);
+    cdsr_vec2_t corner = rot((cdsr_vec2_t){6.5, 5.9}, a);
+    assert_float_equal(wb->point.x, corner.x, 1e-9);
+    assert_float_equal(wb->point.y, corner.y, 1e-9);
+    /* Desk2 is straight below the whiteboard: xZeroYMinus in its frame,
+     * xPlusYMinus (300 degrees) in the map's. */
+    assert_non_null(fact(&c1, "(xZeroYMinus Whiteboard1 Desk2)"));
+    o.canonical_frame = false;
+    assert_int_equal(cdsr_qsr_extract(m1, &o, &c2, NULL, err), 0);
+    assert_null(fact(&c2, "(xZeroYMinus Whiteboard1 Desk2)"));
+    assert_non_null(fact(&c2, "(xPlusYMinus Whiteboard1 Desk2)"));
+    /* A room within 2 degrees of the axes is not turned. */
+    frame_room(m1, 1.5 * M_PI / 180.0);
+    o.canonical_frame = true;
+    assert_int_equal(cdsr_qsr_extract(m1, &o, &c2, &r1, err), 0);
+    assert_float_equal(r1.frame_angle, 0, 0);
+    cdsr_case_clear(&c0);
+    cdsr_case_clear(&c1);
+    cdsr_case_clear(&c2);
+    cdsr_map_free(m0);
+    cdsr_map_free(m1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -649,6 +735,7 @@ int main(void)
         cmocka_unit_test(test_bad_maps_are_refused),
         cmocka_unit_test(test_room_from_footprints),
         cmocka_unit_test(test_adjacency_degenerate),
+        cmocka_unit_test(test_canonical_frame),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
