@@ -1,12 +1,14 @@
 #include "protocol.h"
 
 #include <dirent.h>
+#include <errno.h>
 #include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "overlap.h"
 #include "services/qsr/qsr.h"
@@ -257,6 +259,46 @@ static int base_case(cdsr_eval_room_t *r, cdsr_case_t *c)
     return n;
 }
 
+/* Replaces lib by what it reads back from its files: cdsr-sme loads its
+ * bases from a library directory, where case text keeps strengths to six
+ * digits (lib/case.c), and transfers can turn on such a digit (near-equal
+ * mapping scores), so the evaluation's bases go through the same text. */
+static int round_trip(cdsr_library_t *lib, char *err, size_t errlen)
+{
+    char dir[] = "/tmp/cdsr-eval-library.XXXXXX";
+    if (!mkdtemp(dir)) {
+        snprintf(err, errlen, "cannot make a temporary library directory: %s", strerror(errno));
+        return -1;
+    }
+    snprintf(lib->dir, sizeof lib->dir, "%s", dir);
+    char e[CDSR_LIBRARY_ERROR_MAX] = "";
+    int rc = 0;
+    for (int i = 0; i < lib->nentries && rc == 0; i++)
+        if (cdsr_library_write_entry(lib, lib->entries[i], e, sizeof e) != CDSR_LIBRARY_OK) rc = -1;
+    cdsr_library_t back;
+    cdsr_library_init(&back);
+    if (rc == 0 && cdsr_library_load(&back, dir, e, sizeof e) != CDSR_LIBRARY_OK) rc = -1;
+    if (rc == 0 && back.nentries != lib->nentries) {
+        snprintf(e, sizeof e, "%d rooms written, %d read back", lib->nentries, back.nentries);
+        rc = -1;
+    }
+    for (int i = 0; i < lib->nentries; i++) {
+        char path[CDSR_LIBRARY_PATH_MAX + CDSR_LIBRARY_NAME_MAX + 16];
+        snprintf(path, sizeof path, "%s/%s.case", dir, lib->entries[i]->name);
+        unlink(path);
+    }
+    rmdir(dir);
+    if (rc != 0) {
+        snprintf(err, errlen, "the bases through library files (%s): %s", dir, e);
+        cdsr_library_free(&back);
+        return -1;
+    }
+    cdsr_library_free(lib);
+    *lib = back;
+    lib->dir[0] = '\0';
+    return 0;
+}
+
 int cdsr_eval_library_of_rooms(cdsr_eval_rooms_t *rooms, cdsr_library_t *lib, char *err, size_t errlen)
 {
     cdsr_library_init(lib);
@@ -305,6 +347,7 @@ int cdsr_eval_library_of_rooms(cdsr_eval_rooms_t *rooms, cdsr_library_t *lib, ch
         }
     }
     if (lib->nentries > 0) qsort(lib->entries, (size_t)lib->nentries, sizeof *lib->entries, by_entry_name);
+    if (lib->nentries > 0 && round_trip(lib, err, errlen) != 0) goto fail;
     cdsr_library_touch(lib);
     return lib->nentries;
 fail:

@@ -79,8 +79,11 @@ int cdsr_eval_rooms_build(cdsr_eval_rooms_t *rooms, cdsr_eval_source_t source, c
  * initialised here; the caller frees it with cdsr_library_free). A taught
  * region with an anchor entity the room's case lacks (a world group that
  * QSR does not find as a group, an object SLAM never saw) cannot be a
- * base: it is left out and named in the room's base_notes. Returns the
- * number of entries, or -1 with err. */
+ * base: it is left out and named in the room's base_notes. The entries
+ * are written to a temporary directory and read back, so that they are
+ * what cdsr-sme would load from a library built of the same rooms (case
+ * text keeps six digits of a strength). Returns the number of entries, or
+ * -1 with err. */
 int cdsr_eval_library_of_rooms(cdsr_eval_rooms_t *rooms, cdsr_library_t *lib, char *err, size_t errlen);
 
 /* The manual polygon of region in c (see above). 0, or -1 with why. */
