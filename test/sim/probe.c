@@ -170,11 +170,11 @@ int main(int argc, char **argv)
     p.lcm = lcm_create(url);
     if (!p.lcm)
         return 2;
-    cdsr_laser_t_subscribe(p.lcm, "LASER", on_laser, &p);
-    cdsr_pose_t_subscribe(p.lcm, "ODOMETRY", on_odom, &p);
-    cdsr_sim_truth_t_subscribe(p.lcm, "SIM_TRUTH", on_truth, &p);
-    cdsr_detections_t_subscribe(p.lcm, "DETECTIONS", on_dets, &p);
-    cdsr_sim_status_t_subscribe(p.lcm, "SIM_STATUS", on_status, &p);
+    cdsr_laser_t_subscription_t *sub_laser = cdsr_laser_t_subscribe(p.lcm, "LASER", on_laser, &p);
+    cdsr_pose_t_subscription_t *sub_odom = cdsr_pose_t_subscribe(p.lcm, "ODOMETRY", on_odom, &p);
+    cdsr_sim_truth_t_subscription_t *sub_truth = cdsr_sim_truth_t_subscribe(p.lcm, "SIM_TRUTH", on_truth, &p);
+    cdsr_detections_t_subscription_t *sub_dets = cdsr_detections_t_subscribe(p.lcm, "DETECTIONS", on_dets, &p);
+    cdsr_sim_status_t_subscription_t *sub_status = cdsr_sim_status_t_subscribe(p.lcm, "SIM_STATUS", on_status, &p);
     double end = wall_s() + timeout;
     while (!p.done && wall_s() < end)
         lcm_handle_timeout(p.lcm, 50);
@@ -195,6 +195,11 @@ int main(int argc, char **argv)
     printf("state %d\nprogress %.3f\nstatus_scans %lld\n", p.state, p.progress,
            (long long)p.status_scans);
     printf("started %d\ndigest %016llx\n", p.started, (unsigned long long)p.digest);
+    cdsr_laser_t_unsubscribe(p.lcm, sub_laser);
+    cdsr_pose_t_unsubscribe(p.lcm, sub_odom);
+    cdsr_sim_truth_t_unsubscribe(p.lcm, sub_truth);
+    cdsr_detections_t_unsubscribe(p.lcm, sub_dets);
+    cdsr_sim_status_t_unsubscribe(p.lcm, sub_status);
     lcm_destroy(p.lcm);
     return p.done ? 0 : 1;
 }

@@ -37,7 +37,7 @@ int main(int argc, char **argv)
     lcm_t *lcm = lcm_create(NULL);
     if (!lcm)
         return 1;
-    cdsr_pose_t_subscribe(lcm, "POSE", on_pose, NULL);
+    cdsr_pose_t_subscription_t *sub = cdsr_pose_t_subscribe(lcm, "POSE", on_pose, NULL);
     enum { N = 361 };
     float r[N];
     for (int i = 0; i < N; i++)
@@ -77,6 +77,7 @@ int main(int argc, char **argv)
             lcm_handle(lcm);
     }
     printf("acked %d\n", acked);
+    cdsr_pose_t_unsubscribe(lcm, sub);
     lcm_destroy(lcm);
     return acked ? 0 : 1;
 }
