@@ -16,6 +16,9 @@ BUILD := build
 ifneq ($(SAN),)
 BUILD := build/san-$(SAN)
 SAN_FLAGS := -fsanitize=$(SAN) -fno-omit-frame-pointer -fno-sanitize-recover=all
+# GCC 12's flow analysis gives false "maybe uninitialized" warnings inside
+# CGAL's and Eigen's headers once sanitizers instrument them.
+SAN_CXX_FLAGS := -Wno-maybe-uninitialized
 endif
 BIN := $(BUILD)/bin
 OBJ := $(BUILD)/obj
@@ -30,7 +33,7 @@ PKG_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null)
 CPPFLAGS := -Ilib -I$(GEN) -I. -D_DEFAULT_SOURCE -D_GNU_SOURCE
 CFLAGS   := -std=c11 -Wall -Wextra -g $(OPT) $(SAN_FLAGS) $(PKG_CFLAGS)
-CXXFLAGS := -std=c++17 -Wall -Wextra -g $(OPT) $(SAN_FLAGS) -I/usr/include/eigen3
+CXXFLAGS := -std=c++17 -Wall -Wextra -g $(OPT) $(SAN_FLAGS) $(SAN_CXX_FLAGS) -isystem /usr/include/eigen3
 LDFLAGS  := $(SAN_FLAGS)
 LDLIBS   := -lm -lpthread
 
