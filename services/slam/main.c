@@ -1,8 +1,10 @@
 /* cdsr-slam: the SLAM process. Subscribes LASER, ODOMETRY and DETECTIONS,
  * publishes POSE after every scan (with the scan's utime: the simulator
  * paces itself on it) and MAP when the map changed, at most once per
- * --map-period of sim time. This file decodes, validates, calls and
- * encodes; the work is in slam.h. */
+ * --map-period of sim time. When the data stops (the tour is done, the
+ * simulator paused) a map with changes not yet sent is flushed after
+ * --idle-flush of wall time, so the last scans of a tour reach cdsr-qsr.
+ * This file decodes, validates, calls and encodes; the work is in slam.h. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -36,6 +38,10 @@ typedef struct {
     int map_sent;
     uint64_t sent_version;
     int64_t scans, odom_mismatch, scan_errors;
+    int64_t last_data_utime;       /* sim time of the newest scan or detections */
+    int64_t last_data_wall_us;     /* when it arrived (monotonic, cdsr_runtime_run's clock) */
+    int64_t idle_flush_us;
+    int64_t data_seen, data_at_last_map; /* scans + detection frames folded in */
     cdsr_slam_segment_t *segs;     /* CDSR_MAP_MAX_SEGMENTS, for MAP */
     cdsr_slam_detection_t dets[CDSR_SLAM_MAX_DETECTIONS];
 } state_t;
@@ -48,6 +54,8 @@ static void usage(FILE *f)
             "scan, the scan's utime) and MAP (line segments and placed objects, when changed).\n"
             "\n"
             "  --map-period MS     least sim time between two MAP messages (default 250)\n"
+            "  --idle-flush MS     wall time without data after which unsent map changes\n"
+            "                      are published (default 300)\n"
             "  --sensor X,Y,YAW    the laser's pose on the robot (default 0,0,0: the centre)\n"
             "  --set NAME=VALUE    a parameter of cdsr_slam_params_t by its field name\n"
             "                      (services/slam/slam.h), e.g. --set split_dist=0.05\n"
@@ -71,6 +79,7 @@ static void publish_pose(state_t *s, int64_t utime)
 
 static void publish_map(state_t *s, int64_t utime)
 {
+    s->data_at_last_map = s->data_seen;
     int total = cdsr_slam_segments(s->slam, s->segs, CDSR_MAP_MAX_SEGMENTS);
     if (total > CDSR_MAP_MAX_SEGMENTS) {
         cdsr_runtime_error(s->rt, "MAP: %d segments, only the first %d sent", total, CDSR_MAP_MAX_SEGMENTS);
@@ -143,6 +152,23 @@ static void maybe_publish_map(state_t *s, int64_t utime)
     publish_map(s, utime);
 }
 
+/* Flushes the unsent map once the data has stopped for idle_flush_us. */
+static int tick(void *user, int64_t now_us)
+{
+    state_t *s = user;
+    if (s->last_data_wall_us == 0) {
+        s->last_data_wall_us = now_us;
+        return 0;
+    }
+    /* Anything folded in since the last MAP counts here, however small: the
+     * final map of a tour is what cdsr-qsr should describe. */
+    if (s->data_seen == s->data_at_last_map)
+        return 0;
+    if (s->last_data_utime > 0 && now_us - s->last_data_wall_us >= s->idle_flush_us)
+        publish_map(s, s->last_data_utime);
+    return 0;
+}
+
 static void on_odometry(state_t *s, const cdsr_pose_t *m)
 {
     s->odom = *m;
@@ -169,6 +195,9 @@ static void on_laser(state_t *s, const cdsr_laser_t *m)
     } else {
         s->scans++;
     }
+    s->data_seen++;
+    s->last_data_utime = m->utime;
+    s->last_data_wall_us = 0; /* the next tick stamps it with its clock */
     publish_pose(s, m->utime);
     maybe_publish_map(s, m->utime);
 }
@@ -201,6 +230,10 @@ static void on_detections(state_t *s, const cdsr_detections_t *m)
         cdsr_runtime_invalid(s->rt, "DETECTIONS", err);
         return;
     }
+    s->data_seen++;
+    if (m->utime > s->last_data_utime)
+        s->last_data_utime = m->utime;
+    s->last_data_wall_us = 0;
     maybe_publish_map(s, m->utime);
 }
 
@@ -229,7 +262,7 @@ int main(int argc, char **argv)
     cdsr_slam_params_t params;
     cdsr_slam_params_default(&params);
     cdsr_pose2_t sensor = {0, 0, 0};
-    double period_ms = 250;
+    double period_ms = 250, idle_flush_ms = 300;
     for (int i = 1; i < argc; i++) {
         char name[64], *end;
         double v;
@@ -238,6 +271,13 @@ int main(int argc, char **argv)
             period_ms = strtod(argv[++i], &end);
             if (errno || *end || !(period_ms >= 0) || !isfinite(period_ms)) {
                 fprintf(stderr, "cdsr-slam: bad --map-period %s\n", argv[i]);
+                return EXIT_USAGE;
+            }
+        } else if (!strcmp(argv[i], "--idle-flush") && i + 1 < argc) {
+            errno = 0;
+            idle_flush_ms = strtod(argv[++i], &end);
+            if (errno || *end || !(idle_flush_ms > 0) || !isfinite(idle_flush_ms)) {
+                fprintf(stderr, "cdsr-slam: bad --idle-flush %s (milliseconds, > 0)\n", argv[i]);
                 return EXIT_USAGE;
             }
         } else if (!strcmp(argv[i], "--sensor") && i + 1 < argc) {
@@ -259,6 +299,7 @@ int main(int argc, char **argv)
     }
     static state_t s;
     s.map_period_us = (int64_t)(period_ms * 1000.0);
+    s.idle_flush_us = (int64_t)(idle_flush_ms * 1000.0);
     s.slam = cdsr_slam_new(&params, sensor, err, sizeof err);
     s.segs = malloc(sizeof *s.segs * CDSR_MAP_MAX_SEGMENTS);
     if (!s.slam || !s.segs) {
@@ -275,7 +316,7 @@ int main(int argc, char **argv)
     cdsr_runtime_subscribe(s.rt, "DETECTIONS", handle_detections, &s);
     CDSR_INFO("running: map period %.0f ms sim time, sensor (%g, %g, %g)", period_ms, sensor.x, sensor.y,
               sensor.theta);
-    rc = cdsr_runtime_run(s.rt, NULL, &s, 100);
+    rc = cdsr_runtime_run(s.rt, tick, &s, 50);
     CDSR_INFO("stopped: %lld scans, %lld failed, %lld without odometry of the same utime, %d landmarks",
               (long long)s.scans, (long long)s.scan_errors, (long long)s.odom_mismatch,
               cdsr_slam_nlandmarks(s.slam));

@@ -4,10 +4,9 @@
 # cdsr-slam and cdsr-qsr (with the world's group names, as cdsr-eval uses
 # them) on a private bus; the last QSR_CASE after the tour against
 # cdsr-eval --source pipeline --case-out for the same room and seed, with the
-# tour cut at that case's utime (--tour-until-us): cdsr-slam publishes its map
-# only when it changed by more than its threshold, so its last MAP may be
-# older than the tour's end. Then, as a note, how far the final in-process
-# case (the one the evaluation scores) is from it.
+# tour cut at that case's utime (--tour-until-us); then the final in-process
+# case (the one the evaluation scores) against it: cdsr-slam flushes its map
+# when the data stops, so the last QSR_CASE describes the whole tour.
 source "$(dirname "$0")/../integration/lib.sh"
 trap finish EXIT
 cd "$ROOT"
@@ -76,5 +75,7 @@ check "the same facts in process and over the bus" test "$(val only_inproc)/$(va
 check "the same strengths (within 1e-9)" python3 -c "assert float('$(val max_strength_diff)') <= 1e-9"
 check "the same anchor points (within 1e-9 m)" python3 -c "assert $(val anchors_missing) == 0 and float('$(val max_anchor_diff)') <= 1e-9"
 python3 "$D/cmp.py" "$D/final/$name.case" "$D/bus.case" > "$D/final.txt"
-echo "# note: the tour ends at $(sed -n 's/.*tour done: \(.*\) of sim time/\1/p' "$D/cdsr-sim.log"); the last MAP cdsr-slam published is at $utime us;"
-echo "# the whole tour's case against it: strengths differ by up to $(sed -n 's/^max_strength_diff //p' "$D/final.txt"), anchors by up to $(sed -n 's/^max_anchor_diff //p' "$D/final.txt") m"
+echo "# the tour ends at $(sed -n 's/.*tour done: \(.*\) of sim time/\1/p' "$D/cdsr-sim.log"); the last MAP cdsr-slam published is at $utime us"
+fval() { sed -n "s/^$1 //p" "$D/final.txt"; }
+check "the whole tour's case in process equals the last QSR_CASE (strengths $(fval max_strength_diff), anchors $(fval max_anchor_diff) m)" \
+  python3 -c "assert '$(fval only_inproc)/$(fval only_bus)' == '0/0' and float('$(fval max_strength_diff)') <= 1e-9 and $(fval anchors_missing) == 0 and float('$(fval max_anchor_diff)') <= 1e-9"
