@@ -76,12 +76,12 @@ int cdsr_validate_detections(const cdsr_detections_t *m, char *why, size_t n)
     return 0;
 }
 
-int cdsr_validate_map(const cdsr_map_t *m, char *why, size_t n)
+int cdsr_validate_map(const cdsr_map_msg_t *m, char *why, size_t n)
 {
-    CHECK(m->nsegments >= 0 && m->nsegments <= CDSR_MAP_T_MAX_SEGMENTS, "nsegments %d not in 0..%d", m->nsegments,
-          CDSR_MAP_T_MAX_SEGMENTS);
-    CHECK(m->nobjects >= 0 && m->nobjects <= CDSR_MAP_T_MAX_OBJECTS, "nobjects %d not in 0..%d", m->nobjects,
-          CDSR_MAP_T_MAX_OBJECTS);
+    CHECK(m->nsegments >= 0 && m->nsegments <= CDSR_MAP_MSG_T_MAX_SEGMENTS, "nsegments %d not in 0..%d", m->nsegments,
+          CDSR_MAP_MSG_T_MAX_SEGMENTS);
+    CHECK(m->nobjects >= 0 && m->nobjects <= CDSR_MAP_MSG_T_MAX_OBJECTS, "nobjects %d not in 0..%d", m->nobjects,
+          CDSR_MAP_MSG_T_MAX_OBJECTS);
     for (int i = 0; i < m->nsegments; i++) {
         const cdsr_map_segment_t *s = &m->segments[i];
         CHECK(coord_ok(s->x0) && coord_ok(s->y0) && coord_ok(s->x1) && coord_ok(s->y1) && isfinite(s->rho) &&
@@ -89,12 +89,12 @@ int cdsr_validate_map(const cdsr_map_t *m, char *why, size_t n)
               "segments[%d]: endpoints or line not finite and within range", i);
     }
     for (int i = 0; i < m->nobjects; i++) {
-        const cdsr_map_object_t *o = &m->objects[i];
+        const cdsr_map_object_msg_t *o = &m->objects[i];
         CHECK(name_ok(o->object_id) && o->object_id[0] && name_ok(o->type) && o->type[0],
               "objects[%d]: object_id or type empty or over 63 characters", i);
         CHECK(pose_fields_ok(o->x, o->y, o->theta), "objects[%d]: pose is not finite and within range", i);
-        CHECK(footprint_ok(o->nfootprint, o->footprint_x, o->footprint_y, CDSR_MAP_OBJECT_T_MAX_FOOTPRINT),
-              "objects[%d]: footprint needs 3..%d finite vertices", i, CDSR_MAP_OBJECT_T_MAX_FOOTPRINT);
+        CHECK(footprint_ok(o->nfootprint, o->footprint_x, o->footprint_y, CDSR_MAP_OBJECT_MSG_T_MAX_FOOTPRINT),
+              "objects[%d]: footprint needs 3..%d finite vertices", i, CDSR_MAP_OBJECT_MSG_T_MAX_FOOTPRINT);
     }
     return 0;
 }

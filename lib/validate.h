@@ -9,7 +9,7 @@
 
 #include "cdsr_detections_t.h"
 #include "cdsr_laser_t.h"
-#include "cdsr_map_t.h"
+#include "cdsr_map_msg_t.h"
 #include "cdsr_ping_t.h"
 #include "cdsr_pose_t.h"
 #include "cdsr_qsr_case_t.h"
@@ -29,7 +29,7 @@
 int cdsr_validate_laser(const cdsr_laser_t *m, char *why, size_t n);
 int cdsr_validate_pose(const cdsr_pose_t *m, char *why, size_t n);
 int cdsr_validate_detections(const cdsr_detections_t *m, char *why, size_t n);
-int cdsr_validate_map(const cdsr_map_t *m, char *why, size_t n);
+int cdsr_validate_map(const cdsr_map_msg_t *m, char *why, size_t n);
 int cdsr_validate_qsr_case(const cdsr_qsr_case_t *m, char *why, size_t n);
 int cdsr_validate_region_query(const cdsr_region_query_t *m, char *why, size_t n);
 int cdsr_validate_region_teach(const cdsr_region_teach_t *m, char *why, size_t n);

@@ -14,13 +14,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The MAP message types share their C names with lib/map.h (qsr_msg.h). */
-#define cdsr_map_t cdsr_map_msg_t
-#define cdsr_map_object_t cdsr_map_object_msg_t
 #include "cdsr_qsr_case_t.h"
 #include "validate.h"
-#undef cdsr_map_t
-#undef cdsr_map_object_t
 
 #include "case_msg.h"
 #include "map.h"
@@ -102,7 +97,7 @@ static void handle_map(const lcm_recv_buf_t *rbuf, const char *channel, void *us
 {
     state_t *s = user;
     cdsr_map_msg_t msg;
-    if (cdsr_map_t_decode(rbuf->data, 0, rbuf->data_size, &msg) < 0) {
+    if (cdsr_map_msg_t_decode(rbuf->data, 0, rbuf->data_size, &msg) < 0) {
         cdsr_runtime_invalid(s->rt, channel, "does not decode as cdsr_map_t");
         return;
     }
@@ -111,7 +106,7 @@ static void handle_map(const lcm_recv_buf_t *rbuf, const char *channel, void *us
      * previous one in place. */
     if (cdsr_validate_map(&msg, why, sizeof why) != 0 || cdsr_qsr_map_from_msg(&msg, s->scratch, why, sizeof why) != 0) {
         cdsr_runtime_invalid(s->rt, channel, why);
-        cdsr_map_t_decode_cleanup(&msg);
+        cdsr_map_msg_t_decode_cleanup(&msg);
         return;
     }
     cdsr_map_t *t = s->map;
@@ -122,7 +117,7 @@ static void handle_map(const lcm_recv_buf_t *rbuf, const char *channel, void *us
         s->replaced++;
     s->pending = true;
     s->pending_utime = msg.utime;
-    cdsr_map_t_decode_cleanup(&msg);
+    cdsr_map_msg_t_decode_cleanup(&msg);
 }
 
 static int tick(void *user, int64_t now_us)

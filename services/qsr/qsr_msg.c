@@ -1,16 +1,10 @@
-/* MAP message -> lib/map.h map (see qsr_msg.h for the name clash). */
-#define cdsr_map_t cdsr_map_msg_t
-#define cdsr_map_object_t cdsr_map_object_msg_t
-#include "cdsr_map_t.h"
-#undef cdsr_map_t
-#undef cdsr_map_object_t
-
+/* MAP message -> lib/map.h map. */
 #include "qsr_msg.h"
 
 #include <stdio.h>
 #include <string.h>
 
-int cdsr_qsr_map_from_msg(const struct _cdsr_map_t *msg, cdsr_map_t *map, char *why, size_t n)
+int cdsr_qsr_map_from_msg(const cdsr_map_msg_t *msg, cdsr_map_t *map, char *why, size_t n)
 {
     if (msg->nsegments < 0 || msg->nsegments > CDSR_MAP_MAX_SEGMENTS) {
         snprintf(why, n, "nsegments %d not in 0..%d", msg->nsegments, CDSR_MAP_MAX_SEGMENTS);
@@ -27,7 +21,7 @@ int cdsr_qsr_map_from_msg(const struct _cdsr_map_t *msg, cdsr_map_t *map, char *
     }
     map->nobjects = msg->nobjects;
     for (int i = 0; i < msg->nobjects; i++) {
-        const struct _cdsr_map_object_t *o = &msg->objects[i];
+        const cdsr_map_object_msg_t *o = &msg->objects[i];
         cdsr_map_object_t *m = &map->objects[i];
         if (!o->object_id || !o->type || strlen(o->object_id) >= sizeof m->id || strlen(o->type) >= sizeof m->type) {
             snprintf(why, n, "objects[%d]: object_id or type missing or over %d characters", i,

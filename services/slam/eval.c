@@ -9,13 +9,9 @@
 
 #include <lcm/eventlog.h>
 
-#define cdsr_map_t cdsr_map_msg_t
-#define cdsr_map_object_t cdsr_map_object_msg_t
-#include "cdsr_map_t.h"
+#include "cdsr_map_msg_t.h"
 #include "cdsr_pose_t.h"
 #include "cdsr_sim_truth_t.h"
-#undef cdsr_map_t
-#undef cdsr_map_object_t
 
 #include "map.h"
 #include "scans_file.h"
@@ -143,8 +139,8 @@ int main(int argc, char **argv)
             }
         } else if (!strcmp(ev->channel, "MAP")) {
             if (have_map)
-                cdsr_map_t_decode_cleanup(&last_map);
-            have_map = cdsr_map_t_decode(ev->data, 0, ev->datalen, &last_map) >= 0;
+                cdsr_map_msg_t_decode_cleanup(&last_map);
+            have_map = cdsr_map_msg_t_decode(ev->data, 0, ev->datalen, &last_map) >= 0;
         }
         lcm_eventlog_free_event(ev);
     }
@@ -219,7 +215,7 @@ int main(int argc, char **argv)
         }
         printf("slam_eval_objects %d of %d\n", last_map.nobjects, truth_map->nobjects);
         printf("slam_eval_object_rms_m %.4f m\nslam_eval_object_max_m %.4f m\n", k ? sqrt(s2 / k) : 0.0, mx);
-        cdsr_map_t_decode_cleanup(&last_map);
+        cdsr_map_msg_t_decode_cleanup(&last_map);
     } else {
         printf("slam_eval_map_segments 0 segments\n");
     }

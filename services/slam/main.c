@@ -11,16 +11,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The MAP message types share their C names with lib/map.h. */
-#define cdsr_map_t cdsr_map_msg_t
-#define cdsr_map_object_t cdsr_map_object_msg_t
 #include "cdsr_detections_t.h"
 #include "cdsr_laser_t.h"
-#include "cdsr_map_t.h"
+#include "cdsr_map_msg_t.h"
 #include "cdsr_pose_t.h"
 #include "validate.h"
-#undef cdsr_map_t
-#undef cdsr_map_object_t
 
 #include "runtime.h"
 #include "slam.h"
@@ -129,7 +124,7 @@ static void publish_map(state_t *s, int64_t utime)
         }
         o->observations = src->count;
     }
-    if (cdsr_map_t_publish(cdsr_runtime_lcm(s->rt), "MAP", &m) == 0) {
+    if (cdsr_map_msg_t_publish(cdsr_runtime_lcm(s->rt), "MAP", &m) == 0) {
         cdsr_runtime_count_out(s->rt);
         s->map_sent = 1;
         s->last_map_utime = utime;

@@ -103,8 +103,8 @@ static void test_pose_and_map_validation(void **state)
     assert_string_equal(why, "cov[4] (a variance) is negative");
 
     double fx[3] = {0, 1, 0}, fy[3] = {0, 0, 1};
-    cdsr_map_object_t o = {.object_id = "Desk1", .type = "Desk", .nfootprint = 3, .footprint_x = fx, .footprint_y = fy};
-    cdsr_map_t m = {.nsegments = 0, .nobjects = 1, .objects = &o};
+    cdsr_map_object_msg_t o = {.object_id = "Desk1", .type = "Desk", .nfootprint = 3, .footprint_x = fx, .footprint_y = fy};
+    cdsr_map_msg_t m = {.nsegments = 0, .nobjects = 1, .objects = &o};
     assert_int_equal(cdsr_validate_map(&m, why, sizeof why), 0);
     o.nfootprint = 2;
     assert_int_equal(cdsr_validate_map(&m, why, sizeof why), -1);

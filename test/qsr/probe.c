@@ -16,14 +16,10 @@
 
 #include <lcm/lcm.h>
 
-#define cdsr_map_t cdsr_map_msg_t
-#define cdsr_map_object_t cdsr_map_object_msg_t
-#include "cdsr_map_t.h"
+#include "cdsr_map_msg_t.h"
 #include "cdsr_qsr_case_t.h"
 #include "cdsr_status_t.h"
 #include "validate.h"
-#undef cdsr_map_t
-#undef cdsr_map_object_t
 
 #include "case_msg.h"
 #include "map.h"
@@ -95,8 +91,6 @@ static void map_to_msg(const cdsr_map_t *map, cdsr_map_msg_t *msg, cdsr_map_segm
     msg->nobjects = map->nobjects;
     msg->objects = objs;
     for (int i = 0; i < map->nobjects; i++) {
-        const struct _cdsr_map_object_t *unused = NULL;
-        (void)unused;
         const cdsr_map_object_t *o = &map->objects[i];
         for (int k = 0; k < o->footprint.n; k++) {
             fx[i][k] = o->footprint.v[k].x;
@@ -191,10 +185,10 @@ int main(int argc, char **argv)
             if (bad_first) {
                 double keep = objs[0].x;
                 objs[0].x = NAN;
-                cdsr_map_t_publish(lcm, "MAP", &msg);
+                cdsr_map_msg_t_publish(lcm, "MAP", &msg);
                 objs[0].x = keep;
             }
-            cdsr_map_t_publish(lcm, "MAP", &msg);
+            cdsr_map_msg_t_publish(lcm, "MAP", &msg);
             next = now_s() + 0.3;
         }
         if (p.received && received_at == 0)

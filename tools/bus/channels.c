@@ -4,7 +4,7 @@
 
 #include "cdsr_detections_t.h"
 #include "cdsr_laser_t.h"
-#include "cdsr_map_t.h"
+#include "cdsr_map_msg_t.h"
 #include "cdsr_ping_t.h"
 #include "cdsr_pose_t.h"
 #include "cdsr_qsr_case_t.h"
@@ -38,7 +38,7 @@
 
 TYPE_FUNCTIONS(detections_t)
 TYPE_FUNCTIONS(laser_t)
-TYPE_FUNCTIONS(map_t)
+TYPE_FUNCTIONS(map_msg_t)
 TYPE_FUNCTIONS(ping_t)
 TYPE_FUNCTIONS(pose_t)
 TYPE_FUNCTIONS(qsr_case_t)
@@ -57,7 +57,7 @@ const cdsr_channel_t cdsr_channels[] = {
     {"SIM_TRUTH", "cdsr.sim_truth_t", decode_sim_truth_t, utime_sim_truth_t},
     {"SIM_STATUS", "cdsr.sim_status_t", decode_sim_status_t, utime_sim_status_t},
     {"SIM_CMD", "cdsr.sim_cmd_t", decode_sim_cmd_t, utime_sim_cmd_t},
-    {"MAP", "cdsr.map_t", decode_map_t, utime_map_t},
+    {"MAP", "cdsr.map_msg_t", decode_map_msg_t, utime_map_msg_t},
     {"POSE", "cdsr.pose_t", decode_pose_t, utime_pose_t},
     {"QSR_CASE", "cdsr.qsr_case_t", decode_qsr_case_t, utime_qsr_case_t},
     {"REGION_QUERY", "cdsr.region_query_t", decode_region_query_t, utime_region_query_t},
