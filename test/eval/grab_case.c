@@ -88,8 +88,8 @@ int main(int argc, char **argv)
     grab_t g;
     memset(&g, 0, sizeof g);
     cdsr_case_init(&g.kase);
-    cdsr_qsr_case_t_subscribe(lcm, "QSR_CASE", on_case, &g);
-    cdsr_sim_status_t_subscribe(lcm, "SIM_STATUS", on_status, &g);
+    cdsr_qsr_case_t_subscription_t *sub_case = cdsr_qsr_case_t_subscribe(lcm, "QSR_CASE", on_case, &g);
+    cdsr_sim_status_t_subscription_t *sub_status = cdsr_sim_status_t_subscribe(lcm, "SIM_STATUS", on_status, &g);
     double t0 = now_s(), last_start = 0;
     int rc = 1;
     bool started = false;
@@ -117,6 +117,8 @@ int main(int argc, char **argv)
     if (rc) fprintf(stderr, "cdsr-eval-grab-case: no final case within %g s (sim heard %d, done %d, cases %ld)\n",
                     timeout, g.heard_sim, g.done, g.ncases);
     cdsr_case_clear(&g.kase);
+    cdsr_qsr_case_t_unsubscribe(lcm, sub_case);
+    cdsr_sim_status_t_unsubscribe(lcm, sub_status);
     lcm_destroy(lcm);
     return rc;
 }
