@@ -113,8 +113,9 @@ test: deps
 	@$(MAKE) --no-print-directory all
 	@tools/cdsr-test-run --bin $(BIN) $(UNIT_TESTS) $(INTEGRATION_TESTS)
 
+# Figures on stdout, one a line; the build's own output goes to stderr.
 bench: deps
-	@$(MAKE) --no-print-directory all
+	@$(MAKE) --no-print-directory all >&2
 	@tools/cdsr-bench $(BIN) $(BENCHES)
 
 clean:
