@@ -129,6 +129,27 @@ int cdsr_runtime_parse_options(cdsr_runtime_options_t *opt, int *argc, char **ar
     return result;
 }
 
+int cdsr_runtime_main_start(const char *name, cdsr_runtime_options_t *opt, int *argc, char **argv,
+                            void (*usage)(FILE *out))
+{
+    char err[256];
+    int rc = cdsr_runtime_parse_options(opt, argc, argv, err, sizeof err);
+    if (rc == CDSR_RUNTIME_HELP) {
+        usage(stdout);
+        return 0;
+    }
+    if (rc == CDSR_RUNTIME_VERSION) {
+        printf("%s %s\n", name, CDSR_VERSION);
+        return 0;
+    }
+    if (rc != 0) {
+        fprintf(stderr, "%s: %s (see --help)\n", name, err);
+        return 2;
+    }
+    cdsr_log_init(name, opt->log_level);
+    return -1;
+}
+
 cdsr_runtime_t *cdsr_runtime_create(const char *name, const cdsr_runtime_options_t *opt, char *err, size_t errlen)
 {
     cdsr_log_init(name, opt->log_level);

@@ -20,6 +20,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include <lcm/lcm.h>
 
@@ -44,6 +45,14 @@ typedef struct {
  * argument in order in argv[0..*argc-1]. Returns 0, CDSR_RUNTIME_HELP,
  * CDSR_RUNTIME_VERSION, or -1 with err naming the bad option. */
 int cdsr_runtime_parse_options(cdsr_runtime_options_t *opt, int *argc, char **argv, char *err, size_t errlen);
+/* The common start of a program's main(): cdsr_runtime_parse_options(),
+ * then on --help usage(stdout), on --version "NAME VERSION", on a bad
+ * option "NAME: why" on stderr; names the process's log either way.
+ * Returns -1 when main should go on, else the exit code to return now
+ * (0 after --help or --version, 2 for a bad option). */
+int cdsr_runtime_main_start(const char *name, cdsr_runtime_options_t *opt, int *argc, char **argv,
+                            void (*usage)(FILE *out));
+
 /* The help text of the common options, for a program's --help. */
 const char *cdsr_runtime_options_help(void);
 /* The URL with recv_buf_size added when it is udpm and lacks it. */

@@ -184,20 +184,9 @@ int main(int argc, char **argv)
 {
     char err[CDSR_WORLD_ERROR_MAX];
     cdsr_runtime_options_t ropt;
-    int rc = cdsr_runtime_parse_options(&ropt, &argc, argv, err, sizeof err);
-    if (rc == CDSR_RUNTIME_HELP) {
-        usage(stdout);
-        return 0;
-    }
-    if (rc == CDSR_RUNTIME_VERSION) {
-        printf("cdsr-qsr %s\n", CDSR_VERSION);
-        return 0;
-    }
-    if (rc != 0) {
-        fprintf(stderr, "cdsr-qsr: %s\n", err);
-        return EXIT_USAGE;
-    }
-    cdsr_log_init("cdsr-qsr", ropt.log_level);
+    int rc = cdsr_runtime_main_start("cdsr-qsr", &ropt, &argc, argv, usage);
+    if (rc >= 0)
+        return rc;
 
     const char *world_path = NULL;
     bool print = false, regions = false, no_group_rel = false, no_world_groups = false;

@@ -266,8 +266,11 @@ typedef struct {
     void *field;
 } num_opt_t;
 
-static void usage(FILE *out, const cdsr_sim_options_t *d)
+static void usage(FILE *out)
 {
+    cdsr_sim_options_t defaults;
+    cdsr_sim_options_default(&defaults);
+    const cdsr_sim_options_t *d = &defaults;
     fprintf(out,
             "usage: cdsr-sim --world FILE [--speed 1|N|max] [--seed S] [options]\n"
             "Simulates the world's tour with Box2D: publishes ODOMETRY, LASER, DETECTIONS,\n"
@@ -431,20 +434,9 @@ int main(int argc, char **argv)
     cdsr_runtime_options_t ropt;
     cdsr_sim_options_t so;
     cdsr_sim_options_default(&so);
-    int rc = cdsr_runtime_parse_options(&ropt, &argc, argv, err, sizeof err);
-    if (rc == CDSR_RUNTIME_HELP) {
-        usage(stdout, &so);
-        return 0;
-    }
-    if (rc == CDSR_RUNTIME_VERSION) {
-        printf("cdsr-sim %s\n", CDSR_VERSION);
-        return 0;
-    }
-    if (rc != 0) {
-        fprintf(stderr, "cdsr-sim: %s\n", err);
-        return 2;
-    }
-    cdsr_log_init("cdsr-sim", ropt.log_level);
+    int rc = cdsr_runtime_main_start("cdsr-sim", &ropt, &argc, argv, usage);
+    if (rc >= 0)
+        return rc;
     main_opts_t mo = {.speed = 1, .window = 4, .ack_timeout_ms = 500, .ack_channel = "POSE", .autostart = true};
     if (parse_args(argc, argv, &mo, &so) != 0)
         return 2;

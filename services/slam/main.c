@@ -240,20 +240,9 @@ int main(int argc, char **argv)
 {
     char err[512];
     cdsr_runtime_options_t opt;
-    int rc = cdsr_runtime_parse_options(&opt, &argc, argv, err, sizeof err);
-    if (rc == CDSR_RUNTIME_HELP) {
-        usage(stdout);
-        return 0;
-    }
-    if (rc == CDSR_RUNTIME_VERSION) {
-        printf("cdsr-slam %s\n", CDSR_VERSION);
-        return 0;
-    }
-    if (rc < 0) {
-        fprintf(stderr, "cdsr-slam: %s\n", err);
-        usage(stderr);
-        return EXIT_USAGE;
-    }
+    int rc = cdsr_runtime_main_start("cdsr-slam", &opt, &argc, argv, usage);
+    if (rc >= 0)
+        return rc;
     cdsr_slam_params_t params;
     cdsr_slam_params_default(&params);
     cdsr_pose2_t sensor = {0, 0, 0};

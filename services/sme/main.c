@@ -233,20 +233,9 @@ int main(int argc, char **argv)
 {
     char err[CDSR_LIBRARY_ERROR_MAX];
     cdsr_runtime_options_t ropt;
-    int rc = cdsr_runtime_parse_options(&ropt, &argc, argv, err, sizeof err);
-    if (rc == CDSR_RUNTIME_HELP) {
-        usage(stdout);
-        return 0;
-    }
-    if (rc == CDSR_RUNTIME_VERSION) {
-        printf("cdsr-sme %s\n", CDSR_VERSION);
-        return 0;
-    }
-    if (rc != 0) {
-        fprintf(stderr, "cdsr-sme: %s\n", err);
-        return 2;
-    }
-    cdsr_log_init("cdsr-sme", ropt.log_level);
+    int rc = cdsr_runtime_main_start("cdsr-sme", &ropt, &argc, argv, usage);
+    if (rc >= 0)
+        return rc;
     static state_t st;
     state_t *s = &st;
     cdsr_transfer_options_default(&s->topt);

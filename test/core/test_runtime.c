@@ -70,6 +70,32 @@ static void test_help_version_and_errors(void **state)
     assert_string_equal(err, "--lcm-url needs a URL");
 }
 
+static int usage_calls;
+static void count_usage(FILE *f)
+{
+    (void)f;
+    usage_calls++;
+}
+
+static void test_main_start_exit_codes(void **state)
+{
+    (void)state;
+    cdsr_runtime_options_t o;
+    char *go[] = {"x", "--world", "w", NULL};
+    int argc = 3;
+    assert_int_equal(cdsr_runtime_main_start("x", &o, &argc, go, count_usage), -1);
+    assert_int_equal(argc, 3);
+    char *help[] = {"x", "--help", NULL};
+    argc = 2;
+    usage_calls = 0;
+    assert_int_equal(cdsr_runtime_main_start("x", &o, &argc, help, count_usage), 0);
+    assert_int_equal(usage_calls, 1);
+    char *bad[] = {"x", "--log-level", "loud", NULL};
+    argc = 3;
+    assert_int_equal(cdsr_runtime_main_start("x", &o, &argc, bad, count_usage), 2);
+    assert_int_equal(usage_calls, 1);
+}
+
 static void test_laser_validation(void **state)
 {
     (void)state;
@@ -144,6 +170,7 @@ int main(void)
         cmocka_unit_test(test_common_options_are_taken_out),
         cmocka_unit_test(test_url_from_environment_then_default),
         cmocka_unit_test(test_help_version_and_errors),
+        cmocka_unit_test(test_main_start_exit_codes),
         cmocka_unit_test(test_laser_validation),
         cmocka_unit_test(test_pose_and_map_validation),
         cmocka_unit_test(test_query_and_case_validation),

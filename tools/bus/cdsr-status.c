@@ -109,18 +109,9 @@ int main(int argc, char **argv)
 {
     cdsr_runtime_options_t opt;
     char err[512];
-    int rc = cdsr_runtime_parse_options(&opt, &argc, argv, err, sizeof err);
-    if (rc == CDSR_RUNTIME_HELP || rc == CDSR_RUNTIME_VERSION) {
-        if (rc == CDSR_RUNTIME_HELP)
-            usage(stdout);
-        else
-            printf("cdsr-status %s\n", CDSR_VERSION);
-        return 0;
-    }
-    if (rc < 0) {
-        fprintf(stderr, "cdsr-status: %s\n", err);
-        return 2;
-    }
+    int rc = cdsr_runtime_main_start("cdsr-status", &opt, &argc, argv, usage);
+    if (rc >= 0)
+        return rc;
     double seconds = 1.5, timeout = 10.0;
     int quiet = 0, wait_tour = 0;
     char *wait_list = NULL;

@@ -211,19 +211,9 @@ int main(int argc, char **argv)
 {
     char err[1024];
     cdsr_runtime_options_t ropt;
-    int rc = cdsr_runtime_parse_options(&ropt, &argc, argv, err, sizeof err);
-    if (rc == CDSR_RUNTIME_HELP) {
-        usage(stdout);
-        return EXIT_OK;
-    }
-    if (rc == CDSR_RUNTIME_VERSION) {
-        printf("cdsr-query %s\n", CDSR_VERSION);
-        return EXIT_OK;
-    }
-    if (rc != 0) {
-        fprintf(stderr, "cdsr-query: %s\n", err);
-        return EXIT_USAGE;
-    }
+    int rc = cdsr_runtime_main_start("cdsr-query", &ropt, &argc, argv, usage);
+    if (rc >= 0)
+        return rc;
     double timeout = 2.0;
     bool json = false, list = false, teach = false, nolog = false;
     const char *send_case = NULL;
