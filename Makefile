@@ -19,6 +19,13 @@ SAN_FLAGS := -fsanitize=$(SAN) -fno-omit-frame-pointer -fno-sanitize-recover=all
 # GCC 12's flow analysis gives false "maybe uninitialized" warnings inside
 # CGAL's and Eigen's headers once sanitizers instrument them.
 SAN_CXX_FLAGS := -Wno-maybe-uninitialized
+ifeq ($(SAN),undefined)
+# Not our code: CGAL's arrangement iterators downcast a base to Face by
+# design (the vptr check), and LCM's inline array copy passes NULL to memcpy
+# for empty arrays (nonnull-attribute, in the generated lcmtypes only).
+SAN_CXX_FLAGS += -fno-sanitize=vptr
+SAN_GEN_FLAGS := -fno-sanitize=nonnull-attribute
+endif
 endif
 BIN := $(BUILD)/bin
 OBJ := $(BUILD)/obj
@@ -36,6 +43,9 @@ CFLAGS   := -std=c11 -Wall -Wextra -g $(OPT) $(SAN_FLAGS) $(PKG_CFLAGS)
 CXXFLAGS := -std=c++17 -Wall -Wextra -g $(OPT) $(SAN_FLAGS) $(SAN_CXX_FLAGS) -isystem /usr/include/eigen3
 LDFLAGS  := $(SAN_FLAGS)
 LDLIBS   := -lm -lpthread
+
+# `make test`, `make demo` and `make bench` build what is missing on every core.
+BUILD_JOBS := -j$(shell nproc 2>/dev/null || echo 2)
 
 ALL_PROGRAMS :=
 UNIT_TESTS :=
@@ -110,12 +120,12 @@ unit-test: all
 integration-test: all
 	@tools/cdsr-test-run --bin $(BIN) $(INTEGRATION_TESTS)
 test: deps
-	@$(MAKE) --no-print-directory all
+	@$(MAKE) --no-print-directory $(BUILD_JOBS) all
 	@tools/cdsr-test-run --bin $(BIN) $(UNIT_TESTS) $(INTEGRATION_TESTS)
 
 # Figures on stdout, one a line; the build's own output goes to stderr.
 bench: deps
-	@$(MAKE) --no-print-directory all >&2
+	@$(MAKE) --no-print-directory $(BUILD_JOBS) all >&2
 	@tools/cdsr-bench $(BIN) $(BENCHES)
 
 clean:

@@ -15,7 +15,7 @@ $(LCM_C_SRCS): $(LCM_C_HEADERS_STAMP)
 # Generated code is not ours: compile it without our warning set.
 $(OBJ)/$(GEN)/%.o: $(GEN)/%.c $(LCM_C_HEADERS_STAMP)
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) -std=gnu11 -g $(OPT) $(SAN_FLAGS) $(PKG_CFLAGS) -c $< -o $@
+	$(CC) $(CPPFLAGS) -std=gnu11 -g $(OPT) $(SAN_FLAGS) $(SAN_GEN_FLAGS) $(PKG_CFLAGS) -c $< -o $@
 
 $(eval $(call library,cdsr_lcmtypes,$(LCM_C_SRCS)))
 

@@ -4,5 +4,5 @@
 $(eval $(call program,cdsr-score,tools/demo/cdsr-score.c,$(BUILD)/lib/libcdsr_eval_overlap.a $(LIB_cdsr_core),-lgmp -lmpfr))
 
 demo: deps
-	@$(MAKE) --no-print-directory all
+	@$(MAKE) --no-print-directory $(BUILD_JOBS) all
 	@tools/demo/cdsr-demo
