@@ -38,25 +38,39 @@ int main(int argc, char **argv)
     cdsr_transfer_options_default(&o);
     o.orientations = !fixed;
     cdsr_transfer_result_t *r = malloc(sizeof *r);
-    double sum = 0, max = 0;
+    /* As cdsr-sme asks: one cache kept across queries (parsed cases), each
+     * query asked twice, the second a repeated query on an unchanged room
+     * (cdsr-sme keys the current room), answered from the cache. */
+    cdsr_transfer_cache_t *cache = cdsr_transfer_cache_new();
+    double sum = 0, max = 0, csum = 0, cmax = 0;
     int n = 0, ok = 0;
-    for (int i = 0; i < lib.nentries; i++) {
+    o.cache = cache;
+    for (int i = 0; i < lib.nentries && r && cache; i++) {
         const cdsr_library_entry_t *e = lib.entries[i];
-        for (int k = 0; k < e->nregions; k++) {
-            o.exclude_base = e->name;
-            int s = cdsr_transfer_find(&lib, &e->room, e->regions[k].type, NULL, &o, r);
-            double ms = r->elapsed_us / 1000.0;
-            sum += ms;
-            if (ms > max)
-                max = ms;
-            n++;
-            ok += s == CDSR_TRANSFER_OK;
-        }
+        for (int k = 0; k < e->nregions; k++)
+            for (int pass = 0; pass < 2; pass++) {
+                o.exclude_base = e->name;
+                o.target_key = i + 1;
+                int s = cdsr_transfer_find(&lib, &e->room, e->regions[k].type, NULL, &o, r);
+                double ms = r->elapsed_us / 1000.0;
+                if (pass == 0) {
+                    sum += ms;
+                    max = ms > max ? ms : max;
+                    n++;
+                    ok += s == CDSR_TRANSFER_OK;
+                } else {
+                    csum += ms;
+                    cmax = ms > cmax ? ms : cmax;
+                }
+            }
     }
+    cdsr_transfer_cache_free(cache);
     printf("transfer_queries %d count\n", n);
     printf("transfer_queries_ok %d count\n", ok);
     printf("transfer_query_mean %.1f ms\n", n ? sum / n : 0);
     printf("transfer_query_max %.1f ms\n", max);
+    printf("transfer_query_repeat_mean %.3f ms\n", n ? csum / n : 0);
+    printf("transfer_query_repeat_max %.3f ms\n", cmax);
     free(r);
     cdsr_library_free(&lib);
     return 0;

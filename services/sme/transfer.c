@@ -20,8 +20,15 @@ void cdsr_transfer_options_default(cdsr_transfer_options_t *o)
     o->use_strengths = true;
     o->type_guard = true;
     o->orientations = true;
-    o->orient_tries = 1;
+    /* Every orientation: the content check (orient_content_weight) picks
+     * among them better than the pre-score or SME's score alone (truth-map
+     * evaluation, chosen base p/r .74/.63 -> .77/.70; at 8x the SME time). */
+    o->orient_tries = CDSR_ORIENT_NVARIANTS;
     o->score_norm = CDSR_TRANSFER_NORM_MAX_FACTS;
+    o->consensus_power = 1;
+    o->consensus_own = 0;
+    o->orient_content_weight = 3;
+    o->content_weight = 1;
 }
 
 const char *cdsr_transfer_status_name(int status)
@@ -381,6 +388,34 @@ static int from_variant(const cdsr_library_entry_t *base, const cdsr_library_reg
 
 static void result_init(cdsr_transfer_result_t *r, const char *type);
 
+/* The content disagreement of a transferred polygon with the region as
+ * taught in its base (0 when the taught polygon cannot be made). */
+static double content_of(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
+                         const cdsr_case_t *target, const cdsr_polygon_t *found)
+{
+    cdsr_transfer_segment_t segs[CDSR_TRANSFER_MAX_SEGMENTS];
+    for (int s = 0; s < region->nsegments; s++)
+        for (int k = 0; k < 2; k++) {
+            const char *x = k ? region->to[s] : region->from[s];
+            char fn[CDSR_FACT_ARG_MAX], ent[CDSR_FACT_ARG_MAX];
+            const cdsr_case_anchor_t *an = NULL;
+            if (cdsr_fact_anchor(x, fn, ent, sizeof fn) == 0)
+                an = cdsr_case_find_anchor(&base->room, ent, fn);
+            if (!an)
+                return 0;
+            snprintf(k ? segs[s].to : segs[s].from, CDSR_TRANSFER_EXPR_MAX, "%s", x);
+            if (k)
+                segs[s].b = an->point;
+            else
+                segs[s].a = an->point;
+        }
+    cdsr_polygon_t p;
+    char why[256];
+    if (cdsr_transfer_chain(segs, region->nsegments, &p, why, sizeof why) != 0 || cdsr_transfer_make_simple(&p) < 0)
+        return 0;
+    return cdsr_transfer_content_disagreement(&base->room, &p, target, found);
+}
+
 /* A base: its orientation variants (only the identity when the options
  * say so or the base has no directional facts), the opt->orient_tries best
  * by pre-score (orient.h) matched, the best SME score winning, ties to the
@@ -392,8 +427,12 @@ static int from_base(const cdsr_library_entry_t *base, const cdsr_library_region
                      cdsr_transfer_cache_t *cache, long generation, const cdsr_transfer_options_t *opt,
                      cdsr_transfer_result_t *r)
 {
-    if (!tprof || !cdsr_orient_case_has_directions(&base->room))
-        return from_variant(base, region, 0, target, starget, cache, generation, opt, r);
+    if (!tprof || !cdsr_orient_case_has_directions(&base->room)) {
+        int s = from_variant(base, region, 0, target, starget, cache, generation, opt, r);
+        if (s == CDSR_TRANSFER_OK)
+            r->content = content_of(base, region, target, &r->polygon);
+        return s;
+    }
     int order[CDSR_ORIENT_NVARIANTS];
     double pre[CDSR_ORIENT_NVARIANTS];
     cdsr_orient_profile_t *bprof = cdsr_orient_profile_new(&base->room);
@@ -410,6 +449,7 @@ static int from_base(const cdsr_library_entry_t *base, const cdsr_library_region
                                                                                       : opt->orient_tries;
     int status = CDSR_TRANSFER_NO_MAPPING, mappings = 0;
     bool have = false;
+    double best_val = 0;
     for (int i = 0; i < ntry; i++) {
         cdsr_transfer_result_t *into = i == 0 ? r : trial;
         if (into == trial)
@@ -418,10 +458,18 @@ static int from_base(const cdsr_library_entry_t *base, const cdsr_library_region
         mappings += into->mappings_tried;
         if (i == 0)
             status = s;
-        if (s == CDSR_TRANSFER_OK && (!have || trial->score > r->score)) {
+        if (s != CDSR_TRANSFER_OK)
+            continue;
+        /* A turned base can match as well as the right one while putting the
+         * region where the taught one's content is not: the content check
+         * discounts its score (orient_content_weight). */
+        into->content = content_of(base, region, target, &into->polygon);
+        double val = into->score * exp(-opt->orient_content_weight * into->content);
+        if (!have || val > best_val) {
             if (into == trial)
                 *r = *trial;
             have = true;
+            best_val = val;
             status = CDSR_TRANSFER_OK;
         }
     }
@@ -448,6 +496,7 @@ static void result_init(cdsr_transfer_result_t *r, const char *type)
     r->orientation = 0;
     r->bases_tried = r->mappings_tried = 0;
     r->elapsed_us = 0;
+    r->content = 0;
 }
 
 /* Whether a library entry is a base this query may use. */
@@ -543,6 +592,13 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
             return out->status;
         }
     }
+    /* The same question about the same room: the answer it had. */
+    if (cdsr_transfer_cached_result(opt->cache, lib->generation, opt->target_key, type, named ? base_room : "", opt,
+                                    out)) {
+        note(out, "; answered from the cache");
+        out->elapsed_us = now_us() - t0;
+        return out->status;
+    }
     char err[CDSR_SME_ERROR_MAX] = "";
     const cdsr_sme_case_t *st = NULL;
     bool st_owned = false;
@@ -551,16 +607,20 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
         snprintf(out->message, sizeof out->message, "the target case is malformed: %s", err);
         return out->status;
     }
-    /* Two result buffers, swapped rather than copied (each is ~25 KB). */
-    cdsr_transfer_result_t *buf = malloc(2 * sizeof *buf);
-    if (!buf) {
+    /* Every candidate's result is kept (each is ~25 KB) for the choice
+     * rule, which may look at all of them (cdsr_transfer_choose). */
+    int cap = ncand;
+    cdsr_transfer_result_t *buf = malloc((size_t)cap * sizeof *buf);
+    const cdsr_transfer_result_t **all = calloc((size_t)cap, sizeof *all);
+    if (!buf || !all) {
+        free(buf);
+        free(all);
         if (st_owned)
             cdsr_sme_case_free((cdsr_sme_case_t *)st);
         out->status = CDSR_TRANSFER_INTERNAL_ERROR;
         snprintf(out->message, sizeof out->message, "out of memory");
         return out->status;
     }
-    cdsr_transfer_result_t *trial = &buf[0], *best = &buf[1];
     /* Out of memory for the profile: the bases as taught only. */
     cdsr_orient_profile_t *tprof = opt->orientations ? cdsr_orient_profile_new(target) : NULL;
     bool have = false, timed_out = false;
@@ -568,7 +628,7 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
     char failures[CDSR_TRANSFER_MESSAGE_MAX] = "";
     int tried = 0, mappings = 0;
     const char *only = named ? base_room : NULL;
-    for (int i = 0; i < lib->nentries; i++) {
+    for (int i = 0; i < lib->nentries && tried < cap; i++) {
         const cdsr_library_entry_t *e = lib->entries[i];
         const cdsr_library_region_t *region = candidate(e, type, only, opt);
         if (!region)
@@ -577,22 +637,21 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
             timed_out = true;
             break;
         }
+        cdsr_transfer_result_t *trial = &buf[tried];
         result_init(trial, type);
         int s = from_base(e, region, target, tprof, st, opt->cache, lib->generation, opt, trial);
-        tried++;
+        all[tried++] = trial;
         mappings += trial->mappings_tried;
         size_t fl = strlen(failures);
         snprintf(failures + fl, sizeof failures - fl, "%s", trial->message);
         internal += s == CDSR_TRANSFER_INTERNAL_ERROR;
-        if (s == CDSR_TRANSFER_OK && (!have || trial->score > best->score)) {
-            cdsr_transfer_result_t *t = best;
-            best = trial;
-            trial = t;
-            have = true;
-        }
+        have |= s == CDSR_TRANSFER_OK;
         if (have && opt->choice == CDSR_TRANSFER_CHOOSE_FIRST)
             break;
     }
+    double agreement[CDSR_TRANSFER_CHOOSE_MAX];
+    int pick = have ? cdsr_transfer_choose(all, tried, opt, tried <= CDSR_TRANSFER_CHOOSE_MAX ? agreement : NULL) : -1;
+    const cdsr_transfer_result_t *best = pick >= 0 ? all[pick] : NULL;
     cdsr_orient_profile_free(tprof);
     if (st_owned)
         cdsr_sme_case_free((cdsr_sme_case_t *)st);
@@ -606,7 +665,11 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
             note(out, ", crossing segments uncrossed");
         else if (best->simple_how == CDSR_SIMPLE_HULL)
             note(out, ", the convex hull of its crossing segments");
-        if (tried > 1)
+        if (tried > 1 && opt->choice == CDSR_TRANSFER_CHOOSE_CONSENSUS && tried <= CDSR_TRANSFER_CHOOSE_MAX &&
+            agreement[pick] > 0)
+            note(out, "; %d bases tried, chosen by agreement with the others (mean overlap %.2f)", tried,
+                 agreement[pick]);
+        else if (tried > 1)
             note(out, "; %d bases tried, chosen by %s", tried,
                  opt->choice == CDSR_TRANSFER_CHOOSE_FIRST ? "first success" : "best structural score");
         if (timed_out)
@@ -629,8 +692,13 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
                  failures);
     }
     free(buf);
+    free(all);
     out->bases_tried = tried;
     out->mappings_tried = mappings;
     out->elapsed_us = now_us() - t0;
+    /* A timed-out answer depends on the machine's load, not the question. */
+    if (!timed_out && out->status != CDSR_TRANSFER_INTERNAL_ERROR)
+        cdsr_transfer_keep_result(opt->cache, lib->generation, opt->target_key, type, named ? base_room : "", opt,
+                                  out);
     return out->status;
 }

@@ -15,10 +15,22 @@
  * or the polygon has no area, the next mapping is tried, then the next
  * base; the result's message says which fallbacks happened.
  *
- * Choosing among bases: by default every candidate base is tried and the
- * successful transfer with the best structural score (the mapping's SME
- * score) wins, ties going to the first in library order (names sorted);
- * CDSR_TRANSFER_CHOOSE_FIRST stops at the first base that succeeds.
+ * Checking content (beyond the paper, its future work): a transfer's region
+ * is compared with the taught one by what it holds and where it lies
+ * relative to each kind of object (cdsr_transfer_content_disagreement);
+ * a base's orientation variants compete by score discounted by it, and
+ * bases by relative score minus it.
+ *
+ * Choosing among bases (cdsr_transfer_choose): by default every candidate
+ * base is tried and the successful transfer with the best normalised
+ * structural score relative to the best, minus content_weight x its content
+ * disagreement, wins, ties going to the first in library order (names
+ * sorted); CDSR_TRANSFER_CHOOSE_CONSENSUS takes the one the others overlap
+ * most; CDSR_TRANSFER_CHOOSE_FIRST stops at the first base that succeeds.
+ *
+ * With a cache and a target key, a whole answer is kept per (library
+ * generation, target key, type, base room, options), so a repeated query
+ * on an unchanged room is answered at once.
  *
  * A library with no LCM in it; the evaluation calls it directly. Nothing
  * is allocated that outlives a call; a result is a plain value. */
@@ -46,7 +58,12 @@ enum {
 typedef enum {
     CDSR_TRANSFER_CHOOSE_BEST_SCORE = 0,
     CDSR_TRANSFER_CHOOSE_FIRST = 1,
+    CDSR_TRANSFER_CHOOSE_CONSENSUS = 2, /* the transfer the other bases' transfers overlap most
+                                           (cdsr_transfer_choose) */
 } cdsr_transfer_choice_t;
+
+/* Bases compared by cdsr_transfer_choose(); more are compared by score alone. */
+#define CDSR_TRANSFER_CHOOSE_MAX 256
 
 /* What a base's mapping score is divided by before bases are compared
  * (SME's raw score grows with the base, so the biggest room would win):
@@ -89,8 +106,14 @@ typedef struct {
                                          (orient.h), its best-scoring orientation standing for it; true
                                          (beyond the paper, whose directions are absolute) */
     int orient_tries;                 /* how many of a base's 8 orientations SME matches, those with the
-                                         best structural pre-score first (orient.h), 1..8; 1 */
+                                         best structural pre-score first (orient.h), 1..8; 8 */
     cdsr_transfer_norm_t score_norm;  /* how base scores are compared; CDSR_TRANSFER_NORM_MAX_FACTS */
+    double consensus_power;           /* consensus: another base's vote is (its score / the best)^this; 1 */
+    double consensus_own;             /* consensus: plus this x (own score / the best); 0 */
+    double orient_content_weight;     /* a base's orientation variants compete by score x
+                                         exp(-this x content disagreement); 3 */
+    double content_weight;            /* both rules: minus this x the transfer's content disagreement
+                                         (cdsr_transfer_content_disagreement); 1 */
 } cdsr_transfer_options_t;
 
 void cdsr_transfer_options_default(cdsr_transfer_options_t *o);
@@ -113,6 +136,7 @@ typedef struct {
     cdsr_transfer_segment_t segments[CDSR_TRANSFER_MAX_SEGMENTS];
     int bases_tried, mappings_tried;
     int64_t elapsed_us;
+    double content;                   /* the region's content disagreement with the base's (status OK) */
 } cdsr_transfer_result_t;
 
 /* Finds type in target by analogy with the library (base_room NULL or ""
@@ -126,6 +150,29 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
 int cdsr_transfer_from_base(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
                             const cdsr_case_t *target, const cdsr_transfer_options_t *opt,
                             cdsr_transfer_result_t *out);
+
+/* The choice rule among per-base transfers (opt->choice; the query path's
+ * and the evaluation's): r[0..n-1] in library order, NULL or a failed one
+ * skipped. Best score: the highest score / the best score - content_weight
+ * x content, ties to the first. Consensus:
+ * each successful transfer's agreement is the mean intersection-over-union
+ * of its polygon with every other successful one's, weighted by their
+ * scores (consensus_power); the highest agreement (plus consensus_own x its
+ * own relative score, minus content_weight x content) wins, ties to the first; with fewer than three
+ * successes, the best score. agreement (n values, or NULL) receives each
+ * one's agreement (0 for failures and under the best-score rule). Returns
+ * the chosen index, or -1 when none succeeded. */
+int cdsr_transfer_choose(const cdsr_transfer_result_t *const *r, int n, const cdsr_transfer_options_t *opt,
+                         double *agreement);
+
+/* How much a transferred region's content differs from the taught one's:
+ * for each object type (isa) both rooms have, the difference in the share
+ * of its objects (anchor centroids) inside the region plus the difference
+ * in the distance from the region's centroid to the nearest one over the
+ * room's diagonal, averaged over the types; 0 = alike. 0 when either
+ * polygon is degenerate or out of memory. */
+double cdsr_transfer_content_disagreement(const cdsr_case_t *base, const cdsr_polygon_t *base_region,
+                                          const cdsr_case_t *target, const cdsr_polygon_t *found);
 
 /* The status's name, "ok", "no-target-case", ... */
 const char *cdsr_transfer_status_name(int status);

@@ -15,7 +15,19 @@ typedef struct {
     cdsr_sme_case_t *c;
 } slot_t;
 
+#define CACHE_RESULTS 256
+
+typedef struct {
+    long generation;
+    int64_t key;
+    char type[CDSR_LIBRARY_NAME_MAX], base[CDSR_LIBRARY_NAME_MAX], exclude[CDSR_LIBRARY_NAME_MAX];
+    cdsr_transfer_options_t opt; /* cache, target_key, budget_us and exclude_base cleared */
+    cdsr_transfer_result_t r;
+} answer_t;
+
 struct cdsr_transfer_cache {
+    int nanswers, next_answer;
+    answer_t answers[CACHE_RESULTS];
     long generation;
     int nbases;
     slot_t bases[CACHE_BASES];
@@ -122,4 +134,84 @@ int cdsr_transfer_target_case(cdsr_transfer_cache_t *cache, int64_t key, const c
     if (use)
         keep(cache->targets, &cache->ntargets, CACHE_TARGETS, "", type, 0, c);
     return 0;
+}
+
+/* The options as a cache key: what does not change an answer cleared. */
+static void key_options(const cdsr_transfer_options_t *opt, cdsr_transfer_options_t *k)
+{
+    memset(k, 0, sizeof *k);
+    k->choice = opt->choice;
+    k->max_mappings = opt->max_mappings;
+    k->use_strengths = opt->use_strengths;
+    k->type_guard = opt->type_guard;
+    k->orientations = opt->orientations;
+    k->orient_tries = opt->orient_tries;
+    k->score_norm = opt->score_norm;
+    k->consensus_power = opt->consensus_power;
+    k->consensus_own = opt->consensus_own;
+    k->content_weight = opt->content_weight;
+    k->orient_content_weight = opt->orient_content_weight;
+}
+
+static bool same_options(const cdsr_transfer_options_t *a, const cdsr_transfer_options_t *b)
+{
+    return a->choice == b->choice && a->max_mappings == b->max_mappings && a->use_strengths == b->use_strengths &&
+           a->type_guard == b->type_guard && a->orientations == b->orientations &&
+           a->orient_tries == b->orient_tries && a->score_norm == b->score_norm &&
+           a->consensus_power == b->consensus_power && a->consensus_own == b->consensus_own &&
+           a->content_weight == b->content_weight && a->orient_content_weight == b->orient_content_weight;
+}
+
+static answer_t *find_answer(cdsr_transfer_cache_t *c, long generation, int64_t key, const char *type,
+                             const char *base, const cdsr_transfer_options_t *opt)
+{
+    cdsr_transfer_options_t k;
+    key_options(opt, &k);
+    const char *ex = opt->exclude_base ? opt->exclude_base : "";
+    for (int i = 0; i < c->nanswers; i++) {
+        answer_t *a = &c->answers[i];
+        if (a->generation == generation && a->key == key && strcmp(a->type, type) == 0 &&
+            strcmp(a->base, base ? base : "") == 0 && strcmp(a->exclude, ex) == 0 && same_options(&a->opt, &k))
+            return a;
+    }
+    return NULL;
+}
+
+bool cdsr_transfer_cached_result(cdsr_transfer_cache_t *cache, long generation, int64_t key, const char *type,
+                                 const char *base_room, const cdsr_transfer_options_t *opt,
+                                 cdsr_transfer_result_t *out)
+{
+    if (!cache || key == 0)
+        return false;
+    const answer_t *a = find_answer(cache, generation, key, type, base_room, opt);
+    if (!a)
+        return false;
+    *out = a->r;
+    return true;
+}
+
+void cdsr_transfer_keep_result(cdsr_transfer_cache_t *cache, long generation, int64_t key, const char *type,
+                               const char *base_room, const cdsr_transfer_options_t *opt,
+                               const cdsr_transfer_result_t *r)
+{
+    if (!cache || key == 0)
+        return;
+    if (strlen(type) >= CDSR_LIBRARY_NAME_MAX || (base_room && strlen(base_room) >= CDSR_LIBRARY_NAME_MAX) ||
+        (opt->exclude_base && strlen(opt->exclude_base) >= CDSR_LIBRARY_NAME_MAX))
+        return;
+    answer_t *a = find_answer(cache, generation, key, type, base_room, opt);
+    if (!a) {
+        /* the oldest answer makes room */
+        a = &cache->answers[cache->next_answer];
+        cache->next_answer = (cache->next_answer + 1) % CACHE_RESULTS;
+        if (cache->nanswers < CACHE_RESULTS)
+            cache->nanswers++;
+    }
+    a->generation = generation;
+    a->key = key;
+    snprintf(a->type, sizeof a->type, "%s", type);
+    snprintf(a->base, sizeof a->base, "%s", base_room ? base_room : "");
+    snprintf(a->exclude, sizeof a->exclude, "%s", opt->exclude_base ? opt->exclude_base : "");
+    key_options(opt, &a->opt);
+    a->r = *r;
 }

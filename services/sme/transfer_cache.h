@@ -19,4 +19,15 @@ int cdsr_transfer_target_case(cdsr_transfer_cache_t *cache, int64_t key, const c
 /* Builds the target's SME case (what the cache keeps). */
 int cdsr_transfer_make_target(const cdsr_case_t *target, const char *type, cdsr_sme_case_t **out, char *err);
 
+/* Whole answers of cdsr_transfer_find, per (library generation, target
+ * key, region type, base room, every option that changes the answer), so a
+ * query repeated on an unchanged room is answered at once. Key 0 is never
+ * cached. Lookup copies into out and returns true on a hit. */
+bool cdsr_transfer_cached_result(cdsr_transfer_cache_t *cache, long generation, int64_t key, const char *type,
+                                 const char *base_room, const cdsr_transfer_options_t *opt,
+                                 cdsr_transfer_result_t *out);
+void cdsr_transfer_keep_result(cdsr_transfer_cache_t *cache, long generation, int64_t key, const char *type,
+                               const char *base_room, const cdsr_transfer_options_t *opt,
+                               const cdsr_transfer_result_t *r);
+
 #endif

@@ -505,9 +505,15 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
         if (targets->rooms[i].ok) total += annotated_types(targets->rooms[i].world, types, CDSR_WORLD_MAX_ANNOTATIONS);
     }
     cdsr_transfer_result_t *t = malloc(sizeof *t);
+    cdsr_transfer_result_t *all = malloc(((size_t)lib->nentries + 1) * sizeof *all);
+    const cdsr_transfer_result_t **allp = malloc(((size_t)lib->nentries + 1) * sizeof *allp);
+    const char **names = malloc(((size_t)lib->nentries + 1) * sizeof *names);
     cdsr_eval_instance_view_t *view = malloc(sizeof *view);
     cdsr_transfer_cache_t *cache = cdsr_transfer_cache_new();
-    if (!t || !view || !cache) {
+    if (!t || !all || !allp || !names || !view || !cache) {
+        free(all);
+        free(allp);
+        free(names);
         free(t);
         free(view);
         cdsr_transfer_cache_free(cache);
@@ -531,36 +537,36 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
             topt.cache = cache;
             topt.target_key = i + 1;
             /* transferred: every other taught room with the type. The chosen
-             * base is the query path's rule (transfer.h) applied to these same
-             * transfers: the best structural score among the successful ones,
-             * ties to the first in library order, which is the order of this
-             * loop; cdsr_transfer_find() would run every match a second time.
-             * test/eval checks that the two agree. */
+             * base is the query path's rule (cdsr_transfer_choose) applied to
+             * these same transfers, in library order, which is the order of
+             * this loop; cdsr_transfer_find() would run every match a second
+             * time. test/eval checks that the two agree. */
             memset(view, 0, sizeof *view);
             view->target = room;
             view->region_type = type;
             int ncand = 0;
             bool have = false;
-            double best_score = 0;
             char chosen_base[CDSR_NAME_MAX] = "", chosen_status[CDSR_EVAL_STATUS_MAX] = "no-mapping";
             for (int b = 0; b < lib->nentries && rc == 0; b++) {
                 const cdsr_library_entry_t *e = lib->entries[b];
                 if (strcmp(e->name, w->name) == 0) continue;
                 const cdsr_library_region_t *region = cdsr_library_entry_region(e, type);
                 if (!region) continue;
-                ncand++;
-                cdsr_transfer_from_base(e, region, &room->kase, &topt, t);
-                transfer_status(t, st, sizeof st);
-                bool ok = t->status == CDSR_TRANSFER_OK;
-                rc = compare(res, w, type, CDSR_EVAL_TRANSFERRED, e->name, ok ? &t->polygon : NULL, st, t->message,
+                cdsr_transfer_result_t *tb = &all[ncand];
+                names[ncand] = e->name;
+                allp[ncand++] = tb;
+                cdsr_transfer_from_base(e, region, &room->kase, &topt, tb);
+                transfer_status(tb, st, sizeof st);
+                bool ok = tb->status == CDSR_TRANSFER_OK;
+                rc = compare(res, w, type, CDSR_EVAL_TRANSFERRED, e->name, ok ? &tb->polygon : NULL, st, tb->message,
                              NULL, NULL, err, errlen);
-                if (ok && (!have || t->score > best_score)) {
-                    have = true;
-                    best_score = t->score;
-                    view->chosen = t->polygon;
-                    snprintf(chosen_base, sizeof chosen_base, "%s", e->name);
-                }
-                if (!ok && t->status == CDSR_TRANSFER_INTERNAL_ERROR) snprintf(chosen_status, sizeof chosen_status, "%s", st);
+                if (!ok && tb->status == CDSR_TRANSFER_INTERNAL_ERROR) snprintf(chosen_status, sizeof chosen_status, "%s", st);
+            }
+            int pick = rc ? -1 : cdsr_transfer_choose(allp, ncand, &topt, NULL);
+            if (pick >= 0) {
+                have = true;
+                view->chosen = all[pick].polygon;
+                snprintf(chosen_base, sizeof chosen_base, "%s", names[pick]);
             }
             if (rc) break;
             if (ncand == 0) snprintf(chosen_status, sizeof chosen_status, "%s", lib->nentries ?
@@ -597,6 +603,9 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
     }
     if (o && o->progress && rc == 0) o->progress(o->user, done, total, "", "");
     free(t);
+    free(all);
+    free(allp);
+    free(names);
     free(view);
     cdsr_transfer_cache_free(cache);
     return rc ? -1 : done;

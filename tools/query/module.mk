@@ -12,7 +12,7 @@
 LIBRARY_SRCS := services/sme/library.c services/sme/library_write.c services/sme/library_fact.c \
                 services/sme/transfer_poly.c
 $(eval $(call library,cdsr_library,$(LIBRARY_SRCS)))
-$(eval $(call library,cdsr_transfer,services/sme/transfer.c services/sme/transfer_cache.c services/sme/orient.c))
+$(eval $(call library,cdsr_transfer,services/sme/transfer.c services/sme/transfer_cache.c services/sme/transfer_choose.c services/sme/transfer_content.c services/sme/orient.c))
 # cdsr_case_t <-> cdsr_qsr_case_t and fact text <-> cdsr_fact_t (LCM types, no bus)
 $(eval $(call library,cdsr_casemsg,services/sme/transfer_msg.c))
 

@@ -1,0 +1,151 @@
+/* Whether a transferred region holds what the taught one held (transfer.h,
+ * cdsr_transfer_content_disagreement): the paper's future work of checking
+ * a transfer's QSRs against the base's.
+ *
+ * Why these two measures: a region found by analogy can land on a part of
+ * the room that is structurally alike but placed differently (the back row
+ * of desks for the front one, a side table for the presentation wall).
+ * What it contains (the share of each type's objects inside) and where it
+ * lies relative to each kind of object (the distance from its centroid to
+ * the nearest object of the type, over the room's diagonal) tell those
+ * apart, and neither depends on the room's orientation. */
+#include "transfer.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "library_fact.h"
+
+#define MAX_TYPES 64
+
+typedef struct {
+    char name[CDSR_CASE_NAME_MAX];
+    cdsr_vec2_t sum;
+    int n;
+    int type; /* index into the type table, -1 untyped */
+} ent_t;
+
+typedef struct {
+    int nents, ntypes;
+    ent_t *ents;
+    char types[MAX_TYPES][CDSR_CASE_NAME_MAX];
+    double diag;
+} profile_t;
+
+static int find_ent(const profile_t *p, const char *name)
+{
+    for (int i = p->nents - 1; i >= 0; i--) /* anchors come grouped by entity */
+        if (strcmp(p->ents[i].name, name) == 0)
+            return i;
+    return -1;
+}
+
+static int profile(const cdsr_case_t *c, profile_t *p)
+{
+    memset(p, 0, sizeof *p);
+    p->ents = calloc((size_t)c->nanchors + 1, sizeof *p->ents);
+    if (!p->ents)
+        return -1;
+    for (int i = 0; i < c->nanchors; i++) {
+        const cdsr_case_anchor_t *a = &c->anchors[i];
+        if (strcmp(a->entity, c->room) == 0)
+            continue;
+        int k = find_ent(p, a->entity);
+        if (k < 0) {
+            k = p->nents++;
+            snprintf(p->ents[k].name, sizeof p->ents[k].name, "%s", a->entity);
+            p->ents[k].type = -1;
+        }
+        p->ents[k].sum.x += a->point.x;
+        p->ents[k].sum.y += a->point.y;
+        p->ents[k].n++;
+    }
+    for (int i = 0; i < c->nfacts; i++) {
+        if (strncmp(c->facts[i].text, "(isa ", 5) != 0)
+            continue;
+        cdsr_fact_parts_t f;
+        char err[64];
+        if (cdsr_fact_split(c->facts[i].text, &f, err, sizeof err) != 0 || f.nargs != 2)
+            continue;
+        int k = find_ent(p, f.args[0]);
+        if (k < 0 || p->ents[k].type >= 0)
+            continue;
+        int t = 0;
+        while (t < p->ntypes && strcmp(p->types[t], f.args[1]) != 0)
+            t++;
+        if (t == p->ntypes) {
+            if (p->ntypes == MAX_TYPES)
+                continue;
+            snprintf(p->types[p->ntypes++], CDSR_CASE_NAME_MAX, "%.63s", f.args[1]);
+        }
+        p->ents[k].type = t;
+    }
+    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    for (int i = 0; i < c->room_polygon.n; i++) {
+        cdsr_vec2_t v = c->room_polygon.v[i];
+        x0 = fmin(x0, v.x), x1 = fmax(x1, v.x), y0 = fmin(y0, v.y), y1 = fmax(y1, v.y);
+    }
+    for (int i = 0; i < p->nents; i++) {
+        p->ents[i].sum.x /= p->ents[i].n;
+        p->ents[i].sum.y /= p->ents[i].n;
+        if (c->room_polygon.n < 3) {
+            cdsr_vec2_t v = p->ents[i].sum;
+            x0 = fmin(x0, v.x), x1 = fmax(x1, v.x), y0 = fmin(y0, v.y), y1 = fmax(y1, v.y);
+        }
+    }
+    p->diag = x1 > x0 && y1 > y0 ? hypot(x1 - x0, y1 - y0) : 1;
+    return 0;
+}
+
+/* Per type t: the share of its objects inside poly, the distance from
+ * poly's centroid to the nearest one (over the diagonal), -1 when none. */
+static void measure(const profile_t *p, const cdsr_polygon_t *poly, int t, double *inside, double *dist)
+{
+    cdsr_vec2_t c = cdsr_polygon_centroid(poly);
+    int n = 0, in = 0;
+    double best = INFINITY;
+    for (int i = 0; i < p->nents; i++) {
+        if (p->ents[i].type != t)
+            continue;
+        n++;
+        in += cdsr_polygon_contains(poly, p->ents[i].sum);
+        best = fmin(best, cdsr_vec2_dist(c, p->ents[i].sum));
+    }
+    *inside = n ? (double)in / n : -1;
+    *dist = n ? best / p->diag : -1;
+}
+
+double cdsr_transfer_content_disagreement(const cdsr_case_t *base, const cdsr_polygon_t *base_region,
+                                          const cdsr_case_t *target, const cdsr_polygon_t *found)
+{
+    if (!base || !target || !base_region || !found || base_region->n < 3 || found->n < 3)
+        return 0;
+    profile_t b, t;
+    if (profile(base, &b) != 0)
+        return 0;
+    if (profile(target, &t) != 0) {
+        free(b.ents);
+        return 0;
+    }
+    double sum = 0;
+    int n = 0;
+    for (int i = 0; i < b.ntypes; i++) {
+        int j = 0;
+        while (j < t.ntypes && strcmp(b.types[i], t.types[j]) != 0)
+            j++;
+        if (j == t.ntypes)
+            continue;
+        double bi, bd, ti, td;
+        measure(&b, base_region, i, &bi, &bd);
+        measure(&t, found, j, &ti, &td);
+        if (bi < 0 || ti < 0)
+            continue;
+        sum += fabs(bi - ti) + fabs(bd - td);
+        n++;
+    }
+    free(b.ents);
+    free(t.ents);
+    return n ? sum / n : 0;
+}
