@@ -20,10 +20,11 @@ void cdsr_transfer_options_default(cdsr_transfer_options_t *o)
     o->use_strengths = true;
     o->type_guard = true;
     o->orientations = true;
-    /* Every orientation: the content check (orient_content_weight) picks
-     * among them better than the pre-score or SME's score alone (truth-map
-     * evaluation, chosen base p/r .74/.63 -> .77/.70; at 8x the SME time). */
-    o->orient_tries = CDSR_ORIENT_NVARIANTS;
+    /* Four orientations, the best by pre-score: the content check
+     * (orient_content_weight) picks among them better than the pre-score
+     * or SME's score alone (truth-map evaluation, chosen base p/r: 1 tried
+     * .73/.63, 4 .76/.68, all 8 .77/.70 at twice the time of 4). */
+    o->orient_tries = 4;
     o->score_norm = CDSR_TRANSFER_NORM_MAX_FACTS;
     o->consensus_power = 1;
     o->consensus_own = 0;

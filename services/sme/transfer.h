@@ -106,7 +106,7 @@ typedef struct {
                                          (orient.h), its best-scoring orientation standing for it; true
                                          (beyond the paper, whose directions are absolute) */
     int orient_tries;                 /* how many of a base's 8 orientations SME matches, those with the
-                                         best structural pre-score first (orient.h), 1..8; 8 */
+                                         best structural pre-score first (orient.h), 1..8; 4 */
     cdsr_transfer_norm_t score_norm;  /* how base scores are compared; CDSR_TRANSFER_NORM_MAX_FACTS */
     double consensus_power;           /* consensus: another base's vote is (its score / the best)^this; 1 */
     double consensus_own;             /* consensus: plus this x (own score / the best); 0 */

@@ -447,6 +447,8 @@ static void test_cache(void **state)
         assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_OK);
         assert_string_equal(r->base_room, "b-desks");
         assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 1.0, 1e-9);
+        /* the same question on the same room: the kept answer */
+        assert_true((strstr(r->message, "answered from the cache") != NULL) == (k > 0));
     }
     /* A new target under a new key: a lower room clips to area 0.5. */
     cdsr_case_clear(&target);
@@ -467,6 +469,7 @@ static void test_cache(void **state)
     cdsr_library_touch(&lib);
     assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_OK);
     assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 0.5, 1e-9);
+    assert_null(strstr(r->message, "answered from the cache"));
     cdsr_transfer_cache_free(o.cache);
     free(r);
     cdsr_case_clear(&target);
