@@ -13,17 +13,22 @@ int main(int argc, char **argv)
 {
     const char *dir = "data/library";
     bool fixed = false;
+    int tries = 0;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0) {
-            printf("usage: cdsr-bench-transfer [--as-taught] [LIBRARY_DIR]\n"
+            printf("usage: cdsr-bench-transfer [--as-taught] [--orientations N] [LIBRARY_DIR]\n"
                    "Times cdsr_transfer_find for every (library room, taught type), the room\n"
                    "excluded as its own base (default data/library). --as-taught: no\n"
-                   "orientation variants. Prints `name value unit`. Exit 0, or 1 when the\n"
+                   "orientation variants; --orientations N: N of them per base (default\n"
+                   "the transfer's, 4). Each query is asked twice with a cache, the second\n"
+                   "timed as a repeat. Prints `name value unit`. Exit 0, or 1 when the\n"
                    "library does not load.\n");
             return 0;
         }
         if (strcmp(argv[i], "--as-taught") == 0)
             fixed = true;
+        else if (strcmp(argv[i], "--orientations") == 0 && i + 1 < argc)
+            tries = atoi(argv[++i]);
         else
             dir = argv[i];
     }
@@ -37,6 +42,8 @@ int main(int argc, char **argv)
     cdsr_transfer_options_t o;
     cdsr_transfer_options_default(&o);
     o.orientations = !fixed;
+    if (tries >= 1 && tries <= 8)
+        o.orient_tries = tries;
     cdsr_transfer_result_t *r = malloc(sizeof *r);
     /* As cdsr-sme asks: one cache kept across queries (parsed cases), each
      * query asked twice, the second a repeated query on an unchanged room

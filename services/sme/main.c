@@ -47,8 +47,12 @@ static void usage(FILE *f)
             "and REGION_TEACH; publishes REGION_RESULT.\n"
             "\n"
             "  --library DIR      the case library (default %s; made at the first teach)\n"
-            "  --choose RULE      among several bases: best (the best structural score, default)\n"
-            "                     or first (the first base, in name order, that transfers)\n"
+            "  --choose RULE      among several bases: best (the best structural score less the\n"
+            "                     region's content disagreement, default), consensus (the\n"
+            "                     transfer the other bases' overlap most) or first (the first\n"
+            "                     base, in name order, that transfers)\n"
+            "  --orientations N   orientation variants SME matches per base, 1..8 (default 4;\n"
+            "                     fewer is faster, 1 = the best by pre-score only)\n"
             "  --mappings N       SME mappings tried per base, 1..64 (default 3)\n"
             "  --budget-ms MS     stop trying further bases after MS ms (default 1500; 0 = none);\n"
             "                     a query with no success by then answers TIMED_OUT\n"
@@ -245,7 +249,7 @@ int main(int argc, char **argv)
         {"library", required_argument, NULL, 'l'},   {"choose", required_argument, NULL, 'c'},
         {"mappings", required_argument, NULL, 'm'},  {"budget-ms", required_argument, NULL, 'b'},
         {"no-strengths", no_argument, NULL, 's'},    {"exclude-base", required_argument, NULL, 'x'},
-        {"no-type-guard", no_argument, NULL, 'g'},
+        {"no-type-guard", no_argument, NULL, 'g'},   {"orientations", required_argument, NULL, 'o'},
         {NULL, 0, NULL, 0}};
     int o;
     while ((o = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -259,8 +263,10 @@ int main(int argc, char **argv)
                 s->topt.choice = CDSR_TRANSFER_CHOOSE_BEST_SCORE;
             else if (strcmp(optarg, "first") == 0)
                 s->topt.choice = CDSR_TRANSFER_CHOOSE_FIRST;
+            else if (strcmp(optarg, "consensus") == 0)
+                s->topt.choice = CDSR_TRANSFER_CHOOSE_CONSENSUS;
             else {
-                fprintf(stderr, "cdsr-sme: --choose %s: expected best or first\n", optarg);
+                fprintf(stderr, "cdsr-sme: --choose %s: expected best, consensus or first\n", optarg);
                 return 2;
             }
             break;
@@ -280,6 +286,13 @@ int main(int argc, char **argv)
             s->topt.budget_us = (int64_t)(ms * 1000);
             break;
         }
+        case 'o':
+            s->topt.orient_tries = (int)strtol(optarg, &end, 10);
+            if (*end || s->topt.orient_tries < 1 || s->topt.orient_tries > 8) {
+                fprintf(stderr, "cdsr-sme: --orientations %s: expected 1..8\n", optarg);
+                return 2;
+            }
+            break;
         case 's':
             s->topt.use_strengths = false;
             break;
@@ -320,7 +333,10 @@ int main(int argc, char **argv)
     const char *types[8];
     int nt = cdsr_library_types(&s->lib, types, 8);
     CDSR_INFO("ready: library %s, %d taught rooms, %d region types; choose %s, budget %lld ms", libdir,
-              s->lib.nentries, nt, s->topt.choice == CDSR_TRANSFER_CHOOSE_FIRST ? "first" : "best",
+              s->lib.nentries, nt,
+              s->topt.choice == CDSR_TRANSFER_CHOOSE_FIRST       ? "first"
+              : s->topt.choice == CDSR_TRANSFER_CHOOSE_CONSENSUS ? "consensus"
+                                                                 : "best",
               (long long)(s->topt.budget_us / 1000));
     rc = cdsr_runtime_run(s->rt, NULL, s, 100);
     cdsr_runtime_destroy(s->rt);
