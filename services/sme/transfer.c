@@ -2,6 +2,7 @@
 
 #include <stdarg.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -291,22 +292,40 @@ static double normalised(int norm, double score, const cdsr_sme_case_t *base, co
 
 /* One orientation variant of a base (orient.h): taught is the region as
  * taught, its anchors renamed for the variant here. */
+/* The variant's SME case, fetched before any thread starts (the cache is
+ * not thread-safe): rc and err are cdsr_transfer_base_case's. */
+typedef struct {
+    int rc;
+    char err[CDSR_SME_ERROR_MAX];
+    const cdsr_sme_case_t *c;
+    bool owned;
+} base_case_t;
+
+static void fetch_base_case(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *base,
+                            const cdsr_library_region_t *taught, int variant, base_case_t *b)
+{
+    b->err[0] = '\0';
+    b->c = NULL;
+    b->owned = false;
+    b->rc = cdsr_transfer_base_case(cache, generation, base, taught, variant, &b->c, &b->owned, b->err);
+}
+
+/* Reads only its arguments and writes only r: safe on a thread of its own. */
 static int from_variant(const cdsr_library_entry_t *base, const cdsr_library_region_t *taught, int variant,
-                        const cdsr_case_t *target, const cdsr_sme_case_t *starget, cdsr_transfer_cache_t *cache,
-                        long generation, const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
+                        const cdsr_case_t *target, const cdsr_sme_case_t *starget, const base_case_t *bc,
+                        const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
 {
     char err[CDSR_SME_ERROR_MAX] = "";
-    const cdsr_sme_case_t *sbase = NULL;
-    bool owned = false;
+    const cdsr_sme_case_t *sbase = bc->c;
     cdsr_library_region_t turned;
     if (cdsr_orient_region(variant, taught, &turned) != 0) {
         note(r, "base %s: an anchor expression is too long to turn; ", base->name);
         return CDSR_TRANSFER_INTERNAL_ERROR;
     }
     const cdsr_library_region_t *region = &turned;
-    int rc = cdsr_transfer_base_case(cache, generation, base, taught, variant, &sbase, &owned, err);
+    int rc = bc->rc;
     if (rc != 0) {
-        note(r, "base %s: SME refused the case: %s; ", base->name, err);
+        note(r, "base %s: SME refused the case: %s; ", base->name, bc->err);
         return CDSR_TRANSFER_INTERNAL_ERROR;
     }
     char names[2 * CDSR_TRANSFER_MAX_SEGMENTS][CDSR_FACT_ARG_MAX];
@@ -327,8 +346,6 @@ static int from_variant(const cdsr_library_entry_t *base, const cdsr_library_reg
         free(bi);
         free(ti);
         free(excl);
-        if (owned)
-            cdsr_sme_case_free((cdsr_sme_case_t *)sbase);
         note(r, "base %s: out of memory; ", base->name);
         return CDSR_TRANSFER_INTERNAL_ERROR;
     }
@@ -382,8 +399,6 @@ static int from_variant(const cdsr_library_entry_t *base, const cdsr_library_reg
     free(excl);
     free(bi);
     free(ti);
-    if (owned)
-        cdsr_sme_case_free((cdsr_sme_case_t *)sbase);
     return status;
 }
 
@@ -417,19 +432,65 @@ static double content_of(const cdsr_library_entry_t *base, const cdsr_library_re
     return cdsr_transfer_content_disagreement(&base->room, &p, target, found);
 }
 
+/* The variants a base's orientations are matched in, shared by the
+ * threads of from_base: each claims the next unclaimed variant. */
+typedef struct {
+    const cdsr_library_entry_t *base;
+    const cdsr_library_region_t *region;
+    const cdsr_case_t *target;
+    const cdsr_sme_case_t *starget;
+    const cdsr_transfer_options_t *opt;
+    const int *order;
+    const base_case_t *cases;
+    cdsr_transfer_result_t **into;
+    int *status;
+    int ntry;
+    int next;
+    pthread_mutex_t lock;
+} variants_t;
+
+static void *variant_worker(void *arg)
+{
+    variants_t *v = arg;
+    for (;;) {
+        pthread_mutex_lock(&v->lock);
+        int i = v->next < v->ntry ? v->next++ : -1;
+        pthread_mutex_unlock(&v->lock);
+        if (i < 0)
+            return NULL;
+        cdsr_transfer_result_t *into = v->into[i];
+        int s = from_variant(v->base, v->region, v->order[i], v->target, v->starget, &v->cases[i], v->opt, into);
+        if (s == CDSR_TRANSFER_OK)
+            into->content = content_of(v->base, v->region, v->target, &into->polygon);
+        v->status[i] = s;
+    }
+}
+
 /* A base: its orientation variants (only the identity when the options
  * say so or the base has no directional facts), the opt->orient_tries best
  * by pre-score (orient.h) matched, the best SME score winning, ties to the
  * better pre-score. Only the first tried variant's failures are noted: a
  * turned base failing is expected. tprof: the target's profile (NULL
- * without orientations). */
+ * without orientations).
+ *
+ * The variants are matched on two threads (SME keeps no state outside its
+ * cases and results; every variant writes its own result) and compared
+ * afterwards in pre-score order, so the answer is the one a single thread
+ * gives. Their SME cases are fetched first, on this thread, since the
+ * cache is not thread-safe. */
+#define VARIANT_THREADS 2
+
 static int from_base(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
                      const cdsr_case_t *target, const cdsr_orient_profile_t *tprof, const cdsr_sme_case_t *starget,
                      cdsr_transfer_cache_t *cache, long generation, const cdsr_transfer_options_t *opt,
                      cdsr_transfer_result_t *r)
 {
     if (!tprof || !cdsr_orient_case_has_directions(&base->room)) {
-        int s = from_variant(base, region, 0, target, starget, cache, generation, opt, r);
+        base_case_t bc;
+        fetch_base_case(cache, generation, base, region, 0, &bc);
+        int s = from_variant(base, region, 0, target, starget, &bc, opt, r);
+        if (bc.owned)
+            cdsr_sme_case_free((cdsr_sme_case_t *)bc.c);
         if (s == CDSR_TRANSFER_OK)
             r->content = content_of(base, region, target, &r->polygon);
         return s;
@@ -437,44 +498,71 @@ static int from_base(const cdsr_library_entry_t *base, const cdsr_library_region
     int order[CDSR_ORIENT_NVARIANTS];
     double pre[CDSR_ORIENT_NVARIANTS];
     cdsr_orient_profile_t *bprof = cdsr_orient_profile_new(&base->room);
-    cdsr_transfer_result_t *trial = malloc(sizeof *trial);
-    if (!trial || !bprof) {
-        free(trial);
+    int ntry = opt->orient_tries < 1 ? 1 : opt->orient_tries > CDSR_ORIENT_NVARIANTS ? CDSR_ORIENT_NVARIANTS
+                                                                                      : opt->orient_tries;
+    cdsr_transfer_result_t *trials = malloc((size_t)ntry * sizeof *trials);
+    base_case_t *cases = malloc((size_t)ntry * sizeof *cases);
+    if (!trials || !cases || !bprof) {
+        free(trials);
+        free(cases);
         cdsr_orient_profile_free(bprof);
         note(r, "base %s: out of memory; ", base->name);
         return CDSR_TRANSFER_INTERNAL_ERROR;
     }
     cdsr_orient_rank(bprof, tprof, pre, order);
     cdsr_orient_profile_free(bprof);
-    int ntry = opt->orient_tries < 1 ? 1 : opt->orient_tries > CDSR_ORIENT_NVARIANTS ? CDSR_ORIENT_NVARIANTS
-                                                                                      : opt->orient_tries;
+    /* Room for every variant's case, so none fetched here is dropped by a
+     * full cache before it is used. */
+    cdsr_transfer_cache_reserve(cache, generation, ntry);
+    cdsr_transfer_result_t *into[CDSR_ORIENT_NVARIANTS];
+    int st[CDSR_ORIENT_NVARIANTS];
+    for (int i = 0; i < ntry; i++) {
+        fetch_base_case(cache, generation, base, region, order[i], &cases[i]);
+        into[i] = i == 0 ? r : &trials[i];
+        if (i > 0)
+            result_init(&trials[i], region->type);
+    }
+    variants_t v = {.base = base, .region = region, .target = target, .starget = starget, .opt = opt,
+                    .order = order, .cases = cases, .into = into, .status = st, .ntry = ntry, .next = 0};
+    pthread_mutex_init(&v.lock, NULL);
+    pthread_t th[VARIANT_THREADS - 1];
+    int nth = 0;
+    for (int k = 0; k < VARIANT_THREADS - 1 && k + 1 < ntry; k++)
+        if (pthread_create(&th[nth], NULL, variant_worker, &v) == 0)
+            nth++;
+    variant_worker(&v);
+    for (int k = 0; k < nth; k++)
+        pthread_join(th[k], NULL);
+    pthread_mutex_destroy(&v.lock);
+    for (int i = 0; i < ntry; i++)
+        if (cases[i].owned)
+            cdsr_sme_case_free((cdsr_sme_case_t *)cases[i].c);
+    free(cases);
     int status = CDSR_TRANSFER_NO_MAPPING, mappings = 0;
     bool have = false;
     double best_val = 0;
     for (int i = 0; i < ntry; i++) {
-        cdsr_transfer_result_t *into = i == 0 ? r : trial;
-        if (into == trial)
-            result_init(trial, region->type);
-        int s = from_variant(base, region, order[i], target, starget, cache, generation, opt, into);
-        mappings += into->mappings_tried;
+        cdsr_transfer_result_t *t = into[i];
+        int s = st[i];
+        mappings += t->mappings_tried;
         if (i == 0)
             status = s;
         if (s != CDSR_TRANSFER_OK)
             continue;
         /* A turned base can match as well as the right one while putting the
          * region where the taught one's content is not: the content check
-         * discounts its score (orient_content_weight). */
-        into->content = content_of(base, region, target, &into->polygon);
-        double val = into->score * exp(-opt->orient_content_weight * into->content);
+         * (content_of, on the worker) discounts its score
+         * (orient_content_weight). */
+        double val = t->score * exp(-opt->orient_content_weight * t->content);
         if (!have || val > best_val) {
-            if (into == trial)
-                *r = *trial;
+            if (t != r)
+                *r = *t;
             have = true;
             best_val = val;
             status = CDSR_TRANSFER_OK;
         }
     }
-    free(trial);
+    free(trials);
     r->mappings_tried = mappings;
     return status;
 }

@@ -81,6 +81,18 @@ static void keep(slot_t *tab, int *n, int max, const char *entry, const char *ty
     (*n)++;
 }
 
+void cdsr_transfer_cache_reserve(cdsr_transfer_cache_t *cache, long generation, int n)
+{
+    if (!cache)
+        return;
+    if (cache->generation != generation) {
+        drop(cache->bases, &cache->nbases);
+        cache->generation = generation;
+    }
+    if (cache->nbases + n > CACHE_BASES)
+        drop(cache->bases, &cache->nbases);
+}
+
 int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *e,
                             const cdsr_library_region_t *r, int variant, const cdsr_sme_case_t **out, bool *owned,
                             char *err)

@@ -12,6 +12,10 @@
 int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *e,
                             const cdsr_library_region_t *r, int variant, const cdsr_sme_case_t **out, bool *owned,
                             char *err);
+/* Makes room for n more base cases of this library generation (dropping
+ * the kept ones when fewer slots are free), so that n cases fetched in a
+ * row all stay valid until used. NULL cache: nothing. */
+void cdsr_transfer_cache_reserve(cdsr_transfer_cache_t *cache, long generation, int n);
 /* The same for the target with (regionType <fresh> type) added; key 0 is
  * never cached. */
 int cdsr_transfer_target_case(cdsr_transfer_cache_t *cache, int64_t key, const cdsr_case_t *target, const char *type,
