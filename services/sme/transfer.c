@@ -432,118 +432,97 @@ static double content_of(const cdsr_library_entry_t *base, const cdsr_library_re
     return cdsr_transfer_content_disagreement(&base->room, &p, target, found);
 }
 
-/* The variants a base's orientations are matched in, shared by the
- * threads of from_base: each claims the next unclaimed variant. */
+/* A base's orientation variants to match: the plan made before any
+ * thread starts (the variants, their SME cases from the cache, which is
+ * not thread-safe, and a result for each), the matches run on the
+ * threads, each writing only its own result, and the results compared
+ * afterwards in pre-score order, so the answer is the one a single thread
+ * gives (SME keeps no state outside its cases and results). */
 typedef struct {
     const cdsr_library_entry_t *base;
     const cdsr_library_region_t *region;
-    const cdsr_case_t *target;
-    const cdsr_sme_case_t *starget;
-    const cdsr_transfer_options_t *opt;
-    const int *order;
-    const base_case_t *cases;
-    cdsr_transfer_result_t **into;
-    int *status;
+    int early; /* the base's status when it failed before matching; -1 */
     int ntry;
-    int next;
-    pthread_mutex_t lock;
-} variants_t;
+    int order[CDSR_ORIENT_NVARIANTS];
+    base_case_t cases[CDSR_ORIENT_NVARIANTS];
+    cdsr_transfer_result_t *trials; /* variants 1..ntry-1 */
+    cdsr_transfer_result_t *into[CDSR_ORIENT_NVARIANTS];
+    int st[CDSR_ORIENT_NVARIANTS];
+} plan_t;
 
-static void *variant_worker(void *arg)
+/* Only the identity when the options say so (tprof NULL) or the base has
+ * no directional facts, else the opt->orient_tries best by pre-score
+ * (orient.h). r is the base's result, variant 0's. */
+static void plan_base(plan_t *p, const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
+                      const cdsr_orient_profile_t *tprof, cdsr_transfer_cache_t *cache, long generation,
+                      const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
 {
-    variants_t *v = arg;
-    for (;;) {
-        pthread_mutex_lock(&v->lock);
-        int i = v->next < v->ntry ? v->next++ : -1;
-        pthread_mutex_unlock(&v->lock);
-        if (i < 0)
-            return NULL;
-        cdsr_transfer_result_t *into = v->into[i];
-        int s = from_variant(v->base, v->region, v->order[i], v->target, v->starget, &v->cases[i], v->opt, into);
-        if (s == CDSR_TRANSFER_OK)
-            into->content = content_of(v->base, v->region, v->target, &into->polygon);
-        v->status[i] = s;
+    p->base = base;
+    p->region = region;
+    p->early = -1;
+    p->trials = NULL;
+    p->ntry = 1;
+    p->order[0] = 0;
+    if (tprof && cdsr_orient_case_has_directions(&base->room)) {
+        double pre[CDSR_ORIENT_NVARIANTS];
+        int ntry = opt->orient_tries < 1                       ? 1
+                   : opt->orient_tries > CDSR_ORIENT_NVARIANTS ? CDSR_ORIENT_NVARIANTS
+                                                               : opt->orient_tries;
+        cdsr_orient_profile_t *bprof = cdsr_orient_profile_new(&base->room);
+        p->trials = malloc((size_t)ntry * sizeof *p->trials);
+        if (!p->trials || !bprof) {
+            free(p->trials);
+            p->trials = NULL;
+            cdsr_orient_profile_free(bprof);
+            note(r, "base %s: out of memory; ", base->name);
+            p->early = CDSR_TRANSFER_INTERNAL_ERROR;
+            p->ntry = 0;
+            return;
+        }
+        cdsr_orient_rank(bprof, tprof, pre, p->order);
+        cdsr_orient_profile_free(bprof);
+        p->ntry = ntry;
+    }
+    for (int i = 0; i < p->ntry; i++) {
+        fetch_base_case(cache, generation, base, region, p->order[i], &p->cases[i]);
+        p->into[i] = i == 0 ? r : &p->trials[i];
+        if (i > 0)
+            result_init(&p->trials[i], region->type);
     }
 }
 
-/* A base: its orientation variants (only the identity when the options
- * say so or the base has no directional facts), the opt->orient_tries best
- * by pre-score (orient.h) matched, the best SME score winning, ties to the
- * better pre-score. Only the first tried variant's failures are noted: a
- * turned base failing is expected. tprof: the target's profile (NULL
- * without orientations).
- *
- * The variants are matched on two threads (SME keeps no state outside its
- * cases and results; every variant writes its own result) and compared
- * afterwards in pre-score order, so the answer is the one a single thread
- * gives. Their SME cases are fetched first, on this thread, since the
- * cache is not thread-safe. */
-#define VARIANT_THREADS 2
-
-static int from_base(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
-                     const cdsr_case_t *target, const cdsr_orient_profile_t *tprof, const cdsr_sme_case_t *starget,
-                     cdsr_transfer_cache_t *cache, long generation, const cdsr_transfer_options_t *opt,
-                     cdsr_transfer_result_t *r)
+static void plan_free(plan_t *p)
 {
-    if (!tprof || !cdsr_orient_case_has_directions(&base->room)) {
-        base_case_t bc;
-        fetch_base_case(cache, generation, base, region, 0, &bc);
-        int s = from_variant(base, region, 0, target, starget, &bc, opt, r);
-        if (bc.owned)
-            cdsr_sme_case_free((cdsr_sme_case_t *)bc.c);
-        if (s == CDSR_TRANSFER_OK)
-            r->content = content_of(base, region, target, &r->polygon);
-        return s;
-    }
-    int order[CDSR_ORIENT_NVARIANTS];
-    double pre[CDSR_ORIENT_NVARIANTS];
-    cdsr_orient_profile_t *bprof = cdsr_orient_profile_new(&base->room);
-    int ntry = opt->orient_tries < 1 ? 1 : opt->orient_tries > CDSR_ORIENT_NVARIANTS ? CDSR_ORIENT_NVARIANTS
-                                                                                      : opt->orient_tries;
-    cdsr_transfer_result_t *trials = malloc((size_t)ntry * sizeof *trials);
-    base_case_t *cases = malloc((size_t)ntry * sizeof *cases);
-    if (!trials || !cases || !bprof) {
-        free(trials);
-        free(cases);
-        cdsr_orient_profile_free(bprof);
-        note(r, "base %s: out of memory; ", base->name);
-        return CDSR_TRANSFER_INTERNAL_ERROR;
-    }
-    cdsr_orient_rank(bprof, tprof, pre, order);
-    cdsr_orient_profile_free(bprof);
-    /* Room for every variant's case, so none fetched here is dropped by a
-     * full cache before it is used. */
-    cdsr_transfer_cache_reserve(cache, generation, ntry);
-    cdsr_transfer_result_t *into[CDSR_ORIENT_NVARIANTS];
-    int st[CDSR_ORIENT_NVARIANTS];
-    for (int i = 0; i < ntry; i++) {
-        fetch_base_case(cache, generation, base, region, order[i], &cases[i]);
-        into[i] = i == 0 ? r : &trials[i];
-        if (i > 0)
-            result_init(&trials[i], region->type);
-    }
-    variants_t v = {.base = base, .region = region, .target = target, .starget = starget, .opt = opt,
-                    .order = order, .cases = cases, .into = into, .status = st, .ntry = ntry, .next = 0};
-    pthread_mutex_init(&v.lock, NULL);
-    pthread_t th[VARIANT_THREADS - 1];
-    int nth = 0;
-    for (int k = 0; k < VARIANT_THREADS - 1 && k + 1 < ntry; k++)
-        if (pthread_create(&th[nth], NULL, variant_worker, &v) == 0)
-            nth++;
-    variant_worker(&v);
-    for (int k = 0; k < nth; k++)
-        pthread_join(th[k], NULL);
-    pthread_mutex_destroy(&v.lock);
-    for (int i = 0; i < ntry; i++)
-        if (cases[i].owned)
-            cdsr_sme_case_free((cdsr_sme_case_t *)cases[i].c);
-    free(cases);
-    int status = CDSR_TRANSFER_NO_MAPPING, mappings = 0;
+    for (int i = 0; i < p->ntry; i++)
+        if (p->cases[i].owned)
+            cdsr_sme_case_free((cdsr_sme_case_t *)p->cases[i].c);
+    p->ntry = 0;
+    free(p->trials);
+    p->trials = NULL;
+}
+
+static void run_variant(plan_t *p, int i, const cdsr_case_t *target, const cdsr_sme_case_t *starget,
+                        const cdsr_transfer_options_t *opt)
+{
+    cdsr_transfer_result_t *into = p->into[i];
+    int s = from_variant(p->base, p->region, p->order[i], target, starget, &p->cases[i], opt, into);
+    if (s == CDSR_TRANSFER_OK)
+        into->content = content_of(p->base, p->region, target, &into->polygon);
+    p->st[i] = s;
+}
+
+/* The base's status, its best variant in r (plan_base's): the best SME
+ * score discounted by content wins, ties to the better pre-score. Only the
+ * first tried variant's failures are noted: a turned base failing is
+ * expected. Frees the plan. */
+static int plan_finish(plan_t *p, const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
+{
+    int status = p->early >= 0 ? p->early : CDSR_TRANSFER_NO_MAPPING, mappings = 0;
     bool have = false;
     double best_val = 0;
-    for (int i = 0; i < ntry; i++) {
-        cdsr_transfer_result_t *t = into[i];
-        int s = st[i];
+    for (int i = 0; i < p->ntry; i++) {
+        cdsr_transfer_result_t *t = p->into[i];
+        int s = p->st[i];
         mappings += t->mappings_tried;
         if (i == 0)
             status = s;
@@ -551,8 +530,7 @@ static int from_base(const cdsr_library_entry_t *base, const cdsr_library_region
             continue;
         /* A turned base can match as well as the right one while putting the
          * region where the taught one's content is not: the content check
-         * (content_of, on the worker) discounts its score
-         * (orient_content_weight). */
+         * (run_variant) discounts its score (orient_content_weight). */
         double val = t->score * exp(-opt->orient_content_weight * t->content);
         if (!have || val > best_val) {
             if (t != r)
@@ -562,9 +540,105 @@ static int from_base(const cdsr_library_entry_t *base, const cdsr_library_region
             status = CDSR_TRANSFER_OK;
         }
     }
-    free(trials);
-    r->mappings_tried = mappings;
+    if (p->early < 0)
+        r->mappings_tried = mappings;
+    plan_free(p);
     return status;
+}
+
+/* The plans' variants in order, shared by the threads: each claims the
+ * next. A base's first variant is not started once the budget has run
+ * out (after the first base); started: how many bases were. */
+typedef struct {
+    plan_t *plans;
+    int nplans;
+    const cdsr_case_t *target;
+    const cdsr_sme_case_t *starget;
+    const cdsr_transfer_options_t *opt;
+    int64_t t0;
+    int p, slot, started;
+    bool stopped;
+    pthread_mutex_t lock;
+} queue_t;
+
+static bool claim(queue_t *q, int *pi, int *slot)
+{
+    bool got = false;
+    pthread_mutex_lock(&q->lock);
+    while (!got && !q->stopped && q->p < q->nplans) {
+        if (q->slot == 0 && q->started <= q->p) {
+            if (q->opt->budget_us > 0 && q->p > 0 && now_us() - q->t0 >= q->opt->budget_us) {
+                q->stopped = true;
+                break;
+            }
+            q->started = q->p + 1;
+        }
+        if (q->slot < q->plans[q->p].ntry) {
+            *pi = q->p;
+            *slot = q->slot++;
+            got = true;
+        }
+        if (q->slot >= q->plans[q->p].ntry) {
+            q->p++;
+            q->slot = 0;
+        }
+    }
+    pthread_mutex_unlock(&q->lock);
+    return got;
+}
+
+static void *queue_worker(void *arg)
+{
+    queue_t *q = arg;
+    int p, i;
+    while (claim(q, &p, &i))
+        run_variant(&q->plans[p], i, q->target, q->starget, q->opt);
+    return NULL;
+}
+
+#define TRANSFER_THREADS 2
+
+/* Runs the plans' variants on TRANSFER_THREADS threads (fewer when one
+ * cannot start). Returns how many bases were started; *timed_out when the
+ * budget stopped the rest. */
+static int run_plans(plan_t *plans, int nplans, const cdsr_case_t *target, const cdsr_sme_case_t *starget,
+                     const cdsr_transfer_options_t *opt, int64_t t0, bool *timed_out)
+{
+    queue_t q = {.plans = plans, .nplans = nplans, .target = target, .starget = starget, .opt = opt, .t0 = t0};
+    int ntasks = 0;
+    for (int i = 0; i < nplans; i++)
+        ntasks += plans[i].ntry;
+    pthread_mutex_init(&q.lock, NULL);
+    pthread_t th[TRANSFER_THREADS - 1];
+    int nth = 0;
+    for (int k = 0; k < TRANSFER_THREADS - 1 && k + 1 < ntasks; k++)
+        if (pthread_create(&th[nth], NULL, queue_worker, &q) == 0)
+            nth++;
+    queue_worker(&q);
+    for (int k = 0; k < nth; k++)
+        pthread_join(th[k], NULL);
+    pthread_mutex_destroy(&q.lock);
+    *timed_out = q.stopped;
+    return q.started;
+}
+
+/* A base (plan_base, plan_finish): its variants on two threads. tprof: the
+ * target's profile (NULL without orientations). */
+static int from_base(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
+                     const cdsr_case_t *target, const cdsr_orient_profile_t *tprof, const cdsr_sme_case_t *starget,
+                     cdsr_transfer_cache_t *cache, long generation, const cdsr_transfer_options_t *opt,
+                     cdsr_transfer_result_t *r)
+{
+    plan_t p;
+    /* Room for every variant's case, so none fetched is dropped by a full
+     * cache before it is used. */
+    cdsr_transfer_cache_reserve(cache, generation, CDSR_ORIENT_NVARIANTS);
+    plan_base(&p, base, region, tprof, cache, generation, opt, r);
+    cdsr_transfer_options_t o = *opt;
+    o.budget_us = 0;
+    bool timed_out;
+    run_plans(&p, 1, target, starget, &o, 0, &timed_out);
+    return plan_finish(&p, opt, r);
 }
 
 /* Every field a transfer reads or reports, without clearing the large
@@ -717,7 +791,43 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
     char failures[CDSR_TRANSFER_MESSAGE_MAX] = "";
     int tried = 0, mappings = 0;
     const char *only = named ? base_room : NULL;
-    for (int i = 0; i < lib->nentries && tried < cap; i++) {
+    /* Every base's variants at once on two threads (run_plans), the bases
+     * then taken in library order as one at a time would be; the first
+     * success stops the one-at-a-time loop below, so it keeps it. */
+    plan_t *plans = opt->choice != CDSR_TRANSFER_CHOOSE_FIRST &&
+                            cdsr_transfer_cache_reserve(opt->cache, lib->generation, cap * CDSR_ORIENT_NVARIANTS)
+                        ? malloc((size_t)cap * sizeof *plans)
+                        : NULL;
+    bool planned = plans != NULL;
+    if (planned) {
+        int np = 0;
+        for (int i = 0; i < lib->nentries && np < cap; i++) {
+            const cdsr_library_entry_t *e = lib->entries[i];
+            const cdsr_library_region_t *region = candidate(e, type, only, opt);
+            if (!region)
+                continue;
+            result_init(&buf[np], type);
+            plan_base(&plans[np], e, region, tprof, opt->cache, lib->generation, opt, &buf[np]);
+            np++;
+        }
+        int started = run_plans(plans, np, target, st, opt, t0, &timed_out);
+        for (int k = 0; k < np; k++) {
+            if (k >= started) {
+                plan_free(&plans[k]);
+                continue;
+            }
+            cdsr_transfer_result_t *trial = &buf[tried];
+            int s = plan_finish(&plans[k], opt, trial);
+            all[tried++] = trial;
+            mappings += trial->mappings_tried;
+            size_t fl = strlen(failures);
+            snprintf(failures + fl, sizeof failures - fl, "%s", trial->message);
+            internal += s == CDSR_TRANSFER_INTERNAL_ERROR;
+            have |= s == CDSR_TRANSFER_OK;
+        }
+        free(plans);
+    }
+    for (int i = 0; !planned && i < lib->nentries && tried < cap; i++) {
         const cdsr_library_entry_t *e = lib->entries[i];
         const cdsr_library_region_t *region = candidate(e, type, only, opt);
         if (!region)

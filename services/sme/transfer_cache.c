@@ -81,16 +81,17 @@ static void keep(slot_t *tab, int *n, int max, const char *entry, const char *ty
     (*n)++;
 }
 
-void cdsr_transfer_cache_reserve(cdsr_transfer_cache_t *cache, long generation, int n)
+bool cdsr_transfer_cache_reserve(cdsr_transfer_cache_t *cache, long generation, int n)
 {
     if (!cache)
-        return;
+        return true;
     if (cache->generation != generation) {
         drop(cache->bases, &cache->nbases);
         cache->generation = generation;
     }
     if (cache->nbases + n > CACHE_BASES)
         drop(cache->bases, &cache->nbases);
+    return n <= CACHE_BASES;
 }
 
 int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *e,

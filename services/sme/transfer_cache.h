@@ -14,8 +14,9 @@ int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const
                             char *err);
 /* Makes room for n more base cases of this library generation (dropping
  * the kept ones when fewer slots are free), so that n cases fetched in a
- * row all stay valid until used. NULL cache: nothing. */
-void cdsr_transfer_cache_reserve(cdsr_transfer_cache_t *cache, long generation, int n);
+ * row all stay valid until used; false when n cannot fit. NULL cache:
+ * nothing (true). */
+bool cdsr_transfer_cache_reserve(cdsr_transfer_cache_t *cache, long generation, int n);
 /* The same for the target with (regionType <fresh> type) added; key 0 is
  * never cached. */
 int cdsr_transfer_target_case(cdsr_transfer_cache_t *cache, int64_t key, const cdsr_case_t *target, const char *type,
