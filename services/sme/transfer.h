@@ -32,6 +32,10 @@
  * generation, target key, type, base room, options), so a repeated query
  * on an unchanged room is answered at once.
  *
+ * The SME matches of a query (every base's orientation variants) run on
+ * two threads; bases are still compared in library order and variants in
+ * pre-score order, so the answer is the one a single thread gives.
+ *
  * A library with no LCM in it; the evaluation calls it directly. Nothing
  * is allocated that outlives a call; a result is a plain value. */
 #ifndef CDSR_TRANSFER_H
