@@ -656,6 +656,23 @@ static void strip_comments(char *b)
     }
 }
 
+/* Copies the n characters of a fact at s into *buf (grown as needed) and
+ * drops its comments. Returns 0, or -1 when memory runs out. */
+static int copy_fact_text(char **buf, size_t *bcap, const char *s, size_t n)
+{
+    if (n + 1 > *bcap) {
+        char *nb = realloc(*buf, n + 1);
+        if (!nb)
+            return -1;
+        *buf = nb;
+        *bcap = n + 1;
+    }
+    memcpy(*buf, s, n);
+    (*buf)[n] = '\0';
+    strip_comments(*buf);
+    return 0;
+}
+
 /* Parses the text form: facts (possibly spanning lines), an optional
  * strength after each, ';' comments, ';@' declarations. */
 static int parse_text(cdsr_sme_case_t *c, const char *text, const char *name, char *err)
@@ -719,37 +736,19 @@ static int parse_text(cdsr_sme_case_t *c, const char *text, const char *name, ch
                 break;
         }
         if (!*q) { /* let the parser report where */
-            size_t n = (size_t)(q - s);
-            if (n + 1 > bcap) {
-                bcap = n + 1;
-                char *nb = realloc(buf, bcap);
-                if (!nb) {
-                    rc = sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
-                    break;
-                }
-                buf = nb;
+            if (copy_fact_text(&buf, &bcap, s, (size_t)(q - s)) != 0) {
+                rc = sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
+                break;
             }
-            memcpy(buf, s, n);
-            buf[n] = '\0';
-            strip_comments(buf);
             rc = add_fact_at(c, buf, 1.0, name, line, col, err);
             if (rc == 0)
                 rc = sme_errf(err, CDSR_SME_EPARSE, "%s:%d:%d: unbalanced parentheses: expected ')'", name, line, col);
             break;
         }
-        size_t n = (size_t)(q - s) + 1;
-        if (n + 1 > bcap) {
-            bcap = n + 1;
-            char *nb = realloc(buf, bcap);
-            if (!nb) {
-                rc = sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
-                break;
-            }
-            buf = nb;
+        if (copy_fact_text(&buf, &bcap, s, (size_t)(q - s) + 1) != 0) {
+            rc = sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
+            break;
         }
-        memcpy(buf, s, n);
-        buf[n] = '\0';
-        strip_comments(buf);
         /* the strength, on the same line as the closing parenthesis */
         const char *r = q + 1;
         while (*r == ' ' || *r == '\t' || *r == '\r')
