@@ -1,41 +1,23 @@
 /* Dataset reader and trajectory error; see scans_file.h. */
 #include "scans_file.h"
 
+#include "file.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+/* Datasets are text logs of at most this size (the largest shipped is
+ * about 16 MB). */
+#define SCANS_FILE_MAX_BYTES ((size_t)1 << 30)
+
 static char *slurp(const char *path, char *err, size_t errlen)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        snprintf(err, errlen, "%s: %s", path, strerror(errno));
-        return NULL;
-    }
-    size_t cap = 1 << 20, len = 0;
-    char *buf = malloc(cap);
-    while (buf) {
-        size_t got = fread(buf + len, 1, cap - len - 1, f);
-        len += got;
-        if (len + 1 < cap)
-            break;
-        char *nb = realloc(buf, cap * 2);
-        if (!nb) {
-            free(buf);
-            buf = NULL;
-            break;
-        }
-        buf = nb;
-        cap *= 2;
-    }
-    fclose(f);
-    if (!buf) {
-        snprintf(err, errlen, "%s: out of memory", path);
-        return NULL;
-    }
-    buf[len] = '\0';
+    char *buf = NULL;
+    size_t len = 0;
+    cdsr_file_read(path, SCANS_FILE_MAX_BYTES, &buf, &len, err, errlen);
     return buf;
 }
 

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "file.h"
 #include "sme_internal.h"
 
 int sme_errf(char *err, int code, const char *fmt, ...)
@@ -808,42 +809,15 @@ int cdsr_sme_case_parse(const char *text, const char *name, const cdsr_sme_vocab
 int cdsr_sme_case_load(const char *path, const cdsr_sme_vocab_t *vocab, cdsr_sme_case_t **out, char *err)
 {
     *out = NULL;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return sme_errf(err, CDSR_SME_EIO, "%s: %s", path, strerror(errno));
-    size_t cap = 65536, n = 0;
-    char *buf = malloc(cap);
-    int rc = 0;
-    while (buf) {
-        size_t got = fread(buf + n, 1, cap - n - 1, f);
-        n += got;
-        if (n < cap - 1)
-            break;
-        if (cap > (size_t)1 << 30) {
-            rc = sme_errf(err, CDSR_SME_ELIMIT, "%s: larger than 1 GiB", path);
-            break;
-        }
-        char *nb = realloc(buf, cap * 2);
-        if (!nb) {
-            free(buf);
-            buf = NULL;
-            break;
-        }
-        buf = nb;
-        cap *= 2;
-    }
-    bool bad = ferror(f);
-    fclose(f);
-    if (!buf)
-        return sme_errf(err, CDSR_SME_ENOMEM, "%s: out of memory", path);
-    if (rc == 0 && bad)
-        rc = sme_errf(err, CDSR_SME_EIO, "%s: read error", path);
-    if (rc == 0 && memchr(buf, '\0', n))
+    char *buf = NULL;
+    size_t n = 0;
+    int rc = cdsr_file_read(path, (size_t)1 << 30, &buf, &n, err, CDSR_SME_ERROR_MAX);
+    if (rc != CDSR_FILE_OK)
+        return rc == CDSR_FILE_ETOOBIG ? CDSR_SME_ELIMIT : rc == CDSR_FILE_ENOMEM ? CDSR_SME_ENOMEM : CDSR_SME_EIO;
+    if (memchr(buf, '\0', n))
         rc = sme_errf(err, CDSR_SME_EPARSE, "%s: contains a NUL byte", path);
-    if (rc == 0) {
-        buf[n] = '\0';
+    else
         rc = cdsr_sme_case_parse(buf, path, vocab, out, err);
-    }
     free(buf);
     return rc;
 }

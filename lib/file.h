@@ -1,0 +1,20 @@
+/* Reading a whole file into memory, with a size bound, for the readers of
+ * datasets and cases. Ownership: *out is the caller's, freed with free(). */
+#ifndef CDSR_FILE_H
+#define CDSR_FILE_H
+
+#include <stddef.h>
+
+typedef enum {
+    CDSR_FILE_OK = 0,
+    CDSR_FILE_EIO = -1,      /* cannot open or read it */
+    CDSR_FILE_ETOOBIG = -2,  /* longer than max_bytes */
+    CDSR_FILE_ENOMEM = -3,
+} cdsr_file_status_t;
+
+/* Reads path into a new NUL-terminated buffer *out of *len bytes (the NUL
+ * not counted). On an error *out is NULL and err (errlen bytes) says
+ * "path: why". */
+int cdsr_file_read(const char *path, size_t max_bytes, char **out, size_t *len, char *err, size_t errlen);
+
+#endif
