@@ -20,7 +20,7 @@
 #include "case_msg.h"
 #include "map.h"
 #include "qsr.h"
-#include "qsr_msg.h"
+#include "map_msg.h"
 #include "runtime.h"
 #include "world.h"
 
@@ -104,7 +104,7 @@ static void handle_map(const lcm_recv_buf_t *rbuf, const char *channel, void *us
     char why[256] = "";
     /* Converted into the pending map only when valid: a bad MAP leaves the
      * previous one in place. */
-    if (cdsr_validate_map(&msg, why, sizeof why) != 0 || cdsr_qsr_map_from_msg(&msg, s->scratch, why, sizeof why) != 0) {
+    if (cdsr_validate_map(&msg, why, sizeof why) != 0 || cdsr_map_from_msg(&msg, s->scratch, why, sizeof why) != 0) {
         cdsr_runtime_invalid(s->rt, channel, why);
         cdsr_map_msg_t_decode_cleanup(&msg);
         return;

@@ -4,7 +4,7 @@ QSR_SRCS := services/qsr/qsr.c services/qsr/qsr_relation.c services/qsr/qsr_room
 $(eval $(call library,cdsr_qsr,$(QSR_SRCS)))
 QSR_LDFLAGS := -lgmp -lmpfr
 
-$(eval $(call program,cdsr-qsr,services/qsr/main.c services/qsr/qsr_msg.c,$(LIB_cdsr_qsr) $(SERVICE_LIBS),$(SERVICE_LDFLAGS) $(QSR_LDFLAGS)))
+$(eval $(call program,cdsr-qsr,services/qsr/main.c,$(LIB_cdsr_qsr) $(SERVICE_LIBS),$(SERVICE_LDFLAGS) $(QSR_LDFLAGS)))
 
 $(eval $(call program,cdsr-bench-qsr,services/qsr/bench.c,$(LIB_cdsr_qsr) $(LIB_cdsr_core),$(QSR_LDFLAGS)))
 BENCHES += $(BIN)/cdsr-bench-qsr

@@ -1,10 +1,10 @@
 /* MAP message -> lib/map.h map. */
-#include "qsr_msg.h"
+#include "map_msg.h"
 
 #include <stdio.h>
 #include <string.h>
 
-int cdsr_qsr_map_from_msg(const cdsr_map_msg_t *msg, cdsr_map_t *map, char *why, size_t n)
+int cdsr_map_from_msg(const cdsr_map_msg_t *msg, cdsr_map_t *map, char *why, size_t n)
 {
     if (msg->nsegments < 0 || msg->nsegments > CDSR_MAP_MAX_SEGMENTS) {
         snprintf(why, n, "nsegments %d not in 0..%d", msg->nsegments, CDSR_MAP_MAX_SEGMENTS);
