@@ -1,20 +1,23 @@
-/* cdsr-slam-eval: the accuracy of a SLAM run on a simulated tour, from an
- * lcm-logger log of it: the trajectory error of POSE and of ODOMETRY against
- * SIM_TRUTH, the error of the last MAP's segment endpoints against the
- * world's true walls and object sides, and its object position error. */
-#include <math.h>
+/* cdsr-slam-eval: the accuracy of a SLAM run on a simulated tour (accuracy.h),
+ * either from an lcm-logger log of a live cdsr-sim + cdsr-slam run or from a
+ * run of the same libraries in this process (--run), which takes seconds
+ * and so serves for tuning the parameters. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <lcm/eventlog.h>
 
+#include "cdsr_detections_t.h"
 #include "cdsr_map_msg_t.h"
 #include "cdsr_pose_t.h"
 #include "cdsr_sim_truth_t.h"
 
+#include "accuracy.h"
 #include "map.h"
-#include "scans_file.h"
+#include "map_msg.h"
+#include "slam.h"
+#include "tools/eval/source.h"
 #include "world.h"
 
 #define MAX_POSES 2000000
@@ -29,15 +32,13 @@ typedef struct {
     stamped_t *v;
 } track_t;
 
-static int push(track_t *t, int64_t utime, cdsr_pose2_t p)
+static int track_push(track_t *t, int64_t utime, cdsr_pose2_t p)
 {
     if (t->n >= t->cap) {
-        if (t->cap >= MAX_POSES)
-            return -1;
+        if (t->cap >= MAX_POSES) return -1;
         int cap = t->cap ? 2 * t->cap : 4096;
         stamped_t *v = realloc(t->v, sizeof *v * (size_t)cap);
-        if (!v)
-            return -1;
+        if (!v) return -1;
         t->v = v;
         t->cap = cap;
     }
@@ -46,13 +47,12 @@ static int push(track_t *t, int64_t utime, cdsr_pose2_t p)
 }
 
 /* The entry of t with this utime (t is in utime order), or NULL. */
-static const stamped_t *at(const track_t *t, int64_t utime)
+static const stamped_t *track_at(const track_t *t, int64_t utime)
 {
     int lo = 0, hi = t->n - 1;
     while (lo <= hi) {
         int mid = (lo + hi) / 2;
-        if (t->v[mid].utime == utime)
-            return &t->v[mid];
+        if (t->v[mid].utime == utime) return &t->v[mid];
         if (t->v[mid].utime < utime)
             lo = mid + 1;
         else
@@ -61,38 +61,164 @@ static const stamped_t *at(const track_t *t, int64_t utime)
     return NULL;
 }
 
+/* The three tracks of one run (estimate may hold instants truth lacks),
+ * and which of the world's objects the recogniser reported. */
+typedef struct {
+    track_t truth, odom, estimate;
+    int failed;              /* a track outgrew MAX_POSES or memory */
+    const cdsr_world_t *world;
+    unsigned char seen[CDSR_WORLD_MAX_OBJECTS];
+} run_tracks_t;
+
+static void mark_seen(run_tracks_t *r, const char *object_id)
+{
+    for (int k = 0; k < r->world->nobjects; k++)
+        if (!strcmp(r->world->objects[k].id, object_id)) r->seen[k] = 1;
+}
+
+static int count_seen(const run_tracks_t *r)
+{
+    int n = 0;
+    for (int k = 0; k < r->world->nobjects; k++) n += r->seen[k];
+    return n;
+}
+
+static void tracks_free(run_tracks_t *r)
+{
+    free(r->truth.v);
+    free(r->odom.v);
+    free(r->estimate.v);
+}
+
 static void usage(FILE *f)
 {
     fprintf(f, "usage: cdsr-slam-eval LOG --world FILE [--print-map]\n"
+               "       cdsr-slam-eval --run --world FILE [--seed N] [--set NAME=VALUE]... [--print-map]\n"
                "LOG: an lcm-logger log of a cdsr-sim + cdsr-slam run of FILE's tour.\n"
+               "--run: instead, run the simulator and SLAM libraries over the tour in this\n"
+               "  process (seed N, default 1; --set a cdsr_slam_params_t field by name,\n"
+               "  services/slam/slam.h) and measure that run.\n"
                "Prints name value unit lines: ATE (RMSE after a best-fit rigid 2D alignment,\n"
-               "and without alignment) of POSE and of ODOMETRY against SIM_TRUTH, the\n"
-               "distance of each segment end of the last MAP (moved by the trajectory's alignment) to the nearest true wall or\n"
-               "object side (RMS, max), and the object position error (RMS, max) by name.\n"
-               "--print-map: also each segment end and its error, as '# ' lines.\n"
-               "Exit: 0 done, 1 the log or world could not be read or holds no poses, 2 usage.\n");
+               "and without alignment) of the SLAM pose and of odometry against the truth,\n"
+               "the distance of each segment end of the last map (moved by the trajectory's\n"
+               "alignment) to the nearest true wall or object side (RMS, max), and the\n"
+               "object position error (RMS, max) over the objects found by name, and how\n"
+               "many objects the recogniser reported (DETECTIONS).\n"
+               "--print-map: also each segment end and its error, and each object missing\n"
+               "  from the map, as '# ' lines.\n"
+               "Exit: 0 done, 1 the log or world could not be read, the run failed or no\n"
+               "poses were found, 2 usage.\n");
 }
 
-static double raw_rmse(const cdsr_pose2_t *a, const cdsr_pose2_t *b, int n)
+/* Reads the log's SIM_TRUTH, POSE and last MAP. Returns 0, 1 with
+ * have_map 0 when there is no MAP, or -1 with a message on stderr. */
+static int tracks_from_log(const char *path, run_tracks_t *r, cdsr_map_t *map, int *have_map)
 {
-    double s = 0;
-    for (int i = 0; i < n; i++)
-        s += (a[i].x - b[i].x) * (a[i].x - b[i].x) + (a[i].y - b[i].y) * (a[i].y - b[i].y);
-    return sqrt(s / n);
+    lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
+    if (!log) {
+        fprintf(stderr, "cdsr-slam-eval: cannot read %s\n", path);
+        return -1;
+    }
+    cdsr_map_msg_t last;
+    int have_last = 0;
+    for (lcm_eventlog_event_t *ev; (ev = lcm_eventlog_read_next_event(log));) {
+        if (!strcmp(ev->channel, "SIM_TRUTH")) {
+            cdsr_sim_truth_t m;
+            if (cdsr_sim_truth_t_decode(ev->data, 0, ev->datalen, &m) >= 0) {
+                r->failed |= track_push(&r->truth, m.utime, (cdsr_pose2_t){m.x, m.y, m.theta});
+                r->failed |= track_push(&r->odom, m.utime, (cdsr_pose2_t){m.odom_x, m.odom_y, m.odom_theta});
+                cdsr_sim_truth_t_decode_cleanup(&m);
+            }
+        } else if (!strcmp(ev->channel, "POSE")) {
+            cdsr_pose_t m;
+            if (cdsr_pose_t_decode(ev->data, 0, ev->datalen, &m) >= 0) {
+                r->failed |= track_push(&r->estimate, m.utime, (cdsr_pose2_t){m.x, m.y, m.theta});
+                cdsr_pose_t_decode_cleanup(&m);
+            }
+        } else if (!strcmp(ev->channel, "DETECTIONS")) {
+            cdsr_detections_t m;
+            if (cdsr_detections_t_decode(ev->data, 0, ev->datalen, &m) >= 0) {
+                for (int i = 0; i < m.ndetections; i++)
+                    if (m.detections[i].object_id) mark_seen(r, m.detections[i].object_id);
+                cdsr_detections_t_decode_cleanup(&m);
+            }
+        } else if (!strcmp(ev->channel, "MAP")) {
+            if (have_last) cdsr_map_msg_t_decode_cleanup(&last);
+            have_last = cdsr_map_msg_t_decode(ev->data, 0, ev->datalen, &last) >= 0;
+        }
+        lcm_eventlog_free_event(ev);
+    }
+    lcm_eventlog_destroy(log);
+    *have_map = 0;
+    if (have_last) {
+        char why[256];
+        if (cdsr_map_from_msg(&last, map, why, sizeof why) != 0) {
+            fprintf(stderr, "cdsr-slam-eval: %s: the last MAP: %s\n", path, why);
+            cdsr_map_msg_t_decode_cleanup(&last);
+            return -1;
+        }
+        *have_map = 1;
+        cdsr_map_msg_t_decode_cleanup(&last);
+    }
+    return 0;
+}
+
+static void on_frame(void *user, int64_t utime, cdsr_pose2_t truth, cdsr_pose2_t odom, cdsr_pose2_t estimate,
+                     const cdsr_slam_detection_t *d, int nd)
+{
+    run_tracks_t *r = user;
+    for (int i = 0; i < nd; i++) mark_seen(r, d[i].object_id);
+    r->failed |= track_push(&r->truth, utime, truth);
+    r->failed |= track_push(&r->odom, utime, odom);
+    r->failed |= track_push(&r->estimate, utime, estimate);
+}
+
+static int tracks_from_run(const cdsr_world_t *world, uint64_t seed, const cdsr_slam_params_t *params,
+                           run_tracks_t *r, cdsr_map_t *map)
+{
+    cdsr_eval_pipeline_options_t o;
+    cdsr_eval_pipeline_options_default(&o);
+    o.seed = seed;
+    o.slam_params = params;
+    o.on_frame = on_frame;
+    o.user = r;
+    char err[512];
+    if (cdsr_eval_pipeline_map(world, &o, map, NULL, err, sizeof err) != 0) {
+        fprintf(stderr, "cdsr-slam-eval: %s\n", err);
+        return -1;
+    }
+    return 0;
 }
 
 int main(int argc, char **argv)
 {
     const char *log_path = NULL, *world_path = NULL;
-    int print_map = 0;
+    int print_map = 0, run = 0;
+    unsigned long long seed = 1;
+    cdsr_slam_params_t params;
+    cdsr_slam_params_default(&params);
     for (int i = 1; i < argc; i++) {
+        char name[64];
+        double v;
         if (!strcmp(argv[i], "--help")) {
             usage(stdout);
             return 0;
         } else if (!strcmp(argv[i], "--print-map")) {
             print_map = 1;
+        } else if (!strcmp(argv[i], "--run")) {
+            run = 1;
         } else if (!strcmp(argv[i], "--world") && i + 1 < argc) {
             world_path = argv[++i];
+        } else if (!strcmp(argv[i], "--seed") && i + 1 < argc) {
+            if (sscanf(argv[++i], "%llu", &seed) != 1) {
+                fprintf(stderr, "cdsr-slam-eval: bad --seed %s\n", argv[i]);
+                return 2;
+            }
+        } else if (!strcmp(argv[i], "--set") && i + 1 < argc) {
+            if (sscanf(argv[++i], "%63[^=]=%lf", name, &v) != 2 || cdsr_slam_params_set(&params, name, v) != 0) {
+                fprintf(stderr, "cdsr-slam-eval: bad --set %s (an unknown name or a bad value)\n", argv[i]);
+                return 2;
+            }
         } else if (argv[i][0] != '-' && !log_path) {
             log_path = argv[i];
         } else {
@@ -100,7 +226,7 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    if (!log_path || !world_path) {
+    if (!world_path || (run ? log_path != NULL : log_path == NULL)) {
         usage(stderr);
         return 2;
     }
@@ -110,122 +236,54 @@ int main(int argc, char **argv)
         fprintf(stderr, "cdsr-slam-eval: %s\n", err);
         return 1;
     }
-    cdsr_map_t *truth_map = cdsr_map_new();
-    if (!truth_map || cdsr_map_from_world(truth_map, world) != 0) {
-        fprintf(stderr, "cdsr-slam-eval: %s exceeds a map bound\n", world_path);
-        return 1;
+    cdsr_map_t *truth_map = cdsr_map_new(), *map = cdsr_map_new();
+    static run_tracks_t r;
+    r.world = world;
+    cdsr_pose2_t *e = NULL, *g = NULL, *o = NULL;
+    int have_map = 1, rc = 1;
+    if (!truth_map || !map || cdsr_map_from_world(truth_map, world) != 0) {
+        fprintf(stderr, "cdsr-slam-eval: %s exceeds a map bound, or out of memory\n", world_path);
+        goto done;
     }
-    lcm_eventlog_t *log = lcm_eventlog_create(log_path, "r");
-    if (!log) {
-        fprintf(stderr, "cdsr-slam-eval: cannot read %s\n", log_path);
-        return 1;
+    if (run ? tracks_from_run(world, seed, &params, &r, map) : tracks_from_log(log_path, &r, map, &have_map))
+        goto done;
+    if (r.failed) {
+        fprintf(stderr, "cdsr-slam-eval: more than %d poses, or out of memory\n", MAX_POSES);
+        goto done;
     }
-    track_t truth = {0}, odom = {0}, pose = {0};
-    cdsr_map_msg_t last_map;
-    int have_map = 0;
-    for (lcm_eventlog_event_t *ev; (ev = lcm_eventlog_read_next_event(log));) {
-        if (!strcmp(ev->channel, "SIM_TRUTH")) {
-            cdsr_sim_truth_t m;
-            if (cdsr_sim_truth_t_decode(ev->data, 0, ev->datalen, &m) >= 0) {
-                push(&truth, m.utime, (cdsr_pose2_t){m.x, m.y, m.theta});
-                push(&odom, m.utime, (cdsr_pose2_t){m.odom_x, m.odom_y, m.odom_theta});
-                cdsr_sim_truth_t_decode_cleanup(&m);
-            }
-        } else if (!strcmp(ev->channel, "POSE")) {
-            cdsr_pose_t m;
-            if (cdsr_pose_t_decode(ev->data, 0, ev->datalen, &m) >= 0) {
-                push(&pose, m.utime, (cdsr_pose2_t){m.x, m.y, m.theta});
-                cdsr_pose_t_decode_cleanup(&m);
-            }
-        } else if (!strcmp(ev->channel, "MAP")) {
-            if (have_map)
-                cdsr_map_msg_t_decode_cleanup(&last_map);
-            have_map = cdsr_map_msg_t_decode(ev->data, 0, ev->datalen, &last_map) >= 0;
-        }
-        lcm_eventlog_free_event(ev);
+    /* Pair every estimate with the truth and odometry of its utime. */
+    e = malloc(sizeof *e * (size_t)(r.estimate.n + 1));
+    g = malloc(sizeof *g * (size_t)(r.estimate.n + 1));
+    o = malloc(sizeof *o * (size_t)(r.estimate.n + 1));
+    if (!e || !g || !o) {
+        fprintf(stderr, "cdsr-slam-eval: out of memory\n");
+        goto done;
     }
-    lcm_eventlog_destroy(log);
-
-    /* Pair every POSE with the truth and odometry of its utime. */
-    cdsr_pose2_t *e = malloc(sizeof *e * (size_t)(pose.n + 1)), *g = malloc(sizeof *g * (size_t)(pose.n + 1)),
-                 *o = malloc(sizeof *o * (size_t)(pose.n + 1));
     int n = 0;
-    for (int i = 0; e && g && o && i < pose.n; i++) {
-        const stamped_t *t = at(&truth, pose.v[i].utime), *q = at(&odom, pose.v[i].utime);
-        if (!t || !q)
-            continue;
-        e[n] = pose.v[i].p;
+    for (int i = 0; i < r.estimate.n; i++) {
+        const stamped_t *t = track_at(&r.truth, r.estimate.v[i].utime), *q = track_at(&r.odom, r.estimate.v[i].utime);
+        if (!t || !q) continue;
+        e[n] = r.estimate.v[i].p;
         g[n] = t->p;
         o[n] = q->p;
         n++;
     }
     if (n == 0) {
-        fprintf(stderr, "cdsr-slam-eval: %s: no POSE with a SIM_TRUTH of the same utime\n", log_path);
-        return 1;
+        fprintf(stderr, "cdsr-slam-eval: %s: no POSE with a SIM_TRUTH of the same utime\n", run ? world_path : log_path);
+        goto done;
     }
-    double m, a;
-    printf("slam_eval_poses %d poses\n", n);
-    cdsr_slam_ate(e, g, n, &m, &a);
-    printf("slam_eval_ate_m %.4f m\nslam_eval_ate_deg %.3f deg\n", m, a * 180 / M_PI);
-    printf("slam_eval_error_unaligned_m %.4f m\n", raw_rmse(e, g, n));
-    cdsr_slam_ate(o, g, n, &m, &a);
-    printf("odometry_eval_ate_m %.4f m\nodometry_eval_ate_deg %.3f deg\n", m, a * 180 / M_PI);
-    printf("odometry_eval_error_unaligned_m %.4f m\n", raw_rmse(o, g, n));
-    cdsr_pose2_t T;
-    cdsr_slam_align(e, g, n, &T);
-    if (have_map) {
-        /* The map in the world frame by the trajectory's alignment. */
-        double s2 = 0, mx = 0;
-        int k = 0;
-        for (int i = 0; i < last_map.nsegments; i++) {
-            const cdsr_map_segment_t *sg = &last_map.segments[i];
-            cdsr_vec2_t ends[2] = {cdsr_pose2_to_world(T, (cdsr_vec2_t){sg->x0, sg->y0}),
-                                   cdsr_pose2_to_world(T, (cdsr_vec2_t){sg->x1, sg->y1})};
-            for (int j = 0; j < 2; j++) {
-                double best = INFINITY;
-                for (int w = 0; w < truth_map->nsegments; w++) {
-                    double d = cdsr_point_segment_dist(ends[j], truth_map->segments[w].a, truth_map->segments[w].b);
-                    best = d < best ? d : best;
-                }
-                if (print_map)
-                    printf("# segment %d end %d (%.3f, %.3f) off %.3f m, %d observations\n", i, j, ends[j].x,
-                           ends[j].y, best, sg->observations);
-                s2 += best * best;
-                mx = best > mx ? best : mx;
-                k++;
-            }
-        }
-        printf("slam_eval_map_segments %d segments\n", last_map.nsegments);
-        printf("slam_eval_map_endpoint_rms_m %.4f m\nslam_eval_map_endpoint_max_m %.4f m\n", k ? sqrt(s2 / k) : 0.0,
-               mx);
-        s2 = 0;
-        mx = 0;
-        k = 0;
-        for (int i = 0; i < last_map.nobjects; i++) {
-            const cdsr_map_object_msg_t *ob = &last_map.objects[i];
-            for (int w = 0; w < truth_map->nobjects; w++)
-                if (!strcmp(truth_map->objects[w].id, ob->object_id)) {
-                    cdsr_vec2_t p = cdsr_pose2_to_world(T, (cdsr_vec2_t){ob->x, ob->y});
-                    double d = hypot(p.x - truth_map->objects[w].pose.x, p.y - truth_map->objects[w].pose.y);
-                    s2 += d * d;
-                    mx = d > mx ? d : mx;
-                    k++;
-                    break;
-                }
-        }
-        printf("slam_eval_objects %d of %d\n", last_map.nobjects, truth_map->nobjects);
-        printf("slam_eval_object_rms_m %.4f m\nslam_eval_object_max_m %.4f m\n", k ? sqrt(s2 / k) : 0.0, mx);
-        cdsr_map_msg_t_decode_cleanup(&last_map);
-    } else {
-        printf("slam_eval_map_segments 0 segments\n");
-    }
+    cdsr_slam_accuracy_t acc;
+    cdsr_slam_accuracy(e, g, o, n, have_map ? map : NULL, truth_map, print_map ? stdout : NULL, &acc);
+    acc.seen_objects = count_seen(&r);
+    cdsr_slam_accuracy_print(stdout, &acc, have_map);
+    rc = 0;
+done:
     free(e);
     free(g);
     free(o);
-    free(truth.v);
-    free(odom.v);
-    free(pose.v);
+    tracks_free(&r);
+    cdsr_map_free(map);
     cdsr_map_free(truth_map);
     cdsr_world_free(world);
-    return 0;
+    return rc;
 }

@@ -10,6 +10,7 @@
 typedef struct {
     int32_t ix, iy;
     float x, y, nx, ny;
+    int32_t key;    /* the keyframe it came from */
 } cell_t;
 
 struct cdsr_slam_icp {
@@ -17,6 +18,8 @@ struct cdsr_slam_icp {
     int n;
     cell_t *pts;
     int32_t *table; /* index into pts, -1 empty; 2x the points, linear probing */
+    int nkeys, capkeys;
+    double (*key_cov)[9]; /* each keyframe's pose covariance when it was inserted */
 };
 
 static uint32_t hash(int32_t ix, int32_t iy)
@@ -47,6 +50,7 @@ void cdsr_slam_icp_free(cdsr_slam_icp_t *m)
         return;
     free(m->pts);
     free(m->table);
+    free(m->key_cov);
     free(m);
 }
 
@@ -118,8 +122,19 @@ int cdsr_slam_icp_points(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *sc
     return n;
 }
 
-void cdsr_slam_icp_insert(cdsr_slam_icp_t *m, cdsr_pose2_t pose, const double *xy, const double *nxy, int n)
+int cdsr_slam_icp_insert(cdsr_slam_icp_t *m, cdsr_pose2_t pose, const double pose_cov[9], const double *xy,
+                         const double *nxy, int n)
 {
+    if (m->nkeys == m->capkeys) {
+        int cap = m->capkeys ? 2 * m->capkeys : 256;
+        double(*k)[9] = realloc(m->key_cov, sizeof *k * (size_t)cap);
+        if (!k)
+            return -1;
+        m->key_cov = k;
+        m->capkeys = cap;
+    }
+    int key = m->nkeys++;
+    memcpy(m->key_cov[key], pose_cov, sizeof m->key_cov[key]);
     double c = cos(pose.theta), s = sin(pose.theta);
     for (int i = 0; i < n && m->n < CDSR_SLAM_ICP_MAX_POINTS; i++) {
         double x = pose.x + c * xy[2 * i] - s * xy[2 * i + 1];
@@ -130,8 +145,9 @@ void cdsr_slam_icp_insert(cdsr_slam_icp_t *m, cdsr_pose2_t pose, const double *x
             continue;
         m->table[slot] = m->n;
         m->pts[m->n++] = (cell_t){ix, iy, (float)x, (float)y, (float)(c * nxy[2 * i] - s * nxy[2 * i + 1]),
-                                  (float)(s * nxy[2 * i] + c * nxy[2 * i + 1])};
+                                  (float)(s * nxy[2 * i] + c * nxy[2 * i + 1]), key};
     }
+    return 0;
 }
 
 static int solve3(const double A[9], const double b[3], double x[3])
@@ -152,13 +168,15 @@ int cdsr_slam_icp_align(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, c
                         const double *xy, int n, cdsr_pose2_t *out, double cov[9])
 {
     cdsr_pose2_t x = guess;
-    double H[9] = {0}, sse = 0;
+    double H[9] = {0}, sse = 0, map_cov[9] = {0}, wsum = 0;
     int used = 0;
     for (int it = 0; it < p->icp_max_iter; it++) {
         int win = it < 2 ? p->icp_search_cells : 1;
         double g[3] = {0, 0, 0};
         memset(H, 0, sizeof H);
+        memset(map_cov, 0, sizeof map_cov);
         sse = 0;
+        wsum = 0;
         used = 0;
         double c = cos(x.theta), s = sin(x.theta);
         for (int i = 0; i < n; i += p->icp_stride) {
@@ -189,6 +207,9 @@ int cdsr_slam_icp_align(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, c
                     H[3 * a + b] += w * J[a] * J[b];
             }
             sse += w * r * r;
+            for (int a = 0; a < 9; a++)
+                map_cov[a] += w * m->key_cov[best->key][a];
+            wsum += w;
             used++;
         }
         if (used < p->icp_min_points)
@@ -224,6 +245,14 @@ int cdsr_slam_icp_align(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, c
         for (int a = 0; a < 3; a++)
             cov[3 * a + k] = col[a] * s2;
     }
+    /* The result is the pose relative to the map's points, which are no
+     * surer than the keyframe poses they were put in at: add those poses'
+     * mean covariance, so that a map drifted with its keyframes does not make
+     * the filter overconfident, and returning to points laid down early, with
+     * a small covariance, pulls a drifted pose back (loop closure). */
+    if (p->icp_map_cov > 0 && wsum > 0)
+        for (int a = 0; a < 9; a++)
+            cov[a] += p->icp_map_cov * map_cov[a] / wsum;
     *out = x;
     return 0;
 }

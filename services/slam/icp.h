@@ -21,11 +21,16 @@ int cdsr_slam_icp_npoints(const cdsr_slam_icp_t *m);
 int cdsr_slam_icp_points(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *scan, cdsr_pose2_t sensor,
                          double *xy, double *nxy);
 
-/* Adds the points (robot frame) seen from pose to cells still empty. */
-void cdsr_slam_icp_insert(cdsr_slam_icp_t *m, cdsr_pose2_t pose, const double *xy, const double *nxy, int n);
+/* Adds the points (robot frame) seen from pose, whose covariance is
+ * pose_cov, to cells still empty. Returns 0, or -1 when memory ran out
+ * (nothing is added then). */
+int cdsr_slam_icp_insert(cdsr_slam_icp_t *m, cdsr_pose2_t pose, const double pose_cov[9], const double *xy,
+                         const double *nxy, int n);
 
 /* Aligns the points from the initial guess; writes the pose and its 3x3
- * covariance. Returns 0, or -1 when too few points matched. */
+ * covariance: the fit's, plus (icp_map_cov) the mean covariance of the
+ * keyframes whose points it matched. Returns 0, or -1 when too few points
+ * matched. */
 int cdsr_slam_icp_align(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, cdsr_pose2_t guess,
                         const double *xy, int n, cdsr_pose2_t *out, double cov[9]);
 

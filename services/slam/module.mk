@@ -1,7 +1,7 @@
 # services/slam: the line-feature SLAM library (no LCM), its LCM process,
 # the dataset replay and the benchmark.
 SLAM_SRCS := services/slam/lines.c services/slam/slam.c services/slam/objects.c services/slam/icp.c \
-             services/slam/ekf.cpp services/slam/scans_file.c services/slam/png.c
+             services/slam/ekf.cpp services/slam/scans_file.c services/slam/png.c services/slam/accuracy.c
 $(eval $(call library,cdsr_slam,$(SLAM_SRCS)))
 
 $(eval $(call program,cdsr-slam-replay,services/slam/replay.c,$(LIB_cdsr_slam) $(LIB_cdsr_core),-lz))
@@ -14,4 +14,8 @@ BENCHES += $(BIN)/cdsr-bench-slam
 $(OBJ)/services/slam/ekf.o: CXXFLAGS += -O3 -mavx2 -mfma -Wno-array-bounds
 
 $(eval $(call program,cdsr-slam,services/slam/main.c,$(LIB_cdsr_slam) $(SERVICE_LIBS),$(SERVICE_LDFLAGS) -lz))
-$(eval $(call program,cdsr-slam-eval,services/slam/eval.c,$(LIB_cdsr_slam) $(SERVICE_LIBS),$(SERVICE_LDFLAGS) -lz))
+# cdsr-slam-eval --run drives the tour with the evaluation's in-process
+# sim -> SLAM source (tools/eval/pipeline.c), named by path: tools/ is
+# included after services/.
+$(eval $(call program,cdsr-slam-eval,services/slam/eval.c,$(BUILD)/lib/libcdsr_eval_protocol.a $(LIB_cdsr_sim) \
+  $(LIB_cdsr_slam) $(SERVICE_LIBS),$(SERVICE_LDFLAGS) -lbox2d -lz))

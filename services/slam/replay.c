@@ -14,7 +14,7 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: cdsr-slam-replay FILE.scans.txt [-o TRAJ.txt] [--png MAP.png] [--gt FILE.gt.txt]\n"
-            "                        [--points] [--draw-gt] [--odometry] [--set NAME=VALUE]...\n"
+            "                        [--points] [--draw-gt] [--odometry] [--print-map] [--set NAME=VALUE]...\n"
             "Runs the line SLAM over every scan of FILE (format: ../shared/datasets/README.md).\n"
             "  -o TRAJ.txt    the estimated robot pose per scan: utime_us x y theta\n"
             "  --png MAP.png  the map: segments black, objects green, trajectory blue\n"
@@ -22,6 +22,7 @@ static void usage(FILE *f)
             "  --box X0,Y0,X1,Y1  draw only this part of the map (metres)\n"
             "  --draw-gt      draw points and trajectory at the ground-truth poses\n"
             "  --odometry     use raw odometry instead of the estimate for the picture and -o\n"
+            "  --print-map    also each map segment as a '# segment' line\n"
             "  --set N=V      a parameter of cdsr_slam_params_t by field name (slam.h)\n"
             "  --gt FILE      ground truth (utime_us x y theta per scan): prints the ATE\n"
             "                 (RMSE after a best-fit rigid 2D alignment) of estimate and odometry\n"
@@ -33,6 +34,20 @@ static double now_s(void)
     struct timespec ts;
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+/* '# segment' lines: each published segment with its line's (rho, alpha). */
+static void print_segments(const cdsr_slam_t *slam)
+{
+    int n = cdsr_slam_segments(slam, NULL, 0);
+    cdsr_slam_segment_t *segs = malloc(sizeof *segs * (size_t)(n + 1));
+    if (!segs) return;
+    cdsr_slam_segments(slam, segs, n);
+    for (int i = 0; i < n; i++)
+        printf("# segment %d (%.3f, %.3f) (%.3f, %.3f) rho %.3f alpha %.2f deg, %d observations\n", i, segs[i].seg.a.x,
+               segs[i].seg.a.y, segs[i].seg.b.x, segs[i].seg.b.y, segs[i].rho, segs[i].alpha * 180 / M_PI,
+               segs[i].observations);
+    free(segs);
 }
 
 static double box[4];
@@ -121,13 +136,15 @@ static void draw(const char *path, const cdsr_slam_t *slam, const cdsr_slam_scan
 int main(int argc, char **argv)
 {
     const char *in = NULL, *out = NULL, *png = NULL, *gt = NULL;
-    int points = 0, use_odom = 0, draw_gt = 0;
+    int points = 0, use_odom = 0, draw_gt = 0, print_map = 0;
     cdsr_slam_params_t params;
     cdsr_slam_params_default(&params);
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             usage(stdout);
             return 0;
+        } else if (!strcmp(argv[i], "--print-map")) {
+            print_map = 1;
         } else if (!strcmp(argv[i], "-o") && i + 1 < argc) {
             out = argv[++i];
         } else if (!strcmp(argv[i], "--png") && i + 1 < argc) {
@@ -201,6 +218,7 @@ int main(int argc, char **argv)
     printf("slam_replay_lines_matched %.1f %%\n", lines ? 100.0 * matched / lines : 0.0);
     printf("slam_replay_landmarks %d lines\n", cdsr_slam_nlandmarks(slam));
     printf("slam_replay_segments %d segments\n", cdsr_slam_segments(slam, NULL, 0));
+    if (print_map) print_segments(slam);
     printf("slam_replay_hz %.0f scans/s (CPU time)\n", sc.n / (dt > 0 ? dt : 1e-9));
     int rc = 0;
     if (out) {

@@ -207,6 +207,15 @@ static void add_piece(cdsr_slam_t *s, int i, cdsr_vec2_t a, cdsr_vec2_t b)
     L->npieces = m;
 }
 
+/* How far the farther end of the map-frame piece ab lies from landmark i's line. */
+static double piece_offset(const cdsr_slam_t *s, int i, cdsr_vec2_t a, cdsr_vec2_t b)
+{
+    double z[2], cov[4];
+    cdsr_slam_ekf_landmark(s->ekf, i, z, cov);
+    double c = cos(z[1]), sn = sin(z[1]);
+    return fmax(fabs(a.x * c + a.y * sn - z[0]), fabs(b.x * c + b.y * sn - z[0]));
+}
+
 /* The line's piece in the map frame as seen from pose. */
 static void piece_in_map(cdsr_pose2_t pose, const cdsr_slam_line_t *ln, cdsr_vec2_t *a, cdsr_vec2_t *b)
 {
@@ -334,7 +343,7 @@ static void motion_noise(const cdsr_slam_params_t *p, cdsr_pose2_t u, double Q[9
         sth = p->odo_sigma_th_min;
     memset(Q, 0, 9 * sizeof Q[0]);
     Q[0] = Q[4] = sxy * sxy;
-    Q[8] = sth * sth;
+    Q[8] = sth * sth + p->odo_var_th_per_rad * fabs(u.theta);
 }
 
 int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t odom, char *err,
@@ -478,7 +487,12 @@ int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t
          * by extent_shrink at both ends (a short piece stays a point). */
         double len = cdsr_vec2_dist(a, b), k = len > 2 * s->p.extent_shrink ? s->p.extent_shrink / len : 0.5;
         cdsr_vec2_t a2 = {a.x + k * (b.x - a.x), a.y + k * (b.y - a.y)}, b2 = {b.x + k * (a.x - b.x), b.y + k * (a.y - b.y)};
-        add_piece(s, i, a2, b2);
+        /* A matched piece off the line by more than extent_max_offset is a
+         * neighbouring face taken in by a wide gate (a far look, a
+         * shelf in front of a cupboard): it corrects the line but does not
+         * stretch it. */
+        if (match[j] < 0 || piece_offset(s, i, a2, b2) <= s->p.extent_max_offset)
+            add_piece(s, i, a2, b2);
         touched[i] = 1;
     }
     merge_pass(s, touched);
@@ -486,7 +500,9 @@ int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t
         pose = cdsr_slam_pose(s);
         if (!s->have_key || hypot(pose.x - s->last_key.x, pose.y - s->last_key.y) > s->p.icp_key_dist ||
             fabs(cdsr_angle_wrap(pose.theta - s->last_key.theta)) > s->p.icp_key_angle) {
-            cdsr_slam_icp_insert(s->icp, pose, s->icp_xy, s->icp_nxy, npts);
+            double cov[9];
+            cdsr_slam_pose_cov(s, cov);
+            cdsr_slam_icp_insert(s->icp, pose, cov, s->icp_xy, s->icp_nxy, npts);
             s->last_key = pose;
             s->have_key = 1;
         }

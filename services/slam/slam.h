@@ -10,7 +10,10 @@
  *  2. EKF prediction with the odometry increment as the motion model, then
  *     an EKF update with a pose measurement from scan-to-map matching
  *     (icp.h: point-to-line ICP of the scan's points against a grid of
- *     points from earlier keyframes, covariance from its Hessian). Lines
+ *     points from earlier keyframes, covariance from its Hessian plus part
+ *     of the covariance those keyframes' poses had: the match is relative to
+ *     a map that drifted with them, and a filter that took it as exact
+ *     would grow too sure to close a loop). Lines
  *     alone are too few and too biased where walls are short, curved or,
  *     in a grid-based simulator, stair-stepped; the points constrain the
  *     pose there, and the lines still carry the map (icp_enable = 0 turns
@@ -57,7 +60,18 @@
 #define CDSR_SLAM_MAX_DETECTIONS 256    /* detections in one message */
 #define CDSR_SLAM_MAX_OBJECTS CDSR_MAP_MAX_OBJECTS
 
-typedef struct {
+/* The parameters, each with its default. The motion model's heading terms,
+ * icp_cov_scale, icp_map_cov and new_chi2 were chosen together by a random
+ * search (160 settings) scored on the recorded data: the ATE on
+ * ../shared/datasets/simul and the number of doubled walls in the map of the
+ * real sena loop, each the median over five small (+-7 %) perturbations of
+ * the setting, because a single run changes in steps with the parameters
+ * (an association or a gate decision flips). The simulated rooms were the
+ * check (cdsr-slam-eval --run). new_chi2 is high because a line near a
+ * landmark but outside its gate is far more often that wall seen from a
+ * slightly drifted pose, which would double it, than a second wall
+ * parallel within a few centimetres; such lines are dropped, not added. */
+typedef struct cdsr_slam_params {
     /* Line extraction. */
     double range_min;        /* returns below this are invalid [m], 0.05 */
     double range_use_max;    /* returns beyond this are not matched [m], 30 */
@@ -72,19 +86,20 @@ typedef struct {
     double line_sigma_rho_min;   /* added to every line's rho std. dev. [m], 0.03 */
     double line_sigma_alpha_min; /* ... and alpha std. dev. [rad], 0.015 */
     double bow_sigmas;       /* a line is curved, and dropped, when its middle third's mean */
-    double bow_min;          /* residual differs from its ends' by this many std. devs., 4, and metres, 0.01 */
+    double bow_min;          /* residual differs from its ends' by this many std. devs., 2, and metres, 0.005 */
     /* Motion model: std. dev. of each odometry increment. */
-    double odo_sigma_xy_per_m;   /* translation noise per metre moved, 0.05 */
-    double odo_sigma_th_per_rad; /* heading noise per radian turned, 0.05 */
-    double odo_sigma_th_per_m;   /* heading noise per metre moved [rad/m], 0.02 */
-    double odo_sigma_xy_min;     /* per step floor [m], 0.002 */
-    double odo_sigma_th_min;     /* per step floor [rad], 0.002 */
+    double odo_sigma_xy_per_m;   /* translation noise per metre moved, 0.1 */
+    double odo_sigma_th_per_rad; /* heading noise per radian turned, 0.08 */
+    double odo_sigma_th_per_m;   /* heading noise per metre moved [rad/m], 0.03 */
+    double odo_sigma_xy_min;     /* per step floor [m], 0.005 */
+    double odo_sigma_th_min;     /* per step floor [rad], 0.003 */
+    double odo_var_th_per_rad;   /* ... plus a random walk: heading variance per radian turned [rad^2/rad], 0.0015 */
     /* Association and landmarks. */
     double gate_max_dalpha;  /* landmarks farther than this in angle are not tested [rad], 0.35 */
     double gate_max_drho;    /* ... or in rho [m], 2.0 */
     int max_updates;         /* matched lines in one update, most points first, 10 */
     double gate_chi2;        /* match when d^2 is below this (99 %, 2 dof), 9.21 */
-    double new_chi2;         /* a new landmark only when every d^2 exceeds this, 30 */
+    double new_chi2;         /* a new landmark only when every d^2 exceeds this, 280 */
     double assoc_max_gap;    /* observed piece at most this far beyond the landmark's extent [m], 1.5 */
     int new_min_points;      /* a new landmark needs this many points, 12 */
     double new_min_length;   /* ... and this length [m], 1.0 */
@@ -93,6 +108,7 @@ typedef struct {
     double merge_dalpha;     /* ... and their directions differ less than this [rad], 0.03 */
     double extent_shrink;    /* each observed piece is taken in by this at both ends [m], 0.05 */
     double extent_join_gap;  /* collinear pieces closer than this join [m], 0.4 */
+    double extent_max_offset;/* a matched piece farther off the line does not extend it [m], 0.12 */
     /* Scan-to-map matching (icp.h): a pose measurement from the points. */
     int icp_enable;          /* 1 */
     double icp_cell;         /* point map cell [m], 0.15 */
@@ -103,8 +119,9 @@ typedef struct {
     double icp_huber;        /* residual where the weight starts falling [m], 0.05 */
     int icp_min_points;      /* fewest matched points for a measurement, 40 */
     double icp_sigma_min;    /* floor of the residual std. dev. [m], 0.01 */
-    double icp_cov_scale;    /* covariance inflation for correlated points, 30 */
+    double icp_cov_scale;    /* covariance inflation for correlated points, 45 */
     double icp_gate_chi2;    /* measurement refused beyond this d^2 (3 dof), 30 */
+    double icp_map_cov;      /* weight of the matched keyframes' pose covariance added (icp.h), 0.5 */
     double icp_key_dist;     /* points join the map after this much motion [m], 0.3 */
     double icp_key_angle;    /* ... or turn [rad], 0.15 */
     /* Objects. */
@@ -132,7 +149,7 @@ typedef struct {
 } cdsr_slam_line_t;
 
 /* One detection, as cdsr_detection_t carries it. */
-typedef struct {
+typedef struct cdsr_slam_detection {
     int32_t id;
     char object_id[CDSR_NAME_MAX];
     char type[CDSR_NAME_MAX];

@@ -4,3 +4,9 @@ $(eval $(call unit_test,slam,test/slam/test_slam.c,$(LIB_cdsr_slam) $(LIB_cdsr_c
 # The bus test: bad messages counted, then a simulated tour and its accuracy.
 $(eval $(call program,cdsr-slam-probe,test/slam/probe.c,$(SERVICE_LIBS),$(SERVICE_LDFLAGS)))
 $(eval $(call integration_test,slam-bus,test/slam/slam_bus.sh))
+
+# The recorded datasets (../shared/datasets, skipped when absent).
+$(eval $(call unit_test,slam-datasets,test/slam/test_slam_datasets.c,$(LIB_cdsr_slam) $(LIB_cdsr_core),-lz))
+
+# The accuracy targets on simulated tours, sim and SLAM in one process.
+$(eval $(call integration_test,slam-accuracy,test/slam/accuracy.sh))

@@ -8,6 +8,7 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "services/slam/icp.h"
 #include "services/slam/slam.h"
 
 /* A scan of the inside of polygon room from the sensor at sensor (robot
@@ -316,22 +317,31 @@ static void test_bad_input_is_refused(void **state)
     cdsr_slam_free(s);
 }
 
+/* A SLAM with p that makes no lines, after its first scan of the box from
+ * the origin: the pose comes from the points or the prediction alone. */
+static cdsr_slam_t *lineless_slam_started(cdsr_slam_params_t *p, float *r, cdsr_slam_scan_t *scan)
+{
+    p->min_length = 100;
+    p->new_min_length = 100;
+    char err[256];
+    cdsr_slam_t *s = cdsr_slam_new(p, (cdsr_pose2_t){0, 0, 0}, err, sizeof err);
+    assert_non_null(s);
+    box_scan((cdsr_pose2_t){0, 0, 0}, r, scan);
+    assert_int_equal(cdsr_slam_process(s, scan, (cdsr_pose2_t){0, 0, 0}, err, sizeof err), 0);
+    return s;
+}
+
 static void test_scan_matching_recovers_a_shift(void **state)
 {
     (void)state;
     cdsr_slam_params_t p;
     cdsr_slam_params_default(&p);
-    p.min_length = 100; /* no lines: the pose comes from the points alone */
-    p.new_min_length = 100;
     p.odo_sigma_xy_min = 0.3;
     p.odo_sigma_th_min = 0.1;
     char err[256];
-    cdsr_slam_t *s = cdsr_slam_new(&p, (cdsr_pose2_t){0, 0, 0}, err, sizeof err);
-    assert_non_null(s);
     float r[721];
     cdsr_slam_scan_t scan;
-    box_scan((cdsr_pose2_t){0, 0, 0}, r, &scan);
-    assert_int_equal(cdsr_slam_process(s, &scan, (cdsr_pose2_t){0, 0, 0}, err, sizeof err), 0);
+    cdsr_slam_t *s = lineless_slam_started(&p, r, &scan);
     /* Moved by (0.12, -0.07, 0.03) while the odometry says nothing. */
     box_scan((cdsr_pose2_t){0.12, -0.07, 0.03}, r, &scan);
     assert_int_equal(cdsr_slam_process(s, &scan, (cdsr_pose2_t){0, 0, 0}, err, sizeof err), 0);
@@ -341,6 +351,66 @@ static void test_scan_matching_recovers_a_shift(void **state)
     assert_float_equal(e.x, 0.12, 0.01);
     assert_float_equal(e.y, -0.07, 0.01);
     assert_float_equal(e.theta, 0.03, 0.003);
+    cdsr_slam_free(s);
+}
+
+/* The scan match is a pose relative to the map's points, so its covariance
+ * is the fit's plus icp_map_cov times the covariance the keyframe pose had
+ * when the points went in: the same scan against the same points, once put
+ * in with a zero and once with a known covariance P, differs by exactly
+ * icp_map_cov * P. */
+static void test_scan_match_carries_the_map_covariance(void **state)
+{
+    (void)state;
+    cdsr_slam_params_t p;
+    cdsr_slam_params_default(&p);
+    p.icp_map_cov = 0.5;
+    float r[721];
+    cdsr_slam_scan_t scan;
+    box_scan((cdsr_pose2_t){0, 0, 0}, r, &scan);
+    static double xy[2 * CDSR_SLAM_MAX_BEAMS], nxy[2 * CDSR_SLAM_MAX_BEAMS];
+    int n = cdsr_slam_icp_points(&p, &scan, (cdsr_pose2_t){0, 0, 0}, xy, nxy);
+    assert_true(n > 600);
+    const double zero[9] = {0}, P[9] = {0.04, 0.01, 0, 0.01, 0.09, 0.002, 0, 0.002, 0.0025};
+    double cov0[9], cov1[9];
+    cdsr_pose2_t got0, got1, guess = {0.05, -0.03, 0.01};
+    cdsr_slam_icp_t *m0 = cdsr_slam_icp_new(p.icp_cell), *m1 = cdsr_slam_icp_new(p.icp_cell);
+    assert_int_equal(cdsr_slam_icp_insert(m0, (cdsr_pose2_t){0, 0, 0}, zero, xy, nxy, n), 0);
+    assert_int_equal(cdsr_slam_icp_insert(m1, (cdsr_pose2_t){0, 0, 0}, P, xy, nxy, n), 0);
+    assert_int_equal(cdsr_slam_icp_align(m0, &p, guess, xy, n, &got0, cov0), 0);
+    assert_int_equal(cdsr_slam_icp_align(m1, &p, guess, xy, n, &got1, cov1), 0);
+    /* Both find the true pose (the scan is the map), the same way. */
+    assert_float_equal(got0.x, 0, 0.005);
+    assert_float_equal(got0.y, 0, 0.005);
+    assert_float_equal(got0.theta, 0, 0.001);
+    assert_true(got0.x == got1.x && got0.y == got1.y && got0.theta == got1.theta);
+    for (int k = 0; k < 9; k++) assert_float_equal(cov1[k] - cov0[k], 0.5 * P[k], 1e-12);
+    cdsr_slam_icp_free(m0);
+    cdsr_slam_icp_free(m1);
+}
+
+/* The heading noise of the motion model: a random walk in the angle turned
+ * (odo_var_th_per_rad) on top of the std. dev. linear in the motion. A
+ * turn on the spot by 0.2 rad with only those two terms: variance
+ * (0.1 * 0.2)^2 + 0.005 * 0.2 = 0.0014. */
+static void test_motion_model_heading_variance(void **state)
+{
+    (void)state;
+    cdsr_slam_params_t p;
+    cdsr_slam_params_default(&p);
+    p.odo_sigma_th_per_rad = 0.1;
+    p.odo_sigma_th_per_m = 0;
+    p.odo_sigma_th_min = 0;
+    p.odo_var_th_per_rad = 0.005;
+    p.icp_enable = 0;
+    char err[256];
+    float r[721];
+    cdsr_slam_scan_t scan;
+    cdsr_slam_t *s = lineless_slam_started(&p, r, &scan);
+    assert_int_equal(cdsr_slam_process(s, &scan, (cdsr_pose2_t){0, 0, 0.2}, err, sizeof err), 0);
+    double cov[9];
+    cdsr_slam_pose_cov(s, cov);
+    assert_float_equal(cov[8], 0.0014, 1e-12);
     cdsr_slam_free(s);
 }
 
@@ -439,6 +509,8 @@ int main(void)
         cmocka_unit_test(test_object_fusion_averages),
         cmocka_unit_test(test_bad_input_is_refused),
         cmocka_unit_test(test_scan_matching_recovers_a_shift),
+        cmocka_unit_test(test_scan_match_carries_the_map_covariance),
+        cmocka_unit_test(test_motion_model_heading_variance),
         cmocka_unit_test(test_collinear_pieces_join_into_long_walls),
         cmocka_unit_test(test_map_version_counts_changes),
     };

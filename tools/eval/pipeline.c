@@ -45,7 +45,7 @@ int cdsr_eval_pipeline_map(const cdsr_world_t *world, const cdsr_eval_pipeline_o
         snprintf(err, errlen, "%s: sim: %s", world->path, e);
         return -1;
     }
-    cdsr_slam_t *slam = cdsr_slam_new(NULL, (cdsr_pose2_t){0, 0, 0}, e, sizeof e);
+    cdsr_slam_t *slam = cdsr_slam_new(o->slam_params, (cdsr_pose2_t){0, 0, 0}, e, sizeof e);
     cdsr_sim_frame_t *frame = cdsr_sim_frame_new();
     cdsr_slam_detection_t *dets = malloc(CDSR_SIM_MAX_DETECTIONS * sizeof *dets);
     int rc = -1;
@@ -66,8 +66,10 @@ int cdsr_eval_pipeline_map(const cdsr_world_t *world, const cdsr_eval_pipeline_o
             snprintf(err, errlen, "%s: slam at tick %lld: %s", world->path, (long long)st.ticks, e);
             goto done;
         }
-        if (frame->has_detections && frame->ndetections > 0) {
-            for (int i = 0; i < frame->ndetections; i++) detection_of(&frame->detections[i], &dets[i]);
+        int ndets = frame->has_detections ? frame->ndetections : 0;
+        for (int i = 0; i < ndets; i++) detection_of(&frame->detections[i], &dets[i]);
+        if (o->on_frame) o->on_frame(o->user, frame->utime, frame->truth, frame->odom, cdsr_slam_pose(slam), dets, ndets);
+        if (ndets > 0) {
             if (cdsr_slam_detections(slam, dets, frame->ndetections, e, sizeof e) != 0) {
                 snprintf(err, errlen, "%s: slam detections at tick %lld: %s", world->path, (long long)st.ticks, e);
                 goto done;

@@ -33,6 +33,12 @@ int cdsr_eval_source_parse(const char *name, cdsr_eval_source_t *out);
 
 /* Called now and then during a pipeline run with the tour's progress (0..1). */
 typedef void (*cdsr_eval_progress_fn)(void *user, double progress);
+/* Called after every frame with its sim time, the true pose, the odometry,
+ * the pose SLAM has after the scan and the frame's detections (n may be 0):
+ * cdsr-slam-eval's tracks. */
+struct cdsr_slam_detection;
+typedef void (*cdsr_eval_frame_fn)(void *user, int64_t utime, cdsr_pose2_t truth, cdsr_pose2_t odom,
+                                   cdsr_pose2_t estimate, const struct cdsr_slam_detection *d, int n);
 
 typedef struct {
     uint64_t seed;                 /* the simulator's seed; 1 */
@@ -40,7 +46,9 @@ typedef struct {
     int64_t until_us;              /* stop after the frame at this sim time (0: the whole tour); for
                                       comparing with the last map a cdsr-slam process published */
     cdsr_eval_progress_fn progress;/* may be NULL */
+    cdsr_eval_frame_fn on_frame;   /* may be NULL */
     void *user;
+    const struct cdsr_slam_params *slam_params; /* NULL: the defaults */
 } cdsr_eval_pipeline_options_t;
 
 void cdsr_eval_pipeline_options_default(cdsr_eval_pipeline_options_t *o);

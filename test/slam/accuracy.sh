@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# The issue's accuracy targets with the default noise, measured by
+# cdsr-slam-eval --run (sim and SLAM libraries in one process) on the two
+# largest rooms and two seeds: ATE <= 0.05 m, map endpoint error <= 0.05 m,
+# object error <= 0.10 m, every object the recogniser reported placed; and
+# raw odometry far worse, so the figures say something.
+source "$(dirname "$0")/../integration/lib.sh"
+trap finish EXIT
+val() { sed -n "s/^$1 \([^ ]*\).*/\1/p" "$2"; }
+below() { awk -v v="$1" -v t="$2" 'BEGIN { exit !(v != "" && v <= t) }'; }
+for world in classroom-islands24 classroom-hall40; do
+  for seed in 1 2; do
+    E=$CDSR_RUN_DIR/$world-$seed.txt
+    "$BIN/cdsr-slam-eval" --run --seed $seed --world "$ROOT/data/worlds/$world.world" > "$E"
+    check "$world seed $seed: cdsr-slam-eval --run" test $? = 0
+    sed 's/^/# /' "$E"
+    n=$(grep -c '^object ' "$ROOT/data/worlds/$world.world")
+    seen=$(sed -n 's/^slam_eval_objects_detected \([0-9]*\) of.*/\1/p' "$E")
+    check "$world seed $seed: ATE $(val slam_eval_ate_m "$E") m <= 0.05" below "$(val slam_eval_ate_m "$E")" 0.05
+    check "$world seed $seed: map endpoint RMS $(val slam_eval_map_endpoint_rms_m "$E") m <= 0.05" \
+      below "$(val slam_eval_map_endpoint_rms_m "$E")" 0.05
+    check "$world seed $seed: object RMS $(val slam_eval_object_rms_m "$E") m <= 0.10" \
+      below "$(val slam_eval_object_rms_m "$E")" 0.10
+    # (hall40's tour never shows the recogniser Desk13 and Chair14.)
+    check "$world seed $seed: every object the recogniser reported ($seen of $n) placed" \
+      grep -q "^slam_eval_objects $seen of $n" "$E"
+    check "$world seed $seed: the recogniser reported at least 95% of the objects" \
+      awk -v a="$seen" -v b="$n" 'BEGIN { exit !(a >= 0.95 * b) }'
+    check "$world seed $seed: odometry alone is worse than 0.2 m" \
+      awk -v v="$(val odometry_eval_ate_m "$E")" 'BEGIN { exit !(v > 0.2) }'
+  done
+done
+"$BIN/cdsr-slam-eval" --run --world "$ROOT/data/worlds/classroom-u12.world" --set no_such_param=1 2>/dev/null
+check "an unknown --set exits 2" test $? = 2
+"$BIN/cdsr-slam-eval" --run 2>/dev/null
+check "--run without --world exits 2" test $? = 2
