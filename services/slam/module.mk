@@ -9,9 +9,12 @@ $(eval $(call program,cdsr-bench-slam,services/slam/bench.c,$(LIB_cdsr_slam) $(L
 BENCHES += $(BIN)/cdsr-bench-slam
 
 # The EKF's covariance update is a dense rank-k update: let the compiler use
-# the machine's vector units for it (AVX2/FMA). -Wno-array-bounds: GCC 12
-# reports false out-of-bounds reads inside Eigen's AVX packet loads.
-$(OBJ)/services/slam/ekf.o: CXXFLAGS += -O3 -mavx2 -mfma -Wno-array-bounds
+# the machine's vector units for it (AVX2/FMA) when the building machine has
+# them, which is where an embedded-style build runs; elsewhere plain -O3.
+# -Wno-array-bounds: GCC 12 reports false out-of-bounds reads inside Eigen's
+# AVX packet loads.
+EKF_SIMD := $(shell grep -qw avx2 /proc/cpuinfo 2>/dev/null && grep -qw fma /proc/cpuinfo && echo -mavx2 -mfma)
+$(OBJ)/services/slam/ekf.o: CXXFLAGS += -O3 $(EKF_SIMD) -Wno-array-bounds
 
 $(eval $(call program,cdsr-slam,services/slam/main.c,$(LIB_cdsr_slam) $(SERVICE_LIBS),$(SERVICE_LDFLAGS) -lz))
 # cdsr-slam-eval --run drives the tour with the evaluation's in-process
