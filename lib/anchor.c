@@ -39,13 +39,18 @@ int cdsr_anchor_parse(const char *name, cdsr_anchor_fn_t *out)
 
 static double coord(cdsr_vec2_t p, int axis) { return axis == 0 ? p.x : p.y; }
 
-/* Running choice among the band's candidate points. a is the picked axis,
+/* The choice among the band's candidate points, in two passes over them:
+ * the first finds the extreme coordinate along the picked axis (and, for
+ * Mid, the band's extent), the second takes, among the candidates within
+ * tie of that extreme, the one deepest in the band. a is the picked axis,
  * b the band axis. */
 typedef struct {
     cdsr_anchor_fn_t fn;
     double threshold;          /* the band's inner edge on the band axis */
-    double eps;                /* ties along the picked axis */
+    double tie;                /* candidates this close to the extreme tie */
+    int pass;                  /* 0: extreme, 1: deepest among the ties */
     bool any;
+    double extreme;            /* pass 0's result along the picked axis */
     cdsr_vec2_t best;
     double amin, amax;         /* Mid: the band's extent along the picked axis */
 } chooser_t;
@@ -59,24 +64,24 @@ static void offer(chooser_t *c, cdsr_vec2_t p)
 {
     int a = c->fn.axis, b = 1 - a;
     double pa = coord(p, a), pb = coord(p, b);
-    if (!c->any) {
+    if (c->pass == 0) {
+        if (!c->any || pa < c->amin)
+            c->amin = pa;
+        if (!c->any || pa > c->amax)
+            c->amax = pa;
         c->any = true;
-        c->best = p;
-        c->amin = c->amax = pa;
+        c->extreme = c->fn.pick == CDSR_ANCHOR_MAX ? c->amax : c->amin;
         return;
     }
-    if (pa < c->amin)
-        c->amin = pa;
-    if (pa > c->amax)
-        c->amax = pa;
-    if (c->fn.pick == CDSR_ANCHOR_MID)
+    if (fabs(pa - c->extreme) > c->tie)
         return;
-    double ba = coord(c->best, a), bb = coord(c->best, b);
-    double better = c->fn.pick == CDSR_ANCHOR_MAX ? pa - ba : ba - pa;
-    if (better > c->eps)
+    double bb = coord(c->best, b), ba = coord(c->best, a);
+    bool deeper = c->fn.most ? pb > bb : pb < bb;
+    bool level = pb == bb && (c->fn.pick == CDSR_ANCHOR_MAX ? pa > ba : pa < ba);
+    if (!c->any || deeper || level) {
         c->best = p;
-    else if (better >= -c->eps && (c->fn.most ? pb > bb : pb < bb))
-        c->best = p;
+        c->any = true;
+    }
 }
 
 /* Band-axis extent of every vertex; false when there is none. */
@@ -102,7 +107,14 @@ static void setup(chooser_t *c, cdsr_anchor_fn_t fn, double band, double lo, dou
     double w = band * (hi - lo);
     c->threshold = fn.most ? hi - w : lo + w;
     double scale = fmax(fmax(fabs(hi - lo), aspan), 1.0);
-    c->eps = 1e-9 * scale;
+    c->tie = fmax(CDSR_ANCHOR_TIE * aspan, 1e-9 * scale);
+}
+
+/* After pass 0: the second pass starts from nothing. */
+static void start_second_pass(chooser_t *c)
+{
+    c->pass = 1;
+    c->any = false;
 }
 
 static void finish(const chooser_t *c, double lo, double hi, cdsr_vec2_t *out)
@@ -116,35 +128,45 @@ static void finish(const chooser_t *c, double lo, double hi, cdsr_vec2_t *out)
     *out = c->fn.axis == 0 ? (cdsr_vec2_t){mid, other} : (cdsr_vec2_t){other, mid};
 }
 
-/* fn on polys, given the extents along the band axis (lo, hi) and the
- * picked axis (its span only sets the tie tolerance). */
-static void eval_with_extent(const cdsr_polygon_t *const *polys, int npolys, cdsr_anchor_fn_t fn, double band,
-                             double lo, double hi, double aspan, cdsr_vec2_t *out)
+/* Offers c every candidate point of the band of polys. The band's region
+ * is bounded by pieces of the polygons' edges and the band line, so its
+ * extreme points are vertices inside the band or points where an edge
+ * crosses the band line. */
+static void offer_band(chooser_t *c, const cdsr_polygon_t *const *polys, int npolys)
 {
-    int b = 1 - fn.axis;
-    chooser_t c;
-    setup(&c, fn, band, lo, hi, aspan);
-    /* The band's region is bounded by pieces of the polygons' edges and the
-     * band line, so its extreme points are vertices inside the band or
-     * points where an edge crosses the band line. */
+    int b = 1 - c->fn.axis;
     for (int k = 0; k < npolys; k++) {
         const cdsr_polygon_t *p = polys[k];
         for (int i = 0; i < p->n; i++) {
             cdsr_vec2_t u = p->v[i], w = p->v[i + 1 < p->n ? i + 1 : 0];
             double ub = coord(u, b), wb = coord(w, b);
-            if (in_band(&c, ub))
-                offer(&c, u);
-            if ((ub - c.threshold) * (wb - c.threshold) < 0.0) {
-                double t = (c.threshold - ub) / (wb - ub);
+            if (in_band(c, ub))
+                offer(c, u);
+            if ((ub - c->threshold) * (wb - c->threshold) < 0.0) {
+                double t = (c->threshold - ub) / (wb - ub);
                 cdsr_vec2_t q = {u.x + t * (w.x - u.x), u.y + t * (w.y - u.y)};
                 /* Exactly on the line, not a rounding step off it. */
                 if (b == 0)
-                    q.x = c.threshold;
+                    q.x = c->threshold;
                 else
-                    q.y = c.threshold;
-                offer(&c, q);
+                    q.y = c->threshold;
+                offer(c, q);
             }
         }
+    }
+}
+
+/* fn on polys, given the extents along the band axis (lo, hi) and the
+ * picked axis (its span sets the tie tolerance). */
+static void eval_with_extent(const cdsr_polygon_t *const *polys, int npolys, cdsr_anchor_fn_t fn, double band,
+                             double lo, double hi, double aspan, cdsr_vec2_t *out)
+{
+    chooser_t c;
+    setup(&c, fn, band, lo, hi, aspan);
+    offer_band(&c, polys, npolys);
+    if (fn.pick != CDSR_ANCHOR_MID) {
+        start_second_pass(&c);
+        offer_band(&c, polys, npolys);
     }
     finish(&c, lo, hi, out);
 }
@@ -195,9 +217,13 @@ int cdsr_anchor_eval_points(const cdsr_vec2_t *pts, int npts, cdsr_anchor_fn_t f
     }
     chooser_t c;
     setup(&c, fn, band, lo, hi, ahi - alo);
-    for (int i = 0; i < npts; i++)
-        if (in_band(&c, coord(pts[i], b)))
-            offer(&c, pts[i]);
+    for (int pass = 0; pass < (fn.pick == CDSR_ANCHOR_MID ? 1 : 2); pass++) {
+        if (pass == 1)
+            start_second_pass(&c);
+        for (int i = 0; i < npts; i++)
+            if (in_band(&c, coord(pts[i], b)))
+                offer(&c, pts[i]);
+    }
     finish(&c, lo, hi, out);
     return 0;
 }

@@ -7,9 +7,13 @@
  * The names are {X,Y}{Max,Min,Mid}{Y,X}{Most,Fewest}Fn. Take XMaxYMostFn:
  * the *band* is the part of E whose y is within 5% of E's y extent of E's
  * maximum y (Fewest: of its minimum y); the anchor is the band's point of
- * largest x (Min: smallest x). Where several band points share that x (an
- * axis-aligned side) the one deepest in the band wins: the largest y for
- * Most, the smallest for Fewest, so a rectangle's anchors are its corners.
+ * largest x (Min: smallest x). Where several band points share that x, to
+ * within CDSR_ANCHOR_TIE of E's x extent, the one deepest in the band wins:
+ * the largest y for Most, the smallest for Fewest. So a rectangle's anchors
+ * are its corners, and so are those of a mapped room whose side leans in
+ * by a fraction of a degree (a SLAM map's walls): without the tolerance the
+ * anchor would slide down that side to the band's inner edge, 5% of the
+ * room away from the corner.
  * Mid: the middle of the band's extent along the picked axis, with the
  * band's end (E's maximum y for Most, minimum for Fewest) as the other
  * coordinate: YMidXFewestFn of an axis-aligned rectangle is the middle of
@@ -33,6 +37,7 @@
 #include "geom.h"
 
 #define CDSR_ANCHOR_BAND 0.05           /* the paper's 5% */
+#define CDSR_ANCHOR_TIE 0.01            /* ties along the picked axis: 1% of the extent */
 #define CDSR_ANCHOR_NFUNCTIONS 12       /* the 8 of the paper (0..7), then the 4 Mid ones */
 
 typedef enum { CDSR_ANCHOR_MAX, CDSR_ANCHOR_MIN, CDSR_ANCHOR_MID } cdsr_anchor_pick_t;

@@ -152,12 +152,34 @@ static void test_points(void **state)
     assert_int_equal(cdsr_anchor_eval_points(pts, 5, fn, 1.5, &q), -1);
 }
 
+/* A mapped room whose right side leans in by 0.09 m over 9.5 m: the band
+ * y >= 9.025 meets that side at x = 10.53 - 0.09 * 9.025 / 9.5 = 10.4445;
+ * the corner (10.44, 9.5) is within the tie (1% of the 10.53 m x extent) of
+ * it and deeper in the band, so it is the anchor. A side leaning in by 3 m
+ * is a real slope: the band meets it at x = 10 - 3 * 0.95 = 7.15, 0.15 m
+ * (more than the tie of 0.1 m) beyond the corner (7, 9.5), and that
+ * crossing stays the anchor. */
+static void test_leaning_side_ties_to_the_corner(void **state)
+{
+    (void)state;
+    cdsr_polygon_t p;
+    const double lean[] = {0, 0, 10.53, 0, 10.44, 9.5, 0, 9.5};
+    polygon_of(&p, lean, 4);
+    const expect_t e[] = {{"XMaxYMostFn", 10.44, 9.5}, {"XMaxYFewestFn", 10.53, 0}, {"YMaxXMostFn", 10.44, 9.5}};
+    check_all(&p, e, 3);
+    const double slope[] = {0, 0, 10, 0, 7, 9.5, 0, 9.5};
+    polygon_of(&p, slope, 4);
+    const expect_t f[] = {{"XMaxYMostFn", 7.15, 9.025}, {"XMaxYFewestFn", 10, 0}};
+    check_all(&p, f, 2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_names_round_trip), cmocka_unit_test(test_rectangle),
         cmocka_unit_test(test_rotated_rectangle), cmocka_unit_test(test_l_shape),
         cmocka_unit_test(test_two_polygons), cmocka_unit_test(test_points),
+        cmocka_unit_test(test_leaning_side_ties_to_the_corner),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
