@@ -22,6 +22,7 @@ void cdsr_qsr_options_default(cdsr_qsr_options_t *opt)
     opt->band = CDSR_ANCHOR_BAND;
     opt->group_relations = true;
     opt->canonical_frame = true;
+    opt->square_objects = 5.0 * M_PI / 180.0;
     opt->add_world_groups = true;
     strcpy(opt->room_entity, "Room");
     opt->names = NULL;
@@ -609,7 +610,7 @@ int cdsr_qsr_extract_input(const cdsr_qsr_input_t *map, const cdsr_qsr_options_t
                            cdsr_qsr_report_t *report, char *err)
 {
     double angle = opt->canonical_frame ? cdsr_qsr_frame_angle(map) : 0.0;
-    if (angle == 0.0) {
+    if (angle == 0.0 && !(opt->square_objects > 0.0)) {
         int rc = extract_in_frame(map, opt, out, report, err);
         if (rc == 0 && report)
             report->frame_angle = 0.0;
@@ -624,6 +625,8 @@ int cdsr_qsr_extract_input(const cdsr_qsr_input_t *map, const cdsr_qsr_options_t
                  map->nobjects);
         return -1;
     }
+    if (opt->square_objects > 0.0)
+        cdsr_qsr_frame_square_objects(objs, turned.nobjects, opt->square_objects);
     int rc = extract_in_frame(&turned, opt, out, report, err);
     free(segs);
     free(objs);
@@ -650,8 +653,9 @@ static int extract_in_frame(const cdsr_qsr_input_t *map, const cdsr_qsr_options_
         goto done;
     }
     if (!(opt->sample_spacing > 0.0) || !(opt->room_spacing > 0.0) || !(opt->band >= 0.0 && opt->band <= 1.0) || !isfinite(opt->floor) ||
-        !(opt->min_shared >= 0.0)) {
-        fail(c, "options: sample_spacing and room_spacing must be > 0, band in 0..1, floor finite, min_shared >= 0");
+        !(opt->min_shared >= 0.0) || !(opt->square_objects >= 0.0 && opt->square_objects <= M_PI / 4)) {
+        fail(c, "options: sample_spacing and room_spacing must be > 0, band in 0..1, floor finite, min_shared >= 0, "
+                "square_objects in 0..pi/4");
         goto done;
     }
     if (check_map(c) != 0)

@@ -111,6 +111,9 @@ typedef struct {
     const cdsr_world_t *names; /* optional (NULL): groups named after this world's */
     bool canonical_frame;     /* relations and anchor functions in the room's own frame (below);
                                  default true */
+    double square_objects;    /* radians: an object whose heading in that frame is within this of
+                                 a multiple of 90 degrees is turned onto it about its position
+                                 (below); default 5 degrees, 0 = never */
 } cdsr_qsr_options_t;
 
 typedef struct {
@@ -167,6 +170,15 @@ int cdsr_qsr_frame_turn(const cdsr_qsr_input_t *in, double angle, cdsr_qsr_input
                         cdsr_map_object_t **objs);
 /* A case's anchor points and room polygon turned by angle. */
 void cdsr_qsr_frame_turn_case(cdsr_case_t *kase, double angle);
+/* Squaring (square_objects): furniture stands square to the walls, but a
+ * mapped object's heading is an average of noisy detections, a few tenths
+ * of a degree off; turned that little, a desk's footprint samples change
+ * which Voronoi cells touch, and so which relations its neighbours have,
+ * and a pipeline room's case differs from the same room's true one more
+ * than the map does. Each of objs[0..n-1] whose heading is within
+ * tolerance of a multiple of 90 degrees is turned about its position onto
+ * it (footprint and heading). */
+void cdsr_qsr_frame_square_objects(cdsr_map_object_t *objs, int n, double tolerance);
 
 /* The whole case of map into out (which is cleared first). report may be
  * NULL. Returns 0, or -1 with err naming the bad object or bound; out is

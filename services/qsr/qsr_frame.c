@@ -88,3 +88,21 @@ void cdsr_qsr_frame_turn_case(cdsr_case_t *kase, double angle)
     for (int k = 0; k < kase->room_polygon.n; k++)
         kase->room_polygon.v[k] = turn(kase->room_polygon.v[k], c, s);
 }
+
+void cdsr_qsr_frame_square_objects(cdsr_map_object_t *objs, int n, double tolerance)
+{
+    const double quarter = M_PI / 2;
+    for (int i = 0; i < n; i++) {
+        cdsr_map_object_t *o = &objs[i];
+        double off = o->pose.theta - quarter * round(o->pose.theta / quarter);
+        if (!(fabs(off) < tolerance) || off == 0.0)
+            continue;
+        double c = cos(-off), s = sin(-off);
+        int nv = o->footprint.n < 0 ? 0 : o->footprint.n > CDSR_POLYGON_MAX ? CDSR_POLYGON_MAX : o->footprint.n;
+        for (int k = 0; k < nv; k++) {
+            cdsr_vec2_t r = turn((cdsr_vec2_t){o->footprint.v[k].x - o->pose.x, o->footprint.v[k].y - o->pose.y}, c, s);
+            o->footprint.v[k] = (cdsr_vec2_t){o->pose.x + r.x, o->pose.y + r.y};
+        }
+        o->pose.theta -= off;
+    }
+}

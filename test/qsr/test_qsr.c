@@ -722,6 +722,79 @@ static void test_canonical_frame(void **state)
     cdsr_map_free(m1);
 }
 
+/* o turned about its position by a (footprint and heading). */
+static void turn_object(cdsr_map_object_t *o, double a)
+{
+    for (int k = 0; k < o->footprint.n; k++) {
+        cdsr_vec2_t r = rot((cdsr_vec2_t){o->footprint.v[k].x - o->pose.x, o->footprint.v[k].y - o->pose.y}, a);
+        o->footprint.v[k] = (cdsr_vec2_t){o->pose.x + r.x, o->pose.y + r.y};
+    }
+    o->pose.theta += a;
+}
+
+/* frame_room(m, 0) with each object turned about its position by a few
+ * tenths of a degree, as a mapped object's averaged heading is. */
+static void jitter_headings(cdsr_map_t *m)
+{
+    static const double deg[] = {0.4, -0.7, 0.3, -0.2, 0.6, -0.5};
+    for (int i = 0; i < m->nobjects; i++) turn_object(&m->objects[i], deg[i % 6] * M_PI / 180.0);
+}
+
+/* Objects a few tenths of a degree off square are squared to the room
+ * before the relations are computed: the case is the square room's, facts,
+ * strengths and anchors; with square_objects = 0 the anchors move with the
+ * tilt. An object 10 degrees off is a real angle and stays as it is. */
+static void test_mapped_objects_are_squared(void **state)
+{
+    (void)state;
+    cdsr_map_t *m0 = cdsr_map_new(), *m1 = cdsr_map_new();
+    frame_room(m0, 0);
+    frame_room(m1, 0);
+    jitter_headings(m1);
+    cdsr_qsr_options_t o;
+    cdsr_qsr_options_default(&o);
+    assert_float_equal(o.square_objects, 5.0 * M_PI / 180.0, 1e-15);
+    cdsr_case_t c0, c1;
+    cdsr_case_init(&c0);
+    cdsr_case_init(&c1);
+    char err[CDSR_QSR_ERROR_MAX];
+    assert_int_equal(cdsr_qsr_extract(m0, &o, &c0, NULL, err), 0);
+    assert_int_equal(cdsr_qsr_extract(m1, &o, &c1, NULL, err), 0);
+    assert_int_equal(c0.nfacts, c1.nfacts);
+    for (int i = 0; i < c0.nfacts; i++) {
+        assert_string_equal(c0.facts[i].text, c1.facts[i].text);
+        assert_float_equal(c0.facts[i].strength, c1.facts[i].strength, 1e-9);
+    }
+    assert_int_equal(c0.nanchors, c1.nanchors);
+    for (int i = 0; i < c0.nanchors; i++) {
+        assert_float_equal(c0.anchors[i].point.x, c1.anchors[i].point.x, 1e-9);
+        assert_float_equal(c0.anchors[i].point.y, c1.anchors[i].point.y, 1e-9);
+    }
+    /* Unsquared, Desk1's corner (1.5, 4.3) moves with its 0.7 degree turn. */
+    o.square_objects = 0;
+    assert_int_equal(cdsr_qsr_extract(m1, &o, &c1, NULL, err), 0);
+    const cdsr_case_anchor_t *d = cdsr_case_find_anchor(&c1, "Desk1", "XMinYMostFn");
+    assert_non_null(d);
+    assert_true(fabs(d->point.x - 1.5) > 1e-3 || fabs(d->point.y - 4.3) > 1e-3);
+    o.square_objects = 1.0; /* more than 45 degrees: refused */
+    assert_int_equal(cdsr_qsr_extract(m1, &o, &c1, NULL, err), -1);
+    /* 10 degrees off: kept. */
+    cdsr_map_object_t desk = m0->objects[1];
+    cdsr_polygon_t before;
+    turn_object(&desk, 10 * M_PI / 180);
+    before = desk.footprint;
+    cdsr_qsr_frame_square_objects(&desk, 1, 5.0 * M_PI / 180.0);
+    assert_float_equal(desk.pose.theta, 10 * M_PI / 180, 0);
+    for (int k = 0; k < desk.footprint.n; k++) {
+        assert_float_equal(desk.footprint.v[k].x, before.v[k].x, 0);
+        assert_float_equal(desk.footprint.v[k].y, before.v[k].y, 0);
+    }
+    cdsr_case_clear(&c0);
+    cdsr_case_clear(&c1);
+    cdsr_map_free(m0);
+    cdsr_map_free(m1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -736,6 +809,7 @@ int main(void)
         cmocka_unit_test(test_room_from_footprints),
         cmocka_unit_test(test_adjacency_degenerate),
         cmocka_unit_test(test_canonical_frame),
+        cmocka_unit_test(test_mapped_objects_are_squared),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
