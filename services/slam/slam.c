@@ -502,9 +502,11 @@ int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t
             fabs(cdsr_angle_wrap(pose.theta - s->last_key.theta)) > s->p.icp_key_angle) {
             double cov[9];
             cdsr_slam_pose_cov(s, cov);
-            cdsr_slam_icp_insert(s->icp, pose, cov, s->icp_xy, s->icp_nxy, npts);
-            s->last_key = pose;
-            s->have_key = 1;
+            /* Out of memory: no keyframe this time; the next scan tries again. */
+            if (cdsr_slam_icp_insert(s->icp, pose, cov, s->icp_xy, s->icp_nxy, npts) == 0) {
+                s->last_key = pose;
+                s->have_key = 1;
+            }
         }
     }
     update_version(s);

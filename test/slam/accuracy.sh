@@ -1,15 +1,20 @@
 #!/usr/bin/env bash
 # The issue's accuracy targets with the default noise, measured by
 # cdsr-slam-eval --run (sim and SLAM libraries in one process) on the two
-# largest rooms and two seeds: ATE <= 0.05 m, map endpoint error <= 0.05 m,
-# object error <= 0.10 m, every object the recogniser reported placed; and
-# raw odometry far worse, so the figures say something.
+# largest rooms with two seeds, and one more run named below: ATE <= 0.05 m,
+# map endpoint error <= 0.05 m, object error <= 0.10 m, every object the
+# recogniser reported placed; and raw odometry far worse, so the figures
+# say something.
 source "$(dirname "$0")/../integration/lib.sh"
 trap finish EXIT
 val() { sed -n "s/^$1 \([^ ]*\).*/\1/p" "$2"; }
 below() { awk -v v="$1" -v t="$2" 'BEGIN { exit !(v != "" && v <= t) }'; }
-for world in classroom-islands24 classroom-hall40; do
-  for seed in 1 2; do
+# lab-computers seed 3: its bookshelf stands 0.15 m behind the cupboard
+# beside it, and a far look took the shelf's face in as the cupboard's line
+# (0.06 m endpoint error before extent_max_offset).
+for run in classroom-islands24:1 classroom-islands24:2 classroom-hall40:1 classroom-hall40:2 lab-computers:3; do
+  world=${run%:*} seed=${run#*:}
+  {
     E=$CDSR_RUN_DIR/$world-$seed.txt
     "$BIN/cdsr-slam-eval" --run --seed $seed --world "$ROOT/data/worlds/$world.world" > "$E"
     check "$world seed $seed: cdsr-slam-eval --run" test $? = 0
@@ -28,7 +33,7 @@ for world in classroom-islands24 classroom-hall40; do
       awk -v a="$seen" -v b="$n" 'BEGIN { exit !(a >= 0.95 * b) }'
     check "$world seed $seed: odometry alone is worse than 0.2 m" \
       awk -v v="$(val odometry_eval_ate_m "$E")" 'BEGIN { exit !(v > 0.2) }'
-  done
+  }
 done
 "$BIN/cdsr-slam-eval" --run --world "$ROOT/data/worlds/classroom-u12.world" --set no_such_param=1 2>/dev/null
 check "an unknown --set exits 2" test $? = 2
