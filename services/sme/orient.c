@@ -265,6 +265,15 @@ void cdsr_orient_profile_free(cdsr_orient_profile_t *p)
     free(p);
 }
 
+double cdsr_orient_profile_mass(const cdsr_orient_profile_t *p)
+{
+    double m = 0;
+    for (int i = 0; i < p->n; i++)
+        for (int k = 0; k < 8; k++)
+            m += p->pairs[i].w[k];
+    return m;
+}
+
 void cdsr_orient_rank(const cdsr_orient_profile_t *base, const cdsr_orient_profile_t *target,
                       double score[CDSR_ORIENT_NVARIANTS], int order[CDSR_ORIENT_NVARIANTS])
 {

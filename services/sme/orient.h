@@ -72,6 +72,10 @@ typedef struct cdsr_orient_profile cdsr_orient_profile_t;
 /* The profile of c's facts, or NULL out of memory. */
 cdsr_orient_profile_t *cdsr_orient_profile_new(const cdsr_case_t *c);
 void cdsr_orient_profile_free(cdsr_orient_profile_t *p);
+/* The summed strengths of the profile: a pre-score is at most the smaller
+ * of the two cases' masses, so pre-score / the larger mass compares bases
+ * of different sizes (1: the same directional structure). */
+double cdsr_orient_profile_mass(const cdsr_orient_profile_t *p);
 /* The pre-score of every variant, and the variants best first (ties to
  * the lower variant) in order. */
 void cdsr_orient_rank(const cdsr_orient_profile_t *base, const cdsr_orient_profile_t *target,

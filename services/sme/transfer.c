@@ -448,6 +448,8 @@ typedef struct {
     cdsr_transfer_result_t *trials; /* variants 1..ntry-1 */
     cdsr_transfer_result_t *into[CDSR_ORIENT_NVARIANTS];
     int st[CDSR_ORIENT_NVARIANTS];
+    double relevance; /* the best variant's pre-score / the larger profile mass; 0 unknown */
+    bool started;     /* run_plans began it */
 } plan_t;
 
 /* Only the identity when the options say so (tprof NULL) or the base has
@@ -463,6 +465,8 @@ static void plan_base(plan_t *p, const cdsr_library_entry_t *base, const cdsr_li
     p->trials = NULL;
     p->ntry = 1;
     p->order[0] = 0;
+    p->relevance = 0;
+    p->started = false;
     if (tprof && cdsr_orient_case_has_directions(&base->room)) {
         double pre[CDSR_ORIENT_NVARIANTS];
         int ntry = opt->orient_tries < 1                       ? 1
@@ -480,6 +484,8 @@ static void plan_base(plan_t *p, const cdsr_library_entry_t *base, const cdsr_li
             return;
         }
         cdsr_orient_rank(bprof, tprof, pre, p->order);
+        double mass = fmax(cdsr_orient_profile_mass(bprof), cdsr_orient_profile_mass(tprof));
+        p->relevance = mass > 0 ? pre[p->order[0]] / mass : 0;
         cdsr_orient_profile_free(bprof);
         p->ntry = ntry;
     }
@@ -546,17 +552,20 @@ static int plan_finish(plan_t *p, const cdsr_transfer_options_t *opt, cdsr_trans
     return status;
 }
 
-/* The plans' variants in order, shared by the threads: each claims the
- * next. A base's first variant is not started once the budget has run
- * out (after the first base); started: how many bases were. */
+/* The plans' variants, shared by the threads: each claims the next, the
+ * plans taken in order[] (most relevant first, so that a budget spends
+ * itself on the likeliest bases). A base's first variant is not started
+ * once the budget has run out (after the first base); a started plan is
+ * marked. */
 typedef struct {
     plan_t *plans;
+    const int *order;
     int nplans;
     const cdsr_case_t *target;
     const cdsr_sme_case_t *starget;
     const cdsr_transfer_options_t *opt;
     int64_t t0;
-    int p, slot, started;
+    int p, slot;
     bool stopped;
     pthread_mutex_t lock;
 } queue_t;
@@ -566,19 +575,20 @@ static bool claim(queue_t *q, int *pi, int *slot)
     bool got = false;
     pthread_mutex_lock(&q->lock);
     while (!got && !q->stopped && q->p < q->nplans) {
-        if (q->slot == 0 && q->started <= q->p) {
+        plan_t *pl = &q->plans[q->order[q->p]];
+        if (q->slot == 0 && !pl->started) {
             if (q->opt->budget_us > 0 && q->p > 0 && now_us() - q->t0 >= q->opt->budget_us) {
                 q->stopped = true;
                 break;
             }
-            q->started = q->p + 1;
+            pl->started = true;
         }
-        if (q->slot < q->plans[q->p].ntry) {
-            *pi = q->p;
+        if (q->slot < pl->ntry) {
+            *pi = q->order[q->p];
             *slot = q->slot++;
             got = true;
         }
-        if (q->slot >= q->plans[q->p].ntry) {
+        if (q->slot >= pl->ntry) {
             q->p++;
             q->slot = 0;
         }
@@ -599,12 +609,14 @@ static void *queue_worker(void *arg)
 #define TRANSFER_THREADS 2
 
 /* Runs the plans' variants on TRANSFER_THREADS threads (fewer when one
- * cannot start). Returns how many bases were started; *timed_out when the
- * budget stopped the rest. */
-static int run_plans(plan_t *plans, int nplans, const cdsr_case_t *target, const cdsr_sme_case_t *starget,
-                     const cdsr_transfer_options_t *opt, int64_t t0, bool *timed_out)
+ * cannot start), the plans in order[] (a permutation of 0..nplans-1);
+ * each started one is marked started. *timed_out when the budget stopped
+ * the rest. */
+static void run_plans(plan_t *plans, const int *order, int nplans, const cdsr_case_t *target,
+                      const cdsr_sme_case_t *starget, const cdsr_transfer_options_t *opt, int64_t t0, bool *timed_out)
 {
-    queue_t q = {.plans = plans, .nplans = nplans, .target = target, .starget = starget, .opt = opt, .t0 = t0};
+    queue_t q = {.plans = plans, .order = order, .nplans = nplans, .target = target,
+                 .starget = starget, .opt = opt, .t0 = t0};
     int ntasks = 0;
     for (int i = 0; i < nplans; i++)
         ntasks += plans[i].ntry;
@@ -619,7 +631,6 @@ static int run_plans(plan_t *plans, int nplans, const cdsr_case_t *target, const
         pthread_join(th[k], NULL);
     pthread_mutex_destroy(&q.lock);
     *timed_out = q.stopped;
-    return q.started;
 }
 
 /* A base (plan_base, plan_finish): its variants on two threads. tprof: the
@@ -637,7 +648,8 @@ static int from_base(const cdsr_library_entry_t *base, const cdsr_library_region
     cdsr_transfer_options_t o = *opt;
     o.budget_us = 0;
     bool timed_out;
-    run_plans(&p, 1, target, starget, &o, 0, &timed_out);
+    const int only[1] = {0};
+    run_plans(&p, only, 1, target, starget, &o, 0, &timed_out);
     return plan_finish(&p, opt, r);
 }
 
@@ -798,6 +810,11 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
                             cdsr_transfer_cache_reserve(opt->cache, lib->generation, cap * CDSR_ORIENT_NVARIANTS)
                         ? malloc((size_t)cap * sizeof *plans)
                         : NULL;
+    int *plan_order = plans ? malloc((size_t)cap * sizeof *plan_order) : NULL;
+    if (!plan_order) {
+        free(plans);
+        plans = NULL;
+    }
     bool planned = plans != NULL;
     if (planned) {
         int np = 0;
@@ -810,9 +827,17 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
             plan_base(&plans[np], e, region, tprof, opt->cache, lib->generation, opt, &buf[np]);
             np++;
         }
-        int started = run_plans(plans, np, target, st, opt, t0, &timed_out);
+        /* Tried most relevant first, compared in library order. */
+        int *order = plan_order;
         for (int k = 0; k < np; k++) {
-            if (k >= started) {
+            int j = k;
+            for (; j > 0 && plans[order[j - 1]].relevance < plans[k].relevance; j--)
+                order[j] = order[j - 1];
+            order[j] = k;
+        }
+        run_plans(plans, order, np, target, st, opt, t0, &timed_out);
+        for (int k = 0; k < np; k++) {
+            if (!plans[k].started) {
                 plan_free(&plans[k]);
                 continue;
             }
@@ -826,6 +851,7 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
             have |= s == CDSR_TRANSFER_OK;
         }
         free(plans);
+        free(plan_order);
     }
     for (int i = 0; !planned && i < lib->nentries && tried < cap; i++) {
         const cdsr_library_entry_t *e = lib->entries[i];

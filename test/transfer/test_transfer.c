@@ -377,12 +377,21 @@ static void test_error_statuses(void **state)
     assert_non_null(strstr(r->message, "a-chairs"));
     assert_non_null(strstr(r->message, "b-desks"));
 
-    /* Timed out: a 1 us budget is gone after the first base (a-chairs,
-     * which fails), so b-desks is never tried. */
+    /* A 1 us budget is gone after the first base tried. Bases are tried
+     * most relevant first (the directional structure they share with the
+     * target, orient.h): b-desks, Figure 3's room, before a-chairs, which
+     * is first in library order but shares none of it; so the one base
+     * tried answers. */
     cdsr_transfer_options_t o;
     cdsr_transfer_options_default(&o);
     o.budget_us = 1;
-    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_TIMED_OUT);
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_OK);
+    assert_string_equal(r->base_room, "b-desks");
+    assert_int_equal(r->bases_tried, 1);
+    /* Timed out: the bare target shares no structure with either, so
+     * library order holds: a-chairs, which fails, and b-desks is never
+     * tried. */
+    assert_int_equal(cdsr_transfer_find(&lib, &bare, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_TIMED_OUT);
     assert_int_equal(r->bases_tried, 1);
 
     /* Every room that has the type excluded: no taught room left. */
