@@ -57,6 +57,8 @@ static void usage(FILE *f)
             "                     (default 1)\n"
             "  --spacing M        metres between footprint samples for adjacency (default 0.5)\n"
             "  --min-shared M     metres of shared Voronoi boundary for adjacency (default 0.01)\n"
+            "  --square-deg D     square objects within D degrees of the room's frame to it\n"
+            "                     (default 5, 0 = never; up to 45)\n"
             "  --no-group-relations  groups get members and anchors but no relations\n"
             "  --no-world-groups  with --world: do not add the world groups that equal no\n"
             "                     computed group (by default they are added as given)\n"
@@ -190,13 +192,14 @@ int main(int argc, char **argv)
 
     const char *world_path = NULL;
     bool print = false, regions = false, no_group_rel = false, no_world_groups = false;
-    double floor_s = -1, per_pair = -1, spacing = -1, min_shared = -1;
+    double floor_s = -1, per_pair = -1, spacing = -1, min_shared = -1, square_deg = -1;
     static const struct option longopts[] = {
         {"world", required_argument, NULL, 'w'},      {"print", no_argument, NULL, 'p'},
         {"with-regions", no_argument, NULL, 'r'},     {"floor", required_argument, NULL, 'f'},
         {"per-pair", required_argument, NULL, 'n'},   {"spacing", required_argument, NULL, 's'},
         {"min-shared", required_argument, NULL, 'm'}, {"no-group-relations", no_argument, NULL, 'g'},
-        {"no-world-groups", no_argument, NULL, 'G'},  {NULL, 0, NULL, 0}};
+        {"no-world-groups", no_argument, NULL, 'G'},  {"square-deg", required_argument, NULL, 'q'},
+        {NULL, 0, NULL, 0}};
     int o;
     opterr = 0;
     while ((o = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -211,6 +214,7 @@ int main(int argc, char **argv)
         case 'n': bad = parse_double(optarg, 0, 8, &per_pair) || per_pair != floor(per_pair); break;
         case 's': bad = parse_double(optarg, 0.01, 100, &spacing); break;
         case 'm': bad = parse_double(optarg, 0, 100, &min_shared); break;
+        case 'q': bad = parse_double(optarg, 0, 45, &square_deg); break;
         default:
             fprintf(stderr, "cdsr-qsr: unknown option or missing value: %s (try --help)\n", argv[optind - 1]);
             return EXIT_USAGE;
@@ -252,6 +256,8 @@ int main(int argc, char **argv)
         s->opt.sample_spacing = spacing;
     if (min_shared >= 0)
         s->opt.min_shared = min_shared;
+    if (square_deg >= 0)
+        s->opt.square_objects = square_deg * M_PI / 180.0;
     if (no_group_rel)
         s->opt.group_relations = false;
     if (no_world_groups)

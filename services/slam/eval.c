@@ -237,8 +237,7 @@ int main(int argc, char **argv)
         return 1;
     }
     cdsr_map_t *truth_map = cdsr_map_new(), *map = cdsr_map_new();
-    static run_tracks_t r;
-    r.world = world;
+    run_tracks_t r = {.world = world};
     cdsr_pose2_t *e = NULL, *g = NULL, *o = NULL;
     int have_map = 1, rc = 1;
     if (!truth_map || !map || cdsr_map_from_world(truth_map, world) != 0) {

@@ -827,15 +827,15 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
             plan_base(&plans[np], e, region, tprof, opt->cache, lib->generation, opt, &buf[np]);
             np++;
         }
-        /* Tried most relevant first, compared in library order. */
-        int *order = plan_order;
+        /* Tried most relevant first (a stable insertion sort), compared
+         * in library order. */
         for (int k = 0; k < np; k++) {
             int j = k;
-            for (; j > 0 && plans[order[j - 1]].relevance < plans[k].relevance; j--)
-                order[j] = order[j - 1];
-            order[j] = k;
+            for (; j > 0 && plans[plan_order[j - 1]].relevance < plans[k].relevance; j--)
+                plan_order[j] = plan_order[j - 1];
+            plan_order[j] = k;
         }
-        run_plans(plans, order, np, target, st, opt, t0, &timed_out);
+        run_plans(plans, plan_order, np, target, st, opt, t0, &timed_out);
         for (int k = 0; k < np; k++) {
             if (!plans[k].started) {
                 plan_free(&plans[k]);
