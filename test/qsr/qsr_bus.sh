@@ -46,3 +46,7 @@ check "--print's facts count the header announces" \
 check "--help exits 0" bash -c "\"$BIN/cdsr-qsr\" --help > /dev/null"
 "$BIN/cdsr-qsr" --world "$CDSR_RUN_DIR/missing.world" --print 2>/dev/null
 check "a missing world exits 3" test $? = 3
+"$BIN/cdsr-qsr" --square-deg 50 2>/dev/null
+check "--square-deg over 45 is a usage error (2)" test $? = 2
+check "--square-deg 0 leaves a true (square) room's case as it is" \
+  cmp -s "$C" <("$BIN/cdsr-qsr" --world "$W" --print --with-regions --square-deg 0)
