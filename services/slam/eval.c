@@ -110,8 +110,8 @@ static void usage(FILE *f)
                "poses were found, 2 usage.\n");
 }
 
-/* Reads the log's SIM_TRUTH, POSE and last MAP. Returns 0, 1 with
- * have_map 0 when there is no MAP, or -1 with a message on stderr. */
+/* Reads the log's SIM_TRUTH, POSE, DETECTIONS and last MAP (*have_map 0
+ * when it has none). Returns 0, or -1 with a message on stderr. */
 static int tracks_from_log(const char *path, run_tracks_t *r, cdsr_map_t *map, int *have_map)
 {
     lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
