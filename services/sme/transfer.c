@@ -715,6 +715,19 @@ int cdsr_transfer_from_base(const cdsr_library_entry_t *base, const cdsr_library
     return out->status;
 }
 
+/* A base's trial (status s) into the query's totals: mappings tried,
+ * internal errors, whether any succeeded, and its notes appended to
+ * failures (n bytes). */
+static void tally(const cdsr_transfer_result_t *trial, int s, int *mappings, int *internal, bool *have,
+                  char *failures, size_t n)
+{
+    *mappings += trial->mappings_tried;
+    size_t fl = strlen(failures);
+    snprintf(failures + fl, n - fl, "%s", trial->message);
+    *internal += s == CDSR_TRANSFER_INTERNAL_ERROR;
+    *have |= s == CDSR_TRANSFER_OK;
+}
+
 int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, const char *type, const char *base_room,
                        const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *out)
 {
@@ -844,11 +857,7 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
             cdsr_transfer_result_t *trial = &buf[tried];
             int s = plan_finish(&plans[k], opt, trial);
             all[tried++] = trial;
-            mappings += trial->mappings_tried;
-            size_t fl = strlen(failures);
-            snprintf(failures + fl, sizeof failures - fl, "%s", trial->message);
-            internal += s == CDSR_TRANSFER_INTERNAL_ERROR;
-            have |= s == CDSR_TRANSFER_OK;
+            tally(trial, s, &mappings, &internal, &have, failures, sizeof failures);
         }
         free(plans);
         free(plan_order);
@@ -866,11 +875,7 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
         result_init(trial, type);
         int s = from_base(e, region, target, tprof, st, opt->cache, lib->generation, opt, trial);
         all[tried++] = trial;
-        mappings += trial->mappings_tried;
-        size_t fl = strlen(failures);
-        snprintf(failures + fl, sizeof failures - fl, "%s", trial->message);
-        internal += s == CDSR_TRANSFER_INTERNAL_ERROR;
-        have |= s == CDSR_TRANSFER_OK;
+        tally(trial, s, &mappings, &internal, &have, failures, sizeof failures);
         if (have && opt->choice == CDSR_TRANSFER_CHOOSE_FIRST)
             break;
     }
