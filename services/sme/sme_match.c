@@ -425,6 +425,11 @@ static int add_kernel(sme_ctx_t *x, int root)
     k->n = n;
     k->score = score;
     k->above = x->base_npar[x->mhs[root].b];
+    k->aff = 0;
+    for (int i = 0; i < n; i++)
+        if (x->mhs[dst[i]].type == MH_ENTITY)
+            k->aff += x->aff[dst[i]];
+    k->shash = x->shash[root];
     x->nkmhs += n;
     return 0;
 }
@@ -475,18 +480,35 @@ static int find_kernels(sme_ctx_t *x)
 }
 
 /* Kernel order, best first: score, then systematicity above the root, then
- * island weight, then structural evidence, then creation order (base item,
- * then target item: determinism). The tie-breakers are packed into one
- * integer (above: 8 bits, island and evidence: 28 bits each, relative to
- * their largest values), so a stable merge sort compares two integers. */
+ * structural affinity (sme_sig.c), then island weight, then structural
+ * evidence, then the root's structural fingerprint, and only then creation
+ * order: every key but the last comes from the facts' shape, so renaming
+ * entities or reordering facts leaves the order of unlike kernels alone.
+ * Scores are compared rounded to 40 bits of mantissa, so that sums taken
+ * in another order (a shuffled case) compare equal. A stable merge sort. */
 typedef struct {
-    uint64_t score, ties;
+    uint64_t score, ties, aff, shash;
     int idx;
 } kkey_t;
 
 static inline bool kkey_before(const kkey_t *p, const kkey_t *q)
 {
-    return p->score != q->score ? p->score > q->score : p->ties > q->ties;
+    if (p->score != q->score)
+        return p->score > q->score;
+    if (p->aff != q->aff)
+        return p->aff > q->aff;
+    if (p->ties != q->ties)
+        return p->ties > q->ties;
+    return p->shash > q->shash;
+}
+
+uint64_t sme_score_key(double s)
+{
+    uint64_t bits;
+    if (!(s > 0))
+        return 0;
+    memcpy(&bits, &s, sizeof bits); /* non-negative doubles order like their bits */
+    return (bits + 0x800) & ~(uint64_t)0xfff;
 }
 
 static uint64_t quantise(double v, double top, int bits)
@@ -517,11 +539,10 @@ static int sort_kernels(sme_ctx_t *x)
     }
     for (int i = 0; i < n; i++) {
         const sme_kernel_t *K = &x->kernels[i];
-        uint64_t bits;
-        double sc = K->score;
-        memcpy(&bits, &sc, sizeof bits); /* non-negative doubles order like their bits */
         uint64_t above = K->above > 255 ? 255 : (uint64_t)K->above;
-        a[i] = (kkey_t){bits, above << 56 | quantise(K->island, top_island, 28) << 28 | quantise(K->evidence, top_ev, 28), i};
+        a[i] = (kkey_t){sme_score_key(K->score) | above, /* above sits in the rounded-off bits */
+                        quantise(K->island, top_island, 28) << 28 | quantise(K->evidence, top_ev, 28),
+                        (uint64_t)K->aff, K->shash, i};
     }
     for (int w = 1; w < n; w *= 2) {
         for (int lo = 0; lo < n; lo += 2 * w) {
@@ -687,18 +708,35 @@ static int uf_find(int *parent, int r)
     return r;
 }
 
+/* Scratch for sme_islands, kept in the context across calls (the merge
+ * calls it several times a mapping). */
+static int islands_scratch(sme_ctx_t *x)
+{
+    if (x->isl_list)
+        return 0;
+    size_t n = (size_t)x->nkernels + 1, cap = 16;
+    while (cap < n * 2 + 2)
+        cap *= 2;
+    x->isl_list = malloc(n * sizeof *x->isl_list);
+    x->isl_parent = malloc(n * sizeof *x->isl_parent);
+    x->isl_rep = malloc(((size_t)x->nmhs + 1) * sizeof *x->isl_rep);
+    x->isl_wt = calloc(n, sizeof *x->isl_wt);
+    x->isl_wb = calloc(n, sizeof *x->isl_wb);
+    x->isl_keys = malloc(cap * sizeof *x->isl_keys);
+    x->isl_best = malloc(cap * sizeof *x->isl_best);
+    if (!x->isl_list || !x->isl_parent || !x->isl_rep || !x->isl_wt || !x->isl_wb || !x->isl_keys || !x->isl_best)
+        return -1;
+    return 0;
+}
+
 int sme_islands(sme_ctx_t *x, const uint8_t *active, double *island)
 {
-    int n = x->nkernels, nact = 0;
-    int *list = malloc(((size_t)n + 1) * sizeof *list);
-    int *parent = malloc(((size_t)n + 1) * sizeof *parent);
-    int *rep = malloc(((size_t)x->nmhs + 1) * sizeof *rep);
-    if (!list || !parent || !rep) {
-        free(list);
-        free(parent);
-        free(rep);
+    if (islands_scratch(x) != 0)
         return -1;
-    }
+    int n = x->nkernels, nact = 0;
+    int *list = x->isl_list, *parent = x->isl_parent, *rep = x->isl_rep;
+    double *wt = x->isl_wt, *wb = x->isl_wb, *best = x->isl_best;
+    uint64_t *keys = x->isl_keys;
     for (int k = 0; k < n; k++)
         if (!active || active[k]) {
             list[nact++] = k;
@@ -731,21 +769,17 @@ int sme_islands(sme_ctx_t *x, const uint8_t *active, double *island)
             }
         }
     }
-    for (int i = 0; i < nact; i++)
+    for (int i = 0; i < nact; i++) {
         parent[list[i]] = uf_find(parent, list[i]);
+        wt[parent[list[i]]] = wb[parent[list[i]]] = 0;
+    }
     /* An island's weight bounds what one consistent mapping can take from
      * it: each base fact and each target fact counts once (its best
      * kernel), and the smaller side is the bound. Kernels that all pair
      * different base facts with one target fact weigh one fact, not many. */
-    double *wt = calloc((size_t)n + 1, sizeof *wt), *wb = calloc((size_t)n + 1, sizeof *wb);
     size_t cap = 16;
     while (cap < (size_t)nact * 2 + 2)
         cap *= 2;
-    uint64_t *keys = malloc(cap * sizeof *keys);
-    double *best = malloc(cap * sizeof *best);
-    int rc = -1;
-    if (!wt || !wb || !keys || !best)
-        goto out;
     for (int side = 0; side < 2; side++) {
         double *acc = side ? wb : wt;
         memset(keys, 0xff, cap * sizeof *keys);
@@ -771,16 +805,7 @@ int sme_islands(sme_ctx_t *x, const uint8_t *active, double *island)
         int r = parent[list[i]];
         island[list[i]] = wt[r] < wb[r] ? wt[r] : wb[r];
     }
-    rc = 0;
-out:
-    free(list);
-    free(parent);
-    free(rep);
-    free(wt);
-    free(wb);
-    free(keys);
-    free(best);
-    return rc;
+    return 0;
 }
 
 static int find_islands(sme_ctx_t *x)
@@ -840,6 +865,15 @@ void sme_ctx_free(sme_ctx_t *x)
     free(x->inv);
     free(x->base_npar);
     free(x->hub);
+    free(x->aff);
+    free(x->shash);
+    free(x->isl_list);
+    free(x->isl_parent);
+    free(x->isl_rep);
+    free(x->isl_wt);
+    free(x->isl_wb);
+    free(x->isl_keys);
+    free(x->isl_best);
     sme_merge_free(x);
     memset(x, 0, sizeof *x);
 }
@@ -973,7 +1007,7 @@ int cdsr_sme_match(const cdsr_sme_case_t *base, const cdsr_sme_case_t *target, c
     }
     if (rc == 0) {
         check_consistency(&x);
-        if (find_kernels(&x) != 0 || rank_kernels(&x) != 0)
+        if (sme_signatures(&x) != 0 || find_kernels(&x) != 0 || rank_kernels(&x) != 0)
             rc = sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     }
     if (rc == 0)

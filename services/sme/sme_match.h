@@ -23,6 +23,8 @@ typedef struct {
     int root;
     int m0, n;         /* its MHs, parents first: kmhs[m0 .. m0 + n) */
     int above;         /* parents of the root's base item in the base */
+    double aff;        /* affinity of its entity MHs (sme_sig.c) */
+    uint64_t shash;    /* structural fingerprint of its root (sme_sig.c) */
 } sme_kernel_t;
 
 /* One global mapping while it is being built and scored. */
@@ -31,6 +33,8 @@ typedef struct {
     double *mh_score;  /* parallel to mhs */
     double score;
     int seed;          /* the kernel it started from */
+    int attempt;       /* which seed, in the order they were tried */
+    bool searched;     /* made by the search for the best (not only as an alternative) */
 } sme_gmap_t;
 
 typedef struct {
@@ -54,9 +58,16 @@ typedef struct {
     int *inv0, *inv;                   /* MH -> kernels holding it below the root */
     int *base_npar;
     uint8_t *hub;                      /* MHs shared by far more kernels than most */
+    int *isl_list, *isl_parent, *isl_rep;  /* scratch of sme_islands */
+    double *isl_wt, *isl_wb, *isl_best;
+    uint64_t *isl_keys;
+    double *aff;                       /* MH -> structural affinity (sme_sig.c) */
+    uint64_t *shash;                   /* MH -> structural fingerprint (sme_sig.c) */
     long nroots;
     /* merge state */
-    uint8_t *in_map, *kstate, *kused, *active;
+    uint8_t *in_map, *kstate, *kused, *active, *blocked;
+    int *rootk;                        /* MH -> the kernel it is the root of, or -1 */
+    int *bmh0, *bmh, *tmh0, *tmh;      /* item -> its MHs (base side, target side) */
     double *isl;
     int *bpart, *tpart, *need, *freeq, *mlist;
     int nmlist, nfreeq;
@@ -65,6 +76,11 @@ typedef struct {
     sme_gmap_t *gmaps; int ngmaps;
 } sme_ctx_t;
 
+/* A score as an ordering key: rounded to 40 bits of mantissa, so sums of
+ * the same terms in another order compare equal; 0 for s <= 0. */
+uint64_t sme_score_key(double s);
+/* Fills x->aff and x->shash for every MH (sme_sig.c); -1 on no memory. */
+int sme_signatures(sme_ctx_t *x);
 int sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err);
 /* Island weights (sme_match.c) of the kernels with active[k] set (all
  * when active is NULL), into island[k]; -1 on no memory. */

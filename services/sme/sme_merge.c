@@ -28,6 +28,9 @@ enum { K_FREE = 0, K_ADDED = 1, K_DEAD = 2 };
  * rest follow rank order. Each costs O(kernel sizes). */
 #define RESEED_BY_ISLAND 4
 #define RESEED_MIN_KERNELS 16
+/* Mappings built from distinct seeds whatever the number asked for, so the
+ * best one does not depend on it (up to this many asked for). */
+#define MERGE_STARTS 8
 
 void sme_merge_free(sme_ctx_t *x)
 {
@@ -43,11 +46,32 @@ void sme_merge_free(sme_ctx_t *x)
     free(x->heap);
     free(x->active);
     free(x->isl);
+    free(x->blocked);
+    free(x->rootk);
+    free(x->bmh0);
+    free(x->bmh);
+    free(x->tmh0);
+    free(x->tmh);
     for (int i = 0; i < x->ngmaps; i++) {
         free(x->gmaps[i].mhs);
         free(x->gmaps[i].mh_score);
     }
     free(x->gmaps);
+}
+
+/* Growth order: the larger gain (rounded, see sme_score_key), then the MH
+ * of more structural affinity, then its structural fingerprint; the MH id
+ * last, for determinism among the indistinguishable. */
+static bool heap_before(const sme_ctx_t *x, double g1, int m1, double g2, int m2)
+{
+    uint64_t k1 = sme_score_key(g1), k2 = sme_score_key(g2);
+    if (k1 != k2)
+        return k1 > k2;
+    if (x->aff[m1] != x->aff[m2])
+        return x->aff[m1] > x->aff[m2];
+    if (x->shash[m1] != x->shash[m2])
+        return x->shash[m1] > x->shash[m2];
+    return m1 < m2;
 }
 
 static int heap_push(sme_ctx_t *x, double g, int m)
@@ -61,10 +85,9 @@ static int heap_push(sme_ctx_t *x, double g, int m)
         x->heap_cap = cap;
     }
     int i = x->nheap++;
-    /* ties: the lower MH id first, for determinism */
     while (i > 0) {
         int p = (i - 1) / 2;
-        if (x->heap[p].g > g || (x->heap[p].g == g && x->heap[p].m < m))
+        if (!heap_before(x, g, m, x->heap[p].g, x->heap[p].m))
             break;
         x->heap[i] = x->heap[p];
         i = p;
@@ -85,10 +108,9 @@ static void heap_pop(sme_ctx_t *x, double *g, int *m)
         int c = 2 * i + 1;
         if (c >= x->nheap)
             break;
-        if (c + 1 < x->nheap &&
-            (x->heap[c + 1].g > x->heap[c].g || (x->heap[c + 1].g == x->heap[c].g && x->heap[c + 1].m < x->heap[c].m)))
+        if (c + 1 < x->nheap && heap_before(x, x->heap[c + 1].g, x->heap[c + 1].m, x->heap[c].g, x->heap[c].m))
             c++;
-        if (lg > x->heap[c].g || (lg == x->heap[c].g && lm < x->heap[c].m))
+        if (!heap_before(x, x->heap[c].g, x->heap[c].m, lg, lm))
             break;
         x->heap[i] = x->heap[c];
         i = c;
@@ -108,13 +130,31 @@ static bool mh_ok(const sme_ctx_t *x, int m)
     return x->bpart[h->b] < 0 && x->tpart[h->t] < 0;
 }
 
-static bool kernel_ok(const sme_ctx_t *x, int k)
+/* Blocks MH m (one-to-one rules it out now) and kills the free kernels
+ * that hold it, so that a free kernel is always consistent with the
+ * mapping: no kernel is ever checked again. */
+static void block_mh(sme_ctx_t *x, int m)
 {
-    const sme_kernel_t *K = &x->kernels[k];
-    for (int i = 0; i < K->n; i++)
-        if (!mh_ok(x, x->kmhs[K->m0 + i]))
-            return false;
-    return true;
+    if (x->blocked[m] || x->in_map[m])
+        return;
+    x->blocked[m] = 1;
+    for (int j = x->inv0[m]; j < x->inv0[m + 1]; j++)
+        if (x->kstate[x->inv[j]] == K_FREE)
+            x->kstate[x->inv[j]] = K_DEAD;
+    int k = x->rootk[m];
+    if (k >= 0 && x->kstate[k] == K_FREE)
+        x->kstate[k] = K_DEAD;
+}
+
+/* b <-> t has joined: every other MH of b or of t is out. */
+static void block_rivals(sme_ctx_t *x, int b, int t)
+{
+    for (int j = x->bmh0[b]; j < x->bmh0[b + 1]; j++)
+        if (x->mhs[x->bmh[j]].t != t)
+            block_mh(x, x->bmh[j]);
+    for (int j = x->tmh0[t]; j < x->tmh0[t + 1]; j++)
+        if (x->mhs[x->tmh[j]].b != b)
+            block_mh(x, x->tmh[j]);
 }
 
 static int add_kernel_to_map(sme_ctx_t *x, int k)
@@ -129,6 +169,7 @@ static int add_kernel_to_map(sme_ctx_t *x, int k)
         x->bpart[x->mhs[m].b] = x->mhs[m].t;
         x->tpart[x->mhs[m].t] = x->mhs[m].b;
         x->mlist[x->nmlist++] = m;
+        block_rivals(x, x->mhs[m].b, x->mhs[m].t);
         for (int j = x->inv0[m]; j < x->inv0[m + 1]; j++) {
             int k2 = x->inv[j];
             if (x->kstate[k2] != K_FREE)
@@ -172,10 +213,6 @@ static int grow(sme_ctx_t *x)
             int k = x->freeq[--x->nfreeq];
             if (x->kstate[k] != K_FREE)
                 continue;
-            if (!kernel_ok(x, k)) {
-                x->kstate[k] = K_DEAD;
-                continue;
-            }
             if (add_kernel_to_map(x, k) != 0)
                 return -1;
         }
@@ -190,10 +227,6 @@ static int grow(sme_ctx_t *x)
             int k = x->inv[j];
             if (x->kstate[k] != K_FREE || x->need[k] != 1)
                 continue;
-            if (!kernel_ok(x, k)) {
-                x->kstate[k] = K_DEAD;
-                continue;
-            }
             if (add_kernel_to_map(x, k) != 0)
                 return -1;
             break;
@@ -216,6 +249,7 @@ static bool kernel_has_base_item(const sme_ctx_t *x, int k, int b)
 static int build_one(sme_ctx_t *x, int seed)
 {
     memset(x->in_map, 0, (size_t)x->nmhs);
+    memset(x->blocked, 0, (size_t)x->nmhs);
     memset(x->kstate, 0, (size_t)x->nkernels);
     memset(x->gain, 0, (size_t)x->nmhs * sizeof *x->gain);
     memset(x->bpart, 0xff, ((size_t)x->base->nitems + 1) * sizeof *x->bpart);
@@ -230,7 +264,7 @@ static int build_one(sme_ctx_t *x, int seed)
         if (x->bpart[b] >= 0)
             continue;
         for (int k = 0; k < x->nkernels; k++) {
-            if (x->kstate[k] != K_FREE || !kernel_has_base_item(x, k, b) || !kernel_ok(x, k))
+            if (x->kstate[k] != K_FREE || !kernel_has_base_item(x, k, b))
                 continue;
             if (add_kernel_to_map(x, k) != 0 || grow(x) != 0)
                 return -1;
@@ -244,14 +278,9 @@ static int build_one(sme_ctx_t *x, int seed)
     for (int round = 0; round < RESEED_BY_ISLAND; round++) {
         int nact = 0;
         for (int k = 0; k < x->nkernels; k++) {
-            x->active[k] = 0;
-            if (x->kstate[k] != K_FREE)
+            x->active[k] = x->kstate[k] == K_FREE;
+            if (!x->active[k])
                 continue;
-            if (!kernel_ok(x, k)) {
-                x->kstate[k] = K_DEAD;
-                continue;
-            }
-            x->active[k] = 1;
             nact++;
         }
         if (nact < RESEED_MIN_KERNELS)
@@ -268,10 +297,6 @@ static int build_one(sme_ctx_t *x, int seed)
     for (int k = 0; k < x->nkernels; k++) {
         if (x->kstate[k] != K_FREE)
             continue;
-        if (!kernel_ok(x, k)) {
-            x->kstate[k] = K_DEAD;
-            continue;
-        }
         if (add_kernel_to_map(x, k) != 0 || grow(x) != 0)
             return -1;
     }
@@ -325,13 +350,135 @@ static int keep_mapping(sme_ctx_t *x, int seed)
     g->n = n;
     g->score = total;
     g->seed = seed;
+    g->attempt = x->ngmaps - 1;
     return 0;
+}
+
+/* The MHs of each base item and of each target item, and the kernel each
+ * MH is the root of, for block_rivals. */
+static int index_side(const sme_ctx_t *x, int nitems, bool base, int **start, int **list)
+{
+    int *s0 = calloc((size_t)nitems + 2, sizeof *s0), *l = malloc(((size_t)x->nmhs + 1) * sizeof *l);
+    int *fill = malloc(((size_t)nitems + 1) * sizeof *fill);
+    *start = s0;
+    *list = l;
+    if (!s0 || !l || !fill) {
+        free(fill);
+        return -1;
+    }
+    for (int m = 0; m < x->nmhs; m++)
+        s0[(base ? x->mhs[m].b : x->mhs[m].t) + 1]++;
+    for (int i = 0; i < nitems; i++)
+        s0[i + 1] += s0[i];
+    memcpy(fill, s0, (size_t)nitems * sizeof *fill);
+    for (int m = 0; m < x->nmhs; m++)
+        l[fill[base ? x->mhs[m].b : x->mhs[m].t]++] = m;
+    free(fill);
+    return 0;
+}
+
+static int index_rivals(sme_ctx_t *x)
+{
+    x->blocked = malloc((size_t)x->nmhs + 1);
+    x->rootk = malloc(((size_t)x->nmhs + 1) * sizeof *x->rootk);
+    if (!x->blocked || !x->rootk)
+        return -1;
+    memset(x->rootk, 0xff, ((size_t)x->nmhs + 1) * sizeof *x->rootk);
+    for (int k = 0; k < x->nkernels; k++)
+        x->rootk[x->kernels[k].root] = k;
+    if (index_side(x, x->base->nitems, true, &x->bmh0, &x->bmh) != 0 ||
+        index_side(x, x->target->nitems, false, &x->tmh0, &x->tmh) != 0)
+        return -1;
+    return 0;
+}
+
+/* Mapping order, best first: score (rounded, see sme_score_key), then the
+ * order their seeds were tried in, which is the kernels' structural rank
+ * (a mapping grown from a kernel with more base structure above it first). */
+static bool gmap_before(const sme_gmap_t *p, const sme_gmap_t *q)
+{
+    uint64_t a = sme_score_key(p->score), b = sme_score_key(q->score);
+    if (a != b)
+        return a > b;
+    return p->attempt < q->attempt;
+}
+
+/* The best mapping of the search first, then the rest, each in
+ * gmap_before's order. */
+static void sort_gmaps(sme_ctx_t *x)
+{
+    for (int i = 1; i < x->ngmaps; i++) {
+        sme_gmap_t g = x->gmaps[i];
+        int j = i;
+        while (j > 0 && gmap_before(&g, &x->gmaps[j - 1])) {
+            x->gmaps[j] = x->gmaps[j - 1];
+            j--;
+        }
+        x->gmaps[j] = g;
+    }
+    int first = 0;
+    while (first < x->ngmaps && !x->gmaps[first].searched)
+        first++;
+    if (first < x->ngmaps) {
+        sme_gmap_t g = x->gmaps[first];
+        memmove(x->gmaps + 1, x->gmaps, (size_t)first * sizeof g);
+        x->gmaps[0] = g;
+    }
+}
+
+/* An upper bound on any mapping's score, from one side: every item is in
+ * at most one MH of a mapping, whose local score is at most the best of
+ * that item's MHs and whose trickle-down comes from MHs of the item's
+ * parents, each bounded the same way (items come after their arguments,
+ * so one pass from the last item down). */
+static double side_bound(const sme_ctx_t *x, const cdsr_sme_case_t *c, bool base)
+{
+    double *best = malloc(((size_t)c->nitems + 1) * sizeof *best), *acc = calloc((size_t)c->nitems + 1, sizeof *acc);
+    uint8_t *has = calloc((size_t)c->nitems + 1, 1);
+    double total = -1;
+    if (!best || !acc || !has)
+        goto out;
+    for (int i = 0; i < c->nitems; i++)
+        best[i] = 0;
+    for (int m = 0; m < x->nmhs; m++) {
+        int i = base ? x->mhs[m].b : x->mhs[m].t;
+        has[i] = 1;
+        if (x->mhs[m].local > best[i])
+            best[i] = x->mhs[m].local;
+    }
+    total = 0;
+    for (int i = c->nitems - 1; i >= 0; i--) {
+        if (!has[i])
+            continue;
+        double s = best[i] + acc[i];
+        if (x->opt.max_score > 0 && s > x->opt.max_score)
+            s = x->opt.max_score;
+        total += s;
+        const sme_item_t *it = &c->items[i];
+        if (it->type == ITEM_EXPR)
+            for (int a = 0; a < it->nargs; a++)
+                acc[c->args[it->args + a]] += x->opt.trickle_down * s;
+    }
+out:
+    free(best);
+    free(acc);
+    free(has);
+    return total;
+}
+
+static double score_bound(const sme_ctx_t *x)
+{
+    double b = side_bound(x, x->base, true), t = side_bound(x, x->target, false);
+    if (b < 0 || t < 0)
+        return 1e300; /* no memory for the bound: never stop early */
+    return b < t ? b : t;
 }
 
 int sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
 {
     size_t nm = (size_t)x->nmhs + 1, nk = (size_t)x->nkernels + 1;
-    int attempts = x->opt.max_mappings * (x->nmust ? 2 : 1);
+    int plain = x->opt.max_mappings > MERGE_STARTS ? x->opt.max_mappings : MERGE_STARTS;
+    int attempts = plain * (x->nmust ? 2 : 1);
     x->in_map = malloc(nm);
     x->kstate = malloc(nk);
     x->kused = calloc(nk, 1);
@@ -347,10 +494,26 @@ int sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
     if (!x->in_map || !x->kstate || !x->kused || !x->bpart || !x->tpart || !x->need || !x->freeq || !x->mlist ||
         !x->gain || !x->gmaps || !x->active || !x->isl)
         return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+    if (index_rivals(x) != 0)
+        return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     /* Seeds: the best kernels not yet in an earlier mapping; with must-map
-     * items, also the best unused kernels that hold them. */
+     * items, also the best unused kernels that hold them. The search tries
+     * MERGE_STARTS seeds of each kind, fewer once a mapping reaches the
+     * bound (none can score more); the attempts after it only make the
+     * further mappings asked for, so the best does not depend on how many
+     * are asked for. */
+    uint64_t bound = sme_score_key(score_bound(x));
+    bool reached = false;
     for (int a = 0; a < attempts; a++) {
-        bool by_must = a >= x->opt.max_mappings;
+        bool by_must = a >= plain;
+        int idx = by_must ? a - plain : a;
+        bool search = idx < MERGE_STARTS && !reached;
+        if (!search && x->ngmaps >= x->opt.max_mappings) {
+            if (by_must)
+                break;
+            a = plain - 1;
+            continue;
+        }
         int seed = -1;
         for (int k = 0; k < x->nkernels && seed < 0; k++) {
             if (x->kused[k])
@@ -366,7 +529,7 @@ int sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
         if (seed < 0) {
             if (by_must)
                 break;
-            a = x->opt.max_mappings - 1; /* no more plain seeds: go on with must-map seeds */
+            a = plain - 1; /* no more plain seeds: go on with must-map seeds */
             continue;
         }
         int ok = build_one(x, seed);
@@ -375,8 +538,15 @@ int sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
         for (int k = 0; k < x->nkernels; k++)
             if (x->kstate[k] == K_ADDED)
                 x->kused[k] = 1;
+        int before = x->ngmaps;
         if (ok && keep_mapping(x, seed) != 0)
             return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+        if (x->ngmaps > before) {
+            x->gmaps[before].searched = search;
+            if (sme_score_key(x->gmaps[before].score) >= bound)
+                reached = true;
+        }
     }
+    sort_gmaps(x);
     return sme_build_result(x, out, err);
 }

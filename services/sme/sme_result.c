@@ -273,12 +273,13 @@ int sme_build_result(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
     r->stats.mhs = x->nmhs;
     r->stats.kernels = x->nkernels;
     r->stats.root_mhs = x->nroots;
-    /* best first; equal scores keep the order they were made in */
+    /* best first (scores compared as sme_merge ranks them); equal scores
+     * keep sme_merge's order */
     int order[2 * CDSR_SME_MAX_MAPPINGS + 1];
     int n = 0;
     for (int i = 0; i < x->ngmaps; i++) {
         int j = n++;
-        while (j > 0 && x->gmaps[order[j - 1]].score < x->gmaps[i].score) {
+        while (j > 0 && sme_score_key(x->gmaps[order[j - 1]].score) < sme_score_key(x->gmaps[i].score)) {
             order[j] = order[j - 1];
             j--;
         }

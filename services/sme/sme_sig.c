@@ -1,0 +1,194 @@
+/* Structural signatures: what each correspondence is supported by, computed
+ * from the facts' shape alone (functor names, argument positions, numbers),
+ * never from entity names or the order of facts, so that the merge's
+ * tie-breaks give the same mapping for a renamed or reshuffled case.
+ *
+ * Each case's items get colours by colour refinement (Weisfeiler-Lehman):
+ * round 0 tells entities, numbers and functors apart; each further round
+ * folds in, as a multiset, the colours of an item's arguments and of the
+ * expressions it is an argument of, with the argument position. An entity's
+ * features in round r are the colours (round r - 1) of the expressions
+ * around it, each with its position. The affinity of an entity MH b <-> t
+ * is the number of features b and t share, summed over the rounds: how much
+ * like-shaped structure surrounds both ends, growing as the neighbourhoods
+ * agree further out. Desk1 <-> Desk1 of a room and its turned copy shares
+ * everything at every round; Desk1 <-> Whiteboard1 shares little beyond the
+ * first. An expression MH's affinity is the sum of its arguments'. The hash
+ * of an MH is a structural fingerprint of its two items' last colours, the
+ * tie-break of last resort before creation order.
+ *
+ * Cost: O(rounds x (items + argument slots)) per case, and a merge of two
+ * sorted feature lists per entity MH and round. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "sme_match.h"
+
+#define SIG_ROUNDS 3
+
+/* Odd constants that tag argument positions, up and down. */
+#define TAG_DOWN 0x9e3779b97f4a7c15ULL
+#define TAG_UP 0xc2b2ae3d27d4eb4fULL
+
+typedef struct {
+    int n;               /* items */
+    uint64_t *col;       /* (SIG_ROUNDS + 1) x n colours */
+    int *inc0;           /* item -> its incidences (as an argument): inc0[i] .. inc0[i + 1] */
+    uint64_t *feat;      /* SIG_ROUNDS x incidences: sorted within each item's range */
+    int ninc;
+} sig_case_t;
+
+static void sig_free(sig_case_t *s)
+{
+    free(s->col);
+    free(s->inc0);
+    free(s->feat);
+}
+
+static int cmp_u64(const void *a, const void *b)
+{
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return x < y ? -1 : x > y;
+}
+
+static int sig_case(const cdsr_sme_case_t *c, sig_case_t *s)
+{
+    int n = c->nitems;
+    memset(s, 0, sizeof *s);
+    s->n = n;
+    s->col = malloc((size_t)(SIG_ROUNDS + 1) * ((size_t)n + 1) * sizeof *s->col);
+    s->inc0 = calloc((size_t)n + 2, sizeof *s->inc0);
+    uint64_t *acc = malloc(((size_t)n + 1) * sizeof *acc);
+    int *par = NULL, *role = NULL, *fill = NULL;
+    if (!s->col || !s->inc0 || !acc)
+        goto fail;
+    for (int i = 0; i < n; i++) {
+        const sme_item_t *it = &c->items[i];
+        if (it->type == ITEM_EXPR)
+            for (int a = 0; a < it->nargs; a++)
+                s->inc0[c->args[it->args + a] + 1]++;
+    }
+    for (int i = 0; i < n; i++)
+        s->inc0[i + 1] += s->inc0[i];
+    s->ninc = s->inc0[n];
+    par = malloc(((size_t)s->ninc + 1) * sizeof *par);
+    role = malloc(((size_t)s->ninc + 1) * sizeof *role);
+    fill = malloc(((size_t)n + 1) * sizeof *fill);
+    s->feat = malloc((size_t)SIG_ROUNDS * ((size_t)s->ninc + 1) * sizeof *s->feat);
+    if (!par || !role || !fill || !s->feat)
+        goto fail;
+    memcpy(fill, s->inc0, (size_t)n * sizeof *fill);
+    for (int i = 0; i < n; i++) {
+        const sme_item_t *it = &c->items[i];
+        if (it->type == ITEM_EXPR)
+            for (int a = 0; a < it->nargs; a++) {
+                int k = fill[c->args[it->args + a]]++;
+                par[k] = i;
+                role[k] = a + 1;
+            }
+    }
+    uint64_t *c0 = s->col;
+    for (int i = 0; i < n; i++) {
+        const sme_item_t *it = &c->items[i];
+        if (it->type == ITEM_ENTITY) {
+            c0[i] = sme_mix64(1);
+        } else if (it->type == ITEM_NUMBER) {
+            double v = it->number + 0.0; /* -0 and 0 alike */
+            c0[i] = sme_hash_bytes(&v, sizeof v, 2);
+        } else {
+            const char *f = sme_fname(c, it->fn);
+            c0[i] = sme_hash_bytes(f, strlen(f), 3 + (uint64_t)it->nargs);
+        }
+    }
+    for (int r = 1; r <= SIG_ROUNDS; r++) {
+        const uint64_t *prev = s->col + (size_t)(r - 1) * n;
+        uint64_t *cur = s->col + (size_t)r * n, *feat = s->feat + (size_t)(r - 1) * s->ninc;
+        for (int i = 0; i < n; i++)
+            acc[i] = sme_mix64(prev[i] + (uint64_t)r);
+        for (int i = 0; i < n; i++) {
+            const sme_item_t *it = &c->items[i];
+            for (int a = 0; it->type == ITEM_EXPR && a < it->nargs; a++)
+                acc[i] += sme_mix64(prev[c->args[it->args + a]] + TAG_DOWN * (uint64_t)(a + 1));
+        }
+        for (int i = 0; i < n; i++)
+            for (int k = s->inc0[i]; k < s->inc0[i + 1]; k++) {
+                feat[k] = sme_mix64(prev[par[k]] ^ TAG_UP * (uint64_t)role[k]);
+                acc[i] += feat[k];
+            }
+        for (int i = 0; i < n; i++) {
+            cur[i] = sme_mix64(acc[i]);
+            int lo = s->inc0[i], hi = s->inc0[i + 1];
+            if (hi - lo > 1)
+                qsort(feat + lo, (size_t)(hi - lo), sizeof *feat, cmp_u64);
+        }
+    }
+    free(acc);
+    free(par);
+    free(role);
+    free(fill);
+    return 0;
+fail:
+    free(acc);
+    free(par);
+    free(role);
+    free(fill);
+    sig_free(s);
+    return -1;
+}
+
+/* Features two sorted lists share, as multisets. */
+static int common(const uint64_t *a, int na, const uint64_t *b, int nb)
+{
+    int i = 0, j = 0, n = 0;
+    while (i < na && j < nb) {
+        if (a[i] == b[j]) {
+            n++;
+            i++;
+            j++;
+        } else if (a[i] < b[j]) {
+            i++;
+        } else {
+            j++;
+        }
+    }
+    return n;
+}
+
+int sme_signatures(sme_ctx_t *x)
+{
+    sig_case_t B, T;
+    if (sig_case(x->base, &B) != 0)
+        return -1;
+    if (sig_case(x->target, &T) != 0) {
+        sig_free(&B);
+        return -1;
+    }
+    x->aff = malloc(((size_t)x->nmhs + 1) * sizeof *x->aff);
+    x->shash = malloc(((size_t)x->nmhs + 1) * sizeof *x->shash);
+    if (!x->aff || !x->shash) {
+        sig_free(&B);
+        sig_free(&T);
+        return -1;
+    }
+    const uint64_t *bl = B.col + (size_t)SIG_ROUNDS * B.n, *tl = T.col + (size_t)SIG_ROUNDS * T.n;
+    /* children before parents: MH ids are a topological order */
+    for (int m = 0; m < x->nmhs; m++) {
+        const sme_mh_t *h = &x->mhs[m];
+        x->shash[m] = sme_mix64(bl[h->b] * 3 + sme_mix64(tl[h->t]));
+        double a = 0;
+        if (h->type == MH_ENTITY) {
+            for (int r = 0; r < SIG_ROUNDS; r++) {
+                const uint64_t *fb = B.feat + (size_t)r * B.ninc, *ft = T.feat + (size_t)r * T.ninc;
+                a += common(fb + B.inc0[h->b], B.inc0[h->b + 1] - B.inc0[h->b], ft + T.inc0[h->t],
+                            T.inc0[h->t + 1] - T.inc0[h->t]);
+            }
+        } else {
+            for (int i = 0; i < h->nkids; i++)
+                a += x->aff[x->kids[h->kid0 + i]];
+        }
+        x->aff[m] = a;
+    }
+    sig_free(&B);
+    sig_free(&T);
+    return 0;
+}
