@@ -733,11 +733,13 @@ static void test_options_checked(void **state)
     cdsr_sme_case_free(t);
 }
 
+static const char *bench_dir(void);
+
 /* The benchmark files, when present, as the README reports them. */
 static void test_bench_cases(void **state)
 {
     (void)state;
-    const char *dir = "../shared/bench-cases";
+    const char *dir = bench_dir();
     static const struct { int n; double score; } want[] = {{8, 0.3145}, {20, 0.9265}, {40, 2.0485}, {60, 3.1705}};
     for (int i = 0; i < 4; i++) {
         char bp[256], tp[256], err[CDSR_SME_ERROR_MAX];
@@ -793,6 +795,371 @@ static void test_project_vocabulary(void **state)
     remove("build/test-sme.vocab");
 }
 
+
+/* ---- issue 16 and 23.7: what the merge must find, whatever the names,
+ * the fact order or the number of mappings asked for ---- */
+
+/* The benchmark directory: $CDSR_BENCH_CASES, else ../shared/bench-cases. */
+static const char *bench_dir(void)
+{
+    const char *d = getenv("CDSR_BENCH_CASES");
+    return d && *d ? d : "../shared/bench-cases";
+}
+
+static char *read_text(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *s = malloc((size_t)n + 1);
+    size_t got = fread(s, 1, (size_t)n, f);
+    s[got] = '\0';
+    fclose(f);
+    return s;
+}
+
+/* Every entity of the base maps to the target entity of the same name
+ * (prefixed by prefix in the target), and every target fact is mapped. */
+static void assert_identity(const cdsr_sme_mapping_t *m, const cdsr_sme_case_t *t, const char *prefix)
+{
+    assert_int_equal(cdsr_sme_mapping_ntarget_facts(m), cdsr_sme_case_nfacts(t));
+    int entities = 0;
+    for (int i = 0; i < cdsr_sme_mapping_ncorrespondences(m); i++) {
+        const cdsr_sme_corr_t *c = cdsr_sme_mapping_correspondence(m, i);
+        if (!c->is_entity)
+            continue;
+        char want[256], query[256];
+        snprintf(want, sizeof want, "%s%s", prefix, c->base);
+        snprintf(query, sizeof query, "%sQueryRegion", prefix);
+        if (strcmp(c->target, query) == 0)
+            continue; /* the region asked about, named differently on purpose */
+        if (strcmp(c->target, want) != 0)
+            fail_msg("%s -> %s, not %s", c->base, c->target, want);
+        entities++;
+    }
+    assert_true(entities > 0);
+}
+
+/* Facts one a line, shuffled by a fixed LCG, every entity renamed
+ * prefix + name (numbers and functors kept), comments dropped. */
+static char *rename_shuffle(const char *text, const char *prefix, unsigned seed)
+{
+    size_t n = strlen(text), nl = 0, cap = 64;
+    char **lines = malloc(cap * sizeof *lines);
+    char *copy = strdup(text);
+    for (char *save = NULL, *l = strtok_r(copy, "\n", &save); l; l = strtok_r(NULL, "\n", &save)) {
+        if (l[0] != '(')
+            continue;
+        if (nl == cap)
+            lines = realloc(lines, (cap *= 2) * sizeof *lines);
+        lines[nl++] = l;
+    }
+    for (size_t i = nl; i > 1; i--) {
+        seed = seed * 1103515245u + 12345u;
+        size_t j = (seed >> 8) % i;
+        char *t = lines[i - 1];
+        lines[i - 1] = lines[j];
+        lines[j] = t;
+    }
+    char *out = malloc(n * 3 + 16), *o = out;
+    for (size_t i = 0; i < nl; i++) {
+        const char *p = lines[i];
+        bool head = false; /* the next symbol is a functor */
+        while (*p) {
+            if (*p == '(') {
+                head = true;
+                *o++ = *p++;
+            } else if (*p == ')' || *p == ' ' || *p == '\t') {
+                *o++ = *p++;
+            } else {
+                const char *e = p;
+                while (*e && *e != ' ' && *e != ')' && *e != '(' && *e != '\t')
+                    e++;
+                bool number = (*p >= '0' && *p <= '9') || *p == '-' || *p == '.';
+                if (!head && !number) {
+                    strcpy(o, prefix);
+                    o += strlen(prefix);
+                }
+                memcpy(o, p, (size_t)(e - p));
+                o += e - p;
+                p = e;
+                head = false;
+            }
+        }
+        *o++ = '\n';
+    }
+    *o = '\0';
+    free(lines);
+    free(copy);
+    return out;
+}
+
+static cdsr_sme_case_t *load_bench(const char *file)
+{
+    char path[1024], err[CDSR_SME_ERROR_MAX];
+    snprintf(path, sizeof path, "%s/real/%s", bench_dir(), file);
+    cdsr_sme_case_t *c = NULL;
+    if (cdsr_sme_case_load(path, NULL, &c, err) != 0)
+        return NULL;
+    return c;
+}
+
+/* rows16-rot23 -> rows16 (the same relation facts, one room turned 23
+ * degrees): SME v4's greedy merge finds the identity, 3.5320, 416 of 416;
+ * ours must too, with strengths and without. studio-long -> studio-ell:
+ * SME v4 0.3655 without strengths. */
+static void test_real_pairs(void **state)
+{
+    (void)state;
+    cdsr_sme_case_t *b = load_bench("rows16-rot23-to-rows16-front-base.case");
+    cdsr_sme_case_t *t = load_bench("rows16-rot23-to-rows16-front-target.case");
+    if (!b || !t) {
+        print_message("skipping: no %s/real (set CDSR_BENCH_CASES)\n", bench_dir());
+        cdsr_sme_case_free(b);
+        cdsr_sme_case_free(t);
+        return;
+    }
+    cdsr_sme_options_t o;
+    cdsr_sme_options_default(&o);
+    for (int strengths = 0; strengths < 2; strengths++) {
+        o.use_strengths = strengths;
+        cdsr_sme_result_t *r = match(b, t, &o);
+        const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(r, 0);
+        assert_non_null(m);
+        assert_identity(m, t, "");
+        assert_true(cdsr_sme_mapping_score(m) >= 3.5320);
+        cdsr_sme_result_free(r);
+    }
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+    b = load_bench("studio-long-to-studio-ell-kitchen-base.case");
+    t = load_bench("studio-long-to-studio-ell-kitchen-target.case");
+    assert_non_null(b);
+    assert_non_null(t);
+    o.use_strengths = false;
+    cdsr_sme_result_t *r = match(b, t, &o);
+    assert_true(cdsr_sme_mapping_score(cdsr_sme_result_mapping(r, 0)) >= 0.3655 - 1e-9);
+    cdsr_sme_result_free(r);
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+}
+
+/* A room of the dataset (its library case, taught regions included)
+ * against its own facts without the regions, as the query path asks: the
+ * identity, every target fact. */
+static void test_room_against_itself(void **state)
+{
+    (void)state;
+    static const char *rooms[] = {"data/library/classroom-rows16.case", "data/library/studio-ell.case",
+                                  "data/library/classroom-u12.case", "data/library/classroom-seminar6.case"};
+    for (size_t i = 0; i < sizeof rooms / sizeof *rooms; i++) {
+        char err[CDSR_SME_ERROR_MAX];
+        cdsr_sme_case_t *c = NULL;
+        assert_int_equal(cdsr_sme_case_load(rooms[i], NULL, &c, err), 0);
+        char *text = read_text(rooms[i]);
+        assert_non_null(text);
+        char *facts = malloc(strlen(text) + 2), *o = facts;
+        for (char *save = NULL, *l = strtok_r(text, "\n", &save); l; l = strtok_r(NULL, "\n", &save))
+            if (strncmp(l, "(regionType ", 12) != 0 && strncmp(l, "(boundarySegment ", 17) != 0)
+                o += sprintf(o, "%s\n", l);
+        *o = '\0';
+        cdsr_sme_case_t *t = parse(facts);
+        free(facts);
+        assert_true(cdsr_sme_case_nfacts(t) < cdsr_sme_case_nfacts(c));
+        for (int strengths = 0; strengths < 2; strengths++) {
+            cdsr_sme_options_t opt;
+            cdsr_sme_options_default(&opt);
+            opt.use_strengths = strengths;
+            cdsr_sme_result_t *r = match(c, t, &opt);
+            assert_identity(cdsr_sme_result_mapping(r, 0), t, "");
+            cdsr_sme_result_free(r);
+        }
+        cdsr_sme_case_free(t);
+        cdsr_sme_case_free(c);
+        free(text);
+    }
+}
+
+/* Renaming every entity and shuffling the facts of the target gives the
+ * same mapping (up to the renaming) and the same score. */
+static void test_rename_shuffle(void **state)
+{
+    (void)state;
+    char path[1024];
+    snprintf(path, sizeof path, "%s/real/rows16-rot23-to-rows16-front-target.case", bench_dir());
+    char *text = read_text(path);
+    cdsr_sme_case_t *b = load_bench("rows16-rot23-to-rows16-front-base.case");
+    if (!text || !b) {
+        print_message("skipping: no %s/real (set CDSR_BENCH_CASES)\n", bench_dir());
+        free(text);
+        cdsr_sme_case_free(b);
+        return;
+    }
+    for (unsigned seed = 1; seed <= 3; seed++) {
+        char *moved = rename_shuffle(text, "Zq", seed);
+        cdsr_sme_case_t *t = parse(moved);
+        for (int strengths = 0; strengths < 2; strengths++) {
+            cdsr_sme_options_t o;
+            cdsr_sme_options_default(&o);
+            o.use_strengths = strengths;
+            cdsr_sme_result_t *r = match(b, t, &o);
+            assert_identity(cdsr_sme_result_mapping(r, 0), t, "Zq");
+            cdsr_sme_result_free(r);
+        }
+        cdsr_sme_case_free(t);
+        free(moved);
+    }
+    free(text);
+    cdsr_sme_case_free(b);
+    /* a pair with no complete mapping: the studio rooms, base and target
+     * both renamed and shuffled, the same score and correspondences */
+    cdsr_sme_case_t *sb = load_bench("studio-long-to-studio-ell-kitchen-base.case");
+    cdsr_sme_case_t *st = load_bench("studio-long-to-studio-ell-kitchen-target.case");
+    assert_non_null(sb);
+    assert_non_null(st);
+    cdsr_sme_options_t o;
+    cdsr_sme_options_default(&o);
+    o.use_strengths = false;
+    cdsr_sme_result_t *r0 = match(sb, st, &o);
+    const cdsr_sme_mapping_t *m0 = cdsr_sme_result_mapping(r0, 0);
+    snprintf(path, sizeof path, "%s/real/studio-long-to-studio-ell-kitchen-target.case", bench_dir());
+    char *tt = read_text(path);
+    snprintf(path, sizeof path, "%s/real/studio-long-to-studio-ell-kitchen-base.case", bench_dir());
+    char *bt = read_text(path);
+    for (unsigned seed = 7; seed <= 9; seed++) {
+        char *mb = rename_shuffle(bt, "Yb", seed), *mt = rename_shuffle(tt, "Zq", seed * 31);
+        cdsr_sme_case_t *b2 = parse(mb), *t2 = parse(mt);
+        cdsr_sme_result_t *r = match(b2, t2, &o);
+        const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(r, 0);
+        assert_float_equal(cdsr_sme_mapping_score(m), cdsr_sme_mapping_score(m0), 1e-9);
+        assert_int_equal(cdsr_sme_mapping_ncorrespondences(m), cdsr_sme_mapping_ncorrespondences(m0));
+        for (int i = 0; i < cdsr_sme_mapping_ncorrespondences(m0); i++) {
+            const cdsr_sme_corr_t *c = cdsr_sme_mapping_correspondence(m0, i);
+            if (!c->is_entity)
+                continue;
+            char bn[256], tn[256];
+            snprintf(bn, sizeof bn, "Yb%s", c->base);
+            snprintf(tn, sizeof tn, "Zq%s", c->target);
+            const char *got = cdsr_sme_mapping_target_of(m, bn);
+            if (!got || strcmp(got, tn) != 0)
+                fail_msg("seed %u: %s -> %s, not %s", seed, bn, got ? got : "(none)", tn);
+        }
+        cdsr_sme_result_free(r);
+        cdsr_sme_case_free(b2);
+        cdsr_sme_case_free(t2);
+        free(mb);
+        free(mt);
+    }
+    free(tt);
+    free(bt);
+    cdsr_sme_result_free(r0);
+    cdsr_sme_case_free(sb);
+    cdsr_sme_case_free(st);
+}
+
+/* The best mapping does not depend on how many are asked for (issue 23.7:
+ * -n 1, 3 and 8 gave 2.754, 3.263 and 3.541). */
+static void test_best_independent_of_n(void **state)
+{
+    (void)state;
+    char *bt = classroom(5, 8, "Desk", "Group1", "Room3", true), *tt = classroom(5, 6, "TDesk", "Group2", "Room7", false);
+    cdsr_sme_case_t *cases[4] = {parse(bt), parse(tt), load_bench("studio-long-to-studio-ell-kitchen-base.case"),
+                                 load_bench("studio-long-to-studio-ell-kitchen-target.case")};
+    for (int p = 0; p < 2; p++) {
+        if (!cases[2 * p] || !cases[2 * p + 1])
+            continue;
+        cdsr_sme_options_t o;
+        cdsr_sme_options_default(&o);
+        o.max_mappings = 1;
+        cdsr_sme_result_t *r1 = match(cases[2 * p], cases[2 * p + 1], &o);
+        const cdsr_sme_mapping_t *a = cdsr_sme_result_mapping(r1, 0);
+        static const int ns[] = {2, 3, 8, 20, 64};
+        for (size_t k = 0; k < sizeof ns / sizeof *ns; k++) {
+            o.max_mappings = ns[k];
+            cdsr_sme_result_t *r = match(cases[2 * p], cases[2 * p + 1], &o);
+            const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(r, 0);
+            assert_true(cdsr_sme_mapping_score(m) == cdsr_sme_mapping_score(a));
+            assert_int_equal(cdsr_sme_mapping_ncorrespondences(m), cdsr_sme_mapping_ncorrespondences(a));
+            for (int i = 0; i < cdsr_sme_mapping_ncorrespondences(a); i++)
+                assert_string_equal(cdsr_sme_mapping_correspondence(m, i)->target,
+                                    cdsr_sme_mapping_correspondence(a, i)->target);
+            cdsr_sme_result_free(r);
+        }
+        cdsr_sme_result_free(r1);
+    }
+    for (int i = 0; i < 4; i++)
+        cdsr_sme_case_free(cases[i]);
+    free(bt);
+    free(tt);
+}
+
+/* A grid against its mirrored copy (x directions swapped) and its copy
+ * turned by 180 degrees (x and y swapped): the complete mapping is the
+ * mirror or the turn, desk (r, c) to the desk at the image of (r, c). */
+static char *swap_functors(const char *text, bool x, bool y)
+{
+    size_t n = strlen(text);
+    char *out = malloc(n * 2 + 1), *o = out;
+    for (const char *p = text; *p;) {
+        if (p[0] == '(' && p[1] == 'x' && (strncmp(p + 2, "Plus", 4) == 0 || strncmp(p + 2, "Minus", 5) == 0 ||
+                                           strncmp(p + 2, "Zero", 4) == 0)) {
+            const char *xs = p + 2;
+            int xl = xs[0] == 'M' ? 5 : 4;
+            const char *ys = xs + xl + 1; /* after 'Y' */
+            int yl = ys[0] == 'M' ? 5 : 4;
+            const char *xn = x && xs[0] == 'P' ? "Minus" : x && xs[0] == 'M' ? "Plus" : NULL;
+            const char *yn = y && ys[0] == 'P' ? "Minus" : y && ys[0] == 'M' ? "Plus" : NULL;
+            o += sprintf(o, "(x%.*sY%.*s", xn ? (int)strlen(xn) : xl, xn ? xn : xs, yn ? (int)strlen(yn) : yl,
+                         yn ? yn : ys);
+            p = ys + yl;
+        } else {
+            *o++ = *p++;
+        }
+    }
+    *o = '\0';
+    return out;
+}
+
+static void test_turned_and_mirrored(void **state)
+{
+    (void)state;
+    const int rows = 4, cols = 5;
+    char *bt = classroom(rows, cols, "Desk", "Group1", "Room3", true);
+    char *tt = classroom(rows, cols, "TDesk", "Group2", "Room7", false);
+    cdsr_sme_case_t *b = parse(bt);
+    for (int turn = 0; turn < 2; turn++) {
+        char *ct = swap_functors(tt, true, turn == 1);
+        cdsr_sme_case_t *t = parse(ct);
+        for (int n = 1; n <= 3; n += 2) {
+            cdsr_sme_options_t o;
+            cdsr_sme_options_default(&o);
+            o.max_mappings = n;
+            cdsr_sme_result_t *r = match(b, t, &o);
+            const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(r, 0);
+            assert_int_equal(cdsr_sme_mapping_ntarget_facts(m), cdsr_sme_case_nfacts(t));
+            assert_float_equal(cdsr_sme_mapping_score(m), cdsr_sme_case_nfacts(t) * 0.0085, 1e-9);
+            for (int rr = 0; rr < rows; rr++)
+                for (int cc = 0; cc < cols; cc++) {
+                    int r2 = turn ? rows - 1 - rr : rr, c2 = cols - 1 - cc;
+                    char bn[32], tn[32];
+                    snprintf(bn, sizeof bn, "Desk%d", rr * cols + cc + 1);
+                    snprintf(tn, sizeof tn, "TDesk%d", r2 * cols + c2 + 1);
+                    assert_string_equal(cdsr_sme_mapping_target_of(m, bn), tn);
+                }
+            assert_string_equal(cdsr_sme_mapping_target_of(m, "Room3"), "Room7");
+            cdsr_sme_result_free(r);
+        }
+        cdsr_sme_case_free(t);
+        free(ct);
+    }
+    cdsr_sme_case_free(b);
+    free(bt);
+    free(tt);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -818,6 +1185,11 @@ int main(void)
         cmocka_unit_test(test_options_checked),
         cmocka_unit_test(test_bench_cases),
         cmocka_unit_test(test_project_vocabulary),
+        cmocka_unit_test(test_real_pairs),
+        cmocka_unit_test(test_room_against_itself),
+        cmocka_unit_test(test_rename_shuffle),
+        cmocka_unit_test(test_best_independent_of_n),
+        cmocka_unit_test(test_turned_and_mirrored),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
