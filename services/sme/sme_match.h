@@ -65,9 +65,7 @@ typedef struct {
     uint64_t *shash;                   /* MH -> structural fingerprint (sme_sig.c) */
     long nroots;
     /* merge state */
-    uint8_t *in_map, *kstate, *kused, *active, *blocked;
-    int *rootk;                        /* MH -> the kernel it is the root of, or -1 */
-    int *bmh0, *bmh, *tmh0, *tmh;      /* item -> its MHs (base side, target side) */
+    uint8_t *in_map, *kstate, *kused, *active;
     double *isl;
     int *bpart, *tpart, *need, *freeq, *mlist;
     int nmlist, nfreeq;

@@ -28,9 +28,15 @@ enum { K_FREE = 0, K_ADDED = 1, K_DEAD = 2 };
  * rest follow rank order. Each costs O(kernel sizes). */
 #define RESEED_BY_ISLAND 4
 #define RESEED_MIN_KERNELS 16
-/* Mappings built from distinct seeds whatever the number asked for, so the
- * best one does not depend on it (up to this many asked for). */
-#define MERGE_STARTS 8
+/* The search for the best mapping grows one from each of this many seeds,
+ * whatever the number of mappings asked for, so the best does not depend
+ * on it: up to MERGE_STARTS_MAX on small matches, fewer on large ones so
+ * that seeds x MHs stays within MERGE_WORK, never fewer than
+ * MERGE_STARTS_MIN (the default number of mappings, which the merge has
+ * always built). Each costs O(MHs log MHs). */
+#define MERGE_STARTS_MAX 8
+#define MERGE_STARTS_MIN 3
+#define MERGE_WORK 120000L
 
 void sme_merge_free(sme_ctx_t *x)
 {
@@ -46,12 +52,6 @@ void sme_merge_free(sme_ctx_t *x)
     free(x->heap);
     free(x->active);
     free(x->isl);
-    free(x->blocked);
-    free(x->rootk);
-    free(x->bmh0);
-    free(x->bmh);
-    free(x->tmh0);
-    free(x->tmh);
     for (int i = 0; i < x->ngmaps; i++) {
         free(x->gmaps[i].mhs);
         free(x->gmaps[i].mh_score);
@@ -130,31 +130,26 @@ static bool mh_ok(const sme_ctx_t *x, int m)
     return x->bpart[h->b] < 0 && x->tpart[h->t] < 0;
 }
 
-/* Blocks MH m (one-to-one rules it out now) and kills the free kernels
- * that hold it, so that a free kernel is always consistent with the
- * mapping: no kernel is ever checked again. */
-static void block_mh(sme_ctx_t *x, int m)
+static bool kernel_ok(const sme_ctx_t *x, int k)
 {
-    if (x->blocked[m] || x->in_map[m])
-        return;
-    x->blocked[m] = 1;
-    for (int j = x->inv0[m]; j < x->inv0[m + 1]; j++)
-        if (x->kstate[x->inv[j]] == K_FREE)
-            x->kstate[x->inv[j]] = K_DEAD;
-    int k = x->rootk[m];
-    if (k >= 0 && x->kstate[k] == K_FREE)
-        x->kstate[k] = K_DEAD;
+    const sme_kernel_t *K = &x->kernels[k];
+    for (int i = 0; i < K->n; i++)
+        if (!mh_ok(x, x->kmhs[K->m0 + i]))
+            return false;
+    return true;
 }
 
-/* b <-> t has joined: every other MH of b or of t is out. */
-static void block_rivals(sme_ctx_t *x, int b, int t)
+/* A free kernel still consistent with the mapping; one that is not is
+ * marked dead, never checked again. */
+static bool kernel_live(sme_ctx_t *x, int k)
 {
-    for (int j = x->bmh0[b]; j < x->bmh0[b + 1]; j++)
-        if (x->mhs[x->bmh[j]].t != t)
-            block_mh(x, x->bmh[j]);
-    for (int j = x->tmh0[t]; j < x->tmh0[t + 1]; j++)
-        if (x->mhs[x->tmh[j]].b != b)
-            block_mh(x, x->tmh[j]);
+    if (x->kstate[k] != K_FREE)
+        return false;
+    if (!kernel_ok(x, k)) {
+        x->kstate[k] = K_DEAD;
+        return false;
+    }
+    return true;
 }
 
 static int add_kernel_to_map(sme_ctx_t *x, int k)
@@ -169,7 +164,6 @@ static int add_kernel_to_map(sme_ctx_t *x, int k)
         x->bpart[x->mhs[m].b] = x->mhs[m].t;
         x->tpart[x->mhs[m].t] = x->mhs[m].b;
         x->mlist[x->nmlist++] = m;
-        block_rivals(x, x->mhs[m].b, x->mhs[m].t);
         for (int j = x->inv0[m]; j < x->inv0[m + 1]; j++) {
             int k2 = x->inv[j];
             if (x->kstate[k2] != K_FREE)
@@ -211,7 +205,7 @@ static int grow(sme_ctx_t *x)
     for (;;) {
         while (x->nfreeq) {
             int k = x->freeq[--x->nfreeq];
-            if (x->kstate[k] != K_FREE)
+            if (!kernel_live(x, k))
                 continue;
             if (add_kernel_to_map(x, k) != 0)
                 return -1;
@@ -225,7 +219,7 @@ static int grow(sme_ctx_t *x)
             continue;
         for (int j = x->inv0[e]; j < x->inv0[e + 1]; j++) {
             int k = x->inv[j];
-            if (x->kstate[k] != K_FREE || x->need[k] != 1)
+            if (x->kstate[k] != K_FREE || x->need[k] != 1 || !kernel_live(x, k))
                 continue;
             if (add_kernel_to_map(x, k) != 0)
                 return -1;
@@ -249,7 +243,6 @@ static bool kernel_has_base_item(const sme_ctx_t *x, int k, int b)
 static int build_one(sme_ctx_t *x, int seed)
 {
     memset(x->in_map, 0, (size_t)x->nmhs);
-    memset(x->blocked, 0, (size_t)x->nmhs);
     memset(x->kstate, 0, (size_t)x->nkernels);
     memset(x->gain, 0, (size_t)x->nmhs * sizeof *x->gain);
     memset(x->bpart, 0xff, ((size_t)x->base->nitems + 1) * sizeof *x->bpart);
@@ -264,7 +257,7 @@ static int build_one(sme_ctx_t *x, int seed)
         if (x->bpart[b] >= 0)
             continue;
         for (int k = 0; k < x->nkernels; k++) {
-            if (x->kstate[k] != K_FREE || !kernel_has_base_item(x, k, b))
+            if (x->kstate[k] != K_FREE || !kernel_has_base_item(x, k, b) || !kernel_live(x, k))
                 continue;
             if (add_kernel_to_map(x, k) != 0 || grow(x) != 0)
                 return -1;
@@ -278,7 +271,7 @@ static int build_one(sme_ctx_t *x, int seed)
     for (int round = 0; round < RESEED_BY_ISLAND; round++) {
         int nact = 0;
         for (int k = 0; k < x->nkernels; k++) {
-            x->active[k] = x->kstate[k] == K_FREE;
+            x->active[k] = kernel_live(x, k);
             if (!x->active[k])
                 continue;
             nact++;
@@ -295,7 +288,7 @@ static int build_one(sme_ctx_t *x, int seed)
             return -1;
     }
     for (int k = 0; k < x->nkernels; k++) {
-        if (x->kstate[k] != K_FREE)
+        if (!kernel_live(x, k))
             continue;
         if (add_kernel_to_map(x, k) != 0 || grow(x) != 0)
             return -1;
@@ -351,44 +344,6 @@ static int keep_mapping(sme_ctx_t *x, int seed)
     g->score = total;
     g->seed = seed;
     g->attempt = x->ngmaps - 1;
-    return 0;
-}
-
-/* The MHs of each base item and of each target item, and the kernel each
- * MH is the root of, for block_rivals. */
-static int index_side(const sme_ctx_t *x, int nitems, bool base, int **start, int **list)
-{
-    int *s0 = calloc((size_t)nitems + 2, sizeof *s0), *l = malloc(((size_t)x->nmhs + 1) * sizeof *l);
-    int *fill = malloc(((size_t)nitems + 1) * sizeof *fill);
-    *start = s0;
-    *list = l;
-    if (!s0 || !l || !fill) {
-        free(fill);
-        return -1;
-    }
-    for (int m = 0; m < x->nmhs; m++)
-        s0[(base ? x->mhs[m].b : x->mhs[m].t) + 1]++;
-    for (int i = 0; i < nitems; i++)
-        s0[i + 1] += s0[i];
-    memcpy(fill, s0, (size_t)nitems * sizeof *fill);
-    for (int m = 0; m < x->nmhs; m++)
-        l[fill[base ? x->mhs[m].b : x->mhs[m].t]++] = m;
-    free(fill);
-    return 0;
-}
-
-static int index_rivals(sme_ctx_t *x)
-{
-    x->blocked = malloc((size_t)x->nmhs + 1);
-    x->rootk = malloc(((size_t)x->nmhs + 1) * sizeof *x->rootk);
-    if (!x->blocked || !x->rootk)
-        return -1;
-    memset(x->rootk, 0xff, ((size_t)x->nmhs + 1) * sizeof *x->rootk);
-    for (int k = 0; k < x->nkernels; k++)
-        x->rootk[x->kernels[k].root] = k;
-    if (index_side(x, x->base->nitems, true, &x->bmh0, &x->bmh) != 0 ||
-        index_side(x, x->target->nitems, false, &x->tmh0, &x->tmh) != 0)
-        return -1;
     return 0;
 }
 
@@ -477,7 +432,9 @@ static double score_bound(const sme_ctx_t *x)
 int sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
 {
     size_t nm = (size_t)x->nmhs + 1, nk = (size_t)x->nkernels + 1;
-    int plain = x->opt.max_mappings > MERGE_STARTS ? x->opt.max_mappings : MERGE_STARTS;
+    long fit = MERGE_WORK / (x->nmhs + 1);
+    int starts = fit > MERGE_STARTS_MAX ? MERGE_STARTS_MAX : fit < MERGE_STARTS_MIN ? MERGE_STARTS_MIN : (int)fit;
+    int plain = x->opt.max_mappings > starts ? x->opt.max_mappings : starts;
     int attempts = plain * (x->nmust ? 2 : 1);
     x->in_map = malloc(nm);
     x->kstate = malloc(nk);
@@ -494,11 +451,9 @@ int sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
     if (!x->in_map || !x->kstate || !x->kused || !x->bpart || !x->tpart || !x->need || !x->freeq || !x->mlist ||
         !x->gain || !x->gmaps || !x->active || !x->isl)
         return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
-    if (index_rivals(x) != 0)
-        return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     /* Seeds: the best kernels not yet in an earlier mapping; with must-map
      * items, also the best unused kernels that hold them. The search tries
-     * MERGE_STARTS seeds of each kind, fewer once a mapping reaches the
+     * `starts` seeds of each kind, fewer once a mapping reaches the
      * bound (none can score more); the attempts after it only make the
      * further mappings asked for, so the best does not depend on how many
      * are asked for. */
@@ -507,7 +462,7 @@ int sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
     for (int a = 0; a < attempts; a++) {
         bool by_must = a >= plain;
         int idx = by_must ? a - plain : a;
-        bool search = idx < MERGE_STARTS && !reached;
+        bool search = idx < starts && !reached;
         if (!search && x->ngmaps >= x->opt.max_mappings) {
             if (by_must)
                 break;

@@ -51,6 +51,24 @@ static int cmp_u64(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
+/* Most items are in a handful of expressions: insertion sort those. */
+static void sort_u64(uint64_t *a, int n)
+{
+    if (n > 24) {
+        qsort(a, (size_t)n, sizeof *a, cmp_u64);
+        return;
+    }
+    for (int i = 1; i < n; i++) {
+        uint64_t v = a[i];
+        int j = i;
+        while (j > 0 && a[j - 1] > v) {
+            a[j] = a[j - 1];
+            j--;
+        }
+        a[j] = v;
+    }
+}
+
 static int sig_case(const cdsr_sme_case_t *c, sig_case_t *s)
 {
     int n = c->nitems;
@@ -118,8 +136,7 @@ static int sig_case(const cdsr_sme_case_t *c, sig_case_t *s)
         for (int i = 0; i < n; i++) {
             cur[i] = sme_mix64(acc[i]);
             int lo = s->inc0[i], hi = s->inc0[i + 1];
-            if (hi - lo > 1)
-                qsort(feat + lo, (size_t)(hi - lo), sizeof *feat, cmp_u64);
+            sort_u64(feat + lo, hi - lo);
         }
     }
     free(acc);
