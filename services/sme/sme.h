@@ -31,16 +31,29 @@
  *
  * Determinism. The same cases and options give the same mappings, in the
  * same order, with the same correspondences and inferences in the same order.
+ * Renaming entities or reordering facts gives the same mappings up to the
+ * renaming (their scores equal), but where two items are alike in every
+ * structural respect the match tells them apart by creation order.
  * cdsr_sme_match only reads its cases and keeps no global state, so
  * matches may run in parallel threads.
  *
  * Mappings. Kernels (maximal consistent structures under root MHs) are
  * merged greedily as in Forbus, Ferguson & Gentner 1994, best kernel first;
  * among kernels of equal score, one whose root sits under more base
- * structure, then one in a heavier island of connected kernels, is taken
- * first, and a mapping grows along shared correspondences before it takes
- * an unconnected kernel (sme_merge.c says why). For the benchmark grids
- * this finds the complete mapping at every size where one exists.
+ * structure, then one whose entity pairs are more alike in the structure
+ * around them (colour refinement of each case, sme_sig.c), then one in a
+ * heavier island of connected kernels, is taken first, and a mapping grows
+ * along shared correspondences before it takes an unconnected kernel
+ * (sme_merge.c says why). The best mapping is the best of mappings grown
+ * from several seeds (up to 8, fewer on large matches, at least 3), a
+ * number that does not depend on max_mappings, and the search stops early
+ * when a mapping reaches an upper bound on any mapping's score; so the best
+ * mapping is the same whatever max_mappings asks for. The mappings after
+ * it follow in descending score; when more are asked for than seeds are
+ * searched, one grown for the extra ones may score above the first and is
+ * still listed after it. For the benchmark
+ * grids this finds the complete mapping at every size where one exists,
+ * and the identity for a room against its own facts or its turned copy.
  */
 #ifndef CDSR_SME_H
 #define CDSR_SME_H

@@ -4,7 +4,8 @@
  * arbitrary order and can lock in correspondences that leave the rest of
  * the structure unmappable (at 40 desks it maps 135 of 241 target facts).
  *  - The seed is the best kernel by score, then by base structure above
- *    it, then by the weight of its island (sme_match.c).
+ *    it, then by structural affinity, then by the weight of its island
+ *    (sme_match.c).
  *  - A mapping grows from its seed along shared correspondences: the next
  *    kernel is one that needs only one new MH, chosen for the MH whose
  *    addition completes the most kernel score (a one-step lookahead), and
@@ -14,7 +15,13 @@
  *  - When nothing connected remains, the heaviest island still consistent
  *    with the mapping seeds its next part (a few times), then the remaining
  *    consistent kernels join in rank order, as in plain greedy merge.
- * Mapping i > 1 starts from the best kernel that no earlier mapping holds.
+ *  - Ties are broken by structure, never by names or fact order: growth
+ *    takes, among equal gains, the MH whose two items are more alike in
+ *    the structure around them (sme_sig.c), then by a structural
+ *    fingerprint; the MH id decides only between indistinguishable ones.
+ * Each mapping starts from the best kernel that no earlier mapping holds;
+ * the best is the best of a fixed number of such starts (see MERGE_WORK),
+ * stopping early at an upper bound on any mapping's score (score_bound).
  * Every step is O(log MHs) amortised per MH and kernel membership, so one
  * mapping costs O(MHs log MHs). */
 #include <stdlib.h>
