@@ -273,18 +273,11 @@ int sme_build_result(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
     r->stats.mhs = x->nmhs;
     r->stats.kernels = x->nkernels;
     r->stats.root_mhs = x->nroots;
-    /* best first (scores compared as sme_merge ranks them); equal scores
-     * keep sme_merge's order */
+    /* sme_merge leaves x->gmaps in the order to report (best first) */
     int order[2 * CDSR_SME_MAX_MAPPINGS + 1];
     int n = 0;
-    for (int i = 0; i < x->ngmaps; i++) {
-        int j = n++;
-        while (j > 0 && sme_score_key(x->gmaps[order[j - 1]].score) < sme_score_key(x->gmaps[i].score)) {
-            order[j] = order[j - 1];
-            j--;
-        }
-        order[j] = i;
-    }
+    for (int i = 0; i < x->ngmaps; i++)
+        order[n++] = i;
     int keep = 0;
     while (keep < n && keep < x->opt.max_mappings && x->gmaps[order[keep]].score >= x->opt.cutoff * x->gmaps[order[0]].score)
         keep++;
