@@ -487,7 +487,8 @@ static int find_kernels(sme_ctx_t *x)
  * Scores are compared rounded to 40 bits of mantissa, so that sums taken
  * in another order (a shuffled case) compare equal. A stable merge sort. */
 typedef struct {
-    uint64_t score, ties, aff, shash;
+    uint64_t score, ties; /* ties: affinity (16 bits), island, evidence (24 each) */
+    uint32_t shash;       /* the root's fingerprint, folded */
     int idx;
 } kkey_t;
 
@@ -495,8 +496,6 @@ static inline bool kkey_before(const kkey_t *p, const kkey_t *q)
 {
     if (p->score != q->score)
         return p->score > q->score;
-    if (p->aff != q->aff)
-        return p->aff > q->aff;
     if (p->ties != q->ties)
         return p->ties > q->ties;
     return p->shash > q->shash;
@@ -540,9 +539,10 @@ static int sort_kernels(sme_ctx_t *x)
     for (int i = 0; i < n; i++) {
         const sme_kernel_t *K = &x->kernels[i];
         uint64_t above = K->above > 255 ? 255 : (uint64_t)K->above;
+        uint64_t aff = K->aff > 65535 ? 65535 : (uint64_t)K->aff;
         a[i] = (kkey_t){sme_score_key(K->score) | above, /* above sits in the rounded-off bits */
-                        quantise(K->island, top_island, 28) << 28 | quantise(K->evidence, top_ev, 28),
-                        (uint64_t)K->aff, K->shash, i};
+                        aff << 48 | quantise(K->island, top_island, 24) << 24 | quantise(K->evidence, top_ev, 24),
+                        (uint32_t)(K->shash ^ K->shash >> 32), i};
     }
     for (int w = 1; w < n; w *= 2) {
         for (int lo = 0; lo < n; lo += 2 * w) {
