@@ -96,8 +96,9 @@ int cdsr_library_entry_case(const cdsr_library_entry_t *e, const cdsr_library_re
  * none). facts: the region's regionType (optional; generated when absent)
  * and boundarySegment facts in the notation. Checks that every anchor
  * expression is (FUNCTION ENTITY) with a lib/anchor.h function and an entity
- * of the room. When a new room case replaces an old one, the other regions
- * whose anchor entities it lacks are dropped (msg says which). The library
+ * of the room. When a new room case replaces an old one and lacks the
+ * anchors of another taught region, the teach is refused (EBAD; msg names
+ * the regions) and nothing is written: a region is never dropped. The library
  * in memory changes only when the file was written. Returns a status; msg
  * says what happened or what is wrong. */
 int cdsr_library_teach(cdsr_library_t *lib, const char *name, const cdsr_case_t *room, const char *type,

@@ -152,6 +152,26 @@ static int region_from_facts(cdsr_library_region_t *r, const char *type, const c
 }
 
 /* Whether every anchor entity of r is in the room. */
+/* out: room's anchors, outline and facts without its region facts (a room
+ * case given by a teach may carry some; the library's regions are the
+ * truth). Initialised here; the caller clears it. */
+static int room_without_regions(const cdsr_case_t *room, cdsr_case_t *out)
+{
+    cdsr_case_init(out);
+    strcpy(out->room, room->room);
+    out->room_polygon = room->room_polygon;
+    int rc = 0;
+    for (int i = 0; i < room->nanchors && rc == 0; i++)
+        rc = cdsr_case_add_anchor(out, room->anchors[i].entity, room->anchors[i].function, room->anchors[i].point);
+    for (int i = 0; i < room->nfacts && rc == 0; i++) {
+        const char *t = room->facts[i].text;
+        if (strncmp(t, "(regionType ", 12) == 0 || strncmp(t, "(boundarySegment ", 17) == 0)
+            continue;
+        rc = cdsr_case_add_fact(out, t, room->facts[i].has_strength, room->facts[i].strength);
+    }
+    return rc;
+}
+
 static bool region_fits(const cdsr_library_region_t *r, const cdsr_case_t *room)
 {
     cdsr_library_entry_t probe;
@@ -192,13 +212,20 @@ int cdsr_library_teach(cdsr_library_t *lib, const char *name, const cdsr_case_t 
         free(r);
         return rc;
     }
-    /* Build the new entry as a case: the room (new or old), the old regions
-     * that still fit it except the one replaced, the new region. Parsing it
-     * back runs every check the loader runs. */
-    cdsr_library_entry_t base = {0};
+    /* Build the new entry as a case: the room (new or old) without region
+     * facts, the old regions except the one replaced, the new region.
+     * Parsing it back runs every check the loader runs. */
+    cdsr_case_t roomonly;
+    if (room_without_regions(room ? room : &old->room, &roomonly) != 0) {
+        cdsr_case_clear(&roomonly);
+        free(r);
+        snprintf(msg, msglen, "the room's case exceeds the case bounds");
+        return CDSR_LIBRARY_ELIMIT;
+    }
     cdsr_library_region_t *kept = calloc(CDSR_LIBRARY_MAX_REGIONS, sizeof *kept);
     char dropped[512] = "";
     if (!kept) {
+        cdsr_case_clear(&roomonly);
         free(r);
         snprintf(msg, msglen, "out of memory");
         return CDSR_LIBRARY_ELIMIT;
@@ -209,7 +236,7 @@ int cdsr_library_teach(cdsr_library_t *lib, const char *name, const cdsr_case_t 
             const cdsr_library_region_t *o = &old->regions[i];
             if (strcmp(o->type, type) == 0)
                 continue;
-            if (room && !region_fits(o, room)) {
+            if (room && !region_fits(o, &roomonly)) {
                 size_t len = strlen(dropped);
                 snprintf(dropped + len, sizeof dropped - len, " %s", o->type);
                 continue;
@@ -217,6 +244,7 @@ int cdsr_library_teach(cdsr_library_t *lib, const char *name, const cdsr_case_t 
             kept[nkept] = *o;
             /* The new region's entity must stay unique in the room. */
             if (strcmp(kept[nkept].entity, r->entity) == 0) {
+                cdsr_case_clear(&roomonly);
                 free(kept);
                 free(r);
                 snprintf(msg, msglen, "region entity %s already names the room's %s region", o->entity, o->type);
@@ -225,37 +253,26 @@ int cdsr_library_teach(cdsr_library_t *lib, const char *name, const cdsr_case_t 
             nkept++;
         }
     }
-    if (nkept >= CDSR_LIBRARY_MAX_REGIONS) {
+    /* A taught region is never lost silently: a new room case that lacks
+     * an old region's anchors refuses the teach, and the file stays. */
+    if (dropped[0] || nkept >= CDSR_LIBRARY_MAX_REGIONS) {
+        if (dropped[0])
+            snprintf(msg, msglen,
+                     "the new room case of %s lacks the anchors of its taught regions:%s; teach them again "
+                     "without a room case, or remove them from %s first",
+                     name, dropped, name);
+        else
+            snprintf(msg, msglen, "room %s already has %d region types", name, CDSR_LIBRARY_MAX_REGIONS);
+        cdsr_case_clear(&roomonly);
         free(kept);
         free(r);
-        snprintf(msg, msglen, "room %s already has %d region types", name, CDSR_LIBRARY_MAX_REGIONS);
-        return CDSR_LIBRARY_ELIMIT;
+        return dropped[0] ? CDSR_LIBRARY_EBAD : CDSR_LIBRARY_ELIMIT;
     }
     kept[nkept++] = *r;
     free(r);
-    base.room = room ? *room : old->room;
-    /* A room case given by a teach may carry region facts of its own; the
-     * taught ones are the truth, so leave the others out. */
-    cdsr_case_t roomonly;
-    cdsr_case_init(&roomonly);
-    strcpy(roomonly.room, base.room.room);
-    roomonly.room_polygon = base.room.room_polygon;
-    rc = 0;
-    for (int i = 0; i < base.room.nanchors && rc == 0; i++)
-        rc = cdsr_case_add_anchor(&roomonly, base.room.anchors[i].entity, base.room.anchors[i].function,
-                                  base.room.anchors[i].point);
-    for (int i = 0; i < base.room.nfacts && rc == 0; i++) {
-        const char *t = base.room.facts[i].text;
-        if (strncmp(t, "(regionType ", 12) == 0 || strncmp(t, "(boundarySegment ", 17) == 0)
-            continue;
-        rc = cdsr_case_add_fact(&roomonly, t, base.room.facts[i].has_strength, base.room.facts[i].strength);
-    }
     cdsr_library_entry_t draft = {.room = roomonly, .nregions = nkept, .regions = kept};
     cdsr_case_t all;
-    if (rc == 0)
-        rc = cdsr_library_entry_case(&draft, NULL, &all);
-    else
-        cdsr_case_init(&all);
+    rc = cdsr_library_entry_case(&draft, NULL, &all);
     cdsr_case_clear(&roomonly);
     free(kept);
     if (rc != 0) {
@@ -308,8 +325,7 @@ int cdsr_library_teach(cdsr_library_t *lib, const char *name, const cdsr_case_t 
         lib->entries[k] = e;
     }
     cdsr_library_touch(lib);
-    snprintf(msg, msglen, "%s %s region %s of %s (%d segments)%s%s", replaced ? "replaced" : "added", type,
-             e->regions[e->nregions - 1].entity, name, e->regions[e->nregions - 1].nsegments,
-             dropped[0] ? "; dropped regions whose anchors the new room case lacks:" : "", dropped);
+    snprintf(msg, msglen, "%s %s region %s of %s (%d segments)", replaced ? "replaced" : "added", type,
+             e->regions[e->nregions - 1].entity, name, e->regions[e->nregions - 1].nsegments);
     return CDSR_LIBRARY_OK;
 }

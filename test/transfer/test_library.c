@@ -198,6 +198,58 @@ static void test_teach_errors(void **state)
     cdsr_case_clear(&room);
 }
 
+/* Issue 18 D2: a teach whose room case is the library's own file (region
+ * facts and all) keeps the room's other regions; a room case that lacks a
+ * region's anchors refuses the teach and writes nothing. */
+static void test_teach_keeps_regions(void **state)
+{
+    (void)state;
+    cdsr_library_t lib;
+    cdsr_library_init(&lib);
+    char err[CDSR_LIBRARY_ERROR_MAX], sub[300];
+    snprintf(sub, sizeof sub, "%s/keep", dir);
+    assert_int_equal(cdsr_library_load(&lib, sub, err, sizeof err), 0);
+    cdsr_case_t room;
+    small_room(&room, "Room");
+    assert_int_equal(cdsr_library_teach(&lib, "k", &room, "FrontRegion", front_facts, 4, err, sizeof err), 0);
+    cdsr_case_t whole; /* the room with its FrontRegion facts, as the .case file has it */
+    assert_int_equal(cdsr_library_entry_case(cdsr_library_find(&lib, "k"), NULL, &whole), 0);
+    assert_int_equal(whole.nfacts, 4 + 1 + 3);
+    const char *back[] = {"(boundarySegment R2 (YMaxXFewestFn Desk1) (YMinXFewestFn Desk1))",
+                          "(boundarySegment R2 (YMinXFewestFn Desk1) (YMinXFewestFn Room))"};
+    assert_int_equal(cdsr_library_teach(&lib, "k", &whole, "BackRegion", back, 2, err, sizeof err), 0);
+    assert_null(strstr(err, "dropped"));
+    const cdsr_library_entry_t *e = cdsr_library_find(&lib, "k");
+    assert_int_equal(e->nregions, 2);
+    assert_non_null(cdsr_library_entry_region(e, "FrontRegion"));
+    assert_int_equal(e->room.nfacts, 4);
+
+    /* A room without Desk1: FrontRegion and BackRegion would be lost. */
+    cdsr_case_t bare;
+    cdsr_case_init(&bare);
+    strcpy(bare.room, "Room");
+    bare.room_polygon = room.room_polygon;
+    cdsr_case_add_fact(&bare, "(isa Room Room)", false, 0);
+    cdsr_case_add_anchor(&bare, "Room", "YMaxXFewestFn", (cdsr_vec2_t){0, 3});
+    cdsr_case_add_anchor(&bare, "Room", "YMinXFewestFn", (cdsr_vec2_t){0, 0});
+    const char *side[] = {"(boundarySegment R3 (YMaxXFewestFn Room) (YMinXFewestFn Room))",
+                          "(boundarySegment R3 (YMinXFewestFn Room) (YMaxXFewestFn Room))"};
+    assert_int_equal(cdsr_library_teach(&lib, "k", &bare, "SideRegion", side, 2, err, sizeof err),
+                     CDSR_LIBRARY_EBAD);
+    assert_non_null(strstr(err, "FrontRegion"));
+    assert_non_null(strstr(err, "BackRegion"));
+    cdsr_library_t again;
+    cdsr_library_init(&again);
+    assert_int_equal(cdsr_library_load(&again, sub, err, sizeof err), 0);
+    assert_int_equal(cdsr_library_find(&again, "k")->nregions, 2);
+    assert_int_equal(cdsr_library_find(&lib, "k")->nregions, 2);
+    cdsr_library_free(&again);
+    cdsr_case_clear(&bare);
+    cdsr_case_clear(&whole);
+    cdsr_case_clear(&room);
+    cdsr_library_free(&lib);
+}
+
 static void write_text(const char *path, const char *text)
 {
     FILE *f = fopen(path, "w");
@@ -294,6 +346,7 @@ int main(void)
         cmocka_unit_test(test_fact_split),
         cmocka_unit_test(test_teach_then_load),
         cmocka_unit_test(test_teach_errors),
+        cmocka_unit_test(test_teach_keeps_regions),
         cmocka_unit_test(test_load_errors_and_leftovers),
         cmocka_unit_test(test_atomic_write_under_kill),
     };
