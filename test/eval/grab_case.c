@@ -72,8 +72,12 @@ int main(int argc, char **argv)
         else if (strcmp(argv[i], "--timeout") == 0 && i + 1 < argc) timeout = atof(argv[++i]);
         else if (strcmp(argv[i], "--settle") == 0 && i + 1 < argc) settle = atof(argv[++i]);
         else {
-            fprintf(stderr, "usage: cdsr-eval-grab-case --out FILE [--timeout S] [--settle S]\n");
-            return 2;
+            bool help = !strcmp(argv[i], "--help") || !strcmp(argv[i], "-h");
+            fprintf(help ? stdout : stderr,
+                    "usage: cdsr-eval-grab-case --out FILE [--timeout S] [--settle S]\n"
+                    "Starts the tour, and when it is done and no QSR_CASE has come for S seconds\n"
+                    "writes the last case to FILE. Exit 0 written, 1 timed out or no case, 2 usage.\n");
+            return help ? 0 : 2;
         }
     }
     if (!out) {

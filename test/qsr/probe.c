@@ -8,6 +8,7 @@
  * Usage: cdsr-qsr-probe --world FILE [--bad-first] [--timeout S]
  * Exit 0 when a case arrived, 1 on timeout, 2 on bad usage or world. */
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -142,8 +143,9 @@ int main(int argc, char **argv)
         else if (strcmp(argv[i], "--timeout") == 0 && i + 1 < argc)
             timeout = atof(argv[++i]);
         else {
-            fprintf(stderr, "usage: cdsr-qsr-probe --world FILE [--bad-first] [--timeout S]\n");
-            return strcmp(argv[i], "--help") == 0 ? 0 : 2;
+            bool help = strcmp(argv[i], "--help") == 0;
+            fprintf(help ? stdout : stderr, "usage: cdsr-qsr-probe --world FILE [--bad-first] [--timeout S]\n");
+            return help ? 0 : 2;
         }
     }
     if (!path) {

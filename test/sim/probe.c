@@ -163,8 +163,10 @@ int main(int argc, char **argv)
         else if (strcmp(argv[i], "--lcm-url") == 0 && i + 1 < argc)
             url = argv[++i];
         else {
-            fprintf(stderr, "usage: %s [--ack] [--ack-delay-ms D] [--start] [--timeout S] [--lcm-url URL]\n", argv[0]);
-            return strcmp(argv[i], "--help") == 0 ? 0 : 2;
+            bool help = strcmp(argv[i], "--help") == 0;
+            fprintf(help ? stdout : stderr,
+                    "usage: %s [--ack] [--ack-delay-ms D] [--start] [--timeout S] [--lcm-url URL]\n", argv[0]);
+            return help ? 0 : 2;
         }
     }
     p.lcm = lcm_create(url);

@@ -4,6 +4,7 @@
  * was acknowledged on POSE with its utime. Exit 0 when it was, 1 if not in
  * --timeout seconds, 2 usage. */
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -31,8 +32,12 @@ int main(int argc, char **argv)
     if (argc == 3 && !strcmp(argv[1], "--timeout"))
         timeout = atof(argv[2]);
     else if (argc != 1) {
-        fprintf(stderr, "usage: cdsr-slam-probe [--timeout S]\n");
-        return 2;
+        bool help = argc == 2 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"));
+        fprintf(help ? stdout : stderr,
+                "usage: cdsr-slam-probe [--timeout S]\n"
+                "Sends cdsr-slam three bad messages and one good scan; exit 0 when the good\n"
+                "scan is acknowledged on POSE, 1 if not in S seconds (default 10), 2 usage.\n");
+        return help ? 0 : 2;
     }
     lcm_t *lcm = lcm_create(NULL);
     if (!lcm)

@@ -7,6 +7,7 @@
  *                          in process, on the first room of data/worlds
  * Usage: cdsr-bench-eval [--worlds DIR]. Reports; exit 0 unless nothing ran. */
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
@@ -27,8 +28,9 @@ int main(int argc, char **argv)
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--worlds") == 0 && i + 1 < argc) worlds = argv[++i];
         else {
-            fprintf(stderr, "usage: cdsr-bench-eval [--worlds DIR]\n");
-            return 2;
+            bool help = strcmp(argv[i], "--help") == 0;
+            fprintf(help ? stdout : stderr, "usage: cdsr-bench-eval [--worlds DIR]\n");
+            return help ? 0 : 2;
         }
     }
     cdsr_polygon_t a = {.n = 16}, b = {4, {{0.3, -2}, {3, -2}, {3, 2}, {0.3, 2}}};
