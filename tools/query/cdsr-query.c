@@ -24,6 +24,8 @@
 
 enum { EXIT_OK = 0, EXIT_STATUS = 1, EXIT_USAGE = 2, EXIT_TIMEOUT = 3, EXIT_BUS = 4 };
 #define MAX_SEGMENTS 63
+/* Names (region type, room) hold at most 63 characters: lib/validate.c drops longer. */
+#define CDSR_QUERY_NAME_MAX 64
 
 static void usage(FILE *f)
 {
@@ -276,6 +278,14 @@ int main(int argc, char **argv)
         fprintf(stderr, "cdsr-query: expected one REGION_TYPE, or --list alone (see --help)\n");
         return EXIT_USAGE;
     }
+    /* cdsr-sme drops a name it cannot hold: refuse it here, not by a timeout. */
+    const char *names[][2] = {{"REGION_TYPE", type}, {"--base", base}, {"--teach ROOM", teach_room}};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
+        if (names[i][1] && strlen(names[i][1]) >= CDSR_QUERY_NAME_MAX) {
+            fprintf(stderr, "cdsr-query: %s '%.20s...' is %zu characters; at most %d\n", names[i][0], names[i][1],
+                    strlen(names[i][1]), CDSR_QUERY_NAME_MAX - 1);
+            return EXIT_USAGE;
+        }
     if (teach && ((nseg > 0) == (region_file != NULL) || (nseg > 0 && nseg < 2))) {
         fprintf(stderr, "cdsr-query: --teach needs at least two --segment, or one --region-file\n");
         return EXIT_USAGE;
@@ -378,7 +388,13 @@ int main(int argc, char **argv)
     }
     int exit_code;
     if (!w.result) {
-        fprintf(stderr, "cdsr-query: no answer within %g s: is cdsr-sme running on %s?\n", timeout, url);
+        char msg[CDSR_URL_MAX + 96];
+        snprintf(msg, sizeof msg, "no answer within %g s: is cdsr-sme running on %s?", timeout, url);
+        fprintf(stderr, "cdsr-query: %s\n", msg);
+        if (json) {
+            cdsr_json_timeout(stdout, id, type, msg);
+            printf("\n");
+        }
         exit_code = EXIT_TIMEOUT;
     } else {
         if (json) {

@@ -49,6 +49,15 @@ void cdsr_json_result(FILE *f, const cdsr_region_result_t *r, double area)
     fputs("]}", f);
 }
 
+void cdsr_json_timeout(FILE *f, int64_t query_id, const char *region_type, const char *message)
+{
+    fprintf(f, "{\"query_id\":%lld,\"status\":null,\"status_name\":\"timeout\",\"message\":", (long long)query_id);
+    cdsr_json_string(f, message);
+    fputs(",\"region_type\":", f);
+    cdsr_json_string(f, region_type);
+    fputs("}", f);
+}
+
 void cdsr_json_log_line(FILE *f, int64_t utime, const cdsr_json_query_t *q, const char *outcome, int64_t roundtrip_us,
                         const cdsr_region_result_t *r, double area)
 {

@@ -13,6 +13,11 @@ void cdsr_json_string(FILE *f, const char *s);
 /* The result as one JSON object (no newline). area is the polygon's area. */
 void cdsr_json_result(FILE *f, const cdsr_region_result_t *r, double area);
 
+/* What --json prints when no answer came: one object with "status":null,
+ * "status_name":"timeout", the query's id and region type, and message
+ * (no newline). */
+void cdsr_json_timeout(FILE *f, int64_t query_id, const char *region_type, const char *message);
+
 typedef struct {
     int64_t query_id;
     const char *request;        /* "find", "list", "teach" */
