@@ -17,6 +17,7 @@
 #include "cdsr_pose_t.h"
 #include "validate.h"
 
+#include "checkpoint.h"
 #include "runtime.h"
 #include "slam.h"
 #include "slam_objects.h"
@@ -39,6 +40,7 @@ typedef struct {
     int64_t data_seen, data_at_last_map; /* scans + detection frames folded in */
     cdsr_slam_segment_t *segs;     /* CDSR_MAP_MAX_SEGMENTS, for MAP */
     cdsr_slam_detection_t dets[CDSR_SLAM_MAX_DETECTIONS];
+    cdsr_slam_checkpoint_t *ckpt;  /* --checkpoint: every input journalled, NULL without */
 } state_t;
 
 static void usage(FILE *f)
@@ -54,6 +56,9 @@ static void usage(FILE *f)
             "  --sensor X,Y,YAW    the laser's pose on the robot (default 0,0,0: the centre)\n"
             "  --set NAME=VALUE    a parameter of cdsr_slam_params_t by its field name\n"
             "                      (services/slam/slam.h), e.g. --set split_dist=0.05\n"
+            "  --checkpoint FILE   journal every scan and detection into FILE, and first\n"
+            "                      replay what FILE holds: restarted after a kill, the map\n"
+            "                      is the one the killed process had (checkpoint.h)\n"
             "%s"
             "\n"
             "Exit status: 0 stopped by SIGINT/SIGTERM; 1 the bus failed; 2 bad options;\n"
@@ -184,6 +189,8 @@ static void on_laser(state_t *s, const cdsr_laser_t *m)
     cdsr_slam_scan_t scan = {m->utime, m->nranges, m->ranges, m->rad0, m->radstep, m->range_max};
     char err[256];
     cdsr_pose2_t odom = {s->odom.x, s->odom.y, s->odom.theta};
+    if (s->ckpt && cdsr_slam_checkpoint_scan(s->ckpt, &scan, odom, err, sizeof err) != 0)
+        cdsr_runtime_error(s->rt, "checkpoint: %s", err);
     if (cdsr_slam_process(s->slam, &scan, odom, err, sizeof err) != 0) {
         s->scan_errors++;
         cdsr_runtime_error(s->rt, "LASER at %lld: %s", (long long)m->utime, err);
@@ -221,6 +228,8 @@ static void on_detections(state_t *s, const cdsr_detections_t *m)
         }
     }
     char err[256];
+    if (s->ckpt && cdsr_slam_checkpoint_detections(s->ckpt, s->dets, m->ndetections, err, sizeof err) != 0)
+        cdsr_runtime_error(s->rt, "checkpoint: %s", err);
     if (cdsr_slam_detections(s->slam, s->dets, m->ndetections, err, sizeof err) != 0) {
         cdsr_runtime_invalid(s->rt, "DETECTIONS", err);
         return;
@@ -230,6 +239,27 @@ static void on_detections(state_t *s, const cdsr_detections_t *m)
         s->last_data_utime = m->utime;
     s->last_data_wall_us = 0;
     maybe_publish_map(s, m->utime);
+}
+
+/* Replays the checkpoint into the new SLAM; the rebuilt map goes out at the
+ * first idle tick, like the last map of a tour. */
+static int resume(state_t *s, const char *path)
+{
+    char err[1200];
+    cdsr_slam_checkpoint_stats_t st;
+    s->ckpt = cdsr_slam_checkpoint_open(path, s->slam, &st, err, sizeof err);
+    if (!s->ckpt) {
+        fprintf(stderr, "cdsr-slam: checkpoint %s\n", err);
+        return -1;
+    }
+    if (st.scans + st.detection_frames > 0)
+        CDSR_INFO("resumed from %s: %lld scans and %lld detection frames replayed (to utime %lld)%s", path,
+                  (long long)st.scans, (long long)st.detection_frames, (long long)st.last_utime,
+                  st.torn_bytes ? ", a torn last record cut off" : "");
+    s->scans = st.scans;
+    s->data_seen = st.scans + st.detection_frames;
+    s->last_data_utime = st.last_utime;
+    return 0;
 }
 
 CDSR_RUNTIME_HANDLER(handle_odometry, cdsr_pose_t, state_t, cdsr_validate_pose, on_odometry)
@@ -247,6 +277,7 @@ int main(int argc, char **argv)
     cdsr_slam_params_default(&params);
     cdsr_pose2_t sensor = {0, 0, 0};
     double period_ms = 250, idle_flush_ms = 300;
+    const char *ckpt_path = NULL;
     for (int i = 1; i < argc; i++) {
         char name[64], *end;
         double v;
@@ -270,6 +301,8 @@ int main(int argc, char **argv)
                 fprintf(stderr, "cdsr-slam: bad --sensor %s (X,Y,YAW)\n", argv[i]);
                 return EXIT_USAGE;
             }
+        } else if (!strcmp(argv[i], "--checkpoint") && i + 1 < argc) {
+            ckpt_path = argv[++i];
         } else if (!strcmp(argv[i], "--set") && i + 1 < argc) {
             if (sscanf(argv[++i], "%63[^=]=%lf", name, &v) != 2 || cdsr_slam_params_set(&params, name, v) != 0) {
                 fprintf(stderr, "cdsr-slam: bad --set %s\n", argv[i]);
@@ -290,6 +323,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "cdsr-slam: %s\n", s.slam ? "out of memory" : err);
         return EXIT_SETUP;
     }
+    if (ckpt_path && resume(&s, ckpt_path) != 0)
+        return EXIT_SETUP;
     s.rt = cdsr_runtime_create("cdsr-slam", &opt, err, sizeof err);
     if (!s.rt) {
         fprintf(stderr, "cdsr-slam: %s\n", err);
@@ -305,6 +340,7 @@ int main(int argc, char **argv)
               (long long)s.scans, (long long)s.scan_errors, (long long)s.odom_mismatch,
               cdsr_slam_nlandmarks(s.slam));
     cdsr_runtime_destroy(s.rt);
+    cdsr_slam_checkpoint_close(s.ckpt);
     cdsr_slam_free(s.slam);
     free(s.segs);
     return rc == 0 ? 0 : EXIT_BUS;
