@@ -113,6 +113,11 @@ int cdsr_slam_scans_read(const char *path, cdsr_slam_scans_t *out, char *err, si
                  path, lineno);
         goto done;
     }
+    if (out->n == 0) {
+        /* Nothing to replay: an error, not an empty map and picture. */
+        snprintf(err, errlen, "%s: no scans (an empty or comments-only file)", path);
+        goto done;
+    }
     for (int i = 0; i < out->n; i++)
         out->scans[i].scan.ranges = out->ranges + roff[i];
     rc = 0;

@@ -27,7 +27,8 @@ typedef struct {
     cdsr_pose2_t *pose;
 } cdsr_slam_traj_t;
 
-/* Returns 0, or -1 with "file:line: what" in err. */
+/* Returns 0, or -1 with "file:line: what" in err (a file without a scan
+ * is an error). */
 int cdsr_slam_scans_read(const char *path, cdsr_slam_scans_t *out, char *err, size_t errlen);
 void cdsr_slam_scans_free(cdsr_slam_scans_t *s);
 /* Lines "utime x y theta"; '#' lines are comments. */

@@ -13,3 +13,4 @@ $(eval $(call integration_test,slam-accuracy,test/slam/accuracy.sh))
 
 # The SLAM's checkpoint journal: resume after a kill equals the whole run.
 $(eval $(call unit_test,slam-checkpoint,test/slam/test_checkpoint.c,$(LIB_cdsr_slam) $(LIB_cdsr_core),-lz))
+$(eval $(call unit_test,slam-scans-file,test/slam/test_scans_file.c,$(LIB_cdsr_slam) $(LIB_cdsr_core),-lz))
