@@ -45,6 +45,7 @@ int cdsr_case_add_fact(cdsr_case_t *c, const char *text, bool has_strength, doub
     strcpy(f->text, text);
     f->has_strength = has_strength;
     f->strength = has_strength ? strength : 0.0;
+    f->line = 0;
     return 0;
 }
 
@@ -204,6 +205,7 @@ int cdsr_case_read(cdsr_case_t *c, FILE *f, const char *name, char *err)
         }
         if (cdsr_case_add_fact(c, fact, has, strength) != 0)
             return fail(err, name, line, 1, "too many facts");
+        c->facts[c->nfacts - 1].line = line;
     }
     if (ferror(f))
         return fail(err, name, line, 0, "read error");
@@ -220,4 +222,27 @@ int cdsr_case_load(cdsr_case_t *c, const char *path, char *err)
     int rc = cdsr_case_read(c, f, path, err);
     fclose(f);
     return rc;
+}
+
+bool cdsr_case_equal(const cdsr_case_t *a, const cdsr_case_t *b)
+{
+    if (strcmp(a->room, b->room) != 0 || a->nfacts != b->nfacts || a->nanchors != b->nanchors ||
+        a->room_polygon.n != b->room_polygon.n)
+        return false;
+    for (int i = 0; i < a->room_polygon.n; i++)
+        if (a->room_polygon.v[i].x != b->room_polygon.v[i].x || a->room_polygon.v[i].y != b->room_polygon.v[i].y)
+            return false;
+    for (int i = 0; i < a->nfacts; i++) {
+        const cdsr_case_fact_t *f = &a->facts[i], *g = &b->facts[i];
+        if (strcmp(f->text, g->text) != 0 || f->has_strength != g->has_strength ||
+            (f->has_strength && f->strength != g->strength))
+            return false;
+    }
+    for (int i = 0; i < a->nanchors; i++) {
+        const cdsr_case_anchor_t *p = &a->anchors[i], *q = &b->anchors[i];
+        if (strcmp(p->entity, q->entity) != 0 || strcmp(p->function, q->function) != 0 || p->point.x != q->point.x ||
+            p->point.y != q->point.y)
+            return false;
+    }
+    return true;
 }

@@ -30,6 +30,7 @@ typedef struct {
     char text[CDSR_CASE_FACT_MAX];    /* "(xPlusYZero Desk1 Desk2)" */
     bool has_strength;
     double strength;                  /* in [0, 1] when has_strength */
+    int line;                         /* its line in the text read, 0 when not read from one */
 } cdsr_case_fact_t;
 
 typedef struct {
@@ -52,6 +53,9 @@ void cdsr_case_clear(cdsr_case_t *c);
 /* Returns 0, or -1 when a bound is reached or the text is too long. */
 int cdsr_case_add_fact(cdsr_case_t *c, const char *text, bool has_strength, double strength);
 int cdsr_case_add_anchor(cdsr_case_t *c, const char *entity, const char *function, cdsr_vec2_t p);
+/* True when a and b have the same room, outline, facts and anchors in the
+ * same order (a case sent again). */
+bool cdsr_case_equal(const cdsr_case_t *a, const cdsr_case_t *b);
 /* The anchor's point, or NULL. Linear; callers that look up many build an index. */
 const cdsr_case_anchor_t *cdsr_case_find_anchor(const cdsr_case_t *c, const char *entity, const char *function);
 

@@ -174,6 +174,16 @@ static int alloc_regions(cdsr_library_entry_t *e)
     return e->regions ? 0 : -1;
 }
 
+/* Where fact i is: its line in the file it was read from, else its index. */
+static const char *fact_at(const cdsr_case_fact_t *f, int i, char at[32])
+{
+    if (f->line > 0)
+        snprintf(at, 32, "line %d", f->line);
+    else
+        snprintf(at, 32, "fact %d", i + 1);
+    return at;
+}
+
 int cdsr_library_entry_from_case(cdsr_library_entry_t *e, const char *name, const cdsr_case_t *c, char *err,
                                  size_t errlen)
 {
@@ -203,36 +213,36 @@ int cdsr_library_entry_from_case(cdsr_library_entry_t *e, const char *name, cons
             const cdsr_case_fact_t *f = &c->facts[i];
             bool region_fact = is_region_fact(f->text);
             cdsr_fact_parts_t parts;
-            char why[256];
+            char why[256], at[32];
             if (pass == 0 && region_fact)
                 continue;
             if (pass > 0 && !region_fact)
                 continue;
             if (region_fact && cdsr_fact_split(f->text, &parts, why, sizeof why) != 0) {
-                snprintf(err, errlen, "fact %d: %s", i + 1, why);
+                snprintf(err, errlen, "%s: %s", fact_at(f, i, at), why);
                 rc = CDSR_LIBRARY_EBAD;
                 break;
             }
             if (pass == 0) {
                 if (cdsr_case_add_fact(&e->room, f->text, f->has_strength, f->strength) != 0) {
-                    snprintf(err, errlen, "fact %d: too many facts", i + 1);
+                    snprintf(err, errlen, "%s: too many facts", fact_at(f, i, at));
                     rc = CDSR_LIBRARY_ELIMIT;
                 }
             } else if (pass == 1 && strcmp(parts.functor, "regionType") == 0) {
                 if (parts.nargs != 2 || parts.args[0][0] == '(' || parts.args[1][0] == '(') {
-                    snprintf(err, errlen, "fact %d: expected (regionType REGION TYPE): %s", i + 1, f->text);
+                    snprintf(err, errlen, "%s: expected (regionType REGION TYPE): %s", fact_at(f, i, at), f->text);
                     rc = CDSR_LIBRARY_EBAD;
                 } else if (find_region_by_entity(e, parts.args[0]) ||
                            cdsr_library_entry_region(e, parts.args[1])) {
-                    snprintf(err, errlen, "fact %d: a second region %s or a second region of type %s", i + 1,
+                    snprintf(err, errlen, "%s: a second region %s or a second region of type %s", fact_at(f, i, at),
                              parts.args[0], parts.args[1]);
                     rc = CDSR_LIBRARY_EBAD;
                 } else if (e->nregions >= CDSR_LIBRARY_MAX_REGIONS) {
-                    snprintf(err, errlen, "fact %d: more than %d regions", i + 1, CDSR_LIBRARY_MAX_REGIONS);
+                    snprintf(err, errlen, "%s: more than %d regions", fact_at(f, i, at), CDSR_LIBRARY_MAX_REGIONS);
                     rc = CDSR_LIBRARY_ELIMIT;
                 } else if (strlen(parts.args[0]) >= CDSR_LIBRARY_NAME_MAX ||
                            strlen(parts.args[1]) >= CDSR_LIBRARY_NAME_MAX) {
-                    snprintf(err, errlen, "fact %d: region name or type longer than %d characters", i + 1,
+                    snprintf(err, errlen, "%s: region name or type longer than %d characters", fact_at(f, i, at),
                              CDSR_LIBRARY_NAME_MAX - 1);
                     rc = CDSR_LIBRARY_EBAD;
                 } else {
@@ -244,13 +254,13 @@ int cdsr_library_entry_from_case(cdsr_library_entry_t *e, const char *name, cons
             } else if (pass == 2 && strcmp(parts.functor, "boundarySegment") == 0) {
                 cdsr_library_region_t *r = parts.nargs == 3 ? find_region_by_entity(e, parts.args[0]) : NULL;
                 if (parts.nargs != 3) {
-                    snprintf(err, errlen, "fact %d: expected (boundarySegment REGION FROM TO): %s", i + 1, f->text);
+                    snprintf(err, errlen, "%s: expected (boundarySegment REGION FROM TO): %s", fact_at(f, i, at), f->text);
                     rc = CDSR_LIBRARY_EBAD;
                 } else if (!r) {
-                    snprintf(err, errlen, "fact %d: region %s has no regionType fact", i + 1, parts.args[0]);
+                    snprintf(err, errlen, "%s: region %s has no regionType fact", fact_at(f, i, at), parts.args[0]);
                     rc = CDSR_LIBRARY_EBAD;
                 } else if (r->nsegments >= CDSR_TRANSFER_MAX_SEGMENTS) {
-                    snprintf(err, errlen, "fact %d: region %s has more than %d boundary segments", i + 1, r->entity,
+                    snprintf(err, errlen, "%s: region %s has more than %d boundary segments", fact_at(f, i, at), r->entity,
                              CDSR_TRANSFER_MAX_SEGMENTS);
                     rc = CDSR_LIBRARY_ELIMIT;
                 } else {
@@ -372,6 +382,12 @@ int cdsr_library_load(cdsr_library_t *lib, const char *dir, char *err, size_t er
             cdsr_library_entry_t *e = calloc(1, sizeof *e);
             char why2[CDSR_LIBRARY_ERROR_MAX];
             int r = e ? cdsr_library_entry_from_case(e, name, &c, why2, sizeof why2) : CDSR_LIBRARY_ELIMIT;
+            if (r == 0 && e->nregions == 0) {
+                /* A torn or emptied file is not a taught room. */
+                snprintf(why2, sizeof why2, "no taught region (%d facts): not a library entry", c.nfacts);
+                cdsr_library_entry_free(e);
+                r = CDSR_LIBRARY_EBAD;
+            }
             if (r != 0) {
                 snprintf(err, errlen, "%s: %s", path, e ? why2 : "out of memory");
                 free(e);

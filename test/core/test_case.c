@@ -86,6 +86,15 @@ static void test_write_then_read_is_identity(void **state)
     assert_float_equal(d.anchors[0].point.y, 1.0 / 3.0, 0);
     assert_float_equal(d.room_polygon.v[2].x, 0.1, 0);
     assert_string_equal(d.room, "Room");
+    assert_true(cdsr_case_equal(&c, &d));
+    d.anchors[0].point.x = 0.2;
+    assert_false(cdsr_case_equal(&c, &d));
+    d.anchors[0].point.x = 0.1;
+    d.facts[0].strength = 0.5;
+    assert_false(cdsr_case_equal(&c, &d));
+    d.facts[0].strength = 0.25;
+    assert_int_equal(cdsr_case_add_fact(&d, "(isa B Desk)", false, 0), 0);
+    assert_false(cdsr_case_equal(&c, &d));
     fclose(f);
     cdsr_case_clear(&c);
     cdsr_case_clear(&d);

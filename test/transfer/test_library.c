@@ -285,6 +285,21 @@ static void test_load_errors_and_leftovers(void **state)
     write_text(path, "(isa Desk1 Desk\n");
     assert_int_equal(cdsr_library_load(&lib, sub, err, sizeof err), CDSR_LIBRARY_EBAD);
     assert_non_null(strstr(err, "broken.case:1:"));
+    /* A duplicate region names the line it is on in the file (issue 18:
+     * it named a fact index, the 3rd fact here, on line 5). */
+    write_text(path, "; a comment\n(isa Desk1 Desk)\n(regionType R Front)\n\n(regionType R Back)\n"
+                     "(boundarySegment R (XMaxYMostFn Desk1) (XMinYMostFn Desk1))\n");
+    assert_int_equal(cdsr_library_load(&lib, sub, err, sizeof err), CDSR_LIBRARY_EBAD);
+    assert_non_null(strstr(err, "broken.case: line 5: a second region R"));
+    /* A 0-byte or comments-only .case is not a taught room: an error that
+     * names it (issue 18: it was counted as one). */
+    write_text(path, "");
+    assert_int_equal(cdsr_library_load(&lib, sub, err, sizeof err), CDSR_LIBRARY_EBAD);
+    assert_non_null(strstr(err, "broken.case: no taught region"));
+    assert_int_equal(lib.nentries, 0);
+    write_text(path, "; nothing but a comment\n");
+    assert_int_equal(cdsr_library_load(&lib, sub, err, sizeof err), CDSR_LIBRARY_EBAD);
+    assert_non_null(strstr(err, "broken.case: no taught region"));
     cdsr_library_free(&lib);
 }
 
