@@ -748,6 +748,24 @@ static const cdsr_world_type_t *find_type(const ctx_t *c, const char *name)
     return t;
 }
 
+/* How far a footprint corner may stand beyond the outline: an object
+ * against a wall may touch it, give or take a rounding. */
+#define OBJECT_SLACK 0.05
+
+static bool outside_outline(const cdsr_polygon_t *outline, const cdsr_polygon_t *fp)
+{
+    for (int k = 0; k < fp->n; k++) {
+        if (cdsr_polygon_contains(outline, fp->v[k]))
+            continue;
+        double d = INFINITY;
+        for (int e = 0; e < outline->n; e++)
+            d = fmin(d, cdsr_point_segment_dist(fp->v[k], outline->v[e], outline->v[(e + 1) % outline->n]));
+        if (d > OBJECT_SLACK)
+            return true;
+    }
+    return false;
+}
+
 static int resolve_objects(ctx_t *c)
 {
     cdsr_world_t *w = c->w;
@@ -770,6 +788,11 @@ static int resolve_objects(ctx_t *c)
         else if (x->kind == FOOT_SIZE)
             cdsr_polygon_box(&o->footprint, o->pose, 0.5 * x->depth, 0.5 * x->width);
         o->laser_visible = x->seen >= 0 ? x->seen == 1 : t->laser_visible;
+        if (outside_outline(&w->outline, &o->footprint))
+            return fail_w(c, x->at,
+                          "object '%s' at (%g, %g) is outside the room outline, expected its footprint inside "
+                          "(within %g m)",
+                          o->id, o->pose.x, o->pose.y, OBJECT_SLACK);
     }
     return 0;
 }
