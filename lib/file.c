@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 int cdsr_file_read(const char *path, size_t max_bytes, char **out, size_t *len, char *err, size_t errlen)
 {
@@ -48,4 +49,23 @@ int cdsr_file_read(const char *path, size_t max_bytes, char **out, size_t *len, 
     *out = buf;
     *len = n;
     return CDSR_FILE_OK;
+}
+
+int cdsr_file_install_path(const char *rel, char *out, size_t n)
+{
+    char exe[4096];
+    ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (len <= 0 || (size_t)len >= sizeof exe - 1)
+        return -1;
+    exe[len] = '\0';
+    /* exe is PREFIX/build/bin/NAME (or PREFIX/bin/NAME installed): PREFIX is
+     * two directories up from the program's directory. */
+    for (int up = 0; up < 3; up++) {
+        char *slash = strrchr(exe, '/');
+        if (!slash)
+            return -1;
+        *slash = '\0';
+    }
+    int w = snprintf(out, n, "%s/%s", exe[0] ? exe : "", rel);
+    return w < 0 || (size_t)w >= n ? -1 : 0;
 }

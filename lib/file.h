@@ -17,4 +17,11 @@ typedef enum {
  * "path: why". */
 int cdsr_file_read(const char *path, size_t max_bytes, char **out, size_t *len, char *err, size_t errlen);
 
+/* The path of rel (e.g. "data/library") in the installation the running
+ * program belongs to: its directory's parent's parent (build/bin/.. /..,
+ * the checkout), so that defaults do not depend on the working directory.
+ * Returns 0, or -1 when /proc/self/exe cannot be read or out (n bytes) is
+ * too small. */
+int cdsr_file_install_path(const char *rel, char *out, size_t n);
+
 #endif

@@ -35,7 +35,13 @@ typedef struct {
     int64_t pending_utime;
     cdsr_case_t c;
     int64_t cases, replaced;
+    int64_t case_utime;         /* of the last case published, 0 before the first */
+    int64_t last_sent_us;       /* tick clock when it was last sent */
 } state_t;
+
+/* The last case is sent again this often: a cdsr-sme restarted after the
+ * tour (no new MAP comes) learns the current room within this time. */
+#define REPUBLISH_US (2 * 1000 * 1000)
 
 static void usage(FILE *f)
 {
@@ -88,8 +94,10 @@ static void publish_case(state_t *s, int64_t utime)
         cdsr_runtime_error(s->rt, "QSR_CASE not sent: %s", err);
         return;
     }
-    if (cdsr_qsr_case_t_publish(cdsr_runtime_lcm(s->rt), "QSR_CASE", &msg) == 0)
+    if (cdsr_qsr_case_t_publish(cdsr_runtime_lcm(s->rt), "QSR_CASE", &msg) == 0) {
         cdsr_runtime_count_out(s->rt);
+        s->case_utime = utime;
+    }
     else
         cdsr_runtime_error(s->rt, "publish QSR_CASE failed");
     cdsr_case_msg_free(&msg);
@@ -124,10 +132,14 @@ static void handle_map(const lcm_recv_buf_t *rbuf, const char *channel, void *us
 
 static int tick(void *user, int64_t now_us)
 {
-    (void)now_us;
     state_t *s = user;
-    if (!s->pending)
+    if (!s->pending) {
+        if (s->cases > 0 && now_us - s->last_sent_us >= REPUBLISH_US) {
+            publish_case(s, s->case_utime);
+            s->last_sent_us = now_us;
+        }
         return 0;
+    }
     s->pending = false;
     char err[CDSR_QSR_ERROR_MAX];
     cdsr_qsr_report_t rep;
@@ -140,6 +152,7 @@ static int tick(void *user, int64_t now_us)
                (long long)s->cases, rep.nobjects, rep.ngroups, rep.npairs, s->c.nfacts, rep.d_max,
                (long long)s->replaced);
     publish_case(s, s->pending_utime);
+    s->last_sent_us = now_us;
     return 0;
 }
 

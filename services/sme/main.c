@@ -15,6 +15,7 @@
 #include "cdsr_region_teach_t.h"
 #include "library.h"
 #include "case_msg.h"
+#include "file.h"
 #include "runtime.h"
 #include "transfer.h"
 #include "transfer_msg.h"
@@ -46,7 +47,8 @@ static void usage(FILE *f)
             "The region-transfer service: subscribes QSR_CASE (the current room), REGION_QUERY\n"
             "and REGION_TEACH; publishes REGION_RESULT.\n"
             "\n"
-            "  --library DIR      the case library (default %s; made at the first teach)\n"
+            "  --library DIR      the case library (default %s of the installation,\n"
+            "                     two directories above this program; made at the first teach)\n"
             "  --choose RULE      among several bases: best (the best structural score less the\n"
             "                     region's content disagreement, default), consensus (the\n"
             "                     transfer the other bases' overlap most) or first (the first\n"
@@ -223,6 +225,12 @@ static void on_case(state_t *s, const cdsr_qsr_case_t *m)
         cdsr_runtime_invalid(s->rt, "QSR_CASE", err);
         return;
     }
+    /* cdsr-qsr sends its last case again now and then (for a restarted
+     * cdsr-sme): the same case keeps the transfer cache. */
+    if (s->have_current && cdsr_case_equal(&c, &s->current)) {
+        cdsr_case_clear(&c);
+        return;
+    }
     cdsr_case_clear(&s->current);
     s->current = c;
     s->have_current = true;
@@ -244,7 +252,12 @@ int main(int argc, char **argv)
     state_t *s = &st;
     cdsr_transfer_options_default(&s->topt);
     s->topt.budget_us = 1500 * 1000;
-    const char *libdir = CDSR_LIBRARY_DEFAULT_DIR;
+    /* The default library is the installation's, not the working
+     * directory's: launched from elsewhere it must still know its rooms. */
+    static char installed[4096];
+    const char *libdir = cdsr_file_install_path(CDSR_LIBRARY_DEFAULT_DIR, installed, sizeof installed) == 0
+                             ? installed
+                             : CDSR_LIBRARY_DEFAULT_DIR;
     static const struct option longopts[] = {
         {"library", required_argument, NULL, 'l'},   {"choose", required_argument, NULL, 'c'},
         {"mappings", required_argument, NULL, 'm'},  {"budget-ms", required_argument, NULL, 'b'},
@@ -316,6 +329,10 @@ int main(int argc, char **argv)
         CDSR_ERROR("library: %s", err);
         return 3;
     }
+    if (s->lib.nentries == 0)
+        CDSR_WARN("library %s has no taught room: every query will answer no-taught-room "
+                  "(pass --library DIR, or teach one)",
+                  libdir);
     cdsr_case_init(&s->current);
     s->topt.cache = cdsr_transfer_cache_new();
     if (!s->topt.cache) {

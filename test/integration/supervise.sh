@@ -1,0 +1,86 @@
+#!/usr/bin/env bash
+# The launcher over a real bus (issue 18): its option errors and help; a bad
+# world fails at once with the simulator's own error; launched from another
+# directory the pipeline still knows its library; the supervisor restarts
+# each service after kill -9, during the tour and during queries, logs it,
+# and `status` counts the restarts.
+source "$(dirname "$0")/lib.sh"
+trap finish EXIT
+L=$ROOT/tools/cdsr-launch
+
+out=$("$L" --help); rc=$?
+check "cdsr-launch --help: exit 0, no shell code" test "$rc" = 0 -a -z "$(grep -E 'set -eu|here=|^ *\}' <<<"$out")"
+out=$("$ROOT/tools/cdsr-spy" --help); rc=$?
+check "cdsr-spy --help: exit 0, no shell code" test "$rc" = 0 -a -z "$(grep -E 'set -eu|here=' <<<"$out")"
+out=$("$ROOT/tools/cdsr-bench" --help); rc=$?
+check "cdsr-bench --help prints its usage" test "$rc" = 0 -a -n "$(grep Usage <<<"$out")"
+out=$("$L" start --world 2>&1); rc=$?
+check "start --world without a value: exit 2, says so" test "$rc" = 2 -a -n "$(grep -- '--world needs a value' <<<"$out")"
+check "... and not 'parameter not set'" test -z "$(grep 'parameter not set' <<<"$out")"
+
+printf 'room x\n' > "$CDSR_RUN_DIR/bad.world"
+t0=$(date +%s%N)
+out=$("$L" start --world "$CDSR_RUN_DIR/bad.world" 2>&1); rc=$?
+ms=$(( ($(date +%s%N) - t0) / 1000000 ))
+echo "# bad world: exit $rc after $ms ms"
+check "a bad world: exit 1 within 5 s" test "$rc" = 1 -a "$ms" -lt 5000
+check "... with the simulator's own error" grep -q "bad.world:1:.*kind" <<<"$out"
+check "... and no 'no heartbeat from'" test -z "$(grep 'no heartbeat' <<<"$out")"
+
+# Launched from an empty directory (the run directory given by name).
+elsewhere=$(mktemp -d /tmp/cdsr-elsewhere.XXXXXX)
+check "start from another directory" bash -c "cd '$elsewhere' && '$L' start --speed 2"
+check "cdsr-sme there knows the installation's library" \
+  grep -q "library $ROOT/data/library, [1-9][0-9]* taught rooms" "$CDSR_RUN_DIR/cdsr-sme.log"
+out=$("$BIN/cdsr-query" --no-log --timeout 5 --list 2>&1)
+check "--list from there names FrontRegion" grep -qx FrontRegion <<<"$out"
+check "cdsr-slam journals into the run directory" test -s "$CDSR_RUN_DIR/cdsr-slam.checkpoint"
+check "the supervisor is up" bash -c "'$L' status | grep -q '^up   supervisor'"
+
+# kill -9 of each service in turn during the tour; each comes back.
+for s in cdsr-sme cdsr-qsr cdsr-slam cdsr-sim; do
+  old=$(cat "$CDSR_RUN_DIR/$s.pid")
+  kill -9 "$old"
+  back=0
+  for _ in $(seq 40); do
+    sleep 0.25
+    new=$(cat "$CDSR_RUN_DIR/$s.pid" 2>/dev/null)
+    [ -n "$new" ] && [ "$new" != "$old" ] && "$BIN/cdsr-status" --wait "$s" --timeout 0.5 --quiet 2>/dev/null && { back=1; break; }
+  done
+  check "$s killed -9 during the tour: restarted with a new pid, heard again" test "$back" = 1
+  check "... the supervisor logged it" grep -q "$s (pid $old) is gone; restart 1" "$CDSR_RUN_DIR/supervisor.log"
+  check "... its log says so and keeps the old lines" grep -q "supervisor: restart 1 of $s" "$CDSR_RUN_DIR/$s.log"
+  [ "$s" = cdsr-slam ] && check "... cdsr-slam resumed from its checkpoint" \
+    grep -q "resumed from $CDSR_RUN_DIR/cdsr-slam.checkpoint: [1-9][0-9]* scans" "$CDSR_RUN_DIR/$s.log"
+done
+st=$("$L" status); echo "$st" | sed 's/^/# /'
+for s in cdsr-sim cdsr-slam cdsr-qsr cdsr-sme; do
+  check "status shows $s up with restarts 1" grep -q "^up   $s .* restarts 1\$" <<<"$st"
+done
+
+# Back-off: two quick deaths of cdsr-qsr; the second restart waits >= 1 s.
+kill -9 "$(cat "$CDSR_RUN_DIR/cdsr-qsr.pid")"
+for _ in $(seq 40); do sleep 0.25; grep -q "cdsr-qsr .*restart 2" "$CDSR_RUN_DIR/supervisor.log" && break; done
+kill -9 "$(cat "$CDSR_RUN_DIR/cdsr-qsr.pid")"
+for _ in $(seq 60); do sleep 0.25; grep -q "cdsr-qsr .*restart 3" "$CDSR_RUN_DIR/supervisor.log" && break; done
+check "a second and a third restart of cdsr-qsr" grep -q "cdsr-qsr .*restart 3 (next back-off 4 s)" "$CDSR_RUN_DIR/supervisor.log"
+
+# kill -9 of cdsr-sme during queries, after the tour (no new MAP comes): the
+# queries after its restart answer (cdsr-qsr sends its last case again).
+"$BIN/cdsr-status" --wait-tour --timeout 300 --quiet
+"$L" status | sed 's/^/# before the queries: /'
+"$BIN/cdsr-query" --no-log --timeout 2 FrontRegion 2>&1 | head -2 | sed 's/^/# first query: /'
+answered=0 asked=0
+for i in $(seq 30); do
+  [ "$i" = 5 ] && kill -9 "$(cat "$CDSR_RUN_DIR/cdsr-sme.pid")"
+  asked=$((asked + 1))
+  "$BIN/cdsr-query" --no-log --timeout 5 FrontRegion >/dev/null 2>&1 && answered=$((answered + 1))
+  [ "$i" -gt 5 ] && [ "$answered" -ge 8 ] && break
+done
+echo "# queries: $answered of $asked answered around a kill -9 of cdsr-sme"
+check "queries answer again after cdsr-sme's kill -9 and restart" test "$answered" -ge 8
+"$L" restart qsr >/dev/null 2>&1
+sleep 1.5
+check "restart by hand while supervised: one cdsr-qsr" test "$(pgrep -fc "^$BIN/cdsr-qsr --lcm-url ${LCM_DEFAULT_URL%%\?*}")" = 1
+check "stop ends the supervisor too" bash -c "'$L' stop && ! kill -0 $(cat "$CDSR_RUN_DIR/supervisor.pid") 2>/dev/null"
+rm -rf "$elsewhere"
