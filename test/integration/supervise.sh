@@ -65,20 +65,44 @@ kill -9 "$(cat "$CDSR_RUN_DIR/cdsr-qsr.pid")"
 for _ in $(seq 60); do sleep 0.25; grep -q "cdsr-qsr .*restart 3" "$CDSR_RUN_DIR/supervisor.log" && break; done
 check "a second and a third restart of cdsr-qsr" grep -q "cdsr-qsr .*restart 3 (next back-off 4 s)" "$CDSR_RUN_DIR/supervisor.log"
 
-# kill -9 of cdsr-sme during queries, after the tour (no new MAP comes): the
-# queries after its restart answer (cdsr-qsr sends its last case again).
+# kill -9 of each service in turn during queries, after the tour (no new
+# MAP comes): the queries go on answering; those after cdsr-sme's restart
+# too (cdsr-qsr sends its last case again). cdsr-sim last: it starts a new
+# tour.
 "$BIN/cdsr-status" --wait-tour --timeout 300 --quiet
 "$L" status | sed 's/^/# before the queries: /'
 "$BIN/cdsr-query" --no-log --timeout 2 FrontRegion 2>&1 | head -2 | sed 's/^/# first query: /'
-answered=0 asked=0
-for i in $(seq 30); do
-  [ "$i" = 5 ] && kill -9 "$(cat "$CDSR_RUN_DIR/cdsr-sme.pid")"
-  asked=$((asked + 1))
-  "$BIN/cdsr-query" --no-log --timeout 5 FrontRegion >/dev/null 2>&1 && answered=$((answered + 1))
-  [ "$i" -gt 5 ] && [ "$answered" -ge 8 ] && break
+# heard_again NAME OLDPID SECONDS: NAME has a new pid and a heartbeat (a
+# resumed cdsr-slam first replays its journal: a whole tour takes it 23 s
+# on this loaded machine).
+heard_again() {
+  for _ in $(seq $(($3 * 2))); do
+    new=$(cat "$CDSR_RUN_DIR/$1.pid" 2>/dev/null)
+    [ -n "$new" ] && [ "$new" != "$2" ] && "$BIN/cdsr-status" --wait "$1" --timeout 0.5 --quiet 2>/dev/null && return 0
+    sleep 0.5
+  done
+  return 1
+}
+for s in cdsr-qsr cdsr-slam cdsr-sme; do
+  old=$(cat "$CDSR_RUN_DIR/$s.pid")
+  kill -9 "$old"
+  answered=0
+  for i in 1 2 3; do "$BIN/cdsr-query" --no-log --timeout 5 FrontRegion >/dev/null 2>&1 && answered=$((answered + 1)); done
+  check "$s killed -9 during queries: back within 120 s" heard_again "$s" "$old" 120
+  sleep 3 # cdsr-qsr sends its case again within 2 s
+  for i in 1 2 3; do "$BIN/cdsr-query" --no-log --timeout 5 FrontRegion >/dev/null 2>&1 && answered=$((answered + 1)); done
+  echo "# queries: $answered of 6 answered around a kill -9 of $s"
+  if [ "$s" = cdsr-sme ]; then
+    check "the 3 queries after cdsr-sme is back answer" test "$answered" -ge 3
+  else
+    check "all 6 queries answer: cdsr-sme keeps the room" test "$answered" = 6
+  fi
 done
-echo "# queries: $answered of $asked answered around a kill -9 of cdsr-sme"
-check "queries answer again after cdsr-sme's kill -9 and restart" test "$answered" -ge 8
+old=$(cat "$CDSR_RUN_DIR/cdsr-sim.pid")
+kill -9 "$old"
+check "cdsr-sim killed -9 after the tour: back, a new tour" heard_again cdsr-sim "$old" 30
+sleep 3
+check "status: every service up again" bash -c "'$L' status >/dev/null"
 "$L" restart qsr >/dev/null 2>&1
 sleep 1.5
 check "restart by hand while supervised: one cdsr-qsr" test "$(pgrep -fc "^$BIN/cdsr-qsr --lcm-url ${LCM_DEFAULT_URL%%\?*}")" = 1
