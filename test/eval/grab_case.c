@@ -41,13 +41,23 @@ static void on_case(const lcm_recv_buf_t *rbuf, const char *channel, const cdsr_
     (void)channel;
     grab_t *g = user;
     char err[512] = "";
-    cdsr_case_clear(&g->kase);
-    cdsr_case_init(&g->kase);
-    if (cdsr_case_from_msg(m, &g->kase, err) != 0) {
+    cdsr_case_t c;
+    cdsr_case_init(&c);
+    if (cdsr_case_from_msg(m, &c, err) != 0) {
         fprintf(stderr, "cdsr-eval-grab-case: bad QSR_CASE: %s\n", err);
+        cdsr_case_clear(&c);
+        cdsr_case_clear(&g->kase);
         g->have_case = false;
         return;
     }
+    /* cdsr-qsr sends its last case again every 2 s (the same utime): that
+     * is not a new one. A new map's case is, even with the same facts. */
+    if (g->have_case && m->utime == g->case_utime && cdsr_case_equal(&c, &g->kase)) {
+        cdsr_case_clear(&c);
+        return;
+    }
+    cdsr_case_clear(&g->kase);
+    g->kase = c;
     g->have_case = true;
     g->case_utime = m->utime;
     g->last_case_s = now_s();
