@@ -1,10 +1,13 @@
 # services/slam: the line-feature SLAM library (no LCM), its LCM process,
 # the dataset replay and the benchmark.
 SLAM_SRCS := services/slam/lines.c services/slam/slam.c services/slam/objects.c services/slam/icp.c \
-             services/slam/ekf.cpp services/slam/scans_file.c services/slam/png.c services/slam/accuracy.c
+             services/slam/ekf.cpp services/slam/scans_file.c services/slam/png.c services/slam/accuracy.c \
+             services/slam/noise.c
 $(eval $(call library,cdsr_slam,$(SLAM_SRCS)))
 
 $(eval $(call program,cdsr-slam-replay,services/slam/replay.c,$(LIB_cdsr_slam) $(LIB_cdsr_core),-lz))
+$(eval $(call program,cdsr-slam-noise,services/slam/noisify.c,$(LIB_cdsr_slam) $(LIB_cdsr_core),-lz))
+$(eval $(call program,cdsr-slam-ate,services/slam/ate.c,$(LIB_cdsr_slam) $(LIB_cdsr_core),-lz))
 $(eval $(call program,cdsr-bench-slam,services/slam/bench.c,$(LIB_cdsr_slam) $(LIB_cdsr_core),-lz))
 BENCHES += $(BIN)/cdsr-bench-slam
 

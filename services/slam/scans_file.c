@@ -131,6 +131,33 @@ void cdsr_slam_scans_free(cdsr_slam_scans_t *s)
     memset(s, 0, sizeof *s);
 }
 
+int cdsr_slam_scans_write(const char *path, const cdsr_slam_scans_t *s, const char *header, char *err,
+                          size_t errlen)
+{
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    if (header)
+        fputs(header, f);
+    fprintf(f, "# FORMAT: utime_us odom_x odom_y odom_theta n angle_min angle_step max_range r_1 ... r_n (0: no return)\n");
+    fprintf(f, "#SENSOR_POSE %.6f %.6f 0 0 0 0\n", s->sensor.x, s->sensor.y);
+    for (int i = 0; i < s->n; i++) {
+        const cdsr_slam_file_scan_t *sc = &s->scans[i];
+        fprintf(f, "%lld %.6f %.6f %.6f %d %.9f %.9f %.3f", (long long)sc->utime, sc->odom.x, sc->odom.y,
+                sc->odom.theta, sc->scan.nranges, sc->scan.angle_min, sc->scan.angle_step, sc->scan.range_max);
+        for (int k = 0; k < sc->scan.nranges; k++)
+            fprintf(f, " %.3f", sc->scan.ranges[k]);
+        fputc('\n', f);
+    }
+    if (ferror(f) | (fclose(f) != 0)) {
+        snprintf(err, errlen, "%s: write failed", path);
+        return -1;
+    }
+    return 0;
+}
+
 int cdsr_slam_traj_read(const char *path, cdsr_slam_traj_t *out, char *err, size_t errlen)
 {
     memset(out, 0, sizeof *out);

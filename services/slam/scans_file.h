@@ -30,6 +30,11 @@ typedef struct {
 /* Returns 0, or -1 with "file:line: what" in err. */
 int cdsr_slam_scans_read(const char *path, cdsr_slam_scans_t *out, char *err, size_t errlen);
 void cdsr_slam_scans_free(cdsr_slam_scans_t *s);
+/* Writes s in the same format, after the '#' lines of header (may be NULL;
+ * each of its lines should start with '#'). Returns 0, or -1 with a
+ * message naming the file. */
+int cdsr_slam_scans_write(const char *path, const cdsr_slam_scans_t *s, const char *header, char *err,
+                          size_t errlen);
 /* Lines "utime x y theta"; '#' lines are comments. */
 int cdsr_slam_traj_read(const char *path, cdsr_slam_traj_t *out, char *err, size_t errlen);
 void cdsr_slam_traj_free(cdsr_slam_traj_t *t);

@@ -10,3 +10,6 @@ $(eval $(call unit_test,slam-datasets,test/slam/test_slam_datasets.c,$(LIB_cdsr_
 
 # The accuracy targets on simulated tours, sim and SLAM in one process.
 $(eval $(call integration_test,slam-accuracy,test/slam/accuracy.sh))
+
+# cdsr-slam-noise's degradations of a log (services/slam/noise.h).
+$(eval $(call unit_test,slam-noise,test/slam/test_slam_noise.c,$(LIB_cdsr_slam) $(LIB_cdsr_core),-lz))
