@@ -10,7 +10,9 @@
 typedef struct {
     int32_t ix, iy;
     float x, y, nx, ny;
-    int32_t key;    /* the keyframe it came from */
+    int32_t key;    /* the keyframe it came from first */
+    int32_t cnt;    /* points summed (accumulating maps) */
+    float sx, sy, sxx, sxy, syy; /* their sums, relative to the cell's corner */
 } cell_t;
 
 struct cdsr_slam_icp {
@@ -18,6 +20,7 @@ struct cdsr_slam_icp {
     int n;
     cell_t *pts;
     int32_t *table; /* index into pts, -1 empty; 2x the points, linear probing */
+    int accum_keys; /* 0: a cell keeps its first point; else see cdsr_slam_icp_accumulate() */
     int nkeys, capkeys;
     double (*key_cov)[9]; /* each keyframe's pose covariance when it was inserted */
 };
@@ -55,6 +58,8 @@ void cdsr_slam_icp_free(cdsr_slam_icp_t *m)
 }
 
 int cdsr_slam_icp_npoints(const cdsr_slam_icp_t *m) { return m->n; }
+
+void cdsr_slam_icp_accumulate(cdsr_slam_icp_t *m, int keys) { m->accum_keys = keys > 0 ? keys : 0; }
 
 static const cell_t *find(const cdsr_slam_icp_t *m, int32_t ix, int32_t iy, uint32_t *slot)
 {
@@ -94,9 +99,9 @@ int cdsr_slam_icp_points(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *sc
     for (int i = 0; i < np; i++) {
         double mx = 0, my = 0;
         int k = 0, lo = i, hi = i;
-        while (lo > 0 && i - lo < 4 && (px[lo - 1] - px[i]) * (px[lo - 1] - px[i]) + (py[lo - 1] - py[i]) * (py[lo - 1] - py[i]) < rad2)
+        while (lo > 0 && i - lo < p->icp_normal_beams && (px[lo - 1] - px[i]) * (px[lo - 1] - px[i]) + (py[lo - 1] - py[i]) * (py[lo - 1] - py[i]) < rad2)
             lo--;
-        while (hi + 1 < np && hi - i < 4 && (px[hi + 1] - px[i]) * (px[hi + 1] - px[i]) + (py[hi + 1] - py[i]) * (py[hi + 1] - py[i]) < rad2)
+        while (hi + 1 < np && hi - i < p->icp_normal_beams && (px[hi + 1] - px[i]) * (px[hi + 1] - px[i]) + (py[hi + 1] - py[i]) * (py[hi + 1] - py[i]) < rad2)
             hi++;
         if (hi - lo < 2)
             continue;
@@ -122,6 +127,52 @@ int cdsr_slam_icp_points(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *sc
     return n;
 }
 
+/* A cell's point and normal from the points summed in it and its eight
+ * neighbours: the mean of its own points, the normal of the 3x3 patch's
+ * scatter (a patch of 3 cells spans a wall far longer than the noise is
+ * wide, where one scan's few neighbouring returns do not). */
+static void refit(cdsr_slam_icp_t *m, cell_t *c)
+{
+    double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+    for (int dx = -1; dx <= 1; dx++)
+        for (int dy = -1; dy <= 1; dy++) {
+            const cell_t *q = find(m, c->ix + dx, c->iy + dy, NULL);
+            if (!q || q->cnt == 0)
+                continue;
+            /* Sums are relative to each cell's corner: shift to c's. */
+            double ox = dx * m->cell, oy = dy * m->cell;
+            sx += q->sx + q->cnt * ox;
+            sy += q->sy + q->cnt * oy;
+            sxx += q->sxx + 2 * ox * q->sx + q->cnt * ox * ox;
+            syy += q->syy + 2 * oy * q->sy + q->cnt * oy * oy;
+            sxy += q->sxy + ox * q->sy + oy * q->sx + q->cnt * ox * oy;
+            n += q->cnt;
+        }
+    double x0 = c->ix * m->cell, y0 = c->iy * m->cell;
+    c->x = (float)(x0 + c->sx / c->cnt);
+    c->y = (float)(y0 + c->sy / c->cnt);
+    if (n < 5)
+        return;
+    double mx = sx / n, my = sy / n;
+    double cxx = sxx / n - mx * mx, cyy = syy / n - my * my, cxy = sxy / n - mx * my;
+    double a = 0.5 * atan2(-2.0 * cxy, cyy - cxx);
+    double nx = cos(a), ny = sin(a);
+    /* Keep the side the scans saw it from. */
+    if (nx * c->nx + ny * c->ny < 0) {
+        nx = -nx;
+        ny = -ny;
+    }
+    c->nx = (float)nx;
+    c->ny = (float)ny;
+    /* A wall as noisy as its cells are wide fills a band of them, each
+     * mean on its own side: put the point on the patch's line. */
+    {
+        double d = nx * (c->x - (x0 + mx)) + ny * (c->y - (y0 + my));
+        c->x = (float)(c->x - d * nx);
+        c->y = (float)(c->y - d * ny);
+    }
+}
+
 int cdsr_slam_icp_insert(cdsr_slam_icp_t *m, cdsr_pose2_t pose, const double pose_cov[9], const double *xy,
                          const double *nxy, int n)
 {
@@ -136,17 +187,40 @@ int cdsr_slam_icp_insert(cdsr_slam_icp_t *m, cdsr_pose2_t pose, const double pos
     int key = m->nkeys++;
     memcpy(m->key_cov[key], pose_cov, sizeof m->key_cov[key]);
     double c = cos(pose.theta), s = sin(pose.theta);
+    int32_t touched[CDSR_SLAM_MAX_BEAMS];
+    int nt = 0;
     for (int i = 0; i < n && m->n < CDSR_SLAM_ICP_MAX_POINTS; i++) {
         double x = pose.x + c * xy[2 * i] - s * xy[2 * i + 1];
         double y = pose.y + s * xy[2 * i] + c * xy[2 * i + 1];
         int32_t ix = (int32_t)floor(x / m->cell), iy = (int32_t)floor(y / m->cell);
         uint32_t slot;
-        if (find(m, ix, iy, &slot))
+        cell_t *q = (cell_t *)find(m, ix, iy, &slot);
+        if (!q) {
+            m->table[slot] = m->n;
+            q = &m->pts[m->n++];
+            *q = (cell_t){ix, iy, (float)x, (float)y, (float)(c * nxy[2 * i] - s * nxy[2 * i + 1]),
+                          (float)(s * nxy[2 * i] + c * nxy[2 * i + 1]), key, 0, 0, 0, 0, 0, 0};
+        } else if (!m->accum_keys || key - q->key > m->accum_keys) {
+            /* Seen long before: the early points stay as they were, so
+             * that coming back to them closes the loop. */
             continue;
-        m->table[slot] = m->n;
-        m->pts[m->n++] = (cell_t){ix, iy, (float)x, (float)y, (float)(c * nxy[2 * i] - s * nxy[2 * i + 1]),
-                                  (float)(s * nxy[2 * i] + c * nxy[2 * i + 1]), key};
+        }
+        if (!m->accum_keys)
+            continue;
+        double lx = x - ix * m->cell, ly = y - iy * m->cell;
+        q->cnt++;
+        q->sx += (float)lx;
+        q->sy += (float)ly;
+        q->sxx += (float)(lx * lx);
+        q->sxy += (float)(lx * ly);
+        q->syy += (float)(ly * ly);
+        if (nt < CDSR_SLAM_MAX_BEAMS)
+            touched[nt++] = (int32_t)(q - m->pts);
     }
+    /* Each touched cell and its neighbours see new sums; refitting the
+     * touched ones is enough: a neighbour is refitted when it is hit. */
+    for (int k = 0; k < nt; k++)
+        refit(m, &m->pts[touched[k]]);
     return 0;
 }
 
@@ -164,12 +238,61 @@ static int solve3(const double A[9], const double b[3], double x[3])
     return 0;
 }
 
+/* The k-th smallest of a[0..n-1] (reorders a); Hoare's selection. */
+static double select_kth(double *a, int n, int k)
+{
+    int lo = 0, hi = n - 1;
+    while (lo < hi) {
+        double pivot = a[(lo + hi) / 2];
+        int i = lo, j = hi;
+        while (i <= j) {
+            while (a[i] < pivot)
+                i++;
+            while (a[j] > pivot)
+                j--;
+            if (i <= j) {
+                double t = a[i];
+                a[i++] = a[j];
+                a[j--] = t;
+            }
+        }
+        if (k <= j)
+            hi = j;
+        else if (k >= i)
+            lo = i;
+        else
+            break;
+    }
+    return a[k];
+}
+
+/* The weight of a residual r under the loss of scale c: Huber's is 1 inside
+ * c and falls as c/|r|; Cauchy's falls as 1/(1 + (r/c)^2), so that far
+ * outliers (clutter, spurious returns, a door opened since) count for
+ * almost nothing instead of pulling linearly. */
+static double loss_weight(int loss, double r, double c)
+{
+    double ar = fabs(r);
+    if (loss == 1)
+        return 1.0 / (1.0 + (ar / c) * (ar / c));
+    return ar <= c ? 1.0 : c / ar;
+}
+
 int cdsr_slam_icp_align(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, cdsr_pose2_t guess,
                         const double *xy, int n, cdsr_pose2_t *out, double cov[9])
 {
     cdsr_pose2_t x = guess;
     double H[9] = {0}, sse = 0, map_cov[9] = {0}, wsum = 0;
     int used = 0;
+    /* The loss's scale follows the residuals when icp_scale_mad is set: a
+     * fixed scale fit for 1 cm range noise treats every point of a 10 cm
+     * noisy scan as an outlier. */
+    double scale = p->icp_huber, absr[CDSR_SLAM_MAX_BEAMS];
+    /* A dense scanner gives more points than the pose needs: the cost
+     * stays that of icp_max_points. */
+    int stride = p->icp_stride;
+    if (p->icp_max_points > 0 && (n + p->icp_max_points - 1) / p->icp_max_points > stride)
+        stride = (n + p->icp_max_points - 1) / p->icp_max_points;
     for (int it = 0; it < p->icp_max_iter; it++) {
         int win = it < 2 ? p->icp_search_cells : 1;
         double g[3] = {0, 0, 0};
@@ -179,7 +302,7 @@ int cdsr_slam_icp_align(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, c
         wsum = 0;
         used = 0;
         double c = cos(x.theta), s = sin(x.theta);
-        for (int i = 0; i < n; i += p->icp_stride) {
+        for (int i = 0; i < n; i += stride) {
             double lx = xy[2 * i], ly = xy[2 * i + 1];
             double wx = x.x + c * lx - s * ly, wy = x.y + s * lx + c * ly;
             int32_t ix = (int32_t)floor(wx / m->cell), iy = (int32_t)floor(wy / m->cell);
@@ -200,7 +323,8 @@ int cdsr_slam_icp_align(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, c
                 continue;
             double r = best->nx * (wx - best->x) + best->ny * (wy - best->y);
             double J[3] = {best->nx, best->ny, best->nx * (-s * lx - c * ly) + best->ny * (c * lx - s * ly)};
-            double ar = fabs(r), w = ar <= p->icp_huber ? 1.0 : p->icp_huber / ar;
+            double w = loss_weight(p->icp_loss, r, scale);
+            absr[used] = fabs(r);
             for (int a = 0; a < 3; a++) {
                 g[a] += w * J[a] * r;
                 for (int b = 0; b < 3; b++)
@@ -214,6 +338,10 @@ int cdsr_slam_icp_align(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, c
         }
         if (used < p->icp_min_points)
             return -1;
+        if (p->icp_scale_mad > 0) {
+            double sigma = 1.4826 * select_kth(absr, used, used / 2);
+            scale = fmax(p->icp_huber, p->icp_scale_mad * sigma);
+        }
         double Hd[9];
         memcpy(Hd, H, sizeof H);
         /* A little damping keeps a corridor's unconstrained direction put. */

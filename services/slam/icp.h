@@ -16,6 +16,13 @@ cdsr_slam_icp_t *cdsr_slam_icp_new(double cell);
 void cdsr_slam_icp_free(cdsr_slam_icp_t *m);
 int cdsr_slam_icp_npoints(const cdsr_slam_icp_t *m);
 
+/* keys > 0: every point a keyframe puts in a cell is summed there, while
+ * the cell is at most keys keyframes older than it, and the cell's point is
+ * the mean and its normal that of its 3x3 neighbourhood's points, so that
+ * noise averages out; later keyframes leave the cell as it was. keys = 0
+ * (the default): a cell keeps the first point put in it. */
+void cdsr_slam_icp_accumulate(cdsr_slam_icp_t *m, int keys);
+
 /* The valid returns of scan in the robot frame (at most CDSR_SLAM_MAX_BEAMS),
  * with each point's normal from its neighbours; returns how many. */
 int cdsr_slam_icp_points(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *scan, cdsr_pose2_t sensor,

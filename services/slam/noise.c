@@ -108,7 +108,9 @@ int cdsr_slam_noise_apply(const cdsr_slam_noise_t *n, cdsr_slam_scans_t *sc)
                 if (top > n->range_min)
                     v = n->range_min + uniform(&rng) * (top - n->range_min);
             }
-            r[i] = valid(v, rmax) ? (float)v : 0.0f;
+            /* Millimetres and micro-units, as the file format writes
+             * them, so a log made here equals one read back from a file. */
+            r[i] = valid(v, rmax) ? (float)(round(v * 1000.0) / 1000.0) : 0.0f;
         }
         /* Odometry: each increment scaled, biased in heading by the
          * distance moved, and jittered, then integrated again. */
@@ -119,7 +121,8 @@ int cdsr_slam_noise_apply(const cdsr_slam_noise_t *n, cdsr_slam_scans_t *sc)
             u.x *= 1 + n->odo_scale;
             u.y *= 1 + n->odo_scale;
             u.theta = u.theta * (1 + n->odo_turn_scale) + n->odo_drift_per_m * d + n->odo_sigma_th * gauss(&rng);
-            f->odom = compose(prev_out, u);
+            cdsr_pose2_t o = compose(prev_out, u);
+            f->odom = (cdsr_pose2_t){round(o.x * 1e6) / 1e6, round(o.y * 1e6) / 1e6, round(o.theta * 1e6) / 1e6};
         }
         prev_in = in;
         prev_out = f->odom;

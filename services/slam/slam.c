@@ -100,6 +100,8 @@ cdsr_slam_t *cdsr_slam_new(const cdsr_slam_params_t *p, cdsr_pose2_t sensor_pose
     double pose[3] = {0, 0, 0}, cov[9] = {0};
     s->ekf = cdsr_slam_ekf_new(CDSR_SLAM_MAX_LANDMARKS, pose, cov);
     s->icp = cdsr_slam_icp_new(p->icp_cell);
+    if (s->icp)
+        cdsr_slam_icp_accumulate(s->icp, p->icp_accum_keys);
     if (!s->ekf || !s->icp) {
         cdsr_slam_free(s);
         snprintf(err, errlen, "slam: out of memory for the EKF or the point map");

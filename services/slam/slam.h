@@ -70,7 +70,12 @@
  * check (cdsr-slam-eval --run). new_chi2 is high because a line near a
  * landmark but outside its gate is far more often that wall seen from a
  * slightly drifted pose, which would double it, than a second wall
- * parallel within a few centimetres; such lines are dropped, not added. */
+ * parallel within a few centimetres; such lines are dropped, not added.
+ * The scan matching's icp_cell, icp_stride, icp_cov_scale, icp_loss,
+ * icp_scale_mad and icp_accum_keys were chosen afterwards on simul and the
+ * logs cdsr-slam-noise derives from it (levels 1, 3, 10): a map whose cells
+ * average their points and a loss whose scale follows the residuals keep
+ * the pose where the ranges are 10 cm noisy and the lines are gone. */
 typedef struct cdsr_slam_params {
     /* Line extraction. */
     double range_min;        /* returns below this are invalid [m], 0.05 */
@@ -113,15 +118,21 @@ typedef struct cdsr_slam_params {
     int icp_enable;          /* 1 */
     double icp_cell;         /* point map cell [m], 0.15 */
     double icp_normal_radius;/* neighbours for a point's normal [m], 0.3 */
+    int icp_normal_beams;    /* ... at most this many beams either side, 4 */
     int icp_max_iter;        /* 10 */
-    int icp_stride;          /* use every n-th point, 2 */
+    int icp_stride;          /* use every n-th point, 1 */
+    int icp_max_points;      /* ... or fewer, so that at most this many are used (0: all), 400 */
     int icp_search_cells;    /* first iterations look this many cells around a point, 2 */
     double icp_huber;        /* residual where the weight starts falling [m], 0.05 */
+    int icp_loss;            /* robust loss: 0 Huber, 1 Cauchy (scale icp_huber), 0 */
+    double icp_scale_mad;    /* the loss's scale is at least this times the residuals' robust
+                              * std. dev. (1.4826 MAD) of the last iteration; 0: fixed, 0 */
     int icp_min_points;      /* fewest matched points for a measurement, 40 */
     double icp_sigma_min;    /* floor of the residual std. dev. [m], 0.01 */
     double icp_cov_scale;    /* covariance inflation for correlated points, 45 */
     double icp_gate_chi2;    /* measurement refused beyond this d^2 (3 dof), 30 */
     double icp_map_cov;      /* weight of the matched keyframes' pose covariance added (icp.h), 0.5 */
+    int icp_accum_keys;      /* map cells average points over this many keyframes (icp.h), 0 */
     double icp_key_dist;     /* points join the map after this much motion [m], 0.3 */
     double icp_key_angle;    /* ... or turn [rad], 0.15 */
     /* Objects. */

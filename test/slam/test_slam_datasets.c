@@ -1,7 +1,8 @@
 /* cdsr_slam on the recorded datasets (../shared/datasets, skipped when
  * absent): the real sena loop maps each wall once after the loop closes,
  * and the simulated office run `simul` is tracked at least as well as
- * MRPT's icp-slam (ATE 0.073 m, the issue's peer figure). */
+ * MRPT's icp-slam (0.073 m in the issue; 0.0873 m on our rawlog of it), also
+ * on the logs cdsr-slam-noise derives from it. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -11,6 +12,7 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "services/slam/noise.h"
 #include "services/slam/scans_file.h"
 #include "services/slam/slam.h"
 
@@ -18,12 +20,17 @@
 
 /* Runs the SLAM with default parameters over path; NULL (skipped) when the
  * file is absent. est gets the pose after every scan when not NULL. */
-static cdsr_slam_t *replay(const char *path, cdsr_slam_scans_t *sc, cdsr_pose2_t **est)
+static cdsr_slam_t *replay_noisy(const char *path, int level, cdsr_slam_scans_t *sc, cdsr_pose2_t **est)
 {
     char err[512];
     if (cdsr_slam_scans_read(path, sc, err, sizeof err) != 0) {
         print_message("skipping: %s\n", err);
         return NULL;
+    }
+    cdsr_slam_noise_t nz;
+    if (level) {
+        assert_int_equal(cdsr_slam_noise_preset(level, &nz), 0);
+        assert_int_equal(cdsr_slam_noise_apply(&nz, sc), 0);
     }
     cdsr_slam_t *s = cdsr_slam_new(NULL, sc->sensor, err, sizeof err);
     assert_non_null(s);
@@ -33,6 +40,11 @@ static cdsr_slam_t *replay(const char *path, cdsr_slam_scans_t *sc, cdsr_pose2_t
         if (est) (*est)[i] = cdsr_slam_pose(s);
     }
     return s;
+}
+
+static cdsr_slam_t *replay(const char *path, cdsr_slam_scans_t *sc, cdsr_pose2_t **est)
+{
+    return replay_noisy(path, 0, sc, est);
 }
 
 /* Two segments of different landmarks are one wall mapped twice when they
@@ -85,30 +97,55 @@ static void test_sena_walls_mapped_once(void **state)
     cdsr_slam_scans_free(&sc);
 }
 
-static void test_simul_ate_beats_mrpt(void **state)
+/* simul's ATE at a noise level of cdsr-slam-noise (0: as recorded). */
+static int simul_ate(int level, double *m, double *om)
 {
-    (void)state;
     cdsr_slam_scans_t sc;
     cdsr_pose2_t *est = NULL;
-    cdsr_slam_t *s = replay(DATASETS "/simul.scans.txt", &sc, &est);
-    if (!s) return;
+    cdsr_slam_t *s = replay_noisy(DATASETS "/simul.scans.txt", level, &sc, &est);
+    if (!s) return -1;
     cdsr_slam_traj_t gt;
     char err[512];
     assert_int_equal(cdsr_slam_traj_read(DATASETS "/simul.gt.txt", &gt, err, sizeof err), 0);
     assert_int_equal(gt.n, sc.n);
-    double m, a, om, oa;
-    cdsr_slam_ate(est, gt.pose, sc.n, &m, &a);
+    double a, oa;
+    cdsr_slam_ate(est, gt.pose, sc.n, m, &a);
     cdsr_pose2_t *odo = malloc(sizeof *odo * (size_t)sc.n);
     for (int i = 0; i < sc.n; i++) odo[i] = sc.scans[i].odom;
-    cdsr_slam_ate(odo, gt.pose, sc.n, &om, &oa);
-    print_message("simul: ATE %.4f m, %.3f deg (odometry %.3f m)\n", m, a * 180 / M_PI, om);
-    assert_true(m < 0.073);
-    assert_true(om > 5.0); /* the data are the hard ones: odometry alone is metres off */
+    cdsr_slam_ate(odo, gt.pose, sc.n, om, &oa);
+    print_message("simul level %d: ATE %.4f m, %.3f deg (odometry %.3f m)\n", level, *m, a * 180 / M_PI, *om);
     free(odo);
     free(est);
     cdsr_slam_traj_free(&gt);
     cdsr_slam_free(s);
     cdsr_slam_scans_free(&sc);
+    return 0;
+}
+
+/* The issue's target: 0.05 m (measured 0.0426 m; MRPT icp-slam with its
+ * LM demo settings, on our rawlog of the same file, 0.0873 m). */
+static void test_simul_ate_beats_mrpt(void **state)
+{
+    (void)state;
+    double m, om;
+    if (simul_ate(0, &m, &om) < 0) return;
+    assert_true(m <= 0.05);
+    assert_true(om > 5.0); /* the data are the hard ones: odometry alone is metres off */
+}
+
+/* The derived noisy logs (cdsr-slam-noise --level 3 and 10) against MRPT
+ * icp-slam (LM) on the same files, tools/mrpt/icp-slam-compare.sh: 0.0888
+ * and 0.2683 m. Measured here 0.0427 and 0.1251 m. */
+static void test_simul_noisy_beats_mrpt(void **state)
+{
+    (void)state;
+    double m, om;
+    if (simul_ate(3, &m, &om) < 0) return;
+    assert_true(m < 0.0888);
+    assert_true(om > 10.0);
+    assert_int_equal(simul_ate(10, &m, &om), 0);
+    assert_true(m < 0.2683);
+    assert_true(om > 10.0);
 }
 
 int main(void)
@@ -116,6 +153,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sena_walls_mapped_once),
         cmocka_unit_test(test_simul_ate_beats_mrpt),
+        cmocka_unit_test(test_simul_noisy_beats_mrpt),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
