@@ -3,6 +3,7 @@
 #include "png.h"
 #include "scans_file.h"
 #include "slam.h"
+#include "walls.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -218,6 +219,17 @@ int main(int argc, char **argv)
     printf("slam_replay_lines_matched %.1f %%\n", lines ? 100.0 * matched / lines : 0.0);
     printf("slam_replay_landmarks %d lines\n", cdsr_slam_nlandmarks(slam));
     printf("slam_replay_segments %d segments\n", cdsr_slam_segments(slam, NULL, 0));
+    {
+        int ns = cdsr_slam_segments(slam, NULL, 0);
+        cdsr_slam_segment_t *segs = malloc(sizeof *segs * (size_t)(ns + 1));
+        if (segs) {
+            cdsr_slam_segments(slam, segs, ns);
+            /* The issue-17 test of one trace per wall. */
+            printf("slam_replay_doubled_walls %d pairs (parallel within 5 deg and 0.3 m, overlapping)\n",
+                   cdsr_slam_walls_doubled(segs, ns, 0.3, 5 * M_PI / 180, 0.0, NULL, 0));
+            free(segs);
+        }
+    }
     if (print_map) print_segments(slam);
     printf("slam_replay_hz %.0f scans/s (CPU time)\n", sc.n / (dt > 0 ? dt : 1e-9));
     int rc = 0;

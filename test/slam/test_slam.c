@@ -10,6 +10,7 @@
 
 #include "services/slam/icp.h"
 #include "services/slam/slam.h"
+#include "services/slam/walls.h"
 
 /* A scan of the inside of polygon room from the sensor at sensor (robot
  * frame) on the robot at pose, n beams over [a0, a0 + (n-1) step]. */
@@ -499,9 +500,50 @@ static void test_map_version_counts_changes(void **state)
     cdsr_slam_free(s);
 }
 
+/* The doubled-wall check on hand-made segments along y = 0 (rho 0,
+ * alpha 90 degrees) and y = d (rho d). */
+static cdsr_slam_segment_t wall(double x0, double y0, double x1, double y1)
+{
+    cdsr_slam_segment_t w = {.seg = {{x0, y0}, {x1, y1}}};
+    double a = atan2(y1 - y0, x1 - x0) + M_PI / 2;
+    w.alpha = cdsr_angle_wrap(a);
+    w.rho = x0 * cos(a) + y0 * sin(a);
+    return w;
+}
+
+static void test_doubled_walls(void **state)
+{
+    (void)state;
+    cdsr_slam_segment_t a = wall(0, 0, 4, 0);
+    cdsr_slam_segment_t segs[] = {
+        a,
+        wall(2, 0.2, 6, 0.2),               /* 0.2 m off, overlapping 2 m: doubled */
+        wall(2, 0.4, 6, 0.4),               /* 0.4 m off: another wall */
+        wall(4.5, 0.1, 6, 0.1),             /* no overlap along the line */
+        wall(2, 0.05, 2 + 3 * cos(0.14), 0.05 + 3 * sin(0.14)), /* 8 degrees turned */
+    };
+    double deg5 = 5 * M_PI / 180;
+    assert_true(cdsr_slam_wall_doubled(&a, &segs[1], 0.3, deg5, 0.0));
+    assert_false(cdsr_slam_wall_doubled(&a, &segs[2], 0.3, deg5, 0.0));
+    assert_false(cdsr_slam_wall_doubled(&a, &segs[3], 0.3, deg5, 0.0));
+    assert_false(cdsr_slam_wall_doubled(&a, &segs[4], 0.3, deg5, 0.0));
+    assert_true(cdsr_slam_wall_doubled(&a, &segs[4], 0.5, 10 * M_PI / 180, 0.0));
+    /* Same line parameters: pieces of one landmark, never doubled. */
+    assert_false(cdsr_slam_wall_doubled(&a, &a, 0.3, deg5, 0.0));
+    int pairs[8];
+    /* 1 with 0; 2 with 1 (0.2 m apart, overlapping 4 m); 3 with 1 and 2
+     * (0.1 m off both, overlapping 1.5 m); 4 with 0 is 8 degrees. */
+    assert_int_equal(cdsr_slam_walls_doubled(segs, 5, 0.3, deg5, 0.0, pairs, 4), 4);
+    assert_int_equal(pairs[0], 0);
+    assert_int_equal(pairs[1], 1);
+    assert_int_equal(pairs[2], 1);
+    assert_int_equal(pairs[3], 2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_doubled_walls),
         cmocka_unit_test(test_extract_recovers_polygon_sides),
         cmocka_unit_test(test_extract_rectangle_from_rotated_robot),
         cmocka_unit_test(test_noiseless_tour_returns_true_poses),

@@ -15,6 +15,7 @@
 #include "services/slam/noise.h"
 #include "services/slam/scans_file.h"
 #include "services/slam/slam.h"
+#include "services/slam/walls.h"
 
 #define DATASETS "../shared/datasets"
 
@@ -47,24 +48,6 @@ static cdsr_slam_t *replay(const char *path, cdsr_slam_scans_t *sc, cdsr_pose2_t
     return replay_noisy(path, 0, sc, est);
 }
 
-/* Two segments of different landmarks are one wall mapped twice when they
- * face the same way within 10 degrees, the second lies within 1 m of the
- * first's line and they overlap by 0.5 m or more along it. */
-static int doubled(const cdsr_slam_segment_t *a, const cdsr_slam_segment_t *b)
-{
-    if (a->rho == b->rho && a->alpha == b->alpha) return 0; /* pieces of one landmark */
-    double da = fabs(cdsr_angle_wrap(a->alpha - b->alpha));
-    if (da > M_PI / 2) da = M_PI - da;
-    if (da > 10 * M_PI / 180) return 0;
-    double c = cos(a->alpha), s = sin(a->alpha);
-    if (fabs(b->seg.a.x * c + b->seg.a.y * s - a->rho) > 1.0 || fabs(b->seg.b.x * c + b->seg.b.y * s - a->rho) > 1.0)
-        return 0;
-    double u0 = -a->seg.a.x * s + a->seg.a.y * c, u1 = -a->seg.b.x * s + a->seg.b.y * c;
-    double v0 = -b->seg.a.x * s + b->seg.a.y * c, v1 = -b->seg.b.x * s + b->seg.b.y * c;
-    double overlap = fmin(fmax(u0, u1), fmax(v0, v1)) - fmax(fmin(u0, u1), fmin(v0, v1));
-    return overlap >= 0.5;
-}
-
 static void test_sena_walls_mapped_once(void **state)
 {
     (void)state;
@@ -75,18 +58,20 @@ static void test_sena_walls_mapped_once(void **state)
     int n = cdsr_slam_segments(s, segs, 512);
     assert_in_range(n, 1, 512);
     double length = 0;
-    int twice = 0;
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; i < n; i++)
         length += cdsr_vec2_dist(segs[i].seg.a, segs[i].seg.b);
-        for (int j = i + 1; j < n; j++)
-            if (doubled(&segs[i], &segs[j])) {
-                print_message("doubled: (%.2f, %.2f)-(%.2f, %.2f) and (%.2f, %.2f)-(%.2f, %.2f)\n", segs[i].seg.a.x,
-                              segs[i].seg.a.y, segs[i].seg.b.x, segs[i].seg.b.y, segs[j].seg.a.x, segs[j].seg.a.y,
-                              segs[j].seg.b.x, segs[j].seg.b.y);
-                twice++;
-            }
+    /* One wall mapped twice: within 10 degrees, 1 m, overlapping by 0.5 m;
+     * and the issue's test: within 5 degrees and 0.3 m, overlapping at all. */
+    int pairs[2 * 16];
+    int wide = cdsr_slam_walls_doubled(segs, n, 1.0, 10 * M_PI / 180, 0.5, pairs, 16);
+    int issue = cdsr_slam_walls_doubled(segs, n, 0.3, 5 * M_PI / 180, 0.0, NULL, 0);
+    for (int k = 0; k < wide && k < 16; k++) {
+        const cdsr_segment_t *a = &segs[pairs[2 * k]].seg, *b = &segs[pairs[2 * k + 1]].seg;
+        print_message("doubled: (%.2f, %.2f)-(%.2f, %.2f) and (%.2f, %.2f)-(%.2f, %.2f)\n", a->a.x, a->a.y, a->b.x,
+                      a->b.y, b->a.x, b->a.y, b->b.x, b->b.y);
     }
-    assert_int_equal(twice, 0);
+    assert_int_equal(wide, 0);
+    assert_int_equal(issue, 0);
     /* Not by mapping little: measured 26 segments, 130 m. (The map before the
      * loop-closing changes had 47 segments, 229 m: every wall of this one
      * plus 57 m of rotated copies, smeared points showing why.) */
