@@ -111,6 +111,29 @@ int cdsr_slam_params_set(cdsr_slam_params_t *p, const char *name, double value)
     return -1;
 }
 
+int cdsr_slam_params_count(void) { return (int)(sizeof param_table / sizeof param_table[0]); }
+
+const char *cdsr_slam_params_name(int i, int *is_int)
+{
+    if (i < 0 || i >= cdsr_slam_params_count())
+        return NULL;
+    if (is_int)
+        *is_int = param_table[i].is_int;
+    return param_table[i].name;
+}
+
+int cdsr_slam_params_get(const cdsr_slam_params_t *p, const char *name, double *value)
+{
+    for (size_t i = 0; i < sizeof param_table / sizeof param_table[0]; i++) {
+        if (strcmp(param_table[i].name, name) != 0)
+            continue;
+        const char *base = (const char *)p + param_table[i].off;
+        *value = param_table[i].is_int ? *(const int *)base : *(const double *)base;
+        return 0;
+    }
+    return -1;
+}
+
 /* Total least squares over pts[i0..i1], weighted when w != NULL. */
 static void tls(const point_t *pts, int i0, int i1, const double *w, double *rho, double *alpha,
                 double *mx_out, double *my_out, double *sw_out)

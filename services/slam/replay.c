@@ -25,6 +25,8 @@ static void usage(FILE *f)
             "  --odometry     use raw odometry instead of the estimate for the picture and -o\n"
             "  --print-map    also each map segment as a '# segment' line\n"
             "  --set N=V      a parameter of cdsr_slam_params_t by field name (slam.h)\n"
+            "  --perturb F    with --gt: instead, the ATE with each parameter changed by -F and +F\n"
+            "                 in turn (e.g. 0.1), and their median and maximum\n"
             "  --gt FILE      ground truth (utime_us x y theta per scan): prints the ATE\n"
             "                 (RMSE after a best-fit rigid 2D alignment) of estimate and odometry\n"
             "Prints 'name value unit' lines. Exit: 0 ok, 1 error, 2 usage.\n");
@@ -49,6 +51,103 @@ static void print_segments(const cdsr_slam_t *slam)
                segs[i].seg.a.y, segs[i].seg.b.x, segs[i].seg.b.y, segs[i].rho, segs[i].alpha * 180 / M_PI,
                segs[i].observations);
     free(segs);
+}
+
+typedef struct {
+    int failed, icp_applied;
+    long matched, lines;
+} run_stats_t;
+
+/* Every scan of sc through slam; est and odo get the pose per scan. */
+static void run(cdsr_slam_t *slam, const cdsr_slam_scans_t *sc, cdsr_pose2_t *est, cdsr_pose2_t *odo,
+                run_stats_t *rs)
+{
+    char err[512];
+    memset(rs, 0, sizeof *rs);
+    for (int i = 0; i < sc->n; i++) {
+        if (cdsr_slam_process(slam, &sc->scans[i].scan, sc->scans[i].odom, err, sizeof err) < 0) {
+            fprintf(stderr, "cdsr-slam-replay: scan %d: %s\n", i, err);
+            rs->failed++;
+        }
+        cdsr_slam_stats_t st = cdsr_slam_last_stats(slam);
+        rs->icp_applied += st.icp;
+        rs->matched += st.matched;
+        rs->lines += st.lines;
+        est[i] = cdsr_slam_pose(slam);
+        odo[i] = sc->scans[i].odom;
+    }
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* --perturb: the ATE with every parameter in turn changed by -frac and
+ * +frac (ints by at least 1; the switches icp_enable and icp_loss and
+ * parameters at 0 are left alone), as '# perturb' lines, then the median
+ * and the maximum over all of them. */
+static int perturb(const cdsr_slam_params_t *base, const cdsr_slam_scans_t *sc, const cdsr_pose2_t *gt,
+                   double frac)
+{
+    int np = cdsr_slam_params_count(), nr = 0;
+    double *ate = malloc(sizeof *ate * (size_t)(2 * np + 1));
+    cdsr_pose2_t *est = malloc(sizeof *est * (size_t)(sc->n + 1)), *odo = malloc(sizeof *odo * (size_t)(sc->n + 1));
+    if (!ate || !est || !odo) {
+        free(ate), free(est), free(odo);
+        fprintf(stderr, "cdsr-slam-replay: out of memory\n");
+        return 1;
+    }
+    double worst = -1;
+    char worst_name[80] = "";
+    for (int k = 0; k < np; k++) {
+        int is_int;
+        const char *name = cdsr_slam_params_name(k, &is_int);
+        double v0;
+        cdsr_slam_params_get(base, name, &v0);
+        if (!strcmp(name, "icp_enable") || !strcmp(name, "icp_loss") || v0 == 0)
+            continue;
+        for (int sgn = -1; sgn <= 1; sgn += 2) {
+            double v = v0 * (1 + sgn * frac);
+            if (is_int) {
+                v = round(v);
+                if (v == v0)
+                    v = v0 + sgn;
+            }
+            cdsr_slam_params_t p = *base;
+            char err[512];
+            cdsr_slam_t *slam = NULL;
+            if (cdsr_slam_params_set(&p, name, v) == 0)
+                slam = cdsr_slam_new(&p, sc->sensor, err, sizeof err);
+            if (!slam) {
+                printf("# perturb %s %g invalid\n", name, v);
+                continue;
+            }
+            run_stats_t rs;
+            run(slam, sc, est, odo, &rs);
+            cdsr_slam_free(slam);
+            double m, a;
+            cdsr_slam_ate(est, gt, sc->n, &m, &a);
+            printf("# perturb %s %g ate %.4f m\n", name, v, m);
+            fflush(stdout);
+            if (m > worst) {
+                worst = m;
+                snprintf(worst_name, sizeof worst_name, "%s=%g", name, v);
+            }
+            ate[nr++] = m;
+        }
+    }
+    qsort(ate, (size_t)nr, sizeof *ate, cmp_double);
+    double med = nr ? (nr % 2 ? ate[nr / 2] : 0.5 * (ate[nr / 2 - 1] + ate[nr / 2])) : 0;
+    printf("slam_perturb_runs %d runs (+-%.0f %%)\n", nr, 100 * frac);
+    printf("slam_perturb_ate_median_m %.4f m\n", med);
+    printf("slam_perturb_ate_max_m %.4f m (%s)\n", worst, worst_name);
+    printf("slam_perturb_max_over_median %.2f\n", med > 0 ? worst / med : 0);
+    free(ate);
+    free(est);
+    free(odo);
+    return 0;
 }
 
 static double box[4];
@@ -138,6 +237,7 @@ int main(int argc, char **argv)
 {
     const char *in = NULL, *out = NULL, *png = NULL, *gt = NULL;
     int points = 0, use_odom = 0, draw_gt = 0, print_map = 0;
+    double perturb_frac = 0;
     cdsr_slam_params_t params;
     cdsr_slam_params_default(&params);
     for (int i = 1; i < argc; i++) {
@@ -157,6 +257,13 @@ int main(int argc, char **argv)
             double v;
             if (sscanf(argv[++i], "%63[^=]=%lf", name, &v) != 2 || cdsr_slam_params_set(&params, name, v) < 0) {
                 fprintf(stderr, "cdsr-slam-replay: bad --set %s\n", argv[i]);
+                return 2;
+            }
+        } else if (!strcmp(argv[i], "--perturb") && i + 1 < argc) {
+            char *end;
+            perturb_frac = strtod(argv[++i], &end);
+            if (*end || !(perturb_frac > 0 && perturb_frac < 1)) {
+                fprintf(stderr, "cdsr-slam-replay: --perturb wants a fraction in (0, 1)\n");
                 return 2;
             }
         } else if (!strcmp(argv[i], "--points")) {
@@ -189,6 +296,23 @@ int main(int argc, char **argv)
         fprintf(stderr, "cdsr-slam-replay: %s\n", err);
         return 1;
     }
+    if (perturb_frac > 0) {
+        cdsr_slam_traj_t g;
+        int rc = 1;
+        if (!gt)
+            fprintf(stderr, "cdsr-slam-replay: --perturb needs --gt\n");
+        else if (cdsr_slam_traj_read(gt, &g, err, sizeof err) < 0)
+            fprintf(stderr, "cdsr-slam-replay: %s\n", err);
+        else {
+            if (g.n != sc.n)
+                fprintf(stderr, "cdsr-slam-replay: %s has %d poses for %d scans\n", gt, g.n, sc.n);
+            else
+                rc = perturb(&params, &sc, g.pose, perturb_frac);
+            cdsr_slam_traj_free(&g);
+        }
+        cdsr_slam_scans_free(&sc);
+        return rc;
+    }
     cdsr_slam_t *slam = cdsr_slam_new(&params, sc.sensor, err, sizeof err);
     cdsr_pose2_t *est = malloc(sizeof *est * (size_t)(sc.n + 1));
     cdsr_pose2_t *odo = malloc(sizeof *odo * (size_t)(sc.n + 1));
@@ -196,27 +320,15 @@ int main(int argc, char **argv)
         fprintf(stderr, "cdsr-slam-replay: %s\n", slam ? "out of memory" : err);
         return 1;
     }
-    int failed = 0, icp_applied = 0;
-    long matched = 0, lines = 0;
+    run_stats_t rs;
     double t0 = now_s();
-    for (int i = 0; i < sc.n; i++) {
-        if (cdsr_slam_process(slam, &sc.scans[i].scan, sc.scans[i].odom, err, sizeof err) < 0) {
-            fprintf(stderr, "cdsr-slam-replay: scan %d: %s\n", i, err);
-            failed++;
-        }
-        cdsr_slam_stats_t st = cdsr_slam_last_stats(slam);
-        icp_applied += st.icp;
-        matched += st.matched;
-        lines += st.lines;
-        est[i] = cdsr_slam_pose(slam);
-        odo[i] = sc.scans[i].odom;
-    }
+    run(slam, &sc, est, odo, &rs);
     double dt = now_s() - t0;
     cdsr_pose2_t *traj = use_odom ? odo : est;
     printf("slam_replay_scans %d scans\n", sc.n);
-    printf("slam_replay_failed %d scans\n", failed);
-    printf("slam_replay_icp_applied %d scans\n", icp_applied);
-    printf("slam_replay_lines_matched %.1f %%\n", lines ? 100.0 * matched / lines : 0.0);
+    printf("slam_replay_failed %d scans\n", rs.failed);
+    printf("slam_replay_icp_applied %d scans\n", rs.icp_applied);
+    printf("slam_replay_lines_matched %.1f %%\n", rs.lines ? 100.0 * rs.matched / rs.lines : 0.0);
     printf("slam_replay_landmarks %d lines\n", cdsr_slam_nlandmarks(slam));
     printf("slam_replay_segments %d segments\n", cdsr_slam_segments(slam, NULL, 0));
     {

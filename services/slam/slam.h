@@ -193,6 +193,12 @@ void cdsr_slam_params_default(cdsr_slam_params_t *p);
 /* Sets the parameter of that field name (e.g. "split_dist"); returns 0, or
  * -1 for an unknown name, a non-finite value or a fraction for an int. */
 int cdsr_slam_params_set(cdsr_slam_params_t *p, const char *name, double value);
+/* The settable parameters by index 0..cdsr_slam_params_count()-1: the
+ * field name (NULL past the end) and whether it is an int. */
+int cdsr_slam_params_count(void);
+const char *cdsr_slam_params_name(int i, int *is_int);
+/* The value of the parameter of that name; 0, or -1 for an unknown name. */
+int cdsr_slam_params_get(const cdsr_slam_params_t *p, const char *name, double *value);
 
 /* Lines of one scan in the robot frame, the sensor at sensor_pose on the
  * robot. Writes at most max_lines (<= CDSR_SLAM_MAX_LINES) lines; returns
