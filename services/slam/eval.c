@@ -94,10 +94,13 @@ static void usage(FILE *f)
 {
     fprintf(f, "usage: cdsr-slam-eval LOG --world FILE [--print-map]\n"
                "       cdsr-slam-eval --run --world FILE [--seed N] [--set NAME=VALUE]... [--print-map]\n"
+               "                      [--laser-sigma M] [--laser-dropout P] [--odom-noise K]\n"
                "LOG: an lcm-logger log of a cdsr-sim + cdsr-slam run of FILE's tour.\n"
                "--run: instead, run the simulator and SLAM libraries over the tour in this\n"
                "  process (seed N, default 1; --set a cdsr_slam_params_t field by name,\n"
-               "  services/slam/slam.h) and measure that run.\n"
+               "  services/slam/slam.h) and measure that run. A noisier room: --laser-sigma M\n"
+               "  (range sd), --laser-dropout P, --odom-noise K (the four odometry noise terms\n"
+               "  times K); cdsr-sim's defaults otherwise.\n"
                "Prints name value unit lines: ATE (RMSE after a best-fit rigid 2D alignment,\n"
                "and without alignment) of the SLAM pose and of odometry against the truth,\n"
                "the distance of each segment end of the last map (moved by the trajectory's\n"
@@ -174,11 +177,14 @@ static void on_frame(void *user, int64_t utime, cdsr_pose2_t truth, cdsr_pose2_t
 }
 
 static int tracks_from_run(const cdsr_world_t *world, uint64_t seed, const cdsr_slam_params_t *params,
-                           run_tracks_t *r, cdsr_map_t *map)
+                           const double sim_noise[3], run_tracks_t *r, cdsr_map_t *map)
 {
     cdsr_eval_pipeline_options_t o;
     cdsr_eval_pipeline_options_default(&o);
     o.seed = seed;
+    o.laser_sigma = sim_noise[0];
+    o.laser_dropout = sim_noise[1];
+    o.odom_noise = sim_noise[2];
     o.slam_params = params;
     o.on_frame = on_frame;
     o.user = r;
@@ -195,6 +201,7 @@ int main(int argc, char **argv)
     const char *log_path = NULL, *world_path = NULL;
     int print_map = 0, run = 0;
     unsigned long long seed = 1;
+    double sim_noise[3] = {-1, -1, -1}; /* --laser-sigma, --laser-dropout, --odom-noise */
     cdsr_slam_params_t params;
     cdsr_slam_params_default(&params);
     for (int i = 1; i < argc; i++) {
@@ -214,6 +221,16 @@ int main(int argc, char **argv)
                 fprintf(stderr, "cdsr-slam-eval: bad --seed %s\n", argv[i]);
                 return 2;
             }
+        } else if ((!strcmp(argv[i], "--laser-sigma") || !strcmp(argv[i], "--laser-dropout") ||
+                    !strcmp(argv[i], "--odom-noise")) && i + 1 < argc) {
+            int k = argv[i][2] == 'o' ? 2 : argv[i][8] == 'd' ? 1 : 0;
+            char *end;
+            sim_noise[k] = strtod(argv[i + 1], &end);
+            if (*end || !(sim_noise[k] >= 0) || (k == 1 && sim_noise[k] > 1)) {
+                fprintf(stderr, "cdsr-slam-eval: bad %s %s\n", argv[i], argv[i + 1]);
+                return 2;
+            }
+            i++;
         } else if (!strcmp(argv[i], "--set") && i + 1 < argc) {
             if (sscanf(argv[++i], "%63[^=]=%lf", name, &v) != 2 || cdsr_slam_params_set(&params, name, v) != 0) {
                 fprintf(stderr, "cdsr-slam-eval: bad --set %s (an unknown name or a bad value)\n", argv[i]);
@@ -244,7 +261,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "cdsr-slam-eval: %s exceeds a map bound, or out of memory\n", world_path);
         goto done;
     }
-    if (run ? tracks_from_run(world, seed, &params, &r, map) : tracks_from_log(log_path, &r, map, &have_map))
+    if (run ? tracks_from_run(world, seed, &params, sim_noise, &r, map) : tracks_from_log(log_path, &r, map, &have_map))
         goto done;
     if (r.failed) {
         fprintf(stderr, "cdsr-slam-eval: more than %d poses, or out of memory\n", MAX_POSES);

@@ -12,6 +12,7 @@ void cdsr_eval_pipeline_options_default(cdsr_eval_pipeline_options_t *o)
     memset(o, 0, sizeof *o);
     o->seed = 1;
     o->max_ticks = 400000;
+    o->laser_sigma = o->laser_dropout = o->odom_noise = -1;
 }
 
 static void detection_of(const cdsr_sim_detection_t *in, cdsr_slam_detection_t *out)
@@ -39,6 +40,16 @@ int cdsr_eval_pipeline_map(const cdsr_world_t *world, const cdsr_eval_pipeline_o
     cdsr_sim_options_t so;
     cdsr_sim_options_default(&so);
     so.seed = o->seed;
+    if (o->laser_sigma >= 0)
+        so.laser_sigma = o->laser_sigma;
+    if (o->laser_dropout >= 0)
+        so.laser_dropout = o->laser_dropout;
+    if (o->odom_noise >= 0) {
+        so.odom_rr *= o->odom_noise;
+        so.odom_rt *= o->odom_noise;
+        so.odom_tt *= o->odom_noise;
+        so.odom_tr *= o->odom_noise;
+    }
     char e[CDSR_SIM_ERROR_MAX] = "";
     cdsr_sim_t *sim = NULL;
     if (cdsr_sim_create(world, &so, &sim, e, sizeof e) != 0) {

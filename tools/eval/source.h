@@ -49,6 +49,10 @@ typedef struct {
     cdsr_eval_frame_fn on_frame;   /* may be NULL */
     void *user;
     const struct cdsr_slam_params *slam_params; /* NULL: the defaults */
+    /* The simulator's noise, for measuring SLAM on noisier rooms (< 0: the
+     * sim's default): laser range sd [m] and dropout probability, and a
+     * factor on the four odometry noise terms. -1 each. */
+    double laser_sigma, laser_dropout, odom_noise;
 } cdsr_eval_pipeline_options_t;
 
 void cdsr_eval_pipeline_options_default(cdsr_eval_pipeline_options_t *o);
