@@ -53,16 +53,21 @@ void cdsr_slam_params_default(cdsr_slam_params_t *p)
         .extent_max_offset = 0.12,
         .icp_enable = 1,
         .icp_map_cov = 0.5,
-        .icp_cell = 0.15,
+        .icp_cell = 0.2,
         .icp_normal_radius = 0.3,
+        .icp_normal_beams = 4,
+        .icp_loss = 1,
+        .icp_scale_mad = 2.0,
         .icp_max_iter = 10,
-        .icp_stride = 2,
+        .icp_stride = 1,
+        .icp_max_points = 400,
         .icp_search_cells = 2,
         .icp_huber = 0.05,
         .icp_min_points = 40,
         .icp_sigma_min = 0.01,
-        .icp_cov_scale = 45.0,
+        .icp_cov_scale = 20.0,
         .icp_gate_chi2 = 30.0,
+        .icp_accum_keys = 30,
         .icp_key_dist = 0.3,
         .icp_key_angle = 0.15,
         .object_assoc_dist = 0.3,
@@ -81,9 +86,9 @@ static const struct {
     P_(min_length), P_(range_sigma), P_(bearing_sigma), P_(line_sigma_rho_min), P_(line_sigma_alpha_min), P_(bow_sigmas), P_(bow_min),
     P_(odo_sigma_xy_per_m), P_(odo_sigma_th_per_rad), P_(odo_sigma_th_per_m), P_(odo_sigma_xy_min),
     P_(odo_sigma_th_min), P_(odo_var_th_per_rad), P_(gate_max_dalpha), P_(gate_max_drho), PI_(max_updates), P_(gate_chi2), P_(new_chi2), P_(assoc_max_gap), PI_(new_min_points),
-    P_(new_min_length), P_(merge_chi2), P_(merge_dist), P_(merge_dalpha), P_(extent_shrink), P_(extent_join_gap), P_(extent_max_offset), P_(object_assoc_dist), PI_(icp_enable), P_(icp_cell), P_(icp_normal_radius), PI_(icp_max_iter),
-    PI_(icp_stride), PI_(icp_search_cells), P_(icp_huber), PI_(icp_min_points), P_(icp_sigma_min), P_(icp_cov_scale),
-    P_(icp_gate_chi2), P_(icp_map_cov), P_(icp_key_dist), P_(icp_key_angle), P_(map_change_dist),
+    P_(new_min_length), P_(merge_chi2), P_(merge_dist), P_(merge_dalpha), P_(extent_shrink), P_(extent_join_gap), P_(extent_max_offset), P_(object_assoc_dist), PI_(icp_enable), P_(icp_cell), P_(icp_normal_radius), PI_(icp_normal_beams), PI_(icp_loss), P_(icp_scale_mad), PI_(icp_max_iter),
+    PI_(icp_stride), PI_(icp_max_points), PI_(icp_search_cells), P_(icp_huber), PI_(icp_min_points), P_(icp_sigma_min), P_(icp_cov_scale),
+    P_(icp_gate_chi2), P_(icp_map_cov), PI_(icp_accum_keys), P_(icp_key_dist), P_(icp_key_angle), P_(map_change_dist),
 };
 
 int cdsr_slam_params_set(cdsr_slam_params_t *p, const char *name, double value)
@@ -101,6 +106,29 @@ int cdsr_slam_params_set(cdsr_slam_params_t *p, const char *name, double value)
         } else {
             *(double *)base = value;
         }
+        return 0;
+    }
+    return -1;
+}
+
+int cdsr_slam_params_count(void) { return (int)(sizeof param_table / sizeof param_table[0]); }
+
+const char *cdsr_slam_params_name(int i, int *is_int)
+{
+    if (i < 0 || i >= cdsr_slam_params_count())
+        return NULL;
+    if (is_int)
+        *is_int = param_table[i].is_int;
+    return param_table[i].name;
+}
+
+int cdsr_slam_params_get(const cdsr_slam_params_t *p, const char *name, double *value)
+{
+    for (size_t i = 0; i < sizeof param_table / sizeof param_table[0]; i++) {
+        if (strcmp(param_table[i].name, name) != 0)
+            continue;
+        const char *base = (const char *)p + param_table[i].off;
+        *value = param_table[i].is_int ? *(const int *)base : *(const double *)base;
         return 0;
     }
     return -1;
