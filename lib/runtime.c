@@ -13,9 +13,11 @@
 #include "cdsr_status_t.h"
 
 #define LOGGED_CHANNELS_MAX 32
+#define SEQ_CHANNELS_MAX 16
 
 struct cdsr_runtime {
     char name[64];
+    char host[64];
     lcm_t *lcm;
     int64_t start_us;
     int64_t next_heartbeat_us;
@@ -25,6 +27,12 @@ struct cdsr_runtime {
      * must not flood stderr, but its first bad message must be seen. */
     char logged[LOGGED_CHANNELS_MAX][64];
     int nlogged;
+    /* The last sequence number heard per channel, for the lost count. */
+    struct {
+        char channel[64];
+        int64_t last;
+    } seq[SEQ_CHANNELS_MAX];
+    int nseq;
 };
 
 static volatile sig_atomic_t stop_requested;
@@ -159,6 +167,11 @@ cdsr_runtime_t *cdsr_runtime_create(const char *name, const cdsr_runtime_options
         return NULL;
     }
     snprintf(rt->name, sizeof rt->name, "%s", name);
+    /* The heartbeat says which computer a service runs on; a name longer
+     * than the field's bound is cut, not refused. */
+    if (gethostname(rt->host, sizeof rt->host) != 0)
+        snprintf(rt->host, sizeof rt->host, "unknown");
+    rt->host[sizeof rt->host - 1] = '\0';
     rt->lcm = lcm_create(opt->lcm_url);
     if (!rt->lcm) {
         if (strncmp(opt->lcm_url, "udpm://", 7) == 0)
@@ -204,6 +217,22 @@ lcm_subscription_t *cdsr_runtime_subscribe(cdsr_runtime_t *rt, const char *chann
 void cdsr_runtime_count_in(cdsr_runtime_t *rt) { rt->counters.msgs_in++; }
 void cdsr_runtime_count_out(cdsr_runtime_t *rt) { rt->counters.msgs_out++; }
 
+void cdsr_runtime_sequence(cdsr_runtime_t *rt, const char *channel, int64_t seq)
+{
+    int i = 0;
+    while (i < rt->nseq && strcmp(rt->seq[i].channel, channel) != 0)
+        i++;
+    if (i == rt->nseq) {
+        if (rt->nseq == SEQ_CHANNELS_MAX)
+            return;
+        snprintf(rt->seq[i].channel, sizeof rt->seq[i].channel, "%s", channel);
+        rt->nseq++;
+    } else if (seq > rt->seq[i].last + 1) {
+        rt->counters.dropped += seq - rt->seq[i].last - 1;
+    }
+    rt->seq[i].last = seq;
+}
+
 void cdsr_runtime_invalid(cdsr_runtime_t *rt, const char *channel, const char *why)
 {
     rt->counters.invalid++;
@@ -245,6 +274,7 @@ static void publish_heartbeat(cdsr_runtime_t *rt, int64_t now)
     cdsr_status_t s = {
         .utime = cdsr_runtime_now_us(),
         .name = rt->name,
+        .host = rt->host,
         .pid = (int32_t)getpid(),
         .uptime_us = now - rt->start_us,
         .rss_kb = resident_kb(),

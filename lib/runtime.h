@@ -1,5 +1,5 @@
 /* The service runtime every cdsr process uses: common options, the LCM bus,
- * the 1 Hz CDSR_STATUS heartbeat, message counters, a main loop that ends
+ * the 1 Hz CDSR_STATUS heartbeat (with the host's name), message counters, a main loop that ends
  * cleanly on SIGINT/SIGTERM, and subscriptions that decode and validate
  * before a handler sees a message.
  *
@@ -71,6 +71,12 @@ lcm_subscription_t *cdsr_runtime_subscribe(cdsr_runtime_t *rt, const char *chann
 
 void cdsr_runtime_count_in(cdsr_runtime_t *rt);
 void cdsr_runtime_count_out(cdsr_runtime_t *rt);
+/* A message numbered seq arrived on channel: a jump past the number after
+ * the last one counts the numbers skipped as lost (the heartbeat's dropped);
+ * a number not above the last starts the stream anew (its publisher
+ * restarted), as does the first. Tracks at most 16 channels; further ones
+ * are not counted. */
+void cdsr_runtime_sequence(cdsr_runtime_t *rt, const char *channel, int64_t seq);
 /* A message was dropped as invalid: counted, logged once per channel. */
 void cdsr_runtime_invalid(cdsr_runtime_t *rt, const char *channel, const char *why);
 /* Records the last error for the heartbeat and logs it. */

@@ -209,6 +209,7 @@ int cdsr_validate_sim_truth(const cdsr_sim_truth_t *m, char *why, size_t n)
 int cdsr_validate_status(const cdsr_status_t *m, char *why, size_t n)
 {
     CHECK(name_ok(m->name) && m->name[0], "name empty or over 63 characters");
+    CHECK(name_ok(m->host), "host over 63 characters");
     CHECK(string_ok(m->last_error), "last_error too long");
     CHECK(m->uptime_us >= 0 && m->msgs_in >= 0 && m->msgs_out >= 0 && m->invalid >= 0 && m->dropped >= 0,
           "a counter is negative");

@@ -1,11 +1,15 @@
-/* The runtime's option parsing and the message validators. */
+/* The runtime's option parsing, its lost count and heartbeat, and the
+ * message validators. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <cmocka.h>
+
+#include "cdsr_status_t.h"
 
 #include "runtime.h"
 #include "validate.h"
@@ -164,6 +168,68 @@ static void test_query_and_case_validation(void **state)
     assert_int_equal(cdsr_validate_qsr_case(&c, why, sizeof why), -1);
 }
 
+static cdsr_runtime_t *memq_runtime(void)
+{
+    cdsr_runtime_options_t opt = {.lcm_url = "memq://", .log_level = CDSR_LOG_ERROR};
+    char err[256];
+    cdsr_runtime_t *rt = cdsr_runtime_create("cdsr-test", &opt, err, sizeof err);
+    assert_non_null(rt);
+    return rt;
+}
+
+static void test_sequence_gaps_count_as_dropped(void **state)
+{
+    (void)state;
+    cdsr_runtime_t *rt = memq_runtime();
+    cdsr_runtime_sequence(rt, "MAP", 1);
+    cdsr_runtime_sequence(rt, "MAP", 2);
+    assert_int_equal(cdsr_runtime_counters(rt).dropped, 0);
+    cdsr_runtime_sequence(rt, "MAP", 5); /* 3 and 4 lost */
+    assert_int_equal(cdsr_runtime_counters(rt).dropped, 2);
+    cdsr_runtime_sequence(rt, "OTHER", 40); /* a channel's first number is no gap */
+    assert_int_equal(cdsr_runtime_counters(rt).dropped, 2);
+    cdsr_runtime_sequence(rt, "MAP", 1); /* the publisher restarted */
+    cdsr_runtime_sequence(rt, "MAP", 2);
+    assert_int_equal(cdsr_runtime_counters(rt).dropped, 2);
+    cdsr_runtime_sequence(rt, "OTHER", 42);
+    assert_int_equal(cdsr_runtime_counters(rt).dropped, 3);
+    cdsr_runtime_destroy(rt);
+}
+
+static void on_heartbeat(const lcm_recv_buf_t *rb, const char *ch, const cdsr_status_t *m, void *user)
+{
+    (void)rb;
+    (void)ch;
+    cdsr_status_t *out = user;
+    out->pid = m->pid;
+    out->dropped = m->dropped;
+    snprintf(out->host, 64, "%s", m->host);
+}
+
+static int stop_on_second_tick(void *user, int64_t now)
+{
+    (void)now;
+    return ++*(int *)user >= 2;
+}
+
+static void test_heartbeat_names_the_host(void **state)
+{
+    (void)state;
+    cdsr_runtime_t *rt = memq_runtime();
+    char host[64] = "", want[64] = "";
+    cdsr_status_t got = {.host = host, .pid = -1};
+    cdsr_status_t_subscribe(cdsr_runtime_lcm(rt), "CDSR_STATUS", on_heartbeat, &got);
+    cdsr_runtime_sequence(rt, "MAP", 1);
+    cdsr_runtime_sequence(rt, "MAP", 3);
+    int ticks = 0;
+    assert_int_equal(cdsr_runtime_run(rt, stop_on_second_tick, &ticks, 1), 0);
+    assert_int_equal(got.pid, getpid());
+    assert_int_equal(got.dropped, 1);
+    assert_int_equal(gethostname(want, sizeof want - 1), 0);
+    assert_string_equal(host, want);
+    cdsr_runtime_destroy(rt);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -174,6 +240,8 @@ int main(void)
         cmocka_unit_test(test_laser_validation),
         cmocka_unit_test(test_pose_and_map_validation),
         cmocka_unit_test(test_query_and_case_validation),
+        cmocka_unit_test(test_sequence_gaps_count_as_dropped),
+        cmocka_unit_test(test_heartbeat_names_the_host),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,6 +1,7 @@
 /* cdsr-status: listens to the CDSR_STATUS heartbeats and prints one line per
- * process heard, or waits until named processes have all been heard. The
- * launcher uses it for `status` and to know a service is up. */
+ * process heard (by name, host and pid: a bus spans computers), or waits
+ * until named processes have all been heard. The launcher uses it for
+ * `status` and to know a service is up. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,6 +20,7 @@ typedef struct {
     int nheard;
     cdsr_status_t heard[MAX_SERVICES];
     char names[MAX_SERVICES][64];
+    char hosts[MAX_SERVICES][64];
     char errors[MAX_SERVICES][256];
     int tour_done;
     int show_progress;
@@ -27,7 +29,8 @@ typedef struct {
 static void on_status(status_state_t *st, const cdsr_status_t *m)
 {
     int i = 0;
-    while (i < st->nheard && strcmp(st->names[i], m->name) != 0)
+    while (i < st->nheard && (strcmp(st->names[i], m->name) != 0 || strcmp(st->hosts[i], m->host) != 0 ||
+                              st->heard[i].pid != m->pid))
         i++;
     if (i == st->nheard) {
         if (st->nheard == MAX_SERVICES)
@@ -36,8 +39,10 @@ static void on_status(status_state_t *st, const cdsr_status_t *m)
     }
     st->heard[i] = *m;
     snprintf(st->names[i], sizeof st->names[i], "%s", m->name);
+    snprintf(st->hosts[i], sizeof st->hosts[i], "%s", m->host);
     snprintf(st->errors[i], sizeof st->errors[i], "%s", m->last_error);
     st->heard[i].name = st->names[i];
+    st->heard[i].host = st->hosts[i];
     st->heard[i].last_error = st->errors[i];
 }
 
@@ -55,10 +60,14 @@ static void on_sim_status(status_state_t *st, const cdsr_sim_status_t *m)
 
 CDSR_RUNTIME_HANDLER(handle_sim_status, cdsr_sim_status_t, status_state_t, cdsr_validate_sim_status, on_sim_status)
 
-static int heard(const status_state_t *st, const char *name)
+/* want is NAME (on any host) or NAME@HOST. */
+static int heard(const status_state_t *st, const char *want)
 {
+    const char *at = strchr(want, '@');
+    size_t len = at ? (size_t)(at - want) : strlen(want);
     for (int i = 0; i < st->nheard; i++)
-        if (strcmp(st->names[i], name) == 0)
+        if (strlen(st->names[i]) == len && strncmp(st->names[i], want, len) == 0 &&
+            (!at || strcmp(st->hosts[i], at + 1) == 0))
             return 1;
     return 0;
 }
@@ -68,9 +77,12 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: cdsr-status [--seconds S] [--wait NAME[,NAME...] [--timeout S]] [options]\n"
             "Listens to CDSR_STATUS and prints one line per process heard:\n"
-            "  NAME pid PID uptime S rss KB in N out N invalid N dropped N [error: ...]\n"
+            "  NAME pid PID host HOST uptime S rss KB in N out N invalid N dropped N [error: ...]\n"
+            "(dropped: messages the process knows were lost on the way, by gaps in a\n"
+            "stream's sequence numbers)\n"
             "  --seconds S   how long to listen (default 1.5)\n"
-            "  --wait NAMES  stop as soon as every named process has been heard\n"
+            "  --wait NAMES  stop as soon as every named process has been heard; a name\n"
+            "                may be NAME@HOST (that host's, by its heartbeat)\n"
             "  --timeout S   with --wait: give up after S seconds (default 10)\n"
             "  --quiet       print nothing (use the exit code)\n"
             "  --wait-tour   show the simulator's tour progress (SIM_STATUS) on stderr and\n"
@@ -175,8 +187,8 @@ int main(int argc, char **argv)
             const cdsr_status_t *s = &st.heard[i];
             if (strcmp(s->name, "cdsr-status") == 0)
                 continue;
-            printf("%-10s pid %d uptime %.1f s rss %lld kB in %lld out %lld invalid %lld dropped %lld%s%s\n", s->name,
-                   s->pid, s->uptime_us / 1e6, (long long)s->rss_kb, (long long)s->msgs_in, (long long)s->msgs_out,
+            printf("%-10s pid %d host %s uptime %.1f s rss %lld kB in %lld out %lld invalid %lld dropped %lld%s%s\n",
+                   s->name, s->pid, s->host, s->uptime_us / 1e6, (long long)s->rss_kb, (long long)s->msgs_in, (long long)s->msgs_out,
                    (long long)s->invalid, (long long)s->dropped, s->last_error[0] ? " error: " : "", s->last_error);
         }
     }
