@@ -78,6 +78,7 @@ int cdsr_validate_detections(const cdsr_detections_t *m, char *why, size_t n)
 
 int cdsr_validate_map(const cdsr_map_msg_t *m, char *why, size_t n)
 {
+    CHECK(m->seq >= 0, "seq %lld is negative", (long long)m->seq);
     CHECK(m->nsegments >= 0 && m->nsegments <= CDSR_MAP_MSG_T_MAX_SEGMENTS, "nsegments %d not in 0..%d", m->nsegments,
           CDSR_MAP_MSG_T_MAX_SEGMENTS);
     CHECK(m->nobjects >= 0 && m->nobjects <= CDSR_MAP_MSG_T_MAX_OBJECTS, "nobjects %d not in 0..%d", m->nobjects,

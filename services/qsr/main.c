@@ -103,6 +103,7 @@ static void handle_map(const lcm_recv_buf_t *rbuf, const char *channel, void *us
         cdsr_runtime_invalid(s->rt, channel, "does not decode as cdsr_map_t");
         return;
     }
+    cdsr_runtime_sequence(s->rt, channel, msg.seq);
     char why[256] = "";
     /* Converted into the pending map only when valid: a bad MAP leaves the
      * previous one in place. */

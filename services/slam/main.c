@@ -4,6 +4,10 @@
  * --map-period of sim time. When the data stops (the tour is done, the
  * simulator paused) a map with changes not yet sent is flushed after
  * --idle-flush of wall time, so the last scans of a tour reach cdsr-qsr.
+ * With --republish, the map is sent again while the data has stopped, so a
+ * receiver on another host that lost the last one (a lossy or cut link) gets
+ * it once the link carries it. Every MAP is numbered (seq) for the
+ * receiver's lost count.
  * This file decodes, validates, calls and encodes; the work is in slam.h. */
 #include <errno.h>
 #include <math.h>
@@ -32,6 +36,9 @@ typedef struct {
     int64_t last_map_utime;
     int map_sent;
     uint64_t sent_version;
+    int64_t map_seq;               /* MAPs published */
+    int64_t republish_us;          /* 0: never */
+    int64_t last_map_wall_us;      /* when the last MAP went out (tick's clock) */
     int64_t scans, odom_mismatch, scan_errors;
     int64_t last_data_utime;       /* sim time of the newest scan or detections */
     int64_t last_data_wall_us;     /* when it arrived (monotonic, cdsr_runtime_run's clock) */
@@ -51,6 +58,9 @@ static void usage(FILE *f)
             "  --map-period MS     least sim time between two MAP messages (default 250)\n"
             "  --idle-flush MS     wall time without data after which unsent map changes\n"
             "                      are published (default 300)\n"
+            "  --republish MS      while no data arrives, send the last map again every MS\n"
+            "                      of wall time, for receivers across a lossy link (default 0:\n"
+            "                      never)\n"
             "  --sensor X,Y,YAW    the laser's pose on the robot (default 0,0,0: the centre)\n"
             "  --set NAME=VALUE    a parameter of cdsr_slam_params_t by its field name\n"
             "                      (services/slam/slam.h), e.g. --set split_dist=0.05\n"
@@ -82,7 +92,7 @@ static void publish_map(state_t *s, int64_t utime)
     }
     const cdsr_slam_objects_t *objs = cdsr_slam_objects(s->slam);
     int nobj = objs->n < CDSR_MAP_MAX_OBJECTS ? objs->n : CDSR_MAP_MAX_OBJECTS;
-    cdsr_map_msg_t m = {.utime = utime, .nsegments = total, .nobjects = nobj};
+    cdsr_map_msg_t m = {.utime = utime, .seq = s->map_seq + 1, .nsegments = total, .nobjects = nobj};
     m.segments = calloc((size_t)total + 1, sizeof *m.segments);
     m.objects = calloc((size_t)nobj + 1, sizeof *m.objects);
     /* One block for every footprint coordinate. */
@@ -126,6 +136,8 @@ static void publish_map(state_t *s, int64_t utime)
     }
     if (cdsr_map_msg_t_publish(cdsr_runtime_lcm(s->rt), "MAP", &m) == 0) {
         cdsr_runtime_count_out(s->rt);
+        s->map_seq++;
+        s->last_map_wall_us = 0; /* the next tick stamps it */
         s->map_sent = 1;
         s->last_map_utime = utime;
         s->sent_version = cdsr_slam_map_version(s->slam);
@@ -157,8 +169,15 @@ static int tick(void *user, int64_t now_us)
     }
     /* Anything folded in since the last MAP counts here, however small: the
      * final map of a tour is what cdsr-qsr should describe. */
-    if (s->data_seen == s->data_at_last_map)
+    if (s->data_seen == s->data_at_last_map) {
+        if (s->map_sent && s->republish_us > 0) {
+            if (s->last_map_wall_us == 0)
+                s->last_map_wall_us = now_us;
+            else if (now_us - s->last_map_wall_us >= s->republish_us && now_us - s->last_data_wall_us >= s->idle_flush_us)
+                publish_map(s, s->last_map_utime);
+        }
         return 0;
+    }
     if (s->last_data_utime > 0 && now_us - s->last_data_wall_us >= s->idle_flush_us)
         publish_map(s, s->last_data_utime);
     return 0;
@@ -246,7 +265,7 @@ int main(int argc, char **argv)
     cdsr_slam_params_t params;
     cdsr_slam_params_default(&params);
     cdsr_pose2_t sensor = {0, 0, 0};
-    double period_ms = 250, idle_flush_ms = 300;
+    double period_ms = 250, idle_flush_ms = 300, republish_ms = 0;
     for (int i = 1; i < argc; i++) {
         char name[64], *end;
         double v;
@@ -262,6 +281,13 @@ int main(int argc, char **argv)
             idle_flush_ms = strtod(argv[++i], &end);
             if (errno || *end || !(idle_flush_ms > 0) || !isfinite(idle_flush_ms)) {
                 fprintf(stderr, "cdsr-slam: bad --idle-flush %s (milliseconds, > 0)\n", argv[i]);
+                return EXIT_USAGE;
+            }
+        } else if (!strcmp(argv[i], "--republish") && i + 1 < argc) {
+            errno = 0;
+            republish_ms = strtod(argv[++i], &end);
+            if (errno || *end || !(republish_ms >= 0) || !isfinite(republish_ms)) {
+                fprintf(stderr, "cdsr-slam: bad --republish %s (milliseconds, >= 0)\n", argv[i]);
                 return EXIT_USAGE;
             }
         } else if (!strcmp(argv[i], "--sensor") && i + 1 < argc) {
@@ -284,6 +310,7 @@ int main(int argc, char **argv)
     static state_t s;
     s.map_period_us = (int64_t)(period_ms * 1000.0);
     s.idle_flush_us = (int64_t)(idle_flush_ms * 1000.0);
+    s.republish_us = (int64_t)(republish_ms * 1000.0);
     s.slam = cdsr_slam_new(&params, sensor, err, sizeof err);
     s.segs = malloc(sizeof *s.segs * CDSR_MAP_MAX_SEGMENTS);
     if (!s.slam || !s.segs) {
