@@ -62,9 +62,13 @@ on() {
 launch() { local h=$1; shift; on "$h" "$ROOT/tools/cdsr-launch" "$@"; }
 # The answer without what differs between two asks (its id, its time).
 answer_of() { sed -E 's/"query_id":[0-9]+,//; s/,"elapsed_us":[0-9]+//' <<<"$1"; }
-# heartbeat HOST NAME FIELD: FIELD's value in NAME's heartbeat, heard on HOST.
+# heartbeat HOST NAME FIELD...: the FIELDs' values in NAME's heartbeat, heard on HOST.
 heartbeat() {
-  on "$1" "$BIN/cdsr-status" --seconds 1.5 | awk -v n="$2" -v f="$3" '$1 == n { for (i = 2; i < NF; i++) if ($i == f) { print $(i + 1); exit } }'
+  local h=$1 n=$2; shift 2
+  on "$h" "$BIN/cdsr-status" --seconds 1.5 | awk -v n="$n" -v fs="$*" '$1 == n {
+    k = split(fs, want, " "); out = ""
+    for (j = 1; j <= k; j++) for (i = 2; i < NF; i++) if ($i == want[j]) { out = out (j > 1 ? " " : "") $(i + 1); break }
+    print out; exit }'
 }
 
 # --- the hosts -----------------------------------------------------------
@@ -114,6 +118,11 @@ check "robot: cdsr-launch start --only sim,slam" launch robot start --only sim,s
 status=$(launch station status); echo "$status" | sed 's/^/# station$ cdsr-launch status: /'
 for s in cdsr-qsr cdsr-sme; do check "status: $s up on station" grep -Eq "^up +$s +pid [0-9]+ host station " <<<"$status"; done
 for s in cdsr-sim cdsr-slam; do check "status: $s on the bus from robot" grep -Eq "^bus +$s +pid [0-9]+ host robot " <<<"$status"; done
+status=$(launch laptop status 2>/dev/null); echo "$status" | sed 's/^/# laptop$ cdsr-launch status: /'
+for s in cdsr-sim:robot cdsr-slam:robot cdsr-qsr:station cdsr-sme:station; do
+  check "status on the laptop: ${s%:*} on the bus from ${s#*:}" grep -Eq "^bus +${s%:*} +pid [0-9]+ host ${s#*:} " <<<"$status"
+done
+check "status on the laptop, which started nothing, lists no service as down" test -z "$(grep '^down' <<<"$status")"
 
 pids_before=$(cat "$CDSR_RUN_DIR"/station/cdsr-*.pid | tr '\n' ' ')
 # Frozen while the link is cut, so that the cut falls inside the tour however
@@ -165,7 +174,7 @@ if [ -z "$how" ]; then
   echo "# SKIP the packet-loss part: neither tc netem (sch_netem) nor htb with u32 works in this kernel"
 else
   echo "# packet loss on the robot's link: $how"
-  in0=$(heartbeat laptop cdsr-qsr in); lost0=$(heartbeat laptop cdsr-qsr dropped)
+  read -r in0 lost0 < <(heartbeat laptop cdsr-qsr in dropped)
   export CDSR_SIM_ARGS="--seed 2"
   check "loss: robot: cdsr-launch start --only sim,slam (seed 2)" launch robot start --only sim,slam --world "$WORLD" --speed max
   check "loss: the tour finishes" on robot "$BIN/cdsr-status" --wait-tour --timeout 60 --quiet
@@ -173,7 +182,7 @@ else
   got=$(on laptop "$BIN/cdsr-query" --json --timeout 30 --log "$CDSR_RUN_DIR/laptop/q.jsonl" FrontRegion); rc=$?
   echo "# with loss: $got"
   check "loss: cdsr-query on the laptop still answers ok" test "$rc" -eq 0
-  in1=$(heartbeat laptop cdsr-qsr in); lost1=$(heartbeat laptop cdsr-qsr dropped)
+  read -r in1 lost1 < <(heartbeat laptop cdsr-qsr in dropped)
   sent=$(heartbeat robot cdsr-slam out)
   stats=$(ip netns exec "$TAG-robot" tc -s qdisc show dev lan0 | grep -o 'dropped [0-9]*' | awk '{ s += $2 } END { print s + 0 }')
   echo "# loss: the link dropped $stats packets; cdsr-qsr took ${in0:-?} -> ${in1:-?} MAPs, lost ${lost0:-?} -> ${lost1:-?} (cdsr-slam sent $sent messages, POSE and MAP)"
