@@ -3,8 +3,8 @@
 # "robot" (cdsr-sim, cdsr-slam), "station" (cdsr-qsr, cdsr-sme) and "laptop"
 # (cdsr-query), each with its own host name (a UTS namespace per process),
 # joined by veth pairs to a bridge in a fourth namespace, multicast routed
-# over the links, the bus a udpm URL with ttl=1. A fifth namespace with only
-# loopback runs the whole pipeline on one host for the reference answer.
+# over the links, the bus a udpm URL with ttl=1. Two more namespaces with only
+# loopback run the whole pipeline on one host for the reference answers.
 #
 # Checks: each host's `cdsr-launch start --only` brings its part up; status
 # lists every service of the bus by the host in its heartbeat; the answer
@@ -12,8 +12,9 @@
 # with the station's link cut mid-tour, cdsr-query on the laptop exits 3 with
 # its message, and once the link is back the same processes carry on and the
 # answer is again the single host's, cdsr-qsr counting the MAPs it lost; with
-# ~5 % of the robot's packets lost, the map and an answer still come and
-# cdsr-qsr's heartbeat counts lost MAPs (gaps in MAP's seq).
+# ~5 % of the robot's packets lost, the map and the answer still come (the
+# single host's for that seed) and cdsr-qsr's heartbeat counts lost MAPs
+# (gaps in MAP's seq).
 #
 # Containment: the addresses (10.213.20.0/24) exist only on the veths inside
 # the namespaces made here; no namespace has a default route; the host's own
@@ -55,7 +56,7 @@ trap 'teardown; finish' EXIT
 # HOST's own run directory and the shared bus.
 on() {
   local h=$1; shift
-  local url=$URL; [ "$h" = solo ] && url="udpm://239.255.76.67:$PORT?ttl=0"
+  local url=$URL; case $h in solo*) url="udpm://239.255.76.67:$PORT?ttl=0" ;; esac
   CDSR_RUN_DIR=$CDSR_RUN_DIR/$h LCM_DEFAULT_URL="$url&recv_buf_size=4194304" \
     ip netns exec "$TAG-$h" unshare --uts -- sh -c 'hostname "$0" && exec "$@"' "$h" "$@"
 }
@@ -89,10 +90,12 @@ for h in $HOSTS; do
   mkdir -p "$CDSR_RUN_DIR/$h"
   i=$((i + 1))
 done
-ip netns add "$TAG-solo"
-ip -n "$TAG-solo" link set lo up
-ip -n "$TAG-solo" route add 224.0.0.0/4 dev lo
-mkdir -p "$CDSR_RUN_DIR/solo"
+for h in solo1 solo2; do
+  ip netns add "$TAG-$h"
+  ip -n "$TAG-$h" link set lo up
+  ip -n "$TAG-$h" route add 224.0.0.0/4 dev lo
+  mkdir -p "$CDSR_RUN_DIR/$h"
+done
 routes=$(for h in $HOSTS; do ip -n "$TAG-$h" route show; done)
 check "no namespace has a default route" test -z "$(grep '^default' <<<"$routes")"
 on laptop "$BIN/cdsr-status" --wait cdsr-status@robot --timeout 5 --quiet & w=$!
@@ -103,14 +106,32 @@ check "multicast goes from the robot to the laptop over the bridge" test "$rc" -
 check "a library without the room asked about" "$BIN/cdsr-library" --quiet --out "$LIB" --exclude classroom-seminar6 \
   "$ROOT"/data/worlds/classroom-u12.world "$ROOT"/data/worlds/classroom-rows16.world "$ROOT"/data/worlds/classroom-pairs30.world
 
-# --- the reference: the whole pipeline on one host -------------------------
-check "single host: cdsr-launch start" launch solo start --world "$WORLD" --speed max --library "$LIB"
-check "single host: the tour finishes" on solo "$BIN/cdsr-status" --wait-tour --timeout 60 --quiet
-sleep 1.5
-ref=$(on solo "$BIN/cdsr-query" --json --timeout 30 --log "$CDSR_RUN_DIR/solo/q.jsonl" FrontRegion); rc=$?
+# --- the references: the whole pipeline on one host -----------------------
+# reference K SIM_ARGS...: in namespace soloK, the tour and the answer, into
+# soloK/answer.json and soloK/rc (0 answered; else the step that failed).
+reference() {
+  local h=solo$1; shift
+  ( export CDSR_SIM_ARGS="$*"; d=$CDSR_RUN_DIR/$h
+    if ! launch "$h" start --world "$WORLD" --speed max --library "$LIB" >"$d/start.out" 2>&1; then echo start > "$d/rc"
+    elif ! on "$h" "$BIN/cdsr-status" --wait-tour --timeout 90 --quiet; then echo tour > "$d/rc"
+    else
+      sleep 1.5
+      on "$h" "$BIN/cdsr-query" --json --timeout 30 --log "$d/q.jsonl" FrontRegion > "$d/answer.json"; echo $? > "$d/rc"
+    fi
+    launch "$h" stop >/dev/null 2>&1 )
+}
+# Both at once, beside each other in their own namespaces: every base is
+# tried (--budget-ms 0), so the load does not change the answers.
+reference 1 & r1=$!
+reference 2 --seed 2 & r2=$!
+wait $r1 $r2
+for k in 1 2; do
+  check "single host ($( [ $k = 1 ] && echo default seed || echo seed 2 )): the tour and an ok answer (got $(cat "$CDSR_RUN_DIR/solo$k/rc" 2>/dev/null))" \
+    test "$(cat "$CDSR_RUN_DIR/solo$k/rc" 2>/dev/null)" = 0
+done
+ref=$(cat "$CDSR_RUN_DIR/solo1/answer.json"); ref2=$(cat "$CDSR_RUN_DIR/solo2/answer.json")
 echo "# single host: $ref"
-check "single host: cdsr-query answers ok" test "$rc" -eq 0
-launch solo stop >/dev/null 2>&1
+echo "# single host, seed 2: $ref2"
 
 # --- three hosts, the station's link cut during the tour ------------------
 check "station: cdsr-launch start --only qsr,sme" launch station start --only qsr,sme --library "$LIB"
@@ -152,6 +173,8 @@ check "link cut: cdsr-qsr's heartbeat counts lost MAPs (${lost_cut:-none})" test
 
 # --- three hosts, ~5 % of the robot's packets lost ------------------------
 launch robot stop >/dev/null 2>&1
+tx_packets() { ip netns exec "$TAG-robot" cat /sys/class/net/lan0/statistics/tx_packets; }
+tx0=$(tx_packets)
 how=""
 if ip netns exec "$TAG-robot" tc qdisc add dev lan0 root netem loss 5% 2>/dev/null; then
   how="netem loss 5%"
@@ -182,10 +205,15 @@ else
   got=$(on laptop "$BIN/cdsr-query" --json --timeout 30 --log "$CDSR_RUN_DIR/laptop/q.jsonl" FrontRegion); rc=$?
   echo "# with loss: $got"
   check "loss: cdsr-query on the laptop still answers ok" test "$rc" -eq 0
+  check "loss: the answer equals the single host's for seed 2" test "$(answer_of "$got")" = "$(answer_of "$ref2")"
   read -r in1 lost1 < <(heartbeat laptop cdsr-qsr in dropped)
   sent=$(heartbeat robot cdsr-slam out)
-  stats=$(ip netns exec "$TAG-robot" tc -s qdisc show dev lan0 | grep -o 'dropped [0-9]*' | awk '{ s += $2 } END { print s + 0 }')
-  echo "# loss: the link dropped $stats packets; cdsr-qsr took ${in0:-?} -> ${in1:-?} MAPs, lost ${lost0:-?} -> ${lost1:-?} (cdsr-slam sent $sent messages, POSE and MAP)"
+  # The largest drop count of the qdiscs: htb's root may or may not add in
+  # its child's.
+  stats=$(ip netns exec "$TAG-robot" tc -s qdisc show dev lan0 | grep -o 'dropped [0-9]*' | awk '$2 > m { m = $2 } END { print m + 0 }')
+  tx1=$(tx_packets)
+  pct=$(awk -v d="$stats" -v t="$((tx1 - tx0))" 'BEGIN { if (d + t > 0) printf "%.1f", 100 * d / (d + t) }')
+  echo "# loss: the link dropped $stats of $((tx1 - tx0 + stats)) packets ($pct %); cdsr-qsr took ${in0:-?} -> ${in1:-?} MAPs, lost ${lost0:-?} -> ${lost1:-?} (cdsr-slam sent $sent messages, POSE and MAP)"
   check "loss: the link dropped packets ($stats)" test "${stats:-0}" -gt 0
   check "loss: new maps reached cdsr-qsr (${in0:-?} -> ${in1:-?})" test "${in1:-0}" -gt "${in0:-0}"
   check "loss: cdsr-qsr's heartbeat counts more lost MAPs (${lost0:-?} -> ${lost1:-?})" test "${lost1:-0}" -gt "${lost0:-0}"
