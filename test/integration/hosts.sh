@@ -50,7 +50,12 @@ teardown() {
     ip netns del "$ns" 2>/dev/null
   done
 }
-trap 'teardown; finish' EXIT
+# finish shows the run directory's logs; the hosts' are one level down.
+host_logs() {
+  [ "$FAILED" -ne 0 ] || return 0
+  for f in "$CDSR_RUN_DIR"/*/*.log; do [ -f "$f" ] && { echo "# --- $f"; tail -n 15 "$f" | sed 's/^/# /'; }; done
+}
+trap 'teardown; host_logs; finish' EXIT
 
 # on HOST CMD...: CMD in HOST's network namespace, under HOST's host name, with
 # HOST's own run directory and the shared bus.
