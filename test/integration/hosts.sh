@@ -141,19 +141,12 @@ echo "# single host, seed 2: $ref2"
 # --- three hosts, the station's link cut during the tour ------------------
 check "station: cdsr-launch start --only qsr,sme" launch station start --only qsr,sme --library "$LIB"
 check "robot: cdsr-launch start --only sim,slam" launch robot start --only sim,slam --world "$WORLD" --speed max
-status=$(launch station status); echo "$status" | sed 's/^/# station$ cdsr-launch status: /'
-for s in cdsr-qsr cdsr-sme; do check "status: $s up on station" grep -Eq "^up +$s +pid [0-9]+ host station " <<<"$status"; done
-for s in cdsr-sim cdsr-slam; do check "status: $s on the bus from robot" grep -Eq "^bus +$s +pid [0-9]+ host robot " <<<"$status"; done
-status=$(launch laptop status 2>/dev/null); echo "$status" | sed 's/^/# laptop$ cdsr-launch status: /'
-for s in cdsr-sim:robot cdsr-slam:robot cdsr-qsr:station cdsr-sme:station; do
-  check "status on the laptop: ${s%:*} on the bus from ${s#*:}" grep -Eq "^bus +${s%:*} +pid [0-9]+ host ${s#*:} " <<<"$status"
-done
-check "status on the laptop, which started nothing, lists no service as down" test -z "$(grep '^down' <<<"$status")"
-
 pids_before=$(cat "$CDSR_RUN_DIR"/station/cdsr-*.pid | tr '\n' ' ')
 # Frozen while the link is cut, so that the cut falls inside the tour however
 # fast the machine; it runs on, still cut, before the link comes back.
 sim=$(cat "$CDSR_RUN_DIR/robot/cdsr-sim.pid")
+on robot "$BIN/cdsr-status" --wait-tour --timeout 0.4 --quiet; rc=$?
+check "the tour is still running when the link is cut" test "$rc" -eq 1
 kill -STOP "$sim"
 ip -n "$TAG-br" link set p-station down
 out=$(on laptop "$BIN/cdsr-query" --timeout 2 --log "$CDSR_RUN_DIR/laptop/q.jsonl" FrontRegion 2>&1); rc=$?
@@ -163,6 +156,17 @@ check "link cut: it says no answer came" grep -q "no answer within 2 s: is cdsr-
 kill -CONT "$sim"
 sleep 1.5
 ip -n "$TAG-br" link set p-station up
+# While the tour goes on: every host's part, seen from the station and from
+# the laptop.
+status=$(launch station status); echo "$status" | sed 's/^/# station$ cdsr-launch status: /'
+for s in cdsr-qsr cdsr-sme; do check "status: $s up on station" grep -Eq "^up +$s +pid [0-9]+ host station " <<<"$status"; done
+for s in cdsr-sim cdsr-slam; do check "status: $s on the bus from robot" grep -Eq "^bus +$s +pid [0-9]+ host robot " <<<"$status"; done
+status=$(launch laptop status 2>/dev/null); echo "$status" | sed 's/^/# laptop$ cdsr-launch status: /'
+for s in cdsr-sim:robot cdsr-slam:robot cdsr-qsr:station cdsr-sme:station; do
+  check "status on the laptop: ${s%:*} on the bus from ${s#*:}" grep -Eq "^bus +${s%:*} +pid [0-9]+ host ${s#*:} " <<<"$status"
+done
+check "status on the laptop, which started nothing, lists no service as down" test -z "$(grep '^down' <<<"$status")"
+
 check "link back: the tour finishes" on robot "$BIN/cdsr-status" --wait-tour --timeout 60 --quiet
 sleep 2.5
 got=$(on laptop "$BIN/cdsr-query" --json --timeout 30 --log "$CDSR_RUN_DIR/laptop/q.jsonl" FrontRegion); rc=$?
