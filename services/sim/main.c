@@ -18,6 +18,13 @@
  *     is taken as acknowledged, so a run without a consumer still advances
  *     (W scans per timeout) and never floods the bus.
  *
+ * Starting: at once, on SIM_CMD START (--no-autostart), or with
+ * --start-after NAMES once a CDSR_STATUS heartbeat of every named service
+ * has been heard: a service heartbeats only from its main loop, after it
+ * subscribed, so no scan is published before cdsr-slam listens (the
+ * launcher starts the pipeline so, and a live run then maps what
+ * cdsr-eval --source pipeline maps).
+ *
  * Exit codes: 0 stopped by a signal, or the tour done with --exit-when-done;
  * 1 LCM failed; 2 bad usage or option; 3 the world does not load or its tour
  * is blocked. */
@@ -34,6 +41,7 @@
 #include "cdsr_sim_cmd_t.h"
 #include "cdsr_sim_status_t.h"
 #include "cdsr_sim_truth_t.h"
+#include "cdsr_status_t.h"
 #include "runtime.h"
 #include "sim.h"
 #include "validate.h"
@@ -41,6 +49,7 @@
 
 #define DEG (M_PI / 180.0)
 #define STATUS_PERIOD_US 200000
+#define MAX_START_AFTER 8 /* services --start-after may name */
 
 typedef struct {
     cdsr_runtime_t *rt;
@@ -53,6 +62,12 @@ typedef struct {
     int window;
     int64_t ack_timeout_us;
     bool exit_when_done;
+    /* --start-after: the services whose heartbeat starts the tour */
+    int nwait;
+    char wait_for[MAX_START_AFTER][64];
+    bool heard[MAX_START_AFTER];
+    lcm_subscription_t *status_sub; /* NULL once all are heard */
+    bool all_heard;
     /* pacing by the clock */
     int64_t base_wall_us, base_sim_us;
     /* pacing by acknowledgement */
@@ -191,6 +206,25 @@ static void on_ack(app_t *a, const cdsr_pose_t *m)
 }
 CDSR_RUNTIME_HANDLER(handle_ack, cdsr_pose_t, app_t, cdsr_validate_pose, on_ack)
 
+static void on_heartbeat(app_t *a, const cdsr_status_t *m)
+{
+    int missing = 0;
+    for (int i = 0; i < a->nwait; i++) {
+        a->heard[i] |= strcmp(m->name, a->wait_for[i]) == 0;
+        missing += !a->heard[i];
+    }
+    if (missing || a->all_heard)
+        return;
+    a->all_heard = true;
+    /* A SIM_CMD may have started or stopped it meanwhile: that stands. */
+    if (cdsr_sim_state(a->sim) == CDSR_SIM_WAITING && cdsr_sim_start(a->sim)) {
+        CDSR_INFO("every --start-after service heartbeats: starting the tour");
+        rebase_clock(a);
+        publish_status(a);
+    }
+}
+CDSR_RUNTIME_HANDLER(handle_heartbeat, cdsr_status_t, app_t, cdsr_validate_status, on_heartbeat)
+
 /* --speed max: publish while the window has room, handling the bus in
  * between, for up to 20 ms (then the runtime gets its turn: heartbeat). */
 static void run_by_ack(app_t *a)
@@ -235,6 +269,11 @@ static int on_tick(void *user, int64_t now_us)
 {
     (void)now_us;
     app_t *a = user;
+    /* Not from inside the handler: LCM is dispatching to it then. */
+    if (a->all_heard && a->status_sub) {
+        lcm_unsubscribe(a->lcm, a->status_sub);
+        a->status_sub = NULL;
+    }
     cdsr_sim_state_t st = cdsr_sim_state(a->sim);
     if (st == CDSR_SIM_RUNNING || st == CDSR_SIM_TELEOP) {
         if (a->speed > 0)
@@ -287,6 +326,10 @@ static void usage(FILE *out)
             "  --seed S             noise seed (default %llu)\n"
             "  --no-autostart       wait for SIM_CMD START (default: start at once)\n"
             "  --autostart          start at once\n"
+            "  --start-after NAMES  start once a CDSR_STATUS heartbeat of each of NAMES\n"
+            "                       (comma-separated, at most 8, e.g. cdsr-slam,cdsr-qsr)\n"
+            "                       has been heard (the launcher names the pipeline's\n"
+            "                       consumers, so no scan is lost before they listen)\n"
             "  --exit-when-done     exit 0 when the tour is done (default: stay, heartbeating)\n"
             "  --odom-noise K       multiply the four odometry noise terms by K\n"
             "  --odom-from-origin   odometry starts at (0, 0, 0), not at the tour start\n"
@@ -325,6 +368,7 @@ typedef struct {
     double ack_timeout_ms;
     const char *ack_channel;
     bool autostart, exit_when_done;
+    const char *start_after;
 } main_opts_t;
 
 static int parse_args(int argc, char **argv, main_opts_t *m, cdsr_sim_options_t *o)
@@ -368,6 +412,7 @@ static int parse_args(int argc, char **argv, main_opts_t *m, cdsr_sim_options_t 
         const char *val = argv[i + 1];
         if (strcmp(arg, "--world") == 0) { m->world = val; i++; continue; }
         if (strcmp(arg, "--ack-channel") == 0) { m->ack_channel = val; i++; continue; }
+        if (strcmp(arg, "--start-after") == 0) { m->start_after = val; i++; continue; }
         if (strcmp(arg, "--speed") == 0) {
             i++;
             if (strcmp(val, "max") == 0) {
@@ -428,6 +473,28 @@ static int parse_args(int argc, char **argv, main_opts_t *m, cdsr_sim_options_t 
     return 0;
 }
 
+/* --start-after's comma-separated names into a->wait_for. */
+static int split_names(const char *list, app_t *a)
+{
+    const char *p = list;
+    while (*p) {
+        size_t len = strcspn(p, ",");
+        if (len == 0 || len >= sizeof a->wait_for[0] || a->nwait == MAX_START_AFTER) {
+            fprintf(stderr, "cdsr-sim: --start-after %s: expected 1..%d comma-separated names of 1..%zu characters\n",
+                    list, MAX_START_AFTER, sizeof a->wait_for[0] - 1);
+            return -1;
+        }
+        memcpy(a->wait_for[a->nwait], p, len);
+        a->wait_for[a->nwait++][len] = '\0';
+        p += len + (p[len] == ',');
+    }
+    if (a->nwait == 0) {
+        fprintf(stderr, "cdsr-sim: --start-after: no service named\n");
+        return -1;
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     char err[CDSR_WORLD_ERROR_MAX + CDSR_SIM_ERROR_MAX];
@@ -448,6 +515,8 @@ int main(int argc, char **argv)
     a->window = mo.window;
     a->ack_timeout_us = (int64_t)(mo.ack_timeout_ms * 1000);
     a->exit_when_done = mo.exit_when_done;
+    if (mo.start_after && split_names(mo.start_after, a) != 0)
+        return 2;
     if (cdsr_world_load(mo.world, &a->world, err) != CDSR_WORLD_OK) {
         CDSR_ERROR("%s", err);
         return 3;
@@ -474,8 +543,12 @@ int main(int argc, char **argv)
         snprintf(speed, sizeof speed, "x%g", a->speed);
     CDSR_INFO("world %s: %d walls, %d objects, %d waypoints, tour %.1f m; speed %s", mo.world,
               a->world->nwalls, a->world->nobjects, a->world->nwaypoints, cdsr_sim_tour_length(a->sim), speed);
-    if (mo.autostart)
+    if (mo.autostart && a->nwait > 0) {
+        a->status_sub = cdsr_runtime_subscribe(a->rt, "CDSR_STATUS", handle_heartbeat, a);
+        CDSR_INFO("starting the tour once %s heartbeat%s", mo.start_after, a->nwait > 1 ? "" : "s");
+    } else if (mo.autostart) {
         cdsr_sim_start(a->sim);
+    }
     rebase_clock(a);
     a->last_state = -1;
     rc = cdsr_runtime_run(a->rt, on_tick, a, 1);

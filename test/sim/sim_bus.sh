@@ -89,3 +89,21 @@ msg=$("$BIN/cdsr-sim" --world "$B" 2>&1); rc=$?
 echo "# $msg"
 check "a tour through a desk exits 3" test $rc -eq 3
 check "... naming the waypoint and the desk" grep -q "waypoint 3 (3.00, 4.50).*Desk3" <<<"$msg"
+
+# --start-after (the launcher's start): no scan until every named service
+# heartbeats, then the whole tour, no scan lost.
+"$BIN/cdsr-sim" --world "$W" --speed max --exit-when-done --start-after cdsr-slam 2>> "$CDSR_RUN_DIR/cdsr-sim.log" &
+sim=$!
+"$BIN/cdsr-sim-probe" --timeout 3 > "$CDSR_RUN_DIR/before.txt"
+check "--start-after cdsr-slam: no scan while cdsr-slam is not heard" test "$(val laser "$CDSR_RUN_DIR/before.txt")" = 0
+"$BIN/cdsr-sim-probe" --timeout 60 > "$CDSR_RUN_DIR/after.txt" &
+probe=$!
+sleep 0.3
+"$BIN/cdsr-slam" 2>> "$CDSR_RUN_DIR/cdsr-slam.log" &
+slam=$!
+wait $probe
+check "... the tour runs once its heartbeat is heard, no scan lost" \
+  test "$(val state "$CDSR_RUN_DIR/after.txt")/$(val laser "$CDSR_RUN_DIR/after.txt")" = "3/$(val laser "$P1")"
+wait $sim
+check "... and exits 0 when done" test $? -eq 0
+kill -TERM $slam; wait $slam
