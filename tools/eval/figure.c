@@ -51,12 +51,26 @@ int cdsr_eval_figure(const cdsr_eval_instance_view_t *v, cdsr_eval_source_t sour
     }
     if (!v->base) return 0;
 
+    /* The base as the transfer saw it: its taught region's anchors in its
+     * own case (on the pipeline source, of the map the robot built there,
+     * drawn too). */
     char btitle[512];
-    snprintf(btitle, sizeof btitle, "base %s: %s as taught", v->base->world->name, v->region_type);
+    snprintf(btitle, sizeof btitle, "base %s: %s as taught (%s map)", v->base->world->name, v->region_type,
+             cdsr_eval_source_name(source));
+    memset(&regions, 0, sizeof regions);
+    const cdsr_world_region_t *taught = cdsr_world_find_region(v->base->world, v->region_type);
+    char why[256];
+    if (taught && cdsr_eval_manual_polygon(taught, &v->base->kase, &regions.regions[0].polygon, why, sizeof why) == 0) {
+        snprintf(regions.regions[0].label, CDSR_OVERLAY_LABEL_MAX, "taught region on the base's %s case",
+                 cdsr_eval_source_name(source));
+        regions.n = 1;
+    }
     cdsr_render_defaults(&o);
     o.only_type = v->region_type;
     o.annotations = false;
     o.tour = false;
+    o.regions = &regions;
+    o.map = source == CDSR_EVAL_SOURCE_PIPELINE ? v->base->map : NULL;
     o.title = btitle;
     int rc = -1;
     if (cdsr_render_world(v->base->world, &o, top_path, rerr) != 0) {

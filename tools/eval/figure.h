@@ -1,5 +1,6 @@
 /* One picture per problem instance, like the paper's Figure 4: the base
- * room above, with the region taught there; the target room below, with the
+ * room above, with the region taught there (its anchors in the base's own
+ * case, and under the pipeline source the base's map); the target room below, with the
  * annotators' polygons, the manually encoded region and the region
  * transferred from the chosen base; under the pipeline source also the map
  * SLAM built. Drawn by tools/render (cdsr_render_world). */
