@@ -1,26 +1,31 @@
 /* cdsr-bench-transfer: query time of region transfer on the shipped
  * library. Each library room in turn is the target (its own case, itself
  * excluded as base) for each of its taught region types, as the
- * leave-one-out evaluation asks; prints `name value unit` lines. */
+ * leave-one-out evaluation asks; prints `name value unit` lines. With
+ * --targets DIR the target is DIR/NAME.case instead when there is one (the
+ * perception-only case cdsr-eval --case-out writes, what a user's query
+ * meets), the room's types still its taught ones. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "case.h"
 #include "library.h"
 #include "transfer.h"
 
 int main(int argc, char **argv)
 {
-    const char *dir = "data/library";
+    const char *dir = "data/library", *targets = NULL;
     bool fixed = false;
     int tries = 0;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0) {
-            printf("usage: cdsr-bench-transfer [--as-taught] [--orientations N] [LIBRARY_DIR]\n"
+            printf("usage: cdsr-bench-transfer [--as-taught] [--orientations N] [--targets DIR] [LIBRARY_DIR]\n"
                    "Times cdsr_transfer_find for every (library room, taught type), the room\n"
                    "excluded as its own base (default data/library). --as-taught: no\n"
                    "orientation variants; --orientations N: N of them per base (default\n"
-                   "the transfer's, 4). Each query is asked twice with a cache, the second\n"
+                   "the transfer's, 4); --targets DIR: the target is DIR/ROOM.case when it\n"
+                   "exists (cdsr-eval --case-out). Each query is asked twice with a cache, the second\n"
                    "timed as a repeat. Prints `name value unit`. Exit 0, or 1 when the\n"
                    "library does not load.\n");
             return 0;
@@ -29,6 +34,8 @@ int main(int argc, char **argv)
             fixed = true;
         else if (strcmp(argv[i], "--orientations") == 0 && i + 1 < argc)
             tries = atoi(argv[++i]);
+        else if (strcmp(argv[i], "--targets") == 0 && i + 1 < argc)
+            targets = argv[++i];
         else
             dir = argv[i];
     }
@@ -52,13 +59,33 @@ int main(int argc, char **argv)
     double sum = 0, max = 0, csum = 0, cmax = 0;
     int n = 0, ok = 0;
     o.cache = cache;
+    int nfiles = 0;
     for (int i = 0; i < lib.nentries && r && cache; i++) {
         const cdsr_library_entry_t *e = lib.entries[i];
+        cdsr_case_t file;
+        cdsr_case_init(&file);
+        const cdsr_case_t *target = &e->room;
+        if (targets) {
+            char path[4096], cerr[512] = "";
+            snprintf(path, sizeof path, "%s/%s.case", targets, e->name);
+            FILE *f = fopen(path, "r");
+            if (f) {
+                fclose(f);
+                if (cdsr_case_load(&file, path, cerr) != 0) {
+                    fprintf(stderr, "cdsr-bench-transfer: %s: %s\n", path, cerr);
+                    cdsr_case_clear(&file);
+                    cdsr_library_free(&lib);
+                    return 1;
+                }
+                target = &file;
+                nfiles++;
+            }
+        }
         for (int k = 0; k < e->nregions; k++)
             for (int pass = 0; pass < 2; pass++) {
                 o.exclude_base = e->name;
                 o.target_key = i + 1;
-                int s = cdsr_transfer_find(&lib, &e->room, e->regions[k].type, NULL, &o, r);
+                int s = cdsr_transfer_find(&lib, target, e->regions[k].type, NULL, &o, r);
                 double ms = r->elapsed_us / 1000.0;
                 if (pass == 0) {
                     sum += ms;
@@ -70,7 +97,10 @@ int main(int argc, char **argv)
                     cmax = ms > cmax ? ms : cmax;
                 }
             }
+        cdsr_case_clear(&file);
     }
+    if (targets)
+        printf("transfer_target_files %d count\n", nfiles);
     cdsr_transfer_cache_free(cache);
     printf("transfer_queries %d count\n", n);
     printf("transfer_queries_ok %d count\n", ok);

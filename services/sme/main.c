@@ -54,8 +54,10 @@ static void usage(FILE *f)
             "  --orientations N   orientation variants SME matches per base, 1..8 (default 4;\n"
             "                     fewer is faster, 1 = the best by pre-score only)\n"
             "  --mappings N       SME mappings tried per base, 1..64 (default 3)\n"
-            "  --budget-ms MS     stop trying further bases after MS ms (default 1500; 0 = none);\n"
-            "                     a query with no success by then answers TIMED_OUT\n"
+            "  --budget-ms MS     a safety net: stop trying further bases after MS ms (default\n"
+            "                     20000; 0 = none); a query it cuts answers TIMED_OUT, with the\n"
+            "                     best polygon of the bases tried and a message saying so. No\n"
+            "                     query of the dataset's library comes near it (README)\n"
             "  --no-strengths     SME ignores fact strengths\n"
             "  --no-type-guard    let an anchor entity map to a target entity of another type\n"
             "                     (the paper's setting; the guard is on by default)\n"
@@ -107,14 +109,16 @@ static void answer_find(state_t *s, const cdsr_region_query_t *q)
     topt.target_key = q->has_target ? 0 : s->case_key;
     cdsr_transfer_find(&s->lib, target, q->region_type, q->base_room, &topt, tr);
     double xs[CDSR_POLYGON_MAX], ys[CDSR_POLYGON_MAX];
-    if (tr->status == CDSR_TRANSFER_OK)
+    /* A search the budget cut (TIMED_OUT) still carries the best polygon it found. */
+    bool polygon = tr->status == CDSR_TRANSFER_OK || tr->status == CDSR_TRANSFER_TIMED_OUT;
+    if (polygon)
         for (int i = 0; i < tr->polygon.n; i++) {
             xs[i] = tr->polygon.v[i].x;
             ys[i] = tr->polygon.v[i].y;
         }
     r.status = tr->status;
     r.message = tr->message;
-    r.npoints = tr->status == CDSR_TRANSFER_OK ? tr->polygon.n : 0;
+    r.npoints = polygon ? tr->polygon.n : 0;
     r.xs = xs;
     r.ys = ys;
     r.base_room = tr->base_room;
@@ -243,7 +247,10 @@ int main(int argc, char **argv)
     static state_t st;
     state_t *s = &st;
     cdsr_transfer_options_default(&s->topt);
-    s->topt.budget_us = 1500 * 1000;
+    /* A safety net, not a pacing: an answer must not depend on the
+     * machine's speed, so no dataset query may reach it, under ASan and
+     * load too (README, Benchmarks). */
+    s->topt.budget_us = 20000 * 1000;
     const char *libdir = CDSR_LIBRARY_DEFAULT_DIR;
     static const struct option longopts[] = {
         {"library", required_argument, NULL, 'l'},   {"choose", required_argument, NULL, 'c'},

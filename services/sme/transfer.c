@@ -728,6 +728,15 @@ static void tally(const cdsr_transfer_result_t *trial, int s, int *mappings, int
     *have |= s == CDSR_TRANSFER_OK;
 }
 
+/* The bases a query may use (for its message). */
+static int ncandidates(const cdsr_library_t *lib, const char *type, const char *only, const cdsr_transfer_options_t *opt)
+{
+    int n = 0;
+    for (int i = 0; i < lib->nentries; i++)
+        n += candidate(lib->entries[i], type, only, opt) != NULL;
+    return n;
+}
+
 int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, const char *type, const char *base_room,
                        const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *out)
 {
@@ -903,10 +912,14 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
             note(out, "; %d bases tried, chosen by %s", tried,
                  opt->choice == CDSR_TRANSFER_CHOOSE_FIRST ? "first success" : "best structural score");
         if (timed_out)
-            note(out, "; time budget reached before every base was tried");
+            note(out, "; TIMED OUT: the %lld ms budget cut the search after %d of %d bases, so this is the "
+                      "best of those tried, not the search's answer (raise --budget-ms)",
+                 (long long)(opt->budget_us / 1000), tried, ncandidates(lib, type, only, opt));
         if (failures[0])
             note(out, "; fallbacks: %s", failures);
-        out->status = CDSR_TRANSFER_OK;
+        /* A cut search's answer depends on the machine's speed: its status
+         * says so, and it keeps the polygon of the bases it tried. */
+        out->status = timed_out ? CDSR_TRANSFER_TIMED_OUT : CDSR_TRANSFER_OK;
     } else if (tried == 0) {
         out->status = CDSR_TRANSFER_NO_TAUGHT_ROOM;
         snprintf(out->message, sizeof out->message, "the only rooms with a %.64s are excluded as bases (%.64s)", type,

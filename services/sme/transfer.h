@@ -54,7 +54,8 @@ enum {
     CDSR_TRANSFER_UNKNOWN_REGION_TYPE = 2, /* no library room has the type (the library is not empty) */
     CDSR_TRANSFER_NO_TAUGHT_ROOM = 3,      /* the library is empty, or the named base room is absent or lacks the type */
     CDSR_TRANSFER_NO_MAPPING = 4,          /* every base and mapping failed: the message says how */
-    CDSR_TRANSFER_TIMED_OUT = 5,           /* the time budget ran out before any base succeeded */
+    CDSR_TRANSFER_TIMED_OUT = 5,           /* the time budget cut the search: the polygon, when
+                                              a base tried succeeded, is the best of those */
     CDSR_TRANSFER_BAD_REQUEST = 6,         /* malformed region type, base room name or target case */
     CDSR_TRANSFER_INTERNAL_ERROR = 7,      /* SME refused every base case (limits, arity clashes) */
 };
@@ -126,7 +127,8 @@ typedef struct {
     int status;
     char message[CDSR_TRANSFER_MESSAGE_MAX];
     char region_type[CDSR_LIBRARY_NAME_MAX];
-    cdsr_polygon_t polygon;           /* CCW, simple, clipped to the room (status OK) */
+    cdsr_polygon_t polygon;           /* CCW, simple, clipped to the room (status OK, or TIMED_OUT
+                                         with n > 0) */
     char base_room[CDSR_LIBRARY_NAME_MAX];
     int mapping_rank;                 /* 0 = the base's best mapping */
     double score;                     /* the score bases are compared by: sme_score normalised

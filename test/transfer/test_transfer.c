@@ -381,13 +381,22 @@ static void test_error_statuses(void **state)
      * most relevant first (the directional structure they share with the
      * target, orient.h): b-desks, Figure 3's room, before a-chairs, which
      * is first in library order but shares none of it; so the one base
-     * tried answers. */
+     * tried answers; a cut search says so in its status and message, and
+     * keeps the polygon of the base it tried. */
     cdsr_transfer_options_t o;
     cdsr_transfer_options_default(&o);
     o.budget_us = 1;
-    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_OK);
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_TIMED_OUT);
     assert_string_equal(r->base_room, "b-desks");
     assert_int_equal(r->bases_tried, 1);
+    assert_true(r->polygon.n >= 3);
+    assert_non_null(strstr(r->message, "budget cut the search after 1 of 2 bases"));
+    /* No budget: both bases tried, an ordinary answer. */
+    o.budget_us = 0;
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_OK);
+    assert_int_equal(r->bases_tried, 2);
+    assert_null(strstr(r->message, "budget"));
+    o.budget_us = 1;
     /* Timed out: the bare target shares no structure with either, so
      * library order holds: a-chairs, which fails, and b-desks is never
      * tried. */
