@@ -2,7 +2,8 @@
 # cdsr-eval end to end on the dataset (truth maps): exit codes, the JSON
 # shape issue 9 gives, one CSV row per comparison, the chosen column equal
 # to what the query path answers, figures, --targets with a world library
-# and with a case library (cdsr-library's), whose results must agree.
+# and with a case library (cdsr-library's), whose results must agree, and
+# the same results whether or not the target world holds group lines.
 source "$(dirname "$0")/../integration/lib.sh"
 trap finish EXIT
 cd "$ROOT"
@@ -63,6 +64,14 @@ key = lambda r: (r['region_type'], r['kind'], r['base'], r['annotator'])
 assert sorted(map(key, a)) == sorted(map(key, b)), 'different comparisons'
 da = {key(r): (r['p'], r['r']) for r in a}
 assert all(da[key(r)] == (r['p'], r['r']) for r in b), 'different scores'"
+
+# The target is known only through perception: without its world's group
+# lines (and with them, above) the results are the same, row for row.
+mkdir -p "$D/nogroups"
+grep -v '^group ' "$D/targets/$name.world" > "$D/nogroups/$name.world"
+check "the target room has group lines to remove" bash -c "grep -q '^group ' '$D/targets/$name.world'"
+CDSR_TYPES=$ROOT/data/types.txt "$E" --quiet --targets "$D/nogroups" --csv "$D/ng.csv" > "$D/ng.txt"
+check "--targets without the target's group lines gives identical results" cmp -s "$D/tg.csv" "$D/ng.csv"
 
 # --library of .case files, as cdsr-library writes them.
 "$BIN/cdsr-library" --out "$D/lib" data/worlds/*.world > /dev/null 2>&1

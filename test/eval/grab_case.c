@@ -1,10 +1,13 @@
 /* cdsr-eval-grab-case: for the test that the LCM pipeline gives the case
  * cdsr-eval computes in process. Listens to QSR_CASE and SIM_STATUS, sends
  * SIM_CMD START once the simulator's status is heard (start it with
- * --no-autostart so no scan is missed), and when the tour is DONE and no new
- * QSR_CASE has come for --settle seconds writes the last case (lib/case.h
- * text) to --out.
- * Usage: cdsr-eval-grab-case --out FILE [--timeout S] [--settle S]
+ * --no-autostart so no scan is missed), and when the tour is DONE, a
+ * QSR_CASE of the tour's last scan has come (cdsr-slam flushes its last map
+ * with that utime; on a loaded machine cdsr-qsr may be seconds behind) and
+ * no new one for --settle seconds writes the last case (lib/case.h text)
+ * to --out. --no-start only listens: the launcher's own start (the
+ * simulator waits for the consumers' heartbeats) is what is tested.
+ * Usage: cdsr-eval-grab-case --out FILE [--timeout S] [--settle S] [--no-start]
  * Exit 0 written, 1 timed out or no case, 2 bad usage. */
 #include <stdbool.h>
 #include <stdio.h>
@@ -23,7 +26,7 @@
 typedef struct {
     cdsr_case_t kase;
     bool have_case, heard_sim, done;
-    int64_t case_utime;
+    int64_t case_utime, done_utime;
     double last_case_s;
     long ncases;
 } grab_t;
@@ -60,24 +63,29 @@ static void on_status(const lcm_recv_buf_t *rbuf, const char *channel, const cds
     (void)channel;
     grab_t *g = user;
     g->heard_sim = true;
-    if (m->state == CDSR_SIM_STATUS_T_DONE) g->done = true;
+    if (m->state == CDSR_SIM_STATUS_T_DONE) {
+        g->done = true;
+        g->done_utime = m->utime;
+    }
 }
 
 int main(int argc, char **argv)
 {
     const char *out = NULL;
     double timeout = 120, settle = 3;
+    bool no_start = false;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) out = argv[++i];
         else if (strcmp(argv[i], "--timeout") == 0 && i + 1 < argc) timeout = atof(argv[++i]);
         else if (strcmp(argv[i], "--settle") == 0 && i + 1 < argc) settle = atof(argv[++i]);
+        else if (strcmp(argv[i], "--no-start") == 0) no_start = true;
         else {
-            fprintf(stderr, "usage: cdsr-eval-grab-case --out FILE [--timeout S] [--settle S]\n");
+            fprintf(stderr, "usage: cdsr-eval-grab-case --out FILE [--timeout S] [--settle S] [--no-start]\n");
             return 2;
         }
     }
     if (!out) {
-        fprintf(stderr, "usage: cdsr-eval-grab-case --out FILE [--timeout S] [--settle S]\n");
+        fprintf(stderr, "usage: cdsr-eval-grab-case --out FILE [--timeout S] [--settle S] [--no-start]\n");
         return 2;
     }
     lcm_t *lcm = lcm_create(NULL);
@@ -92,7 +100,7 @@ int main(int argc, char **argv)
     cdsr_sim_status_t_subscription_t *sub_status = cdsr_sim_status_t_subscribe(lcm, "SIM_STATUS", on_status, &g);
     double t0 = now_s(), last_start = 0;
     int rc = 1;
-    bool started = false;
+    bool started = no_start;
     while (now_s() - t0 < timeout) {
         lcm_handle_timeout(lcm, 100);
         /* START until the simulator is seen running (a command may be lost). */
@@ -102,7 +110,9 @@ int main(int argc, char **argv)
             last_start = now_s();
         }
         if (g.ncases > 0 || g.done) started = true;
-        if (g.done && g.have_case && now_s() - g.last_case_s >= settle) {
+        /* The last scan is at most a laser period before the DONE status's time. */
+        bool last = g.case_utime + 100000 >= g.done_utime;
+        if (g.done && g.have_case && last && now_s() - g.last_case_s >= settle) {
             FILE *f = fopen(out, "w");
             if (f && cdsr_case_write(&g.kase, f) == 0 && fclose(f) == 0) {
                 printf("cases %ld\nutime %lld\nfacts %d\nanchors %d\n", g.ncases, (long long)g.case_utime,

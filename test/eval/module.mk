@@ -6,3 +6,4 @@ $(eval $(call unit_test,eval-protocol,test/eval/test_protocol.c,$(EVAL_LIBS),$(E
 $(eval $(call integration_test,eval,test/eval/eval.sh))
 $(eval $(call program,cdsr-eval-grab-case,test/eval/grab_case.c,$(SERVICE_LIBS),$(SERVICE_LDFLAGS)))
 $(eval $(call integration_test,eval-lcm,test/eval/eval_lcm.sh))
+$(eval $(call integration_test,eval-live,test/eval/eval_live.sh))

@@ -1,0 +1,108 @@
+#!/usr/bin/env bash
+# The scoreboard measures what a user gets (issue 13). For each room (three
+# by default), the pipeline is started exactly as the README says,
+#   tools/cdsr-launch start --world W --speed max
+# (plus --library: the shipped library without the room, so that the room is
+# one cdsr has never seen, as the evaluation leaves it out as a base), and
+# nothing else: no --no-autostart, no --world for cdsr-qsr. After the tour:
+#   - the last QSR_CASE cdsr-qsr published equals the target case cdsr-eval
+#     --source pipeline builds in process for the same room and seed (the
+#     same facts, strengths and anchor points: the same map, and nothing of
+#     the world file in either);
+#   - cdsr-query answers, for every region type the room is annotated with,
+#     the base and the polygon (its area) of cdsr-eval's chosen column.
+# CDSR_EVAL_LIVE_ROOMS overrides the rooms (names in data/worlds).
+source "$(dirname "$0")/../integration/lib.sh"
+trap finish EXIT
+cd "$ROOT"
+export CDSR_TYPES=$ROOT/data/types.txt
+ROOMS=${CDSR_EVAL_LIVE_ROOMS:-classroom-seminar6 meeting-board studio-ell}
+D=$CDSR_RUN_DIR
+
+cat > "$D/cmp.py" <<'PY'
+import sys
+def read(path):
+    facts, anchors = {}, {}
+    for line in open(path):
+        line = line.rstrip("\n")
+        if line.startswith(";@anchor "):
+            _, ent, fn, x, y = line.split()
+            anchors[(ent, fn)] = (float(x), float(y))
+        elif line.startswith("("):
+            depth, end = 0, 0
+            for i, ch in enumerate(line):
+                depth += ch == "("
+                depth -= ch == ")"
+                if depth == 0:
+                    end = i + 1
+                    break
+            rest = line[end:].strip()
+            facts[line[:end]] = float(rest) if rest else None
+    return facts, anchors
+a, b = read(sys.argv[1]), read(sys.argv[2])
+common = set(a[0]) & set(b[0])
+ds = max([abs((a[0][k] or 1) - (b[0][k] or 1)) for k in common] or [0])
+ka = set(a[1]) & set(b[1])
+da = max([max(abs(a[1][k][0] - b[1][k][0]), abs(a[1][k][1] - b[1][k][1])) for k in ka] or [0])
+print("facts %d/%d only-eval %d only-bus %d strength-diff %.3g anchors-missing %d anchor-diff %.3g" %
+      (len(a[0]), len(b[0]), len(set(a[0]) - set(b[0])), len(set(b[0]) - set(a[0])), ds, len(set(a[1]) ^ set(b[1])), da))
+for k in sorted(set(a[0]) ^ set(b[0]))[:5]: print("# differs:", k)
+ok = set(a[0]) == set(b[0]) and ds <= 1e-9 and set(a[1]) == set(b[1]) and da <= 1e-9 and len(a[0]) > 0
+sys.exit(0 if ok else 1)
+PY
+
+cat > "$D/answer.py" <<'PY'
+# answer.py EVAL_CSV ROOM TYPE QUERY_JSON: the query's base and polygon area
+# against the evaluation's chosen row.
+import csv, json, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1]))
+        if r["room"] == sys.argv[2] and r["region_type"] == sys.argv[3] and r["kind"] == "chosen"]
+q = json.load(open(sys.argv[4]))
+def area(pts):
+    return abs(sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(pts, pts[1:] + pts[:1]))) / 2
+poly = q.get("polygon") or []
+pts = [(p["x"], p["y"]) if isinstance(p, dict) else (p[0], p[1]) for p in poly]
+qa = area(pts) if len(pts) >= 3 else 0.0
+ea = float(rows[0]["found_area"]) if rows else -1
+eb = rows[0]["base"] if rows else "?"
+print("eval %s %.6f, query %s %.6f" % (eb, ea, q.get("base_room", q.get("base", "")), qa))
+# the query prints its vertices to 1e-6 m
+ok = rows and eb == q.get("base_room") and abs(ea - qa) <= 1e-4 * max(1.0, ea)
+sys.exit(0 if ok else 1)
+PY
+
+for ROOM in $ROOMS; do
+  W=data/worlds/$ROOM.world
+  name=$(sed -n 's/^room //p' "$W")
+  R=$D/$ROOM
+  mkdir -p "$R/lib" "$R/targets"
+  for c in data/library/*.case; do [ "$(basename "$c" .case)" = "$name" ] || cp "$c" "$R/lib/"; done
+  cp "$W" "$R/targets/"
+  export CDSR_RUN_DIR=$R/run
+  "$ROOT/tools/cdsr-launch" start --world "$ROOT/$W" --speed max --library "$R/lib" > "$R/launch.txt" 2>&1
+  check "$ROOM: the pipeline comes up as the README starts it" test $? = 0
+  t0=$(date +%s)
+  "$BIN/cdsr-eval-grab-case" --no-start --out "$R/bus.case" --timeout 600 --settle 3 > "$R/grab.txt"
+  check "$ROOM: a final QSR_CASE arrives after the tour ($(( $(date +%s) - t0 )) s)" test $? = 0
+  types=$(sed -n 's/^annotation \([A-Za-z]*\) .*/\1/p' "$W" | uniq)
+  for t in $types; do
+    "$BIN/cdsr-query" "$t" --json --timeout 600 --no-log > "$R/q-$t.json" 2> "$R/q-$t.err"
+  done
+  if grep -q "releasing the window" "$R/run/cdsr-sim.log"; then
+    echo "# $ROOM: cdsr-sim released its window (a scan went unacknowledged):"; grep "releasing" "$R/run/cdsr-sim.log" | sed 's/^/#   /'
+  fi
+  "$ROOT/tools/cdsr-launch" stop > /dev/null 2>&1
+  export CDSR_RUN_DIR=$D
+  "$BIN/cdsr-eval" --source pipeline --targets "$R/targets" --library "$R/lib" --case-out "$R/cases" \
+    --csv "$R/eval.csv" --quiet > "$R/eval.txt" 2> "$R/eval.err"
+  check "$ROOM: cdsr-eval --source pipeline runs on it" test -s "$R/cases/$name.case"
+  python3 "$D/cmp.py" "$R/cases/$name.case" "$R/bus.case" > "$R/cmp.txt"
+  rc=$?
+  sed 's/^/# /' "$R/cmp.txt"
+  check "$ROOM: the evaluation's target case is the QSR_CASE cdsr-qsr published" test $rc = 0
+  for t in $types; do
+    python3 "$D/answer.py" "$R/eval.csv" "$name" "$t" "$R/q-$t.json" > "$R/a-$t.txt" 2>&1
+    rc=$?
+    check "$ROOM $t: cdsr-query answers the evaluation's chosen base and polygon ($(cat "$R/a-$t.txt" | tail -1))" test $rc = 0
+  done
+done
