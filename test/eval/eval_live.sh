@@ -67,7 +67,8 @@ ea = float(rows[0]["found_area"]) if rows else -1
 eb = rows[0]["base"] if rows else "?"
 print("eval %s %.6f, query %s %.6f" % (eb, ea, q.get("base_room", q.get("base", "")), qa))
 # the query prints its vertices to 1e-6 m
-ok = rows and eb == q.get("base_room") and abs(ea - qa) <= 1e-4 * max(1.0, ea)
+print("status %s, %.0f ms" % (q.get("status_name"), q.get("elapsed_us", 0) / 1000))
+ok = rows and q.get("status") == 0 and eb == q.get("base_room") and abs(ea - qa) <= 1e-4 * max(1.0, ea)
 sys.exit(0 if ok else 1)
 PY
 
@@ -103,6 +104,6 @@ for ROOM in $ROOMS; do
   for t in $types; do
     python3 "$D/answer.py" "$R/eval.csv" "$name" "$t" "$R/q-$t.json" > "$R/a-$t.txt" 2>&1
     rc=$?
-    check "$ROOM $t: cdsr-query answers the evaluation's chosen base and polygon ($(cat "$R/a-$t.txt" | tail -1))" test $rc = 0
+    check "$ROOM $t: cdsr-query answers ok (not cut by the budget) the evaluation's chosen base and polygon ($(tr '\n' ' ' < "$R/a-$t.txt"))" test $rc = 0
   done
 done
