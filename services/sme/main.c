@@ -55,7 +55,7 @@ static void usage(FILE *f)
             "                     fewer is faster, 1 = the best by pre-score only)\n"
             "  --mappings N       SME mappings tried per base, 1..64 (default 3)\n"
             "  --budget-ms MS     a safety net: stop trying further bases after MS ms (default\n"
-            "                     120000; 0 = none); a query it cuts answers TIMED_OUT, with the\n"
+            "                     1800000, 30 min; 0 = none); a query it cuts answers TIMED_OUT, with the\n"
             "                     best polygon of the bases tried and a message saying so. No\n"
             "                     query of the dataset's library comes near it (README)\n"
             "  --no-strengths     SME ignores fact strengths\n"
@@ -250,7 +250,7 @@ int main(int argc, char **argv)
     /* A safety net, not a pacing: an answer must not depend on the
      * machine's speed, so no dataset query may reach it, under ASan and
      * load too (README, Benchmarks). */
-    s->topt.budget_us = (int64_t)120000 * 1000;
+    s->topt.budget_us = (int64_t)1800000 * 1000;
     const char *libdir = CDSR_LIBRARY_DEFAULT_DIR;
     static const struct option longopts[] = {
         {"library", required_argument, NULL, 'l'},   {"choose", required_argument, NULL, 'c'},

@@ -37,8 +37,8 @@ static void usage(FILE *f)
             "\n"
             "Publishes REGION_QUERY (or REGION_TEACH) and waits for cdsr-sme's REGION_RESULT.\n"
             "\n"
-            "  --timeout S        seconds to wait for the answer (default 150: longer than\n"
-            "                     cdsr-sme's --budget-ms, 120 s, so a slow machine waits)\n"
+            "  --timeout S        seconds to wait for the answer (default 1900: longer than\n"
+            "                     cdsr-sme's --budget-ms, 30 min, so a slow machine waits)\n"
             "  --json             print the result as one JSON object\n"
             "  --base ROOM        transfer from this library room only\n"
             "  --target-case FILE the target (or, with --teach, the room) as a case file (facts,\n"
@@ -215,7 +215,7 @@ int main(int argc, char **argv)
     int rc = cdsr_runtime_main_start("cdsr-query", &ropt, &argc, argv, usage);
     if (rc >= 0)
         return rc;
-    double timeout = 150.0;
+    double timeout = 1900.0;
     bool json = false, list = false, teach = false, nolog = false;
     const char *send_case = NULL;
     const char *base = "", *target_file = NULL, *region_file = NULL, *log_path = NULL, *teach_room = NULL;
