@@ -4,7 +4,7 @@
 CORE_SRCS := lib/file.c lib/geom.c lib/map.c lib/case.c lib/anchor.c $(wildcard lib/world*.c)
 $(eval $(call library,cdsr_core,$(CORE_SRCS)))
 
-RUNTIME_SRCS := lib/log.c lib/runtime.c lib/validate.c lib/case_msg.c lib/map_msg.c
+RUNTIME_SRCS := lib/log.c lib/runtime.c lib/validate.c lib/case_msg.c lib/map_msg.c lib/wire.c lib/wire_example.c
 $(eval $(call library,cdsr_runtime,$(RUNTIME_SRCS)))
 
 # What a service process links after its own library.

@@ -24,6 +24,7 @@
 
 #include <lcm/lcm.h>
 
+#include "cdsr_wire_schema.h"
 #include "log.h"
 
 #define CDSR_VERSION "0.1.0"
@@ -95,27 +96,28 @@ bool cdsr_runtime_stopping(const cdsr_runtime_t *rt);
 int64_t cdsr_runtime_now_us(void);
 
 /* Defines `static void FN(const lcm_recv_buf_t *, const char *, void *)` that
- * decodes TYPE (e.g. cdsr_laser_t), drops and counts a message that does not
- * decode or fails VALIDATE (int VALIDATE(const TYPE *, char *why, size_t)),
- * and otherwise calls HANDLE(STATE *state, const TYPE *msg). STATE must have
- * a member `cdsr_runtime_t *rt`. */
+ * checks and decodes TYPE (e.g. cdsr_laser_t) with cdsr_wire_decode(), drops
+ * and counts a message that fails that or VALIDATE (int VALIDATE(const TYPE
+ * *, char *why, size_t)), and otherwise calls HANDLE(STATE *state, const
+ * TYPE *msg). STATE must have a member `cdsr_runtime_t *rt`. */
 #define CDSR_RUNTIME_HANDLER(FN, TYPE, STATE, VALIDATE, HANDLE)                              \
     static void FN(const lcm_recv_buf_t *rbuf, const char *channel, void *user)              \
     {                                                                                        \
         STATE *state_ = user;                                                                \
         TYPE msg_;                                                                           \
-        if (TYPE##_decode(rbuf->data, 0, rbuf->data_size, &msg_) < 0) {                      \
-            cdsr_runtime_invalid(state_->rt, channel, "does not decode as " #TYPE);          \
+        char why_[CDSR_WIRE_WHY_MAX] = "";                                                   \
+        if (cdsr_wire_decode(&cdsr_wire_##TYPE, rbuf->data, rbuf->data_size, &msg_, why_,  \
+                             sizeof why_) != 0) {                                            \
+            cdsr_runtime_invalid(state_->rt, channel, why_);                                 \
             return;                                                                          \
         }                                                                                    \
-        char why_[256] = "";                                                                 \
         if (VALIDATE(&msg_, why_, sizeof why_) != 0) {                                       \
             cdsr_runtime_invalid(state_->rt, channel, why_);                                 \
         } else {                                                                             \
             cdsr_runtime_count_in(state_->rt);                                               \
             HANDLE(state_, &msg_);                                                           \
         }                                                                                    \
-        TYPE##_decode_cleanup(&msg_);                                                        \
+        cdsr_wire_cleanup(&cdsr_wire_##TYPE, &msg_);                                         \
     }
 
 #endif

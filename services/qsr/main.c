@@ -99,16 +99,16 @@ static void handle_map(const lcm_recv_buf_t *rbuf, const char *channel, void *us
 {
     state_t *s = user;
     cdsr_map_msg_t msg;
-    if (cdsr_map_msg_t_decode(rbuf->data, 0, rbuf->data_size, &msg) < 0) {
-        cdsr_runtime_invalid(s->rt, channel, "does not decode as cdsr_map_t");
+    char why[CDSR_WIRE_WHY_MAX] = "";
+    if (cdsr_wire_decode(&cdsr_wire_cdsr_map_msg_t, rbuf->data, rbuf->data_size, &msg, why, sizeof why) != 0) {
+        cdsr_runtime_invalid(s->rt, channel, why);
         return;
     }
-    char why[256] = "";
     /* Converted into the pending map only when valid: a bad MAP leaves the
      * previous one in place. */
     if (cdsr_validate_map(&msg, why, sizeof why) != 0 || cdsr_map_from_msg(&msg, s->scratch, why, sizeof why) != 0) {
         cdsr_runtime_invalid(s->rt, channel, why);
-        cdsr_map_msg_t_decode_cleanup(&msg);
+        cdsr_wire_cleanup(&cdsr_wire_cdsr_map_msg_t, &msg);
         return;
     }
     cdsr_map_t *t = s->map;
@@ -119,7 +119,7 @@ static void handle_map(const lcm_recv_buf_t *rbuf, const char *channel, void *us
         s->replaced++;
     s->pending = true;
     s->pending_utime = msg.utime;
-    cdsr_map_msg_t_decode_cleanup(&msg);
+    cdsr_wire_cleanup(&cdsr_wire_cdsr_map_msg_t, &msg);
 }
 
 static int tick(void *user, int64_t now_us)

@@ -12,6 +12,7 @@
 #include "cdsr_map_msg_t.h"
 #include "cdsr_pose_t.h"
 #include "cdsr_sim_truth_t.h"
+#include "cdsr_wire_schema.h"
 
 #include "accuracy.h"
 #include "map.h"
@@ -121,44 +122,46 @@ static int tracks_from_log(const char *path, run_tracks_t *r, cdsr_map_t *map, i
     }
     cdsr_map_msg_t last;
     int have_last = 0;
+    /* A log holds whatever was on the bus: each message is checked before
+     * it is decoded (lib/wire.h); one that fails is skipped. */
+    char why[CDSR_WIRE_WHY_MAX];
     for (lcm_eventlog_event_t *ev; (ev = lcm_eventlog_read_next_event(log));) {
         if (!strcmp(ev->channel, "SIM_TRUTH")) {
             cdsr_sim_truth_t m;
-            if (cdsr_sim_truth_t_decode(ev->data, 0, ev->datalen, &m) >= 0) {
+            if (cdsr_wire_decode(&cdsr_wire_cdsr_sim_truth_t, ev->data, (size_t)ev->datalen, &m, why, sizeof why) == 0) {
                 r->failed |= track_push(&r->truth, m.utime, (cdsr_pose2_t){m.x, m.y, m.theta});
                 r->failed |= track_push(&r->odom, m.utime, (cdsr_pose2_t){m.odom_x, m.odom_y, m.odom_theta});
-                cdsr_sim_truth_t_decode_cleanup(&m);
+                cdsr_wire_cleanup(&cdsr_wire_cdsr_sim_truth_t, &m);
             }
         } else if (!strcmp(ev->channel, "POSE")) {
             cdsr_pose_t m;
-            if (cdsr_pose_t_decode(ev->data, 0, ev->datalen, &m) >= 0) {
+            if (cdsr_wire_decode(&cdsr_wire_cdsr_pose_t, ev->data, (size_t)ev->datalen, &m, why, sizeof why) == 0) {
                 r->failed |= track_push(&r->estimate, m.utime, (cdsr_pose2_t){m.x, m.y, m.theta});
-                cdsr_pose_t_decode_cleanup(&m);
+                cdsr_wire_cleanup(&cdsr_wire_cdsr_pose_t, &m);
             }
         } else if (!strcmp(ev->channel, "DETECTIONS")) {
             cdsr_detections_t m;
-            if (cdsr_detections_t_decode(ev->data, 0, ev->datalen, &m) >= 0) {
+            if (cdsr_wire_decode(&cdsr_wire_cdsr_detections_t, ev->data, (size_t)ev->datalen, &m, why, sizeof why) == 0) {
                 for (int i = 0; i < m.ndetections; i++)
                     if (m.detections[i].object_id) mark_seen(r, m.detections[i].object_id);
-                cdsr_detections_t_decode_cleanup(&m);
+                cdsr_wire_cleanup(&cdsr_wire_cdsr_detections_t, &m);
             }
         } else if (!strcmp(ev->channel, "MAP")) {
-            if (have_last) cdsr_map_msg_t_decode_cleanup(&last);
-            have_last = cdsr_map_msg_t_decode(ev->data, 0, ev->datalen, &last) >= 0;
+            if (have_last) cdsr_wire_cleanup(&cdsr_wire_cdsr_map_msg_t, &last);
+            have_last = cdsr_wire_decode(&cdsr_wire_cdsr_map_msg_t, ev->data, (size_t)ev->datalen, &last, why, sizeof why) == 0;
         }
         lcm_eventlog_free_event(ev);
     }
     lcm_eventlog_destroy(log);
     *have_map = 0;
     if (have_last) {
-        char why[256];
         if (cdsr_map_from_msg(&last, map, why, sizeof why) != 0) {
             fprintf(stderr, "cdsr-slam-eval: %s: the last MAP: %s\n", path, why);
-            cdsr_map_msg_t_decode_cleanup(&last);
+            cdsr_wire_cleanup(&cdsr_wire_cdsr_map_msg_t, &last);
             return -1;
         }
         *have_map = 1;
-        cdsr_map_msg_t_decode_cleanup(&last);
+        cdsr_wire_cleanup(&cdsr_wire_cdsr_map_msg_t, &last);
     }
     return 0;
 }

@@ -2,3 +2,4 @@
 $(eval $(call unit_test,geom,test/core/test_geom.c,$(LIB_cdsr_core)))
 $(eval $(call unit_test,case,test/core/test_case.c,$(LIB_cdsr_core)))
 $(eval $(call unit_test,runtime,test/core/test_runtime.c,$(SERVICE_LIBS),$(SERVICE_LDFLAGS)))
+$(eval $(call unit_test,wire,test/core/test_wire.c,$(SERVICE_LIBS),$(SERVICE_LDFLAGS)))

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "cdsr_status_t.h"
+#include "cdsr_wire_schema.h"
 #include "channels.h"
 
 #define MAX_SEEN 64
@@ -76,13 +77,14 @@ int main(int argc, char **argv)
         }
         if (strcmp(ev->channel, "CDSR_STATUS") == 0) {
             cdsr_status_t s;
-            if (cdsr_status_t_decode(ev->data, 0, (int)ev->datalen, &s) >= 0) {
+            char why[CDSR_WIRE_WHY_MAX];
+            if (cdsr_wire_decode(&cdsr_wire_cdsr_status_t, ev->data, (size_t)ev->datalen, &s, why, sizeof why) == 0) {
                 int k = 0;
                 while (k < nstatus && strcmp(status_names[k], s.name) != 0)
                     k++;
                 if (k == nstatus && nstatus < 16)
                     snprintf(status_names[nstatus++], 64, "%s", s.name);
-                cdsr_status_t_decode_cleanup(&s);
+                cdsr_wire_cleanup(&cdsr_wire_cdsr_status_t, &s);
             }
         }
         lcm_eventlog_free_event(ev);

@@ -15,25 +15,25 @@
 #include "cdsr_sim_status_t.h"
 #include "cdsr_sim_truth_t.h"
 #include "cdsr_status_t.h"
+#include "cdsr_wire_schema.h"
 
-/* One decode and one utime function for each type, by the same recipe. */
-#define TYPE_FUNCTIONS(T)                                                   \
-    static int decode_##T(const void *data, int size)                       \
-    {                                                                       \
-        cdsr_##T m;                                                         \
-        int rc = cdsr_##T##_decode(data, 0, size, &m);                      \
-        if (rc >= 0)                                                        \
-            cdsr_##T##_decode_cleanup(&m);                                  \
-        return rc;                                                          \
-    }                                                                       \
-    static int64_t utime_##T(const void *data, int size)                    \
-    {                                                                       \
-        cdsr_##T m;                                                         \
-        if (cdsr_##T##_decode(data, 0, size, &m) < 0)                       \
-            return -1;                                                      \
-        int64_t t = m.utime;                                                \
-        cdsr_##T##_decode_cleanup(&m);                                      \
-        return t;                                                           \
+/* One check and one utime function for each type, by the same recipe; a
+ * message is decoded only after lib/wire.h's check passed. */
+#define TYPE_FUNCTIONS(T)                                                          \
+    static int decode_##T(const void *data, int size)                              \
+    {                                                                              \
+        char why[CDSR_WIRE_WHY_MAX];                                               \
+        return size < 0 ? -1 : cdsr_wire_check(&cdsr_wire_cdsr_##T, data, (size_t)size, why, sizeof why); \
+    }                                                                              \
+    static int64_t utime_##T(const void *data, int size)                           \
+    {                                                                              \
+        cdsr_##T m;                                                                \
+        char why[CDSR_WIRE_WHY_MAX];                                               \
+        if (size < 0 || cdsr_wire_decode(&cdsr_wire_cdsr_##T, data, (size_t)size, &m, why, sizeof why) != 0) \
+            return -1;                                                             \
+        int64_t t = m.utime;                                                       \
+        cdsr_wire_cleanup(&cdsr_wire_cdsr_##T, &m);                                \
+        return t;                                                                  \
     }
 
 TYPE_FUNCTIONS(detections_t)

@@ -9,7 +9,7 @@
 typedef struct {
     const char *channel;
     const char *type;
-    /* Decodes and frees one message; returns the decoder's result (< 0 on failure). */
+    /* 0 when the bytes are a whole message of the type (lib/wire.h), else -1. */
     int (*decode_check)(const void *data, int size);
     /* Its sim or wall time, or -1 when it does not decode. */
     int64_t (*utime)(const void *data, int size);

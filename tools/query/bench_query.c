@@ -43,32 +43,43 @@ typedef struct {
     int64_t sme_us;
 } waiter_t;
 
-static void on_result(const lcm_recv_buf_t *rb, const char *ch, const cdsr_region_result_t *m, void *u)
+/* Every receive is checked before LCM's generated decoder runs (lib/wire.h);
+ * a message that fails is not ours and is ignored. */
+static void on_result(const lcm_recv_buf_t *rb, const char *ch, void *u)
 {
-    (void)rb;
     (void)ch;
     waiter_t *w = u;
-    if (m->query_id == w->want) {
+    cdsr_region_result_t m;
+    char why[CDSR_WIRE_WHY_MAX];
+    if (cdsr_wire_decode(&cdsr_wire_cdsr_region_result_t, rb->data, rb->data_size, &m, why, sizeof why) != 0)
+        return;
+    if (m.query_id == w->want) {
         w->got = 1;
-        w->status = m->status;
-        w->sme_us = m->elapsed_us;
+        w->status = m.status;
+        w->sme_us = m.elapsed_us;
     }
+    cdsr_wire_cleanup(&cdsr_wire_cdsr_region_result_t, &m);
 }
 
-static void on_pong(const lcm_recv_buf_t *rb, const char *ch, const cdsr_ping_t *m, void *u)
+static void on_pong(const lcm_recv_buf_t *rb, const char *ch, void *u)
 {
-    (void)rb;
     (void)ch;
     waiter_t *w = u;
-    if (m->seq == w->want)
+    cdsr_ping_t m;
+    char why[CDSR_WIRE_WHY_MAX];
+    if (cdsr_wire_decode(&cdsr_wire_cdsr_ping_t, rb->data, rb->data_size, &m, why, sizeof why) != 0)
+        return;
+    if (m.seq == w->want)
         w->got = 1;
 }
 
-static void on_ping(const lcm_recv_buf_t *rb, const char *ch, const cdsr_ping_t *m, void *u)
+static void on_ping(const lcm_recv_buf_t *rb, const char *ch, void *u)
 {
-    (void)rb;
     (void)ch;
-    cdsr_ping_t_publish((lcm_t *)u, "PONG", m);
+    cdsr_ping_t m;
+    char why[CDSR_WIRE_WHY_MAX];
+    if (cdsr_wire_decode(&cdsr_wire_cdsr_ping_t, rb->data, rb->data_size, &m, why, sizeof why) == 0)
+        cdsr_ping_t_publish((lcm_t *)u, "PONG", &m);
 }
 
 /* The ponger: echoes every PING as a PONG until killed. */
@@ -77,7 +88,7 @@ static void pong_loop(const char *url)
     lcm_t *l = lcm_create(url);
     if (!l)
         _exit(1);
-    cdsr_ping_t_subscribe(l, "PING", on_ping, l);
+    lcm_subscribe(l, "PING", on_ping, l);
     for (;;)
         lcm_handle(l);
 }
@@ -171,8 +182,8 @@ int main(int argc, char **argv)
         goto out;
     }
     waiter_t w = {0};
-    cdsr_region_result_t_subscribe(l, "REGION_RESULT", on_result, &w);
-    cdsr_ping_t_subscribe(l, "PONG", on_pong, &w);
+    lcm_subscribe(l, "REGION_RESULT", on_result, &w);
+    lcm_subscribe(l, "PONG", on_pong, &w);
 
     cdsr_qsr_case_t tm;
     if (cdsr_case_to_msg(&target, cdsr_runtime_now_us(), &tm, err) != 0) {

@@ -21,6 +21,7 @@
 #include "runtime.h"
 #include "services/sme/library_fact.h"
 #include "services/sme/transfer_msg.h"
+#include "validate.h"
 
 enum { EXIT_OK = 0, EXIT_STATUS = 1, EXIT_USAGE = 2, EXIT_TIMEOUT = 3, EXIT_BUS = 4 };
 #define MAX_SEGMENTS 63
@@ -62,15 +63,30 @@ static void usage(FILE *f)
 typedef struct {
     int64_t id;
     cdsr_region_result_t *result;   /* a copy, once answered */
+    bool warned;                    /* an invalid REGION_RESULT was reported */
 } wait_t;
 
-static void on_result(const lcm_recv_buf_t *rbuf, const char *channel, const cdsr_region_result_t *m, void *user)
+/* Checked before the generated decoder runs: any process on the bus can
+ * publish on REGION_RESULT while we wait. */
+static void on_result(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
-    (void)rbuf;
-    (void)channel;
     wait_t *w = user;
-    if (m->query_id == w->id && !w->result)
-        w->result = cdsr_region_result_t_copy(m);
+    cdsr_region_result_t m;
+    char why[CDSR_WIRE_WHY_MAX];
+    int rc = cdsr_wire_decode(&cdsr_wire_cdsr_region_result_t, rbuf->data, rbuf->data_size, &m, why, sizeof why);
+    if (rc == 0 && cdsr_validate_region_result(&m, why, sizeof why) != 0) {
+        cdsr_wire_cleanup(&cdsr_wire_cdsr_region_result_t, &m);
+        rc = -1;
+    }
+    if (rc != 0) {
+        if (!w->warned)
+            fprintf(stderr, "cdsr-query: dropped an invalid %s (further ones are not reported): %s\n", channel, why);
+        w->warned = true;
+        return;
+    }
+    if (m.query_id == w->id && !w->result)
+        w->result = cdsr_region_result_t_copy(&m);
+    cdsr_wire_cleanup(&cdsr_wire_cdsr_region_result_t, &m);
 }
 
 static int64_t mono_us(void)
@@ -322,7 +338,7 @@ int main(int argc, char **argv)
         return EXIT_BUS;
     }
     wait_t w = {.id = id, .result = NULL};
-    cdsr_region_result_t_subscription_t *sub = cdsr_region_result_t_subscribe(lcm, "REGION_RESULT", on_result, &w);
+    lcm_subscription_t *sub = lcm_subscribe(lcm, "REGION_RESULT", on_result, &w);
     const char *request = teach ? "teach" : list ? "list" : "find";
     int64_t t0 = mono_us();
     if (teach) {
@@ -390,7 +406,7 @@ int main(int argc, char **argv)
         exit_code = w.result->status == CDSR_REGION_RESULT_T_OK ? EXIT_OK : EXIT_STATUS;
         cdsr_region_result_t_destroy(w.result);
     }
-    cdsr_region_result_t_unsubscribe(lcm, sub);
+    lcm_unsubscribe(lcm, sub);
     lcm_destroy(lcm);
     for (int i = 0; i < nfacts; i++)
         cdsr_casemsg_fact_free(&facts[i]);
