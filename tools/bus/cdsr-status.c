@@ -75,6 +75,8 @@ static void usage(FILE *f)
             "  --quiet       print nothing (use the exit code)\n"
             "  --wait-tour   show the simulator's tour progress (SIM_STATUS) on stderr and\n"
             "                stop when the tour is done (or after --timeout, default 10)\n"
+            "  --name NAME   the name of its own heartbeat, not listed (default cdsr-status;\n"
+            "                another lets one cdsr-status be watched by another)\n"
             "exit codes: 0 heard what was asked for, 1 a --wait name was not heard or\n"
             "            the tour did not finish in time,\n"
             "            2 bad usage, 4 the bus could not be opened\n%s",
@@ -115,6 +117,7 @@ int main(int argc, char **argv)
     double seconds = 1.5, timeout = 10.0;
     int quiet = 0, wait_tour = 0;
     char *wait_list = NULL;
+    const char *name = "cdsr-status";
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--seconds") == 0 && i + 1 < argc)
             seconds = atof(argv[++i]);
@@ -126,6 +129,8 @@ int main(int argc, char **argv)
             quiet = 1;
         else if (strcmp(argv[i], "--wait-tour") == 0)
             wait_tour = 1;
+        else if (strcmp(argv[i], "--name") == 0 && i + 1 < argc && argv[i + 1][0])
+            name = argv[++i];
         else {
             fprintf(stderr, "cdsr-status: unknown argument '%s' (see --help)\n", argv[i]);
             return 2;
@@ -137,7 +142,7 @@ int main(int argc, char **argv)
     }
     opt.log_level = CDSR_LOG_WARN;
     static status_state_t st;
-    st.rt = cdsr_runtime_create("cdsr-status", &opt, err, sizeof err);
+    st.rt = cdsr_runtime_create(name, &opt, err, sizeof err);
     if (!st.rt) {
         fprintf(stderr, "cdsr-status: %s\n", err);
         return 4;
@@ -173,7 +178,7 @@ int main(int argc, char **argv)
     if (!quiet) {
         for (int i = 0; i < st.nheard; i++) {
             const cdsr_status_t *s = &st.heard[i];
-            if (strcmp(s->name, "cdsr-status") == 0)
+            if (strcmp(s->name, name) == 0)
                 continue;
             printf("%-10s pid %d uptime %.1f s rss %lld kB in %lld out %lld invalid %lld dropped %lld%s%s\n", s->name,
                    s->pid, s->uptime_us / 1e6, (long long)s->rss_kb, (long long)s->msgs_in, (long long)s->msgs_out,
