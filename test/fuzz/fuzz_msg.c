@@ -1,0 +1,63 @@
+/* Fuzz target for one received message type's path, as every receiver runs
+ * it: lib/wire.c's check, the generated decode, the type's validator, the
+ * cleanup. Built once per type with -DFUZZ_TYPE=cdsr_laser_t
+ * -DFUZZ_VALIDATE=cdsr_validate_laser (test/fuzz/module.mk).
+ *
+ * Beyond "no crash, no leak, no undefined behaviour": a message the check
+ * accepts must decode whole, and encode back to the same bytes, so the check
+ * neither lets through what the decoder cannot take nor refuses a message
+ * the decoder reads differently.
+ *
+ * An input whose first byte is odd gets the type's fingerprint in front of
+ * the rest, so that the fuzzer reaches the fields without having to find
+ * 8 magic bytes first; an even first byte leaves the input as it is. */
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cdsr_wire_schema.h"
+#include "validate.h"
+
+#define CAT_(a, b) a##b
+#define CAT(a, b) CAT_(a, b)
+#define WIRE_TYPE CAT(cdsr_wire_, FUZZ_TYPE)
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+static void run(const uint8_t *msg, size_t size)
+{
+    const cdsr_wire_type_t *t = &WIRE_TYPE;
+    FUZZ_TYPE m;
+    char why[CDSR_WIRE_WHY_MAX];
+    if (cdsr_wire_check(t, msg, size, why, sizeof why) != 0) {
+        if (why[0] == '\0')
+            abort(); /* a refusal names its reason */
+        return;
+    }
+    if (cdsr_wire_decode(t, msg, size, &m, why, sizeof why) != 0)
+        abort(); /* accepted, but the decoder cannot take it */
+    int n = t->encoded_size(&m);
+    uint8_t *again = malloc((size_t)n > 0 ? (size_t)n : 1);
+    if (n != (int)size || t->encode(again, n, &m) != n || memcmp(again, msg, size) != 0)
+        abort(); /* decoded as something else than the bytes say */
+    free(again);
+    char vwhy[256];
+    (void)FUZZ_VALIDATE(&m, vwhy, sizeof vwhy);
+    cdsr_wire_cleanup(t, &m);
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    if (size > 0 && (data[0] & 1)) {
+        uint8_t *msg = malloc(size + 7);
+        uint64_t fp = (uint64_t)WIRE_TYPE.fingerprint();
+        for (int i = 0; i < 8; i++)
+            msg[i] = (uint8_t)(fp >> (56 - 8 * i));
+        memcpy(msg + 8, data + 1, size - 1);
+        run(msg, size + 7);
+        free(msg);
+    } else {
+        run(data, size);
+    }
+    return 0;
+}
