@@ -24,12 +24,17 @@ FUZZ_MSGS := laser_t:laser pose_t:pose detections_t:detections map_msg_t:map qsr
              region_query_t:region_query region_teach_t:region_teach region_result_t:region_result \
              sim_cmd_t:sim_cmd sim_status_t:sim_status status_t:status ping_t:ping
 
-# $(call fuzz_run,NAME,EXTRA_FLAGS): run build/fuzz/fuzz-NAME on its corpus.
+# Writes a valid example of a type as a seed (gcc, like the programs).
+$(eval $(call program,cdsr-fuzz-seed,test/fuzz/seed.c,$(SERVICE_LIBS),$(SERVICE_LDFLAGS)))
+
+# $(call fuzz_run,NAME,TYPE): run build/fuzz/fuzz-NAME on its corpus, seeded
+# with a valid TYPE.
 define fuzz_run
 .PHONY: fuzz-$(1)
-fuzz-$(1): $(FUZZ_DIR)/fuzz-$(1)
+fuzz-$(1): $(FUZZ_DIR)/fuzz-$(1) $(BIN)/cdsr-fuzz-seed
 	@mkdir -p $(FUZZ_DIR)/corpus-$(1)
-	cd $(FUZZ_DIR) && ./fuzz-$(1) $(FUZZ_RUN_FLAGS) $(2) -artifact_prefix=./$(1)- corpus-$(1)
+	$(BIN)/cdsr-fuzz-seed $(2) $(FUZZ_DIR)/corpus-$(1)/seed-valid
+	cd $(FUZZ_DIR) && ./fuzz-$(1) $(FUZZ_RUN_FLAGS) -artifact_prefix=./$(1)- corpus-$(1)
 endef
 
 # What every message target shares, compiled once.
@@ -45,7 +50,7 @@ $(FUZZ_DIR)/fuzz-$(2): test/fuzz/fuzz_msg.c $(FUZZ_MSG_OBJS)
 	@mkdir -p $$(@D)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) -DFUZZ_TYPE=cdsr_$(1) -DFUZZ_VALIDATE=cdsr_validate_$(2) \
 	    test/fuzz/fuzz_msg.c $(FUZZ_MSG_OBJS) -o $$@ $(PKG_LIBS) -lm
-$(call fuzz_run,$(2),)
+$(call fuzz_run,$(2),cdsr_$(1))
 endef
 $(foreach m,$(FUZZ_MSGS),$(eval $(call fuzz_msg,$(word 1,$(subst :, ,$(m))),$(word 2,$(subst :, ,$(m))))))
 
