@@ -67,6 +67,7 @@ static void map_with_footprint_count(buf_t *b, int32_t nfootprint)
 {
     put_fingerprint(b, &cdsr_wire_cdsr_map_msg_t);
     put_i64(b, 1000);     /* utime */
+    put_i64(b, 1);        /* seq */
     put_i32(b, 0);        /* nsegments */
     put_i32(b, 1);        /* nobjects */
     put_i32(b, 7);        /* objects[0].id */
