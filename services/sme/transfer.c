@@ -517,10 +517,10 @@ static void run_variant(plan_t *p, int i, const cdsr_case_t *target, const cdsr_
     p->st[i] = s;
 }
 
-/* The base's status, its best variant in r (plan_base's): the best SME
- * score discounted by content wins, ties to the better pre-score. Only the
- * first tried variant's failures are noted: a turned base failing is
- * expected. Frees the plan. */
+/* The base's status, also in r->status, and its best variant in r
+ * (plan_base's): the best SME score discounted by content wins, ties to
+ * the better pre-score. Only the first tried variant's failures are noted:
+ * a turned base failing is expected. Frees the plan. */
 static int plan_finish(plan_t *p, const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
 {
     int status = p->early >= 0 ? p->early : CDSR_TRANSFER_NO_MAPPING, mappings = 0;
@@ -548,6 +548,9 @@ static int plan_finish(plan_t *p, const cdsr_transfer_options_t *opt, cdsr_trans
     }
     if (p->early < 0)
         r->mappings_tried = mappings;
+    /* The choice rule reads the trial's status: a failed base is never
+     * a candidate (result_init's OK is only a starting value). */
+    r->status = status;
     plan_free(p);
     return status;
 }

@@ -523,6 +523,47 @@ static void test_type_guard(void **state)
     cdsr_case_clear(&t);
 }
 
+/* A failed base never wins the choice: a-chairs fails (Chair3 is known
+ * only by its type, which the target lacks), b-desks transfers. With its
+ * Desk3 placed and the target's desks typed, b-desks' region differs in
+ * content from the taught one (the nearest desk is 1 away in the target,
+ * sqrt(10) in the base: content > 0), so a huge content_weight makes its value
+ * (1 - weight x content) negative; the failure, at 0, must still not be
+ * picked, under any rule. */
+static void test_failed_base_never_chosen(void **state)
+{
+    (void)state;
+    cdsr_library_t lib;
+    two_base_library(&lib);
+    box_anchors(&lib.entries[1]->room, "Desk3", 3, 4, 4, 5);
+    cdsr_case_t target;
+    fig3_target_case(&target, 3);
+    cdsr_case_add_fact(&target, "(isa Desk11 Desk)", false, 0);
+    cdsr_case_add_fact(&target, "(isa Desk12 Desk)", false, 0);
+    cdsr_transfer_result_t *r = malloc(sizeof *r);
+    cdsr_transfer_options_t o;
+    cdsr_transfer_options_default(&o);
+    assert_int_equal(cdsr_transfer_from_base(lib.entries[1], &lib.entries[1]->regions[0], &target, &o, r),
+                     CDSR_TRANSFER_OK);
+    assert_true(r->content > 0);
+    assert_int_equal(cdsr_transfer_from_base(lib.entries[0], &lib.entries[0]->regions[0], &target, &o, r),
+                     CDSR_TRANSFER_NO_MAPPING);
+    assert_int_equal(r->status, CDSR_TRANSFER_NO_MAPPING);
+    const cdsr_transfer_choice_t rules[] = {CDSR_TRANSFER_CHOOSE_BEST_SCORE, CDSR_TRANSFER_CHOOSE_CONSENSUS,
+                                            CDSR_TRANSFER_CHOOSE_FIRST};
+    for (int k = 0; k < 3; k++) {
+        o.choice = rules[k];
+        o.content_weight = 1e6;
+        assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_OK);
+        assert_string_equal(r->base_room, "b-desks");
+        assert_int_equal(r->polygon.n, 4);
+        assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 1.0, 1e-9);
+    }
+    free(r);
+    cdsr_case_clear(&target);
+    cdsr_library_free(&lib);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -534,6 +575,7 @@ int main(void)
         cmocka_unit_test(test_error_statuses),
         cmocka_unit_test(test_cache),
         cmocka_unit_test(test_type_guard),
+        cmocka_unit_test(test_failed_base_never_chosen),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
