@@ -857,7 +857,8 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
                 plan_free(&plans[k]);
                 continue;
             }
-            cdsr_transfer_result_t *trial = &buf[tried];
+            /* buf[k] is where plan_base put the base's variant 0. */
+            cdsr_transfer_result_t *trial = &buf[k];
             int s = plan_finish(&plans[k], opt, trial);
             all[tried++] = trial;
             tally(trial, s, &mappings, &internal, &have, failures, sizeof failures);

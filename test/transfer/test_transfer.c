@@ -564,6 +564,52 @@ static void test_failed_base_never_chosen(void **state)
     cdsr_library_free(&lib);
 }
 
+/* A budget cut keeps each base's own trial: in library order b-desks,
+ * then y-chairs, which shares the target's one directional fact exactly
+ * (relevance 1, b-desks 1/2), so with a 1 us budget y-chairs is the only
+ * base tried; it fails (Chair3 is known only by its type), and the answer
+ * says so in y-chairs' own words. */
+static void test_budget_keeps_each_base_trial(void **state)
+{
+    (void)state;
+    cdsr_library_t lib;
+    cdsr_library_init(&lib);
+    strcpy(lib.dir, "(in memory)");
+    cdsr_library_entry_t *b = calloc(1, sizeof *b), *y = calloc(1, sizeof *y);
+    gap_entry(b, "b-desks");
+    cdsr_case_t c;
+    cdsr_case_init(&c);
+    strcpy(c.room, "RoomY");
+    const char *facts[] = {"(isa Chair3 Chair)", "(xMinusYZero Chair1 Chair2)", "(regionType RY FrontRegion)",
+                           "(boundarySegment RY (XMinYMostFn Chair3) (XMaxYMostFn Chair2))",
+                           "(boundarySegment RY (XMaxYMostFn Chair2) (XMaxYFewestFn Chair3))", NULL};
+    add_facts(&c, facts);
+    box_anchors(&c, "Chair1", 0, 0, 1, 1);
+    box_anchors(&c, "Chair2", 2, 0, 3, 1);
+    box_anchors(&c, "Chair3", 4, 0, 5, 1);
+    char err[CDSR_LIBRARY_ERROR_MAX];
+    assert_int_equal(cdsr_library_entry_from_case(y, "y-chairs", &c, err, sizeof err), 0);
+    cdsr_case_clear(&c);
+    lib.entries = calloc(2, sizeof *lib.entries);
+    lib.entries[0] = b;
+    lib.entries[1] = y;
+    lib.nentries = 2;
+    cdsr_case_t target;
+    fig3_target_case(&target, 3);
+    cdsr_transfer_options_t o;
+    cdsr_transfer_options_default(&o);
+    o.budget_us = 1;
+    cdsr_transfer_result_t *r = malloc(sizeof *r);
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_TIMED_OUT);
+    assert_int_equal(r->bases_tried, 1);
+    assert_non_null(strstr(r->message, "y-chairs"));
+    assert_null(strstr(r->message, "b-desks"));
+    assert_int_equal(r->polygon.n, 0);
+    free(r);
+    cdsr_case_clear(&target);
+    cdsr_library_free(&lib);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -576,6 +622,7 @@ int main(void)
         cmocka_unit_test(test_cache),
         cmocka_unit_test(test_type_guard),
         cmocka_unit_test(test_failed_base_never_chosen),
+        cmocka_unit_test(test_budget_keeps_each_base_trial),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
