@@ -14,10 +14,10 @@ EVAL_PROTOCOL_SRCS := tools/eval/source.c tools/eval/pipeline.c tools/eval/proto
                       tools/eval/png_stack.cpp
 $(eval $(call library,cdsr_eval_protocol,$(EVAL_PROTOCOL_SRCS)))
 
-# tools/query and tools/render are included after this file, so their
-# libraries are named by path here (the library macro's naming rule).
+# tools/render is included after this file, so its library is named by
+# path here (the library macro's naming rule).
 EVAL_LIBS := $(LIB_cdsr_eval_protocol) $(LIB_cdsr_eval) $(LIB_cdsr_eval_overlap) \
-             $(BUILD)/lib/libcdsr_transfer.a $(BUILD)/lib/libcdsr_library.a $(LIB_cdsr_sme) \
+             $(TRANSFER_LIBS) \
              $(LIB_cdsr_qsr) $(LIB_cdsr_sim) $(LIB_cdsr_slam) $(BUILD)/lib/libcdsr_render.a $(LIB_cdsr_core)
 EVAL_LDFLAGS := $(EVAL_CGAL_LDFLAGS) -lbox2d -lz -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
 $(OBJ)/tools/eval/png_stack.o: CXXFLAGS += -I/usr/include/opencv4
