@@ -84,12 +84,15 @@ static void offer(chooser_t *c, cdsr_vec2_t p)
     }
 }
 
-/* Band-axis extent of every vertex; false when there is none. */
+/* Band-axis extent of every vertex; false when there is none or one is
+ * not finite (a NaN is in no band: the anchor would be made up). */
 static bool extent(const cdsr_polygon_t *const *polys, int npolys, int b, double *lo, double *hi)
 {
     bool any = false;
     for (int k = 0; k < npolys; k++)
         for (int i = 0; i < polys[k]->n; i++) {
+            if (!isfinite(polys[k]->v[i].x) || !isfinite(polys[k]->v[i].y))
+                return false;
             double v = coord(polys[k]->v[i], b);
             if (!any || v < *lo)
                 *lo = v;
@@ -207,6 +210,9 @@ int cdsr_anchor_eval_points(const cdsr_vec2_t *pts, int npts, cdsr_anchor_fn_t f
 {
     if (!(band >= 0.0 && band <= 1.0) || npts <= 0)
         return -1;
+    for (int i = 0; i < npts; i++)
+        if (!isfinite(pts[i].x) || !isfinite(pts[i].y))
+            return -1;
     int a = fn.axis, b = 1 - a;
     double lo = coord(pts[0], b), hi = lo, alo = coord(pts[0], a), ahi = alo;
     for (int i = 1; i < npts; i++) {

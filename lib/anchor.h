@@ -56,15 +56,16 @@ int cdsr_anchor_function(int i, cdsr_anchor_fn_t *out);
 int cdsr_anchor_parse(const char *name, cdsr_anchor_fn_t *out);
 
 /* The anchor point of the union of polygons' areas (a polygon of 1 or 2
- * vertices is a point or a segment): 0, or -1 when there is no vertex or
- * band is not in [0, 1]. */
+ * vertices is a point or a segment): 0, or -1 when there is no vertex, a
+ * vertex is not finite or band is not in [0, 1]. */
 int cdsr_anchor_eval_polygons(const cdsr_polygon_t *const *polys, int npolys, cdsr_anchor_fn_t fn, double band,
                               cdsr_vec2_t *out);
 /* Every function at once, out[i] for function i: the points of
- * CDSR_ANCHOR_NFUNCTIONS calls above, with the extents measured once. */
+ * CDSR_ANCHOR_NFUNCTIONS calls above, with the extents measured once; 0 or
+ * -1 as above. */
 int cdsr_anchor_eval_all(const cdsr_polygon_t *const *polys, int npolys, double band,
                          cdsr_vec2_t out[CDSR_ANCHOR_NFUNCTIONS]);
-/* The same over a set of points. */
+/* The same over a set of points (-1 also when a point is not finite). */
 int cdsr_anchor_eval_points(const cdsr_vec2_t *pts, int npts, cdsr_anchor_fn_t fn, double band, cdsr_vec2_t *out);
 /* By name: -1 also for an unknown name. */
 int cdsr_anchor_eval_named(const cdsr_polygon_t *const *polys, int npolys, const char *name, double band,

@@ -108,6 +108,14 @@ bool cdsr_segments_intersect(cdsr_vec2_t a, cdsr_vec2_t b, cdsr_vec2_t c, cdsr_v
            (o3 == 0 && on_segment(c, d, a)) || (o4 == 0 && on_segment(c, d, b));
 }
 
+bool cdsr_polygon_finite(const cdsr_polygon_t *p)
+{
+    for (int i = 0; i < p->n; i++)
+        if (!isfinite(p->v[i].x) || !isfinite(p->v[i].y))
+            return false;
+    return true;
+}
+
 bool cdsr_polygon_self_intersects(const cdsr_polygon_t *p)
 {
     int n = p->n;

@@ -41,6 +41,8 @@ cdsr_vec2_t cdsr_polygon_centroid(const cdsr_polygon_t *p);
 void cdsr_polygon_make_ccw(cdsr_polygon_t *p);
 /* Even-odd test; a point on the boundary may go either way. */
 bool cdsr_polygon_contains(const cdsr_polygon_t *p, cdsr_vec2_t q);
+/* True when every vertex is finite (no NaN, no infinity). */
+bool cdsr_polygon_finite(const cdsr_polygon_t *p);
 /* True when two non-adjacent edges touch or cross. */
 bool cdsr_polygon_self_intersects(const cdsr_polygon_t *p);
 /* Axis-aligned box of half-sizes (hx, hy) at pose, as a CCW polygon. */

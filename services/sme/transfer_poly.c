@@ -164,6 +164,8 @@ static bool find_crossing(const cdsr_polygon_t *p, int *ei, int *ej)
 
 int cdsr_transfer_make_simple(cdsr_polygon_t *p)
 {
+    if (!cdsr_polygon_finite(p))
+        return -1;
     cdsr_transfer_clean(p);
     /* No area test yet: a bow tie's signed area is zero until uncrossed. */
     if (p->n < 3)
@@ -190,7 +192,7 @@ int cdsr_transfer_make_simple(cdsr_polygon_t *p)
         if (p->n < 3)
             return -1;
     }
-    if (p->n < 3 || cdsr_polygon_area(p) <= CDSR_TRANSFER_EPS)
+    if (p->n < 3 || !(cdsr_polygon_area(p) > CDSR_TRANSFER_EPS))
         return -1;
     cdsr_polygon_make_ccw(p);
     return how;
@@ -211,6 +213,9 @@ static cdsr_vec2_t line_cross(cdsr_vec2_t p, cdsr_vec2_t q, cdsr_vec2_t a, cdsr_
 
 int cdsr_transfer_clip(const cdsr_polygon_t *subject, const cdsr_polygon_t *room, cdsr_polygon_t *out)
 {
+    out->n = 0;
+    if (!cdsr_polygon_finite(subject) || !cdsr_polygon_finite(room))
+        return -1;
     cdsr_polygon_t clip;
     if (cdsr_transfer_is_convex(room)) {
         clip = *room;
@@ -238,10 +243,8 @@ int cdsr_transfer_clip(const cdsr_polygon_t *subject, const cdsr_polygon_t *room
         cur = next;
     }
     cdsr_transfer_clean(&cur);
-    if (cur.n < 3 || cdsr_polygon_area(&cur) <= CDSR_TRANSFER_EPS) {
-        out->n = 0;
+    if (cur.n < 3 || !(cdsr_polygon_area(&cur) > CDSR_TRANSFER_EPS))
         return -1;
-    }
     cdsr_polygon_make_ccw(&cur);
     *out = cur;
     return 0;

@@ -48,8 +48,8 @@ void cdsr_transfer_clean(cdsr_polygon_t *p);
 /* Makes p simple and counter-clockwise: cleans it, then while two edges
  * cross reverses the vertices between them (each reversal shortens the
  * perimeter, so it ends), falling back to the convex hull after a bounded
- * number of steps. Returns how, or -1 when p has fewer than 3 distinct
- * vertices or no area. */
+ * number of steps. Returns how, or -1 when p has a vertex that is not
+ * finite, fewer than 3 distinct vertices or no area. */
 int cdsr_transfer_make_simple(cdsr_polygon_t *p);
 
 /* The convex hull of p's vertices, CCW, without collinear points. */
@@ -60,7 +60,8 @@ bool cdsr_transfer_is_convex(const cdsr_polygon_t *p);
 /* subject ∩ room, CCW and cleaned (Sutherland-Hodgman). The room must be
  * convex for that; a room that is not is replaced by its convex hull (the
  * room of a QSR case is the convex hull of the map anyway). Returns 0, or -1
- * when the intersection has no area (out is then empty). */
+ * when either has a vertex that is not finite or the intersection has no
+ * area (out is then empty). */
 int cdsr_transfer_clip(const cdsr_polygon_t *subject, const cdsr_polygon_t *room, cdsr_polygon_t *out);
 
 #endif

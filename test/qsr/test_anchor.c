@@ -173,6 +173,25 @@ static void test_leaning_side_ties_to_the_corner(void **state)
     check_all(&p, f, 2);
 }
 
+/* A NaN vertex: every evaluation fails, none returns a made-up point
+ * (an empty band used to leave the anchor at (0,0)). */
+static void test_nan_vertex_fails(void **state)
+{
+    (void)state;
+    cdsr_polygon_t p;
+    polygon_of(&p, (double[]){0, 0, 2, 0, 2, NAN, 0, 2}, 4);
+    const cdsr_polygon_t *polys[1] = {&p};
+    cdsr_vec2_t q, all[CDSR_ANCHOR_NFUNCTIONS];
+    for (int i = 0; i < CDSR_ANCHOR_NFUNCTIONS; i++)
+        assert_int_equal(cdsr_anchor_eval_named(polys, 1, cdsr_anchor_name(i), CDSR_ANCHOR_BAND, &q), -1);
+    assert_int_equal(cdsr_anchor_eval_all(polys, 1, CDSR_ANCHOR_BAND, all), -1);
+    cdsr_anchor_fn_t fn;
+    cdsr_anchor_function(0, &fn);
+    assert_int_equal(cdsr_anchor_eval_points(p.v, p.n, fn, CDSR_ANCHOR_BAND, &q), -1);
+    cdsr_vec2_t first_nan[2] = {{NAN, 0}, {1, 1}};
+    assert_int_equal(cdsr_anchor_eval_points(first_nan, 2, fn, CDSR_ANCHOR_BAND, &q), -1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -180,6 +199,7 @@ int main(void)
         cmocka_unit_test(test_rotated_rectangle), cmocka_unit_test(test_l_shape),
         cmocka_unit_test(test_two_polygons), cmocka_unit_test(test_points),
         cmocka_unit_test(test_leaning_side_ties_to_the_corner),
+        cmocka_unit_test(test_nan_vertex_fails),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -3,6 +3,7 @@
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <cmocka.h>
@@ -194,6 +195,22 @@ static void test_hull(void **state)
     assert_true(cdsr_transfer_is_convex(&h));
 }
 
+/* A NaN vertex is no polygon: neither made simple nor clipped, as
+ * subject or as room (an area test written "area <= eps" lets NaN by). */
+static void test_nan_rejected(void **state)
+{
+    (void)state;
+    cdsr_polygon_t p = poly(4, (double[]){0, 0, 2, 0, NAN, 2, 0, 2});
+    assert_int_equal(cdsr_transfer_make_simple(&p), -1);
+    cdsr_polygon_t sq = poly(4, (double[]){0, 0, 2, 0, 2, 2, 0, 2});
+    cdsr_polygon_t nan_sq = poly(4, (double[]){0, 0, 2, 0, 2, NAN, 0, 2});
+    cdsr_polygon_t out;
+    assert_int_equal(cdsr_transfer_clip(&nan_sq, &sq, &out), -1);
+    assert_int_equal(out.n, 0);
+    assert_int_equal(cdsr_transfer_clip(&sq, &nan_sq, &out), -1);
+    assert_int_equal(out.n, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -206,6 +223,7 @@ int main(void)
         cmocka_unit_test(test_clip_concave_subject),
         cmocka_unit_test(test_clip_to_hull_of_concave_room),
         cmocka_unit_test(test_hull),
+        cmocka_unit_test(test_nan_rejected),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
