@@ -1,5 +1,6 @@
 # lib/: code more than one process needs.
 #   cdsr_core     geometry, world files, maps, cases: no LCM, no C++
+#   cdsr_overlap  exact polygon intersection (CGAL)
 #   cdsr_runtime  the service runtime and message validation (LCM)
 CORE_SRCS := lib/file.c lib/geom.c lib/map.c lib/case.c lib/anchor.c $(wildcard lib/world*.c)
 $(eval $(call library,cdsr_core,$(CORE_SRCS)))
@@ -10,3 +11,8 @@ $(eval $(call library,cdsr_runtime,$(RUNTIME_SRCS)))
 # What a service process links after its own library.
 SERVICE_LIBS := $(LIB_cdsr_runtime) $(LIB_cdsr_lcmtypes) $(LIB_cdsr_core)
 SERVICE_LDFLAGS := $(PKG_LIBS)
+
+# Exact polygon intersection (CGAL; lib's only C++, one translation unit):
+# the evaluation's overlap areas and the transfer's clip to the room.
+$(eval $(call library,cdsr_overlap,lib/overlap.cpp))
+OVERLAP_LDFLAGS := -lgmp -lmpfr

@@ -1,6 +1,9 @@
 #include "validate.h"
 
+#include "geom.h"
+
 #include <math.h>
+#include <stdlib.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -112,6 +115,25 @@ static int fact_ok(const cdsr_fact_t *f, char *why, size_t n, const char *where,
     return 0;
 }
 
+/* The room outline is one polygon (what a case holds, lib/geom.h) whose
+ * edges meet only at shared corners: the transfer clips to it, and a
+ * crossing outline has no inside to clip to. */
+static int room_simple(const cdsr_qsr_case_t *m, char *why, size_t n)
+{
+    if (m->nroom == 0)
+        return 0;
+    CHECK(m->nroom <= CDSR_POLYGON_MAX, "the room outline has %d points, over %d", m->nroom, CDSR_POLYGON_MAX);
+    cdsr_polygon_t *p = malloc(sizeof *p);
+    CHECK(p != NULL, "out of memory checking the room outline");
+    p->n = m->nroom;
+    for (int i = 0; i < m->nroom; i++)
+        p->v[i] = (cdsr_vec2_t){m->room_x[i], m->room_y[i]};
+    bool crossed = cdsr_polygon_self_intersects(p);
+    free(p);
+    CHECK(!crossed, "the room outline is not simple (two of its edges touch or cross)");
+    return 0;
+}
+
 int cdsr_validate_qsr_case(const cdsr_qsr_case_t *m, char *why, size_t n)
 {
     CHECK(name_ok(m->room), "room name over 63 characters");
@@ -136,7 +158,7 @@ int cdsr_validate_qsr_case(const cdsr_qsr_case_t *m, char *why, size_t n)
     }
     for (int i = 0; i < m->nroom; i++)
         CHECK(coord_ok(m->room_x[i]) && coord_ok(m->room_y[i]), "room point %d not finite and within range", i);
-    return 0;
+    return room_simple(m, why, n);
 }
 
 int cdsr_validate_region_query(const cdsr_region_query_t *m, char *why, size_t n)

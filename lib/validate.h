@@ -30,6 +30,9 @@ int cdsr_validate_laser(const cdsr_laser_t *m, char *why, size_t n);
 int cdsr_validate_pose(const cdsr_pose_t *m, char *why, size_t n);
 int cdsr_validate_detections(const cdsr_detections_t *m, char *why, size_t n);
 int cdsr_validate_map(const cdsr_map_msg_t *m, char *why, size_t n);
+/* A case's room outline, when it has one, is also simple (no two edges
+ * touch or cross) and at most CDSR_POLYGON_MAX points (what a case holds);
+ * so is a query's target case's. */
 int cdsr_validate_qsr_case(const cdsr_qsr_case_t *m, char *why, size_t n);
 int cdsr_validate_region_query(const cdsr_region_query_t *m, char *why, size_t n);
 int cdsr_validate_region_teach(const cdsr_region_teach_t *m, char *why, size_t n);

@@ -185,10 +185,12 @@ static int polygon_of(const cdsr_transfer_segment_t *segs, int n, const cdsr_cas
     }
     r->simple_how = how;
     r->clipped = target->room_polygon.n >= 3;
+    r->pieces = 1;
     if (r->clipped) {
         cdsr_polygon_t c;
-        if (cdsr_transfer_clip(&p, &target->room_polygon, &c) != 0) {
-            snprintf(why, whylen, "the transferred polygon lies outside the room");
+        r->pieces = cdsr_transfer_clip(&p, &target->room_polygon, &c);
+        if (r->pieces < 0) {
+            snprintf(why, whylen, "the transferred polygon has no area inside the room");
             return -1;
         }
         p = c;
@@ -670,6 +672,7 @@ static void result_init(cdsr_transfer_result_t *r, const char *type)
     r->ncorrespondences = r->ninferences = 0;
     r->simple_how = CDSR_SIMPLE_ALREADY;
     r->clipped = false;
+    r->pieces = 0;
     r->nsegments = 0;
     r->orientation = 0;
     r->bases_tried = r->mappings_tried = 0;
@@ -899,6 +902,8 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
             note(out, ", crossing segments uncrossed");
         else if (best->simple_how == CDSR_SIMPLE_HULL)
             note(out, ", the convex hull of its crossing segments");
+        if (best->pieces > 1)
+            note(out, ", the largest of the %d pieces the room cuts it into", best->pieces);
         if (tried > 1 && opt->choice == CDSR_TRANSFER_CHOOSE_CONSENSUS && tried <= CDSR_TRANSFER_CHOOSE_MAX &&
             agreement[pick] > 0)
             note(out, "; %d bases tried, chosen by agreement with the others (mean overlap %.2f)", tried,

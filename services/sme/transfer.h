@@ -126,7 +126,8 @@ typedef struct {
     int status;
     char message[CDSR_TRANSFER_MESSAGE_MAX];
     char region_type[CDSR_LIBRARY_NAME_MAX];
-    cdsr_polygon_t polygon;           /* CCW, simple, clipped to the room (status OK) */
+    cdsr_polygon_t polygon;           /* CCW, simple, clipped to the room (status OK): where the
+                                         room cuts the transferred polygon apart, the largest piece */
     char base_room[CDSR_LIBRARY_NAME_MAX];
     int mapping_rank;                 /* 0 = the base's best mapping */
     double score;                     /* the score bases are compared by: sme_score normalised
@@ -136,6 +137,8 @@ typedef struct {
     int simple_how;                   /* cdsr_simple_how_t of the polygon */
     int orientation;                  /* the base's orientation variant (orient.h), 0 = as taught */
     bool clipped;                     /* the target had a room polygon to clip to */
+    int pieces;                       /* the pieces clipping left, the largest kept (status OK: 1
+                                         when whole or unclipped) */
     int nsegments;                    /* the transferred segments, target anchor expressions */
     cdsr_transfer_segment_t segments[CDSR_TRANSFER_MAX_SEGMENTS];
     int bases_tried, mappings_tried;

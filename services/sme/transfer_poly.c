@@ -1,5 +1,7 @@
 #include "transfer_poly.h"
 
+#include "overlap.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -130,9 +132,11 @@ void cdsr_transfer_convex_hull(const cdsr_polygon_t *p, cdsr_polygon_t *out)
 bool cdsr_transfer_is_convex(const cdsr_polygon_t *p)
 {
     int sign = 0;
+    double turning = 0;
     for (int i = 0; i < p->n; i++) {
         cdsr_vec2_t a = p->v[i], b = p->v[(i + 1) % p->n], c = p->v[(i + 2) % p->n];
-        double t = cdsr_vec2_cross(cdsr_vec2_sub(b, a), cdsr_vec2_sub(c, b));
+        cdsr_vec2_t u = cdsr_vec2_sub(b, a), w = cdsr_vec2_sub(c, b);
+        double t = cdsr_vec2_cross(u, w);
         int s = (t > 1e-12) - (t < -1e-12);
         if (s == 0)
             continue;
@@ -140,8 +144,11 @@ bool cdsr_transfer_is_convex(const cdsr_polygon_t *p)
             sign = s;
         else if (s != sign)
             return false;
+        turning += atan2(t, cdsr_vec2_dot(u, w));
     }
-    return true;
+    /* Turns all one way go round once in a convex polygon, twice or more in
+     * a star (a pentagram's turns are all left too). */
+    return fabs(turning) < 3 * M_PI;
 }
 
 /* The first pair of non-adjacent edges that share a point, as edge start
@@ -198,54 +205,27 @@ int cdsr_transfer_make_simple(cdsr_polygon_t *p)
     return how;
 }
 
-/* Which side of the directed line ab q is on: > 0 left. */
-static double side(cdsr_vec2_t a, cdsr_vec2_t b, cdsr_vec2_t q)
-{
-    return cdsr_vec2_cross(cdsr_vec2_sub(b, a), cdsr_vec2_sub(q, a));
-}
-
-static cdsr_vec2_t line_cross(cdsr_vec2_t p, cdsr_vec2_t q, cdsr_vec2_t a, cdsr_vec2_t b)
-{
-    double sp = side(a, b, p), sq = side(a, b, q);
-    double t = sp / (sp - sq);
-    return (cdsr_vec2_t){p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)};
-}
-
 int cdsr_transfer_clip(const cdsr_polygon_t *subject, const cdsr_polygon_t *room, cdsr_polygon_t *out)
 {
     out->n = 0;
     if (!cdsr_polygon_finite(subject) || !cdsr_polygon_finite(room))
         return -1;
-    cdsr_polygon_t clip;
+    cdsr_polygon_t clip, piece;
     if (cdsr_transfer_is_convex(room)) {
         clip = *room;
         cdsr_transfer_clean(&clip);
     } else {
         cdsr_transfer_convex_hull(room, &clip);
     }
-    cdsr_polygon_make_ccw(&clip);
-    cdsr_polygon_t cur = *subject, next;
-    for (int e = 0; e < clip.n && cur.n > 0; e++) {
-        cdsr_vec2_t a = clip.v[e], b = clip.v[(e + 1) % clip.n];
-        next.n = 0;
-        for (int i = 0; i < cur.n; i++) {
-            cdsr_vec2_t p = cur.v[i], q = cur.v[(i + 1) % cur.n];
-            double sp = side(a, b, p), sq = side(a, b, q);
-            bool pin = sp >= 0, qin = sq >= 0;
-            /* One vertex and at most one crossing per subject edge; the
-             * subject has at most CDSR_POLYGON_MAX vertices and each clip
-             * edge adds at most one net vertex, so stop at the bound. */
-            if (pin && next.n < CDSR_POLYGON_MAX)
-                next.v[next.n++] = p;
-            if (pin != qin && sp != 0 && sq != 0 && next.n < CDSR_POLYGON_MAX)
-                next.v[next.n++] = line_cross(p, q, a, b);
-        }
-        cur = next;
-    }
-    cdsr_transfer_clean(&cur);
-    if (cur.n < 3 || !(cdsr_polygon_area(&cur) > CDSR_TRANSFER_EPS))
+    int npieces = 0;
+    if (cdsr_overlap_intersection(subject, &clip, &piece, &npieces) != CDSR_OVERLAP_OK || npieces == 0)
         return -1;
-    cdsr_polygon_make_ccw(&cur);
-    *out = cur;
-    return 0;
+    cdsr_transfer_clean(&piece);
+    /* Rounding CGAL's exact vertices to doubles could, in principle, make
+     * two edges touch. */
+    if (piece.n < 3 || !(cdsr_polygon_area(&piece) > CDSR_TRANSFER_EPS) || cdsr_polygon_self_intersects(&piece))
+        return -1;
+    cdsr_polygon_make_ccw(&piece);
+    *out = piece;
+    return npieces;
 }

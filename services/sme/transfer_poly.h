@@ -1,6 +1,7 @@
 /* The geometry of a region transfer: the boundary segments a transfer
  * yields, as points, chained into a polygon, made simple and clipped to the
- * room. Plain functions on value types (lib/geom.h); no allocation.
+ * room. Plain functions on value types (lib/geom.h); no allocation for
+ * the caller.
  *
  * Why a chain is built from expressions first: candidate inferences need not
  * come out in the order the region was taught, but the anchor expression at
@@ -54,14 +55,17 @@ int cdsr_transfer_make_simple(cdsr_polygon_t *p);
 
 /* The convex hull of p's vertices, CCW, without collinear points. */
 void cdsr_transfer_convex_hull(const cdsr_polygon_t *p, cdsr_polygon_t *out);
-/* True when p is convex (either winding; collinear vertices allowed). */
+/* True when p is convex and simple (either winding; collinear vertices
+ * allowed): its turns are all one way and go round once. */
 bool cdsr_transfer_is_convex(const cdsr_polygon_t *p);
 
-/* subject ∩ room, CCW and cleaned (Sutherland-Hodgman). The room must be
- * convex for that; a room that is not is replaced by its convex hull (the
- * room of a QSR case is the convex hull of the map anyway). Returns 0, or -1
- * when either has a vertex that is not finite or the intersection has no
- * area (out is then empty). */
+/* The largest piece of subject ∩ room into out, simple, CCW and cleaned;
+ * returns how many pieces the intersection has (a concave region that the
+ * room's side cuts across falls apart), or -1 when either has a vertex
+ * that is not finite, subject is not simple, or the intersection has no
+ * area (out is then empty). A room that is not convex is replaced by its
+ * convex hull (the room of a QSR case is the convex hull of the map
+ * anyway). Exact (lib/overlap.h, CGAL), then rounded to doubles. */
 int cdsr_transfer_clip(const cdsr_polygon_t *subject, const cdsr_polygon_t *room, cdsr_polygon_t *out);
 
 #endif

@@ -162,6 +162,24 @@ static void test_query_and_case_validation(void **state)
     assert_int_equal(cdsr_validate_qsr_case(&c, why, sizeof why), 0);
     c.nroom = 2;
     assert_int_equal(cdsr_validate_qsr_case(&c, why, sizeof why), -1);
+    /* A room outline must be simple: the square is, the bow tie of the same
+     * corners is not, in a case and in a query's target case. */
+    double sx[4] = {0, 4, 4, 0}, sy[4] = {0, 0, 4, 4}, bx[4] = {0, 4, 0, 4}, by[4] = {0, 0, 4, 4};
+    c.nroom = 4;
+    c.room_x = sx;
+    c.room_y = sy;
+    assert_int_equal(cdsr_validate_qsr_case(&c, why, sizeof why), 0);
+    c.room_x = bx;
+    c.room_y = by;
+    assert_int_equal(cdsr_validate_qsr_case(&c, why, sizeof why), -1);
+    assert_string_equal(why, "the room outline is not simple (two of its edges touch or cross)");
+    q.request = CDSR_REGION_QUERY_T_FIND;
+    q.has_target = 1;
+    q.target = c;
+    assert_int_equal(cdsr_validate_region_query(&q, why, sizeof why), -1);
+    q.target.room_x = sx;
+    q.target.room_y = sy;
+    assert_int_equal(cdsr_validate_region_query(&q, why, sizeof why), 0);
 }
 
 int main(void)

@@ -1,5 +1,5 @@
 # Unit tests of tools/eval.
-$(eval $(call unit_test,eval-overlap,test/eval/test_overlap.c,$(LIB_cdsr_eval_overlap) $(LIB_cdsr_core),$(EVAL_CGAL_LDFLAGS)))
+$(eval $(call unit_test,eval-overlap,test/eval/test_overlap.c,$(LIB_cdsr_overlap) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS)))
 $(eval $(call unit_test,eval-report,test/eval/test_report.c,$(LIB_cdsr_eval) $(LIB_cdsr_core)))
 # The protocol links what cdsr-eval links (EVAL_LIBS, tools/eval/module.mk).
 $(eval $(call unit_test,eval-protocol,test/eval/test_protocol.c,$(EVAL_LIBS),$(EVAL_LDFLAGS)))

@@ -1,11 +1,11 @@
-/* Exact intersection areas (tools/eval/overlap.h), each worked out by hand. */
+/* Exact intersection areas (lib/overlap.h), each worked out by hand. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <cmocka.h>
 
 #include "geom.h"
-#include "tools/eval/overlap.h"
+#include "overlap.h"
 
 static double overlap(const cdsr_polygon_t *a, const cdsr_polygon_t *b)
 {

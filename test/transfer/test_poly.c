@@ -137,7 +137,7 @@ static void test_clip_square(void **state)
     cdsr_polygon_t s = poly(4, (double[]){-1, -1, 1, -1, 1, 1, -1, 1});
     cdsr_polygon_t room = poly(4, (double[]){0, 0, 4, 0, 4, 4, 0, 4});
     cdsr_polygon_t out;
-    assert_int_equal(cdsr_transfer_clip(&s, &room, &out), 0);
+    assert_int_equal(cdsr_transfer_clip(&s, &room, &out), 1);
     assert_int_equal(out.n, 4);
     assert_float_equal(cdsr_polygon_signed_area(&out), 1.0, 1e-12);
     for (int i = 0; i < out.n; i++) {
@@ -160,7 +160,7 @@ static void test_clip_concave_subject(void **state)
     cdsr_polygon_t l = poly(6, (double[]){0, 0, 4, 0, 4, 1, 1, 1, 1, 4, 0, 4});
     cdsr_polygon_t tri = poly(3, (double[]){0, 0, 0, 4, 4, 0});
     cdsr_polygon_t out;
-    assert_int_equal(cdsr_transfer_clip(&l, &tri, &out), 0);
+    assert_int_equal(cdsr_transfer_clip(&l, &tri, &out), 1);
     assert_float_equal(cdsr_polygon_signed_area(&out), 6.0, 1e-9);
 }
 
@@ -178,7 +178,7 @@ static void test_clip_to_hull_of_concave_room(void **state)
     assert_float_equal(cdsr_polygon_signed_area(&h), 16.0 - 4.5, 1e-9); /* 4x4 minus the triangle (1,4)(4,4)(4,1) */
     cdsr_polygon_t sq = poly(4, (double[]){2, 2, 3, 2, 3, 3, 2, 3});
     cdsr_polygon_t out;
-    assert_int_equal(cdsr_transfer_clip(&sq, &l, &out), 0);
+    assert_int_equal(cdsr_transfer_clip(&sq, &l, &out), 1);
     assert_float_equal(cdsr_polygon_signed_area(&out), 0.5, 1e-9);
 }
 
@@ -193,6 +193,46 @@ static void test_hull(void **state)
     assert_int_equal(h.n, 4);
     assert_float_equal(cdsr_polygon_signed_area(&h), 4.0, 1e-12);
     assert_true(cdsr_transfer_is_convex(&h));
+}
+
+/* A concave subject whose two arms the room cuts apart: the U (0,0) (3,0)
+ * (3,3) (1.5,3) (1.5,1) (1,1) (1,3) (0,3) in the room y >= 2 is the left
+ * arm [0,1] x [2,3] (area 1) and the right one [1.5,3] x [2,3] (area
+ * 1.5). One polygon cannot be both without bridge edges along the room's
+ * side, which make it not simple; the clip gives the larger piece, simple,
+ * and says there were two. */
+static void test_clip_into_pieces(void **state)
+{
+    (void)state;
+    cdsr_polygon_t u = poly(8, (double[]){0, 0, 3, 0, 3, 3, 1.5, 3, 1.5, 1, 1, 1, 1, 3, 0, 3});
+    cdsr_polygon_t room = poly(4, (double[]){-1, 2, 4, 2, 4, 4, -1, 4});
+    cdsr_polygon_t out;
+    assert_int_equal(cdsr_transfer_clip(&u, &room, &out), 2);
+    assert_false(cdsr_polygon_self_intersects(&out));
+    assert_int_equal(out.n, 4);
+    assert_float_equal(cdsr_polygon_signed_area(&out), 1.5, 1e-12);
+    for (int i = 0; i < out.n; i++)
+        assert_true(out.v[i].x >= 1.5 && out.v[i].x <= 3 && out.v[i].y >= 2 && out.v[i].y <= 3);
+}
+
+/* A room that is not simple, the pentagram of the regular pentagon's
+ * corners (every turn the same way, so it looked convex), is replaced by
+ * the convex hull of its corners, the pentagon: a square well inside it is
+ * kept whole. */
+static void test_clip_to_pentagram_room(void **state)
+{
+    (void)state;
+    cdsr_polygon_t star;
+    star.n = 5;
+    for (int k = 0; k < 5; k++) {
+        double a = M_PI / 2 + 2 * (2 * M_PI / 5) * k;
+        star.v[k] = (cdsr_vec2_t){10 * cos(a), 10 * sin(a)};
+    }
+    assert_true(cdsr_polygon_self_intersects(&star));
+    cdsr_polygon_t sq = poly(4, (double[]){-2, -2, 2, -2, 2, 2, -2, 2});
+    cdsr_polygon_t out;
+    assert_int_equal(cdsr_transfer_clip(&sq, &star, &out), 1);
+    assert_float_equal(cdsr_polygon_signed_area(&out), 16.0, 1e-9);
 }
 
 /* A NaN vertex is no polygon: neither made simple nor clipped, as
@@ -224,6 +264,8 @@ int main(void)
         cmocka_unit_test(test_clip_to_hull_of_concave_room),
         cmocka_unit_test(test_hull),
         cmocka_unit_test(test_nan_rejected),
+        cmocka_unit_test(test_clip_into_pieces),
+        cmocka_unit_test(test_clip_to_pentagram_room),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

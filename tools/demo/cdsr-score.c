@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "tools/eval/overlap.h"
+#include "overlap.h"
 #include "world.h"
 
 static void usage(FILE *f)

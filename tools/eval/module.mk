@@ -1,12 +1,7 @@
 # tools/eval: cdsr-eval, the paper's Tables 1 and 2 on our dataset.
-#   cdsr_eval_overlap  exact polygon overlap (CGAL, the module's only C++)
 #   cdsr_eval          statistics, tables and report formats (no CGAL)
 #   cdsr_eval_protocol map sources (truth, sim -> SLAM in process), the protocol, figures
 #   cdsr-eval          the program; `make eval` runs it on both map sources
-EVAL_OVERLAP_SRCS := tools/eval/overlap.cpp
-$(eval $(call library,cdsr_eval_overlap,$(EVAL_OVERLAP_SRCS)))
-EVAL_CGAL_LDFLAGS := -lgmp -lmpfr
-
 EVAL_REPORT_SRCS := tools/eval/stats.c tools/eval/results.c tools/eval/paper.c tools/eval/report.c
 $(eval $(call library,cdsr_eval,$(EVAL_REPORT_SRCS)))
 
@@ -16,10 +11,10 @@ $(eval $(call library,cdsr_eval_protocol,$(EVAL_PROTOCOL_SRCS)))
 
 # tools/render is included after this file, so its library is named by
 # path here (the library macro's naming rule).
-EVAL_LIBS := $(LIB_cdsr_eval_protocol) $(LIB_cdsr_eval) $(LIB_cdsr_eval_overlap) \
+EVAL_LIBS := $(LIB_cdsr_eval_protocol) $(LIB_cdsr_eval) \
              $(TRANSFER_LIBS) \
              $(LIB_cdsr_qsr) $(LIB_cdsr_sim) $(LIB_cdsr_slam) $(BUILD)/lib/libcdsr_render.a $(LIB_cdsr_core)
-EVAL_LDFLAGS := $(EVAL_CGAL_LDFLAGS) -lbox2d -lz -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
+EVAL_LDFLAGS := $(OVERLAP_LDFLAGS) -lbox2d -lz -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
 $(OBJ)/tools/eval/png_stack.o: CXXFLAGS += -I/usr/include/opencv4
 $(eval $(call program,cdsr-eval,tools/eval/main.c,$(EVAL_LIBS),$(EVAL_LDFLAGS)))
 

@@ -391,7 +391,7 @@ int cdsr_eval_manual_polygon(const cdsr_world_region_t *region, const cdsr_case_
     }
     if (c->room_polygon.n >= 3) {
         cdsr_polygon_t clipped;
-        if (cdsr_transfer_clip(&p, &c->room_polygon, &clipped) != 0) {
+        if (cdsr_transfer_clip(&p, &c->room_polygon, &clipped) < 0) {
             snprintf(why, whylen, "the region lies outside the room");
             return -1;
         }

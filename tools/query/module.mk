@@ -5,9 +5,9 @@
 #   cdsr-query        the command line
 #   cdsr-library      builds a library from world files (make library)
 #   cdsr-bench-query  query and bare LCM round trips over a real bus
-$(eval $(call program,cdsr-query,tools/query/cdsr-query.c tools/query/query_json.c,$(LIB_cdsr_casemsg) $(LIB_cdsr_library) $(SERVICE_LIBS),$(SERVICE_LDFLAGS)))
-$(eval $(call program,cdsr-library,tools/query/cdsr-library.c,$(LIB_cdsr_library) $(LIB_cdsr_qsr) $(LIB_cdsr_core),$(QSR_LDFLAGS)))
-$(eval $(call program,cdsr-bench-query,tools/query/bench_query.c tools/query/bench_room.c,$(LIB_cdsr_casemsg) $(LIB_cdsr_library) $(SERVICE_LIBS),$(SERVICE_LDFLAGS)))
+$(eval $(call program,cdsr-query,tools/query/cdsr-query.c tools/query/query_json.c,$(LIB_cdsr_casemsg) $(LIBRARY_LIBS) $(SERVICE_LIBS),$(SERVICE_LDFLAGS) $(OVERLAP_LDFLAGS)))
+$(eval $(call program,cdsr-library,tools/query/cdsr-library.c,$(LIBRARY_LIBS) $(LIB_cdsr_qsr) $(LIB_cdsr_core),$(QSR_LDFLAGS)))
+$(eval $(call program,cdsr-bench-query,tools/query/bench_query.c tools/query/bench_room.c,$(LIB_cdsr_casemsg) $(LIBRARY_LIBS) $(SERVICE_LIBS),$(SERVICE_LDFLAGS) $(OVERLAP_LDFLAGS)))
 BENCHES += $(BIN)/cdsr-bench-query
 
 # make library: the shipped library, from every world's true geometry and

@@ -1,5 +1,6 @@
-// CGAL adapter behind overlap.h: exact intersection area of two simple
-// polygons. Kept to one translation unit because CGAL is slow to compile.
+// CGAL adapter behind overlap.h: the exact intersection of two simple
+// polygons, its area and its largest piece. Kept to one translation unit
+// because CGAL is slow to compile.
 #include "overlap.h"
 
 #include <CGAL/Boolean_set_operations_2.h>
@@ -57,6 +58,38 @@ extern "C" int cdsr_overlap_area(const cdsr_polygon_t *a, const cdsr_polygon_t *
         return CDSR_OVERLAP_OK;
     } catch (...) {
         *area = 0.0;
+        return CDSR_OVERLAP_EFAIL;
+    }
+}
+
+extern "C" int cdsr_overlap_intersection(const cdsr_polygon_t *a, const cdsr_polygon_t *b, cdsr_polygon_t *out,
+                                         int *npieces) {
+    out->n = 0;
+    *npieces = 0;
+    try {
+        Polygon pa, pb;
+        if (!to_cgal(a, &pa) || !to_cgal(b, &pb)) return CDSR_OVERLAP_EINVALID;
+        std::vector<Polygon_holes> parts;
+        CGAL::intersection(pa, pb, std::back_inserter(parts));
+        const Polygon *largest = nullptr;
+        K::FT largest_area = 0;
+        for (const Polygon_holes &part : parts) {
+            if (part.number_of_holes() != 0) return CDSR_OVERLAP_EFAIL;  // cannot be (overlap.h); not one polygon
+            const K::FT area = part.outer_boundary().area();
+            if (largest == nullptr || area > largest_area) {
+                largest = &part.outer_boundary();
+                largest_area = area;
+            }
+        }
+        if (largest == nullptr) return CDSR_OVERLAP_OK;
+        if (largest->size() > CDSR_POLYGON_MAX) return CDSR_OVERLAP_EFAIL;
+        for (auto v = largest->vertices_begin(); v != largest->vertices_end(); ++v)
+            out->v[out->n++] = cdsr_vec2_t{CGAL::to_double(v->x()), CGAL::to_double(v->y())};
+        *npieces = static_cast<int>(parts.size());
+        return CDSR_OVERLAP_OK;
+    } catch (...) {
+        out->n = 0;
+        *npieces = 0;
         return CDSR_OVERLAP_EFAIL;
     }
 }
