@@ -65,14 +65,30 @@ extern "C" int cdsr_qsr_cgal_adjacency(const cdsr_vec2_t *sites, const int *labe
 {
     *pairs = nullptr;
     try {
-        // Object sites first, the bounding sites after: a bounding site at an
-        // object's vertex is then the duplicate that is dropped.
-        std::vector<std::pair<Point, int>> objects, bounds;
-        for (int i = 0; i < n; i++)
-            (labels[i] >= 0 ? objects : bounds).emplace_back(Point(sites[i].x, sites[i].y), labels[i]);
+        // Object sites first, the bounding sites after, and of the sites at
+        // one point only the first: inserting a point that is already a
+        // vertex overwrites the vertex's label, so duplicates are dropped
+        // here, before CGAL sees them.
+        std::vector<std::pair<Point, int>> all;
+        all.reserve(n > 0 ? n : 0);
+        for (int pass = 0; pass < 2; pass++)
+            for (int i = 0; i < n; i++)
+                if ((labels[i] >= 0) == (pass == 0))
+                    all.emplace_back(Point(sites[i].x, sites[i].y), labels[i]);
+        std::vector<size_t> order(all.size());
+        for (size_t i = 0; i < order.size(); i++)
+            order[i] = i;
+        std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) { return all[x].first < all[y].first; });
+        std::vector<bool> keep(all.size(), true);
+        for (size_t k = 1; k < order.size(); k++)
+            if (all[order[k]].first == all[order[k - 1]].first)
+                keep[order[k]] = false;
+        std::vector<std::pair<Point, int>> distinct;
+        for (size_t i = 0; i < all.size(); i++)
+            if (keep[i])
+                distinct.push_back(all[i]);
         Delaunay dt;
-        dt.insert(objects.begin(), objects.end());
-        dt.insert(bounds.begin(), bounds.end());
+        dt.insert(distinct.begin(), distinct.end());
 
         std::vector<Piece> pieces;
         for (auto e = dt.finite_edges_begin(); e != dt.finite_edges_end(); ++e) {

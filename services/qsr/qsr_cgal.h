@@ -28,8 +28,10 @@ typedef struct {
 
 /* Voronoi adjacency of labelled sites. labels[i] >= 0 names the object site
  * i belongs to; a negative label marks a site that only bounds the diagram
- * (the room's outline) and is never reported. Sites with equal coordinates
- * keep one object's label (a bounding site never replaces an object's). The union of a label's cells is that
+ * (the room's outline) and is never reported. Of sites with equal
+ * coordinates only the first object site's label counts (input order),
+ * and a bounding site never replaces an object's: an object whose every
+ * site is another's has no region. The union of a label's cells is that
  * object's region; two labels are reported once when the total length of the
  * boundary between their regions is at least min_shared.
  * Returns the number of pairs, with *pairs a malloc'd array (NULL when 0)

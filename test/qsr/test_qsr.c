@@ -10,6 +10,7 @@
 
 #include "anchor.h"
 #include "services/qsr/qsr.h"
+#include "services/qsr/qsr_cgal.h"
 
 /* ---- helpers ---- */
 
@@ -636,6 +637,42 @@ static void test_adjacency_degenerate(void **state)
     cdsr_map_free(m);
 }
 
+/* Sites at equal coordinates: the first object's label stays. A bounding
+ * site on object 0's only site does not take it (object 0 keeps its cell
+ * against object 1 across x = 2); an object listed second at the same
+ * site does not take it either, so object 0 still borders objects 1 and
+ * 2. */
+static bool has_cgal_pair(const cdsr_qsr_cgal_pair_t *p, int n, int a, int b)
+{
+    for (int i = 0; i < n; i++)
+        if (p[i].a == a && p[i].b == b)
+            return true;
+    return false;
+}
+
+static void test_coincident_sites_keep_the_first_label(void **state)
+{
+    (void)state;
+    cdsr_qsr_cgal_pair_t *pairs = NULL;
+    const cdsr_vec2_t s1[] = {{0, 0}, {4, 0}, {0, 0}, {2, 3}, {2, -3}};
+    const int l1[] = {0, 1, -1, -1, -1};
+    int np = cdsr_qsr_cgal_adjacency(s1, l1, 5, 0, &pairs);
+    assert_int_equal(np, 1);
+    assert_true(has_cgal_pair(pairs, np, 0, 1));
+    /* on the bisector x = 2, between the circumcentres (2, 5/6) and
+     * (2, -5/6) of the triangles with (2,3) and (2,-3): 4 + y^2 = (3 - y)^2 */
+    assert_float_equal(pairs[0].shared, 5.0 / 3.0, 1e-9);
+    free(pairs);
+    const cdsr_vec2_t s2[] = {{0, 0}, {0, 0}, {4, 0}, {2, 3}};
+    const int l2[] = {0, 1, 1, 2};
+    np = cdsr_qsr_cgal_adjacency(s2, l2, 4, 0, &pairs);
+    assert_int_equal(np, 3);
+    assert_true(has_cgal_pair(pairs, np, 0, 1));
+    assert_true(has_cgal_pair(pairs, np, 0, 2));
+    assert_true(has_cgal_pair(pairs, np, 1, 2));
+    free(pairs);
+}
+
 /* ---- the room's canonical frame ---- */
 
 static cdsr_vec2_t rot(cdsr_vec2_t p, double a)
@@ -808,6 +845,7 @@ int main(void)
         cmocka_unit_test(test_bad_maps_are_refused),
         cmocka_unit_test(test_room_from_footprints),
         cmocka_unit_test(test_adjacency_degenerate),
+        cmocka_unit_test(test_coincident_sites_keep_the_first_label),
         cmocka_unit_test(test_canonical_frame),
         cmocka_unit_test(test_mapped_objects_are_squared),
     };
