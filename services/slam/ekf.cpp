@@ -1,10 +1,15 @@
 // The EKF of ekf.h. Storage is allocated once at the state's full size and
-// the live state is its top-left corner, so an update never allocates P.
+// the live state is its top-left corner, so P is never reallocated; predict
+// and add allocate nothing, the updates and merge allocate temporaries
+// (Eigen throws std::bad_alloc), which each C entry below catches: no C++
+// exception reaches a C frame.
 #include "ekf.h"
 
 #include <Eigen/Dense>
 #include <cmath>
 #include <new>
+#include <utility>
+#include <vector>
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
@@ -91,7 +96,7 @@ int update_rows(cdsr_slam_ekf *e, int m, const Row *rows, const VectorXd &nu, Ma
     // With S = L L^T, K nu = W (L^-1 nu) and K S K^T = W W^T, W = PHt L^-T.
     e->W = llt.matrixL().solve(e->PHt.transpose()).transpose();
     VectorXd v = llt.matrixL().solve(nu);
-    e->X.head(n) += e->W * v;
+    e->X.head(n).noalias() += e->W * v;
     auto Pn = e->P.topLeftCorner(n, n);
     Pn.selfadjointView<Eigen::Lower>().rankUpdate(e->W, -1.0);
     Pn.triangularView<Eigen::StrictlyUpper>() = Pn.transpose();
@@ -172,10 +177,11 @@ void cdsr_slam_ekf_predict(cdsr_slam_ekf_t *e, const double u[3], const double Q
     e->X(2) = wrap(th + u[2]);
     Eigen::Matrix3d Prr = e->P.topLeftCorner<3, 3>();
     e->P.topLeftCorner<3, 3>() = F * Prr * F.transpose() + G * Qm * G.transpose();
-    if (n > 3) {
-        MatrixXd Prl = F * e->P.block(0, 3, 3, n - 3);
-        e->P.block(0, 3, 3, n - 3) = Prl;
-        e->P.block(3, 0, n - 3, 3) = Prl.transpose();
+    // The robot-landmark blocks, a column at a time (no temporary matrix).
+    for (int j = 3; j < n; j++) {
+        Eigen::Vector3d col = F * e->P.block<3, 1>(0, j);
+        e->P.block<3, 1>(0, j) = col;
+        e->P.block<1, 3>(j, 0) = col.transpose();
     }
 }
 
@@ -220,46 +226,50 @@ int cdsr_slam_ekf_update(cdsr_slam_ekf_t *e, int k, const int *lm, const double 
     if (k <= 0)
         return 0;
     int m = 2 * k;
-    Row *rows = new (std::nothrow) Row[m];
-    if (!rows)
+    try {
+        std::vector<Row> rows(m);
+        VectorXd nu(m);
+        MatrixXd S = MatrixXd::Zero(m, m);
+        for (int j = 0; j < k; j++) {
+            double zhat[2];
+            observe(e, lm[j], zhat, &rows[2 * j]);
+            nu(2 * j) = z[2 * j] - zhat[0];
+            nu(2 * j + 1) = wrap(z[2 * j + 1] - zhat[1]);
+            for (int a = 0; a < 2; a++)
+                for (int b = 0; b < 2; b++)
+                    S(2 * j + a, 2 * j + b) = R[4 * j + 2 * a + b];
+        }
+        return update_rows(e, m, rows.data(), nu, std::move(S));
+    } catch (...) {
         return -1;
-    VectorXd nu(m);
-    MatrixXd S = MatrixXd::Zero(m, m);
-    for (int j = 0; j < k; j++) {
-        double zhat[2];
-        observe(e, lm[j], zhat, &rows[2 * j]);
-        nu(2 * j) = z[2 * j] - zhat[0];
-        nu(2 * j + 1) = wrap(z[2 * j + 1] - zhat[1]);
-        for (int a = 0; a < 2; a++)
-            for (int b = 0; b < 2; b++)
-                S(2 * j + a, 2 * j + b) = R[4 * j + 2 * a + b];
     }
-    int rc = update_rows(e, m, rows, nu, S);
-    delete[] rows;
-    return rc;
 }
 
 int cdsr_slam_ekf_update_pose(cdsr_slam_ekf_t *e, const double z[3], const double R[9], double max_d2, double *d2)
 {
     Row rows[3] = {Row{{0, 0, 0, 0, 0}, {1, 0, 0, 0, 0}, 1}, Row{{1, 0, 0, 0, 0}, {1, 0, 0, 0, 0}, 1},
                    Row{{2, 0, 0, 0, 0}, {1, 0, 0, 0, 0}, 1}};
-    VectorXd nu(3);
-    nu << z[0] - e->X(0), z[1] - e->X(1), wrap(z[2] - e->X(2));
-    MatrixXd S(3, 3);
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            S(i, j) = R[3 * i + j] + e->P(i, j);
-    Eigen::LLT<MatrixXd> llt(S);
-    if (llt.info() != Eigen::Success)
+    try {
+        VectorXd nu(3);
+        nu << z[0] - e->X(0), z[1] - e->X(1), wrap(z[2] - e->X(2));
+        MatrixXd S(3, 3);
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++)
+                S(i, j) = R[3 * i + j] + e->P(i, j);
+        Eigen::LLT<MatrixXd> llt(S);
+        if (llt.info() != Eigen::Success)
+            return -1;
+        *d2 = nu.dot(llt.solve(nu));
+        if (!(*d2 < max_d2))
+            return 0;
+        MatrixXd Rm(3, 3);
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++)
+                Rm(i, j) = R[3 * i + j];
+        return update_rows(e, 3, rows, nu, std::move(Rm)) == 0 ? 1 : -1;
+    } catch (...) {
         return -1;
-    *d2 = nu.dot(llt.solve(nu));
-    if (!(*d2 < max_d2))
-        return 0;
-    MatrixXd Rm(3, 3);
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            Rm(i, j) = R[3 * i + j];
-    return update_rows(e, 3, rows, nu, Rm) == 0 ? 1 : -1;
+    }
 }
 
 int cdsr_slam_ekf_add(cdsr_slam_ekf_t *e, const double z[2], const double R[4])
@@ -285,9 +295,12 @@ int cdsr_slam_ekf_add(cdsr_slam_ekf_t *e, const double z[2], const double R[4])
     }
     e->X(l) = rho;
     e->X(l + 1) = al;
-    MatrixXd Pln = Gx * e->P.block(0, 0, 3, n);
-    e->P.block(l, 0, 2, n) = Pln;
-    e->P.block(0, l, n, 2) = Pln.transpose();
+    // The new rows, a column at a time (no temporary matrix).
+    for (int j = 0; j < n; j++) {
+        Eigen::Vector2d col = Gx * e->P.block<3, 1>(0, j);
+        e->P.block<2, 1>(l, j) = col;
+        e->P.block<1, 2>(j, l) = col.transpose();
+    }
     e->P.block<2, 2>(l, l) =
         Gx * e->P.topLeftCorner<3, 3>() * Gx.transpose() + Gz * Rm * Gz.transpose();
     e->n = n + 2;
@@ -330,19 +343,28 @@ int cdsr_slam_ekf_merge(cdsr_slam_ekf_t *e, int i, int j)
     double d[2];
     Row rows[2];
     difference(e, i, j, flip, d, rows);
-    VectorXd nu(2);
-    nu << -d[0], -d[1];
-    // A tiny measurement noise keeps S positive definite when the two
-    // landmarks are already fully correlated.
-    MatrixXd S = MatrixXd::Identity(2, 2) * 1e-10;
-    if (update_rows(e, 2, rows, nu, S) < 0)
+    try {
+        VectorXd nu(2);
+        nu << -d[0], -d[1];
+        // A tiny measurement noise keeps S positive definite when the two
+        // landmarks are already fully correlated.
+        MatrixXd S = MatrixXd::Identity(2, 2) * 1e-10;
+        if (update_rows(e, 2, rows, nu, std::move(S)) < 0)
+            return -1;
+    } catch (...) {
         return -1;
-    int n = e->n, b = 3 + 2 * j, tail = n - b - 2;
-    if (tail > 0) {
-        e->X.segment(b, tail) = e->X.segment(b + 2, tail).eval();
-        e->P.block(b, 0, tail, n) = e->P.block(b + 2, 0, tail, n).eval();
-        e->P.block(0, b, n, tail) = e->P.block(0, b + 2, n, tail).eval();
     }
+    // Landmark j's two rows and columns removed, in place: each element
+    // moves up or left by two, read before it is overwritten.
+    int n = e->n, b = 3 + 2 * j;
+    for (int r = b; r + 2 < n; r++)
+        e->X(r) = e->X(r + 2);
+    for (int c = 0; c < n; c++)
+        for (int r = b; r + 2 < n; r++)
+            e->P(r, c) = e->P(r + 2, c);
+    for (int c = b; c + 2 < n; c++)
+        for (int r = 0; r < n; r++)
+            e->P(r, c) = e->P(r, c + 2);
     e->n = n - 2;
     return 0;
 }

@@ -4,7 +4,10 @@
  * rho may go negative ((-rho, alpha) is the same line as (rho, alpha + pi)).
  * Observations are lines in the robot frame with rho >= 0.
  *
- * Ownership: cdsr_slam_ekf_new() allocates, cdsr_slam_ekf_free() releases. */
+ * Ownership: cdsr_slam_ekf_new() allocates, cdsr_slam_ekf_free() releases.
+ * Predict and add allocate nothing; the updates and merge allocate
+ * temporaries and return -1 when memory runs out (then the filter may be
+ * part-updated: drop it). No C++ exception leaves these functions. */
 #ifndef CDSR_SLAM_EKF_H
 #define CDSR_SLAM_EKF_H
 
@@ -35,12 +38,13 @@ void cdsr_slam_ekf_predict_all(const cdsr_slam_ekf_t *e, double *zhat);
 
 /* One batch update with k observations z[2j..] of landmarks lm[j].
  * Returns 0, or -1 when the innovation covariance is not positive definite
- * (the state is then unchanged). */
+ * (the state is then unchanged) or memory runs out. */
 int cdsr_slam_ekf_update(cdsr_slam_ekf_t *e, int k, const int *lm, const double *z, const double *R);
 
 /* Updates with a direct measurement z of the robot pose (covariance R);
  * writes its squared Mahalanobis distance to *d2 and applies it only when
- * below max_d2. Returns 1 applied, 0 gated out, -1 numerical failure. */
+ * below max_d2. Returns 1 applied, 0 gated out, -1 numerical failure or out
+ * of memory. */
 int cdsr_slam_ekf_update_pose(cdsr_slam_ekf_t *e, const double z[3], const double R[9], double max_d2, double *d2);
 
 /* Adds the observed line z (robot frame) as a landmark; returns its index,
@@ -52,7 +56,8 @@ int cdsr_slam_ekf_add(cdsr_slam_ekf_t *e, const double z[2], const double R[4]);
 double cdsr_slam_ekf_landmark_chi2(const cdsr_slam_ekf_t *e, int i, int j, int *flip);
 
 /* Fuses landmark j into i (an exact constraint update), then removes j; the
- * landmarks after j move down by one. Returns 0, or -1. */
+ * landmarks after j move down by one. Returns 0, or -1 (not positive
+ * definite, or out of memory). */
 int cdsr_slam_ekf_merge(cdsr_slam_ekf_t *e, int i, int j);
 
 #ifdef __cplusplus

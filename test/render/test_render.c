@@ -155,12 +155,29 @@ static void test_rendered_pixels(void **state)
     cdsr_world_free(w);
 }
 
+/* OpenCV refuses a negative radius and a negative thickness by throwing;
+ * the C calls say -1 instead of ending the process, and the canvas is
+ * still usable: a drawn circle's centre is its colour. */
+static void test_refused_drawing_is_an_error(void **state)
+{
+    (void)state;
+    cdsr_rgb_t white = {255, 255, 255}, red = {255, 0, 0};
+    cdsr_canvas_t *c = cdsr_canvas_new(40, 40, white);
+    assert_non_null(c);
+    assert_int_equal(cdsr_canvas_circle(c, 20, 20, -5, red, 1), -1);
+    assert_int_equal(cdsr_canvas_line(c, 0, 0, 10, 10, red, -3), -1);
+    assert_int_equal(cdsr_canvas_circle(c, 20, 20, 5, red, 1), 0);
+    assert_rgb(c, 20, 20, 255, 0, 0, 0);
+    cdsr_canvas_free(c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_regions_file),
         cmocka_unit_test(test_map_file),
         cmocka_unit_test(test_rendered_pixels),
+        cmocka_unit_test(test_refused_drawing_is_an_error),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -4,10 +4,15 @@
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <cmocka.h>
 
+#include "services/slam/ekf.h"
 #include "services/slam/icp.h"
 #include "services/slam/slam.h"
 
@@ -499,10 +504,53 @@ static void test_map_version_counts_changes(void **state)
     cdsr_slam_free(s);
 }
 
+/* An update too big for memory is -1, not a C++ exception thrown through
+ * C frames (which ends the process): in a child under an address-space
+ * limit of what it uses plus 64 MB, 2000 observations of one landmark need
+ * a 4000 x 4000 innovation covariance, 128 MB. Not under AddressSanitizer,
+ * which reserves terabytes of address space. */
+static void test_ekf_out_of_memory_is_an_error(void **state)
+{
+    (void)state;
+#ifndef __SANITIZE_ADDRESS__
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        double pose[3] = {0, 0, 0}, cov[9] = {1e-2, 0, 0, 0, 1e-2, 0, 0, 0, 1e-2};
+        double z[2] = {2, 0}, R[4] = {1e-2, 0, 0, 1e-3};
+        cdsr_slam_ekf_t *e = cdsr_slam_ekf_new(4, pose, cov);
+        if (!e || cdsr_slam_ekf_add(e, z, R) != 0)
+            _exit(2);
+        enum { K = 2000 };
+        static int lm[K];
+        static double zz[2 * K], rr[4 * K];
+        for (int j = 0; j < K; j++) {
+            memcpy(&zz[2 * j], z, sizeof z);
+            memcpy(&rr[4 * j], R, sizeof R);
+        }
+        long pages = 0;
+        FILE *f = fopen("/proc/self/statm", "r");
+        if (!f || fscanf(f, "%ld", &pages) != 1)
+            _exit(4);
+        fclose(f);
+        struct rlimit rl = {.rlim_cur = (rlim_t)pages * (rlim_t)sysconf(_SC_PAGESIZE) + (64u << 20)};
+        rl.rlim_max = rl.rlim_cur;
+        if (setrlimit(RLIMIT_AS, &rl) != 0)
+            _exit(5);
+        _exit(cdsr_slam_ekf_update(e, K, lm, zz, rr) == -1 ? 0 : 3);
+    }
+    int st = 0;
+    assert_int_equal(waitpid(pid, &st, 0), pid);
+    assert_true(WIFEXITED(st));
+    assert_int_equal(WEXITSTATUS(st), 0);
+#endif
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_extract_recovers_polygon_sides),
+        cmocka_unit_test(test_ekf_out_of_memory_is_an_error),
         cmocka_unit_test(test_extract_rectangle_from_rotated_robot),
         cmocka_unit_test(test_noiseless_tour_returns_true_poses),
         cmocka_unit_test(test_gating_rejects_wrong_association),

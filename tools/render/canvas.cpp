@@ -28,6 +28,19 @@ std::vector<cv::Point> points(const double *xy, int n)
     return p;
 }
 
+// A C caller cannot catch: every OpenCV call below runs inside this, and a
+// throw (a negative radius, out of memory) becomes -1 with nothing drawn
+// past the throw.
+template <typename F> int guarded(F draw)
+{
+    try {
+        draw();
+        return 0;
+    } catch (...) {
+        return -1;
+    }
+}
+
 int font(int bold) { return bold ? cv::FONT_HERSHEY_DUPLEX : cv::FONT_HERSHEY_SIMPLEX; }
 double font_scale(double size) { return size * 0.75; }
 int font_thickness(int bold, double size) { return bold || size >= 1.0 ? 2 : 1; }
@@ -51,23 +64,23 @@ cdsr_canvas_t *cdsr_canvas_new(int width, int height, cdsr_rgb_t background)
 
 void cdsr_canvas_free(cdsr_canvas_t *c) { delete c; }
 
-void cdsr_canvas_line(cdsr_canvas_t *c, double x0, double y0, double x1, double y1, cdsr_rgb_t colour, int thickness)
+int cdsr_canvas_line(cdsr_canvas_t *c, double x0, double y0, double x1, double y1, cdsr_rgb_t colour, int thickness)
 {
-    cv::line(c->img, fixed(x0, y0), fixed(x1, y1), bgr(colour), thickness, cv::LINE_AA, kShift);
+    return guarded([&] { cv::line(c->img, fixed(x0, y0), fixed(x1, y1), bgr(colour), thickness, cv::LINE_AA, kShift); });
 }
 
-void cdsr_canvas_polyline(cdsr_canvas_t *c, const double *xy, int n, int closed, cdsr_rgb_t colour, int thickness)
+int cdsr_canvas_polyline(cdsr_canvas_t *c, const double *xy, int n, int closed, cdsr_rgb_t colour, int thickness)
 {
     if (n < 2)
-        return;
-    std::vector<std::vector<cv::Point>> pts{points(xy, n)};
-    cv::polylines(c->img, pts, closed != 0, bgr(colour), thickness, cv::LINE_AA, kShift);
+        return 0;
+    return guarded([&] {
+        std::vector<std::vector<cv::Point>> pts{points(xy, n)};
+        cv::polylines(c->img, pts, closed != 0, bgr(colour), thickness, cv::LINE_AA, kShift);
+    });
 }
 
-void cdsr_canvas_fill(cdsr_canvas_t *c, const double *xy, int n, cdsr_rgb_t colour, double alpha)
+static void blend_fill(cdsr_canvas_t *c, const double *xy, int n, cdsr_rgb_t colour, double alpha)
 {
-    if (n < 3)
-        return;
     std::vector<std::vector<cv::Point>> pts{points(xy, n)};
     // Blend only inside the polygon's bounding box: the rest is untouched.
     cv::Rect box = cv::boundingRect(pts[0]);
@@ -92,30 +105,46 @@ void cdsr_canvas_fill(cdsr_canvas_t *c, const double *xy, int n, cdsr_rgb_t colo
     }
 }
 
-void cdsr_canvas_rect(cdsr_canvas_t *c, double x0, double y0, double x1, double y1, cdsr_rgb_t colour, int filled)
+int cdsr_canvas_fill(cdsr_canvas_t *c, const double *xy, int n, cdsr_rgb_t colour, double alpha)
 {
-    cv::rectangle(c->img, fixed(x0, y0), fixed(x1, y1), bgr(colour), filled ? cv::FILLED : 1, cv::LINE_AA, kShift);
+    if (n < 3)
+        return 0;
+    return guarded([&] { blend_fill(c, xy, n, colour, alpha); });
 }
 
-void cdsr_canvas_circle(cdsr_canvas_t *c, double x, double y, double radius, cdsr_rgb_t colour, int filled)
+int cdsr_canvas_rect(cdsr_canvas_t *c, double x0, double y0, double x1, double y1, cdsr_rgb_t colour, int filled)
 {
-    cv::circle(c->img, fixed(x, y), cvRound(radius * kScale), bgr(colour), filled ? cv::FILLED : 1, cv::LINE_AA,
-               kShift);
+    return guarded([&] {
+        cv::rectangle(c->img, fixed(x0, y0), fixed(x1, y1), bgr(colour), filled ? cv::FILLED : 1, cv::LINE_AA,
+                      kShift);
+    });
 }
 
-void cdsr_canvas_text(cdsr_canvas_t *c, double x, double y, const char *text, double size, cdsr_rgb_t colour,
-                      int bold)
+int cdsr_canvas_circle(cdsr_canvas_t *c, double x, double y, double radius, cdsr_rgb_t colour, int filled)
 {
-    cv::putText(c->img, text, cv::Point(cvRound(x), cvRound(y)), font(bold), font_scale(size), bgr(colour),
-                font_thickness(bold, size), cv::LINE_AA);
+    return guarded([&] {
+        cv::circle(c->img, fixed(x, y), cvRound(radius * kScale), bgr(colour), filled ? cv::FILLED : 1, cv::LINE_AA,
+                   kShift);
+    });
 }
 
-void cdsr_canvas_text_size(const char *text, double size, int bold, int *width, int *height)
+int cdsr_canvas_text(cdsr_canvas_t *c, double x, double y, const char *text, double size, cdsr_rgb_t colour, int bold)
 {
-    int base = 0;
-    cv::Size s = cv::getTextSize(text, font(bold), font_scale(size), font_thickness(bold, size), &base);
-    *width = s.width;
-    *height = s.height;
+    return guarded([&] {
+        cv::putText(c->img, text, cv::Point(cvRound(x), cvRound(y)), font(bold), font_scale(size), bgr(colour),
+                    font_thickness(bold, size), cv::LINE_AA);
+    });
+}
+
+int cdsr_canvas_text_size(const char *text, double size, int bold, int *width, int *height)
+{
+    *width = *height = 0;
+    return guarded([&] {
+        int base = 0;
+        cv::Size s = cv::getTextSize(text, font(bold), font_scale(size), font_thickness(bold, size), &base);
+        *width = s.width;
+        *height = s.height;
+    });
 }
 
 int cdsr_canvas_save_png(const cdsr_canvas_t *c, const char *path)

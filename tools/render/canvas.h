@@ -3,7 +3,11 @@
  * anti-aliased with sub-pixel precision. No C++ type crosses this header.
  *
  * Ownership: cdsr_canvas_new() returns a canvas the caller frees with
- * cdsr_canvas_free(). */
+ * cdsr_canvas_free().
+ *
+ * Every drawing call returns 0, or -1 when OpenCV refuses it (a negative
+ * radius, out of memory): no C++ exception leaves this header's functions,
+ * and a refused call may have drawn part of its shape. */
 #ifndef CDSR_RENDER_CANVAS_H
 #define CDSR_RENDER_CANVAS_H
 
@@ -20,19 +24,20 @@ typedef struct {
 cdsr_canvas_t *cdsr_canvas_new(int width, int height, cdsr_rgb_t background);
 void cdsr_canvas_free(cdsr_canvas_t *c);
 
-void cdsr_canvas_line(cdsr_canvas_t *c, double x0, double y0, double x1, double y1, cdsr_rgb_t colour,
-                      int thickness);
+int cdsr_canvas_line(cdsr_canvas_t *c, double x0, double y0, double x1, double y1, cdsr_rgb_t colour,
+                     int thickness);
 /* xy holds n points (x0 y0 x1 y1 ...). */
-void cdsr_canvas_polyline(cdsr_canvas_t *c, const double *xy, int n, int closed, cdsr_rgb_t colour, int thickness);
+int cdsr_canvas_polyline(cdsr_canvas_t *c, const double *xy, int n, int closed, cdsr_rgb_t colour, int thickness);
 /* Fills the polygon, blended: alpha 1 is opaque. */
-void cdsr_canvas_fill(cdsr_canvas_t *c, const double *xy, int n, cdsr_rgb_t colour, double alpha);
-void cdsr_canvas_rect(cdsr_canvas_t *c, double x0, double y0, double x1, double y1, cdsr_rgb_t colour, int filled);
-void cdsr_canvas_circle(cdsr_canvas_t *c, double x, double y, double radius, cdsr_rgb_t colour, int filled);
+int cdsr_canvas_fill(cdsr_canvas_t *c, const double *xy, int n, cdsr_rgb_t colour, double alpha);
+int cdsr_canvas_rect(cdsr_canvas_t *c, double x0, double y0, double x1, double y1, cdsr_rgb_t colour, int filled);
+int cdsr_canvas_circle(cdsr_canvas_t *c, double x, double y, double radius, cdsr_rgb_t colour, int filled);
 /* Text with its baseline's left end at (x, y); size 1 is about 22 px high. */
-void cdsr_canvas_text(cdsr_canvas_t *c, double x, double y, const char *text, double size, cdsr_rgb_t colour,
-                      int bold);
-/* The width and height (above the baseline) text would take. */
-void cdsr_canvas_text_size(const char *text, double size, int bold, int *width, int *height);
+int cdsr_canvas_text(cdsr_canvas_t *c, double x, double y, const char *text, double size, cdsr_rgb_t colour,
+                     int bold);
+/* The width and height (above the baseline) text would take (0 and 0 on
+ * -1). */
+int cdsr_canvas_text_size(const char *text, double size, int bold, int *width, int *height);
 /* 0, or -1 when the file cannot be written. */
 int cdsr_canvas_save_png(const cdsr_canvas_t *c, const char *path);
 
