@@ -10,7 +10,7 @@
 #include "file.h"
 #include "sme_internal.h"
 
-int sme_errf(char *err, int code, const char *fmt, ...)
+int cdsr_sme_errf(char *err, int code, const char *fmt, ...)
 {
     if (err) {
         va_list ap;
@@ -21,7 +21,7 @@ int sme_errf(char *err, int code, const char *fmt, ...)
     return code;
 }
 
-uint64_t sme_hash_bytes(const void *p, size_t n, uint64_t h)
+uint64_t cdsr_sme_hash_bytes(const void *p, size_t n, uint64_t h)
 {
     const unsigned char *s = p;
     h ^= 0xcbf29ce484222325ULL;
@@ -46,7 +46,7 @@ static int grow(void **p, int *cap, int need, size_t size)
     return 0;
 }
 
-int sme_pool_add(sme_pool_t *p, const char *s, size_t n, int *off)
+int cdsr_sme_pool_add(sme_pool_t *p, const char *s, size_t n, int *off)
 {
     if (p->len + n + 1 > (size_t)INT32_MAX)
         return -1;
@@ -97,29 +97,32 @@ static const char *kind_name(int k)
 int cdsr_sme_vocab_declare(cdsr_sme_vocab_t *v, const char *functor, cdsr_sme_kind_t kind, int arity, char *err)
 {
     if (!v || !functor || !*functor)
-        return sme_errf(err, CDSR_SME_EARG, "declare: no functor name");
+        return cdsr_sme_errf(err, CDSR_SME_EARG, "declare: no functor name");
     if (strlen(functor) >= CDSR_SME_MAX_NAME)
-        return sme_errf(err, CDSR_SME_ELIMIT, "declare: functor name longer than %d characters", CDSR_SME_MAX_NAME - 1);
+        return cdsr_sme_errf(err, CDSR_SME_ELIMIT, "declare: functor name longer than %d characters",
+                             CDSR_SME_MAX_NAME - 1);
     if (kind != CDSR_SME_RELATION && kind != CDSR_SME_FUNCTION && kind != CDSR_SME_ATTRIBUTE)
-        return sme_errf(err, CDSR_SME_EARG, "declare %s: unknown kind %d", functor, (int)kind);
+        return cdsr_sme_errf(err, CDSR_SME_EARG, "declare %s: unknown kind %d", functor, (int)kind);
     if (kind == CDSR_SME_ATTRIBUTE) {
         if (arity != -1 && arity != 1)
-            return sme_errf(err, CDSR_SME_EVOCAB, "declare %s: an attribute takes one argument, not %d", functor, arity);
+            return cdsr_sme_errf(err, CDSR_SME_EVOCAB, "declare %s: an attribute takes one argument, not %d", functor,
+                                 arity);
         arity = 1;
     }
     if (arity < -1 || arity > CDSR_SME_MAX_ARITY)
-        return sme_errf(err, CDSR_SME_ELIMIT, "declare %s: arity %d outside -1..%d", functor, arity, CDSR_SME_MAX_ARITY);
+        return cdsr_sme_errf(err, CDSR_SME_ELIMIT, "declare %s: arity %d outside -1..%d", functor, arity,
+                             CDSR_SME_MAX_ARITY);
     const sme_decl_t *d = vocab_find(v, functor);
     if (d) {
         if (d->kind != (int)kind || d->arity != arity)
-            return sme_errf(err, CDSR_SME_EVOCAB, "declare %s: already declared as %s of arity %d", functor,
-                            kind_name(d->kind), d->arity);
+            return cdsr_sme_errf(err, CDSR_SME_EVOCAB, "declare %s: already declared as %s of arity %d", functor,
+                                 kind_name(d->kind), d->arity);
         return 0;
     }
     if (v->n >= CDSR_SME_MAX_ITEMS)
-        return sme_errf(err, CDSR_SME_ELIMIT, "declare: more than %d declarations", CDSR_SME_MAX_ITEMS);
+        return cdsr_sme_errf(err, CDSR_SME_ELIMIT, "declare: more than %d declarations", CDSR_SME_MAX_ITEMS);
     if (grow((void **)&v->decls, &v->cap, v->n + 1, sizeof *v->decls) != 0)
-        return sme_errf(err, CDSR_SME_ENOMEM, "declare: out of memory");
+        return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "declare: out of memory");
     sme_decl_t *nd = &v->decls[v->n++];
     strcpy(nd->name, functor);
     nd->kind = (int)kind;
@@ -143,14 +146,15 @@ static int declare_line(cdsr_sme_vocab_t *v, const char *line, const char *name,
             : strcmp(kind, "function") == 0 ? CDSR_SME_FUNCTION
             : strcmp(kind, "attribute") == 0 ? CDSR_SME_ATTRIBUTE : -1;
     if (n < 1 || k < 0)
-        return sme_errf(err, CDSR_SME_EVOCAB, "%s:%d:1: expected relation, function, attribute or declarations-required",
-                        name, lineno);
+        return cdsr_sme_errf(err, CDSR_SME_EVOCAB,
+                             "%s:%d:1: expected relation, function, attribute or declarations-required",
+                             name, lineno);
     if (n < 2 || (k != CDSR_SME_ATTRIBUTE && n < 3) || n > 3 || (k == CDSR_SME_ATTRIBUTE && n > 2))
-        return sme_errf(err, CDSR_SME_EVOCAB, "%s:%d:1: expected '%s NAME%s'", name, lineno, kind,
-                        k == CDSR_SME_ATTRIBUTE ? "" : " ARITY");
+        return cdsr_sme_errf(err, CDSR_SME_EVOCAB, "%s:%d:1: expected '%s NAME%s'", name, lineno, kind,
+                             k == CDSR_SME_ATTRIBUTE ? "" : " ARITY");
     int rc = cdsr_sme_vocab_declare(v, fn, (cdsr_sme_kind_t)k, k == CDSR_SME_ATTRIBUTE ? 1 : arity, msg);
     if (rc != 0)
-        return sme_errf(err, rc, "%s:%d:1: %s", name, lineno, msg);
+        return cdsr_sme_errf(err, rc, "%s:%d:1: %s", name, lineno, msg);
     return 0;
 }
 
@@ -158,7 +162,7 @@ int cdsr_sme_vocab_load(cdsr_sme_vocab_t *v, const char *path, char *err)
 {
     FILE *f = fopen(path, "r");
     if (!f)
-        return sme_errf(err, CDSR_SME_EIO, "%s: %s", path, strerror(errno));
+        return cdsr_sme_errf(err, CDSR_SME_EIO, "%s: %s", path, strerror(errno));
     char buf[1024];
     int line = 0, rc = 0;
     while (rc == 0 && fgets(buf, sizeof buf, f)) {
@@ -224,7 +228,7 @@ void cdsr_sme_case_free(cdsr_sme_case_t *c)
 int cdsr_sme_case_nfacts(const cdsr_sme_case_t *c) { return c->nfacts; }
 int cdsr_sme_case_nentities(const cdsr_sme_case_t *c) { return c->nentities; }
 
-static uint64_t atom_hash(int type, const char *s, size_t n) { return sme_hash_bytes(s, n, (uint64_t)type + 1); }
+static uint64_t atom_hash(int type, const char *s, size_t n) { return cdsr_sme_hash_bytes(s, n, (uint64_t)type + 1); }
 
 static uint64_t expr_hash(int fn, const int *args, int nargs)
 {
@@ -312,11 +316,11 @@ static int new_item(cdsr_sme_case_t *c, const sme_item_t *it)
     return idx;
 }
 
-int sme_case_find_functor(const cdsr_sme_case_t *c, const char *name)
+int cdsr_sme_case_find_functor(const cdsr_sme_case_t *c, const char *name)
 {
     if (!c->fn_hash_cap)
         return -1;
-    size_t m = c->fn_hash_cap - 1, h = (size_t)sme_hash_bytes(name, strlen(name), 9) & m;
+    size_t m = c->fn_hash_cap - 1, h = (size_t)cdsr_sme_hash_bytes(name, strlen(name), 9) & m;
     for (; c->fn_hash[h]; h = (h + 1) & m)
         if (strcmp(sme_fname(c, (int)c->fn_hash[h] - 1), name) == 0)
             return (int)c->fn_hash[h] - 1;
@@ -328,7 +332,7 @@ static int add_functor(cdsr_sme_case_t *c, const char *name, int kind, int arity
     if (grow((void **)&c->functors, &c->functors_cap, c->nfunctors + 1, sizeof *c->functors) != 0)
         return -1;
     sme_functor_t *f = &c->functors[c->nfunctors];
-    if (sme_pool_add(&c->pool, name, strlen(name), &f->name) != 0)
+    if (cdsr_sme_pool_add(&c->pool, name, strlen(name), &f->name) != 0)
         return -1;
     f->kind = kind;
     f->arity = arity;
@@ -341,7 +345,7 @@ static int add_functor(cdsr_sme_case_t *c, const char *name, int kind, int arity
             return -1;
         for (int i = 0; i < c->nfunctors; i++) {
             const char *s = sme_fname(c, i);
-            size_t h = (size_t)sme_hash_bytes(s, strlen(s), 9) & (cap - 1);
+            size_t h = (size_t)cdsr_sme_hash_bytes(s, strlen(s), 9) & (cap - 1);
             while (t[h])
                 h = (h + 1) & (cap - 1);
             t[h] = (uint32_t)i + 1;
@@ -350,7 +354,7 @@ static int add_functor(cdsr_sme_case_t *c, const char *name, int kind, int arity
         c->fn_hash = t;
         c->fn_hash_cap = cap;
     } else {
-        size_t m = c->fn_hash_cap - 1, h = (size_t)sme_hash_bytes(name, strlen(name), 9) & m;
+        size_t m = c->fn_hash_cap - 1, h = (size_t)cdsr_sme_hash_bytes(name, strlen(name), 9) & m;
         while (c->fn_hash[h])
             h = (h + 1) & m;
         c->fn_hash[h] = (uint32_t)idx + 1;
@@ -397,8 +401,8 @@ static int perr(parser_t *p, size_t pos, int code, const char *fmt, ...)
     int line, col;
     where(p, pos, &line, &col);
     if (line < 0) /* a fact of a lib/case.h case: line is -(fact number) */
-        return sme_errf(p->err, code, "%s: fact %d, col %d: %s", p->name, -line, col, msg);
-    return sme_errf(p->err, code, "%s:%d:%d: %s", p->name, line, col, msg);
+        return cdsr_sme_errf(p->err, code, "%s: fact %d, col %d: %s", p->name, -line, col, msg);
+    return cdsr_sme_errf(p->err, code, "%s:%d:%d: %s", p->name, line, col, msg);
 }
 
 static void skip_space(parser_t *p)
@@ -415,7 +419,7 @@ static int functor_for(parser_t *p, const char *name, int nargs, size_t pos, int
     cdsr_sme_case_t *c = p->c;
     int line, col;
     where(p, pos, &line, &col);
-    int fn = sme_case_find_functor(c, name);
+    int fn = cdsr_sme_case_find_functor(c, name);
     if (fn >= 0) {
         sme_functor_t *f = &c->functors[fn];
         if (f->arity < 0) {
@@ -483,7 +487,7 @@ static int parse_term(parser_t *p, int depth, size_t *tlen, int *out)
         int it = find_atom(c, type, buf, n);
         if (it < 0) {
             sme_item_t ni = {.type = (uint8_t)type, .fact = -1, .strength = 1.0, .number = type == ITEM_NUMBER ? v : 0};
-            if (sme_pool_add(&c->pool, buf, n, &ni.text) != 0 || (it = new_item(c, &ni)) < 0)
+            if (cdsr_sme_pool_add(&c->pool, buf, n, &ni.text) != 0 || (it = new_item(c, &ni)) < 0)
                 return perr(p, start, CDSR_SME_ELIMIT, "more than %d items in the case, or out of memory", CDSR_SME_MAX_ITEMS);
             if (type == ITEM_ENTITY)
                 c->nentities++;
@@ -569,7 +573,8 @@ static int parse_term(parser_t *p, int depth, size_t *tlen, int *out)
                          .args = c->nargs, .fact = -1, .strength = 1.0};
         memcpy(c->args + c->nargs, args, (size_t)nargs * sizeof *args);
         c->nargs += nargs;
-        if (sme_pool_add(&c->pool, p->tmp + tstart, *tlen - tstart, &ni.text) != 0 || (it = new_item(c, &ni)) < 0) {
+        if (cdsr_sme_pool_add(&c->pool, p->tmp + tstart, *tlen - tstart, &ni.text) != 0 ||
+            (it = new_item(c, &ni)) < 0) {
             c->nargs -= nargs;
             return perr(p, start, CDSR_SME_ELIMIT, "more than %d items in the case, or out of memory", CDSR_SME_MAX_ITEMS);
         }
@@ -584,7 +589,7 @@ static int add_fact_at(cdsr_sme_case_t *c, const char *text, double strength, co
 {
     parser_t *p = malloc(sizeof *p);
     if (!p)
-        return sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
+        return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
     *p = (parser_t){.c = c, .s = text, .name = name ? name : "fact", .line = line, .col0 = col, .err = err};
     int rc;
     if (!(strength >= 0.0 && strength <= 1.0)) {
@@ -638,7 +643,7 @@ out:
 int cdsr_sme_case_add_fact(cdsr_sme_case_t *c, const char *text, double strength, const char *name, int line, char *err)
 {
     if (!c || !text)
-        return sme_errf(err, CDSR_SME_EARG, "add_fact: no case or text");
+        return cdsr_sme_errf(err, CDSR_SME_EARG, "add_fact: no case or text");
     return add_fact_at(c, text, strength, name, line > 0 ? line : 1, 1, err);
 }
 
@@ -719,7 +724,7 @@ static int parse_text(cdsr_sme_case_t *c, const char *text, const char *name, ch
         for (const char *q = s; q > text && q[-1] != '\n'; q--)
             col++;
         if (*s != '(') {
-            rc = sme_errf(err, CDSR_SME_EPARSE, "%s:%d:%d: expected '(' to start a fact", name, line, col);
+            rc = cdsr_sme_errf(err, CDSR_SME_EPARSE, "%s:%d:%d: expected '(' to start a fact", name, line, col);
             break;
         }
         /* find the end of the fact: balanced parentheses, possibly over lines */
@@ -738,16 +743,17 @@ static int parse_text(cdsr_sme_case_t *c, const char *text, const char *name, ch
         }
         if (!*q) { /* let the parser report where */
             if (copy_fact_text(&buf, &bcap, s, (size_t)(q - s)) != 0) {
-                rc = sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
+                rc = cdsr_sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
                 break;
             }
             rc = add_fact_at(c, buf, 1.0, name, line, col, err);
             if (rc == 0)
-                rc = sme_errf(err, CDSR_SME_EPARSE, "%s:%d:%d: unbalanced parentheses: expected ')'", name, line, col);
+                rc = cdsr_sme_errf(err, CDSR_SME_EPARSE, "%s:%d:%d: unbalanced parentheses: expected ')'", name, line,
+                                   col);
             break;
         }
         if (copy_fact_text(&buf, &bcap, s, (size_t)(q - s) + 1) != 0) {
-            rc = sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
+            rc = cdsr_sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
             break;
         }
         /* the strength, on the same line as the closing parenthesis */
@@ -759,7 +765,8 @@ static int parse_text(cdsr_sme_case_t *c, const char *text, const char *name, ch
             int ecol = 1;
             for (const char *t = r; t > text && t[-1] != '\n'; t--)
                 ecol++;
-            rc = sme_errf(err, CDSR_SME_EPARSE, "%s:%d:%d: unbalanced parentheses: unexpected ')'", name, l2, ecol);
+            rc = cdsr_sme_errf(err, CDSR_SME_EPARSE, "%s:%d:%d: unbalanced parentheses: unexpected ')'", name, l2,
+                               ecol);
             break;
         }
         if (*r && *r != '\n' && *r != ';') {
@@ -772,8 +779,8 @@ static int parse_text(cdsr_sme_case_t *c, const char *text, const char *name, ch
             for (const char *t = r; t > text && t[-1] != '\n'; t--)
                 scol++;
             if (end == r || (*e && *e != '\n' && *e != ';') || !isfinite(strength) || strength < 0.0 || strength > 1.0) {
-                rc = sme_errf(err, CDSR_SME_EPARSE, "%s:%d:%d: expected a strength in [0, 1] after the fact", name, l2,
-                              scol);
+                rc = cdsr_sme_errf(err, CDSR_SME_EPARSE, "%s:%d:%d: expected a strength in [0, 1] after the fact",
+                                   name, l2, scol);
                 break;
             }
             r = e;
@@ -793,10 +800,10 @@ int cdsr_sme_case_parse(const char *text, const char *name, const cdsr_sme_vocab
 {
     *out = NULL;
     if (!text)
-        return sme_errf(err, CDSR_SME_EARG, "parse: no text");
+        return cdsr_sme_errf(err, CDSR_SME_EARG, "parse: no text");
     cdsr_sme_case_t *c = cdsr_sme_case_new(vocab);
     if (!c)
-        return sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
+        return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
     int rc = parse_text(c, text, name ? name : "case", err);
     if (rc != 0) {
         cdsr_sme_case_free(c);
@@ -815,7 +822,7 @@ int cdsr_sme_case_load(const char *path, const cdsr_sme_vocab_t *vocab, cdsr_sme
     if (rc != CDSR_FILE_OK)
         return rc == CDSR_FILE_ETOOBIG ? CDSR_SME_ELIMIT : rc == CDSR_FILE_ENOMEM ? CDSR_SME_ENOMEM : CDSR_SME_EIO;
     if (memchr(buf, '\0', n))
-        rc = sme_errf(err, CDSR_SME_EPARSE, "%s: contains a NUL byte", path);
+        rc = cdsr_sme_errf(err, CDSR_SME_EPARSE, "%s: contains a NUL byte", path);
     else
         rc = cdsr_sme_case_parse(buf, path, vocab, out, err);
     free(buf);
@@ -828,7 +835,7 @@ int cdsr_sme_case_from_case(const cdsr_case_t *src, const char *name, const cdsr
     *out = NULL;
     cdsr_sme_case_t *c = cdsr_sme_case_new(vocab);
     if (!c)
-        return sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
+        return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
     for (int i = 0; i < src->nfacts; i++) {
         const cdsr_case_fact_t *f = &src->facts[i];
         int rc = add_fact_at(c, f->text, f->has_strength ? f->strength : 1.0, name ? name : "case", -(i + 1), 1, err);
@@ -841,7 +848,7 @@ int cdsr_sme_case_from_case(const cdsr_case_t *src, const char *name, const cdsr
     return 0;
 }
 
-int sme_case_find_item(const cdsr_sme_case_t *c, const char *text)
+int cdsr_sme_case_find_item(const cdsr_sme_case_t *c, const char *text)
 {
     while (isspace((unsigned char)*text))
         text++;

@@ -15,7 +15,7 @@ typedef struct {
     size_t len, cap;
 } sme_pool_t;
 
-int sme_pool_add(sme_pool_t *p, const char *s, size_t n, int *off);
+int cdsr_sme_pool_add(sme_pool_t *p, const char *s, size_t n, int *off);
 
 typedef struct {
     char name[CDSR_SME_MAX_NAME];
@@ -67,11 +67,11 @@ struct cdsr_sme_case {
 static inline const char *sme_text(const cdsr_sme_case_t *c, int item) { return c->pool.buf + c->items[item].text; }
 static inline const char *sme_fname(const cdsr_sme_case_t *c, int fn) { return c->pool.buf + c->functors[fn].name; }
 /* The item named by text (an entity name or an expression), or -1. */
-int sme_case_find_item(const cdsr_sme_case_t *c, const char *text);
+int cdsr_sme_case_find_item(const cdsr_sme_case_t *c, const char *text);
 /* The functor index of a name, or -1. */
-int sme_case_find_functor(const cdsr_sme_case_t *c, const char *name);
+int cdsr_sme_case_find_functor(const cdsr_sme_case_t *c, const char *name);
 
-uint64_t sme_hash_bytes(const void *p, size_t n, uint64_t h);
+uint64_t cdsr_sme_hash_bytes(const void *p, size_t n, uint64_t h);
 static inline uint64_t sme_mix64(uint64_t x)
 {
     x ^= x >> 33; x *= 0xff51afd7ed558ccdULL;
@@ -80,7 +80,7 @@ static inline uint64_t sme_mix64(uint64_t x)
     return x;
 }
 
-int sme_errf(char *err, int code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+int cdsr_sme_errf(char *err, int code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
 /* ---- results ---- */
 
@@ -104,8 +104,8 @@ typedef struct sme_chunk {
     max_align_t data[];
 } sme_chunk_t;
 
-void *sme_arena_alloc(sme_chunk_t **arena, size_t n);
-void sme_arena_free(sme_chunk_t *arena);
+void *cdsr_sme_arena_alloc(sme_chunk_t **arena, size_t n);
+void cdsr_sme_arena_free(sme_chunk_t *arena);
 
 struct cdsr_sme_result {
     sme_chunk_t *arena;

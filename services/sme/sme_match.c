@@ -224,7 +224,7 @@ static int build_mhs(sme_ctx_t *x, char *err)
     if (!start || !list || !x->fmap) {
         free(start);
         free(list);
-        return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+        return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     }
     for (int i = 0; i < T->nitems; i++)
         if (T->items[i].type == ITEM_EXPR)
@@ -235,7 +235,7 @@ static int build_mhs(sme_ctx_t *x, char *err)
     if (!fill) {
         free(start);
         free(list);
-        return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+        return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     }
     memcpy(fill, start, (size_t)nf * sizeof *fill);
     for (int i = 0; i < T->nitems; i++)
@@ -245,7 +245,7 @@ static int build_mhs(sme_ctx_t *x, char *err)
     /* base functor -> the target functor of the same name, kind and arity */
     double estimate = 0;
     for (int f = 0; f < B->nfunctors; f++) {
-        int g = sme_case_find_functor(T, sme_fname(B, f));
+        int g = cdsr_sme_case_find_functor(T, sme_fname(B, f));
         if (g >= 0 && (T->functors[g].kind != B->functors[f].kind || T->functors[g].arity != B->functors[f].arity))
             g = -1;
         if (g >= 0 && B->functors[f].kind == CDSR_SME_ATTRIBUTE && !x->opt.match_attributes)
@@ -260,16 +260,16 @@ static int build_mhs(sme_ctx_t *x, char *err)
     if (estimate > CDSR_SME_MAX_MHS) {
         free(start);
         free(list);
-        return sme_errf(err, CDSR_SME_ELIMIT,
-                        "match: these cases could make up to %.0f match hypotheses, above the limit of %d", estimate,
-                        CDSR_SME_MAX_MHS);
+        return cdsr_sme_errf(err, CDSR_SME_ELIMIT,
+                             "match: these cases could make up to %.0f match hypotheses, above the limit of %d",
+                             estimate, CDSR_SME_MAX_MHS);
     }
     /* size the MH map once for the likely count, so it rarely rehashes */
     while ((double)x->map_cap < estimate && x->map_cap < ((size_t)1 << 22))
         if (map_grow(x) != 0) {
             free(start);
             free(list);
-            return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+            return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
         }
     int rc = 0;
     for (int b = 0; b < B->nitems && rc == 0; b++) {
@@ -283,9 +283,9 @@ static int build_mhs(sme_ctx_t *x, char *err)
                 continue;
             int id = make_mh(x, b, t, MH_EXPR);
             if (id == -2)
-                rc = sme_errf(err, CDSR_SME_ELIMIT, "match: more than %d match hypotheses", CDSR_SME_MAX_MHS);
+                rc = cdsr_sme_errf(err, CDSR_SME_ELIMIT, "match: more than %d match hypotheses", CDSR_SME_MAX_MHS);
             else if (id < 0)
-                rc = sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+                rc = cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
             if (rc)
                 break;
         }
@@ -687,7 +687,7 @@ static int uf_find(int *parent, int r)
     return r;
 }
 
-int sme_islands(sme_ctx_t *x, const uint8_t *active, double *island)
+int cdsr_sme_islands(sme_ctx_t *x, const uint8_t *active, double *island)
 {
     int n = x->nkernels, nact = 0;
     int *list = malloc(((size_t)n + 1) * sizeof *list);
@@ -794,7 +794,7 @@ static int find_islands(sme_ctx_t *x)
     double limit = hub_limit(x);
     for (int m = 0; m < x->nmhs; m++)
         x->hub[m] = x->inv0[m + 1] - x->inv0[m] > limit;
-    if (sme_islands(x, NULL, w) != 0) {
+    if (cdsr_sme_islands(x, NULL, w) != 0) {
         free(w);
         return -1;
     }
@@ -815,7 +815,7 @@ static int rank_kernels(sme_ctx_t *x)
 
 /* ---- setup and teardown ---- */
 
-void sme_ctx_free(sme_ctx_t *x)
+void cdsr_sme_ctx_free(sme_ctx_t *x)
 {
     free(x->fmap);
     free(x->map_key);
@@ -840,17 +840,17 @@ void sme_ctx_free(sme_ctx_t *x)
     free(x->inv);
     free(x->base_npar);
     free(x->hub);
-    sme_merge_free(x);
+    cdsr_sme_merge_free(x);
     memset(x, 0, sizeof *x);
 }
 
 static int resolve_item(const cdsr_sme_case_t *c, const char *text, const char *what, const char *side, char *err)
 {
     if (!text)
-        return sme_errf(err, CDSR_SME_EARG, "%s: no %s item given", what, side);
-    int it = sme_case_find_item(c, text);
+        return cdsr_sme_errf(err, CDSR_SME_EARG, "%s: no %s item given", what, side);
+    int it = cdsr_sme_case_find_item(c, text);
     if (it < 0)
-        return sme_errf(err, CDSR_SME_ECONSTRAINT, "%s: %s item %s is not in the %s case", what, side, text, side);
+        return cdsr_sme_errf(err, CDSR_SME_ECONSTRAINT, "%s: %s item %s is not in the %s case", what, side, text, side);
     return it;
 }
 
@@ -860,13 +860,13 @@ static int setup_constraints(sme_ctx_t *x, char *err)
     x->req_t_of_b = malloc(((size_t)x->base->nitems + 1) * sizeof(int));
     x->req_b_of_t = malloc(((size_t)x->target->nitems + 1) * sizeof(int));
     if (!x->req_t_of_b || !x->req_b_of_t)
-        return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+        return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     memset(x->req_t_of_b, 0xff, ((size_t)x->base->nitems + 1) * sizeof(int));
     memset(x->req_b_of_t, 0xff, ((size_t)x->target->nitems + 1) * sizeof(int));
     x->must = malloc(((size_t)o->nmust_map + o->nrequired + 1) * sizeof *x->must);
     x->excl = malloc(((size_t)o->nexcluded + 1) * sizeof *x->excl);
     if (!x->must || !x->excl)
-        return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+        return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     for (int i = 0; i < o->nrequired; i++) {
         int b = resolve_item(x->base, o->required[i].base, "required correspondence", "base", err);
         if (b < 0)
@@ -875,8 +875,9 @@ static int setup_constraints(sme_ctx_t *x, char *err)
         if (t < 0)
             return t;
         if ((x->req_t_of_b[b] >= 0 && x->req_t_of_b[b] != t) || (x->req_b_of_t[t] >= 0 && x->req_b_of_t[t] != b))
-            return sme_errf(err, CDSR_SME_ECONSTRAINT, "required correspondences %s <-> %s and another are not one-to-one",
-                            o->required[i].base, o->required[i].target);
+            return cdsr_sme_errf(err, CDSR_SME_ECONSTRAINT,
+                                 "required correspondences %s <-> %s and another are not one-to-one",
+                                 o->required[i].base, o->required[i].target);
         x->req_t_of_b[b] = t;
         x->req_b_of_t[t] = b;
         x->must[x->nmust++] = b;
@@ -904,20 +905,21 @@ static int setup_constraints(sme_ctx_t *x, char *err)
 static int check_options(const cdsr_sme_options_t *o, char *err)
 {
     if (o->max_mappings < 1 || o->max_mappings > CDSR_SME_MAX_MAPPINGS)
-        return sme_errf(err, CDSR_SME_EARG, "max_mappings %d outside 1..%d", o->max_mappings, CDSR_SME_MAX_MAPPINGS);
+        return cdsr_sme_errf(err, CDSR_SME_EARG, "max_mappings %d outside 1..%d", o->max_mappings,
+                             CDSR_SME_MAX_MAPPINGS);
     if (!(o->cutoff >= 0 && o->cutoff <= 1))
-        return sme_errf(err, CDSR_SME_EARG, "cutoff %g outside [0, 1]", o->cutoff);
+        return cdsr_sme_errf(err, CDSR_SME_EARG, "cutoff %g outside [0, 1]", o->cutoff);
     if (!(o->trickle_down >= 0 && isfinite(o->trickle_down)))
-        return sme_errf(err, CDSR_SME_EARG, "trickle_down %g must be finite and >= 0", o->trickle_down);
+        return cdsr_sme_errf(err, CDSR_SME_EARG, "trickle_down %g must be finite and >= 0", o->trickle_down);
     if (!(o->same_functor >= 0 && isfinite(o->same_functor)) || !(o->same_function >= 0 && isfinite(o->same_function)))
-        return sme_errf(err, CDSR_SME_EARG, "local scores must be finite and >= 0");
+        return cdsr_sme_errf(err, CDSR_SME_EARG, "local scores must be finite and >= 0");
     if (!(o->max_score >= 0 && isfinite(o->max_score)))
-        return sme_errf(err, CDSR_SME_EARG, "max_score %g must be finite and >= 0", o->max_score);
+        return cdsr_sme_errf(err, CDSR_SME_EARG, "max_score %g must be finite and >= 0", o->max_score);
     if (o->nrequired < 0 || o->nexcluded < 0 || o->nmust_map < 0 || (o->nrequired && !o->required) ||
         (o->nexcluded && !o->excluded) || (o->nmust_map && !o->must_map))
-        return sme_errf(err, CDSR_SME_EARG, "constraint arrays and counts disagree");
+        return cdsr_sme_errf(err, CDSR_SME_EARG, "constraint arrays and counts disagree");
     if (o->nrequired > CDSR_SME_MAX_ITEMS || o->nexcluded > CDSR_SME_MAX_ITEMS || o->nmust_map > CDSR_SME_MAX_ITEMS)
-        return sme_errf(err, CDSR_SME_ELIMIT, "more than %d constraints", CDSR_SME_MAX_ITEMS);
+        return cdsr_sme_errf(err, CDSR_SME_ELIMIT, "more than %d constraints", CDSR_SME_MAX_ITEMS);
     return 0;
 }
 
@@ -925,10 +927,10 @@ int cdsr_sme_match(const cdsr_sme_case_t *base, const cdsr_sme_case_t *target, c
                    cdsr_sme_result_t **out, char *err)
 {
     if (!out)
-        return sme_errf(err, CDSR_SME_EARG, "match: no result pointer");
+        return cdsr_sme_errf(err, CDSR_SME_EARG, "match: no result pointer");
     *out = NULL;
     if (!base || !target)
-        return sme_errf(err, CDSR_SME_EARG, "match: no base or target case");
+        return cdsr_sme_errf(err, CDSR_SME_EARG, "match: no base or target case");
     cdsr_sme_options_t defaults;
     if (!opt) {
         cdsr_sme_options_default(&defaults);
@@ -947,7 +949,7 @@ int cdsr_sme_match(const cdsr_sme_case_t *base, const cdsr_sme_case_t *target, c
     if (rc == 0) {
         x.base_npar = calloc(nb, sizeof *x.base_npar);
         if (!x.base_npar)
-            rc = sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+            rc = cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
         else
             for (int i = 0; i < base->nitems; i++)
                 if (base->items[i].type == ITEM_EXPR)
@@ -955,7 +957,7 @@ int cdsr_sme_match(const cdsr_sme_case_t *base, const cdsr_sme_case_t *target, c
                         x.base_npar[base->args[base->items[i].args + a]]++;
     }
     if (rc == 0 && map_grow(&x) != 0)
-        rc = sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+        rc = cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     if (rc == 0)
         rc = build_mhs(&x, err);
     if (rc == 0) {
@@ -969,15 +971,15 @@ int cdsr_sme_match(const cdsr_sme_case_t *base, const cdsr_sme_case_t *target, c
         x.scratch = malloc(n * sizeof *x.scratch);
         x.acc = malloc(n * sizeof *x.acc);
         if (!x.bstamp || !x.bmark || !x.tstamp || !x.tmark || !x.visit || !x.stack || !x.scratch || !x.acc)
-            rc = sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+            rc = cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     }
     if (rc == 0) {
         check_consistency(&x);
         if (find_kernels(&x) != 0 || rank_kernels(&x) != 0)
-            rc = sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+            rc = cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     }
     if (rc == 0)
-        rc = sme_merge(&x, out, err);
-    sme_ctx_free(&x);
+        rc = cdsr_sme_merge(&x, out, err);
+    cdsr_sme_ctx_free(&x);
     return rc;
 }

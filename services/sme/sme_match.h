@@ -65,12 +65,12 @@ typedef struct {
     sme_gmap_t *gmaps; int ngmaps;
 } sme_ctx_t;
 
-int sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err);
+int cdsr_sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err);
 /* Island weights (sme_match.c) of the kernels with active[k] set (all
  * when active is NULL), into island[k]; -1 on no memory. */
-int sme_islands(sme_ctx_t *x, const uint8_t *active, double *island);
-void sme_merge_free(sme_ctx_t *x);
+int cdsr_sme_islands(sme_ctx_t *x, const uint8_t *active, double *island);
+void cdsr_sme_merge_free(sme_ctx_t *x);
 /* Builds the result's mappings from x->gmaps (in sme_result.c). */
-int sme_build_result(sme_ctx_t *x, cdsr_sme_result_t **out, char *err);
+int cdsr_sme_build_result(sme_ctx_t *x, cdsr_sme_result_t **out, char *err);
 
 #endif

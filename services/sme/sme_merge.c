@@ -29,7 +29,7 @@ enum { K_FREE = 0, K_ADDED = 1, K_DEAD = 2 };
 #define RESEED_BY_ISLAND 4
 #define RESEED_MIN_KERNELS 16
 
-void sme_merge_free(sme_ctx_t *x)
+void cdsr_sme_merge_free(sme_ctx_t *x)
 {
     free(x->in_map);
     free(x->kstate);
@@ -256,7 +256,7 @@ static int build_one(sme_ctx_t *x, int seed)
         }
         if (nact < RESEED_MIN_KERNELS)
             break; /* too few left for islands to matter */
-        if (sme_islands(x, x->active, x->isl) != 0)
+        if (cdsr_sme_islands(x, x->active, x->isl) != 0)
             return -1;
         int seed = -1;
         for (int k = 0; k < x->nkernels; k++)
@@ -328,7 +328,7 @@ static int keep_mapping(sme_ctx_t *x, int seed)
     return 0;
 }
 
-int sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
+int cdsr_sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
 {
     size_t nm = (size_t)x->nmhs + 1, nk = (size_t)x->nkernels + 1;
     int attempts = x->opt.max_mappings * (x->nmust ? 2 : 1);
@@ -346,7 +346,7 @@ int sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
     x->isl = malloc(nk * sizeof *x->isl);
     if (!x->in_map || !x->kstate || !x->kused || !x->bpart || !x->tpart || !x->need || !x->freeq || !x->mlist ||
         !x->gain || !x->gmaps || !x->active || !x->isl)
-        return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+        return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     /* Seeds: the best kernels not yet in an earlier mapping; with must-map
      * items, also the best unused kernels that hold them. */
     for (int a = 0; a < attempts; a++) {
@@ -371,12 +371,12 @@ int sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
         }
         int ok = build_one(x, seed);
         if (ok < 0)
-            return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+            return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
         for (int k = 0; k < x->nkernels; k++)
             if (x->kstate[k] == K_ADDED)
                 x->kused[k] = 1;
         if (ok && keep_mapping(x, seed) != 0)
-            return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+            return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     }
-    return sme_build_result(x, out, err);
+    return cdsr_sme_build_result(x, out, err);
 }

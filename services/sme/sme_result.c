@@ -5,7 +5,7 @@
 
 #include "sme_match.h"
 
-void *sme_arena_alloc(sme_chunk_t **arena, size_t n)
+void *cdsr_sme_arena_alloc(sme_chunk_t **arena, size_t n)
 {
     n = (n + sizeof(max_align_t) - 1) / sizeof(max_align_t) * sizeof(max_align_t);
     sme_chunk_t *c = *arena;
@@ -24,7 +24,7 @@ void *sme_arena_alloc(sme_chunk_t **arena, size_t n)
     return p;
 }
 
-void sme_arena_free(sme_chunk_t *arena)
+void cdsr_sme_arena_free(sme_chunk_t *arena)
 {
     while (arena) {
         sme_chunk_t *n = arena->next;
@@ -37,7 +37,7 @@ void cdsr_sme_result_free(cdsr_sme_result_t *r)
 {
     if (!r)
         return;
-    sme_arena_free(r->arena);
+    cdsr_sme_arena_free(r->arena);
     free(r);
 }
 
@@ -131,7 +131,7 @@ static int fill_target(builder_t *B, cdsr_sme_term_t *out, int t)
     out->kind = CDSR_SME_TERM_EXPR;
     out->name = B->tp + T->functors[it->fn].name;
     out->nargs = it->nargs;
-    cdsr_sme_term_t *args = sme_arena_alloc(&B->r->arena, (size_t)it->nargs * sizeof *args);
+    cdsr_sme_term_t *args = cdsr_sme_arena_alloc(&B->r->arena, (size_t)it->nargs * sizeof *args);
     if (!args)
         return -1;
     for (int i = 0; i < it->nargs; i++)
@@ -152,7 +152,7 @@ static int fill_inference(builder_t *B, cdsr_sme_term_t *out, int b, int *nsk)
     if (it->type == ITEM_ENTITY) {
         const char *name = B->bp + it->text;
         size_t n = strlen(name) + 12;
-        char *s = sme_arena_alloc(&B->r->arena, n);
+        char *s = cdsr_sme_arena_alloc(&B->r->arena, n);
         if (!s)
             return -1;
         snprintf(s, n, "(:skolem %s)", name);
@@ -171,7 +171,7 @@ static int fill_inference(builder_t *B, cdsr_sme_term_t *out, int b, int *nsk)
     out->kind = CDSR_SME_TERM_EXPR;
     out->name = B->bp + C->functors[it->fn].name;
     out->nargs = it->nargs;
-    cdsr_sme_term_t *args = sme_arena_alloc(&B->r->arena, (size_t)it->nargs * sizeof *args);
+    cdsr_sme_term_t *args = cdsr_sme_arena_alloc(&B->r->arena, (size_t)it->nargs * sizeof *args);
     if (!args)
         return -1;
     for (int i = 0; i < it->nargs; i++)
@@ -212,7 +212,7 @@ static int build_mapping(builder_t *B, const sme_gmap_t *g, cdsr_sme_mapping_t *
         if (h->type != MH_ENTITY && x->target->items[h->t].fact >= 0)
             d->ntarget_facts++;
     }
-    d->corrs = sme_arena_alloc(&B->r->arena, ((size_t)g->n + 1) * sizeof *d->corrs);
+    d->corrs = cdsr_sme_arena_alloc(&B->r->arena, ((size_t)g->n + 1) * sizeof *d->corrs);
     if (!d->corrs)
         return -1;
     for (int pass = 0; pass < 2; pass++)
@@ -237,8 +237,8 @@ static int build_mapping(builder_t *B, const sme_gmap_t *g, cdsr_sme_mapping_t *
         if (x->base_npar[b] == 0 && x->bpart[b] < 0 && grounded(x, b))
             n++;
     }
-    d->infs = sme_arena_alloc(&B->r->arena, ((size_t)n + 1) * sizeof *d->infs);
-    cdsr_sme_term_t *terms = sme_arena_alloc(&B->r->arena, ((size_t)n + 1) * sizeof *terms);
+    d->infs = cdsr_sme_arena_alloc(&B->r->arena, ((size_t)n + 1) * sizeof *d->infs);
+    cdsr_sme_term_t *terms = cdsr_sme_arena_alloc(&B->r->arena, ((size_t)n + 1) * sizeof *terms);
     if (!d->infs || !terms)
         return -1;
     for (int f = 0; f < C->nfacts; f++) {
@@ -251,7 +251,7 @@ static int build_mapping(builder_t *B, const sme_gmap_t *g, cdsr_sme_mapping_t *
         if (fill_inference(B, t, b, &nsk) != 0)
             return -1;
         int len = cdsr_sme_term_format(t, NULL, 0);
-        char *s = sme_arena_alloc(&B->r->arena, (size_t)len + 1);
+        char *s = cdsr_sme_arena_alloc(&B->r->arena, (size_t)len + 1);
         if (!s)
             return -1;
         cdsr_sme_term_format(t, s, (size_t)len + 1);
@@ -265,11 +265,11 @@ static int build_mapping(builder_t *B, const sme_gmap_t *g, cdsr_sme_mapping_t *
     return 0;
 }
 
-int sme_build_result(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
+int cdsr_sme_build_result(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
 {
     cdsr_sme_result_t *r = calloc(1, sizeof *r);
     if (!r)
-        return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+        return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     r->stats.mhs = x->nmhs;
     r->stats.kernels = x->nkernels;
     r->stats.root_mhs = x->nroots;
@@ -288,12 +288,12 @@ int sme_build_result(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
     while (keep < n && keep < x->opt.max_mappings && x->gmaps[order[keep]].score >= x->opt.cutoff * x->gmaps[order[0]].score)
         keep++;
     builder_t B = {.x = x, .r = r};
-    char *bp = sme_arena_alloc(&r->arena, x->base->pool.len + 1);
-    char *tp = sme_arena_alloc(&r->arena, x->target->pool.len + 1);
-    r->mappings = sme_arena_alloc(&r->arena, ((size_t)keep + 1) * sizeof *r->mappings);
+    char *bp = cdsr_sme_arena_alloc(&r->arena, x->base->pool.len + 1);
+    char *tp = cdsr_sme_arena_alloc(&r->arena, x->target->pool.len + 1);
+    r->mappings = cdsr_sme_arena_alloc(&r->arena, ((size_t)keep + 1) * sizeof *r->mappings);
     if (!bp || !tp || !r->mappings) {
         cdsr_sme_result_free(r);
-        return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+        return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     }
     if (x->base->pool.len)
         memcpy(bp, x->base->pool.buf, x->base->pool.len);
@@ -304,7 +304,7 @@ int sme_build_result(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
     for (int i = 0; i < keep; i++) {
         if (build_mapping(&B, &x->gmaps[order[i]], &r->mappings[i]) != 0) {
             cdsr_sme_result_free(r);
-            return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+            return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
         }
         r->nmappings++;
     }

@@ -2,11 +2,13 @@
 # The build's layout and the libraries' names, checked statically: a
 # module.mk under services/ or tools/ builds only sources of its own
 # directory (a service's programs and libraries are defined beside its
-# code). No bus.
+# code), and the engine's library exports only cdsr_-prefixed globals
+# (nm; C has one namespace). No bus.
 set -u
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 BIN=${BIN:-$ROOT/build/bin}
 case $BIN in /*) ;; *) BIN=$ROOT/$BIN ;; esac
+LIBDIR=$(dirname "$BIN")/lib
 FAILED=0
 ok() { echo "ok - $*"; }
 not_ok() { echo "not ok - $*"; FAILED=1; }
@@ -21,4 +23,12 @@ for mk in services/*/module.mk tools/*/module.mk; do
   else not_ok "$mk builds sources of other modules: $(echo $stray)"; fi
 done
 
+for lib in libcdsr_sme.a; do
+  a=$LIBDIR/$lib
+  if [ ! -f "$a" ]; then not_ok "$lib: not built ($a)"; continue; fi
+  # defined globals (T D B R ...), lower-case types are local
+  bad=$(nm -g --defined-only "$a" 2>/dev/null | awk 'NF == 3 && $2 ~ /[A-Z]/ {print $3}' | grep -v '^cdsr_' | sort -u)
+  if [ -z "$bad" ]; then ok "$lib exports only cdsr_ names"
+  else not_ok "$lib exports unprefixed globals: $(echo $bad)"; fi
+done
 exit $FAILED
