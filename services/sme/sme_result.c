@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "json.h"
 #include "sme_match.h"
 
 void *cdsr_sme_arena_alloc(sme_chunk_t **arena, size_t n)
@@ -332,21 +333,6 @@ int cdsr_sme_result_print(const cdsr_sme_result_t *r, FILE *f)
     return ferror(f) ? CDSR_SME_EIO : 0;
 }
 
-static void json_str(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\')
-            fprintf(f, "\\%c", c);
-        else if (c < 0x20)
-            fprintf(f, "\\u%04x", c);
-        else
-            fputc(c, f);
-    }
-    fputc('"', f);
-}
-
 int cdsr_sme_result_print_json(const cdsr_sme_result_t *r, FILE *f)
 {
     fprintf(f, "{\"match_hypotheses\":%ld,\"kernels\":%ld,\"mappings\":[", r->stats.mhs, r->stats.kernels);
@@ -356,17 +342,17 @@ int cdsr_sme_result_print_json(const cdsr_sme_result_t *r, FILE *f)
                 d->ntarget_facts);
         for (int c = 0; c < d->ncorrs; c++) {
             fprintf(f, "%s{\"base\":", c ? "," : "");
-            json_str(f, d->corrs[c].base);
+            cdsr_json_string(f, d->corrs[c].base);
             fprintf(f, ",\"target\":");
-            json_str(f, d->corrs[c].target);
+            cdsr_json_string(f, d->corrs[c].target);
             fprintf(f, ",\"entity\":%s,\"score\":%.17g}", d->corrs[c].is_entity ? "true" : "false", d->corrs[c].score);
         }
         fprintf(f, "],\"inferences\":[");
         for (int c = 0; c < d->ninfs; c++) {
             fprintf(f, "%s{\"inference\":", c ? "," : "");
-            json_str(f, d->infs[c].text);
+            cdsr_json_string(f, d->infs[c].text);
             fprintf(f, ",\"from\":");
-            json_str(f, d->infs[c].base_text);
+            cdsr_json_string(f, d->infs[c].base_text);
             fprintf(f, ",\"skolems\":%d,\"strength\":%.17g}", d->infs[c].nskolems, d->infs[c].strength);
         }
         fprintf(f, "]}");

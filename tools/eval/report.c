@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "json.h"
 #include "paper.h"
 
 #define CELL_MAX 96
@@ -261,18 +262,6 @@ int cdsr_eval_report_markdown(const cdsr_eval_results_t *res, const cdsr_eval_re
     return rc ? -1 : 0;
 }
 
-static int json_string(FILE *f, const char *s)
-{
-    int rc = fputc('"', f) == EOF;
-    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
-        if (*p == '"' || *p == '\\') rc |= fprintf(f, "\\%c", *p) < 0;
-        else if (*p < 0x20) rc |= fprintf(f, "\\u%04x", *p) < 0;
-        else rc |= fputc(*p, f) == EOF;
-    }
-    rc |= fputc('"', f) == EOF;
-    return rc ? -1 : 0;
-}
-
 static int json_pr(FILE *f, const cdsr_eval_pr_acc_t *a, const cdsr_eval_paper_pr_t *paper)
 {
     int rc = fprintf(f, "{\"p\": %.6f, \"p_sd\": %.6f, \"r\": %.6f, \"r_sd\": %.6f, \"n\": %ld, "
@@ -306,7 +295,7 @@ int cdsr_eval_report_json(const cdsr_eval_results_t *res, const cdsr_eval_report
         return -1;
     }
     int rc = fprintf(f, "{\n  \"source\": ") < 0;
-    rc |= json_string(f, res->source);
+    rc |= cdsr_json_string(f, res->source);
     rc |= fprintf(f, ",\n  \"sd\": \"%s\",\n  \"instances\": %d,\n", o->sample_sd ? "sample" : "population",
                   s->ninstances) < 0;
     rc |= json_cell(f, &s->overall, cdsr_eval_paper_overall(), "  ");
@@ -316,7 +305,7 @@ int cdsr_eval_report_json(const cdsr_eval_results_t *res, const cdsr_eval_report
     for (int i = 0; i < n; i++) {
         int t = order[i];
         rc |= fprintf(f, "%s\n    ", i ? "," : "") < 0;
-        rc |= json_string(f, s->types[t]);
+        rc |= cdsr_json_string(f, s->types[t]);
         rc |= fprintf(f, ": {\n") < 0;
         rc |= json_cell(f, &s->by_type[t], cdsr_eval_paper_type(s->types[t]), "      ");
         rc |= fprintf(f, "\n    }") < 0;
@@ -327,9 +316,9 @@ int cdsr_eval_report_json(const cdsr_eval_results_t *res, const cdsr_eval_report
     int nw = w ? cdsr_eval_rank_instances(res, w, cap) : 0;
     for (int i = 0; i < nw && i < cap; i++) {
         rc |= fprintf(f, "%s\n    {\"room\": ", i ? "," : "") < 0;
-        rc |= json_string(f, w[i].room);
+        rc |= cdsr_json_string(f, w[i].room);
         rc |= fprintf(f, ", \"region_type\": ") < 0;
-        rc |= json_string(f, w[i].region_type);
+        rc |= cdsr_json_string(f, w[i].region_type);
         rc |= fprintf(f, ", \"p\": %.6f, \"r\": %.6f, \"n\": %d}", w[i].p, w[i].r, w[i].n) < 0;
     }
     free(w);

@@ -7,24 +7,6 @@ static const char *status_name(int s)
     return s >= 0 && s <= 7 ? names[s] : "unknown-status";
 }
 
-void cdsr_json_string(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (const unsigned char *p = (const unsigned char *)(s ? s : ""); *p; p++) {
-        if (*p == '"' || *p == '\\')
-            fprintf(f, "\\%c", *p);
-        else if (*p == '\n')
-            fputs("\\n", f);
-        else if (*p == '\t')
-            fputs("\\t", f);
-        else if (*p < 0x20)
-            fprintf(f, "\\u%04x", *p);
-        else
-            fputc(*p, f);
-    }
-    fputc('"', f);
-}
-
 void cdsr_json_result(FILE *f, const cdsr_region_result_t *r, double area)
 {
     fprintf(f, "{\"query_id\":%lld,\"status\":%d,\"status_name\":", (long long)r->query_id, r->status);

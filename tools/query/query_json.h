@@ -7,9 +7,8 @@
 #include <stdio.h>
 
 #include "cdsr_region_result_t.h"
+#include "json.h"
 
-/* A JSON string literal of s (quotes, escapes). */
-void cdsr_json_string(FILE *f, const char *s);
 /* The result as one JSON object (no newline). area is the polygon's area. */
 void cdsr_json_result(FILE *f, const cdsr_region_result_t *r, double area);
 
