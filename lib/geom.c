@@ -116,20 +116,26 @@ bool cdsr_polygon_finite(const cdsr_polygon_t *p)
     return true;
 }
 
-bool cdsr_polygon_self_intersects(const cdsr_polygon_t *p)
+bool cdsr_polygon_find_crossing(const cdsr_polygon_t *p, int *ei, int *ej)
 {
     int n = p->n;
-    for (int i = 0; i < n; i++) {
-        for (int j = i + 1; j < n; j++) {
+    for (int i = 0; i < n; i++)
+        for (int j = i + 2; j < n; j++) {
             /* Edges that share a vertex touch by construction. */
-            if (j == i + 1 || (i == 0 && j == n - 1))
+            if (i == 0 && j == n - 1)
                 continue;
-            if (cdsr_segments_intersect(p->v[i], p->v[(i + 1) % n], p->v[j], p->v[(j + 1) % n]))
+            if (cdsr_segments_intersect(p->v[i], p->v[i + 1], p->v[j], p->v[(j + 1) % n])) {
+                if (ei)
+                    *ei = i;
+                if (ej)
+                    *ej = j;
                 return true;
+            }
         }
-    }
     return false;
 }
+
+bool cdsr_polygon_self_intersects(const cdsr_polygon_t *p) { return cdsr_polygon_find_crossing(p, NULL, NULL); }
 
 void cdsr_polygon_box(cdsr_polygon_t *out, cdsr_pose2_t pose, double hx, double hy)
 {

@@ -43,6 +43,11 @@ void cdsr_polygon_make_ccw(cdsr_polygon_t *p);
 bool cdsr_polygon_contains(const cdsr_polygon_t *p, cdsr_vec2_t q);
 /* True when every vertex is finite (no NaN, no infinity). */
 bool cdsr_polygon_finite(const cdsr_polygon_t *p);
+/* The first pair of non-adjacent edges that touch or cross, as the start
+ * vertices i < j of the edges (i, i+1) and (j, j+1), in order of i then j;
+ * false when there is none. ei, ej may be NULL. The one edge-crossing
+ * test of the code base. */
+bool cdsr_polygon_find_crossing(const cdsr_polygon_t *p, int *ei, int *ej);
 /* True when two non-adjacent edges touch or cross. */
 bool cdsr_polygon_self_intersects(const cdsr_polygon_t *p);
 /* Axis-aligned box of half-sizes (hx, hy) at pose, as a CCW polygon. */

@@ -269,13 +269,6 @@ static int no_more(ctx_t *c, int i, const char *usage)
     return 0;
 }
 
-/* Two segments of a polygon, i and j, not neighbours. */
-static bool edges_cross(const cdsr_polygon_t *p, int i, int j)
-{
-    int n = p->n;
-    return cdsr_segments_intersect(p->v[i], p->v[(i + 1) % n], p->v[j], p->v[(j + 1) % n]);
-}
-
 /* Checks a polygon read from tokens first..; col is the first vertex's. */
 static int check_polygon(ctx_t *c, const cdsr_polygon_t *p, int col, const char *what)
 {
@@ -293,14 +286,10 @@ static int check_polygon(ctx_t *c, const cdsr_polygon_t *p, int col, const char 
             return fail(c, col, "%s is self-intersecting (edges %d and %d overlap), expected a simple polygon", what,
                         i + 1, (i + 1) % n + 1);
     }
-    for (int i = 0; i < n; i++)
-        for (int j = i + 2; j < n; j++) {
-            if (i == 0 && j == n - 1)
-                continue;
-            if (edges_cross(p, i, j))
-                return fail(c, col, "%s is self-intersecting (edges %d and %d cross), expected a simple polygon",
-                            what, i + 1, j + 1);
-        }
+    int ei, ej;
+    if (cdsr_polygon_find_crossing(p, &ei, &ej))
+        return fail(c, col, "%s is self-intersecting (edges %d and %d cross), expected a simple polygon", what,
+                    ei + 1, ej + 1);
     if (cdsr_polygon_area(p) < 1e-9)
         return fail(c, col, "%s has zero area, expected a simple polygon", what);
     return 0;

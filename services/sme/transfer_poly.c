@@ -151,24 +151,6 @@ bool cdsr_transfer_is_convex(const cdsr_polygon_t *p)
     return fabs(turning) < 3 * M_PI;
 }
 
-/* The first pair of non-adjacent edges that share a point, as edge start
- * indices i < j; false when the polygon is simple. */
-static bool find_crossing(const cdsr_polygon_t *p, int *ei, int *ej)
-{
-    int n = p->n;
-    for (int i = 0; i < n; i++)
-        for (int j = i + 2; j < n; j++) {
-            if (i == 0 && j == n - 1)
-                continue;
-            if (cdsr_segments_intersect(p->v[i], p->v[i + 1], p->v[j], p->v[(j + 1) % n])) {
-                *ei = i;
-                *ej = j;
-                return true;
-            }
-        }
-    return false;
-}
-
 int cdsr_transfer_make_simple(cdsr_polygon_t *p)
 {
     if (!cdsr_polygon_finite(p))
@@ -180,7 +162,7 @@ int cdsr_transfer_make_simple(cdsr_polygon_t *p)
     int how = CDSR_SIMPLE_ALREADY;
     int limit = 4 * p->n * p->n;
     int i, j;
-    while (find_crossing(p, &i, &j)) {
+    while (cdsr_polygon_find_crossing(p, &i, &j)) {
         if (limit-- <= 0) {
             cdsr_polygon_t h;
             cdsr_transfer_convex_hull(p, &h);

@@ -40,6 +40,18 @@ static void test_bowtie_self_intersects(void **state)
     cdsr_polygon_t square = {4, {{0, 0}, {2, 0}, {2, 2}, {0, 2}}};
     assert_true(cdsr_polygon_self_intersects(&bowtie));
     assert_false(cdsr_polygon_self_intersects(&square));
+    /* The crossing pair: edges (0,0)-(2,2) and (2,0)-(0,2), starts 0 and 2;
+     * the closing edge of a square never pairs with its first. */
+    int i = -1, j = -1;
+    assert_true(cdsr_polygon_find_crossing(&bowtie, &i, &j));
+    assert_int_equal(i, 0);
+    assert_int_equal(j, 2);
+    assert_false(cdsr_polygon_find_crossing(&square, &i, &j));
+    /* A pentagram: its first edge (0) crosses edges 2 and 3, 2 first. */
+    cdsr_polygon_t star = {5, {{0, 10}, {-5.9, -8.1}, {9.5, 3.1}, {-9.5, 3.1}, {5.9, -8.1}}};
+    assert_true(cdsr_polygon_find_crossing(&star, &i, &j));
+    assert_int_equal(i, 0);
+    assert_int_equal(j, 2);
 }
 
 static void test_box_rotated_quarter_turn(void **state)
