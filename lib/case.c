@@ -45,6 +45,7 @@ int cdsr_case_add_fact(cdsr_case_t *c, const char *text, bool has_strength, doub
     strcpy(f->text, text);
     f->has_strength = has_strength;
     f->strength = has_strength ? strength : 0.0;
+    f->line = f->col = 0;
     return 0;
 }
 
@@ -96,11 +97,21 @@ int cdsr_case_write(const cdsr_case_t *c, FILE *f)
 static int fail(char *err, const char *name, int line, int col, const char *what)
 {
     snprintf(err, CDSR_CASE_ERROR_MAX, "%s:%d:%d: %s", name, line, col, what);
-    return -1;
+    return CDSR_CASE_EPARSE;
 }
 
-static int read_directive(cdsr_case_t *c, char *s, const char *name, int line, char *err)
+/* A bound reached: as fail(), another status. */
+static int limit(char *err, const char *name, int line, int col, const char *what)
 {
+    fail(err, name, line, col, what);
+    return CDSR_CASE_ELIMIT;
+}
+
+static int read_directive(cdsr_case_t *c, char *s, const char *name, int line, cdsr_case_directive_fn other,
+                          void *ctx, char *err)
+{
+    char whole[4096];
+    snprintf(whole, sizeof whole, "%s", s);
     char *save = NULL;
     char *word = strtok_r(s, " \t\r\n", &save);
     if (!word)
@@ -122,7 +133,7 @@ static int read_directive(cdsr_case_t *c, char *s, const char *name, int line, c
         if (*end1 || *end2 || !isfinite(x) || !isfinite(y))
             return fail(err, name, line, 3, "anchor coordinates must be finite numbers");
         if (cdsr_case_add_anchor(c, e, fn, (cdsr_vec2_t){x, y}) != 0)
-            return fail(err, name, line, 3, "anchor names too long or too many anchors");
+            return limit(err, name, line, 3, "anchor names too long or too many anchors");
         return 0;
     }
     if (strcmp(word, "room") == 0) {
@@ -138,15 +149,22 @@ static int read_directive(cdsr_case_t *c, char *s, const char *name, int line, c
             if (*end1 || *end2 || !isfinite(x) || !isfinite(y))
                 return fail(err, name, line, 3, "room coordinates must be finite numbers");
             if (c->room_polygon.n >= CDSR_POLYGON_MAX)
-                return fail(err, name, line, 3, "room polygon has more than CDSR_POLYGON_MAX vertices");
+                return limit(err, name, line, 3, "room polygon has more than CDSR_POLYGON_MAX vertices");
             c->room_polygon.v[c->room_polygon.n++] = (cdsr_vec2_t){x, y};
         }
         return 0;
     }
-    return 0; /* an unknown directive is a comment, for forward compatibility */
+    /* an unknown directive is a comment, for forward compatibility */
+    return other && other(ctx, whole, name, line, err) != 0 ? CDSR_CASE_EDIRECTIVE : 0;
 }
 
 int cdsr_case_read(cdsr_case_t *c, FILE *f, const char *name, char *err)
+{
+    return cdsr_case_read_with(c, f, name, NULL, NULL, err);
+}
+
+int cdsr_case_read_with(cdsr_case_t *c, FILE *f, const char *name, cdsr_case_directive_fn other, void *ctx,
+                        char *err)
 {
     char buf[4096];
     int line = 0;
@@ -154,7 +172,7 @@ int cdsr_case_read(cdsr_case_t *c, FILE *f, const char *name, char *err)
         line++;
         size_t len = strlen(buf);
         if (len == sizeof buf - 1 && buf[len - 1] != '\n')
-            return fail(err, name, line, (int)len, "line longer than 4095 characters");
+            return limit(err, name, line, (int)len, "line longer than 4095 characters");
         while (len > 0 && (buf[len - 1] == '\n' || buf[len - 1] == '\r'))
             buf[--len] = '\0';
         char *s = buf;
@@ -163,8 +181,9 @@ int cdsr_case_read(cdsr_case_t *c, FILE *f, const char *name, char *err)
         if (*s == '\0')
             continue;
         if (*s == ';') {
-            if (s[1] == '@' && read_directive(c, s + 2, name, line, err) != 0)
-                return -1;
+            int rc = s[1] == '@' ? read_directive(c, s + 2, name, line, other, ctx, err) : 0;
+            if (rc != 0)
+                return rc;
             continue;
         }
         if (*s != '(')
@@ -180,10 +199,10 @@ int cdsr_case_read(cdsr_case_t *c, FILE *f, const char *name, char *err)
                 break;
         }
         if (depth != 0 || *p != ')')
-            return fail(err, name, line, (int)(p - buf) + 1, "unbalanced parentheses: expected ')'");
+            return fail(err, name, line, (int)(s - buf) + 1, "unbalanced parentheses: expected ')'");
         size_t flen = (size_t)(p - s) + 1;
         if (flen >= CDSR_CASE_FACT_MAX)
-            return fail(err, name, line, 1, "fact longer than CDSR_CASE_FACT_MAX characters");
+            return limit(err, name, line, (int)(s - buf) + 1, "fact longer than CDSR_CASE_FACT_MAX characters");
         char fact[CDSR_CASE_FACT_MAX];
         memcpy(fact, s, flen);
         fact[flen] = '\0';
@@ -203,7 +222,9 @@ int cdsr_case_read(cdsr_case_t *c, FILE *f, const char *name, char *err)
             has = true;
         }
         if (cdsr_case_add_fact(c, fact, has, strength) != 0)
-            return fail(err, name, line, 1, "too many facts");
+            return limit(err, name, line, 1, "too many facts");
+        c->facts[c->nfacts - 1].line = line;
+        c->facts[c->nfacts - 1].col = (int)(s - buf) + 1;
     }
     if (ferror(f))
         return fail(err, name, line, 0, "read error");

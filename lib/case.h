@@ -30,6 +30,7 @@ typedef struct {
     char text[CDSR_CASE_FACT_MAX];    /* "(xPlusYZero Desk1 Desk2)" */
     bool has_strength;
     double strength;                  /* in [0, 1] when has_strength */
+    int line, col;                    /* where cdsr_case_read found it (1-based); 0 when added in code */
 } cdsr_case_fact_t;
 
 typedef struct {
@@ -57,9 +58,20 @@ const cdsr_case_anchor_t *cdsr_case_find_anchor(const cdsr_case_t *c, const char
 
 /* Writes the text form. Returns 0 or -1 on a write error. */
 int cdsr_case_write(const cdsr_case_t *c, FILE *f);
-/* Reads the text form: one fact a line, balanced parentheses, an optional
- * strength after it; ';' comments; the directives above. name stands for the
- * file in errors ("name:line:col: ..."). Returns 0 or -1 with err set. */
+/* The one reader of case text (cdsr-match's, through cdsr_sme_case_parse,
+ * too). The text form: one fact a line (a fact ends on the line it starts
+ * on), balanced parentheses, an optional strength in [0, 1] after it; ';'
+ * comments; the directives above; any other ";@" line a comment, or given
+ * to other() when there is one (SME's ";@relation NAME ARITY"
+ * declarations). name stands for the file in errors ("name:line:col: ...",
+ * an unbalanced fact at the column it starts). Returns 0, or with err set
+ * CDSR_CASE_EPARSE (malformed), CDSR_CASE_ELIMIT (a line over 4095
+ * characters, a fact over CDSR_CASE_FACT_MAX, too many facts or anchors)
+ * or CDSR_CASE_EDIRECTIVE (other() returned non-zero; it set err). */
+enum { CDSR_CASE_EPARSE = -1, CDSR_CASE_ELIMIT = -2, CDSR_CASE_EDIRECTIVE = -3 };
+typedef int (*cdsr_case_directive_fn)(void *ctx, const char *directive, const char *name, int line, char *err);
+int cdsr_case_read_with(cdsr_case_t *c, FILE *f, const char *name, cdsr_case_directive_fn other, void *ctx,
+                        char *err);
 int cdsr_case_read(cdsr_case_t *c, FILE *f, const char *name, char *err);
 int cdsr_case_load(cdsr_case_t *c, const char *path, char *err);
 

@@ -105,8 +105,10 @@ void cdsr_sme_case_free(cdsr_sme_case_t *c);
  * A fact identical to one already in the case is ignored. */
 int cdsr_sme_case_add_fact(cdsr_sme_case_t *c, const char *text, double strength,
                            const char *name, int line, char *err);
-/* Parses case text (facts, comments, declarations; a fact may span lines
- * while its parentheses are open). name stands for the file in errors. */
+/* Parses case text: lib/case.h's text form (cdsr_case_read, one fact a
+ * line, facts up to CDSR_CASE_FACT_MAX characters), whose ";@relation",
+ * ";@function", ";@attribute" and ";@declarations-required" lines are
+ * declarations here. name stands for the file in errors. */
 int cdsr_sme_case_parse(const char *text, const char *name, const cdsr_sme_vocab_t *vocab,
                         cdsr_sme_case_t **out, char *err);
 int cdsr_sme_case_load(const char *path, const cdsr_sme_vocab_t *vocab, cdsr_sme_case_t **out, char *err);

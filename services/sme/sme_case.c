@@ -647,151 +647,46 @@ int cdsr_sme_case_add_fact(cdsr_sme_case_t *c, const char *text, double strength
     return add_fact_at(c, text, strength, name, line > 0 ? line : 1, 1, err);
 }
 
-/* Blanks ';' comments inside a multi-line fact, so the parser sees only
- * the fact and columns stay where they were. */
-static void strip_comments(char *b)
+/* A ";@" line lib/case.h leaves to its caller: SME's declarations. */
+typedef struct {
+    cdsr_sme_case_t *c;
+    int rc;
+} declare_ctx_t;
+
+static int declare_directive(void *ctx, const char *d, const char *name, int line, char *err)
 {
-    bool in_comment = false;
-    for (; *b; b++) {
-        if (*b == '\n')
-            in_comment = false;
-        else if (*b == ';')
-            in_comment = true;
-        if (in_comment)
-            *b = ' ';
-    }
+    declare_ctx_t *x = ctx;
+    char kw[32] = "";
+    sscanf(d, "%31s", kw);
+    if (strcmp(kw, "relation") == 0 || strcmp(kw, "function") == 0 || strcmp(kw, "attribute") == 0 ||
+        strcmp(kw, "declarations-required") == 0)
+        x->rc = declare_line(&x->c->vocab, d, name, line, err);
+    return x->rc;
 }
 
-/* Copies the n characters of a fact at s into *buf (grown as needed) and
- * drops its comments. Returns 0, or -1 when memory runs out. */
-static int copy_fact_text(char **buf, size_t *bcap, const char *s, size_t n)
-{
-    if (n + 1 > *bcap) {
-        char *nb = realloc(*buf, n + 1);
-        if (!nb)
-            return -1;
-        *buf = nb;
-        *bcap = n + 1;
-    }
-    memcpy(*buf, s, n);
-    (*buf)[n] = '\0';
-    strip_comments(*buf);
-    return 0;
-}
-
-/* Parses the text form: facts (possibly spanning lines), an optional
- * strength after each, ';' comments, ';@' declarations. */
+/* The text form is lib/case.h's (cdsr_case_read_with, the one reader):
+ * its facts are then parsed here where the reader found them. */
 static int parse_text(cdsr_sme_case_t *c, const char *text, const char *name, char *err)
 {
-    const char *s = text;
-    int line = 1;
-    char *buf = NULL;
-    size_t bcap = 0;
-    int rc = 0;
-    while (*s && rc == 0) {
-        /* one logical line: skip blanks */
-        while (*s == ' ' || *s == '\t' || *s == '\r')
-            s++;
-        if (*s == '\n') {
-            s++;
-            line++;
-            continue;
-        }
-        if (!*s)
-            break;
-        const char *eol = strchr(s, '\n');
-        if (!eol)
-            eol = s + strlen(s);
-        if (*s == ';') {
-            if (s[1] == '@') {
-                size_t n = (size_t)(eol - s - 2);
-                char d[512];
-                if (n >= sizeof d)
-                    n = sizeof d - 1;
-                memcpy(d, s + 2, n);
-                d[n] = '\0';
-                char kw[32] = "";
-                sscanf(d, "%31s", kw);
-                if (strcmp(kw, "relation") == 0 || strcmp(kw, "function") == 0 || strcmp(kw, "attribute") == 0 ||
-                    strcmp(kw, "declarations-required") == 0)
-                    rc = declare_line(&c->vocab, d, name, line, err);
-                /* other directives (;@anchor, ;@room, ...) belong to lib/case.h */
-            }
-            s = eol;
-            continue;
-        }
-        int col = 1;
-        for (const char *q = s; q > text && q[-1] != '\n'; q--)
-            col++;
-        if (*s != '(') {
-            rc = cdsr_sme_errf(err, CDSR_SME_EPARSE, "%s:%d:%d: expected '(' to start a fact", name, line, col);
-            break;
-        }
-        /* find the end of the fact: balanced parentheses, possibly over lines */
-        int depth = 0, l2 = line;
-        const char *q = s;
-        for (; *q; q++) {
-            if (*q == '\n')
-                l2++;
-            else if (*q == ';') { /* comment inside an open fact: skip to end of line */
-                while (q[1] && q[1] != '\n')
-                    q++;
-            } else if (*q == '(')
-                depth++;
-            else if (*q == ')' && --depth == 0)
-                break;
-        }
-        if (!*q) { /* let the parser report where */
-            if (copy_fact_text(&buf, &bcap, s, (size_t)(q - s)) != 0) {
-                rc = cdsr_sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
-                break;
-            }
-            rc = add_fact_at(c, buf, 1.0, name, line, col, err);
-            if (rc == 0)
-                rc = cdsr_sme_errf(err, CDSR_SME_EPARSE, "%s:%d:%d: unbalanced parentheses: expected ')'", name, line,
-                                   col);
-            break;
-        }
-        if (copy_fact_text(&buf, &bcap, s, (size_t)(q - s) + 1) != 0) {
-            rc = cdsr_sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
-            break;
-        }
-        /* the strength, on the same line as the closing parenthesis */
-        const char *r = q + 1;
-        while (*r == ' ' || *r == '\t' || *r == '\r')
-            r++;
-        double strength = 1.0;
-        if (*r == ')') {
-            int ecol = 1;
-            for (const char *t = r; t > text && t[-1] != '\n'; t--)
-                ecol++;
-            rc = cdsr_sme_errf(err, CDSR_SME_EPARSE, "%s:%d:%d: unbalanced parentheses: unexpected ')'", name, l2,
-                               ecol);
-            break;
-        }
-        if (*r && *r != '\n' && *r != ';') {
-            char *end = NULL;
-            strength = strtod(r, &end);
-            const char *e = end;
-            while (e && (*e == ' ' || *e == '\t' || *e == '\r'))
-                e++;
-            int scol = 1;
-            for (const char *t = r; t > text && t[-1] != '\n'; t--)
-                scol++;
-            if (end == r || (*e && *e != '\n' && *e != ';') || !isfinite(strength) || strength < 0.0 || strength > 1.0) {
-                rc = cdsr_sme_errf(err, CDSR_SME_EPARSE, "%s:%d:%d: expected a strength in [0, 1] after the fact",
-                                   name, l2, scol);
-                break;
-            }
-            r = e;
-        }
-        rc = add_fact_at(c, buf, strength, name, line, col, err);
-        while (*r && *r != '\n')
-            r++;
-        line = l2;
-        s = r;
+    if (!*text)
+        return 0;
+    FILE *f = fmemopen((void *)text, strlen(text), "r");
+    if (!f)
+        return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "out of memory");
+    cdsr_case_t t;
+    cdsr_case_init(&t);
+    declare_ctx_t x = {.c = c, .rc = 0};
+    int rc = cdsr_case_read_with(&t, f, name, declare_directive, &x, err);
+    fclose(f);
+    if (rc == CDSR_CASE_EDIRECTIVE)
+        rc = x.rc;
+    else if (rc != 0)
+        rc = rc == CDSR_CASE_ELIMIT ? CDSR_SME_ELIMIT : CDSR_SME_EPARSE;
+    for (int i = 0; i < t.nfacts && rc == 0; i++) {
+        const cdsr_case_fact_t *fa = &t.facts[i];
+        rc = add_fact_at(c, fa->text, fa->has_strength ? fa->strength : 1.0, name, fa->line, fa->col, err);
     }
-    free(buf);
+    cdsr_case_clear(&t);
     return rc;
 }
 

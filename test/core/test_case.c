@@ -51,7 +51,7 @@ static void test_errors_name_line_and_column(void **state)
     char err[CDSR_CASE_ERROR_MAX];
     cdsr_case_t c;
     const char *bad[][2] = {
-        {"(isa A B)\n(isa C D\n", "t.case:2:9: unbalanced parentheses: expected ')'"},
+        {"(isa A B)\n(isa C D\n", "t.case:2:1: unbalanced parentheses: expected ')'"},
         {"isa A B\n", "t.case:1:1: expected '(' to start a fact"},
         {"(isa A B) 1.5\n", "t.case:1:11: expected a strength in [0, 1] after the fact"},
         {";@anchor Room X 1\n", "t.case:1:3: expected ;@anchor ENTITY FUNCTION X Y"},

@@ -498,6 +498,41 @@ static void test_inconsistent_mh(void **state)
     cdsr_sme_case_free(t);
 }
 
+/* One grammar: the same text loads in cdsr_case_read (lib/case.h) and in
+ * cdsr_sme_case_parse, or fails in both. A fact spanning two lines fails
+ * in both (cdsr-match took it, cdsr_case_load did not); a declaration
+ * line and anchors load in both, and the declaration binds SME. */
+static void test_one_case_grammar(void **state)
+{
+    (void)state;
+    const char *texts[] = {
+        "(isa Desk1\n   Desk)\n",
+        "(isa Desk1 Desk) ; a desk\n(xPlusYZero Desk1 Desk2) 0.5\n",
+        ";@relation isa 2\n;@anchor Desk1 XMaxYMostFn 1 2\n(isa Desk1 Desk)\n",
+        "(isa Desk1 (Desk)\n",
+    };
+    const bool ok[] = {false, true, true, false};
+    for (size_t i = 0; i < sizeof texts / sizeof texts[0]; i++) {
+        char err[CDSR_SME_ERROR_MAX] = "";
+        cdsr_case_t c;
+        cdsr_case_init(&c);
+        FILE *f = fmemopen((void *)texts[i], strlen(texts[i]), "r");
+        assert_non_null(f);
+        int lib_rc = cdsr_case_read(&c, f, "t.case", err);
+        fclose(f);
+        cdsr_case_clear(&c);
+        cdsr_sme_case_t *sc = NULL;
+        int sme_rc = cdsr_sme_case_parse(texts[i], "t.case", NULL, &sc, err);
+        if ((lib_rc == 0) != ok[i] || (sme_rc == 0) != ok[i])
+            fail_msg("text %zu: lib/case %d, SME %d (%s)", i, lib_rc, sme_rc, err);
+        cdsr_sme_case_free(sc);
+    }
+    char err[CDSR_SME_ERROR_MAX] = "";
+    assert_int_equal(expect_error("(isa Desk1\n   Desk)\n", NULL, err), CDSR_SME_EPARSE);
+    assert_string_equal(err, "t.case:1:1: unbalanced parentheses: expected ')'");
+    assert_int_equal(expect_error(";@relation isa 2\n(isa a b c)\n", NULL, err), CDSR_SME_EVOCAB);
+}
+
 static void test_malformed(void **state)
 {
     (void)state;
@@ -610,14 +645,12 @@ static void test_from_case(void **state)
     cdsr_case_clear(&c);
 }
 
-/* Multi-line facts, comments, canonical spacing, repeated facts. */
+/* Comments, canonical spacing, repeated facts (a fact is one line: test_one_case_grammar). */
 static void test_parse_forms(void **state)
 {
     (void)state;
     cdsr_sme_case_t *c = parse("; a comment\n"
-                               "(boundarySegment CDSR9\n"
-                               "   (YMaxXFewestFn Room3)   ; the top\n"
-                               "   (YMinXFewestFn Room3)) 0.5\n"
+                               "  (boundarySegment CDSR9   (YMaxXFewestFn Room3) (YMinXFewestFn Room3)) 0.5 ; the top\n"
                                "(isa  Room3   Room)\n"
                                "(isa Room3 Room)\n");
     assert_int_equal(cdsr_sme_case_nfacts(c), 2);
@@ -809,6 +842,7 @@ int main(void)
         cmocka_unit_test(test_skolems),
         cmocka_unit_test(test_inconsistent_mh),
         cmocka_unit_test(test_malformed),
+        cmocka_unit_test(test_one_case_grammar),
         cmocka_unit_test(test_mh_limit),
         cmocka_unit_test(test_from_case),
         cmocka_unit_test(test_parse_forms),
