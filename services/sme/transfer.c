@@ -312,26 +312,51 @@ static void fetch_base_case(cdsr_transfer_cache_t *cache, long generation, const
     b->rc = cdsr_transfer_base_case(cache, generation, base, taught, variant, &b->c, &b->owned, b->err);
 }
 
+/* A variant's working storage, ~60 KB: on the heap, not on a matching
+ * thread's stack. */
+typedef struct {
+    cdsr_library_region_t turned;
+    char names[2 * CDSR_TRANSFER_MAX_SEGMENTS][CDSR_FACT_ARG_MAX];
+    const char *must[2 * CDSR_TRANSFER_MAX_SEGMENTS];
+    cdsr_transfer_segment_t segs[CDSR_TRANSFER_MAX_SEGMENTS];
+} variant_work_t;
+
+static int match_variant(const cdsr_library_entry_t *base, int variant, const cdsr_case_t *target,
+                         const cdsr_sme_case_t *starget, const base_case_t *bc, const cdsr_transfer_options_t *opt,
+                         variant_work_t *w, cdsr_transfer_result_t *r);
+
 /* Reads only its arguments and writes only r: safe on a thread of its own. */
 static int from_variant(const cdsr_library_entry_t *base, const cdsr_library_region_t *taught, int variant,
                         const cdsr_case_t *target, const cdsr_sme_case_t *starget, const base_case_t *bc,
                         const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
 {
+    variant_work_t *w = malloc(sizeof *w);
+    if (!w) {
+        note(r, "base %s: out of memory; ", base->name);
+        return CDSR_TRANSFER_INTERNAL_ERROR;
+    }
+    int status = CDSR_TRANSFER_INTERNAL_ERROR;
+    if (cdsr_orient_region(variant, taught, &w->turned) != 0)
+        note(r, "base %s: an anchor expression is too long to turn; ", base->name);
+    else if (bc->rc != 0)
+        note(r, "base %s: SME refused the case: %s; ", base->name, bc->err);
+    else
+        status = match_variant(base, variant, target, starget, bc, opt, w, r);
+    free(w);
+    return status;
+}
+
+/* from_variant's matching, the turned region in w. */
+static int match_variant(const cdsr_library_entry_t *base, int variant, const cdsr_case_t *target,
+                         const cdsr_sme_case_t *starget, const base_case_t *bc, const cdsr_transfer_options_t *opt,
+                         variant_work_t *w, cdsr_transfer_result_t *r)
+{
     char err[CDSR_SME_ERROR_MAX] = "";
     const cdsr_sme_case_t *sbase = bc->c;
-    cdsr_library_region_t turned;
-    if (cdsr_orient_region(variant, taught, &turned) != 0) {
-        note(r, "base %s: an anchor expression is too long to turn; ", base->name);
-        return CDSR_TRANSFER_INTERNAL_ERROR;
-    }
-    const cdsr_library_region_t *region = &turned;
-    int rc = bc->rc;
-    if (rc != 0) {
-        note(r, "base %s: SME refused the case: %s; ", base->name, bc->err);
-        return CDSR_TRANSFER_INTERNAL_ERROR;
-    }
-    char names[2 * CDSR_TRANSFER_MAX_SEGMENTS][CDSR_FACT_ARG_MAX];
-    const char *must[2 * CDSR_TRANSFER_MAX_SEGMENTS];
+    const cdsr_library_region_t *region = &w->turned;
+    int rc;
+    char (*names)[CDSR_FACT_ARG_MAX] = w->names;
+    const char **must = w->must;
     int nmust = anchor_entities(region, names, 2 * CDSR_TRANSFER_MAX_SEGMENTS);
     for (int i = 0; i < nmust; i++)
         must[i] = names[i];
@@ -377,7 +402,7 @@ static int from_variant(const cdsr_library_entry_t *base, const cdsr_library_reg
             note(r, "base %s: no mapping maps every anchor entity; ", base->name);
         for (int i = 0; i < nm; i++) {
             const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(res, i);
-            cdsr_transfer_segment_t segs[CDSR_TRANSFER_MAX_SEGMENTS];
+            cdsr_transfer_segment_t *segs = w->segs;
             char why[512] = "";
             r->mappings_tried++;
             if (segments_of_mapping(m, region, target, segs, why, sizeof why) == 0 &&
@@ -405,13 +430,25 @@ static int from_variant(const cdsr_library_entry_t *base, const cdsr_library_reg
 }
 
 static void result_init(cdsr_transfer_result_t *r, const char *type);
+static double taught_content(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
+                             const cdsr_case_t *target, const cdsr_polygon_t *found, cdsr_transfer_segment_t *segs);
 
 /* The content disagreement of a transferred polygon with the region as
- * taught in its base (0 when the taught polygon cannot be made). */
+ * taught in its base (0 when the taught polygon cannot be made or out of
+ * memory). */
 static double content_of(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
                          const cdsr_case_t *target, const cdsr_polygon_t *found)
 {
-    cdsr_transfer_segment_t segs[CDSR_TRANSFER_MAX_SEGMENTS];
+    /* ~18 KB: on the heap, not on a matching thread's stack */
+    cdsr_transfer_segment_t *segs = malloc(CDSR_TRANSFER_MAX_SEGMENTS * sizeof *segs);
+    double content = segs ? taught_content(base, region, target, found, segs) : 0;
+    free(segs);
+    return content;
+}
+
+static double taught_content(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
+                             const cdsr_case_t *target, const cdsr_polygon_t *found, cdsr_transfer_segment_t *segs)
+{
     for (int s = 0; s < region->nsegments; s++)
         for (int k = 0; k < 2; k++) {
             const char *x = k ? region->to[s] : region->from[s];
