@@ -1,12 +1,10 @@
 // CGAL adapter for cdsr-qsr (see qsr_cgal.h). Inexact constructions are
-// enough: the hull only feeds geometry we measure in metres, and the
-// circumcentres only measure how long a shared Voronoi edge is.
+// enough: the circumcentres only measure how long a shared Voronoi edge is.
 #include "qsr_cgal.h"
 
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
-#include <CGAL/convex_hull_2.h>
 
 #include <algorithm>
 #include <cmath>
@@ -42,23 +40,6 @@ double dual_length(const Delaunay &dt, Delaunay::Face_handle f, int i)
 }
 
 } // namespace
-
-extern "C" int cdsr_qsr_cgal_hull(const cdsr_vec2_t *pts, int n, cdsr_vec2_t *out)
-{
-    try {
-        std::vector<Point> in;
-        in.reserve(n > 0 ? n : 0);
-        for (int i = 0; i < n; i++)
-            in.emplace_back(pts[i].x, pts[i].y);
-        std::vector<Point> hull;
-        CGAL::convex_hull_2(in.begin(), in.end(), std::back_inserter(hull));
-        for (size_t i = 0; i < hull.size(); i++)
-            out[i] = cdsr_vec2_t{hull[i].x(), hull[i].y()};
-        return (int)hull.size();
-    } catch (...) {
-        return -1;
-    }
-}
 
 extern "C" int cdsr_qsr_cgal_adjacency(const cdsr_vec2_t *sites, const int *labels, int n, double min_shared,
                                        cdsr_qsr_cgal_pair_t **pairs)

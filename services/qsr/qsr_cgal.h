@@ -1,5 +1,5 @@
-/* The CGAL work of cdsr-qsr behind a C interface: the convex hull (the room)
- * and the adjacency of labelled point sites through the Delaunay
+/* The CGAL work of cdsr-qsr behind a C interface: the adjacency of
+ * labelled point sites through the Delaunay
  * triangulation, whose dual is their Voronoi diagram. The only C++ in the
  * module is qsr_cgal.cpp; no C++ type crosses this header.
  *
@@ -13,11 +13,6 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/* Convex hull of n points, counter-clockwise, collinear points dropped,
- * written into out (room for n points). Returns the number of hull vertices
- * (0 for n == 0), or -1 on a CGAL failure. */
-int cdsr_qsr_cgal_hull(const cdsr_vec2_t *pts, int n, cdsr_vec2_t *out);
 
 /* One pair of labels whose Voronoi cells share a boundary. */
 typedef struct {

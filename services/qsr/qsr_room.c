@@ -2,6 +2,8 @@
  * the objects, sampled for the CGAL adapter. */
 #include "qsr.h"
 
+#include "hull.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -40,7 +42,7 @@ int cdsr_qsr_room(const cdsr_qsr_input_t *map, cdsr_polygon_t *room, char *err)
             for (int j = 0; j < map->objects[i].footprint.n; j++)
                 pts[k++] = map->objects[i].footprint.v[j];
     cdsr_vec2_t *hull = pts + n;
-    int h = cdsr_qsr_cgal_hull(pts, n, hull);
+    int h = cdsr_convex_hull(pts, n, hull);
     int rc = 0;
     if (h < 3 || h > CDSR_POLYGON_MAX) {
         snprintf(err, CDSR_QSR_ERROR_MAX, "room: the hull of the map's %s has %d vertices (needs 3..%d)",

@@ -1,5 +1,6 @@
 #include "transfer_poly.h"
 
+#include "hull.h"
 #include "overlap.h"
 
 #include <math.h>
@@ -94,39 +95,10 @@ void cdsr_transfer_clean(cdsr_polygon_t *p)
         p->n = 1;
 }
 
-static int cmp_xy(const void *pa, const void *pb)
-{
-    const cdsr_vec2_t *a = pa, *b = pb;
-    if (a->x != b->x)
-        return a->x < b->x ? -1 : 1;
-    return (a->y > b->y) - (a->y < b->y);
-}
-
 void cdsr_transfer_convex_hull(const cdsr_polygon_t *p, cdsr_polygon_t *out)
 {
-    cdsr_vec2_t pts[CDSR_POLYGON_MAX];
-    int n = p->n;
-    memcpy(pts, p->v, (size_t)n * sizeof pts[0]);
-    qsort(pts, (size_t)n, sizeof pts[0], cmp_xy);
-    cdsr_vec2_t h[2 * CDSR_POLYGON_MAX];
-    int k = 0;
-    /* Monotone chain: lower hull left to right, upper hull right to left;
-     * a non-left turn pops, so collinear points are not kept. */
-    for (int i = 0; i < n; i++) {
-        while (k >= 2 && cdsr_vec2_cross(cdsr_vec2_sub(h[k - 1], h[k - 2]), cdsr_vec2_sub(pts[i], h[k - 2])) <= 1e-12)
-            k--;
-        h[k++] = pts[i];
-    }
-    for (int i = n - 2, lo = k + 1; i >= 0; i--) {
-        while (k >= lo && cdsr_vec2_cross(cdsr_vec2_sub(h[k - 1], h[k - 2]), cdsr_vec2_sub(pts[i], h[k - 2])) <= 1e-12)
-            k--;
-        h[k++] = pts[i];
-    }
-    out->n = 0;
-    for (int i = 0; i < k - 1 && out->n < CDSR_POLYGON_MAX; i++)
-        out->v[out->n++] = h[i];
-    if (n == 1)
-        out->v[out->n++] = pts[0];
+    int m = cdsr_convex_hull(p->v, p->n, out->v);
+    out->n = m > 0 ? m : 0;
 }
 
 bool cdsr_transfer_is_convex(const cdsr_polygon_t *p)

@@ -53,7 +53,8 @@ void cdsr_transfer_clean(cdsr_polygon_t *p);
  * finite, fewer than 3 distinct vertices or no area. */
 int cdsr_transfer_make_simple(cdsr_polygon_t *p);
 
-/* The convex hull of p's vertices, CCW, without collinear points. */
+/* The convex hull of p's vertices (lib/hull.h's), CCW, without collinear
+ * points; empty when out of memory. */
 void cdsr_transfer_convex_hull(const cdsr_polygon_t *p, cdsr_polygon_t *out);
 /* True when p is convex and simple (either winding; collinear vertices
  * allowed): its turns are all one way and go round once. */

@@ -5,6 +5,7 @@
 #include <cmocka.h>
 
 #include "geom.h"
+#include "hull.h"
 
 static void test_square_area_and_centroid(void **state)
 {
@@ -84,6 +85,28 @@ static void test_point_segment_distance(void **state)
     assert_float_equal(cdsr_point_segment_dist((cdsr_vec2_t){5, 4}, (cdsr_vec2_t){0, 0}, (cdsr_vec2_t){2, 0}), 5.0, 1e-12);
 }
 
+/* The one convex hull (lib/hull.h): a square's corners, its centre, an
+ * edge midpoint and a repeated corner give the four corners, CCW from
+ * (0,0); collinear points give their two ends; one point repeated, one. */
+static void test_convex_hull(void **state)
+{
+    (void)state;
+    const cdsr_vec2_t pts[] = {{2, 2}, {1, 1}, {0, 0}, {2, 0}, {1, 0}, {0, 2}, {2, 2}};
+    cdsr_vec2_t h[7];
+    assert_int_equal(cdsr_convex_hull(pts, 7, h), 4);
+    const cdsr_vec2_t want[] = {{0, 0}, {2, 0}, {2, 2}, {0, 2}};
+    for (int i = 0; i < 4; i++) {
+        assert_float_equal(h[i].x, want[i].x, 0);
+        assert_float_equal(h[i].y, want[i].y, 0);
+    }
+    const cdsr_vec2_t line[] = {{0, 0}, {3, 3}, {1, 1}, {2, 2}};
+    assert_int_equal(cdsr_convex_hull(line, 4, h), 2);
+    assert_float_equal(h[1].x, 3, 0);
+    const cdsr_vec2_t dot[] = {{5, 5}, {5, 5}};
+    assert_int_equal(cdsr_convex_hull(dot, 2, h), 1);
+    assert_int_equal(cdsr_convex_hull(dot, 0, h), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -94,6 +117,7 @@ int main(void)
         cmocka_unit_test(test_box_rotated_quarter_turn),
         cmocka_unit_test(test_pose_round_trip_and_wrap),
         cmocka_unit_test(test_point_segment_distance),
+        cmocka_unit_test(test_convex_hull),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
