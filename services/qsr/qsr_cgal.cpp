@@ -1,12 +1,10 @@
 // CGAL adapter for cdsr-qsr (see qsr_cgal.h). Inexact constructions are
-// enough: the hull only feeds geometry we measure in metres, and the
-// circumcentres only measure how long a shared Voronoi edge is.
+// enough: the circumcentres only measure how long a shared Voronoi edge is.
 #include "qsr_cgal.h"
 
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
-#include <CGAL/convex_hull_2.h>
 
 #include <algorithm>
 #include <cmath>
@@ -43,36 +41,35 @@ double dual_length(const Delaunay &dt, Delaunay::Face_handle f, int i)
 
 } // namespace
 
-extern "C" int cdsr_qsr_cgal_hull(const cdsr_vec2_t *pts, int n, cdsr_vec2_t *out)
-{
-    try {
-        std::vector<Point> in;
-        in.reserve(n > 0 ? n : 0);
-        for (int i = 0; i < n; i++)
-            in.emplace_back(pts[i].x, pts[i].y);
-        std::vector<Point> hull;
-        CGAL::convex_hull_2(in.begin(), in.end(), std::back_inserter(hull));
-        for (size_t i = 0; i < hull.size(); i++)
-            out[i] = cdsr_vec2_t{hull[i].x(), hull[i].y()};
-        return (int)hull.size();
-    } catch (...) {
-        return -1;
-    }
-}
-
 extern "C" int cdsr_qsr_cgal_adjacency(const cdsr_vec2_t *sites, const int *labels, int n, double min_shared,
                                        cdsr_qsr_cgal_pair_t **pairs)
 {
     *pairs = nullptr;
     try {
-        // Object sites first, the bounding sites after: a bounding site at an
-        // object's vertex is then the duplicate that is dropped.
-        std::vector<std::pair<Point, int>> objects, bounds;
-        for (int i = 0; i < n; i++)
-            (labels[i] >= 0 ? objects : bounds).emplace_back(Point(sites[i].x, sites[i].y), labels[i]);
+        // Object sites first, the bounding sites after, and of the sites at
+        // one point only the first: inserting a point that is already a
+        // vertex overwrites the vertex's label, so duplicates are dropped
+        // here, before CGAL sees them.
+        std::vector<std::pair<Point, int>> all;
+        all.reserve(n > 0 ? n : 0);
+        for (int pass = 0; pass < 2; pass++)
+            for (int i = 0; i < n; i++)
+                if ((labels[i] >= 0) == (pass == 0))
+                    all.emplace_back(Point(sites[i].x, sites[i].y), labels[i]);
+        std::vector<size_t> order(all.size());
+        for (size_t i = 0; i < order.size(); i++)
+            order[i] = i;
+        std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) { return all[x].first < all[y].first; });
+        std::vector<bool> keep(all.size(), true);
+        for (size_t k = 1; k < order.size(); k++)
+            if (all[order[k]].first == all[order[k - 1]].first)
+                keep[order[k]] = false;
+        std::vector<std::pair<Point, int>> distinct;
+        for (size_t i = 0; i < all.size(); i++)
+            if (keep[i])
+                distinct.push_back(all[i]);
         Delaunay dt;
-        dt.insert(objects.begin(), objects.end());
-        dt.insert(bounds.begin(), bounds.end());
+        dt.insert(distinct.begin(), distinct.end());
 
         std::vector<Piece> pieces;
         for (auto e = dt.finite_edges_begin(); e != dt.finite_edges_end(); ++e) {

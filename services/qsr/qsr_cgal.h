@@ -1,5 +1,5 @@
-/* The CGAL work of cdsr-qsr behind a C interface: the convex hull (the room)
- * and the adjacency of labelled point sites through the Delaunay
+/* The CGAL work of cdsr-qsr behind a C interface: the adjacency of
+ * labelled point sites through the Delaunay
  * triangulation, whose dual is their Voronoi diagram. The only C++ in the
  * module is qsr_cgal.cpp; no C++ type crosses this header.
  *
@@ -14,11 +14,6 @@
 extern "C" {
 #endif
 
-/* Convex hull of n points, counter-clockwise, collinear points dropped,
- * written into out (room for n points). Returns the number of hull vertices
- * (0 for n == 0), or -1 on a CGAL failure. */
-int cdsr_qsr_cgal_hull(const cdsr_vec2_t *pts, int n, cdsr_vec2_t *out);
-
 /* One pair of labels whose Voronoi cells share a boundary. */
 typedef struct {
     int a, b;            /* labels, a < b */
@@ -28,8 +23,10 @@ typedef struct {
 
 /* Voronoi adjacency of labelled sites. labels[i] >= 0 names the object site
  * i belongs to; a negative label marks a site that only bounds the diagram
- * (the room's outline) and is never reported. Sites with equal coordinates
- * keep one object's label (a bounding site never replaces an object's). The union of a label's cells is that
+ * (the room's outline) and is never reported. Of sites with equal
+ * coordinates only the first object site's label counts (input order),
+ * and a bounding site never replaces an object's: an object whose every
+ * site is another's has no region. The union of a label's cells is that
  * object's region; two labels are reported once when the total length of the
  * boundary between their regions is at least min_shared.
  * Returns the number of pairs, with *pairs a malloc'd array (NULL when 0)

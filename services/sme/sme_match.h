@@ -58,7 +58,7 @@ typedef struct {
     int *inv0, *inv;                   /* MH -> kernels holding it below the root */
     int *base_npar;
     uint8_t *hub;                      /* MHs shared by far more kernels than most */
-    int *isl_list, *isl_parent, *isl_rep;  /* scratch of sme_islands */
+    int *isl_list, *isl_parent, *isl_rep;  /* scratch of cdsr_sme_islands */
     double *isl_wt, *isl_wb, *isl_best;
     uint64_t *isl_keys;
     double *aff;                       /* MH -> structural affinity (sme_sig.c) */
@@ -76,15 +76,15 @@ typedef struct {
 
 /* A score as an ordering key: rounded to 40 bits of mantissa, so sums of
  * the same terms in another order compare equal; 0 for s <= 0. */
-uint64_t sme_score_key(double s);
+uint64_t cdsr_sme_score_key(double s);
 /* Fills x->aff and x->shash for every MH (sme_sig.c); -1 on no memory. */
-int sme_signatures(sme_ctx_t *x);
-int sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err);
+int cdsr_sme_signatures(sme_ctx_t *x);
+int cdsr_sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err);
 /* Island weights (sme_match.c) of the kernels with active[k] set (all
  * when active is NULL), into island[k]; -1 on no memory. */
-int sme_islands(sme_ctx_t *x, const uint8_t *active, double *island);
-void sme_merge_free(sme_ctx_t *x);
+int cdsr_sme_islands(sme_ctx_t *x, const uint8_t *active, double *island);
+void cdsr_sme_merge_free(sme_ctx_t *x);
 /* Builds the result's mappings from x->gmaps (in sme_result.c). */
-int sme_build_result(sme_ctx_t *x, cdsr_sme_result_t **out, char *err);
+int cdsr_sme_build_result(sme_ctx_t *x, cdsr_sme_result_t **out, char *err);
 
 #endif

@@ -45,7 +45,7 @@ enum { K_FREE = 0, K_ADDED = 1, K_DEAD = 2 };
 #define MERGE_STARTS_MIN 3
 #define MERGE_WORK 120000L
 
-void sme_merge_free(sme_ctx_t *x)
+void cdsr_sme_merge_free(sme_ctx_t *x)
 {
     free(x->in_map);
     free(x->kstate);
@@ -66,12 +66,12 @@ void sme_merge_free(sme_ctx_t *x)
     free(x->gmaps);
 }
 
-/* Growth order: the larger gain (rounded, see sme_score_key), then the MH
+/* Growth order: the larger gain (rounded, see cdsr_sme_score_key), then the MH
  * of more structural affinity, then its structural fingerprint; the MH id
  * last, for determinism among the indistinguishable. */
 static bool heap_before(const sme_ctx_t *x, double g1, int m1, double g2, int m2)
 {
-    uint64_t k1 = sme_score_key(g1), k2 = sme_score_key(g2);
+    uint64_t k1 = cdsr_sme_score_key(g1), k2 = cdsr_sme_score_key(g2);
     if (k1 != k2)
         return k1 > k2;
     if (x->aff[m1] != x->aff[m2])
@@ -285,7 +285,7 @@ static int build_one(sme_ctx_t *x, int seed)
         }
         if (nact < RESEED_MIN_KERNELS)
             break; /* too few left for islands to matter */
-        if (sme_islands(x, x->active, x->isl) != 0)
+        if (cdsr_sme_islands(x, x->active, x->isl) != 0)
             return -1;
         int seed = -1;
         for (int k = 0; k < x->nkernels; k++)
@@ -354,12 +354,12 @@ static int keep_mapping(sme_ctx_t *x, int seed)
     return 0;
 }
 
-/* Mapping order, best first: score (rounded, see sme_score_key), then the
+/* Mapping order, best first: score (rounded, see cdsr_sme_score_key), then the
  * order their seeds were tried in, which is the kernels' structural rank
  * (a mapping grown from a kernel with more base structure above it first). */
 static bool gmap_before(const sme_gmap_t *p, const sme_gmap_t *q)
 {
-    uint64_t a = sme_score_key(p->score), b = sme_score_key(q->score);
+    uint64_t a = cdsr_sme_score_key(p->score), b = cdsr_sme_score_key(q->score);
     if (a != b)
         return a > b;
     return p->attempt < q->attempt;
@@ -436,7 +436,7 @@ static double score_bound(const sme_ctx_t *x)
     return b < t ? b : t;
 }
 
-int sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
+int cdsr_sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
 {
     size_t nm = (size_t)x->nmhs + 1, nk = (size_t)x->nkernels + 1;
     long fit = MERGE_WORK / (x->nmhs + 1);
@@ -457,14 +457,14 @@ int sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
     x->isl = malloc(nk * sizeof *x->isl);
     if (!x->in_map || !x->kstate || !x->kused || !x->bpart || !x->tpart || !x->need || !x->freeq || !x->mlist ||
         !x->gain || !x->gmaps || !x->active || !x->isl)
-        return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+        return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     /* Seeds: the best kernels not yet in an earlier mapping; with must-map
      * items, also the best unused kernels that hold them. The search tries
      * `starts` seeds of each kind, fewer once a mapping reaches the
      * bound (none can score more); the attempts after it only make the
      * further mappings asked for, so the best does not depend on how many
      * are asked for. */
-    uint64_t bound = sme_score_key(score_bound(x));
+    uint64_t bound = cdsr_sme_score_key(score_bound(x));
     bool reached = false;
     for (int a = 0; a < attempts; a++) {
         bool by_must = a >= plain;
@@ -496,19 +496,19 @@ int sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
         }
         int ok = build_one(x, seed);
         if (ok < 0)
-            return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+            return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
         for (int k = 0; k < x->nkernels; k++)
             if (x->kstate[k] == K_ADDED)
                 x->kused[k] = 1;
         int before = x->ngmaps;
         if (ok && keep_mapping(x, seed) != 0)
-            return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+            return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
         if (x->ngmaps > before) {
             x->gmaps[before].searched = search;
-            if (sme_score_key(x->gmaps[before].score) >= bound)
+            if (cdsr_sme_score_key(x->gmaps[before].score) >= bound)
                 reached = true;
         }
     }
     sort_gmaps(x);
-    return sme_build_result(x, out, err);
+    return cdsr_sme_build_result(x, out, err);
 }

@@ -3,9 +3,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "json.h"
 #include "sme_match.h"
 
-void *sme_arena_alloc(sme_chunk_t **arena, size_t n)
+void *cdsr_sme_arena_alloc(sme_chunk_t **arena, size_t n)
 {
     n = (n + sizeof(max_align_t) - 1) / sizeof(max_align_t) * sizeof(max_align_t);
     sme_chunk_t *c = *arena;
@@ -24,7 +25,7 @@ void *sme_arena_alloc(sme_chunk_t **arena, size_t n)
     return p;
 }
 
-void sme_arena_free(sme_chunk_t *arena)
+void cdsr_sme_arena_free(sme_chunk_t *arena)
 {
     while (arena) {
         sme_chunk_t *n = arena->next;
@@ -37,7 +38,7 @@ void cdsr_sme_result_free(cdsr_sme_result_t *r)
 {
     if (!r)
         return;
-    sme_arena_free(r->arena);
+    cdsr_sme_arena_free(r->arena);
     free(r);
 }
 
@@ -131,7 +132,7 @@ static int fill_target(builder_t *B, cdsr_sme_term_t *out, int t)
     out->kind = CDSR_SME_TERM_EXPR;
     out->name = B->tp + T->functors[it->fn].name;
     out->nargs = it->nargs;
-    cdsr_sme_term_t *args = sme_arena_alloc(&B->r->arena, (size_t)it->nargs * sizeof *args);
+    cdsr_sme_term_t *args = cdsr_sme_arena_alloc(&B->r->arena, (size_t)it->nargs * sizeof *args);
     if (!args)
         return -1;
     for (int i = 0; i < it->nargs; i++)
@@ -152,7 +153,7 @@ static int fill_inference(builder_t *B, cdsr_sme_term_t *out, int b, int *nsk)
     if (it->type == ITEM_ENTITY) {
         const char *name = B->bp + it->text;
         size_t n = strlen(name) + 12;
-        char *s = sme_arena_alloc(&B->r->arena, n);
+        char *s = cdsr_sme_arena_alloc(&B->r->arena, n);
         if (!s)
             return -1;
         snprintf(s, n, "(:skolem %s)", name);
@@ -171,7 +172,7 @@ static int fill_inference(builder_t *B, cdsr_sme_term_t *out, int b, int *nsk)
     out->kind = CDSR_SME_TERM_EXPR;
     out->name = B->bp + C->functors[it->fn].name;
     out->nargs = it->nargs;
-    cdsr_sme_term_t *args = sme_arena_alloc(&B->r->arena, (size_t)it->nargs * sizeof *args);
+    cdsr_sme_term_t *args = cdsr_sme_arena_alloc(&B->r->arena, (size_t)it->nargs * sizeof *args);
     if (!args)
         return -1;
     for (int i = 0; i < it->nargs; i++)
@@ -212,7 +213,7 @@ static int build_mapping(builder_t *B, const sme_gmap_t *g, cdsr_sme_mapping_t *
         if (h->type != MH_ENTITY && x->target->items[h->t].fact >= 0)
             d->ntarget_facts++;
     }
-    d->corrs = sme_arena_alloc(&B->r->arena, ((size_t)g->n + 1) * sizeof *d->corrs);
+    d->corrs = cdsr_sme_arena_alloc(&B->r->arena, ((size_t)g->n + 1) * sizeof *d->corrs);
     if (!d->corrs)
         return -1;
     for (int pass = 0; pass < 2; pass++)
@@ -237,8 +238,8 @@ static int build_mapping(builder_t *B, const sme_gmap_t *g, cdsr_sme_mapping_t *
         if (x->base_npar[b] == 0 && x->bpart[b] < 0 && grounded(x, b))
             n++;
     }
-    d->infs = sme_arena_alloc(&B->r->arena, ((size_t)n + 1) * sizeof *d->infs);
-    cdsr_sme_term_t *terms = sme_arena_alloc(&B->r->arena, ((size_t)n + 1) * sizeof *terms);
+    d->infs = cdsr_sme_arena_alloc(&B->r->arena, ((size_t)n + 1) * sizeof *d->infs);
+    cdsr_sme_term_t *terms = cdsr_sme_arena_alloc(&B->r->arena, ((size_t)n + 1) * sizeof *terms);
     if (!d->infs || !terms)
         return -1;
     for (int f = 0; f < C->nfacts; f++) {
@@ -251,7 +252,7 @@ static int build_mapping(builder_t *B, const sme_gmap_t *g, cdsr_sme_mapping_t *
         if (fill_inference(B, t, b, &nsk) != 0)
             return -1;
         int len = cdsr_sme_term_format(t, NULL, 0);
-        char *s = sme_arena_alloc(&B->r->arena, (size_t)len + 1);
+        char *s = cdsr_sme_arena_alloc(&B->r->arena, (size_t)len + 1);
         if (!s)
             return -1;
         cdsr_sme_term_format(t, s, (size_t)len + 1);
@@ -265,15 +266,15 @@ static int build_mapping(builder_t *B, const sme_gmap_t *g, cdsr_sme_mapping_t *
     return 0;
 }
 
-int sme_build_result(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
+int cdsr_sme_build_result(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
 {
     cdsr_sme_result_t *r = calloc(1, sizeof *r);
     if (!r)
-        return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+        return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     r->stats.mhs = x->nmhs;
     r->stats.kernels = x->nkernels;
     r->stats.root_mhs = x->nroots;
-    /* sme_merge leaves x->gmaps in the order to report (best first) */
+    /* cdsr_sme_merge leaves x->gmaps in the order to report (best first) */
     int order[2 * CDSR_SME_MAX_MAPPINGS + 1];
     int n = 0;
     for (int i = 0; i < x->ngmaps; i++)
@@ -282,12 +283,12 @@ int sme_build_result(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
     while (keep < n && keep < x->opt.max_mappings && x->gmaps[order[keep]].score >= x->opt.cutoff * x->gmaps[order[0]].score)
         keep++;
     builder_t B = {.x = x, .r = r};
-    char *bp = sme_arena_alloc(&r->arena, x->base->pool.len + 1);
-    char *tp = sme_arena_alloc(&r->arena, x->target->pool.len + 1);
-    r->mappings = sme_arena_alloc(&r->arena, ((size_t)keep + 1) * sizeof *r->mappings);
+    char *bp = cdsr_sme_arena_alloc(&r->arena, x->base->pool.len + 1);
+    char *tp = cdsr_sme_arena_alloc(&r->arena, x->target->pool.len + 1);
+    r->mappings = cdsr_sme_arena_alloc(&r->arena, ((size_t)keep + 1) * sizeof *r->mappings);
     if (!bp || !tp || !r->mappings) {
         cdsr_sme_result_free(r);
-        return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+        return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     }
     if (x->base->pool.len)
         memcpy(bp, x->base->pool.buf, x->base->pool.len);
@@ -298,7 +299,7 @@ int sme_build_result(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
     for (int i = 0; i < keep; i++) {
         if (build_mapping(&B, &x->gmaps[order[i]], &r->mappings[i]) != 0) {
             cdsr_sme_result_free(r);
-            return sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+            return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
         }
         r->nmappings++;
     }
@@ -326,21 +327,6 @@ int cdsr_sme_result_print(const cdsr_sme_result_t *r, FILE *f)
     return ferror(f) ? CDSR_SME_EIO : 0;
 }
 
-static void json_str(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\')
-            fprintf(f, "\\%c", c);
-        else if (c < 0x20)
-            fprintf(f, "\\u%04x", c);
-        else
-            fputc(c, f);
-    }
-    fputc('"', f);
-}
-
 int cdsr_sme_result_print_json(const cdsr_sme_result_t *r, FILE *f)
 {
     fprintf(f, "{\"match_hypotheses\":%ld,\"kernels\":%ld,\"mappings\":[", r->stats.mhs, r->stats.kernels);
@@ -350,17 +336,17 @@ int cdsr_sme_result_print_json(const cdsr_sme_result_t *r, FILE *f)
                 d->ntarget_facts);
         for (int c = 0; c < d->ncorrs; c++) {
             fprintf(f, "%s{\"base\":", c ? "," : "");
-            json_str(f, d->corrs[c].base);
+            cdsr_json_string(f, d->corrs[c].base);
             fprintf(f, ",\"target\":");
-            json_str(f, d->corrs[c].target);
+            cdsr_json_string(f, d->corrs[c].target);
             fprintf(f, ",\"entity\":%s,\"score\":%.17g}", d->corrs[c].is_entity ? "true" : "false", d->corrs[c].score);
         }
         fprintf(f, "],\"inferences\":[");
         for (int c = 0; c < d->ninfs; c++) {
             fprintf(f, "%s{\"inference\":", c ? "," : "");
-            json_str(f, d->infs[c].text);
+            cdsr_json_string(f, d->infs[c].text);
             fprintf(f, ",\"from\":");
-            json_str(f, d->infs[c].base_text);
+            cdsr_json_string(f, d->infs[c].base_text);
             fprintf(f, ",\"skolems\":%d,\"strength\":%.17g}", d->infs[c].nskolems, d->infs[c].strength);
         }
         fprintf(f, "]}");

@@ -112,10 +112,10 @@ static int sig_case(const cdsr_sme_case_t *c, sig_case_t *s)
             c0[i] = sme_mix64(1);
         } else if (it->type == ITEM_NUMBER) {
             double v = it->number + 0.0; /* -0 and 0 alike */
-            c0[i] = sme_hash_bytes(&v, sizeof v, 2);
+            c0[i] = cdsr_sme_hash_bytes(&v, sizeof v, 2);
         } else {
             const char *f = sme_fname(c, it->fn);
-            c0[i] = sme_hash_bytes(f, strlen(f), 3 + (uint64_t)it->nargs);
+            c0[i] = cdsr_sme_hash_bytes(f, strlen(f), 3 + (uint64_t)it->nargs);
         }
     }
     for (int r = 1; r <= SIG_ROUNDS; r++) {
@@ -171,7 +171,7 @@ static int common(const uint64_t *a, int na, const uint64_t *b, int nb)
     return n;
 }
 
-int sme_signatures(sme_ctx_t *x)
+int cdsr_sme_signatures(sme_ctx_t *x)
 {
     sig_case_t B, T;
     if (sig_case(x->base, &B) != 0)

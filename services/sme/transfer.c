@@ -185,10 +185,12 @@ static int polygon_of(const cdsr_transfer_segment_t *segs, int n, const cdsr_cas
     }
     r->simple_how = how;
     r->clipped = target->room_polygon.n >= 3;
+    r->pieces = 1;
     if (r->clipped) {
         cdsr_polygon_t c;
-        if (cdsr_transfer_clip(&p, &target->room_polygon, &c) != 0) {
-            snprintf(why, whylen, "the transferred polygon lies outside the room");
+        r->pieces = cdsr_transfer_clip(&p, &target->room_polygon, &c);
+        if (r->pieces < 0) {
+            snprintf(why, whylen, "the transferred polygon has no area inside the room");
             return -1;
         }
         p = c;
@@ -310,26 +312,51 @@ static void fetch_base_case(cdsr_transfer_cache_t *cache, long generation, const
     b->rc = cdsr_transfer_base_case(cache, generation, base, taught, variant, &b->c, &b->owned, b->err);
 }
 
+/* A variant's working storage, ~60 KB: on the heap, not on a matching
+ * thread's stack. */
+typedef struct {
+    cdsr_library_region_t turned;
+    char names[2 * CDSR_TRANSFER_MAX_SEGMENTS][CDSR_FACT_ARG_MAX];
+    const char *must[2 * CDSR_TRANSFER_MAX_SEGMENTS];
+    cdsr_transfer_segment_t segs[CDSR_TRANSFER_MAX_SEGMENTS];
+} variant_work_t;
+
+static int match_variant(const cdsr_library_entry_t *base, int variant, const cdsr_case_t *target,
+                         const cdsr_sme_case_t *starget, const base_case_t *bc, const cdsr_transfer_options_t *opt,
+                         variant_work_t *w, cdsr_transfer_result_t *r);
+
 /* Reads only its arguments and writes only r: safe on a thread of its own. */
 static int from_variant(const cdsr_library_entry_t *base, const cdsr_library_region_t *taught, int variant,
                         const cdsr_case_t *target, const cdsr_sme_case_t *starget, const base_case_t *bc,
                         const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
 {
+    variant_work_t *w = malloc(sizeof *w);
+    if (!w) {
+        note(r, "base %s: out of memory; ", base->name);
+        return CDSR_TRANSFER_INTERNAL_ERROR;
+    }
+    int status = CDSR_TRANSFER_INTERNAL_ERROR;
+    if (cdsr_orient_region(variant, taught, &w->turned) != 0)
+        note(r, "base %s: an anchor expression is too long to turn; ", base->name);
+    else if (bc->rc != 0)
+        note(r, "base %s: SME refused the case: %s; ", base->name, bc->err);
+    else
+        status = match_variant(base, variant, target, starget, bc, opt, w, r);
+    free(w);
+    return status;
+}
+
+/* from_variant's matching, the turned region in w. */
+static int match_variant(const cdsr_library_entry_t *base, int variant, const cdsr_case_t *target,
+                         const cdsr_sme_case_t *starget, const base_case_t *bc, const cdsr_transfer_options_t *opt,
+                         variant_work_t *w, cdsr_transfer_result_t *r)
+{
     char err[CDSR_SME_ERROR_MAX] = "";
     const cdsr_sme_case_t *sbase = bc->c;
-    cdsr_library_region_t turned;
-    if (cdsr_orient_region(variant, taught, &turned) != 0) {
-        note(r, "base %s: an anchor expression is too long to turn; ", base->name);
-        return CDSR_TRANSFER_INTERNAL_ERROR;
-    }
-    const cdsr_library_region_t *region = &turned;
-    int rc = bc->rc;
-    if (rc != 0) {
-        note(r, "base %s: SME refused the case: %s; ", base->name, bc->err);
-        return CDSR_TRANSFER_INTERNAL_ERROR;
-    }
-    char names[2 * CDSR_TRANSFER_MAX_SEGMENTS][CDSR_FACT_ARG_MAX];
-    const char *must[2 * CDSR_TRANSFER_MAX_SEGMENTS];
+    const cdsr_library_region_t *region = &w->turned;
+    int rc;
+    char (*names)[CDSR_FACT_ARG_MAX] = w->names;
+    const char **must = w->must;
     int nmust = anchor_entities(region, names, 2 * CDSR_TRANSFER_MAX_SEGMENTS);
     for (int i = 0; i < nmust; i++)
         must[i] = names[i];
@@ -375,7 +402,7 @@ static int from_variant(const cdsr_library_entry_t *base, const cdsr_library_reg
             note(r, "base %s: no mapping maps every anchor entity; ", base->name);
         for (int i = 0; i < nm; i++) {
             const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(res, i);
-            cdsr_transfer_segment_t segs[CDSR_TRANSFER_MAX_SEGMENTS];
+            cdsr_transfer_segment_t *segs = w->segs;
             char why[512] = "";
             r->mappings_tried++;
             if (segments_of_mapping(m, region, target, segs, why, sizeof why) == 0 &&
@@ -403,13 +430,25 @@ static int from_variant(const cdsr_library_entry_t *base, const cdsr_library_reg
 }
 
 static void result_init(cdsr_transfer_result_t *r, const char *type);
+static double taught_content(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
+                             const cdsr_case_t *target, const cdsr_polygon_t *found, cdsr_transfer_segment_t *segs);
 
 /* The content disagreement of a transferred polygon with the region as
- * taught in its base (0 when the taught polygon cannot be made). */
+ * taught in its base (0 when the taught polygon cannot be made or out of
+ * memory). */
 static double content_of(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
                          const cdsr_case_t *target, const cdsr_polygon_t *found)
 {
-    cdsr_transfer_segment_t segs[CDSR_TRANSFER_MAX_SEGMENTS];
+    /* ~18 KB: on the heap, not on a matching thread's stack */
+    cdsr_transfer_segment_t *segs = malloc(CDSR_TRANSFER_MAX_SEGMENTS * sizeof *segs);
+    double content = segs ? taught_content(base, region, target, found, segs) : 0;
+    free(segs);
+    return content;
+}
+
+static double taught_content(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
+                             const cdsr_case_t *target, const cdsr_polygon_t *found, cdsr_transfer_segment_t *segs)
+{
     for (int s = 0; s < region->nsegments; s++)
         for (int k = 0; k < 2; k++) {
             const char *x = k ? region->to[s] : region->from[s];
@@ -517,10 +556,10 @@ static void run_variant(plan_t *p, int i, const cdsr_case_t *target, const cdsr_
     p->st[i] = s;
 }
 
-/* The base's status, its best variant in r (plan_base's): the best SME
- * score discounted by content wins, ties to the better pre-score. Only the
- * first tried variant's failures are noted: a turned base failing is
- * expected. Frees the plan. */
+/* The base's status, also in r->status, and its best variant in r
+ * (plan_base's): the best SME score discounted by content wins, ties to
+ * the better pre-score. Only the first tried variant's failures are noted:
+ * a turned base failing is expected. Frees the plan. */
 static int plan_finish(plan_t *p, const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
 {
     int status = p->early >= 0 ? p->early : CDSR_TRANSFER_NO_MAPPING, mappings = 0;
@@ -548,6 +587,9 @@ static int plan_finish(plan_t *p, const cdsr_transfer_options_t *opt, cdsr_trans
     }
     if (p->early < 0)
         r->mappings_tried = mappings;
+    /* The choice rule reads the trial's status: a failed base is never
+     * a candidate (result_init's OK is only a starting value). */
+    r->status = status;
     plan_free(p);
     return status;
 }
@@ -667,6 +709,7 @@ static void result_init(cdsr_transfer_result_t *r, const char *type)
     r->ncorrespondences = r->ninferences = 0;
     r->simple_how = CDSR_SIMPLE_ALREADY;
     r->clipped = false;
+    r->pieces = 0;
     r->nsegments = 0;
     r->orientation = 0;
     r->bases_tried = r->mappings_tried = 0;
@@ -863,7 +906,8 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
                 plan_free(&plans[k]);
                 continue;
             }
-            cdsr_transfer_result_t *trial = &buf[tried];
+            /* buf[k] is where plan_base put the base's variant 0. */
+            cdsr_transfer_result_t *trial = &buf[k];
             int s = plan_finish(&plans[k], opt, trial);
             all[tried++] = trial;
             tally(trial, s, &mappings, &internal, &have, failures, sizeof failures);
@@ -904,6 +948,8 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
             note(out, ", crossing segments uncrossed");
         else if (best->simple_how == CDSR_SIMPLE_HULL)
             note(out, ", the convex hull of its crossing segments");
+        if (best->pieces > 1)
+            note(out, ", the largest of the %d pieces the room cuts it into", best->pieces);
         if (tried > 1 && opt->choice == CDSR_TRANSFER_CHOOSE_CONSENSUS && tried <= CDSR_TRANSFER_CHOOSE_MAX &&
             agreement[pick] > 0)
             note(out, "; %d bases tried, chosen by agreement with the others (mean overlap %.2f)", tried,
