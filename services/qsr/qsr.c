@@ -24,6 +24,8 @@ void cdsr_qsr_options_default(cdsr_qsr_options_t *opt)
     opt->canonical_frame = true;
     opt->square_objects = 5.0 * M_PI / 180.0;
     opt->add_world_groups = true;
+    opt->rows = true;
+    opt->row_tolerance = CDSR_QSR_ROW_TOLERANCE;
     strcpy(opt->room_entity, "Room");
     opt->names = NULL;
 }
@@ -101,6 +103,7 @@ typedef struct {
     int first;                /* into members[] */
     cdsr_vec2_t location;     /* mean of the members' centroids */
     bool declared;            /* a world group added as given, not computed */
+    bool row;                 /* a row (qsr_rows.c), not a connected block */
 } group_t;
 
 typedef struct {
@@ -341,6 +344,62 @@ static int cmp_int(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* The rows (qsr_rows.c) become groups after the computed blocks. A block
+ * that is one row (a single line of chairs) is that row: one entity for
+ * one structure, of one kind whichever way the room groups it. */
+static int add_rows(ctx_t *c)
+{
+    if (!c->opt->rows)
+        return 0;
+    cdsr_qsr_row_t *rows = NULL;
+    int *mem = NULL;
+    int nrows = cdsr_qsr_rows(c->map, c->centroid, c->opt->row_tolerance, &rows, &mem);
+    if (nrows < 0)
+        return fail(c, "rows: out of memory for %d objects", c->map->nobjects);
+    int nmem = nrows > 0 ? rows[nrows - 1].first + rows[nrows - 1].nmembers : 0;
+    group_t *groups = realloc(c->groups, (size_t)(c->ngroups_cap + nrows) * sizeof *groups);
+    if (groups)
+        c->groups = groups;
+    int *members = groups ? realloc(c->members, (size_t)(c->nmembers_cap + nmem) * sizeof *members) : NULL;
+    if (members)
+        c->members = members;
+    if (!groups || !members) {
+        free(rows);
+        free(mem);
+        return fail(c, "rows: out of memory for %d rows", nrows);
+    }
+    c->ngroups_cap += nrows;
+    c->nmembers_cap += nmem;
+    /* Declared world groups go after the rows: move nothing, they come later. */
+    for (int r = 0; r < nrows; r++) {
+        const int *rm = mem + rows[r].first;
+        int k = rows[r].nmembers, b = c->group_of[rm[0]];
+        bool whole = b >= 0 && c->groups[b].nmembers == k;
+        for (int j = 1; j < k && whole; j++)
+            whole = c->group_of[rm[j]] == b;
+        if (whole) {
+            c->groups[b].row = true;
+            c->rep->nrows++;
+            continue;
+        }
+        group_t *g = &c->groups[c->ngroups++];
+        memset(g, 0, sizeof *g);
+        g->first = c->nmem;
+        g->nmembers = k;
+        g->type = c->map->objects[rm[0]].type;
+        g->row = true;
+        for (int j = 0; j < k; j++) {
+            c->members[c->nmem++] = rm[j];
+            g->location.x += c->centroid[rm[j]].x / k;
+            g->location.y += c->centroid[rm[j]].y / k;
+        }
+        c->rep->nrows++;
+    }
+    free(rows);
+    free(mem);
+    return 0;
+}
+
 /* A world group no computed group equals, added as given: the members the
  * map has, in index order, each once. False when fewer than 2 are left. */
 static bool add_declared(ctx_t *c, const cdsr_world_group_t *wg, const nameset_t *ids)
@@ -425,13 +484,16 @@ static int name_groups(ctx_t *c)
             snprintf(c->rep->unmatched, sizeof c->rep->unmatched, "%s", wg->name);
         }
     }
-    int next = 1;
+    int next = 1, next_row = 1;
     for (int g = 0; g < ncomputed; g++) {
         if (c->groups[g].name[0])
             continue;
-        do
-            snprintf(c->groups[g].name, sizeof c->groups[g].name, "Group%d", next++);
-        while (nameset_find(&used, c->groups[g].name) != -1);
+        do {
+            if (c->groups[g].row)
+                snprintf(c->groups[g].name, sizeof c->groups[g].name, "Row%d", next_row++);
+            else
+                snprintf(c->groups[g].name, sizeof c->groups[g].name, "Group%d", next++);
+        } while (nameset_find(&used, c->groups[g].name) != -1);
         nameset_put(&used, c->groups[g].name, -4);
     }
 done:
@@ -474,13 +536,21 @@ static int emit_entities(ctx_t *c)
             return -1;
     for (int g = 0; g < c->ngroups; g++) {
         const group_t *gr = &c->groups[g];
-        if (add_fact(c, false, 0, "(isa %s %sGroup)", gr->name, gr->type) != 0)
+        if (add_fact(c, false, 0, "(isa %s %s%s)", gr->name, gr->type, gr->row ? "Row" : "Group") != 0)
             return -1;
         for (int k = 0; k < gr->nmembers; k++)
             if (add_fact(c, false, 0, "(groupMember %s %s)", gr->name, m->objects[c->members[gr->first + k]].id) != 0)
                 return -1;
     }
     return 0;
+}
+
+static bool in_row(const ctx_t *c, int i)
+{
+    for (int t = c->in_start[i]; t < c->in_start[i + 1]; t++)
+        if (c->groups[c->in[t]].row)
+            return true;
+    return false;
 }
 
 static int emit_relations(ctx_t *c)
@@ -511,6 +581,9 @@ static int emit_relations(ctx_t *c)
         const group_t *gr = &c->groups[g];
         for (int k = 0; k < gr->nmembers; k++)
             mstamp[c->members[gr->first + k]] = g;
+        /* A row speaks of the structure around it: the rows beside it and
+         * the objects in no row (a whiteboard, a teacher's desk), not each
+         * desk of the next row, which its row stands for. */
         int no = 0, ng = 0;
         for (int k = 0; k < gr->nmembers; k++) {
             int i = c->members[gr->first + k];
@@ -518,7 +591,7 @@ static int emit_relations(ctx_t *c)
                 int j = c->adj[q];
                 if (mstamp[j] == g)
                     continue;
-                if (ostamp[j] != g) {
+                if (ostamp[j] != g && (!gr->row || !in_row(c, j))) {
                     ostamp[j] = g;
                     olist[no++] = j;
                 }
@@ -526,7 +599,7 @@ static int emit_relations(ctx_t *c)
                  * computed group) are not in a direction from each other. */
                 for (int t = c->in_start[j]; t < c->in_start[j + 1]; t++) {
                     int h = c->in[t];
-                    if (gstamp[h] == g)
+                    if (gstamp[h] == g || c->groups[h].row != gr->row)
                         continue;
                     gstamp[h] = g;
                     bool disjoint = true;
@@ -681,7 +754,7 @@ static int extract_in_frame(const cdsr_qsr_input_t *map, const cdsr_qsr_options_
     if (npairs < 0)
         goto done;
     c->rep->npairs = npairs;
-    if (build_adjacency(c, pairs, npairs) != 0 || build_groups(c) != 0)
+    if (build_adjacency(c, pairs, npairs) != 0 || build_groups(c) != 0 || add_rows(c) != 0)
         goto done;
     if (name_groups(c) != 0 || build_memberships(c) != 0)
         goto done;

@@ -46,6 +46,35 @@
  * Members are not related to their own group. A group's points, for its
  * anchors, are its members' footprints.
  *
+ * Rows (qsr_rows.c): what a teacher points at in "the front rows" is a
+ * line of desks, which adjacency alone does not give (the desks of a
+ * classroom are one connected block). A row is CDSR_QSR_ROW_MIN or more
+ * objects of one type whose centroids lie on a line along one of the
+ * room's axes, in its canonical frame, each within row_tolerance across
+ * the line of the one before, with no other object's footprint on the
+ * segment between neighbours (a desk, its chair, then the next desk is
+ * no row of desks: a row is objects side by side), and none more than
+ * CDSR_QSR_ROW_SPACING_RATIO times the line's closest spacing from the
+ * next (an aisle one place wide is still the row; a chair four places
+ * down the wall is not: in data/worlds the rows' spacings differ by at
+ * most 2.0 times, across the aisles of islands24 and hall40, and the
+ * nearest aligned object that is no part of a row, OfficeChair9 of
+ * lab-computers, is 4.1 times the spacing away). Two objects always
+ * make a line, so a row needs three. The tolerance, 0.05 m, is measured:
+ * in the axis-aligned rooms of data/worlds, same-type objects meant as a
+ * line share a coordinate exactly, and the nearest ones not meant as one
+ * are 0.10 m off (chairs of pairs30, 0.13 m in islands24); cdsr-slam puts
+ * an object within 0.016 m of the truth (cdsr-slam-eval over all rooms),
+ * so two mapped objects of a line differ by at most 0.032 m. A row equal
+ * to a connected group is not repeated. A row is a group entity,
+ * (isa RowN TYPERow) with its groupMember facts and anchors; it is related
+ * both ways to every adjacent object that is in no row and, one way a
+ * pair, to every other row with a member adjacent to one of its own that
+ * shares none of its members. So the row nearest the whiteboard is the
+ * one related to the whiteboard, and the rows form a chain across the
+ * room. Blocks (connected groups) are related to blocks and objects, not
+ * to rows.
+ *
  * Group names: when options.names is a world, a computed group whose members
  * are exactly a world `group` statement's members takes that group's name
  * (the world's taught regions refer to it); every other computed group gets
@@ -107,6 +136,8 @@ typedef struct {
     double band;              /* anchor band fraction; default CDSR_ANCHOR_BAND (5%) */
     bool group_relations;     /* relate groups as above; default true */
     bool add_world_groups;    /* with names: add world groups no computed group equals; default true */
+    bool rows;                /* perceive rows (above); default true */
+    double row_tolerance;     /* metres across a row's line; default CDSR_QSR_ROW_TOLERANCE */
     char room_entity[CDSR_NAME_MAX]; /* default "Room" */
     const cdsr_world_t *names; /* optional (NULL): groups named after this world's */
     bool canonical_frame;     /* relations and anchor functions in the room's own frame (below);
@@ -121,6 +152,7 @@ typedef struct {
     int nobjects, ngroups;
     int npairs;               /* adjacent object pairs */
     int nrelations;           /* directional facts emitted */
+    int nrows;                /* rows among the groups */
     int nnamed;               /* computed groups that took a world group's name */
     int nadded;               /* world groups added as given (add_world_groups) */
     int nunmatched;           /* world groups neither equal to a computed one nor added */
@@ -128,6 +160,10 @@ typedef struct {
     double frame_angle;       /* radians: the room's dominant wall direction, which the extraction
                                  turned to the x axis (0 for an axis-aligned room) */
 } cdsr_qsr_report_t;
+
+#define CDSR_QSR_ROW_MIN 3
+#define CDSR_QSR_ROW_SPACING_RATIO 2.0
+#define CDSR_QSR_ROW_TOLERANCE 0.05
 
 void cdsr_qsr_options_default(cdsr_qsr_options_t *opt);
 /* The defaults, with the world's room entity name and its groups' names. */
@@ -180,6 +216,18 @@ void cdsr_qsr_frame_turn_case(cdsr_case_t *kase, double angle);
  * it (footprint and heading). */
 void cdsr_qsr_frame_square_objects(cdsr_map_object_t *objs, int n, double tolerance);
 
+/* A row of objects: members[first .. first + nmembers - 1], in index order,
+ * run along axis (0 = x, 1 = y). */
+typedef struct {
+    int axis, first, nmembers;
+} cdsr_qsr_row_t;
+/* The rows of in's objects (above), whose centroids are centroid[]: up
+ * to 2 n / CDSR_QSR_ROW_MIN rows, by axis, type and place. Returns their
+ * number with *rows and *members malloc'd (caller frees; NULL when none),
+ * or -1 out of memory. */
+int cdsr_qsr_rows(const cdsr_qsr_input_t *in, const cdsr_vec2_t *centroid, double tolerance, cdsr_qsr_row_t **rows,
+                  int **members);
+
 /* The whole case of map into out (which is cleared first). report may be
  * NULL. Returns 0, or -1 with err naming the bad object or bound; out is
  * then empty. Object ids must be unique names [A-Za-z0-9_-]+ and types
@@ -189,6 +237,27 @@ int cdsr_qsr_extract(const cdsr_map_t *map, const cdsr_qsr_options_t *opt, cdsr_
 /* The same on borrowed arrays, up to CDSR_QSR_MAX_OBJECTS / _SEGMENTS. */
 int cdsr_qsr_extract_input(const cdsr_qsr_input_t *in, const cdsr_qsr_options_t *opt, cdsr_case_t *out,
                            cdsr_qsr_report_t *report, char *err);
+
+/* Teaching through perception: the world's taught regions appended to c,
+ * the perceived case of in (extracted with opt, which names no world),
+ * restated on the entities c has, so a base's regions speak the
+ * vocabulary a target's case has. An anchor (FN E) on the room or an
+ * object is kept when c has it. One on a world group G, which no room's
+ * perception has, becomes (FN P) for a perceived group P (a row or a
+ * block) inside G: G's members must be exactly the union of such groups
+ * ("the front rows" are the rows they are made of), and P is the one whose
+ * own FN anchor lies nearest G's FN anchor (G's as the extraction with
+ * the world's groups added computes it), within CDSR_QSR_TEACH_TOLERANCE
+ * (the union's extreme point lies on one of its parts; the parts' own
+ * bands can move it by the row tolerance); equally near, the larger part.
+ * When G is no such union (the front islands of a room of islands), P is
+ * the member object with the nearest FN anchor, within the tolerance.
+ * A region with an anchor that cannot be restated is left out and named,
+ * with why, on a line of notes. Returns the number of regions added, or
+ * -1 with err (the extraction failed, a bound). */
+#define CDSR_QSR_TEACH_TOLERANCE CDSR_QSR_ROW_TOLERANCE
+int cdsr_qsr_add_perceived_regions(cdsr_case_t *c, const cdsr_qsr_input_t *in, const cdsr_world_t *world,
+                                   const cdsr_qsr_options_t *opt, char *notes, size_t noteslen, char *err);
 
 /* Appends the world's taught regions as facts: (regionType NAME TYPE) and
  * (boundarySegment NAME FROM TO) for each boundary. Returns 0 or -1 with err. */

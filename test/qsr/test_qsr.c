@@ -213,8 +213,17 @@ static void test_row_of_four_desks(void **state)
     cdsr_case_t c;
     cdsr_case_init(&c);
     cdsr_qsr_report_t rep;
+    /* Perceiving rows, the block is one line of desks: it is that row. */
     assert_int_equal(cdsr_qsr_extract(m, &opt, &c, &rep, err), 0);
     assert_int_equal(rep.ngroups, 1);
+    assert_int_equal(rep.nrows, 1);
+    assert_non_null(fact(&c, "(isa Row1 DeskRow)"));
+    assert_int_equal(count_prefix(&c, "(groupMember Row1 "), 4);
+    /* The rest is about the block as adjacency makes it. */
+    opt.rows = false;
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, &rep, err), 0);
+    assert_int_equal(rep.ngroups, 1);
+    assert_int_equal(rep.nrows, 0);
     assert_non_null(fact(&c, "(isa Group1 DeskGroup)"));
     assert_int_equal(count_prefix(&c, "(groupMember Group1 "), 4);
     for (int i = 1; i <= 4; i++) {
@@ -284,6 +293,7 @@ static void test_long_whiteboard_is_adjacent_to_every_desk(void **state)
     add_object(m, "Whiteboard1", "Whiteboard", 5, 5.8, 4.5, 0.05);
     cdsr_qsr_options_t opt;
     cdsr_qsr_options_default(&opt);
+    opt.rows = false;   /* the block as adjacency makes it */
     cdsr_case_t c;
     cdsr_case_init(&c);
     cdsr_qsr_report_t rep;
@@ -382,6 +392,7 @@ static void test_group_takes_world_name(void **state)
     assert_int_equal(cdsr_map_from_world(m, w), 0);
     cdsr_qsr_options_t opt;
     cdsr_qsr_options_from_world(&opt, w);
+    opt.rows = false;   /* the blocks adjacency makes, and the paper's case */
     cdsr_case_t c;
     cdsr_case_init(&c);
     cdsr_qsr_report_t rep;
@@ -514,6 +525,7 @@ static void test_paper_sized_classroom(void **state)
     assert_int_equal(cdsr_map_from_world(m, w), 0);
     cdsr_qsr_options_t opt;
     cdsr_qsr_options_from_world(&opt, w);
+    opt.rows = false;   /* the blocks adjacency makes, and the paper's case */
     cdsr_case_t c;
     cdsr_case_init(&c);
     cdsr_qsr_report_t rep;

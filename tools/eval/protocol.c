@@ -192,25 +192,6 @@ static int by_entry_name(const void *a, const void *b)
     return strcmp((*x)->name, (*y)->name);
 }
 
-/* Whether every anchor of region is in c; why names the first missing one. */
-static bool anchors_present(const cdsr_world_region_t *region, const cdsr_case_t *c, char *why, size_t whylen)
-{
-    for (int s = 0; s < region->nboundary; s++)
-        for (int k = 0; k < 2; k++) {
-            const char *expr = k ? region->boundary[s].anchor_to : region->boundary[s].anchor_from;
-            char fn[CDSR_FACT_ARG_MAX], ent[CDSR_FACT_ARG_MAX];
-            if (cdsr_fact_anchor(expr, fn, ent, sizeof fn) != 0) {
-                snprintf(why, whylen, "%s: not an anchor expression", expr);
-                return false;
-            }
-            if (!cdsr_case_find_anchor(c, ent, fn)) {
-                snprintf(why, whylen, "%s: %s is not an entity of the case", expr, ent);
-                return false;
-            }
-        }
-    return true;
-}
-
 static void note_base(cdsr_eval_room_t *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 static void note_base(cdsr_eval_room_t *r, const char *fmt, ...)
 {
@@ -239,23 +220,16 @@ static int base_case(cdsr_eval_room_t *r, cdsr_case_t *c)
     }
     snprintf(c->room, sizeof c->room, "%s", r->kase.room);
     c->room_polygon = r->kase.room_polygon;
-    int n = 0;
-    for (int g = 0; g < r->world->nregions; g++) {
-        const cdsr_world_region_t *region = &r->world->regions[g];
-        char why[256], fact[CDSR_CASE_FACT_MAX];
-        if (!anchors_present(region, &r->kase, why, sizeof why)) {
-            note_base(r, "%s left out as a base: %s", region->type, why);
-            continue;
-        }
-        snprintf(fact, sizeof fact, "(regionType %s %s)", region->name, region->type);
-        if (cdsr_case_add_fact(c, fact, false, 0) != 0) return -1;
-        for (int s = 0; s < region->nboundary; s++) {
-            int len = snprintf(fact, sizeof fact, "(boundarySegment %s %s %s)", region->name,
-                               region->boundary[s].anchor_from, region->boundary[s].anchor_to);
-            if (len >= (int)sizeof fact || cdsr_case_add_fact(c, fact, false, 0) != 0) return -1;
-        }
-        n++;
-    }
+    /* Taught through perception (cdsr-library's rule): the regions restated
+     * on the entities of the room's perceived case. */
+    cdsr_qsr_options_t opt;
+    cdsr_qsr_options_default(&opt);
+    cdsr_qsr_input_t in = cdsr_qsr_input_of_map(r->map);
+    char notes[CDSR_EVAL_ERROR_MAX], qerr[CDSR_QSR_ERROR_MAX] = "";
+    int n = cdsr_qsr_add_perceived_regions(c, &in, r->world, &opt, notes, sizeof notes, qerr);
+    char *save = NULL;
+    for (char *line = notes[0] ? strtok_r(notes, "\n", &save) : NULL; line; line = strtok_r(NULL, "\n", &save))
+        note_base(r, "left out as a base: %s", line);
     return n;
 }
 

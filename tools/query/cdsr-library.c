@@ -31,8 +31,13 @@ static void usage(FILE *f)
                "                   .world) is NAME; repeatable\n"
                "  --quiet          no line per room\n"
                "\n"
-               "Exit status: 0 written; 1 a world, its case or a write failed (message says\n"
-               "which); 2 bad usage.\n");
+               "A region is taught on what cdsr-qsr perceives in the room (services/qsr/qsr.h,\n"
+               "cdsr_qsr_add_perceived_regions): an anchor on a world group becomes one on the\n"
+               "perceived row or group of it that has the anchor. Every region whose anchors\n"
+               "cannot be so expressed is named on stderr and left out (exit status 1).\n"
+               "\n"
+               "Exit status: 0 written; 1 a world, its case or a write failed, or a region\n"
+               "cannot be taught on perceived entities (message says which); 2 bad usage.\n");
 }
 
 static const char *stem(const char *path, char *buf, size_t n)
@@ -44,54 +49,6 @@ static const char *stem(const char *path, char *buf, size_t n)
     if (dot && strcmp(dot, ".world") == 0)
         *dot = '\0';
     return buf;
-}
-
-static bool case_has_anchor_entity(const cdsr_case_t *c, const char *e)
-{
-    for (int i = 0; i < c->nanchors; i++)
-        if (strcmp(c->anchors[i].entity, e) == 0)
-            return true;
-    return false;
-}
-
-/* A world may teach regions on groups cdsr-qsr does not form from
- * adjacency (the front rows: a subset of one connected block of desks).
- * Such a group is added as QSR would describe one, (isa G TYPEGroup) and
- * (groupMember G M), with its anchors from its members' footprints, so the
- * taught region keeps its entities; relations are not invented for it. */
-static int add_world_groups(cdsr_case_t *c, const cdsr_world_t *w, bool quiet, char *err, size_t errlen)
-{
-    for (int g = 0; g < w->ngroups; g++) {
-        const cdsr_world_group_t *grp = &w->groups[g];
-        if (case_has_anchor_entity(c, grp->name))
-            continue;
-        char fact[CDSR_CASE_FACT_MAX];
-        snprintf(fact, sizeof fact, "(isa %s %sGroup)", grp->name, grp->type);
-        if (cdsr_case_add_fact(c, fact, false, 0) != 0)
-            goto full;
-        for (int m = 0; m < grp->nmembers; m++) {
-            snprintf(fact, sizeof fact, "(groupMember %s %s)", grp->name, w->objects[grp->members[m]].id);
-            if (cdsr_case_add_fact(c, fact, false, 0) != 0)
-                goto full;
-        }
-        const cdsr_polygon_t *polys[CDSR_WORLD_MAX_GROUP_MEMBERS];
-        int np = cdsr_world_entity_polygons(w, grp->name, polys, CDSR_WORLD_MAX_GROUP_MEMBERS);
-        for (int k = 0; k < CDSR_ANCHOR_NFUNCTIONS && np > 0; k++) {
-            cdsr_anchor_fn_t fn;
-            cdsr_vec2_t p;
-            if (cdsr_anchor_function(k, &fn) != 0 || cdsr_anchor_eval_polygons(polys, np, fn, CDSR_ANCHOR_BAND, &p) != 0)
-                continue;
-            if (cdsr_case_add_anchor(c, grp->name, cdsr_anchor_name(k), p) != 0)
-                goto full;
-        }
-        if (!quiet)
-            printf("  %s: world group %s (%d members) added: cdsr-qsr does not form it\n", w->name, grp->name,
-                   grp->nmembers);
-    }
-    return 0;
-full:
-    snprintf(err, errlen, "the case bounds are exceeded adding the world's groups");
-    return -1;
 }
 
 int main(int argc, char **argv)
@@ -129,7 +86,7 @@ int main(int argc, char **argv)
     cdsr_library_init(&lib);
     snprintf(lib.dir, sizeof lib.dir, "%s", out);
     char written[MAX_WORLDS][CDSR_LIBRARY_NAME_MAX];
-    int nwritten = 0, status = 0;
+    int nwritten = 0, status = 0, unexpressed = 0;
     cdsr_map_t *map = cdsr_map_new();
     if (!map) {
         fprintf(stderr, "cdsr-library: out of memory\n");
@@ -155,18 +112,27 @@ int main(int argc, char **argv)
         char err[CDSR_LIBRARY_ERROR_MAX];
         cdsr_case_t c;
         cdsr_case_init(&c);
+        /* The room as the robot perceives it (cdsr-qsr without --world):
+         * nothing of the world but its geometry; the regions are restated
+         * on that case. */
         cdsr_qsr_options_t qo;
-        cdsr_qsr_options_from_world(&qo, w);
+        cdsr_qsr_options_default(&qo);
         cdsr_qsr_report_t rep;
+        char notes[4096];
+        cdsr_qsr_input_t in;
         if (cdsr_map_from_world(map, w) != 0) {
             fprintf(stderr, "cdsr-library: %s: the world exceeds a map bound\n", argv[i]);
             status = 1;
-        } else if (cdsr_qsr_extract(map, &qo, &c, &rep, err) != 0 || cdsr_qsr_add_regions(&c, w, err) != 0) {
+        } else if ((in = cdsr_qsr_input_of_map(map)), cdsr_qsr_extract(map, &qo, &c, &rep, err) != 0 ||
+                   cdsr_qsr_add_perceived_regions(&c, &in, w, &qo, notes, sizeof notes, err) < 0) {
             fprintf(stderr, "cdsr-library: %s: %s\n", argv[i], err);
             status = 1;
-        } else if (add_world_groups(&c, w, quiet, err, sizeof err) != 0) {
-            fprintf(stderr, "cdsr-library: %s: %s\n", argv[i], err);
-            status = 1;
+        } else if (notes[0]) {
+            /* Every unexpressible region, not only the first. */
+            for (char *line = strtok(notes, "\n"); line; line = strtok(NULL, "\n"))
+                fprintf(stderr, "cdsr-library: %s: region %s cannot be taught on perceived entities\n", argv[i],
+                        line);
+            unexpressed = 1;
         } else {
             cdsr_library_entry_t e;
             if (cdsr_library_entry_from_case(&e, w->name, &c, err, sizeof err) != 0 ||
@@ -186,6 +152,8 @@ int main(int argc, char **argv)
         cdsr_world_free(w);
     }
     cdsr_map_free(map);
+    if (status == 0)
+        status = unexpressed;
     if (status != 0)
         return status;
     /* Rebuilt whole: a room no longer among the worlds leaves the library. */

@@ -1,0 +1,270 @@
+/* Rows: same-type objects side by side along one of the room's axes
+ * (qsr.h, "Rows"). The map is already in the room's canonical frame, so
+ * "along an axis" is along x or y there, whatever the room's turn. */
+#include "qsr.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* A uniform grid of the objects' bounding boxes, for "is anything on the
+ * way between two centroids" without testing every object. */
+typedef struct {
+    double x0, y0, cell;
+    int nx, ny;
+    int *start, *items;       /* CSR: the objects whose box meets each cell */
+    int *stamp;               /* per object, the last query that tested it */
+    int query;
+} grid_t;
+
+typedef struct {
+    double lo[2], hi[2];
+} box_t;
+
+static box_t box_of(const cdsr_polygon_t *p)
+{
+    box_t b = {{p->v[0].x, p->v[0].y}, {p->v[0].x, p->v[0].y}};
+    for (int k = 1; k < p->n; k++) {
+        b.lo[0] = fmin(b.lo[0], p->v[k].x);
+        b.hi[0] = fmax(b.hi[0], p->v[k].x);
+        b.lo[1] = fmin(b.lo[1], p->v[k].y);
+        b.hi[1] = fmax(b.hi[1], p->v[k].y);
+    }
+    return b;
+}
+
+static int cell_index(const grid_t *g, double v, int axis)
+{
+    double o = axis == 0 ? g->x0 : g->y0;
+    int n = axis == 0 ? g->nx : g->ny;
+    int i = (int)floor((v - o) / g->cell);
+    return i < 0 ? 0 : i >= n ? n - 1 : i;
+}
+
+static void grid_free(grid_t *g)
+{
+    free(g->start);
+    free(g->items);
+    free(g->stamp);
+}
+
+static int grid_build(grid_t *g, const cdsr_qsr_input_t *in, const box_t *boxes)
+{
+    int n = in->nobjects;
+    memset(g, 0, sizeof *g);
+    box_t all = boxes[0];
+    for (int i = 1; i < n; i++)
+        for (int a = 0; a < 2; a++) {
+            all.lo[a] = fmin(all.lo[a], boxes[i].lo[a]);
+            all.hi[a] = fmax(all.hi[a], boxes[i].hi[a]);
+        }
+    double w = all.hi[0] - all.lo[0], h = all.hi[1] - all.lo[1];
+    /* About one cell per object, and never cells smaller than furniture. */
+    g->cell = fmax(1.0, sqrt(w * h / n));
+    g->x0 = all.lo[0];
+    g->y0 = all.lo[1];
+    g->nx = (int)(w / g->cell) + 1;
+    g->ny = (int)(h / g->cell) + 1;
+    size_t ncells = (size_t)g->nx * (size_t)g->ny;
+    g->start = calloc(ncells + 1, sizeof *g->start);
+    g->stamp = malloc((size_t)n * sizeof *g->stamp);
+    if (!g->start || !g->stamp)
+        return -1;
+    for (int pass = 0; pass < 2; pass++) {
+        for (int i = 0; i < n; i++) {
+            int x0 = cell_index(g, boxes[i].lo[0], 0), x1 = cell_index(g, boxes[i].hi[0], 0);
+            int y0 = cell_index(g, boxes[i].lo[1], 1), y1 = cell_index(g, boxes[i].hi[1], 1);
+            for (int y = y0; y <= y1; y++)
+                for (int x = x0; x <= x1; x++) {
+                    size_t c = (size_t)y * (size_t)g->nx + (size_t)x;
+                    if (pass == 0)
+                        g->start[c + 1]++;
+                    else
+                        g->items[g->start[c]++] = i;
+                }
+        }
+        if (pass == 0) {
+            for (size_t c = 0; c < ncells; c++)
+                g->start[c + 1] += g->start[c];
+            g->items = malloc((size_t)(g->start[ncells] + 1) * sizeof *g->items);
+            if (!g->items)
+                return -1;
+        } else {
+            /* The second pass advanced each start to the next cell's. */
+            for (size_t c = ncells; c > 0; c--)
+                g->start[c] = g->start[c - 1];
+            g->start[0] = 0;
+        }
+    }
+    for (int i = 0; i < n; i++)
+        g->stamp[i] = -1;
+    return 0;
+}
+
+static bool footprint_meets_segment(const cdsr_polygon_t *p, cdsr_vec2_t a, cdsr_vec2_t b)
+{
+    if (p->n == 1)
+        return cdsr_point_segment_dist(p->v[0], a, b) < 1e-9;
+    for (int k = 0; k < p->n; k++)
+        if (cdsr_segments_intersect(a, b, p->v[k], p->v[(k + 1) % p->n]))
+            return true;
+    return p->n >= 3 && cdsr_polygon_contains(p, a);
+}
+
+/* Whether an object other than i and j has its footprint on the segment
+ * between their centroids. */
+static bool blocked(grid_t *g, const cdsr_qsr_input_t *in, const box_t *boxes, const cdsr_vec2_t *centroid, int i,
+                    int j)
+{
+    cdsr_vec2_t a = centroid[i], b = centroid[j];
+    int x0 = cell_index(g, fmin(a.x, b.x), 0), x1 = cell_index(g, fmax(a.x, b.x), 0);
+    int y0 = cell_index(g, fmin(a.y, b.y), 1), y1 = cell_index(g, fmax(a.y, b.y), 1);
+    int q = ++g->query;
+    for (int y = y0; y <= y1; y++)
+        for (int x = x0; x <= x1; x++) {
+            size_t c = (size_t)y * (size_t)g->nx + (size_t)x;
+            for (int t = g->start[c]; t < g->start[c + 1]; t++) {
+                int k = g->items[t];
+                if (k == i || k == j || g->stamp[k] == q)
+                    continue;
+                g->stamp[k] = q;
+                if (boxes[k].hi[0] < fmin(a.x, b.x) || boxes[k].lo[0] > fmax(a.x, b.x) ||
+                    boxes[k].hi[1] < fmin(a.y, b.y) || boxes[k].lo[1] > fmax(a.y, b.y))
+                    continue;
+                if (footprint_meets_segment(&in->objects[k].footprint, a, b))
+                    return true;
+            }
+        }
+    return false;
+}
+
+typedef struct {
+    const cdsr_qsr_input_t *in;
+    const cdsr_vec2_t *centroid;
+    int axis;                 /* the axis the row runs along */
+} sort_ctx_t;
+
+/* qsort has no context argument; the comparison reads this, set by the
+ * caller for the one sort it does (rows are found on one thread per call,
+ * but calls may run in parallel, hence thread-local). */
+static _Thread_local const sort_ctx_t *sort_ctx;
+
+static double coord(cdsr_vec2_t p, int axis) { return axis == 0 ? p.x : p.y; }
+
+/* By type, then across the row's axis, then along it. */
+static int cmp_line(const void *pa, const void *pb)
+{
+    int a = *(const int *)pa, b = *(const int *)pb;
+    const sort_ctx_t *s = sort_ctx;
+    int t = strcmp(s->in->objects[a].type, s->in->objects[b].type);
+    if (t != 0)
+        return t;
+    double pa_ = coord(s->centroid[a], 1 - s->axis), pb_ = coord(s->centroid[b], 1 - s->axis);
+    if (pa_ != pb_)
+        return pa_ < pb_ ? -1 : 1;
+    double la = coord(s->centroid[a], s->axis), lb = coord(s->centroid[b], s->axis);
+    if (la != lb)
+        return la < lb ? -1 : 1;
+    return (a > b) - (a < b);
+}
+
+static int cmp_along(const void *pa, const void *pb)
+{
+    int a = *(const int *)pa, b = *(const int *)pb;
+    const sort_ctx_t *s = sort_ctx;
+    double la = coord(s->centroid[a], s->axis), lb = coord(s->centroid[b], s->axis);
+    if (la != lb)
+        return la < lb ? -1 : 1;
+    return (a > b) - (a < b);
+}
+
+static int cmp_int(const void *a, const void *b)
+{
+    int x = *(const int *)a, y = *(const int *)b;
+    return (x > y) - (x < y);
+}
+
+int cdsr_qsr_rows(const cdsr_qsr_input_t *in, const cdsr_vec2_t *centroid, double tolerance, cdsr_qsr_row_t **rows,
+                  int **members)
+{
+    *rows = NULL;
+    *members = NULL;
+    int n = in->nobjects;
+    if (n < CDSR_QSR_ROW_MIN)
+        return 0;
+    box_t *boxes = malloc((size_t)n * sizeof *boxes);
+    int *order = malloc((size_t)n * sizeof *order);
+    /* Each object is in at most one row per axis. */
+    cdsr_qsr_row_t *out = malloc((size_t)(2 * n / CDSR_QSR_ROW_MIN + 1) * sizeof *out);
+    int *mem = malloc((size_t)(2 * n + 1) * sizeof *mem);
+    grid_t g;
+    memset(&g, 0, sizeof g);
+    int nrows = -1, nmem = 0;
+    if (!boxes || !order || !out || !mem)
+        goto done;
+    for (int i = 0; i < n; i++)
+        boxes[i] = box_of(&in->objects[i].footprint);
+    if (grid_build(&g, in, boxes) != 0)
+        goto done;
+    nrows = 0;
+    for (int axis = 0; axis < 2; axis++) {
+        sort_ctx_t s = {in, centroid, axis};
+        sort_ctx = &s;
+        for (int i = 0; i < n; i++)
+            order[i] = i;
+        qsort(order, (size_t)n, sizeof *order, cmp_line);
+        /* Lines: same type, each next within tolerance across the axis of
+         * the one before (single linkage). */
+        for (int lo = 0; lo < n;) {
+            int hi = lo + 1;
+            while (hi < n && strcmp(in->objects[order[hi]].type, in->objects[order[lo]].type) == 0 &&
+                   coord(centroid[order[hi]], 1 - axis) - coord(centroid[order[hi - 1]], 1 - axis) <= tolerance)
+                hi++;
+            if (hi - lo >= CDSR_QSR_ROW_MIN) {
+                qsort(order + lo, (size_t)(hi - lo), sizeof *order, cmp_along);
+                /* A line is cut wherever something stands between two of its
+                 * neighbours: a row is objects side by side. */
+                for (int a0 = lo; a0 < hi;) {
+                    int b0 = a0 + 1;
+                    while (b0 < hi && !blocked(&g, in, boxes, centroid, order[b0 - 1], order[b0]))
+                        b0++;
+                    /* and wherever neighbours stand more than twice the line's
+                     * closest spacing apart (ROW_SPACING_RATIO, qsr.h). */
+                    double least = INFINITY;
+                    for (int k = a0 + 1; k < b0; k++)
+                        least = fmin(least, coord(centroid[order[k]], axis) - coord(centroid[order[k - 1]], axis));
+                    for (int a = a0, b; a < b0; a = b) {
+                    b = a + 1;
+                    while (b < b0 && coord(centroid[order[b]], axis) - coord(centroid[order[b - 1]], axis) <=
+                                         CDSR_QSR_ROW_SPACING_RATIO * least + 1e-9)
+                        b++;
+                    if (b - a >= CDSR_QSR_ROW_MIN) {
+                        out[nrows].axis = axis;
+                        out[nrows].first = nmem;
+                        out[nrows].nmembers = b - a;
+                        memcpy(mem + nmem, order + a, (size_t)(b - a) * sizeof *mem);
+                        qsort(mem + nmem, (size_t)(b - a), sizeof *mem, cmp_int);
+                        nmem += b - a;
+                        nrows++;
+                    }
+                    }
+                    a0 = b0;
+                }
+            }
+            lo = hi;
+        }
+        sort_ctx = NULL;
+    }
+done:
+    grid_free(&g);
+    free(boxes);
+    free(order);
+    if (nrows <= 0) {
+        free(out);
+        free(mem);
+        return nrows;
+    }
+    *rows = out;
+    *members = mem;
+    return nrows;
+}

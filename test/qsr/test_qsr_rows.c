@@ -1,0 +1,224 @@
+/* Rows (services/qsr/qsr_rows.c) and teaching through perception
+ * (qsr_teach.c) on small classrooms written as world files. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "services/qsr/qsr.h"
+
+/* Three rows of three desks (0.6 deep, 1.2 wide, 1.5 m apart), each with
+ * a chair 0.58 m behind it, facing a whiteboard on the wall x = 0. */
+static const char *ROOM =
+    "room test-rows\nkind classroom\n"
+    "type Desk 0.60 1.20 unseen\ntype Chair 0.45 0.45 unseen\ntype Whiteboard 0.05 2.40 unseen\n"
+    "outline 0 0 8 0 8 6 0 6\n"
+    "object Desk1 Desk 3 1.5 180\nobject Desk2 Desk 3 3 180\nobject Desk3 Desk 3 4.5 180\n"
+    "object Desk4 Desk 4.6 1.5 180\nobject Desk5 Desk 4.6 3 180\nobject Desk6 Desk 4.6 4.5 180\n"
+    "object Chair1 Chair 3.58 1.5 180\nobject Chair2 Chair 3.58 3 180\nobject Chair3 Chair 3.58 4.5 180\n"
+    "object Chair4 Chair 5.18 1.5 180\nobject Chair5 Chair 5.18 3 180\nobject Chair6 Chair 5.18 4.5 180\n"
+    "object Desk7 Desk 6.2 1.5 180\nobject Desk8 Desk 6.2 3 180\nobject Desk9 Desk 6.2 4.5 180\n"
+    "object Chair7 Chair 6.78 1.5 180\nobject Chair8 Chair 6.78 3 180\nobject Chair9 Chair 6.78 4.5 180\n"
+    "object Whiteboard1 Whiteboard 0.03 3 0\n"
+    "group Front Desk Desk1 Desk2 Desk3\n"
+    "group Both Desk Desk1 Desk2 Desk3 Desk4 Desk5 Desk6\n"
+    "group Odd Desk Desk1 Desk2 Desk4\n"
+    "group Square Desk Desk1 Desk2 Desk4 Desk5\n"
+    "region CDSR1 FrontRowsRegion\n"
+    "boundary (YMaxXFewestFn Both) (YMinXFewestFn Both)\nboundary (YMinXFewestFn Both) (YMinXMostFn Both)\n"
+    "boundary (YMinXMostFn Both) (YMaxXMostFn Both)\nboundary (YMaxXMostFn Both) (YMaxXFewestFn Both)\n"
+    "region CDSR2 OddRegion\n"
+    "boundary (YMinXFewestFn Odd) (YMinXMostFn Odd)\nboundary (YMinXMostFn Odd) (YMaxXFewestFn Odd)\n"
+    "boundary (YMaxXFewestFn Odd) (YMinXFewestFn Odd)\n"
+    "region CDSR3 MidRegion\n"
+    "boundary (XMidYMostFn Square) (YMinXFewestFn Square)\nboundary (YMinXFewestFn Square) (YMinXMostFn Square)\n"
+    "boundary (YMinXMostFn Square) (XMidYMostFn Square)\n";
+
+static cdsr_world_t *room_world(void)
+{
+    cdsr_world_t *w = NULL;
+    char err[CDSR_WORLD_ERROR_MAX] = "";
+    if (cdsr_world_parse(ROOM, "test-rows.world", &w, err) != CDSR_WORLD_OK)
+        fail_msg("%s", err);
+    return w;
+}
+
+static bool has(const cdsr_case_t *c, const char *text)
+{
+    for (int i = 0; i < c->nfacts; i++)
+        if (strcmp(c->facts[i].text, text) == 0)
+            return true;
+    return false;
+}
+
+/* The name of the group of type TYPE that has member, or NULL. */
+static const char *group_with(const cdsr_case_t *c, const char *type, const char *member, char *buf)
+{
+    for (int i = 0; i < c->nfacts; i++) {
+        char g[64], m[64], isa[160];
+        if (sscanf(c->facts[i].text, "(groupMember %63s %63[^)])", g, m) != 2 || strcmp(m, member) != 0)
+            continue;
+        snprintf(isa, sizeof isa, "(isa %s %s)", g, type);
+        if (has(c, isa)) {
+            strcpy(buf, g);
+            return buf;
+        }
+    }
+    return NULL;
+}
+
+/* Relations between a and b, either way. */
+static int related(const cdsr_case_t *c, const char *a, const char *b)
+{
+    int n = 0;
+    for (int i = 0; i < c->nfacts; i++) {
+        char r[64], x[64], y[64];
+        if (!c->facts[i].has_strength || sscanf(c->facts[i].text, "(%63s %63s %63[^)])", r, x, y) != 3)
+            continue;
+        n += (strcmp(x, a) == 0 && strcmp(y, b) == 0) || (strcmp(x, b) == 0 && strcmp(y, a) == 0);
+    }
+    return n;
+}
+
+/* The world's map turned by angle about the origin, mirrored first (x -> -x) when asked. */
+static void transform(cdsr_map_t *m, double angle, bool mirror)
+{
+    double co = cos(angle), si = sin(angle);
+#define T(p)                                                                                                   \
+    do {                                                                                                       \
+        double x = mirror ? -(p).x : (p).x, y = (p).y;                                                         \
+        (p).x = co * x - si * y;                                                                               \
+        (p).y = si * x + co * y;                                                                               \
+    } while (0)
+    for (int i = 0; i < m->nsegments; i++) {
+        T(m->segments[i].a);
+        T(m->segments[i].b);
+    }
+    for (int i = 0; i < m->nobjects; i++)
+        for (int k = 0; k < m->objects[i].footprint.n; k++)
+            T(m->objects[i].footprint.v[k]);
+#undef T
+}
+
+static void check_rows(const cdsr_map_t *m)
+{
+    cdsr_qsr_options_t opt;
+    cdsr_qsr_options_default(&opt);
+    cdsr_case_t c;
+    cdsr_case_init(&c);
+    cdsr_qsr_report_t rep;
+    char err[CDSR_QSR_ERROR_MAX] = "";
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, &rep, err), 0);
+    /* Three rows of desks and three of chairs; no desk, chair, desk line. */
+    assert_int_equal(rep.nrows, 6);
+    char front[64], back[64], chairs[64];
+    assert_non_null(group_with(&c, "DeskRow", "Desk1", front));
+    assert_non_null(group_with(&c, "DeskRow", "Desk4", back));
+    assert_non_null(group_with(&c, "ChairRow", "Chair1", chairs));
+    assert_string_not_equal(front, back);
+    assert_null(group_with(&c, "DeskRow", "Chair1", (char[64]){0}));
+    /* The row nearest the board is related to it, the other is not; the
+     * front desks' chairs stand between the two desk rows. */
+    assert_int_equal(related(&c, front, "Whiteboard1"), 2);
+    assert_int_equal(related(&c, back, "Whiteboard1"), 0);
+    assert_int_equal(related(&c, front, chairs), 2);
+    assert_true(related(&c, back, chairs) >= 1);
+    /* A row stands for its desks: no row speaks of a desk of another row. */
+    assert_int_equal(related(&c, front, "Desk4"), 0);
+    cdsr_case_clear(&c);
+}
+
+static void test_rows_in_any_frame(void **state)
+{
+    (void)state;
+    cdsr_world_t *w = room_world();
+    cdsr_map_t *m = cdsr_map_new();
+    const double angles[] = {0.0, 0.5236, -1.1, 3.0};
+    for (int k = 0; k < 4; k++)
+        for (int mirror = 0; mirror < 2; mirror++) {
+            assert_int_equal(cdsr_map_from_world(m, w), 0);
+            transform(m, angles[k], mirror);
+            check_rows(m);
+        }
+    cdsr_map_free(m);
+    cdsr_world_free(w);
+}
+
+/* Desks 0.04 m off the line are in it; 0.1 m off they are not. */
+static void test_row_tolerance(void **state)
+{
+    (void)state;
+    cdsr_world_t *w = room_world();
+    cdsr_map_t *m = cdsr_map_new();
+    cdsr_qsr_options_t opt;
+    cdsr_qsr_options_default(&opt);
+    cdsr_case_t c;
+    cdsr_case_init(&c);
+    cdsr_qsr_report_t rep;
+    char err[CDSR_QSR_ERROR_MAX] = "", g[64];
+    for (int pass = 0; pass < 2; pass++) {
+        assert_int_equal(cdsr_map_from_world(m, w), 0);
+        double dx = pass == 0 ? 0.04 : 0.10;
+        for (int k = 0; k < m->objects[1].footprint.n; k++)   /* Desk2 */
+            m->objects[1].footprint.v[k].x += dx;
+        assert_int_equal(cdsr_qsr_extract(m, &opt, &c, &rep, err), 0);
+        if (pass == 0) {
+            assert_int_equal(rep.nrows, 6);
+            assert_non_null(group_with(&c, "DeskRow", "Desk2", g));
+        } else {
+            assert_int_equal(rep.nrows, 5);
+            assert_null(group_with(&c, "DeskRow", "Desk2", g));
+        }
+    }
+    cdsr_case_clear(&c);
+    cdsr_map_free(m);
+    cdsr_world_free(w);
+}
+
+static void test_regions_taught_on_rows(void **state)
+{
+    (void)state;
+    cdsr_world_t *w = room_world();
+    cdsr_map_t *m = cdsr_map_new();
+    assert_int_equal(cdsr_map_from_world(m, w), 0);
+    cdsr_qsr_options_t opt;
+    cdsr_qsr_options_default(&opt);
+    cdsr_case_t c;
+    cdsr_case_init(&c);
+    char err[CDSR_QSR_ERROR_MAX] = "", notes[1024] = "", front[64], back[64], want[256];
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, NULL, err), 0);
+    cdsr_qsr_input_t in = cdsr_qsr_input_of_map(m);
+    assert_int_equal(cdsr_qsr_add_perceived_regions(&c, &in, w, &opt, notes, sizeof notes, err), 2);
+    assert_non_null(group_with(&c, "DeskRow", "Desk1", front));
+    assert_non_null(group_with(&c, "DeskRow", "Desk4", back));
+    /* Both rows: the front corners on the front row, the back ones on the back row. */
+    snprintf(want, sizeof want, "(boundarySegment CDSR1 (YMaxXFewestFn %s) (YMinXFewestFn %s))", front, front);
+    assert_true(has(&c, want));
+    snprintf(want, sizeof want, "(boundarySegment CDSR1 (YMinXFewestFn %s) (YMinXMostFn %s))", front, back);
+    assert_true(has(&c, want));
+    /* Desks 1, 2 and 4 are no union of rows: their own corners. */
+    assert_true(has(&c, "(boundarySegment CDSR2 (YMinXFewestFn Desk1) (YMinXMostFn Desk4))"));
+    assert_true(has(&c, "(boundarySegment CDSR2 (YMinXMostFn Desk4) (YMaxXFewestFn Desk2))"));
+    /* The middle of the top edge of desks 1, 2, 4 and 5 (no union of rows)
+     * is on no desk. */
+    assert_false(has(&c, "(regionType CDSR3 MidRegion)"));
+    assert_non_null(strstr(notes, "CDSR3 MidRegion: (XMidYMostFn Square)"));
+    assert_null(strchr(notes, '\n'));
+    cdsr_case_clear(&c);
+    cdsr_map_free(m);
+    cdsr_world_free(w);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_rows_in_any_frame),
+        cmocka_unit_test(test_row_tolerance),
+        cmocka_unit_test(test_regions_taught_on_rows),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
