@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The evaluation's in-process pipeline (sim -> SLAM -> QSR as libraries) must
 # build the case the LCM processes build: one room's tour through cdsr-sim,
-# cdsr-slam and cdsr-qsr (with the world's group names, as cdsr-eval uses
-# them) on a private bus; the last QSR_CASE after the tour against
+# cdsr-slam and cdsr-qsr (without --world, as a user runs it: the target
+# case is perception only) on a private bus; the last QSR_CASE after the tour against
 # cdsr-eval --source pipeline --case-out for the same room and seed, with the
 # tour cut at that case's utime (--tour-until-us); then the final in-process
 # case (the one the evaluation scores) against it: cdsr-slam flushes its map
@@ -18,7 +18,7 @@ D=$CDSR_RUN_DIR
 mkdir -p "$D/worlds"
 cp "$W" "$D/worlds/"
 
-CDSR_SIM_ARGS="--no-autostart" CDSR_QSR_ARGS="--world $ROOT/$W" "$ROOT/tools/cdsr-launch" start --world "$ROOT/$W" --speed max > "$D/launch.txt" 2>&1
+CDSR_SIM_ARGS="--no-autostart" "$ROOT/tools/cdsr-launch" start --world "$ROOT/$W" --speed max > "$D/launch.txt" 2>&1
 check "the pipeline comes up" test $? = 0
 "$BIN/cdsr-eval-grab-case" --out "$D/bus.case" --timeout 150 --settle 3 > "$D/grab.txt"
 check "a final QSR_CASE arrives after the tour" test $? = 0

@@ -4,6 +4,7 @@
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -180,7 +181,7 @@ static void test_chosen_is_what_the_query_path_answers(void **state)
         cdsr_transfer_options_default(&o);
         o.exclude_base = room->world->name;
         cdsr_transfer_result_t t;
-        assert_int_equal(cdsr_transfer_find(&lib, &room->kase, "FrontRegion", NULL, &o, &t), CDSR_TRANSFER_OK);
+        assert_int_equal(cdsr_transfer_find(&lib, &room->target, "FrontRegion", NULL, &o, &t), CDSR_TRANSFER_OK);
         const cdsr_eval_row_t *r = find_row(&res, room->world->name, CDSR_EVAL_CHOSEN, t.base_room, "u1");
         assert_string_equal(r->status, "ok");
         assert_float_equal(r->found_area, cdsr_polygon_area(&t.polygon), 1e-9);
@@ -190,12 +191,55 @@ static void test_chosen_is_what_the_query_path_answers(void **state)
     cdsr_eval_rooms_free(&rooms);
 }
 
+/* Whether some fact or anchor of c names name. */
+static bool case_mentions(const cdsr_case_t *c, const char *name)
+{
+    for (int k = 0; k < c->nfacts; k++)
+        if (strstr(c->facts[k].text, name)) return true;
+    for (int k = 0; k < c->nanchors; k++)
+        if (strstr(c->anchors[k].entity, name)) return true;
+    return false;
+}
+
+/* A target is known only through perception: a world `group` of two of
+ * alpha's three desks (no computed group equals it, so cdsr_qsr would add
+ * it given the world) and a world room name reach alpha's base case and
+ * not its target case, which is the case of the map alone. */
+static void test_target_case_holds_nothing_of_the_world(void **state)
+{
+    (void)state;
+    char path[128];
+    snprintf(path, sizeof path, "%s/alpha.world", dir);
+    FILE *f = fopen(path, "a");
+    assert_non_null(f);
+    fputs("group FrontDesks Desk Desk1 Desk2\n", f);
+    fclose(f);
+    cdsr_eval_rooms_t rooms;
+    cdsr_library_t lib;
+    load(&rooms, &lib);
+    const cdsr_eval_room_t *alpha = &rooms.rooms[0];
+    assert_string_equal(alpha->world->name, "alpha");
+    assert_true(case_mentions(&alpha->kase, "FrontDesks"));
+    assert_false(case_mentions(&alpha->target, "FrontDesks"));
+    cdsr_case_t plain;
+    char err[CDSR_EVAL_ERROR_MAX] = "";
+    assert_int_equal(cdsr_eval_target_case_of_map("alpha", alpha->map, &plain, err, sizeof err), 0);
+    assert_int_equal(alpha->target.nfacts, plain.nfacts);
+    for (int k = 0; k < plain.nfacts; k++) assert_string_equal(alpha->target.facts[k].text, plain.facts[k].text);
+    assert_string_equal(alpha->target.room, "Room");
+    cdsr_case_clear(&plain);
+    cdsr_library_free(&lib);
+    cdsr_eval_rooms_free(&rooms);
+    write_room("alpha", 10, "");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_manual_polygon_from_the_case),
         cmocka_unit_test(test_rows_and_hand_computed_scores),
         cmocka_unit_test(test_chosen_is_what_the_query_path_answers),
+        cmocka_unit_test(test_target_case_holds_nothing_of_the_world),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -50,8 +50,8 @@ static const char USAGE[] =
     "  --check-chosen      also ask the query path (cdsr_transfer_find) for every\n"
     "                      instance and fail when it answers another base than the\n"
     "                      chosen column (which applies its rule to the per-base runs)\n"
-    "  --case-out DIR      write each room's case (the QSR of its map, lib/case.h text)\n"
-    "                      to DIR/NAME.case\n"
+    "  --case-out DIR      write each room's target case (the QSR of its map alone, as\n"
+    "                      cdsr-qsr publishes it; lib/case.h text) to DIR/NAME.case\n"
     "  --quiet             no progress line on stderr\n"
     "  --help              this text\n"
     "\n"
@@ -179,7 +179,7 @@ static int write_cases(const cdsr_eval_rooms_t *rooms, const char *dir)
         char path[2048];
         snprintf(path, sizeof path, "%s/%s.case", dir, r->world->name);
         FILE *f = fopen(path, "w");
-        int rc = f ? cdsr_case_write(&r->kase, f) : -1;
+        int rc = f ? cdsr_case_write(&r->target, f) : -1;
         if (f && fclose(f) != 0) rc = -1;
         if (rc) {
             fprintf(stderr, "cdsr-eval: %s: cannot write\n", path);

@@ -61,6 +61,7 @@ int cdsr_eval_rooms_load(cdsr_eval_rooms_t *rooms, const char *dir, char *err, s
         cdsr_eval_room_t *r = &rooms->rooms[rooms->nrooms++];
         memset(r, 0, sizeof *r);
         cdsr_case_init(&r->kase);
+        cdsr_case_init(&r->target);
         snprintf(r->path, sizeof r->path, "%s/%s", dir, de->d_name);
     }
     closedir(d);
@@ -82,6 +83,7 @@ void cdsr_eval_rooms_free(cdsr_eval_rooms_t *rooms)
         cdsr_world_free(rooms->rooms[i].world);
         cdsr_map_free(rooms->rooms[i].map);
         cdsr_case_clear(&rooms->rooms[i].kase);
+        cdsr_case_clear(&rooms->rooms[i].target);
     }
     free(rooms->rooms);
     memset(rooms, 0, sizeof *rooms);
@@ -119,8 +121,11 @@ static void build_one(cdsr_eval_room_t *r, cdsr_eval_source_t source, cdsr_eval_
     else
         rc = cdsr_eval_map(r->world, source, &opt, r->map, r->error, sizeof r->error);
     cdsr_case_clear(&r->kase);
+    cdsr_case_clear(&r->target);
     if (rc == 0) rc = cdsr_eval_case_of_map(r->world, r->map, &r->kase, r->error, sizeof r->error);
     else cdsr_case_init(&r->kase);
+    if (rc == 0) rc = cdsr_eval_target_case_of_map(r->path, r->map, &r->target, r->error, sizeof r->error);
+    else cdsr_case_init(&r->target);
     r->ok = rc == 0;
     r->seconds = now_s() - t0;
 }
@@ -459,7 +464,7 @@ static bool query_agrees(const cdsr_library_t *lib, const cdsr_eval_room_t *room
                          const cdsr_transfer_options_t *topt, const cdsr_eval_instance_view_t *view,
                          cdsr_transfer_result_t *t)
 {
-    cdsr_transfer_find(lib, &room->kase, type, NULL, topt, t);
+    cdsr_transfer_find(lib, &room->target, type, NULL, topt, t);
     bool ok = t->status == CDSR_TRANSFER_OK;
     if (ok != view->has_chosen) return false;
     if (!ok) return true;
@@ -529,7 +534,7 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
                 cdsr_transfer_result_t *tb = &all[ncand];
                 names[ncand] = e->name;
                 allp[ncand++] = tb;
-                cdsr_transfer_from_base(e, region, &room->kase, &topt, tb);
+                cdsr_transfer_from_base(e, region, &room->target, &topt, tb);
                 transfer_status(tb, st, sizeof st);
                 bool ok = tb->status == CDSR_TRANSFER_OK;
                 rc = compare(res, w, type, CDSR_EVAL_TRANSFERRED, e->name, ok ? &tb->polygon : NULL, st, tb->message,
@@ -562,7 +567,7 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
                 if (rc) break;
             }
             /* room */
-            rc = compare(res, w, type, CDSR_EVAL_ROOM, "", room->kase.room_polygon.n >= 3 ? &room->kase.room_polygon : NULL,
+            rc = compare(res, w, type, CDSR_EVAL_ROOM, "", room->target.room_polygon.n >= 3 ? &room->target.room_polygon : NULL,
                          "no room polygon", NULL, NULL, NULL, err, errlen);
             if (rc) break;
             if (o && o->check_chosen && !query_agrees(lib, room, type, &topt, view, t)) {

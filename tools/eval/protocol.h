@@ -8,11 +8,14 @@
  *   chosen       cdsr_transfer_find() with the target excluded: the base the
  *                query path picks itself (best structural score);
  *   manual       the target's own taught region, its boundary anchors looked
- *                up in the target's own case and made a polygon by the
+ *                up in the room's own base case (the room teaching itself:
+ *                its taught regions name its world groups), made a polygon by the
  *                transfer's own geometry (chain, make simple, clip to the
  *                room; transfer_poly.h), so it differs from a transfer only
  *                in where the segments come from;
  *   room         the case's room polygon (what the robot takes the room to be).
+ * Transfers and the chosen base go to the target case, which is made of the
+ * map alone (source.h): nothing of the target's world file reaches it.
  * A comparison without a polygon (a failed transfer, a manual region whose
  * anchors the case lacks) counts p = r = 0 and says why in its status.
  *
@@ -43,7 +46,8 @@ typedef struct {
     char path[1024];
     cdsr_world_t *world;               /* NULL when it failed to load */
     cdsr_map_t *map;                   /* NULL until built */
-    cdsr_case_t kase;                  /* empty until built */
+    cdsr_case_t kase;                  /* as a base: with the world's names and groups; empty until built */
+    cdsr_case_t target;                /* as a target: perception only (source.h); empty until built */
     bool ok;                           /* map and case built */
     char error[CDSR_EVAL_ERROR_MAX];   /* why not */
     double seconds;                    /* wall time to build the map and case */

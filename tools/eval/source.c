@@ -37,18 +37,32 @@ int cdsr_eval_map(const cdsr_world_t *world, cdsr_eval_source_t source, const cd
     return 0;
 }
 
-int cdsr_eval_case_of_map(const cdsr_world_t *world, const cdsr_map_t *map, cdsr_case_t *out, char *err,
-                          size_t errlen)
+static int extract(const char *path, const cdsr_map_t *map, const cdsr_qsr_options_t *opt, cdsr_case_t *out,
+                   char *err, size_t errlen)
 {
     cdsr_case_init(out);
-    cdsr_qsr_options_t opt;
-    cdsr_qsr_options_from_world(&opt, world);
     char qerr[CDSR_QSR_ERROR_MAX] = "";
-    if (cdsr_qsr_extract(map, &opt, out, NULL, qerr) != 0) {
-        snprintf(err, errlen, "%s: QSR: %s", world->path, qerr);
+    if (cdsr_qsr_extract(map, opt, out, NULL, qerr) != 0) {
+        snprintf(err, errlen, "%s: QSR: %s", path, qerr);
         cdsr_case_clear(out);
         cdsr_case_init(out);
         return -1;
     }
     return 0;
+}
+
+int cdsr_eval_case_of_map(const cdsr_world_t *world, const cdsr_map_t *map, cdsr_case_t *out, char *err,
+                          size_t errlen)
+{
+    cdsr_qsr_options_t opt;
+    cdsr_qsr_options_from_world(&opt, world);
+    return extract(world->path, map, &opt, out, err, errlen);
+}
+
+int cdsr_eval_target_case_of_map(const char *path, const cdsr_map_t *map, cdsr_case_t *out, char *err,
+                                 size_t errlen)
+{
+    cdsr_qsr_options_t opt;
+    cdsr_qsr_options_default(&opt);
+    return extract(path, map, &opt, out, err, errlen);
 }

@@ -7,8 +7,15 @@
  *             pose SLAM has after that scan, the order in which cdsr-slam
  *             handles one frame's LASER, ODOMETRY and DETECTIONS; the map
  *             is exported when the tour is done.
- * Both then go through cdsr_qsr_extract with the world's room entity and
- * group names (cdsr_qsr_options_from_world), as cdsr-qsr does.
+ * Both then go through cdsr_qsr_extract twice:
+ *   target case  perception only, the options cdsr-qsr runs with live (no
+ *                --world): nothing of the world file (groups, names,
+ *                regions, annotations) reaches the case a room is asked
+ *                about, so the evaluation scores what a user gets;
+ *   base case    with the world's room entity and group names
+ *                (cdsr_qsr_options_from_world), so the regions taught on
+ *                the world's groups keep their anchors when the room
+ *                teaches (cdsr-library builds the shipped library so).
  *
  * Ownership: maps and cases are the caller's (cdsr_map_new/_free,
  * cdsr_case_init/_clear). */
@@ -70,9 +77,14 @@ int cdsr_eval_pipeline_map(const cdsr_world_t *world, const cdsr_eval_pipeline_o
 int cdsr_eval_map(const cdsr_world_t *world, cdsr_eval_source_t source, const cdsr_eval_pipeline_options_t *po,
                   cdsr_map_t *map, char *err, size_t errlen);
 
-/* QSR of map with world's names into out (initialised here). Returns 0 or
- * -1 with err; out is then empty but initialised. */
+/* The base case: QSR of map with world's names and groups into out
+ * (initialised here). Returns 0 or -1 with err; out is then empty but
+ * initialised. */
 int cdsr_eval_case_of_map(const cdsr_world_t *world, const cdsr_map_t *map, cdsr_case_t *out, char *err,
                           size_t errlen);
+/* The target case: QSR of map alone, as cdsr-qsr publishes it for that
+ * MAP (cdsr_qsr_options_default). path only names the room in err. */
+int cdsr_eval_target_case_of_map(const char *path, const cdsr_map_t *map, cdsr_case_t *out, char *err,
+                                 size_t errlen);
 
 #endif
