@@ -212,23 +212,24 @@ static void note_base(cdsr_eval_room_t *r, const char *fmt, ...)
     va_end(ap);
 }
 
-/* The room's case plus those of its taught regions whose anchors it has. */
+/* The room as a target perceives it, plus its taught regions restated on
+ * that case's entities (cdsr-library's rule, cdsr_qsr_add_perceived_regions),
+ * so a base speaks the vocabulary of the targets. */
 static int base_case(cdsr_eval_room_t *r, cdsr_case_t *c)
 {
-    for (int k = 0; k < r->kase.nfacts; k++) {
-        const cdsr_case_fact_t *f = &r->kase.facts[k];
+    const cdsr_case_t *room = &r->target;
+    for (int k = 0; k < room->nfacts; k++) {
+        const cdsr_case_fact_t *f = &room->facts[k];
         if (cdsr_case_add_fact(c, f->text, f->has_strength, f->strength) != 0) return -1;
     }
-    for (int k = 0; k < r->kase.nanchors; k++) {
-        const cdsr_case_anchor_t *a = &r->kase.anchors[k];
+    for (int k = 0; k < room->nanchors; k++) {
+        const cdsr_case_anchor_t *a = &room->anchors[k];
         if (cdsr_case_add_anchor(c, a->entity, a->function, a->point) != 0) return -1;
     }
-    snprintf(c->room, sizeof c->room, "%s", r->kase.room);
-    c->room_polygon = r->kase.room_polygon;
-    /* Taught through perception (cdsr-library's rule): the regions restated
-     * on the entities of the room's perceived case. */
+    snprintf(c->room, sizeof c->room, "%s", room->room);
+    c->room_polygon = room->room_polygon;
     cdsr_qsr_options_t opt;
-    cdsr_qsr_options_default(&opt);
+    cdsr_qsr_options_default(&opt);   /* as the target case was made (source.h) */
     cdsr_qsr_input_t in = cdsr_qsr_input_of_map(r->map);
     char notes[CDSR_EVAL_ERROR_MAX], qerr[CDSR_QSR_ERROR_MAX] = "";
     int n = cdsr_qsr_add_perceived_regions(c, &in, r->world, &opt, notes, sizeof notes, qerr);

@@ -19,9 +19,10 @@
  * A comparison without a polygon (a failed transfer, a manual region whose
  * anchors the case lacks) counts p = r = 0 and says why in its status.
  *
- * Bases are the taught rooms: each room's case from the same map source
- * plus its taught regions (cdsr_qsr_add_regions), named by the world's
- * `room` name, so a pipeline evaluation transfers between maps the robot
+ * Bases are the taught rooms: each room's perceived case (the one it has
+ * as a target) from the same map source plus its taught regions restated
+ * on that case's entities (cdsr_qsr_add_perceived_regions, as cdsr-library
+ * builds data/library), named by the world's `room` name, so a pipeline evaluation transfers between maps the robot
  * built, as the paper did. A library read from disk may be used instead.
  *
  * Ownership: rooms_load allocates what rooms_free releases; results are the
