@@ -242,38 +242,54 @@ static int isa_facts(const cdsr_case_t *c, isa_t **out, int *n)
     return 0;
 }
 
-/* The type guard's excluded pairs: each must-map entity against every
- * target entity whose type differs. Pointers into the isa tables. */
-static int type_exclusions(const cdsr_case_t *base, const cdsr_case_t *target, const char *const *must, int nmust,
-                           isa_t **bi, isa_t **ti, cdsr_sme_pair_t **pairs, int *npairs)
+/* The type guard's excluded pairs: every typed base entity against every
+ * target entity whose type differs, so that SME cannot map the desks of
+ * one room onto the rows of another (the types are constants to SME, and
+ * swapping Desk and DeskRow is as consistent a mapping as keeping them).
+ * Pointers into the isa tables. */
+static int type_exclusions(const cdsr_case_t *base, const cdsr_case_t *target, isa_t **bi, isa_t **ti,
+                           cdsr_sme_pair_t **pairs, int *npairs)
 {
     int nb = 0, nt = 0;
     *pairs = NULL;
     *npairs = 0;
     if (isa_facts(base, bi, &nb) != 0 || isa_facts(target, ti, &nt) != 0)
         return -1;
-    *pairs = malloc(((size_t)nmust * (size_t)nt + 1) * sizeof **pairs);
-    if (!*pairs)
+    /* Per target isa: whether it is its entity's first, and whether the
+     * entity has more than one type (then checked against each). */
+    bool *first = malloc(((size_t)nt + 1) * sizeof *first), *multi = calloc((size_t)nt + 1, sizeof *multi);
+    *pairs = malloc(((size_t)nb * (size_t)nt + 1) * sizeof **pairs);
+    if (!first || !multi || !*pairs) {
+        free(first);
+        free(multi);
         return -1;
-    for (int m = 0; m < nmust; m++) {
-        const char *type = NULL;
-        for (int i = 0; i < nb && !type; i++)
-            if (strcmp((*bi)[i].e, must[m]) == 0)
-                type = (*bi)[i].t;
-        if (!type)
+    }
+    for (int j = 0; j < nt; j++) {
+        first[j] = true;
+        for (int k = j - 1; k >= 0 && first[j]; k--)
+            if (strcmp((*ti)[k].e, (*ti)[j].e) == 0)
+                first[j] = false, multi[k] = multi[j] = true;
+    }
+    for (int m = 0; m < nb; m++) {
+        bool seen = false;   /* a base entity with several types: its first type guards it */
+        for (int k = 0; k < m && !seen; k++)
+            seen = strcmp((*bi)[k].e, (*bi)[m].e) == 0;
+        if (seen)
             continue;
+        const char *type = (*bi)[m].t;
         for (int j = 0; j < nt; j++) {
+            if (!first[j] || strcmp((*ti)[j].t, type) == 0)
+                continue;
             /* A target entity with several types is excluded only when none is the type. */
             bool same = false;
-            for (int k = 0; k < nt && !same; k++)
+            for (int k = j + 1; k < nt && multi[j] && !same; k++)
                 same = strcmp((*ti)[k].e, (*ti)[j].e) == 0 && strcmp((*ti)[k].t, type) == 0;
-            bool first = true;
-            for (int k = 0; k < j && first; k++)
-                first = strcmp((*ti)[k].e, (*ti)[j].e) != 0;
-            if (!same && first)
-                (*pairs)[(*npairs)++] = (cdsr_sme_pair_t){must[m], (*ti)[j].e};
+            if (!same)
+                (*pairs)[(*npairs)++] = (cdsr_sme_pair_t){(*bi)[m].e, (*ti)[j].e};
         }
     }
+    free(first);
+    free(multi);
     return 0;
 }
 
@@ -342,7 +358,7 @@ static int from_variant(const cdsr_library_entry_t *base, const cdsr_library_reg
     isa_t *bi = NULL, *ti = NULL;
     cdsr_sme_pair_t *excl = NULL;
     int nexcl = 0;
-    if (opt->type_guard && type_exclusions(&base->room, target, must, nmust, &bi, &ti, &excl, &nexcl) != 0) {
+    if (opt->type_guard && type_exclusions(&base->room, target, &bi, &ti, &excl, &nexcl) != 0) {
         free(bi);
         free(ti);
         free(excl);

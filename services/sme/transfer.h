@@ -99,7 +99,7 @@ typedef struct {
     cdsr_transfer_choice_t choice;    /* CDSR_TRANSFER_CHOOSE_BEST_SCORE */
     int max_mappings;                 /* SME mappings per base, 1..64; 3 */
     bool use_strengths;               /* SME's strength factor; true */
-    bool type_guard;                  /* an anchor entity with (isa E T) may only map to a target
+    bool type_guard;                  /* an entity with (isa E T) may only map to a target
                                          entity of type T (or of none): excluded correspondences
                                          against every other typed one; true (beyond the paper,
                                          where (isa Group2 DeskGroup) could pair a group with a
