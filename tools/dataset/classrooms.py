@@ -263,3 +263,95 @@ def design_islands24(name, seed):
     annotate(r, [front, front, front], [back, back, back], 7.6)
     r.plan_tour((9.8, 9.6, 270))
     return r
+
+
+# --- rooms for perceiving rows (issue 14): one to six rows, rows of
+# different lengths, desks with and without chairs, two blocks ------------
+
+def rows_of(r, spec):
+    """spec: per row (x, [y...], chairs): rows of different lengths."""
+    return [desk_rows(r, [x], ys, chairs)[0] for x, ys, chairs in spec]
+
+
+def taught_rows(r, rows, nfront, nback, fr, br):
+    """Groups and encodings as the other rooms: front rows = the first
+    nfront rows, back rows = the last nback; fr / br the annotators' sets."""
+    r.group("Group1", "Desk", [d for row in rows for d in row])
+    r.group("Group2", "Desk", [d for row in rows[:nfront] for d in row])
+    r.group("Group3", "Desk", [d for row in rows[len(rows) - nback:] for d in row])
+    chairs = chair_group(r) if r.meta["chairs_of"] and any(r.meta["chairs_of"].values()) else None
+    encode(r, "Group1", "Group2", "Group3", chairs)
+    annotate(r, fr, br, max(o["x"] for o in r.objects if o["type"] == "Desk"))
+
+
+def design_row5(name, seed):
+    """One row of 5 desks with chairs: the front rows and the back rows are
+    the same row."""
+    L, W = 6.5, 8.0
+    r = Room(name, "classroom", rect(L, W), seed)
+    r.doors.append((5.6, 0.0, 0.9))
+    rows = rows_of(r, [(3.0, [1.4, 2.7, 4.0, 5.3, 6.6], 1)])
+    front_furniture(r, 4.0, (1.3, 6.7))
+    clutter(r, [("Bin1", "Bin", 0.3, 0.3, 0), ("Cupboard1", "Cupboard", 6.24, 3.0, 180)])
+    taught_rows(r, rows, 1, 1, [rows[0]] * 3, [rows[0]] * 3)
+    r.plan_tour((5.6, 0.7, 90))
+    return r
+
+
+def design_rows2_bare(name, seed):
+    """Two rows of 4 desks and no chairs (cleared for an exam)."""
+    L, W = 7.5, 7.2
+    r = Room(name, "classroom", rect(L, W), seed)
+    r.doors.append((6.6, 0.0, 0.9))
+    rows = rows_of(r, [(2.8, [1.5, 2.9, 4.3, 5.7], 0), (4.6, [1.5, 2.9, 4.3, 5.7], 0)])
+    front_furniture(r, 3.6, (1.2, 6.3))
+    clutter(r, [("Bin1", "Bin", 7.2, 6.9, 0), ("Bookshelf1", "Bookshelf", 7.3, 2.0, 180)])
+    taught_rows(r, rows, 1, 1, [rows[0]] * 3, [rows[1]] * 3)
+    r.plan_tour((6.6, 0.7, 90))
+    return r
+
+
+def design_rows3_uneven(name, seed):
+    """Three rows of 5, 4 and 3 desks; the last row has no chairs."""
+    L, W = 8.6, 8.6
+    r = Room(name, "classroom", rect(L, W), seed)
+    r.doors.append((7.7, 0.0, 0.9))
+    rows = rows_of(r, [(3.0, [1.5, 2.9, 4.3, 5.7, 7.1], 1), (4.6, [2.2, 3.6, 5.0, 6.4], 1),
+                       (6.2, [2.9, 4.3, 5.7], 0)])
+    front_furniture(r, 4.3, (1.3, 7.6))
+    clutter(r, [("Bin1", "Bin", 0.3, 0.3, 0), ("Cupboard1", "Cupboard", 8.34, 5.0, 180),
+                ("Cupboard2", "Cupboard", 8.34, 6.05, 180)])
+    taught_rows(r, rows, 1, 1, [rows[0], rows[0] + rows[1], rows[0]], [rows[2], rows[2], rows[1] + rows[2]])
+    r.plan_tour((7.7, 0.7, 90))
+    return r
+
+
+def design_rows6(name, seed):
+    """A deep room: six rows of 3 desks with chairs."""
+    L, W = 13.0, 6.6
+    r = Room(name, "classroom", rect(L, W), seed)
+    r.doors.append((12.0, 0.0, 1.0))
+    xs = [2.8 + 1.6 * k for k in range(6)]
+    rows = desk_rows(r, xs, [1.6, 3.3, 5.0], chairs=1)
+    front_furniture(r, 3.3, (1.3, 5.6))
+    clutter(r, [("Bin1", "Bin", 0.3, 0.3, 0), ("Bookshelf1", "Bookshelf", 12.8, 4.6, 180),
+                ("Bin2", "Bin", 12.75, 6.3, 0)])
+    taught_rows(r, rows, 3, 3, [rows[0] + rows[1] + rows[2], rows[0] + rows[1], rows[0] + rows[1] + rows[2]],
+                [rows[3] + rows[4] + rows[5], rows[4] + rows[5], rows[3] + rows[4] + rows[5]])
+    r.plan_tour((12.0, 0.8, 90))
+    return r
+
+
+def design_blocks2(name, seed):
+    """Two blocks of desks either side of a central aisle, 3 rows each; the
+    right block's rows are one desk shorter."""
+    L, W = 9.0, 11.0
+    r = Room(name, "classroom", rect(L, W), seed)
+    r.doors.append((8.0, 0.0, 1.0))
+    rows = rows_of(r, [(3.0 + 1.6 * k, [1.4, 2.7, 4.0] + [6.4, 7.7], 1) for k in range(3)])
+    front_furniture(r, 5.2, (1.3, 9.4))
+    clutter(r, [("Bin1", "Bin", 0.3, 0.3, 0), ("Cupboard1", "Cupboard", 8.74, 2.0, 180),
+                ("Bookshelf1", "Bookshelf", 8.8, 9.0, 180)])
+    taught_rows(r, rows, 1, 1, [rows[0], rows[0], rows[0] + rows[1]], [rows[2], rows[1] + rows[2], rows[2]])
+    r.plan_tour((8.0, 0.8, 90))
+    return r

@@ -55,6 +55,14 @@ ROOMS = [
      "the mirror image of classroom-islands24, front on the left wall"),
     ("classroom-rows16-rot23", C.design_rows16, False, 23, "classroom-rows16 rotated by 23 degrees"),
     ("classroom-u12-rot325", C.design_u12, False, -35, "classroom-u12's design rotated by -35 degrees"),
+    # rooms for perceiving rows (issue 14); rows6 and blocks2 are held out of
+    # any tuning of the row perception
+    ("classroom-row5", C.design_row5, False, 90, "one row of 5 desks; front on the bottom wall"),
+    ("classroom-rows2-bare", C.design_rows2_bare, True, 0, "2 rows of 4 desks, no chairs; front on the right wall"),
+    ("classroom-rows3-uneven", C.design_rows3_uneven, False, 270,
+     "rows of 5, 4 and 3 desks, the last without chairs; front on the top wall"),
+    ("classroom-rows6", C.design_rows6, False, 180, "6 rows of 3 desks in a deep room; front on the right wall"),
+    ("classroom-blocks2", C.design_blocks2, False, 0, "two blocks of 3 rows either side of an aisle; front on the left wall"),
     ("studio-corners", O.studio_corners, False, 0, "kitchen, living, sleeping, office in the four corners"),
     ("studio-ell", O.studio_ell, False, 0, "L-shaped studio, bed in the arm of the L"),
     ("studio-long", O.studio_long, False, 90, "long narrow studio, 5.5 x 11 m"),
