@@ -51,9 +51,11 @@
  * classroom are one connected block). A row is CDSR_QSR_ROW_MIN or more
  * objects of one type whose centroids lie on a line along one of the
  * room's axes, in its canonical frame, each within row_tolerance across
- * the line of the one before, with no other object's footprint on the
- * segment between neighbours (a desk, its chair, then the next desk is
- * no row of desks: a row is objects side by side), and none more than
+ * the line of the one before, with no other object's footprint in the
+ * strip between neighbours (centroid to centroid, as wide as the narrower
+ * of the two: a desk, its chair, then the next desk is no row of desks,
+ * even when the line between the desks passes between two chairs: a row
+ * is objects side by side), and none more than
  * CDSR_QSR_ROW_SPACING_RATIO times the line's closest spacing from the
  * next (an aisle one place wide is still the row; a chair four places
  * down the wall is not: in data/worlds the rows' spacings differ by at

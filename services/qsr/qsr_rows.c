@@ -101,24 +101,42 @@ static int grid_build(grid_t *g, const cdsr_qsr_input_t *in, const box_t *boxes)
     return 0;
 }
 
-static bool footprint_meets_segment(const cdsr_polygon_t *p, cdsr_vec2_t a, cdsr_vec2_t b)
+static bool footprint_meets_box(const cdsr_polygon_t *p, const box_t *r)
 {
-    if (p->n == 1)
-        return cdsr_point_segment_dist(p->v[0], a, b) < 1e-9;
-    for (int k = 0; k < p->n; k++)
-        if (cdsr_segments_intersect(a, b, p->v[k], p->v[(k + 1) % p->n]))
-            return true;
-    return p->n >= 3 && cdsr_polygon_contains(p, a);
+    cdsr_polygon_t rect = {.n = 4,
+                           .v = {{r->lo[0], r->lo[1]}, {r->hi[0], r->lo[1]}, {r->hi[0], r->hi[1]}, {r->lo[0], r->hi[1]}}};
+    cdsr_vec2_t v = p->v[0];
+    if (v.x > r->lo[0] && v.x < r->hi[0] && v.y > r->lo[1] && v.y < r->hi[1])
+        return true;
+    if (p->n >= 3 && cdsr_polygon_contains(p, rect.v[0]))
+        return true;
+    for (int k = 0; k < p->n && p->n >= 2; k++)
+        for (int e = 0; e < 4; e++)
+            if (cdsr_segments_intersect(p->v[k], p->v[(k + 1) % p->n], rect.v[e], rect.v[(e + 1) % 4]))
+                return true;
+    return false;
 }
 
-/* Whether an object other than i and j has its footprint on the segment
- * between their centroids. */
-static bool blocked(grid_t *g, const cdsr_qsr_input_t *in, const box_t *boxes, const cdsr_vec2_t *centroid, int i,
-                    int j)
+/* Whether an object other than i and j stands in the strip between them:
+ * from centroid to centroid along the axis, as wide across it as the
+ * narrower of the two (less a millimetre, so that a neighbour touching an
+ * edge does not count). Two desks with a gap between their chairs are not
+ * side by side: the strip meets the chairs. */
+static bool blocked(grid_t *g, const cdsr_qsr_input_t *in, const box_t *boxes, const cdsr_vec2_t *centroid, int axis,
+                    int i, int j)
 {
-    cdsr_vec2_t a = centroid[i], b = centroid[j];
-    int x0 = cell_index(g, fmin(a.x, b.x), 0), x1 = cell_index(g, fmax(a.x, b.x), 0);
-    int y0 = cell_index(g, fmin(a.y, b.y), 1), y1 = cell_index(g, fmax(a.y, b.y), 1);
+    int across = 1 - axis;
+    double half = 0.5 * fmin(boxes[i].hi[across] - boxes[i].lo[across], boxes[j].hi[across] - boxes[j].lo[across]) -
+                  1e-3;
+    double mid = 0.5 * ((axis == 0 ? centroid[i].y : centroid[i].x) + (axis == 0 ? centroid[j].y : centroid[j].x));
+    double a0 = axis == 0 ? centroid[i].x : centroid[i].y, a1 = axis == 0 ? centroid[j].x : centroid[j].y;
+    box_t strip;
+    strip.lo[axis] = fmin(a0, a1);
+    strip.hi[axis] = fmax(a0, a1);
+    strip.lo[across] = mid - fmax(half, 0.0);
+    strip.hi[across] = mid + fmax(half, 0.0);
+    int x0 = cell_index(g, strip.lo[0], 0), x1 = cell_index(g, strip.hi[0], 0);
+    int y0 = cell_index(g, strip.lo[1], 1), y1 = cell_index(g, strip.hi[1], 1);
     int q = ++g->query;
     for (int y = y0; y <= y1; y++)
         for (int x = x0; x <= x1; x++) {
@@ -128,10 +146,10 @@ static bool blocked(grid_t *g, const cdsr_qsr_input_t *in, const box_t *boxes, c
                 if (k == i || k == j || g->stamp[k] == q)
                     continue;
                 g->stamp[k] = q;
-                if (boxes[k].hi[0] < fmin(a.x, b.x) || boxes[k].lo[0] > fmax(a.x, b.x) ||
-                    boxes[k].hi[1] < fmin(a.y, b.y) || boxes[k].lo[1] > fmax(a.y, b.y))
+                if (boxes[k].hi[0] <= strip.lo[0] || boxes[k].lo[0] >= strip.hi[0] || boxes[k].hi[1] <= strip.lo[1] ||
+                    boxes[k].lo[1] >= strip.hi[1])
                     continue;
-                if (footprint_meets_segment(&in->objects[k].footprint, a, b))
+                if (footprint_meets_box(&in->objects[k].footprint, &strip))
                     return true;
             }
         }
@@ -222,11 +240,11 @@ int cdsr_qsr_rows(const cdsr_qsr_input_t *in, const cdsr_vec2_t *centroid, doubl
                 hi++;
             if (hi - lo >= CDSR_QSR_ROW_MIN) {
                 qsort(order + lo, (size_t)(hi - lo), sizeof *order, cmp_along);
-                /* A line is cut wherever something stands between two of its
+                /* A line is cut wherever something stands between two
                  * neighbours: a row is objects side by side. */
                 for (int a0 = lo; a0 < hi;) {
                     int b0 = a0 + 1;
-                    while (b0 < hi && !blocked(&g, in, boxes, centroid, order[b0 - 1], order[b0]))
+                    while (b0 < hi && !blocked(&g, in, boxes, centroid, axis, order[b0 - 1], order[b0]))
                         b0++;
                     /* and wherever neighbours stand more than twice the line's
                      * closest spacing apart (ROW_SPACING_RATIO, qsr.h). */

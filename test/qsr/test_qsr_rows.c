@@ -148,7 +148,7 @@ static void test_rows_in_any_frame(void **state)
     cdsr_world_free(w);
 }
 
-/* Desks 0.04 m off the line are in it; 0.1 m off they are not. */
+/* A desk 0.04 m off the line is in it; 0.1 m off it is not. */
 static void test_row_tolerance(void **state)
 {
     (void)state;
@@ -170,7 +170,9 @@ static void test_row_tolerance(void **state)
             assert_int_equal(rep.nrows, 6);
             assert_non_null(group_with(&c, "DeskRow", "Desk2", g));
         } else {
-            assert_int_equal(rep.nrows, 5);
+            /* Its row is gone, and so is its chairs' row, whose strip it
+             * now reaches into (its back edge at x = 3.4, theirs at 3.355). */
+            assert_int_equal(rep.nrows, 4);
             assert_null(group_with(&c, "DeskRow", "Desk2", g));
         }
     }
