@@ -523,6 +523,45 @@ static void test_type_guard(void **state)
     cdsr_case_clear(&t);
 }
 
+/* The guard covers every typed entity, not only the anchors: the base's
+ * chain chair A - desk D - desk row R matches the target's chair X1 -
+ * desk row Q - desk E better than the pair chair X2 - desk E2, but only
+ * by pairing D with the row Q (the type symbols Desk <-> DeskRow); with
+ * the guard the region on A lands on X2, whose desk is a desk. */
+static void test_type_guard_every_entity(void **state)
+{
+    (void)state;
+    cdsr_case_t b, t;
+    cdsr_case_init(&b);
+    cdsr_case_init(&t);
+    const char *bf[] = {"(isa A Chair)", "(isa D Desk)", "(isa R DeskRow)", "(near A D)", "(near D R)",
+                        "(regionType R1 FrontRegion)", "(boundarySegment R1 (XMinYMostFn A) (XMaxYMostFn A))",
+                        "(boundarySegment R1 (XMaxYMostFn A) (XMaxYFewestFn A))", NULL};
+    const char *tf[] = {"(isa X1 Chair)", "(isa Q DeskRow)", "(isa E Desk)", "(near X1 Q)", "(near Q E)",
+                        "(isa X2 Chair)", "(isa E2 Desk)", "(near X2 E2)", NULL};
+    add_facts(&b, bf);
+    add_facts(&t, tf);
+    box_anchors(&b, "A", 0, 0, 1, 1);
+    box_anchors(&t, "X1", 3, 1, 4, 2);
+    box_anchors(&t, "X2", 6, 1, 7, 2);
+    cdsr_library_entry_t e;
+    char err[CDSR_LIBRARY_ERROR_MAX];
+    assert_int_equal(cdsr_library_entry_from_case(&e, "rows", &b, err, sizeof err), 0);
+    cdsr_transfer_options_t o;
+    cdsr_transfer_options_default(&o);
+    o.orientations = false;
+    cdsr_transfer_result_t *r = malloc(sizeof *r);
+    assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &t, &o, r), CDSR_TRANSFER_OK);
+    assert_string_equal(r->segments[0].from, "(XMinYMostFn X2)");
+    o.type_guard = false;
+    assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &t, &o, r), CDSR_TRANSFER_OK);
+    assert_string_equal(r->segments[0].from, "(XMinYMostFn X1)");
+    free(r);
+    cdsr_library_entry_free(&e);
+    cdsr_case_clear(&b);
+    cdsr_case_clear(&t);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -534,6 +573,7 @@ int main(void)
         cmocka_unit_test(test_error_statuses),
         cmocka_unit_test(test_cache),
         cmocka_unit_test(test_type_guard),
+        cmocka_unit_test(test_type_guard_every_entity),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
