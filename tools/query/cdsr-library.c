@@ -130,7 +130,7 @@ int main(int argc, char **argv)
         } else if (notes[0]) {
             /* Every unexpressible region, not only the first. */
             for (char *line = strtok(notes, "\n"); line; line = strtok(NULL, "\n"))
-                fprintf(stderr, "cdsr-library: %s: region %s cannot be taught on perceived entities\n", argv[i],
+                fprintf(stderr, "cdsr-library: %s: cannot be taught on perceived entities: region %s\n", argv[i],
                         line);
             unexpressed = 1;
         } else {
