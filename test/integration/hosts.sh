@@ -175,7 +175,7 @@ check "three hosts: cdsr-query on the laptop answers ok" test "$rc" -eq 0
 check "three hosts: the answer equals the single host's" test "$(answer_of "$got")" = "$(answer_of "$ref")"
 status=$(launch station status)
 check "the station's services are the ones started before the cut ($pids_before)" \
-  test "$(awk '$1 == "up" { print $4 }' <<<"$status" | tr '\n' ' ')" = "$pids_before"
+  test "$(awk '$1 == "up" && $2 ~ /^cdsr-/ { print $4 }' <<<"$status" | tr '\n' ' ')" = "$pids_before"
 lost_cut=$(heartbeat laptop cdsr-qsr dropped)
 echo "# cdsr-qsr counted ${lost_cut:-?} MAPs lost while the link was cut"
 check "link cut: cdsr-qsr's heartbeat counts lost MAPs (${lost_cut:-none})" test "${lost_cut:-0}" -gt 0
