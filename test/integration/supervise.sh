@@ -59,8 +59,16 @@ for s in cdsr-sim cdsr-slam cdsr-qsr cdsr-sme; do
 done
 
 # Back-off: two quick deaths of cdsr-qsr; the second restart waits >= 1 s.
-kill -9 "$(cat "$CDSR_RUN_DIR/cdsr-qsr.pid")"
-for _ in $(seq 40); do sleep 0.25; grep -q "cdsr-qsr .*restart 2" "$CDSR_RUN_DIR/supervisor.log" && break; done
+first=$(cat "$CDSR_RUN_DIR/cdsr-qsr.pid")
+kill -9 "$first"
+# The second kill must hit the restarted process: wait for restart 2 in
+# the log and a new, live pid in the pid file (the log line can come first).
+for _ in $(seq 40); do
+  sleep 0.25
+  new=$(cat "$CDSR_RUN_DIR/cdsr-qsr.pid" 2>/dev/null)
+  grep -q "cdsr-qsr .*restart 2" "$CDSR_RUN_DIR/supervisor.log" && [ -n "$new" ] && [ "$new" != "$first" ] &&
+    kill -0 "$new" 2>/dev/null && break
+done
 kill -9 "$(cat "$CDSR_RUN_DIR/cdsr-qsr.pid")"
 for _ in $(seq 60); do sleep 0.25; grep -q "cdsr-qsr .*restart 3" "$CDSR_RUN_DIR/supervisor.log" && break; done
 check "a second and a third restart of cdsr-qsr" grep -q "cdsr-qsr .*restart 3 (next back-off 4 s)" "$CDSR_RUN_DIR/supervisor.log"
