@@ -41,6 +41,25 @@ void cdsr_library_free(cdsr_library_t *lib)
     cdsr_library_init(lib);
 }
 
+/* The length of name without a copy's suffix. */
+static size_t room_stem_len(const char *name)
+{
+    size_t n = strlen(name);
+    static const char mirror[] = "-mirror";
+    size_t m = sizeof mirror - 1;
+    if (n > m && strcmp(name + n - m, mirror) == 0) return n - m;
+    size_t d = n;
+    while (d > 0 && name[d - 1] >= '0' && name[d - 1] <= '9') d--;
+    if (d < n && d > 4 && strncmp(name + d - 4, "-rot", 4) == 0) return d - 4;
+    return n;
+}
+
+bool cdsr_library_same_room(const char *a, const char *b)
+{
+    size_t na = room_stem_len(a), nb = room_stem_len(b);
+    return na == nb && strncmp(a, b, na) == 0;
+}
+
 const cdsr_library_entry_t *cdsr_library_find(const cdsr_library_t *lib, const char *name)
 {
     for (int i = 0; i < lib->nentries; i++)

@@ -75,6 +75,11 @@ void cdsr_library_free(cdsr_library_t *lib);
 int cdsr_library_load(cdsr_library_t *lib, const char *dir, char *err, size_t errlen);
 
 const cdsr_library_entry_t *cdsr_library_find(const cdsr_library_t *lib, const char *name);
+/* Whether two room names are one room: equal once a copy's suffix is taken
+ * off, "-mirror" or "-rot" and digits (how tools/dataset names a room turned
+ * or mirrored). A room asked about keeps its copies out of the bases, as it
+ * keeps itself out: a copy holds the very facts and regions asked for. */
+bool cdsr_library_same_room(const char *a, const char *b);
 const cdsr_library_region_t *cdsr_library_entry_region(const cdsr_library_entry_t *e, const char *type);
 /* The region types the library knows, sorted, each once: up to max names
  * into types (pointers into the library). Returns how many there are. */

@@ -737,7 +737,7 @@ static void result_init(cdsr_transfer_result_t *r, const char *type)
 static const cdsr_library_region_t *candidate(const cdsr_library_entry_t *e, const char *type, const char *named,
                                               const cdsr_transfer_options_t *opt)
 {
-    if ((named && strcmp(e->name, named) != 0) || (opt->exclude_base && strcmp(e->name, opt->exclude_base) == 0))
+    if ((named && strcmp(e->name, named) != 0) || (opt->exclude_base && cdsr_library_same_room(e->name, opt->exclude_base)))
         return NULL;
     return cdsr_library_entry_region(e, type);
 }

@@ -106,7 +106,8 @@ typedef struct {
                                          where (isa Group2 DeskGroup) could pair a group with a
                                          desk through the type symbols) */
     int64_t budget_us;                /* stop trying bases after this long; 0 = no limit */
-    const char *exclude_base;         /* a library room never used as base (e.g. the target itself); NULL */
+    const char *exclude_base;         /* a library room never used as base, nor its turned or mirrored
+                                         copies (cdsr_library_same_room): the target itself; NULL */
     bool orientations;                /* also try each base turned by 90, 180, 270 degrees and mirrored
                                          (orient.h), its best-scoring orientation standing for it; true
                                          (beyond the paper, whose directions are absolute) */

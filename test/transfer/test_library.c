@@ -58,6 +58,24 @@ static const char *front_facts[] = {
     "(boundarySegment R1 (YMinXFewestFn Desk1) (YMaxXFewestFn Desk1))",
 };
 
+/* A room's turned and mirrored copies are the room (the evaluation keeps
+ * them out of the bases when it is asked about); near names are not. */
+static void test_same_room(void **state)
+{
+    (void)state;
+    assert_true(cdsr_library_same_room("classroom-u12", "classroom-u12"));
+    assert_true(cdsr_library_same_room("classroom-u12", "classroom-u12-rot325"));
+    assert_true(cdsr_library_same_room("classroom-u12-rot325", "classroom-u12"));
+    assert_true(cdsr_library_same_room("classroom-pairs30-mirror", "classroom-pairs30"));
+    assert_true(cdsr_library_same_room("classroom-pairs30-mirror", "classroom-pairs30-rot90"));
+    assert_false(cdsr_library_same_room("classroom-u12", "classroom-u1"));
+    assert_false(cdsr_library_same_room("classroom-rows16", "classroom-rows6"));
+    assert_false(cdsr_library_same_room("classroom-rows16", "classroom-rows16-rot"));
+    assert_false(cdsr_library_same_room("classroom-rows16", "classroom-rows16-rotten"));
+    assert_false(cdsr_library_same_room("studio-ell", "studio-ell-mirrored"));
+    assert_false(cdsr_library_same_room("-mirror", ""));
+}
+
 static void test_fact_split(void **state)
 {
     (void)state;
@@ -358,6 +376,7 @@ static void test_atomic_write_under_kill(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_same_room),
         cmocka_unit_test(test_fact_split),
         cmocka_unit_test(test_teach_then_load),
         cmocka_unit_test(test_teach_errors),

@@ -529,7 +529,7 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
             char chosen_base[CDSR_NAME_MAX] = "", chosen_status[CDSR_EVAL_STATUS_MAX] = "no-mapping";
             for (int b = 0; b < lib->nentries && rc == 0; b++) {
                 const cdsr_library_entry_t *e = lib->entries[b];
-                if (strcmp(e->name, w->name) == 0) continue;
+                if (cdsr_library_same_room(e->name, w->name)) continue;
                 const cdsr_library_region_t *region = cdsr_library_entry_region(e, type);
                 if (!region) continue;
                 cdsr_transfer_result_t *tb = &all[ncand];
