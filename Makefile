@@ -46,6 +46,7 @@ LDLIBS   := -lm -lpthread
 
 # `make test`, `make demo` and `make bench` build what is missing on every core.
 BUILD_JOBS := -j$(shell nproc 2>/dev/null || echo 2)
+TEST_JOBS ?= 2
 
 ALL_PROGRAMS :=
 UNIT_TESTS :=
@@ -113,15 +114,17 @@ deps:
 	@tools/cdsr-deps
 
 # Unit tests first: they are fast and say where a failure is. Integration tests
-# start real processes on a real bus, one at a time. The runner prints one
-# closing line, "N passed, N failed", and fails when anything failed.
+# start real processes on a real bus, each on its own port, TEST_JOBS at once
+# (they mostly wait on the simulated robot; TEST_JOBS=1 runs one at a time
+# and streams the output). The runner prints one closing line, "N passed,
+# N failed", and fails when anything failed.
 unit-test: all
 	@tools/cdsr-test-run --bin $(BIN) $(UNIT_TESTS)
 integration-test: all
-	@tools/cdsr-test-run --bin $(BIN) $(INTEGRATION_TESTS)
+	@tools/cdsr-test-run --bin $(BIN) --jobs $(TEST_JOBS) $(INTEGRATION_TESTS)
 test: deps
 	@$(MAKE) --no-print-directory $(BUILD_JOBS) all
-	@tools/cdsr-test-run --bin $(BIN) $(UNIT_TESTS) $(INTEGRATION_TESTS)
+	@tools/cdsr-test-run --bin $(BIN) --jobs $(TEST_JOBS) $(UNIT_TESTS) $(INTEGRATION_TESTS)
 
 # Figures on stdout, one a line; the build's own output goes to stderr.
 bench: deps

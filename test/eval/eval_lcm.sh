@@ -32,50 +32,14 @@ check "cdsr-eval builds the case in process up to sim time $utime us" test -s "$
 "$BIN/cdsr-eval" --source pipeline --worlds "$D/worlds" --case-out "$D/final" --quiet > "$D/eval.txt" 2> "$D/eval.err"
 check "cdsr-eval builds the case of the whole tour" test -s "$D/final/$name.case"
 
-cat > "$D/cmp.py" <<'PY'
-import sys
-def read(path):
-    facts, anchors, room = {}, {}, []
-    for line in open(path):
-        line = line.rstrip("\n")
-        if line.startswith(";@anchor "):
-            _, ent, fn, x, y = line.split()
-            anchors[(ent, fn)] = (float(x), float(y))
-        elif line.startswith(";@room "):
-            v = list(map(float, line.split()[1:]))
-            room = list(zip(v[0::2], v[1::2]))
-        elif line.startswith("("):
-            depth, end = 0, 0
-            for i, ch in enumerate(line):
-                depth += ch == "("
-                depth -= ch == ")"
-                if depth == 0:
-                    end = i + 1
-                    break
-            rest = line[end:].strip()
-            facts[line[:end]] = float(rest) if rest else None
-    return facts, anchors, room
-a, b = read(sys.argv[1]), read(sys.argv[2])
-print("facts_a", len(a[0])); print("facts_b", len(b[0]))
-print("only_inproc", len(set(a[0]) - set(b[0]))); print("only_bus", len(set(b[0]) - set(a[0])))
-common = set(a[0]) & set(b[0])
-ds = [abs((a[0][k] or 1) - (b[0][k] or 1)) for k in common]
-print("max_strength_diff", max(ds) if ds else 0)
-ka = set(a[1]) & set(b[1])
-da = [max(abs(a[1][k][0] - b[1][k][0]), abs(a[1][k][1] - b[1][k][1])) for k in ka]
-print("anchors_missing", len(set(a[1]) ^ set(b[1])))
-print("max_anchor_diff", max(da) if da else 0)
-for k in sorted(set(a[0]) - set(b[0]))[:5]: print("# only in process:", k)
-for k in sorted(set(b[0]) - set(a[0]))[:5]: print("# only on the bus:", k)
-PY
-python3 "$D/cmp.py" "$D/cut/$name.case" "$D/bus.case" > "$D/cmp.txt"
+python3 test/eval/case_diff.py "$D/cut/$name.case" "$D/bus.case" > "$D/cmp.txt"
 sed 's/^/# /' "$D/cmp.txt" | grep -v '^# # ' ; grep '^# ' "$D/cmp.txt"
 val() { sed -n "s/^$1 //p" "$D/cmp.txt"; }
-check "the same facts in process and over the bus" test "$(val only_inproc)/$(val only_bus)" = "0/0"
+check "the same facts in process and over the bus" test "$(val only_a)/$(val only_b)" = "0/0"
 check "the same strengths (within 1e-9)" python3 -c "assert float('$(val max_strength_diff)') <= 1e-9"
 check "the same anchor points (within 1e-9 m)" python3 -c "assert $(val anchors_missing) == 0 and float('$(val max_anchor_diff)') <= 1e-9"
-python3 "$D/cmp.py" "$D/final/$name.case" "$D/bus.case" > "$D/final.txt"
+python3 test/eval/case_diff.py "$D/final/$name.case" "$D/bus.case" > "$D/final.txt"
 echo "# the tour ends at $(sed -n 's/.*tour done: \(.*\) of sim time/\1/p' "$D/cdsr-sim.log"); the last MAP cdsr-slam published is at $utime us"
 fval() { sed -n "s/^$1 //p" "$D/final.txt"; }
 check "the whole tour's case in process equals the last QSR_CASE (strengths $(fval max_strength_diff), anchors $(fval max_anchor_diff) m)" \
-  python3 -c "assert '$(fval only_inproc)/$(fval only_bus)' == '0/0' and float('$(fval max_strength_diff)') <= 1e-9 and $(fval anchors_missing) == 0 and float('$(fval max_anchor_diff)') <= 1e-9"
+  python3 -c "assert '$(fval only_a)/$(fval only_b)' == '0/0' and float('$(fval max_strength_diff)') <= 1e-9 and $(fval anchors_missing) == 0 and float('$(fval max_anchor_diff)') <= 1e-9"

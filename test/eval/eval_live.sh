@@ -19,38 +19,6 @@ export CDSR_TYPES=$ROOT/data/types.txt
 ROOMS=${CDSR_EVAL_LIVE_ROOMS:-classroom-seminar6 meeting-board studio-ell}
 D=$CDSR_RUN_DIR
 
-cat > "$D/cmp.py" <<'PY'
-import sys
-def read(path):
-    facts, anchors = {}, {}
-    for line in open(path):
-        line = line.rstrip("\n")
-        if line.startswith(";@anchor "):
-            _, ent, fn, x, y = line.split()
-            anchors[(ent, fn)] = (float(x), float(y))
-        elif line.startswith("("):
-            depth, end = 0, 0
-            for i, ch in enumerate(line):
-                depth += ch == "("
-                depth -= ch == ")"
-                if depth == 0:
-                    end = i + 1
-                    break
-            rest = line[end:].strip()
-            facts[line[:end]] = float(rest) if rest else None
-    return facts, anchors
-a, b = read(sys.argv[1]), read(sys.argv[2])
-common = set(a[0]) & set(b[0])
-ds = max([abs((a[0][k] or 1) - (b[0][k] or 1)) for k in common] or [0])
-ka = set(a[1]) & set(b[1])
-da = max([max(abs(a[1][k][0] - b[1][k][0]), abs(a[1][k][1] - b[1][k][1])) for k in ka] or [0])
-print("facts %d/%d only-eval %d only-bus %d strength-diff %.3g anchors-missing %d anchor-diff %.3g" %
-      (len(a[0]), len(b[0]), len(set(a[0]) - set(b[0])), len(set(b[0]) - set(a[0])), ds, len(set(a[1]) ^ set(b[1])), da))
-for k in sorted(set(a[0]) ^ set(b[0]))[:5]: print("# differs:", k)
-ok = set(a[0]) == set(b[0]) and ds <= 1e-9 and set(a[1]) == set(b[1]) and da <= 1e-9 and len(a[0]) > 0
-sys.exit(0 if ok else 1)
-PY
-
 cat > "$D/answer.py" <<'PY'
 # answer.py EVAL_CSV ROOM TYPE QUERY_JSON: the query's base and polygon area
 # against the evaluation's chosen row.
@@ -97,7 +65,7 @@ for ROOM in $ROOMS; do
   "$BIN/cdsr-eval" --source pipeline --targets "$R/targets" --library "$R/lib" --case-out "$R/cases" \
     --csv "$R/eval.csv" --quiet > "$R/eval.txt" 2> "$R/eval.err"
   check "$ROOM: cdsr-eval --source pipeline runs on it" test -s "$R/cases/$name.case"
-  python3 "$D/cmp.py" "$R/cases/$name.case" "$R/bus.case" > "$R/cmp.txt"
+  python3 test/eval/case_diff.py "$R/cases/$name.case" "$R/bus.case" > "$R/cmp.txt"
   rc=$?
   sed 's/^/# /' "$R/cmp.txt"
   check "$ROOM: the evaluation's target case is the QSR_CASE cdsr-qsr published" test $rc = 0
