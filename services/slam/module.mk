@@ -21,8 +21,3 @@ EKF_SIMD := $(shell grep -qw avx2 /proc/cpuinfo 2>/dev/null && grep -qw fma /pro
 $(OBJ)/services/slam/ekf.o: CXXFLAGS += -O3 $(EKF_SIMD) -Wno-array-bounds
 
 $(eval $(call program,cdsr-slam,services/slam/main.c,$(LIB_cdsr_slam) $(SERVICE_LIBS),$(SERVICE_LDFLAGS) -lz))
-# cdsr-slam-eval --run drives the tour with the evaluation's in-process
-# sim -> SLAM source (tools/eval/pipeline.c), named by path: tools/ is
-# included after services/.
-$(eval $(call program,cdsr-slam-eval,services/slam/eval.c,$(BUILD)/lib/libcdsr_eval_protocol.a $(LIB_cdsr_sim) \
-  $(LIB_cdsr_slam) $(SERVICE_LIBS),$(SERVICE_LDFLAGS) -lbox2d -lz))

@@ -3,7 +3,7 @@
 # module.mk under services/ or tools/ builds only sources of its own
 # directory (a service's programs and libraries are defined beside its
 # code), and the engine's library exports only cdsr_-prefixed globals
-# (nm; C has one namespace). No bus.
+# (nm; C has one namespace); no lower floor includes an upper one. No bus.
 set -u
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 BIN=${BIN:-$ROOT/build/bin}
@@ -22,6 +22,15 @@ for mk in services/*/module.mk tools/*/module.mk; do
   if [ -z "$stray" ]; then ok "$mk builds only $dir/ sources"
   else not_ok "$mk builds sources of other modules: $(echo $stray)"; fi
 done
+
+# Floors: lib/ at the bottom, services/ above it, tools/ on top. A lower
+# floor never includes an upper one (what both need moves down).
+up=$(grep -rnE '#[[:space:]]*include[[:space:]]*"([./]*/)?(services|tools)/' lib --include='*.[ch]' --include='*.cpp' --include='*.hpp')
+if [ -z "$up" ]; then ok "lib/ includes nothing of services/ or tools/"
+else not_ok "lib/ reaches up: $up"; fi
+up=$(grep -rnE '#[[:space:]]*include[[:space:]]*"([./]*/)?tools/' services --include='*.[ch]' --include='*.cpp' --include='*.hpp')
+if [ -z "$up" ]; then ok "services/ include nothing of tools/"
+else not_ok "services/ reach up into tools/: $up"; fi
 
 for lib in libcdsr_sme.a; do
   a=$LIBDIR/$lib

@@ -19,6 +19,12 @@ $(OBJ)/tools/eval/png_stack.o: CXXFLAGS += -I/usr/include/opencv4
 $(eval $(call program,cdsr-eval,tools/eval/main.c,$(EVAL_LIBS),$(EVAL_LDFLAGS)))
 
 $(eval $(call program,cdsr-bench-eval,tools/eval/bench_eval.c,$(EVAL_LIBS),$(EVAL_LDFLAGS)))
+
+# cdsr-slam-eval: a SLAM run's accuracy on a simulated tour; --run drives the
+# tour with this directory's in-process sim -> SLAM source, so it lives here,
+# above the services it measures.
+$(eval $(call program,cdsr-slam-eval,tools/eval/slam_eval.c,$(LIB_cdsr_eval_protocol) $(LIB_cdsr_sim) \
+  $(LIB_cdsr_slam) $(SERVICE_LIBS),$(SERVICE_LDFLAGS) -lbox2d -lz))
 BENCHES += $(BIN)/cdsr-bench-eval
 
 # make eval: both map sources, tables on stdout, JSON, CSV, Markdown and

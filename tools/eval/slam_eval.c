@@ -14,11 +14,11 @@
 #include "cdsr_sim_truth_t.h"
 #include "cdsr_wire_schema.h"
 
-#include "accuracy.h"
 #include "map.h"
 #include "map_msg.h"
-#include "slam.h"
-#include "tools/eval/source.h"
+#include "services/slam/accuracy.h"
+#include "services/slam/slam.h"
+#include "source.h"
 #include "world.h"
 
 #define MAX_POSES 2000000
