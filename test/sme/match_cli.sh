@@ -54,6 +54,18 @@ check "malformed case: exit 1" [ "$rc" -eq 1 ]
 check "malformed case: names line and column" grep -q "bad.case:2:1: unbalanced" <<<"$err"
 err=$("$M" "$T/base.case" "$T/target.case" --must-map Nobody 2>&1 >/dev/null); rc=$?
 check "missing constraint item: exit 1 and named" bash -c '[ "$1" -eq 1 ] && grep -q Nobody <<<"$2"' _ "$rc" "$err"
+# The best mapping does not depend on -n (issue 23 item 7). On these library
+# rooms, before the fixed-seed search, -n 1, 3 and 8 gave 0.5647, 0.6222 and
+# 0.6746 (u12 -> studio-ell) and 0.8072, 1.2257, 1.2257 (rows3-uneven ->
+# seminar6). Equal, not fixed values: a rebuilt library changes them.
+for pair in "classroom-u12 studio-ell" "classroom-rows3-uneven classroom-seminar6"; do
+  set -- $pair
+  scores=$(for n in 1 3 8; do "$M" "$ROOT/data/library/$1.case" "$ROOT/data/library/$2.case" -n "$n" |
+           sed -n 's/^mapping 1: score \([^,]*\),.*/\1/p'; done | tr '\n' ' ')
+  set -- $1 $2 $scores
+  check "$1 -> $2: -n 1, 3, 8 give one best score (${*:3})" [ $# -eq 5 -a "${3:-}" = "${4:-}" -a "${4:-}" = "${5:-}" ]
+done
+
 "$M" "$T/base.case" >/dev/null 2>&1; rc=$?
 check "one file: usage, exit 2" [ "$rc" -eq 2 ]
 "$M" --help | grep -q "^usage: cdsr-match"

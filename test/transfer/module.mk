@@ -8,3 +8,6 @@ $(eval $(call integration_test,e2e-classroom,test/transfer/e2e_classroom.sh))
 $(eval $(call unit_test,orient,test/transfer/test_orient.c,$(TRANSFER_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS) -lm))
 $(eval $(call unit_test,transfer-choose,test/transfer/test_choose.c,$(TRANSFER_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS) -lm))
 $(eval $(call integration_test,library-fresh,test/transfer/library_fresh.sh))
+# Issue 23 item 7: a perceived room's answer is independent of fact order and names (makes its
+# target as the evaluation does, so it links what cdsr-eval links).
+$(eval $(call unit_test,transfer-invariance,test/transfer/test_invariance.c,$(EVAL_LIBS),$(EVAL_LDFLAGS)))
