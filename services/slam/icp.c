@@ -81,7 +81,11 @@ int cdsr_slam_icp_points(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *sc
 {
     double rmax = scan->range_max < p->range_use_max ? scan->range_max : p->range_use_max;
     double cs = cos(sensor.theta), ss = sin(sensor.theta);
-    double px[CDSR_SLAM_MAX_BEAMS], py[CDSR_SLAM_MAX_BEAMS];
+    /* 64 KB of points: on the heap, not a thread's stack */
+    double *px = malloc(2 * CDSR_SLAM_MAX_BEAMS * sizeof *px);
+    if (!px)
+        return -1;
+    double *py = px + CDSR_SLAM_MAX_BEAMS;
     int np = 0;
     for (int i = 0; i < scan->nranges; i++) {
         double r = scan->ranges[i];
@@ -124,6 +128,7 @@ int cdsr_slam_icp_points(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *sc
         nxy[2 * n + 1] = sin(a);
         n++;
     }
+    free(px);
     return n;
 }
 

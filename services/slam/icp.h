@@ -24,7 +24,8 @@ int cdsr_slam_icp_npoints(const cdsr_slam_icp_t *m);
 void cdsr_slam_icp_accumulate(cdsr_slam_icp_t *m, int keys);
 
 /* The valid returns of scan in the robot frame (at most CDSR_SLAM_MAX_BEAMS),
- * with each point's normal from its neighbours; returns how many. */
+ * with each point's normal from its neighbours; returns how many, or -1
+ * when there is no memory for its 64 KB of working storage. */
 int cdsr_slam_icp_points(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *scan, cdsr_pose2_t sensor,
                          double *xy, double *nxy);
 

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 typedef struct {
@@ -232,11 +233,11 @@ static void refine_boundary(const point_t *pts, int *a1, int *b0, int lo, int hi
     *b0 = best + 1;
 }
 
-/* The weighted fit of pts[i0..i1] and its covariance; returns 0, or -1 when
- * the segment is degenerate or too short. */
-static int fit_line(const cdsr_slam_params_t *p, const point_t *pts, int i0, int i1, cdsr_slam_line_t *out)
+/* The weighted fit of pts[i0..i1] and its covariance (w: room for the
+ * points' weights); returns 0, or -1 when the segment is degenerate or too
+ * short. */
+static int fit_line(const cdsr_slam_params_t *p, const point_t *pts, int i0, int i1, double *w, cdsr_slam_line_t *out)
 {
-    double w[CDSR_SLAM_MAX_BEAMS];
     double rho, alpha, mx, my, sw;
     tls(pts, i0, i1, NULL, &rho, &alpha, &mx, &my, &sw);
     /* Each point's noise across the line: range noise along the beam and
@@ -322,6 +323,17 @@ int cdsr_slam_scan_check(const cdsr_slam_scan_t *scan, char *err, size_t errlen)
     return 0;
 }
 
+/* A scan's points, index ranges and fit weights, ~420 KB at CDSR_SLAM_MAX_BEAMS: on the
+ * heap, not a thread's stack. */
+typedef struct {
+    point_t pts[CDSR_SLAM_MAX_BEAMS], tmp[CDSR_SLAM_MAX_BEAMS];
+    int seg0[CDSR_SLAM_MAX_BEAMS], seg1[CDSR_SLAM_MAX_BEAMS], st0[CDSR_SLAM_MAX_BEAMS], st1[CDSR_SLAM_MAX_BEAMS];
+    double weight[CDSR_SLAM_MAX_BEAMS];
+} extract_work_t;
+
+static int extract(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *scan, cdsr_pose2_t sensor,
+                   cdsr_slam_line_t *lines, int max_lines, extract_work_t *w);
+
 int cdsr_slam_extract(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *scan,
                       cdsr_pose2_t sensor, cdsr_slam_line_t *lines, int max_lines,
                       char *err, size_t errlen)
@@ -332,7 +344,20 @@ int cdsr_slam_extract(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *scan,
         snprintf(err, errlen, "extract: max_lines %d outside 0..%d", max_lines, CDSR_SLAM_MAX_LINES);
         return -1;
     }
-    point_t pts[CDSR_SLAM_MAX_BEAMS];
+    extract_work_t *w = malloc(sizeof *w);
+    if (!w) {
+        snprintf(err, errlen, "extract: out of memory");
+        return -1;
+    }
+    int n = extract(p, scan, sensor, lines, max_lines, w);
+    free(w);
+    return n;
+}
+
+static int extract(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *scan, cdsr_pose2_t sensor,
+                   cdsr_slam_line_t *lines, int max_lines, extract_work_t *w)
+{
+    point_t *pts = w->pts;
     int npts = 0;
     double rmax = scan->range_max < p->line_range_max ? scan->range_max : p->line_range_max;
     double cs = cos(sensor.theta), ss = sin(sensor.theta);
@@ -375,15 +400,15 @@ int cdsr_slam_extract(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *scan,
             }
         }
         if (start > 0) {
-            point_t tmp[CDSR_SLAM_MAX_BEAMS];
+            point_t *tmp = w->tmp;
             for (int i = 0; i < npts; i++)
                 tmp[i] = pts[(start + i) % npts];
             memcpy(pts, tmp, sizeof pts[0] * (size_t)npts);
         }
     }
     /* Segments as index ranges into pts; a stack of ranges still to split. */
-    int seg0[CDSR_SLAM_MAX_BEAMS], seg1[CDSR_SLAM_MAX_BEAMS], nseg = 0;
-    int st0[CDSR_SLAM_MAX_BEAMS], st1[CDSR_SLAM_MAX_BEAMS];
+    int *seg0 = w->seg0, *seg1 = w->seg1, nseg = 0;
+    int *st0 = w->st0, *st1 = w->st1;
     int c0 = 0;
     while (c0 < npts) {
         int c1 = c0;
@@ -445,7 +470,7 @@ int cdsr_slam_extract(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *scan,
     for (int j = 0; j < nseg && n < max_lines; j++) {
         if (seg1[j] - seg0[j] + 1 < p->min_points)
             continue;
-        if (fit_line(p, pts, seg0[j], seg1[j], &lines[n]) == 0)
+        if (fit_line(p, pts, seg0[j], seg1[j], w->weight, &lines[n]) == 0)
             n++;
     }
     return n;

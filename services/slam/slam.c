@@ -383,6 +383,10 @@ int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t
     int npts = 0;
     if (s->p.icp_enable) {
         npts = cdsr_slam_icp_points(&s->p, scan, s->sensor, s->icp_xy, s->icp_nxy);
+        if (npts < 0) {
+            snprintf(err, errlen, "slam: out of memory for ICP's points");
+            return -1;
+        }
         cdsr_pose2_t guess = cdsr_slam_pose(s), got;
         double R[9], d2;
         if (cdsr_slam_icp_npoints(s->icp) > 0 &&

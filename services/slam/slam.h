@@ -202,7 +202,8 @@ int cdsr_slam_params_get(const cdsr_slam_params_t *p, const char *name, double *
 
 /* Lines of one scan in the robot frame, the sensor at sensor_pose on the
  * robot. Writes at most max_lines (<= CDSR_SLAM_MAX_LINES) lines; returns
- * their number, or -1 with a message in err for a bad scan. */
+ * their number, or -1 with a message in err for a bad scan (or no memory
+ * for its ~420 KB of working storage). */
 int cdsr_slam_extract(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *scan,
                       cdsr_pose2_t sensor_pose, cdsr_slam_line_t *lines, int max_lines,
                       char *err, size_t errlen);

@@ -172,25 +172,29 @@ static int room_without_regions(const cdsr_case_t *room, cdsr_case_t *out)
     return rc;
 }
 
-static bool region_fits(const cdsr_library_region_t *r, const cdsr_case_t *room)
+/* A teach's working cases (each holds a room polygon, ~4 KB), on the heap. */
+typedef struct {
+    cdsr_case_t roomonly, all, fit;
+    cdsr_library_entry_t draft, probe, tmp;
+} teach_work_t;
+
+static bool region_fits(const cdsr_library_region_t *r, const cdsr_case_t *room, teach_work_t *w)
 {
-    cdsr_library_entry_t probe;
     char err[CDSR_LIBRARY_ERROR_MAX];
-    cdsr_case_t c;
-    cdsr_case_init(&c);
+    cdsr_case_init(&w->fit);
     bool ok = false;
     /* Reuse the loader's checks: a case of the room plus this region. */
-    cdsr_library_entry_t tmp = {.room = *room, .nregions = 1, .regions = (cdsr_library_region_t *)r};
-    if (cdsr_library_entry_case(&tmp, NULL, &c) == 0)
-        ok = cdsr_library_entry_from_case(&probe, "probe", &c, err, sizeof err) == 0;
+    w->tmp = (cdsr_library_entry_t){.room = *room, .nregions = 1, .regions = (cdsr_library_region_t *)r};
+    if (cdsr_library_entry_case(&w->tmp, NULL, &w->fit) == 0)
+        ok = cdsr_library_entry_from_case(&w->probe, "probe", &w->fit, err, sizeof err) == 0;
     if (ok)
-        cdsr_library_entry_free(&probe);
-    cdsr_case_clear(&c);
+        cdsr_library_entry_free(&w->probe);
+    cdsr_case_clear(&w->fit);
     return ok;
 }
 
-int cdsr_library_teach(cdsr_library_t *lib, const char *name, const cdsr_case_t *room, const char *type,
-                       const char *const *facts, int nfacts, char *msg, size_t msglen)
+static int teach(cdsr_library_t *lib, const char *name, const cdsr_case_t *room, const char *type,
+                 const char *const *facts, int nfacts, char *msg, size_t msglen, teach_work_t *w)
 {
     if (!cdsr_fact_name_ok(name)) {
         snprintf(msg, msglen, "room name '%s' is not a name ([A-Za-z0-9_.-], 1..63 characters)", name);
@@ -215,9 +219,9 @@ int cdsr_library_teach(cdsr_library_t *lib, const char *name, const cdsr_case_t 
     /* Build the new entry as a case: the room (new or old) without region
      * facts, the old regions except the one replaced, the new region.
      * Parsing it back runs every check the loader runs. */
-    cdsr_case_t roomonly;
-    if (room_without_regions(room ? room : &old->room, &roomonly) != 0) {
-        cdsr_case_clear(&roomonly);
+    cdsr_case_t *roomonly = &w->roomonly;
+    if (room_without_regions(room ? room : &old->room, roomonly) != 0) {
+        cdsr_case_clear(roomonly);
         free(r);
         snprintf(msg, msglen, "the room's case exceeds the case bounds");
         return CDSR_LIBRARY_ELIMIT;
@@ -225,7 +229,7 @@ int cdsr_library_teach(cdsr_library_t *lib, const char *name, const cdsr_case_t 
     cdsr_library_region_t *kept = calloc(CDSR_LIBRARY_MAX_REGIONS, sizeof *kept);
     char dropped[512] = "";
     if (!kept) {
-        cdsr_case_clear(&roomonly);
+        cdsr_case_clear(roomonly);
         free(r);
         snprintf(msg, msglen, "out of memory");
         return CDSR_LIBRARY_ELIMIT;
@@ -236,7 +240,7 @@ int cdsr_library_teach(cdsr_library_t *lib, const char *name, const cdsr_case_t 
             const cdsr_library_region_t *o = &old->regions[i];
             if (strcmp(o->type, type) == 0)
                 continue;
-            if (room && !region_fits(o, &roomonly)) {
+            if (room && !region_fits(o, roomonly, w)) {
                 size_t len = strlen(dropped);
                 snprintf(dropped + len, sizeof dropped - len, " %s", o->type);
                 continue;
@@ -244,7 +248,7 @@ int cdsr_library_teach(cdsr_library_t *lib, const char *name, const cdsr_case_t 
             kept[nkept] = *o;
             /* The new region's entity must stay unique in the room. */
             if (strcmp(kept[nkept].entity, r->entity) == 0) {
-                cdsr_case_clear(&roomonly);
+                cdsr_case_clear(roomonly);
                 free(kept);
                 free(r);
                 snprintf(msg, msglen, "region entity %s already names the room's %s region", o->entity, o->type);
@@ -263,31 +267,31 @@ int cdsr_library_teach(cdsr_library_t *lib, const char *name, const cdsr_case_t 
                      name, dropped, name);
         else
             snprintf(msg, msglen, "room %s already has %d region types", name, CDSR_LIBRARY_MAX_REGIONS);
-        cdsr_case_clear(&roomonly);
+        cdsr_case_clear(roomonly);
         free(kept);
         free(r);
         return dropped[0] ? CDSR_LIBRARY_EBAD : CDSR_LIBRARY_ELIMIT;
     }
     kept[nkept++] = *r;
     free(r);
-    cdsr_library_entry_t draft = {.room = roomonly, .nregions = nkept, .regions = kept};
-    cdsr_case_t all;
-    rc = cdsr_library_entry_case(&draft, NULL, &all);
-    cdsr_case_clear(&roomonly);
+    w->draft = (cdsr_library_entry_t){.room = *roomonly, .nregions = nkept, .regions = kept};
+    cdsr_case_t *all = &w->all;
+    rc = cdsr_library_entry_case(&w->draft, NULL, all);
+    cdsr_case_clear(roomonly);
     free(kept);
     if (rc != 0) {
-        cdsr_case_clear(&all);
+        cdsr_case_clear(all);
         snprintf(msg, msglen, "the room's case exceeds the case bounds");
         return CDSR_LIBRARY_ELIMIT;
     }
     cdsr_library_entry_t *e = calloc(1, sizeof *e);
     if (!e) {
-        cdsr_case_clear(&all);
+        cdsr_case_clear(all);
         snprintf(msg, msglen, "out of memory");
         return CDSR_LIBRARY_ELIMIT;
     }
-    rc = cdsr_library_entry_from_case(e, name, &all, msg, msglen);
-    cdsr_case_clear(&all);
+    rc = cdsr_library_entry_from_case(e, name, all, msg, msglen);
+    cdsr_case_clear(all);
     if (rc == 0)
         rc = cdsr_library_write_entry(lib, e, msg, msglen);
     if (rc != 0) {
@@ -328,4 +332,17 @@ int cdsr_library_teach(cdsr_library_t *lib, const char *name, const cdsr_case_t 
     snprintf(msg, msglen, "%s %s region %s of %s (%d segments)", replaced ? "replaced" : "added", type,
              e->regions[e->nregions - 1].entity, name, e->regions[e->nregions - 1].nsegments);
     return CDSR_LIBRARY_OK;
+}
+
+int cdsr_library_teach(cdsr_library_t *lib, const char *name, const cdsr_case_t *room, const char *type,
+                       const char *const *facts, int nfacts, char *msg, size_t msglen)
+{
+    teach_work_t *w = malloc(sizeof *w);
+    if (!w) {
+        snprintf(msg, msglen, "out of memory");
+        return CDSR_LIBRARY_ELIMIT;
+    }
+    int rc = teach(lib, name, room, type, facts, nfacts, msg, msglen, w);
+    free(w);
+    return rc;
 }

@@ -19,10 +19,13 @@
 #include "wire.h"
 #include "wire_example.h"
 
+/* The hand-built messages are a few dozen bytes; the schema's examples
+ * (up to EXAMPLE_MAX) go to the heap. */
 typedef struct {
-    uint8_t b[1 << 16];
+    uint8_t b[1 << 10];
     size_t n;
 } buf_t;
+#define EXAMPLE_MAX (1 << 16)
 
 static void put(buf_t *b, uint64_t v, int width)
 {
@@ -42,6 +45,7 @@ static void put_str(buf_t *b, const char *s)
 {
     int32_t len = (int32_t)strlen(s) + 1;
     put_i32(b, len);
+    assert_true(b->n + (size_t)len <= sizeof b->b);
     memcpy(b->b + b->n, s, (size_t)len);
     b->n += (size_t)len;
 }
@@ -223,27 +227,28 @@ static void test_every_type_accepted_decoded_and_truncations_refused(void **stat
     assert_true(cdsr_wire_ntypes >= 18);
     for (int i = 0; i < cdsr_wire_ntypes; i++) {
         const cdsr_wire_type_t *t = cdsr_wire_types[i];
-        buf_t *b = calloc(1, sizeof *b);
-        int size0 = cdsr_wire_example(t, CDSR_WIRE_VALID, 0, b->b, sizeof b->b);
+        uint8_t *bytes = malloc(EXAMPLE_MAX);
+        assert_non_null(bytes);
+        int size0 = cdsr_wire_example(t, CDSR_WIRE_VALID, 0, bytes, EXAMPLE_MAX);
         assert_true(size0 > 8);
-        b->n = (size_t)size0;
-        if (check(t, b, why) != 0)
+        size_t nb = (size_t)size0;
+        if (cdsr_wire_check(t, bytes, nb, why, sizeof why) != 0)
             fail_msg("%s: %s", t->name, why);
         void *msg = malloc(t->msg_size);
-        assert_int_equal(cdsr_wire_decode(t, b->b, b->n, msg, why, sizeof why), 0);
+        assert_int_equal(cdsr_wire_decode(t, bytes, nb, msg, why, sizeof why), 0);
         /* Re-encoded, it is the same bytes. */
         int size = t->encoded_size(msg);
-        assert_int_equal(size, (int)b->n);
+        assert_int_equal(size, (int)nb);
         uint8_t *again = malloc((size_t)size);
         assert_int_equal(t->encode(again, size, msg), size);
-        assert_memory_equal(again, b->b, b->n);
+        assert_memory_equal(again, bytes, nb);
         free(again);
         cdsr_wire_cleanup(t, msg);
         free(msg);
-        for (size_t cut = 0; cut < b->n; cut++)
-            if (cdsr_wire_check(t, b->b, cut, why, sizeof why) == 0)
-                fail_msg("%s cut to %zu of %zu bytes was accepted", t->name, cut, b->n);
-        free(b);
+        for (size_t cut = 0; cut < nb; cut++)
+            if (cdsr_wire_check(t, bytes, cut, why, sizeof why) == 0)
+                fail_msg("%s cut to %zu of %zu bytes was accepted", t->name, cut, nb);
+        free(bytes);
     }
 }
 

@@ -335,15 +335,16 @@ fail:
     return -1;
 }
 
-int cdsr_eval_manual_polygon(const cdsr_world_region_t *region, const cdsr_case_t *c, cdsr_polygon_t *out,
-                             char *why, size_t whylen)
-{
-    out->n = 0;
-    if (region->nboundary < 1 || region->nboundary > CDSR_TRANSFER_MAX_SEGMENTS) {
-        snprintf(why, whylen, "%d boundary segments", region->nboundary);
-        return -1;
-    }
+/* The segments and the clipped polygon, ~27 KB: on the heap. */
+typedef struct {
     cdsr_transfer_segment_t segs[CDSR_TRANSFER_MAX_SEGMENTS];
+    cdsr_polygon_t p, clipped;
+} manual_work_t;
+
+static int manual_polygon(const cdsr_world_region_t *region, const cdsr_case_t *c, cdsr_polygon_t *out,
+                          char *why, size_t whylen, manual_work_t *w)
+{
+    cdsr_transfer_segment_t *segs = w->segs;
     for (int s = 0; s < region->nboundary; s++) {
         const char *ends[2] = {region->boundary[s].anchor_from, region->boundary[s].anchor_to};
         cdsr_vec2_t *pts[2] = {&segs[s].a, &segs[s].b};
@@ -363,22 +364,39 @@ int cdsr_eval_manual_polygon(const cdsr_world_region_t *region, const cdsr_case_
             *pts[k] = a->point;
         }
     }
-    cdsr_polygon_t p;
-    if (cdsr_transfer_chain(segs, region->nboundary, &p, why, whylen) != 0) return -1;
-    if (cdsr_transfer_make_simple(&p) < 0) {
+    cdsr_polygon_t *p = &w->p;
+    if (cdsr_transfer_chain(segs, region->nboundary, p, why, whylen) != 0) return -1;
+    if (cdsr_transfer_make_simple(p) < 0) {
         snprintf(why, whylen, "the segments enclose no area");
         return -1;
     }
     if (c->room_polygon.n >= 3) {
-        cdsr_polygon_t clipped;
-        if (cdsr_transfer_clip(&p, &c->room_polygon, &clipped) < 0) {
+        if (cdsr_transfer_clip(p, &c->room_polygon, &w->clipped) < 0) {
             snprintf(why, whylen, "the region lies outside the room");
             return -1;
         }
-        p = clipped;
+        p = &w->clipped;
     }
-    *out = p;
+    *out = *p;
     return 0;
+}
+
+int cdsr_eval_manual_polygon(const cdsr_world_region_t *region, const cdsr_case_t *c, cdsr_polygon_t *out,
+                             char *why, size_t whylen)
+{
+    out->n = 0;
+    if (region->nboundary < 1 || region->nboundary > CDSR_TRANSFER_MAX_SEGMENTS) {
+        snprintf(why, whylen, "%d boundary segments", region->nboundary);
+        return -1;
+    }
+    manual_work_t *w = malloc(sizeof *w);
+    if (!w) {
+        snprintf(why, whylen, "out of memory");
+        return -1;
+    }
+    int rc = manual_polygon(region, c, out, why, whylen, w);
+    free(w);
+    return rc;
 }
 
 /* One row per annotation of type: found (NULL: no polygon, status why)

@@ -146,22 +146,28 @@ int main(int argc, char **argv)
         return 1;
     }
     char err[CDSR_LIBRARY_ERROR_MAX];
-    cdsr_case_t base, target;
-    if (cdsr_bench_classroom(&base, 2, 4, "Desk", "Room3", "Group1", true) != 0 ||
-        cdsr_bench_classroom(&target, 2, 3, "TDesk", "Room7", "Group2", false) != 0) {
+    /* two cases and an entry hold ~13 KB of polygons: not on the stack */
+    cdsr_case_t *cases = calloc(2, sizeof *cases), *base = cases, *target = cases + 1;
+    cdsr_library_entry_t *e = malloc(sizeof *e);
+    if (!cases || !e) {
+        fprintf(stderr, "cdsr-bench-query: out of memory\n");
+        return 1;
+    }
+    if (cdsr_bench_classroom(base, 2, 4, "Desk", "Room3", "Group1", true) != 0 ||
+        cdsr_bench_classroom(target, 2, 3, "TDesk", "Room7", "Group2", false) != 0) {
         fprintf(stderr, "cdsr-bench-query: the bench rooms exceed a bound\n");
         return 1;
     }
     cdsr_library_t lib;
     cdsr_library_init(&lib);
     snprintf(lib.dir, sizeof lib.dir, "%s", dir);
-    cdsr_library_entry_t e;
-    if (cdsr_library_entry_from_case(&e, "paper-top", &base, err, sizeof err) != 0 ||
-        cdsr_library_write_entry(&lib, &e, err, sizeof err) != 0) {
+    if (cdsr_library_entry_from_case(e, "paper-top", base, err, sizeof err) != 0 ||
+        cdsr_library_write_entry(&lib, e, err, sizeof err) != 0) {
         fprintf(stderr, "cdsr-bench-query: %s\n", err);
         return 1;
     }
-    cdsr_library_entry_free(&e);
+    cdsr_library_entry_free(e);
+    free(e);
 
     char url[CDSR_URL_MAX];
     srand((unsigned)(getpid() ^ time(NULL)));
@@ -186,7 +192,7 @@ int main(int argc, char **argv)
     lcm_subscribe(l, "PONG", on_pong, &w);
 
     cdsr_qsr_case_t tm;
-    if (cdsr_case_to_msg(&target, cdsr_runtime_now_us(), &tm, err) != 0) {
+    if (cdsr_case_to_msg(target, cdsr_runtime_now_us(), &tm, err) != 0) {
         fprintf(stderr, "cdsr-bench-query: %s\n", err);
         goto out;
     }
@@ -255,7 +261,8 @@ out:
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     if (system(cmd) != 0)
         fprintf(stderr, "cdsr-bench-query: could not remove %s\n", dir);
-    cdsr_case_clear(&base);
-    cdsr_case_clear(&target);
+    cdsr_case_clear(base);
+    cdsr_case_clear(target);
+    free(cases);
     return status;
 }

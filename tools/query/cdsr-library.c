@@ -17,6 +17,7 @@
 
 #define MAX_EXCLUDE 64
 #define MAX_WORLDS 1024
+#define NOTES_MAX 4096
 
 static void usage(FILE *f)
 {
@@ -85,11 +86,15 @@ int main(int argc, char **argv)
     cdsr_library_t lib;
     cdsr_library_init(&lib);
     snprintf(lib.dir, sizeof lib.dir, "%s", out);
-    char written[MAX_WORLDS][CDSR_LIBRARY_NAME_MAX];
+    /* 68 KB: not on the stack */
+    char (*written)[CDSR_LIBRARY_NAME_MAX] = calloc(MAX_WORLDS, sizeof *written), *notes = malloc(NOTES_MAX);
     int nwritten = 0, status = 0, unexpressed = 0;
     cdsr_map_t *map = cdsr_map_new();
-    if (!map) {
+    if (!map || !written || !notes) {
         fprintf(stderr, "cdsr-library: out of memory\n");
+        cdsr_map_free(map);
+        free(written);
+        free(notes);
         return 1;
     }
     for (int i = optind; i < argc && status == 0; i++) {
@@ -118,13 +123,12 @@ int main(int argc, char **argv)
         cdsr_qsr_options_t qo;
         cdsr_qsr_options_default(&qo);
         cdsr_qsr_report_t rep;
-        char notes[4096];
         cdsr_qsr_input_t in;
         if (cdsr_map_from_world(map, w) != 0) {
             fprintf(stderr, "cdsr-library: %s: the world exceeds a map bound\n", argv[i]);
             status = 1;
         } else if ((in = cdsr_qsr_input_of_map(map)), cdsr_qsr_extract(map, &qo, &c, &rep, err) != 0 ||
-                   cdsr_qsr_add_perceived_regions(&c, &in, w, &qo, notes, sizeof notes, err) < 0) {
+                   cdsr_qsr_add_perceived_regions(&c, &in, w, &qo, notes, NOTES_MAX, err) < 0) {
             fprintf(stderr, "cdsr-library: %s: %s\n", argv[i], err);
             status = 1;
         } else if (notes[0]) {
@@ -152,10 +156,13 @@ int main(int argc, char **argv)
         cdsr_world_free(w);
     }
     cdsr_map_free(map);
+    free(notes);
     if (status == 0)
         status = unexpressed;
-    if (status != 0)
+    if (status != 0) {
+        free(written);
         return status;
+    }
     /* Rebuilt whole: a room no longer among the worlds leaves the library. */
     DIR *d = opendir(out);
     struct dirent *de;
@@ -176,6 +183,7 @@ int main(int argc, char **argv)
     }
     if (d)
         closedir(d);
+    free(written);
     if (!quiet)
         printf("%d rooms in %s\n", nwritten, out);
     return 0;
