@@ -44,6 +44,18 @@ CXXFLAGS := -std=c++17 -Wall -Wextra -g $(OPT) $(SAN_FLAGS) $(SAN_CXX_FLAGS) -is
 LDFLAGS  := $(SAN_FLAGS)
 LDLIBS   := -lm -lpthread
 
+# Stack frames (issue 23 item 9): no C function of ours needs more than
+# 64 KB of stack, nor more than 16 KB in the libraries of lib/ and the
+# services whose code runs on worker threads (cdsr_slam's frames, up to
+# 48 KB, run on a process's main thread and the evaluation's); large
+# working storage is allocated. The build fails otherwise. Not checked
+# under a sanitizer, whose red zones grow every frame; C++ is not checked.
+ifeq ($(SAN),)
+CFLAGS += -Werror=stack-usage=65536
+$(OBJ)/lib/%.o $(OBJ)/services/qsr/%.o $(OBJ)/services/sim/%.o $(OBJ)/services/sme/%.o: \
+    CFLAGS += -Werror=stack-usage=16384
+endif
+
 # `make test`, `make demo` and `make bench` build what is missing on every core.
 BUILD_JOBS := -j$(shell nproc 2>/dev/null || echo 2)
 

@@ -24,12 +24,8 @@ LIBRARY_LIBS := $(LIB_cdsr_library) $(LIB_cdsr_overlap)
 TRANSFER_SRCS := services/sme/transfer.c services/sme/transfer_cache.c services/sme/transfer_choose.c \
                  services/sme/transfer_content.c services/sme/orient.c
 $(eval $(call library,cdsr_transfer,$(TRANSFER_SRCS)))
-# The matches run on threads: no frame of the transfer's over 16 KB (large
-# working storage is allocated), or the build fails; not checked under a
-# sanitizer, whose red zones grow every frame.
-ifeq ($(SAN),)
-$(call objs,$(TRANSFER_SRCS)): CFLAGS += -Werror=frame-larger-than=16384
-endif
+# The matches run on threads: no frame here over 16 KB (the Makefile's
+# stack-usage check, which covers services/sme).
 $(eval $(call library,cdsr_casemsg,services/sme/transfer_msg.c))
 
 TRANSFER_LIBS := $(LIB_cdsr_transfer) $(LIB_cdsr_sme) $(LIBRARY_LIBS)
