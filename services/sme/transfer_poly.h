@@ -1,7 +1,8 @@
 /* The geometry of a region transfer: the boundary segments a transfer
  * yields, as points, chained into a polygon, made simple and clipped to the
- * room. Plain functions on value types (lib/geom.h); no allocation for
- * the caller.
+ * room. Plain functions on value types (lib/geom.h); nothing for the
+ * caller to free (the hull and the clip allocate working storage of their
+ * own, and fail as documented when there is none).
  *
  * Why a chain is built from expressions first: candidate inferences need not
  * come out in the order the region was taught, but the anchor expression at
@@ -63,8 +64,9 @@ bool cdsr_transfer_is_convex(const cdsr_polygon_t *p);
 /* The largest piece of subject ∩ room into out, simple, CCW and cleaned;
  * returns how many pieces the intersection has (a concave region that the
  * room's side cuts across falls apart), or -1 when either has a vertex
- * that is not finite, subject is not simple, or the intersection has no
- * area (out is then empty). A room that is not convex is replaced by its
+ * that is not finite, subject is not simple, the intersection has no
+ * area, its largest piece rounded to doubles is not simple, or CGAL fails
+ * (out of memory) (out is then empty). A room that is not convex is replaced by its
  * convex hull (the room of a QSR case is the convex hull of the map
  * anyway). Exact (lib/overlap.h, CGAL), then rounded to doubles. */
 int cdsr_transfer_clip(const cdsr_polygon_t *subject, const cdsr_polygon_t *room, cdsr_polygon_t *out);

@@ -229,6 +229,7 @@ static void test_clip_to_pentagram_room(void **state)
         star.v[k] = (cdsr_vec2_t){10 * cos(a), 10 * sin(a)};
     }
     assert_true(cdsr_polygon_self_intersects(&star));
+    assert_false(cdsr_transfer_is_convex(&star)); /* its turns are all left, but go round twice */
     cdsr_polygon_t sq = poly(4, (double[]){-2, -2, 2, -2, 2, 2, -2, 2});
     cdsr_polygon_t out;
     assert_int_equal(cdsr_transfer_clip(&sq, &star, &out), 1);
