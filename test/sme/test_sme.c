@@ -1093,15 +1093,30 @@ static void test_rename_shuffle(void **state)
     cdsr_sme_case_free(st);
 }
 
+/* A case of data/library (always in the checkout, unlike the benchmark
+ * files), or NULL. */
+static cdsr_sme_case_t *load_library(const char *room)
+{
+    char path[256], err[CDSR_SME_ERROR_MAX];
+    snprintf(path, sizeof path, "data/library/%s.case", room);
+    cdsr_sme_case_t *c = NULL;
+    return cdsr_sme_case_load(path, NULL, &c, err) == 0 ? c : NULL;
+}
+
 /* The best mapping does not depend on how many are asked for (issue 23.7:
- * -n 1, 3 and 8 gave 2.754, 3.263 and 3.541). */
+ * -n 1, 3 and 8 gave 2.754, 3.263 and 3.541). The library pair fails when
+ * the merge's seed count follows max_mappings (-n 1, 3, 8 then give 0.5647,
+ * 0.6222, 0.6746); the grid pair alone does not. */
 static void test_best_independent_of_n(void **state)
 {
     (void)state;
     char *bt = classroom(5, 8, "Desk", "Group1", "Room3", true), *tt = classroom(5, 6, "TDesk", "Group2", "Room7", false);
-    cdsr_sme_case_t *cases[4] = {parse(bt), parse(tt), load_bench("studio-long-to-studio-ell-kitchen-base.case"),
-                                 load_bench("studio-long-to-studio-ell-kitchen-target.case")};
-    for (int p = 0; p < 2; p++) {
+    cdsr_sme_case_t *cases[6] = {parse(bt), parse(tt), load_bench("studio-long-to-studio-ell-kitchen-base.case"),
+                                 load_bench("studio-long-to-studio-ell-kitchen-target.case"),
+                                 load_library("classroom-u12"), load_library("studio-ell")};
+    assert_non_null(cases[4]);
+    assert_non_null(cases[5]);
+    for (int p = 0; p < 3; p++) {
         if (!cases[2 * p] || !cases[2 * p + 1])
             continue;
         cdsr_sme_options_t o;
@@ -1123,7 +1138,7 @@ static void test_best_independent_of_n(void **state)
         }
         cdsr_sme_result_free(r1);
     }
-    for (int i = 0; i < 4; i++)
+    for (int i = 0; i < 6; i++)
         cdsr_sme_case_free(cases[i]);
     free(bt);
     free(tt);
