@@ -37,7 +37,9 @@
  * pre-score order, so the answer is the one a single thread gives.
  *
  * A library with no LCM in it; the evaluation calls it directly. Nothing
- * is allocated that outlives a call; a result is a plain value. */
+ * is allocated that outlives a call but what a cache keeps (the caller's,
+ * cdsr_transfer_cache_new/_free); a result is a plain value (~24 KB: keep
+ * it off small stacks). */
 #ifndef CDSR_TRANSFER_H
 #define CDSR_TRANSFER_H
 
