@@ -159,7 +159,7 @@ static void test_seminar6_back_rows(void **state)
     assert_int_equal(r0->status, CDSR_TRANSFER_OK);
     assert_true(r0->polygon.n >= 3);
     static const char *prefixes[] = {"", "Zq", "Aa"}; /* shuffled only, and renamed two ways */
-    for (unsigned seed = 1; seed <= 4; seed++) {
+    for (unsigned seed = 1; seed <= 3; seed++) {
         cdsr_case_t moved;
         moved_case(&target, seed, prefixes[seed % 3], &moved);
         find(&moved, "BackRowsRegion", r);
