@@ -45,7 +45,7 @@
  * heavier island of connected kernels, is taken first, and a mapping grows
  * along shared correspondences before it takes an unconnected kernel
  * (sme_merge.c says why). The best mapping is the best of mappings grown
- * from several seeds (up to 8, fewer on large matches, at least 3), a
+ * from several seeds (up to 16, fewer on large matches, at least 3), a
  * number that does not depend on max_mappings, and the search stops early
  * when a mapping reaches an upper bound on any mapping's score; so the best
  * mapping is the same whatever max_mappings asks for. The mappings after

@@ -681,15 +681,20 @@ static int kernel_evidence(sme_ctx_t *x)
     return 0;
 }
 
-/* Islands: kernels joined through the MHs they share, leaving out MHs
- * shared far more widely than most (4x the mean: Desk<->Desk under every
- * isa), which would join everything. An island is a region of mutually
- * supporting local matches, such as one placement of a grid of desks on
- * another; a kernel in the heaviest island is the best seed among equals,
- * since growing from it can reach that whole region. Union-find,
- * O(kernel sizes). */
-/* An MH held by more than 4x the mean number of kernels (over MHs held by
- * any) is a hub. */
+/* Islands: kernels joined through the MHs they share, leaving out hubs
+ * (Desk<->Desk under every isa), which would join everything. An island is
+ * a region of mutually supporting local matches, such as one placement of
+ * a grid of desks on another; a kernel in the heaviest island is the best
+ * seed among equals, since growing from it can reach that whole region.
+ * Union-find, O(kernel sizes). */
+/* A hub is an MH held by more than 4x the mean number of kernels (over MHs
+ * held by any) through which each fact it touches, on both sides, meets
+ * more than HUB_CHOICES facts of the other side: it says nothing about
+ * which fact goes with which. The identity pair of an object in a room and
+ * its copy is held as widely (every relation of the object), but each fact
+ * finds its one counterpart through it, and growth must follow it. */
+#define HUB_CHOICES 2
+
 static double hub_limit(const sme_ctx_t *x)
 {
     long total = 0, shared = 0;
@@ -817,8 +822,39 @@ static int find_islands(sme_ctx_t *x)
         return -1;
     }
     double limit = hub_limit(x);
-    for (int m = 0; m < x->nmhs; m++)
-        x->hub[m] = x->inv0[m + 1] - x->inv0[m] > limit;
+    int *bseen = calloc((size_t)x->base->nitems + 1, sizeof *bseen);
+    int *tseen = calloc((size_t)x->target->nitems + 1, sizeof *tseen);
+    if (!bseen || !tseen) {
+        free(w);
+        free(bseen);
+        free(tseen);
+        return -1;
+    }
+    for (int m = 0; m < x->nmhs; m++) {
+        int d = x->inv0[m + 1] - x->inv0[m];
+        if (d <= limit)
+            continue;
+        /* widely shared and unspecific: each fact it touches, on either
+         * side, meets more than HUB_CHOICES facts of the other through it
+         * (Desk <-> Desk under every isa); an entity pair of a room and its
+         * copy is shared as widely, but each fact finds its one
+         * counterpart through it */
+        int nb = 0, nt = 0;
+        for (int j = x->inv0[m]; j < x->inv0[m + 1]; j++) {
+            const sme_mh_t *r = &x->mhs[x->kernels[x->inv[j]].root];
+            if (bseen[r->b] != m + 1) {
+                bseen[r->b] = m + 1;
+                nb++;
+            }
+            if (tseen[r->t] != m + 1) {
+                tseen[r->t] = m + 1;
+                nt++;
+            }
+        }
+        x->hub[m] = d > HUB_CHOICES * nb && d > HUB_CHOICES * nt;
+    }
+    free(bseen);
+    free(tseen);
     if (cdsr_sme_islands(x, NULL, w) != 0) {
         free(w);
         return -1;

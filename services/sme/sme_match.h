@@ -57,7 +57,7 @@ typedef struct {
     int *kmhs; int nkmhs, kmhs_cap;
     int *inv0, *inv;                   /* MH -> kernels holding it below the root */
     int *base_npar;
-    uint8_t *hub;                      /* MHs shared by far more kernels than most */
+    uint8_t *hub;                      /* MHs shared widely and unspecifically (sme_match.c) */
     int *isl_list, *isl_parent, *isl_rep;  /* scratch of cdsr_sme_islands */
     double *isl_wt, *isl_wb, *isl_best;
     uint64_t *isl_keys;

@@ -11,7 +11,8 @@
  *    addition completes the most kernel score (a one-step lookahead), and
  *    only kernels joined to the mapping by a specific MH count (not one
  *    shared by nearly everything, like Desk<->Desk). Kernels whose MHs are
- *    all present join for free.
+ *    all present join for free, unless their root pairs two different
+ *    functions: that is a choice, left to rank order.
  *  - When nothing connected remains, the heaviest island still consistent
  *    with the mapping seeds its next part (a few times), then the remaining
  *    consistent kernels join in rank order, as in plain greedy merge.
@@ -37,11 +38,13 @@ enum { K_FREE = 0, K_ADDED = 1, K_DEAD = 2 };
 #define RESEED_MIN_KERNELS 16
 /* The search for the best mapping grows one from each of this many seeds,
  * whatever the number of mappings asked for, so the best does not depend
- * on it: up to MERGE_STARTS_MAX on small matches, fewer on large ones so
+ * on it: up to MERGE_STARTS_MAX on small matches (a room against another
+ * room, ~1,000 MHs, where most kernels tie and 8 seeds missed better
+ * mappings that the next 8 find), fewer on large ones so
  * that seeds x MHs stays within MERGE_WORK, never fewer than
  * MERGE_STARTS_MIN (the default number of mappings, which the merge has
  * always built). Each costs O(MHs log MHs). */
-#define MERGE_STARTS_MAX 8
+#define MERGE_STARTS_MAX 16
 #define MERGE_STARTS_MIN 3
 #define MERGE_WORK 120000L
 
@@ -177,7 +180,15 @@ static int add_kernel_to_map(sme_ctx_t *x, int k)
                 continue;
             int left = --x->need[k2];
             if (left == 0) {
-                x->freeq[x->nfreeq++] = k2;
+                /* complete: it joins at once only when that decides
+                 * nothing, i.e. its root pairs identical functors, whose
+                 * target item its mapped arguments fix; a pair of
+                 * different functions (a lone kernel below an
+                 * inconsistent fact MH) would claim both items ahead of
+                 * better kernels that still need them, so it waits for
+                 * rank order */
+                if (x->mhs[x->kernels[k2].root].type != MH_FUNCTION)
+                    x->freeq[x->nfreeq++] = k2;
             } else if (left == 1) {
                 /* only structure joined to the mapping by a specific
                  * correspondence leads growth; a kernel that touches it

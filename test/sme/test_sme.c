@@ -1,6 +1,7 @@
 /* Unit tests of the Structure-Mapping Engine (services/sme): known answers
  * from the SME papers and the cdsr paper, pragmatic constraints, strengths,
  * malformed cases. */
+#include <dirent.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -1016,6 +1017,104 @@ static void test_room_against_itself(void **state)
     }
 }
 
+/* Every library room (taught regions included) against itself and against
+ * itself with every entity renamed and the facts shuffled: every fact
+ * mapped to itself, with strengths and without (issue 16: a mapping the
+ * tests can construct by hand). Where the case has a symmetry the mapping
+ * may be it (classroom-row5's FrontRows and BackRows regions are one
+ * polygon, so renamed they can come out swapped); it is still checked to
+ * carry every fact onto its image. Anchor functions of one region used to
+ * pair with another's, and identity pairs of well-related objects were
+ * hubs that growth would not follow. */
+/* The mapping maps every fact, and each expression correspondence is its
+ * base text with the entities renamed by the mapping's entity pairs: an
+ * automorphism of the case (composed with the renaming prefix). Returns how
+ * many entities it does not map to themselves (0: the identity). */
+static int assert_automorphism(const cdsr_sme_mapping_t *m, const char *prefix)
+{
+    int moved = 0;
+    for (int i = 0; i < cdsr_sme_mapping_ncorrespondences(m); i++) {
+        const cdsr_sme_corr_t *c = cdsr_sme_mapping_correspondence(m, i);
+        char want[4096], *o = want;
+        if (c->is_entity) {
+            snprintf(want, sizeof want, "%s%s", prefix, c->base);
+            moved += strcmp(c->target, want) != 0;
+            continue;
+        }
+        for (const char *p = c->base; *p;) {
+            if (*p == '(' || *p == ')' || *p == ' ') {
+                *o++ = *p++;
+                continue;
+            }
+            const char *e = p;
+            while (*e && *e != ' ' && *e != ')' && *e != '(')
+                e++;
+            char tok[256];
+            snprintf(tok, sizeof tok, "%.*s", (int)(e - p), p);
+            const char *to = p[-1] == '(' ? NULL : cdsr_sme_mapping_target_of(m, tok);
+            o += sprintf(o, "%s", to ? to : tok);
+            p = e;
+        }
+        *o = '\0';
+        if (strcmp(want, c->target) != 0)
+            fail_msg("%s -> %s, not %s", c->base, c->target, want);
+    }
+    return moved;
+}
+
+static int cmp_str(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
+
+static void test_library_against_itself(void **state)
+{
+    (void)state;
+    DIR *d = opendir("data/library");
+    assert_non_null(d);
+    char *names[64];
+    int n = 0;
+    for (struct dirent *e; (e = readdir(d)) != NULL;) {
+        size_t len = strlen(e->d_name);
+        if (len > 5 && strcmp(e->d_name + len - 5, ".case") == 0) {
+            assert_true(n < 64);
+            names[n++] = strdup(e->d_name);
+        }
+    }
+    closedir(d);
+    qsort(names, (size_t)n, sizeof *names, cmp_str);
+    assert_true(n >= 18);
+    for (int i = 0; i < n; i++) {
+        char path[512];
+        snprintf(path, sizeof path, "data/library/%s", names[i]);
+        char *text = read_text(path);
+        assert_non_null(text);
+        char *moved = rename_shuffle(text, "Zq", 17u + (unsigned)i);
+        cdsr_sme_case_t *c = parse(text), *t = parse(moved);
+        assert_int_equal(cdsr_sme_case_nfacts(t), cdsr_sme_case_nfacts(c));
+        for (int strengths = 0; strengths < 2; strengths++) {
+            cdsr_sme_options_t o;
+            cdsr_sme_options_default(&o);
+            o.use_strengths = strengths;
+            for (int renamed = 0; renamed < 2; renamed++) {
+                cdsr_sme_result_t *r = match(c, renamed ? t : c, &o);
+                const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(r, 0);
+                assert_non_null(m);
+                if (cdsr_sme_mapping_ntarget_facts(m) != cdsr_sme_case_nfacts(c))
+                    fail_msg("%s%s%s: %d of %d facts", names[i], renamed ? " renamed" : "",
+                             strengths ? "" : " no strengths", cdsr_sme_mapping_ntarget_facts(m), cdsr_sme_case_nfacts(c));
+                int moved_entities = assert_automorphism(m, renamed ? "Zq" : "");
+                if (moved_entities)
+                    print_message("%s%s%s: the identity up to a symmetry (%d entities swapped)\n", names[i],
+                                  renamed ? " renamed" : "", strengths ? "" : " no strengths", moved_entities);
+                cdsr_sme_result_free(r);
+            }
+        }
+        cdsr_sme_case_free(c);
+        cdsr_sme_case_free(t);
+        free(moved);
+        free(text);
+        free(names[i]);
+    }
+}
+
 /* Renaming every entity and shuffling the facts of the target gives the
  * same mapping (up to the renaming) and the same score. */
 static void test_rename_shuffle(void **state)
@@ -1221,6 +1320,7 @@ int main(void)
         cmocka_unit_test(test_project_vocabulary),
         cmocka_unit_test(test_real_pairs),
         cmocka_unit_test(test_room_against_itself),
+        cmocka_unit_test(test_library_against_itself),
         cmocka_unit_test(test_rename_shuffle),
         cmocka_unit_test(test_best_independent_of_n),
         cmocka_unit_test(test_turned_and_mirrored),
