@@ -425,10 +425,16 @@ static int add_kernel(sme_ctx_t *x, int root)
     k->n = n;
     k->score = score;
     k->above = x->base_npar[x->mhs[root].b];
-    k->aff = 0;
-    for (int i = 0; i < n; i++)
-        if (x->mhs[dst[i]].type == MH_ENTITY)
-            k->aff += x->aff[dst[i]];
+    /* a flat root with distinct arguments holds exactly its argument MHs,
+     * whose affinities its own already sums (whole numbers: exact) */
+    if (x->mhs[root].flat && n - 1 == x->mhs[root].nkids) {
+        k->aff = x->aff[root];
+    } else {
+        k->aff = 0;
+        for (int i = 0; i < n; i++)
+            if (x->mhs[dst[i]].type == MH_ENTITY)
+                k->aff += x->aff[dst[i]];
+    }
     k->shash = x->shash[root];
     x->nkmhs += n;
     return 0;
@@ -485,20 +491,53 @@ static int find_kernels(sme_ctx_t *x)
  * order: every key but the last comes from the facts' shape, so renaming
  * entities or reordering facts leaves the order of unlike kernels alone.
  * Scores are compared rounded to 40 bits of mantissa, so that sums taken
- * in another order (a shuffled case) compare equal. A stable merge sort. */
+ * in another order (a shuffled case) compare equal. A stable LSD radix
+ * sort, least significant digit first, skipping the digits in which all
+ * kernels agree (most of the score's: in a grid nearly every kernel has the
+ * same): O(varying digits x kernels). */
 typedef struct {
-    uint64_t score, ties; /* ties: affinity (16 bits), island, evidence (24 each) */
-    uint32_t shash;       /* the root's fingerprint, folded */
+    uint64_t w[3]; /* least significant first: the root's fingerprint (folded, 32 bits);
+                      ties: affinity (16 bits), island, evidence (24 each); score | above */
     int idx;
 } kkey_t;
 
-static inline bool kkey_before(const kkey_t *p, const kkey_t *q)
+/* Sorts a[0..n) best first (each word, most significant first, descending),
+ * stably; b is scratch of n; returns the array that holds the result. */
+static kkey_t *kkey_sort(kkey_t *a, kkey_t *b, int n)
 {
-    if (p->score != q->score)
-        return p->score > q->score;
-    if (p->ties != q->ties)
-        return p->ties > q->ties;
-    return p->shash > q->shash;
+    uint64_t vary[3];
+    for (int w = 0; w < 3; w++) {
+        uint64_t o = 0, an = ~(uint64_t)0;
+        for (int i = 0; i < n; i++) {
+            o |= a[i].w[w];
+            an &= a[i].w[w];
+        }
+        vary[w] = o ^ an;
+    }
+    /* digits of 8 bits on small sets, 12 on large: the fewest instructions
+     * on the 60-desk grid (a count array of 4096 against 6 or 11 passes) */
+    const int bits = n < 8192 ? 8 : 12;
+    const uint64_t mask = ((uint64_t)1 << bits) - 1;
+    int *count = malloc(((size_t)mask + 2) * sizeof *count);
+    if (!count)
+        return NULL;
+    for (int w = 0; w < 3; w++)
+        for (int sh = 0; sh < 64; sh += bits) {
+            if (((vary[w] >> sh) & mask) == 0)
+                continue;
+            memset(count, 0, ((size_t)mask + 2) * sizeof *count);
+            for (int i = 0; i < n; i++)
+                count[mask + 1 - ((a[i].w[w] >> sh) & mask)]++; /* mask - digit, shifted by one */
+            for (uint64_t v = 1; v <= mask + 1; v++)
+                count[v] += count[v - 1];
+            for (int i = 0; i < n; i++)
+                b[count[mask - ((a[i].w[w] >> sh) & mask)]++] = a[i];
+            kkey_t *t = a;
+            a = b;
+            b = t;
+        }
+    free(count);
+    return a;
 }
 
 uint64_t cdsr_sme_score_key(double s)
@@ -540,24 +579,21 @@ static int sort_kernels(sme_ctx_t *x)
         const sme_kernel_t *K = &x->kernels[i];
         uint64_t above = K->above > 255 ? 255 : (uint64_t)K->above;
         uint64_t aff = K->aff > 65535 ? 65535 : (uint64_t)K->aff;
-        a[i] = (kkey_t){cdsr_sme_score_key(K->score) | above, /* above sits in the rounded-off bits */
-                        aff << 48 | quantise(K->island, top_island, 24) << 24 | quantise(K->evidence, top_ev, 24),
-                        (uint32_t)(K->shash ^ K->shash >> 32), i};
+        a[i] = (kkey_t){{(uint32_t)(K->shash ^ K->shash >> 32),
+                         aff << 48 | quantise(K->island, top_island, 24) << 24 | quantise(K->evidence, top_ev, 24),
+                         cdsr_sme_score_key(K->score) | above}, /* above sits in the rounded-off bits */
+                        i};
     }
-    for (int w = 1; w < n; w *= 2) {
-        for (int lo = 0; lo < n; lo += 2 * w) {
-            int mid = lo + w < n ? lo + w : n, hi = lo + 2 * w < n ? lo + 2 * w : n;
-            int i = lo, j = mid, k = lo;
-            while (i < mid && j < hi)
-                b[k++] = kkey_before(&a[j], &a[i]) ? a[j++] : a[i++];
-            while (i < mid)
-                b[k++] = a[i++];
-            while (j < hi)
-                b[k++] = a[j++];
-        }
-        kkey_t *t = a;
-        a = b;
-        b = t;
+    kkey_t *r = kkey_sort(a, b, n);
+    if (!r) {
+        free(a);
+        free(b);
+        free(sorted);
+        return -1;
+    }
+    if (r != a) {
+        b = a;
+        a = r;
     }
     for (int i = 0; i < n; i++)
         sorted[i] = x->kernels[a[i].idx];
@@ -782,8 +818,8 @@ int cdsr_sme_islands(sme_ctx_t *x, const uint8_t *active, double *island)
      * it: each base fact and each target fact counts once (its best
      * kernel), and the smaller side is the bound. Kernels that all pair
      * different base facts with one target fact weigh one fact, not many. */
-    size_t cap = 16;
-    while (cap < (size_t)nact * 2 + 2)
+    size_t cap = 16; /* load at most 2/3: clearing the table costs more than probing */
+    while (cap < (size_t)nact + (size_t)nact / 2 + 2)
         cap *= 2;
     for (int side = 0; side < 2; side++) {
         double *acc = side ? wb : wt;

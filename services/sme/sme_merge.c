@@ -59,6 +59,7 @@ void cdsr_sme_merge_free(sme_ctx_t *x)
     free(x->freeq);
     free(x->mlist);
     free(x->gain);
+    free(x->gained);
     free(x->heap);
     free(x->active);
     free(x->isl);
@@ -207,6 +208,8 @@ static int add_kernel_to_map(sme_ctx_t *x, int k)
                         joined = true;
                 }
                 if (joined && missing >= 0) {
+                    if (x->gain[missing] == 0 && K2->score > 0)
+                        x->gained[x->ngained++] = missing;
                     x->gain[missing] += K2->score;
                     if (heap_push(x, x->gain[missing], missing) != 0)
                         return -1;
@@ -262,7 +265,10 @@ static int build_one(sme_ctx_t *x, int seed)
 {
     memset(x->in_map, 0, (size_t)x->nmhs);
     memset(x->kstate, 0, (size_t)x->nkernels);
-    memset(x->gain, 0, (size_t)x->nmhs * sizeof *x->gain);
+    /* only the gains the last mapping raised are not zero */
+    for (int i = 0; i < x->ngained; i++)
+        x->gain[x->gained[i]] = 0;
+    x->ngained = 0;
     memset(x->bpart, 0xff, ((size_t)x->base->nitems + 1) * sizeof *x->bpart);
     memset(x->tpart, 0xff, ((size_t)x->target->nitems + 1) * sizeof *x->tpart);
     for (int k = 0; k < x->nkernels; k++)
@@ -462,12 +468,14 @@ int cdsr_sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
     x->need = malloc(nk * sizeof *x->need);
     x->freeq = malloc(nk * sizeof *x->freeq);
     x->mlist = malloc(nm * sizeof *x->mlist);
-    x->gain = malloc(nm * sizeof *x->gain);
+    x->gain = calloc(nm, sizeof *x->gain);
+    x->gained = malloc(nm * sizeof *x->gained);
+    x->ngained = 0;
     x->gmaps = calloc((size_t)attempts + 1, sizeof *x->gmaps);
     x->active = malloc(nk);
     x->isl = malloc(nk * sizeof *x->isl);
     if (!x->in_map || !x->kstate || !x->kused || !x->bpart || !x->tpart || !x->need || !x->freeq || !x->mlist ||
-        !x->gain || !x->gmaps || !x->active || !x->isl)
+        !x->gain || !x->gained || !x->gmaps || !x->active || !x->isl)
         return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     /* Seeds: the best kernels not yet in an earlier mapping; with must-map
      * items, also the best unused kernels that hold them. The search tries
