@@ -498,19 +498,19 @@ static int find_kernels(sme_ctx_t *x)
 typedef struct {
     uint64_t w[3]; /* least significant first: the root's fingerprint (folded, 32 bits);
                       ties: affinity (16 bits), island, evidence (24 each); score | above */
-    int idx;
 } kkey_t;
 
-/* Sorts a[0..n) best first (each word, most significant first, descending),
- * stably; b is scratch of n; returns the array that holds the result. */
-static kkey_t *kkey_sort(kkey_t *a, kkey_t *b, int n)
+/* Orders 0..n-1 by their keys, best first (each word, most significant
+ * first, descending), stably: ord and tmp hold n each, ord starts as the
+ * identity; returns the one that holds the order, NULL on no memory. */
+static int *kkey_sort(const kkey_t *key, int *ord, int *tmp, int n)
 {
     uint64_t vary[3];
     for (int w = 0; w < 3; w++) {
         uint64_t o = 0, an = ~(uint64_t)0;
         for (int i = 0; i < n; i++) {
-            o |= a[i].w[w];
-            an &= a[i].w[w];
+            o |= key[i].w[w];
+            an &= key[i].w[w];
         }
         vary[w] = o ^ an;
     }
@@ -527,17 +527,19 @@ static kkey_t *kkey_sort(kkey_t *a, kkey_t *b, int n)
                 continue;
             memset(count, 0, ((size_t)mask + 2) * sizeof *count);
             for (int i = 0; i < n; i++)
-                count[mask + 1 - ((a[i].w[w] >> sh) & mask)]++; /* mask - digit, shifted by one */
+                count[mask + 1 - ((key[i].w[w] >> sh) & mask)]++; /* mask - digit, shifted by one */
             for (uint64_t v = 1; v <= mask + 1; v++)
                 count[v] += count[v - 1];
-            for (int i = 0; i < n; i++)
-                b[count[mask - ((a[i].w[w] >> sh) & mask)]++] = a[i];
-            kkey_t *t = a;
-            a = b;
-            b = t;
+            for (int i = 0; i < n; i++) {
+                int k = ord[i];
+                tmp[count[mask - ((key[k].w[w] >> sh) & mask)]++] = k;
+            }
+            int *t = ord;
+            ord = tmp;
+            tmp = t;
         }
     free(count);
-    return a;
+    return ord;
 }
 
 uint64_t cdsr_sme_score_key(double s)
@@ -560,11 +562,13 @@ static uint64_t quantise(double v, double top, int bits)
 static int sort_kernels(sme_ctx_t *x)
 {
     int n = x->nkernels;
-    kkey_t *a = malloc(((size_t)n + 1) * sizeof *a), *b = malloc(((size_t)n + 1) * sizeof *b);
+    kkey_t *a = malloc(((size_t)n + 1) * sizeof *a);
+    int *ord = malloc(((size_t)n + 1) * sizeof *ord), *tmp = malloc(((size_t)n + 1) * sizeof *tmp);
     sme_kernel_t *sorted = malloc(((size_t)n + 1) * sizeof *sorted);
-    if (!a || !b || !sorted) {
+    if (!a || !ord || !tmp || !sorted) {
         free(a);
-        free(b);
+        free(ord);
+        free(tmp);
         free(sorted);
         return -1;
     }
@@ -581,27 +585,25 @@ static int sort_kernels(sme_ctx_t *x)
         uint64_t aff = K->aff > 65535 ? 65535 : (uint64_t)K->aff;
         a[i] = (kkey_t){{(uint32_t)(K->shash ^ K->shash >> 32),
                          aff << 48 | quantise(K->island, top_island, 24) << 24 | quantise(K->evidence, top_ev, 24),
-                         cdsr_sme_score_key(K->score) | above}, /* above sits in the rounded-off bits */
-                        i};
+                         cdsr_sme_score_key(K->score) | above}}; /* above sits in the rounded-off bits */
+        ord[i] = i;
     }
-    kkey_t *r = kkey_sort(a, b, n);
+    const int *r = kkey_sort(a, ord, tmp, n);
     if (!r) {
         free(a);
-        free(b);
+        free(ord);
+        free(tmp);
         free(sorted);
         return -1;
     }
-    if (r != a) {
-        b = a;
-        a = r;
-    }
     for (int i = 0; i < n; i++)
-        sorted[i] = x->kernels[a[i].idx];
+        sorted[i] = x->kernels[r[i]];
     free(x->kernels);
     x->kernels = sorted;
     x->kernels_cap = n + 1;
     free(a);
-    free(b);
+    free(ord);
+    free(tmp);
     return 0;
 }
 

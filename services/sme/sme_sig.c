@@ -171,6 +171,28 @@ static int common(const uint64_t *a, int na, const uint64_t *b, int nb)
     return n;
 }
 
+/* common() of two entities in one round depends only on their feature
+ * multisets, which their colours after that round stand for (as features
+ * stand for the facts around them: by 64-bit hash); entities of one
+ * colour abound in regular cases (a grid's interior desks), so each pair
+ * of colours is merged once. Open addressing on (round, colours). */
+typedef struct {
+    uint64_t cb, ct;
+    int round; /* + 1; 0: empty */
+    int n;
+} sig_memo_t;
+
+static int memo_common(sig_memo_t *memo, size_t cap, int r, uint64_t cb, uint64_t ct, const uint64_t *a, int na,
+                       const uint64_t *b, int nb)
+{
+    size_t h = (size_t)sme_mix64(cb * 31 + sme_mix64(ct + (uint64_t)r)) & (cap - 1);
+    for (; memo[h].round; h = (h + 1) & (cap - 1))
+        if (memo[h].round == r + 1 && memo[h].cb == cb && memo[h].ct == ct)
+            return memo[h].n;
+    memo[h] = (sig_memo_t){cb, ct, r + 1, common(a, na, b, nb)};
+    return memo[h].n;
+}
+
 int cdsr_sme_signatures(sme_ctx_t *x)
 {
     sig_case_t B, T;
@@ -188,6 +210,17 @@ int cdsr_sme_signatures(sme_ctx_t *x)
         return -1;
     }
     const uint64_t *bl = B.col + (size_t)SIG_ROUNDS * B.n, *tl = T.col + (size_t)SIG_ROUNDS * T.n;
+    size_t nent = 0, cap = 16;
+    for (int m = 0; m < x->nmhs; m++)
+        nent += x->mhs[m].type == MH_ENTITY;
+    while (cap < 2 * SIG_ROUNDS * nent + 2)
+        cap *= 2;
+    sig_memo_t *memo = calloc(cap, sizeof *memo);
+    if (!memo) {
+        sig_free(&B);
+        sig_free(&T);
+        return -1;
+    }
     /* children before parents: MH ids are a topological order */
     for (int m = 0; m < x->nmhs; m++) {
         const sme_mh_t *h = &x->mhs[m];
@@ -196,8 +229,9 @@ int cdsr_sme_signatures(sme_ctx_t *x)
         if (h->type == MH_ENTITY) {
             for (int r = 0; r < SIG_ROUNDS; r++) {
                 const uint64_t *fb = B.feat + (size_t)r * B.ninc, *ft = T.feat + (size_t)r * T.ninc;
-                a += common(fb + B.inc0[h->b], B.inc0[h->b + 1] - B.inc0[h->b], ft + T.inc0[h->t],
-                            T.inc0[h->t + 1] - T.inc0[h->t]);
+                a += memo_common(memo, cap, r, B.col[(size_t)(r + 1) * B.n + h->b], T.col[(size_t)(r + 1) * T.n + h->t],
+                                 fb + B.inc0[h->b], B.inc0[h->b + 1] - B.inc0[h->b], ft + T.inc0[h->t],
+                                 T.inc0[h->t + 1] - T.inc0[h->t]);
             }
         } else {
             for (int i = 0; i < h->nkids; i++)
@@ -205,6 +239,7 @@ int cdsr_sme_signatures(sme_ctx_t *x)
         }
         x->aff[m] = a;
     }
+    free(memo);
     sig_free(&B);
     sig_free(&T);
     return 0;
