@@ -608,27 +608,24 @@ static int sort_kernels(sme_ctx_t *x)
 }
 
 /* Inverted index: for every MH, the kernels that hold it below their root,
- * in kernel order. */
+ * in kernel order. A kernel's root comes first in its MHs (parents first),
+ * so "below the root" is from its second on. How many kernels hold each MH
+ * does not depend on their order: a second call (after sorting) only
+ * refills. */
 static int index_kernels(sme_ctx_t *x)
 {
-    free(x->inv0);
-    free(x->inv);
-    x->inv = NULL;
-    x->inv0 = calloc((size_t)x->nmhs + 1, sizeof *x->inv0);
-    if (!x->inv0)
-        return -1;
-    long total = 0;
-    for (int k = 0; k < x->nkernels; k++)
-        for (int i = 0; i < x->kernels[k].n; i++) {
-            int m = x->kmhs[x->kernels[k].m0 + i];
-            if (m != x->kernels[k].root) {
-                x->inv0[m + 1]++;
-                total++;
-            }
-        }
-    for (int m = 0; m < x->nmhs; m++)
-        x->inv0[m + 1] += x->inv0[m];
-    x->inv = malloc(((size_t)total + 1) * sizeof *x->inv);
+    if (!x->inv0) {
+        x->inv0 = calloc((size_t)x->nmhs + 1, sizeof *x->inv0);
+        if (!x->inv0)
+            return -1;
+        for (int k = 0; k < x->nkernels; k++)
+            for (int i = 1; i < x->kernels[k].n; i++)
+                x->inv0[x->kmhs[x->kernels[k].m0 + i] + 1]++;
+        for (int m = 0; m < x->nmhs; m++)
+            x->inv0[m + 1] += x->inv0[m];
+    }
+    if (!x->inv)
+        x->inv = malloc(((size_t)x->inv0[x->nmhs] + 1) * sizeof *x->inv);
     int *fill = malloc(((size_t)x->nmhs + 1) * sizeof *fill);
     if (!x->inv || !fill) {
         free(fill);
@@ -636,11 +633,8 @@ static int index_kernels(sme_ctx_t *x)
     }
     memcpy(fill, x->inv0, (size_t)x->nmhs * sizeof *fill);
     for (int k = 0; k < x->nkernels; k++)
-        for (int i = 0; i < x->kernels[k].n; i++) {
-            int m = x->kmhs[x->kernels[k].m0 + i];
-            if (m != x->kernels[k].root)
-                x->inv[fill[m]++] = k;
-        }
+        for (int i = 1; i < x->kernels[k].n; i++)
+            x->inv[fill[x->kmhs[x->kernels[k].m0 + i]]++] = k;
     free(fill);
     return 0;
 }
@@ -691,9 +685,8 @@ static int kernel_evidence(sme_ctx_t *x)
             const sme_kernel_t *K = &x->kernels[k];
             const int *km = x->kmhs + K->m0;
             double s = 0;
-            for (int i = 0; i < K->n; i++)
-                if (km[i] != K->root)
-                    s += ev[km[i]];
+            for (int i = 1; i < K->n; i++) /* below the root (km[0]) */
+                s += ev[km[i]];
             kev[k] = K->score * s;
         }
         double top = 0;
@@ -789,15 +782,15 @@ int cdsr_sme_islands(sme_ctx_t *x, const uint8_t *active, double *island)
      * the first such kernel seen for MH m */
     for (int i = 0; i < nact; i++) {
         const sme_kernel_t *K = &x->kernels[list[i]];
-        for (int q = 0; q < K->n; q++)
+        for (int q = 1; q < K->n; q++) /* below the root, kmhs[m0] */
             rep[x->kmhs[K->m0 + q]] = -1;
     }
     for (int i = 0; i < nact; i++) {
         int k = list[i];
         const sme_kernel_t *K = &x->kernels[k];
-        for (int q = 0; q < K->n; q++) {
+        for (int q = 1; q < K->n; q++) {
             int m = x->kmhs[K->m0 + q];
-            if (m == K->root || x->hub[m])
+            if (x->hub[m])
                 continue;
             if (rep[m] < 0) {
                 rep[m] = k;
