@@ -53,7 +53,8 @@
  * searched, one grown for the extra ones may score above the first and is
  * still listed after it. For the benchmark
  * grids this finds the complete mapping at every size where one exists,
- * and the identity for a room against its own facts or its turned copy.
+ * and the identity for a room against its own facts or its turned copy,
+ * and for every library room, taught regions included, against itself.
  */
 #ifndef CDSR_SME_H
 #define CDSR_SME_H
