@@ -71,7 +71,7 @@ typedef struct {
     int nmlist, nfreeq;
     double *gain;
     int *gained; int ngained;          /* the MHs whose gain is not zero */
-    struct { double g; int m; } *heap; int nheap, heap_cap;
+    struct { double g; uint64_t key; int m; } *heap; int nheap, heap_cap;
     sme_gmap_t *gmaps; int ngmaps;
 } sme_ctx_t;
 

@@ -73,9 +73,8 @@ void cdsr_sme_merge_free(sme_ctx_t *x)
 /* Growth order: the larger gain (rounded, see cdsr_sme_score_key), then the MH
  * of more structural affinity, then its structural fingerprint; the MH id
  * last, for determinism among the indistinguishable. */
-static bool heap_before(const sme_ctx_t *x, double g1, int m1, double g2, int m2)
+static bool heap_before(const sme_ctx_t *x, uint64_t k1, int m1, uint64_t k2, int m2)
 {
-    uint64_t k1 = cdsr_sme_score_key(g1), k2 = cdsr_sme_score_key(g2);
     if (k1 != k2)
         return k1 > k2;
     if (x->aff[m1] != x->aff[m2])
@@ -85,6 +84,7 @@ static bool heap_before(const sme_ctx_t *x, double g1, int m1, double g2, int m2
     return m1 < m2;
 }
 
+/* Entries keep their gain's key (cdsr_sme_score_key), computed once. */
 static int heap_push(sme_ctx_t *x, double g, int m)
 {
     if (x->nheap >= x->heap_cap) {
@@ -95,15 +95,17 @@ static int heap_push(sme_ctx_t *x, double g, int m)
         x->heap = h;
         x->heap_cap = cap;
     }
+    uint64_t key = cdsr_sme_score_key(g);
     int i = x->nheap++;
     while (i > 0) {
         int p = (i - 1) / 2;
-        if (!heap_before(x, g, m, x->heap[p].g, x->heap[p].m))
+        if (!heap_before(x, key, m, x->heap[p].key, x->heap[p].m))
             break;
         x->heap[i] = x->heap[p];
         i = p;
     }
     x->heap[i].g = g;
+    x->heap[i].key = key;
     x->heap[i].m = m;
     return 0;
 }
@@ -112,22 +114,25 @@ static void heap_pop(sme_ctx_t *x, double *g, int *m)
 {
     *g = x->heap[0].g;
     *m = x->heap[0].m;
-    double lg = x->heap[--x->nheap].g;
+    --x->nheap;
+    double lg = x->heap[x->nheap].g;
+    uint64_t lk = x->heap[x->nheap].key;
     int lm = x->heap[x->nheap].m;
     int i = 0;
     for (;;) {
         int c = 2 * i + 1;
         if (c >= x->nheap)
             break;
-        if (c + 1 < x->nheap && heap_before(x, x->heap[c + 1].g, x->heap[c + 1].m, x->heap[c].g, x->heap[c].m))
+        if (c + 1 < x->nheap && heap_before(x, x->heap[c + 1].key, x->heap[c + 1].m, x->heap[c].key, x->heap[c].m))
             c++;
-        if (!heap_before(x, x->heap[c].g, x->heap[c].m, lg, lm))
+        if (!heap_before(x, x->heap[c].key, x->heap[c].m, lk, lm))
             break;
         x->heap[i] = x->heap[c];
         i = c;
     }
     if (x->nheap > 0) {
         x->heap[i].g = lg;
+        x->heap[i].key = lk;
         x->heap[i].m = lm;
     }
 }
