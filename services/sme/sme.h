@@ -45,7 +45,7 @@
  * heavier island of connected kernels, is taken first, and a mapping grows
  * along shared correspondences before it takes an unconnected kernel
  * (sme_merge.c says why). The best mapping is the best of mappings grown
- * from several seeds (up to 8, fewer on large matches, at least 3), a
+ * from several seeds (up to 16, fewer on large matches, at least 3), a
  * number that does not depend on max_mappings, and the search stops early
  * when a mapping reaches an upper bound on any mapping's score; so the best
  * mapping is the same whatever max_mappings asks for. The mappings after
@@ -53,7 +53,8 @@
  * searched, one grown for the extra ones may score above the first and is
  * still listed after it. For the benchmark
  * grids this finds the complete mapping at every size where one exists,
- * and the identity for a room against its own facts or its turned copy.
+ * and the identity for a room against its own facts or its turned copy,
+ * and for every library room, taught regions included, against itself.
  */
 #ifndef CDSR_SME_H
 #define CDSR_SME_H

@@ -425,10 +425,16 @@ static int add_kernel(sme_ctx_t *x, int root)
     k->n = n;
     k->score = score;
     k->above = x->base_npar[x->mhs[root].b];
-    k->aff = 0;
-    for (int i = 0; i < n; i++)
-        if (x->mhs[dst[i]].type == MH_ENTITY)
-            k->aff += x->aff[dst[i]];
+    /* a flat root with distinct arguments holds exactly its argument MHs,
+     * whose affinities its own already sums (whole numbers: exact) */
+    if (x->mhs[root].flat && n - 1 == x->mhs[root].nkids) {
+        k->aff = x->aff[root];
+    } else {
+        k->aff = 0;
+        for (int i = 0; i < n; i++)
+            if (x->mhs[dst[i]].type == MH_ENTITY)
+                k->aff += x->aff[dst[i]];
+    }
     k->shash = x->shash[root];
     x->nkmhs += n;
     return 0;
@@ -485,20 +491,55 @@ static int find_kernels(sme_ctx_t *x)
  * order: every key but the last comes from the facts' shape, so renaming
  * entities or reordering facts leaves the order of unlike kernels alone.
  * Scores are compared rounded to 40 bits of mantissa, so that sums taken
- * in another order (a shuffled case) compare equal. A stable merge sort. */
+ * in another order (a shuffled case) compare equal. A stable LSD radix
+ * sort, least significant digit first, skipping the digits in which all
+ * kernels agree (most of the score's: in a grid nearly every kernel has the
+ * same): O(varying digits x kernels). */
 typedef struct {
-    uint64_t score, ties; /* ties: affinity (16 bits), island, evidence (24 each) */
-    uint32_t shash;       /* the root's fingerprint, folded */
-    int idx;
+    uint64_t w[3]; /* least significant first: the root's fingerprint (folded, 32 bits);
+                      ties: affinity (16 bits), island, evidence (24 each); score | above */
 } kkey_t;
 
-static inline bool kkey_before(const kkey_t *p, const kkey_t *q)
+/* Orders 0..n-1 by their keys, best first (each word, most significant
+ * first, descending), stably: ord and tmp hold n each, ord starts as the
+ * identity; returns the one that holds the order, NULL on no memory. */
+static int *kkey_sort(const kkey_t *key, int *ord, int *tmp, int n)
 {
-    if (p->score != q->score)
-        return p->score > q->score;
-    if (p->ties != q->ties)
-        return p->ties > q->ties;
-    return p->shash > q->shash;
+    uint64_t vary[3];
+    for (int w = 0; w < 3; w++) {
+        uint64_t o = 0, an = ~(uint64_t)0;
+        for (int i = 0; i < n; i++) {
+            o |= key[i].w[w];
+            an &= key[i].w[w];
+        }
+        vary[w] = o ^ an;
+    }
+    /* digits of 8 bits on small sets, 12 on large: the fewest instructions
+     * on the 60-desk grid (a count array of 4096 against 6 or 11 passes) */
+    const int bits = n < 8192 ? 8 : 12;
+    const uint64_t mask = ((uint64_t)1 << bits) - 1;
+    int *count = malloc(((size_t)mask + 2) * sizeof *count);
+    if (!count)
+        return NULL;
+    for (int w = 0; w < 3; w++)
+        for (int sh = 0; sh < 64; sh += bits) {
+            if (((vary[w] >> sh) & mask) == 0)
+                continue;
+            memset(count, 0, ((size_t)mask + 2) * sizeof *count);
+            for (int i = 0; i < n; i++)
+                count[mask + 1 - ((key[i].w[w] >> sh) & mask)]++; /* mask - digit, shifted by one */
+            for (uint64_t v = 1; v <= mask + 1; v++)
+                count[v] += count[v - 1];
+            for (int i = 0; i < n; i++) {
+                int k = ord[i];
+                tmp[count[mask - ((key[k].w[w] >> sh) & mask)]++] = k;
+            }
+            int *t = ord;
+            ord = tmp;
+            tmp = t;
+        }
+    free(count);
+    return ord;
 }
 
 uint64_t cdsr_sme_score_key(double s)
@@ -521,11 +562,13 @@ static uint64_t quantise(double v, double top, int bits)
 static int sort_kernels(sme_ctx_t *x)
 {
     int n = x->nkernels;
-    kkey_t *a = malloc(((size_t)n + 1) * sizeof *a), *b = malloc(((size_t)n + 1) * sizeof *b);
+    kkey_t *a = malloc(((size_t)n + 1) * sizeof *a);
+    int *ord = malloc(((size_t)n + 1) * sizeof *ord), *tmp = malloc(((size_t)n + 1) * sizeof *tmp);
     sme_kernel_t *sorted = malloc(((size_t)n + 1) * sizeof *sorted);
-    if (!a || !b || !sorted) {
+    if (!a || !ord || !tmp || !sorted) {
         free(a);
-        free(b);
+        free(ord);
+        free(tmp);
         free(sorted);
         return -1;
     }
@@ -540,57 +583,49 @@ static int sort_kernels(sme_ctx_t *x)
         const sme_kernel_t *K = &x->kernels[i];
         uint64_t above = K->above > 255 ? 255 : (uint64_t)K->above;
         uint64_t aff = K->aff > 65535 ? 65535 : (uint64_t)K->aff;
-        a[i] = (kkey_t){cdsr_sme_score_key(K->score) | above, /* above sits in the rounded-off bits */
-                        aff << 48 | quantise(K->island, top_island, 24) << 24 | quantise(K->evidence, top_ev, 24),
-                        (uint32_t)(K->shash ^ K->shash >> 32), i};
+        a[i] = (kkey_t){{(uint32_t)(K->shash ^ K->shash >> 32),
+                         aff << 48 | quantise(K->island, top_island, 24) << 24 | quantise(K->evidence, top_ev, 24),
+                         cdsr_sme_score_key(K->score) | above}}; /* above sits in the rounded-off bits */
+        ord[i] = i;
     }
-    for (int w = 1; w < n; w *= 2) {
-        for (int lo = 0; lo < n; lo += 2 * w) {
-            int mid = lo + w < n ? lo + w : n, hi = lo + 2 * w < n ? lo + 2 * w : n;
-            int i = lo, j = mid, k = lo;
-            while (i < mid && j < hi)
-                b[k++] = kkey_before(&a[j], &a[i]) ? a[j++] : a[i++];
-            while (i < mid)
-                b[k++] = a[i++];
-            while (j < hi)
-                b[k++] = a[j++];
-        }
-        kkey_t *t = a;
-        a = b;
-        b = t;
+    const int *r = kkey_sort(a, ord, tmp, n);
+    if (!r) {
+        free(a);
+        free(ord);
+        free(tmp);
+        free(sorted);
+        return -1;
     }
     for (int i = 0; i < n; i++)
-        sorted[i] = x->kernels[a[i].idx];
+        sorted[i] = x->kernels[r[i]];
     free(x->kernels);
     x->kernels = sorted;
     x->kernels_cap = n + 1;
     free(a);
-    free(b);
+    free(ord);
+    free(tmp);
     return 0;
 }
 
 /* Inverted index: for every MH, the kernels that hold it below their root,
- * in kernel order. */
+ * in kernel order. A kernel's root comes first in its MHs (parents first),
+ * so "below the root" is from its second on. How many kernels hold each MH
+ * does not depend on their order: a second call (after sorting) only
+ * refills. */
 static int index_kernels(sme_ctx_t *x)
 {
-    free(x->inv0);
-    free(x->inv);
-    x->inv = NULL;
-    x->inv0 = calloc((size_t)x->nmhs + 1, sizeof *x->inv0);
-    if (!x->inv0)
-        return -1;
-    long total = 0;
-    for (int k = 0; k < x->nkernels; k++)
-        for (int i = 0; i < x->kernels[k].n; i++) {
-            int m = x->kmhs[x->kernels[k].m0 + i];
-            if (m != x->kernels[k].root) {
-                x->inv0[m + 1]++;
-                total++;
-            }
-        }
-    for (int m = 0; m < x->nmhs; m++)
-        x->inv0[m + 1] += x->inv0[m];
-    x->inv = malloc(((size_t)total + 1) * sizeof *x->inv);
+    if (!x->inv0) {
+        x->inv0 = calloc((size_t)x->nmhs + 1, sizeof *x->inv0);
+        if (!x->inv0)
+            return -1;
+        for (int k = 0; k < x->nkernels; k++)
+            for (int i = 1; i < x->kernels[k].n; i++)
+                x->inv0[x->kmhs[x->kernels[k].m0 + i] + 1]++;
+        for (int m = 0; m < x->nmhs; m++)
+            x->inv0[m + 1] += x->inv0[m];
+    }
+    if (!x->inv)
+        x->inv = malloc(((size_t)x->inv0[x->nmhs] + 1) * sizeof *x->inv);
     int *fill = malloc(((size_t)x->nmhs + 1) * sizeof *fill);
     if (!x->inv || !fill) {
         free(fill);
@@ -598,11 +633,8 @@ static int index_kernels(sme_ctx_t *x)
     }
     memcpy(fill, x->inv0, (size_t)x->nmhs * sizeof *fill);
     for (int k = 0; k < x->nkernels; k++)
-        for (int i = 0; i < x->kernels[k].n; i++) {
-            int m = x->kmhs[x->kernels[k].m0 + i];
-            if (m != x->kernels[k].root)
-                x->inv[fill[m]++] = k;
-        }
+        for (int i = 1; i < x->kernels[k].n; i++)
+            x->inv[fill[x->kmhs[x->kernels[k].m0 + i]]++] = k;
     free(fill);
     return 0;
 }
@@ -653,9 +685,8 @@ static int kernel_evidence(sme_ctx_t *x)
             const sme_kernel_t *K = &x->kernels[k];
             const int *km = x->kmhs + K->m0;
             double s = 0;
-            for (int i = 0; i < K->n; i++)
-                if (km[i] != K->root)
-                    s += ev[km[i]];
+            for (int i = 1; i < K->n; i++) /* below the root (km[0]) */
+                s += ev[km[i]];
             kev[k] = K->score * s;
         }
         double top = 0;
@@ -681,15 +712,20 @@ static int kernel_evidence(sme_ctx_t *x)
     return 0;
 }
 
-/* Islands: kernels joined through the MHs they share, leaving out MHs
- * shared far more widely than most (4x the mean: Desk<->Desk under every
- * isa), which would join everything. An island is a region of mutually
- * supporting local matches, such as one placement of a grid of desks on
- * another; a kernel in the heaviest island is the best seed among equals,
- * since growing from it can reach that whole region. Union-find,
- * O(kernel sizes). */
-/* An MH held by more than 4x the mean number of kernels (over MHs held by
- * any) is a hub. */
+/* Islands: kernels joined through the MHs they share, leaving out hubs
+ * (Desk<->Desk under every isa), which would join everything. An island is
+ * a region of mutually supporting local matches, such as one placement of
+ * a grid of desks on another; a kernel in the heaviest island is the best
+ * seed among equals, since growing from it can reach that whole region.
+ * Union-find, O(kernel sizes). */
+/* A hub is an MH held by more than 4x the mean number of kernels (over MHs
+ * held by any) through which each fact it touches, on both sides, meets
+ * more than HUB_CHOICES facts of the other side: it says nothing about
+ * which fact goes with which. The identity pair of an object in a room and
+ * its copy is held as widely (every relation of the object), but each fact
+ * finds its one counterpart through it, and growth must follow it. */
+#define HUB_CHOICES 2
+
 static double hub_limit(const sme_ctx_t *x)
 {
     long total = 0, shared = 0;
@@ -746,15 +782,15 @@ int cdsr_sme_islands(sme_ctx_t *x, const uint8_t *active, double *island)
      * the first such kernel seen for MH m */
     for (int i = 0; i < nact; i++) {
         const sme_kernel_t *K = &x->kernels[list[i]];
-        for (int q = 0; q < K->n; q++)
+        for (int q = 1; q < K->n; q++) /* below the root, kmhs[m0] */
             rep[x->kmhs[K->m0 + q]] = -1;
     }
     for (int i = 0; i < nact; i++) {
         int k = list[i];
         const sme_kernel_t *K = &x->kernels[k];
-        for (int q = 0; q < K->n; q++) {
+        for (int q = 1; q < K->n; q++) {
             int m = x->kmhs[K->m0 + q];
-            if (m == K->root || x->hub[m])
+            if (x->hub[m])
                 continue;
             if (rep[m] < 0) {
                 rep[m] = k;
@@ -777,8 +813,8 @@ int cdsr_sme_islands(sme_ctx_t *x, const uint8_t *active, double *island)
      * it: each base fact and each target fact counts once (its best
      * kernel), and the smaller side is the bound. Kernels that all pair
      * different base facts with one target fact weigh one fact, not many. */
-    size_t cap = 16;
-    while (cap < (size_t)nact * 2 + 2)
+    size_t cap = 16; /* load at most 2/3: clearing the table costs more than probing */
+    while (cap < (size_t)nact + (size_t)nact / 2 + 2)
         cap *= 2;
     for (int side = 0; side < 2; side++) {
         double *acc = side ? wb : wt;
@@ -817,8 +853,39 @@ static int find_islands(sme_ctx_t *x)
         return -1;
     }
     double limit = hub_limit(x);
-    for (int m = 0; m < x->nmhs; m++)
-        x->hub[m] = x->inv0[m + 1] - x->inv0[m] > limit;
+    int *bseen = calloc((size_t)x->base->nitems + 1, sizeof *bseen);
+    int *tseen = calloc((size_t)x->target->nitems + 1, sizeof *tseen);
+    if (!bseen || !tseen) {
+        free(w);
+        free(bseen);
+        free(tseen);
+        return -1;
+    }
+    for (int m = 0; m < x->nmhs; m++) {
+        int d = x->inv0[m + 1] - x->inv0[m];
+        if (d <= limit)
+            continue;
+        /* widely shared and unspecific: each fact it touches, on either
+         * side, meets more than HUB_CHOICES facts of the other through it
+         * (Desk <-> Desk under every isa); an entity pair of a room and its
+         * copy is shared as widely, but each fact finds its one
+         * counterpart through it */
+        int nb = 0, nt = 0;
+        for (int j = x->inv0[m]; j < x->inv0[m + 1]; j++) {
+            const sme_mh_t *r = &x->mhs[x->kernels[x->inv[j]].root];
+            if (bseen[r->b] != m + 1) {
+                bseen[r->b] = m + 1;
+                nb++;
+            }
+            if (tseen[r->t] != m + 1) {
+                tseen[r->t] = m + 1;
+                nt++;
+            }
+        }
+        x->hub[m] = d > HUB_CHOICES * nb && d > HUB_CHOICES * nt;
+    }
+    free(bseen);
+    free(tseen);
     if (cdsr_sme_islands(x, NULL, w) != 0) {
         free(w);
         return -1;

@@ -11,7 +11,8 @@
  *    addition completes the most kernel score (a one-step lookahead), and
  *    only kernels joined to the mapping by a specific MH count (not one
  *    shared by nearly everything, like Desk<->Desk). Kernels whose MHs are
- *    all present join for free.
+ *    all present join for free, unless their root pairs two different
+ *    functions: that is a choice, left to rank order.
  *  - When nothing connected remains, the heaviest island still consistent
  *    with the mapping seeds its next part (a few times), then the remaining
  *    consistent kernels join in rank order, as in plain greedy merge.
@@ -37,11 +38,13 @@ enum { K_FREE = 0, K_ADDED = 1, K_DEAD = 2 };
 #define RESEED_MIN_KERNELS 16
 /* The search for the best mapping grows one from each of this many seeds,
  * whatever the number of mappings asked for, so the best does not depend
- * on it: up to MERGE_STARTS_MAX on small matches, fewer on large ones so
+ * on it: up to MERGE_STARTS_MAX on small matches (a room against another
+ * room, ~1,000 MHs, where most kernels tie and 8 seeds missed better
+ * mappings that the next 8 find), fewer on large ones so
  * that seeds x MHs stays within MERGE_WORK, never fewer than
  * MERGE_STARTS_MIN (the default number of mappings, which the merge has
  * always built). Each costs O(MHs log MHs). */
-#define MERGE_STARTS_MAX 8
+#define MERGE_STARTS_MAX 16
 #define MERGE_STARTS_MIN 3
 #define MERGE_WORK 120000L
 
@@ -56,6 +59,7 @@ void cdsr_sme_merge_free(sme_ctx_t *x)
     free(x->freeq);
     free(x->mlist);
     free(x->gain);
+    free(x->gained);
     free(x->heap);
     free(x->active);
     free(x->isl);
@@ -69,9 +73,8 @@ void cdsr_sme_merge_free(sme_ctx_t *x)
 /* Growth order: the larger gain (rounded, see cdsr_sme_score_key), then the MH
  * of more structural affinity, then its structural fingerprint; the MH id
  * last, for determinism among the indistinguishable. */
-static bool heap_before(const sme_ctx_t *x, double g1, int m1, double g2, int m2)
+static bool heap_before(const sme_ctx_t *x, uint64_t k1, int m1, uint64_t k2, int m2)
 {
-    uint64_t k1 = cdsr_sme_score_key(g1), k2 = cdsr_sme_score_key(g2);
     if (k1 != k2)
         return k1 > k2;
     if (x->aff[m1] != x->aff[m2])
@@ -81,6 +84,7 @@ static bool heap_before(const sme_ctx_t *x, double g1, int m1, double g2, int m2
     return m1 < m2;
 }
 
+/* Entries keep their gain's key (cdsr_sme_score_key), computed once. */
 static int heap_push(sme_ctx_t *x, double g, int m)
 {
     if (x->nheap >= x->heap_cap) {
@@ -91,15 +95,17 @@ static int heap_push(sme_ctx_t *x, double g, int m)
         x->heap = h;
         x->heap_cap = cap;
     }
+    uint64_t key = cdsr_sme_score_key(g);
     int i = x->nheap++;
     while (i > 0) {
         int p = (i - 1) / 2;
-        if (!heap_before(x, g, m, x->heap[p].g, x->heap[p].m))
+        if (!heap_before(x, key, m, x->heap[p].key, x->heap[p].m))
             break;
         x->heap[i] = x->heap[p];
         i = p;
     }
     x->heap[i].g = g;
+    x->heap[i].key = key;
     x->heap[i].m = m;
     return 0;
 }
@@ -108,22 +114,25 @@ static void heap_pop(sme_ctx_t *x, double *g, int *m)
 {
     *g = x->heap[0].g;
     *m = x->heap[0].m;
-    double lg = x->heap[--x->nheap].g;
+    --x->nheap;
+    double lg = x->heap[x->nheap].g;
+    uint64_t lk = x->heap[x->nheap].key;
     int lm = x->heap[x->nheap].m;
     int i = 0;
     for (;;) {
         int c = 2 * i + 1;
         if (c >= x->nheap)
             break;
-        if (c + 1 < x->nheap && heap_before(x, x->heap[c + 1].g, x->heap[c + 1].m, x->heap[c].g, x->heap[c].m))
+        if (c + 1 < x->nheap && heap_before(x, x->heap[c + 1].key, x->heap[c + 1].m, x->heap[c].key, x->heap[c].m))
             c++;
-        if (!heap_before(x, x->heap[c].g, x->heap[c].m, lg, lm))
+        if (!heap_before(x, x->heap[c].key, x->heap[c].m, lk, lm))
             break;
         x->heap[i] = x->heap[c];
         i = c;
     }
     if (x->nheap > 0) {
         x->heap[i].g = lg;
+        x->heap[i].key = lk;
         x->heap[i].m = lm;
     }
 }
@@ -177,7 +186,15 @@ static int add_kernel_to_map(sme_ctx_t *x, int k)
                 continue;
             int left = --x->need[k2];
             if (left == 0) {
-                x->freeq[x->nfreeq++] = k2;
+                /* complete: it joins at once only when that decides
+                 * nothing, i.e. its root pairs identical functors, whose
+                 * target item its mapped arguments fix; a pair of
+                 * different functions (a lone kernel below an
+                 * inconsistent fact MH) would claim both items ahead of
+                 * better kernels that still need them, so it waits for
+                 * rank order */
+                if (x->mhs[x->kernels[k2].root].type != MH_FUNCTION)
+                    x->freeq[x->nfreeq++] = k2;
             } else if (left == 1) {
                 /* only structure joined to the mapping by a specific
                  * correspondence leads growth; a kernel that touches it
@@ -196,6 +213,8 @@ static int add_kernel_to_map(sme_ctx_t *x, int k)
                         joined = true;
                 }
                 if (joined && missing >= 0) {
+                    if (x->gain[missing] == 0 && K2->score > 0)
+                        x->gained[x->ngained++] = missing;
                     x->gain[missing] += K2->score;
                     if (heap_push(x, x->gain[missing], missing) != 0)
                         return -1;
@@ -251,7 +270,10 @@ static int build_one(sme_ctx_t *x, int seed)
 {
     memset(x->in_map, 0, (size_t)x->nmhs);
     memset(x->kstate, 0, (size_t)x->nkernels);
-    memset(x->gain, 0, (size_t)x->nmhs * sizeof *x->gain);
+    /* only the gains the last mapping raised are not zero */
+    for (int i = 0; i < x->ngained; i++)
+        x->gain[x->gained[i]] = 0;
+    x->ngained = 0;
     memset(x->bpart, 0xff, ((size_t)x->base->nitems + 1) * sizeof *x->bpart);
     memset(x->tpart, 0xff, ((size_t)x->target->nitems + 1) * sizeof *x->tpart);
     for (int k = 0; k < x->nkernels; k++)
@@ -451,12 +473,14 @@ int cdsr_sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
     x->need = malloc(nk * sizeof *x->need);
     x->freeq = malloc(nk * sizeof *x->freeq);
     x->mlist = malloc(nm * sizeof *x->mlist);
-    x->gain = malloc(nm * sizeof *x->gain);
+    x->gain = calloc(nm, sizeof *x->gain);
+    x->gained = malloc(nm * sizeof *x->gained);
+    x->ngained = 0;
     x->gmaps = calloc((size_t)attempts + 1, sizeof *x->gmaps);
     x->active = malloc(nk);
     x->isl = malloc(nk * sizeof *x->isl);
     if (!x->in_map || !x->kstate || !x->kused || !x->bpart || !x->tpart || !x->need || !x->freeq || !x->mlist ||
-        !x->gain || !x->gmaps || !x->active || !x->isl)
+        !x->gain || !x->gained || !x->gmaps || !x->active || !x->isl)
         return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     /* Seeds: the best kernels not yet in an earlier mapping; with must-map
      * items, also the best unused kernels that hold them. The search tries
