@@ -287,6 +287,21 @@ static void publish_heartbeat(cdsr_runtime_t *rt, int64_t now)
     cdsr_status_t_publish(rt->lcm, "CDSR_STATUS", &s);
 }
 
+/* Publishes the heartbeat when one is due; returns the monotonic time. */
+static int64_t heartbeat_if_due(cdsr_runtime_t *rt)
+{
+    int64_t now = monotonic_us();
+    if (now >= rt->next_heartbeat_us) {
+        publish_heartbeat(rt, now);
+        rt->next_heartbeat_us += 1000000;
+        if (rt->next_heartbeat_us < now)
+            rt->next_heartbeat_us = now + 1000000;
+    }
+    return now;
+}
+
+void cdsr_runtime_heartbeat(cdsr_runtime_t *rt) { (void)heartbeat_if_due(rt); }
+
 void cdsr_runtime_stop(cdsr_runtime_t *rt)
 {
     (void)rt;
@@ -306,13 +321,7 @@ int cdsr_runtime_run(cdsr_runtime_t *rt, cdsr_runtime_tick_fn tick, void *user, 
     int64_t next_tick = monotonic_us();
     CDSR_INFO("up (pid %d)", (int)getpid());
     while (!stop_requested) {
-        int64_t now = monotonic_us();
-        if (now >= rt->next_heartbeat_us) {
-            publish_heartbeat(rt, now);
-            rt->next_heartbeat_us += 1000000;
-            if (rt->next_heartbeat_us < now)
-                rt->next_heartbeat_us = now + 1000000;
-        }
+        int64_t now = heartbeat_if_due(rt);
         if (tick && now >= next_tick) {
             if (tick(user, now) != 0)
                 break;

@@ -95,6 +95,11 @@ cdsr_runtime_counters_t cdsr_runtime_counters(const cdsr_runtime_t *rt);
 typedef int (*cdsr_runtime_tick_fn)(void *user, int64_t now_us);
 int cdsr_runtime_run(cdsr_runtime_t *rt, cdsr_runtime_tick_fn tick, void *user, int tick_ms);
 void cdsr_runtime_stop(cdsr_runtime_t *rt);
+/* Publishes the heartbeat when one is due (1 Hz, as cdsr_runtime_run does),
+ * handling no message: for long work before cdsr_runtime_run(), such as
+ * cdsr-slam's checkpoint replay, so that the process is not taken for dead.
+ * Cheap (a clock read) when none is due: call it as often as convenient. */
+void cdsr_runtime_heartbeat(cdsr_runtime_t *rt);
 bool cdsr_runtime_stopping(const cdsr_runtime_t *rt);
 
 /* Wall clock in microseconds since the epoch (heartbeats, timing only:

@@ -78,8 +78,13 @@ static int layout(uint32_t out[4])
 /* Replays the records of text[0..len) into slam; *valid is the length of
  * the whole records. Returns 0, or -1 with err for a journal that is not
  * ours or is damaged before its last record. */
+typedef struct {
+    cdsr_slam_checkpoint_progress_fn fn;
+    void *user;
+} progress_t;
+
 static int replay(const unsigned char *text, size_t len, cdsr_slam_t *slam, cdsr_slam_checkpoint_stats_t *st,
-                  size_t *valid, const char *path, char *err, size_t errlen)
+                  progress_t progress, size_t *valid, const char *path, char *err, size_t errlen)
 {
     size_t at = 0;
     uint32_t want[4];
@@ -147,6 +152,10 @@ static int replay(const unsigned char *text, size_t len, cdsr_slam_t *slam, cdsr
             rc = -1;
         }
         at += HEAD + n;
+        if (rc == 0 && progress.fn && progress.fn(progress.user, st) != 0) {
+            snprintf(err, errlen, "%s: the replay was stopped at byte %zu", path, at);
+            rc = -1;
+        }
     }
     free(ranges);
     free(dets);
@@ -155,7 +164,9 @@ static int replay(const unsigned char *text, size_t len, cdsr_slam_t *slam, cdsr
 }
 
 cdsr_slam_checkpoint_t *cdsr_slam_checkpoint_open(const char *path, cdsr_slam_t *slam,
-                                                  cdsr_slam_checkpoint_stats_t *stats, char *err, size_t errlen)
+                                                  cdsr_slam_checkpoint_stats_t *stats,
+                                                  cdsr_slam_checkpoint_progress_fn progress, void *user, char *err,
+                                                  size_t errlen)
 {
     cdsr_slam_checkpoint_stats_t local;
     cdsr_slam_checkpoint_stats_t *st = stats ? stats : &local;
@@ -174,7 +185,8 @@ cdsr_slam_checkpoint_t *cdsr_slam_checkpoint_open(const char *path, cdsr_slam_t 
         free(c);
         return NULL;
     }
-    if (text && replay((const unsigned char *)text, len, slam, st, &valid, path, err, errlen) != 0) {
+    if (text && replay((const unsigned char *)text, len, slam, st, (progress_t){progress, user}, &valid, path, err,
+                       errlen) != 0) {
         free(text);
         free(c);
         return NULL;

@@ -24,12 +24,20 @@ typedef struct {
     int64_t last_utime;              /* of the last record, 0 when none */
 } cdsr_slam_checkpoint_stats_t;
 
+/* Called after every record read, with the counts replayed so far: a replay
+ * of a whole tour takes tens of seconds, in which the caller keeps its
+ * heartbeat going. A non-zero return stops the replay (the open fails,
+ * the journal untouched). */
+typedef int (*cdsr_slam_checkpoint_progress_fn)(void *user, const cdsr_slam_checkpoint_stats_t *so_far);
+
 /* Opens (or creates) the journal at path and replays what it holds into
  * slam, which must be new. A journal of another build's record layout, or
  * a record that fails its CRC before the end, is an error: NULL, with
- * "path: why" in err. stats may be NULL. */
+ * "path: why" in err. stats and progress may be NULL. */
 cdsr_slam_checkpoint_t *cdsr_slam_checkpoint_open(const char *path, cdsr_slam_t *slam,
-                                                  cdsr_slam_checkpoint_stats_t *stats, char *err, size_t errlen);
+                                                  cdsr_slam_checkpoint_stats_t *stats,
+                                                  cdsr_slam_checkpoint_progress_fn progress, void *user, char *err,
+                                                  size_t errlen);
 
 /* Appends one scan and the odometry it is processed with, or one frame of
  * n (<= CDSR_SLAM_MAX_DETECTIONS) detections. Call before handing them to

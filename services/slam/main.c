@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "cdsr_detections_t.h"
 #include "cdsr_laser_t.h"
@@ -260,13 +261,26 @@ static void on_detections(state_t *s, const cdsr_detections_t *m)
     maybe_publish_map(s, m->utime);
 }
 
+/* During the replay: the heartbeat goes on (a tour's journal takes tens of
+ * seconds), and SIGINT/SIGTERM stop it. */
+static int replay_progress(void *user, const cdsr_slam_checkpoint_stats_t *so_far)
+{
+    (void)so_far;
+    state_t *s = user;
+    cdsr_runtime_heartbeat(s->rt);
+    return cdsr_runtime_stopping(s->rt);
+}
+
 /* Replays the checkpoint into the new SLAM; the rebuilt map goes out at the
  * first idle tick, like the last map of a tour. */
 static int resume(state_t *s, const char *path)
 {
     char err[1200];
     cdsr_slam_checkpoint_stats_t st;
-    s->ckpt = cdsr_slam_checkpoint_open(path, s->slam, &st, err, sizeof err);
+    struct stat fs;
+    if (stat(path, &fs) == 0 && fs.st_size > 0)
+        CDSR_INFO("replaying checkpoint %s (%lld bytes)", path, (long long)fs.st_size);
+    s->ckpt = cdsr_slam_checkpoint_open(path, s->slam, &st, replay_progress, s, err, sizeof err);
     if (!s->ckpt) {
         fprintf(stderr, "cdsr-slam: checkpoint %s\n", err);
         return -1;
@@ -350,16 +364,23 @@ int main(int argc, char **argv)
         fprintf(stderr, "cdsr-slam: %s\n", s.slam ? "out of memory" : err);
         return EXIT_SETUP;
     }
-    if (ckpt_path && resume(&s, ckpt_path) != 0)
-        return EXIT_SETUP;
     s.rt = cdsr_runtime_create("cdsr-slam", &opt, err, sizeof err);
     if (!s.rt) {
         fprintf(stderr, "cdsr-slam: %s\n", err);
         return EXIT_BUS;
     }
+    /* Subscribed before the replay: what arrives meanwhile waits in LCM's
+     * queue and is folded in after the journal, in order. */
     cdsr_runtime_subscribe(s.rt, "ODOMETRY", handle_odometry, &s);
     cdsr_runtime_subscribe(s.rt, "LASER", handle_laser, &s);
     cdsr_runtime_subscribe(s.rt, "DETECTIONS", handle_detections, &s);
+    if (ckpt_path && resume(&s, ckpt_path) != 0) {
+        int stopped = cdsr_runtime_stopping(s.rt);
+        cdsr_runtime_destroy(s.rt);
+        cdsr_slam_free(s.slam);
+        free(s.segs);
+        return stopped ? 0 : EXIT_SETUP;
+    }
     CDSR_INFO("running: map period %.0f ms sim time, sensor (%g, %g, %g)", period_ms, sensor.x, sensor.y,
               sensor.theta);
     rc = cdsr_runtime_run(s.rt, tick, &s, 50);

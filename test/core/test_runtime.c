@@ -248,6 +248,30 @@ static void test_heartbeat_names_the_host(void **state)
     cdsr_runtime_destroy(rt);
 }
 
+/* cdsr_runtime_heartbeat() outside the loop: one heartbeat when due, none
+ * when called again within the second. */
+static void count_heartbeat(const lcm_recv_buf_t *rb, const char *ch, const cdsr_status_t *m, void *user)
+{
+    (void)rb;
+    (void)ch;
+    (void)m;
+    ++*(int *)user;
+}
+
+static void test_heartbeat_outside_the_loop(void **state)
+{
+    (void)state;
+    cdsr_runtime_t *rt = memq_runtime();
+    int heard = 0;
+    cdsr_status_t_subscribe(cdsr_runtime_lcm(rt), "CDSR_STATUS", count_heartbeat, &heard);
+    cdsr_runtime_heartbeat(rt);
+    cdsr_runtime_heartbeat(rt);
+    while (lcm_handle_timeout(cdsr_runtime_lcm(rt), 0) > 0)
+        ;
+    assert_int_equal(heard, 1);
+    cdsr_runtime_destroy(rt);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -260,6 +284,7 @@ int main(void)
         cmocka_unit_test(test_query_and_case_validation),
         cmocka_unit_test(test_sequence_gaps_count_as_dropped),
         cmocka_unit_test(test_heartbeat_names_the_host),
+        cmocka_unit_test(test_heartbeat_outside_the_loop),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -11,3 +11,4 @@ $(eval $(call integration_test,hosts,test/integration/hosts.sh))
 # Issue 18 D1: crafted and random messages to every receiver (wire.sh).
 $(eval $(call program,cdsr-wire-send,test/integration/wire_send.c,$(LIB_cdsr_bus) $(SERVICE_LIBS),$(SERVICE_LDFLAGS)))
 $(eval $(call integration_test,wire,test/integration/wire.sh))
+$(eval $(call integration_test,slam-pulse,test/integration/slam_pulse.sh))

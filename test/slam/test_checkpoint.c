@@ -109,19 +109,19 @@ static void test_resume_equals_uninterrupted(void **state)
     snprintf(pb, sizeof pb, "%s/b.ckpt", dir);
     cdsr_slam_checkpoint_stats_t st;
     cdsr_slam_t *whole = new_slam();
-    cdsr_slam_checkpoint_t *ca = cdsr_slam_checkpoint_open(pa, whole, &st, err, sizeof err);
+    cdsr_slam_checkpoint_t *ca = cdsr_slam_checkpoint_open(pa, whole, &st, NULL, NULL, err, sizeof err);
     assert_non_null(ca);
     assert_int_equal(st.scans, 0);
     feed(whole, ca, 0, STEPS);
 
     cdsr_slam_t *killed = new_slam();
-    cdsr_slam_checkpoint_t *cb = cdsr_slam_checkpoint_open(pb, killed, NULL, err, sizeof err);
+    cdsr_slam_checkpoint_t *cb = cdsr_slam_checkpoint_open(pb, killed, NULL, NULL, NULL, err, sizeof err);
     feed(killed, cb, 0, KILL_AT);
     cdsr_slam_checkpoint_close(cb); /* what a kill -9 leaves: the records written */
     cdsr_slam_free(killed);
 
     cdsr_slam_t *resumed = new_slam();
-    cb = cdsr_slam_checkpoint_open(pb, resumed, &st, err, sizeof err);
+    cb = cdsr_slam_checkpoint_open(pb, resumed, &st, NULL, NULL, err, sizeof err);
     assert_non_null(cb);
     assert_int_equal(st.scans, KILL_AT);
     assert_int_equal(st.detection_frames, 1);
@@ -138,7 +138,7 @@ static void test_resume_equals_uninterrupted(void **state)
     assert_int_equal(stat(pb, &sb), 0);
     assert_int_equal(truncate(pb, sb.st_size - 7), 0);
     cdsr_slam_t *torn = new_slam();
-    cb = cdsr_slam_checkpoint_open(pb, torn, &st, err, sizeof err);
+    cb = cdsr_slam_checkpoint_open(pb, torn, &st, NULL, NULL, err, sizeof err);
     assert_non_null(cb);
     assert_int_equal(st.scans, STEPS - 1);
     assert_true(st.torn_bytes > 0);
@@ -156,7 +156,7 @@ static void test_resume_equals_uninterrupted(void **state)
     fputc(ch ^ 0x55, f);
     fclose(f);
     cdsr_slam_t *bad = new_slam();
-    assert_null(cdsr_slam_checkpoint_open(pb, bad, NULL, err, sizeof err));
+    assert_null(cdsr_slam_checkpoint_open(pb, bad, NULL, NULL, NULL, err, sizeof err));
     assert_non_null(strstr(err, pb));
     assert_true(strstr(err, "CRC") || strstr(err, "not a checkpoint record") || strstr(err, "record"));
     cdsr_slam_free(bad);
@@ -174,8 +174,54 @@ static void test_foreign_file_refused(void **state)
     fputs("this is a text file, not a journal\n", f);
     fclose(f);
     cdsr_slam_t *s = new_slam();
-    assert_null(cdsr_slam_checkpoint_open(p, s, NULL, err, sizeof err));
+    assert_null(cdsr_slam_checkpoint_open(p, s, NULL, NULL, NULL, err, sizeof err));
     assert_non_null(strstr(err, "not a checkpoint record"));
+    cdsr_slam_free(s);
+}
+
+/* Counts its calls; asks to stop once stop_at scans are replayed (0: never). */
+typedef struct {
+    int calls, stop_at;
+} progress_seen_t;
+
+static int count_progress(void *user, const cdsr_slam_checkpoint_stats_t *so_far)
+{
+    progress_seen_t *p = user;
+    p->calls++;
+    return p->stop_at > 0 && so_far->scans >= p->stop_at;
+}
+
+/* The replay reports every record (cdsr-slam heartbeats from it), and the
+ * caller can stop it, the journal untouched. */
+static void test_replay_reports_progress_and_stops(void **state)
+{
+    (void)state;
+    char p[128], err[1200];
+    snprintf(p, sizeof p, "%s/progress.ckpt", dir);
+    cdsr_slam_t *s = new_slam();
+    cdsr_slam_checkpoint_t *c = cdsr_slam_checkpoint_open(p, s, NULL, NULL, NULL, err, sizeof err);
+    assert_non_null(c);
+    feed(s, c, 0, KILL_AT);
+    cdsr_slam_checkpoint_close(c);
+    cdsr_slam_free(s);
+    struct stat before, after;
+    assert_int_equal(stat(p, &before), 0);
+
+    progress_seen_t seen = {0, 0};
+    s = new_slam();
+    c = cdsr_slam_checkpoint_open(p, s, NULL, count_progress, &seen, err, sizeof err);
+    assert_non_null(c);
+    assert_int_equal(seen.calls, 1 + KILL_AT + 1); /* the layout record, the scans, one detections frame */
+    cdsr_slam_checkpoint_close(c);
+    cdsr_slam_free(s);
+
+    seen = (progress_seen_t){0, 5};
+    s = new_slam();
+    assert_null(cdsr_slam_checkpoint_open(p, s, NULL, count_progress, &seen, err, sizeof err));
+    assert_int_equal(seen.calls, 1 + 5);
+    assert_non_null(strstr(err, "stopped"));
+    assert_int_equal(stat(p, &after), 0);
+    assert_int_equal(after.st_size, before.st_size);
     cdsr_slam_free(s);
 }
 
@@ -187,6 +233,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_resume_equals_uninterrupted),
         cmocka_unit_test(test_foreign_file_refused),
+        cmocka_unit_test(test_replay_reports_progress_and_stops),
     };
     int rc = cmocka_run_group_tests(tests, NULL, NULL);
     char cmd[128];
