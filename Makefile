@@ -26,6 +26,16 @@ ifeq ($(SAN),undefined)
 SAN_CXX_FLAGS += -fno-sanitize=vptr
 SAN_GEN_FLAGS := -fno-sanitize=nonnull-attribute
 endif
+# The programs run several times slower instrumented: the integration
+# tests' time limits scale by this (test/integration/lib.sh).
+export CDSR_TIME_FACTOR := $(if $(filter address,$(SAN)),4,3)
+# Every report, also of a service a test started in the background (its
+# stderr goes to a log the test deletes when it passes), is written into this
+# directory; tools/cdsr-test-run fails the test during which one appeared.
+export CDSR_SAN_REPORTS := $(CURDIR)/$(BUILD)/san-reports
+export ASAN_OPTIONS ?= log_path=$(CDSR_SAN_REPORTS)/asan:detect_leaks=1
+export UBSAN_OPTIONS ?= log_path=$(CDSR_SAN_REPORTS)/ubsan:print_stacktrace=1
+export LSAN_OPTIONS ?= suppressions=$(CURDIR)/tools/lsan.supp
 endif
 BIN := $(BUILD)/bin
 OBJ := $(BUILD)/obj

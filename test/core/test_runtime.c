@@ -236,7 +236,8 @@ static void test_heartbeat_names_the_host(void **state)
     cdsr_runtime_t *rt = memq_runtime();
     char host[64] = "", want[64] = "";
     cdsr_status_t got = {.host = host, .pid = -1};
-    cdsr_status_t_subscribe(cdsr_runtime_lcm(rt), "CDSR_STATUS", on_heartbeat, &got);
+    cdsr_status_t_subscription_t *sub =
+        cdsr_status_t_subscribe(cdsr_runtime_lcm(rt), "CDSR_STATUS", on_heartbeat, &got);
     cdsr_runtime_sequence(rt, "MAP", 1);
     cdsr_runtime_sequence(rt, "MAP", 3);
     int ticks = 0;
@@ -245,6 +246,7 @@ static void test_heartbeat_names_the_host(void **state)
     assert_int_equal(got.dropped, 1);
     assert_int_equal(gethostname(want, sizeof want - 1), 0);
     assert_string_equal(host, want);
+    cdsr_status_t_unsubscribe(cdsr_runtime_lcm(rt), sub); /* the typed wrapper is the subscriber's */
     cdsr_runtime_destroy(rt);
 }
 
@@ -263,12 +265,14 @@ static void test_heartbeat_outside_the_loop(void **state)
     (void)state;
     cdsr_runtime_t *rt = memq_runtime();
     int heard = 0;
-    cdsr_status_t_subscribe(cdsr_runtime_lcm(rt), "CDSR_STATUS", count_heartbeat, &heard);
+    cdsr_status_t_subscription_t *sub =
+        cdsr_status_t_subscribe(cdsr_runtime_lcm(rt), "CDSR_STATUS", count_heartbeat, &heard);
     cdsr_runtime_heartbeat(rt);
     cdsr_runtime_heartbeat(rt);
     while (lcm_handle_timeout(cdsr_runtime_lcm(rt), 0) > 0)
         ;
     assert_int_equal(heard, 1);
+    cdsr_status_t_unsubscribe(cdsr_runtime_lcm(rt), sub);
     cdsr_runtime_destroy(rt);
 }
 

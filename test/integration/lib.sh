@@ -8,6 +8,11 @@ export CDSR_BIN=$BIN
 # A port of its own, so that tests run at the same time do not hear each other.
 export LCM_DEFAULT_URL="udpm://239.255.76.67:$((20000 + RANDOM % 20000))?ttl=0&recv_buf_size=4194304"
 export CDSR_RUN_DIR=$(mktemp -d /tmp/cdsr-itest.XXXXXX)
+# Under a sanitizer (the Makefile sets CDSR_TIME_FACTOR) every program is
+# slower: a time limit is `$(scaled S)`, and the launcher's start waits so.
+CDSR_TIME_FACTOR=${CDSR_TIME_FACTOR:-1}
+scaled() { awk -v s="$1" -v f="$CDSR_TIME_FACTOR" 'BEGIN { print s * f }'; }
+export CDSR_START_TIMEOUT=${CDSR_START_TIMEOUT:-$(scaled 15)}
 FAILED=0
 
 ok() { echo "ok - $*"; }
