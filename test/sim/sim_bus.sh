@@ -35,7 +35,7 @@ run() { # run OUT PROBE_ARGS -- SIM_ARGS
   local out=$1; shift
   local pargs=()
   while [ "$1" != "--" ]; do pargs+=("$1"); shift; done; shift
-  "$BIN/cdsr-sim-probe" "${pargs[@]}" --timeout 60 > "$out" &
+  "$BIN/cdsr-sim-probe" "${pargs[@]}" --timeout "$(scaled 60)" > "$out" &
   local probe=$!
   sleep 0.3
   "$BIN/cdsr-sim" --world "$W" --exit-when-done "$@" 2>> "$CDSR_RUN_DIR/cdsr-sim.log"
@@ -61,11 +61,15 @@ rate=$(awk -v n="$(val laser "$P1")" -v t="$(val wall_s "$P1")" 'BEGIN { print n
 check "paced by the consumer: $rate scans/s with 5 ms acknowledgements (<= 210)" le "$rate" 210
 check "final status DONE with progress 1" test "$(val state "$P1")/$(val progress "$P1")" = "3/1.000"
 
+# 20x real time; an instrumented build (make SAN=...) cannot keep that
+# pace, so it is asked for 20 / CDSR_TIME_FACTOR.
+X=$(awk -v f="$CDSR_TIME_FACTOR" 'BEGIN { print 20 / f }')
 P2=$CDSR_RUN_DIR/x20.txt
-check "--speed 20 --no-autostart starts on SIM_CMD START" run "$P2" --start -- --speed 20 --seed 7 --no-autostart
+check "--speed $X --no-autostart starts on SIM_CMD START" run "$P2" --start -- --speed "$X" --seed 7 --no-autostart
 check "the probe sent START" test "$(val started "$P2")" = 1
 ratio=$(awk -v s="$(val sim_s "$P2")" -v w="$(val wall_s "$P2")" 'BEGIN { print s / w }')
-check "sim time runs 20x wall time (measured $ratio)" between "$ratio" 17 23
+check "sim time runs ${X}x wall time (measured $ratio)" between "$ratio" "$(awk -v x="$X" 'BEGIN { print x * 0.85 }')" \
+  "$(awk -v x="$X" 'BEGIN { print x * 1.15 }')"
 check "LASER at 40 Hz of sim time" test "$(val sim_rate_hz "$P2")" = "40.000"
 check "same seed, same messages, whatever the pacing" test "$(val digest "$P1")" = "$(val digest "$P2")"
 
@@ -76,7 +80,7 @@ check "another seed, other messages" test "$(val digest "$P1")" != "$(val digest
 # Without --exit-when-done the simulator stays up after the tour.
 "$BIN/cdsr-sim" --world "$W" --speed max --ack-timeout 20 2>> "$CDSR_RUN_DIR/cdsr-sim.log" &
 sim=$!
-"$BIN/cdsr-sim-probe" --timeout 60 > "$CDSR_RUN_DIR/stay.txt"
+"$BIN/cdsr-sim-probe" --timeout "$(scaled 60)" > "$CDSR_RUN_DIR/stay.txt"
 check "tour done without a consumer (window released on timeouts)" test "$(val state "$CDSR_RUN_DIR/stay.txt")" = 3
 check "still heartbeating after the tour" "$BIN/cdsr-status" --wait cdsr-sim --timeout 3 --quiet
 check "still running" kill -0 $sim
@@ -96,7 +100,7 @@ check "... naming the waypoint and the desk" grep -q "waypoint 3 (3.00, 4.50).*D
 sim=$!
 "$BIN/cdsr-sim-probe" --timeout 3 > "$CDSR_RUN_DIR/before.txt"
 check "--start-after cdsr-slam: no scan while cdsr-slam is not heard" test "$(val laser "$CDSR_RUN_DIR/before.txt")" = 0
-"$BIN/cdsr-sim-probe" --timeout 60 > "$CDSR_RUN_DIR/after.txt" &
+"$BIN/cdsr-sim-probe" --timeout "$(scaled 60)" > "$CDSR_RUN_DIR/after.txt" &
 probe=$!
 sleep 0.3
 "$BIN/cdsr-slam" 2>> "$CDSR_RUN_DIR/cdsr-slam.log" &
