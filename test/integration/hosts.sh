@@ -118,10 +118,10 @@ reference() {
   local h=solo$1; shift
   ( export CDSR_SIM_ARGS="$*"; d=$CDSR_RUN_DIR/$h
     if ! launch "$h" start --world "$WORLD" --speed max --library "$LIB" >"$d/start.out" 2>&1; then echo start > "$d/rc"
-    elif ! on "$h" "$BIN/cdsr-status" --wait-tour --timeout 90 --quiet; then echo tour > "$d/rc"
+    elif ! on "$h" "$BIN/cdsr-status" --wait-tour --timeout "$(scaled 90)" --quiet; then echo tour > "$d/rc"
     else
       sleep 1.5
-      on "$h" "$BIN/cdsr-query" --json --timeout 30 --log "$d/q.jsonl" FrontRegion > "$d/answer.json"; echo $? > "$d/rc"
+      on "$h" "$BIN/cdsr-query" --json --timeout "$(scaled 30)" --log "$d/q.jsonl" FrontRegion > "$d/answer.json"; echo $? > "$d/rc"
     fi
     launch "$h" stop >/dev/null 2>&1 )
 }
@@ -167,9 +167,9 @@ for s in cdsr-sim:robot cdsr-slam:robot cdsr-qsr:station cdsr-sme:station; do
 done
 check "status on the laptop, which started nothing, lists no service as down" test -z "$(grep '^down' <<<"$status")"
 
-check "link back: the tour finishes" on robot "$BIN/cdsr-status" --wait-tour --timeout 60 --quiet
+check "link back: the tour finishes" on robot "$BIN/cdsr-status" --wait-tour --timeout "$(scaled 60)" --quiet
 sleep 2.5
-got=$(on laptop "$BIN/cdsr-query" --json --timeout 30 --log "$CDSR_RUN_DIR/laptop/q.jsonl" FrontRegion); rc=$?
+got=$(on laptop "$BIN/cdsr-query" --json --timeout "$(scaled 30)" --log "$CDSR_RUN_DIR/laptop/q.jsonl" FrontRegion); rc=$?
 echo "# three hosts: $got"
 check "three hosts: cdsr-query on the laptop answers ok" test "$rc" -eq 0
 check "three hosts: the answer equals the single host's" test "$(answer_of "$got")" = "$(answer_of "$ref")"
@@ -209,9 +209,9 @@ else
   read -r in0 lost0 < <(heartbeat laptop cdsr-qsr in dropped)
   export CDSR_SIM_ARGS="--seed 2"
   check "loss: robot: cdsr-launch start --only sim,slam (seed 2)" launch robot start --only sim,slam --world "$WORLD" --speed max
-  check "loss: the tour finishes" on robot "$BIN/cdsr-status" --wait-tour --timeout 60 --quiet
+  check "loss: the tour finishes" on robot "$BIN/cdsr-status" --wait-tour --timeout "$(scaled 60)" --quiet
   sleep 3
-  got=$(on laptop "$BIN/cdsr-query" --json --timeout 30 --log "$CDSR_RUN_DIR/laptop/q.jsonl" FrontRegion); rc=$?
+  got=$(on laptop "$BIN/cdsr-query" --json --timeout "$(scaled 30)" --log "$CDSR_RUN_DIR/laptop/q.jsonl" FrontRegion); rc=$?
   echo "# with loss: $got"
   check "loss: cdsr-query on the laptop still answers ok" test "$rc" -eq 0
   check "loss: the answer equals the single host's for seed 2" test "$(answer_of "$got")" = "$(answer_of "$ref2")"

@@ -13,9 +13,9 @@ QLOG=$CDSR_RUN_DIR/queries.jsonl
 
 check "a library without the target room" "$BIN/cdsr-library" --quiet --out "$LIB" --exclude classroom-rows16 "$ROOT"/data/worlds/*.world
 check "cdsr-launch start" "$ROOT/tools/cdsr-launch" start --world "$WORLD" --speed max --library "$LIB"
-check "the tour finishes" "$BIN/cdsr-status" --wait-tour --timeout 120 --quiet
+check "the tour finishes" "$BIN/cdsr-status" --wait-tour --timeout "$(scaled 120)" --quiet
 sleep 1
-answer=$("$BIN/cdsr-query" --json --timeout 10 --log "$QLOG" FrontRegion); rc=$?
+answer=$("$BIN/cdsr-query" --json --timeout "$(scaled 10)" --log "$QLOG" FrontRegion); rc=$?
 echo "# $answer"
 check "cdsr-query FrontRegion answers ok (exit 0)" test "$rc" -eq 0
 score=$("$BIN/cdsr-score" "$WORLD" FrontRegion <<<"$answer")

@@ -25,9 +25,9 @@ tour() {
     for _ in $(seq 120); do [ "$(in_count cdsr-slam)" -gt 3000 ] 2>/dev/null && break; done
     kill -9 "$(cat "$CDSR_RUN_DIR/cdsr-slam.pid")"
   fi
-  "$BIN/cdsr-status" --wait-tour --timeout 240 --quiet
+  "$BIN/cdsr-status" --wait-tour --timeout "$(scaled 240)" --quiet
   sleep 2
-  "$BIN/cdsr-query" --no-log --json --timeout 10 FrontRegion
+  "$BIN/cdsr-query" --no-log --json --timeout "$(scaled 10)" FrontRegion
   "$L" stop >/dev/null 2>&1
 }
 

@@ -23,7 +23,7 @@ t0=$(date +%s%N)
 out=$("$L" start --world "$CDSR_RUN_DIR/bad.world" 2>&1); rc=$?
 ms=$(( ($(date +%s%N) - t0) / 1000000 ))
 echo "# bad world: exit $rc after $ms ms"
-check "a bad world: exit 1 within 5 s" test "$rc" = 1 -a "$ms" -lt 5000
+check "a bad world: exit 1 within 5 s" test "$rc" = 1 -a "$ms" -lt "$(scaled 5000)"
 check "... with the simulator's own error" grep -q "bad.world:1:.*kind" <<<"$out"
 check "... and no 'no heartbeat from'" test -z "$(grep 'no heartbeat' <<<"$out")"
 
@@ -77,7 +77,7 @@ check "a second and a third restart of cdsr-qsr" grep -q "cdsr-qsr .*restart 3 (
 # MAP comes): the queries go on answering; those after cdsr-sme's restart
 # too (cdsr-qsr sends its last case again). cdsr-sim last: it starts a new
 # tour.
-"$BIN/cdsr-status" --wait-tour --timeout 300 --quiet
+"$BIN/cdsr-status" --wait-tour --timeout "$(scaled 300)" --quiet
 "$L" status | sed 's/^/# before the queries: /'
 "$BIN/cdsr-query" --no-log --timeout 2 FrontRegion 2>&1 | head -2 | sed 's/^/# first query: /'
 # heard_again NAME OLDPID SECONDS: NAME has a new pid and a heartbeat (a

@@ -59,7 +59,7 @@ check "cdsr-slam logged the first bad LASER by its field" \
 
 # Still answering: the pipeline goes on moving messages, and a REGION_QUERY
 # gets its REGION_RESULT (exit 0 ok or 1 an error status; 3 is no answer).
-"$BIN/cdsr-query" --timeout 10 --no-log FrontRegion > /dev/null 2>&1; rc=$?
+"$BIN/cdsr-query" --timeout "$(scaled 10)" --no-log FrontRegion > /dev/null 2>&1; rc=$?
 check "cdsr-sme still answers a REGION_QUERY (exit $rc)" test "$rc" -le 1
 sleep 2
 snapshot
@@ -88,7 +88,7 @@ check "and it ran to its end (exit $rc)" test "$rc" -eq 0
 # stopped while the bad results arrive, then lets the real one through.
 sme=$(cat "$CDSR_RUN_DIR/cdsr-sme.pid")
 kill -STOP "$sme"
-"$BIN/cdsr-query" --timeout 30 --no-log FrontRegion > "$CDSR_RUN_DIR/query.out" 2> "$CDSR_RUN_DIR/query.err" & qpid=$!
+"$BIN/cdsr-query" --timeout "$(scaled 30)" --no-log FrontRegion > "$CDSR_RUN_DIR/query.out" 2> "$CDSR_RUN_DIR/query.err" & qpid=$!
 sleep 1
 for kind in huge-count negative-count huge-string truncated random; do "$SEND" REGION_RESULT "$kind" 10 > /dev/null; done
 check "cdsr-query survives bad REGION_RESULTs while it waits" kill -0 "$qpid"
@@ -103,8 +103,10 @@ check "cdsr-launch stop" "$ROOT/tools/cdsr-launch" stop
 # resident memory must not grow with them. (valgrind cannot run cdsr-qsr:
 # CGAL's start-up check of the rounding mode fails under it; the unit test
 # test-wire measures the same path's heap exactly.)
-"$BIN/cdsr-qsr" 2> "$CDSR_RUN_DIR/qsr-alone.log" & qsr=$!
-check "a cdsr-qsr alone comes up" "$BIN/cdsr-status" --wait cdsr-qsr --timeout 20 --quiet
+# Under AddressSanitizer its quarantine keeps freed blocks on purpose:
+# off for this process, so that its resident memory means what it does unsanitized.
+ASAN_OPTIONS="${ASAN_OPTIONS:-}:quarantine_size_mb=0" "$BIN/cdsr-qsr" 2> "$CDSR_RUN_DIR/qsr-alone.log" & qsr=$!
+check "a cdsr-qsr alone comes up" "$BIN/cdsr-status" --wait cdsr-qsr --timeout "$(scaled 20)" --quiet
 "$SEND" MAP truncated 200 > /dev/null
 sleep 1.5; snapshot; rss0=$(field cdsr-qsr rss)
 "$SEND" MAP truncated 1000 > /dev/null

@@ -15,6 +15,9 @@ tmp=$(mktemp -d /tmp/cdsr-e2e-XXXXXX)
 export CDSR_BIN=$BIN CDSR_RUN_DIR=$tmp/run
 export LCM_DEFAULT_URL="udpm://239.255.76.67:$((20000 + RANDOM % 20000))?ttl=0&recv_buf_size=4194304"
 fails=0
+# Time limits scale under a sanitizer, as in test/integration/lib.sh.
+scaled() { awk -v s="$1" -v f="${CDSR_TIME_FACTOR:-1}" 'BEGIN { print s * f }'; }
+export CDSR_START_TIMEOUT=${CDSR_START_TIMEOUT:-$(scaled 15)}
 ok() { echo "ok - $*"; }
 bad() { echo "not ok - $*"; fails=$((fails + 1)); }
 cleanup() { "$root/tools/cdsr-launch" stop >/dev/null 2>&1; rm -rf "$tmp"; }
@@ -31,13 +34,13 @@ if "$root/tools/cdsr-launch" start --world "$world" --speed max --library "$tmp/
 else
   bad "pipeline up"; exit 1
 fi
-if "$BIN/cdsr-status" --wait-tour --timeout 100 >/dev/null 2>&1; then ok "tour driven"; else bad "tour driven"; fi
+if "$BIN/cdsr-status" --wait-tour --timeout "$(scaled 100)" >/dev/null 2>&1; then ok "tour driven"; else bad "tour driven"; fi
 
 answer=$tmp/front.json
 rc=1
 for _ in $(seq 20); do
   rc=0
-  "$BIN/cdsr-query" --json --timeout 5 --log "$tmp/queries.jsonl" FrontRegion >"$answer" || rc=$?
+  "$BIN/cdsr-query" --json --timeout "$(scaled 5)" --log "$tmp/queries.jsonl" FrontRegion >"$answer" || rc=$?
   # No QSR_CASE yet (status 1): the last map is on its way.
   if [ "$rc" = 1 ] && grep -q '"status":1,' "$answer"; then sleep 0.5; continue; fi
   break
