@@ -26,8 +26,10 @@ ifeq ($(SAN),undefined)
 SAN_CXX_FLAGS += -fno-sanitize=vptr
 SAN_GEN_FLAGS := -fno-sanitize=nonnull-attribute
 endif
-# The programs run several times slower instrumented: the integration
-# tests' time limits scale by this (test/integration/lib.sh).
+# The programs run slower instrumented (cdsr-match classroom-hall40 against
+# classroom-rows16: 0.13 s of CPU plain, 0.23 with ASan, 0.25 with UBSan;
+# rows16 against u12: 0.04, 0.14, 0.08): the integration tests' time limits
+# scale by this, with a margin (test/integration/lib.sh).
 export CDSR_TIME_FACTOR := $(if $(filter address,$(SAN)),4,3)
 # Every report, also of a service a test started in the background (its
 # stderr goes to a log the test deletes when it passes), is written into this
