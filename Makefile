@@ -29,8 +29,10 @@ endif
 # The programs run slower instrumented (cdsr-match classroom-hall40 against
 # classroom-rows16: 0.13 s of CPU plain, 0.23 with ASan, 0.25 with UBSan;
 # rows16 against u12: 0.04, 0.14, 0.08): the integration tests' time limits
-# scale by this, with a margin (test/integration/lib.sh).
-export CDSR_TIME_FACTOR := $(if $(filter address,$(SAN)),4,3)
+# scale by this, with a margin (test/integration/lib.sh). A machine loaded by
+# other work needs more: at a load of 20 on 2 cores an ASan cdsr-sme took 28 s
+# to answer query-e2e, which passed with CDSR_TIME_FACTOR=12.
+export CDSR_TIME_FACTOR ?= $(if $(filter address,$(SAN)),4,3)
 # Every report, also of a service a test started in the background (its
 # stderr goes to a log the test deletes when it passes), is written into this
 # directory; tools/cdsr-test-run fails the test during which one appeared.
