@@ -15,8 +15,11 @@ attempt() {
   "$BIN/cdsr-slam" 2> "$CDSR_RUN_DIR/slam-live.log" & PIDS+=($!)
   lcm-logger --lcm-url="$LCM_DEFAULT_URL" -f "$LIVE" > /dev/null 2>&1 & PIDS+=($!)
   sleep 0.5
-  # Real-time speed x4 keeps the run short and the pacing free of acknowledgements.
-  "$BIN/cdsr-sim" --world "$WORLD" --speed 4 --exit-when-done 2> "$CDSR_RUN_DIR/sim.log" || return 2
+  # Real-time speed x4 keeps the run short and the pacing free of
+  # acknowledgements; a sanitized cdsr-slam keeps up with x4 / CDSR_TIME_FACTOR
+  # (with ASan at x4 it took 2267 of 2849 scans, the rest lost in LCM's queue).
+  "$BIN/cdsr-sim" --world "$WORLD" --speed "$(awk -v f="$CDSR_TIME_FACTOR" 'BEGIN { print 4 / f }')" \
+    --exit-when-done 2> "$CDSR_RUN_DIR/sim.log" || return 2
   sleep 1
   kill -INT "${PIDS[@]}"; wait "${PIDS[@]}" 2>/dev/null; PIDS=()
 
