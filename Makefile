@@ -26,6 +26,20 @@ ifeq ($(SAN),undefined)
 SAN_CXX_FLAGS += -fno-sanitize=vptr
 SAN_GEN_FLAGS := -fno-sanitize=nonnull-attribute
 endif
+# The programs run slower instrumented (cdsr-match classroom-hall40 against
+# classroom-rows16: 0.13 s of CPU plain, 0.23 with ASan, 0.25 with UBSan;
+# rows16 against u12: 0.04, 0.14, 0.08): the integration tests' time limits
+# scale by this, with a margin (test/integration/lib.sh). A machine loaded by
+# other work needs more: at a load of 20 on 2 cores an ASan cdsr-sme took 28 s
+# to answer query-e2e, which passed with CDSR_TIME_FACTOR=12.
+export CDSR_TIME_FACTOR ?= $(if $(filter address,$(SAN)),4,3)
+# Every report, also of a service a test started in the background (its
+# stderr goes to a log the test deletes when it passes), is written into this
+# directory; tools/cdsr-test-run fails the test during which one appeared.
+export CDSR_SAN_REPORTS := $(CURDIR)/$(BUILD)/san-reports
+export ASAN_OPTIONS ?= log_path=$(CDSR_SAN_REPORTS)/asan:detect_leaks=1
+export UBSAN_OPTIONS ?= log_path=$(CDSR_SAN_REPORTS)/ubsan:print_stacktrace=1
+export LSAN_OPTIONS ?= suppressions=$(CURDIR)/tools/lsan.supp
 endif
 BIN := $(BUILD)/bin
 OBJ := $(BUILD)/obj
@@ -58,7 +72,8 @@ endif
 
 # `make test`, `make demo` and `make bench` build what is missing on every core.
 BUILD_JOBS := -j$(shell nproc 2>/dev/null || echo 2)
-TEST_JOBS ?= 2
+# Under a sanitizer one at a time, so a report is blamed on its own test.
+TEST_JOBS ?= $(if $(SAN),1,2)
 
 ALL_PROGRAMS :=
 UNIT_TESTS :=

@@ -236,7 +236,8 @@ static void test_heartbeat_names_the_host(void **state)
     cdsr_runtime_t *rt = memq_runtime();
     char host[64] = "", want[64] = "";
     cdsr_status_t got = {.host = host, .pid = -1};
-    cdsr_status_t_subscribe(cdsr_runtime_lcm(rt), "CDSR_STATUS", on_heartbeat, &got);
+    cdsr_status_t_subscription_t *sub =
+        cdsr_status_t_subscribe(cdsr_runtime_lcm(rt), "CDSR_STATUS", on_heartbeat, &got);
     cdsr_runtime_sequence(rt, "MAP", 1);
     cdsr_runtime_sequence(rt, "MAP", 3);
     int ticks = 0;
@@ -245,6 +246,33 @@ static void test_heartbeat_names_the_host(void **state)
     assert_int_equal(got.dropped, 1);
     assert_int_equal(gethostname(want, sizeof want - 1), 0);
     assert_string_equal(host, want);
+    cdsr_status_t_unsubscribe(cdsr_runtime_lcm(rt), sub); /* the typed wrapper is the subscriber's */
+    cdsr_runtime_destroy(rt);
+}
+
+/* cdsr_runtime_heartbeat() outside the loop: one heartbeat when due, none
+ * when called again within the second. */
+static void count_heartbeat(const lcm_recv_buf_t *rb, const char *ch, const cdsr_status_t *m, void *user)
+{
+    (void)rb;
+    (void)ch;
+    (void)m;
+    ++*(int *)user;
+}
+
+static void test_heartbeat_outside_the_loop(void **state)
+{
+    (void)state;
+    cdsr_runtime_t *rt = memq_runtime();
+    int heard = 0;
+    cdsr_status_t_subscription_t *sub =
+        cdsr_status_t_subscribe(cdsr_runtime_lcm(rt), "CDSR_STATUS", count_heartbeat, &heard);
+    cdsr_runtime_heartbeat(rt);
+    cdsr_runtime_heartbeat(rt);
+    while (lcm_handle_timeout(cdsr_runtime_lcm(rt), 0) > 0)
+        ;
+    assert_int_equal(heard, 1);
+    cdsr_status_t_unsubscribe(cdsr_runtime_lcm(rt), sub);
     cdsr_runtime_destroy(rt);
 }
 
@@ -260,6 +288,7 @@ int main(void)
         cmocka_unit_test(test_query_and_case_validation),
         cmocka_unit_test(test_sequence_gaps_count_as_dropped),
         cmocka_unit_test(test_heartbeat_names_the_host),
+        cmocka_unit_test(test_heartbeat_outside_the_loop),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
