@@ -3,7 +3,7 @@
 SLAM_SRCS := services/slam/lines.c services/slam/slam.c services/slam/objects.c services/slam/icp.c \
              services/slam/ekf.cpp services/slam/scans_file.c services/slam/png.c services/slam/accuracy.c \
              services/slam/checkpoint.c \
-             services/slam/noise.c services/slam/walls.c
+             services/slam/noise.c services/slam/walls.c services/slam/graph.cpp
 $(eval $(call library,cdsr_slam,$(SLAM_SRCS)))
 
 $(eval $(call program,cdsr-slam-replay,services/slam/replay.c,$(LIB_cdsr_slam) $(LIB_cdsr_core),-lz))

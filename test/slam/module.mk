@@ -16,3 +16,5 @@ $(eval $(call unit_test,slam-checkpoint,test/slam/test_checkpoint.c,$(LIB_cdsr_s
 $(eval $(call unit_test,slam-scans-file,test/slam/test_scans_file.c,$(LIB_cdsr_slam) $(LIB_cdsr_core),-lz))
 # cdsr-slam-noise's degradations of a log (services/slam/noise.h).
 $(eval $(call unit_test,slam-noise,test/slam/test_slam_noise.c,$(LIB_cdsr_slam) $(LIB_cdsr_core),-lz))
+# The keyframe pose graph (services/slam/graph.h) on a hand-made loop.
+$(eval $(call unit_test,slam-graph,test/slam/test_slam_graph.c,$(LIB_cdsr_slam) $(LIB_cdsr_core),-lz))
