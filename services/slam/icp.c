@@ -278,6 +278,73 @@ static double loss_weight(int loss, double r, double c)
     return ar <= c ? 1.0 : c / ar;
 }
 
+/* A dense scanner gives more points than the pose needs: the cost stays
+ * that of icp_max_points. */
+static int point_stride(const cdsr_slam_params_t *p, int n)
+{
+    int stride = p->icp_stride;
+    if (p->icp_max_points > 0 && (n + p->icp_max_points - 1) / p->icp_max_points > stride)
+        stride = (n + p->icp_max_points - 1) / p->icp_max_points;
+    return stride;
+}
+
+/* The map cell nearest (wx, wy) among the (2 win + 1)^2 around it. */
+static const cell_t *nearest(const cdsr_slam_icp_t *m, double wx, double wy, int win)
+{
+    int32_t ix = (int32_t)floor(wx / m->cell), iy = (int32_t)floor(wy / m->cell);
+    const cell_t *best = NULL;
+    double bd = INFINITY;
+    for (int dx = -win; dx <= win; dx++)
+        for (int dy = -win; dy <= win; dy++) {
+            const cell_t *q = find(m, ix + dx, iy + dy, NULL);
+            if (!q)
+                continue;
+            double d = (q->x - wx) * (q->x - wx) + (q->y - wy) * (q->y - wy);
+            if (d < bd) {
+                bd = d;
+                best = q;
+            }
+        }
+    return best;
+}
+
+/* The distances of the points (every stride-th) at pose from their nearest
+ * cell's line, into r; returns how many had a cell near. */
+static int distances(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, cdsr_pose2_t pose, const double *xy,
+                     int n, double *r)
+{
+    int stride = point_stride(p, n), k = 0;
+    double c = cos(pose.theta), s = sin(pose.theta);
+    for (int i = 0; i < n; i += stride) {
+        double lx = xy[2 * i], ly = xy[2 * i + 1];
+        double wx = pose.x + c * lx - s * ly, wy = pose.y + s * lx + c * ly;
+        const cell_t *q = nearest(m, wx, wy, 1);
+        if (q)
+            r[k++] = fabs(q->nx * (wx - q->x) + q->ny * (wy - q->y));
+    }
+    return k;
+}
+
+int cdsr_slam_icp_inliers(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, cdsr_pose2_t pose,
+                          const double *xy, int n, double tol)
+{
+    double r[CDSR_SLAM_MAX_BEAMS];
+    int k = distances(m, p, pose, xy, n, r), in = 0;
+    for (int i = 0; i < k; i++)
+        in += r[i] <= tol;
+    return in;
+}
+
+static double select_kth(double *a, int n, int k);
+
+double cdsr_slam_icp_residual_sigma(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, cdsr_pose2_t pose,
+                                    const double *xy, int n)
+{
+    double r[CDSR_SLAM_MAX_BEAMS];
+    int k = distances(m, p, pose, xy, n, r);
+    return k > 0 ? 1.4826 * select_kth(r, k, k / 2) : 0;
+}
+
 int cdsr_slam_icp_align(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, cdsr_pose2_t guess,
                         const double *xy, int n, cdsr_pose2_t *out, double cov[9])
 {
@@ -288,11 +355,7 @@ int cdsr_slam_icp_align(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, c
      * fixed scale fit for 1 cm range noise treats every point of a 10 cm
      * noisy scan as an outlier. */
     double scale = p->icp_huber, absr[CDSR_SLAM_MAX_BEAMS];
-    /* A dense scanner gives more points than the pose needs: the cost
-     * stays that of icp_max_points. */
-    int stride = p->icp_stride;
-    if (p->icp_max_points > 0 && (n + p->icp_max_points - 1) / p->icp_max_points > stride)
-        stride = (n + p->icp_max_points - 1) / p->icp_max_points;
+    int stride = point_stride(p, n);
     for (int it = 0; it < p->icp_max_iter; it++) {
         int win = it < 2 ? p->icp_search_cells : 1;
         double g[3] = {0, 0, 0};
@@ -305,20 +368,7 @@ int cdsr_slam_icp_align(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, c
         for (int i = 0; i < n; i += stride) {
             double lx = xy[2 * i], ly = xy[2 * i + 1];
             double wx = x.x + c * lx - s * ly, wy = x.y + s * lx + c * ly;
-            int32_t ix = (int32_t)floor(wx / m->cell), iy = (int32_t)floor(wy / m->cell);
-            const cell_t *best = NULL;
-            double bd = INFINITY;
-            for (int dx = -win; dx <= win; dx++)
-                for (int dy = -win; dy <= win; dy++) {
-                    const cell_t *q = find(m, ix + dx, iy + dy, NULL);
-                    if (!q)
-                        continue;
-                    double d = (q->x - wx) * (q->x - wx) + (q->y - wy) * (q->y - wy);
-                    if (d < bd) {
-                        bd = d;
-                        best = q;
-                    }
-                }
+            const cell_t *best = nearest(m, wx, wy, win);
             if (!best)
                 continue;
             double r = best->nx * (wx - best->x) + best->ny * (wy - best->y);

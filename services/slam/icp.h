@@ -41,4 +41,15 @@ int cdsr_slam_icp_insert(cdsr_slam_icp_t *m, cdsr_pose2_t pose, const double pos
 int cdsr_slam_icp_align(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, cdsr_pose2_t guess,
                         const double *xy, int n, cdsr_pose2_t *out, double cov[9]);
 
+/* How many of the points (every stride-th, as _align() takes them) lie
+ * within tol of the line of their nearest map cell (the 3x3 cells around)
+ * at pose: the score by which the results of several starting guesses
+ * are compared (a wrong local minimum leaves many points off). */
+int cdsr_slam_icp_inliers(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, cdsr_pose2_t pose,
+                          const double *xy, int n, double tol);
+/* The robust std. dev. (1.4826 MAD) of those points' distances at pose;
+ * 0 when none has a cell near. */
+double cdsr_slam_icp_residual_sigma(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, cdsr_pose2_t pose,
+                                    const double *xy, int n);
+
 #endif

@@ -54,7 +54,7 @@ static void print_segments(const cdsr_slam_t *slam)
 }
 
 typedef struct {
-    int failed, icp_applied;
+    int failed, icp_applied, icp_seeded;
     long matched, lines;
 } run_stats_t;
 
@@ -71,6 +71,7 @@ static void run(cdsr_slam_t *slam, const cdsr_slam_scans_t *sc, cdsr_pose2_t *es
         }
         cdsr_slam_stats_t st = cdsr_slam_last_stats(slam);
         rs->icp_applied += st.icp;
+        rs->icp_seeded += st.icp_seeded;
         rs->matched += st.matched;
         rs->lines += st.lines;
         est[i] = cdsr_slam_pose(slam);
@@ -328,6 +329,7 @@ int main(int argc, char **argv)
     printf("slam_replay_scans %d scans\n", sc.n);
     printf("slam_replay_failed %d scans\n", rs.failed);
     printf("slam_replay_icp_applied %d scans\n", rs.icp_applied);
+    printf("slam_replay_icp_seeded %d scans (the match also started from turned guesses)\n", rs.icp_seeded);
     printf("slam_replay_lines_matched %.1f %%\n", rs.lines ? 100.0 * rs.matched / rs.lines : 0.0);
     printf("slam_replay_landmarks %d lines\n", cdsr_slam_nlandmarks(slam));
     printf("slam_replay_segments %d segments\n", cdsr_slam_segments(slam, NULL, 0));

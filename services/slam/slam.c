@@ -348,6 +348,66 @@ static void motion_noise(const cdsr_slam_params_t *p, cdsr_pose2_t u, double Q[9
     Q[8] = sth * sth + p->odo_var_th_per_rad * fabs(u.theta);
 }
 
+/* The scan-to-map match from the predicted pose. Nearest-neighbour ICP
+ * converges only from within about a cell of the truth at the points'
+ * range; a step whose odometry turned several of the motion model's
+ * std. devs. wrong (a fast turn) starts it outside, and which wrong local
+ * minimum it then falls into changes with any parameter (the cell size,
+ * the search window), which is what made the ATE jump with them. So the
+ * match also starts from the guess turned by -+icp_seed_sigmas of the
+ * predicted heading std. dev., and the result that puts most points on
+ * the map's lines wins: a discrete choice between basins that is the same
+ * for nearby parameters, where the outcome from one start was not. */
+static int match_scan(cdsr_slam_t *s, int npts, cdsr_pose2_t *got, double R[9])
+{
+    cdsr_pose2_t guess = cdsr_slam_pose(s);
+    double cov[9];
+    cdsr_slam_pose_cov(s, cov);
+    double dth = s->p.icp_seed_sigmas * sqrt(cov[8] > 0 ? cov[8] : 0);
+    /* Only where the turned starts put the points more than a cell away
+     * (at their mean range) are they in another basin; elsewhere they
+     * would converge to the same minimum, at twice the cost. */
+    double rsum = 0;
+    for (int i = 0; i < npts; i++)
+        rsum += hypot(s->icp_xy[2 * i], s->icp_xy[2 * i + 1]);
+    int nseeds = npts > 0 && dth * rsum / npts > s->p.icp_cell ? 3 : 1;
+    s->stats.icp_seeded = nseeds > 1;
+    cdsr_pose2_t x[3];
+    double Rk[3][9], sigma[3], tol = INFINITY;
+    int ok[3];
+    for (int k = 0; k < nseeds; k++) {
+        cdsr_pose2_t g = guess;
+        g.theta = cdsr_angle_wrap(g.theta + (k == 0 ? 0 : k == 1 ? -dth : dth));
+        ok[k] = cdsr_slam_icp_align(s->icp, &s->p, g, s->icp_xy, npts, &x[k], Rk[k]) == 0;
+        if (ok[k] && nseeds > 1) {
+            sigma[k] = cdsr_slam_icp_residual_sigma(s->icp, &s->p, x[k], s->icp_xy, npts);
+            tol = fmin(tol, 2 * fmax(s->p.icp_huber, sigma[k]));
+        }
+    }
+    /* A point counts as on the map within twice the noise of the best
+     * start's fit (at least icp_huber): a fixed tolerance fit for 1 cm
+     * ranges would count noise, not basins, on a 10 cm noisy scan, and a
+     * wrong basin's own noise would call every point on. A turned start
+     * wins only by more than the count's chance difference (2 sqrt(n)):
+     * a noisy scan's starts that reach the same basin differ by about
+     * that, a wrong basin leaves far more points off. */
+    int best = -1, best_in = -1;
+    for (int k = 0; k < nseeds; k++) {
+        if (!ok[k])
+            continue;
+        int in = nseeds > 1 ? cdsr_slam_icp_inliers(s->icp, &s->p, x[k], s->icp_xy, npts, tol) : 0;
+        if (best < 0 || in > best_in + 2 * sqrt((double)best_in)) {
+            best = k;
+            best_in = in;
+        }
+    }
+    if (best < 0)
+        return -1;
+    *got = x[best];
+    memcpy(R, Rk[best], sizeof Rk[best]);
+    return 0;
+}
+
 int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t odom, char *err,
                       size_t errlen)
 {
@@ -383,10 +443,9 @@ int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t
     int npts = 0;
     if (s->p.icp_enable) {
         npts = cdsr_slam_icp_points(&s->p, scan, s->sensor, s->icp_xy, s->icp_nxy);
-        cdsr_pose2_t guess = cdsr_slam_pose(s), got;
+        cdsr_pose2_t got = {0, 0, 0};
         double R[9], d2;
-        if (cdsr_slam_icp_npoints(s->icp) > 0 &&
-            cdsr_slam_icp_align(s->icp, &s->p, guess, s->icp_xy, npts, &got, R) == 0) {
+        if (cdsr_slam_icp_npoints(s->icp) > 0 && match_scan(s, npts, &got, R) == 0) {
             double z[3] = {got.x, got.y, got.theta};
             s->stats.icp = cdsr_slam_ekf_update_pose(s->ekf, z, R, s->p.icp_gate_chi2, &d2) == 1;
         }

@@ -133,6 +133,9 @@ typedef struct cdsr_slam_params {
     double icp_gate_chi2;    /* measurement refused beyond this d^2 (3 dof), 30 */
     double icp_map_cov;      /* weight of the matched keyframes' pose covariance added (icp.h), 0.5 */
     int icp_accum_keys;      /* map cells average points over this many keyframes (icp.h), 0 */
+    double icp_seed_sigmas;  /* the match also starts from the guess turned by -+ this many
+                              * predicted heading std. devs., and the start whose result fits
+                              * most points wins (0: the guess only), 3 */
     double icp_key_dist;     /* points join the map after this much motion [m], 0.3 */
     double icp_key_angle;    /* ... or turn [rad], 0.15 */
     /* Objects. */
@@ -185,6 +188,7 @@ typedef struct {
     double d2_sum;           /* sum of the matched lines' squared Mahalanobis distances */
     int merged;              /* landmark pairs merged */
     int icp;                 /* 1 when the scan-to-map pose measurement was applied */
+    int icp_seeded;          /* 1 when the match also started from turned guesses (icp_seed_sigmas) */
 } cdsr_slam_stats_t;
 
 typedef struct cdsr_slam cdsr_slam_t;

@@ -360,6 +360,49 @@ static void test_scan_matching_recovers_a_shift(void **state)
     cdsr_slam_free(s);
 }
 
+/* A turn the odometry missed by 0.25 rad in a 24 x 16 m hall with alcoves,
+ * the heading std. dev. predicted 0.07 rad: the walls 8-12 m away are 2-3 m
+ * from where the guess puts them, outside the nearest-neighbour match's
+ * basin, and from the guess alone the match settles near 0.08 rad (and is
+ * applied); the starts turned by -+3 std. devs. (icp_seed_sigmas) put one
+ * within 0.04 rad, and it wins by the points it puts on the walls. */
+static void test_scan_match_starts_from_turned_guesses(void **state)
+{
+    (void)state;
+    static const cdsr_polygon_t hall = {12, {{-12, -8}, {12, -8}, {12, 8}, {4, 8}, {4, 6}, {2, 6}, {2, 8},
+                                             {-2, 8}, {-2, 7}, {-6, 7}, {-6, 8}, {-12, 8}}};
+    enum { N = 721 };
+    double a0 = -M_PI, step = 2 * M_PI / N;
+    for (int seeded = 0; seeded <= 1; seeded++) {
+        cdsr_slam_params_t p;
+        cdsr_slam_params_default(&p);
+        p.min_length = 100; /* no lines: the pose is the match's */
+        p.new_min_length = 100;
+        p.odo_sigma_th_min = 0.07;
+        p.icp_seed_sigmas = seeded ? 3 : 0;
+        char err[256];
+        float r[N];
+        cdsr_slam_t *s = cdsr_slam_new(&p, (cdsr_pose2_t){0, 0, 0}, err, sizeof err);
+        assert_non_null(s);
+        cdsr_slam_scan_t scan = {1, N, r, a0, step, 80.0};
+        raycast(&hall, (cdsr_pose2_t){0, 0, 0}, (cdsr_pose2_t){0, 0, 0}, N, a0, step, r);
+        assert_int_equal(cdsr_slam_process(s, &scan, (cdsr_pose2_t){0, 0, 0}, err, sizeof err), 0);
+        raycast(&hall, (cdsr_pose2_t){0, 0, 0.25}, (cdsr_pose2_t){0, 0, 0}, N, a0, step, r);
+        assert_int_equal(cdsr_slam_process(s, &scan, (cdsr_pose2_t){0, 0, 0}, err, sizeof err), 0);
+        cdsr_pose2_t e = cdsr_slam_pose(s);
+        assert_int_equal(cdsr_slam_last_stats(s).icp_seeded, seeded);
+        assert_int_equal(cdsr_slam_last_stats(s).icp, 1);
+        if (seeded) {
+            assert_float_equal(e.theta, 0.25, 0.003);
+            assert_float_equal(e.x, 0, 0.01);
+            assert_float_equal(e.y, 0, 0.01);
+        } else {
+            assert_true(fabs(e.theta - 0.25) > 0.1);
+        }
+        cdsr_slam_free(s);
+    }
+}
+
 /* The scan match is a pose relative to the map's points, so its covariance
  * is the fit's plus icp_map_cov times the covariance the keyframe pose had
  * when the points went in: the same scan against the same points, once put
@@ -600,6 +643,7 @@ int main(void)
         cmocka_unit_test(test_bad_input_is_refused),
         cmocka_unit_test(test_scan_matching_recovers_a_shift),
         cmocka_unit_test(test_scan_match_carries_the_map_covariance),
+        cmocka_unit_test(test_scan_match_starts_from_turned_guesses),
         cmocka_unit_test(test_motion_model_heading_variance),
         cmocka_unit_test(test_collinear_pieces_join_into_long_walls),
         cmocka_unit_test(test_map_version_counts_changes),
