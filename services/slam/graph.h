@@ -37,7 +37,7 @@ extern "C" {
 typedef struct cdsr_slam_graph cdsr_slam_graph_t;
 
 /* What one optimisation did. */
-typedef struct {
+typedef struct cdsr_slam_graph_result {
     int iterations;      /* Gauss-Newton steps taken */
     double chi2_before;  /* sum of (robustified) squared Mahalanobis errors */
     double chi2_after;

@@ -58,6 +58,7 @@ void cdsr_slam_icp_free(cdsr_slam_icp_t *m)
 }
 
 int cdsr_slam_icp_npoints(const cdsr_slam_icp_t *m) { return m->n; }
+int cdsr_slam_icp_nkeys(const cdsr_slam_icp_t *m) { return m->nkeys; }
 
 void cdsr_slam_icp_accumulate(cdsr_slam_icp_t *m, int keys) { m->accum_keys = keys > 0 ? keys : 0; }
 
@@ -309,9 +310,10 @@ static const cell_t *nearest(const cdsr_slam_icp_t *m, double wx, double wy, int
 }
 
 /* The distances of the points (every stride-th) at pose from their nearest
- * cell's line, into r; returns how many had a cell near. */
+ * cell's line, into r, and (keys not NULL) that cell's keyframe; returns
+ * how many had a cell near. */
 static int distances(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, cdsr_pose2_t pose, const double *xy,
-                     int n, double *r)
+                     int n, double *r, int *keys)
 {
     int stride = point_stride(p, n), k = 0;
     double c = cos(pose.theta), s = sin(pose.theta);
@@ -319,8 +321,11 @@ static int distances(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, cdsr
         double lx = xy[2 * i], ly = xy[2 * i + 1];
         double wx = pose.x + c * lx - s * ly, wy = pose.y + s * lx + c * ly;
         const cell_t *q = nearest(m, wx, wy, 1);
-        if (q)
-            r[k++] = fabs(q->nx * (wx - q->x) + q->ny * (wy - q->y));
+        if (!q)
+            continue;
+        if (keys)
+            keys[k] = q->key;
+        r[k++] = fabs(q->nx * (wx - q->x) + q->ny * (wy - q->y));
     }
     return k;
 }
@@ -329,7 +334,7 @@ int cdsr_slam_icp_inliers(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p,
                           const double *xy, int n, double tol)
 {
     double r[CDSR_SLAM_MAX_BEAMS];
-    int k = distances(m, p, pose, xy, n, r), in = 0;
+    int k = distances(m, p, pose, xy, n, r, NULL), in = 0;
     for (int i = 0; i < k; i++)
         in += r[i] <= tol;
     return in;
@@ -337,11 +342,23 @@ int cdsr_slam_icp_inliers(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p,
 
 static double select_kth(double *a, int n, int k);
 
+int cdsr_slam_icp_old_matches(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, cdsr_pose2_t pose,
+                              const double *xy, int n, double tol, int before, int *median_key)
+{
+    double r[CDSR_SLAM_MAX_BEAMS], keys[CDSR_SLAM_MAX_BEAMS];
+    int kk[CDSR_SLAM_MAX_BEAMS], nd = distances(m, p, pose, xy, n, r, kk), k = 0;
+    for (int i = 0; i < nd; i++)
+        if (kk[i] < before && r[i] <= tol)
+            keys[k++] = kk[i];
+    *median_key = k > 0 ? (int)select_kth(keys, k, k / 2) : -1;
+    return k;
+}
+
 double cdsr_slam_icp_residual_sigma(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, cdsr_pose2_t pose,
                                     const double *xy, int n)
 {
     double r[CDSR_SLAM_MAX_BEAMS];
-    int k = distances(m, p, pose, xy, n, r);
+    int k = distances(m, p, pose, xy, n, r, NULL);
     return k > 0 ? 1.4826 * select_kth(r, k, k / 2) : 0;
 }
 

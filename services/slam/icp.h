@@ -15,6 +15,8 @@ typedef struct cdsr_slam_icp cdsr_slam_icp_t;
 cdsr_slam_icp_t *cdsr_slam_icp_new(double cell);
 void cdsr_slam_icp_free(cdsr_slam_icp_t *m);
 int cdsr_slam_icp_npoints(const cdsr_slam_icp_t *m);
+/* Keyframes put in so far (the k-th inserted is keyframe k). */
+int cdsr_slam_icp_nkeys(const cdsr_slam_icp_t *m);
 
 /* keys > 0: every point a keyframe puts in a cell is summed there, while
  * the cell is at most keys keyframes older than it, and the cell's point is
@@ -47,6 +49,12 @@ int cdsr_slam_icp_align(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, c
  * are compared (a wrong local minimum leaves many points off). */
 int cdsr_slam_icp_inliers(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, cdsr_pose2_t pose,
                           const double *xy, int n, double tol);
+/* Of the points within tol of their nearest cell's line at pose, how many
+ * matched cells a keyframe before `before` laid down; *median_key gets
+ * the median of those keyframes (-1 when none): where a scan matched the
+ * map laid down long before, a loop closed. */
+int cdsr_slam_icp_old_matches(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, cdsr_pose2_t pose,
+                              const double *xy, int n, double tol, int before, int *median_key);
 /* The robust std. dev. (1.4826 MAD) of those points' distances at pose;
  * 0 when none has a cell near. */
 double cdsr_slam_icp_residual_sigma(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, cdsr_pose2_t pose,

@@ -3,6 +3,7 @@
 #include "png.h"
 #include "scans_file.h"
 #include "slam.h"
+#include "graph.h"
 #include "walls.h"
 
 #include <math.h>
@@ -54,7 +55,8 @@ static void print_segments(const cdsr_slam_t *slam)
 }
 
 typedef struct {
-    int failed, icp_applied, icp_seeded;
+    int failed, icp_applied, icp_seeded, loops;
+    double loop_ms_max; /* the slowest scan that closed a loop (its optimisation in it) */
     long matched, lines;
 } run_stats_t;
 
@@ -65,18 +67,62 @@ static void run(cdsr_slam_t *slam, const cdsr_slam_scans_t *sc, cdsr_pose2_t *es
     char err[512];
     memset(rs, 0, sizeof *rs);
     for (int i = 0; i < sc->n; i++) {
-        if (cdsr_slam_process(slam, &sc->scans[i].scan, sc->scans[i].odom, err, sizeof err) < 0) {
+        double t0 = now_s();
+        int prc = cdsr_slam_process(slam, &sc->scans[i].scan, sc->scans[i].odom, err, sizeof err);
+        double t1 = now_s();
+        if (prc < 0) {
             fprintf(stderr, "cdsr-slam-replay: scan %d: %s\n", i, err);
             rs->failed++;
         }
         cdsr_slam_stats_t st = cdsr_slam_last_stats(slam);
         rs->icp_applied += st.icp;
         rs->icp_seeded += st.icp_seeded;
+        if (st.loop_closed) {
+            rs->loops++;
+            rs->loop_ms_max = fmax(rs->loop_ms_max, 1e3 * (t1 - t0));
+        }
         rs->matched += st.matched;
         rs->lines += st.lines;
         est[i] = cdsr_slam_pose(slam);
         odo[i] = sc->scans[i].odom;
     }
+}
+
+/* The pose graph's keyframes as optimised against the filter's poses at
+ * the same scans, both scored on the ground truth. */
+static void keyframe_ate(const cdsr_slam_t *slam, const cdsr_slam_scans_t *sc, const cdsr_pose2_t *est,
+                         const cdsr_pose2_t *gt)
+{
+    int nk = cdsr_slam_keyframes(slam, NULL, NULL, 0);
+    if (nk < 2)
+        return;
+    cdsr_pose2_t *kp = malloc(sizeof *kp * (size_t)nk * 4);
+    int64_t *kt = malloc(sizeof *kt * (size_t)nk);
+    if (!kp || !kt) {
+        free(kp), free(kt);
+        return;
+    }
+    cdsr_pose2_t *ke = kp + nk, *kg = kp + 2 * nk;
+    cdsr_slam_keyframes(slam, kp, kt, nk);
+    int m = 0;
+    for (int k = 0, i = 0; k < nk; k++) {
+        while (i < sc->n && sc->scans[i].scan.utime != kt[k])
+            i++;
+        if (i == sc->n)
+            break;
+        kp[m] = kp[k];
+        ke[m] = est[i];
+        kg[m] = gt[i];
+        m++;
+    }
+    double a, b, r;
+    cdsr_slam_ate(ke, kg, m, &a, &r);
+    cdsr_slam_ate(kp, kg, m, &b, &r);
+    printf("slam_keyframes_ate_m %.4f m (the filter's poses at %d keyframes)\n", a, m);
+    printf("slam_graph_ate_m %.4f m (the same keyframes after the pose graph, %d loops)\n", b,
+           cdsr_slam_loops(slam));
+    free(kp);
+    free(kt);
 }
 
 static int cmp_double(const void *a, const void *b)
@@ -325,11 +371,23 @@ int main(int argc, char **argv)
     double t0 = now_s();
     run(slam, &sc, est, odo, &rs);
     double dt = now_s() - t0;
+    {
+        cdsr_slam_graph_result_t gr;
+        double g0 = now_s();
+        int grc = cdsr_slam_graph_update(slam, &gr, err, sizeof err);
+        double gms = 1e3 * (now_s() - g0);
+        if (grc < 0)
+            fprintf(stderr, "cdsr-slam-replay: pose graph: %s\n", err);
+        else
+            printf("slam_replay_graph_ms %.2f ms (CPU time; %d keyframes, %d Gauss-Newton steps, chi2 %.1f -> %.1f)\n", gms,
+                   cdsr_slam_keyframes(slam, NULL, NULL, 0), gr.iterations, gr.chi2_before, gr.chi2_after);
+    }
     cdsr_pose2_t *traj = use_odom ? odo : est;
     printf("slam_replay_scans %d scans\n", sc.n);
     printf("slam_replay_failed %d scans\n", rs.failed);
     printf("slam_replay_icp_applied %d scans\n", rs.icp_applied);
     printf("slam_replay_icp_seeded %d scans (the match also started from turned guesses)\n", rs.icp_seeded);
+    printf("slam_replay_loops %d closures, the slowest scan with one %.2f ms (CPU time)\n", rs.loops, rs.loop_ms_max);
     printf("slam_replay_lines_matched %.1f %%\n", rs.lines ? 100.0 * rs.matched / rs.lines : 0.0);
     printf("slam_replay_landmarks %d lines\n", cdsr_slam_nlandmarks(slam));
     printf("slam_replay_segments %d segments\n", cdsr_slam_segments(slam, NULL, 0));
@@ -374,6 +432,7 @@ int main(int argc, char **argv)
             printf("slam_ate_m %.4f m\nslam_ate_deg %.3f deg\n", m, a * 180 / M_PI);
             cdsr_slam_ate(odo, g.pose, sc.n, &m, &a);
             printf("odometry_ate_m %.4f m\nodometry_ate_deg %.3f deg\n", m, a * 180 / M_PI);
+            keyframe_ate(slam, &sc, est, g.pose);
         }
         cdsr_slam_traj_free(&g);
     }

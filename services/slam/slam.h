@@ -59,6 +59,7 @@
 #define CDSR_SLAM_MAX_EXTENTS 16        /* observed intervals per landmark */
 #define CDSR_SLAM_MAX_DETECTIONS 256    /* detections in one message */
 #define CDSR_SLAM_MAX_OBJECTS CDSR_MAP_MAX_OBJECTS
+#define CDSR_SLAM_MAX_KEYFRAMES 20000   /* pose graph nodes; later keyframes are not in it */
 
 /* The parameters, each with its default. The motion model's heading terms,
  * icp_cov_scale, icp_map_cov and new_chi2 were chosen together by a random
@@ -138,6 +139,14 @@ typedef struct cdsr_slam_params {
                               * most points wins (0: the guess only), 3 */
     double icp_key_dist;     /* points join the map after this much motion [m], 0.3 */
     double icp_key_angle;    /* ... or turn [rad], 0.15 */
+    /* The keyframe pose graph (graph.h): every keyframe a node, odometry
+     * between consecutive ones an edge, and a loop edge where a keyframe's
+     * scan matched cells laid down by keyframes long before; optimised when
+     * a loop closes. */
+    int graph_enable;        /* 1 */
+    int graph_loop_keys;     /* a loop needs cells from keyframes at least this many before, 100 */
+    double graph_loop_frac;  /* ... matching at least this share of the scan's points, 0.3 */
+    int graph_loop_every;    /* keyframes from one loop edge to the next, 10 */
     /* Objects. */
     double object_assoc_dist;/* same type within this distance is the same object [m], 0.3 */
     /* Publishing: the map counts as changed when a landmark or object is
@@ -189,6 +198,7 @@ typedef struct {
     int merged;              /* landmark pairs merged */
     int icp;                 /* 1 when the scan-to-map pose measurement was applied */
     int icp_seeded;          /* 1 when the match also started from turned guesses (icp_seed_sigmas) */
+    int loop_closed;         /* 1 when a loop edge was added to the pose graph */
 } cdsr_slam_stats_t;
 
 typedef struct cdsr_slam cdsr_slam_t;
@@ -240,6 +250,20 @@ uint64_t cdsr_slam_map_version(const cdsr_slam_t *s);
 /* The map's segments; writes at most max; returns how many there are in all
  * (so a return above max means the output was cut). */
 int cdsr_slam_segments(const cdsr_slam_t *s, cdsr_slam_segment_t *out, int max);
+
+/* Optimises the keyframe pose graph when a loop closed since the last
+ * call (graph.h; tens of milliseconds for a few thousand keyframes, so it
+ * is not done inside cdsr_slam_process(), whose latency stays that of a
+ * scan; a caller may run it where that time does not matter). Returns 1
+ * when it optimised, 0 when nothing had changed, -1 with a message. */
+struct cdsr_slam_graph_result;
+int cdsr_slam_graph_update(cdsr_slam_t *s, struct cdsr_slam_graph_result *res, char *err, size_t errlen);
+/* The keyframes of the pose graph as last optimised (as put in before
+ * the first loop): writes at most max poses and their scans' times;
+ * returns how many there are in all. */
+int cdsr_slam_keyframes(const cdsr_slam_t *s, cdsr_pose2_t *pose, int64_t *utime, int max);
+/* Loop edges in the pose graph so far. */
+int cdsr_slam_loops(const cdsr_slam_t *s);
 
 /* The map: segments and objects (footprints in the map frame). Returns 0, or
  * -1 when a bound of cdsr_map_t was exceeded (the map then holds the first
