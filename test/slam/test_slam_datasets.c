@@ -12,6 +12,7 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "services/slam/graph.h"
 #include "services/slam/noise.h"
 #include "services/slam/scans_file.h"
 #include "services/slam/slam.h"
@@ -83,6 +84,34 @@ static void test_sena_walls_mapped_once(void **state)
 }
 
 /* simul's ATE at a noise level of cdsr-slam-noise (0: as recorded). */
+/* simul drives its loop more than once: the pose graph gets loop edges
+ * (27 measured), and optimising it leaves the keyframes at least as close
+ * to the truth as the filter had them (measured 0.0516 -> 0.0513 m). */
+static void graph_check(cdsr_slam_t *s, const cdsr_slam_scans_t *sc, const cdsr_pose2_t *est, const cdsr_pose2_t *gt)
+{
+    char err[512];
+    assert_true(cdsr_slam_loops(s) >= 10);
+    assert_int_equal(cdsr_slam_graph_update(s, NULL, err, sizeof err), 1);
+    int nk = cdsr_slam_keyframes(s, NULL, NULL, 0);
+    cdsr_pose2_t *kp = malloc(sizeof *kp * (size_t)nk * 3);
+    int64_t *kt = malloc(sizeof *kt * (size_t)nk);
+    cdsr_slam_keyframes(s, kp, kt, nk);
+    int m = 0;
+    for (int k = 0, i = 0; k < nk; k++) {
+        while (i < sc->n && sc->scans[i].scan.utime != kt[k]) i++;
+        assert_true(i < sc->n);
+        kp[m] = kp[k], kp[nk + m] = est[i], kp[2 * nk + m] = gt[i];
+        m++;
+    }
+    double before, after, r;
+    cdsr_slam_ate(kp + nk, kp + 2 * nk, m, &before, &r);
+    cdsr_slam_ate(kp, kp + 2 * nk, m, &after, &r);
+    print_message("simul pose graph: %d loops, keyframe ATE %.4f -> %.4f m\n", cdsr_slam_loops(s), before, after);
+    assert_true(after <= before);
+    free(kp);
+    free(kt);
+}
+
 static int simul_ate(int level, double *m, double *om)
 {
     cdsr_slam_scans_t sc;
@@ -99,6 +128,8 @@ static int simul_ate(int level, double *m, double *om)
     for (int i = 0; i < sc.n; i++) odo[i] = sc.scans[i].odom;
     cdsr_slam_ate(odo, gt.pose, sc.n, om, &oa);
     print_message("simul level %d: ATE %.4f m, %.3f deg (odometry %.3f m)\n", level, *m, a * 180 / M_PI, *om);
+    if (level == 0)
+        graph_check(s, &sc, est, gt.pose);
     free(odo);
     free(est);
     cdsr_slam_traj_free(&gt);
@@ -120,7 +151,7 @@ static void test_simul_ate_beats_mrpt(void **state)
 
 /* The derived noisy logs (cdsr-slam-noise --level 3 and 10) against MRPT
  * icp-slam (LM) on the same files, tools/mrpt/icp-slam-compare.sh: 0.0888
- * and 0.2683 m. Measured here 0.0427 and 0.1251 m. */
+ * and 0.2683 m. Measured here 0.0431 and 0.1251 m. */
 static void test_simul_noisy_beats_mrpt(void **state)
 {
     (void)state;
