@@ -37,7 +37,11 @@
  * the gating needs at every scan without a separate marginalisation step,
  * and it is a simple, incremental, deterministic function of its inputs.
  * The cost grows with the square of the number of landmarks, which is why
- * the number of landmarks is bounded.
+ * the number of landmarks is bounded. A keyframe pose graph (graph.h) is
+ * kept beside the filter: each keyframe a node, loop edges where a
+ * keyframe's scan matches the cells laid down long before; it is optimised
+ * by cdsr_slam_graph_update(), not inside cdsr_slam_process(), and does not
+ * (yet) move the filter's landmarks or the objects.
  *
  * Determinism: every function is a pure function of its inputs (no clock,
  * no randomness, no threads), so a replay gives the same map to the bit.
