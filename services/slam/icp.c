@@ -82,7 +82,11 @@ int cdsr_slam_icp_points(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *sc
 {
     double rmax = scan->range_max < p->range_use_max ? scan->range_max : p->range_use_max;
     double cs = cos(sensor.theta), ss = sin(sensor.theta);
-    double px[CDSR_SLAM_MAX_BEAMS], py[CDSR_SLAM_MAX_BEAMS];
+    /* 64 KB of points: on the heap, not a thread's stack */
+    double *px = malloc(2 * CDSR_SLAM_MAX_BEAMS * sizeof *px);
+    if (!px)
+        return -1;
+    double *py = px + CDSR_SLAM_MAX_BEAMS;
     int np = 0;
     for (int i = 0; i < scan->nranges; i++) {
         double r = scan->ranges[i];
@@ -125,6 +129,7 @@ int cdsr_slam_icp_points(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *sc
         nxy[2 * n + 1] = sin(a);
         n++;
     }
+    free(px);
     return n;
 }
 
@@ -345,7 +350,8 @@ static double select_kth(double *a, int n, int k);
 int cdsr_slam_icp_old_matches(const cdsr_slam_icp_t *m, const cdsr_slam_params_t *p, cdsr_pose2_t pose,
                               const double *xy, int n, double tol, int before, int *median_key)
 {
-    double r[CDSR_SLAM_MAX_BEAMS], keys[CDSR_SLAM_MAX_BEAMS];
+    /* The old keys go over r (k <= i): one array less on the stack. */
+    double r[CDSR_SLAM_MAX_BEAMS], *keys = r;
     int kk[CDSR_SLAM_MAX_BEAMS], nd = distances(m, p, pose, xy, n, r, kk), k = 0;
     for (int i = 0; i < nd; i++)
         if (kk[i] < before && r[i] <= tol)

@@ -37,7 +37,9 @@
  * pre-score order, so the answer is the one a single thread gives.
  *
  * A library with no LCM in it; the evaluation calls it directly. Nothing
- * is allocated that outlives a call; a result is a plain value. */
+ * is allocated that outlives a call but what a cache keeps (the caller's,
+ * cdsr_transfer_cache_new/_free); a result is a plain value (~24 KB: keep
+ * it off small stacks). */
 #ifndef CDSR_TRANSFER_H
 #define CDSR_TRANSFER_H
 
@@ -106,7 +108,8 @@ typedef struct {
                                          where (isa Group2 DeskGroup) could pair a group with a
                                          desk through the type symbols) */
     int64_t budget_us;                /* stop trying bases after this long; 0 = no limit */
-    const char *exclude_base;         /* a library room never used as base (e.g. the target itself); NULL */
+    const char *exclude_base;         /* a library room never used as base, nor its turned or mirrored
+                                         copies (cdsr_library_same_room): the target itself; NULL */
     bool orientations;                /* also try each base turned by 90, 180, 270 degrees and mirrored
                                          (orient.h), its best-scoring orientation standing for it; true
                                          (beyond the paper, whose directions are absolute) */
