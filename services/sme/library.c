@@ -213,6 +213,7 @@ int cdsr_library_entry_from_case(cdsr_library_entry_t *e, const char *name, cons
         return CDSR_LIBRARY_EBAD;
     }
     strcpy(e->name, name);
+    e->version = next_generation();
     if (alloc_regions(e) != 0) {
         snprintf(err, errlen, "out of memory");
         return CDSR_LIBRARY_ELIMIT;

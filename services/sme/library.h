@@ -57,6 +57,8 @@ typedef struct {
     cdsr_case_t room;                     /* the room's facts without the region facts */
     int nregions;
     cdsr_library_region_t *regions;       /* CDSR_LIBRARY_MAX_REGIONS of them, allocated */
+    long version;                         /* unique to this entry's making (load or teach), so that
+                                             what is derived from it (retrieve.h) is derived once */
 } cdsr_library_entry_t;
 
 typedef struct {

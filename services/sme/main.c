@@ -56,6 +56,9 @@ static void usage(FILE *f)
             "  --orientations N   orientation variants SME matches per base, 1..8 (default 4;\n"
             "                     fewer is faster, 1 = the best by pre-score only)\n"
             "  --mappings N       SME mappings tried per base, 1..64 (default 3)\n"
+            "  --retrieve all|K   MAC/FAC: SME matches only the K candidate bases most like the\n"
+            "                     room by content vector and orientation pre-score\n"
+            "                     (services/sme/retrieve.h; default %d), or every one (all)\n"
             "  --budget-ms MS     a safety net: stop trying further bases after MS ms (default\n"
             "                     1800000, 30 min; 0 = none); a query it cuts answers TIMED_OUT, with the\n"
             "                     best polygon of the bases tried and a message saying so. No\n"
@@ -70,7 +73,7 @@ static void usage(FILE *f)
             "\n"
             "Exit status: 0 stopped by SIGINT/SIGTERM; 1 the bus failed; 2 bad options;\n"
             "3 the library could not be loaded (the message names file and line).\n",
-            CDSR_LIBRARY_DEFAULT_DIR, cdsr_runtime_options_help());
+            CDSR_LIBRARY_DEFAULT_DIR, CDSR_TRANSFER_RETRIEVE_K, cdsr_runtime_options_help());
 }
 
 static void publish(state_t *s, cdsr_region_result_t *r)
@@ -271,7 +274,7 @@ int main(int argc, char **argv)
         {"mappings", required_argument, NULL, 'm'},  {"budget-ms", required_argument, NULL, 'b'},
         {"no-strengths", no_argument, NULL, 's'},    {"exclude-base", required_argument, NULL, 'x'},
         {"no-type-guard", no_argument, NULL, 'g'},   {"orientations", required_argument, NULL, 'o'},
-        {NULL, 0, NULL, 0}};
+        {"retrieve", required_argument, NULL, 'r'},  {NULL, 0, NULL, 0}};
     int o;
     while ((o = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
         char *end = NULL;
@@ -312,6 +315,18 @@ int main(int argc, char **argv)
             if (*end || s->topt.orient_tries < 1 || s->topt.orient_tries > 8) {
                 fprintf(stderr, "cdsr-sme: --orientations %s: expected 1..8\n", optarg);
                 return 2;
+            }
+            break;
+        case 'r':
+            if (strcmp(optarg, "all") == 0)
+                s->topt.retrieve_k = 0;
+            else {
+                s->topt.retrieve_k = (int)strtol(optarg, &end, 10);
+                if (*end || s->topt.retrieve_k < 1 || s->topt.retrieve_k > CDSR_LIBRARY_MAX_ENTRIES) {
+                    fprintf(stderr, "cdsr-sme: --retrieve %s: expected all or 1..%d\n", optarg,
+                            CDSR_LIBRARY_MAX_ENTRIES);
+                    return 2;
+                }
             }
             break;
         case 's':

@@ -10,6 +10,7 @@
 
 #include "library_fact.h"
 #include "orient.h"
+#include "retrieve.h"
 #include "sme.h"
 #include "transfer_cache.h"
 
@@ -26,6 +27,7 @@ void cdsr_transfer_options_default(cdsr_transfer_options_t *o)
      * or SME's score alone (truth-map evaluation, chosen base p/r: 1 tried
      * .73/.63, 4 .76/.68, all 8 .77/.70 at twice the time of 4). */
     o->orient_tries = 4;
+    o->retrieve_k = CDSR_TRANSFER_RETRIEVE_K;
     o->score_norm = CDSR_TRANSFER_NORM_MAX_FACTS;
     o->consensus_power = 1;
     o->consensus_own = 0;
@@ -796,6 +798,51 @@ static int ncandidates(const cdsr_library_t *lib, const char *type, const char *
     return n;
 }
 
+typedef struct {
+    const char *type, *only;
+    const cdsr_transfer_options_t *opt;
+} select_t;
+
+static bool is_candidate(const cdsr_library_entry_t *e, void *user)
+{
+    const select_t *s = user;
+    return candidate(e, s->type, s->only, s->opt) != NULL;
+}
+
+static int by_int(const void *a, const void *b) { return (*(const int *)a > *(const int *)b) - (*(const int *)a < *(const int *)b); }
+
+/* The candidate bases SME matches, as indices into lib->entries in library
+ * order (sel has room for every entry): all of them, or with
+ * opt->retrieve_k > 0 and more candidates than that, the retrieve_k MAC
+ * ranks first (retrieve.h; the cache keeps the library's vectors). Returns
+ * how many, or -1 out of memory. */
+static int select_bases(const cdsr_library_t *lib, const cdsr_case_t *target, const char *type, const char *only,
+                        const cdsr_transfer_options_t *opt, int *sel)
+{
+    select_t s = {type, only, opt};
+    int n = 0;
+    for (int i = 0; i < lib->nentries; i++)
+        if (is_candidate(lib->entries[i], &s))
+            sel[n++] = i;
+    if (opt->retrieve_k <= 0 || n <= opt->retrieve_k)
+        return n;
+    cdsr_retrieve_index_t *own = opt->cache ? NULL : cdsr_retrieve_index_new();
+    cdsr_retrieve_index_t *x = own ? own : cdsr_transfer_cache_index(opt->cache);
+    cdsr_retrieve_vec_t *tv = x ? cdsr_retrieve_vec_new(target) : NULL;
+    cdsr_retrieve_hit_t *hits = tv ? malloc((size_t)opt->retrieve_k * sizeof *hits) : NULL;
+    int got = hits ? cdsr_retrieve_rank(x, lib, tv, is_candidate, &s, hits, opt->retrieve_k) : -1;
+    if (got >= 0) {
+        n = got < opt->retrieve_k ? got : opt->retrieve_k;
+        for (int i = 0; i < n; i++)
+            sel[i] = hits[i].entry;
+        qsort(sel, (size_t)n, sizeof *sel, by_int);
+    }
+    free(hits);
+    cdsr_retrieve_vec_free(tv);
+    cdsr_retrieve_index_free(own);
+    return got >= 0 ? n : -1;
+}
+
 int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, const char *type, const char *base_room,
                        const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *out)
 {
@@ -863,14 +910,19 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
         snprintf(out->message, sizeof out->message, "the target case is malformed: %s", err);
         return out->status;
     }
-    /* Every candidate's result is kept (each is ~25 KB) for the choice
+    const char *only = named ? base_room : NULL;
+    /* The bases SME will match, in library order: every candidate, or
+     * MAC's retrieve_k most similar (select_bases). */
+    int *sel = malloc((size_t)lib->nentries * sizeof *sel);
+    int nsel = sel ? select_bases(lib, target, type, only, opt, sel) : -1;
+    /* Every selected base's result is kept (each is ~25 KB) for the choice
      * rule, which may look at all of them (cdsr_transfer_choose). */
-    int cap = ncand;
-    cdsr_transfer_result_t *buf = malloc((size_t)cap * sizeof *buf);
-    const cdsr_transfer_result_t **all = calloc((size_t)cap, sizeof *all);
-    if (!buf || !all) {
+    int cap = nsel > 0 ? nsel : 1;
+    cdsr_transfer_result_t *buf = nsel >= 0 ? malloc((size_t)cap * sizeof *buf) : NULL;
+    const cdsr_transfer_result_t **all = buf ? calloc((size_t)cap, sizeof *all) : NULL;
+    if (!all) {
         free(buf);
-        free(all);
+        free(sel);
         if (st_owned)
             cdsr_sme_case_free((cdsr_sme_case_t *)st);
         out->status = CDSR_TRANSFER_INTERNAL_ERROR;
@@ -883,7 +935,6 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
     int internal = 0;
     char failures[CDSR_TRANSFER_MESSAGE_MAX] = "";
     int tried = 0, mappings = 0;
-    const char *only = named ? base_room : NULL;
     /* Every base's variants at once on two threads (run_plans), the bases
      * then taken in library order as one at a time would be; the first
      * success stops the one-at-a-time loop below, so it keeps it. */
@@ -899,11 +950,9 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
     bool planned = plans != NULL;
     if (planned) {
         int np = 0;
-        for (int i = 0; i < lib->nentries && np < cap; i++) {
-            const cdsr_library_entry_t *e = lib->entries[i];
+        for (int i = 0; i < nsel && np < cap; i++) {
+            const cdsr_library_entry_t *e = lib->entries[sel[i]];
             const cdsr_library_region_t *region = candidate(e, type, only, opt);
-            if (!region)
-                continue;
             result_init(&buf[np], type);
             plan_base(&plans[np], e, region, tprof, opt->cache, lib->generation, opt, &buf[np]);
             np++;
@@ -931,11 +980,9 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
         free(plans);
         free(plan_order);
     }
-    for (int i = 0; !planned && i < lib->nentries && tried < cap; i++) {
-        const cdsr_library_entry_t *e = lib->entries[i];
+    for (int i = 0; !planned && i < nsel && tried < cap; i++) {
+        const cdsr_library_entry_t *e = lib->entries[sel[i]];
         const cdsr_library_region_t *region = candidate(e, type, only, opt);
-        if (!region)
-            continue;
         if (opt->budget_us > 0 && now_us() - t0 >= opt->budget_us && tried > 0) {
             timed_out = true;
             break;
@@ -973,6 +1020,9 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
         else if (tried > 1)
             note(out, "; %d bases tried, chosen by %s", tried,
                  opt->choice == CDSR_TRANSFER_CHOOSE_FIRST ? "first success" : "best structural score");
+        int nc = ncandidates(lib, type, only, opt);
+        if (nsel < nc)
+            note(out, "; the %d of %d candidate bases most like the room (MAC/FAC)", nsel, nc);
         if (timed_out)
             note(out, "; TIMED OUT: the %lld ms budget cut the search after %d of %d bases, so this is the "
                       "best of those tried, not the search's answer (raise --budget-ms)",
@@ -998,6 +1048,7 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
     }
     free(buf);
     free(all);
+    free(sel);
     out->bases_tried = tried;
     out->mappings_tried = mappings;
     out->elapsed_us = now_us() - t0;

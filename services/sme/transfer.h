@@ -67,6 +67,10 @@ typedef enum {
                                            (cdsr_transfer_choose) */
 } cdsr_transfer_choice_t;
 
+/* MAC/FAC's default k: chosen on the evaluation (tools/eval --retrieve-table):
+ * see cdsr_transfer_options_default. */
+#define CDSR_TRANSFER_RETRIEVE_K 8
+
 /* Bases compared by cdsr_transfer_choose(); more are compared by score alone. */
 #define CDSR_TRANSFER_CHOOSE_MAX 256
 
@@ -113,6 +117,11 @@ typedef struct {
                                          (beyond the paper, whose directions are absolute) */
     int orient_tries;                 /* how many of a base's 8 orientations SME matches, those with the
                                          best structural pre-score first (orient.h), 1..8; 4 */
+    int retrieve_k;                   /* MAC/FAC (retrieve.h): SME matches only the retrieve_k candidate
+                                         bases most similar to the target by content vector and
+                                         orientation pre-score (ranked by MAC, then compared in library
+                                         order as ever); 0 = every candidate (exhaustive); a named base
+                                         is always tried; CDSR_TRANSFER_RETRIEVE_K */
     cdsr_transfer_norm_t score_norm;  /* how base scores are compared; CDSR_TRANSFER_NORM_MAX_FACTS */
     double consensus_power;           /* consensus: another base's vote is (its score / the best)^this; 1 */
     double consensus_own;             /* consensus: plus this x (own score / the best); 0 */

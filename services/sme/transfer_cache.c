@@ -1,6 +1,7 @@
 #include "transfer_cache.h"
 
 #include "orient.h"
+#include "retrieve.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -32,6 +33,7 @@ struct cdsr_transfer_cache {
     int nbases;
     slot_t bases[CACHE_BASES];
     int64_t target_key;
+    cdsr_retrieve_index_t *index; /* made at the first ranking */
     int ntargets;
     slot_t targets[CACHE_TARGETS];
 };
@@ -51,6 +53,7 @@ void cdsr_transfer_cache_free(cdsr_transfer_cache_t *c)
         return;
     drop(c->bases, &c->nbases);
     drop(c->targets, &c->ntargets);
+    cdsr_retrieve_index_free(c->index);
     free(c);
 }
 
@@ -159,6 +162,7 @@ static void key_options(const cdsr_transfer_options_t *opt, cdsr_transfer_option
     k->type_guard = opt->type_guard;
     k->orientations = opt->orientations;
     k->orient_tries = opt->orient_tries;
+    k->retrieve_k = opt->retrieve_k;
     k->score_norm = opt->score_norm;
     k->consensus_power = opt->consensus_power;
     k->consensus_own = opt->consensus_own;
@@ -227,4 +231,11 @@ void cdsr_transfer_keep_result(cdsr_transfer_cache_t *cache, long generation, in
     snprintf(a->exclude, sizeof a->exclude, "%s", opt->exclude_base ? opt->exclude_base : "");
     key_options(opt, &a->opt);
     a->r = *r;
+}
+
+cdsr_retrieve_index_t *cdsr_transfer_cache_index(cdsr_transfer_cache_t *cache)
+{
+    if (cache && !cache->index)
+        cache->index = cdsr_retrieve_index_new();
+    return cache ? cache->index : NULL;
 }

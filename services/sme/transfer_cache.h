@@ -35,4 +35,9 @@ void cdsr_transfer_keep_result(cdsr_transfer_cache_t *cache, long generation, in
                                const char *base_room, const cdsr_transfer_options_t *opt,
                                const cdsr_transfer_result_t *r);
 
+/* The cache's retrieval index (retrieve.h), made at the first call;
+ * NULL without a cache or out of memory. Owned by the cache. */
+struct cdsr_retrieve_index;
+struct cdsr_retrieve_index *cdsr_transfer_cache_index(cdsr_transfer_cache_t *cache);
+
 #endif

@@ -490,7 +490,14 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
     const char **names = malloc(((size_t)lib->nentries + 1) * sizeof *names);
     cdsr_eval_instance_view_t *view = malloc(sizeof *view);
     cdsr_transfer_cache_t *cache = cdsr_transfer_cache_new();
-    if (!t || !all || !allp || !names || !view || !cache) {
+    int *entry_of = malloc(((size_t)lib->nentries + 1) * sizeof *entry_of);
+    double *bp = malloc(((size_t)lib->nentries + 1) * sizeof *bp), *br = malloc(((size_t)lib->nentries + 1) * sizeof *br);
+    cdsr_retrieve_index_t *index = o && o->macfac ? cdsr_retrieve_index_new() : NULL;
+    if (!t || !all || !allp || !names || !view || !cache || !entry_of || !bp || !br || (o && o->macfac && !index)) {
+        free(entry_of);
+        free(bp);
+        free(br);
+        cdsr_retrieve_index_free(index);
         free(all);
         free(allp);
         free(names);
@@ -534,15 +541,28 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
                 if (!region) continue;
                 cdsr_transfer_result_t *tb = &all[ncand];
                 names[ncand] = e->name;
-                allp[ncand++] = tb;
+                entry_of[ncand] = b;
+                bp[ncand] = br[ncand] = 0;
+                allp[ncand] = tb;
                 cdsr_transfer_from_base(e, region, &room->target, &topt, tb);
                 transfer_status(tb, st, sizeof st);
                 bool ok = tb->status == CDSR_TRANSFER_OK;
                 rc = compare(res, w, type, CDSR_EVAL_TRANSFERRED, e->name, ok ? &tb->polygon : NULL, st, tb->message,
-                             NULL, NULL, err, errlen);
+                             &bp[ncand], &br[ncand], err, errlen);
+                ncand++;
                 if (!ok && tb->status == CDSR_TRANSFER_INTERNAL_ERROR) snprintf(chosen_status, sizeof chosen_status, "%s", st);
             }
             int pick = rc ? -1 : cdsr_transfer_choose(allp, ncand, &topt, NULL);
+            if (!rc && o && o->macfac) {
+                int nann = 0;
+                for (int a = 0; a < w->nannotations; a++)
+                    nann += strcmp(w->annotations[a].region_type, type) == 0;
+                if (cdsr_eval_macfac_instance(o->macfac, index, lib, &room->target, entry_of, allp, ncand, bp, br,
+                                              nann, &topt) != 0) {
+                    snprintf(err, errlen, "MAC/FAC: out of memory");
+                    rc = -1;
+                }
+            }
             if (pick >= 0) {
                 have = true;
                 view->chosen = all[pick].polygon;
@@ -587,6 +607,10 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
     free(allp);
     free(names);
     free(view);
+    free(entry_of);
+    free(bp);
+    free(br);
+    cdsr_retrieve_index_free(index);
     cdsr_transfer_cache_free(cache);
     return rc ? -1 : done;
 }

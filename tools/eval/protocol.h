@@ -35,6 +35,7 @@
 
 #include "case.h"
 #include "map.h"
+#include "macfac.h"
 #include "results.h"
 #include "services/sme/library.h"
 #include "source.h"
@@ -117,6 +118,7 @@ typedef struct {
     void *user;
     bool check_chosen;                 /* also ask cdsr_transfer_find() and count disagreements */
     int chosen_disagreements;          /* out: instances where it answered another base or polygon */
+    cdsr_eval_macfac_t *macfac;        /* NULL, or filled with the MAC/FAC choices (macfac.h) */
 } cdsr_eval_run_options_t;
 
 /* Evaluates every instance of the built target rooms against lib, adding
