@@ -125,7 +125,7 @@ test: deps
 
 # Figures on stdout, one a line; the build's own output goes to stderr.
 bench: deps
-	@$(MAKE) --no-print-directory $(BUILD_JOBS) all >&2
+	@$(MAKE) --no-print-directory $(BUILD_JOBS) all $(BENCH_DATA) >&2
 	@tools/cdsr-bench $(BIN) $(BENCHES)
 
 clean:

@@ -17,6 +17,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "bench_bus.h"
 #include "bench_room.h"
 #include "cdsr_ping_t.h"
 #include "cdsr_qsr_case_t.h"
@@ -28,106 +29,6 @@
 #include "services/sme/transfer_msg.h"
 
 #define ROUNDS 400
-
-static int64_t mono_us(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
-}
-
-typedef struct {
-    int64_t want;
-    int got;
-    int status;
-    int64_t sme_us;
-} waiter_t;
-
-/* Every receive is checked before LCM's generated decoder runs (lib/wire.h);
- * a message that fails is not ours and is ignored. */
-static void on_result(const lcm_recv_buf_t *rb, const char *ch, void *u)
-{
-    (void)ch;
-    waiter_t *w = u;
-    cdsr_region_result_t m;
-    char why[CDSR_WIRE_WHY_MAX];
-    if (cdsr_wire_decode(&cdsr_wire_cdsr_region_result_t, rb->data, rb->data_size, &m, why, sizeof why) != 0)
-        return;
-    if (m.query_id == w->want) {
-        w->got = 1;
-        w->status = m.status;
-        w->sme_us = m.elapsed_us;
-    }
-    cdsr_wire_cleanup(&cdsr_wire_cdsr_region_result_t, &m);
-}
-
-static void on_pong(const lcm_recv_buf_t *rb, const char *ch, void *u)
-{
-    (void)ch;
-    waiter_t *w = u;
-    cdsr_ping_t m;
-    char why[CDSR_WIRE_WHY_MAX];
-    if (cdsr_wire_decode(&cdsr_wire_cdsr_ping_t, rb->data, rb->data_size, &m, why, sizeof why) != 0)
-        return;
-    if (m.seq == w->want)
-        w->got = 1;
-}
-
-static void on_ping(const lcm_recv_buf_t *rb, const char *ch, void *u)
-{
-    (void)ch;
-    cdsr_ping_t m;
-    char why[CDSR_WIRE_WHY_MAX];
-    if (cdsr_wire_decode(&cdsr_wire_cdsr_ping_t, rb->data, rb->data_size, &m, why, sizeof why) == 0)
-        cdsr_ping_t_publish((lcm_t *)u, "PONG", &m);
-}
-
-/* The ponger: echoes every PING as a PONG until killed. */
-static void pong_loop(const char *url)
-{
-    lcm_t *l = lcm_create(url);
-    if (!l)
-        _exit(1);
-    lcm_subscribe(l, "PING", on_ping, l);
-    for (;;)
-        lcm_handle(l);
-}
-
-/* Handles messages until w->got or timeout; 0 when it came. */
-static int wait_for(lcm_t *l, waiter_t *w, int64_t timeout_us)
-{
-    int64_t end = mono_us() + timeout_us;
-    while (!w->got) {
-        int64_t left = end - mono_us();
-        if (left <= 0)
-            return -1;
-        lcm_handle_timeout(l, (int)(left / 1000) + 1);
-    }
-    return 0;
-}
-
-static int cmp64(const void *a, const void *b)
-{
-    int64_t x = *(const int64_t *)a, y = *(const int64_t *)b;
-    return (x > y) - (x < y);
-}
-
-static double pct(int64_t *v, int n, double p)
-{
-    qsort(v, (size_t)n, sizeof *v, cmp64);
-    int i = (int)(p * (n - 1) + 0.5);
-    return (double)v[i];
-}
-
-static pid_t spawn(char *const argv[])
-{
-    pid_t pid = fork();
-    if (pid == 0) {
-        execv(argv[0], argv);
-        _exit(127);
-    }
-    return pid;
-}
 
 int main(int argc, char **argv)
 {
@@ -164,17 +65,16 @@ int main(int argc, char **argv)
     cdsr_library_entry_free(&e);
 
     char url[CDSR_URL_MAX];
-    srand((unsigned)(getpid() ^ time(NULL)));
-    snprintf(url, sizeof url, "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304", 20000 + rand() % 20000);
+    cdsr_bench_private_url(url, sizeof url);
     char sme_path[PATH_MAX];
     snprintf(sme_path, sizeof sme_path, "%s", argv[0]);
     char *slash = strrchr(sme_path, '/');
     snprintf(slash ? slash + 1 : sme_path, sizeof sme_path - (size_t)(slash ? slash + 1 - sme_path : 0), "cdsr-sme");
     char *sme_argv[] = {sme_path, "--library", dir, "--lcm-url", url, "--log-level", "warn", NULL};
-    pid_t sme = spawn(sme_argv);
+    pid_t sme = cdsr_bench_spawn(sme_argv);
     pid_t ponger = fork();
     if (ponger == 0)
-        pong_loop(url);
+        cdsr_bench_pong_loop(url);
     lcm_t *l = lcm_create(url);
     int status = 1;
     if (!l || sme < 0 || ponger < 0) {
@@ -182,8 +82,8 @@ int main(int argc, char **argv)
         goto out;
     }
     waiter_t w = {0};
-    lcm_subscribe(l, "REGION_RESULT", on_result, &w);
-    lcm_subscribe(l, "PONG", on_pong, &w);
+    lcm_subscribe(l, "REGION_RESULT", cdsr_bench_on_result, &w);
+    lcm_subscribe(l, "PONG", cdsr_bench_on_pong, &w);
 
     cdsr_qsr_case_t tm;
     if (cdsr_case_to_msg(&target, cdsr_runtime_now_us(), &tm, err) != 0) {
@@ -199,7 +99,7 @@ int main(int argc, char **argv)
                                  .base_room = "", .target = {.room = ""}};
         w = (waiter_t){.want = id++};
         cdsr_region_query_t_publish(l, "REGION_QUERY", &q);
-        if (wait_for(l, &w, 100000) == 0 && w.status == 0)
+        if (cdsr_bench_wait_for(l, &w, 100000) == 0 && w.status == 0)
             warm = 1;
     }
     cdsr_case_msg_free(&tm);
@@ -209,30 +109,30 @@ int main(int argc, char **argv)
     }
     static int64_t q_rtt[ROUNDS], l_rtt[ROUNDS], s_us[ROUNDS];
     for (int i = 0; i < ROUNDS; i++) {
-        cdsr_ping_t p = {.utime = mono_us(), .seq = id};
+        cdsr_ping_t p = {.utime = cdsr_bench_mono_us(), .seq = id};
         w = (waiter_t){.want = id++};
-        int64_t t0 = mono_us();
+        int64_t t0 = cdsr_bench_mono_us();
         cdsr_ping_t_publish(l, "PING", &p);
-        if (wait_for(l, &w, 1000000) != 0) {
+        if (cdsr_bench_wait_for(l, &w, 1000000) != 0) {
             fprintf(stderr, "cdsr-bench-query: PONG %d lost\n", i);
             goto out;
         }
-        l_rtt[i] = mono_us() - t0;
+        l_rtt[i] = cdsr_bench_mono_us() - t0;
         cdsr_region_query_t q = {.query_id = id, .request = CDSR_REGION_QUERY_T_FIND, .region_type = "FrontRegion",
                                  .base_room = "", .target = {.room = ""}};
         w = (waiter_t){.want = id++};
-        t0 = mono_us();
+        t0 = cdsr_bench_mono_us();
         cdsr_region_query_t_publish(l, "REGION_QUERY", &q);
-        if (wait_for(l, &w, 2000000) != 0 || w.status != 0) {
+        if (cdsr_bench_wait_for(l, &w, 2000000) != 0 || w.status != 0) {
             fprintf(stderr, "cdsr-bench-query: query %d %s\n", i, w.got ? "failed" : "lost");
             goto out;
         }
-        q_rtt[i] = mono_us() - t0;
+        q_rtt[i] = cdsr_bench_mono_us() - t0;
         s_us[i] = w.sme_us;
     }
-    double q50 = pct(q_rtt, ROUNDS, 0.5), q99 = pct(q_rtt, ROUNDS, 0.99);
-    double l50 = pct(l_rtt, ROUNDS, 0.5), l99 = pct(l_rtt, ROUNDS, 0.99);
-    double s50 = pct(s_us, ROUNDS, 0.5);
+    double q50 = cdsr_bench_pct(q_rtt, ROUNDS, 0.5), q99 = cdsr_bench_pct(q_rtt, ROUNDS, 0.99);
+    double l50 = cdsr_bench_pct(l_rtt, ROUNDS, 0.5), l99 = cdsr_bench_pct(l_rtt, ROUNDS, 0.99);
+    double s50 = cdsr_bench_pct(s_us, ROUNDS, 0.5);
     printf("query_roundtrip_us_p50 %.1f us\n", q50);
     printf("query_roundtrip_us_p99 %.1f us\n", q99);
     printf("lcm_roundtrip_us_p50 %.1f us\n", l50);
