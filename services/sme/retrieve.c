@@ -12,14 +12,12 @@
 typedef struct {
     uint64_t key;
     double w;
-    bool dir; /* a directional fact's feature (the pre-score counts those by orientation) */
 } feature_t;
 
 struct cdsr_retrieve_vec {
     int n;
     feature_t *f;                  /* sorted by key */
     double norm;                   /* the vector's length */
-    double other;                  /* summed weights of the features that are not directional */
     cdsr_orient_profile_t *prof;   /* NULL when out of memory: the pre-score part is then 0 */
     double mass;
 };
@@ -125,16 +123,14 @@ cdsr_retrieve_vec_t *cdsr_retrieve_vec_new(const cdsr_case_t *c)
         if (na < 0 || is_region_functor(fn))
             continue;
         uint64_t h;
-        bool dir = cdsr_orient_direction_index(fn) >= 0;
         if (strcmp(fn, "isa") == 0 && na == 2)
             h = fnv(fnv(FNV_BASIS, "isa"), args[1]);
         else {
-            h = fnv(FNV_BASIS, dir ? "dir" : fn);
+            h = fnv(FNV_BASIS, cdsr_orient_direction_index(fn) >= 0 ? "dir" : fn);
             for (int k = 0; k < na; k++)
                 h = fnv(h, type_of(tab, nt, args[k]));
         }
         f[n].key = h;
-        f[n].dir = dir;
         f[n].w = c->facts[i].has_strength ? c->facts[i].strength : 1.0;
         n++;
     }
@@ -148,11 +144,8 @@ cdsr_retrieve_vec_t *cdsr_retrieve_vec_new(const cdsr_case_t *c)
             f[m++] = f[i];
     }
     double len = 0;
-    for (int i = 0; i < m; i++) {
+    for (int i = 0; i < m; i++)
         len += f[i].w * f[i].w;
-        if (!f[i].dir)
-            v->other += f[i].w;
-    }
     v->norm = sqrt(len);
     v->n = m;
     v->f = f;
@@ -185,46 +178,6 @@ double cdsr_retrieve_cosine(const cdsr_retrieve_vec_t *a, const cdsr_retrieve_ve
     }
     dot = a->norm > 0 && b->norm > 0 ? dot / (a->norm * b->norm) : 0;
     return dot > 1 ? 1 : dot;
-}
-
-/* The summed min of the non-directional features' weights. */
-static double other_intersection(const cdsr_retrieve_vec_t *a, const cdsr_retrieve_vec_t *b)
-{
-    double s = 0;
-    for (int i = 0, j = 0; i < a->n && j < b->n;) {
-        if (a->f[i].key < b->f[j].key)
-            i++;
-        else if (a->f[i].key > b->f[j].key)
-            j++;
-        else {
-            if (!a->f[i].dir)
-                s += fmin(a->f[i].w, b->f[j].w);
-            i++, j++;
-        }
-    }
-    return s;
-}
-
-static double prescore(const cdsr_retrieve_vec_t *base, const cdsr_retrieve_vec_t *target)
-{
-    if (!base->prof || !target->prof)
-        return 0;
-    double score[CDSR_ORIENT_NVARIANTS];
-    int order[CDSR_ORIENT_NVARIANTS];
-    cdsr_orient_rank(base->prof, target->prof, score, order);
-    return score[order[0]];
-}
-
-void cdsr_retrieve_parts(const cdsr_retrieve_vec_t *base, const cdsr_retrieve_vec_t *target, double part[4])
-{
-    double pre = prescore(base, target), mass = fmax(base->mass, target->mass);
-    part[0] = cdsr_retrieve_cosine(base, target);
-    part[1] = mass > 0 ? pre / mass : 1;
-    double inter = other_intersection(base, target) + pre;
-    double big = fmax(base->other + base->mass, target->other + target->mass);
-    part[2] = big > 0 ? inter / big : 1;
-    double small = fmin(base->other + base->mass, target->other + target->mass);
-    part[3] = big > 0 ? small / big : 1;
 }
 
 double cdsr_retrieve_similarity(const cdsr_retrieve_vec_t *base, const cdsr_retrieve_vec_t *target)

@@ -41,9 +41,6 @@ void cdsr_retrieve_vec_free(cdsr_retrieve_vec_t *v);
 int cdsr_retrieve_vec_nfeatures(const cdsr_retrieve_vec_t *v);
 /* The cosine part alone, in [0, 1]. */
 double cdsr_retrieve_cosine(const cdsr_retrieve_vec_t *a, const cdsr_retrieve_vec_t *b);
-/* Experiment: cosine, pre-score / larger mass, (shared non-directional weight +
- * pre-score) / the larger total, smaller total / larger total. */
-void cdsr_retrieve_parts(const cdsr_retrieve_vec_t *base, const cdsr_retrieve_vec_t *target, double part[4]);
 /* The similarity above, in [0, 1]. */
 double cdsr_retrieve_similarity(const cdsr_retrieve_vec_t *base, const cdsr_retrieve_vec_t *target);
 

@@ -67,9 +67,14 @@ typedef enum {
                                            (cdsr_transfer_choose) */
 } cdsr_transfer_choice_t;
 
-/* MAC/FAC's default k: chosen on the evaluation (tools/eval --retrieve-table):
- * see cdsr_transfer_options_default. */
-#define CDSR_TRANSFER_RETRIEVE_K 8
+/* MAC/FAC's default k, measured with `cdsr-eval --source truth --macfac`
+ * (86 instances, the dataset's library, each room and its copies excluded):
+ * the choice from MAC's first k equals the exhaustive one on 59% of the
+ * instances at k = 1, 95.3% at 4, 98.8% at 6 to 10 (chosen p .621 r .525
+ * against .628 / .519) and 100% from 12, the smallest k whose precision
+ * and recall are the exhaustive ones. Other scores measured worse at
+ * small k (k = 4: cosine alone 66%, pre-score alone 93%). */
+#define CDSR_TRANSFER_RETRIEVE_K 12
 
 /* Bases compared by cdsr_transfer_choose(); more are compared by score alone. */
 #define CDSR_TRANSFER_CHOOSE_MAX 256

@@ -83,47 +83,6 @@ int cdsr_eval_macfac_instance(cdsr_eval_macfac_t *m, cdsr_retrieve_index_t *x, c
             m->r[j] += rec[chosen] * annotators;
         }
     }
-    /* experiment */
-    {
-        double (*parts)[4] = malloc((size_t)ncand * sizeof *parts);
-        double *val = malloc((size_t)ncand * sizeof *val);
-        int *ord = malloc((size_t)ncand * sizeof *ord);
-        for (int i = 0; i < ncand; i++) {
-            cdsr_retrieve_vec_t *bv = cdsr_retrieve_vec_new(&lib->entries[entry[i]]->room);
-            cdsr_retrieve_parts(bv, tv, parts[i]);
-            cdsr_retrieve_vec_free(bv);
-        }
-        for (int f = 0; f < 7; f++) {
-            for (int i = 0; i < ncand; i++) {
-                double *q = parts[i];
-                double v = f == 0 ? (q[0] + q[1]) / 2 : f == 1 ? q[0] : f == 2 ? q[1] : f == 3 ? q[2]
-                         : f == 4 ? q[2] * q[3] : f == 5 ? (q[0] + q[1]) / 2 * q[3] : q[0] * q[3];
-                val[i] = v;
-                int j = i;
-                for (; j > 0 && val[ord[j - 1]] < v; j--)
-                    ord[j] = ord[j - 1];
-                ord[j] = i;
-            }
-            for (int j = 0; j < m->nk; j++) {
-                int k = m->k[j] <= 0 || m->k[j] > ncand ? ncand : m->k[j];
-                for (int i = 0; i < k; i++)
-                    sub[i] = ord[i];
-                qsort(sub, (size_t)k, sizeof *sub, by_int);
-                for (int i = 0; i < k; i++)
-                    subr[i] = r[sub[i]];
-                int pick = cdsr_transfer_choose(subr, k, opt, NULL);
-                int chosen = pick >= 0 ? sub[pick] : -1;
-                m->fagree[f][j] += chosen == exh;
-                if (chosen >= 0) {
-                    m->fp[f][j] += p[chosen] * annotators;
-                    m->fr[f][j] += rec[chosen] * annotators;
-                }
-            }
-        }
-        free(parts);
-        free(val);
-        free(ord);
-    }
     rc = 0;
 out:
     cdsr_retrieve_vec_free(tv);
@@ -147,12 +106,5 @@ void cdsr_eval_macfac_print(const cdsr_eval_macfac_t *m, FILE *f)
         fprintf(f, "%6s %9.1f%% %9.1f%% %8.3f %8.3f\n", k, m->instances ? 100.0 * m->agree[j] / m->instances : 0,
                 m->instances ? 100.0 * m->hit[j] / m->instances : 0, m->weight > 0 ? m->p[j] / m->weight : 0,
                 m->weight > 0 ? m->r[j] / m->weight : 0);
-    }
-    for (int fo = 0; fo < 7; fo++) {
-        fprintf(f, "formula %d:", fo);
-        for (int j = 0; j < m->nk; j++)
-            fprintf(f, " k%d %.1f%% %.3f/%.3f;", m->k[j], m->instances ? 100.0 * m->fagree[fo][j] / m->instances : 0,
-                    m->weight > 0 ? m->fp[fo][j] / m->weight : 0, m->weight > 0 ? m->fr[fo][j] / m->weight : 0);
-        fprintf(f, "\n");
     }
 }

@@ -26,9 +26,6 @@ typedef struct {
     double weight;                   /* summed annotator rows */
     double p[CDSR_EVAL_MACFAC_NK], r[CDSR_EVAL_MACFAC_NK]; /* summed over annotator rows */
     double retrieve_us;              /* summed ranking time */
-    /* experiment: formulas */
-    int fagree[8][CDSR_EVAL_MACFAC_NK];
-    double fp[8][CDSR_EVAL_MACFAC_NK], fr[8][CDSR_EVAL_MACFAC_NK];
 } cdsr_eval_macfac_t;
 
 /* k = 1, 2, 3, 4, 5, 6, 8, 10, 12, 16, 24 and 0 (all). */

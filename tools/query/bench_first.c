@@ -39,6 +39,8 @@
 #define REPEATS 50      /* cached repeats (and PINGs) per room */
 #define MAC_ROUNDS 20   /* rankings per dataset room over the 1,000 */
 
+static const char *retrieve; /* cdsr-sme --retrieve, NULL: its default */
+
 typedef struct {
     lcm_t *l;
     waiter_t w;
@@ -78,6 +80,10 @@ static pid_t start_sme(bus_t *b, const char *sme, const char *lib, const char *e
     if (exclude) {
         argv[n++] = "--exclude-base";
         argv[n++] = (char *)exclude;
+    }
+    if (retrieve) {
+        argv[n++] = "--retrieve";
+        argv[n++] = (char *)retrieve;
     }
     argv[n] = NULL;
     pid_t pid = cdsr_bench_spawn(argv);
@@ -148,13 +154,13 @@ int main(int argc, char **argv)
     const char *data = "data/library", *big = "build/gen/library-1000";
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0) {
-            printf("usage: cdsr-bench-first [--library DIR] [--library-1000 DIR]\n"
+            printf("usage: cdsr-bench-first [--library DIR] [--library-1000 DIR] [--retrieve all|K]\n"
                    "Times first answers through the bus (cdsr-query's path) to cdsr-sme (next\n"
                    "to this program): every instance of the dataset's library (default %s),\n"
                    "each room excluded from its own bases; %d of its rooms against the\n"
                    "1,000-room library (default %s, `make gen-libraries`); the cached\n"
                    "repeat against bare PING/PONG; MAC's ranking alone. Prints name value\n"
-                   "unit lines.\nExit status: 0 measured; 1 a process did not come up or answer.\n",
+                   "unit lines. --retrieve goes to cdsr-sme.\nExit status: 0 measured; 1 a process did not come up or answer.\n",
                    data, ROOMS_1000, big);
             return 0;
         }
@@ -162,6 +168,8 @@ int main(int argc, char **argv)
             data = argv[++i];
         else if (i + 1 < argc && strcmp(argv[i], "--library-1000") == 0)
             big = argv[++i];
+        else if (i + 1 < argc && strcmp(argv[i], "--retrieve") == 0)
+            retrieve = argv[++i];
         else {
             fprintf(stderr, "cdsr-bench-first: unknown option %s (--help)\n", argv[i]);
             return 2;
