@@ -203,6 +203,23 @@ static const char *fact_at(const cdsr_case_fact_t *f, int i, char at[32])
     return at;
 }
 
+/* A library holds up to a thousand rooms for as long as it runs: their
+ * arrays cut to their lengths (a case grows them by doubling). Out of
+ * memory for the smaller block: the larger is kept. */
+static void shrink(cdsr_case_t *c)
+{
+    if (c->nfacts > 0 && c->nfacts < c->facts_cap) {
+        cdsr_case_fact_t *f = realloc(c->facts, (size_t)c->nfacts * sizeof *f);
+        if (f)
+            c->facts = f, c->facts_cap = c->nfacts;
+    }
+    if (c->nanchors > 0 && c->nanchors < c->anchors_cap) {
+        cdsr_case_anchor_t *a = realloc(c->anchors, (size_t)c->nanchors * sizeof *a);
+        if (a)
+            c->anchors = a, c->anchors_cap = c->nanchors;
+    }
+}
+
 int cdsr_library_entry_from_case(cdsr_library_entry_t *e, const char *name, const cdsr_case_t *c, char *err,
                                  size_t errlen)
 {
@@ -296,6 +313,8 @@ int cdsr_library_entry_from_case(cdsr_library_entry_t *e, const char *name, cons
         rc = check_region(&e->regions[i], &e->room, err, errlen);
     if (rc != 0)
         cdsr_library_entry_free(e);
+    else
+        shrink(&e->room);
     return rc;
 }
 
