@@ -215,6 +215,9 @@ static void on_teach(state_t *s, const cdsr_region_teach_t *t)
                    ? CDSR_TRANSFER_BAD_REQUEST
                    : CDSR_TRANSFER_INTERNAL_ERROR;
     publish(s, &r);
+    /* The taught room's content vector now, not at the next query. */
+    if (r.status == CDSR_TRANSFER_OK && cdsr_transfer_cache_prepare(s->topt.cache, &s->lib) != 0)
+        cdsr_runtime_error(s->rt, "teach %lld: out of memory for the retrieval index", (long long)t->request_id);
     if (r.status == CDSR_TRANSFER_OK)
         CDSR_INFO("teach %lld: %s", (long long)t->request_id, msg);
     else
@@ -358,7 +361,7 @@ int main(int argc, char **argv)
                   libdir);
     cdsr_case_init(&s->current);
     s->topt.cache = cdsr_transfer_cache_new();
-    if (!s->topt.cache) {
+    if (!s->topt.cache || cdsr_transfer_cache_prepare(s->topt.cache, &s->lib) != 0) {
         CDSR_ERROR("out of memory");
         return 1;
     }

@@ -101,6 +101,11 @@ typedef enum {
 typedef struct cdsr_transfer_cache cdsr_transfer_cache_t;
 cdsr_transfer_cache_t *cdsr_transfer_cache_new(void);
 void cdsr_transfer_cache_free(cdsr_transfer_cache_t *c);
+/* Derives now what the cache keeps per library room (MAC's content
+ * vectors, retrieve.h) rather than at the next query: after a load or a
+ * teach (only new or changed rooms are computed). 0, or -1 out of memory
+ * (the next query tries again). */
+int cdsr_transfer_cache_prepare(cdsr_transfer_cache_t *c, const cdsr_library_t *lib);
 
 typedef struct {
     cdsr_transfer_cache_t *cache;     /* NULL */

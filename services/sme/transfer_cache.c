@@ -239,3 +239,9 @@ cdsr_retrieve_index_t *cdsr_transfer_cache_index(cdsr_transfer_cache_t *cache)
         cache->index = cdsr_retrieve_index_new();
     return cache ? cache->index : NULL;
 }
+
+int cdsr_transfer_cache_prepare(cdsr_transfer_cache_t *c, const cdsr_library_t *lib)
+{
+    cdsr_retrieve_index_t *x = cdsr_transfer_cache_index(c);
+    return x ? cdsr_retrieve_index_sync(x, lib) : -1;
+}
