@@ -69,6 +69,15 @@ typedef enum {
                                            (cdsr_transfer_choose) */
 } cdsr_transfer_choice_t;
 
+/* MAC/FAC's default k, measured with `cdsr-eval --source truth --macfac`
+ * (86 instances, the dataset's library, each room and its copies excluded):
+ * the choice from MAC's first k equals the exhaustive one on 59% of the
+ * instances at k = 1, 95.3% at 4, 98.8% at 6 to 10 (chosen p .621 r .525
+ * against .628 / .519) and 100% from 12, the smallest k whose precision
+ * and recall are the exhaustive ones. Other scores measured worse at
+ * small k (k = 4: cosine alone 66%, pre-score alone 93%). */
+#define CDSR_TRANSFER_RETRIEVE_K 12
+
 /* Bases compared by cdsr_transfer_choose(); more are compared by score alone. */
 #define CDSR_TRANSFER_CHOOSE_MAX 256
 
@@ -94,6 +103,11 @@ typedef enum {
 typedef struct cdsr_transfer_cache cdsr_transfer_cache_t;
 cdsr_transfer_cache_t *cdsr_transfer_cache_new(void);
 void cdsr_transfer_cache_free(cdsr_transfer_cache_t *c);
+/* Derives now what the cache keeps per library room (MAC's content
+ * vectors, retrieve.h) rather than at the next query: after a load or a
+ * teach (only new or changed rooms are computed). 0, or -1 out of memory
+ * (the next query tries again). */
+int cdsr_transfer_cache_prepare(cdsr_transfer_cache_t *c, const cdsr_library_t *lib);
 
 typedef struct {
     cdsr_transfer_cache_t *cache;     /* NULL */
@@ -115,6 +129,11 @@ typedef struct {
                                          (beyond the paper, whose directions are absolute) */
     int orient_tries;                 /* how many of a base's 8 orientations SME matches, those with the
                                          best structural pre-score first (orient.h), 1..8; 4 */
+    int retrieve_k;                   /* MAC/FAC (retrieve.h): SME matches only the retrieve_k candidate
+                                         bases most similar to the target by content vector and
+                                         orientation pre-score (ranked by MAC, then compared in library
+                                         order as ever); 0 = every candidate (exhaustive); a named base
+                                         is always tried; CDSR_TRANSFER_RETRIEVE_K */
     cdsr_transfer_norm_t score_norm;  /* how base scores are compared; CDSR_TRANSFER_NORM_MAX_FACTS */
     double consensus_power;           /* consensus: another base's vote is (its score / the best)^this; 1 */
     double consensus_own;             /* consensus: plus this x (own score / the best); 0 */
