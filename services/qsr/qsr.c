@@ -104,7 +104,12 @@ typedef struct {
     cdsr_vec2_t location;     /* mean of the members' centroids */
     bool declared;            /* a world group added as given, not computed */
     bool row;                 /* a row (qsr_rows.c), not a connected block */
+    bool half;                /* a half of a set of rows (qsr_rows.c) */
+    int sibling;              /* a half's other half (group index), or -1 */
 } group_t;
+
+/* Blocks, rows and halves relate to their own kind only. */
+static int kind_of(const group_t *g) { return g->half ? 2 : g->row ? 1 : 0; }
 
 typedef struct {
     const cdsr_qsr_input_t *map;
@@ -344,6 +349,64 @@ static int cmp_int(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* Room for n more groups of nmem members in all. */
+static int grow_groups(ctx_t *c, int n, int nmem)
+{
+    group_t *groups = realloc(c->groups, (size_t)(c->ngroups_cap + n) * sizeof *groups);
+    if (groups)
+        c->groups = groups;
+    int *members = groups ? realloc(c->members, (size_t)(c->nmembers_cap + nmem) * sizeof *members) : NULL;
+    if (members)
+        c->members = members;
+    if (!groups || !members)
+        return -1;
+    c->ngroups_cap += n;
+    c->nmembers_cap += nmem;
+    return 0;
+}
+
+/* A computed group of the k objects mem[], unnamed, at their mean. */
+static group_t *append_group(ctx_t *c, const int *mem, int k)
+{
+    group_t *g = &c->groups[c->ngroups++];
+    memset(g, 0, sizeof *g);
+    g->first = c->nmem;
+    g->nmembers = k;
+    g->type = c->map->objects[mem[0]].type;
+    for (int j = 0; j < k; j++) {
+        c->members[c->nmem++] = mem[j];
+        g->location.x += c->centroid[mem[j]].x / k;
+        g->location.y += c->centroid[mem[j]].y / k;
+    }
+    return g;
+}
+
+/* The halves of the rows' sets (qsr_rows.c) become groups after the rows:
+ * "the front rows" of a room of any number of rows is the half of its
+ * rows nearer the front, whatever their count. */
+static int add_halves(ctx_t *c, const cdsr_qsr_row_t *rows, const int *rmem, int nrows)
+{
+    cdsr_qsr_half_t *halves = NULL;
+    int *mem = NULL;
+    int nh = cdsr_qsr_row_halves(c->map, c->centroid, rows, rmem, nrows, c->opt->row_tolerance, &halves, &mem);
+    if (nh <= 0)
+        return nh < 0 ? fail(c, "rows: out of memory for the halves of %d rows", nrows) : 0;
+    if (grow_groups(c, nh, halves[nh - 1].first + halves[nh - 1].nmembers) != 0) {
+        free(halves);
+        free(mem);
+        return fail(c, "rows: out of memory for %d halves", nh);
+    }
+    int base = c->ngroups;
+    for (int h = 0; h < nh; h++) {
+        group_t *g = append_group(c, mem + halves[h].first, halves[h].nmembers);
+        g->half = true;
+        g->sibling = halves[h].sibling >= 0 ? base + halves[h].sibling : -1;
+    }
+    free(halves);
+    free(mem);
+    return 0;
+}
+
 /* The rows (qsr_rows.c) become groups after the computed blocks. A block
  * that is one row (a single line of chairs) is that row: one entity for
  * one structure, of one kind whichever way the room groups it. */
@@ -357,19 +420,11 @@ static int add_rows(ctx_t *c)
     if (nrows < 0)
         return fail(c, "rows: out of memory for %d objects", c->map->nobjects);
     int nmem = nrows > 0 ? rows[nrows - 1].first + rows[nrows - 1].nmembers : 0;
-    group_t *groups = realloc(c->groups, (size_t)(c->ngroups_cap + nrows) * sizeof *groups);
-    if (groups)
-        c->groups = groups;
-    int *members = groups ? realloc(c->members, (size_t)(c->nmembers_cap + nmem) * sizeof *members) : NULL;
-    if (members)
-        c->members = members;
-    if (!groups || !members) {
+    if (grow_groups(c, nrows, nmem) != 0) {
         free(rows);
         free(mem);
         return fail(c, "rows: out of memory for %d rows", nrows);
     }
-    c->ngroups_cap += nrows;
-    c->nmembers_cap += nmem;
     /* Declared world groups go after the rows: move nothing, they come later. */
     for (int r = 0; r < nrows; r++) {
         const int *rm = mem + rows[r].first;
@@ -382,22 +437,13 @@ static int add_rows(ctx_t *c)
             c->rep->nrows++;
             continue;
         }
-        group_t *g = &c->groups[c->ngroups++];
-        memset(g, 0, sizeof *g);
-        g->first = c->nmem;
-        g->nmembers = k;
-        g->type = c->map->objects[rm[0]].type;
-        g->row = true;
-        for (int j = 0; j < k; j++) {
-            c->members[c->nmem++] = rm[j];
-            g->location.x += c->centroid[rm[j]].x / k;
-            g->location.y += c->centroid[rm[j]].y / k;
-        }
+        append_group(c, rm, k)->row = true;
         c->rep->nrows++;
     }
+    int rc = add_halves(c, rows, mem, nrows);
     free(rows);
     free(mem);
-    return 0;
+    return rc;
 }
 
 /* A world group no computed group equals, added as given: the members the
@@ -484,12 +530,14 @@ static int name_groups(ctx_t *c)
             snprintf(c->rep->unmatched, sizeof c->rep->unmatched, "%s", wg->name);
         }
     }
-    int next = 1, next_row = 1;
+    int next = 1, next_row = 1, next_half = 1;
     for (int g = 0; g < ncomputed; g++) {
         if (c->groups[g].name[0])
             continue;
         do {
-            if (c->groups[g].row)
+            if (c->groups[g].half)
+                snprintf(c->groups[g].name, sizeof c->groups[g].name, "Half%d", next_half++);
+            else if (c->groups[g].row)
                 snprintf(c->groups[g].name, sizeof c->groups[g].name, "Row%d", next_row++);
             else
                 snprintf(c->groups[g].name, sizeof c->groups[g].name, "Group%d", next++);
@@ -536,7 +584,7 @@ static int emit_entities(ctx_t *c)
             return -1;
     for (int g = 0; g < c->ngroups; g++) {
         const group_t *gr = &c->groups[g];
-        if (add_fact(c, false, 0, "(isa %s %s%s)", gr->name, gr->type, gr->row ? "Row" : "Group") != 0)
+        if (add_fact(c, false, 0, "(isa %s %s%s)", gr->name, gr->type, gr->half ? "Rows" : gr->row ? "Row" : "Group") != 0)
             return -1;
         for (int k = 0; k < gr->nmembers; k++)
             if (add_fact(c, false, 0, "(groupMember %s %s)", gr->name, m->objects[c->members[gr->first + k]].id) != 0)
@@ -591,7 +639,7 @@ static int emit_relations(ctx_t *c)
                 int j = c->adj[q];
                 if (mstamp[j] == g)
                     continue;
-                if (ostamp[j] != g && (!gr->row || !in_row(c, j))) {
+                if (ostamp[j] != g && (kind_of(gr) == 0 || !in_row(c, j))) {
                     ostamp[j] = g;
                     olist[no++] = j;
                 }
@@ -599,7 +647,7 @@ static int emit_relations(ctx_t *c)
                  * computed group) are not in a direction from each other. */
                 for (int t = c->in_start[j]; t < c->in_start[j + 1]; t++) {
                     int h = c->in[t];
-                    if (gstamp[h] == g || c->groups[h].row != gr->row)
+                    if (gstamp[h] == g || kind_of(&c->groups[h]) != kind_of(gr))
                         continue;
                     gstamp[h] = g;
                     bool disjoint = true;
@@ -609,6 +657,12 @@ static int emit_relations(ctx_t *c)
                         glist[ng++] = h;
                 }
             }
+        }
+        /* A half is related to its other half, adjacent or not (the
+         * middle row of three stands between them). */
+        if (gr->half && gr->sibling >= 0 && gstamp[gr->sibling] != g) {
+            gstamp[gr->sibling] = g;
+            glist[ng++] = gr->sibling;
         }
         qsort(olist, (size_t)no, sizeof *olist, cmp_int);
         qsort(glist, (size_t)ng, sizeof *glist, cmp_int);

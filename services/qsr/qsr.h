@@ -77,6 +77,19 @@
  * room. Blocks (connected groups) are related to blocks and objects, not
  * to rows.
  *
+ * Halves (qsr_rows.c, cdsr_qsr_row_halves): "the front rows" of a room are
+ * as many of its rows as its back rows are, whatever their number, which
+ * a chain of rows cannot say (SME maps a 4-row room's second row onto a
+ * 2-row room's last). A set of rows (one type and axis, spans along the
+ * axis overlapping) of n rows has a near half and a far half, the
+ * floor(n / 2) rows at each end across the axis (a set of one row has one
+ * half, that row), each a group entity (isa HalfN TYPERows) with its rows'
+ * members. A half is related like a row (to the adjacent objects in no
+ * row, and to adjacent halves) and always to its other half, so the
+ * half nearest the whiteboard is the one related to it, and the far half
+ * is the other end of the same rows. In data/worlds the taught front and
+ * back rows are these halves in every rowed classroom.
+ *
  * Group names: when options.names is a world, a computed group whose members
  * are exactly a world `group` statement's members takes that group's name
  * (the world's taught regions refer to it); every other computed group gets
@@ -229,6 +242,22 @@ typedef struct {
  * or -1 out of memory. */
 int cdsr_qsr_rows(const cdsr_qsr_input_t *in, const cdsr_vec2_t *centroid, double tolerance, cdsr_qsr_row_t **rows,
                   int **members);
+
+/* The halves of the rows' sets: a set is the rows of one type and axis
+ * whose spans along the axis overlap (within tolerance), transitively;
+ * its n rows, ordered across the axis, have a near half and a far half,
+ * the floor(n / 2) rows from each end (at least one; a set of one row has
+ * one half, that row). members[first .. first + nmembers - 1], in index
+ * order, are the half's rows' members; sibling is the other half's index
+ * (-1 for none). Up to 2 nrows halves. Returns their number with *halves
+ * and *hmembers malloc'd (caller frees; NULL when none), or -1 out of
+ * memory. */
+typedef struct {
+    int axis, first, nmembers;
+    int nrows, set_size, sibling;
+} cdsr_qsr_half_t;
+int cdsr_qsr_row_halves(const cdsr_qsr_input_t *in, const cdsr_vec2_t *centroid, const cdsr_qsr_row_t *rows,
+                        const int *members, int nrows, double tolerance, cdsr_qsr_half_t **halves, int **hmembers);
 
 /* The whole case of map into out (which is cleared first). report may be
  * NULL. Returns 0, or -1 with err naming the bad object or bound; out is

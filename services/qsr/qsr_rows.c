@@ -286,3 +286,105 @@ done:
     *members = mem;
     return nrows;
 }
+
+/* The rows' sets (qsr.h, "Halves"): rows of one type and axis whose spans
+ * along the axis overlap, transitively (union-find over row indices). */
+static int set_root(int *parent, int i)
+{
+    while (parent[i] != i)
+        i = parent[i] = parent[parent[i]];
+    return i;
+}
+
+static _Thread_local const double *across_of;
+
+static int cmp_across(const void *pa, const void *pb)
+{
+    int a = *(const int *)pa, b = *(const int *)pb;
+    if (across_of[a] != across_of[b])
+        return across_of[a] < across_of[b] ? -1 : 1;
+    return (a > b) - (a < b);
+}
+
+int cdsr_qsr_row_halves(const cdsr_qsr_input_t *in, const cdsr_vec2_t *centroid, const cdsr_qsr_row_t *rows,
+                        const int *members, int nrows, double tolerance, cdsr_qsr_half_t **halves, int **hmembers)
+{
+    *halves = NULL;
+    *hmembers = NULL;
+    if (nrows <= 0)
+        return 0;
+    int nmem = rows[nrows - 1].first + rows[nrows - 1].nmembers;
+    double *lo = malloc((size_t)nrows * sizeof *lo), *hi = malloc((size_t)nrows * sizeof *hi);
+    double *across = malloc((size_t)nrows * sizeof *across);
+    int *parent = malloc((size_t)nrows * sizeof *parent), *order = malloc((size_t)nrows * sizeof *order);
+    cdsr_qsr_half_t *out = malloc((size_t)(2 * nrows) * sizeof *out);
+    int *mem = malloc((size_t)(2 * nmem + 1) * sizeof *mem);
+    int nh = -1, nm = 0;
+    if (!lo || !hi || !across || !parent || !order || !out || !mem)
+        goto done;
+    for (int r = 0; r < nrows; r++) {
+        int ax = rows[r].axis;
+        lo[r] = INFINITY;
+        hi[r] = -INFINITY;
+        across[r] = 0.0;
+        for (int k = 0; k < rows[r].nmembers; k++) {
+            cdsr_vec2_t p = centroid[members[rows[r].first + k]];
+            lo[r] = fmin(lo[r], coord(p, ax));
+            hi[r] = fmax(hi[r], coord(p, ax));
+            across[r] += coord(p, 1 - ax) / rows[r].nmembers;
+        }
+        parent[r] = r;
+    }
+    for (int a = 0; a < nrows; a++)
+        for (int b = a + 1; b < nrows; b++)
+            if (rows[a].axis == rows[b].axis &&
+                strcmp(in->objects[members[rows[a].first]].type, in->objects[members[rows[b].first]].type) == 0 &&
+                fmax(lo[a], lo[b]) <= fmin(hi[a], hi[b]) + tolerance)
+                parent[set_root(parent, a)] = set_root(parent, b);
+    nh = 0;
+    for (int r = 0; r < nrows; r++) {
+        if (set_root(parent, r) != r)
+            continue;
+        int n = 0;
+        for (int q = 0; q < nrows; q++)
+            if (set_root(parent, q) == r)
+                order[n++] = q;
+        across_of = across;
+        qsort(order, (size_t)n, sizeof *order, cmp_across);
+        across_of = NULL;
+        /* The near and the far rows: floor(n / 2) from each end, so the
+         * two never share a row; one row is both, and one half. */
+        int k = n / 2 > 0 ? n / 2 : 1;
+        for (int side = 0; side < (n > 1 ? 2 : 1); side++) {
+            cdsr_qsr_half_t *h = &out[nh];
+            h->axis = rows[r].axis;
+            h->first = nm;
+            h->nmembers = 0;
+            h->nrows = k;
+            h->set_size = n;
+            h->sibling = n > 1 ? (side == 0 ? nh + 1 : nh - 1) : -1;
+            for (int t = 0; t < k; t++) {
+                const cdsr_qsr_row_t *row = &rows[order[side == 0 ? t : n - 1 - t]];
+                memcpy(mem + nm, members + row->first, (size_t)row->nmembers * sizeof *mem);
+                nm += row->nmembers;
+                h->nmembers += row->nmembers;
+            }
+            qsort(mem + h->first, (size_t)h->nmembers, sizeof *mem, cmp_int);
+            nh++;
+        }
+    }
+done:
+    free(lo);
+    free(hi);
+    free(across);
+    free(parent);
+    free(order);
+    if (nh <= 0) {
+        free(out);
+        free(mem);
+        return nh;
+    }
+    *halves = out;
+    *hmembers = mem;
+    return nh;
+}

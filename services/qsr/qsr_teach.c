@@ -10,6 +10,7 @@
 typedef struct {
     char name[CDSR_NAME_MAX];
     int first, n;             /* into a members list of object names */
+    bool half;                /* a half of a set of rows (isa P TYPERows) */
 } part_t;
 
 typedef struct {
@@ -26,6 +27,22 @@ static void parts_free(parts_t *p)
     free(p->members);
     free(p->text);
     memset(p, 0, sizeof *p);
+}
+
+/* Whether the case says (isa G TYPERows): a half of a set of rows. */
+static bool is_half(const cdsr_case_t *c, const char *g)
+{
+    char want[CDSR_CASE_FACT_MAX];
+    int wl = snprintf(want, sizeof want, "(isa %s ", g);
+    for (int i = 0; i < c->nfacts; i++) {
+        const char *t = c->facts[i].text;
+        if (strncmp(t, want, (size_t)wl) != 0)
+            continue;
+        size_t n = strlen(t);
+        if (n >= 5 && strcmp(t + n - 5, "Rows)") == 0)
+            return true;
+    }
+    return false;
 }
 
 /* The perceived case's groups (rows and blocks) with their members, from
@@ -50,6 +67,7 @@ static int parts_of_case(const cdsr_case_t *c, parts_t *p)
             snprintf(q->name, sizeof q->name, "%s", g);
             q->first = p->nmembers;
             q->n = 0;
+            q->half = is_half(c, g);
         }
         char *slot = p->text + (size_t)p->nmembers * CDSR_NAME_MAX;
         snprintf(slot, CDSR_NAME_MAX, "%s", m);
@@ -159,8 +177,13 @@ static bool restate(const char *expr, const cdsr_world_t *w, const cdsr_case_t *
             continue;
         double d = cdsr_vec2_dist(a, p);
         /* Nearest; among equals the part with the most members (the group
-         * itself when it is perceived whole). */
-        if (best < 0 || d < best_d - 1e-9 || (d < best_d + 1e-9 && q->n > parts->parts[best].n)) {
+         * itself when it is perceived whole), and of those a half of a set
+         * of rows before a row with the same members: the half says where
+         * in the room's rows it lies, which a target's rows can match
+         * whatever their number. */
+        const part_t *b = best >= 0 ? &parts->parts[best] : NULL;
+        bool more = b && (q->n > b->n || (q->n == b->n && q->half && !b->half));
+        if (!b || d < best_d - 1e-9 || (d < best_d + 1e-9 && more)) {
             best = g;
             best_d = d;
         }

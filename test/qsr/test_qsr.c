@@ -214,12 +214,15 @@ static void test_row_of_four_desks(void **state)
     cdsr_case_t c;
     cdsr_case_init(&c);
     cdsr_qsr_report_t rep;
-    /* Perceiving rows, the block is one line of desks: it is that row. */
+    /* Perceiving rows, the block is one line of desks: it is that row;
+     * a set of one row has one half, that row's desks. */
     assert_int_equal(cdsr_qsr_extract(m, &opt, &c, &rep, err), 0);
-    assert_int_equal(rep.ngroups, 1);
+    assert_int_equal(rep.ngroups, 2);
     assert_int_equal(rep.nrows, 1);
     assert_non_null(fact(&c, "(isa Row1 DeskRow)"));
     assert_int_equal(count_prefix(&c, "(groupMember Row1 "), 4);
+    assert_non_null(fact(&c, "(isa Half1 DeskRows)"));
+    assert_int_equal(count_prefix(&c, "(groupMember Half1 "), 4);
     /* The rest is about the block as adjacency makes it. */
     opt.rows = false;
     assert_int_equal(cdsr_qsr_extract(m, &opt, &c, &rep, err), 0);

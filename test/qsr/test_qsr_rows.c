@@ -36,7 +36,10 @@ static const char *ROOM =
     "boundary (YMaxXFewestFn Odd) (YMinXFewestFn Odd)\n"
     "region CDSR3 MidRegion\n"
     "boundary (XMidYMostFn Square) (YMinXFewestFn Square)\nboundary (YMinXFewestFn Square) (YMinXMostFn Square)\n"
-    "boundary (YMinXMostFn Square) (XMidYMostFn Square)\n";
+    "boundary (YMinXMostFn Square) (XMidYMostFn Square)\n"
+    "region CDSR4 FirstRowRegion\n"
+    "boundary (YMaxXFewestFn Front) (YMinXFewestFn Front)\nboundary (YMinXFewestFn Front) (YMinXMostFn Front)\n"
+    "boundary (YMinXMostFn Front) (YMaxXFewestFn Front)\n";
 
 static cdsr_world_t *room_world(void)
 {
@@ -129,6 +132,19 @@ static void check_rows(const cdsr_map_t *m)
     assert_true(related(&c, back, chairs) >= 1);
     /* A row stands for its desks: no row speaks of a desk of another row. */
     assert_int_equal(related(&c, front, "Desk4"), 0);
+    /* The halves of the three desk rows: the first row and the last, not
+     * the middle one; the near half is the one related to the board, and
+     * the two halves are related to each other though the middle row
+     * stands between them. */
+    char near[64], far[64];
+    assert_non_null(group_with(&c, "DeskRows", "Desk1", near));
+    assert_non_null(group_with(&c, "DeskRows", "Desk7", far));
+    assert_null(group_with(&c, "DeskRows", "Desk4", (char[64]){0}));
+    assert_non_null(group_with(&c, "ChairRows", "Chair7", (char[64]){0}));
+    assert_int_equal(related(&c, near, "Whiteboard1"), 2);
+    assert_int_equal(related(&c, far, "Whiteboard1"), 0);
+    assert_int_equal(related(&c, near, far), 2);
+    assert_int_equal(related(&c, near, front), 0);
     cdsr_case_clear(&c);
 }
 
@@ -194,10 +210,12 @@ static void test_regions_taught_on_rows(void **state)
     char err[CDSR_QSR_ERROR_MAX] = "", notes[1024] = "", front[64], back[64], want[256];
     assert_int_equal(cdsr_qsr_extract(m, &opt, &c, NULL, err), 0);
     cdsr_qsr_input_t in = cdsr_qsr_input_of_map(m);
-    assert_int_equal(cdsr_qsr_add_perceived_regions(&c, &in, w, &opt, notes, sizeof notes, err), 2);
-    assert_non_null(group_with(&c, "DeskRow", "Desk1", front));
+    assert_int_equal(cdsr_qsr_add_perceived_regions(&c, &in, w, &opt, notes, sizeof notes, err), 3);
+    /* The first row is also the near half of the rows (same members): the
+     * half is taught on, as it says where in the rows it lies. */
+    assert_non_null(group_with(&c, "DeskRows", "Desk1", front));
     assert_non_null(group_with(&c, "DeskRow", "Desk4", back));
-    /* Both rows: the front corners on the front row, the back ones on the back row. */
+    /* Both rows: the front corners on the front row (its half), the back ones on the back row. */
     snprintf(want, sizeof want, "(boundarySegment CDSR1 (YMaxXFewestFn %s) (YMinXFewestFn %s))", front, front);
     assert_true(has(&c, want));
     snprintf(want, sizeof want, "(boundarySegment CDSR1 (YMinXFewestFn %s) (YMinXMostFn %s))", front, back);
@@ -210,6 +228,8 @@ static void test_regions_taught_on_rows(void **state)
     assert_false(has(&c, "(regionType CDSR3 MidRegion)"));
     assert_non_null(strstr(notes, "CDSR3 MidRegion: (XMidYMostFn Square)"));
     assert_null(strchr(notes, '\n'));
+    snprintf(want, sizeof want, "(boundarySegment CDSR4 (YMaxXFewestFn %s) (YMinXFewestFn %s))", front, front);
+    assert_true(has(&c, want));
     cdsr_case_clear(&c);
     cdsr_map_free(m);
     cdsr_world_free(w);
