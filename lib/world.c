@@ -112,6 +112,12 @@ const cdsr_world_type_t *cdsr_world_types_find(const cdsr_world_types_t *types, 
     return NULL;
 }
 
+const char *cdsr_world_types_kind(const cdsr_world_types_t *types, const char *name)
+{
+    const cdsr_world_type_t *t = types ? cdsr_world_types_find(types, name) : NULL;
+    return t && t->kind[0] ? t->kind : NULL;
+}
+
 /* The library for a world named path; *lib NULL when none exists. */
 static cdsr_world_status_t default_types(const char *path, cdsr_world_types_t **lib, char *err)
 {

@@ -109,6 +109,7 @@ typedef struct {
     char name[CDSR_NAME_MAX];     /* "Desk" */
     double depth, width;          /* along the heading, across it */
     bool laser_visible;
+    char kind[CDSR_NAME_MAX];     /* its class ("Seating"; `class` statement), "" for none */
 } cdsr_world_type_t;
 
 /* A plain value: the caller owns it, nothing to free. */
@@ -122,6 +123,10 @@ typedef struct {
 cdsr_world_status_t cdsr_world_types_load(const char *path, cdsr_world_types_t *out, char *err);
 cdsr_world_status_t cdsr_world_types_parse(const char *text, const char *name, cdsr_world_types_t *out, char *err);
 const cdsr_world_type_t *cdsr_world_types_find(const cdsr_world_types_t *types, const char *name);
+/* The class of a type (`class KIND TYPE ...` in the library: kinds of
+ * things a substitute may stand in for, e.g. a Sofa for an Armchair), or
+ * NULL when the type is unknown or has none. types may be NULL. */
+const char *cdsr_world_types_kind(const cdsr_world_types_t *types, const char *name);
 /* The library cdsr_world_load(world_path) would use, into out (size n):
  * 0 when one was found, -1 when none exists. */
 int cdsr_world_types_locate(const char *world_path, char *out, size_t n);

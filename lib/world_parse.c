@@ -395,6 +395,33 @@ static int st_type(ctx_t *c)
     return 0;
 }
 
+/* `class KIND TYPE ...`: each TYPE, defined above in the same file, is of
+ * KIND (one kind a type). */
+static int st_class(ctx_t *c)
+{
+    const char *usage = "'class KIND TYPE ...'";
+    cdsr_world_types_t *t = c->local;
+    char kind[CDSR_NAME_MAX], name[CDSR_NAME_MAX];
+    if (get_name(c, 1, "the class KIND", kind) != 0)
+        return -1;
+    if (c->ntok <= 2)
+        return fail(c, col_of(c, 2), "expected at least one TYPE after KIND in %s", usage);
+    for (int i = 2; i < c->ntok; i++) {
+        if (get_name(c, i, "a TYPE", name) != 0)
+            return -1;
+        cdsr_world_type_t *ty = NULL;
+        for (int k = 0; k < t->ntypes && !ty; k++)
+            if (strcmp(t->types[k].name, name) == 0)
+                ty = &t->types[k];
+        if (!ty)
+            return fail(c, c->tok[i].col, "class %s: unknown type '%s' (define it with 'type' above)", kind, name);
+        if (ty->kind[0])
+            return fail(c, c->tok[i].col, "type '%s' is already of class %s", name, ty->kind);
+        snprintf(ty->kind, sizeof ty->kind, "%s", kind);
+    }
+    return 0;
+}
+
 static int st_single_name(ctx_t *c, const char *what, char *out, bool *have, where_t *at, const char *keyword)
 {
     if (*have)
@@ -681,8 +708,12 @@ static int statement(ctx_t *c)
     const token_t *k = &c->tok[0];
     char buf[48];
     if (c->types_only) {
+        if (tok_is(k, "class"))
+            return st_class(c);
         if (!tok_is(k, "type"))
-            return fail(c, k->col, "unexpected '%s': a type library holds only 'type NAME DEPTH WIDTH seen|unseen'",
+            return fail(c, k->col,
+                        "unexpected '%s': a type library holds only 'type NAME DEPTH WIDTH seen|unseen' and "
+                        "'class KIND TYPE ...'",
                         shown(k, buf));
         return st_type(c);
     }

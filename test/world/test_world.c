@@ -256,7 +256,23 @@ static void test_type_library(void **state)
     assert_int_equal(cdsr_world_types_parse("type A 1 1 seen\nobject X A 0 0 0\n", "lib", &t, err),
                      CDSR_WORLD_ERR_SYNTAX);
     assert_string_equal(err, "lib:2:1: unexpected 'object': a type library holds only 'type NAME DEPTH WIDTH "
-                             "seen|unseen'");
+                             "seen|unseen' and 'class KIND TYPE ...'");
+
+    /* Classes: a type of one kind, named after it is defined. */
+    assert_int_equal(cdsr_world_types_parse("type A 1 1 seen\ntype B 1 1 seen\ntype C 1 1 seen\nclass K A B\n", "lib",
+                                            &t, err),
+                     CDSR_WORLD_OK);
+    assert_string_equal(cdsr_world_types_kind(&t, "A"), "K");
+    assert_string_equal(cdsr_world_types_kind(&t, "B"), "K");
+    assert_null(cdsr_world_types_kind(&t, "C"));
+    assert_null(cdsr_world_types_kind(&t, "D"));
+    assert_null(cdsr_world_types_kind(NULL, "A"));
+    assert_int_equal(cdsr_world_types_parse("type A 1 1 seen\nclass K A Z\n", "lib", &t, err), CDSR_WORLD_ERR_SYNTAX);
+    assert_string_equal(err, "lib:2:11: class K: unknown type 'Z' (define it with 'type' above)");
+    assert_int_equal(cdsr_world_types_parse("type A 1 1 seen\nclass K A\nclass L A\n", "lib", &t, err),
+                     CDSR_WORLD_ERR_SYNTAX);
+    assert_string_equal(err, "lib:3:9: type 'A' is already of class K");
+    assert_int_equal(cdsr_world_types_parse("type A 1 1 seen\nclass K\n", "lib", &t, err), CDSR_WORLD_ERR_SYNTAX);
 
     /* The search: a world under data/worlds finds data/types.txt. */
     char where[256];
