@@ -63,6 +63,13 @@ static void usage(FILE *f)
             "  --no-strengths     SME ignores fact strengths\n"
             "  --no-type-guard    let an anchor entity map to a target entity of another type\n"
             "                     (the paper's setting; the guard is on by default)\n"
+            "  --types FILE       the type library whose classes (kinds of things) let an\n"
+            "                     anchor the room lacks map to another type of its kind, at a\n"
+            "                     cost (default: types.txt beside the library directory,\n"
+            "                     data/types.txt for data/library; none found: no classes)\n"
+            "  --no-fallbacks     a base whose mappings leave an anchor unplaced fails, rather\n"
+            "                     than answering with the anchor carried through the mapped\n"
+            "                     objects around it (at lower confidence, said in the message)\n"
             "  --exclude-base ROOM never use library room ROOM, nor its turned or mirrored\n"
             "                     copies (ROOM-rotDDD, ROOM-mirror), as a base (e.g. the\n"
             "                     room being shown, so its own taught regions do not answer)\n"
@@ -271,7 +278,9 @@ int main(int argc, char **argv)
         {"mappings", required_argument, NULL, 'm'},  {"budget-ms", required_argument, NULL, 'b'},
         {"no-strengths", no_argument, NULL, 's'},    {"exclude-base", required_argument, NULL, 'x'},
         {"no-type-guard", no_argument, NULL, 'g'},   {"orientations", required_argument, NULL, 'o'},
+        {"types", required_argument, NULL, 't'},     {"no-fallbacks", no_argument, NULL, 'f'},
         {NULL, 0, NULL, 0}};
+    const char *types_path = NULL;
     int o;
     while ((o = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
         char *end = NULL;
@@ -323,6 +332,12 @@ int main(int argc, char **argv)
         case 'g':
             s->topt.type_guard = false;
             break;
+        case 't':
+            types_path = optarg;
+            break;
+        case 'f':
+            s->topt.fallbacks = false;
+            break;
         default:
             usage(stderr);
             return 2;
@@ -341,6 +356,22 @@ int main(int argc, char **argv)
         CDSR_WARN("library %s has no taught room: every query will answer no-taught-room "
                   "(pass --library DIR, or teach one)",
                   libdir);
+    /* The classes of the type library the library's rooms were written
+     * with: libdir/x locates it as a world file there would (data/library
+     * -> data/types.txt). */
+    static cdsr_world_types_t kinds;
+    char probe[4200], where[4400];
+    snprintf(probe, sizeof probe, "%s/x", libdir);
+    if (types_path || cdsr_world_types_locate(probe, where, sizeof where) == 0) {
+        char werr[CDSR_WORLD_ERROR_MAX];
+        if (cdsr_world_types_load(types_path ? types_path : where, &kinds, werr) != CDSR_WORLD_OK) {
+            CDSR_ERROR("type library: %s", werr);
+            return 3;
+        }
+        s->topt.kinds = &kinds;
+    } else {
+        CDSR_WARN("no type library beside %s: no kinds of things, an anchor maps only to its own type", libdir);
+    }
     cdsr_case_init(&s->current);
     s->topt.cache = cdsr_transfer_cache_new();
     if (!s->topt.cache) {
@@ -357,8 +388,8 @@ int main(int argc, char **argv)
     cdsr_runtime_subscribe(s->rt, "REGION_TEACH", handle_teach, s);
     const char *types[8];
     int nt = cdsr_library_types(&s->lib, types, 8);
-    CDSR_INFO("ready: library %s, %d taught rooms, %d region types; choose %s, budget %lld ms", libdir,
-              s->lib.nentries, nt,
+    CDSR_INFO("ready: library %s, %d taught rooms, %d region types; kinds from %s; choose %s, budget %lld ms",
+              libdir, s->lib.nentries, nt, s->topt.kinds ? s->topt.kinds->path : "nowhere",
               s->topt.choice == CDSR_TRANSFER_CHOOSE_FIRST       ? "first"
               : s->topt.choice == CDSR_TRANSFER_CHOOSE_CONSENSUS ? "consensus"
                                                                  : "best",

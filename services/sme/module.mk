@@ -22,6 +22,7 @@ LIBRARY_SRCS := services/sme/library.c services/sme/library_write.c services/sme
 $(eval $(call library,cdsr_library,$(LIBRARY_SRCS)))
 LIBRARY_LIBS := $(LIB_cdsr_library) $(LIB_cdsr_overlap)
 TRANSFER_SRCS := services/sme/transfer.c services/sme/transfer_cache.c services/sme/transfer_choose.c \
+                 services/sme/transfer_kinds.c services/sme/transfer_fallback.c \
                  services/sme/transfer_content.c services/sme/orient.c
 $(eval $(call library,cdsr_transfer,$(TRANSFER_SRCS)))
 # The matches run on threads: no frame of the transfer's over 16 KB (large

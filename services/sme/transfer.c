@@ -31,6 +31,14 @@ void cdsr_transfer_options_default(cdsr_transfer_options_t *o)
     o->consensus_own = 0;
     o->orient_content_weight = 3;
     o->content_weight = 1;
+    o->kinds = NULL;
+    /* A substitute of the same kind, or a point carried by a fitted
+     * similarity, is a guess where a same-type anchor is an observation:
+     * such an answer should lose to a same-type one of comparable score
+     * and win only when nothing better exists. */
+    o->kind_cost = 0.7;
+    o->fallbacks = true;
+    o->fallback_cost = 0.5;
 }
 
 const char *cdsr_transfer_status_name(int status)
@@ -47,16 +55,31 @@ static int64_t now_us(void)
     return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
 }
 
-/* Appends to a result's message, keeping it NUL-terminated when full. */
+/* Appends to a string of n bytes, keeping it NUL-terminated when full. */
+static void vappend(char *buf, size_t n, const char *fmt, va_list ap)
+{
+    size_t len = strlen(buf);
+    if (len + 1 < n)
+        vsnprintf(buf + len, n - len, fmt, ap);
+}
+
+/* Appends to a result's message. */
 static void note(cdsr_transfer_result_t *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 static void note(cdsr_transfer_result_t *r, const char *fmt, ...)
 {
-    size_t len = strlen(r->message);
-    if (len + 1 >= sizeof r->message)
-        return;
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(r->message + len, sizeof r->message - len, fmt, ap);
+    vappend(r->message, sizeof r->message, fmt, ap);
+    va_end(ap);
+}
+
+/* Appends to what a result's answer used (its how). */
+static void note_how(cdsr_transfer_result_t *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void note_how(cdsr_transfer_result_t *r, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vappend(r->how, sizeof r->how, fmt, ap);
     va_end(ap);
 }
 
@@ -79,7 +102,8 @@ static bool mentions(const cdsr_case_t *c, const char *sym)
 
 /* The target as SME sees it: its facts without any region facts of its
  * own, plus (regionType <fresh> type). */
-int cdsr_transfer_make_target(const cdsr_case_t *target, const char *type, cdsr_sme_case_t **out, char *err)
+int cdsr_transfer_make_target(const cdsr_case_t *target, const char *type, const cdsr_world_types_t *kinds,
+                              cdsr_sme_case_t **out, char *err)
 {
     cdsr_case_t t;
     cdsr_case_init(&t);
@@ -92,6 +116,11 @@ int cdsr_transfer_make_target(const cdsr_case_t *target, const char *type, cdsr_
             snprintf(err, CDSR_SME_ERROR_MAX, "target: too many facts");
             return CDSR_SME_ELIMIT;
         }
+    if (cdsr_transfer_add_kind_facts(kinds, NULL, &t) != 0) {
+        cdsr_case_clear(&t);
+        snprintf(err, CDSR_SME_ERROR_MAX, "target: too many facts");
+        return CDSR_SME_ELIMIT;
+    }
     char fresh[64] = "QueryRegion";
     for (int k = 2; mentions(&t, fresh); k++)
         snprintf(fresh, sizeof fresh, "QueryRegion%d", k);
@@ -249,7 +278,8 @@ static int isa_facts(const cdsr_case_t *c, isa_t **out, int *n)
  * one room onto the rows of another (the types are constants to SME, and
  * swapping Desk and DeskRow is as consistent a mapping as keeping them).
  * Pointers into the isa tables. */
-static int type_exclusions(const cdsr_case_t *base, const cdsr_case_t *target, isa_t **bi, isa_t **ti,
+static int type_exclusions(const cdsr_case_t *base, const cdsr_case_t *target, const cdsr_world_types_t *kinds,
+                           char (*anchor)[CDSR_FACT_ARG_MAX], int nanchor, isa_t **bi, isa_t **ti,
                            cdsr_sme_pair_t **pairs, int *npairs)
 {
     int nb = 0, nt = 0;
@@ -279,8 +309,17 @@ static int type_exclusions(const cdsr_case_t *base, const cdsr_case_t *target, i
         if (seen)
             continue;
         const char *type = (*bi)[m].t;
+        /* Another type of the same kind may stand in (kind_cost) for an
+         * anchor entity whose own type the target lacks: a substitute is
+         * for what is missing, not a rival to what is there. */
+        bool stand_in = false;
+        for (int a = 0; a < nanchor && kinds && !stand_in; a++)
+            stand_in = strcmp(anchor[a], (*bi)[m].e) == 0;
+        for (int j = 0; j < nt && stand_in; j++)
+            stand_in = strcmp((*ti)[j].t, type) != 0;
         for (int j = 0; j < nt; j++) {
-            if (!first[j] || strcmp((*ti)[j].t, type) == 0)
+            if (!first[j] || strcmp((*ti)[j].t, type) == 0 ||
+                (stand_in && cdsr_transfer_same_kind(kinds, type, (*ti)[j].t)))
                 continue;
             /* A target entity with several types is excluded only when none is the type. */
             bool same = false;
@@ -320,17 +359,19 @@ typedef struct {
 } base_case_t;
 
 static void fetch_base_case(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *base,
-                            const cdsr_library_region_t *taught, int variant, base_case_t *b)
+                            const cdsr_library_region_t *taught, int variant, const cdsr_world_types_t *kinds,
+                            base_case_t *b)
 {
     b->err[0] = '\0';
     b->c = NULL;
     b->owned = false;
-    b->rc = cdsr_transfer_base_case(cache, generation, base, taught, variant, &b->c, &b->owned, b->err);
+    b->rc = cdsr_transfer_base_case(cache, generation, base, taught, variant, kinds, &b->c, &b->owned, b->err);
 }
 
 /* A variant's working storage, ~60 KB: on the heap, not on a matching
  * thread's stack. */
 typedef struct {
+    const cdsr_library_region_t *taught;
     cdsr_library_region_t turned;
     char names[2 * CDSR_TRANSFER_MAX_SEGMENTS][CDSR_FACT_ARG_MAX];
     const char *must[2 * CDSR_TRANSFER_MAX_SEGMENTS];
@@ -352,6 +393,7 @@ static int from_variant(const cdsr_library_entry_t *base, const cdsr_library_reg
         return CDSR_TRANSFER_INTERNAL_ERROR;
     }
     int status = CDSR_TRANSFER_INTERNAL_ERROR;
+    w->taught = taught;
     if (cdsr_orient_region(variant, taught, &w->turned) != 0)
         note(r, "base %s: an anchor expression is too long to turn; ", base->name);
     else if (bc->rc != 0)
@@ -359,6 +401,84 @@ static int from_variant(const cdsr_library_entry_t *base, const cdsr_library_reg
     else
         status = match_variant(base, variant, target, starget, bc, opt, w, r);
     free(w);
+    return status;
+}
+
+/* A mapping's transfer (its segments in segs, the polygon in r) into r.
+ * Its score loses kind_cost for each anchor entity it maps to a
+ * substitute of the same kind (transfer_kinds.c), noted. */
+static void accept(const cdsr_library_entry_t *base, int variant, const cdsr_sme_mapping_t *m, int rank,
+                   const cdsr_library_region_t *region, const cdsr_sme_case_t *sbase,
+                   const cdsr_sme_case_t *starget, const cdsr_case_t *target, const cdsr_transfer_options_t *opt,
+                   const cdsr_transfer_segment_t *segs, variant_work_t *w, cdsr_transfer_result_t *r)
+{
+    snprintf(r->base_room, sizeof r->base_room, "%s", base->name);
+    r->mapping_rank = rank;
+    r->sme_score = cdsr_sme_mapping_score(m);
+    r->score = normalised(opt->score_norm, r->sme_score, sbase, starget);
+    r->ncorrespondences = cdsr_sme_mapping_ncorrespondences(m);
+    r->ninferences = cdsr_sme_mapping_ninferences(m);
+    r->nsegments = region->nsegments;
+    r->orientation = variant;
+    memcpy(r->segments, segs, (size_t)region->nsegments * sizeof segs[0]);
+    r->nascended = 0;
+    r->how[0] = '\0';
+    char (*names)[CDSR_FACT_ARG_MAX] = w->names; /* the must-map list's storage: the same names */
+    int n = anchor_entities(region, names, 2 * CDSR_TRANSFER_MAX_SEGMENTS);
+    for (int i = 0; i < n && opt->kinds; i++) {
+        const char *te = cdsr_sme_mapping_target_of(m, names[i]);
+        char bt[CDSR_FACT_ARG_MAX], tt[CDSR_FACT_ARG_MAX];
+        if (!te || cdsr_transfer_case_type(&base->room, names[i], bt, sizeof bt) != 0 ||
+            cdsr_transfer_case_type(target, te, tt, sizeof tt) != 0 || !cdsr_transfer_same_kind(opt->kinds, bt, tt))
+            continue;
+        r->nascended++;
+        r->score *= opt->kind_cost;
+        note_how(r, "%s%s (%s) stands in for %s (%s), both %s, confidence x %.2g", r->how[0] ? "; " : "", te, tt,
+                 names[i], bt, cdsr_world_types_kind(opt->kinds, bt), opt->kind_cost);
+    }
+}
+
+/* No mapping covered the anchors: the best mapping SME finds without the
+ * pragmatic constraint (or res's best, when it had one), its unmapped
+ * anchor points carried through the mapped objects around them
+ * (transfer_fallback.c), at fallback_cost. */
+static int fall_back(const cdsr_library_entry_t *base, int variant, const cdsr_sme_result_t *res,
+                     const cdsr_sme_case_t *sbase, const cdsr_sme_case_t *starget, const cdsr_case_t *target,
+                     const cdsr_sme_options_t *so, const cdsr_transfer_options_t *opt, variant_work_t *w,
+                     cdsr_transfer_result_t *r)
+{
+    cdsr_sme_result_t *free_res = NULL;
+    char err[CDSR_SME_ERROR_MAX] = "";
+    if (cdsr_sme_result_nmappings(res) == 0) {
+        cdsr_sme_options_t loose = *so;
+        loose.must_map = NULL;
+        loose.nmust_map = 0;
+        loose.max_mappings = 1;
+        if (cdsr_sme_match(sbase, starget, &loose, &free_res, err) != 0 || cdsr_sme_result_nmappings(free_res) == 0) {
+            cdsr_sme_result_free(free_res);
+            note(r, "base %s: no fallback mapping%s%s; ", base->name, err[0] ? ": " : "", err);
+            return CDSR_TRANSFER_NO_MAPPING;
+        }
+        res = free_res;
+    }
+    const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(res, 0);
+    int carried = 0, fitted = 0, status = CDSR_TRANSFER_NO_MAPPING;
+    char why[512] = "";
+    r->mappings_tried++;
+    if (cdsr_transfer_fallback_segments(m, &w->turned, w->taught, &base->room, target, variant >= 4, w->segs,
+                                        &carried, &fitted, why, sizeof why) == 0 &&
+        polygon_of(w->segs, w->turned.nsegments, target, r, why, sizeof why) == 0) {
+        accept(base, variant, m, 0, &w->turned, sbase, starget, target, opt, w->segs, w, r);
+        r->ncarried = carried;
+        r->score *= opt->fallback_cost;
+        note_how(r, "%sFALLBACK: %d anchor point%s no mapping places carried by a similarity fitted to the "
+                    "%d mapped objects nearest each, confidence x %.2g",
+                 r->how[0] ? "; " : "", carried, carried == 1 ? "" : "s", fitted, opt->fallback_cost);
+        status = CDSR_TRANSFER_OK;
+    } else {
+        note(r, "base %s fallback: %s; ", base->name, why);
+    }
+    cdsr_sme_result_free(free_res);
     return status;
 }
 
@@ -385,7 +505,7 @@ static int match_variant(const cdsr_library_entry_t *base, int variant, const cd
     isa_t *bi = NULL, *ti = NULL;
     cdsr_sme_pair_t *excl = NULL;
     int nexcl = 0;
-    if (opt->type_guard && type_exclusions(&base->room, target, &bi, &ti, &excl, &nexcl) != 0) {
+    if (opt->type_guard && type_exclusions(&base->room, target, opt->kinds, names, nmust, &bi, &ti, &excl, &nexcl) != 0) {
         free(bi);
         free(ti);
         free(excl);
@@ -423,20 +543,14 @@ static int match_variant(const cdsr_library_entry_t *base, int variant, const cd
             r->mappings_tried++;
             if (segments_of_mapping(m, region, target, segs, why, sizeof why) == 0 &&
                 polygon_of(segs, region->nsegments, target, r, why, sizeof why) == 0) {
-                snprintf(r->base_room, sizeof r->base_room, "%s", base->name);
-                r->mapping_rank = i;
-                r->sme_score = cdsr_sme_mapping_score(m);
-                r->score = normalised(opt->score_norm, r->sme_score, sbase, starget);
-                r->ncorrespondences = cdsr_sme_mapping_ncorrespondences(m);
-                r->ninferences = cdsr_sme_mapping_ninferences(m);
-                r->nsegments = region->nsegments;
-                r->orientation = variant;
-                memcpy(r->segments, segs, (size_t)region->nsegments * sizeof segs[0]);
+                accept(base, variant, m, i, region, sbase, starget, target, opt, segs, w, r);
                 status = CDSR_TRANSFER_OK;
                 break;
             }
             note(r, "base %s mapping %d: %s; ", base->name, i, why);
         }
+        if (status != CDSR_TRANSFER_OK && opt->fallbacks)
+            status = fall_back(base, variant, res, sbase, starget, target, &so, opt, w, r);
         cdsr_sme_result_free(res);
     } while (0);
     free(excl);
@@ -545,7 +659,7 @@ static void plan_base(plan_t *p, const cdsr_library_entry_t *base, const cdsr_li
         p->ntry = ntry;
     }
     for (int i = 0; i < p->ntry; i++) {
-        fetch_base_case(cache, generation, base, region, p->order[i], &p->cases[i]);
+        fetch_base_case(cache, generation, base, region, p->order[i], opt->kinds, &p->cases[i]);
         p->into[i] = i == 0 ? r : &p->trials[i];
         if (i > 0)
             result_init(&p->trials[i], region->type);
@@ -731,6 +845,8 @@ static void result_init(cdsr_transfer_result_t *r, const char *type)
     r->bases_tried = r->mappings_tried = 0;
     r->elapsed_us = 0;
     r->content = 0;
+    r->nascended = r->ncarried = 0;
+    r->how[0] = '\0';
 }
 
 /* Whether a library entry is a base this query may use. */
@@ -760,7 +876,7 @@ int cdsr_transfer_from_base(const cdsr_library_entry_t *base, const cdsr_library
     }
     char err[CDSR_SME_ERROR_MAX] = "";
     cdsr_sme_case_t *st = NULL;
-    if (cdsr_transfer_make_target(target, region->type, &st, err) != 0) {
+    if (cdsr_transfer_make_target(target, region->type, opt->kinds, &st, err) != 0) {
         out->status = CDSR_TRANSFER_BAD_REQUEST;
         snprintf(out->message, sizeof out->message, "the target case is malformed: %s", err);
         return out->status;
@@ -858,7 +974,7 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
     char err[CDSR_SME_ERROR_MAX] = "";
     const cdsr_sme_case_t *st = NULL;
     bool st_owned = false;
-    if (cdsr_transfer_target_case(opt->cache, opt->target_key, target, type, &st, &st_owned, err) != 0) {
+    if (cdsr_transfer_target_case(opt->cache, opt->target_key, target, type, opt->kinds, &st, &st_owned, err) != 0) {
         out->status = CDSR_TRANSFER_BAD_REQUEST;
         snprintf(out->message, sizeof out->message, "the target case is malformed: %s", err);
         return out->status;
@@ -966,6 +1082,8 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
             note(out, ", the convex hull of its crossing segments");
         if (best->pieces > 1)
             note(out, ", the largest of the %d pieces the room cuts it into", best->pieces);
+        if (best->how[0])
+            note(out, "; %s", best->how);
         if (tried > 1 && opt->choice == CDSR_TRANSFER_CHOOSE_CONSENSUS && tried <= CDSR_TRANSFER_CHOOSE_MAX &&
             agreement[pick] > 0)
             note(out, "; %d bases tried, chosen by agreement with the others (mean overlap %.2f)", tried,

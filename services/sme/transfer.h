@@ -46,6 +46,7 @@
 #include "case.h"
 #include "library.h"
 #include "transfer_poly.h"
+#include "world.h"
 
 /* Statuses: the same values as lcmtypes/region_result_t.lcm. */
 enum {
@@ -120,6 +121,17 @@ typedef struct {
                                          exp(-this x content disagreement); 3 */
     double content_weight;            /* both rules: minus this x the transfer's content disagreement
                                          (cdsr_transfer_content_disagreement); 1 */
+    const cdsr_world_types_t *kinds;  /* the type library's classes (`class` statements; read, not
+                                         kept): each case gets (isaKind E KIND) for its (isa E T), and
+                                         the type guard lets an entity map to one of another type of
+                                         its kind; the same for a cache's whole life; NULL = none */
+    double kind_cost;                 /* a mapping's score x this for each anchor entity it maps to
+                                         another type of its kind; 0.7 */
+    bool fallbacks;                   /* when no mapping covers the anchors: the best mapping without
+                                         the pragmatic constraint, its unmapped anchors carried through a
+                                         similarity fitted to the mapped objects around them
+                                         (transfer_fallback.c); true */
+    double fallback_cost;             /* such an answer's score x this; 0.5 */
 } cdsr_transfer_options_t;
 
 void cdsr_transfer_options_default(cdsr_transfer_options_t *o);
@@ -147,6 +159,10 @@ typedef struct {
     int bases_tried, mappings_tried;
     int64_t elapsed_us;
     double content;                   /* the region's content disagreement with the base's (status OK) */
+    int nascended;                    /* anchor entities mapped to another type of their kind */
+    int ncarried;                     /* anchor points carried by the fallback's similarity (0: none) */
+    char how[512];                    /* which substitutes and fallback the answer used ("" for none);
+                                         cdsr_transfer_find's message ends with it */
 } cdsr_transfer_result_t;
 
 /* Finds type in target by analogy with the library (base_room NULL or ""

@@ -55,10 +55,11 @@ void cdsr_transfer_cache_free(cdsr_transfer_cache_t *c)
 }
 
 static int build_base(const cdsr_library_entry_t *e, const cdsr_library_region_t *r, int variant,
-                      cdsr_sme_case_t **out, char *err)
+                      const cdsr_world_types_t *kinds, cdsr_sme_case_t **out, char *err)
 {
     cdsr_case_t bc;
-    if (cdsr_library_entry_case(e, r, &bc) != 0 || cdsr_orient_case(variant, &bc) != 0) {
+    if (cdsr_library_entry_case(e, r, &bc) != 0 || cdsr_orient_case(variant, &bc) != 0 ||
+        cdsr_transfer_add_kind_facts(kinds, r, &bc) != 0) {
         cdsr_case_clear(&bc);
         snprintf(err, CDSR_SME_ERROR_MAX, "the base exceeds the case bounds");
         return CDSR_SME_ELIMIT;
@@ -95,8 +96,8 @@ bool cdsr_transfer_cache_reserve(cdsr_transfer_cache_t *cache, long generation, 
 }
 
 int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *e,
-                            const cdsr_library_region_t *r, int variant, const cdsr_sme_case_t **out, bool *owned,
-                            char *err)
+                            const cdsr_library_region_t *r, int variant, const cdsr_world_types_t *kinds,
+                            const cdsr_sme_case_t **out, bool *owned, char *err)
 {
     if (cache) {
         if (cache->generation != generation) {
@@ -112,7 +113,7 @@ int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const
             }
     }
     cdsr_sme_case_t *c = NULL;
-    int rc = build_base(e, r, variant, &c, err);
+    int rc = build_base(e, r, variant, kinds, &c, err);
     if (rc != 0)
         return rc;
     *out = c;
@@ -123,7 +124,7 @@ int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const
 }
 
 int cdsr_transfer_target_case(cdsr_transfer_cache_t *cache, int64_t key, const cdsr_case_t *target, const char *type,
-                              const cdsr_sme_case_t **out, bool *owned, char *err)
+                              const cdsr_world_types_t *kinds, const cdsr_sme_case_t **out, bool *owned, char *err)
 {
     bool use = cache && key != 0;
     if (use) {
@@ -139,7 +140,7 @@ int cdsr_transfer_target_case(cdsr_transfer_cache_t *cache, int64_t key, const c
             }
     }
     cdsr_sme_case_t *c = NULL;
-    int rc = cdsr_transfer_make_target(target, type, &c, err);
+    int rc = cdsr_transfer_make_target(target, type, kinds, &c, err);
     if (rc != 0)
         return rc;
     *out = c;
@@ -164,6 +165,10 @@ static void key_options(const cdsr_transfer_options_t *opt, cdsr_transfer_option
     k->consensus_own = opt->consensus_own;
     k->content_weight = opt->content_weight;
     k->orient_content_weight = opt->orient_content_weight;
+    k->kinds = opt->kinds;
+    k->kind_cost = opt->kind_cost;
+    k->fallbacks = opt->fallbacks;
+    k->fallback_cost = opt->fallback_cost;
 }
 
 static bool same_options(const cdsr_transfer_options_t *a, const cdsr_transfer_options_t *b)
@@ -172,7 +177,9 @@ static bool same_options(const cdsr_transfer_options_t *a, const cdsr_transfer_o
            a->type_guard == b->type_guard && a->orientations == b->orientations &&
            a->orient_tries == b->orient_tries && a->score_norm == b->score_norm &&
            a->consensus_power == b->consensus_power && a->consensus_own == b->consensus_own &&
-           a->content_weight == b->content_weight && a->orient_content_weight == b->orient_content_weight;
+           a->content_weight == b->content_weight && a->orient_content_weight == b->orient_content_weight &&
+           a->kinds == b->kinds && a->kind_cost == b->kind_cost && a->fallbacks == b->fallbacks &&
+           a->fallback_cost == b->fallback_cost;
 }
 
 static answer_t *find_answer(cdsr_transfer_cache_t *c, long generation, int64_t key, const char *type,

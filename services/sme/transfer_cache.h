@@ -10,8 +10,8 @@
  * when it holds it for this library generation, else built (and kept when
  * cache is not NULL). *owned says whether the caller must free it. */
 int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *e,
-                            const cdsr_library_region_t *r, int variant, const cdsr_sme_case_t **out, bool *owned,
-                            char *err);
+                            const cdsr_library_region_t *r, int variant, const cdsr_world_types_t *kinds,
+                            const cdsr_sme_case_t **out, bool *owned, char *err);
 /* Makes room for n more base cases of this library generation (dropping
  * the kept ones when fewer slots are free), so that n cases fetched in a
  * row all stay valid until used; false when n cannot fit. NULL cache:
@@ -20,9 +20,33 @@ bool cdsr_transfer_cache_reserve(cdsr_transfer_cache_t *cache, long generation, 
 /* The same for the target with (regionType <fresh> type) added; key 0 is
  * never cached. */
 int cdsr_transfer_target_case(cdsr_transfer_cache_t *cache, int64_t key, const cdsr_case_t *target, const char *type,
-                              const cdsr_sme_case_t **out, bool *owned, char *err);
+                              const cdsr_world_types_t *kinds, const cdsr_sme_case_t **out, bool *owned, char *err);
 /* Builds the target's SME case (what the cache keeps). */
-int cdsr_transfer_make_target(const cdsr_case_t *target, const char *type, cdsr_sme_case_t **out, char *err);
+int cdsr_transfer_make_target(const cdsr_case_t *target, const char *type, const cdsr_world_types_t *kinds,
+                              cdsr_sme_case_t **out, char *err);
+
+/* Kinds of things (transfer_kinds.c). (isaKind E KIND) added to c for each
+ * of its (isa E T) whose T has a kind, E one of only's anchor entities
+ * when only is not NULL (a base: only an anchor may be stood in for): 0, or
+ * -1 when c is full. */
+int cdsr_transfer_add_kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region_t *only, cdsr_case_t *c);
+/* Whether types a and b differ but share a kind. */
+bool cdsr_transfer_same_kind(const cdsr_world_types_t *kinds, const char *a, const char *b);
+/* An entity's first (isa E T) type in c into out (n bytes): 0, or -1 when
+ * it has none. */
+int cdsr_transfer_case_type(const cdsr_case_t *c, const char *entity, char *out, size_t n);
+
+/* The fallback (transfer_fallback.c): the segments of turned (the region
+ * as the orientation variant names it; taught, as taught) under mapping m,
+ * each endpoint the mapped entity's anchor in target where it has one,
+ * else the taught point in base carried through a similarity (mirrored
+ * when the variant is) fitted to the mapped objects nearest it. 0 with
+ * *carried points carried and *fitted the most pairs a fit used, or -1
+ * with why. */
+int cdsr_transfer_fallback_segments(const cdsr_sme_mapping_t *m, const cdsr_library_region_t *turned,
+                                    const cdsr_library_region_t *taught, const cdsr_case_t *base,
+                                    const cdsr_case_t *target, bool mirrored, cdsr_transfer_segment_t *segs,
+                                    int *carried, int *fitted, char *why, size_t whylen);
 
 /* Whole answers of cdsr_transfer_find, per (library generation, target
  * key, region type, base room, every option that changes the answer), so a

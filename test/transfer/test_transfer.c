@@ -204,13 +204,36 @@ static void test_figure3_closed_region(void **state)
     fig3_target_case(&target, 1.5);
     assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &target, NULL, r), CDSR_TRANSFER_OK);
     assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 0.5, 1e-9);
-    /* A target without Desk11's anchors: the mapping cannot place the region. */
+    /* A target without Desk11's anchors: the mapping cannot place the
+     * region, without the fallback. */
     cdsr_case_clear(&target);
     cdsr_case_init(&target);
     add_facts(&target, fig3_target);
     box_anchors(&target, "Desk12", 1, 1, 2, 2);
-    assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &target, NULL, r), CDSR_TRANSFER_NO_MAPPING);
+    cdsr_transfer_options_t o;
+    cdsr_transfer_options_default(&o);
+    o.fallbacks = false;
+    assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &target, &o, r), CDSR_TRANSFER_NO_MAPPING);
     assert_non_null(strstr(r->message, "no anchor (XMinYMostFn Desk11)"));
+    assert_int_equal(r->ncarried, 0);
+    /* With it, Desk1's two corners are carried by the one mapped object
+     * with a place, Desk2 -> Desk12, whose boxes coincide: a shift by 0,
+     * so the gap [2,3] x [1,2] as before, at half the confidence. */
+    double full = 0;
+    cdsr_case_t whole;
+    fig3_target_case(&whole, 3);
+    assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &whole, NULL, r), CDSR_TRANSFER_OK);
+    full = r->score;
+    cdsr_case_clear(&whole);
+    o.fallbacks = true;
+    assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &target, &o, r), CDSR_TRANSFER_OK);
+    assert_int_equal(r->ncarried, 2);
+    assert_non_null(strstr(r->how, "FALLBACK: 2 anchor points"));
+    assert_non_null(strstr(r->how, "fitted to the 1 mapped objects"));
+    assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 1.0, 1e-9);
+    for (int i = 0; i < r->polygon.n; i++)
+        assert_true(r->polygon.v[i].x >= 2 - 1e-9 && r->polygon.v[i].x <= 3 + 1e-9);
+    assert_true(r->score < full);
     free(r);
     cdsr_case_clear(&target);
     cdsr_library_entry_free(&e);
@@ -266,12 +289,15 @@ static void test_fallback_to_next_base(void **state)
     assert_int_equal(r->bases_tried, 2);
     assert_non_null(strstr(r->message, "a-chairs"));
     assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 1.0, 1e-9);
-    /* Named base: only that one. */
-    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", "a-chairs", NULL, r), CDSR_TRANSFER_NO_MAPPING);
+    /* Named base: only that one (without the fallback, which could carry
+     * Chair3's corners through the chairs around it). */
+    cdsr_transfer_options_t o;
+    cdsr_transfer_options_default(&o);
+    o.fallbacks = false;
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", "a-chairs", &o, r), CDSR_TRANSFER_NO_MAPPING);
     assert_int_equal(r->bases_tried, 1);
     assert_int_equal(r->polygon.n, 0);
     /* Excluded: a-chairs never tried. */
-    cdsr_transfer_options_t o;
     cdsr_transfer_options_default(&o);
     o.exclude_base = "a-chairs";
     o.choice = CDSR_TRANSFER_CHOOSE_FIRST;
@@ -386,6 +412,7 @@ static void test_error_statuses(void **state)
     cdsr_transfer_options_t o;
     cdsr_transfer_options_default(&o);
     o.budget_us = 1;
+    o.fallbacks = false; /* y-chairs must fail for the search to time out with nothing */
     assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_TIMED_OUT);
     assert_string_equal(r->base_room, "b-desks");
     assert_int_equal(r->bases_tried, 1);
@@ -532,6 +559,66 @@ static void test_type_guard(void **state)
     cdsr_case_clear(&t);
 }
 
+/* Kinds of things: the region is anchored on an armchair A beside desk
+ * B; the target has no armchair but a sofa S beside its desk D. Without
+ * classes the guard keeps A off S (no mapping, the fallback off); with
+ * Seating over both, S stands in for A at kind_cost, the region on S's
+ * box [3,4] x [1,2] (area 0.5, a triangle of its corners). A target with
+ * an armchair too keeps A on it: a substitute is for what is missing. */
+static void test_kinds(void **state)
+{
+    (void)state;
+    cdsr_world_types_t kinds;
+    char werr[CDSR_WORLD_ERROR_MAX];
+    assert_int_equal(cdsr_world_types_parse("type Armchair 1 1 seen\ntype Sofa 1 2 seen\ntype Desk 1 1 unseen\n"
+                                            "class Seating Armchair Sofa\n",
+                                            "kinds", &kinds, werr),
+                     CDSR_WORLD_OK);
+    cdsr_case_t b, t, t2;
+    cdsr_case_init(&b);
+    cdsr_case_init(&t);
+    cdsr_case_init(&t2);
+    const char *bf[] = {"(isa A Armchair)", "(isa B Desk)", "(left A B)", "(regionType R LivingRegion)",
+                        "(boundarySegment R (XMinYMostFn A) (XMaxYMostFn A))",
+                        "(boundarySegment R (XMaxYMostFn A) (XMaxYFewestFn A))", NULL};
+    const char *tf[] = {"(isa S Sofa)", "(isa D Desk)", "(left S D)", NULL};
+    const char *tf2[] = {"(isa S Sofa)", "(isa D Desk)", "(left S D)", "(isa C Armchair)", "(left C D)", NULL};
+    add_facts(&b, bf);
+    add_facts(&t, tf);
+    add_facts(&t2, tf2);
+    box_anchors(&b, "A", 0, 0, 1, 1);
+    box_anchors(&b, "B", 2, 0, 3, 1);
+    box_anchors(&t, "S", 3, 1, 4, 2);
+    box_anchors(&t, "D", 5, 1, 6, 2);
+    box_anchors(&t2, "S", 3, 1, 4, 2);
+    box_anchors(&t2, "D", 5, 1, 6, 2);
+    box_anchors(&t2, "C", 0, 4, 1, 5);
+    cdsr_library_entry_t e;
+    char err[CDSR_LIBRARY_ERROR_MAX];
+    assert_int_equal(cdsr_library_entry_from_case(&e, "armchair", &b, err, sizeof err), 0);
+    cdsr_transfer_options_t o;
+    cdsr_transfer_options_default(&o);
+    o.fallbacks = false;
+    o.orientations = false;
+    cdsr_transfer_result_t *r = malloc(sizeof *r);
+    assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &t, &o, r), CDSR_TRANSFER_NO_MAPPING);
+    o.kinds = &kinds;
+    assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &t, &o, r), CDSR_TRANSFER_OK);
+    assert_int_equal(r->nascended, 1);
+    assert_string_equal(r->segments[0].from, "(XMinYMostFn S)");
+    assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 0.5, 1e-9);
+    assert_non_null(strstr(r->how, "S (Sofa) stands in for A (Armchair), both Seating"));
+    assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &t2, &o, r), CDSR_TRANSFER_OK);
+    assert_int_equal(r->nascended, 0);
+    assert_string_equal(r->segments[0].from, "(XMinYMostFn C)");
+    assert_string_equal(r->how, "");
+    free(r);
+    cdsr_library_entry_free(&e);
+    cdsr_case_clear(&b);
+    cdsr_case_clear(&t);
+    cdsr_case_clear(&t2);
+}
+
 /* A failed base never wins the choice: a-chairs fails (Chair3 is known
  * only by its type, which the target lacks), b-desks transfers. With its
  * Desk3 placed and the target's desks typed, b-desks' region differs in
@@ -608,6 +695,7 @@ static void test_budget_keeps_each_base_trial(void **state)
     cdsr_transfer_options_t o;
     cdsr_transfer_options_default(&o);
     o.budget_us = 1;
+    o.fallbacks = false; /* y-chairs must fail for the search to time out with nothing */
     cdsr_transfer_result_t *r = malloc(sizeof *r);
     assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_TIMED_OUT);
     assert_int_equal(r->bases_tried, 1);
@@ -669,6 +757,7 @@ int main(void)
         cmocka_unit_test(test_error_statuses),
         cmocka_unit_test(test_cache),
         cmocka_unit_test(test_type_guard),
+        cmocka_unit_test(test_kinds),
         cmocka_unit_test(test_failed_base_never_chosen),
         cmocka_unit_test(test_budget_keeps_each_base_trial),
         cmocka_unit_test(test_type_guard_every_entity),

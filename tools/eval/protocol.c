@@ -475,9 +475,28 @@ static bool query_agrees(const cdsr_library_t *lib, const cdsr_eval_room_t *room
     return true;
 }
 
+/* The kinds of things (the `class` statements of the type library the
+ * targets' world files use, data/types.txt), as the query path has them
+ * (cdsr-sme reads the one beside its library): malloc'd, NULL when none. */
+static cdsr_world_types_t *load_kinds(const cdsr_eval_rooms_t *targets)
+{
+    char where[1100], e[CDSR_WORLD_ERROR_MAX];
+    for (int i = 0; i < targets->nrooms; i++) {
+        if (!targets->rooms[i].ok || cdsr_world_types_locate(targets->rooms[i].path, where, sizeof where) != 0)
+            continue;
+        cdsr_world_types_t *k = malloc(sizeof *k);
+        if (k && cdsr_world_types_load(where, k, e) == CDSR_WORLD_OK)
+            return k;
+        free(k);
+        return NULL;
+    }
+    return NULL;
+}
+
 int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, cdsr_eval_run_options_t *o,
                   cdsr_eval_results_t *res, char *err, size_t errlen)
 {
+    cdsr_world_types_t *kinds = load_kinds(targets);
     int total = 0, done = 0;
     if (o) o->chosen_disagreements = 0;
     for (int i = 0; i < targets->nrooms; i++) {
@@ -496,6 +515,7 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
         free(names);
         free(t);
         free(view);
+        free(kinds);
         cdsr_transfer_cache_free(cache);
         snprintf(err, errlen, "out of memory");
         return -1;
@@ -516,6 +536,8 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
             topt.exclude_base = w->name;
             topt.cache = cache;
             topt.target_key = i + 1;
+            topt.kinds = o && o->no_kinds ? NULL : kinds;
+            topt.fallbacks = !(o && o->no_fallbacks);
             /* transferred: every other taught room with the type. The chosen
              * base is the query path's rule (cdsr_transfer_choose) applied to
              * these same transfers, in library order, which is the order of
@@ -587,6 +609,7 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
     free(allp);
     free(names);
     free(view);
+    free(kinds);
     cdsr_transfer_cache_free(cache);
     return rc ? -1 : done;
 }

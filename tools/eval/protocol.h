@@ -117,6 +117,8 @@ typedef struct {
     void *user;
     bool check_chosen;                 /* also ask cdsr_transfer_find() and count disagreements */
     int chosen_disagreements;          /* out: instances where it answered another base or polygon */
+    bool no_kinds;                     /* transfer without the type library's classes */
+    bool no_fallbacks;                 /* transfer without the unplaced-anchor fallback */
 } cdsr_eval_run_options_t;
 
 /* Evaluates every instance of the built target rooms against lib, adding

@@ -1,0 +1,70 @@
+/* Kinds of things in the transfer (transfer_cache.h): the type library's
+ * classes as facts SME can align. (isaKind Armchair1 Seating) in the base
+ * and (isaKind Sofa1 Seating) in the target are identical relations over
+ * the shared kind, so SME can put the armchair and the sofa in
+ * correspondence where the room has no armchair: the types meet at their
+ * nearest common class, SME's "minimal ascension" written as facts. */
+#include "transfer_cache.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "library_fact.h"
+
+/* Whether entity anchors one of region's boundary points. */
+static bool anchors(const cdsr_library_region_t *region, const char *entity)
+{
+    for (int s = 0; s < region->nsegments; s++)
+        for (int k = 0; k < 2; k++) {
+            char fn[CDSR_FACT_ARG_MAX], ent[CDSR_FACT_ARG_MAX];
+            if (cdsr_fact_anchor(k ? region->to[s] : region->from[s], fn, ent, sizeof fn) == 0 &&
+                strcmp(ent, entity) == 0)
+                return true;
+        }
+    return false;
+}
+
+int cdsr_transfer_add_kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region_t *only, cdsr_case_t *c)
+{
+    if (!kinds)
+        return 0;
+    int n = c->nfacts; /* the facts added are not isa facts: only the case's own are read */
+    for (int i = 0; i < n; i++) {
+        if (strncmp(c->facts[i].text, "(isa ", 5) != 0)
+            continue;
+        cdsr_fact_parts_t p;
+        char err[64];
+        if (cdsr_fact_split(c->facts[i].text, &p, err, sizeof err) != 0 || p.nargs != 2 || p.args[0][0] == '(')
+            continue;
+        const char *kind = cdsr_world_types_kind(kinds, p.args[1]);
+        if (!kind || (only && !anchors(only, p.args[0])))
+            continue;
+        char fact[CDSR_CASE_FACT_MAX];
+        snprintf(fact, sizeof fact, "(isaKind %s %s)", p.args[0], kind);
+        if (cdsr_case_add_fact(c, fact, false, 1.0) != 0)
+            return -1;
+    }
+    return 0;
+}
+
+bool cdsr_transfer_same_kind(const cdsr_world_types_t *kinds, const char *a, const char *b)
+{
+    const char *ka = cdsr_world_types_kind(kinds, a), *kb = cdsr_world_types_kind(kinds, b);
+    return ka && kb && strcmp(a, b) != 0 && strcmp(ka, kb) == 0;
+}
+
+int cdsr_transfer_case_type(const cdsr_case_t *c, const char *entity, char *out, size_t n)
+{
+    size_t len = strlen(entity);
+    for (int i = 0; i < c->nfacts; i++) {
+        const char *t = c->facts[i].text;
+        if (strncmp(t, "(isa ", 5) != 0 || strncmp(t + 5, entity, len) != 0 || t[5 + len] != ' ')
+            continue;
+        const char *ty = t + 6 + len, *end = strchr(ty, ')');
+        if (!end || end == ty || memchr(ty, ' ', (size_t)(end - ty)) || memchr(ty, '(', (size_t)(end - ty)))
+            continue;
+        snprintf(out, n, "%.*s", (int)(end - ty), ty);
+        return 0;
+    }
+    return -1;
+}
