@@ -23,6 +23,7 @@ sys.path.insert(0, HERE)
 
 import classrooms as C  # noqa: E402
 import geom2d as g  # noqa: E402
+import flats as F  # noqa: E402
 import others as O  # noqa: E402
 from room import MIN_CLEAR  # noqa: E402
 
@@ -71,6 +72,14 @@ ROOMS = [
     ("meeting-long", O.meeting_long, False, 180, "long table of two, screen on the far wall, sofa corner"),
     ("lab-computers", O.lab_computers, False, 0, "computer lab, workstations in an L, meeting table"),
     ("lab-teaching", O.lab_teaching, False, 90, "teaching lab, workstation rows facing a screen"),
+    # studios and flats unlike the first four (issue 15); flat-sofa and
+    # flat-ell-bare are held out of any tuning of the transfer
+    ("studio-nobook", F.studio_nobook, False, 0, "no bookshelf: a cupboard by the desk"),
+    ("studio-noarm", F.studio_noarm, False, 0, "no armchair; extra chairs, a plant"),
+    ("flat-ell", F.flat_ell, False, 0, "L-shaped, the bed in the arm; no bookshelf"),
+    ("studio-big", F.studio_big, False, 180, "more of everything: stools, two armchairs, two bookshelves"),
+    ("flat-sofa", F.flat_sofa, False, 0, "held out: no armchair, no wardrobe"),
+    ("flat-ell-bare", F.flat_ell_bare, True, 0, "held out: L-shaped, no bookshelf, cupboard, wardrobe or armchair"),
 ]
 
 REGION_TYPES = {
