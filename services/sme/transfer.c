@@ -462,18 +462,21 @@ static int fall_back(const cdsr_library_entry_t *base, int variant, const cdsr_s
         res = free_res;
     }
     const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(res, 0);
-    int carried = 0, fitted = 0, status = CDSR_TRANSFER_NO_MAPPING;
+    int carried = 0, fitted = 0, reanchored = 0, status = CDSR_TRANSFER_NO_MAPPING;
     char why[512] = "";
     r->mappings_tried++;
-    if (cdsr_transfer_fallback_segments(m, &w->turned, w->taught, &base->room, target, variant >= 4, w->segs,
-                                        &carried, &fitted, why, sizeof why) == 0 &&
+    if (cdsr_transfer_fallback_segments(m, &w->turned, w->taught, &base->room, target, variant, w->segs, &carried,
+                                        &fitted, &reanchored, why, sizeof why) == 0 &&
         polygon_of(w->segs, w->turned.nsegments, target, r, why, sizeof why) == 0) {
         accept(base, variant, m, 0, &w->turned, sbase, starget, target, opt, w->segs, w, r);
         r->ncarried = carried;
         r->score *= opt->fallback_cost;
-        note_how(r, "%sFALLBACK: %d anchor point%s no mapping places carried by a similarity fitted to the "
-                    "%d mapped objects nearest each, confidence x %.2g",
-                 r->how[0] ? "; " : "", carried, carried == 1 ? "" : "s", fitted, opt->fallback_cost);
+        note_how(r,
+                 "%sFALLBACK: %d anchor point%s no mapping places carried through the mapped objects around "
+                 "them (%d by a similarity fitted to the %d nearest, %d re-anchored on the nearest one), "
+                 "confidence x %.2g",
+                 r->how[0] ? "; " : "", carried, carried == 1 ? "" : "s", carried - reanchored, fitted, reanchored,
+                 opt->fallback_cost);
         status = CDSR_TRANSFER_OK;
     } else {
         note(r, "base %s fallback: %s; ", base->name, why);
@@ -576,8 +579,10 @@ static double content_of(const cdsr_library_entry_t *base, const cdsr_library_re
     return content;
 }
 
-static double taught_content(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
-                             const cdsr_case_t *target, const cdsr_polygon_t *found, cdsr_transfer_segment_t *segs)
+/* The region as taught, in its base (segs: working storage): 0, or -1
+ * when its anchors or polygon cannot be made. */
+static int taught_polygon(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
+                          cdsr_transfer_segment_t *segs, cdsr_polygon_t *p)
 {
     for (int s = 0; s < region->nsegments; s++)
         for (int k = 0; k < 2; k++) {
@@ -587,18 +592,43 @@ static double taught_content(const cdsr_library_entry_t *base, const cdsr_librar
             if (cdsr_fact_anchor(x, fn, ent, sizeof fn) == 0)
                 an = cdsr_case_find_anchor(&base->room, ent, fn);
             if (!an)
-                return 0;
+                return -1;
             snprintf(k ? segs[s].to : segs[s].from, CDSR_TRANSFER_EXPR_MAX, "%s", x);
             if (k)
                 segs[s].b = an->point;
             else
                 segs[s].a = an->point;
         }
-    cdsr_polygon_t p;
     char why[256];
-    if (cdsr_transfer_chain(segs, region->nsegments, &p, why, sizeof why) != 0 || cdsr_transfer_make_simple(&p) < 0)
+    if (cdsr_transfer_chain(segs, region->nsegments, p, why, sizeof why) != 0 || cdsr_transfer_make_simple(p) < 0)
+        return -1;
+    return 0;
+}
+
+static double taught_content(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
+                             const cdsr_case_t *target, const cdsr_polygon_t *found, cdsr_transfer_segment_t *segs)
+{
+    cdsr_polygon_t p;
+    if (taught_polygon(base, region, segs, &p) != 0)
         return 0;
     return cdsr_transfer_content_disagreement(&base->room, &p, target, found);
+}
+
+/* A fallback answer that holds what the taught region does not: refused
+ * (cdsr_transfer_foreign_content). 1 refused (noted), 0 kept or unknown. */
+static int foreign(const cdsr_library_entry_t *base, const cdsr_library_region_t *region, const cdsr_case_t *target,
+                   const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
+{
+    cdsr_transfer_segment_t *segs = malloc(CDSR_TRANSFER_MAX_SEGMENTS * sizeof *segs);
+    cdsr_polygon_t *p = malloc(sizeof *p);
+    char why[256] = "";
+    int bad = segs && p && taught_polygon(base, region, segs, p) == 0 &&
+              cdsr_transfer_foreign_content(&base->room, p, target, &r->polygon, opt->kinds, why, sizeof why);
+    free(segs);
+    free(p);
+    if (bad)
+        note(r, "base %s: %s; ", base->name, why);
+    return bad;
 }
 
 /* A base's orientation variants to match: the plan made before any
@@ -681,6 +711,10 @@ static void run_variant(plan_t *p, int i, const cdsr_case_t *target, const cdsr_
 {
     cdsr_transfer_result_t *into = p->into[i];
     int s = from_variant(p->base, p->region, p->order[i], target, starget, &p->cases[i], opt, into);
+    if (s == CDSR_TRANSFER_OK && into->ncarried > 0 && foreign(p->base, p->region, target, opt, into)) {
+        s = CDSR_TRANSFER_NO_MAPPING;
+        into->polygon.n = 0;
+    }
     if (s == CDSR_TRANSFER_OK)
         into->content = content_of(p->base, p->region, target, &into->polygon);
     p->st[i] = s;

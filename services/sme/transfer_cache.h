@@ -37,16 +37,25 @@ bool cdsr_transfer_same_kind(const cdsr_world_types_t *kinds, const char *a, con
 int cdsr_transfer_case_type(const cdsr_case_t *c, const char *entity, char *out, size_t n);
 
 /* The fallback (transfer_fallback.c): the segments of turned (the region
- * as the orientation variant names it; taught, as taught) under mapping m,
- * each endpoint the mapped entity's anchor in target where it has one,
- * else the taught point in base carried through a similarity (mirrored
- * when the variant is) fitted to the mapped objects nearest it. 0 with
- * *carried points carried and *fitted the most pairs a fit used, or -1
- * with why. */
+ * as orientation variant `variant` names it; taught, as taught) under
+ * mapping m, each endpoint the mapped entity's anchor in target where it
+ * has one, else the taught point in base carried through a similarity
+ * (mirrored when the variant is) fitted to the mapped objects nearest it,
+ * or, where they fit none, moved with the nearest one. 0 with *carried
+ * distinct points carried (*reanchored of them moved with the nearest
+ * object) and *fitted the most pairs a fit used, or -1 with why. */
 int cdsr_transfer_fallback_segments(const cdsr_sme_mapping_t *m, const cdsr_library_region_t *turned,
                                     const cdsr_library_region_t *taught, const cdsr_case_t *base,
-                                    const cdsr_case_t *target, bool mirrored, cdsr_transfer_segment_t *segs,
-                                    int *carried, int *fitted, char *why, size_t whylen);
+                                    const cdsr_case_t *target, int variant, cdsr_transfer_segment_t *segs,
+                                    int *carried, int *fitted, int *reanchored, char *why, size_t whylen);
+/* The fallback's content check: 1 (why says which) when found holds (by
+ * centroid) an object of a type the base room has but its taught region
+ * holds none of, nor of that type's kind (kinds may be NULL); else 0. A
+ * region carried through a loose fit must not reach over objects that do
+ * not define it (the kitchen's wedge across the living room). */
+int cdsr_transfer_foreign_content(const cdsr_case_t *base, const cdsr_polygon_t *taught, const cdsr_case_t *target,
+                                  const cdsr_polygon_t *found, const cdsr_world_types_t *kinds, char *why,
+                                  size_t whylen);
 
 /* Whole answers of cdsr_transfer_find, per (library generation, target
  * key, region type, base room, every option that changes the answer), so a

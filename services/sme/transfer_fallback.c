@@ -8,8 +8,10 @@
  * mirrored, a little larger), and a similarity (rotation, uniform scale,
  * translation, with the reflection of the mapping's orientation variant)
  * is the most a handful of point pairs determine without bending the
- * region. With a single mapped object near, the point moves with it (the
- * region re-anchored on its nearest mapped neighbour). Every other endpoint
+ * region. Where they fit no likeness (a single mapped object near, or a
+ * scale out of bounds), the point moves with its nearest mapped object
+ * (the region re-anchored on its nearest mapped neighbour), turned as the
+ * mapping's orientation variant turns the base. Every other endpoint
  * is the mapped entity's own anchor, as the candidate inference gives it. */
 #include "transfer_cache.h"
 
@@ -76,17 +78,33 @@ static int by_distance(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* The offset (dx, dy) in the base turned as orientation variant v says
+ * (orient.h: mirror x when v >= 4, then (v & 3) x 90 degrees
+ * counter-clockwise). */
+static cdsr_vec2_t turn(int v, double dx, double dy)
+{
+    if (v >= 4)
+        dx = -dx;
+    for (int k = 0; k < (v & 3); k++) {
+        double t = dx;
+        dx = -dy;
+        dy = t;
+    }
+    return (cdsr_vec2_t){dx, dy};
+}
+
 /* P carried through the similarity fitted (least squares, as complex
- * numbers: t = s z + c, z = b or its conjugate) to the k pairs nearest it;
- * 0, or -1 when the fit is no likeness (scale out of bounds). */
-static int carry(cdsr_vec2_t p, pair_t *pairs, int n, bool mirrored, cdsr_vec2_t *out, int *used)
+ * numbers: t = s z + c, z = b or its conjugate when the variant mirrors)
+ * to the k pairs nearest it: 1. When they fit no likeness (too few, too
+ * close together, or a scale out of bounds), P re-anchored on the nearest
+ * mapped object, its offset turned as the variant turns the base: 2. */
+static int carry(cdsr_vec2_t p, pair_t *pairs, int n, int variant, cdsr_vec2_t *out, int *used)
 {
     for (int i = 0; i < n; i++)
         pairs[i].d = hypot(pairs[i].b.x - p.x, pairs[i].b.y - p.y);
     qsort(pairs, (size_t)n, sizeof *pairs, by_distance);
     int k = n < FIT_NEIGHBOURS ? n : FIT_NEIGHBOURS;
-    *used = k;
-    double my = mirrored ? -1 : 1;
+    double my = variant >= 4 ? -1 : 1;
     double bx = 0, by = 0, tx = 0, ty = 0;
     for (int i = 0; i < k; i++) {
         bx += pairs[i].b.x, by += my * pairs[i].b.y;
@@ -101,27 +119,28 @@ static int carry(cdsr_vec2_t p, pair_t *pairs, int n, bool mirrored, cdsr_vec2_t
         si += wy * zx - wx * zy;
         ss += zx * zx + zy * zy;
     }
-    double ar = 1, ai = 0;
-    /* Spread under 10 cm: the neighbours fix a shift, not a turn. */
+    /* A spread under 10 cm fixes a shift, not a turn. */
     if (k >= 2 && ss > 0.01) {
-        ar = sr / ss, ai = si / ss;
-        double scale = hypot(ar, ai);
-        if (scale > FIT_MAX_SCALE || scale < 1 / FIT_MAX_SCALE)
-            return -1;
-    } else if (mirrored) {
-        return -1; /* a shift alone cannot mirror */
+        double ar = sr / ss, ai = si / ss, scale = hypot(ar, ai);
+        if (scale <= FIT_MAX_SCALE && scale >= 1 / FIT_MAX_SCALE) {
+            double zx = p.x - bx, zy = my * p.y - by;
+            *out = (cdsr_vec2_t){tx + ar * zx - ai * zy, ty + ai * zx + ar * zy};
+            *used = k;
+            return 1;
+        }
     }
-    double zx = p.x - bx, zy = my * p.y - by;
-    *out = (cdsr_vec2_t){tx + ar * zx - ai * zy, ty + ai * zx + ar * zy};
-    return 0;
+    cdsr_vec2_t d = turn(variant, p.x - pairs[0].b.x, p.y - pairs[0].b.y);
+    *out = (cdsr_vec2_t){pairs[0].t.x + d.x, pairs[0].t.y + d.y};
+    *used = 0;
+    return 2;
 }
 
 int cdsr_transfer_fallback_segments(const cdsr_sme_mapping_t *m, const cdsr_library_region_t *turned,
                                     const cdsr_library_region_t *taught, const cdsr_case_t *base,
-                                    const cdsr_case_t *target, bool mirrored, cdsr_transfer_segment_t *segs,
-                                    int *carried, int *fitted, char *why, size_t whylen)
+                                    const cdsr_case_t *target, int variant, cdsr_transfer_segment_t *segs,
+                                    int *carried, int *fitted, int *reanchored, char *why, size_t whylen)
 {
-    *carried = *fitted = 0;
+    *carried = *fitted = *reanchored = 0;
     pair_t *pairs = NULL;
     int np = mapped_pairs(m, base, target, &pairs);
     if (np < 0) {
@@ -158,19 +177,21 @@ int cdsr_transfer_fallback_segments(const cdsr_sme_mapping_t *m, const cdsr_libr
                 const cdsr_case_anchor_t *ba = NULL;
                 if (cdsr_fact_anchor(k ? taught->to[s] : taught->from[s], tfn, tent, sizeof tfn) == 0)
                     ba = cdsr_case_find_anchor(base, tent, tfn);
-                int used = 0;
-                if (!ba || carry(ba->point, pairs, np, mirrored, &pt, &used) != 0) {
-                    snprintf(why, whylen, "fallback: %s cannot be carried (%s)", x,
-                             ba ? "the nearest mapped objects fit no similarity" : "the base lacks it");
+                int used = 0, how = 0;
+                if (!ba) {
+                    snprintf(why, whylen, "fallback: %s cannot be carried (the base lacks it)", x);
                     rc = -1;
                     break;
                 }
+                how = carry(ba->point, pairs, np, variant, &pt, &used);
                 snprintf(expr, CDSR_TRANSFER_EXPR_MAX, "(carried %.100s)", ent);
                 bool again = false;
                 for (int i = 0; i < *carried && !again; i++)
                     again = strcmp(seen[i], x) == 0;
-                if (!again)
+                if (!again) {
                     seen[(*carried)++] = x;
+                    *reanchored += how == 2;
+                }
                 if (used > *fitted)
                     *fitted = used;
             }
@@ -181,4 +202,63 @@ int cdsr_transfer_fallback_segments(const cdsr_sme_mapping_t *m, const cdsr_libr
         }
     free(pairs);
     return rc;
+}
+
+/* Whether any of c's typed objects of type `type` has its centroid in p. */
+static bool holds_type(const cdsr_case_t *c, const cdsr_polygon_t *p, const char *type)
+{
+    for (int i = 0; i < c->nfacts; i++) {
+        cdsr_fact_parts_t f;
+        char err[64];
+        cdsr_vec2_t q;
+        if (strncmp(c->facts[i].text, "(isa ", 5) == 0 && cdsr_fact_split(c->facts[i].text, &f, err, sizeof err) == 0 &&
+            f.nargs == 2 && strcmp(f.args[1], type) == 0 && centroid(c, f.args[0], &q) && cdsr_polygon_contains(p, q))
+            return true;
+    }
+    return false;
+}
+
+/* Whether any of c's objects has type `type`. */
+static bool has_type(const cdsr_case_t *c, const char *type)
+{
+    char needle[CDSR_FACT_ARG_MAX + 4];
+    snprintf(needle, sizeof needle, " %s)", type);
+    for (int i = 0; i < c->nfacts; i++)
+        if (strncmp(c->facts[i].text, "(isa ", 5) == 0 && strstr(c->facts[i].text, needle))
+            return true;
+    return false;
+}
+
+int cdsr_transfer_foreign_content(const cdsr_case_t *base, const cdsr_polygon_t *taught, const cdsr_case_t *target,
+                                  const cdsr_polygon_t *found, const cdsr_world_types_t *kinds, char *why,
+                                  size_t whylen)
+{
+    for (int i = 0; i < target->nfacts; i++) {
+        cdsr_fact_parts_t f;
+        char err[64];
+        cdsr_vec2_t q;
+        if (strncmp(target->facts[i].text, "(isa ", 5) != 0 ||
+            cdsr_fact_split(target->facts[i].text, &f, err, sizeof err) != 0 || f.nargs != 2 ||
+            !centroid(target, f.args[0], &q) || !cdsr_polygon_contains(found, q))
+            continue;
+        const char *type = f.args[1];
+        /* A type the base room lacks says nothing either way. */
+        if (!has_type(base, type) || holds_type(base, taught, type))
+            continue;
+        /* Nor does one whose kind the taught region holds (a sofa where
+         * it held an armchair). */
+        bool kin = false;
+        const char *kind = cdsr_world_types_kind(kinds, type);
+        for (int k = 0; kind && k < kinds->ntypes && !kin; k++) {
+            const char *other = kinds->types[k].name;
+            kin = strcmp(other, type) != 0 && cdsr_transfer_same_kind(kinds, type, other) &&
+                  holds_type(base, taught, other);
+        }
+        if (kin)
+            continue;
+        snprintf(why, whylen, "fallback: the region would hold %s, a %s, which the taught one holds none of",
+                 f.args[0], type);
+        return 1;
+    }
+    return 0;
 }

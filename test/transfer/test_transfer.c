@@ -216,9 +216,10 @@ static void test_figure3_closed_region(void **state)
     assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &target, &o, r), CDSR_TRANSFER_NO_MAPPING);
     assert_non_null(strstr(r->message, "no anchor (XMinYMostFn Desk11)"));
     assert_int_equal(r->ncarried, 0);
-    /* With it, Desk1's two corners are carried by the one mapped object
-     * with a place, Desk2 -> Desk12, whose boxes coincide: a shift by 0,
-     * so the gap [2,3] x [1,2] as before, at half the confidence. */
+    /* With it, Desk1's two corners move with the one mapped object with a
+     * place, Desk2 -> Desk12 (too few for a similarity), whose boxes
+     * coincide: a shift by 0, so the gap [2,3] x [1,2] as before, at half
+     * the confidence. */
     double full = 0;
     cdsr_case_t whole;
     fig3_target_case(&whole, 3);
@@ -229,7 +230,7 @@ static void test_figure3_closed_region(void **state)
     assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &target, &o, r), CDSR_TRANSFER_OK);
     assert_int_equal(r->ncarried, 2);
     assert_non_null(strstr(r->how, "FALLBACK: 2 anchor points"));
-    assert_non_null(strstr(r->how, "fitted to the 1 mapped objects"));
+    assert_non_null(strstr(r->how, "2 re-anchored on the nearest one"));
     assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 1.0, 1e-9);
     for (int i = 0; i < r->polygon.n; i++)
         assert_true(r->polygon.v[i].x >= 2 - 1e-9 && r->polygon.v[i].x <= 3 + 1e-9);
