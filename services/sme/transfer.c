@@ -335,9 +335,13 @@ static int type_exclusions(const cdsr_case_t *base, const cdsr_case_t *target, c
 }
 
 /* The score bases are compared by (transfer.h, cdsr_transfer_norm_t). */
-static double normalised(int norm, double score, const cdsr_sme_case_t *base, const cdsr_sme_case_t *target)
+static double normalised(int norm, double score, const cdsr_sme_case_t *base, const cdsr_sme_case_t *target,
+                         int base_kind_facts, int target_kind_facts)
 {
-    double nb = cdsr_sme_case_nfacts(base), nt = cdsr_sme_case_nfacts(target);
+    /* The cases' own facts: the kind facts say what may stand in, they
+     * are not more of the room (counted, they would pull every base's
+     * divisor towards the target's and blur the comparison). */
+    double nb = cdsr_sme_case_nfacts(base) - base_kind_facts, nt = cdsr_sme_case_nfacts(target) - target_kind_facts;
     switch (norm) {
     case CDSR_TRANSFER_NORM_SQRT_FACTS: return nb > 0 && nt > 0 ? score / sqrt(nb * nt) : score;
     case CDSR_TRANSFER_NORM_BASE_FACTS: return nb > 0 ? score / nb : score;
@@ -415,7 +419,9 @@ static void accept(const cdsr_library_entry_t *base, int variant, const cdsr_sme
     snprintf(r->base_room, sizeof r->base_room, "%s", base->name);
     r->mapping_rank = rank;
     r->sme_score = cdsr_sme_mapping_score(m);
-    r->score = normalised(opt->score_norm, r->sme_score, sbase, starget);
+    r->score = normalised(opt->score_norm, r->sme_score, sbase, starget,
+                          cdsr_transfer_count_kind_facts(opt->kinds, w->taught, &base->room),
+                          cdsr_transfer_count_kind_facts(opt->kinds, NULL, target));
     r->ncorrespondences = cdsr_sme_mapping_ncorrespondences(m);
     r->ninferences = cdsr_sme_mapping_ninferences(m);
     r->nsegments = region->nsegments;

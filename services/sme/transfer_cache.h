@@ -30,6 +30,9 @@ int cdsr_transfer_make_target(const cdsr_case_t *target, const char *type, const
  * when only is not NULL (a base: only an anchor may be stood in for): 0, or
  * -1 when c is full. */
 int cdsr_transfer_add_kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region_t *only, cdsr_case_t *c);
+/* How many facts cdsr_transfer_add_kind_facts adds to c (c unchanged). */
+int cdsr_transfer_count_kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region_t *only,
+                                   const cdsr_case_t *c);
 /* Whether types a and b differ but share a kind. */
 bool cdsr_transfer_same_kind(const cdsr_world_types_t *kinds, const char *a, const char *b);
 /* An entity's first (isa E T) type in c into out (n bytes): 0, or -1 when

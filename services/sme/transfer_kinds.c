@@ -24,11 +24,13 @@ static bool anchors(const cdsr_library_region_t *region, const char *entity)
     return false;
 }
 
-int cdsr_transfer_add_kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region_t *only, cdsr_case_t *c)
+/* Adds (isaKind E KIND) facts to c (add) or counts them (!add): the count
+ * added, or -1 when c is full. */
+static int kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region_t *only, cdsr_case_t *c, bool add)
 {
     if (!kinds)
         return 0;
-    int n = c->nfacts; /* the facts added are not isa facts: only the case's own are read */
+    int n = c->nfacts, added = 0; /* the facts added are not isa facts: only the case's own are read */
     for (int i = 0; i < n; i++) {
         if (strncmp(c->facts[i].text, "(isa ", 5) != 0)
             continue;
@@ -41,10 +43,22 @@ int cdsr_transfer_add_kind_facts(const cdsr_world_types_t *kinds, const cdsr_lib
             continue;
         char fact[CDSR_CASE_FACT_MAX];
         snprintf(fact, sizeof fact, "(isaKind %s %s)", p.args[0], kind);
-        if (cdsr_case_add_fact(c, fact, false, 1.0) != 0)
+        if (add && cdsr_case_add_fact(c, fact, false, 1.0) != 0)
             return -1;
+        added++;
     }
-    return 0;
+    return added;
+}
+
+int cdsr_transfer_add_kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region_t *only, cdsr_case_t *c)
+{
+    return kind_facts(kinds, only, c, true) < 0 ? -1 : 0;
+}
+
+int cdsr_transfer_count_kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region_t *only,
+                                   const cdsr_case_t *c)
+{
+    return kind_facts(kinds, only, (cdsr_case_t *)c, false);
 }
 
 bool cdsr_transfer_same_kind(const cdsr_world_types_t *kinds, const char *a, const char *b)
