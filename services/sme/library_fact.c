@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "anchor.h"
+#include "anchor_derived.h"
 
 static int fail(char *err, size_t errlen, const char *text, const char *at, const char *what)
 {
@@ -108,7 +108,7 @@ int cdsr_fact_anchor(const char *expr, char *function, char *entity, size_t n)
     char err[256];
     if (cdsr_fact_split(expr, &parts, err, sizeof err) != 0 || parts.nargs != 1 || parts.args[0][0] == '(')
         return -1;
-    if (cdsr_anchor_parse(parts.functor, NULL) < 0)
+    if (cdsr_anchor_derived_parse(parts.functor, NULL) < 0)
         return -1;
     if (strlen(parts.functor) >= n || strlen(parts.args[0]) >= n)
         return -1;

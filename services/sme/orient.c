@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "anchor.h"
+#include "anchor_derived.h"
 
 static const char *const variant_names[CDSR_ORIENT_NVARIANTS] = {
     "identity", "rot90", "rot180", "rot270", "mirror", "mirror-rot90", "mirror-rot180", "mirror-rot270",
@@ -84,6 +85,20 @@ const char *cdsr_orient_name(int v, const char *name)
     return fn_name(turn(v, band), pick < 0 ? -1 : turn(v, pick));
 }
 
+/* A derived anchor name (lib/anchor_derived.h) under v into buf: its plain
+ * function turned, its suffix kept; NULL when name is not one. */
+static const char *derived_name(int v, const char *name, char *buf, size_t n)
+{
+    cdsr_anchor_derived_t d;
+    if (cdsr_anchor_derived_parse(name, &d) != 0 || d.kind == CDSR_ANCHOR_PLAIN || d.kind == CDSR_ANCHOR_CENTRE)
+        return NULL;
+    const char *turned = cdsr_orient_name(v, cdsr_anchor_name(d.base));
+    if (!turned)
+        return NULL;
+    d.base = cdsr_anchor_parse(turned, NULL);
+    return cdsr_anchor_derived_format(&d, buf, n) == 0 ? buf : NULL;
+}
+
 static bool name_char(char c)
 {
     return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.' ||
@@ -95,6 +110,7 @@ int cdsr_orient_text(int v, const char *in, char *out, size_t outlen)
     size_t n = 0;
     for (const char *p = in; *p;) {
         const char *s = p, *rep = NULL;
+        char derived[64];
         size_t len = 1;
         if (name_char(*p)) {
             while (name_char(*p))
@@ -105,6 +121,8 @@ int cdsr_orient_text(int v, const char *in, char *out, size_t outlen)
                 memcpy(tok, s, len);
                 tok[len] = '\0';
                 rep = cdsr_orient_name(v, tok);
+                if (!rep)
+                    rep = derived_name(v, tok, derived, sizeof derived);
             }
         } else
             p++;

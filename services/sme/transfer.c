@@ -12,6 +12,7 @@
 #include "orient.h"
 #include "sme.h"
 #include "transfer_cache.h"
+#include "anchor_derived.h"
 
 void cdsr_transfer_options_default(cdsr_transfer_options_t *o)
 {
@@ -149,17 +150,17 @@ static int segments_of_mapping(const cdsr_sme_mapping_t *m, const cdsr_library_r
                 snprintf(why, whylen, "inference %s: anchor of a non-entity", inf->text);
                 return -1;
             }
-            const cdsr_case_anchor_t *an = cdsr_case_find_anchor(target, ent->name, a->name);
-            if (!an) {
+            cdsr_vec2_t at;
+            if (cdsr_anchor_derived_lookup(target, ent->name, a->name, &at) != 0) {
                 snprintf(why, whylen, "the target has no anchor (%s %s)", a->name, ent->name);
                 return -1;
             }
             char *expr = k == 0 ? out->from : out->to;
             snprintf(expr, CDSR_TRANSFER_EXPR_MAX, "(%s %s)", a->name, ent->name);
             if (k == 0)
-                out->a = an->point;
+                out->a = at;
             else
-                out->b = an->point;
+                out->b = at;
         }
         have[seg] = true;
     }
@@ -469,16 +470,15 @@ static double taught_content(const cdsr_library_entry_t *base, const cdsr_librar
         for (int k = 0; k < 2; k++) {
             const char *x = k ? region->to[s] : region->from[s];
             char fn[CDSR_FACT_ARG_MAX], ent[CDSR_FACT_ARG_MAX];
-            const cdsr_case_anchor_t *an = NULL;
-            if (cdsr_fact_anchor(x, fn, ent, sizeof fn) == 0)
-                an = cdsr_case_find_anchor(&base->room, ent, fn);
-            if (!an)
+            cdsr_vec2_t at;
+            if (cdsr_fact_anchor(x, fn, ent, sizeof fn) != 0 ||
+                cdsr_anchor_derived_lookup(&base->room, ent, fn, &at) != 0)
                 return 0;
             snprintf(k ? segs[s].to : segs[s].from, CDSR_TRANSFER_EXPR_MAX, "%s", x);
             if (k)
-                segs[s].b = an->point;
+                segs[s].b = at;
             else
-                segs[s].a = an->point;
+                segs[s].a = at;
         }
     cdsr_polygon_t p;
     char why[256];

@@ -38,6 +38,15 @@ static void test_names_by_hand(void **state)
                                       sizeof out),
                      0);
     assert_string_equal(out, "(boundarySegment R (YMaxXFewestFn Desk1) (XMaxYFewestFn Group-2))");
+    /* Derived anchors (lib/anchor_derived.h): the plain part turns, the margin stays. */
+    assert_int_equal(cdsr_orient_text(1, "(boundarySegment R (XMaxYMostOut50CmFn Desk1) (CentreFn G))", out,
+                                      sizeof out),
+                     0);
+    assert_string_equal(out, "(boundarySegment R (YMaxXFewestOut50CmFn Desk1) (CentreFn G))");
+    assert_int_equal(cdsr_orient_text(4, "(XMidYMostOut25PcFn Desk1)", out, sizeof out), 0);
+    assert_string_equal(out, "(XMidYMostOut25PcFn Desk1)");
+    assert_int_equal(cdsr_orient_text(4, "(YMidXMostOut25PcFn Desk1)", out, sizeof out), 0);
+    assert_string_equal(out, "(YMidXFewestOut25PcFn Desk1)");
     assert_int_equal(cdsr_orient_text(0, "(xPlusYZero A B)", out, sizeof out), 0);
     assert_string_equal(out, "(xPlusYZero A B)");
     assert_int_equal(cdsr_orient_text(2, "(xPlusYZero A B)", out, 8), -1);

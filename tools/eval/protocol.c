@@ -8,6 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+
+#include "anchor_derived.h"
 #include <unistd.h>
 
 #include "overlap.h"
@@ -355,12 +357,10 @@ int cdsr_eval_manual_polygon(const cdsr_world_region_t *region, const cdsr_case_
                 snprintf(why, whylen, "not an anchor expression: %s", ends[k]);
                 return -1;
             }
-            const cdsr_case_anchor_t *a = cdsr_case_find_anchor(c, ent, fn);
-            if (!a) {
+            if (cdsr_anchor_derived_lookup(c, ent, fn, pts[k]) != 0) {
                 snprintf(why, whylen, "anchor %s is not in the case", ends[k]);
                 return -1;
             }
-            *pts[k] = a->point;
         }
     }
     cdsr_polygon_t p;
