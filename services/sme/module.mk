@@ -18,7 +18,7 @@ BENCHES += $(BIN)/cdsr-bench-sme
 
 # --- the case library, region transfer and cdsr-sme ---
 LIBRARY_SRCS := services/sme/library.c services/sme/library_write.c services/sme/library_fact.c \
-                services/sme/transfer_poly.c services/sme/encode.c
+                services/sme/transfer_poly.c services/sme/encode.c services/sme/encode_world.c
 $(eval $(call library,cdsr_library,$(LIBRARY_SRCS)))
 LIBRARY_LIBS := $(LIB_cdsr_library) $(LIB_cdsr_overlap)
 TRANSFER_SRCS := services/sme/transfer.c services/sme/transfer_cache.c services/sme/transfer_choose.c \

@@ -12,6 +12,7 @@
 #include "case.h"
 #include "map.h"
 #include "services/qsr/qsr.h"
+#include "services/sme/encode_world.h"
 #include "services/sme/library.h"
 #include "world.h"
 
@@ -20,7 +21,7 @@
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: cdsr-library --out DIR [--exclude NAME]... WORLD...\n"
+    fprintf(f, "usage: cdsr-library --out DIR [--exclude NAME]... [--from-annotations] WORLD...\n"
                "Writes DIR/NAME.case for each world file that has taught regions: the case of\n"
                "its true geometry (cdsr-qsr) with the regions as regionType/boundarySegment\n"
                "facts (format: data/library/README.md). NAME is the world's room name. Other\n"
@@ -30,6 +31,13 @@ static void usage(FILE *f)
                "  --exclude NAME   leave out the world whose room name or file name (without\n"
                "                   .world) is NAME; repeatable\n"
                "  --quiet          no line per room\n"
+               "  --from-annotations  teach each region from its annotators' drawings instead of\n"
+               "                   the world's hand-written boundary: every drawing is encoded\n"
+               "                   on the perceived case (services/sme/encode.h) and the encoding\n"
+               "                   that agrees best with all the type's drawings is taught; a\n"
+               "                   line per drawing (the IoU of its encoding) unless --quiet\n"
+               "  --no-derived     with --from-annotations: plain anchors only (lib/anchor.h)\n"
+               "  --min-iou X      with --from-annotations: refuse encodings below X (default %.2f)\n"
                "\n"
                "A region is taught on what cdsr-qsr perceives in the room (services/qsr/qsr.h,\n"
                "cdsr_qsr_add_perceived_regions): an anchor on a world group becomes one on the\n"
@@ -37,7 +45,8 @@ static void usage(FILE *f)
                "cannot be so expressed is named on stderr and left out (exit status 1).\n"
                "\n"
                "Exit status: 0 written; 1 a world, its case or a write failed, or a region\n"
-               "cannot be taught on perceived entities (message says which); 2 bad usage.\n");
+               "cannot be taught on perceived entities (message says which); 2 bad usage.\n",
+            CDSR_ENCODE_MIN_IOU);
 }
 
 static const char *stem(const char *path, char *buf, size_t n)
@@ -51,15 +60,34 @@ static const char *stem(const char *path, char *buf, size_t n)
     return buf;
 }
 
+/* --from-annotations: the regions of w from its drawings, a line each. */
+static int from_drawings(cdsr_case_t *c, const cdsr_world_t *w, const cdsr_encode_options_t *eo, bool quiet,
+                         char *notes, size_t n)
+{
+    static cdsr_encode_drawing_t rep[CDSR_ENCODE_WORLD_MAX_DRAWINGS];
+    int nrep = 0;
+    int k = cdsr_encode_world_regions(c, w, eo, rep, CDSR_ENCODE_WORLD_MAX_DRAWINGS, &nrep, notes, n);
+    for (int i = 0; i < nrep && !quiet; i++)
+        printf("drawing %s %s %s iou %.3f vertices %d room %d derived %d agreement %.3f%s%s\n", w->name,
+               rep[i].type, rep[i].annotator, rep[i].iou, rep[i].nvertices, rep[i].nroom, rep[i].nderived,
+               rep[i].agreement, rep[i].taught ? " taught" : "", rep[i].status == CDSR_ENCODE_OK ? "" : " refused");
+    return k;
+}
+
 int main(int argc, char **argv)
 {
     const char *out = NULL;
     const char *exclude[MAX_EXCLUDE];
     int nexclude = 0;
-    bool quiet = false;
+    bool quiet = false, from_annotations = false;
+    cdsr_encode_options_t eo;
+    cdsr_encode_defaults(&eo);
     static const struct option longopts[] = {{"out", required_argument, NULL, 'o'},
                                              {"exclude", required_argument, NULL, 'x'},
                                              {"quiet", no_argument, NULL, 'q'},
+                                             {"from-annotations", no_argument, NULL, 'a'},
+                                             {"no-derived", no_argument, NULL, 'D'},
+                                             {"min-iou", required_argument, NULL, 'm'},
                                              {"help", no_argument, NULL, 'h'},
                                              {NULL, 0, NULL, 0}};
     int o;
@@ -74,6 +102,17 @@ int main(int argc, char **argv)
             exclude[nexclude++] = optarg;
             break;
         case 'q': quiet = true; break;
+        case 'a': from_annotations = true; break;
+        case 'D': eo.derived = false; break;
+        case 'm': {
+            char *end;
+            eo.min_iou = strtod(optarg, &end);
+            if (*end || !(eo.min_iou >= 0 && eo.min_iou <= 1)) {
+                fprintf(stderr, "cdsr-library: --min-iou %s: expected a number in [0, 1]\n", optarg);
+                return 2;
+            }
+            break;
+        }
         case 'h': usage(stdout); return 0;
         default: usage(stderr); return 2;
         }
@@ -124,8 +163,12 @@ int main(int argc, char **argv)
             fprintf(stderr, "cdsr-library: %s: the world exceeds a map bound\n", argv[i]);
             status = 1;
         } else if ((in = cdsr_qsr_input_of_map(map)), cdsr_qsr_extract(map, &qo, &c, &rep, err) != 0 ||
-                   cdsr_qsr_add_perceived_regions(&c, &in, w, &qo, notes, sizeof notes, err) < 0) {
+                   (!from_annotations &&
+                    cdsr_qsr_add_perceived_regions(&c, &in, w, &qo, notes, sizeof notes, err) < 0)) {
             fprintf(stderr, "cdsr-library: %s: %s\n", argv[i], err);
+            status = 1;
+        } else if (from_annotations && from_drawings(&c, w, &eo, quiet, notes, sizeof notes) < 0) {
+            fprintf(stderr, "cdsr-library: %s: %s\n", argv[i], notes);
             status = 1;
         } else if (notes[0]) {
             /* Every unexpressible region, not only the first. */
