@@ -177,8 +177,16 @@ int cdsr_validate_region_teach(const cdsr_region_teach_t *m, char *why, size_t n
 {
     CHECK(name_ok(m->room_name) && m->room_name[0], "room_name empty or over 63 characters");
     CHECK(name_ok(m->region_type) && m->region_type[0], "region_type empty or over 63 characters");
-    CHECK(m->nregion_facts >= 1 && m->nregion_facts <= CDSR_REGION_TEACH_T_MAX_REGION_FACTS,
-          "nregion_facts %d not in 1..%d", m->nregion_facts, CDSR_REGION_TEACH_T_MAX_REGION_FACTS);
+    CHECK(m->npolygon == 0 || (m->npolygon >= 3 && m->npolygon <= CDSR_REGION_TEACH_T_MAX_POLYGON),
+          "npolygon %d not 0 or in 3..%d", m->npolygon, CDSR_REGION_TEACH_T_MAX_POLYGON);
+    for (int i = 0; i < m->npolygon; i++)
+        CHECK(coord_ok(m->polygon_x[i]) && coord_ok(m->polygon_y[i]), "polygon point %d not finite and within range",
+              i);
+    if (m->npolygon > 0)
+        CHECK(m->nregion_facts == 0, "nregion_facts %d with a polygon: expected 0", m->nregion_facts);
+    else
+        CHECK(m->nregion_facts >= 1 && m->nregion_facts <= CDSR_REGION_TEACH_T_MAX_REGION_FACTS,
+              "nregion_facts %d not in 1..%d", m->nregion_facts, CDSR_REGION_TEACH_T_MAX_REGION_FACTS);
     for (int i = 0; i < m->nregion_facts; i++)
         if (fact_ok(&m->region_facts[i], why, n, "region_facts", i) != 0)
             return -1;
@@ -189,7 +197,7 @@ int cdsr_validate_region_teach(const cdsr_region_teach_t *m, char *why, size_t n
 
 int cdsr_validate_region_result(const cdsr_region_result_t *m, char *why, size_t n)
 {
-    CHECK(m->status >= CDSR_REGION_RESULT_T_OK && m->status <= CDSR_REGION_RESULT_T_INTERNAL_ERROR,
+    CHECK(m->status >= CDSR_REGION_RESULT_T_OK && m->status <= CDSR_REGION_RESULT_T_NOT_ENCODABLE,
           "status %d unknown", m->status);
     CHECK(string_ok(m->message) && name_ok(m->region_type) && name_ok(m->base_room), "a string field is too long");
     CHECK(m->npoints >= 0 && m->npoints <= CDSR_REGION_RESULT_T_MAX_POINTS, "npoints %d not in 0..%d", m->npoints,

@@ -35,7 +35,8 @@ typedef struct {
 
 typedef struct {
     const cdsr_case_t *c;
-    cdsr_polygon_t target;      /* the drawing clipped to the room */
+    cdsr_polygon_t room;        /* the room's convex outline, CCW (empty: none) */
+    cdsr_polygon_t target;      /* the drawing clipped to the room, CCW */
     double target_area;
     cand_t *cand;
     int ncand;
@@ -160,14 +161,90 @@ static int make_cands(ctx_t *x, const cdsr_encode_options_t *opt)
     return rc;
 }
 
+/* Sutherland-Hodgman: the signed area of p clipped to the convex CCW
+ * polygon c. For a simple p the clipped ring may run along c's edges both
+ * ways where p leaves and re-enters, which adds no area, so the area is
+ * that of p ∩ c. */
+#define CLIP_MAX (2 * CDSR_POLYGON_MAX + 8)
+static double clip_area(const cdsr_vec2_t *p, int n, const cdsr_vec2_t *c, int nc)
+{
+    cdsr_vec2_t a[CLIP_MAX], b[CLIP_MAX];
+    int na = n;
+    memcpy(a, p, sizeof a[0] * (size_t)n);
+    for (int e = 0; e < nc && na > 0; e++) {
+        cdsr_vec2_t u = c[e], w = c[(e + 1) % nc];
+        cdsr_vec2_t d = cdsr_vec2_sub(w, u);
+        int nb = 0;
+        for (int i = 0; i < na && nb < CLIP_MAX - 2; i++) {
+            cdsr_vec2_t s = a[i], t = a[(i + 1) % na];
+            double ss = cdsr_vec2_cross(d, cdsr_vec2_sub(s, u)), st = cdsr_vec2_cross(d, cdsr_vec2_sub(t, u));
+            if (ss >= 0)
+                b[nb++] = s;
+            if ((ss >= 0) != (st >= 0)) {
+                double k = ss / (ss - st);
+                b[nb++] = (cdsr_vec2_t){s.x + k * (t.x - s.x), s.y + k * (t.y - s.y)};
+            }
+        }
+        memcpy(a, b, sizeof a[0] * (size_t)nb);
+        na = nb;
+    }
+    double area = 0;
+    for (int i = 0; i < na; i++)
+        area += cdsr_vec2_cross(a[i], a[(i + 1) % na]);
+    return 0.5 * area;
+}
+
+/* area(p ∩ target) by the target's signed fan (the triangles from its
+ * first vertex to each edge add up, with their signs, to the target), each
+ * a convex clip. */
+static double target_inter(const ctx_t *x, const cdsr_polygon_t *p)
+{
+    const cdsr_polygon_t *t = &x->target;
+    double sum = 0;
+    for (int i = 1; i + 1 < t->n; i++) {
+        cdsr_vec2_t tri[3] = {t->v[0], t->v[i], t->v[i + 1]};
+        double s = cdsr_vec2_cross(cdsr_vec2_sub(tri[1], tri[0]), cdsr_vec2_sub(tri[2], tri[0]));
+        if (s == 0)
+            continue;
+        if (s < 0) {
+            cdsr_vec2_t k = tri[1];
+            tri[1] = tri[2];
+            tri[2] = k;
+        }
+        sum += (s > 0 ? 1 : -1) * clip_area(p->v, p->n, tri, 3);
+    }
+    return sum;
+}
+
+/* The search's IoU: double arithmetic, every piece of the clip counted;
+ * the result's IoU is evaluate()'s, exact. */
+/* The encoding idx[0..n)'s vertices made a simple polygon: 0, or -1 when
+ * they make none. */
+static int simple_of(ctx_t *x, const int *idx, int n, cdsr_polygon_t *p)
+{
+    x->evaluations++;
+    p->n = 0;
+    for (int i = 0; i < n; i++)
+        p->v[p->n++] = x->cand[idx[i]].p;
+    return cdsr_transfer_make_simple(p) < 0 ? -1 : 0;
+}
+
+static double quick_iou(ctx_t *x, const int *idx, int n)
+{
+    cdsr_polygon_t p;
+    if (simple_of(x, idx, n, &p) != 0)
+        return -1;
+    double area = x->room.n >= 3 ? clip_area(p.v, p.n, x->room.v, x->room.n) : cdsr_polygon_area(&p);
+    double inter = target_inter(x, &p);
+    double uni = area + x->target_area - inter;
+    return area > 1e-9 && uni > 0 ? fmax(0.0, inter / uni) : -1;
+}
+
 /* The encoding idx[0..n)'s polygon and IoU; -1 when it has none. */
 static double evaluate(ctx_t *x, const int *idx, int n, cdsr_polygon_t *poly)
 {
-    x->evaluations++;
-    cdsr_polygon_t p = {.n = 0};
-    for (int i = 0; i < n; i++)
-        p.v[p.n++] = x->cand[idx[i]].p;
-    if (cdsr_transfer_make_simple(&p) < 0)
+    cdsr_polygon_t p;
+    if (simple_of(x, idx, n, &p) != 0)
         return -1;
     cdsr_polygon_t piece;
     if (x->c->room_polygon.n >= 3) {
@@ -187,7 +264,7 @@ static double evaluate(ctx_t *x, const int *idx, int n, cdsr_polygon_t *poly)
 
 static double objective(ctx_t *x, const int *idx, int n, double *iou)
 {
-    double v = evaluate(x, idx, n, NULL);
+    double v = quick_iou(x, idx, n);
     if (iou)
         *iou = v;
     if (v < 0)
@@ -357,7 +434,17 @@ int cdsr_encode_polygon(const cdsr_case_t *c, const cdsr_polygon_t *drawing, con
     } else {
         x.target = d;
     }
+    cdsr_polygon_make_ccw(&x.target);
     x.target_area = cdsr_polygon_area(&x.target);
+    if (c->room_polygon.n >= 3) {
+        if (cdsr_transfer_is_convex(&c->room_polygon)) {
+            x.room = c->room_polygon;
+            cdsr_transfer_clean(&x.room);
+        } else {
+            cdsr_transfer_convex_hull(&c->room_polygon, &x.room);
+        }
+        cdsr_polygon_make_ccw(&x.room);
+    }
     if (c->nanchors == 0) {
         snprintf(msg, msglen, "the room's case has no anchor table");
         return CDSR_ENCODE_EBAD;

@@ -17,6 +17,7 @@
 #include "case_msg.h"
 #include "file.h"
 #include "runtime.h"
+#include "encode.h"
 #include "transfer.h"
 #include "transfer_msg.h"
 #include "validate.h"
@@ -38,6 +39,7 @@ typedef struct {
     cdsr_transfer_options_t topt;
     int64_t case_key;           /* names the current room for the transfer cache */
     int64_t queries, teaches;
+    double min_iou;             /* a drawn region encoded worse is refused */
 } state_t;
 
 static void usage(FILE *f)
@@ -53,6 +55,8 @@ static void usage(FILE *f)
             "                     region's content disagreement, default), consensus (the\n"
             "                     transfer the other bases' overlap most) or first (the first\n"
             "                     base, in name order, that transfers)\n"
+            "  --min-iou X        a drawn region (REGION_TEACH with a polygon) whose best anchor\n"
+            "                     encoding has an IoU with it below X is refused (default %.2f)\n"
             "  --orientations N   orientation variants SME matches per base, 1..8 (default 4;\n"
             "                     fewer is faster, 1 = the best by pre-score only)\n"
             "  --mappings N       SME mappings tried per base, 1..64 (default 3)\n"
@@ -70,7 +74,7 @@ static void usage(FILE *f)
             "\n"
             "Exit status: 0 stopped by SIGINT/SIGTERM; 1 the bus failed; 2 bad options;\n"
             "3 the library could not be loaded (the message names file and line).\n",
-            CDSR_LIBRARY_DEFAULT_DIR, cdsr_runtime_options_help());
+            CDSR_LIBRARY_DEFAULT_DIR, CDSR_ENCODE_MIN_IOU, cdsr_runtime_options_help());
 }
 
 static void publish(state_t *s, cdsr_region_result_t *r)
@@ -167,6 +171,61 @@ static void on_query(state_t *s, const cdsr_region_query_t *q)
         answer_find(s, q);
 }
 
+/* A taught region given as a drawing: its best anchor encoding on room is
+ * what the library stores (encode.h); the answer carries the encoding's
+ * polygon, its IoU with the drawing as the score and the anchor
+ * expressions in the message. */
+static void teach_drawing(state_t *s, const cdsr_region_teach_t *t, const cdsr_case_t *room, cdsr_region_result_t *r,
+                          char *msg, size_t msglen)
+{
+    cdsr_polygon_t d = {.n = t->npolygon};
+    for (int i = 0; i < t->npolygon; i++)
+        d.v[i] = (cdsr_vec2_t){t->polygon_x[i], t->polygon_y[i]};
+    cdsr_encode_options_t eo;
+    cdsr_encode_defaults(&eo);
+    eo.min_iou = s->min_iou;
+    static cdsr_encode_result_t enc; /* one handler at a time: the runtime's thread */
+    char emsg[CDSR_ENCODE_MSG_MAX], lmsg[CDSR_LIBRARY_ERROR_MAX] = "";
+    int est = cdsr_encode_polygon(room, &d, &eo, &enc, emsg, sizeof emsg);
+    double xs[CDSR_POLYGON_MAX], ys[CDSR_POLYGON_MAX];
+    for (int i = 0; i < enc.polygon.n; i++) {
+        xs[i] = enc.polygon.v[i].x;
+        ys[i] = enc.polygon.v[i].y;
+    }
+    r->score = enc.iou;
+    r->npoints = est == CDSR_ENCODE_OK || est == CDSR_ENCODE_EPOOR ? enc.polygon.n : 0;
+    r->xs = xs;
+    r->ys = ys;
+    if (est == CDSR_ENCODE_OK) {
+        char facts[CDSR_ENCODE_MAX_VERTICES + 1][CDSR_CASE_FACT_MAX];
+        const char *fp[CDSR_ENCODE_MAX_VERTICES + 1];
+        char entity[96];
+        snprintf(entity, sizeof entity, "CDSR%s", t->region_type);
+        snprintf(facts[0], sizeof facts[0], "(regionType %s %s)", entity, t->region_type);
+        int n = cdsr_encode_facts(&enc, entity, facts + 1);
+        for (int i = 0; i <= n; i++)
+            fp[i] = facts[i];
+        int rc = n > 0 ? cdsr_library_teach(&s->lib, t->room_name, room, t->region_type, fp, n + 1, lmsg,
+                                            sizeof lmsg)
+                       : CDSR_LIBRARY_EBAD;
+        if (n <= 0)
+            snprintf(lmsg, sizeof lmsg, "an encoded boundary segment is over %d characters", CDSR_CASE_FACT_MAX - 1);
+        r->status = rc == CDSR_LIBRARY_OK ? CDSR_TRANSFER_OK
+                    : rc == CDSR_LIBRARY_EIO  ? CDSR_TRANSFER_INTERNAL_ERROR
+                                              : CDSR_TRANSFER_BAD_REQUEST;
+    } else {
+        r->status = est == CDSR_ENCODE_EPOOR ? CDSR_REGION_RESULT_T_NOT_ENCODABLE : CDSR_TRANSFER_BAD_REQUEST;
+    }
+    size_t len = (size_t)snprintf(msg, msglen, "%s%s%s", lmsg, lmsg[0] ? "; " : "", emsg);
+    for (int i = 0; i < enc.n && len < msglen && est != CDSR_ENCODE_EBAD; i++)
+        len += (size_t)snprintf(msg + len, msglen - len, "%s%s", i ? " " : ": ", enc.expr[i]);
+    publish(s, r);
+    if (r->status == CDSR_TRANSFER_OK)
+        CDSR_INFO("teach %lld (drawn): %s", (long long)t->request_id, msg);
+    else
+        cdsr_runtime_error(s->rt, "teach %lld (drawn) refused: %s", (long long)t->request_id, msg);
+}
+
 static void on_teach(state_t *s, const cdsr_region_teach_t *t)
 {
     s->teaches++;
@@ -191,6 +250,11 @@ static void on_teach(state_t *s, const cdsr_region_teach_t *t)
             return;
         }
         room = &given;
+    }
+    if (t->npolygon > 0) {
+        teach_drawing(s, t, room, &r, msg, sizeof msg);
+        cdsr_case_clear(&given);
+        return;
     }
     char (*texts)[CDSR_CASE_FACT_MAX] = calloc((size_t)t->nregion_facts, sizeof *texts);
     const char **facts = calloc((size_t)t->nregion_facts, sizeof *facts);
@@ -256,6 +320,7 @@ int main(int argc, char **argv)
     static state_t st;
     state_t *s = &st;
     cdsr_transfer_options_default(&s->topt);
+    s->min_iou = CDSR_ENCODE_MIN_IOU;
     /* A safety net, not a pacing: an answer must not depend on the
      * machine's speed, so no dataset query may reach it, under ASan and
      * load too (README, Benchmarks). */
@@ -271,6 +336,7 @@ int main(int argc, char **argv)
         {"mappings", required_argument, NULL, 'm'},  {"budget-ms", required_argument, NULL, 'b'},
         {"no-strengths", no_argument, NULL, 's'},    {"exclude-base", required_argument, NULL, 'x'},
         {"no-type-guard", no_argument, NULL, 'g'},   {"orientations", required_argument, NULL, 'o'},
+        {"min-iou", required_argument, NULL, 'i'},
         {NULL, 0, NULL, 0}};
     int o;
     while ((o = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -322,6 +388,13 @@ int main(int argc, char **argv)
             break;
         case 'g':
             s->topt.type_guard = false;
+            break;
+        case 'i':
+            s->min_iou = strtod(optarg, &end);
+            if (*end || !(s->min_iou >= 0 && s->min_iou <= 1)) {
+                fprintf(stderr, "cdsr-sme: --min-iou %s: expected a number in [0, 1]\n", optarg);
+                return 2;
+            }
             break;
         default:
             usage(stderr);

@@ -9,3 +9,4 @@ $(eval $(call unit_test,orient,test/transfer/test_orient.c,$(TRANSFER_LIBS) $(LI
 $(eval $(call unit_test,transfer-choose,test/transfer/test_choose.c,$(TRANSFER_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS) -lm))
 $(eval $(call integration_test,library-fresh,test/transfer/library_fresh.sh))
 $(eval $(call unit_test,encode,test/transfer/test_encode.c,$(LIBRARY_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS) -lm))
+$(eval $(call integration_test,draw-teach,test/transfer/draw_teach.sh))

@@ -47,6 +47,10 @@ static const char USAGE[] =
     "                      T us (to compare with a map a cdsr-slam process published)\n"
     "  --jobs N            build the rooms' maps with N threads (default 1; the\n"
     "                      results do not depend on it)\n"
+    "  --taught-from hand|drawing  the bases' regions: the world's hand-written\n"
+    "                      boundaries (default), or re-made from the annotators'\n"
+    "                      drawings (cdsr-library --from-annotations; services/sme/\n"
+    "                      encode_world.h). The manually encoded column stays by hand\n"
     "  --check-chosen      also ask the query path (cdsr_transfer_find) for every\n"
     "                      instance and fail when it answers another base than the\n"
     "                      chosen column (which applies its rule to the per-base runs)\n"
@@ -201,7 +205,7 @@ static void list_failures(const cdsr_eval_rooms_t *rooms, const char *what, FILE
 int main(int argc, char **argv)
 {
     enum { O_SOURCE = 1, O_WORLDS, O_TARGETS, O_LIBRARY, O_JSON, O_CSV, O_MD, O_FIGURES, O_SAMPLE, O_WORST, O_SEED,
-           O_QUIET, O_HELP, O_CHECK, O_JOBS, O_CASE_OUT, O_UNTIL };
+           O_QUIET, O_HELP, O_CHECK, O_JOBS, O_CASE_OUT, O_UNTIL, O_TAUGHT };
     static const struct option longopts[] = {
         {"source", required_argument, 0, O_SOURCE},   {"worlds", required_argument, 0, O_WORLDS},
         {"targets", required_argument, 0, O_TARGETS}, {"library", required_argument, 0, O_LIBRARY},
@@ -211,7 +215,8 @@ int main(int argc, char **argv)
         {"seed", required_argument, 0, O_SEED},       {"quiet", no_argument, 0, O_QUIET},
         {"help", no_argument, 0, O_HELP},             {"check-chosen", no_argument, 0, O_CHECK},
         {"jobs", required_argument, 0, O_JOBS},       {"case-out", required_argument, 0, O_CASE_OUT},
-        {"tour-until-us", required_argument, 0, O_UNTIL}, {0, 0, 0, 0}};
+        {"tour-until-us", required_argument, 0, O_UNTIL}, {"taught-from", required_argument, 0, O_TAUGHT},
+        {0, 0, 0, 0}};
     const char *worlds = "data/worlds", *targets_dir = NULL, *library_dir = NULL, *json = NULL, *csv = NULL,
                *md = NULL, *figures = NULL;
     cdsr_eval_source_t source = CDSR_EVAL_SOURCE_TRUTH;
@@ -220,7 +225,7 @@ int main(int argc, char **argv)
     cdsr_eval_pipeline_options_t po;
     cdsr_eval_pipeline_options_default(&po);
     progress_t pg = {isatty(2), false, "eval", now_s()};
-    bool check_chosen = false;
+    bool check_chosen = false, from_drawings = false;
     int jobs = 1;
     const char *case_out = NULL;
     int c;
@@ -258,6 +263,13 @@ int main(int argc, char **argv)
             break;
         case O_QUIET: pg.quiet = true; break;
         case O_CHECK: check_chosen = true; break;
+        case O_TAUGHT:
+            if (strcmp(optarg, "hand") != 0 && strcmp(optarg, "drawing") != 0) {
+                fprintf(stderr, "cdsr-eval: --taught-from: expected hand or drawing, got '%s'\n", optarg);
+                return 2;
+            }
+            from_drawings = strcmp(optarg, "drawing") == 0;
+            break;
         case O_CASE_OUT: case_out = optarg; break;
         case O_UNTIL:
             errno = 0;
@@ -318,6 +330,7 @@ int main(int argc, char **argv)
             goto out;
         }
         cdsr_eval_rooms_build(&bases, source, &po, jobs, on_room, &pg);
+        bases.from_drawings = from_drawings;
         if (cdsr_eval_library_of_rooms(&bases, &lib, err, sizeof err) < 0) {
             fprintf(stderr, "cdsr-eval: %s\n", err);
             goto out;

@@ -10,6 +10,7 @@
 #include <time.h>
 
 #include "anchor_derived.h"
+#include "services/sme/encode_world.h"
 #include <unistd.h>
 
 #include "overlap.h"
@@ -217,7 +218,7 @@ static void note_base(cdsr_eval_room_t *r, const char *fmt, ...)
 /* The room as a target perceives it, plus its taught regions restated on
  * that case's entities (cdsr-library's rule, cdsr_qsr_add_perceived_regions),
  * so a base speaks the vocabulary of the targets. */
-static int base_case(cdsr_eval_room_t *r, cdsr_case_t *c)
+static int base_case(cdsr_eval_room_t *r, cdsr_case_t *c, bool from_drawings)
 {
     const cdsr_case_t *room = &r->target;
     for (int k = 0; k < room->nfacts; k++) {
@@ -234,7 +235,9 @@ static int base_case(cdsr_eval_room_t *r, cdsr_case_t *c)
     cdsr_qsr_options_default(&opt);   /* as the target case was made (source.h) */
     cdsr_qsr_input_t in = cdsr_qsr_input_of_map(r->map);
     char notes[CDSR_EVAL_ERROR_MAX], qerr[CDSR_QSR_ERROR_MAX] = "";
-    int n = cdsr_qsr_add_perceived_regions(c, &in, r->world, &opt, notes, sizeof notes, qerr);
+    int nrep = 0;
+    int n = from_drawings ? cdsr_encode_world_regions(c, r->world, NULL, NULL, 0, &nrep, notes, sizeof notes)
+                          : cdsr_qsr_add_perceived_regions(c, &in, r->world, &opt, notes, sizeof notes, qerr);
     char *save = NULL;
     for (char *line = notes[0] ? strtok_r(notes, "\n", &save) : NULL; line; line = strtok_r(NULL, "\n", &save))
         note_base(r, "left out as a base: %s", line);
@@ -299,7 +302,7 @@ int cdsr_eval_library_of_rooms(cdsr_eval_rooms_t *rooms, cdsr_library_t *lib, ch
         cdsr_case_t c;
         cdsr_case_init(&c);
         char e[CDSR_LIBRARY_ERROR_MAX] = "";
-        int rc = -1, nregions = base_case(r, &c);
+        int rc = -1, nregions = base_case(r, &c, rooms->from_drawings);
         if (nregions == 0) {
             cdsr_case_clear(&c);
             continue;

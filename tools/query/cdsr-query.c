@@ -23,7 +23,7 @@
 #include "services/sme/transfer_msg.h"
 #include "validate.h"
 
-enum { EXIT_OK = 0, EXIT_STATUS = 1, EXIT_USAGE = 2, EXIT_TIMEOUT = 3, EXIT_BUS = 4 };
+enum { EXIT_OK = 0, EXIT_STATUS = 1, EXIT_USAGE = 2, EXIT_TIMEOUT = 3, EXIT_BUS = 4, EXIT_NOT_ENCODABLE = 5 };
 #define MAX_SEGMENTS 63
 /* Names (region type, room) hold at most 63 characters: lib/validate.c drops longer. */
 #define CDSR_QUERY_NAME_MAX 64
@@ -35,6 +35,9 @@ static void usage(FILE *f)
             "       cdsr-query [options] --list             the region types the library knows\n"
             "       cdsr-query [options] --teach ROOM REGION_TYPE (--segment 'FROM TO')... | --region-file FILE\n"
             "                                               teach (add or replace) a region of library room ROOM\n"
+            "       cdsr-query [options] --teach ROOM REGION_TYPE --polygon 'X1,Y1 X2,Y2 ...'\n"
+            "                                               teach it by drawing: cdsr-sme finds the anchor\n"
+            "                                               expressions that reproduce the polygon best\n"
             "       cdsr-query [options] --send-case FILE   publish FILE as QSR_CASE (the current room) and exit,\n"
             "                                               for tests and demos without cdsr-qsr\n"
             "\n"
@@ -51,6 +54,11 @@ static void usage(FILE *f)
             "  --segment 'F T'    a boundary segment from anchor F to anchor T, e.g.\n"
             "                     '(YMaxXFewestFn Room) (YMinXFewestFn Room)'; in order, at least 2\n"
             "  --region-file FILE the region's regionType/boundarySegment facts in the notation\n"
+            "  --polygon 'X,Y ...' the region as drawn, in the room's map frame (3..256 points):\n"
+            "                     cdsr-sme encodes it on the room's anchor points, maximising the\n"
+            "                     intersection over union with it, teaches that and answers with\n"
+            "                     the encoding, its polygon and its IoU (the score); a drawing\n"
+            "                     no encoding reproduces (cdsr-sme --min-iou) is refused\n"
             "  --log FILE         append each query and its result as one JSON line to FILE\n"
             "                     (default $CDSR_RUN_DIR/cdsr-queries.jsonl when CDSR_RUN_DIR is set,\n"
             "                     else ./cdsr-queries.jsonl)\n"
@@ -60,7 +68,8 @@ static void usage(FILE *f)
             "\n"
             "Exit status: 0 the answer is ok; 1 cdsr-sme answered with an error status (printed);\n"
             "2 bad usage or an unreadable file; 3 no answer within --timeout (is cdsr-sme running\n"
-            "on this bus?); 4 the LCM bus could not be opened.\n",
+            "on this bus?); 4 the LCM bus could not be opened; 5 the drawn region was refused: no\n"
+            "anchor encoding reproduces it (the best IoU and why are printed).\n",
             cdsr_runtime_options_help());
 }
 
@@ -112,9 +121,9 @@ static double result_area(const cdsr_region_result_t *r)
 
 static const char *status_name(int s)
 {
-    static const char *names[] = {"ok", "no-target-case", "unknown-region-type", "no-taught-room",
-                                  "no-mapping", "timed-out", "bad-request", "internal-error"};
-    return s >= 0 && s <= 7 ? names[s] : "unknown-status";
+    static const char *names[] = {"ok",        "no-target-case", "unknown-region-type", "no-taught-room", "no-mapping",
+                                  "timed-out", "bad-request",    "internal-error",      "not-encodable"};
+    return s >= 0 && s <= CDSR_REGION_RESULT_T_NOT_ENCODABLE ? names[s] : "unknown-status";
 }
 
 static void print_text(const char *request, const cdsr_region_result_t *r, int64_t rtt_us)
@@ -127,6 +136,12 @@ static void print_text(const char *request, const cdsr_region_result_t *r, int64
     }
     if (strcmp(request, "teach") == 0) {
         printf("teach %s in %s: %s: %s\n", r->region_type, r->base_room, status_name(r->status), r->message);
+        if (r->npoints > 0) {
+            printf("encoding: IoU %.3f with the drawing; polygon: %d points, area %.3f m^2\n", r->score, r->npoints,
+                   result_area(r));
+            for (int i = 0; i < r->npoints; i++)
+                printf("  %.3f %.3f\n", r->xs[i], r->ys[i]);
+        }
         return;
     }
     printf("%s: %s", r->region_type, status_name(r->status));
@@ -199,6 +214,34 @@ static int region_facts(const char *type, char **segments, int nseg, const char 
     return 0;
 }
 
+/* --polygon 'X1,Y1 X2,Y2 ...' into xs, ys (at most max points). */
+static int parse_polygon(const char *text, double *xs, double *ys, int max, int *n)
+{
+    *n = 0;
+    const char *p = text;
+    while (*p) {
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (!*p)
+            break;
+        char *end;
+        double x = strtod(p, &end);
+        if (end == p || *end != ',')
+            return -1;
+        p = end + 1;
+        double y = strtod(p, &end);
+        if (end == p || (*end && *end != ' ' && *end != '\t') || !isfinite(x) || !isfinite(y))
+            return -1;
+        p = end;
+        if (*n >= max)
+            return -1;
+        xs[*n] = x;
+        ys[*n] = y;
+        (*n)++;
+    }
+    return *n >= 3 ? 0 : -1;
+}
+
 /* --send-case: one QSR_CASE and out. */
 static int send_case_file(const cdsr_runtime_options_t *ropt, const char *file)
 {
@@ -240,6 +283,9 @@ int main(int argc, char **argv)
     const char *base = "", *target_file = NULL, *region_file = NULL, *log_path = NULL, *teach_room = NULL;
     char *segments[MAX_SEGMENTS];
     int nseg = 0;
+    const char *polygon = NULL;
+    static double pxs[CDSR_REGION_TEACH_T_MAX_POLYGON], pys[CDSR_REGION_TEACH_T_MAX_POLYGON];
+    int npoly = 0;
     int64_t id = 0;
     static const struct option longopts[] = {
         {"timeout", required_argument, NULL, 't'},     {"json", no_argument, NULL, 'j'},
@@ -249,6 +295,7 @@ int main(int argc, char **argv)
         {"segment", required_argument, NULL, 's'},     {"region-file", required_argument, NULL, 'r'},
         {"log", required_argument, NULL, 'g'},         {"no-log", no_argument, NULL, 'n'},
         {"id", required_argument, NULL, 'i'},          {"send-case", required_argument, NULL, 'S'},
+        {"polygon", required_argument, NULL, 'P'},
         {NULL, 0, NULL, 0}};
     int o;
     while ((o = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -274,6 +321,14 @@ int main(int argc, char **argv)
             segments[nseg++] = optarg;
             break;
         case 'r': region_file = optarg; break;
+        case 'P':
+            polygon = optarg;
+            if (parse_polygon(optarg, pxs, pys, CDSR_REGION_TEACH_T_MAX_POLYGON, &npoly) != 0) {
+                fprintf(stderr, "cdsr-query: --polygon '%s': expected 3..%d points 'X,Y X,Y ...'\n", optarg,
+                        CDSR_REGION_TEACH_T_MAX_POLYGON);
+                return EXIT_USAGE;
+            }
+            break;
         case 'S': send_case = optarg; break;
         case 'g': log_path = optarg; break;
         case 'n': nolog = true; break;
@@ -304,12 +359,12 @@ int main(int argc, char **argv)
                     strlen(names[i][1]), CDSR_QUERY_NAME_MAX - 1);
             return EXIT_USAGE;
         }
-    if (teach && ((nseg > 0) == (region_file != NULL) || (nseg > 0 && nseg < 2))) {
-        fprintf(stderr, "cdsr-query: --teach needs at least two --segment, or one --region-file\n");
+    if (teach && ((nseg > 0) + (region_file != NULL) + (polygon != NULL) != 1 || (nseg > 0 && nseg < 2))) {
+        fprintf(stderr, "cdsr-query: --teach needs at least two --segment, one --region-file or one --polygon\n");
         return EXIT_USAGE;
     }
-    if (!teach && (nseg > 0 || region_file)) {
-        fprintf(stderr, "cdsr-query: --segment and --region-file go with --teach\n");
+    if (!teach && (nseg > 0 || region_file || polygon)) {
+        fprintf(stderr, "cdsr-query: --segment, --region-file and --polygon go with --teach\n");
         return EXIT_USAGE;
     }
     if (id == 0) {
@@ -338,7 +393,7 @@ int main(int argc, char **argv)
     }
     cdsr_fact_t facts[MAX_SEGMENTS + 1];
     int nfacts = 0;
-    if (teach && region_facts(type, segments, nseg, region_file, facts, &nfacts) != 0)
+    if (teach && !polygon && region_facts(type, segments, nseg, region_file, facts, &nfacts) != 0)
         return EXIT_USAGE;
 
     char url[CDSR_URL_MAX];
@@ -361,7 +416,10 @@ int main(int argc, char **argv)
                                  .room_case = tmsg,
                                  .region_type = (char *)type,
                                  .nregion_facts = nfacts,
-                                 .region_facts = facts};
+                                 .region_facts = facts,
+                                 .npolygon = npoly,
+                                 .polygon_x = pxs,
+                                 .polygon_y = pys};
         rc = cdsr_region_teach_t_publish(lcm, "REGION_TEACH", &t);
     } else {
         cdsr_region_query_t q = {.utime = cdsr_runtime_now_us(),
@@ -421,7 +479,9 @@ int main(int argc, char **argv)
         } else {
             print_text(request, w.result, rtt);
         }
-        exit_code = w.result->status == CDSR_REGION_RESULT_T_OK ? EXIT_OK : EXIT_STATUS;
+        exit_code = w.result->status == CDSR_REGION_RESULT_T_OK              ? EXIT_OK
+                    : w.result->status == CDSR_REGION_RESULT_T_NOT_ENCODABLE ? EXIT_NOT_ENCODABLE
+                                                                             : EXIT_STATUS;
         cdsr_region_result_t_destroy(w.result);
     }
     lcm_unsubscribe(lcm, sub);
