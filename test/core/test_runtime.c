@@ -144,6 +144,35 @@ static void test_pose_and_map_validation(void **state)
     assert_int_equal(cdsr_validate_map(&m, why, sizeof why), -1);
 }
 
+/* REGION_TEACH: facts, or a drawn polygon of 3.. finite points and no facts. */
+static void test_teach_validation(void **state)
+{
+    (void)state;
+    char why[256];
+    char *args[3] = {"CDSR1", "(XMaxYMostFn Desk1)", "(XMinYMostFn Desk1)"};
+    cdsr_fact_t f = {.predicate = "boundarySegment", .nargs = 3, .args = args};
+    double xs[3] = {0, 1, 0}, ys[3] = {0, 0, 1};
+    cdsr_region_teach_t t = {.room_name = "office", .use_current_room = 1, .region_type = "OfficeRegion",
+                             .nregion_facts = 1, .region_facts = &f};
+    assert_int_equal(cdsr_validate_region_teach(&t, why, sizeof why), 0);
+    t.nregion_facts = 0;
+    assert_int_equal(cdsr_validate_region_teach(&t, why, sizeof why), -1);
+    t.npolygon = 3;
+    t.polygon_x = xs;
+    t.polygon_y = ys;
+    assert_int_equal(cdsr_validate_region_teach(&t, why, sizeof why), 0);
+    t.nregion_facts = 1;
+    assert_int_equal(cdsr_validate_region_teach(&t, why, sizeof why), -1);
+    assert_string_equal(why, "nregion_facts 1 with a polygon: expected 0");
+    t.nregion_facts = 0;
+    t.npolygon = 2;
+    assert_int_equal(cdsr_validate_region_teach(&t, why, sizeof why), -1);
+    t.npolygon = 3;
+    xs[1] = NAN;
+    assert_int_equal(cdsr_validate_region_teach(&t, why, sizeof why), -1);
+    assert_string_equal(why, "polygon point 1 not finite and within range");
+}
+
 static void test_query_and_case_validation(void **state)
 {
     (void)state;
@@ -258,6 +287,7 @@ int main(void)
         cmocka_unit_test(test_laser_validation),
         cmocka_unit_test(test_pose_and_map_validation),
         cmocka_unit_test(test_query_and_case_validation),
+        cmocka_unit_test(test_teach_validation),
         cmocka_unit_test(test_sequence_gaps_count_as_dropped),
         cmocka_unit_test(test_heartbeat_names_the_host),
     };
