@@ -44,8 +44,21 @@ CXXFLAGS := -std=c++17 -Wall -Wextra -g $(OPT) $(SAN_FLAGS) $(SAN_CXX_FLAGS) -is
 LDFLAGS  := $(SAN_FLAGS)
 LDLIBS   := -lm -lpthread
 
+# Stack frames (issue 23 item 9): no C function of ours needs more than
+# 64 KB of stack, nor more than 16 KB in the libraries of lib/ and the
+# services whose code runs on worker threads (cdsr_slam's frames, up to
+# 48 KB, run on a process's main thread and the evaluation's); large
+# working storage is allocated. The build fails otherwise. Not checked
+# under a sanitizer, whose red zones grow every frame; C++ is not checked.
+ifeq ($(SAN),)
+CFLAGS += -Werror=stack-usage=65536
+$(OBJ)/lib/%.o $(OBJ)/services/qsr/%.o $(OBJ)/services/sim/%.o $(OBJ)/services/sme/%.o: \
+    CFLAGS += -Werror=stack-usage=16384
+endif
+
 # `make test`, `make demo` and `make bench` build what is missing on every core.
 BUILD_JOBS := -j$(shell nproc 2>/dev/null || echo 2)
+TEST_JOBS ?= 2
 
 ALL_PROGRAMS :=
 UNIT_TESTS :=
@@ -113,15 +126,17 @@ deps:
 	@tools/cdsr-deps
 
 # Unit tests first: they are fast and say where a failure is. Integration tests
-# start real processes on a real bus, one at a time. The runner prints one
-# closing line, "N passed, N failed", and fails when anything failed.
+# start real processes on a real bus, each on its own port, TEST_JOBS at once
+# (they mostly wait on the simulated robot; TEST_JOBS=1 runs one at a time
+# and streams the output). The runner prints one closing line, "N passed,
+# N failed", and fails when anything failed.
 unit-test: all
 	@tools/cdsr-test-run --bin $(BIN) $(UNIT_TESTS)
 integration-test: all
-	@tools/cdsr-test-run --bin $(BIN) $(INTEGRATION_TESTS)
+	@tools/cdsr-test-run --bin $(BIN) --jobs $(TEST_JOBS) $(INTEGRATION_TESTS)
 test: deps
 	@$(MAKE) --no-print-directory $(BUILD_JOBS) all
-	@tools/cdsr-test-run --bin $(BIN) $(UNIT_TESTS) $(INTEGRATION_TESTS)
+	@tools/cdsr-test-run --bin $(BIN) --jobs $(TEST_JOBS) $(UNIT_TESTS) $(INTEGRATION_TESTS)
 
 # Figures on stdout, one a line; the build's own output goes to stderr.
 bench: deps

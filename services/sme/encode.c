@@ -37,6 +37,7 @@ typedef struct {
     const cdsr_case_t *c;
     cdsr_polygon_t room;        /* the room's convex outline, CCW (empty: none) */
     cdsr_polygon_t target;      /* the drawing clipped to the room, CCW */
+    cdsr_polygon_t drawing, start; /* as given (CCW); its vertices the search starts from */
     double target_area;
     cand_t *cand;
     int ncand;
@@ -165,7 +166,7 @@ static int make_cands(ctx_t *x, const cdsr_encode_options_t *opt)
  * polygon c. For a simple p the clipped ring may run along c's edges both
  * ways where p leaves and re-enters, which adds no area, so the area is
  * that of p ∩ c. */
-#define CLIP_MAX (2 * CDSR_POLYGON_MAX + 8)
+#define CLIP_MAX (CDSR_ENCODE_MAX_VERTICES + CDSR_POLYGON_MAX + 8)
 static double clip_area(const cdsr_vec2_t *p, int n, const cdsr_vec2_t *c, int nc)
 {
     cdsr_vec2_t a[CLIP_MAX], b[CLIP_MAX];
@@ -409,6 +410,9 @@ static void reduce(cdsr_polygon_t *p, int max)
     }
 }
 
+static int encode(ctx_t *xp, const cdsr_case_t *c, const cdsr_polygon_t *drawing, const cdsr_encode_options_t *opt,
+                  cdsr_encode_result_t *out, char *msg, size_t msglen);
+
 int cdsr_encode_polygon(const cdsr_case_t *c, const cdsr_polygon_t *drawing, const cdsr_encode_options_t *opt,
                         cdsr_encode_result_t *out, char *msg, size_t msglen)
 {
@@ -419,109 +423,122 @@ int cdsr_encode_polygon(const cdsr_case_t *c, const cdsr_polygon_t *drawing, con
         cdsr_encode_defaults(&def);
         opt = &def;
     }
-    ctx_t x = {.c = c};
-    cdsr_polygon_t d = *drawing;
-    if (d.n < 3 || !cdsr_polygon_finite(&d) || cdsr_polygon_self_intersects(&d) || !(cdsr_polygon_area(&d) > 1e-9)) {
+    /* On the heap: three polygons are 12 KB, over a library frame's budget. */
+    ctx_t *xp = calloc(1, sizeof *xp);
+    if (!xp) {
+        snprintf(msg, msglen, "out of memory");
+        return CDSR_ENCODE_ELIMIT;
+    }
+    int rc = encode(xp, c, drawing, opt, out, msg, msglen);
+    free(xp->cand);
+    free(xp);
+    return rc;
+}
+
+static int encode(ctx_t *xp, const cdsr_case_t *c, const cdsr_polygon_t *drawing, const cdsr_encode_options_t *opt,
+                  cdsr_encode_result_t *out, char *msg, size_t msglen)
+{
+    xp->c = c;
+    xp->drawing = *drawing;
+
+    if (xp->drawing.n < 3 || !cdsr_polygon_finite(&xp->drawing) || cdsr_polygon_self_intersects(&xp->drawing) || !(cdsr_polygon_area(&xp->drawing) > 1e-9)) {
         snprintf(msg, msglen, "the drawing (%d points) is not a simple polygon with an area", drawing->n);
         return CDSR_ENCODE_EBAD;
     }
-    cdsr_polygon_make_ccw(&d);
+    cdsr_polygon_make_ccw(&xp->drawing);
     if (c->room_polygon.n >= 3) {
-        if (cdsr_transfer_clip(&d, &c->room_polygon, &x.target) < 0) {
+        if (cdsr_transfer_clip(&xp->drawing, &c->room_polygon, &xp->target) < 0) {
             snprintf(msg, msglen, "the drawing lies outside the room");
             return CDSR_ENCODE_EBAD;
         }
     } else {
-        x.target = d;
+        xp->target = xp->drawing;
     }
-    cdsr_polygon_make_ccw(&x.target);
-    x.target_area = cdsr_polygon_area(&x.target);
+    cdsr_polygon_make_ccw(&xp->target);
+    xp->target_area = cdsr_polygon_area(&xp->target);
     if (c->room_polygon.n >= 3) {
         if (cdsr_transfer_is_convex(&c->room_polygon)) {
-            x.room = c->room_polygon;
-            cdsr_transfer_clean(&x.room);
+            xp->room = c->room_polygon;
+            cdsr_transfer_clean(&xp->room);
         } else {
-            cdsr_transfer_convex_hull(&c->room_polygon, &x.room);
+            cdsr_transfer_convex_hull(&c->room_polygon, &xp->room);
         }
-        cdsr_polygon_make_ccw(&x.room);
+        cdsr_polygon_make_ccw(&xp->room);
     }
     if (c->nanchors == 0) {
         snprintf(msg, msglen, "the room's case has no anchor table");
         return CDSR_ENCODE_EBAD;
     }
-    x.cand = malloc(sizeof *x.cand * CDSR_ENCODE_MAX_CANDIDATES);
-    if (!x.cand) {
+    xp->cand = malloc(sizeof *xp->cand * CDSR_ENCODE_MAX_CANDIDATES);
+    if (!xp->cand) {
         snprintf(msg, msglen, "out of memory");
         return CDSR_ENCODE_ELIMIT;
     }
-    if (make_cands(&x, opt) != 0) {
+    if (make_cands(xp, opt) != 0) {
         snprintf(msg, msglen, "more than %d anchor points in the room", CDSR_ENCODE_MAX_CANDIDATES);
-        free(x.cand);
         return CDSR_ENCODE_ELIMIT;
     }
-    cdsr_polygon_t start = x.target;
-    reduce(&start, CDSR_ENCODE_MAX_VERTICES - 1);
+    xp->start = xp->target;
+    reduce(&xp->start, CDSR_ENCODE_MAX_VERTICES - 1);
     int idx[CDSR_ENCODE_MAX_VERTICES], n = 0;
-    for (int i = 0; i < start.n; i++) {
-        int k = first_pick(&x, start.v[i]);
+    for (int i = 0; i < xp->start.n; i++) {
+        int k = first_pick(xp, xp->start.v[i]);
         if (k >= 0 && (n == 0 || idx[n - 1] != k))
             idx[n++] = k;
     }
     if (n > 1 && idx[n - 1] == idx[0])
         n--;
-    double best = n >= 3 ? objective(&x, idx, n, NULL) : NONE;
+    double best = n >= 3 ? objective(xp, idx, n, NULL) : NONE;
     if (best <= NONE) {
         /* The drawn vertices' picks make no polygon: the drawing's
          * bounding corners' nearest anchors, whatever their kind. */
         n = 0;
         double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
-        for (int i = 0; i < x.target.n; i++) {
-            x0 = fmin(x0, x.target.v[i].x);
-            y0 = fmin(y0, x.target.v[i].y);
-            x1 = fmax(x1, x.target.v[i].x);
-            y1 = fmax(y1, x.target.v[i].y);
+        for (int i = 0; i < xp->target.n; i++) {
+            x0 = fmin(x0, xp->target.v[i].x);
+            y0 = fmin(y0, xp->target.v[i].y);
+            x1 = fmax(x1, xp->target.v[i].x);
+            y1 = fmax(y1, xp->target.v[i].y);
         }
         cdsr_vec2_t box[4] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
         for (int i = 0; i < 4; i++) {
-            int near[NEAREST], m = nearest(&x, box[i], NEAREST, near);
+            int near[NEAREST], m = nearest(xp, box[i], NEAREST, near);
             for (int k = 0; k < m; k++) {
                 bool used = false;
                 for (int j = 0; j < n; j++)
-                    used |= idx[j] == near[k] || cdsr_vec2_dist(x.cand[idx[j]].p, x.cand[near[k]].p) < 1e-6;
+                    used |= idx[j] == near[k] || cdsr_vec2_dist(xp->cand[idx[j]].p, xp->cand[near[k]].p) < 1e-6;
                 if (!used) {
                     idx[n++] = near[k];
                     break;
                 }
             }
         }
-        best = n >= 3 ? objective(&x, idx, n, NULL) : NONE;
+        best = n >= 3 ? objective(xp, idx, n, NULL) : NONE;
     }
     if (best <= NONE) {
         snprintf(msg, msglen,
                  "no encoding reproduces the drawing: best IoU 0.000 < %.2f: no anchor points of the room "
                  "(%d of them) make a polygon near it",
-                 opt->min_iou, x.ncand);
-        free(x.cand);
+                 opt->min_iou, xp->ncand);
         return CDSR_ENCODE_EPOOR;
     }
-    climb(&x, idx, &n, &best);
+    climb(xp, idx, &n, &best);
     out->n = n;
     for (int i = 0; i < n; i++) {
-        snprintf(out->expr[i], sizeof out->expr[i], "%s", x.cand[idx[i]].expr);
-        out->nroom += x.cand[idx[i]].room;
-        out->nderived += x.cand[idx[i]].derived;
+        snprintf(out->expr[i], sizeof out->expr[i], "%s", xp->cand[idx[i]].expr);
+        out->nroom += xp->cand[idx[i]].room;
+        out->nderived += xp->cand[idx[i]].derived;
     }
-    out->iou = evaluate(&x, idx, n, &out->polygon);
-    out->evaluations = x.evaluations;
-    free(x.cand);
+    out->iou = evaluate(xp, idx, n, &out->polygon);
+    out->evaluations = xp->evaluations;
     if (out->iou < opt->min_iou) {
         double inter = 0;
-        cdsr_overlap_area(&out->polygon, &x.target, &inter);
+        cdsr_overlap_area(&out->polygon, &xp->target, &inter);
         snprintf(msg, msglen,
                  "no encoding reproduces the drawing: the best of %d tried has IoU %.3f < %.2f; it misses "
                  "%.2f m2 of the drawing's %.2f m2 and adds %.2f m2 outside it: the room's objects have no "
                  "anchor points along the drawing's edges",
-                 out->evaluations, out->iou, opt->min_iou, x.target_area - inter, x.target_area,
+                 out->evaluations, out->iou, opt->min_iou, xp->target_area - inter, xp->target_area,
                  cdsr_polygon_area(&out->polygon) - inter);
         return CDSR_ENCODE_EPOOR;
     }

@@ -115,7 +115,7 @@ static void answer_find(state_t *s, const cdsr_region_query_t *q)
     cdsr_transfer_options_t topt = s->topt;
     topt.target_key = q->has_target ? 0 : s->case_key;
     cdsr_transfer_find(&s->lib, target, q->region_type, q->base_room, &topt, tr);
-    double xs[CDSR_POLYGON_MAX], ys[CDSR_POLYGON_MAX];
+    static double xs[CDSR_POLYGON_MAX], ys[CDSR_POLYGON_MAX];
     /* A search the budget cut (TIMED_OUT) still carries the best polygon it found. */
     bool polygon = tr->status == CDSR_TRANSFER_OK || tr->status == CDSR_TRANSFER_TIMED_OUT;
     if (polygon)
@@ -184,10 +184,11 @@ static void teach_drawing(state_t *s, const cdsr_region_teach_t *t, const cdsr_c
     cdsr_encode_options_t eo;
     cdsr_encode_defaults(&eo);
     eo.min_iou = s->min_iou;
-    static cdsr_encode_result_t enc; /* one handler at a time: the runtime's thread */
+    /* Static: one handler at a time (the runtime's thread), and a frame holds 16 KB. */
+    static cdsr_encode_result_t enc;
     char emsg[CDSR_ENCODE_MSG_MAX], lmsg[CDSR_LIBRARY_ERROR_MAX] = "";
     int est = cdsr_encode_polygon(room, &d, &eo, &enc, emsg, sizeof emsg);
-    double xs[CDSR_POLYGON_MAX], ys[CDSR_POLYGON_MAX];
+    static double xs[CDSR_POLYGON_MAX], ys[CDSR_POLYGON_MAX];
     for (int i = 0; i < enc.polygon.n; i++) {
         xs[i] = enc.polygon.v[i].x;
         ys[i] = enc.polygon.v[i].y;
@@ -197,7 +198,7 @@ static void teach_drawing(state_t *s, const cdsr_region_teach_t *t, const cdsr_c
     r->xs = xs;
     r->ys = ys;
     if (est == CDSR_ENCODE_OK) {
-        char facts[CDSR_ENCODE_MAX_VERTICES + 1][CDSR_CASE_FACT_MAX];
+        static char facts[CDSR_ENCODE_MAX_VERTICES + 1][CDSR_CASE_FACT_MAX];
         const char *fp[CDSR_ENCODE_MAX_VERTICES + 1];
         char entity[96];
         snprintf(entity, sizeof entity, "CDSR%s", t->region_type);

@@ -10,3 +10,6 @@ $(eval $(call unit_test,transfer-choose,test/transfer/test_choose.c,$(TRANSFER_L
 $(eval $(call integration_test,library-fresh,test/transfer/library_fresh.sh))
 $(eval $(call unit_test,encode,test/transfer/test_encode.c,$(LIBRARY_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS) -lm))
 $(eval $(call integration_test,draw-teach,test/transfer/draw_teach.sh))
+# Issue 23 item 7: a perceived room's answer is independent of fact order and names (makes its
+# target as the evaluation does, so it links what cdsr-eval links).
+$(eval $(call unit_test,transfer-invariance,test/transfer/test_invariance.c,$(EVAL_LIBS),$(EVAL_LDFLAGS)))
