@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "anchor_derived.h"
 #include "library_fact.h"
 
 /* The mapped objects the fit uses around a carried point: enough to fix a
@@ -164,26 +165,25 @@ int cdsr_transfer_fallback_segments(const cdsr_sme_mapping_t *m, const cdsr_libr
                 break;
             }
             const char *te = cdsr_sme_mapping_target_of(m, ent);
-            const cdsr_case_anchor_t *an = te ? cdsr_case_find_anchor(target, te, fn) : NULL;
             cdsr_vec2_t pt;
             char *expr = k ? segs[s].to : segs[s].from;
-            if (an) {
-                pt = an->point;
+            /* Derived anchors (Out<N>Cm, Centre: lib/anchor_derived.h) are
+             * computed from the plain rows, on either side. */
+            if (te && cdsr_anchor_derived_lookup(target, te, fn, &pt) == 0) {
                 snprintf(expr, CDSR_TRANSFER_EXPR_MAX, "(%.60s %.60s)", fn, te);
             } else {
                 /* The point as taught, in the base's own frame (the fit
                  * takes the orientation). */
                 char tfn[CDSR_FACT_ARG_MAX], tent[CDSR_FACT_ARG_MAX];
-                const cdsr_case_anchor_t *ba = NULL;
-                if (cdsr_fact_anchor(k ? taught->to[s] : taught->from[s], tfn, tent, sizeof tfn) == 0)
-                    ba = cdsr_case_find_anchor(base, tent, tfn);
+                cdsr_vec2_t ba;
                 int used = 0, how = 0;
-                if (!ba) {
+                if (cdsr_fact_anchor(k ? taught->to[s] : taught->from[s], tfn, tent, sizeof tfn) != 0 ||
+                    cdsr_anchor_derived_lookup(base, tent, tfn, &ba) != 0) {
                     snprintf(why, whylen, "fallback: %s cannot be carried (the base lacks it)", x);
                     rc = -1;
                     break;
                 }
-                how = carry(ba->point, pairs, np, variant, &pt, &used);
+                how = carry(ba, pairs, np, variant, &pt, &used);
                 snprintf(expr, CDSR_TRANSFER_EXPR_MAX, "(carried %.100s)", ent);
                 bool again = false;
                 for (int i = 0; i < *carried && !again; i++)

@@ -240,6 +240,54 @@ static void test_figure3_closed_region(void **state)
     cdsr_library_entry_free(&e);
 }
 
+/* The fallback carries derived anchors too (lib/anchor_derived.h): a
+ * region taught a margin out from Desk1, in a target where Desk1's match
+ * has no anchors. Desk1 [3,4] x [1,2]: (XMinYMostOut50CmFn Desk1) is
+ * (2.5, 2.5), (XMinYFewestOut50CmFn Desk1) (2.5, 0.5); with Desk2's
+ * corners (2, 2) and (2, 1) a trapezoid of area (1 + 2) / 2 * 0.5 = 0.75.
+ * The one placed object, Desk2 -> Desk12, has the same box, so the points
+ * move by 0. (The fallback once looked derived names up in the anchor
+ * table, found none and refused: "the base lacks it".) */
+static void test_fallback_carries_derived_anchors(void **state)
+{
+    (void)state;
+    static const char *margin_region[] = {
+        "(regionType CDSR1 FrontRegion)",
+        "(boundarySegment CDSR1 (XMinYMostOut50CmFn Desk1) (XMaxYMostFn Desk2))",
+        "(boundarySegment CDSR1 (XMaxYMostFn Desk2) (XMaxYFewestFn Desk2))",
+        "(boundarySegment CDSR1 (XMaxYFewestFn Desk2) (XMinYFewestOut50CmFn Desk1))",
+        "(boundarySegment CDSR1 (XMinYFewestOut50CmFn Desk1) (XMinYMostOut50CmFn Desk1))",
+        NULL,
+    };
+    cdsr_case_t b;
+    cdsr_case_init(&b);
+    strcpy(b.room, "Room3");
+    for (int i = 0; i < 4; i++)
+        cdsr_case_add_fact(&b, fig3_base[i], false, 0);
+    add_facts(&b, margin_region);
+    box_anchors(&b, "Desk1", 3, 1, 4, 2);
+    box_anchors(&b, "Desk2", 1, 1, 2, 2);
+    cdsr_library_entry_t e;
+    char err[CDSR_LIBRARY_ERROR_MAX];
+    assert_int_equal(cdsr_library_entry_from_case(&e, "margin", &b, err, sizeof err), 0);
+    cdsr_case_clear(&b);
+    cdsr_case_t target;
+    cdsr_case_init(&target);
+    strcpy(target.room, "Room7");
+    add_facts(&target, fig3_target);
+    box_anchors(&target, "Desk12", 1, 1, 2, 2);
+    target.room_polygon = (cdsr_polygon_t){.n = 4, .v = {{0, 0}, {5, 0}, {5, 3}, {0, 3}}};
+    cdsr_transfer_result_t *r = malloc(sizeof *r);
+    assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &target, NULL, r), CDSR_TRANSFER_OK);
+    assert_int_equal(r->ncarried, 2);
+    assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 0.75, 1e-9);
+    for (int i = 0; i < r->polygon.n; i++)
+        assert_true(r->polygon.v[i].x >= 2 - 1e-9 && r->polygon.v[i].x <= 2.5 + 1e-9);
+    free(r);
+    cdsr_case_clear(&target);
+    cdsr_library_entry_free(&e);
+}
+
 /* A library of two bases: "a-chairs" anchors its region on a chair known
  * only by its type, which the target does not have (no mapping can map it,
  * in any orientation), or (chairs_map) on Chair1 and Chair2, whose
@@ -753,6 +801,7 @@ int main(void)
         cmocka_unit_test(test_figure3_inference),
         cmocka_unit_test(test_figure3_transfer_single_segment),
         cmocka_unit_test(test_figure3_closed_region),
+        cmocka_unit_test(test_fallback_carries_derived_anchors),
         cmocka_unit_test(test_fallback_to_next_base),
         cmocka_unit_test(test_choice_by_score),
         cmocka_unit_test(test_error_statuses),
