@@ -53,7 +53,8 @@ int cdsr_transfer_fallback_segments(const cdsr_sme_mapping_t *m, const cdsr_libr
                                     int *carried, int *fitted, int *reanchored, char *why, size_t whylen);
 /* The fallback's content check: 1 (why says which) when found holds (by
  * centroid) an object of a type the base room has but its taught region
- * holds none of, nor of that type's kind (kinds may be NULL); else 0. A
+ * holds none of, nor of that type's kind (kinds may be NULL); else 0.
+ * Groups (entities with groupMember facts) are left to their members. A
  * region carried through a loose fit must not reach over objects that do
  * not define it (the kitchen's wedge across the living room). */
 int cdsr_transfer_foreign_content(const cdsr_case_t *base, const cdsr_polygon_t *taught, const cdsr_case_t *target,

@@ -229,6 +229,17 @@ static bool has_type(const cdsr_case_t *c, const char *type)
     return false;
 }
 
+/* Whether entity e of c is a group (it has groupMember facts). */
+static bool is_group(const cdsr_case_t *c, const char *e)
+{
+    char prefix[CDSR_FACT_ARG_MAX + 16];
+    int n = snprintf(prefix, sizeof prefix, "(groupMember %s ", e);
+    for (int i = 0; i < c->nfacts; i++)
+        if (strncmp(c->facts[i].text, prefix, (size_t)n) == 0)
+            return true;
+    return false;
+}
+
 int cdsr_transfer_foreign_content(const cdsr_case_t *base, const cdsr_polygon_t *taught, const cdsr_case_t *target,
                                   const cdsr_polygon_t *found, const cdsr_world_types_t *kinds, char *why,
                                   size_t whylen)
@@ -240,6 +251,11 @@ int cdsr_transfer_foreign_content(const cdsr_case_t *base, const cdsr_polygon_t 
         if (strncmp(target->facts[i].text, "(isa ", 5) != 0 ||
             cdsr_fact_split(target->facts[i].text, &f, err, sizeof err) != 0 || f.nargs != 2 ||
             !centroid(target, f.args[0], &q) || !cdsr_polygon_contains(found, q))
+            continue;
+        /* A group is judged by its members, which are objects here too: its
+         * centre need not lie on any of them (an L of chairs has it in the
+         * crook, in the middle of the region the chairs surround). */
+        if (is_group(target, f.args[0]))
             continue;
         const char *type = f.args[1];
         /* A type the base room lacks says nothing either way. */

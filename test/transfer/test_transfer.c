@@ -11,6 +11,7 @@
 #include "services/sme/library.h"
 #include "services/sme/sme.h"
 #include "services/sme/transfer.h"
+#include "services/sme/transfer_cache.h"
 
 static void add_facts(cdsr_case_t *c, const char *const *facts)
 {
@@ -286,6 +287,43 @@ static void test_fallback_carries_derived_anchors(void **state)
     free(r);
     cdsr_case_clear(&target);
     cdsr_library_entry_free(&e);
+}
+
+/* The fallback's content check (cdsr_transfer_foreign_content): a carried
+ * region over a Bin, a type the base has but its taught region holds
+ * none of, is refused; over the centre of a group of chairs whose members
+ * lie outside it, it is not (the group's box [0,4]^2 has its centre (2, 2)
+ * in the found square [1.5,2.5]^2; its chairs sit in the corners). */
+static void test_foreign_content_judges_groups_by_members(void **state)
+{
+    (void)state;
+    cdsr_case_t base, target;
+    cdsr_case_init(&base);
+    cdsr_case_init(&target);
+    const char *bf[] = {"(isa G9 OfficeChairGroup)", "(groupMember G9 X1)", "(isa X1 OfficeChair)", "(isa B9 Bin)",
+                        NULL};
+    add_facts(&base, bf);
+    box_anchors(&base, "G9", 10, 10, 11, 11);
+    box_anchors(&base, "X1", 10, 10, 11, 11);
+    box_anchors(&base, "B9", 12, 12, 13, 13);
+    cdsr_polygon_t taught = {.n = 4, .v = {{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
+    const char *tf[] = {"(isa Group1 OfficeChairGroup)", "(groupMember Group1 C1)", "(groupMember Group1 C2)",
+                        "(isa C1 OfficeChair)", "(isa C2 OfficeChair)", NULL};
+    add_facts(&target, tf);
+    box_anchors(&target, "Group1", 0, 0, 4, 4);
+    box_anchors(&target, "C1", 0, 0, 1, 1);
+    box_anchors(&target, "C2", 3, 3, 4, 4);
+    cdsr_polygon_t found = {.n = 4, .v = {{1.5, 1.5}, {2.5, 1.5}, {2.5, 2.5}, {1.5, 2.5}}};
+    char why[256] = "";
+    assert_int_equal(cdsr_transfer_foreign_content(&base, &taught, &target, &found, NULL, why, sizeof why), 0);
+    /* A bin in the middle is foreign. */
+    const char *bin[] = {"(isa Bin1 Bin)", NULL};
+    add_facts(&target, bin);
+    box_anchors(&target, "Bin1", 1.8, 1.8, 2.2, 2.2);
+    assert_int_equal(cdsr_transfer_foreign_content(&base, &taught, &target, &found, NULL, why, sizeof why), 1);
+    assert_non_null(strstr(why, "Bin1, a Bin"));
+    cdsr_case_clear(&base);
+    cdsr_case_clear(&target);
 }
 
 /* A library of two bases: "a-chairs" anchors its region on a chair known
@@ -802,6 +840,7 @@ int main(void)
         cmocka_unit_test(test_figure3_transfer_single_segment),
         cmocka_unit_test(test_figure3_closed_region),
         cmocka_unit_test(test_fallback_carries_derived_anchors),
+        cmocka_unit_test(test_foreign_content_judges_groups_by_members),
         cmocka_unit_test(test_fallback_to_next_base),
         cmocka_unit_test(test_choice_by_score),
         cmocka_unit_test(test_error_statuses),
