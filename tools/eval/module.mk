@@ -31,18 +31,24 @@ BENCHES += $(BIN)/cdsr-bench-eval
 # figures under build/eval/, then the README's results section. The
 # pipeline run (the long one: a simulated tour per room) builds its maps on
 # two threads and runs beside the truth run; each one's tables go to
-# build/eval/SOURCE.txt and are printed when both are done.
+# build/eval/SOURCE.txt and are printed when both are done. Each source runs
+# a second time with the bases taught from the annotators' drawings
+# (--taught-from drawing, issue 22): SOURCE-drawing.{txt,json,csv}, the
+# README's "taught by hand and from a drawing" tables.
 EVAL_OUT := $(BUILD)/eval
 EVAL_ARGS = --json $(EVAL_OUT)/$$s.json --csv $(EVAL_OUT)/$$s.csv --markdown $(EVAL_OUT)/$$s.md \
             --figures $(EVAL_OUT)/figures-$$s --case-out $(EVAL_OUT)/cases-$$s
+EVAL_DRAWING_ARGS = --taught-from drawing --quiet --json $(EVAL_OUT)/$$s-drawing.json --csv $(EVAL_OUT)/$$s-drawing.csv
 eval: all $(BIN)/cdsr-eval
 	@mkdir -p $(EVAL_OUT)
 	@rm -rf $(EVAL_OUT)/figures-truth $(EVAL_OUT)/figures-pipeline
 	@start=$$(date +%s); \
-	s=pipeline; $(BIN)/cdsr-eval --source pipeline --jobs 2 $(EVAL_ARGS) > $(EVAL_OUT)/pipeline.txt & pid=$$!; \
-	s=truth; $(BIN)/cdsr-eval --source truth --quiet $(EVAL_ARGS) > $(EVAL_OUT)/truth.txt; rt=$$?; \
+	( s=pipeline; $(BIN)/cdsr-eval --source pipeline --jobs 2 $(EVAL_ARGS) > $(EVAL_OUT)/pipeline.txt && \
+	  $(BIN)/cdsr-eval --source pipeline --jobs 2 $(EVAL_DRAWING_ARGS) > $(EVAL_OUT)/pipeline-drawing.txt ) & pid=$$!; \
+	s=truth; $(BIN)/cdsr-eval --source truth --quiet $(EVAL_ARGS) > $(EVAL_OUT)/truth.txt && \
+	  $(BIN)/cdsr-eval --source truth $(EVAL_DRAWING_ARGS) > $(EVAL_OUT)/truth-drawing.txt; rt=$$?; \
 	wait $$pid; rp=$$?; \
 	for s in truth pipeline; do echo; echo "== cdsr-eval --source $$s"; cat $(EVAL_OUT)/$$s.txt; done; \
-	echo; echo "make eval: both sources in $$(( $$(date +%s) - start )) s; outputs in $(EVAL_OUT)/"; \
+	echo; echo "make eval: both sources, taught by hand and from drawings, in $$(( $$(date +%s) - start )) s; outputs in $(EVAL_OUT)/"; \
 	test $$rt = 0 && test $$rp = 0
 	@tools/eval/readme-results --eval $(EVAL_OUT)
