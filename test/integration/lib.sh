@@ -18,6 +18,15 @@ FAILED=0
 ok() { echo "ok - $*"; }
 not_ok() { echo "not ok - $*"; FAILED=1; }
 check() { local what=$1; shift; if "$@"; then ok "$what"; else not_ok "$what"; fi; }
+# eventually SECONDS CMD...: CMD succeeds within SECONDS (scaled), tried every 0.1 s.
+eventually() {
+  local until=$(( $(date +%s%N) / 1000000 + $(awk -v s="$(scaled "$1")" 'BEGIN { printf "%d", s * 1000 }') ))
+  shift
+  until "$@"; do
+    [ $(( $(date +%s%N) / 1000000 )) -ge "$until" ] && return 1
+    sleep 0.1
+  done
+}
 
 cleanup_pipeline() {
   "$ROOT/tools/cdsr-launch" stop >/dev/null 2>&1 || true

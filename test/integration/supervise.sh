@@ -50,7 +50,8 @@ for s in cdsr-sme cdsr-qsr cdsr-slam cdsr-sim; do
   check "$s killed -9 during the tour: restarted with a new pid, heard again" test "$back" = 1
   check "... the supervisor logged it" grep -q "$s (pid $old) is gone; restart 1" "$CDSR_RUN_DIR/supervisor.log"
   check "... its log says so and keeps the old lines" grep -q "supervisor: restart 1 of $s" "$CDSR_RUN_DIR/$s.log"
-  [ "$s" = cdsr-slam ] && check "... cdsr-slam resumed from its checkpoint" \
+  # It heartbeats while it replays (so it is heard before), and says so when done.
+  [ "$s" = cdsr-slam ] && check "... cdsr-slam resumed from its checkpoint" eventually 10 \
     grep -q "resumed from $CDSR_RUN_DIR/cdsr-slam.checkpoint: [1-9][0-9]* scans" "$CDSR_RUN_DIR/$s.log"
 done
 st=$("$L" status); echo "$st" | sed 's/^/# /'
