@@ -1,6 +1,6 @@
 /* Exact intersection of two simple polygons: its area, for precision and
  * recall (paper, Eqs. 2 and 3), and its pieces, for clipping a transferred
- * region to its room (services/sme/transfer_poly.h). The intersection is
+ * region to its room (services/sme/transfer/transfer_poly.h). The intersection is
  * constructed with CGAL's exact construction kernel, so a region that
  * shares an edge with an annotation, or lies inside it, gets its area
  * without rounding; only the final area or vertices are rounded to

@@ -14,7 +14,7 @@ ok() { echo "ok - $*"; }
 not_ok() { echo "not ok - $*"; FAILED=1; }
 
 cd "$ROOT" || exit 1
-for mk in services/*/module.mk tools/*/module.mk; do
+for mk in services/*/module.mk services/*/*/module.mk tools/*/module.mk; do
   dir=${mk%/module.mk}
   # every source path the file names (variables are defined with literal paths)
   stray=$(grep -v '^[[:space:]]*#' "$mk" | grep -oE '(services|tools|lib)/[A-Za-z0-9_./-]+\.(c|cpp)\b' |
@@ -31,6 +31,17 @@ else not_ok "lib/ reaches up: $up"; fi
 up=$(grep -rnE '#[[:space:]]*include[[:space:]]*"([./]*/)?tools/' services --include='*.[ch]' --include='*.cpp' --include='*.hpp')
 if [ -z "$up" ]; then ok "services/ include nothing of tools/"
 else not_ok "services/ reach up into tools/: $up"; fi
+
+# services/sme's floors: the engine knows nothing of the library or the
+# transfer, the library nothing of either; the transfer stands on both.
+for pair in "engine:library transfer" "library:engine transfer"; do
+  floor=${pair%%:*}
+  for other in ${pair#*:}; do
+    up=$(grep -rnE "#[[:space:]]*include[[:space:]]*\"services/sme/$other/" "services/sme/$floor")
+    if [ -z "$up" ]; then ok "services/sme/$floor includes nothing of services/sme/$other"
+    else not_ok "services/sme/$floor reaches into $other: $up"; fi
+  done
+done
 
 for lib in libcdsr_sme.a; do
   a=$LIBDIR/$lib

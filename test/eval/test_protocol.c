@@ -12,7 +12,7 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "services/sme/transfer.h"
+#include "services/sme/transfer/transfer.h"
 #include "tools/eval/protocol.h"
 #include "tools/eval/results.h"
 

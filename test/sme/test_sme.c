@@ -11,7 +11,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "services/sme/sme.h"
+#include "services/sme/engine/sme.h"
 
 static cdsr_sme_case_t *parse(const char *text)
 {
@@ -807,7 +807,7 @@ static void test_project_vocabulary(void **state)
     (void)state;
     cdsr_sme_vocab_t *v = cdsr_sme_vocab_new();
     char err[CDSR_SME_ERROR_MAX] = "";
-    assert_int_equal(cdsr_sme_vocab_load(v, "services/sme/cdsr.vocab", err), 0);
+    assert_int_equal(cdsr_sme_vocab_load(v, "services/sme/engine/cdsr.vocab", err), 0);
     cdsr_sme_vocab_require_declarations(v, true);
     char *bt = classroom(2, 4, "Desk", "Group1", "Room3", true);
     cdsr_sme_case_t *c = NULL;

@@ -1,5 +1,5 @@
 # Tests of region transfer, the case library and cdsr-sme (issue 8).
-$(eval $(call unit_test,transfer-poly,test/transfer/test_poly.c,$(LIBRARY_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS)))
+$(eval $(call unit_test,transfer-poly,test/transfer/test_poly.c,$(TRANSFER_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS)))
 $(eval $(call unit_test,library,test/transfer/test_library.c,$(LIBRARY_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS)))
 $(eval $(call unit_test,transfer,test/transfer/test_transfer.c,$(TRANSFER_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS)))
 $(eval $(call integration_test,teach-restart,test/transfer/teach_restart.sh))
@@ -8,7 +8,7 @@ $(eval $(call integration_test,e2e-classroom,test/transfer/e2e_classroom.sh))
 $(eval $(call unit_test,orient,test/transfer/test_orient.c,$(TRANSFER_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS) -lm))
 $(eval $(call unit_test,transfer-choose,test/transfer/test_choose.c,$(TRANSFER_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS) -lm))
 $(eval $(call integration_test,library-fresh,test/transfer/library_fresh.sh))
-$(eval $(call unit_test,encode,test/transfer/test_encode.c,$(LIBRARY_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS) -lm))
+$(eval $(call unit_test,encode,test/transfer/test_encode.c,$(TRANSFER_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS) -lm))
 $(eval $(call integration_test,draw-teach,test/transfer/draw_teach.sh))
 # Issue 23 item 7: a perceived room's answer is independent of fact order and names (makes its
 # target as the evaluation does, so it links what cdsr-eval links).

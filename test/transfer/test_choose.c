@@ -8,7 +8,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "services/sme/transfer.h"
+#include "services/sme/transfer/transfer.h"
 
 static void rect(cdsr_polygon_t *p, double x0, double y0, double x1, double y1)
 {

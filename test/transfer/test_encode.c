@@ -9,7 +9,7 @@
 
 #include "anchor.h"
 #include "anchor_derived.h"
-#include "services/sme/encode.h"
+#include "services/sme/transfer/encode.h"
 
 static cdsr_polygon_t box(double x0, double y0, double x1, double y1)
 {

@@ -18,8 +18,8 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "services/sme/library.h"
-#include "services/sme/transfer.h"
+#include "services/sme/library/library.h"
+#include "services/sme/transfer/transfer.h"
 #include "tools/eval/source.h"
 
 #define ROOM "classroom-seminar6"

@@ -13,8 +13,8 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "services/sme/library.h"
-#include "services/sme/library_fact.h"
+#include "services/sme/library/library.h"
+#include "services/sme/library/library_fact.h"
 
 static char dir[256];
 

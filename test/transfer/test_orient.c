@@ -1,4 +1,4 @@
-/* Orientation variants (services/sme/orient.h): the relabelling of the 8
+/* Orientation variants (services/sme/transfer/orient.h): the relabelling of the 8
  * directional predicates and the 12 anchor functions equals turning the
  * geometry, checked by evaluating lib/anchor.h on turned shapes; and a
  * base transfers into a target turned by 90 degrees. */
@@ -12,9 +12,9 @@
 #include <cmocka.h>
 
 #include "anchor.h"
-#include "services/sme/library.h"
-#include "services/sme/orient.h"
-#include "services/sme/transfer.h"
+#include "services/sme/library/library.h"
+#include "services/sme/transfer/orient.h"
+#include "services/sme/transfer/transfer.h"
 
 static void test_names_by_hand(void **state)
 {

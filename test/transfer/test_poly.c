@@ -8,7 +8,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "services/sme/transfer_poly.h"
+#include "services/sme/transfer/transfer_poly.h"
 
 static cdsr_transfer_segment_t seg(const char *from, double ax, double ay, const char *to, double bx, double by)
 {

@@ -11,10 +11,10 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "services/sme/library.h"
-#include "services/sme/orient.h"
-#include "services/sme/retrieve.h"
-#include "services/sme/transfer.h"
+#include "services/sme/library/library.h"
+#include "services/sme/transfer/orient.h"
+#include "services/sme/transfer/retrieve.h"
+#include "services/sme/transfer/transfer.h"
 
 typedef struct {
     const char *text;

@@ -8,9 +8,9 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "services/sme/library.h"
-#include "services/sme/sme.h"
-#include "services/sme/transfer.h"
+#include "services/sme/library/library.h"
+#include "services/sme/engine/sme.h"
+#include "services/sme/transfer/transfer.h"
 
 static void add_facts(cdsr_case_t *c, const char *const *facts)
 {

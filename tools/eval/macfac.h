@@ -11,9 +11,9 @@
 
 #include <stdio.h>
 
-#include "services/sme/library.h"
-#include "services/sme/retrieve.h"
-#include "services/sme/transfer.h"
+#include "services/sme/library/library.h"
+#include "services/sme/transfer/retrieve.h"
+#include "services/sme/transfer/transfer.h"
 
 #define CDSR_EVAL_MACFAC_NK 12
 

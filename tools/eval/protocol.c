@@ -10,14 +10,14 @@
 #include <time.h>
 
 #include "anchor_derived.h"
-#include "services/sme/encode_world.h"
+#include "services/sme/transfer/encode_world.h"
 #include <unistd.h>
 
 #include "overlap.h"
 #include "services/qsr/qsr.h"
-#include "services/sme/library_fact.h"
-#include "services/sme/transfer.h"
-#include "services/sme/transfer_poly.h"
+#include "services/sme/library/library_fact.h"
+#include "services/sme/transfer/transfer.h"
+#include "services/sme/transfer/transfer_poly.h"
 
 static double now_s(void)
 {

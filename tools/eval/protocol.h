@@ -37,7 +37,7 @@
 #include "map.h"
 #include "macfac.h"
 #include "results.h"
-#include "services/sme/library.h"
+#include "services/sme/library/library.h"
 #include "source.h"
 #include "world.h"
 

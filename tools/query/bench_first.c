@@ -31,8 +31,8 @@
 #include "cdsr_region_query_t.h"
 #include "case_msg.h"
 #include "runtime.h"
-#include "services/sme/library.h"
-#include "services/sme/retrieve.h"
+#include "services/sme/library/library.h"
+#include "services/sme/transfer/retrieve.h"
 
 #define MAX_SAMPLES 4096
 #define ROOMS_1000 6    /* dataset rooms asked of the 1,000-room library */

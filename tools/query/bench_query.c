@@ -25,7 +25,7 @@
 #include "cdsr_region_result_t.h"
 #include "case_msg.h"
 #include "runtime.h"
-#include "services/sme/library.h"
+#include "services/sme/library/library.h"
 #include "services/sme/transfer_msg.h"
 
 #define ROUNDS 400

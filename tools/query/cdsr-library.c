@@ -12,8 +12,8 @@
 #include "case.h"
 #include "map.h"
 #include "services/qsr/qsr.h"
-#include "services/sme/encode_world.h"
-#include "services/sme/library.h"
+#include "services/sme/transfer/encode_world.h"
+#include "services/sme/library/library.h"
 #include "world.h"
 
 #define MAX_EXCLUDE 64

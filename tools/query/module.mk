@@ -6,7 +6,7 @@
 #   cdsr-library      builds a library from world files (make library)
 #   cdsr-bench-query  query and bare LCM round trips over a real bus
 $(eval $(call program,cdsr-query,tools/query/cdsr-query.c tools/query/query_json.c,$(LIB_cdsr_casemsg) $(LIBRARY_LIBS) $(SERVICE_LIBS),$(SERVICE_LDFLAGS) $(OVERLAP_LDFLAGS)))
-$(eval $(call program,cdsr-library,tools/query/cdsr-library.c,$(LIBRARY_LIBS) $(LIB_cdsr_qsr) $(LIB_cdsr_core),$(QSR_LDFLAGS)))
+$(eval $(call program,cdsr-library,tools/query/cdsr-library.c,$(TRANSFER_LIBS) $(LIB_cdsr_qsr) $(LIB_cdsr_core),$(QSR_LDFLAGS)))
 $(eval $(call program,cdsr-bench-query,tools/query/bench_query.c tools/query/bench_room.c tools/query/bench_bus.c,$(LIB_cdsr_casemsg) $(LIBRARY_LIBS) $(SERVICE_LIBS),$(SERVICE_LDFLAGS) $(OVERLAP_LDFLAGS)))
 BENCHES += $(BIN)/cdsr-bench-query
 

@@ -46,7 +46,7 @@
 #include <stdint.h>
 
 #include "case.h"
-#include "library.h"
+#include "services/sme/library/library.h"
 #include "transfer_poly.h"
 #include "world.h"
 

@@ -13,7 +13,7 @@
  * files (a crash between write and rename) are ignored and removed at load.
  *
  * Bounds: CDSR_LIBRARY_MAX_ENTRIES rooms, CDSR_LIBRARY_MAX_REGIONS region
- * types per room, CDSR_TRANSFER_MAX_SEGMENTS boundary segments per region,
+ * types per room, CDSR_LIBRARY_MAX_SEGMENTS boundary segments per region,
  * the fact and anchor bounds of lib/case.h. Exceeding one is an error.
  *
  * Ownership: cdsr_library_t is the caller's; cdsr_library_init() makes it
@@ -26,11 +26,12 @@
 #include <stddef.h>
 
 #include "case.h"
-#include "transfer_poly.h"
 
 #define CDSR_LIBRARY_MAX_ENTRIES 1024
 #define CDSR_LIBRARY_MAX_REGIONS 64
 #define CDSR_LIBRARY_NAME_MAX 64
+#define CDSR_LIBRARY_MAX_SEGMENTS 64    /* boundary segments of a taught region */
+#define CDSR_LIBRARY_EXPR_MAX 128       /* an anchor expression, "(YMaxXFewestFn Room)" */
 #define CDSR_LIBRARY_PATH_MAX 1024
 #define CDSR_LIBRARY_ERROR_MAX 1024
 #define CDSR_LIBRARY_DEFAULT_DIR "data/library"
@@ -48,8 +49,8 @@ typedef struct {
     char entity[CDSR_LIBRARY_NAME_MAX];   /* the region entity, "CDSR9" */
     char type[CDSR_LIBRARY_NAME_MAX];     /* "FrontRegion" */
     int nsegments;
-    char from[CDSR_TRANSFER_MAX_SEGMENTS][CDSR_TRANSFER_EXPR_MAX];
-    char to[CDSR_TRANSFER_MAX_SEGMENTS][CDSR_TRANSFER_EXPR_MAX];
+    char from[CDSR_LIBRARY_MAX_SEGMENTS][CDSR_LIBRARY_EXPR_MAX];
+    char to[CDSR_LIBRARY_MAX_SEGMENTS][CDSR_LIBRARY_EXPR_MAX];
 } cdsr_library_region_t;
 
 typedef struct {

@@ -29,7 +29,7 @@
 #include <stdbool.h>
 
 #include "case.h"
-#include "library.h"
+#include "services/sme/library/library.h"
 
 typedef struct cdsr_retrieve_vec cdsr_retrieve_vec_t;
 

@@ -154,7 +154,7 @@ int cdsr_orient_region(int v, const cdsr_library_region_t *in, cdsr_library_regi
     if (out != in)
         *out = *in;
     for (int s = 0; s < in->nsegments; s++) {
-        char a[CDSR_TRANSFER_EXPR_MAX], b[CDSR_TRANSFER_EXPR_MAX];
+        char a[CDSR_LIBRARY_EXPR_MAX], b[CDSR_LIBRARY_EXPR_MAX];
         if (cdsr_orient_text(v, in->from[s], a, sizeof a) != 0 || cdsr_orient_text(v, in->to[s], b, sizeof b) != 0)
             return -1;
         strcpy(out->from[s], a);

@@ -296,9 +296,9 @@ int cdsr_library_entry_from_case(cdsr_library_entry_t *e, const char *name, cons
                 } else if (!r) {
                     snprintf(err, errlen, "%s: region %s has no regionType fact", fact_at(f, i, at), parts.args[0]);
                     rc = CDSR_LIBRARY_EBAD;
-                } else if (r->nsegments >= CDSR_TRANSFER_MAX_SEGMENTS) {
+                } else if (r->nsegments >= CDSR_LIBRARY_MAX_SEGMENTS) {
                     snprintf(err, errlen, "%s: region %s has more than %d boundary segments", fact_at(f, i, at), r->entity,
-                             CDSR_TRANSFER_MAX_SEGMENTS);
+                             CDSR_LIBRARY_MAX_SEGMENTS);
                     rc = CDSR_LIBRARY_ELIMIT;
                 } else {
                     /* cdsr_fact_split bounds each argument by CDSR_FACT_ARG_MAX. */

@@ -27,7 +27,7 @@
 
 #include "case.h"
 #include "geom.h"
-#include "library.h"
+#include "services/sme/library/library.h"
 
 #define CDSR_ORIENT_NVARIANTS 8
 

@@ -17,9 +17,11 @@
 #include <stddef.h>
 
 #include "geom.h"
+#include "services/sme/library/library.h"
 
-#define CDSR_TRANSFER_EXPR_MAX 128   /* an anchor expression, "(YMaxXFewestFn Room)" */
-#define CDSR_TRANSFER_MAX_SEGMENTS 64
+/* A transfer carries a taught region's segments: the library's bounds. */
+#define CDSR_TRANSFER_EXPR_MAX CDSR_LIBRARY_EXPR_MAX
+#define CDSR_TRANSFER_MAX_SEGMENTS CDSR_LIBRARY_MAX_SEGMENTS
 /* Two anchor points closer than this (metres) are one vertex. */
 #define CDSR_TRANSFER_EPS 1e-9
 

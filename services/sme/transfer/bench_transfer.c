@@ -10,7 +10,7 @@
 #include <string.h>
 
 #include "case.h"
-#include "library.h"
+#include "services/sme/library/library.h"
 #include "transfer.h"
 
 int main(int argc, char **argv)

@@ -135,8 +135,8 @@ static int region_from_facts(cdsr_library_region_t *r, const char *type, const c
             return CDSR_LIBRARY_EBAD;
         }
         if (is_seg) {
-            if (r->nsegments >= CDSR_TRANSFER_MAX_SEGMENTS) {
-                snprintf(msg, msglen, "more than %d boundary segments", CDSR_TRANSFER_MAX_SEGMENTS);
+            if (r->nsegments >= CDSR_LIBRARY_MAX_SEGMENTS) {
+                snprintf(msg, msglen, "more than %d boundary segments", CDSR_LIBRARY_MAX_SEGMENTS);
                 return CDSR_LIBRARY_ELIMIT;
             }
             strcpy(r->from[r->nsegments], p.args[1]);

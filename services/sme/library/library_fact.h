@@ -1,6 +1,6 @@
 /* Reading the few facts the library and the transfer need to take apart:
  * (regionType R T), (boundarySegment R FROM TO) and anchor expressions
- * (FUNCTION ENTITY). Not a general parser (services/sme/sme.h has one):
+ * (FUNCTION ENTITY). Not a general parser (services/sme/engine/sme.h has one):
  * a fact is split into its functor and its top-level arguments, each either
  * a symbol or a nested expression printed back with single spaces. */
 #ifndef CDSR_LIBRARY_FACT_H

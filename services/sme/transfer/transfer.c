@@ -8,10 +8,10 @@
 #include <string.h>
 #include <time.h>
 
-#include "library_fact.h"
+#include "services/sme/library/library_fact.h"
 #include "orient.h"
 #include "retrieve.h"
-#include "sme.h"
+#include "services/sme/engine/sme.h"
 #include "transfer_cache.h"
 #include "anchor_derived.h"
 

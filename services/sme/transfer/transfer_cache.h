@@ -2,7 +2,7 @@
 #ifndef CDSR_TRANSFER_CACHE_H
 #define CDSR_TRANSFER_CACHE_H
 
-#include "sme.h"
+#include "services/sme/engine/sme.h"
 #include "transfer.h"
 
 /* The SME case of a base (its room facts plus that region's, turned by
