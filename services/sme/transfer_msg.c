@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "services/sme/library/library_fact.h"
+#include "fact.h"
 
 int cdsr_casemsg_fact_text(const cdsr_fact_t *f, char *buf, size_t n)
 {

@@ -14,7 +14,7 @@
 #include <cmocka.h>
 
 #include "services/sme/library/library.h"
-#include "services/sme/library/library_fact.h"
+#include "fact.h"
 
 static char dir[256];
 

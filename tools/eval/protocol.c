@@ -13,11 +13,10 @@
 #include "services/sme/transfer/encode_world.h"
 #include <unistd.h>
 
+#include "fact.h"
 #include "overlap.h"
 #include "services/qsr/qsr.h"
-#include "services/sme/library/library_fact.h"
 #include "services/sme/transfer/transfer.h"
-#include "services/sme/transfer/transfer_poly.h"
 
 static double now_s(void)
 {

@@ -19,7 +19,7 @@
 #include "query_json.h"
 #include "case_msg.h"
 #include "runtime.h"
-#include "services/sme/library/library_fact.h"
+#include "fact.h"
 #include "services/sme/transfer_msg.h"
 #include "validate.h"
 

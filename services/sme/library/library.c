@@ -7,7 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "library_fact.h"
+#include "fact.h"
 
 /* Generations are unique across libraries and frees, so a cache keyed by
  * one never mistakes a new library for an old one. */

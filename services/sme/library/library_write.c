@@ -8,7 +8,7 @@
 #include <unistd.h>
 
 #include "library.h"
-#include "library_fact.h"
+#include "fact.h"
 
 /* mkdir -p: 0, or -1 with errno. */
 static int make_dirs(const char *dir)

@@ -8,7 +8,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "services/sme/library/library_fact.h"
+#include "fact.h"
 #include "orient.h"
 #include "retrieve.h"
 #include "services/sme/engine/sme.h"

@@ -16,7 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "services/sme/library/library_fact.h"
+#include "fact.h"
 
 #define MAX_TYPES 64
 

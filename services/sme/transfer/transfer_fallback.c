@@ -20,7 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "services/sme/library/library_fact.h"
+#include "fact.h"
 
 /* The mapped objects the fit uses around a carried point: enough to fix a
  * rotation and scale against one misplaced object, few enough to stay

@@ -9,7 +9,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "services/sme/library/library_fact.h"
+#include "fact.h"
 
 /* Whether entity anchors one of region's boundary points. */
 static bool anchors(const cdsr_library_region_t *region, const char *entity)

@@ -1,4 +1,4 @@
-#include "library_fact.h"
+#include "fact.h"
 
 #include <ctype.h>
 #include <stdbool.h>

@@ -1,10 +1,10 @@
-/* Reading the few facts the library and the transfer need to take apart:
- * (regionType R T), (boundarySegment R FROM TO) and anchor expressions
- * (FUNCTION ENTITY). Not a general parser (services/sme/engine/sme.h has one):
+/* Reading the few facts the case library, the transfer and the tools take
+ * apart: (regionType R T), (boundarySegment R FROM TO) and anchor expressions
+ * (FUNCTION ENTITY). Not a general parser (the SME's case reader is one):
  * a fact is split into its functor and its top-level arguments, each either
  * a symbol or a nested expression printed back with single spaces. */
-#ifndef CDSR_LIBRARY_FACT_H
-#define CDSR_LIBRARY_FACT_H
+#ifndef CDSR_FACT_H
+#define CDSR_FACT_H
 
 #include <stddef.h>
 
