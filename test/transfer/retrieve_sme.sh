@@ -2,7 +2,8 @@
 # cdsr-sme --retrieve over a real bus: with K, a query matches only MAC's K
 # candidates most like the room and says so; with all, every candidate; a
 # bad K is refused. The room is studio-ell's perceived case (its library
-# entry without its regions), the bases the other studios.
+# entry without its regions), the bases the other rooms taught a Kitchen
+# (studios and flats).
 source "$(dirname "$0")/../integration/lib.sh"
 trap 'stop_sme; finish' EXIT
 pid=
@@ -17,19 +18,19 @@ start_sme() {
 }
 target=$CDSR_RUN_DIR/studio-ell.case
 grep -v -e '^(regionType ' -e '^(boundarySegment ' "$ROOT/data/library/studio-ell.case" > "$target"
-nstudios=$(ls "$ROOT"/data/library/studio-*.case | wc -l)
+nkitchens=$(grep -l '^(regionType [^ ]* KitchenRegion)' "$ROOT"/data/library/*.case | wc -l)
 
 check "cdsr-sme --retrieve 2 starts" start_sme --retrieve 2
 out=$("$BIN/cdsr-query" --no-log --timeout 60 --target-case "$target" KitchenRegion); rc=$?
-check "K=2: ok, 2 bases tried of the $((nstudios - 1)) candidates, by MAC/FAC" \
+check "K=2: ok, 2 bases tried of the $((nkitchens - 1)) candidates, by MAC/FAC" \
   test "$rc" = 0 -a -n "$(echo "$out" | grep "2 bases tried")" \
-       -a -n "$(echo "$out" | grep "the 2 of $((nstudios - 1)) candidate bases most like the room (MAC/FAC)")"
+       -a -n "$(echo "$out" | grep "the 2 of $((nkitchens - 1)) candidate bases most like the room (MAC/FAC)")"
 stop_sme
 
 check "cdsr-sme --retrieve all starts" start_sme --retrieve all
 out=$("$BIN/cdsr-query" --no-log --timeout 60 --target-case "$target" KitchenRegion); rc=$?
 check "all: ok, every candidate tried, no MAC/FAC note" \
-  test "$rc" = 0 -a -n "$(echo "$out" | grep "$((nstudios - 1)) bases tried")" -a -z "$(echo "$out" | grep "MAC/FAC")"
+  test "$rc" = 0 -a -n "$(echo "$out" | grep "$((nkitchens - 1)) bases tried")" -a -z "$(echo "$out" | grep "MAC/FAC")"
 stop_sme
 
 "$BIN/cdsr-sme" --retrieve 0 >/dev/null 2>&1; rc=$?
