@@ -1,4 +1,4 @@
-/* The encoding of a drawn region (services/sme/encode.h) on hand-made rooms. */
+/* The encoding of a drawn region (services/sme/transfer/encode.h) on hand-made rooms. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>

@@ -1,4 +1,4 @@
-/* MAC retrieval (services/sme/retrieve.h): content vectors computed by
+/* MAC retrieval (services/sme/transfer/retrieve.h): content vectors computed by
  * hand, a room's turned copy ranked first, vectors kept across queries
  * and made again for a new entry, and the shipped library's rooms finding
  * their own turned copies. */

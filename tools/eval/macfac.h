@@ -1,4 +1,4 @@
-/* How MAC/FAC retrieval (services/sme/retrieve.h) would change the chosen
+/* How MAC/FAC retrieval (services/sme/transfer/retrieve.h) would change the chosen
  * base: per instance, the choice rule applied to the transfers of only the
  * k candidate bases MAC ranks first, against the rule over all of them
  * (the chosen column), for several k. The transfers are the evaluation's

@@ -61,7 +61,7 @@ typedef struct {
     int nrooms;
     cdsr_eval_room_t *rooms;           /* sorted by path */
     /* As bases, regions taught from the annotators' drawings
-     * (services/sme/encode_world.h) instead of the world's hand-written
+     * (services/sme/transfer/encode_world.h) instead of the world's hand-written
      * boundaries: `cdsr-eval --taught-from drawing`. */
     bool from_drawings;
 } cdsr_eval_rooms_t;

@@ -34,7 +34,7 @@ static void usage(FILE *f)
                "  --quiet          no line per room\n"
                "  --from-annotations  teach each region from its annotators' drawings instead of\n"
                "                   the world's hand-written boundary: every drawing is encoded\n"
-               "                   on the perceived case (services/sme/encode.h) and the encoding\n"
+               "                   on the perceived case (services/sme/transfer/encode.h) and the encoding\n"
                "                   that agrees best with all the type's drawings is taught; a\n"
                "                   line per drawing (the IoU of its encoding) unless --quiet\n"
                "  --no-derived     with --from-annotations: plain anchors only (lib/anchor.h)\n"
