@@ -4,7 +4,9 @@
 #   cdsr_transfer        the transfer, its cache, orientations and geometry, the
 #                        kinds and fallbacks, MAC/FAC retrieval, the encoding of a drawing
 #   cdsr-bench-transfer  its benchmarks (make bench)
-TRANSFER_SRCS := services/sme/transfer/transfer.c services/sme/transfer/transfer_cache.c \
+TRANSFER_SRCS := services/sme/transfer/transfer.c services/sme/transfer/transfer_plan.c \
+                 services/sme/transfer/transfer_variant.c services/sme/transfer/transfer_result.c \
+                 services/sme/transfer/transfer_cache.c \
                  services/sme/transfer/transfer_choose.c services/sme/transfer/transfer_content.c \
                  services/sme/transfer/transfer_kinds.c services/sme/transfer/transfer_fallback.c \
                  services/sme/transfer/transfer_poly.c services/sme/transfer/orient.c \

@@ -1,0 +1,111 @@
+/* Inside the transfer: what its pieces share (transfer.h is the public
+ * header; transfer_cache.h the cache's, the kinds' and the fallback's).
+ *   transfer.c          the search over bases: the target, the candidate
+ *                       bases (MAC/FAC), the choice among their answers
+ *   transfer_plan.c     one base: its orientation variants planned, run on
+ *                       threads off a shared queue, the best one kept
+ *   transfer_variant.c  one variant of a base: SME's match under the
+ *                       anchor and type constraints, a mapping's polygon
+ *   transfer_result.c   a result's notes and starting state, the clock
+ * Ownership: a result is its caller's; every function here writes only
+ * the result it is given. A plan owns its trials and the cases the cache
+ * did not keep (cdsr_transfer_plan_free frees them). */
+#ifndef CDSR_TRANSFER_INTERNAL_H
+#define CDSR_TRANSFER_INTERNAL_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "orient.h"
+#include "services/sme/engine/sme.h"
+#include "transfer.h"
+
+/* ---- transfer_result.c ---- */
+
+/* The monotonic clock, in microseconds (elapsed_us, the budget). */
+int64_t cdsr_transfer_now_us(void);
+/* Appends to a result's message. */
+void cdsr_transfer_note(cdsr_transfer_result_t *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* Appends to what a result's answer used (its how). */
+void cdsr_transfer_note_how(cdsr_transfer_result_t *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* Every field a transfer reads or reports, without clearing the large
+ * arrays (polygon, segments): their counts say what is valid. */
+void cdsr_transfer_result_init(cdsr_transfer_result_t *r, const char *type);
+
+/* ---- transfer_variant.c ---- */
+
+/* One orientation variant of a base (orient.h): taught is the region as
+ * taught, its anchors renamed for the variant here. */
+/* The variant's SME case, fetched before any thread starts (the cache is
+ * not thread-safe): rc and err are cdsr_transfer_base_case's. */
+typedef struct {
+    int rc;
+    char err[CDSR_SME_ERROR_MAX];
+    const cdsr_sme_case_t *c;
+    bool owned;
+} cdsr_transfer_variant_case_t;
+
+/* Fetches into b the SME case of base's variant (taught turned by it),
+ * from the cache or built (b->owned: the caller frees b->c). Not
+ * thread-safe: called before the threads start. */
+void cdsr_transfer_variant_case_fetch(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *base,
+                                      const cdsr_library_region_t *taught, int variant,
+                                      const cdsr_world_types_t *kinds, cdsr_transfer_variant_case_t *b);
+/* One variant's match and transfer into r (its status returned, its
+ * failures noted): reads only its arguments and writes only r, so it is
+ * safe on a thread of its own. */
+int cdsr_transfer_variant_run(const cdsr_library_entry_t *base, const cdsr_library_region_t *taught, int variant,
+                              const cdsr_case_t *target, const cdsr_sme_case_t *starget,
+                              const cdsr_transfer_variant_case_t *bc, const cdsr_transfer_options_t *opt,
+                              cdsr_transfer_result_t *r);
+
+/* ---- transfer_plan.c ---- */
+
+/* A base's orientation variants to match: the plan made before any
+ * thread starts (the variants, their SME cases from the cache, which is
+ * not thread-safe, and a result for each), the matches run on the
+ * threads, each writing only its own result, and the results compared
+ * afterwards in pre-score order, so the answer is the one a single thread
+ * gives (SME keeps no state outside its cases and results). */
+typedef struct {
+    const cdsr_library_entry_t *base;
+    const cdsr_library_region_t *region;
+    int early; /* the base's status when it failed before matching; -1 */
+    int ntry;
+    int order[CDSR_ORIENT_NVARIANTS];
+    cdsr_transfer_variant_case_t cases[CDSR_ORIENT_NVARIANTS];
+    cdsr_transfer_result_t *trials; /* variants 1..ntry-1 */
+    cdsr_transfer_result_t *into[CDSR_ORIENT_NVARIANTS];
+    int st[CDSR_ORIENT_NVARIANTS];
+    double relevance; /* the best variant's pre-score / the larger profile mass; 0 unknown */
+    bool started;     /* cdsr_transfer_plans_run began it */
+} cdsr_transfer_plan_t;
+
+/* Plans base's variants into p (r: the base's result, variant 0's): only
+ * the identity when tprof is NULL or the base has no directional facts,
+ * else opt->orient_tries of them by pre-score. Their cases are fetched
+ * here, before any thread starts. */
+void cdsr_transfer_plan_base(cdsr_transfer_plan_t *p, const cdsr_library_entry_t *base,
+                             const cdsr_library_region_t *region, const cdsr_orient_profile_t *tprof,
+                             cdsr_transfer_cache_t *cache, long generation, const cdsr_transfer_options_t *opt,
+                             cdsr_transfer_result_t *r);
+/* Frees what a plan owns (a plan never started is freed with this). */
+void cdsr_transfer_plan_free(cdsr_transfer_plan_t *p);
+/* The base's status, also in r->status, and its best variant in r;
+ * frees the plan. */
+int cdsr_transfer_plan_finish(cdsr_transfer_plan_t *p, const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r);
+/* Runs the plans' variants on two threads, the plans in order[] (a
+ * permutation of 0..nplans-1), each one begun marked started;
+ * *timed_out when opt->budget_us, counted from t0, stopped the rest. */
+void cdsr_transfer_plans_run(cdsr_transfer_plan_t *plans, const int *order, int nplans, const cdsr_case_t *target,
+                             const cdsr_sme_case_t *starget, const cdsr_transfer_options_t *opt, int64_t t0,
+                             bool *timed_out);
+/* One base, planned, run and finished, with no budget: its status, its
+ * best variant in r. tprof: the target's profile (NULL without
+ * orientations). */
+int cdsr_transfer_base_run(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
+                           const cdsr_case_t *target, const cdsr_orient_profile_t *tprof,
+                           const cdsr_sme_case_t *starget, cdsr_transfer_cache_t *cache, long generation,
+                           const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r);
+
+#endif

@@ -1,0 +1,291 @@
+#include "transfer_internal.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "anchor_derived.h"
+#include "fact.h"
+#include "orient.h"
+#include "services/sme/engine/sme.h"
+#include "transfer_cache.h"
+
+static double taught_content(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
+                             const cdsr_case_t *target, const cdsr_polygon_t *found, cdsr_transfer_segment_t *segs);
+
+/* The content disagreement of a transferred polygon with the region as
+ * taught in its base (0 when the taught polygon cannot be made or out of
+ * memory). */
+static double content_of(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
+                         const cdsr_case_t *target, const cdsr_polygon_t *found)
+{
+    /* ~18 KB: on the heap, not on a matching thread's stack */
+    cdsr_transfer_segment_t *segs = malloc(CDSR_TRANSFER_MAX_SEGMENTS * sizeof *segs);
+    double content = segs ? taught_content(base, region, target, found, segs) : 0;
+    free(segs);
+    return content;
+}
+
+/* The region as taught, in its base (segs: working storage): 0, or -1
+ * when its anchors or polygon cannot be made. */
+static int taught_polygon(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
+                          cdsr_transfer_segment_t *segs, cdsr_polygon_t *p)
+{
+    for (int s = 0; s < region->nsegments; s++)
+        for (int k = 0; k < 2; k++) {
+            const char *x = k ? region->to[s] : region->from[s];
+            char fn[CDSR_FACT_ARG_MAX], ent[CDSR_FACT_ARG_MAX];
+            cdsr_vec2_t at;
+            if (cdsr_fact_anchor(x, fn, ent, sizeof fn) != 0 ||
+                cdsr_anchor_derived_lookup(&base->room, ent, fn, &at) != 0)
+                return -1;
+            snprintf(k ? segs[s].to : segs[s].from, CDSR_TRANSFER_EXPR_MAX, "%s", x);
+            if (k)
+                segs[s].b = at;
+            else
+                segs[s].a = at;
+        }
+    char why[256];
+    if (cdsr_transfer_chain(segs, region->nsegments, p, why, sizeof why) != 0 || cdsr_transfer_make_simple(p) < 0)
+        return -1;
+    return 0;
+}
+
+static double taught_content(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
+                             const cdsr_case_t *target, const cdsr_polygon_t *found, cdsr_transfer_segment_t *segs)
+{
+    cdsr_polygon_t p;
+    if (taught_polygon(base, region, segs, &p) != 0)
+        return 0;
+    return cdsr_transfer_content_disagreement(&base->room, &p, target, found);
+}
+
+/* A fallback answer that holds what the taught region does not: refused
+ * (cdsr_transfer_foreign_content). 1 refused (noted), 0 kept or unknown. */
+static int foreign(const cdsr_library_entry_t *base, const cdsr_library_region_t *region, const cdsr_case_t *target,
+                   const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
+{
+    cdsr_transfer_segment_t *segs = malloc(CDSR_TRANSFER_MAX_SEGMENTS * sizeof *segs);
+    cdsr_polygon_t *p = malloc(sizeof *p);
+    char why[256] = "";
+    int bad = segs && p && taught_polygon(base, region, segs, p) == 0 &&
+              cdsr_transfer_foreign_content(&base->room, p, target, &r->polygon, opt->kinds, why, sizeof why);
+    free(segs);
+    free(p);
+    if (bad)
+        cdsr_transfer_note(r, "base %s: %s; ", base->name, why);
+    return bad;
+}
+
+/* Only the identity when the options say so (tprof NULL) or the base has
+ * no directional facts, else the opt->orient_tries best by pre-score
+ * (orient.h). r is the base's result, variant 0's. */
+void cdsr_transfer_plan_base(cdsr_transfer_plan_t *p, const cdsr_library_entry_t *base,
+                             const cdsr_library_region_t *region, const cdsr_orient_profile_t *tprof,
+                             cdsr_transfer_cache_t *cache, long generation, const cdsr_transfer_options_t *opt,
+                             cdsr_transfer_result_t *r)
+{
+    p->base = base;
+    p->region = region;
+    p->early = -1;
+    p->trials = NULL;
+    p->ntry = 1;
+    p->order[0] = 0;
+    p->relevance = 0;
+    p->started = false;
+    if (tprof && cdsr_orient_case_has_directions(&base->room)) {
+        double pre[CDSR_ORIENT_NVARIANTS];
+        int ntry = opt->orient_tries < 1                       ? 1
+                   : opt->orient_tries > CDSR_ORIENT_NVARIANTS ? CDSR_ORIENT_NVARIANTS
+                                                               : opt->orient_tries;
+        cdsr_orient_profile_t *bprof = cdsr_orient_profile_new(&base->room);
+        p->trials = malloc((size_t)ntry * sizeof *p->trials);
+        if (!p->trials || !bprof) {
+            free(p->trials);
+            p->trials = NULL;
+            cdsr_orient_profile_free(bprof);
+            cdsr_transfer_note(r, "base %s: out of memory; ", base->name);
+            p->early = CDSR_TRANSFER_INTERNAL_ERROR;
+            p->ntry = 0;
+            return;
+        }
+        cdsr_orient_rank(bprof, tprof, pre, p->order);
+        double mass = fmax(cdsr_orient_profile_mass(bprof), cdsr_orient_profile_mass(tprof));
+        p->relevance = mass > 0 ? pre[p->order[0]] / mass : 0;
+        cdsr_orient_profile_free(bprof);
+        p->ntry = ntry;
+    }
+    for (int i = 0; i < p->ntry; i++) {
+        cdsr_transfer_variant_case_fetch(cache, generation, base, region, p->order[i], opt->kinds, &p->cases[i]);
+        p->into[i] = i == 0 ? r : &p->trials[i];
+        if (i > 0)
+            cdsr_transfer_result_init(&p->trials[i], region->type);
+    }
+}
+
+void cdsr_transfer_plan_free(cdsr_transfer_plan_t *p)
+{
+    for (int i = 0; i < p->ntry; i++)
+        if (p->cases[i].owned)
+            cdsr_sme_case_free((cdsr_sme_case_t *)p->cases[i].c);
+    p->ntry = 0;
+    free(p->trials);
+    p->trials = NULL;
+}
+
+static void run_variant(cdsr_transfer_plan_t *p, int i, const cdsr_case_t *target, const cdsr_sme_case_t *starget,
+                        const cdsr_transfer_options_t *opt)
+{
+    cdsr_transfer_result_t *into = p->into[i];
+    int s = cdsr_transfer_variant_run(p->base, p->region, p->order[i], target, starget, &p->cases[i], opt, into);
+    if (s == CDSR_TRANSFER_OK && into->ncarried > 0 && foreign(p->base, p->region, target, opt, into)) {
+        s = CDSR_TRANSFER_NO_MAPPING;
+        into->polygon.n = 0;
+    }
+    if (s == CDSR_TRANSFER_OK)
+        into->content = content_of(p->base, p->region, target, &into->polygon);
+    p->st[i] = s;
+}
+
+/* The base's status, also in r->status, and its best variant in r
+ * (cdsr_transfer_plan_base's): the best SME score discounted by content
+ * wins, ties to the better pre-score. Only the first tried variant's failures are noted:
+ * a turned base failing is expected. Frees the plan. */
+int cdsr_transfer_plan_finish(cdsr_transfer_plan_t *p, const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
+{
+    int status = p->early >= 0 ? p->early : CDSR_TRANSFER_NO_MAPPING, mappings = 0;
+    bool have = false;
+    double best_val = 0;
+    for (int i = 0; i < p->ntry; i++) {
+        cdsr_transfer_result_t *t = p->into[i];
+        int s = p->st[i];
+        mappings += t->mappings_tried;
+        if (i == 0)
+            status = s;
+        if (s != CDSR_TRANSFER_OK)
+            continue;
+        /* A turned base can match as well as the right one while putting the
+         * region where the taught one's content is not: the content check
+         * (run_variant) discounts its score (orient_content_weight). */
+        double val = t->score * exp(-opt->orient_content_weight * t->content);
+        if (!have || val > best_val) {
+            if (t != r)
+                *r = *t;
+            have = true;
+            best_val = val;
+            status = CDSR_TRANSFER_OK;
+        }
+    }
+    if (p->early < 0)
+        r->mappings_tried = mappings;
+    /* The choice rule reads the trial's status: a failed base is never a
+     * candidate (cdsr_transfer_result_init's OK is only a starting value). */
+    r->status = status;
+    cdsr_transfer_plan_free(p);
+    return status;
+}
+
+/* The plans' variants, shared by the threads: each claims the next, the
+ * plans taken in order[] (most relevant first, so that a budget spends
+ * itself on the likeliest bases). A base's first variant is not started
+ * once the budget has run out (after the first base); a started plan is
+ * marked. */
+typedef struct {
+    cdsr_transfer_plan_t *plans;
+    const int *order;
+    int nplans;
+    const cdsr_case_t *target;
+    const cdsr_sme_case_t *starget;
+    const cdsr_transfer_options_t *opt;
+    int64_t t0;
+    int p, slot;
+    bool stopped;
+    pthread_mutex_t lock;
+} queue_t;
+
+static bool claim(queue_t *q, int *pi, int *slot)
+{
+    bool got = false;
+    pthread_mutex_lock(&q->lock);
+    while (!got && !q->stopped && q->p < q->nplans) {
+        cdsr_transfer_plan_t *pl = &q->plans[q->order[q->p]];
+        if (q->slot == 0 && !pl->started) {
+            if (q->opt->budget_us > 0 && q->p > 0 && cdsr_transfer_now_us() - q->t0 >= q->opt->budget_us) {
+                q->stopped = true;
+                break;
+            }
+            pl->started = true;
+        }
+        if (q->slot < pl->ntry) {
+            *pi = q->order[q->p];
+            *slot = q->slot++;
+            got = true;
+        }
+        if (q->slot >= pl->ntry) {
+            q->p++;
+            q->slot = 0;
+        }
+    }
+    pthread_mutex_unlock(&q->lock);
+    return got;
+}
+
+static void *queue_worker(void *arg)
+{
+    queue_t *q = arg;
+    int p, i;
+    while (claim(q, &p, &i))
+        run_variant(&q->plans[p], i, q->target, q->starget, q->opt);
+    return NULL;
+}
+
+#define TRANSFER_THREADS 2
+
+/* Runs the plans' variants on TRANSFER_THREADS threads (fewer when one
+ * cannot start), the plans in order[] (a permutation of 0..nplans-1);
+ * each started one is marked started. *timed_out when the budget stopped
+ * the rest. */
+void cdsr_transfer_plans_run(cdsr_transfer_plan_t *plans, const int *order, int nplans, const cdsr_case_t *target,
+                             const cdsr_sme_case_t *starget, const cdsr_transfer_options_t *opt, int64_t t0,
+                             bool *timed_out)
+{
+    queue_t q = {.plans = plans, .order = order, .nplans = nplans, .target = target,
+                 .starget = starget, .opt = opt, .t0 = t0};
+    int ntasks = 0;
+    for (int i = 0; i < nplans; i++)
+        ntasks += plans[i].ntry;
+    pthread_mutex_init(&q.lock, NULL);
+    pthread_t th[TRANSFER_THREADS - 1];
+    int nth = 0;
+    for (int k = 0; k < TRANSFER_THREADS - 1 && k + 1 < ntasks; k++)
+        if (pthread_create(&th[nth], NULL, queue_worker, &q) == 0)
+            nth++;
+    queue_worker(&q);
+    for (int k = 0; k < nth; k++)
+        pthread_join(th[k], NULL);
+    pthread_mutex_destroy(&q.lock);
+    *timed_out = q.stopped;
+}
+
+/* A base (cdsr_transfer_plan_base, cdsr_transfer_plan_finish): its
+ * variants on two threads. tprof: the target's profile (NULL without
+ * orientations). */
+int cdsr_transfer_base_run(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
+                           const cdsr_case_t *target, const cdsr_orient_profile_t *tprof,
+                           const cdsr_sme_case_t *starget, cdsr_transfer_cache_t *cache, long generation,
+                           const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
+{
+    cdsr_transfer_plan_t p;
+    /* Room for every variant's case, so none fetched is dropped by a full
+     * cache before it is used. */
+    cdsr_transfer_cache_reserve(cache, generation, CDSR_ORIENT_NVARIANTS);
+    cdsr_transfer_plan_base(&p, base, region, tprof, cache, generation, opt, r);
+    cdsr_transfer_options_t o = *opt;
+    o.budget_us = 0;
+    bool timed_out;
+    const int only[1] = {0};
+    cdsr_transfer_plans_run(&p, only, 1, target, starget, &o, 0, &timed_out);
+    return cdsr_transfer_plan_finish(&p, opt, r);
+}

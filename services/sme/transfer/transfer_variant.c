@@ -1,0 +1,432 @@
+#include "transfer_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "anchor_derived.h"
+#include "fact.h"
+#include "orient.h"
+#include "services/sme/engine/sme.h"
+#include "transfer_cache.h"
+
+/* One mapping's inferences -> the region's segments in the target, or a
+ * reason it cannot (why). */
+static int segments_of_mapping(const cdsr_sme_mapping_t *m, const cdsr_library_region_t *region,
+                               const cdsr_case_t *target, cdsr_transfer_segment_t *segs, char *why, size_t whylen)
+{
+    bool have[CDSR_TRANSFER_MAX_SEGMENTS] = {false};
+    int n = cdsr_sme_mapping_ninferences(m);
+    for (int i = 0; i < n; i++) {
+        const cdsr_sme_inference_t *inf = cdsr_sme_mapping_inference(m, i);
+        cdsr_fact_parts_t bp;
+        char err[256];
+        if (strncmp(inf->base_text, "(boundarySegment ", 17) != 0)
+            continue;
+        if (cdsr_fact_split(inf->base_text, &bp, err, sizeof err) != 0 || strcmp(bp.functor, "boundarySegment") != 0 ||
+            bp.nargs != 3 || strcmp(bp.args[0], region->entity) != 0)
+            continue;
+        int seg = -1;
+        for (int s = 0; s < region->nsegments && seg < 0; s++)
+            if (!have[s] && strcmp(region->from[s], bp.args[1]) == 0 && strcmp(region->to[s], bp.args[2]) == 0)
+                seg = s;
+        const cdsr_sme_term_t *e = inf->expr;
+        if (seg < 0 || !e || e->kind != CDSR_SME_TERM_EXPR || e->nargs != 3)
+            continue;
+        cdsr_transfer_segment_t *out = &segs[seg];
+        for (int k = 0; k < 2; k++) {
+            const cdsr_sme_term_t *a = &e->args[1 + k];
+            if (a->kind != CDSR_SME_TERM_EXPR || a->nargs != 1) {
+                snprintf(why, whylen, "inference %s: argument %d is not an anchor expression", inf->text, k + 2);
+                return -1;
+            }
+            const cdsr_sme_term_t *ent = &a->args[0];
+            if (ent->kind == CDSR_SME_TERM_SKOLEM) {
+                snprintf(why, whylen, "anchor entity %s is unmapped in %s", ent->base_name ? ent->base_name : "?",
+                         inf->text);
+                return -1;
+            }
+            if (ent->kind != CDSR_SME_TERM_ENTITY) {
+                snprintf(why, whylen, "inference %s: anchor of a non-entity", inf->text);
+                return -1;
+            }
+            cdsr_vec2_t at;
+            if (cdsr_anchor_derived_lookup(target, ent->name, a->name, &at) != 0) {
+                snprintf(why, whylen, "the target has no anchor (%s %s)", a->name, ent->name);
+                return -1;
+            }
+            char *expr = k == 0 ? out->from : out->to;
+            snprintf(expr, CDSR_TRANSFER_EXPR_MAX, "(%s %s)", a->name, ent->name);
+            if (k == 0)
+                out->a = at;
+            else
+                out->b = at;
+        }
+        have[seg] = true;
+    }
+    for (int s = 0; s < region->nsegments; s++)
+        if (!have[s]) {
+            snprintf(why, whylen, "no candidate inference for segment %s %s", region->from[s], region->to[s]);
+            return -1;
+        }
+    return 0;
+}
+
+/* Polygon of the segments into r; -1 with why when it has no area. */
+static int polygon_of(const cdsr_transfer_segment_t *segs, int n, const cdsr_case_t *target,
+                      cdsr_transfer_result_t *r, char *why, size_t whylen)
+{
+    cdsr_polygon_t p;
+    if (cdsr_transfer_chain(segs, n, &p, why, whylen) != 0)
+        return -1;
+    int how = cdsr_transfer_make_simple(&p);
+    if (how < 0) {
+        snprintf(why, whylen, "the transferred segments enclose no area (%d distinct points)", p.n);
+        return -1;
+    }
+    r->simple_how = how;
+    r->clipped = target->room_polygon.n >= 3;
+    r->pieces = 1;
+    if (r->clipped) {
+        cdsr_polygon_t c;
+        r->pieces = cdsr_transfer_clip(&p, &target->room_polygon, &c);
+        if (r->pieces < 0) {
+            snprintf(why, whylen, "the transferred polygon has no area inside the room");
+            return -1;
+        }
+        p = c;
+    }
+    r->polygon = p;
+    return 0;
+}
+
+/* The region's anchor entities, each once. */
+static int anchor_entities(const cdsr_library_region_t *region, char names[][CDSR_FACT_ARG_MAX], int max)
+{
+    int n = 0;
+    for (int s = 0; s < region->nsegments; s++)
+        for (int k = 0; k < 2; k++) {
+            char fn[CDSR_FACT_ARG_MAX], ent[CDSR_FACT_ARG_MAX];
+            if (cdsr_fact_anchor(k ? region->to[s] : region->from[s], fn, ent, sizeof fn) != 0)
+                continue;
+            bool seen = false;
+            for (int i = 0; i < n; i++)
+                seen |= strcmp(names[i], ent) == 0;
+            if (!seen && n < max)
+                strcpy(names[n++], ent);
+        }
+    return n;
+}
+
+/* (isa E T) facts of a case, in order: 0 and the pairs malloc'd into *out
+ * (count *n), or -1 out of memory. */
+typedef struct {
+    char e[CDSR_FACT_ARG_MAX], t[CDSR_FACT_ARG_MAX];
+} isa_t;
+
+static int isa_facts(const cdsr_case_t *c, isa_t **out, int *n)
+{
+    *n = 0;
+    *out = malloc(((size_t)c->nfacts + 1) * sizeof **out);
+    if (!*out)
+        return -1;
+    for (int i = 0; i < c->nfacts; i++) {
+        if (strncmp(c->facts[i].text, "(isa ", 5) != 0)
+            continue;
+        cdsr_fact_parts_t p;
+        char err[64];
+        if (cdsr_fact_split(c->facts[i].text, &p, err, sizeof err) != 0 || p.nargs != 2 || p.args[0][0] == '(' ||
+            p.args[1][0] == '(')
+            continue;
+        strcpy((*out)[*n].e, p.args[0]);
+        strcpy((*out)[*n].t, p.args[1]);
+        (*n)++;
+    }
+    return 0;
+}
+
+/* The type guard's excluded pairs: every typed base entity against every
+ * target entity whose type differs, so that SME cannot map the desks of
+ * one room onto the rows of another (the types are constants to SME, and
+ * swapping Desk and DeskRow is as consistent a mapping as keeping them).
+ * Pointers into the isa tables. */
+static int type_exclusions(const cdsr_case_t *base, const cdsr_case_t *target, const cdsr_world_types_t *kinds,
+                           char (*anchor)[CDSR_FACT_ARG_MAX], int nanchor, isa_t **bi, isa_t **ti,
+                           cdsr_sme_pair_t **pairs, int *npairs)
+{
+    int nb = 0, nt = 0;
+    *pairs = NULL;
+    *npairs = 0;
+    if (isa_facts(base, bi, &nb) != 0 || isa_facts(target, ti, &nt) != 0)
+        return -1;
+    /* Per target isa: whether it is its entity's first, and whether the
+     * entity has more than one type (then checked against each). */
+    bool *first = malloc(((size_t)nt + 1) * sizeof *first), *multi = calloc((size_t)nt + 1, sizeof *multi);
+    *pairs = malloc(((size_t)nb * (size_t)nt + 1) * sizeof **pairs);
+    if (!first || !multi || !*pairs) {
+        free(first);
+        free(multi);
+        return -1;
+    }
+    for (int j = 0; j < nt; j++) {
+        first[j] = true;
+        for (int k = j - 1; k >= 0 && first[j]; k--)
+            if (strcmp((*ti)[k].e, (*ti)[j].e) == 0)
+                first[j] = false, multi[k] = multi[j] = true;
+    }
+    for (int m = 0; m < nb; m++) {
+        bool seen = false;   /* a base entity with several types: its first type guards it */
+        for (int k = 0; k < m && !seen; k++)
+            seen = strcmp((*bi)[k].e, (*bi)[m].e) == 0;
+        if (seen)
+            continue;
+        const char *type = (*bi)[m].t;
+        /* Another type of the same kind may stand in (kind_cost) for an
+         * anchor entity whose own type the target lacks: a substitute is
+         * for what is missing, not a rival to what is there. */
+        bool stand_in = false;
+        for (int a = 0; a < nanchor && kinds && !stand_in; a++)
+            stand_in = strcmp(anchor[a], (*bi)[m].e) == 0;
+        for (int j = 0; j < nt && stand_in; j++)
+            stand_in = strcmp((*ti)[j].t, type) != 0;
+        for (int j = 0; j < nt; j++) {
+            if (!first[j] || strcmp((*ti)[j].t, type) == 0 ||
+                (stand_in && cdsr_transfer_same_kind(kinds, type, (*ti)[j].t)))
+                continue;
+            /* A target entity with several types is excluded only when none is the type. */
+            bool same = false;
+            for (int k = j + 1; k < nt && multi[j] && !same; k++)
+                same = strcmp((*ti)[k].e, (*ti)[j].e) == 0 && strcmp((*ti)[k].t, type) == 0;
+            if (!same)
+                (*pairs)[(*npairs)++] = (cdsr_sme_pair_t){(*bi)[m].e, (*ti)[j].e};
+        }
+    }
+    free(first);
+    free(multi);
+    return 0;
+}
+
+/* The score bases are compared by (transfer.h, cdsr_transfer_norm_t). */
+static double normalised(int norm, double score, const cdsr_sme_case_t *base, const cdsr_sme_case_t *target,
+                         int base_kind_facts, int target_kind_facts)
+{
+    /* The cases' own facts: the kind facts say what may stand in, they
+     * are not more of the room (counted, they would pull every base's
+     * divisor towards the target's and blur the comparison). */
+    double nb = cdsr_sme_case_nfacts(base) - base_kind_facts, nt = cdsr_sme_case_nfacts(target) - target_kind_facts;
+    switch (norm) {
+    case CDSR_TRANSFER_NORM_SQRT_FACTS: return nb > 0 && nt > 0 ? score / sqrt(nb * nt) : score;
+    case CDSR_TRANSFER_NORM_BASE_FACTS: return nb > 0 ? score / nb : score;
+    case CDSR_TRANSFER_NORM_TARGET_FACTS: return nt > 0 ? score / nt : score;
+    case CDSR_TRANSFER_NORM_MAX_FACTS: return nb > 0 && nt > 0 ? score / fmax(nb, nt) : score;
+    default: return score;
+    }
+}
+
+void cdsr_transfer_variant_case_fetch(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *base,
+                                      const cdsr_library_region_t *taught, int variant, const cdsr_world_types_t *kinds,
+                                      cdsr_transfer_variant_case_t *b)
+{
+    b->err[0] = '\0';
+    b->c = NULL;
+    b->owned = false;
+    b->rc = cdsr_transfer_base_case(cache, generation, base, taught, variant, kinds, &b->c, &b->owned, b->err);
+}
+
+/* A variant's working storage, ~60 KB: on the heap, not on a matching
+ * thread's stack. */
+typedef struct {
+    const cdsr_library_region_t *taught;
+    cdsr_library_region_t turned;
+    char names[2 * CDSR_TRANSFER_MAX_SEGMENTS][CDSR_FACT_ARG_MAX];
+    const char *must[2 * CDSR_TRANSFER_MAX_SEGMENTS];
+    cdsr_transfer_segment_t segs[CDSR_TRANSFER_MAX_SEGMENTS];
+} variant_work_t;
+
+static int match_variant(const cdsr_library_entry_t *base, int variant, const cdsr_case_t *target,
+                         const cdsr_sme_case_t *starget, const cdsr_transfer_variant_case_t *bc,
+                         const cdsr_transfer_options_t *opt, variant_work_t *w, cdsr_transfer_result_t *r);
+
+/* Reads only its arguments and writes only r: safe on a thread of its own. */
+int cdsr_transfer_variant_run(const cdsr_library_entry_t *base, const cdsr_library_region_t *taught, int variant,
+                              const cdsr_case_t *target, const cdsr_sme_case_t *starget,
+                              const cdsr_transfer_variant_case_t *bc, const cdsr_transfer_options_t *opt,
+                              cdsr_transfer_result_t *r)
+{
+    variant_work_t *w = malloc(sizeof *w);
+    if (!w) {
+        cdsr_transfer_note(r, "base %s: out of memory; ", base->name);
+        return CDSR_TRANSFER_INTERNAL_ERROR;
+    }
+    int status = CDSR_TRANSFER_INTERNAL_ERROR;
+    w->taught = taught;
+    if (cdsr_orient_region(variant, taught, &w->turned) != 0)
+        cdsr_transfer_note(r, "base %s: an anchor expression is too long to turn; ", base->name);
+    else if (bc->rc != 0)
+        cdsr_transfer_note(r, "base %s: SME refused the case: %s; ", base->name, bc->err);
+    else
+        status = match_variant(base, variant, target, starget, bc, opt, w, r);
+    free(w);
+    return status;
+}
+
+/* A mapping's transfer (its segments in segs, the polygon in r) into r.
+ * Its score loses kind_cost for each anchor entity it maps to a
+ * substitute of the same kind (transfer_kinds.c), noted. */
+static void accept(const cdsr_library_entry_t *base, int variant, const cdsr_sme_mapping_t *m, int rank,
+                   const cdsr_library_region_t *region, const cdsr_sme_case_t *sbase,
+                   const cdsr_sme_case_t *starget, const cdsr_case_t *target, const cdsr_transfer_options_t *opt,
+                   const cdsr_transfer_segment_t *segs, variant_work_t *w, cdsr_transfer_result_t *r)
+{
+    snprintf(r->base_room, sizeof r->base_room, "%s", base->name);
+    r->mapping_rank = rank;
+    r->sme_score = cdsr_sme_mapping_score(m);
+    r->score = normalised(opt->score_norm, r->sme_score, sbase, starget,
+                          cdsr_transfer_count_kind_facts(opt->kinds, w->taught, &base->room),
+                          cdsr_transfer_count_kind_facts(opt->kinds, NULL, target));
+    r->ncorrespondences = cdsr_sme_mapping_ncorrespondences(m);
+    r->ninferences = cdsr_sme_mapping_ninferences(m);
+    r->nsegments = region->nsegments;
+    r->orientation = variant;
+    memcpy(r->segments, segs, (size_t)region->nsegments * sizeof segs[0]);
+    r->nascended = 0;
+    r->how[0] = '\0';
+    char (*names)[CDSR_FACT_ARG_MAX] = w->names; /* the must-map list's storage: the same names */
+    int n = anchor_entities(region, names, 2 * CDSR_TRANSFER_MAX_SEGMENTS);
+    for (int i = 0; i < n && opt->kinds; i++) {
+        const char *te = cdsr_sme_mapping_target_of(m, names[i]);
+        char bt[CDSR_FACT_ARG_MAX], tt[CDSR_FACT_ARG_MAX];
+        if (!te || cdsr_transfer_case_type(&base->room, names[i], bt, sizeof bt) != 0 ||
+            cdsr_transfer_case_type(target, te, tt, sizeof tt) != 0 || !cdsr_transfer_same_kind(opt->kinds, bt, tt))
+            continue;
+        r->nascended++;
+        r->score *= opt->kind_cost;
+        cdsr_transfer_note_how(r, "%s%s (%s) stands in for %s (%s), both %s, confidence x %.2g", r->how[0] ? "; " : "",
+                               te, tt, names[i], bt, cdsr_world_types_kind(opt->kinds, bt), opt->kind_cost);
+    }
+}
+
+/* No mapping covered the anchors: the best mapping SME finds without the
+ * pragmatic constraint (or res's best, when it had one), its unmapped
+ * anchor points carried through the mapped objects around them
+ * (transfer_fallback.c), at fallback_cost. */
+static int fall_back(const cdsr_library_entry_t *base, int variant, const cdsr_sme_result_t *res,
+                     const cdsr_sme_case_t *sbase, const cdsr_sme_case_t *starget, const cdsr_case_t *target,
+                     const cdsr_sme_options_t *so, const cdsr_transfer_options_t *opt, variant_work_t *w,
+                     cdsr_transfer_result_t *r)
+{
+    cdsr_sme_result_t *free_res = NULL;
+    char err[CDSR_SME_ERROR_MAX] = "";
+    if (cdsr_sme_result_nmappings(res) == 0) {
+        cdsr_sme_options_t loose = *so;
+        loose.must_map = NULL;
+        loose.nmust_map = 0;
+        loose.max_mappings = 1;
+        if (cdsr_sme_match(sbase, starget, &loose, &free_res, err) != 0 || cdsr_sme_result_nmappings(free_res) == 0) {
+            cdsr_sme_result_free(free_res);
+            cdsr_transfer_note(r, "base %s: no fallback mapping%s%s; ", base->name, err[0] ? ": " : "", err);
+            return CDSR_TRANSFER_NO_MAPPING;
+        }
+        res = free_res;
+    }
+    const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(res, 0);
+    int carried = 0, fitted = 0, reanchored = 0, status = CDSR_TRANSFER_NO_MAPPING;
+    char why[512] = "";
+    r->mappings_tried++;
+    if (cdsr_transfer_fallback_segments(m, &w->turned, w->taught, &base->room, target, variant, w->segs, &carried,
+                                        &fitted, &reanchored, why, sizeof why) == 0 &&
+        polygon_of(w->segs, w->turned.nsegments, target, r, why, sizeof why) == 0) {
+        accept(base, variant, m, 0, &w->turned, sbase, starget, target, opt, w->segs, w, r);
+        r->ncarried = carried;
+        r->score *= opt->fallback_cost;
+        cdsr_transfer_note_how(r,
+                               "%sFALLBACK: %d anchor point%s no mapping places carried through the mapped objects "
+                               "around them (%d by a similarity fitted to the %d nearest, %d re-anchored on the "
+                               "nearest one), confidence x %.2g",
+                               r->how[0] ? "; " : "", carried, carried == 1 ? "" : "s", carried - reanchored, fitted,
+                               reanchored, opt->fallback_cost);
+        status = CDSR_TRANSFER_OK;
+    } else {
+        cdsr_transfer_note(r, "base %s fallback: %s; ", base->name, why);
+    }
+    cdsr_sme_result_free(free_res);
+    return status;
+}
+
+/* cdsr_transfer_variant_run's matching, the turned region in w. */
+static int match_variant(const cdsr_library_entry_t *base, int variant, const cdsr_case_t *target,
+                         const cdsr_sme_case_t *starget, const cdsr_transfer_variant_case_t *bc,
+                         const cdsr_transfer_options_t *opt, variant_work_t *w, cdsr_transfer_result_t *r)
+{
+    char err[CDSR_SME_ERROR_MAX] = "";
+    const cdsr_sme_case_t *sbase = bc->c;
+    const cdsr_library_region_t *region = &w->turned;
+    int rc;
+    char (*names)[CDSR_FACT_ARG_MAX] = w->names;
+    const char **must = w->must;
+    int nmust = anchor_entities(region, names, 2 * CDSR_TRANSFER_MAX_SEGMENTS);
+    for (int i = 0; i < nmust; i++)
+        must[i] = names[i];
+    cdsr_sme_options_t so;
+    cdsr_sme_options_default(&so);
+    so.max_mappings = opt->max_mappings;
+    so.use_strengths = opt->use_strengths;
+    so.must_map = must;
+    so.nmust_map = nmust;
+    isa_t *bi = NULL, *ti = NULL;
+    cdsr_sme_pair_t *excl = NULL;
+    int nexcl = 0;
+    if (opt->type_guard && type_exclusions(&base->room, target, opt->kinds, names, nmust, &bi, &ti, &excl, &nexcl) != 0) {
+        free(bi);
+        free(ti);
+        free(excl);
+        cdsr_transfer_note(r, "base %s: out of memory; ", base->name);
+        return CDSR_TRANSFER_INTERNAL_ERROR;
+    }
+    so.excluded = excl;
+    so.nexcluded = nexcl;
+    /* One match with every mapping asked for: asking for one first and
+     * the rest on failure is twice as fast, but SME's first greedy
+     * mapping is not always its best-scoring one (the truth-map
+     * evaluation's chosen-base precision fell from .51 to .47). */
+    int status = CDSR_TRANSFER_NO_MAPPING;
+    so.max_mappings = opt->max_mappings;
+    do { /* break: this base is done */
+        cdsr_sme_result_t *res = NULL;
+        rc = cdsr_sme_match(sbase, starget, &so, &res, err);
+        if (rc == CDSR_SME_ECONSTRAINT) {
+            /* An anchor entity with no facts in the base cannot be mapped. */
+            cdsr_transfer_note(r, "base %s: %s; ", base->name, err);
+            break;
+        }
+        if (rc != 0) {
+            cdsr_transfer_note(r, "base %s: SME failed: %s; ", base->name, err);
+            status = CDSR_TRANSFER_INTERNAL_ERROR;
+            break;
+        }
+        int nm = cdsr_sme_result_nmappings(res);
+        if (nm == 0)
+            cdsr_transfer_note(r, "base %s: no mapping maps every anchor entity; ", base->name);
+        for (int i = 0; i < nm; i++) {
+            const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(res, i);
+            cdsr_transfer_segment_t *segs = w->segs;
+            char why[512] = "";
+            r->mappings_tried++;
+            if (segments_of_mapping(m, region, target, segs, why, sizeof why) == 0 &&
+                polygon_of(segs, region->nsegments, target, r, why, sizeof why) == 0) {
+                accept(base, variant, m, i, region, sbase, starget, target, opt, segs, w, r);
+                status = CDSR_TRANSFER_OK;
+                break;
+            }
+            cdsr_transfer_note(r, "base %s mapping %d: %s; ", base->name, i, why);
+        }
+        if (status != CDSR_TRANSFER_OK && opt->fallbacks)
+            status = fall_back(base, variant, res, sbase, starget, target, &so, opt, w, r);
+        cdsr_sme_result_free(res);
+    } while (0);
+    free(excl);
+    free(bi);
+    free(ti);
+    return status;
+}
