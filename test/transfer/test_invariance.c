@@ -7,7 +7,7 @@
  * 16's structural tie-breaks, classroom-seminar6's BackRowsRegion moved
  * between u12-rot325 variant 7, variant 1 and u12 variant 5 as its facts
  * were shuffled; with the kernel order's tie-breaks cut back to score and
- * creation order (sme_match.c sort_kernels), the room as perceived and
+ * creation order (sme_rank.c sort_kernels), the room as perceived and
  * seeds 1 and 2 here give SME score 0.6559, seed 3 0.6726 (measured). */
 #include <setjmp.h>
 #include <stdarg.h>

@@ -1,5 +1,6 @@
 /* The state of one match, shared by sme_match.c (MHs, consistency, kernels),
- * sme_merge.c (greedy merge) and sme_result.c (mappings, inferences). */
+ * sme_rank.c (the kernels' order), sme_merge.c (greedy merge) and
+ * sme_result.c (mappings, inferences). */
 #ifndef CDSR_SME_MATCH_H
 #define CDSR_SME_MATCH_H
 
@@ -18,8 +19,8 @@ typedef struct {
 
 typedef struct {
     double score;      /* score of the kernel alone */
-    double evidence;   /* structural evidence from kernels around it (see sme_match.c) */
-    double island;     /* total score of the kernels connected to it (see sme_match.c) */
+    double evidence;   /* structural evidence from kernels around it (see sme_rank.c) */
+    double island;     /* total score of the kernels connected to it (see sme_rank.c) */
     int root;
     int m0, n;         /* its MHs, parents first: kmhs[m0 .. m0 + n) */
     int above;         /* parents of the root's base item in the base */
@@ -57,7 +58,7 @@ typedef struct {
     int *kmhs; int nkmhs, kmhs_cap;
     int *inv0, *inv;                   /* MH -> kernels holding it below the root */
     int *base_npar;
-    uint8_t *hub;                      /* MHs shared widely and unspecifically (sme_match.c) */
+    uint8_t *hub;                      /* MHs shared widely and unspecifically (sme_rank.c) */
     int *isl_list, *isl_parent, *isl_rep;  /* scratch of cdsr_sme_islands */
     double *isl_wt, *isl_wb, *isl_best;
     uint64_t *isl_keys;
@@ -80,8 +81,11 @@ typedef struct {
 uint64_t cdsr_sme_score_key(double s);
 /* Fills x->aff and x->shash for every MH (sme_sig.c); -1 on no memory. */
 int cdsr_sme_signatures(sme_ctx_t *x);
+/* Ranks the kernels (sme_rank.c): their islands and structural evidence,
+ * then x->kernels sorted best first and indexed by MH; -1 on no memory. */
+int cdsr_sme_rank_kernels(sme_ctx_t *x);
 int cdsr_sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err);
-/* Island weights (sme_match.c) of the kernels with active[k] set (all
+/* Island weights (sme_rank.c) of the kernels with active[k] set (all
  * when active is NULL), into island[k]; -1 on no memory. */
 int cdsr_sme_islands(sme_ctx_t *x, const uint8_t *active, double *island);
 void cdsr_sme_merge_free(sme_ctx_t *x);

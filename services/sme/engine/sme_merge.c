@@ -5,7 +5,7 @@
  * the structure unmappable (at 40 desks it maps 135 of 241 target facts).
  *  - The seed is the best kernel by score, then by base structure above
  *    it, then by structural affinity, then by the weight of its island
- *    (sme_match.c).
+ *    (sme_rank.c).
  *  - A mapping grows from its seed along shared correspondences: the next
  *    kernel is one that needs only one new MH, chosen for the MH whose
  *    addition completes the most kernel score (a one-step lookahead), and

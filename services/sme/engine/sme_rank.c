@@ -1,0 +1,428 @@
+/* The kernels' order: their structural evidence, their islands (with the
+ * hub MHs that would join everything), and the sort by those and their
+ * scores that the merge seeds and grows mappings in (sme_merge.c). Every
+ * key is a function of the facts' shape, not of names or fact order. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "sme_match.h"
+
+/* Kernel order, best first: score, then systematicity above the root, then
+ * structural affinity (sme_sig.c), then island weight, then structural
+ * evidence, then the root's structural fingerprint, and only then creation
+ * order: every key but the last comes from the facts' shape, so renaming
+ * entities or reordering facts leaves the order of unlike kernels alone.
+ * Scores are compared rounded to 40 bits of mantissa, so that sums taken
+ * in another order (a shuffled case) compare equal. A stable LSD radix
+ * sort, least significant digit first, skipping the digits in which all
+ * kernels agree (most of the score's: in a grid nearly every kernel has the
+ * same): O(varying digits x kernels). */
+typedef struct {
+    uint64_t w[3]; /* least significant first: the root's fingerprint (folded, 32 bits);
+                      ties: affinity (16 bits), island, evidence (24 each); score | above */
+} kkey_t;
+
+/* Orders 0..n-1 by their keys, best first (each word, most significant
+ * first, descending), stably: ord and tmp hold n each, ord starts as the
+ * identity; returns the one that holds the order, NULL on no memory. */
+static int *kkey_sort(const kkey_t *key, int *ord, int *tmp, int n)
+{
+    uint64_t vary[3];
+    for (int w = 0; w < 3; w++) {
+        uint64_t o = 0, an = ~(uint64_t)0;
+        for (int i = 0; i < n; i++) {
+            o |= key[i].w[w];
+            an &= key[i].w[w];
+        }
+        vary[w] = o ^ an;
+    }
+    /* digits of 8 bits on small sets, 12 on large: the fewest instructions
+     * on the 60-desk grid (a count array of 4096 against 6 or 11 passes) */
+    const int bits = n < 8192 ? 8 : 12;
+    const uint64_t mask = ((uint64_t)1 << bits) - 1;
+    int *count = malloc(((size_t)mask + 2) * sizeof *count);
+    if (!count)
+        return NULL;
+    for (int w = 0; w < 3; w++)
+        for (int sh = 0; sh < 64; sh += bits) {
+            if (((vary[w] >> sh) & mask) == 0)
+                continue;
+            memset(count, 0, ((size_t)mask + 2) * sizeof *count);
+            for (int i = 0; i < n; i++)
+                count[mask + 1 - ((key[i].w[w] >> sh) & mask)]++; /* mask - digit, shifted by one */
+            for (uint64_t v = 1; v <= mask + 1; v++)
+                count[v] += count[v - 1];
+            for (int i = 0; i < n; i++) {
+                int k = ord[i];
+                tmp[count[mask - ((key[k].w[w] >> sh) & mask)]++] = k;
+            }
+            int *t = ord;
+            ord = tmp;
+            tmp = t;
+        }
+    free(count);
+    return ord;
+}
+
+uint64_t cdsr_sme_score_key(double s)
+{
+    uint64_t bits;
+    if (!(s > 0))
+        return 0;
+    memcpy(&bits, &s, sizeof bits); /* non-negative doubles order like their bits */
+    return (bits + 0x800) & ~(uint64_t)0xfff;
+}
+
+static uint64_t quantise(double v, double top, int bits)
+{
+    if (!(top > 0) || !(v > 0))
+        return 0;
+    double q = v / top * (double)((1u << bits) - 1);
+    return q >= (double)((1u << bits) - 1) ? (1u << bits) - 1 : (uint64_t)q;
+}
+
+static int sort_kernels(sme_ctx_t *x)
+{
+    int n = x->nkernels;
+    kkey_t *a = malloc(((size_t)n + 1) * sizeof *a);
+    int *ord = malloc(((size_t)n + 1) * sizeof *ord), *tmp = malloc(((size_t)n + 1) * sizeof *tmp);
+    sme_kernel_t *sorted = malloc(((size_t)n + 1) * sizeof *sorted);
+    if (!a || !ord || !tmp || !sorted) {
+        free(a);
+        free(ord);
+        free(tmp);
+        free(sorted);
+        return -1;
+    }
+    double top_island = 0, top_ev = 0;
+    for (int i = 0; i < n; i++) {
+        if (x->kernels[i].island > top_island)
+            top_island = x->kernels[i].island;
+        if (x->kernels[i].evidence > top_ev)
+            top_ev = x->kernels[i].evidence;
+    }
+    for (int i = 0; i < n; i++) {
+        const sme_kernel_t *K = &x->kernels[i];
+        uint64_t above = K->above > 255 ? 255 : (uint64_t)K->above;
+        uint64_t aff = K->aff > 65535 ? 65535 : (uint64_t)K->aff;
+        a[i] = (kkey_t){{(uint32_t)(K->shash ^ K->shash >> 32),
+                         aff << 48 | quantise(K->island, top_island, 24) << 24 | quantise(K->evidence, top_ev, 24),
+                         cdsr_sme_score_key(K->score) | above}}; /* above sits in the rounded-off bits */
+        ord[i] = i;
+    }
+    const int *r = kkey_sort(a, ord, tmp, n);
+    if (!r) {
+        free(a);
+        free(ord);
+        free(tmp);
+        free(sorted);
+        return -1;
+    }
+    for (int i = 0; i < n; i++)
+        sorted[i] = x->kernels[r[i]];
+    free(x->kernels);
+    x->kernels = sorted;
+    x->kernels_cap = n + 1;
+    free(a);
+    free(ord);
+    free(tmp);
+    return 0;
+}
+
+/* Inverted index: for every MH, the kernels that hold it below their root,
+ * in kernel order. A kernel's root comes first in its MHs (parents first),
+ * so "below the root" is from its second on. How many kernels hold each MH
+ * does not depend on their order: a second call (after sorting) only
+ * refills. */
+static int index_kernels(sme_ctx_t *x)
+{
+    if (!x->inv0) {
+        x->inv0 = calloc((size_t)x->nmhs + 1, sizeof *x->inv0);
+        if (!x->inv0)
+            return -1;
+        for (int k = 0; k < x->nkernels; k++)
+            for (int i = 1; i < x->kernels[k].n; i++)
+                x->inv0[x->kmhs[x->kernels[k].m0 + i] + 1]++;
+        for (int m = 0; m < x->nmhs; m++)
+            x->inv0[m + 1] += x->inv0[m];
+    }
+    if (!x->inv)
+        x->inv = malloc(((size_t)x->inv0[x->nmhs] + 1) * sizeof *x->inv);
+    int *fill = malloc(((size_t)x->nmhs + 1) * sizeof *fill);
+    if (!x->inv || !fill) {
+        free(fill);
+        return -1;
+    }
+    memcpy(fill, x->inv0, (size_t)x->nmhs * sizeof *fill);
+    for (int k = 0; k < x->nkernels; k++)
+        for (int i = 1; i < x->kernels[k].n; i++)
+            x->inv[fill[x->kmhs[x->kernels[k].m0 + i]]++] = k;
+    free(fill);
+    return 0;
+}
+
+/* Structural evidence, the last tie-breaker before creation order. Kernels
+ * that share MHs support each other: a kernel's evidence is its score times
+ * the evidence of its MHs, an MH's the sum over the kernels holding it,
+ * iterated (a power iteration on the kernel-MH graph, normalised each
+ * round, with widely shared MHs damped). After r rounds an MH's evidence
+ * counts weighted walks of length r through connected, identically related
+ * structure, so among kernels of one island it prefers those deep inside
+ * it. O(rounds x kernel sizes). */
+#define EVIDENCE_ROUNDS 4
+
+static int kernel_evidence(sme_ctx_t *x)
+{
+    double *ev = malloc(((size_t)x->nmhs + 1) * sizeof *ev);
+    double *kev = malloc(((size_t)x->nkernels + 1) * sizeof *kev);
+    if (!ev || !kev) {
+        free(ev);
+        free(kev);
+        return -1;
+    }
+    /* An MH shared by far more kernels than most (Desk<->Desk under every
+     * isa) joins everything to everything; left at full weight it would
+     * swamp the local structure in a few rounds, so its weight is brought
+     * down to that of an MH of average sharing. */
+    double *w = malloc(((size_t)x->nmhs + 1) * sizeof *w);
+    if (!w) {
+        free(ev);
+        free(kev);
+        return -1;
+    }
+    long total = 0, shared = 0;
+    for (int m = 0; m < x->nmhs; m++) {
+        int d = x->inv0[m + 1] - x->inv0[m];
+        total += d;
+        shared += d > 0;
+    }
+    double mean = shared ? (double)total / (double)shared : 1.0;
+    for (int m = 0; m < x->nmhs; m++) {
+        int d = x->inv0[m + 1] - x->inv0[m];
+        w[m] = d > mean ? mean / d : 1.0;
+        ev[m] = w[m];
+    }
+    for (int round = 0; round < EVIDENCE_ROUNDS; round++) {
+        for (int k = 0; k < x->nkernels; k++) {
+            const sme_kernel_t *K = &x->kernels[k];
+            const int *km = x->kmhs + K->m0;
+            double s = 0;
+            for (int i = 1; i < K->n; i++) /* below the root (km[0]) */
+                s += ev[km[i]];
+            kev[k] = K->score * s;
+        }
+        double top = 0;
+        for (int m = 0; m < x->nmhs; m++) {
+            double s = 0;
+            for (int j = x->inv0[m]; j < x->inv0[m + 1]; j++)
+                s += kev[x->inv[j]];
+            ev[m] = s;
+            if (s > top)
+                top = s;
+        }
+        if (top <= 0)
+            break;
+        double scale = 1.0 / top;
+        for (int m = 0; m < x->nmhs; m++)
+            ev[m] *= scale * w[m];
+    }
+    free(w);
+    for (int k = 0; k < x->nkernels; k++)
+        x->kernels[k].evidence = kev[k];
+    free(ev);
+    free(kev);
+    return 0;
+}
+
+/* Islands: kernels joined through the MHs they share, leaving out hubs
+ * (Desk<->Desk under every isa), which would join everything. An island is
+ * a region of mutually supporting local matches, such as one placement of
+ * a grid of desks on another; a kernel in the heaviest island is the best
+ * seed among equals, since growing from it can reach that whole region.
+ * Union-find, O(kernel sizes). */
+/* A hub is an MH held by more than 4x the mean number of kernels (over MHs
+ * held by any) through which each fact it touches, on both sides, meets
+ * more than HUB_CHOICES facts of the other side: it says nothing about
+ * which fact goes with which. The identity pair of an object in a room and
+ * its copy is held as widely (every relation of the object), but each fact
+ * finds its one counterpart through it, and growth must follow it. */
+#define HUB_CHOICES 2
+
+static double hub_limit(const sme_ctx_t *x)
+{
+    long total = 0, shared = 0;
+    for (int m = 0; m < x->nmhs; m++) {
+        int d = x->inv0[m + 1] - x->inv0[m];
+        total += d;
+        shared += d > 0;
+    }
+    return shared ? 4.0 * (double)total / (double)shared : 0;
+}
+
+static int uf_find(int *parent, int r)
+{
+    while (parent[r] != r)
+        r = parent[r] = parent[parent[r]];
+    return r;
+}
+
+/* Scratch for cdsr_sme_islands, kept in the context across calls (the merge
+ * calls it several times a mapping). */
+static int islands_scratch(sme_ctx_t *x)
+{
+    if (x->isl_list)
+        return 0;
+    size_t n = (size_t)x->nkernels + 1, cap = 16;
+    while (cap < n * 2 + 2)
+        cap *= 2;
+    x->isl_list = malloc(n * sizeof *x->isl_list);
+    x->isl_parent = malloc(n * sizeof *x->isl_parent);
+    x->isl_rep = malloc(((size_t)x->nmhs + 1) * sizeof *x->isl_rep);
+    x->isl_wt = calloc(n, sizeof *x->isl_wt);
+    x->isl_wb = calloc(n, sizeof *x->isl_wb);
+    x->isl_keys = malloc(cap * sizeof *x->isl_keys);
+    x->isl_best = malloc(cap * sizeof *x->isl_best);
+    if (!x->isl_list || !x->isl_parent || !x->isl_rep || !x->isl_wt || !x->isl_wb || !x->isl_keys || !x->isl_best)
+        return -1;
+    return 0;
+}
+
+int cdsr_sme_islands(sme_ctx_t *x, const uint8_t *active, double *island)
+{
+    if (islands_scratch(x) != 0)
+        return -1;
+    int n = x->nkernels, nact = 0;
+    int *list = x->isl_list, *parent = x->isl_parent, *rep = x->isl_rep;
+    double *wt = x->isl_wt, *wb = x->isl_wb, *best = x->isl_best;
+    uint64_t *keys = x->isl_keys;
+    for (int k = 0; k < n; k++)
+        if (!active || active[k]) {
+            list[nact++] = k;
+            parent[k] = k;
+        }
+    /* kernels that share a non-hub MH below their roots join; rep[m] is
+     * the first such kernel seen for MH m */
+    for (int i = 0; i < nact; i++) {
+        const sme_kernel_t *K = &x->kernels[list[i]];
+        for (int q = 1; q < K->n; q++) /* below the root, kmhs[m0] */
+            rep[x->kmhs[K->m0 + q]] = -1;
+    }
+    for (int i = 0; i < nact; i++) {
+        int k = list[i];
+        const sme_kernel_t *K = &x->kernels[k];
+        for (int q = 1; q < K->n; q++) {
+            int m = x->kmhs[K->m0 + q];
+            if (x->hub[m])
+                continue;
+            if (rep[m] < 0) {
+                rep[m] = k;
+                continue;
+            }
+            int a = uf_find(parent, k), b = uf_find(parent, rep[m]);
+            if (a != b) {
+                if (a < b)
+                    parent[b] = a;
+                else
+                    parent[a] = b;
+            }
+        }
+    }
+    for (int i = 0; i < nact; i++) {
+        parent[list[i]] = uf_find(parent, list[i]);
+        wt[parent[list[i]]] = wb[parent[list[i]]] = 0;
+    }
+    /* An island's weight bounds what one consistent mapping can take from
+     * it: each base fact and each target fact counts once (its best
+     * kernel), and the smaller side is the bound. Kernels that all pair
+     * different base facts with one target fact weigh one fact, not many. */
+    size_t cap = 16; /* load at most 2/3: clearing the table costs more than probing */
+    while (cap < (size_t)nact + (size_t)nact / 2 + 2)
+        cap *= 2;
+    for (int side = 0; side < 2; side++) {
+        double *acc = side ? wb : wt;
+        memset(keys, 0xff, cap * sizeof *keys);
+        for (int i = 0; i < nact; i++) {
+            int k = list[i];
+            const sme_mh_t *h = &x->mhs[x->kernels[k].root];
+            uint64_t key = ((uint64_t)(uint32_t)parent[k] << 32) | (uint32_t)(side ? h->b : h->t);
+            size_t j = (size_t)sme_mix64(key) & (cap - 1);
+            while (keys[j] != UINT64_MAX && keys[j] != key)
+                j = (j + 1) & (cap - 1);
+            double sc = x->kernels[k].score;
+            if (keys[j] == UINT64_MAX) {
+                keys[j] = key;
+                best[j] = sc;
+                acc[parent[k]] += sc;
+            } else if (sc > best[j]) {
+                acc[parent[k]] += sc - best[j];
+                best[j] = sc;
+            }
+        }
+    }
+    for (int i = 0; i < nact; i++) {
+        int r = parent[list[i]];
+        island[list[i]] = wt[r] < wb[r] ? wt[r] : wb[r];
+    }
+    return 0;
+}
+
+static int find_islands(sme_ctx_t *x)
+{
+    double *w = malloc(((size_t)x->nkernels + 1) * sizeof *w);
+    x->hub = calloc((size_t)x->nmhs + 1, 1);
+    if (!w || !x->hub) {
+        free(w);
+        return -1;
+    }
+    double limit = hub_limit(x);
+    int *bseen = calloc((size_t)x->base->nitems + 1, sizeof *bseen);
+    int *tseen = calloc((size_t)x->target->nitems + 1, sizeof *tseen);
+    if (!bseen || !tseen) {
+        free(w);
+        free(bseen);
+        free(tseen);
+        return -1;
+    }
+    for (int m = 0; m < x->nmhs; m++) {
+        int d = x->inv0[m + 1] - x->inv0[m];
+        if (d <= limit)
+            continue;
+        /* widely shared and unspecific: each fact it touches, on either
+         * side, meets more than HUB_CHOICES facts of the other through it
+         * (Desk <-> Desk under every isa); an entity pair of a room and its
+         * copy is shared as widely, but each fact finds its one
+         * counterpart through it */
+        int nb = 0, nt = 0;
+        for (int j = x->inv0[m]; j < x->inv0[m + 1]; j++) {
+            const sme_mh_t *r = &x->mhs[x->kernels[x->inv[j]].root];
+            if (bseen[r->b] != m + 1) {
+                bseen[r->b] = m + 1;
+                nb++;
+            }
+            if (tseen[r->t] != m + 1) {
+                tseen[r->t] = m + 1;
+                nt++;
+            }
+        }
+        x->hub[m] = d > HUB_CHOICES * nb && d > HUB_CHOICES * nt;
+    }
+    free(bseen);
+    free(tseen);
+    if (cdsr_sme_islands(x, NULL, w) != 0) {
+        free(w);
+        return -1;
+    }
+    for (int k = 0; k < x->nkernels; k++)
+        x->kernels[k].island = w[k];
+    free(w);
+    return 0;
+}
+
+int cdsr_sme_rank_kernels(sme_ctx_t *x)
+{
+    if (index_kernels(x) != 0 || find_islands(x) != 0 || kernel_evidence(x) != 0)
+        return -1;
+    if (sort_kernels(x) != 0)
+        return -1;
+    return index_kernels(x);
+}
