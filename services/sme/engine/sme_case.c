@@ -1,7 +1,7 @@
 /* Cases: interning of entities, functors and expressions, the s-expression
- * parser, functor declarations, and printing. */
+ * parser, and printing; the functor declarations they use are
+ * sme_vocab.c's. */
 #include <ctype.h>
-#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -31,7 +31,7 @@ uint64_t cdsr_sme_hash_bytes(const void *p, size_t n, uint64_t h)
 }
 
 /* Doubles *cap until need fits. */
-static int grow(void **p, int *cap, int need, size_t size)
+int cdsr_sme_grow(void **p, int *cap, int need, size_t size)
 {
     if (need <= *cap)
         return 0;
@@ -67,135 +67,6 @@ int cdsr_sme_pool_add(sme_pool_t *p, const char *s, size_t n, int *off)
     return 0;
 }
 
-/* ---- vocabulary ---- */
-
-cdsr_sme_vocab_t *cdsr_sme_vocab_new(void) { return calloc(1, sizeof(cdsr_sme_vocab_t)); }
-
-void cdsr_sme_vocab_free(cdsr_sme_vocab_t *v)
-{
-    if (!v)
-        return;
-    free(v->decls);
-    free(v);
-}
-
-void cdsr_sme_vocab_require_declarations(cdsr_sme_vocab_t *v, bool required) { v->required = required; }
-
-static const sme_decl_t *vocab_find(const cdsr_sme_vocab_t *v, const char *name)
-{
-    for (int i = 0; i < v->n; i++)
-        if (strcmp(v->decls[i].name, name) == 0)
-            return &v->decls[i];
-    return NULL;
-}
-
-static const char *kind_name(int k)
-{
-    return k == CDSR_SME_FUNCTION ? "function" : k == CDSR_SME_ATTRIBUTE ? "attribute" : "relation";
-}
-
-int cdsr_sme_vocab_declare(cdsr_sme_vocab_t *v, const char *functor, cdsr_sme_kind_t kind, int arity, char *err)
-{
-    if (!v || !functor || !*functor)
-        return cdsr_sme_errf(err, CDSR_SME_EARG, "declare: no functor name");
-    if (strlen(functor) >= CDSR_SME_MAX_NAME)
-        return cdsr_sme_errf(err, CDSR_SME_ELIMIT, "declare: functor name longer than %d characters",
-                             CDSR_SME_MAX_NAME - 1);
-    if (kind != CDSR_SME_RELATION && kind != CDSR_SME_FUNCTION && kind != CDSR_SME_ATTRIBUTE)
-        return cdsr_sme_errf(err, CDSR_SME_EARG, "declare %s: unknown kind %d", functor, (int)kind);
-    if (kind == CDSR_SME_ATTRIBUTE) {
-        if (arity != -1 && arity != 1)
-            return cdsr_sme_errf(err, CDSR_SME_EVOCAB, "declare %s: an attribute takes one argument, not %d", functor,
-                                 arity);
-        arity = 1;
-    }
-    if (arity < -1 || arity > CDSR_SME_MAX_ARITY)
-        return cdsr_sme_errf(err, CDSR_SME_ELIMIT, "declare %s: arity %d outside -1..%d", functor, arity,
-                             CDSR_SME_MAX_ARITY);
-    const sme_decl_t *d = vocab_find(v, functor);
-    if (d) {
-        if (d->kind != (int)kind || d->arity != arity)
-            return cdsr_sme_errf(err, CDSR_SME_EVOCAB, "declare %s: already declared as %s of arity %d", functor,
-                                 kind_name(d->kind), d->arity);
-        return 0;
-    }
-    if (v->n >= CDSR_SME_MAX_ITEMS)
-        return cdsr_sme_errf(err, CDSR_SME_ELIMIT, "declare: more than %d declarations", CDSR_SME_MAX_ITEMS);
-    if (grow((void **)&v->decls, &v->cap, v->n + 1, sizeof *v->decls) != 0)
-        return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "declare: out of memory");
-    sme_decl_t *nd = &v->decls[v->n++];
-    strcpy(nd->name, functor);
-    nd->kind = (int)kind;
-    nd->arity = arity;
-    return 0;
-}
-
-/* One declaration line "relation NAME ARITY" | "function NAME ARITY" |
- * "attribute NAME" | "declarations-required". */
-static int declare_line(cdsr_sme_vocab_t *v, const char *line, const char *name, int lineno, char *err)
-{
-    char kind[32], fn[CDSR_SME_MAX_NAME + 1], extra[8];
-    int arity = -1;
-    char msg[CDSR_SME_ERROR_MAX];
-    int n = sscanf(line, "%31s %128s %d %7s", kind, fn, &arity, extra);
-    if (n >= 1 && strcmp(kind, "declarations-required") == 0 && n == 1) {
-        v->required = true;
-        return 0;
-    }
-    int k = strcmp(kind, "relation") == 0 ? CDSR_SME_RELATION
-            : strcmp(kind, "function") == 0 ? CDSR_SME_FUNCTION
-            : strcmp(kind, "attribute") == 0 ? CDSR_SME_ATTRIBUTE : -1;
-    if (n < 1 || k < 0)
-        return cdsr_sme_errf(err, CDSR_SME_EVOCAB,
-                             "%s:%d:1: expected relation, function, attribute or declarations-required",
-                             name, lineno);
-    if (n < 2 || (k != CDSR_SME_ATTRIBUTE && n < 3) || n > 3 || (k == CDSR_SME_ATTRIBUTE && n > 2))
-        return cdsr_sme_errf(err, CDSR_SME_EVOCAB, "%s:%d:1: expected '%s NAME%s'", name, lineno, kind,
-                             k == CDSR_SME_ATTRIBUTE ? "" : " ARITY");
-    int rc = cdsr_sme_vocab_declare(v, fn, (cdsr_sme_kind_t)k, k == CDSR_SME_ATTRIBUTE ? 1 : arity, msg);
-    if (rc != 0)
-        return cdsr_sme_errf(err, rc, "%s:%d:1: %s", name, lineno, msg);
-    return 0;
-}
-
-int cdsr_sme_vocab_load(cdsr_sme_vocab_t *v, const char *path, char *err)
-{
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return cdsr_sme_errf(err, CDSR_SME_EIO, "%s: %s", path, strerror(errno));
-    char buf[1024];
-    int line = 0, rc = 0;
-    while (rc == 0 && fgets(buf, sizeof buf, f)) {
-        line++;
-        char *s = buf;
-        while (isspace((unsigned char)*s))
-            s++;
-        char *c = strpbrk(s, "#;");
-        if (c)
-            *c = '\0';
-        if (*s)
-            rc = declare_line(v, s, path, line, err);
-    }
-    fclose(f);
-    return rc;
-}
-
-static int vocab_copy(cdsr_sme_vocab_t *dst, const cdsr_sme_vocab_t *src)
-{
-    memset(dst, 0, sizeof *dst);
-    if (!src)
-        return 0;
-    dst->required = src->required;
-    if (src->n) {
-        dst->decls = malloc((size_t)src->n * sizeof *dst->decls);
-        if (!dst->decls)
-            return -1;
-        memcpy(dst->decls, src->decls, (size_t)src->n * sizeof *dst->decls);
-        dst->n = dst->cap = src->n;
-    }
-    return 0;
-}
-
 /* ---- case construction ---- */
 
 cdsr_sme_case_t *cdsr_sme_case_new(const cdsr_sme_vocab_t *vocab)
@@ -203,7 +74,7 @@ cdsr_sme_case_t *cdsr_sme_case_new(const cdsr_sme_vocab_t *vocab)
     cdsr_sme_case_t *c = calloc(1, sizeof *c);
     if (!c)
         return NULL;
-    if (vocab_copy(&c->vocab, vocab) != 0) {
+    if (cdsr_sme_vocab_copy(&c->vocab, vocab) != 0) {
         free(c);
         return NULL;
     }
@@ -298,7 +169,7 @@ static int new_item(cdsr_sme_case_t *c, const sme_item_t *it)
 {
     if (c->nitems >= CDSR_SME_MAX_ITEMS)
         return -1;
-    if (grow((void **)&c->items, &c->items_cap, c->nitems + 1, sizeof *c->items) != 0)
+    if (cdsr_sme_grow((void **)&c->items, &c->items_cap, c->nitems + 1, sizeof *c->items) != 0)
         return -1;
     c->items[c->nitems] = *it;
     int idx = c->nitems++;
@@ -329,7 +200,7 @@ int cdsr_sme_case_find_functor(const cdsr_sme_case_t *c, const char *name)
 
 static int add_functor(cdsr_sme_case_t *c, const char *name, int kind, int arity, int line)
 {
-    if (grow((void **)&c->functors, &c->functors_cap, c->nfunctors + 1, sizeof *c->functors) != 0)
+    if (cdsr_sme_grow((void **)&c->functors, &c->functors_cap, c->nfunctors + 1, sizeof *c->functors) != 0)
         return -1;
     sme_functor_t *f = &c->functors[c->nfunctors];
     if (cdsr_sme_pool_add(&c->pool, name, strlen(name), &f->name) != 0)
@@ -433,7 +304,7 @@ static int functor_for(parser_t *p, const char *name, int nargs, size_t pos, int
         *out = fn;
         return 0;
     }
-    const sme_decl_t *d = vocab_find(&c->vocab, name);
+    const sme_decl_t *d = cdsr_sme_vocab_find(&c->vocab, name);
     int kind, arity;
     if (d) {
         kind = d->kind;
@@ -567,7 +438,7 @@ static int parse_term(parser_t *p, int depth, size_t *tlen, int *out)
     p->tmp[*tlen] = '\0';
     int it = find_expr(c, fn, args, nargs);
     if (it < 0) {
-        if (grow((void **)&c->args, &c->args_cap, c->nargs + nargs, sizeof *c->args) != 0)
+        if (cdsr_sme_grow((void **)&c->args, &c->args_cap, c->nargs + nargs, sizeof *c->args) != 0)
             return perr(p, start, CDSR_SME_ENOMEM, "out of memory");
         sme_item_t ni = {.type = ITEM_EXPR, .height = (uint8_t)(height + 1), .nargs = (uint16_t)nargs, .fn = fn,
                          .args = c->nargs, .fact = -1, .strength = 1.0};
@@ -627,7 +498,8 @@ static int add_fact_at(cdsr_sme_case_t *c, const char *text, double strength, co
         rc = 0;
         goto out;
     }
-    if (c->nfacts >= CDSR_SME_MAX_ITEMS || grow((void **)&c->facts, &c->facts_cap, c->nfacts + 1, sizeof *c->facts) != 0) {
+    if (c->nfacts >= CDSR_SME_MAX_ITEMS ||
+        cdsr_sme_grow((void **)&c->facts, &c->facts_cap, c->nfacts + 1, sizeof *c->facts) != 0) {
         rc = perr(p, start, CDSR_SME_ELIMIT, "too many facts");
         goto out;
     }
@@ -660,7 +532,7 @@ static int declare_directive(void *ctx, const char *d, const char *name, int lin
     sscanf(d, "%31s", kw);
     if (strcmp(kw, "relation") == 0 || strcmp(kw, "function") == 0 || strcmp(kw, "attribute") == 0 ||
         strcmp(kw, "declarations-required") == 0)
-        x->rc = declare_line(&x->c->vocab, d, name, line, err);
+        x->rc = cdsr_sme_vocab_declare_line(&x->c->vocab, d, name, line, err);
     return x->rc;
 }
 
@@ -783,7 +655,7 @@ int cdsr_sme_case_write(const cdsr_sme_case_t *c, FILE *f)
         if (d->kind == CDSR_SME_ATTRIBUTE)
             fprintf(f, ";@attribute %s\n", d->name);
         else
-            fprintf(f, ";@%s %s %d\n", kind_name(d->kind), d->name, d->arity);
+            fprintf(f, ";@%s %s %d\n", cdsr_sme_kind_name(d->kind), d->name, d->arity);
     }
     if (c->vocab.required)
         fprintf(f, ";@declarations-required\n");

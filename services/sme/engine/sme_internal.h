@@ -16,6 +16,9 @@ typedef struct {
 } sme_pool_t;
 
 int cdsr_sme_pool_add(sme_pool_t *p, const char *s, size_t n, int *off);
+/* Doubles *cap (from 16) until need fits, reallocating *p (elements of
+ * size bytes): 0, or -1 out of memory with *p unchanged (sme_case.c). */
+int cdsr_sme_grow(void **p, int *cap, int need, size_t size);
 
 typedef struct {
     char name[CDSR_SME_MAX_NAME];
@@ -28,6 +31,17 @@ struct cdsr_sme_vocab {
     int n, cap;
     bool required;
 };
+
+/* What the cases use of the vocabularies (sme_vocab.c). A case owns the
+ * copy of its vocabulary (freed with it). */
+/* The declaration of a functor name, or NULL. */
+const sme_decl_t *cdsr_sme_vocab_find(const cdsr_sme_vocab_t *v, const char *name);
+/* "relation", "function" or "attribute". */
+const char *cdsr_sme_kind_name(int k);
+/* One declaration line (without the ";@") of file name at lineno into v. */
+int cdsr_sme_vocab_declare_line(cdsr_sme_vocab_t *v, const char *line, const char *name, int lineno, char *err);
+/* dst := a copy of src (empty when src is NULL): 0, or -1 out of memory. */
+int cdsr_sme_vocab_copy(cdsr_sme_vocab_t *dst, const cdsr_sme_vocab_t *src);
 
 typedef struct {
     int name;       /* pool offset */
