@@ -85,6 +85,18 @@ int cdsr_sme_case_find_item(const cdsr_sme_case_t *c, const char *text);
 /* The functor index of a name, or -1. */
 int cdsr_sme_case_find_functor(const cdsr_sme_case_t *c, const char *name);
 
+/* Interning (sme_case.c), what the parser (sme_parse.c) builds a case
+ * with; the case owns every item, functor and pool string. */
+/* The atom (ITEM_ENTITY or ITEM_NUMBER) of text s (n bytes), or -1. */
+int cdsr_sme_case_find_atom(const cdsr_sme_case_t *c, int type, const char *s, size_t n);
+/* The expression of functor fn over args, or -1. */
+int cdsr_sme_case_find_expr(const cdsr_sme_case_t *c, int fn, const int *args, int nargs);
+/* Appends an item (already known not to exist) and indexes it: its
+ * index, or -1 when the case is full or out of memory. */
+int cdsr_sme_case_new_item(cdsr_sme_case_t *c, const sme_item_t *it);
+/* Adds a functor (known not to exist): its index, or -1 out of memory. */
+int cdsr_sme_case_add_functor(cdsr_sme_case_t *c, const char *name, int kind, int arity, int line);
+
 uint64_t cdsr_sme_hash_bytes(const void *p, size_t n, uint64_t h);
 static inline uint64_t sme_mix64(uint64_t x)
 {
