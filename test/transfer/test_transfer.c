@@ -11,6 +11,7 @@
 #include "services/sme/library/library.h"
 #include "services/sme/engine/sme.h"
 #include "services/sme/transfer/transfer.h"
+#include "services/sme/transfer/transfer_cache.h"
 
 static void add_facts(cdsr_case_t *c, const char *const *facts)
 {
@@ -238,6 +239,91 @@ static void test_figure3_closed_region(void **state)
     free(r);
     cdsr_case_clear(&target);
     cdsr_library_entry_free(&e);
+}
+
+/* The fallback carries derived anchors too (lib/anchor_derived.h): a
+ * region taught a margin out from Desk1, in a target where Desk1's match
+ * has no anchors. Desk1 [3,4] x [1,2]: (XMinYMostOut50CmFn Desk1) is
+ * (2.5, 2.5), (XMinYFewestOut50CmFn Desk1) (2.5, 0.5); with Desk2's
+ * corners (2, 2) and (2, 1) a trapezoid of area (1 + 2) / 2 * 0.5 = 0.75.
+ * The one placed object, Desk2 -> Desk12, has the same box, so the points
+ * move by 0. (The fallback once looked derived names up in the anchor
+ * table, found none and refused: "the base lacks it".) */
+static void test_fallback_carries_derived_anchors(void **state)
+{
+    (void)state;
+    static const char *margin_region[] = {
+        "(regionType CDSR1 FrontRegion)",
+        "(boundarySegment CDSR1 (XMinYMostOut50CmFn Desk1) (XMaxYMostFn Desk2))",
+        "(boundarySegment CDSR1 (XMaxYMostFn Desk2) (XMaxYFewestFn Desk2))",
+        "(boundarySegment CDSR1 (XMaxYFewestFn Desk2) (XMinYFewestOut50CmFn Desk1))",
+        "(boundarySegment CDSR1 (XMinYFewestOut50CmFn Desk1) (XMinYMostOut50CmFn Desk1))",
+        NULL,
+    };
+    cdsr_case_t b;
+    cdsr_case_init(&b);
+    strcpy(b.room, "Room3");
+    for (int i = 0; i < 4; i++)
+        cdsr_case_add_fact(&b, fig3_base[i], false, 0);
+    add_facts(&b, margin_region);
+    box_anchors(&b, "Desk1", 3, 1, 4, 2);
+    box_anchors(&b, "Desk2", 1, 1, 2, 2);
+    cdsr_library_entry_t e;
+    char err[CDSR_LIBRARY_ERROR_MAX];
+    assert_int_equal(cdsr_library_entry_from_case(&e, "margin", &b, err, sizeof err), 0);
+    cdsr_case_clear(&b);
+    cdsr_case_t target;
+    cdsr_case_init(&target);
+    strcpy(target.room, "Room7");
+    add_facts(&target, fig3_target);
+    box_anchors(&target, "Desk12", 1, 1, 2, 2);
+    target.room_polygon = (cdsr_polygon_t){.n = 4, .v = {{0, 0}, {5, 0}, {5, 3}, {0, 3}}};
+    cdsr_transfer_result_t *r = malloc(sizeof *r);
+    assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &target, NULL, r), CDSR_TRANSFER_OK);
+    assert_int_equal(r->ncarried, 2);
+    assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 0.75, 1e-9);
+    for (int i = 0; i < r->polygon.n; i++)
+        assert_true(r->polygon.v[i].x >= 2 - 1e-9 && r->polygon.v[i].x <= 2.5 + 1e-9);
+    free(r);
+    cdsr_case_clear(&target);
+    cdsr_library_entry_free(&e);
+}
+
+/* The fallback's content check (cdsr_transfer_foreign_content): a carried
+ * region over a Bin, a type the base has but its taught region holds
+ * none of, is refused; over the centre of a group of chairs whose members
+ * lie outside it, it is not (the group's box [0,4]^2 has its centre (2, 2)
+ * in the found square [1.5,2.5]^2; its chairs sit in the corners). */
+static void test_foreign_content_judges_groups_by_members(void **state)
+{
+    (void)state;
+    cdsr_case_t base, target;
+    cdsr_case_init(&base);
+    cdsr_case_init(&target);
+    const char *bf[] = {"(isa G9 OfficeChairGroup)", "(groupMember G9 X1)", "(isa X1 OfficeChair)", "(isa B9 Bin)",
+                        NULL};
+    add_facts(&base, bf);
+    box_anchors(&base, "G9", 10, 10, 11, 11);
+    box_anchors(&base, "X1", 10, 10, 11, 11);
+    box_anchors(&base, "B9", 12, 12, 13, 13);
+    cdsr_polygon_t taught = {.n = 4, .v = {{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
+    const char *tf[] = {"(isa Group1 OfficeChairGroup)", "(groupMember Group1 C1)", "(groupMember Group1 C2)",
+                        "(isa C1 OfficeChair)", "(isa C2 OfficeChair)", NULL};
+    add_facts(&target, tf);
+    box_anchors(&target, "Group1", 0, 0, 4, 4);
+    box_anchors(&target, "C1", 0, 0, 1, 1);
+    box_anchors(&target, "C2", 3, 3, 4, 4);
+    cdsr_polygon_t found = {.n = 4, .v = {{1.5, 1.5}, {2.5, 1.5}, {2.5, 2.5}, {1.5, 2.5}}};
+    char why[256] = "";
+    assert_int_equal(cdsr_transfer_foreign_content(&base, &taught, &target, &found, NULL, why, sizeof why), 0);
+    /* A bin in the middle is foreign. */
+    const char *bin[] = {"(isa Bin1 Bin)", NULL};
+    add_facts(&target, bin);
+    box_anchors(&target, "Bin1", 1.8, 1.8, 2.2, 2.2);
+    assert_int_equal(cdsr_transfer_foreign_content(&base, &taught, &target, &found, NULL, why, sizeof why), 1);
+    assert_non_null(strstr(why, "Bin1, a Bin"));
+    cdsr_case_clear(&base);
+    cdsr_case_clear(&target);
 }
 
 /* A library of two bases: "a-chairs" anchors its region on a chair known
@@ -753,6 +839,8 @@ int main(void)
         cmocka_unit_test(test_figure3_inference),
         cmocka_unit_test(test_figure3_transfer_single_segment),
         cmocka_unit_test(test_figure3_closed_region),
+        cmocka_unit_test(test_fallback_carries_derived_anchors),
+        cmocka_unit_test(test_foreign_content_judges_groups_by_members),
         cmocka_unit_test(test_fallback_to_next_base),
         cmocka_unit_test(test_choice_by_score),
         cmocka_unit_test(test_error_statuses),

@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "anchor_derived.h"
 #include "fact.h"
 
 /* The mapped objects the fit uses around a carried point: enough to fix a
@@ -164,26 +165,25 @@ int cdsr_transfer_fallback_segments(const cdsr_sme_mapping_t *m, const cdsr_libr
                 break;
             }
             const char *te = cdsr_sme_mapping_target_of(m, ent);
-            const cdsr_case_anchor_t *an = te ? cdsr_case_find_anchor(target, te, fn) : NULL;
             cdsr_vec2_t pt;
             char *expr = k ? segs[s].to : segs[s].from;
-            if (an) {
-                pt = an->point;
+            /* Derived anchors (Out<N>Cm, Centre: lib/anchor_derived.h) are
+             * computed from the plain rows, on either side. */
+            if (te && cdsr_anchor_derived_lookup(target, te, fn, &pt) == 0) {
                 snprintf(expr, CDSR_TRANSFER_EXPR_MAX, "(%.60s %.60s)", fn, te);
             } else {
                 /* The point as taught, in the base's own frame (the fit
                  * takes the orientation). */
                 char tfn[CDSR_FACT_ARG_MAX], tent[CDSR_FACT_ARG_MAX];
-                const cdsr_case_anchor_t *ba = NULL;
-                if (cdsr_fact_anchor(k ? taught->to[s] : taught->from[s], tfn, tent, sizeof tfn) == 0)
-                    ba = cdsr_case_find_anchor(base, tent, tfn);
+                cdsr_vec2_t ba;
                 int used = 0, how = 0;
-                if (!ba) {
+                if (cdsr_fact_anchor(k ? taught->to[s] : taught->from[s], tfn, tent, sizeof tfn) != 0 ||
+                    cdsr_anchor_derived_lookup(base, tent, tfn, &ba) != 0) {
                     snprintf(why, whylen, "fallback: %s cannot be carried (the base lacks it)", x);
                     rc = -1;
                     break;
                 }
-                how = carry(ba->point, pairs, np, variant, &pt, &used);
+                how = carry(ba, pairs, np, variant, &pt, &used);
                 snprintf(expr, CDSR_TRANSFER_EXPR_MAX, "(carried %.100s)", ent);
                 bool again = false;
                 for (int i = 0; i < *carried && !again; i++)
@@ -229,6 +229,17 @@ static bool has_type(const cdsr_case_t *c, const char *type)
     return false;
 }
 
+/* Whether entity e of c is a group (it has groupMember facts). */
+static bool is_group(const cdsr_case_t *c, const char *e)
+{
+    char prefix[CDSR_FACT_ARG_MAX + 16];
+    int n = snprintf(prefix, sizeof prefix, "(groupMember %s ", e);
+    for (int i = 0; i < c->nfacts; i++)
+        if (strncmp(c->facts[i].text, prefix, (size_t)n) == 0)
+            return true;
+    return false;
+}
+
 int cdsr_transfer_foreign_content(const cdsr_case_t *base, const cdsr_polygon_t *taught, const cdsr_case_t *target,
                                   const cdsr_polygon_t *found, const cdsr_world_types_t *kinds, char *why,
                                   size_t whylen)
@@ -240,6 +251,11 @@ int cdsr_transfer_foreign_content(const cdsr_case_t *base, const cdsr_polygon_t 
         if (strncmp(target->facts[i].text, "(isa ", 5) != 0 ||
             cdsr_fact_split(target->facts[i].text, &f, err, sizeof err) != 0 || f.nargs != 2 ||
             !centroid(target, f.args[0], &q) || !cdsr_polygon_contains(found, q))
+            continue;
+        /* A group is judged by its members, which are objects here too: its
+         * centre need not lie on any of them (an L of chairs has it in the
+         * crook, in the middle of the region the chairs surround). */
+        if (is_group(target, f.args[0]))
             continue;
         const char *type = f.args[1];
         /* A type the base room lacks says nothing either way. */
