@@ -1,5 +1,6 @@
 /* Loading world files and the type library, freeing, lookups. The parsing
- * itself is in world_parse.c; anchor points on worlds in world_anchor.c. */
+ * itself is in world_parse.c (the lines) and world_resolve.c (the checks
+ * after the last line); anchor points on worlds in world_anchor.c. */
 #include "world_internal.h"
 
 #include <errno.h>

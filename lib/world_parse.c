@@ -1,10 +1,11 @@
 /* The world-file reader: one statement a line (data/README.md). Statements
  * are checked as they are read; everything that names something defined
  * elsewhere in the file (types, group members, anchor entities, the outline
- * for doors and waypoints) is resolved after the last line, so the order of
- * statements does not matter. Each deferred check keeps the line and column
- * it came from, so its message points at the right place. */
-#include "world_internal.h"
+ * for doors and waypoints) is resolved after the last line, in
+ * lib/world_resolve.c, so the order of statements does not matter. Each
+ * deferred check keeps the line and column it came from, so its message
+ * points at the right place. */
+#include "world_parse_internal.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -16,71 +17,10 @@
 #include "anchor.h"
 
 #define MAX_LINE 16383
-#define MAX_TOKENS 1024
-#define MAX_DOORS 64
 #define COORD_MAX 1000.0
 #define HEADING_MAX 360.0
 #define SIZE_MAX_M 50.0
 #define DOOR_MAX_M 20.0
-#define DOOR_SNAP 0.5     /* how far a door's centre may be from its wall */
-#define GEOM_EPS 1e-9
-
-typedef struct {
-    const char *s;
-    int len;
-    int col;
-} token_t;
-
-typedef struct {
-    int line, col;
-} where_t;
-
-typedef enum { FOOT_TYPE_BOX, FOOT_SIZE, FOOT_POLY } foot_kind_t;
-
-typedef struct {
-    foot_kind_t kind;
-    double depth, width;   /* FOOT_SIZE */
-    int seen;              /* -1: the type says, 0/1: this object says */
-    where_t at, type_at;
-} object_extra_t;
-
-typedef struct {
-    double x, y, width;
-    where_t at;
-} door_t;
-
-typedef struct {
-    const char *name;              /* the file, for messages */
-    char *err;
-    bool types_only;               /* reading a type library */
-    cdsr_world_t *w;
-    const cdsr_world_types_t *lib;
-    cdsr_world_types_t *local;     /* `type` statements of this text */
-    where_t local_at[CDSR_WORLD_MAX_TYPES];
-
-    int line;
-    int ntok;
-    int end_col;                   /* column just past the last token */
-    token_t tok[MAX_TOKENS];
-
-    bool have_room, have_kind, have_entity, have_outline, have_start;
-    where_t room_at, kind_at, entity_at, outline_at, start_at;
-    int current_region;            /* index of the region `boundary` adds to, -1 */
-
-    object_extra_t obj[CDSR_WORLD_MAX_OBJECTS];
-    where_t group_at[CDSR_WORLD_MAX_GROUPS];
-    char member_name[CDSR_WORLD_MAX_GROUPS][CDSR_WORLD_MAX_GROUP_MEMBERS][CDSR_NAME_MAX];
-    where_t member_at[CDSR_WORLD_MAX_GROUPS][CDSR_WORLD_MAX_GROUP_MEMBERS];
-    where_t region_at[CDSR_WORLD_MAX_REGIONS];
-    where_t boundary_at[CDSR_WORLD_MAX_REGIONS][CDSR_WORLD_MAX_BOUNDARY][2];
-    where_t annotation_at[CDSR_WORLD_MAX_ANNOTATIONS];
-    where_t waypoint_at[CDSR_WORLD_MAX_WAYPOINTS];
-    int ndoors;
-    door_t doors[MAX_DOORS];
-    int nextra;
-    cdsr_segment_t extra[CDSR_WORLD_MAX_WALLS];
-    where_t extra_at[CDSR_WORLD_MAX_WALLS];
-} ctx_t;
 
 /* --- messages */
 
@@ -101,7 +41,7 @@ static const char *shown(const token_t *t, char *buf)
     return buf;
 }
 
-__attribute__((format(printf, 4, 5))) static int fail_at(ctx_t *c, int line, int col, const char *fmt, ...)
+__attribute__((format(printf, 4, 5))) int cdsr_world_fail_at(ctx_t *c, int line, int col, const char *fmt, ...)
 {
     int k = snprintf(c->err, CDSR_WORLD_ERROR_MAX, "%s:%d:%d: ", c->name, line, col);
     if (k < 0 || k >= CDSR_WORLD_ERROR_MAX)
@@ -112,9 +52,6 @@ __attribute__((format(printf, 4, 5))) static int fail_at(ctx_t *c, int line, int
     va_end(ap);
     return -1;
 }
-
-#define fail(c, col, ...) fail_at((c), (c)->line, (col), __VA_ARGS__)
-#define fail_w(c, where, ...) fail_at((c), (where).line, (where).col, __VA_ARGS__)
 
 /* The column of token i, or just past the line's last token when the line
  * ends before it (where a missing value was expected). */
@@ -326,7 +263,7 @@ static int get_polygon(ctx_t *c, int i, const char *what, cdsr_polygon_t *out, i
 /* --- names */
 
 /* Where an entity name is already in use, or NULL. */
-static const char *entity_kind(const ctx_t *c, const char *name, where_t *at)
+const char *cdsr_world_entity_kind(const ctx_t *c, const char *name, where_t *at)
 {
     const cdsr_world_t *w = c->w;
     for (int i = 0; i < w->nobjects; i++)
@@ -354,7 +291,7 @@ static const char *entity_kind(const ctx_t *c, const char *name, where_t *at)
 static int check_new_entity(ctx_t *c, int i, const char *name)
 {
     where_t at;
-    const char *kind = entity_kind(c, name, &at);
+    const char *kind = cdsr_world_entity_kind(c, name, &at);
     if (kind)
         return fail(c, c->tok[i].col, "duplicate id '%s': already %s at line %d, expected a new name", name, kind,
                     at.line);
@@ -758,220 +695,6 @@ static int statement(ctx_t *c)
                 shown(k, buf));
 }
 
-/* --- after the last line */
-
-static const cdsr_world_type_t *find_type(const ctx_t *c, const char *name)
-{
-    const cdsr_world_type_t *t = cdsr_world_types_find(c->local, name);
-    if (!t && c->lib)
-        t = cdsr_world_types_find(c->lib, name);
-    return t;
-}
-
-/* How far a footprint corner may stand beyond the outline: an object
- * against a wall may touch it, give or take a rounding. */
-#define OBJECT_SLACK 0.05
-
-static bool outside_outline(const cdsr_polygon_t *outline, const cdsr_polygon_t *fp)
-{
-    for (int k = 0; k < fp->n; k++) {
-        if (cdsr_polygon_contains(outline, fp->v[k]))
-            continue;
-        double d = INFINITY;
-        for (int e = 0; e < outline->n; e++)
-            d = fmin(d, cdsr_point_segment_dist(fp->v[k], outline->v[e], outline->v[(e + 1) % outline->n]));
-        if (d > OBJECT_SLACK)
-            return true;
-    }
-    return false;
-}
-
-static int resolve_objects(ctx_t *c)
-{
-    cdsr_world_t *w = c->w;
-    for (int i = 0; i < w->nobjects; i++) {
-        cdsr_world_object_t *o = &w->objects[i];
-        const object_extra_t *x = &c->obj[i];
-        const cdsr_world_type_t *t = find_type(c, o->type);
-        if (!t) {
-            if (c->lib && c->lib->path[0])
-                return fail_w(c, x->type_at,
-                              "unknown type '%s': expected a type defined in this file or in the type library %s",
-                              o->type, c->lib->path);
-            return fail_w(c, x->type_at,
-                          "unknown type '%s': expected a type defined in this file (no type library was found; "
-                          "see data/README.md)",
-                          o->type);
-        }
-        if (x->kind == FOOT_TYPE_BOX)
-            cdsr_polygon_box(&o->footprint, o->pose, 0.5 * t->depth, 0.5 * t->width);
-        else if (x->kind == FOOT_SIZE)
-            cdsr_polygon_box(&o->footprint, o->pose, 0.5 * x->depth, 0.5 * x->width);
-        o->laser_visible = x->seen >= 0 ? x->seen == 1 : t->laser_visible;
-        if (outside_outline(&w->outline, &o->footprint))
-            return fail_w(c, x->at,
-                          "object '%s' at (%g, %g) is outside the room outline, expected its footprint inside "
-                          "(within %g m)",
-                          o->id, o->pose.x, o->pose.y, OBJECT_SLACK);
-    }
-    return 0;
-}
-
-static int resolve_groups(ctx_t *c)
-{
-    cdsr_world_t *w = c->w;
-    for (int gi = 0; gi < w->ngroups; gi++) {
-        cdsr_world_group_t *g = &w->groups[gi];
-        if (!find_type(c, g->type))
-            return fail_at(c, c->group_at[gi].line, c->group_at[gi].col + (int)strlen(g->name) + 1,
-                           "unknown type '%s' for the group's members", g->type);
-        for (int m = 0; m < g->nmembers; m++) {
-            int k = cdsr_world_find_object(w, c->member_name[gi][m]);
-            if (k < 0)
-                return fail_w(c, c->member_at[gi][m], "group '%s' member '%s' is not an object, expected an object id",
-                              g->name, c->member_name[gi][m]);
-            if (strcmp(w->objects[k].type, g->type) != 0)
-                return fail_w(c, c->member_at[gi][m], "group '%s' member '%s' is a %s, expected a %s", g->name,
-                              c->member_name[gi][m], w->objects[k].type, g->type);
-            g->members[m] = k;
-        }
-    }
-    return 0;
-}
-
-static int resolve_regions(ctx_t *c)
-{
-    cdsr_world_t *w = c->w;
-    for (int ri = 0; ri < w->nregions; ri++) {
-        const cdsr_world_region_t *r = &w->regions[ri];
-        if (r->nboundary < 2)
-            return fail_w(c, c->region_at[ri], "region '%s' has %d boundary segment%s, expected at least 2", r->name,
-                          r->nboundary, r->nboundary == 1 ? "" : "s");
-        for (int b = 0; b < r->nboundary; b++)
-            for (int e = 0; e < 2; e++) {
-                const char *expr = e == 0 ? r->boundary[b].anchor_from : r->boundary[b].anchor_to;
-                const char *ent = strchr(expr, ' ') + 1;
-                char name[CDSR_NAME_MAX];
-                size_t n = strlen(ent) - 1;
-                memcpy(name, ent, n);
-                name[n] = '\0';
-                const cdsr_polygon_t *polys[CDSR_WORLD_MAX_GROUP_MEMBERS];
-                if (cdsr_world_entity_polygons(w, name, polys, CDSR_WORLD_MAX_GROUP_MEMBERS) < 0)
-                    return fail_w(c, c->boundary_at[ri][b][e],
-                                  "anchor %s names '%s', expected the room entity '%s', an object id or a group name",
-                                  expr, name, w->room_entity);
-            }
-    }
-    return 0;
-}
-
-static int cut_walls(ctx_t *c)
-{
-    cdsr_world_t *w = c->w;
-    const cdsr_polygon_t *o = &w->outline;
-    /* Per edge, the door gaps as [t0, t1] in metres from the edge's start. */
-    double gap0[MAX_DOORS], gap1[MAX_DOORS];
-    int gap_edge[MAX_DOORS];
-    for (int d = 0; d < c->ndoors; d++) {
-        const door_t *door = &c->doors[d];
-        cdsr_vec2_t q = {door->x, door->y};
-        int best = 0;
-        double bd = INFINITY;
-        for (int e = 0; e < o->n; e++) {
-            double dist = cdsr_point_segment_dist(q, o->v[e], o->v[(e + 1) % o->n]);
-            if (dist < bd) {
-                bd = dist;
-                best = e;
-            }
-        }
-        if (bd > DOOR_SNAP)
-            return fail_w(c, door->at, "door at (%g, %g) is %.2f m from the nearest outline wall, expected within %g m",
-                          door->x, door->y, bd, DOOR_SNAP);
-        cdsr_vec2_t a = o->v[best], b = o->v[(best + 1) % o->n];
-        double len = cdsr_vec2_dist(a, b);
-        double t = cdsr_vec2_dot(cdsr_vec2_sub(q, a), cdsr_vec2_sub(b, a)) / len;
-        double t0 = t - 0.5 * door->width, t1 = t + 0.5 * door->width;
-        if (t0 < -GEOM_EPS || t1 > len + GEOM_EPS)
-            return fail_w(c, door->at,
-                          "door of width %g at (%g, %g) does not fit in its wall (outline edge %d, %.2f m long)",
-                          door->width, door->x, door->y, best + 1, len);
-        for (int k = 0; k < d; k++)
-            if (gap_edge[k] == best && t0 < gap1[k] && gap0[k] < t1)
-                return fail_w(c, door->at, "door at (%g, %g) overlaps the door at line %d", door->x, door->y,
-                              c->doors[k].at.line);
-        gap_edge[d] = best;
-        gap0[d] = fmax(t0, 0.0);
-        gap1[d] = fmin(t1, len);
-    }
-    w->nwalls = 0;
-    for (int e = 0; e < o->n; e++) {
-        cdsr_vec2_t a = o->v[e], b = o->v[(e + 1) % o->n];
-        double len = cdsr_vec2_dist(a, b);
-        cdsr_vec2_t dir = {(b.x - a.x) / len, (b.y - a.y) / len};
-        /* This edge's gaps in order along it; the wall pieces lie between. */
-        int order[MAX_DOORS], n = 0;
-        for (int d = 0; d < c->ndoors; d++)
-            if (gap_edge[d] == e) {
-                int k = n++;
-                while (k > 0 && gap0[order[k - 1]] > gap0[d]) {
-                    order[k] = order[k - 1];
-                    k--;
-                }
-                order[k] = d;
-            }
-        double at = 0.0;
-        for (int k = 0; k <= n; k++) {
-            double stop = k < n ? gap0[order[k]] : len;
-            if (stop - at > GEOM_EPS) {
-                if (w->nwalls >= CDSR_WORLD_MAX_WALLS)
-                    return fail_w(c, c->outline_at, "too many wall segments (at most %d)", CDSR_WORLD_MAX_WALLS);
-                w->walls[w->nwalls++] = (cdsr_segment_t){{a.x + dir.x * at, a.y + dir.y * at},
-                                                         {a.x + dir.x * stop, a.y + dir.y * stop}};
-            }
-            if (k < n)
-                at = gap1[order[k]];
-        }
-    }
-    for (int i = 0; i < c->nextra; i++) {
-        if (w->nwalls >= CDSR_WORLD_MAX_WALLS)
-            return fail_w(c, c->extra_at[i], "too many wall segments (at most %d, outline edges and doors included)",
-                          CDSR_WORLD_MAX_WALLS);
-        w->walls[w->nwalls++] = c->extra[i];
-    }
-    return 0;
-}
-
-static int finish(ctx_t *c)
-{
-    cdsr_world_t *w = c->w;
-    if (!c->have_room)
-        return fail_at(c, 1, 1, "expected 'room NAME' as the first statement, got an empty file");
-    if (!c->have_kind)
-        return fail_w(c, c->room_at, "room '%s' has no 'kind KIND' statement, expected one", w->name);
-    if (!c->have_outline)
-        return fail_w(c, c->room_at, "room '%s' has no 'outline X1 Y1 ...' statement, expected one", w->name);
-    if (!c->have_entity) {
-        /* The default entity name must not clash with an id either. */
-        where_t at;
-        if (entity_kind(c, "Room", &at))
-            return fail_w(c, at, "duplicate id 'Room': it is the room's default entity name (set another with "
-                                 "'entity NAME')");
-        strcpy(w->room_entity, "Room");
-    }
-    if (resolve_objects(c) != 0 || resolve_groups(c) != 0 || cut_walls(c) != 0)
-        return -1;
-    if (w->nwaypoints > 0 && !c->have_start)
-        return fail_w(c, c->waypoint_at[0], "waypoints need a start pose, expected a 'start X Y HEADING' statement");
-    if (c->have_start && !cdsr_polygon_contains(&w->outline, (cdsr_vec2_t){w->tour_start.x, w->tour_start.y}))
-        return fail_w(c, c->start_at, "the start (%g, %g) is outside the room outline, expected a point inside",
-                      w->tour_start.x, w->tour_start.y);
-    for (int i = 0; i < w->nwaypoints; i++)
-        if (!cdsr_polygon_contains(&w->outline, w->waypoints[i]))
-            return fail_w(c, c->waypoint_at[i], "waypoint (%g, %g) is outside the room outline, expected a point inside",
-                          w->waypoints[i].x, w->waypoints[i].y);
-    return resolve_regions(c);
-}
-
 /* Splits text into lines and feeds each statement. */
 static int run(ctx_t *c, const char *text)
 {
@@ -991,7 +714,7 @@ static int run(ctx_t *c, const char *text)
             break;
         p = nl + 1;
     }
-    return c->types_only ? 0 : finish(c);
+    return c->types_only ? 0 : cdsr_world_resolve(c);
 }
 
 cdsr_world_status_t cdsr_world_parse_with_types(const char *text, const char *name, const cdsr_world_types_t *types,
