@@ -1,6 +1,6 @@
 # cdsr-qsr: map -> case of qualitative facts. The library has no LCM; CGAL
 # lives only in qsr_cgal.cpp (one heavy translation unit).
-QSR_SRCS := services/qsr/qsr.c services/qsr/qsr_relation.c services/qsr/qsr_room.c services/qsr/qsr_frame.c services/qsr/qsr_rows.c services/qsr/qsr_teach.c services/qsr/qsr_cgal.cpp
+QSR_SRCS := services/qsr/qsr.c services/qsr/qsr_groups.c services/qsr/qsr_relation.c services/qsr/qsr_room.c services/qsr/qsr_frame.c services/qsr/qsr_rows.c services/qsr/qsr_teach.c services/qsr/qsr_cgal.cpp
 $(eval $(call library,cdsr_qsr,$(QSR_SRCS)))
 QSR_LDFLAGS := -lgmp -lmpfr
 
