@@ -1,6 +1,6 @@
 # services/slam: the line-feature SLAM library (no LCM), its LCM process,
 # the dataset replay and the benchmark.
-SLAM_SRCS := services/slam/lines.c services/slam/slam.c services/slam/objects.c services/slam/icp.c \
+SLAM_SRCS := services/slam/lines.c services/slam/slam.c services/slam/slam_keyframes.c services/slam/objects.c services/slam/icp.c \
              services/slam/ekf.cpp services/slam/scans_file.c services/slam/png.c services/slam/accuracy.c \
              services/slam/checkpoint.c \
              services/slam/noise.c services/slam/walls.c services/slam/graph.cpp

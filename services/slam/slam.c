@@ -1,62 +1,16 @@
 /* The SLAM loop of slam.h: predict, associate, update, add, merge, and the
- * bookkeeping of each landmark's observed extent. Objects are in objects.c. */
-#include "slam.h"
-#include "ekf.h"
-#include "icp.h"
-#include "graph.h"
+ * bookkeeping of each landmark's observed extent. Objects are in objects.c,
+ * the keyframe pose graph in slam_keyframes.c. */
+#include "slam_state.h"
 #include "slam_internal.h"
-#include "slam_objects.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-/* An observed piece of a landmark's line, kept as two map-frame points so
- * it can be projected again on the line as the estimate moves. */
-typedef struct {
-    cdsr_vec2_t a, b;
-} piece_t;
-
-typedef struct {
-    int npieces;
-    piece_t pieces[CDSR_SLAM_MAX_EXTENTS];
-    int observations;
-    /* The span last counted as published, for map_version. */
-    cdsr_vec2_t pub_a, pub_b;
-    int pub_npieces;
-} landmark_t;
-
-struct cdsr_slam {
-    cdsr_slam_params_t p;
-    cdsr_pose2_t sensor;
-    cdsr_slam_ekf_t *ekf;
-    cdsr_slam_icp_t *icp;
-    cdsr_pose2_t last_key;
-    int have_key;
-    double icp_xy[2 * CDSR_SLAM_MAX_BEAMS], icp_nxy[2 * CDSR_SLAM_MAX_BEAMS];
-    /* The last scan match (match_scan()), for the loop test at a keyframe. */
-    int match_ok;
-    cdsr_pose2_t match_pose;
-    double match_R[9];
-    /* The pose graph: node k is keyframe k of the point map, put in at
-     * key_pose[k] (the cells it laid down are where that pose put them). */
-    cdsr_slam_graph_t *graph;
-    cdsr_pose2_t *key_pose;
-    int64_t *key_utime;
-    int nkeys, last_loop_key, loops, graph_dirty;
-    int started;
-    cdsr_pose2_t last_odom;
-    int64_t last_utime;
-    landmark_t lm[CDSR_SLAM_MAX_LANDMARKS];
-    cdsr_slam_objects_t objects;
-    cdsr_slam_stats_t stats;
-    uint64_t version;
-    int pub_nlandmarks;
-};
-
 /* b expressed in the frame of a. */
-static cdsr_pose2_t between(cdsr_pose2_t a, cdsr_pose2_t b)
+cdsr_pose2_t cdsr_slam_between(cdsr_pose2_t a, cdsr_pose2_t b)
 {
     double c = cos(a.theta), s = sin(a.theta);
     double dx = b.x - a.x, dy = b.y - a.y;
@@ -359,7 +313,7 @@ static void update_version(cdsr_slam_t *s)
     cdsr_slam_objects_mark_published(&s->objects);
 }
 
-static void motion_noise(const cdsr_slam_params_t *p, cdsr_pose2_t u, double Q[9])
+void cdsr_slam_motion_noise(const cdsr_slam_params_t *p, cdsr_pose2_t u, double Q[9])
 {
     double d = hypot(u.x, u.y);
     double sxy = p->odo_sigma_xy_per_m * d;
@@ -436,100 +390,6 @@ static int match_scan(cdsr_slam_t *s, int npts, cdsr_pose2_t *got, double R[9])
     return 0;
 }
 
-/* Information (inverse) of a 3x3 covariance; 0, or -1 when singular. */
-static int info_of(const double C[9], double I[9])
-{
-    double det = C[0] * (C[4] * C[8] - C[5] * C[7]) - C[1] * (C[3] * C[8] - C[5] * C[6]) +
-                 C[2] * (C[3] * C[7] - C[4] * C[6]);
-    if (!(det > 1e-30))
-        return -1;
-    double adj[9] = {C[4] * C[8] - C[5] * C[7], C[2] * C[7] - C[1] * C[8], C[1] * C[5] - C[2] * C[4],
-                     C[5] * C[6] - C[3] * C[8], C[0] * C[8] - C[2] * C[6], C[2] * C[3] - C[0] * C[5],
-                     C[3] * C[7] - C[4] * C[6], C[1] * C[6] - C[0] * C[7], C[0] * C[4] - C[1] * C[3]};
-    for (int i = 0; i < 9; i++)
-        I[i] = adj[i] / det;
-    /* Exactly symmetric, as the graph checks. */
-    for (int i = 0; i < 3; i++)
-        for (int j = i + 1; j < 3; j++)
-            I[3 * i + j] = I[3 * j + i] = 0.5 * (I[3 * i + j] + I[3 * j + i]);
-    return 0;
-}
-
-/* Keyframe k just went into the point map at pose: a graph node, an edge
- * from keyframe k-1 (the motion between them, with the motion model's
- * noise for it), and, when this scan's match put a good share of its
- * points on cells laid down graph_loop_keys keyframes or more before, a
- * robust loop edge from the median such keyframe; the optimisation waits
- * for cdsr_slam_graph_update(), off the per-scan path.
- * The match is relative to those cells, which sit where key_pose[old] put
- * them, so the edge is the matched pose seen from key_pose[old]. */
-static void graph_keyframe(cdsr_slam_t *s, cdsr_pose2_t pose, int64_t utime, int npts)
-{
-    if (!s->graph || s->nkeys >= CDSR_SLAM_MAX_KEYFRAMES ||
-        s->nkeys != cdsr_slam_icp_nkeys(s->icp) - 1) /* out of step (a full graph): stop */
-        return;
-    char err[160];
-    double x[3] = {pose.x, pose.y, pose.theta}, I[9], Q[9];
-    int k = cdsr_slam_graph_add_node(s->graph, x);
-    if (k < 0)
-        return;
-    s->key_pose[k] = pose;
-    s->key_utime[k] = utime;
-    s->nkeys = k + 1;
-    if (k > 0) {
-        cdsr_pose2_t u = between(s->key_pose[k - 1], pose);
-        double z[3] = {u.x, u.y, u.theta};
-        motion_noise(&s->p, u, Q);
-        if (info_of(Q, I) == 0)
-            cdsr_slam_graph_add_edge(s->graph, k - 1, k, z, I, 0, err, sizeof err);
-    }
-    if (!s->match_ok || k - s->last_loop_key < s->p.graph_loop_every || k < s->p.graph_loop_keys)
-        return;
-    double tol = 2 * fmax(s->p.icp_huber, cdsr_slam_icp_residual_sigma(s->icp, &s->p, s->match_pose, s->icp_xy, npts));
-    int old;
-    int nold = cdsr_slam_icp_old_matches(s->icp, &s->p, s->match_pose, s->icp_xy, npts, tol,
-                                         k - s->p.graph_loop_keys, &old);
-    int used = cdsr_slam_icp_inliers(s->icp, &s->p, s->match_pose, s->icp_xy, npts, INFINITY);
-    if (old < 0 || nold < s->p.icp_min_points || nold < s->p.graph_loop_frac * used ||
-        info_of(s->match_R, I) < 0)
-        return;
-    cdsr_pose2_t u = between(s->key_pose[old], s->match_pose);
-    double z[3] = {u.x, u.y, u.theta};
-    /* Robust: a closure off by many std. devs. from what the rest says
-     * counts little (graph.h). */
-    if (cdsr_slam_graph_add_edge(s->graph, old, k, z, I, 3.0, err, sizeof err) < 0)
-        return;
-    s->last_loop_key = k;
-    s->loops++;
-    s->graph_dirty = 1;
-    s->stats.loop_closed = 1;
-}
-
-int cdsr_slam_graph_update(cdsr_slam_t *s, cdsr_slam_graph_result_t *res, char *err, size_t errlen)
-{
-    if (!s->graph || !s->graph_dirty) {
-        if (res)
-            *res = (cdsr_slam_graph_result_t){0, 0, 0, 1};
-        return 0;
-    }
-    if (cdsr_slam_graph_optimize(s->graph, 20, res, err, errlen) < 0)
-        return -1;
-    s->graph_dirty = 0;
-    return 1;
-}
-
-int cdsr_slam_keyframes(const cdsr_slam_t *s, cdsr_pose2_t *pose, int64_t *utime, int max)
-{
-    for (int k = 0; k < s->nkeys && k < max; k++) {
-        double x[3];
-        cdsr_slam_graph_node(s->graph, k, x);
-        pose[k] = (cdsr_pose2_t){x[0], x[1], x[2]};
-        utime[k] = s->key_utime[k];
-    }
-    return s->nkeys;
-}
-
-int cdsr_slam_loops(const cdsr_slam_t *s) { return s->loops; }
 
 int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t odom, char *err,
                       size_t errlen)
@@ -555,9 +415,9 @@ int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t
         }
         s->started = 1;
     } else {
-        cdsr_pose2_t u = between(s->last_odom, odom);
+        cdsr_pose2_t u = cdsr_slam_between(s->last_odom, odom);
         double uu[3] = {u.x, u.y, u.theta}, Q[9];
-        motion_noise(&s->p, u, Q);
+        cdsr_slam_motion_noise(&s->p, u, Q);
         cdsr_slam_ekf_predict(s->ekf, uu, Q);
     }
     s->last_odom = odom;
@@ -695,7 +555,7 @@ int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t
             if (cdsr_slam_icp_insert(s->icp, pose, cov, s->icp_xy, s->icp_nxy, npts) == 0) {
                 s->last_key = pose;
                 s->have_key = 1;
-                graph_keyframe(s, pose, scan->utime, npts);
+                cdsr_slam_keyframe_add(s, pose, scan->utime, npts);
             }
         }
     }
