@@ -5,7 +5,7 @@
 EVAL_REPORT_SRCS := tools/eval/stats.c tools/eval/results.c tools/eval/paper.c tools/eval/report.c
 $(eval $(call library,cdsr_eval,$(EVAL_REPORT_SRCS)))
 
-EVAL_PROTOCOL_SRCS := tools/eval/source.c tools/eval/pipeline.c tools/eval/protocol.c tools/eval/figure.c tools/eval/macfac.c \
+EVAL_PROTOCOL_SRCS := tools/eval/source.c tools/eval/pipeline.c tools/eval/rooms.c tools/eval/bases.c tools/eval/protocol.c tools/eval/figure.c tools/eval/macfac.c \
                       tools/eval/png_stack.cpp
 $(eval $(call library,cdsr_eval_protocol,$(EVAL_PROTOCOL_SRCS)))
 
