@@ -1,4 +1,4 @@
-/* The encoding of a drawn region (services/sme/encode.h) on hand-made rooms. */
+/* The encoding of a drawn region (services/sme/transfer/encode.h) on hand-made rooms. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -9,7 +9,7 @@
 
 #include "anchor.h"
 #include "anchor_derived.h"
-#include "services/sme/encode.h"
+#include "services/sme/transfer/encode.h"
 
 static cdsr_polygon_t box(double x0, double y0, double x1, double y1)
 {

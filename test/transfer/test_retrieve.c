@@ -1,4 +1,4 @@
-/* MAC retrieval (services/sme/retrieve.h): content vectors computed by
+/* MAC retrieval (services/sme/transfer/retrieve.h): content vectors computed by
  * hand, a room's turned copy ranked first, vectors kept across queries
  * and made again for a new entry, and the shipped library's rooms finding
  * their own turned copies. */
@@ -11,10 +11,10 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "services/sme/library.h"
-#include "services/sme/orient.h"
-#include "services/sme/retrieve.h"
-#include "services/sme/transfer.h"
+#include "services/sme/library/library.h"
+#include "services/sme/transfer/orient.h"
+#include "services/sme/transfer/retrieve.h"
+#include "services/sme/transfer/transfer.h"
 
 typedef struct {
     const char *text;

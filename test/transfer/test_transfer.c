@@ -8,10 +8,10 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "services/sme/library.h"
-#include "services/sme/sme.h"
-#include "services/sme/transfer.h"
-#include "services/sme/transfer_cache.h"
+#include "services/sme/library/library.h"
+#include "services/sme/engine/sme.h"
+#include "services/sme/transfer/transfer.h"
+#include "services/sme/transfer/transfer_cache.h"
 
 static void add_facts(cdsr_case_t *c, const char *const *facts)
 {

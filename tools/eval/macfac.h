@@ -1,4 +1,4 @@
-/* How MAC/FAC retrieval (services/sme/retrieve.h) would change the chosen
+/* How MAC/FAC retrieval (services/sme/transfer/retrieve.h) would change the chosen
  * base: per instance, the choice rule applied to the transfers of only the
  * k candidate bases MAC ranks first, against the rule over all of them
  * (the chosen column), for several k. The transfers are the evaluation's
@@ -11,9 +11,9 @@
 
 #include <stdio.h>
 
-#include "services/sme/library.h"
-#include "services/sme/retrieve.h"
-#include "services/sme/transfer.h"
+#include "services/sme/library/library.h"
+#include "services/sme/transfer/retrieve.h"
+#include "services/sme/transfer/transfer.h"
 
 #define CDSR_EVAL_MACFAC_NK 12
 

@@ -12,8 +12,8 @@
 #include "case.h"
 #include "map.h"
 #include "services/qsr/qsr.h"
-#include "services/sme/encode_world.h"
-#include "services/sme/library.h"
+#include "services/sme/transfer/encode_world.h"
+#include "services/sme/library/library.h"
 #include "world.h"
 
 #define MAX_EXCLUDE 64
@@ -34,7 +34,7 @@ static void usage(FILE *f)
                "  --quiet          no line per room\n"
                "  --from-annotations  teach each region from its annotators' drawings instead of\n"
                "                   the world's hand-written boundary: every drawing is encoded\n"
-               "                   on the perceived case (services/sme/encode.h) and the encoding\n"
+               "                   on the perceived case (services/sme/transfer/encode.h) and the encoding\n"
                "                   that agrees best with all the type's drawings is taught; a\n"
                "                   line per drawing (the IoU of its encoding) unless --quiet\n"
                "  --no-derived     with --from-annotations: plain anchors only (lib/anchor.h)\n"

@@ -16,6 +16,9 @@ typedef struct {
 } sme_pool_t;
 
 int cdsr_sme_pool_add(sme_pool_t *p, const char *s, size_t n, int *off);
+/* Doubles *cap (from 16) until need fits, reallocating *p (elements of
+ * size bytes): 0, or -1 out of memory with *p unchanged (sme_case.c). */
+int cdsr_sme_grow(void **p, int *cap, int need, size_t size);
 
 typedef struct {
     char name[CDSR_SME_MAX_NAME];
@@ -28,6 +31,17 @@ struct cdsr_sme_vocab {
     int n, cap;
     bool required;
 };
+
+/* What the cases use of the vocabularies (sme_vocab.c). A case owns the
+ * copy of its vocabulary (freed with it). */
+/* The declaration of a functor name, or NULL. */
+const sme_decl_t *cdsr_sme_vocab_find(const cdsr_sme_vocab_t *v, const char *name);
+/* "relation", "function" or "attribute". */
+const char *cdsr_sme_kind_name(int k);
+/* One declaration line (without the ";@") of file name at lineno into v. */
+int cdsr_sme_vocab_declare_line(cdsr_sme_vocab_t *v, const char *line, const char *name, int lineno, char *err);
+/* dst := a copy of src (empty when src is NULL): 0, or -1 out of memory. */
+int cdsr_sme_vocab_copy(cdsr_sme_vocab_t *dst, const cdsr_sme_vocab_t *src);
 
 typedef struct {
     int name;       /* pool offset */
@@ -70,6 +84,18 @@ static inline const char *sme_fname(const cdsr_sme_case_t *c, int fn) { return c
 int cdsr_sme_case_find_item(const cdsr_sme_case_t *c, const char *text);
 /* The functor index of a name, or -1. */
 int cdsr_sme_case_find_functor(const cdsr_sme_case_t *c, const char *name);
+
+/* Interning (sme_case.c), what the parser (sme_parse.c) builds a case
+ * with; the case owns every item, functor and pool string. */
+/* The atom (ITEM_ENTITY or ITEM_NUMBER) of text s (n bytes), or -1. */
+int cdsr_sme_case_find_atom(const cdsr_sme_case_t *c, int type, const char *s, size_t n);
+/* The expression of functor fn over args, or -1. */
+int cdsr_sme_case_find_expr(const cdsr_sme_case_t *c, int fn, const int *args, int nargs);
+/* Appends an item (already known not to exist) and indexes it: its
+ * index, or -1 when the case is full or out of memory. */
+int cdsr_sme_case_new_item(cdsr_sme_case_t *c, const sme_item_t *it);
+/* Adds a functor (known not to exist): its index, or -1 out of memory. */
+int cdsr_sme_case_add_functor(cdsr_sme_case_t *c, const char *name, int kind, int arity, int line);
 
 uint64_t cdsr_sme_hash_bytes(const void *p, size_t n, uint64_t h);
 static inline uint64_t sme_mix64(uint64_t x)

@@ -21,7 +21,7 @@
 #include <string.h>
 
 #include "anchor_derived.h"
-#include "library_fact.h"
+#include "fact.h"
 
 /* The mapped objects the fit uses around a carried point: enough to fix a
  * rotation and scale against one misplaced object, few enough to stay

@@ -1,0 +1,432 @@
+#include "transfer.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fact.h"
+#include "orient.h"
+#include "retrieve.h"
+#include "services/sme/engine/sme.h"
+#include "transfer_cache.h"
+#include "transfer_internal.h"
+
+void cdsr_transfer_options_default(cdsr_transfer_options_t *o)
+{
+    memset(o, 0, sizeof *o);
+    o->choice = CDSR_TRANSFER_CHOOSE_BEST_SCORE;
+    o->max_mappings = 3;
+    o->use_strengths = true;
+    o->type_guard = true;
+    o->orientations = true;
+    /* Four orientations, the best by pre-score: the content check
+     * (orient_content_weight) picks among them better than the pre-score
+     * or SME's score alone (truth-map evaluation, chosen base p/r: 1 tried
+     * .73/.63, 4 .76/.68, all 8 .77/.70 at twice the time of 4). */
+    o->orient_tries = 4;
+    o->retrieve_k = CDSR_TRANSFER_RETRIEVE_K;
+    o->score_norm = CDSR_TRANSFER_NORM_MAX_FACTS;
+    o->consensus_power = 1;
+    o->consensus_own = 0;
+    o->orient_content_weight = 3;
+    o->content_weight = 1;
+    o->kinds = NULL;
+    /* A substitute of the same kind, or a point carried by a fitted
+     * similarity, is a guess where a same-type anchor is an observation:
+     * such an answer should lose to a same-type one of comparable score
+     * and win only when nothing better exists. */
+    o->kind_cost = 0.7;
+    o->fallbacks = true;
+    o->fallback_cost = 0.5;
+}
+
+const char *cdsr_transfer_status_name(int status)
+{
+    static const char *names[] = {"ok", "no-target-case", "unknown-region-type", "no-taught-room",
+                                  "no-mapping", "timed-out", "bad-request", "internal-error"};
+    return status >= 0 && status <= CDSR_TRANSFER_INTERNAL_ERROR ? names[status] : "unknown-status";
+}
+
+static bool is_region_fact(const char *t)
+{
+    return strncmp(t, "(regionType ", 12) == 0 || strncmp(t, "(boundarySegment ", 17) == 0;
+}
+
+static bool mentions(const cdsr_case_t *c, const char *sym)
+{
+    size_t n = strlen(sym);
+    for (int i = 0; i < c->nfacts; i++)
+        for (const char *p = strstr(c->facts[i].text, sym); p; p = strstr(p + 1, sym)) {
+            char b = p > c->facts[i].text ? p[-1] : ' ', a = p[n];
+            if ((b == ' ' || b == '(') && (a == ' ' || a == ')'))
+                return true;
+        }
+    return false;
+}
+
+/* The target as SME sees it: its facts without any region facts of its
+ * own, plus (regionType <fresh> type). */
+int cdsr_transfer_make_target(const cdsr_case_t *target, const char *type, const cdsr_world_types_t *kinds,
+                              cdsr_sme_case_t **out, char *err)
+{
+    cdsr_case_t t;
+    cdsr_case_init(&t);
+    strcpy(t.room, target->room);
+    for (int i = 0; i < target->nfacts; i++)
+        if (!is_region_fact(target->facts[i].text) &&
+            cdsr_case_add_fact(&t, target->facts[i].text, target->facts[i].has_strength,
+                               target->facts[i].strength) != 0) {
+            cdsr_case_clear(&t);
+            snprintf(err, CDSR_SME_ERROR_MAX, "target: too many facts");
+            return CDSR_SME_ELIMIT;
+        }
+    if (cdsr_transfer_add_kind_facts(kinds, NULL, &t) != 0) {
+        cdsr_case_clear(&t);
+        snprintf(err, CDSR_SME_ERROR_MAX, "target: too many facts");
+        return CDSR_SME_ELIMIT;
+    }
+    char fresh[64] = "QueryRegion";
+    for (int k = 2; mentions(&t, fresh); k++)
+        snprintf(fresh, sizeof fresh, "QueryRegion%d", k);
+    int rc = cdsr_sme_case_from_case(&t, "target", NULL, out, err);
+    cdsr_case_clear(&t);
+    if (rc != 0)
+        return rc;
+    char fact[CDSR_CASE_FACT_MAX];
+    snprintf(fact, sizeof fact, "(regionType %s %s)", fresh, type);
+    rc = cdsr_sme_case_add_fact(*out, fact, 1.0, "query", 1, err);
+    if (rc != 0) {
+        cdsr_sme_case_free(*out);
+        *out = NULL;
+    }
+    return rc;
+}
+
+/* Whether a library entry is a base this query may use. */
+static const cdsr_library_region_t *candidate(const cdsr_library_entry_t *e, const char *type, const char *named,
+                                              const cdsr_transfer_options_t *opt)
+{
+    if ((named && strcmp(e->name, named) != 0) || (opt->exclude_base && cdsr_library_same_room(e->name, opt->exclude_base)))
+        return NULL;
+    return cdsr_library_entry_region(e, type);
+}
+
+int cdsr_transfer_from_base(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
+                            const cdsr_case_t *target, const cdsr_transfer_options_t *opt,
+                            cdsr_transfer_result_t *out)
+{
+    int64_t t0 = cdsr_transfer_now_us();
+    cdsr_transfer_options_t def;
+    if (!opt) {
+        cdsr_transfer_options_default(&def);
+        opt = &def;
+    }
+    cdsr_transfer_result_init(out, region->type);
+    if (!target) {
+        out->status = CDSR_TRANSFER_NO_TARGET_CASE;
+        snprintf(out->message, sizeof out->message, "no target case");
+        return out->status;
+    }
+    char err[CDSR_SME_ERROR_MAX] = "";
+    cdsr_sme_case_t *st = NULL;
+    if (cdsr_transfer_make_target(target, region->type, opt->kinds, &st, err) != 0) {
+        out->status = CDSR_TRANSFER_BAD_REQUEST;
+        snprintf(out->message, sizeof out->message, "the target case is malformed: %s", err);
+        return out->status;
+    }
+    out->bases_tried = 1;
+    cdsr_orient_profile_t *tprof = opt->orientations ? cdsr_orient_profile_new(target) : NULL;
+    out->status = cdsr_transfer_base_run(base, region, target, tprof, st, NULL, 0, opt, out);
+    cdsr_orient_profile_free(tprof);
+    cdsr_sme_case_free(st);
+    out->elapsed_us = cdsr_transfer_now_us() - t0;
+    return out->status;
+}
+
+/* A base's trial (status s) into the query's totals: mappings tried,
+ * internal errors, whether any succeeded, and its notes appended to
+ * failures (n bytes). */
+static void tally(const cdsr_transfer_result_t *trial, int s, int *mappings, int *internal, bool *have,
+                  char *failures, size_t n)
+{
+    *mappings += trial->mappings_tried;
+    size_t fl = strlen(failures);
+    snprintf(failures + fl, n - fl, "%s", trial->message);
+    *internal += s == CDSR_TRANSFER_INTERNAL_ERROR;
+    *have |= s == CDSR_TRANSFER_OK;
+}
+
+/* The bases a query may use (for its message). */
+static int ncandidates(const cdsr_library_t *lib, const char *type, const char *only, const cdsr_transfer_options_t *opt)
+{
+    int n = 0;
+    for (int i = 0; i < lib->nentries; i++)
+        n += candidate(lib->entries[i], type, only, opt) != NULL;
+    return n;
+}
+
+typedef struct {
+    const char *type, *only;
+    const cdsr_transfer_options_t *opt;
+} select_t;
+
+static bool is_candidate(const cdsr_library_entry_t *e, void *user)
+{
+    const select_t *s = user;
+    return candidate(e, s->type, s->only, s->opt) != NULL;
+}
+
+static int by_int(const void *a, const void *b) { return (*(const int *)a > *(const int *)b) - (*(const int *)a < *(const int *)b); }
+
+/* The candidate bases SME matches, as indices into lib->entries in library
+ * order (sel has room for every entry): all of them, or with
+ * opt->retrieve_k > 0 and more candidates than that, the retrieve_k MAC
+ * ranks first (retrieve.h; the cache keeps the library's vectors). Returns
+ * how many, or -1 out of memory. */
+static int select_bases(const cdsr_library_t *lib, const cdsr_case_t *target, const char *type, const char *only,
+                        const cdsr_transfer_options_t *opt, int *sel)
+{
+    select_t s = {type, only, opt};
+    int n = 0;
+    for (int i = 0; i < lib->nentries; i++)
+        if (is_candidate(lib->entries[i], &s))
+            sel[n++] = i;
+    if (opt->retrieve_k <= 0 || n <= opt->retrieve_k)
+        return n;
+    cdsr_retrieve_index_t *own = opt->cache ? NULL : cdsr_retrieve_index_new();
+    cdsr_retrieve_index_t *x = own ? own : cdsr_transfer_cache_index(opt->cache);
+    cdsr_retrieve_vec_t *tv = x ? cdsr_retrieve_vec_new(target) : NULL;
+    cdsr_retrieve_hit_t *hits = tv ? malloc((size_t)opt->retrieve_k * sizeof *hits) : NULL;
+    int got = hits ? cdsr_retrieve_rank(x, lib, tv, is_candidate, &s, hits, opt->retrieve_k) : -1;
+    if (got >= 0) {
+        n = got < opt->retrieve_k ? got : opt->retrieve_k;
+        for (int i = 0; i < n; i++)
+            sel[i] = hits[i].entry;
+        qsort(sel, (size_t)n, sizeof *sel, by_int);
+    }
+    free(hits);
+    cdsr_retrieve_vec_free(tv);
+    cdsr_retrieve_index_free(own);
+    return got >= 0 ? n : -1;
+}
+
+int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, const char *type, const char *base_room,
+                       const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *out)
+{
+    int64_t t0 = cdsr_transfer_now_us();
+    cdsr_transfer_options_t def;
+    if (!opt) {
+        cdsr_transfer_options_default(&def);
+        opt = &def;
+    }
+    cdsr_transfer_result_init(out, type);
+    bool named = base_room && base_room[0];
+    if (!type || !cdsr_fact_name_ok(type) || (named && !cdsr_fact_name_ok(base_room)) || opt->max_mappings < 1 ||
+        opt->max_mappings > CDSR_SME_MAX_MAPPINGS) {
+        out->status = CDSR_TRANSFER_BAD_REQUEST;
+        snprintf(out->message, sizeof out->message,
+                 "bad request: a region type and base room are names ([A-Za-z0-9_.-], 1..63 characters); "
+                 "max mappings 1..%d",
+                 CDSR_SME_MAX_MAPPINGS);
+        return out->status;
+    }
+    if (!target) {
+        out->status = CDSR_TRANSFER_NO_TARGET_CASE;
+        snprintf(out->message, sizeof out->message, "no target case: no QSR_CASE received yet and none given");
+        return out->status;
+    }
+    if (lib->nentries == 0) {
+        out->status = CDSR_TRANSFER_NO_TAUGHT_ROOM;
+        snprintf(out->message, sizeof out->message, "the library (%.900s) has no taught rooms", lib->dir);
+        return out->status;
+    }
+    int ncand = 0;
+    for (int i = 0; i < lib->nentries; i++)
+        if (cdsr_library_entry_region(lib->entries[i], type))
+            ncand++;
+    if (ncand == 0) {
+        out->status = CDSR_TRANSFER_UNKNOWN_REGION_TYPE;
+        snprintf(out->message, sizeof out->message, "no taught room has a %s; known types:", type);
+        const char *types[64];
+        int nt = cdsr_library_types(lib, types, 64);
+        for (int i = 0; i < nt && i < 64; i++)
+            cdsr_transfer_note(out, " %s", types[i]);
+        return out->status;
+    }
+    if (named) {
+        const cdsr_library_entry_t *e = cdsr_library_find(lib, base_room);
+        if (!e || !cdsr_library_entry_region(e, type)) {
+            out->status = CDSR_TRANSFER_NO_TAUGHT_ROOM;
+            snprintf(out->message, sizeof out->message, "%s %s", base_room,
+                     e ? "has no taught region of that type" : "is not in the library");
+            return out->status;
+        }
+    }
+    /* The same question about the same room: the answer it had. */
+    if (cdsr_transfer_cached_result(opt->cache, lib->generation, opt->target_key, type, named ? base_room : "", opt,
+                                    out)) {
+        cdsr_transfer_note(out, "; answered from the cache");
+        out->elapsed_us = cdsr_transfer_now_us() - t0;
+        return out->status;
+    }
+    char err[CDSR_SME_ERROR_MAX] = "";
+    const cdsr_sme_case_t *st = NULL;
+    bool st_owned = false;
+    if (cdsr_transfer_target_case(opt->cache, opt->target_key, target, type, opt->kinds, &st, &st_owned, err) != 0) {
+        out->status = CDSR_TRANSFER_BAD_REQUEST;
+        snprintf(out->message, sizeof out->message, "the target case is malformed: %s", err);
+        return out->status;
+    }
+    const char *only = named ? base_room : NULL;
+    /* The bases SME will match, in library order: every candidate, or
+     * MAC's retrieve_k most similar (select_bases). */
+    int *sel = malloc((size_t)lib->nentries * sizeof *sel);
+    int nsel = sel ? select_bases(lib, target, type, only, opt, sel) : -1;
+    /* Every selected base's result is kept (each is ~25 KB) for the choice
+     * rule, which may look at all of them (cdsr_transfer_choose). */
+    int cap = nsel > 0 ? nsel : 1;
+    cdsr_transfer_result_t *buf = nsel >= 0 ? malloc((size_t)cap * sizeof *buf) : NULL;
+    const cdsr_transfer_result_t **all = buf ? calloc((size_t)cap, sizeof *all) : NULL;
+    if (!all) {
+        free(buf);
+        free(sel);
+        if (st_owned)
+            cdsr_sme_case_free((cdsr_sme_case_t *)st);
+        out->status = CDSR_TRANSFER_INTERNAL_ERROR;
+        snprintf(out->message, sizeof out->message, "out of memory");
+        return out->status;
+    }
+    /* Out of memory for the profile: the bases as taught only. */
+    cdsr_orient_profile_t *tprof = opt->orientations ? cdsr_orient_profile_new(target) : NULL;
+    bool have = false, timed_out = false;
+    int internal = 0;
+    char failures[CDSR_TRANSFER_MESSAGE_MAX] = "";
+    int tried = 0, mappings = 0;
+    /* Every base's variants at once on two threads
+     * (cdsr_transfer_plans_run), the bases then taken in library order as
+     * one at a time would be; the first success stops the one-at-a-time
+     * loop below, so it keeps it. */
+    cdsr_transfer_plan_t *plans = opt->choice != CDSR_TRANSFER_CHOOSE_FIRST &&
+                            cdsr_transfer_cache_reserve(opt->cache, lib->generation, cap * CDSR_ORIENT_NVARIANTS)
+                        ? malloc((size_t)cap * sizeof *plans)
+                        : NULL;
+    int *plan_order = plans ? malloc((size_t)cap * sizeof *plan_order) : NULL;
+    if (!plan_order) {
+        free(plans);
+        plans = NULL;
+    }
+    bool planned = plans != NULL;
+    if (planned) {
+        int np = 0;
+        for (int i = 0; i < nsel && np < cap; i++) {
+            const cdsr_library_entry_t *e = lib->entries[sel[i]];
+            const cdsr_library_region_t *region = candidate(e, type, only, opt);
+            cdsr_transfer_result_init(&buf[np], type);
+            cdsr_transfer_plan_base(&plans[np], e, region, tprof, opt->cache, lib->generation, opt, &buf[np]);
+            np++;
+        }
+        /* Tried most relevant first (a stable insertion sort), compared
+         * in library order. */
+        for (int k = 0; k < np; k++) {
+            int j = k;
+            for (; j > 0 && plans[plan_order[j - 1]].relevance < plans[k].relevance; j--)
+                plan_order[j] = plan_order[j - 1];
+            plan_order[j] = k;
+        }
+        cdsr_transfer_plans_run(plans, plan_order, np, target, st, opt, t0, &timed_out);
+        for (int k = 0; k < np; k++) {
+            if (!plans[k].started) {
+                cdsr_transfer_plan_free(&plans[k]);
+                continue;
+            }
+            /* buf[k] is where cdsr_transfer_plan_base put the base's variant 0. */
+            cdsr_transfer_result_t *trial = &buf[k];
+            int s = cdsr_transfer_plan_finish(&plans[k], opt, trial);
+            all[tried++] = trial;
+            tally(trial, s, &mappings, &internal, &have, failures, sizeof failures);
+        }
+        free(plans);
+        free(plan_order);
+    }
+    for (int i = 0; !planned && i < nsel && tried < cap; i++) {
+        const cdsr_library_entry_t *e = lib->entries[sel[i]];
+        const cdsr_library_region_t *region = candidate(e, type, only, opt);
+        if (opt->budget_us > 0 && cdsr_transfer_now_us() - t0 >= opt->budget_us && tried > 0) {
+            timed_out = true;
+            break;
+        }
+        cdsr_transfer_result_t *trial = &buf[tried];
+        cdsr_transfer_result_init(trial, type);
+        int s = cdsr_transfer_base_run(e, region, target, tprof, st, opt->cache, lib->generation, opt, trial);
+        all[tried++] = trial;
+        tally(trial, s, &mappings, &internal, &have, failures, sizeof failures);
+        if (have && opt->choice == CDSR_TRANSFER_CHOOSE_FIRST)
+            break;
+    }
+    double agreement[CDSR_TRANSFER_CHOOSE_MAX];
+    int pick = have ? cdsr_transfer_choose(all, tried, opt, tried <= CDSR_TRANSFER_CHOOSE_MAX ? agreement : NULL) : -1;
+    const cdsr_transfer_result_t *best = pick >= 0 ? all[pick] : NULL;
+    cdsr_orient_profile_free(tprof);
+    if (st_owned)
+        cdsr_sme_case_free((cdsr_sme_case_t *)st);
+    if (have) {
+        *out = *best;
+        out->message[0] = '\0';
+        cdsr_transfer_note(out, "from %s, mapping %d of its best (score %.4g)", best->base_room, best->mapping_rank,
+                           best->score);
+        if (best->orientation != 0)
+            cdsr_transfer_note(out, ", the base turned %s", cdsr_orient_variant_name(best->orientation));
+        if (best->simple_how == CDSR_SIMPLE_UNTANGLED)
+            cdsr_transfer_note(out, ", crossing segments uncrossed");
+        else if (best->simple_how == CDSR_SIMPLE_HULL)
+            cdsr_transfer_note(out, ", the convex hull of its crossing segments");
+        if (best->pieces > 1)
+            cdsr_transfer_note(out, ", the largest of the %d pieces the room cuts it into", best->pieces);
+        if (best->how[0])
+            cdsr_transfer_note(out, "; %s", best->how);
+        if (tried > 1 && opt->choice == CDSR_TRANSFER_CHOOSE_CONSENSUS && tried <= CDSR_TRANSFER_CHOOSE_MAX &&
+            agreement[pick] > 0)
+            cdsr_transfer_note(out, "; %d bases tried, chosen by agreement with the others (mean overlap %.2f)", tried,
+                               agreement[pick]);
+        else if (tried > 1)
+            cdsr_transfer_note(out, "; %d bases tried, chosen by %s", tried,
+                               opt->choice == CDSR_TRANSFER_CHOOSE_FIRST ? "first success" : "best structural score");
+        int nc = ncandidates(lib, type, only, opt);
+        if (nsel < nc)
+            cdsr_transfer_note(out, "; the %d of %d candidate bases most like the room (MAC/FAC)", nsel, nc);
+        if (timed_out)
+            cdsr_transfer_note(out,
+                               "; TIMED OUT: the %lld ms budget cut the search after %d of %d bases, so this is the "
+                               "best of those tried, not the search's answer (raise --budget-ms)",
+                               (long long)(opt->budget_us / 1000), tried, ncandidates(lib, type, only, opt));
+        if (failures[0])
+            cdsr_transfer_note(out, "; fallbacks: %s", failures);
+        /* A cut search's answer depends on the machine's speed: its status
+         * says so, and it keeps the polygon of the bases it tried. */
+        out->status = timed_out ? CDSR_TRANSFER_TIMED_OUT : CDSR_TRANSFER_OK;
+    } else if (tried == 0) {
+        out->status = CDSR_TRANSFER_NO_TAUGHT_ROOM;
+        snprintf(out->message, sizeof out->message, "the only rooms with a %.64s are excluded as bases (%.64s)", type,
+                 opt->exclude_base ? opt->exclude_base : "");
+    } else {
+        out->status = timed_out ? CDSR_TRANSFER_TIMED_OUT
+                      : internal == tried ? CDSR_TRANSFER_INTERNAL_ERROR
+                                 : CDSR_TRANSFER_NO_MAPPING;
+        snprintf(out->message, sizeof out->message, "%s%s",
+                 timed_out                 ? "time budget reached before a base succeeded: "
+                 : out->status == CDSR_TRANSFER_INTERNAL_ERROR ? "SME refused every base: "
+                                           : "no mapping covered the anchors: ",
+                 failures);
+    }
+    free(buf);
+    free(all);
+    free(sel);
+    out->bases_tried = tried;
+    out->mappings_tried = mappings;
+    out->elapsed_us = cdsr_transfer_now_us() - t0;
+    /* A timed-out answer depends on the machine's load, not the question. */
+    if (!timed_out && out->status != CDSR_TRANSFER_INTERNAL_ERROR)
+        cdsr_transfer_keep_result(opt->cache, lib->generation, opt->target_key, type, named ? base_room : "", opt,
+                                  out);
+    return out->status;
+}
