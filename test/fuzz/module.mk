@@ -38,7 +38,7 @@ fuzz-$(1): $(FUZZ_DIR)/fuzz-$(1) $(BIN)/cdsr-fuzz-seed
 endef
 
 # What every message target shares, compiled once.
-FUZZ_MSG_SRCS := lib/wire.c lib/validate.c $(LCM_C_SRCS)
+FUZZ_MSG_SRCS := lib/wire.c lib/validate.c lib/geom.c $(LCM_C_SRCS)
 FUZZ_MSG_OBJS := $(patsubst %.c,$(FUZZ_DIR)/obj/%.o,$(FUZZ_MSG_SRCS))
 $(FUZZ_DIR)/obj/%.o: %.c $(LCM_C_HEADERS_STAMP)
 	@mkdir -p $(@D)
