@@ -10,8 +10,16 @@
  *
  * An input whose first byte is odd gets the type's fingerprint in front of
  * the rest, so that the fuzzer reaches the fields without having to find
- * 8 magic bytes first; an even first byte leaves the input as it is. */
+ * 8 magic bytes first; an even first byte leaves the input as it is.
+ *
+ * Built with -DCDSR_FUZZ_STDIN (and gcc) it is a replay instead: it runs
+ * each file named on the command line once, says how many the check
+ * accepted, and exits 0 when none broke the target's rules (a broken rule
+ * aborts). `make all` builds these
+ * replays and test/fuzz/replay.sh runs them, so a target that no longer
+ * builds, or that a valid message fails, is seen where clang is not. */
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -21,8 +29,12 @@
 #define CAT_(a, b) a##b
 #define CAT(a, b) CAT_(a, b)
 #define WIRE_TYPE CAT(cdsr_wire_, FUZZ_TYPE)
+#define STR_(a) #a
+#define STR(a) STR_(a)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+static int accepted; /* inputs the check let through (the replay reports it) */
 
 static void run(const uint8_t *msg, size_t size)
 {
@@ -44,6 +56,7 @@ static void run(const uint8_t *msg, size_t size)
     char vwhy[256];
     (void)FUZZ_VALIDATE(&m, vwhy, sizeof vwhy);
     cdsr_wire_cleanup(t, &m);
+    accepted++;
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -61,3 +74,37 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     return 0;
 }
+
+#ifdef CDSR_FUZZ_STDIN
+int main(int argc, char **argv)
+{
+    if (argc < 2 || strcmp(argv[1], "--help") == 0) {
+        fprintf(argc < 2 ? stderr : stdout, "usage: %s FILE... | --type\n"
+                "Runs each FILE once through the fuzz target; aborts on a broken rule.\n"
+                "--type prints the message type it takes (for cdsr-fuzz-seed).\n", argv[0]);
+        return argc < 2 ? 2 : 0;
+    }
+    if (strcmp(argv[1], "--type") == 0) {
+        puts(STR(FUZZ_TYPE));
+        return 0;
+    }
+    static uint8_t buf[1 << 20];
+    for (int i = 1; i < argc; i++) {
+        FILE *f = fopen(argv[i], "rb");
+        if (!f) {
+            perror(argv[i]);
+            return 2;
+        }
+        size_t n = fread(buf, 1, sizeof buf, f);
+        int failed = ferror(f);
+        fclose(f);
+        if (failed) {
+            fprintf(stderr, "%s: read error\n", argv[i]);
+            return 2;
+        }
+        LLVMFuzzerTestOneInput(buf, n);
+    }
+    printf("%d of %d accepted\n", accepted, argc - 1);
+    return 0;
+}
+#endif

@@ -54,6 +54,23 @@ $(call fuzz_run,$(2),cdsr_$(1))
 endef
 $(foreach m,$(FUZZ_MSGS),$(eval $(call fuzz_msg,$(word 1,$(subst :, ,$(m))),$(word 2,$(subst :, ,$(m))))))
 
+# The same targets as gcc replays, from the same sources (no libFuzzer):
+# `make all` builds $(BIN)/cdsr-fuzz-replay-NAME and test/fuzz/replay.sh runs
+# each on its type's valid example and every truncation of it. clang is not
+# part of `make test`; without these a target that no longer links (as when
+# lib/validate.c came to need lib/geom.c) went unseen.
+FUZZ_REPLAYS :=
+define fuzz_replay
+FUZZ_REPLAYS += $(BIN)/cdsr-fuzz-replay-$(2)
+$(BIN)/cdsr-fuzz-replay-$(2): test/fuzz/fuzz_msg.c $(call objs,$(FUZZ_MSG_SRCS)) $(wildcard lib/*.h)
+	@mkdir -p $$(@D)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -DCDSR_FUZZ_STDIN -DFUZZ_TYPE=cdsr_$(1) -DFUZZ_VALIDATE=cdsr_validate_$(2) \
+	    test/fuzz/fuzz_msg.c $(call objs,$(FUZZ_MSG_SRCS)) -o $$@ $(LDFLAGS) $(PKG_LIBS) -lm
+endef
+$(foreach m,$(FUZZ_MSGS),$(eval $(call fuzz_replay,$(word 1,$(subst :, ,$(m))),$(word 2,$(subst :, ,$(m))))))
+ALL_PROGRAMS += $(FUZZ_REPLAYS)
+$(eval $(call integration_test,fuzz-replay,test/fuzz/replay.sh))
+
 # The world-file and type-library readers (lib/world*.c), seeded with the
 # good and broken test files and every shipped world; run from the checkout
 # for data/types.txt. build/fuzz/fuzz-world-stdin is the same target
