@@ -51,6 +51,40 @@ int cdsr_file_read(const char *path, size_t max_bytes, char **out, size_t *len, 
     return CDSR_FILE_OK;
 }
 
+int cdsr_file_install_path_of(const char *exe, const char *rel, char *out, size_t n)
+{
+    char dir[4096];
+    int w = snprintf(dir, sizeof dir, "%s", exe);
+    if (w < 0 || (size_t)w >= sizeof dir)
+        return -1;
+    char *slash = strrchr(dir, '/'); /* the program's directory */
+    if (!slash)
+        return -1;
+    *slash = '\0';
+    /* PREFIX/build/bin/NAME (the checkout), PREFIX/build/san-address/bin/NAME
+     * (a sanitizer build) or PREFIX/bin/NAME (installed): the nearest
+     * ancestor of the program's directory that holds rel is PREFIX. Two up
+     * when none does, so that the error names the checkout's path. */
+    char fallback[4096] = "";
+    for (int up = 1; up <= 3; up++) {
+        slash = strrchr(dir, '/');
+        if (!slash)
+            break;
+        *slash = '\0';
+        w = snprintf(out, n, "%s/%s", dir, rel);
+        if (w < 0 || (size_t)w >= n)
+            return -1;
+        if (up == 2)
+            snprintf(fallback, sizeof fallback, "%s", out);
+        if (access(out, F_OK) == 0)
+            return 0;
+    }
+    if (!fallback[0])
+        return -1;
+    w = snprintf(out, n, "%s", fallback);
+    return w < 0 || (size_t)w >= n ? -1 : 0;
+}
+
 int cdsr_file_install_path(const char *rel, char *out, size_t n)
 {
     char exe[4096];
@@ -58,14 +92,5 @@ int cdsr_file_install_path(const char *rel, char *out, size_t n)
     if (len <= 0 || (size_t)len >= sizeof exe - 1)
         return -1;
     exe[len] = '\0';
-    /* exe is PREFIX/build/bin/NAME (or PREFIX/bin/NAME installed): PREFIX is
-     * two directories up from the program's directory. */
-    for (int up = 0; up < 3; up++) {
-        char *slash = strrchr(exe, '/');
-        if (!slash)
-            return -1;
-        *slash = '\0';
-    }
-    int w = snprintf(out, n, "%s/%s", exe[0] ? exe : "", rel);
-    return w < 0 || (size_t)w >= n ? -1 : 0;
+    return cdsr_file_install_path_of(exe, rel, out, n);
 }

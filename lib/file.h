@@ -18,10 +18,13 @@ typedef enum {
 int cdsr_file_read(const char *path, size_t max_bytes, char **out, size_t *len, char *err, size_t errlen);
 
 /* The path of rel (e.g. "data/library") in the installation the running
- * program belongs to: its directory's parent's parent (build/bin/.. /..,
- * the checkout), so that defaults do not depend on the working directory.
- * Returns 0, or -1 when /proc/self/exe cannot be read or out (n bytes) is
- * too small. */
+ * program belongs to, so that defaults do not depend on the working
+ * directory: in the nearest of the program's directory's three ancestors
+ * that has rel (build/bin/../.., build/san-address/bin/../../.., or
+ * bin/.. installed), else in its parent's parent. Returns 0, or -1 when
+ * /proc/self/exe cannot be read or out (n bytes) is too small. */
 int cdsr_file_install_path(const char *rel, char *out, size_t n);
+/* The same for the program at path exe. */
+int cdsr_file_install_path_of(const char *exe, const char *rel, char *out, size_t n);
 
 #endif
