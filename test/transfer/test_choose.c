@@ -80,6 +80,35 @@ static void test_consensus(void **state)
     free(r);
 }
 
+/* A guess whose region holds foreign content (foreign_guess) is chosen only
+ * when every answer is one: B scores twice A's, but is such a guess; with A
+ * failed, B answers rather than nothing. The same under consensus, where
+ * B and C agree with each other and A with neither. */
+static void test_foreign_guess_last(void **state)
+{
+    (void)state;
+    cdsr_transfer_result_t *r = malloc(3 * sizeof *r);
+    ok_result(&r[0], 0.5, 0, 0, 2);
+    ok_result(&r[1], 1.0, 0, 5, 7);
+    ok_result(&r[2], 1.0, 0, 5, 7);
+    r[1].foreign_guess = r[2].foreign_guess = true;
+    const cdsr_transfer_result_t *p[3] = {&r[0], &r[1], &r[2]};
+    cdsr_transfer_options_t o;
+    cdsr_transfer_options_default(&o);
+    assert_int_equal(cdsr_transfer_choose(p, 2, &o, NULL), 0);
+    o.choice = CDSR_TRANSFER_CHOOSE_CONSENSUS;
+    assert_int_equal(cdsr_transfer_choose(p, 3, &o, NULL), 0);
+    r[0].status = CDSR_TRANSFER_NO_MAPPING;
+    assert_int_equal(cdsr_transfer_choose(p, 3, &o, NULL), 1);
+    o.choice = CDSR_TRANSFER_CHOOSE_BEST_SCORE;
+    assert_int_equal(cdsr_transfer_choose(p, 2, &o, NULL), 1);
+    /* without the flag, the better score wins as ever */
+    r[0].status = CDSR_TRANSFER_OK;
+    r[1].foreign_guess = false;
+    assert_int_equal(cdsr_transfer_choose(p, 2, &o, NULL), 1);
+    free(r);
+}
+
 static void anchor(cdsr_case_t *c, const char *e, double x, double y)
 {
     assert_int_equal(cdsr_case_add_anchor(c, e, "XMaxYMostFn", (cdsr_vec2_t){x, y}), 0);
@@ -119,6 +148,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_best_score_content),
         cmocka_unit_test(test_consensus),
+        cmocka_unit_test(test_foreign_guess_last),
         cmocka_unit_test(test_content),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -384,6 +384,9 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
             cdsr_transfer_note(out, ", the largest of the %d pieces the room cuts it into", best->pieces);
         if (best->how[0])
             cdsr_transfer_note(out, "; %s", best->how);
+        if (best->foreign_guess)
+            cdsr_transfer_note(out, "; LOW CONFIDENCE: every answer was a guess whose region holds what the taught "
+                                    "one does not");
         if (tried > 1 && opt->choice == CDSR_TRANSFER_CHOOSE_CONSENSUS && tried <= CDSR_TRANSFER_CHOOSE_MAX &&
             agreement[pick] > 0)
             cdsr_transfer_note(out, "; %d bases tried, chosen by agreement with the others (mean overlap %.2f)", tried,

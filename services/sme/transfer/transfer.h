@@ -182,6 +182,9 @@ typedef struct {
     double content;                   /* the region's content disagreement with the base's (status OK) */
     int nascended;                    /* anchor entities mapped to another type of their kind */
     int ncarried;                     /* anchor points carried by the fallback's similarity (0: none) */
+    bool foreign_guess;               /* a guess (ncarried or nascended > 0) whose region holds a type
+                                         the taught one does not (cdsr_transfer_foreign_content): the
+                                         choice takes it only when every answer is one */
     char how[512];                    /* which substitutes and fallback the answer used ("" for none);
                                          cdsr_transfer_find's message ends with it */
 } cdsr_transfer_result_t;
@@ -200,7 +203,7 @@ int cdsr_transfer_from_base(const cdsr_library_entry_t *base, const cdsr_library
 
 /* The choice rule among per-base transfers (opt->choice; the query path's
  * and the evaluation's): r[0..n-1] in library order, NULL or a failed one
- * skipped. Best score: the highest score / the best score - content_weight
+ * skipped, and a foreign guess (foreign_guess) while any other succeeded. Best score: the highest score / the best score - content_weight
  * x content, ties to the first. Consensus:
  * each successful transfer's agreement is the mean intersection-over-union
  * of its polygon with every other successful one's, weighted by their

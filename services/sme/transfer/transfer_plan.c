@@ -62,8 +62,9 @@ static double taught_content(const cdsr_library_entry_t *base, const cdsr_librar
     return cdsr_transfer_content_disagreement(&base->room, &p, target, found);
 }
 
-/* A fallback answer that holds what the taught region does not: refused
- * (cdsr_transfer_foreign_content). 1 refused (noted), 0 kept or unknown. */
+/* Whether a guessed answer (a fallback's carried points, or an anchor on
+ * a stand-in of the same kind) holds what the taught region does not
+ * (cdsr_transfer_foreign_content): 1 (noted), 0 not or unknown. */
 static int foreign(const cdsr_library_entry_t *base, const cdsr_library_region_t *region, const cdsr_case_t *target,
                    const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
 {
@@ -140,10 +141,13 @@ static void run_variant(cdsr_transfer_plan_t *p, int i, const cdsr_case_t *targe
 {
     cdsr_transfer_result_t *into = p->into[i];
     int s = cdsr_transfer_variant_run(p->base, p->region, p->order[i], target, starget, &p->cases[i], opt, into);
-    if (s == CDSR_TRANSFER_OK && into->ncarried > 0 && foreign(p->base, p->region, target, opt, into)) {
-        s = CDSR_TRANSFER_NO_MAPPING;
-        into->polygon.n = 0;
-    }
+    /* A guess is trusted as far as what it covers agrees with what was
+     * taught: one that drags the region over foreign things (flat-ell's
+     * wardrobe standing in for a bookshelf, the Office stretched across
+     * the bedroom) loses to every answer that is not such a guess, and
+     * still answers when nothing else does. */
+    if (s == CDSR_TRANSFER_OK && (into->ncarried > 0 || into->nascended > 0))
+        into->foreign_guess = foreign(p->base, p->region, target, opt, into);
     if (s == CDSR_TRANSFER_OK)
         into->content = content_of(p->base, p->region, target, &into->polygon);
     p->st[i] = s;
@@ -151,7 +155,8 @@ static void run_variant(cdsr_transfer_plan_t *p, int i, const cdsr_case_t *targe
 
 /* The base's status, also in r->status, and its best variant in r
  * (cdsr_transfer_plan_base's): the best SME score discounted by content
- * wins, ties to the better pre-score. Only the first tried variant's failures are noted:
+ * wins, ties to the better pre-score, and a variant that is not a foreign
+ * guess beats every one that is. Only the first tried variant's failures are noted:
  * a turned base failing is expected. Frees the plan. */
 int cdsr_transfer_plan_finish(cdsr_transfer_plan_t *p, const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
 {
@@ -170,7 +175,9 @@ int cdsr_transfer_plan_finish(cdsr_transfer_plan_t *p, const cdsr_transfer_optio
          * region where the taught one's content is not: the content check
          * (run_variant) discounts its score (orient_content_weight). */
         double val = t->score * exp(-opt->orient_content_weight * t->content);
-        if (!have || val > best_val) {
+        bool better = !have || (r->foreign_guess && !t->foreign_guess) ||
+                      (r->foreign_guess == t->foreign_guess && val > best_val);
+        if (better) {
             if (t != r)
                 *r = *t;
             have = true;

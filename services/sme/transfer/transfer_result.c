@@ -61,5 +61,6 @@ void cdsr_transfer_result_init(cdsr_transfer_result_t *r, const char *type)
     r->elapsed_us = 0;
     r->content = 0;
     r->nascended = r->ncarried = 0;
+    r->foreign_guess = false;
     r->how[0] = '\0';
 }
