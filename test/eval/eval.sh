@@ -83,3 +83,15 @@ key = lambda r: (r['region_type'], r['kind'], r['base'], r['annotator'], r['p'],
 a = sorted(map(key, csv.DictReader(open('$D/tg.csv'))))
 b = sorted(map(key, csv.DictReader(open('$D/tl.csv'))))
 assert a == b, (len(a), len(b))"
+
+# --bases-out keeps the evaluation's bases as a case library: the rooms
+# cdsr-library makes, and, given back as --library, the same transfers.
+CDSR_TYPES=$ROOT/data/types.txt "$E" --quiet --targets "$D/targets" --bases-out "$D/bases" --csv "$D/tb.csv" > /dev/null
+check "--bases-out exits 0" test $? = 0
+check "--bases-out keeps one case per taught room, as cdsr-library's" \
+  test "$(cd "$D/bases" && ls *.case | tr '\n' ' ')" = "$(cd "$D/lib" && ls *.case | tr '\n' ' ')"
+CDSR_TYPES=$ROOT/data/types.txt "$E" --quiet --targets "$D/targets" --library "$D/bases" --csv "$D/tk.csv" > /dev/null
+check "the kept bases, as --library, give the run's transfers" cmp -s "$D/tb.csv" "$D/tk.csv"
+"$E" --quiet --targets "$D/targets" --bases-out "$D/bases" > /dev/null 2> "$D/bo.err"
+check "--bases-out into a directory with cases is a usage error (2) that says so" \
+  bash -c "[ $? = 2 ] && grep -q 'holds .case files' '$D/bo.err'"

@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "services/qsr/qsr.h"
@@ -67,10 +68,15 @@ static int base_case(cdsr_eval_room_t *r, cdsr_case_t *c, bool from_drawings)
  * bases from a library directory, where case text keeps strengths to six
  * digits (lib/case.c), and transfers can turn on such a digit (near-equal
  * mapping scores), so the evaluation's bases go through the same text. */
-static int round_trip(cdsr_library_t *lib, char *err, size_t errlen)
+static int round_trip(cdsr_library_t *lib, const char *keep, char *err, size_t errlen)
 {
-    char dir[] = "/tmp/cdsr-eval-library.XXXXXX";
-    if (!mkdtemp(dir)) {
+    char tmp[] = "/tmp/cdsr-eval-library.XXXXXX";
+    const char *dir = keep ? keep : tmp;
+    if (keep && mkdir(keep, 0755) != 0 && errno != EEXIST) {
+        snprintf(err, errlen, "--bases-out %s: %s", keep, strerror(errno));
+        return -1;
+    }
+    if (!keep && !mkdtemp(tmp)) {
         snprintf(err, errlen, "cannot make a temporary library directory: %s", strerror(errno));
         return -1;
     }
@@ -86,12 +92,13 @@ static int round_trip(cdsr_library_t *lib, char *err, size_t errlen)
         snprintf(e, sizeof e, "%d rooms written, %d read back", lib->nentries, back.nentries);
         rc = -1;
     }
-    for (int i = 0; i < lib->nentries; i++) {
+    for (int i = 0; i < lib->nentries && !keep; i++) {
         char path[CDSR_LIBRARY_PATH_MAX + CDSR_LIBRARY_NAME_MAX + 16];
         snprintf(path, sizeof path, "%s/%s.case", dir, lib->entries[i]->name);
         unlink(path);
     }
-    rmdir(dir);
+    if (!keep)
+        rmdir(dir);
     if (rc != 0) {
         snprintf(err, errlen, "the bases through library files (%s): %s", dir, e);
         cdsr_library_free(&back);
@@ -151,7 +158,7 @@ int cdsr_eval_library_of_rooms(cdsr_eval_rooms_t *rooms, cdsr_library_t *lib, ch
         }
     }
     if (lib->nentries > 0) qsort(lib->entries, (size_t)lib->nentries, sizeof *lib->entries, by_entry_name);
-    if (lib->nentries > 0 && round_trip(lib, err, errlen) != 0) goto fail;
+    if (lib->nentries > 0 && round_trip(lib, rooms->bases_out, err, errlen) != 0) goto fail;
     cdsr_library_touch(lib);
     return lib->nentries;
 fail:

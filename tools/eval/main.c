@@ -55,6 +55,10 @@ static const char USAGE[] =
     "                      boundaries (default), or re-made from the annotators'\n"
     "                      drawings (cdsr-library --from-annotations; services/sme/\n"
     "                      encode_world.h). The manually encoded column stays by hand\n"
+    "  --bases-out DIR     keep the bases as the case library cdsr-sme would load, in DIR\n"
+    "                      (made when missing; must hold no .case file), to replay an\n"
+    "                      instance: cdsr-sme --library DIR --exclude-base ROOM, and\n"
+    "                      cdsr-query --target-case (with --case-out)\n"
     "  --check-chosen      also ask the query path (cdsr_transfer_find) for every\n"
     "                      instance and fail when it answers another base than the\n"
     "                      chosen column (which applies its rule to the per-base runs)\n"
@@ -213,7 +217,7 @@ static void list_failures(const cdsr_eval_rooms_t *rooms, const char *what, FILE
 int main(int argc, char **argv)
 {
     enum { O_SOURCE = 1, O_WORLDS, O_TARGETS, O_LIBRARY, O_JSON, O_CSV, O_MD, O_FIGURES, O_SAMPLE, O_WORST, O_SEED,
-           O_QUIET, O_HELP, O_CHECK, O_JOBS, O_CASE_OUT, O_UNTIL, O_MACFAC, O_NO_KINDS, O_NO_FALLBACKS, O_TAUGHT };
+           O_QUIET, O_HELP, O_CHECK, O_JOBS, O_CASE_OUT, O_UNTIL, O_MACFAC, O_NO_KINDS, O_NO_FALLBACKS, O_TAUGHT, O_BASES_OUT };
     static const struct option longopts[] = {
         {"source", required_argument, 0, O_SOURCE},   {"worlds", required_argument, 0, O_WORLDS},
         {"targets", required_argument, 0, O_TARGETS}, {"library", required_argument, 0, O_LIBRARY},
@@ -225,7 +229,7 @@ int main(int argc, char **argv)
         {"jobs", required_argument, 0, O_JOBS},       {"case-out", required_argument, 0, O_CASE_OUT},
         {"tour-until-us", required_argument, 0, O_UNTIL}, {"macfac", no_argument, 0, O_MACFAC},
         {"no-kinds", no_argument, 0, O_NO_KINDS},         {"no-fallbacks", no_argument, 0, O_NO_FALLBACKS},
-        {"taught-from", required_argument, 0, O_TAUGHT},
+        {"taught-from", required_argument, 0, O_TAUGHT},  {"bases-out", required_argument, 0, O_BASES_OUT},
         {0, 0, 0, 0}};
     const char *worlds = "data/worlds", *targets_dir = NULL, *library_dir = NULL, *json = NULL, *csv = NULL,
                *md = NULL, *figures = NULL;
@@ -237,7 +241,7 @@ int main(int argc, char **argv)
     progress_t pg = {isatty(2), false, "eval", now_s()};
     bool check_chosen = false, macfac = false, no_kinds = false, no_fallbacks = false, from_drawings = false;
     int jobs = 1;
-    const char *case_out = NULL;
+    const char *case_out = NULL, *bases_out = NULL;
     int c;
     char *end;
     while ((c = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -284,6 +288,14 @@ int main(int argc, char **argv)
             from_drawings = strcmp(optarg, "drawing") == 0;
             break;
         case O_CASE_OUT: case_out = optarg; break;
+        case O_BASES_OUT:
+            if (has_suffix_files(optarg, ".case") > 0) {
+                fprintf(stderr, "cdsr-eval: --bases-out %s: the directory holds .case files; give a new or empty one\n",
+                        optarg);
+                return 2;
+            }
+            bases_out = optarg;
+            break;
         case O_UNTIL:
             errno = 0;
             po.until_us = strtoll(optarg, &end, 10);
@@ -344,6 +356,7 @@ int main(int argc, char **argv)
         }
         cdsr_eval_rooms_build(&bases, source, &po, jobs, on_room, &pg);
         bases.from_drawings = from_drawings;
+        bases.bases_out = bases_out;
         if (cdsr_eval_library_of_rooms(&bases, &lib, err, sizeof err) < 0) {
             fprintf(stderr, "cdsr-eval: %s\n", err);
             goto out;

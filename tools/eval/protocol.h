@@ -64,6 +64,11 @@ typedef struct {
      * (services/sme/transfer/encode_world.h) instead of the world's hand-written
      * boundaries: `cdsr-eval --taught-from drawing`. */
     bool from_drawings;
+    /* Where the bases' library files are written and kept, to replay an
+     * instance with cdsr-sme --library DIR (`cdsr-eval --bases-out DIR`;
+     * made when missing, must hold no .case file); NULL: a temporary
+     * directory, removed. */
+    const char *bases_out;
 } cdsr_eval_rooms_t;
 
 /* Every DIR/NAME.world (at most CDSR_EVAL_MAX_ROOMS), parsed. A file that does
@@ -90,7 +95,8 @@ int cdsr_eval_rooms_build(cdsr_eval_rooms_t *rooms, cdsr_eval_source_t source, c
  * region with an anchor entity the room's case lacks (a world group that
  * QSR does not find as a group, an object SLAM never saw) cannot be a
  * base: it is left out and named in the room's base_notes. The entries
- * are written to a temporary directory and read back, so that they are
+ * are written to a temporary directory (rooms->bases_out when set) and
+ * read back, so that they are
  * what cdsr-sme would load from a library built of the same rooms (case
  * text keeps six digits of a strength). Returns the number of entries, or
  * -1 with err. */
