@@ -96,10 +96,10 @@ int main(int argc, char **argv)
             return 2;
         }
         size_t n = fread(buf, 1, sizeof buf, f);
-        int failed = ferror(f);
+        int failed = ferror(f), whole = n < sizeof buf || fgetc(f) == EOF;
         fclose(f);
-        if (failed) {
-            fprintf(stderr, "%s: read error\n", argv[i]);
+        if (failed || !whole) {
+            fprintf(stderr, "%s: %s\n", argv[i], failed ? "read error" : "larger than 1 MiB, not replayed");
             return 2;
         }
         LLVMFuzzerTestOneInput(buf, n);

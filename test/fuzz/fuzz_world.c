@@ -60,10 +60,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 }
 
 #ifdef CDSR_FUZZ_STDIN
-static int run_file(FILE *f)
+/* 0 replayed, 2 unreadable or over the buffer (a cut input is another input). */
+static int run_file(FILE *f, const char *name)
 {
     static uint8_t buf[1 << 20];
     size_t n = fread(buf, 1, sizeof buf, f);
+    if (ferror(f) || (n == sizeof buf && fgetc(f) != EOF)) {
+        fprintf(stderr, "%s: %s\n", name, ferror(f) ? "read error" : "larger than 1 MiB, not replayed");
+        return 2;
+    }
     return LLVMFuzzerTestOneInput(buf, n);
 }
 
@@ -71,15 +76,17 @@ int main(int argc, char **argv)
 {
     init_types();
     if (argc < 2)
-        return run_file(stdin);
+        return run_file(stdin, "stdin");
     for (int i = 1; i < argc; i++) {
         FILE *f = fopen(argv[i], "rb");
         if (!f) {
             perror(argv[i]);
             return 2;
         }
-        run_file(f);
+        int rc = run_file(f, argv[i]);
         fclose(f);
+        if (rc != 0)
+            return rc;
     }
     return 0;
 }
