@@ -16,6 +16,7 @@
 #include "services/sme/library/library.h"
 #include "case_msg.h"
 #include "file.h"
+#include "heap.h"
 #include "runtime.h"
 #include "services/sme/transfer/encode.h"
 #include "services/sme/transfer/transfer.h"
@@ -326,6 +327,7 @@ CDSR_RUNTIME_HANDLER(handle_teach, cdsr_region_teach_t, state_t, cdsr_validate_r
 
 int main(int argc, char **argv)
 {
+    cdsr_heap_keep(CDSR_HEAP_KEEP_SME); /* matches one after another: heap.h */
     char err[CDSR_LIBRARY_ERROR_MAX];
     cdsr_runtime_options_t ropt;
     int rc = cdsr_runtime_main_start("cdsr-sme", &ropt, &argc, argv, usage);

@@ -6,12 +6,14 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <cmocka.h>
 
 #include "services/sme/engine/sme.h"
+#include "services/sme/engine/sme_internal.h" /* the case's kept signature */
 
 static cdsr_sme_case_t *parse(const char *text)
 {
@@ -1307,6 +1309,95 @@ static void test_turned_and_mirrored(void **state)
     free(tt);
 }
 
+/* A case keeps its colour refinement after a match (sme_sig.c) and drops
+ * it when a fact is added: a target grown after its first match maps as
+ * a freshly parsed copy of it does (the whole 4 x 5 grid onto itself,
+ * 0.0085 a fact), not by the colours of its first half. */
+static void test_signature_kept(void **state)
+{
+    (void)state;
+    char *bt = classroom(4, 5, "Desk", "Group1", "Room3", true);
+    char *tt = classroom(4, 5, "TDesk", "Group2", "Room7", false);
+    char *half = strdup(tt), *cut = half + strlen(half) / 2;
+    while (*cut != '\n')
+        cut++;
+    cut[1] = '\0';
+    const char *rest = tt + (cut + 1 - half);
+    cdsr_sme_case_t *b = parse(bt), *t = parse(half), *whole = parse(tt);
+    assert_null(atomic_load(&t->sig));
+    cdsr_sme_result_free(match(b, t, NULL));
+    assert_non_null(atomic_load(&b->sig));
+    assert_non_null(atomic_load(&t->sig));
+    char err[CDSR_SME_ERROR_MAX], line[256];
+    for (const char *p = rest; *p;) {
+        size_t n = strcspn(p, "\n");
+        snprintf(line, sizeof line, "%.*s", (int)n, p);
+        assert_int_equal(cdsr_sme_case_add_fact(t, line, 1.0, "grown", 1, err), 0);
+        p += n + (p[n] == '\n');
+    }
+    assert_null(atomic_load(&t->sig));
+    assert_int_equal(cdsr_sme_case_nfacts(t), cdsr_sme_case_nfacts(whole));
+    cdsr_sme_result_t *grown = match(b, t, NULL), *fresh = match(b, whole, NULL);
+    const cdsr_sme_mapping_t *g = cdsr_sme_result_mapping(grown, 0), *f = cdsr_sme_result_mapping(fresh, 0);
+    assert_float_equal(cdsr_sme_mapping_score(f), cdsr_sme_case_nfacts(whole) * 0.0085, 1e-9);
+    assert_float_equal(cdsr_sme_mapping_score(g), cdsr_sme_mapping_score(f), 1e-12);
+    for (int i = 1; i <= 20; i++) {
+        char bn[32];
+        snprintf(bn, sizeof bn, "Desk%d", i);
+        assert_string_equal(cdsr_sme_mapping_target_of(g, bn), cdsr_sme_mapping_target_of(f, bn));
+    }
+    cdsr_sme_result_free(grown);
+    cdsr_sme_result_free(fresh);
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+    cdsr_sme_case_free(whole);
+    free(half);
+    free(bt);
+    free(tt);
+}
+
+typedef struct {
+    const cdsr_sme_case_t *b, *t;
+    double score[8];
+} match_job_t;
+
+static void *match_eight(void *arg)
+{
+    match_job_t *j = arg;
+    for (int i = 0; i < 8; i++) {
+        cdsr_sme_result_t *r = NULL;
+        char err[CDSR_SME_ERROR_MAX];
+        j->score[i] = cdsr_sme_match(j->b, j->t, NULL, &r, err) == 0 ? cdsr_sme_mapping_score(cdsr_sme_result_mapping(r, 0)) : -1;
+        cdsr_sme_result_free(r);
+    }
+    return NULL;
+}
+
+/* Two threads matching the same new cases at once (as cdsr-sme's two
+ * transfer threads match one query): one signature is kept, and every
+ * match scores what the first complete mapping does. */
+static void test_signature_two_threads(void **state)
+{
+    (void)state;
+    char *bt = classroom(4, 5, "Desk", "Group1", "Room3", true);
+    char *tt = classroom(4, 5, "TDesk", "Group2", "Room7", false);
+    cdsr_sme_case_t *b = parse(bt), *t = parse(tt);
+    match_job_t jobs[2] = {{.b = b, .t = t}, {.b = b, .t = t}};
+    pthread_t th[2];
+    for (int i = 0; i < 2; i++)
+        assert_int_equal(pthread_create(&th[i], NULL, match_eight, &jobs[i]), 0);
+    for (int i = 0; i < 2; i++)
+        pthread_join(th[i], NULL);
+    for (int i = 0; i < 2; i++)
+        for (int k = 0; k < 8; k++)
+            assert_float_equal(jobs[i].score[k], cdsr_sme_case_nfacts(t) * 0.0085, 1e-9);
+    assert_non_null(atomic_load(&t->sig));
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+    free(bt);
+    free(tt);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1339,6 +1430,8 @@ int main(void)
         cmocka_unit_test(test_rename_shuffle),
         cmocka_unit_test(test_best_independent_of_n),
         cmocka_unit_test(test_turned_and_mirrored),
+        cmocka_unit_test(test_signature_kept),
+        cmocka_unit_test(test_signature_two_threads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

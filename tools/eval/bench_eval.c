@@ -12,6 +12,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "heap.h"
 #include "overlap.h"
 #include "protocol.h"
 
@@ -24,6 +25,7 @@ static double now_s(void)
 
 int main(int argc, char **argv)
 {
+    cdsr_heap_keep(CDSR_HEAP_KEEP_SME); /* matches one after another: heap.h */
     const char *worlds = "data/worlds";
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--worlds") == 0 && i + 1 < argc) worlds = argv[++i];

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "figure.h"
+#include "heap.h"
 #include "protocol.h"
 #include "report.h"
 #include "results.h"
@@ -216,6 +217,7 @@ static void list_failures(const cdsr_eval_rooms_t *rooms, const char *what, FILE
 
 int main(int argc, char **argv)
 {
+    cdsr_heap_keep(CDSR_HEAP_KEEP_SME); /* matches one after another: heap.h */
     enum { O_SOURCE = 1, O_WORLDS, O_TARGETS, O_LIBRARY, O_JSON, O_CSV, O_MD, O_FIGURES, O_SAMPLE, O_WORST, O_SEED,
            O_QUIET, O_HELP, O_CHECK, O_JOBS, O_CASE_OUT, O_UNTIL, O_MACFAC, O_NO_KINDS, O_NO_FALLBACKS, O_TAUGHT, O_BASES_OUT };
     static const struct option longopts[] = {

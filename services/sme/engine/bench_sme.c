@@ -10,6 +10,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "heap.h"
 #include "sme.h"
 
 /* CPU time of this thread (a match is single-threaded): on a shared
@@ -137,6 +138,7 @@ static void bench_real(const char *dir, int runs)
 
 int main(int argc, char **argv)
 {
+    cdsr_heap_keep(CDSR_HEAP_KEEP_SME); /* matches one after another: heap.h */
     const char *dir = "../shared/bench-cases";
     int runs = 0;
     for (int i = 1; i < argc; i++) {

@@ -91,6 +91,7 @@ void cdsr_sme_case_free(cdsr_sme_case_t *c)
     free(c->args);
     free(c->item_hash);
     free(c->facts);
+    cdsr_sme_sig_case_free(atomic_load(&c->sig));
     free(c);
 }
 
@@ -171,6 +172,7 @@ int cdsr_sme_case_new_item(cdsr_sme_case_t *c, const sme_item_t *it)
         return -1;
     c->items[c->nitems] = *it;
     int idx = c->nitems++;
+    cdsr_sme_sig_case_free(atomic_exchange(&c->sig, NULL)); /* no longer this case's */
     if ((size_t)c->nitems * 2 > c->item_hash_cap) {
         if (rehash_items(c, c->item_hash_cap ? c->item_hash_cap * 2 : 256) != 0) {
             c->nitems--;

@@ -2,6 +2,7 @@
 #ifndef CDSR_SME_INTERNAL_H
 #define CDSR_SME_INTERNAL_H
 
+#include <stdatomic.h>
 #include <stdint.h>
 
 #include "sme.h"
@@ -76,10 +77,19 @@ struct cdsr_sme_case {
     int *facts;
     int nfacts, facts_cap;
     int nentities;
+    /* The colour refinement of the items (sme_sig.c), a function of the
+     * case alone: made by the first match, kept for the next (a library
+     * room is matched against every query, a query against every base),
+     * dropped when an item is added. Atomic: two threads may match one
+     * case at once. */
+    _Atomic(struct sme_sig_case *) sig;
 };
 
 static inline const char *sme_text(const cdsr_sme_case_t *c, int item) { return c->pool.buf + c->items[item].text; }
 static inline const char *sme_fname(const cdsr_sme_case_t *c, int fn) { return c->pool.buf + c->functors[fn].name; }
+typedef struct sme_sig_case sme_sig_case_t;
+void cdsr_sme_sig_case_free(sme_sig_case_t *s);
+
 /* The item named by text (an entity name or an expression), or -1. */
 int cdsr_sme_case_find_item(const cdsr_sme_case_t *c, const char *text);
 /* The functor index of a name, or -1. */

@@ -17,8 +17,9 @@
  * of an MH is a structural fingerprint of its two items' last colours, the
  * tie-break of last resort before creation order.
  *
- * Cost: O(rounds x (items + argument slots)) per case, and a merge of two
- * sorted feature lists per entity MH and round. */
+ * Cost: O(rounds x (items + argument slots)) per case, once (the colours
+ * are kept with the case, sme_internal.h), and a merge of two sorted
+ * feature lists per pair of entity colours and round, each match. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -30,19 +31,27 @@
 #define TAG_DOWN 0x9e3779b97f4a7c15ULL
 #define TAG_UP 0xc2b2ae3d27d4eb4fULL
 
-typedef struct {
+struct sme_sig_case {
     int n;               /* items */
     uint64_t *col;       /* (SIG_ROUNDS + 1) x n colours */
     int *inc0;           /* item -> its incidences (as an argument): inc0[i] .. inc0[i + 1] */
     uint64_t *feat;      /* SIG_ROUNDS x incidences: sorted within each item's range */
     int ninc;
-} sig_case_t;
+};
 
-static void sig_free(sig_case_t *s)
+static void sig_free(sme_sig_case_t *s)
 {
     free(s->col);
     free(s->inc0);
     free(s->feat);
+}
+
+void cdsr_sme_sig_case_free(sme_sig_case_t *s)
+{
+    if (!s)
+        return;
+    sig_free(s);
+    free(s);
 }
 
 static int cmp_u64(const void *a, const void *b)
@@ -69,7 +78,7 @@ static void sort_u64(uint64_t *a, int n)
     }
 }
 
-static int sig_case(const cdsr_sme_case_t *c, sig_case_t *s)
+static int sig_case(const cdsr_sme_case_t *c, sme_sig_case_t *s)
 {
     int n = c->nitems;
     memset(s, 0, sizeof *s);
@@ -153,6 +162,29 @@ fail:
     return -1;
 }
 
+/* The case's colours: kept with it, else made and kept. The case is
+ * logically const here (the cache is a function of its items); of two
+ * threads that make it at once, the first to publish wins. NULL: no
+ * memory. */
+static const sme_sig_case_t *case_signature(const cdsr_sme_case_t *c)
+{
+    cdsr_sme_case_t *cache = (cdsr_sme_case_t *)c;
+    sme_sig_case_t *s = atomic_load_explicit(&cache->sig, memory_order_acquire);
+    if (s)
+        return s;
+    s = malloc(sizeof *s);
+    if (!s || sig_case(c, s) != 0) {
+        free(s);
+        return NULL;
+    }
+    sme_sig_case_t *first = NULL;
+    if (!atomic_compare_exchange_strong_explicit(&cache->sig, &first, s, memory_order_acq_rel, memory_order_acquire)) {
+        cdsr_sme_sig_case_free(s);
+        return first;
+    }
+    return s;
+}
+
 /* Features two sorted lists share, as multisets. */
 static int common(const uint64_t *a, int na, const uint64_t *b, int nb)
 {
@@ -195,20 +227,14 @@ static int memo_common(sig_memo_t *memo, size_t cap, int r, uint64_t cb, uint64_
 
 int cdsr_sme_signatures(sme_ctx_t *x)
 {
-    sig_case_t B, T;
-    if (sig_case(x->base, &B) != 0)
+    const sme_sig_case_t *pb = case_signature(x->base), *pt = case_signature(x->target);
+    if (!pb || !pt)
         return -1;
-    if (sig_case(x->target, &T) != 0) {
-        sig_free(&B);
-        return -1;
-    }
+    const sme_sig_case_t B = *pb, T = *pt;
     x->aff = malloc(((size_t)x->nmhs + 1) * sizeof *x->aff);
     x->shash = malloc(((size_t)x->nmhs + 1) * sizeof *x->shash);
-    if (!x->aff || !x->shash) {
-        sig_free(&B);
-        sig_free(&T);
+    if (!x->aff || !x->shash)
         return -1;
-    }
     const uint64_t *bl = B.col + (size_t)SIG_ROUNDS * B.n, *tl = T.col + (size_t)SIG_ROUNDS * T.n;
     size_t nent = 0, cap = 16;
     for (int m = 0; m < x->nmhs; m++)
@@ -216,11 +242,8 @@ int cdsr_sme_signatures(sme_ctx_t *x)
     while (cap < 2 * SIG_ROUNDS * nent + 2)
         cap *= 2;
     sig_memo_t *memo = calloc(cap, sizeof *memo);
-    if (!memo) {
-        sig_free(&B);
-        sig_free(&T);
+    if (!memo)
         return -1;
-    }
     /* children before parents: MH ids are a topological order */
     for (int m = 0; m < x->nmhs; m++) {
         const sme_mh_t *h = &x->mhs[m];
@@ -240,7 +263,5 @@ int cdsr_sme_signatures(sme_ctx_t *x)
         x->aff[m] = a;
     }
     free(memo);
-    sig_free(&B);
-    sig_free(&T);
     return 0;
 }

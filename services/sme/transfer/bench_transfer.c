@@ -11,10 +11,12 @@
 
 #include "case.h"
 #include "services/sme/library/library.h"
+#include "heap.h"
 #include "transfer.h"
 
 int main(int argc, char **argv)
 {
+    cdsr_heap_keep(CDSR_HEAP_KEEP_SME); /* matches one after another: heap.h */
     const char *dir = "data/library", *targets = NULL;
     bool fixed = false;
     int tries = 0;

@@ -1,0 +1,22 @@
+/* Heap retention for the matching processes (heap.h says why). */
+#include "heap.h"
+
+#include <stdlib.h> /* defines __GLIBC__ under glibc */
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
+int cdsr_heap_keep(size_t bytes)
+{
+#ifdef __GLIBC__
+    const size_t mmap_max = (size_t)32 << 20; /* glibc's DEFAULT_MMAP_THRESHOLD_MAX on 64-bit */
+    if (bytes > (size_t)0x7fffffff)
+        bytes = 0x7fffffff;
+    int ok = mallopt(M_TRIM_THRESHOLD, (int)bytes);
+    ok &= mallopt(M_MMAP_THRESHOLD, (int)(bytes < mmap_max ? bytes : mmap_max));
+    return ok ? 0 : -1;
+#else
+    (void)bytes;
+    return -1;
+#endif
+}

@@ -1,0 +1,29 @@
+/* How a process that runs SME keeps its freed memory.
+ *
+ * glibc gives the top of the heap back to the system as soon as 128 KB of
+ * it is free, and maps every block over its (growing) mmap threshold anew.
+ * A match allocates megabytes of scratch and frees it at its end, so the
+ * next match faulted every page in again: on the rows16 room pair that was
+ * 4 to 5 ms of a 12 ms match, on this machine, and 1,571 brk calls in one
+ * cdsr-bench-sme run. A process that matches again and again keeps up to
+ * `bytes` free instead; what it keeps is bounded by its own peak.
+ *
+ * cdsr-sme calls it first thing, and so do the programs that time or
+ * evaluate the libraries in one process (cdsr-bench-sme, cdsr-eval, ...),
+ * so that they measure what the service does. */
+#ifndef CDSR_HEAP_H
+#define CDSR_HEAP_H
+
+#include <stddef.h>
+
+/* What the SME processes keep: above the largest match's scratch measured
+ * (the 100-desk grid: a 22 MB peak, the whole process). */
+#define CDSR_HEAP_KEEP_SME ((size_t)32 << 20)
+
+/* Keeps up to bytes of freed heap mapped, and serves blocks up to bytes
+ * (at most glibc's 32 MB bound) from the heap rather than fresh mappings.
+ * Returns 0, or -1 when the C library has no such setting (not glibc) or
+ * refused it; the process then runs as before. */
+int cdsr_heap_keep(size_t bytes);
+
+#endif

@@ -1,0 +1,59 @@
+/* Unit tests of lib/heap.c: after cdsr_heap_keep(), a block of a few
+ * megabytes comes from the heap and stays there once freed, where glibc's
+ * defaults map it anew each time (what made every SME match fault its
+ * scratch in again). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+#include <malloc.h>
+
+#include "heap.h"
+
+/* Under AddressSanitizer malloc is its own, not glibc's: nothing to test. */
+#if defined(__SANITIZE_ADDRESS__)
+#define SKIP_UNDER_ASAN() skip()
+#else
+#define SKIP_UNDER_ASAN() ((void)0)
+#endif
+
+/* glibc's defaults: 4 MB is mapped on its own (over the 128 KB mmap
+ * threshold) and unmapped when freed. Runs first, before any setting. */
+static void test_defaults_map_large_blocks(void **state)
+{
+    (void)state;
+    SKIP_UNDER_ASAN();
+    size_t mapped = mallinfo2().hblkhd;
+    char *p = malloc((size_t)4 << 20);
+    assert_non_null(p);
+    memset(p, 1, (size_t)4 << 20);
+    assert_true(mallinfo2().hblkhd >= mapped + ((size_t)4 << 20));
+    free(p);
+    assert_int_equal(mallinfo2().hblkhd, mapped);
+}
+
+static void test_keep_serves_from_heap_and_keeps(void **state)
+{
+    (void)state;
+    SKIP_UNDER_ASAN();
+    assert_int_equal(cdsr_heap_keep(CDSR_HEAP_KEEP_SME), 0);
+    size_t mapped = mallinfo2().hblkhd;
+    char *p = malloc((size_t)4 << 20);
+    assert_non_null(p);
+    memset(p, 1, (size_t)4 << 20);
+    assert_int_equal(mallinfo2().hblkhd, mapped); /* from the heap */
+    free(p);
+    /* freed at the top of the heap and not given back: releasable */
+    assert_true(mallinfo2().keepcost >= ((size_t)4 << 20));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_defaults_map_large_blocks),
+        cmocka_unit_test(test_keep_serves_from_heap_and_keeps),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
