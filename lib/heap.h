@@ -8,9 +8,12 @@
  * cdsr-bench-sme run. A process that matches again and again keeps up to
  * `bytes` free instead; what it keeps is bounded by its own peak.
  *
- * cdsr-sme calls it first thing, and so do the programs that time or
- * evaluate the libraries in one process (cdsr-bench-sme, cdsr-eval, ...),
- * so that they measure what the service does. */
+ * cdsr-sme calls it once its library is loaded (called first, the
+ * loading of 1,000 rooms left 130 MB more resident: its growing arrays
+ * came from the heap instead of their own mappings), and the programs
+ * that time or evaluate the libraries in one process (cdsr-bench-sme,
+ * cdsr-eval, ...) call it first thing, so that they match as the
+ * service does. */
 #ifndef CDSR_HEAP_H
 #define CDSR_HEAP_H
 

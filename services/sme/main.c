@@ -327,7 +327,6 @@ CDSR_RUNTIME_HANDLER(handle_teach, cdsr_region_teach_t, state_t, cdsr_validate_r
 
 int main(int argc, char **argv)
 {
-    cdsr_heap_keep(CDSR_HEAP_KEEP_SME); /* matches one after another: heap.h */
     char err[CDSR_LIBRARY_ERROR_MAX];
     cdsr_runtime_options_t ropt;
     int rc = cdsr_runtime_main_start("cdsr-sme", &ropt, &argc, argv, usage);
@@ -472,6 +471,10 @@ int main(int argc, char **argv)
         CDSR_ERROR("out of memory");
         return 1;
     }
+    /* From here on it matches one query after another (heap.h); not
+     * before: the library's loading, kept on the heap too, left 130 MB of
+     * holes there with the 1,000-room library. */
+    cdsr_heap_keep(CDSR_HEAP_KEEP_SME);
     s->rt = cdsr_runtime_create("cdsr-sme", &ropt, err, sizeof err);
     if (!s->rt) {
         CDSR_ERROR("%s", err);
