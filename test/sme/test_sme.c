@@ -402,6 +402,21 @@ static void test_pragmatic_excluded(void **state)
     for (int i = 0; i < cdsr_sme_result_nmappings(r); i++)
         assert_null(cdsr_sme_mapping_target_of(cdsr_sme_result_mapping(r, i), "(on B Y)"));
     cdsr_sme_result_free(r);
+    /* both at once, each given twenty times (a set, not a list: the type
+     * guard's exclusions repeat): the B mapping is gone as above */
+    cdsr_sme_pair_t many[40];
+    for (int i = 0; i < 40; i++)
+        many[i] = i % 2 ? exc2 : exc;
+    o.excluded = many;
+    o.nexcluded = 40;
+    r = match(b, t, &o);
+    assert_true(cdsr_sme_result_nmappings(r) > 0);
+    for (int i = 0; i < cdsr_sme_result_nmappings(r); i++) {
+        assert_null(cdsr_sme_mapping_target_of(cdsr_sme_result_mapping(r, i), "B"));
+        assert_null(cdsr_sme_mapping_target_of(cdsr_sme_result_mapping(r, i), "(on B Y)"));
+    }
+    assert_string_equal(cdsr_sme_mapping_target_of(cdsr_sme_result_mapping(r, 0), "A"), "P");
+    cdsr_sme_result_free(r);
     cdsr_sme_case_free(b);
     cdsr_sme_case_free(t);
 }

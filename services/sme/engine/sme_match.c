@@ -83,10 +83,17 @@ static int map_put(sme_ctx_t *x, int b, int t, int v)
 
 /* ---- constraints ---- */
 
-static int cmp_u64(const void *a, const void *b)
+/* The excluded pairs: a set open-addressed on the pair key, asked for
+ * every candidate pair (a bsearch there took a tenth of a query's time
+ * with the type guard's thousands of exclusions). */
+#define EXCL_EMPTY UINT64_MAX /* no pair: item indices are below 2^31 */
+
+static size_t excl_slot(const sme_ctx_t *x, uint64_t k)
 {
-    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
-    return x < y ? -1 : x > y;
+    size_t h = (size_t)sme_mix64(k) & (x->excl_cap - 1);
+    while (x->excl[h] != EXCL_EMPTY && x->excl[h] != k)
+        h = (h + 1) & (x->excl_cap - 1);
+    return h;
 }
 
 static bool pair_allowed(const sme_ctx_t *x, int b, int t)
@@ -97,9 +104,9 @@ static bool pair_allowed(const sme_ctx_t *x, int b, int t)
         return false;
     if (x->req_b_of_t[t] >= 0 && x->req_b_of_t[t] != b)
         return false;
-    if (x->nexcl) {
+    if (x->excl_b[b]) {
         uint64_t k = pair_key(b, t);
-        if (bsearch(&k, x->excl, (size_t)x->nexcl, sizeof k, cmp_u64))
+        if (x->excl[excl_slot(x, k)] == k)
             return false;
     }
     return true;
@@ -498,6 +505,7 @@ void cdsr_sme_ctx_free(sme_ctx_t *x)
     free(x->req_t_of_b);
     free(x->req_b_of_t);
     free(x->excl);
+    free(x->excl_b);
     free(x->must);
     free(x->bstamp);
     free(x->bmark);
@@ -546,9 +554,15 @@ static int setup_constraints(sme_ctx_t *x, char *err)
     memset(x->req_t_of_b, 0xff, ((size_t)x->base->nitems + 1) * sizeof(int));
     memset(x->req_b_of_t, 0xff, ((size_t)x->target->nitems + 1) * sizeof(int));
     x->must = malloc(((size_t)o->nmust_map + o->nrequired + 1) * sizeof *x->must);
-    x->excl = malloc(((size_t)o->nexcluded + 1) * sizeof *x->excl);
-    if (!x->must || !x->excl)
+    x->excl_cap = 16;
+    while (x->excl_cap < 2 * (size_t)o->nexcluded + 2)
+        x->excl_cap *= 2;
+    x->excl = malloc(x->excl_cap * sizeof *x->excl);
+    x->excl_b = calloc((size_t)x->base->nitems + 1, 1);
+    if (!x->must || !x->excl || !x->excl_b)
         return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+    for (size_t i = 0; i < x->excl_cap; i++)
+        x->excl[i] = EXCL_EMPTY;
     for (int i = 0; i < o->nrequired; i++) {
         int b = resolve_item(x->base, o->required[i].base, "required correspondence", "base", err);
         if (b < 0)
@@ -570,9 +584,11 @@ static int setup_constraints(sme_ctx_t *x, char *err)
         int t = resolve_item(x->target, o->excluded[i].target, "excluded correspondence", "target", err);
         if (t < 0)
             return t;
-        x->excl[x->nexcl++] = pair_key(b, t);
+        size_t h = excl_slot(x, pair_key(b, t));
+        x->nexcl += x->excl[h] == EXCL_EMPTY;
+        x->excl[h] = pair_key(b, t);
+        x->excl_b[b] = 1;
     }
-    qsort(x->excl, (size_t)x->nexcl, sizeof *x->excl, cmp_u64);
     x->constrained = o->nrequired > 0 || x->nexcl > 0;
     for (int i = 0; i < o->nmust_map; i++) {
         int b = resolve_item(x->base, o->must_map[i], "must-map entity", "base", err);

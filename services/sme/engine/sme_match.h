@@ -47,7 +47,8 @@ typedef struct {
     int *kids; int nkids, kids_cap;
     /* constraints */
     int *req_t_of_b, *req_b_of_t;
-    uint64_t *excl; int nexcl;
+    uint64_t *excl; int nexcl; size_t excl_cap; /* a set (sme_match.c) */
+    unsigned char *excl_b;             /* base item -> it has an excluded pair */
     int *must; int nmust;              /* base items that must be mapped */
     bool constrained;                  /* any required or excluded pair */
     /* scratch for consistency and kernels */
