@@ -52,6 +52,8 @@ static const char USAGE[] =
     "                      only to its own type), for comparison\n"
     "  --no-fallbacks      transfer without the fallback for anchors a mapping leaves\n"
     "                      unplaced (such a base answers no-mapping), for comparison\n"
+    "  --orientations N    SME matches N of a base's 8 orientations, the best by\n"
+    "                      pre-score (1-8; default cdsr-sme's, 4), for comparison\n"
     "  --taught-from hand|drawing  the bases' regions: the world's hand-written\n"
     "                      boundaries (default), or re-made from the annotators'\n"
     "                      drawings (cdsr-library --from-annotations; services/sme/\n"
@@ -219,7 +221,7 @@ int main(int argc, char **argv)
 {
     cdsr_heap_keep(CDSR_HEAP_KEEP_SME); /* matches one after another: heap.h */
     enum { O_SOURCE = 1, O_WORLDS, O_TARGETS, O_LIBRARY, O_JSON, O_CSV, O_MD, O_FIGURES, O_SAMPLE, O_WORST, O_SEED,
-           O_QUIET, O_HELP, O_CHECK, O_JOBS, O_CASE_OUT, O_UNTIL, O_MACFAC, O_NO_KINDS, O_NO_FALLBACKS, O_TAUGHT, O_BASES_OUT };
+           O_QUIET, O_HELP, O_CHECK, O_JOBS, O_CASE_OUT, O_UNTIL, O_MACFAC, O_NO_KINDS, O_NO_FALLBACKS, O_TAUGHT, O_BASES_OUT, O_ORIENT };
     static const struct option longopts[] = {
         {"source", required_argument, 0, O_SOURCE},   {"worlds", required_argument, 0, O_WORLDS},
         {"targets", required_argument, 0, O_TARGETS}, {"library", required_argument, 0, O_LIBRARY},
@@ -231,6 +233,7 @@ int main(int argc, char **argv)
         {"jobs", required_argument, 0, O_JOBS},       {"case-out", required_argument, 0, O_CASE_OUT},
         {"tour-until-us", required_argument, 0, O_UNTIL}, {"macfac", no_argument, 0, O_MACFAC},
         {"no-kinds", no_argument, 0, O_NO_KINDS},         {"no-fallbacks", no_argument, 0, O_NO_FALLBACKS},
+        {"orientations", required_argument, 0, O_ORIENT},
         {"taught-from", required_argument, 0, O_TAUGHT},  {"bases-out", required_argument, 0, O_BASES_OUT},
         {0, 0, 0, 0}};
     const char *worlds = "data/worlds", *targets_dir = NULL, *library_dir = NULL, *json = NULL, *csv = NULL,
@@ -242,6 +245,7 @@ int main(int argc, char **argv)
     cdsr_eval_pipeline_options_default(&po);
     progress_t pg = {isatty(2), false, "eval", now_s()};
     bool check_chosen = false, macfac = false, no_kinds = false, no_fallbacks = false, from_drawings = false;
+    int orientations = 0; /* the transfer's default */
     int jobs = 1;
     const char *case_out = NULL, *bases_out = NULL;
     int c;
@@ -282,6 +286,15 @@ int main(int argc, char **argv)
         case O_MACFAC: macfac = true; break;
         case O_NO_KINDS: no_kinds = true; break;
         case O_NO_FALLBACKS: no_fallbacks = true; break;
+        case O_ORIENT: {
+            char *end;
+            orientations = (int)strtol(optarg, &end, 10);
+            if (*end || orientations < 1 || orientations > 8) {
+                fprintf(stderr, "cdsr-eval: --orientations: expected 1 to 8, got '%s'\n", optarg);
+                return 2;
+            }
+            break;
+        }
         case O_TAUGHT:
             if (strcmp(optarg, "hand") != 0 && strcmp(optarg, "drawing") != 0) {
                 fprintf(stderr, "cdsr-eval: --taught-from: expected hand or drawing, got '%s'\n", optarg);
@@ -385,7 +398,7 @@ int main(int argc, char **argv)
     cdsr_eval_macfac_t mf;
     cdsr_eval_macfac_init(&mf);
     cdsr_eval_run_options_t opt = {bases_are_cases ? NULL : &bases, run_instance, run_progress, &ru, check_chosen, 0,
-                                   macfac ? &mf : NULL, no_kinds, no_fallbacks};
+                                   macfac ? &mf : NULL, no_kinds, no_fallbacks, orientations};
     int ninst = cdsr_eval_run(tgt, &lib, &opt, &res, err, sizeof err);
     if (ninst < 0) {
         fprintf(stderr, "cdsr-eval: %s\n", err);

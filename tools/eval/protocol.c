@@ -168,6 +168,36 @@ static bool query_agrees(const cdsr_library_t *lib, const cdsr_eval_room_t *room
     return true;
 }
 
+/* The chosen base as the query path chooses it: the rule over the bases
+ * cdsr_transfer_find() matches (every candidate, or MAC's first
+ * retrieve_k), as an index into allp, the ncand candidates' transfers in
+ * library order (entry_of: their library entries); -1 when none answers,
+ * or out of memory (*oom). */
+static int choose_as_queried(const cdsr_library_t *lib, const cdsr_case_t *target, const char *type,
+                             const cdsr_transfer_options_t *topt, const int *entry_of,
+                             const cdsr_transfer_result_t *const *allp, int ncand, bool *oom)
+{
+    int *sel = malloc(((size_t)lib->nentries + 1) * sizeof *sel), *idx = malloc(((size_t)ncand + 1) * sizeof *idx);
+    const cdsr_transfer_result_t **subr = malloc(((size_t)ncand + 1) * sizeof *subr);
+    int nsel = sel && idx && subr ? cdsr_transfer_select_bases(lib, target, type, NULL, topt, sel) : -1;
+    int n = 0, pick = -1;
+    *oom = nsel < 0;
+    for (int i = 0; i < nsel; i++)
+        for (int j = 0; j < ncand; j++)
+            if (entry_of[j] == sel[i]) {
+                idx[n] = j;
+                subr[n++] = allp[j];
+                break;
+            }
+    if (!*oom)
+        pick = cdsr_transfer_choose(subr, n, topt, NULL);
+    pick = pick >= 0 ? idx[pick] : -1;
+    free(sel);
+    free(idx);
+    free(subr);
+    return pick;
+}
+
 /* The kinds of things (the `class` statements of the type library the
  * targets' world files use, data/types.txt), as the query path has them
  * (cdsr-sme reads the one beside its library): malloc'd, NULL when none. */
@@ -238,11 +268,14 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
             topt.target_key = i + 1;
             topt.kinds = o && o->no_kinds ? NULL : kinds;
             topt.fallbacks = !(o && o->no_fallbacks);
+            if (o && o->orientations > 0)
+                topt.orient_tries = o->orientations;
             /* transferred: every other taught room with the type. The chosen
              * base is the query path's rule (cdsr_transfer_choose) applied to
-             * these same transfers, in library order, which is the order of
-             * this loop; cdsr_transfer_find() would run every match a second
-             * time. test/eval checks that the two agree. */
+             * these same transfers of the bases the query path matches (MAC's
+             * first retrieve_k, choose_as_queried), in library order, which
+             * is the order of this loop; cdsr_transfer_find() would run every
+             * match a second time. test/eval checks that the two agree. */
             memset(view, 0, sizeof *view);
             view->target = room;
             view->region_type = type;
@@ -267,7 +300,12 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
                 ncand++;
                 if (!ok && tb->status == CDSR_TRANSFER_INTERNAL_ERROR) snprintf(chosen_status, sizeof chosen_status, "%s", st);
             }
-            int pick = rc ? -1 : cdsr_transfer_choose(allp, ncand, &topt, NULL);
+            bool oom = false;
+            int pick = rc ? -1 : choose_as_queried(lib, &room->target, type, &topt, entry_of, allp, ncand, &oom);
+            if (oom) {
+                snprintf(err, errlen, "choosing a base: out of memory");
+                rc = -1;
+            }
             if (!rc && o && o->macfac) {
                 int nann = 0;
                 for (int a = 0; a < w->nannotations; a++)

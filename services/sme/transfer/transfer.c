@@ -178,14 +178,12 @@ static bool is_candidate(const cdsr_library_entry_t *e, void *user)
 
 static int by_int(const void *a, const void *b) { return (*(const int *)a > *(const int *)b) - (*(const int *)a < *(const int *)b); }
 
-/* The candidate bases SME matches, as indices into lib->entries in library
- * order (sel has room for every entry): all of them, or with
- * opt->retrieve_k > 0 and more candidates than that, the retrieve_k MAC
- * ranks first (retrieve.h; the cache keeps the library's vectors). Returns
- * how many, or -1 out of memory. */
-static int select_bases(const cdsr_library_t *lib, const cdsr_case_t *target, const char *type, const char *only,
-                        const cdsr_transfer_options_t *opt, int *sel)
+/* The cache keeps the library's vectors. */
+int cdsr_transfer_select_bases(const cdsr_library_t *lib, const cdsr_case_t *target, const char *type,
+                               const char *only, const cdsr_transfer_options_t *opt, int *sel)
 {
+    if (only && !only[0])
+        only = NULL;
     select_t s = {type, only, opt};
     int n = 0;
     for (int i = 0; i < lib->nentries; i++)
@@ -279,9 +277,9 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
     }
     const char *only = named ? base_room : NULL;
     /* The bases SME will match, in library order: every candidate, or
-     * MAC's retrieve_k most similar (select_bases). */
+     * MAC's retrieve_k most similar. */
     int *sel = malloc((size_t)lib->nentries * sizeof *sel);
-    int nsel = sel ? select_bases(lib, target, type, only, opt, sel) : -1;
+    int nsel = sel ? cdsr_transfer_select_bases(lib, target, type, only, opt, sel) : -1;
     /* Every selected base's result is kept (each is ~25 KB) for the choice
      * rule, which may look at all of them (cdsr_transfer_choose). */
     int cap = nsel > 0 ? nsel : 1;

@@ -70,13 +70,20 @@ typedef enum {
                                            (cdsr_transfer_choose) */
 } cdsr_transfer_choice_t;
 
-/* MAC/FAC's default k, measured with `cdsr-eval --source truth --macfac`
- * (86 instances, the dataset's library, each room and its copies excluded):
- * the choice from MAC's first k equals the exhaustive one on 59% of the
- * instances at k = 1, 95.3% at 4, 98.8% at 6 to 10 (chosen p .621 r .525
- * against .628 / .519) and 100% from 12, the smallest k whose precision
- * and recall are the exhaustive ones. Other scores measured worse at
- * small k (k = 4: cosine alone 66%, pre-score alone 93%). */
+/* MAC/FAC's default k: the smallest k at which the choice from MAC's first
+ * k has the chosen precision and recall of the exhaustive one, or better,
+ * on both map sources and with the bases taught by hand and from drawings
+ * (`cdsr-eval --source truth|pipeline [--taught-from drawing] --macfac`,
+ * the dataset's library, each room and its copies excluded). 2026-12-22,
+ * 110 instances: taught by hand, k = 8 would do (truth 99.1% of the
+ * choices, p .714 r .537 against .713 / .537; pipeline 99.1%, p .719 r .502,
+ * the exhaustive ones), and halve a first answer's median (cdsr-bench-first,
+ * idle: p50 98 -> 54-70 ms); taught from drawings, truth k = 8 chooses as
+ * all do on 97.3% but at p .641 r .549 against .659 / .554, k = 10 at
+ * p .654 (pipeline: 94.5% at 8, p .633 against .636), and only k = 12
+ * keeps them (100%, both sources). On 86 instances, by hand, it
+ * was 12 too. Other scores measured worse at small k (k = 4: cosine alone
+ * 66%, pre-score alone 93%). */
 #define CDSR_TRANSFER_RETRIEVE_K 12
 
 /* Bases compared by cdsr_transfer_choose(); more are compared by score alone. */
@@ -188,6 +195,15 @@ typedef struct {
     char how[512];                    /* which substitutes and fallback the answer used ("" for none);
                                          cdsr_transfer_find's message ends with it */
 } cdsr_transfer_result_t;
+
+/* The bases cdsr_transfer_find() matches for type in target (base_room
+ * NULL or "" for every room that has it), as indices into lib->entries in
+ * library order, into sel (room for lib->nentries): every candidate, or
+ * with opt->retrieve_k > 0 and more candidates than that, the retrieve_k
+ * MAC ranks first (retrieve.h). Returns how many, or -1 out of memory. The
+ * evaluation chooses among the same ones. */
+int cdsr_transfer_select_bases(const cdsr_library_t *lib, const cdsr_case_t *target, const char *type,
+                               const char *base_room, const cdsr_transfer_options_t *opt, int *sel);
 
 /* Finds type in target by analogy with the library (base_room NULL or ""
  * for every room that has it). Returns out->status. */
