@@ -1324,10 +1324,10 @@ static void test_turned_and_mirrored(void **state)
     free(tt);
 }
 
-/* A case keeps its colour refinement after a match (sme_sig.c) and drops
- * it when a fact is added: a target grown after its first match maps as
- * a freshly parsed copy of it does (the whole 4 x 5 grid onto itself,
- * 0.0085 a fact), not by the colours of its first half. */
+/* A target keeps its colour refinement after a match (sme_sig.c; a base
+ * does not) and drops it when a fact is added: a target grown after its
+ * first match maps as a freshly parsed copy of it does (the whole 4 x 5
+ * grid onto itself, 0.0085 a fact), not by the colours of its first half. */
 static void test_signature_kept(void **state)
 {
     (void)state;
@@ -1341,7 +1341,7 @@ static void test_signature_kept(void **state)
     cdsr_sme_case_t *b = parse(bt), *t = parse(half), *whole = parse(tt);
     assert_null(atomic_load(&t->sig));
     cdsr_sme_result_free(match(b, t, NULL));
-    assert_non_null(atomic_load(&b->sig));
+    assert_null(atomic_load(&b->sig));
     assert_non_null(atomic_load(&t->sig));
     char err[CDSR_SME_ERROR_MAX], line[256];
     for (const char *p = rest; *p;) {

@@ -78,10 +78,9 @@ struct cdsr_sme_case {
     int nfacts, facts_cap;
     int nentities;
     /* The colour refinement of the items (sme_sig.c), a function of the
-     * case alone: made by the first match, kept for the next (a library
-     * room is matched against every query, a query against every base),
-     * dropped when an item is added. Atomic: two threads may match one
-     * case at once. */
+     * case alone: made by the first match the case is the target of, kept
+     * for the next (a query is matched against every base), dropped when
+     * an item is added. Atomic: two threads may match one case at once. */
     _Atomic(struct sme_sig_case *) sig;
 };
 

@@ -17,9 +17,9 @@
  * of an MH is a structural fingerprint of its two items' last colours, the
  * tie-break of last resort before creation order.
  *
- * Cost: O(rounds x (items + argument slots)) per case, once (the colours
- * are kept with the case, sme_internal.h), and a merge of two sorted
- * feature lists per pair of entity colours and round, each match. */
+ * Cost: O(rounds x (items + argument slots)) per case (a target's once:
+ * its colours are kept with it, sme_internal.h), and a merge of two
+ * sorted feature lists per pair of entity colours and round, each match. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -227,23 +227,30 @@ static int memo_common(sig_memo_t *memo, size_t cap, int r, uint64_t cb, uint64_
 
 int cdsr_sme_signatures(sme_ctx_t *x)
 {
-    const sme_sig_case_t *pb = case_signature(x->base), *pt = case_signature(x->target);
-    if (!pb || !pt)
+    /* The target's colours are kept (a query is matched against every
+     * base in four orientations), a base's made for this match: kept too,
+     * a library of 1,000 rooms held 50 MB more of them (cdsr-bench-first)
+     * and first answers were no faster. */
+    const sme_sig_case_t *pt = case_signature(x->target);
+    sme_sig_case_t own;
+    bool made = x->base != x->target;
+    if (!pt || (made && sig_case(x->base, &own) != 0))
         return -1;
-    const sme_sig_case_t B = *pb, T = *pt;
+    const sme_sig_case_t B = made ? own : *pt, T = *pt;
     x->aff = malloc(((size_t)x->nmhs + 1) * sizeof *x->aff);
     x->shash = malloc(((size_t)x->nmhs + 1) * sizeof *x->shash);
-    if (!x->aff || !x->shash)
-        return -1;
-    const uint64_t *bl = B.col + (size_t)SIG_ROUNDS * B.n, *tl = T.col + (size_t)SIG_ROUNDS * T.n;
+    sig_memo_t *memo = NULL;
     size_t nent = 0, cap = 16;
+    if (!x->aff || !x->shash)
+        goto out;
+    const uint64_t *bl = B.col + (size_t)SIG_ROUNDS * B.n, *tl = T.col + (size_t)SIG_ROUNDS * T.n;
     for (int m = 0; m < x->nmhs; m++)
         nent += x->mhs[m].type == MH_ENTITY;
     while (cap < 2 * SIG_ROUNDS * nent + 2)
         cap *= 2;
-    sig_memo_t *memo = calloc(cap, sizeof *memo);
+    memo = calloc(cap, sizeof *memo);
     if (!memo)
-        return -1;
+        goto out;
     /* children before parents: MH ids are a topological order */
     for (int m = 0; m < x->nmhs; m++) {
         const sme_mh_t *h = &x->mhs[m];
@@ -262,6 +269,9 @@ int cdsr_sme_signatures(sme_ctx_t *x)
         }
         x->aff[m] = a;
     }
+out:
     free(memo);
-    return 0;
+    if (made)
+        sig_free(&own);
+    return memo ? 0 : -1;
 }
