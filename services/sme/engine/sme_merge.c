@@ -146,7 +146,7 @@ static bool mh_ok(const sme_ctx_t *x, int m)
     return x->bpart[h->b] < 0 && x->tpart[h->t] < 0;
 }
 
-static bool kernel_ok(const sme_ctx_t *x, int k)
+static inline bool kernel_ok(const sme_ctx_t *x, int k)
 {
     const sme_kernel_t *K = &x->kernels[k];
     for (int i = 0; i < K->n; i++)
@@ -157,7 +157,7 @@ static bool kernel_ok(const sme_ctx_t *x, int k)
 
 /* A free kernel still consistent with the mapping; one that is not is
  * marked dead, never checked again. */
-static bool kernel_live(sme_ctx_t *x, int k)
+static inline bool kernel_live(sme_ctx_t *x, int k)
 {
     if (x->kstate[k] != K_FREE)
         return false;
