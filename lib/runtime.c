@@ -219,6 +219,8 @@ void cdsr_runtime_count_out(cdsr_runtime_t *rt) { rt->counters.msgs_out++; }
 
 void cdsr_runtime_sequence(cdsr_runtime_t *rt, const char *channel, int64_t seq)
 {
+    if (seq < 0)
+        return; /* not a number any publisher of ours sends */
     int i = 0;
     while (i < rt->nseq && strcmp(rt->seq[i].channel, channel) != 0)
         i++;
@@ -227,8 +229,13 @@ void cdsr_runtime_sequence(cdsr_runtime_t *rt, const char *channel, int64_t seq)
             return;
         snprintf(rt->seq[i].channel, sizeof rt->seq[i].channel, "%s", channel);
         rt->nseq++;
-    } else if (seq > rt->seq[i].last + 1) {
-        rt->counters.dropped += seq - rt->seq[i].last - 1;
+    } else {
+        /* Both numbers are non-negative, so the difference cannot overflow.
+         * The bound keeps garbage from wrapping the counter negative, which
+         * would make every heartbeat invalid to its receivers. */
+        int64_t skipped = seq - rt->seq[i].last - 1;
+        if (skipped > 0 && skipped <= CDSR_RUNTIME_GAP_MAX)
+            rt->counters.dropped += skipped;
     }
     rt->seq[i].last = seq;
 }

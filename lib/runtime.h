@@ -72,11 +72,15 @@ lcm_subscription_t *cdsr_runtime_subscribe(cdsr_runtime_t *rt, const char *chann
 
 void cdsr_runtime_count_in(cdsr_runtime_t *rt);
 void cdsr_runtime_count_out(cdsr_runtime_t *rt);
-/* A message numbered seq arrived on channel: a jump past the number after
- * the last one counts the numbers skipped as lost (the heartbeat's dropped);
- * a number not above the last starts the stream anew (its publisher
- * restarted), as does the first. Tracks at most 16 channels; further ones
- * are not counted. */
+/* A valid message numbered seq arrived on channel: a jump past the number
+ * after the last one counts the numbers skipped as lost (the heartbeat's
+ * dropped); a number not above the last starts the stream anew (its
+ * publisher restarted), as does the first, and so does a jump of more than
+ * CDSR_RUNTIME_GAP_MAX (no publisher of ours sends that many; the number is
+ * another stream's, or garbage). A negative number is ignored. Tracks at
+ * most 16 channels; further ones are not counted. Call it only once the
+ * message is known valid: an invalid one's number says nothing of losses. */
+#define CDSR_RUNTIME_GAP_MAX ((int64_t)INT32_MAX)
 void cdsr_runtime_sequence(cdsr_runtime_t *rt, const char *channel, int64_t seq);
 /* A message was dropped as invalid: counted, logged once per channel. */
 void cdsr_runtime_invalid(cdsr_runtime_t *rt, const char *channel, const char *why);

@@ -112,7 +112,6 @@ static void handle_map(const lcm_recv_buf_t *rbuf, const char *channel, void *us
         cdsr_runtime_invalid(s->rt, channel, why);
         return;
     }
-    cdsr_runtime_sequence(s->rt, channel, msg.seq);
     /* Converted into the pending map only when valid: a bad MAP leaves the
      * previous one in place. */
     if (cdsr_validate_map(&msg, why, sizeof why) != 0 || cdsr_map_from_msg(&msg, s->scratch, why, sizeof why) != 0) {
@@ -120,6 +119,7 @@ static void handle_map(const lcm_recv_buf_t *rbuf, const char *channel, void *us
         cdsr_wire_cleanup(&cdsr_wire_cdsr_map_msg_t, &msg);
         return;
     }
+    cdsr_runtime_sequence(s->rt, channel, msg.seq);
     cdsr_map_t *t = s->map;
     s->map = s->scratch;
     s->scratch = t;

@@ -243,6 +243,30 @@ static void test_sequence_gaps_count_as_dropped(void **state)
     cdsr_runtime_destroy(rt);
 }
 
+/* Numbers no publisher sends (a crafted or corrupted message) neither count
+ * as losses nor wrap the counter negative, which would make every
+ * heartbeat invalid to its receivers. */
+static void test_sequence_garbage_numbers(void **state)
+{
+    (void)state;
+    cdsr_runtime_t *rt = memq_runtime();
+    cdsr_runtime_sequence(rt, "MAP", 1);
+    cdsr_runtime_sequence(rt, "MAP", INT64_MAX); /* a jump past CDSR_RUNTIME_GAP_MAX: a new stream */
+    cdsr_runtime_sequence(rt, "MAP", -5);        /* ignored */
+    cdsr_runtime_sequence(rt, "MAP", 1);
+    cdsr_runtime_sequence(rt, "MAP", INT64_MIN);
+    cdsr_runtime_sequence(rt, "MAP", 2);
+    assert_int_equal(cdsr_runtime_counters(rt).dropped, 0);
+    cdsr_runtime_sequence(rt, "MAP", 2 + 1 + CDSR_RUNTIME_GAP_MAX); /* the largest gap still counted */
+    assert_int_equal(cdsr_runtime_counters(rt).dropped, CDSR_RUNTIME_GAP_MAX);
+    for (int64_t k = 0; k < 5; k++) { /* restart at 1, then jump: five more full gaps */
+        cdsr_runtime_sequence(rt, "MAP", 1);
+        cdsr_runtime_sequence(rt, "MAP", 2 + CDSR_RUNTIME_GAP_MAX);
+    }
+    assert_int_equal(cdsr_runtime_counters(rt).dropped, 6 * (int64_t)CDSR_RUNTIME_GAP_MAX);
+    cdsr_runtime_destroy(rt);
+}
+
 static void on_heartbeat(const lcm_recv_buf_t *rb, const char *ch, const cdsr_status_t *m, void *user)
 {
     (void)rb;
@@ -317,6 +341,7 @@ int main(void)
         cmocka_unit_test(test_query_and_case_validation),
         cmocka_unit_test(test_teach_validation),
         cmocka_unit_test(test_sequence_gaps_count_as_dropped),
+        cmocka_unit_test(test_sequence_garbage_numbers),
         cmocka_unit_test(test_heartbeat_names_the_host),
         cmocka_unit_test(test_heartbeat_outside_the_loop),
     };

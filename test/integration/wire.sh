@@ -18,20 +18,25 @@ field() {
   awk -v s="$1" -v k="$2" '$1 == s { v = ""; for (i = 2; i < NF && v == ""; i++) if ($i == k) v = $(i + 1) }
                            END { print v }' <<<"$status"
 }
+count() { local v; v=$(field "$1" "$2"); echo "${v:-0}"; } # 0 when not heard
 
 check "cdsr-launch start" "$ROOT/tools/cdsr-launch" start --world "$WORLD"
 declare -A receives=([cdsr-sim]="SIM_CMD" [cdsr-slam]="LASER ODOMETRY DETECTIONS" [cdsr-qsr]="MAP"
                      [cdsr-sme]="QSR_CASE REGION_QUERY REGION_TEACH")
 services="cdsr-sim cdsr-slam cdsr-qsr cdsr-sme"
-declare -A before sent busy
+declare -A before lost sent busy
 snapshot
-for s in $services; do before[$s]=$(field "$s" invalid); sent[$s]=0; done
+for s in $services; do before[$s]=$(field "$s" invalid); lost[$s]=$(field "$s" dropped); sent[$s]=0; done
 echo "$status" | sed 's/^/# before: /'
 
+# Each run sends other random messages; the seed printed reproduces a run.
+seed=${CDSR_WIRE_SEED:-$RANDOM}
+echo "# seed $seed (CDSR_WIRE_SEED=$seed repeats this run's messages)"
 # send SERVICE CHANNEL KIND COUNT: adds what was sent to SERVICE's tally.
 send() {
   local n rc
-  n=$("$SEND" "$2" "$3" "$4" --seed "$RANDOM" 2>> "$CDSR_RUN_DIR/send.err"); rc=$?
+  seed=$((seed + 1))
+  n=$("$SEND" "$2" "$3" "$4" --seed "$seed" 2>> "$CDSR_RUN_DIR/send.err"); rc=$?
   [ "$rc" -eq 3 ] && return 0 # the type has no count or string
   [ "$rc" -eq 0 ] || not_ok "cdsr-wire-send $2 $3 $4 (exit $rc, sent ${n:-0})"
   sent[$1]=$((${sent[$1]} + ${n:-0}))
@@ -46,11 +51,18 @@ done
 sleep 1.5
 snapshot
 echo "$status" | sed 's/^/# after: /'
+# A service whose heartbeat is not heard reads as "none", and fails.
 for s in $services; do
-  got=$(( $(field "$s" invalid) - ${before[$s]:-0} ))
-  check "$s counted $got invalid of the ${sent[$s]} sent on ${receives[$s]}" test "$got" -eq "${sent[$s]}"
+  got=$(field "$s" invalid)
+  check "$s counted ${got:-none} invalid, ${before[$s]} before and ${sent[$s]} sent on ${receives[$s]}" \
+    test "${got:-none}" = "$((${before[$s]:-0} + ${sent[$s]}))"
+  # An invalid message's sequence number (MAP) says nothing of losses:
+  # counted as one, a garbage number once wrapped the counter negative and
+  # every later heartbeat was dropped as invalid.
+  check "... and no message lost (dropped ${lost[$s]} -> $(field "$s" dropped))" \
+    test "$(field "$s" dropped)" = "${lost[$s]:-0}"
   check "$s is still running" kill -0 "$(cat "$CDSR_RUN_DIR/$s.pid")"
-  busy[$s]=$(( $(field "$s" in) + $(field "$s" out) ))
+  busy[$s]=$(( $(count "$s" in) + $(count "$s" out) ))
 done
 check "cdsr-qsr logged the first bad MAP by its field" \
   grep -q "invalid message on MAP: segments count 2147483647 > MAX_SEGMENTS 4096" "$CDSR_RUN_DIR/cdsr-qsr.log"
@@ -64,7 +76,7 @@ check "cdsr-sme still answers a REGION_QUERY (exit $rc)" test "$rc" -le 1
 sleep 2
 snapshot
 for s in $services; do
-  now=$(( $(field "$s" in) + $(field "$s" out) ))
+  now=$(( $(count "$s" in) + $(count "$s" out) ))
   check "$s still handles messages (in+out ${busy[$s]} -> $now)" test "$now" -gt "${busy[$s]}"
 done
 
