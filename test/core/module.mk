@@ -5,6 +5,7 @@ $(eval $(call unit_test,anchor_derived,test/core/test_anchor_derived.c,$(LIB_cds
 $(eval $(call unit_test,json,test/core/test_json.c,$(LIB_cdsr_core)))
 $(eval $(call unit_test,file,test/core/test_file.c,$(LIB_cdsr_core)))
 $(eval $(call unit_test,heap,test/core/test_heap.c,$(LIB_cdsr_core)))
+$(eval $(call unit_test,outline,test/core/test_outline.c,$(LIB_cdsr_core),-lm))
 $(eval $(call unit_test,runtime,test/core/test_runtime.c,$(SERVICE_LIBS),$(SERVICE_LDFLAGS)))
 $(eval $(call unit_test,wire,test/core/test_wire.c,$(SERVICE_LIBS),$(SERVICE_LDFLAGS)))
 # The layout of the module.mk files and the libraries' exported names (no bus).
