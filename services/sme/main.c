@@ -78,6 +78,10 @@ static void usage(FILE *f)
             "  --no-fallbacks     a base whose mappings leave an anchor unplaced fails, rather\n"
             "                     than answering with the anchor carried through the mapped\n"
             "                     objects around it (at lower confidence, said in the message)\n"
+            "  --no-combine       answer the chosen base's own polygon; by default, when three\n"
+            "                     or more bases answer, the answer is theirs combined: the area\n"
+            "                     most of them cover, as large as their median answer (the\n"
+            "                     message says so; README, Asking for regions)\n"
             "  --exclude-base ROOM never use library room ROOM, nor its turned or mirrored\n"
             "                     copies (ROOM-rotDDD, ROOM-mirror), as a base (e.g. the\n"
             "                     room being shown, so its own taught regions do not answer)\n"
@@ -353,7 +357,7 @@ int main(int argc, char **argv)
         {"no-type-guard", no_argument, NULL, 'g'},   {"orientations", required_argument, NULL, 'o'},
         {"retrieve", required_argument, NULL, 'r'},  {"types", required_argument, NULL, 't'},
         {"no-fallbacks", no_argument, NULL, 'f'},    {"min-iou", required_argument, NULL, 'i'},
-        {NULL, 0, NULL, 0}};
+        {"no-combine", no_argument, NULL, 'C'},      {NULL, 0, NULL, 0}};
     const char *types_path = NULL;
     int o;
     while ((o = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -424,6 +428,9 @@ int main(int argc, char **argv)
         case 'f':
             s->topt.fallbacks = false;
             break;
+        case 'C':
+            s->topt.combine = false;
+            break;
         case 'i':
             s->min_iou = strtod(optarg, &end);
             if (*end || !(s->min_iou >= 0 && s->min_iou <= 1)) {
@@ -485,12 +492,12 @@ int main(int argc, char **argv)
     cdsr_runtime_subscribe(s->rt, "REGION_TEACH", handle_teach, s);
     const char *types[8];
     int nt = cdsr_library_types(&s->lib, types, 8);
-    CDSR_INFO("ready: library %s, %d taught rooms, %d region types; kinds from %s; choose %s, budget %lld ms",
+    CDSR_INFO("ready: library %s, %d taught rooms, %d region types; kinds from %s; choose %s%s, budget %lld ms",
               libdir, s->lib.nentries, nt, s->topt.kinds ? s->topt.kinds->path : "nowhere",
               s->topt.choice == CDSR_TRANSFER_CHOOSE_FIRST       ? "first"
               : s->topt.choice == CDSR_TRANSFER_CHOOSE_CONSENSUS ? "consensus"
                                                                  : "best",
-              (long long)(s->topt.budget_us / 1000));
+              s->topt.combine ? " and combine" : "", (long long)(s->topt.budget_us / 1000));
     rc = cdsr_runtime_run(s->rt, NULL, s, 100);
     cdsr_runtime_destroy(s->rt);
     cdsr_transfer_cache_free(s->topt.cache);

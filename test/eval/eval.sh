@@ -20,16 +20,17 @@ check "a truth run on data/worlds exits 0" test $? = 0
 sed -n '1,8p' "$D/t.txt" | sed 's/^/# /'
 check "it prints both tables with the paper's numbers" \
   bash -c "grep -q '^Table 1' '$D/t.txt' && grep -q '^Table 2' '$D/t.txt' && grep -q 'p=.47 σ=.37, r=.46 σ=.38' '$D/t.txt'"
-check "the chosen column is what the query path answers" grep -q "agrees with the chosen column on \([0-9]*\) of \1 instances" "$D/t.txt"
+check "the chosen and combined columns are what the query path answers" \
+  grep -q "agrees with the chosen and combined columns on \([0-9]*\) of \1 instances" "$D/t.txt"
 python3 - "$D/t.json" "$D/t.csv" > "$D/shape.txt" <<'PY'
 import csv, json, sys
 j = json.load(open(sys.argv[1]))
 rows = list(csv.DictReader(open(sys.argv[2])))
 keys = ("p", "p_sd", "r", "r_sd", "n")
-ok = j["source"] == "truth" and all(all(k in j[kind] for k in keys) for kind in ("transferred", "chosen", "manual", "room"))
+ok = j["source"] == "truth" and all(all(k in j[kind] for k in keys) for kind in ("transferred", "chosen", "combined", "manual", "room"))
 ok = ok and all(all(k in v[kind] for k in keys) for v in j["by_type"].values() for kind in ("transferred", "manual", "room"))
 print("shape", int(ok))
-n = sum(j[k]["n"] for k in ("transferred", "chosen", "manual", "room"))
+n = sum(j[k]["n"] for k in ("transferred", "chosen", "combined", "manual", "room"))
 print("rows", int(n == len(rows) and n > 0))
 tr = [r for r in rows if r["kind"] == "transferred"]
 mean = sum(float(r["p"]) for r in tr) / len(tr)

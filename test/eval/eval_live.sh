@@ -10,7 +10,8 @@
 #     same facts, strengths and anchor points: the same map, and nothing of
 #     the world file in either);
 #   - cdsr-query answers, for every region type the room is annotated with,
-#     the base and the polygon (its area) of cdsr-eval's chosen column.
+#     the base of cdsr-eval's chosen column and the polygon (its area) of its
+#     combined column (the bases' answers combined, as cdsr-sme answers).
 # CDSR_EVAL_LIVE_ROOMS overrides the rooms (names in data/worlds).
 source "$(dirname "$0")/../integration/lib.sh"
 trap finish EXIT
@@ -21,10 +22,10 @@ D=$CDSR_RUN_DIR
 
 cat > "$D/answer.py" <<'PY'
 # answer.py EVAL_CSV ROOM TYPE QUERY_JSON: the query's base and polygon area
-# against the evaluation's chosen row.
+# against the evaluation's combined row (which names the chosen base).
 import csv, json, sys
 rows = [r for r in csv.DictReader(open(sys.argv[1]))
-        if r["room"] == sys.argv[2] and r["region_type"] == sys.argv[3] and r["kind"] == "chosen"]
+        if r["room"] == sys.argv[2] and r["region_type"] == sys.argv[3] and r["kind"] == "combined"]
 q = json.load(open(sys.argv[4]))
 def area(pts):
     return abs(sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(pts, pts[1:] + pts[:1]))) / 2
@@ -72,6 +73,6 @@ for ROOM in $ROOMS; do
   for t in $types; do
     python3 "$D/answer.py" "$R/eval.csv" "$name" "$t" "$R/q-$t.json" > "$R/a-$t.txt" 2>&1
     rc=$?
-    check "$ROOM $t: cdsr-query answers ok (not cut by the budget) the evaluation's chosen base and polygon ($(tr '\n' ' ' < "$R/a-$t.txt"))" test $rc = 0
+    check "$ROOM $t: cdsr-query answers ok (not cut by the budget) the evaluation's chosen base and combined polygon ($(tr '\n' ' ' < "$R/a-$t.txt"))" test $rc = 0
   done
 done

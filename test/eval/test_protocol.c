@@ -132,8 +132,8 @@ static void test_rows_and_hand_computed_scores(void **state)
     int n = cdsr_eval_run(&rooms, &lib, NULL, &res, err, sizeof err);
     if (n < 0) fail_msg("%s", err);
     assert_int_equal(n, 3);
-    /* per room: 2 bases x 2 annotators transferred, 2 chosen, 2 manual, 2 room */
-    assert_int_equal(res.nrows, 3 * (4 + 2 + 2 + 2));
+    /* per room: 2 bases x 2 annotators transferred, 2 chosen, 2 combined, 2 manual, 2 room */
+    assert_int_equal(res.nrows, 3 * (4 + 2 + 2 + 2 + 2));
 
     /* manual in alpha: 32/40 and 32/32; 40/40 and 40/40 */
     const cdsr_eval_row_t *r = find_row(&res, "alpha", CDSR_EVAL_MANUAL, "alpha", "u1");
@@ -164,7 +164,8 @@ static void test_rows_and_hand_computed_scores(void **state)
 }
 
 /* The chosen base is derived from the per-base transfers; it must be what
- * the query path answers itself. */
+ * the query path answers itself, and so must the combined row (two bases
+ * answer here: too few to combine, so the chosen base's polygon). */
 static void test_chosen_is_what_the_query_path_answers(void **state)
 {
     (void)state;
@@ -184,6 +185,9 @@ static void test_chosen_is_what_the_query_path_answers(void **state)
         assert_int_equal(cdsr_transfer_find(&lib, &room->target, "FrontRegion", NULL, &o, &t), CDSR_TRANSFER_OK);
         const cdsr_eval_row_t *r = find_row(&res, room->world->name, CDSR_EVAL_CHOSEN, t.base_room, "u1");
         assert_string_equal(r->status, "ok");
+        assert_float_equal(r->found_area, cdsr_polygon_area(&t.polygon), 1e-9);
+        assert_int_equal(t.combined, 0);
+        r = find_row(&res, room->world->name, CDSR_EVAL_COMBINED, t.base_room, "u1");
         assert_float_equal(r->found_area, cdsr_polygon_area(&t.polygon), 1e-9);
     }
     cdsr_eval_results_clear(&res);

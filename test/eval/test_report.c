@@ -156,6 +156,33 @@ static void test_text_tables(void **state)
     cdsr_eval_results_clear(&res);
 }
 
+/* Every Markdown line of a table has the head's number of cells: a
+ * column per kind (five) and the label. */
+static void test_markdown_columns(void **state)
+{
+    (void)state;
+    cdsr_eval_results_t res;
+    fill(&res);
+    add(&res, "A", "FrontRegion", CDSR_EVAL_COMBINED, "B", "u1", 0.9, 0.7);
+    char *s = render(cdsr_eval_report_markdown, &res);
+    assert_non_null(strstr(s, "| | Transferred | Chosen base | Combined bases | Manually encoded | Entire room |\n"
+                              "|---|---|---|---|---|---|\n"));
+    assert_non_null(strstr(s, "| Region | Transferred | Chosen base | Combined bases |"));
+    int lines = 0;
+    for (char *line = strtok(s, "\n"); line; line = strtok(NULL, "\n")) {
+        if (line[0] != '|')
+            continue;
+        int bars = 0;
+        for (char *c = line; *c; c++)
+            bars += *c == '|';
+        assert_int_equal(bars, 7);
+        lines++;
+    }
+    assert_true(lines >= 8); /* two heads, two rules, ours and the paper's rows */
+    free(s);
+    cdsr_eval_results_clear(&res);
+}
+
 static void test_json_shape(void **state)
 {
     (void)state;
@@ -216,6 +243,7 @@ int main(void)
         cmocka_unit_test(test_format_unit),
         cmocka_unit_test(test_summary),
         cmocka_unit_test(test_text_tables),
+        cmocka_unit_test(test_markdown_columns),
         cmocka_unit_test(test_json_shape),
         cmocka_unit_test(test_csv_rows),
         cmocka_unit_test(test_paper_numbers),

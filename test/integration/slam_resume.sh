@@ -2,9 +2,11 @@
 # cdsr-slam killed -9 mid-tour resumes from its checkpoint (issue 18): the
 # supervisor restarts it, it replays its journal, and the answer after the
 # tour equals an uninterrupted run's within the SLAM's tolerance: the same
-# taught room answers, and every corner of FrontRegion is within 0.25 m
-# (the scans sent while it was down are lost: the simulator waits for
-# them up to --ack-timeout, 4 s here).
+# taught room answers, and the outlines of the two FrontRegion answers are
+# within 0.25 m of each other (the scans sent while it was down are lost:
+# the simulator waits for them up to --ack-timeout, 4 s here). An answer
+# that combines bases is outlined on a raster, so a small change can add
+# or drop a corner of its staircase: outlines are compared, not corners.
 source "$(dirname "$0")/lib.sh"
 trap finish EXIT
 L=$ROOT/tools/cdsr-launch
@@ -39,10 +41,22 @@ check "... and resumed from its checkpoint" grep -q "resumed from .*: [1-9][0-9]
 grep "resumed from" "$CDSR_RUN_DIR/cdsr-slam.log" | sed 's/^/# /'
 check "both runs answer ok" test -n "$(grep '"status":0,' <<<"$a")" -a -n "$(grep '"status":0,' <<<"$b")"
 check "the same taught room answers" test "$(grep -o '"base_room":"[^"]*"' <<<"$a")" = "$(grep -o '"base_room":"[^"]*"' <<<"$b")"
-check "every corner within 0.25 m of the uninterrupted run's" python3 -c '
+check "the outline within 0.25 m of the uninterrupted run's" python3 -c '
 import json, sys, math
 a, b = (json.loads(x)["polygon"] for x in sys.argv[1:3])
-assert len(a) == len(b), (a, b)
-d = max(math.dist(p, q) for p, q in zip(a, b))
-print("# largest corner difference %.3f m" % d)
+def points(poly):  # the outline every 5 cm, corners included
+    for p, q in zip(poly, poly[1:] + poly[:1]):
+        n = max(1, int(math.dist(p, q) / 0.05))
+        for k in range(n):
+            yield (p[0] + (q[0] - p[0]) * k / n, p[1] + (q[1] - p[1]) * k / n)
+def to_outline(x, poly):
+    best = math.inf
+    for p, q in zip(poly, poly[1:] + poly[:1]):
+        dx, dy = q[0] - p[0], q[1] - p[1]
+        L = dx * dx + dy * dy
+        t = 0 if L == 0 else max(0, min(1, ((x[0] - p[0]) * dx + (x[1] - p[1]) * dy) / L))
+        best = min(best, math.dist(x, (p[0] + t * dx, p[1] + t * dy)))
+    return best
+d = max(max(to_outline(x, b) for x in points(a)), max(to_outline(x, a) for x in points(b)))
+print("# largest distance between the outlines %.3f m (%d and %d corners)" % (d, len(a), len(b)))
 assert d <= 0.25, d' "$a" "$b"

@@ -7,6 +7,7 @@ $(eval $(call unit_test,query-msg,test/transfer/test_msg.c tools/query/query_jso
 $(eval $(call integration_test,e2e-classroom,test/transfer/e2e_classroom.sh))
 $(eval $(call unit_test,orient,test/transfer/test_orient.c,$(TRANSFER_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS) -lm))
 $(eval $(call unit_test,transfer-choose,test/transfer/test_choose.c,$(TRANSFER_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS) -lm))
+$(eval $(call unit_test,transfer-combine,test/transfer/test_combine.c,$(TRANSFER_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS) -lm))
 $(eval $(call integration_test,library-fresh,test/transfer/library_fresh.sh))
 $(eval $(call unit_test,encode,test/transfer/test_encode.c,$(TRANSFER_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS) -lm))
 $(eval $(call integration_test,draw-teach,test/transfer/draw_teach.sh))

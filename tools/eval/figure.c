@@ -28,6 +28,13 @@ int cdsr_eval_figure(const cdsr_eval_instance_view_t *v, cdsr_eval_source_t sour
         snprintf(regions.regions[regions.n].label, CDSR_OVERLAY_LABEL_MAX, "transferred from %s", v->base_name);
         regions.regions[regions.n++].polygon = v->chosen;
     }
+    /* what cdsr-query answers, when it is not the chosen base's own */
+    bool combined = v->combined.n >= 3 && !(v->has_chosen && v->combined.n == v->chosen.n &&
+                                            memcmp(v->combined.v, v->chosen.v, sizeof *v->chosen.v * v->chosen.n) == 0);
+    if (combined && regions.n < CDSR_OVERLAY_MAX_REGIONS) {
+        snprintf(regions.regions[regions.n].label, CDSR_OVERLAY_LABEL_MAX, "the bases' answers combined");
+        regions.regions[regions.n++].polygon = v->combined;
+    }
     char title[512], p[16], r[16];
     cdsr_eval_format_unit(v->p, p, sizeof p);
     cdsr_eval_format_unit(v->r, r, sizeof r);

@@ -24,7 +24,9 @@ static const char USAGE[] =
     "Runs the evaluation of the paper (section \"Evaluation\"; DESIGN.md, \"Evaluation\n"
     "protocol\"): every (room, region type) with annotations is a problem instance;\n"
     "its region is transferred from every other room where the type is taught, and\n"
-    "from the base the query path chooses itself; the room's own taught region and\n"
+    "from the base the query path chooses itself (chosen base), and the answers of\n"
+    "the bases it matches combined (combined bases: what cdsr-query answers, the\n"
+    "chosen base's when fewer than three answer); the room's own taught region and\n"
     "the whole room are the paper's comparisons. Precision and recall against each\n"
     "annotator's polygon use exact intersection areas (CGAL). Prints Table 1 and\n"
     "Table 2 with the paper's numbers beside ours.\n"
@@ -65,6 +67,7 @@ static const char USAGE[] =
     "  --check-chosen      also ask the query path (cdsr_transfer_find) for every\n"
     "                      instance and fail when it answers another base than the\n"
     "                      chosen column (which applies its rule to the per-base runs)\n"
+    "                      or another polygon than the combined column\n"
     "  --macfac            also print MAC/FAC's table: for k = 1 .. 24 and all, how\n"
     "                      often the rule over MAC's first k candidates (cdsr-sme\n"
     "                      --retrieve K) chooses the chosen column's base, and its\n"
@@ -424,7 +427,7 @@ int main(int argc, char **argv)
     if (macfac)
         cdsr_eval_macfac_print(&mf, stdout);
     if (check_chosen) {
-        printf("check: the query path agrees with the chosen column on %d of %d instances\n",
+        printf("check: the query path agrees with the chosen and combined columns on %d of %d instances\n",
                ninst - opt.chosen_disagreements, ninst);
         if (opt.chosen_disagreements) rc = 1;
     }

@@ -153,7 +153,9 @@ static const cdsr_eval_room_t *room_named(const cdsr_eval_rooms_t *rooms, const 
     return NULL;
 }
 
-/* Whether the query path, asked itself, answers the chosen base and polygon. */
+/* Whether the query path, asked itself, answers the chosen base and the
+ * polygon it answers with: the combined one (topt's combine), or the
+ * chosen base's own. */
 static bool query_agrees(const cdsr_library_t *lib, const cdsr_eval_room_t *room, const char *type,
                          const cdsr_transfer_options_t *topt, const cdsr_eval_instance_view_t *view,
                          cdsr_transfer_result_t *t)
@@ -162,9 +164,10 @@ static bool query_agrees(const cdsr_library_t *lib, const cdsr_eval_room_t *room
     bool ok = t->status == CDSR_TRANSFER_OK;
     if (ok != view->has_chosen) return false;
     if (!ok) return true;
-    if (strcmp(t->base_room, view->base_name) != 0 || t->polygon.n != view->chosen.n) return false;
+    const cdsr_polygon_t *want = topt->combine ? &view->combined : &view->chosen;
+    if (strcmp(t->base_room, view->base_name) != 0 || t->polygon.n != want->n) return false;
     for (int i = 0; i < t->polygon.n; i++)
-        if (t->polygon.v[i].x != view->chosen.v[i].x || t->polygon.v[i].y != view->chosen.v[i].y) return false;
+        if (t->polygon.v[i].x != want->v[i].x || t->polygon.v[i].y != want->v[i].y) return false;
     return true;
 }
 
@@ -172,11 +175,14 @@ static bool query_agrees(const cdsr_library_t *lib, const cdsr_eval_room_t *room
  * cdsr_transfer_find() matches (every candidate, or MAC's first
  * retrieve_k), as an index into allp, the ncand candidates' transfers in
  * library order (entry_of: their library entries); -1 when none answers,
- * or out of memory (*oom). */
+ * or out of memory (*oom). The same bases' answers combined into combined
+ * (cdsr_transfer_combine; n 0 when they cannot be). */
 static int choose_as_queried(const cdsr_library_t *lib, const cdsr_case_t *target, const char *type,
                              const cdsr_transfer_options_t *topt, const int *entry_of,
-                             const cdsr_transfer_result_t *const *allp, int ncand, bool *oom)
+                             const cdsr_transfer_result_t *const *allp, int ncand, cdsr_polygon_t *combined,
+                             bool *oom)
 {
+    combined->n = 0;
     int *sel = malloc(((size_t)lib->nentries + 1) * sizeof *sel), *idx = malloc(((size_t)ncand + 1) * sizeof *idx);
     const cdsr_transfer_result_t **subr = malloc(((size_t)ncand + 1) * sizeof *subr);
     int nsel = sel && idx && subr ? cdsr_transfer_select_bases(lib, target, type, NULL, topt, sel) : -1;
@@ -189,8 +195,10 @@ static int choose_as_queried(const cdsr_library_t *lib, const cdsr_case_t *targe
                 subr[n++] = allp[j];
                 break;
             }
-    if (!*oom)
+    if (!*oom) {
         pick = cdsr_transfer_choose(subr, n, topt, NULL);
+        (void)cdsr_transfer_combine(subr, n, topt, &target->room_polygon, combined);
+    }
     pick = pick >= 0 ? idx[pick] : -1;
     free(sel);
     free(idx);
@@ -301,7 +309,8 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
                 if (!ok && tb->status == CDSR_TRANSFER_INTERNAL_ERROR) snprintf(chosen_status, sizeof chosen_status, "%s", st);
             }
             bool oom = false;
-            int pick = rc ? -1 : choose_as_queried(lib, &room->target, type, &topt, entry_of, allp, ncand, &oom);
+            int pick = rc ? -1 : choose_as_queried(lib, &room->target, type, &topt, entry_of, allp, ncand,
+                                                   &view->combined, &oom);
             if (oom) {
                 snprintf(err, errlen, "choosing a base: out of memory");
                 rc = -1;
@@ -330,6 +339,11 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
             view->base = have ? room_named(o ? o->bases : NULL, chosen_base) : NULL;
             rc = compare(res, w, type, CDSR_EVAL_CHOSEN, chosen_base, have ? &view->chosen : NULL, chosen_status,
                          NULL, &view->p, &view->r, err, errlen);
+            if (rc) break;
+            /* fewer than three answers: the chosen one, as the query path answers */
+            if (view->combined.n < 3 && have) view->combined = view->chosen;
+            rc = compare(res, w, type, CDSR_EVAL_COMBINED, chosen_base, view->combined.n >= 3 ? &view->combined : NULL,
+                         chosen_status, NULL, NULL, NULL, err, errlen);
             if (rc) break;
             /* manual: the room's own taught region */
             const cdsr_world_region_t *own = cdsr_world_find_region(w, type);

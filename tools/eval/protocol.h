@@ -115,6 +115,8 @@ typedef struct {
     const cdsr_eval_room_t *base;      /* its room when the bases are rooms, else NULL */
     bool has_chosen, has_manual;
     cdsr_polygon_t chosen, manual;
+    cdsr_polygon_t combined;           /* the bases' answers combined, or the chosen one when fewer than
+                                          three answered (n 0: none) */
     double p, r;                       /* the chosen transfer's means over the annotators */
 } cdsr_eval_instance_view_t;
 

@@ -9,8 +9,8 @@
 
 #define CELL_MAX 96
 
-static const char *const kind_titles[CDSR_EVAL_NKINDS] = {"Transferred", "Chosen base", "Manually encoded",
-                                                          "Entire room"};
+static const char *const kind_titles[CDSR_EVAL_NKINDS] = {"Transferred", "Chosen base", "Combined bases",
+                                                          "Manually encoded", "Entire room"};
 
 void cdsr_eval_report_options_default(cdsr_eval_report_options_t *o)
 {
@@ -198,6 +198,17 @@ static int md_row(FILE *f, const char *label, char cells[CDSR_EVAL_NKINDS][CELL_
     return rc ? -1 : 0;
 }
 
+/* A Markdown table's head: first, then a column per kind. */
+static int md_head(FILE *f, const char *first)
+{
+    int rc = fprintf(f, "| %s%s|", first, first[0] ? " " : "") < 0;
+    for (int k = 0; k < CDSR_EVAL_NKINDS; k++) rc |= fprintf(f, " %s |", kind_titles[k]) < 0;
+    rc |= fputs("\n|---|", f) == EOF;
+    for (int k = 0; k < CDSR_EVAL_NKINDS; k++) rc |= fputs("---|", f) == EOF;
+    rc |= fputc('\n', f) == EOF;
+    return rc ? -1 : 0;
+}
+
 static void fill_ours_n(const cdsr_eval_cell_t *c, bool sample, char cells[CDSR_EVAL_NKINDS][CELL_MAX])
 {
     fill_ours(c, sample, "σ", cells);
@@ -219,15 +230,14 @@ int cdsr_eval_report_markdown(const cdsr_eval_results_t *res, const cdsr_eval_re
     rc |= fprintf(f, "Map source **%s**: %d problem instances; σ is the %s; n counts comparisons "
                      "(instance × base × annotator).\n\n", res->source, s->ninstances, sd_name(o)) < 0;
     rc |= fprintf(f, "Table 1 (%s): overall performance against the annotators' regions\n\n", res->source) < 0;
-    rc |= fprintf(f, "| | Transferred | Chosen base | Manually encoded | Entire room |\n|---|---|---|---|---|\n") < 0;
+    rc |= md_head(f, "");
     fill_ours_n(&s->overall, o->sample_sd, cells);
     rc |= md_row(f, "ours", cells);
     fill_paper(cdsr_eval_paper_overall(), "σ", cells);
     rc |= md_row(f, "paper", cells);
 
     rc |= fprintf(f, "\nTable 2 (%s): performance by region type\n\n", res->source) < 0;
-    rc |= fprintf(f, "| Region | Transferred | Chosen base | Manually encoded | Entire room |\n"
-                     "|---|---|---|---|---|\n") < 0;
+    rc |= md_head(f, "Region");
     int order[CDSR_EVAL_MAX_TYPES];
     int n = type_order(s, order);
     for (int i = 0; i < n; i++) {

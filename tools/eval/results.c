@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const kind_names[CDSR_EVAL_NKINDS] = {"transferred", "chosen", "manual", "room"};
+static const char *const kind_names[CDSR_EVAL_NKINDS] = {"transferred", "chosen", "combined", "manual", "room"};
 
 const char *cdsr_eval_kind_name(cdsr_eval_kind_t k)
 {

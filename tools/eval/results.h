@@ -20,12 +20,13 @@
 typedef enum {
     CDSR_EVAL_TRANSFERRED = 0,  /* from one named other room */
     CDSR_EVAL_CHOSEN,           /* the base the query path picks itself */
+    CDSR_EVAL_COMBINED,         /* the answers of the bases it matches, combined (cdsr_transfer_combine) */
     CDSR_EVAL_MANUAL,           /* the room's own taught region */
     CDSR_EVAL_ROOM,             /* the room polygon */
     CDSR_EVAL_NKINDS
 } cdsr_eval_kind_t;
 
-/* "transferred", "chosen", "manual", "room"; NULL out of range. */
+/* "transferred", "chosen", "combined", "manual", "room"; NULL out of range. */
 const char *cdsr_eval_kind_name(cdsr_eval_kind_t k);
 
 #define CDSR_EVAL_STATUS_MAX 96

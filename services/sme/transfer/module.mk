@@ -7,7 +7,8 @@
 TRANSFER_SRCS := services/sme/transfer/transfer.c services/sme/transfer/transfer_plan.c \
                  services/sme/transfer/transfer_variant.c services/sme/transfer/transfer_result.c \
                  services/sme/transfer/transfer_cache.c \
-                 services/sme/transfer/transfer_choose.c services/sme/transfer/transfer_content.c \
+                 services/sme/transfer/transfer_choose.c services/sme/transfer/transfer_combine.c \
+                 services/sme/transfer/transfer_content.c \
                  services/sme/transfer/transfer_kinds.c services/sme/transfer/transfer_fallback.c \
                  services/sme/transfer/transfer_poly.c services/sme/transfer/orient.c \
                  services/sme/transfer/retrieve.c services/sme/transfer/encode.c services/sme/transfer/encode_world.c

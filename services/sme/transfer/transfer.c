@@ -38,6 +38,7 @@ void cdsr_transfer_options_default(cdsr_transfer_options_t *o)
     o->kind_cost = 0.7;
     o->fallbacks = true;
     o->fallback_cost = 0.5;
+    o->combine = true;
 }
 
 const char *cdsr_transfer_status_name(int status)
@@ -364,6 +365,8 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
     double agreement[CDSR_TRANSFER_CHOOSE_MAX];
     int pick = have ? cdsr_transfer_choose(all, tried, opt, tried <= CDSR_TRANSFER_CHOOSE_MAX ? agreement : NULL) : -1;
     const cdsr_transfer_result_t *best = pick >= 0 ? all[pick] : NULL;
+    cdsr_polygon_t combined = {0};
+    int ncombined = have && opt->combine ? cdsr_transfer_combine(all, tried, opt, &target->room_polygon, &combined) : -1;
     cdsr_orient_profile_free(tprof);
     if (st_owned)
         cdsr_sme_case_free((cdsr_sme_case_t *)st);
@@ -385,6 +388,12 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
         if (best->foreign_guess)
             cdsr_transfer_note(out, "; LOW CONFIDENCE: every answer was a guess whose region holds what the taught "
                                     "one does not");
+        if (ncombined >= 3) {
+            out->polygon = combined;
+            out->combined = ncombined;
+            cdsr_transfer_note(out, "; the answers of %d bases combined (the area most of them cover, as large as "
+                                    "their median answer)", ncombined);
+        }
         if (tried > 1 && opt->choice == CDSR_TRANSFER_CHOOSE_CONSENSUS && tried <= CDSR_TRANSFER_CHOOSE_MAX &&
             agreement[pick] > 0)
             cdsr_transfer_note(out, "; %d bases tried, chosen by agreement with the others (mean overlap %.2f)", tried,

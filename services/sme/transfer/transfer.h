@@ -160,6 +160,10 @@ typedef struct {
                                          similarity fitted to the mapped objects around them
                                          (transfer_fallback.c); true */
     double fallback_cost;             /* such an answer's score x this; 0.5 */
+    bool combine;                     /* cdsr_transfer_find answers the bases' answers combined
+                                         (cdsr_transfer_combine) when three or more answered, the
+                                         chosen base's otherwise; true (beyond the paper: the
+                                         evaluation's combined column against its chosen one) */
 } cdsr_transfer_options_t;
 
 void cdsr_transfer_options_default(cdsr_transfer_options_t *o);
@@ -194,6 +198,10 @@ typedef struct {
                                          choice takes it only when every answer is one */
     char how[512];                    /* which substitutes and fallback the answer used ("" for none);
                                          cdsr_transfer_find's message ends with it */
+    int combined;                     /* cdsr_transfer_find: how many bases' answers the polygon combines
+                                         (options' combine), 0 when it is the chosen base's own; every
+                                         other field is the chosen base's (its segments describe its
+                                         own polygon) */
 } cdsr_transfer_result_t;
 
 /* The bases cdsr_transfer_find() matches for type in target (base_room
@@ -230,6 +238,23 @@ int cdsr_transfer_from_base(const cdsr_library_entry_t *base, const cdsr_library
  * the chosen index, or -1 when none succeeded. */
 int cdsr_transfer_choose(const cdsr_transfer_result_t *const *r, int n, const cdsr_transfer_options_t *opt,
                          double *agreement);
+
+/* The bases' answers combined (beyond the paper; issue 15): of the
+ * candidates cdsr_transfer_choose() compares, each weighted as its vote is
+ * there ((score / the best)^consensus_power), the points covered by the
+ * most weight, as many as the weighted median answer covers (a Vorob'ev
+ * expectation of a random set, with a robust size; transfer_combine.c says
+ * why). Made on a
+ * raster of CDSR_TRANSFER_COMBINE_GRID cells along the longer side of the
+ * candidates' bounding box and outlined as one simple polygon (lib/
+ * outline.h: the heaviest connected piece, holes filled), then clipped to
+ * room as every answer is (NULL or fewer than 3 vertices: not clipped).
+ * Returns how many answers were combined (into out, counter-clockwise), or
+ * -1 with out empty when fewer than three succeeded (two that disagree
+ * have no majority), the clip leaves nothing, or out of memory. */
+#define CDSR_TRANSFER_COMBINE_GRID 128
+int cdsr_transfer_combine(const cdsr_transfer_result_t *const *r, int n, const cdsr_transfer_options_t *opt,
+                          const cdsr_polygon_t *room, cdsr_polygon_t *out);
 
 /* How much a transferred region's content differs from the taught one's:
  * for each object type (isa) both rooms have, the difference in the share

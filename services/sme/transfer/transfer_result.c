@@ -63,4 +63,5 @@ void cdsr_transfer_result_init(cdsr_transfer_result_t *r, const char *type)
     r->nascended = r->ncarried = 0;
     r->foreign_guess = false;
     r->how[0] = '\0';
+    r->combined = 0;
 }

@@ -1,0 +1,168 @@
+/* Combining the bases' answers (transfer.h, cdsr_transfer_combine).
+ *
+ * Why an expectation of sets: each base's transfer is one guess at where
+ * the region lies in the target, and bases err in different directions
+ * (one carries the region a desk row too far, another too near). A point
+ * that more of the weighted guesses cover is likelier in the region. The
+ * bases agree on how large the region is far better than on where it is,
+ * so the answer is the level set of the coverage that is as large as a
+ * typical guess: the Vorob'ev expectation of a random set, whose size is
+ * the mean area; here the weighted median area, so that one wedge to the
+ * far corner of the room (issue 15) does not inflate the answer with a
+ * tail toward it. (The set covered by half the weight instead shrinks to
+ * the few cells the guesses share when they are shifted against each
+ * other.) The weights are the choice's votes, so both rules see the same
+ * evidence. */
+#include "transfer.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#include "outline.h"
+#include "transfer_poly.h"
+
+static int by_vote_descending(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x < y) - (x > y);
+}
+
+/* The size (in cells) at which half the weight lies on either side: one
+ * huge answer (a wedge to the far corner) does not move it as it would
+ * move the mean. */
+static double weighted_median(const int *size, const double *w, int m)
+{
+    double total = 0;
+    for (int a = 0; a < m; a++)
+        total += w[a];
+    /* the smallest size whose answers and the smaller ones hold half the weight */
+    double best = INFINITY;
+    for (int a = 0; a < m; a++) {
+        double below = 0;
+        for (int b = 0; b < m; b++)
+            below += size[b] <= size[a] ? w[b] : 0;
+        if (below >= 0.5 * total && size[a] < best)
+            best = size[a];
+    }
+    return isfinite(best) ? best : 0;
+}
+
+/* The candidates of cdsr_transfer_choose() into idx; returns how many and
+ * their bounding box and best score. */
+static int candidates(const cdsr_transfer_result_t *const *r, int n, int *idx, double box[4], double *smax)
+{
+    bool plain = false;
+    for (int i = 0; i < n; i++)
+        plain |= r[i] && r[i]->status == CDSR_TRANSFER_OK && !r[i]->foreign_guess;
+    int m = 0;
+    box[0] = box[1] = INFINITY;
+    box[2] = box[3] = -INFINITY;
+    *smax = 0;
+    for (int i = 0; i < n && m < CDSR_TRANSFER_CHOOSE_MAX; i++) {
+        if (!r[i] || r[i]->status != CDSR_TRANSFER_OK || (plain && r[i]->foreign_guess) || r[i]->polygon.n < 3)
+            continue;
+        idx[m++] = i;
+        for (int v = 0; v < r[i]->polygon.n; v++) {
+            cdsr_vec2_t p = r[i]->polygon.v[v];
+            box[0] = fmin(box[0], p.x), box[1] = fmin(box[1], p.y);
+            box[2] = fmax(box[2], p.x), box[3] = fmax(box[3], p.y);
+        }
+        *smax = fmax(*smax, r[i]->score);
+    }
+    return m;
+}
+
+/* Adds w to the vote of every cell whose centre p holds; returns the
+ * number of such cells. */
+static int add_votes(const cdsr_outline_grid_t *g, const cdsr_polygon_t *p, double w, double *vote)
+{
+    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    for (int v = 0; v < p->n; v++) {
+        x0 = fmin(x0, p->v[v].x), x1 = fmax(x1, p->v[v].x);
+        y0 = fmin(y0, p->v[v].y), y1 = fmax(y1, p->v[v].y);
+    }
+    int i0 = (int)fmax(0, floor((x0 - g->x0) / g->cell)), i1 = (int)fmin(g->nx - 1, floor((x1 - g->x0) / g->cell));
+    int j0 = (int)fmax(0, floor((y0 - g->y0) / g->cell)), j1 = (int)fmin(g->ny - 1, floor((y1 - g->y0) / g->cell));
+    int cells = 0;
+    for (int j = j0; j <= j1; j++)
+        for (int i = i0; i <= i1; i++) {
+            cdsr_vec2_t c = {g->x0 + (i + 0.5) * g->cell, g->y0 + (j + 0.5) * g->cell};
+            if (cdsr_polygon_contains(p, c)) {
+                vote[j * g->nx + i] += w;
+                cells++;
+            }
+        }
+    return cells;
+}
+
+int cdsr_transfer_combine(const cdsr_transfer_result_t *const *r, int n, const cdsr_transfer_options_t *opt,
+                          const cdsr_polygon_t *room, cdsr_polygon_t *out)
+{
+    cdsr_transfer_options_t def;
+    if (!opt) {
+        cdsr_transfer_options_default(&def);
+        opt = &def;
+    }
+    out->n = 0;
+    int *idx = malloc(((size_t)n + 1) * sizeof *idx);
+    if (!idx)
+        return -1;
+    double box[4], smax;
+    int m = candidates(r, n, idx, box, &smax);
+    if (m < 3 || !(box[2] > box[0]) || !(box[3] > box[1])) {
+        free(idx);
+        return -1;
+    }
+    cdsr_outline_grid_t g = {.x0 = box[0], .y0 = box[1]};
+    g.cell = fmax(box[2] - box[0], box[3] - box[1]) / CDSR_TRANSFER_COMBINE_GRID;
+    g.nx = (int)fmax(1, ceil((box[2] - box[0]) / g.cell - 1e-9));
+    g.ny = (int)fmax(1, ceil((box[3] - box[1]) / g.cell - 1e-9));
+    size_t ncells = (size_t)g.nx * g.ny;
+    double *vote = calloc(ncells, sizeof *vote), *sorted = malloc(ncells * sizeof *sorted);
+    if (!vote || !sorted) {
+        free(idx);
+        free(vote);
+        free(sorted);
+        return -1;
+    }
+    double *w = malloc((size_t)m * sizeof *w);
+    int *size = malloc((size_t)m * sizeof *size);
+    if (!w || !size) {
+        free(idx);
+        free(vote);
+        free(sorted);
+        free(w);
+        free(size);
+        return -1;
+    }
+    for (int a = 0; a < m; a++) {
+        w[a] = smax > 0 ? pow(r[idx[a]]->score / smax, opt->consensus_power) : 1;
+        size[a] = add_votes(&g, &r[idx[a]]->polygon, w[a], vote);
+    }
+    double typical = weighted_median(size, w, m);
+    free(w);
+    free(size);
+    /* the level: the vote of the cell that makes the set as large as the
+     * typical answer (ties at that vote are all kept) */
+    for (size_t k = 0; k < ncells; k++)
+        sorted[k] = vote[k];
+    qsort(sorted, ncells, sizeof *sorted, by_vote_descending);
+    size_t want = (size_t)fmin((double)ncells, fmax(1, ceil(typical)));
+    double level = sorted[want - 1];
+    for (size_t k = 0; k < ncells; k++)
+        vote[k] = level > 0 && vote[k] >= level ? vote[k] : 0;
+    int cells = cdsr_outline_trace(&g, vote, out);
+    free(vote);
+    free(sorted);
+    free(idx);
+    if (cells > 0 && room && room->n >= 3) {
+        cdsr_polygon_t whole = *out;
+        if (cdsr_transfer_clip(&whole, room, out) < 1)
+            cells = 0;
+    }
+    if (cells <= 0) {
+        out->n = 0;
+        return -1;
+    }
+    return m;
+}

@@ -1,0 +1,131 @@
+/* cdsr_transfer_combine on hand-made transfers: the Vorob'ev expectation
+ * of shifted answers, the weights, who takes part. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "services/sme/transfer/transfer.h"
+
+static void ok_result(cdsr_transfer_result_t *r, double score, double x0, double x1)
+{
+    memset(r, 0, sizeof *r);
+    r->status = CDSR_TRANSFER_OK;
+    r->score = score;
+    r->polygon.n = 4;
+    r->polygon.v[0] = (cdsr_vec2_t){x0, 0};
+    r->polygon.v[1] = (cdsr_vec2_t){x1, 0};
+    r->polygon.v[2] = (cdsr_vec2_t){x1, 2};
+    r->polygon.v[3] = (cdsr_vec2_t){x0, 2};
+}
+
+static void box_of(const cdsr_polygon_t *p, double b[4])
+{
+    b[0] = b[1] = INFINITY;
+    b[2] = b[3] = -INFINITY;
+    for (int k = 0; k < p->n; k++) {
+        b[0] = fmin(b[0], p->v[k].x), b[1] = fmin(b[1], p->v[k].y);
+        b[2] = fmax(b[2], p->v[k].x), b[3] = fmax(b[3], p->v[k].y);
+    }
+}
+
+/* [0,4], [1,5] and [2,6] x [0,2], equal scores: covered three times on
+ * [2,4], twice on [1,2] and [4,5]. The answers' mean area is 8 m2, and the
+ * level set of that size is [1,5] x [0,2] (at least two votes). The grid
+ * has 6/128 m cells, so edges fall within one cell of the exact ones. */
+static void test_shifted_answers(void **state)
+{
+    (void)state;
+    cdsr_transfer_result_t *r = malloc(3 * sizeof *r);
+    ok_result(&r[0], 1, 0, 4);
+    ok_result(&r[1], 1, 1, 5);
+    ok_result(&r[2], 1, 2, 6);
+    const cdsr_transfer_result_t *p[3] = {&r[0], &r[1], &r[2]};
+    cdsr_polygon_t out;
+    assert_int_equal(cdsr_transfer_combine(p, 3, NULL, NULL, &out), 3);
+    double cell = 6.0 / CDSR_TRANSFER_COMBINE_GRID, b[4];
+    box_of(&out, b);
+    assert_true(fabs(b[0] - 1) <= cell && fabs(b[2] - 5) <= cell);
+    assert_true(fabs(b[1] - 0) <= cell && fabs(b[3] - 2) <= cell);
+    assert_true(fabs(cdsr_polygon_signed_area(&out) - 8) <= 2 * 2 * cell);
+    free(r);
+}
+
+/* Answers shifted by most of their width, [0,2], [1.5,3.5] and [3,5]:
+ * half the weight covers only [1.5,2] and [3,3.5] (a median would answer
+ * half a metre of the two metres each says), but the expectation keeps
+ * the size of the answers: the level of at least one vote, [0,5]. */
+static void test_as_large_as_the_answers(void **state)
+{
+    (void)state;
+    cdsr_transfer_result_t *r = malloc(3 * sizeof *r);
+    ok_result(&r[0], 1, 0, 2);
+    ok_result(&r[1], 1, 1.5, 3.5);
+    ok_result(&r[2], 1, 3, 5);
+    const cdsr_transfer_result_t *p[3] = {&r[0], &r[1], &r[2]};
+    cdsr_polygon_t out;
+    assert_int_equal(cdsr_transfer_combine(p, 3, NULL, NULL, &out), 3);
+    double cell = 5.0 / CDSR_TRANSFER_COMBINE_GRID;
+    assert_true(fabs(cdsr_polygon_signed_area(&out) - 10) <= 2 * 2 * cell);
+    free(r);
+}
+
+/* Weights: two answers on [0,4] with score 1 and one on [6,10] with score
+ * .2 (weight .2 at consensus_power 1): [0,4] holds 2 of 2.2, the level
+ * set of the mean area (4 x 2) is [0,4] x [0,2]. */
+static void test_weighted(void **state)
+{
+    (void)state;
+    cdsr_transfer_result_t *r = malloc(3 * sizeof *r);
+    ok_result(&r[0], 0.2, 6, 10);
+    ok_result(&r[1], 1, 0, 4);
+    ok_result(&r[2], 1, 0, 4);
+    const cdsr_transfer_result_t *p[3] = {&r[0], &r[1], &r[2]};
+    cdsr_polygon_t out;
+    assert_int_equal(cdsr_transfer_combine(p, 3, NULL, NULL, &out), 3);
+    double cell = 10.0 / CDSR_TRANSFER_COMBINE_GRID, b[4];
+    box_of(&out, b);
+    assert_true(b[2] <= 4 + cell);
+    assert_true(fabs(cdsr_polygon_signed_area(&out) - 8) <= 2 * 2 * cell);
+    free(r);
+}
+
+/* Two answers have no majority; failures and, while a plain answer
+ * exists, foreign guesses take no part. */
+static void test_who_takes_part(void **state)
+{
+    (void)state;
+    cdsr_transfer_result_t *r = malloc(5 * sizeof *r);
+    ok_result(&r[0], 1, 0, 4);
+    ok_result(&r[1], 1, 1, 5);
+    ok_result(&r[2], 1, 2, 6);
+    ok_result(&r[3], 1, 20, 30);
+    ok_result(&r[4], 1, 40, 50);
+    const cdsr_transfer_result_t *p[5] = {&r[0], &r[1], &r[2], &r[3], &r[4]};
+    cdsr_polygon_t out;
+    assert_int_equal(cdsr_transfer_combine(p, 2, NULL, NULL, &out), -1);
+    assert_int_equal(out.n, 0);
+    r[3].status = CDSR_TRANSFER_NO_MAPPING;
+    r[4].foreign_guess = true;
+    assert_int_equal(cdsr_transfer_combine(p, 5, NULL, NULL, &out), 3);
+    double b[4];
+    box_of(&out, b);
+    assert_true(b[2] < 6);
+    r[0].foreign_guess = r[1].foreign_guess = r[2].foreign_guess = true; /* only guesses: all take part */
+    assert_int_equal(cdsr_transfer_combine(p, 5, NULL, NULL, &out), 4);
+    free(r);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_shifted_answers),
+        cmocka_unit_test(test_as_large_as_the_answers),
+        cmocka_unit_test(test_weighted),
+        cmocka_unit_test(test_who_takes_part),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
