@@ -45,7 +45,7 @@ static void test_shifted_answers(void **state)
     ok_result(&r[2], 1, 2, 6);
     const cdsr_transfer_result_t *p[3] = {&r[0], &r[1], &r[2]};
     cdsr_polygon_t out;
-    assert_int_equal(cdsr_transfer_combine(p, 3, NULL, NULL, &out), 3);
+    assert_int_equal(cdsr_transfer_combine(p, 3, -1, NULL, NULL, &out), 3);
     double cell = 6.0 / CDSR_TRANSFER_COMBINE_GRID, b[4];
     box_of(&out, b);
     assert_true(fabs(b[0] - 1) <= cell && fabs(b[2] - 5) <= cell);
@@ -67,7 +67,7 @@ static void test_as_large_as_the_answers(void **state)
     ok_result(&r[2], 1, 3, 5);
     const cdsr_transfer_result_t *p[3] = {&r[0], &r[1], &r[2]};
     cdsr_polygon_t out;
-    assert_int_equal(cdsr_transfer_combine(p, 3, NULL, NULL, &out), 3);
+    assert_int_equal(cdsr_transfer_combine(p, 3, -1, NULL, NULL, &out), 3);
     double cell = 5.0 / CDSR_TRANSFER_COMBINE_GRID;
     assert_true(fabs(cdsr_polygon_signed_area(&out) - 10) <= 2 * 2 * cell);
     free(r);
@@ -85,11 +85,38 @@ static void test_weighted(void **state)
     ok_result(&r[2], 1, 0, 4);
     const cdsr_transfer_result_t *p[3] = {&r[0], &r[1], &r[2]};
     cdsr_polygon_t out;
-    assert_int_equal(cdsr_transfer_combine(p, 3, NULL, NULL, &out), 3);
+    assert_int_equal(cdsr_transfer_combine(p, 3, -1, NULL, NULL, &out), 3);
     double cell = 10.0 / CDSR_TRANSFER_COMBINE_GRID, b[4];
     box_of(&out, b);
     assert_true(b[2] <= 4 + cell);
     assert_true(fabs(cdsr_polygon_signed_area(&out) - 8) <= 2 * 2 * cell);
+    free(r);
+}
+
+/* Only answers that overlap the chosen one vote: the choice (with its
+ * content check) decides where the region is, the others how it is
+ * shaped there. Three answers at [0,6] (score 1) outvote three at [20,25]
+ * (score .5) unless the chosen one is among the latter; then [20,24] x
+ * [0,2] (median width 4, covered at least twice). */
+static void test_agrees_with_the_choice(void **state)
+{
+    (void)state;
+    cdsr_transfer_result_t *r = malloc(6 * sizeof *r);
+    ok_result(&r[0], 1, 0, 4);
+    ok_result(&r[1], 1, 1, 5);
+    ok_result(&r[2], 1, 2, 6);
+    ok_result(&r[3], 0.5, 20, 24);
+    ok_result(&r[4], 0.5, 20, 24);
+    ok_result(&r[5], 0.5, 21, 25);
+    const cdsr_transfer_result_t *p[6] = {&r[0], &r[1], &r[2], &r[3], &r[4], &r[5]};
+    cdsr_polygon_t out;
+    assert_int_equal(cdsr_transfer_combine(p, 6, 4, NULL, NULL, &out), 3);
+    double cell = 25.0 / CDSR_TRANSFER_COMBINE_GRID, b[4];
+    box_of(&out, b);
+    assert_true(fabs(b[0] - 20) <= cell && fabs(b[2] - 24) <= cell);
+    assert_int_equal(cdsr_transfer_combine(p, 6, -1, NULL, NULL, &out), 6); /* all vote: the left three win */
+    box_of(&out, b);
+    assert_true(b[2] < 10);
     free(r);
 }
 
@@ -106,16 +133,16 @@ static void test_who_takes_part(void **state)
     ok_result(&r[4], 1, 40, 50);
     const cdsr_transfer_result_t *p[5] = {&r[0], &r[1], &r[2], &r[3], &r[4]};
     cdsr_polygon_t out;
-    assert_int_equal(cdsr_transfer_combine(p, 2, NULL, NULL, &out), -1);
+    assert_int_equal(cdsr_transfer_combine(p, 2, -1, NULL, NULL, &out), -1);
     assert_int_equal(out.n, 0);
     r[3].status = CDSR_TRANSFER_NO_MAPPING;
     r[4].foreign_guess = true;
-    assert_int_equal(cdsr_transfer_combine(p, 5, NULL, NULL, &out), 3);
+    assert_int_equal(cdsr_transfer_combine(p, 5, -1, NULL, NULL, &out), 3);
     double b[4];
     box_of(&out, b);
     assert_true(b[2] < 6);
     r[0].foreign_guess = r[1].foreign_guess = r[2].foreign_guess = true; /* only guesses: all take part */
-    assert_int_equal(cdsr_transfer_combine(p, 5, NULL, NULL, &out), 4);
+    assert_int_equal(cdsr_transfer_combine(p, 5, -1, NULL, NULL, &out), 4);
     free(r);
 }
 
@@ -125,6 +152,7 @@ int main(void)
         cmocka_unit_test(test_shifted_answers),
         cmocka_unit_test(test_as_large_as_the_answers),
         cmocka_unit_test(test_weighted),
+        cmocka_unit_test(test_agrees_with_the_choice),
         cmocka_unit_test(test_who_takes_part),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -197,7 +197,7 @@ static int choose_as_queried(const cdsr_library_t *lib, const cdsr_case_t *targe
             }
     if (!*oom) {
         pick = cdsr_transfer_choose(subr, n, topt, NULL);
-        (void)cdsr_transfer_combine(subr, n, topt, &target->room_polygon, combined);
+        (void)cdsr_transfer_combine(subr, n, pick, topt, &target->room_polygon, combined);
     }
     pick = pick >= 0 ? idx[pick] : -1;
     free(sel);

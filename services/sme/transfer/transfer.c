@@ -366,7 +366,7 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
     int pick = have ? cdsr_transfer_choose(all, tried, opt, tried <= CDSR_TRANSFER_CHOOSE_MAX ? agreement : NULL) : -1;
     const cdsr_transfer_result_t *best = pick >= 0 ? all[pick] : NULL;
     cdsr_polygon_t combined = {0};
-    int ncombined = have && opt->combine ? cdsr_transfer_combine(all, tried, opt, &target->room_polygon, &combined) : -1;
+    int ncombined = have && opt->combine ? cdsr_transfer_combine(all, tried, pick, opt, &target->room_polygon, &combined) : -1;
     cdsr_orient_profile_free(tprof);
     if (st_owned)
         cdsr_sme_case_free((cdsr_sme_case_t *)st);

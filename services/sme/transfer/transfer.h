@@ -240,21 +240,22 @@ int cdsr_transfer_choose(const cdsr_transfer_result_t *const *r, int n, const cd
                          double *agreement);
 
 /* The bases' answers combined (beyond the paper; issue 15): of the
- * candidates cdsr_transfer_choose() compares, each weighted as its vote is
- * there ((score / the best)^consensus_power), the points covered by the
- * most weight, as many as the weighted median answer covers (a Vorob'ev
- * expectation of a random set, with a robust size; transfer_combine.c says
- * why). Made on a
- * raster of CDSR_TRANSFER_COMBINE_GRID cells along the longer side of the
- * candidates' bounding box and outlined as one simple polygon (lib/
- * outline.h: the heaviest connected piece, holes filled), then clipped to
- * room as every answer is (NULL or fewer than 3 vertices: not clipped).
- * Returns how many answers were combined (into out, counter-clockwise), or
- * -1 with out empty when fewer than three succeeded (two that disagree
- * have no majority), the clip leaves nothing, or out of memory. */
+ * candidates cdsr_transfer_choose() compares, those whose polygon overlaps
+ * r[chosen]'s (the index it returned; every candidate when chosen < 0),
+ * each weighted as its vote is there ((score / the best)^consensus_power);
+ * the answer is the points covered by the most weight, as many as the
+ * weighted median answer covers (a Vorob'ev expectation of a random set,
+ * with a robust size; transfer_combine.c says why). Made on a raster of
+ * CDSR_TRANSFER_COMBINE_GRID cells along the longer side of the voters'
+ * bounding box, outlined as one simple polygon (lib/outline.h: the
+ * heaviest connected piece, holes filled), then clipped to room as every
+ * answer is (NULL or fewer than 3 vertices: not clipped). Returns how many
+ * answers were combined (into out, counter-clockwise), or -1 with out
+ * empty when fewer than three vote (two that disagree have no majority),
+ * the clip leaves nothing, or out of memory. */
 #define CDSR_TRANSFER_COMBINE_GRID 128
-int cdsr_transfer_combine(const cdsr_transfer_result_t *const *r, int n, const cdsr_transfer_options_t *opt,
-                          const cdsr_polygon_t *room, cdsr_polygon_t *out);
+int cdsr_transfer_combine(const cdsr_transfer_result_t *const *r, int n, int chosen,
+                          const cdsr_transfer_options_t *opt, const cdsr_polygon_t *room, cdsr_polygon_t *out);
 
 /* How much a transferred region's content differs from the taught one's:
  * for each object type (isa) both rooms have, the difference in the share

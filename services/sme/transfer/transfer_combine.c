@@ -12,13 +12,19 @@
  * tail toward it. (The set covered by half the weight instead shrinks to
  * the few cells the guesses share when they are shifted against each
  * other.) The weights are the choice's votes, so both rules see the same
- * evidence. */
+ * evidence. Only answers that overlap the chosen one vote: the choice,
+ * with its content check, decides where the region is, and the others
+ * only how it is shaped there; when most bases put a classroom's front at
+ * its back, as in classroom-islands24, the vote of all would follow them
+ * (pipeline maps: Front p .61 -> .54 with every answer voting, .63 with
+ * those that agree with the choice). */
 #include "transfer.h"
 
 #include <math.h>
 #include <stdlib.h>
 
 #include "outline.h"
+#include "overlap.h"
 #include "transfer_poly.h"
 
 static int by_vote_descending(const void *a, const void *b)
@@ -47,9 +53,11 @@ static double weighted_median(const int *size, const double *w, int m)
     return isfinite(best) ? best : 0;
 }
 
-/* The candidates of cdsr_transfer_choose() into idx; returns how many and
- * their bounding box and best score. */
-static int candidates(const cdsr_transfer_result_t *const *r, int n, int *idx, double box[4], double *smax)
+/* The candidates of cdsr_transfer_choose() that overlap r[chosen]'s
+ * polygon (all when chosen < 0) into idx; returns how many and their
+ * bounding box and best score. */
+static int candidates(const cdsr_transfer_result_t *const *r, int n, int chosen, int *idx, double box[4],
+                      double *smax)
 {
     bool plain = false;
     for (int i = 0; i < n; i++)
@@ -60,6 +68,10 @@ static int candidates(const cdsr_transfer_result_t *const *r, int n, int *idx, d
     *smax = 0;
     for (int i = 0; i < n && m < CDSR_TRANSFER_CHOOSE_MAX; i++) {
         if (!r[i] || r[i]->status != CDSR_TRANSFER_OK || (plain && r[i]->foreign_guess) || r[i]->polygon.n < 3)
+            continue;
+        double shared = 0;
+        if (chosen >= 0 && i != chosen &&
+            (cdsr_overlap_area(&r[i]->polygon, &r[chosen]->polygon, &shared) != CDSR_OVERLAP_OK || !(shared > 0)))
             continue;
         idx[m++] = i;
         for (int v = 0; v < r[i]->polygon.n; v++) {
@@ -95,8 +107,8 @@ static int add_votes(const cdsr_outline_grid_t *g, const cdsr_polygon_t *p, doub
     return cells;
 }
 
-int cdsr_transfer_combine(const cdsr_transfer_result_t *const *r, int n, const cdsr_transfer_options_t *opt,
-                          const cdsr_polygon_t *room, cdsr_polygon_t *out)
+int cdsr_transfer_combine(const cdsr_transfer_result_t *const *r, int n, int chosen,
+                          const cdsr_transfer_options_t *opt, const cdsr_polygon_t *room, cdsr_polygon_t *out)
 {
     cdsr_transfer_options_t def;
     if (!opt) {
@@ -108,7 +120,7 @@ int cdsr_transfer_combine(const cdsr_transfer_result_t *const *r, int n, const c
     if (!idx)
         return -1;
     double box[4], smax;
-    int m = candidates(r, n, idx, box, &smax);
+    int m = candidates(r, n, chosen < n ? chosen : -1, idx, box, &smax);
     if (m < 3 || !(box[2] > box[0]) || !(box[3] > box[1])) {
         free(idx);
         return -1;
