@@ -12,6 +12,7 @@
  * exact areas are not needed to rank agreement, and a raster makes each
  * pair a few hundred word operations. */
 #include "transfer.h"
+#include "transfer_internal.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -49,15 +50,17 @@ static double iou(const raster_t *a, const raster_t *b)
     return uni > 0 ? (double)inter / uni : 0;
 }
 
-/* Whether r[i] is a candidate: a success, and no guess holding foreign
- * content when there is an answer that is not one (transfer.h,
- * foreign_guess). */
-static bool candidate(const cdsr_transfer_result_t *const *r, int i, bool plain_exists)
+bool cdsr_transfer_is_candidate(const cdsr_transfer_result_t *const *r, int i, bool plain_exists)
 {
     return r[i] && r[i]->status == CDSR_TRANSFER_OK && !(plain_exists && r[i]->foreign_guess);
 }
 
-static bool any_plain(const cdsr_transfer_result_t *const *r, int n)
+double cdsr_transfer_vote(double score, double smax, const cdsr_transfer_options_t *opt)
+{
+    return smax > 0 ? pow(score / smax, opt->consensus_power) : 1;
+}
+
+bool cdsr_transfer_any_plain(const cdsr_transfer_result_t *const *r, int n)
 {
     for (int i = 0; i < n; i++)
         if (r[i] && r[i]->status == CDSR_TRANSFER_OK && !r[i]->foreign_guess)
@@ -68,15 +71,15 @@ static bool any_plain(const cdsr_transfer_result_t *const *r, int n)
 /* The best score minus the content penalty, scores relative to the best. */
 static int best_score(const cdsr_transfer_result_t *const *r, int n, double content_weight)
 {
-    bool plain = any_plain(r, n);
+    bool plain = cdsr_transfer_any_plain(r, n);
     double smax = 0;
     for (int i = 0; i < n; i++)
-        if (candidate(r, i, plain))
+        if (cdsr_transfer_is_candidate(r, i, plain))
             smax = fmax(smax, r[i]->score);
     int best = -1;
     double bv = 0;
     for (int i = 0; i < n; i++) {
-        if (!candidate(r, i, plain))
+        if (!cdsr_transfer_is_candidate(r, i, plain))
             continue;
         double v = (smax > 0 ? r[i]->score / smax : 0) - content_weight * r[i]->content;
         if (best < 0 || v > bv + 1e-12)
@@ -100,9 +103,9 @@ int cdsr_transfer_choose(const cdsr_transfer_result_t *const *r, int n, const cd
         return best;
     int idx[CDSR_TRANSFER_CHOOSE_MAX], m = 0;
     double xmin = INFINITY, ymin = INFINITY, xmax = -INFINITY, ymax = -INFINITY, smax = 0;
-    bool plain = any_plain(r, n);
+    bool plain = cdsr_transfer_any_plain(r, n);
     for (int i = 0; i < n && m < CDSR_TRANSFER_CHOOSE_MAX; i++) {
-        if (!candidate(r, i, plain) || r[i]->polygon.n < 3)
+        if (!cdsr_transfer_is_candidate(r, i, plain) || r[i]->polygon.n < 3)
             continue;
         idx[m++] = i;
         for (int v = 0; v < r[i]->polygon.n; v++) {
@@ -126,7 +129,7 @@ int cdsr_transfer_choose(const cdsr_transfer_result_t *const *r, int n, const cd
         for (int b = 0; b < m; b++) {
             if (a == b)
                 continue;
-            double w = smax > 0 ? pow(r[idx[b]]->score / smax, opt->consensus_power) : 1;
+            double w = cdsr_transfer_vote(r[idx[b]]->score, smax, opt);
             num += w * iou(&ras[a], &ras[b]);
             den += w;
         }

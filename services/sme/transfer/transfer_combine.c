@@ -25,6 +25,7 @@
 
 #include "outline.h"
 #include "overlap.h"
+#include "transfer_internal.h"
 #include "transfer_poly.h"
 
 static int by_vote_descending(const void *a, const void *b)
@@ -59,15 +60,13 @@ static double weighted_median(const int *size, const double *w, int m)
 static int candidates(const cdsr_transfer_result_t *const *r, int n, int chosen, int *idx, double box[4],
                       double *smax)
 {
-    bool plain = false;
-    for (int i = 0; i < n; i++)
-        plain |= r[i] && r[i]->status == CDSR_TRANSFER_OK && !r[i]->foreign_guess;
+    bool plain = cdsr_transfer_any_plain(r, n);
     int m = 0;
     box[0] = box[1] = INFINITY;
     box[2] = box[3] = -INFINITY;
     *smax = 0;
     for (int i = 0; i < n && m < CDSR_TRANSFER_CHOOSE_MAX; i++) {
-        if (!r[i] || r[i]->status != CDSR_TRANSFER_OK || (plain && r[i]->foreign_guess) || r[i]->polygon.n < 3)
+        if (!cdsr_transfer_is_candidate(r, i, plain) || r[i]->polygon.n < 3)
             continue;
         double shared = 0;
         if (chosen >= 0 && i != chosen &&
@@ -148,7 +147,7 @@ int cdsr_transfer_combine(const cdsr_transfer_result_t *const *r, int n, int cho
         return -1;
     }
     for (int a = 0; a < m; a++) {
-        w[a] = smax > 0 ? pow(r[idx[a]]->score / smax, opt->consensus_power) : 1;
+        w[a] = cdsr_transfer_vote(r[idx[a]]->score, smax, opt);
         size[a] = add_votes(&g, &r[idx[a]]->polygon, w[a], vote);
     }
     double typical = weighted_median(size, w, m);

@@ -7,6 +7,8 @@
  *   transfer_variant.c  one variant of a base: SME's match under the
  *                       anchor and type constraints, a mapping's polygon
  *   transfer_result.c   a result's notes and starting state, the clock
+ *   transfer_choose.c   which answers the choice and the combination
+ *                       compare, and their votes
  * Ownership: a result is its caller's; every function here writes only
  * the result it is given. A plan owns its trials and the cases the cache
  * did not keep (cdsr_transfer_plan_free frees them). */
@@ -107,5 +109,17 @@ int cdsr_transfer_base_run(const cdsr_library_entry_t *base, const cdsr_library_
                            const cdsr_case_t *target, const cdsr_orient_profile_t *tprof,
                            const cdsr_sme_case_t *starget, cdsr_transfer_cache_t *cache, long generation,
                            const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r);
+
+/* ---- transfer_choose.c ---- */
+
+/* Whether any of r[0..n-1] succeeded with an answer that is not a foreign
+ * guess (transfer.h, foreign_guess). */
+bool cdsr_transfer_any_plain(const cdsr_transfer_result_t *const *r, int n);
+/* Whether r[i] is compared (cdsr_transfer_choose, cdsr_transfer_combine): a
+ * success, and no foreign guess when plain_exists. */
+bool cdsr_transfer_is_candidate(const cdsr_transfer_result_t *const *r, int i, bool plain_exists);
+/* An answer's vote among the candidates: (score / smax)^consensus_power,
+ * 1 when smax is not positive. */
+double cdsr_transfer_vote(double score, double smax, const cdsr_transfer_options_t *opt);
 
 #endif
