@@ -15,6 +15,12 @@ typedef struct {
 
 static int at(const mask_t *m, int x, int y) { return y * m->w + x; }
 
+/* The weight of padded cell (x, y), inside the grid. */
+static double weight_of(const cdsr_outline_grid_t *g, const double *weight, int x, int y)
+{
+    return weight[(y - 1) * g->nx + (x - 1)];
+}
+
 /* Labels the components of marked cells (8-connected: cells that touch
  * at a corner are one region, joined below) and keeps the heaviest. */
 static void keep_heaviest(mask_t *m, const cdsr_outline_grid_t *g, const double *weight, int *label)
@@ -26,7 +32,7 @@ static void keep_heaviest(mask_t *m, const cdsr_outline_grid_t *g, const double 
     for (int y = 1; y <= g->ny; y++)
         for (int x = 1; x <= g->nx; x++) {
             int s = at(m, x, y);
-            if (label[s] >= 0 || !(weight[(y - 1) * g->nx + (x - 1)] > 0))
+            if (label[s] >= 0 || !(weight_of(g, weight, x, y) > 0))
                 continue;
             int head = 0, tail = 0, id = nlabels++;
             double mass = 0;
@@ -34,13 +40,13 @@ static void keep_heaviest(mask_t *m, const cdsr_outline_grid_t *g, const double 
             m->queue[tail++] = s;
             while (head < tail) {
                 int c = m->queue[head++], cx = c % m->w, cy = c / m->w;
-                mass += weight[(cy - 1) * g->nx + (cx - 1)];
+                mass += weight_of(g, weight, cx, cy);
                 for (int q = 0; q < 9; q++) {
                     int nx = cx + q % 3 - 1, ny = cy + q / 3 - 1;
                     if (nx < 1 || ny < 1 || nx > g->nx || ny > g->ny)
                         continue;
                     int n = at(m, nx, ny);
-                    if (label[n] < 0 && weight[(ny - 1) * g->nx + (nx - 1)] > 0) {
+                    if (label[n] < 0 && weight_of(g, weight, nx, ny) > 0) {
                         label[n] = id;
                         m->queue[tail++] = n;
                     }
@@ -80,11 +86,6 @@ static int fill_holes(mask_t *m, uint8_t *outside)
         if (!m->in[k] && !outside[k])
             m->in[k] = 1, changed = 1;
     return changed;
-}
-
-static double weight_of(const cdsr_outline_grid_t *g, const double *weight, int x, int y)
-{
-    return weight[(y - 1) * g->nx + (x - 1)];
 }
 
 /* Closes each 2 x 2 block whose marked cells touch only at a corner by
@@ -157,15 +158,6 @@ static int trace(const mask_t *m, int (*pts)[2])
     return n;
 }
 
-static double seg_dist(cdsr_vec2_t p, cdsr_vec2_t a, cdsr_vec2_t b)
-{
-    cdsr_vec2_t ab = cdsr_vec2_sub(b, a), ap = cdsr_vec2_sub(p, a);
-    double L = cdsr_vec2_dot(ab, ab);
-    double t = L > 0 ? fmax(0, fmin(1, cdsr_vec2_dot(ap, ab) / L)) : 0;
-    cdsr_vec2_t q = {a.x + t * ab.x - p.x, a.y + t * ab.y - p.y};
-    return sqrt(q.x * q.x + q.y * q.y);
-}
-
 /* Douglas-Peucker on the chain v[i..j] (j may be n, meaning v[0]): marks
  * the vertices kept. stack holds 2 n ints. */
 static void simplify_chain(const cdsr_vec2_t *v, int n, int i, int j, double tol, uint8_t *keep, int *stack)
@@ -178,7 +170,7 @@ static void simplify_chain(const cdsr_vec2_t *v, int n, int i, int j, double tol
         int far = -1;
         double fd = tol;
         for (int k = a + 1; k < b; k++) {
-            double dist = seg_dist(v[k], v[a], v[b % n]);
+            double dist = cdsr_point_segment_dist(v[k], v[a], v[b % n]);
             if (dist > fd)
                 fd = dist, far = k;
         }
