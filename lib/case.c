@@ -3,16 +3,73 @@
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
+struct cdsr_case_block {
+    cdsr_case_block_t *next;
+    size_t used, cap;
+    char buf[];
+};
+
 void cdsr_case_init(cdsr_case_t *c) { memset(c, 0, sizeof *c); }
+
+static void free_blocks(cdsr_case_block_t *b)
+{
+    while (b) {
+        cdsr_case_block_t *next = b->next;
+        free(b);
+        b = next;
+    }
+}
 
 void cdsr_case_clear(cdsr_case_t *c)
 {
     free(c->facts);
     free(c->anchors);
+    free_blocks(c->strings);
     cdsr_case_init(c);
+}
+
+/* A copy of s in the case's blocks, or NULL out of memory. Blocks double
+ * from 1 KB to 64 KB, so a small case wastes little and a large one
+ * allocates rarely. */
+static const char *keep_string(cdsr_case_t *c, const char *s)
+{
+    size_t n = strlen(s) + 1;
+    cdsr_case_block_t *b = c->strings;
+    if (!b || b->cap - b->used < n) {
+        size_t cap = b ? 2 * b->cap : 1024;
+        if (cap > 65536)
+            cap = 65536;
+        if (cap < n)
+            cap = n;
+        cdsr_case_block_t *nb = malloc(sizeof *nb + cap);
+        if (!nb)
+            return NULL;
+        nb->next = b;
+        nb->used = 0;
+        nb->cap = cap;
+        c->strings = b = nb;
+    }
+    char *p = b->buf + b->used;
+    memcpy(p, s, n);
+    b->used += n;
+    return p;
+}
+
+/* The case's copy of an anchor's name: the one a recent anchor has when
+ * equal (anchors come entity by entity, each with the same few
+ * functions), else a new one. */
+static const char *anchor_string(cdsr_case_t *c, const char *s, bool function)
+{
+    for (int i = c->nanchors - 1; i >= 0 && i >= c->nanchors - 32; i--) {
+        const char *t = function ? c->anchors[i].function : c->anchors[i].entity;
+        if (strcmp(t, s) == 0)
+            return t;
+    }
+    return keep_string(c, s);
 }
 
 /* Doubles *cap until it holds need items; -1 past max or on no memory. */
@@ -41,11 +98,25 @@ int cdsr_case_add_fact(cdsr_case_t *c, const char *text, bool has_strength, doub
         return -1;
     if (grow((void **)&c->facts, &c->facts_cap, c->nfacts + 1, sizeof *c->facts, CDSR_CASE_MAX_FACTS) != 0)
         return -1;
+    const char *t = keep_string(c, text);
+    if (!t)
+        return -1;
     cdsr_case_fact_t *f = &c->facts[c->nfacts++];
-    strcpy(f->text, text);
+    f->text = t;
     f->has_strength = has_strength;
     f->strength = has_strength ? strength : 0.0;
     f->line = f->col = 0;
+    return 0;
+}
+
+int cdsr_case_set_fact_text(cdsr_case_t *c, int i, const char *text)
+{
+    if (i < 0 || i >= c->nfacts || strlen(text) >= CDSR_CASE_FACT_MAX)
+        return -1;
+    const char *t = keep_string(c, text);
+    if (!t)
+        return -1;
+    c->facts[i].text = t;
     return 0;
 }
 
@@ -55,11 +126,92 @@ int cdsr_case_add_anchor(cdsr_case_t *c, const char *entity, const char *functio
         return -1;
     if (grow((void **)&c->anchors, &c->anchors_cap, c->nanchors + 1, sizeof *c->anchors, CDSR_CASE_MAX_ANCHORS) != 0)
         return -1;
+    const char *e = anchor_string(c, entity, false), *fn = anchor_string(c, function, true);
+    if (!e || !fn)
+        return -1;
     cdsr_case_anchor_t *a = &c->anchors[c->nanchors++];
-    strcpy(a->entity, entity);
-    strcpy(a->function, function);
+    a->entity = e;
+    a->function = fn;
     a->point = p;
     return 0;
+}
+
+/* compact()'s map from a string's old place to its new one, keyed by the
+ * old pointer (anchors share strings: each is moved once). */
+typedef struct {
+    const char *from;
+    char *to;
+} moved_t;
+
+static moved_t *moved_slot(moved_t *tab, size_t mask, const char *s)
+{
+    size_t h = ((uintptr_t)s >> 3) * 0x9e3779b97f4a7c15ULL;
+    for (size_t i = h & mask;; i = (i + 1) & mask)
+        if (!tab[i].from || tab[i].from == s)
+            return &tab[i];
+}
+
+static void move_string(const char **s, moved_t *tab, size_t mask, cdsr_case_block_t *nb)
+{
+    moved_t *m = moved_slot(tab, mask, *s);
+    if (!m->to) {
+        size_t n = strlen(*s) + 1;
+        m->to = nb->buf + nb->used;
+        memcpy(m->to, *s, n);
+        nb->used += n;
+    }
+    *s = m->to;
+}
+
+void cdsr_case_compact(cdsr_case_t *c)
+{
+    if (c->nfacts > 0 && c->nfacts < c->facts_cap) {
+        cdsr_case_fact_t *f = realloc(c->facts, (size_t)c->nfacts * sizeof *f);
+        if (f)
+            c->facts = f, c->facts_cap = c->nfacts;
+    }
+    if (c->nanchors > 0 && c->nanchors < c->anchors_cap) {
+        cdsr_case_anchor_t *a = realloc(c->anchors, (size_t)c->nanchors * sizeof *a);
+        if (a)
+            c->anchors = a, c->anchors_cap = c->nanchors;
+    }
+    if (!c->strings || !c->strings->next)
+        return; /* one block already: at most its slack to gain */
+    size_t nrefs = (size_t)c->nfacts + 2 * (size_t)c->nanchors, mask = 15;
+    while (mask + 1 < 2 * nrefs)
+        mask = 2 * mask + 1;
+    moved_t *tab = calloc(mask + 1, sizeof *tab);
+    if (!tab)
+        return;
+    /* First the exact size: each distinct string once. */
+    size_t total = 0;
+    for (size_t k = 0; k < nrefs; k++) {
+        const char *s = k < (size_t)c->nfacts ? c->facts[k].text
+                        : (k - c->nfacts) % 2 ? c->anchors[(k - c->nfacts) / 2].function
+                                              : c->anchors[(k - c->nfacts) / 2].entity;
+        moved_t *m = moved_slot(tab, mask, s);
+        if (!m->from) {
+            m->from = s;
+            total += strlen(s) + 1;
+        }
+    }
+    cdsr_case_block_t *nb = malloc(sizeof *nb + total);
+    if (!nb) {
+        free(tab);
+        return;
+    }
+    nb->next = NULL;
+    nb->used = 0;
+    nb->cap = total;
+    for (int i = 0; i < c->nfacts; i++)
+        move_string(&c->facts[i].text, tab, mask, nb);
+    for (int i = 0; i < c->nanchors; i++) {
+        move_string(&c->anchors[i].entity, tab, mask, nb);
+        move_string(&c->anchors[i].function, tab, mask, nb);
+    }
+    free(tab);
+    free_blocks(c->strings);
+    c->strings = nb;
 }
 
 const cdsr_case_anchor_t *cdsr_case_find_anchor(const cdsr_case_t *c, const char *entity, const char *function)

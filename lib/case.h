@@ -26,16 +26,23 @@
 #define CDSR_CASE_MAX_ANCHORS 1000000
 #define CDSR_CASE_ERROR_MAX 512
 
+/* The strings of a case's facts and anchors live in blocks the case owns
+ * (a library keeps a thousand rooms: a fixed 256-byte text per fact and
+ * 64-byte names per anchor held over 170 KB a room for about 30 KB of
+ * text). They never move, so the pointers below stay valid until the case
+ * is cleared or compacted. */
+typedef struct cdsr_case_block cdsr_case_block_t;
+
 typedef struct {
-    char text[CDSR_CASE_FACT_MAX];    /* "(xPlusYZero Desk1 Desk2)" */
+    const char *text;                 /* "(xPlusYZero Desk1 Desk2)", shorter than CDSR_CASE_FACT_MAX */
     bool has_strength;
     double strength;                  /* in [0, 1] when has_strength */
     int line, col;                    /* where cdsr_case_read found it (1-based); 0 when added in code */
 } cdsr_case_fact_t;
 
 typedef struct {
-    char entity[CDSR_CASE_NAME_MAX];
-    char function[CDSR_CASE_NAME_MAX];
+    const char *entity;               /* shorter than CDSR_CASE_NAME_MAX; */
+    const char *function;             /* ... both shared with other anchors of the case */
     cdsr_vec2_t point;
 } cdsr_case_anchor_t;
 
@@ -46,13 +53,20 @@ typedef struct {
     int nanchors, anchors_cap;
     cdsr_case_anchor_t *anchors;
     cdsr_polygon_t room_polygon;
+    cdsr_case_block_t *strings;       /* owned: the text the facts and anchors point at */
 } cdsr_case_t;
 
 void cdsr_case_init(cdsr_case_t *c);
 void cdsr_case_clear(cdsr_case_t *c);
 /* Returns 0, or -1 when a bound is reached or the text is too long. */
 int cdsr_case_add_fact(cdsr_case_t *c, const char *text, bool has_strength, double strength);
+/* Replaces fact i's text (0 <= i < nfacts); 0, or -1 as above. */
+int cdsr_case_set_fact_text(cdsr_case_t *c, int i, const char *text);
 int cdsr_case_add_anchor(cdsr_case_t *c, const char *entity, const char *function, cdsr_vec2_t p);
+/* Cuts the arrays to their lengths and packs the strings into one block,
+ * for a case kept a long time (a library room); pointers into the case's
+ * strings taken before are invalid after. Out of memory: left as it was. */
+void cdsr_case_compact(cdsr_case_t *c);
 /* True when a and b have the same room, outline, facts and anchors in the
  * same order (a case sent again). */
 bool cdsr_case_equal(const cdsr_case_t *a, const cdsr_case_t *b);

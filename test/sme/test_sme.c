@@ -118,6 +118,41 @@ static void test_score_formula_classroom(void **state)
     free(tt);
 }
 
+/* A compacted case holds less and matches as before: the 8-desk score
+ * and its inferences; a fact added after still goes in. */
+static void test_compact_matches_the_same(void **state)
+{
+    (void)state;
+    char *bt = classroom(2, 4, "Desk", "Group1", "Room3", true), *tt = classroom(2, 3, "TDesk", "Group2", "Room7", false);
+    cdsr_sme_case_t *b = parse(bt), *t = parse(tt);
+    size_t before = cdsr_sme_case_bytes(b);
+    cdsr_sme_case_compact(b);
+    cdsr_sme_case_compact(t);
+    size_t after = cdsr_sme_case_bytes(b);
+    assert_true(after < before);
+    /* Exact lengths: nothing left to cut. */
+    cdsr_sme_case_compact(b);
+    assert_int_equal(cdsr_sme_case_bytes(b), after);
+    cdsr_sme_options_t o;
+    cdsr_sme_options_default(&o);
+    o.use_strengths = false;
+    cdsr_sme_result_t *r = match(b, t, &o);
+    const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(r, 0);
+    assert_float_equal(cdsr_sme_mapping_score(m), 0.3145, 1e-12);
+    assert_int_equal(cdsr_sme_mapping_ntarget_facts(m), 37);
+    assert_true(find_inference(m, "(boundarySegment CDSR2 (YMaxXFewestFn Room7) (YMinXFewestFn Room7))") >= 0);
+    cdsr_sme_result_free(r);
+    char err[CDSR_SME_ERROR_MAX] = "";
+    int n = cdsr_sme_case_nfacts(t);
+    assert_int_equal(cdsr_sme_case_add_fact(t, "(isa TDesk9 Desk)", 1.0, NULL, 0, err), 0);
+    assert_int_equal(cdsr_sme_case_nfacts(t), n + 1);
+    assert_true(cdsr_sme_case_bytes(t) > 0);
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+    free(bt);
+    free(tt);
+}
+
 /* The same at 20 desks (4x5 base, 3x5 target: 109 facts, 0.9265), and a
  * larger pair where SME v4's greedy merge is partial but ours is complete
  * (5x8 base, 5x6 target: 241 facts, 2.0485). */
@@ -1436,6 +1471,7 @@ int main(void)
         cmocka_unit_test(test_deterministic),
         cmocka_unit_test(test_order_independent_complete),
         cmocka_unit_test(test_max_score),
+        cmocka_unit_test(test_compact_matches_the_same),
         cmocka_unit_test(test_options_checked),
         cmocka_unit_test(test_bench_cases),
         cmocka_unit_test(test_project_vocabulary),

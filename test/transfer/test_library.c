@@ -142,10 +142,26 @@ static void test_teach_then_load(void **state)
     assert_non_null(r);
     assert_string_equal(r->entity, "R2");
     assert_int_equal(r->nsegments, 2);
-    assert_string_equal(r->to[1], "(YMinXFewestFn Room)");
+    assert_string_equal(r->seg[1].to, "(YMinXFewestFn Room)");
     r = cdsr_library_entry_region(b, "FrontRegion");
     assert_int_equal(r->nsegments, 3);
-    assert_string_equal(r->from[2], "(YMinXFewestFn Desk1)");
+    assert_string_equal(r->seg[2].from, "(YMinXFewestFn Desk1)");
+    /* Stored exactly: the 5 segments in one block, each region's in a row,
+     * in the order the regions were named. */
+    assert_int_equal(b->regions_cap, 2);
+    assert_ptr_equal(b->regions[0].seg, b->segs);
+    assert_ptr_equal(b->regions[1].seg, b->segs + b->regions[0].nsegments);
+    /* A working copy has its own segments. */
+    cdsr_library_region_buf_t *buf = malloc(sizeof *buf);
+    cdsr_library_region_t *w = cdsr_library_region_buf_init(buf);
+    assert_int_equal(w->nsegments, 0);
+    cdsr_library_region_copy(w, r);
+    assert_string_equal(w->type, "FrontRegion");
+    assert_int_equal(w->nsegments, 3);
+    assert_ptr_not_equal(w->seg, r->seg);
+    strcpy(w->seg[2].from, "(XMinYMostFn Desk1)");
+    assert_string_equal(r->seg[2].from, "(YMinXFewestFn Desk1)");
+    free(buf);
     /* The base case of a transfer: the room plus that region only. */
     cdsr_case_t bc;
     assert_int_equal(cdsr_library_entry_case(b, r, &bc), 0);

@@ -126,9 +126,8 @@ static void test_figure3_transfer_single_segment(void **state)
         cdsr_case_add_fact(&roomonly, fig3_base[i], false, 0);
     roomonly.anchors = base.anchors;
     roomonly.nanchors = base.nanchors;
-    cdsr_library_region_t reg = {.entity = "CDSR1", .type = "FrontRegion", .nsegments = 1};
-    strcpy(reg.from[0], "(XMinYMostFn Desk1)");
-    strcpy(reg.to[0], "(XMaxYMostFn Desk2)");
+    cdsr_library_segment_t seg = {"(XMinYMostFn Desk1)", "(XMaxYMostFn Desk2)"};
+    cdsr_library_region_t reg = {.entity = "CDSR1", .type = "FrontRegion", .nsegments = 1, .seg = &seg};
     memset(&e, 0, sizeof e);
     strcpy(e.name, "fig3");
     e.room = roomonly;
@@ -560,6 +559,52 @@ static void test_error_statuses(void **state)
     cdsr_library_free(&lib);
 }
 
+/* The caching tests' library (two bases), target (room height 3) and
+ * options: a new cache, target key 1. */
+static void cache_fixture(cdsr_library_t *lib, cdsr_case_t *target, cdsr_transfer_options_t *o)
+{
+    two_base_library(lib);
+    fig3_target_case(target, 3);
+    cdsr_transfer_options_default(o);
+    o->cache = cdsr_transfer_cache_new();
+    o->target_key = 1;
+}
+
+/* A cache whose budget keeps no base case answers as one that keeps them,
+ * and holds none; the default keeps them, within its budget. */
+static void test_cache_budget(void **state)
+{
+    (void)state;
+    cdsr_library_t lib;
+    cdsr_case_t target;
+    cdsr_transfer_options_t o;
+    cache_fixture(&lib, &target, &o);
+    cdsr_transfer_result_t *r = malloc(sizeof *r), *r0 = malloc(sizeof *r0);
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r0), CDSR_TRANSFER_OK);
+    size_t kept = cdsr_transfer_cache_base_bytes(o.cache);
+    assert_true(kept > 0 && kept <= CDSR_TRANSFER_CACHE_BASE_BYTES);
+    cdsr_transfer_cache_free(o.cache);
+    o.cache = cdsr_transfer_cache_new();
+    cdsr_transfer_cache_set_base_budget(o.cache, 0);
+    for (int k = 0; k < 2; k++) {
+        o.target_key = 1 + k; /* a new key: not answered from the cache */
+        assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_OK);
+        assert_int_equal(cdsr_transfer_cache_base_bytes(o.cache), 0);
+        assert_string_equal(r->base_room, r0->base_room);
+        assert_float_equal(r->score, r0->score, 0);
+        assert_int_equal(r->polygon.n, r0->polygon.n);
+        for (int i = 0; i < r->polygon.n; i++) {
+            assert_float_equal(r->polygon.v[i].x, r0->polygon.v[i].x, 0);
+            assert_float_equal(r->polygon.v[i].y, r0->polygon.v[i].y, 0);
+        }
+    }
+    cdsr_transfer_cache_free(o.cache);
+    free(r);
+    free(r0);
+    cdsr_case_clear(&target);
+    cdsr_library_free(&lib);
+}
+
 /* With a cache the answers are the same; a new library generation or a new
  * target key is seen: after the base's region is replaced by hand (and the
  * library touched) the cached base is not reused. */
@@ -567,13 +612,9 @@ static void test_cache(void **state)
 {
     (void)state;
     cdsr_library_t lib;
-    two_base_library(&lib);
     cdsr_case_t target;
-    fig3_target_case(&target, 3);
     cdsr_transfer_options_t o;
-    cdsr_transfer_options_default(&o);
-    o.cache = cdsr_transfer_cache_new();
-    o.target_key = 1;
+    cache_fixture(&lib, &target, &o);
     cdsr_transfer_result_t *r = malloc(sizeof *r);
     for (int k = 0; k < 3; k++) {
         assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_OK);
@@ -845,6 +886,7 @@ int main(void)
         cmocka_unit_test(test_choice_by_score),
         cmocka_unit_test(test_error_statuses),
         cmocka_unit_test(test_cache),
+        cmocka_unit_test(test_cache_budget),
         cmocka_unit_test(test_type_guard),
         cmocka_unit_test(test_kinds),
         cmocka_unit_test(test_failed_base_never_chosen),

@@ -131,6 +131,13 @@ int cdsr_sme_case_from_case(const cdsr_case_t *src, const char *name, const cdsr
                             cdsr_sme_case_t **out, char *err);
 int cdsr_sme_case_nfacts(const cdsr_sme_case_t *c);
 int cdsr_sme_case_nentities(const cdsr_sme_case_t *c);
+/* The heap memory the case holds (its arrays at their capacities, not its
+ * colour refinement), for caches that keep cases within a budget. */
+size_t cdsr_sme_case_bytes(const cdsr_sme_case_t *c);
+/* Cuts the item, argument, fact, functor and text arrays to their lengths
+ * (they grow by doubling), for a case kept a long time. Adding a fact after
+ * grows them again. Out of memory: an array stays as it was. */
+void cdsr_sme_case_compact(cdsr_sme_case_t *c);
 /* Writes the facts back in the text notation (with strengths other than 1). */
 int cdsr_sme_case_write(const cdsr_sme_case_t *c, FILE *f);
 

@@ -96,6 +96,38 @@ void cdsr_sme_case_free(cdsr_sme_case_t *c)
 }
 
 int cdsr_sme_case_nfacts(const cdsr_sme_case_t *c) { return c->nfacts; }
+
+size_t cdsr_sme_case_bytes(const cdsr_sme_case_t *c)
+{
+    return sizeof *c + (size_t)c->vocab.cap * sizeof *c->vocab.decls + c->pool.cap +
+           (size_t)c->functors_cap * sizeof *c->functors + c->fn_hash_cap * sizeof *c->fn_hash +
+           (size_t)c->items_cap * sizeof *c->items + (size_t)c->args_cap * sizeof *c->args +
+           c->item_hash_cap * sizeof *c->item_hash + (size_t)c->facts_cap * sizeof *c->facts;
+}
+
+/* Reallocates *p (cap elements of size bytes) to n >= 1 elements. */
+static void cut(void **p, int *cap, int n, size_t size)
+{
+    if (n < 1 || n >= *cap)
+        return;
+    void *q = realloc(*p, (size_t)n * size);
+    if (q)
+        *p = q, *cap = n;
+}
+
+void cdsr_sme_case_compact(cdsr_sme_case_t *c)
+{
+    cut((void **)&c->vocab.decls, &c->vocab.cap, c->vocab.n, sizeof *c->vocab.decls);
+    cut((void **)&c->functors, &c->functors_cap, c->nfunctors, sizeof *c->functors);
+    cut((void **)&c->items, &c->items_cap, c->nitems, sizeof *c->items);
+    cut((void **)&c->args, &c->args_cap, c->nargs, sizeof *c->args);
+    cut((void **)&c->facts, &c->facts_cap, c->nfacts, sizeof *c->facts);
+    if (c->pool.len > 0 && c->pool.len < c->pool.cap) {
+        char *q = realloc(c->pool.buf, c->pool.len);
+        if (q)
+            c->pool.buf = q, c->pool.cap = c->pool.len;
+    }
+}
 int cdsr_sme_case_nentities(const cdsr_sme_case_t *c) { return c->nentities; }
 
 static uint64_t atom_hash(int type, const char *s, size_t n) { return cdsr_sme_hash_bytes(s, n, (uint64_t)type + 1); }

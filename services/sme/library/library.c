@@ -27,8 +27,27 @@ void cdsr_library_entry_free(cdsr_library_entry_t *e)
 {
     cdsr_case_clear(&e->room);
     free(e->regions);
+    free(e->segs);
     e->regions = NULL;
+    e->segs = NULL;
     e->nregions = 0;
+}
+
+cdsr_library_region_t *cdsr_library_region_buf_init(cdsr_library_region_buf_t *b)
+{
+    memset(&b->r, 0, sizeof b->r);
+    b->r.seg = b->seg;
+    return &b->r;
+}
+
+void cdsr_library_region_copy(cdsr_library_region_t *dst, const cdsr_library_region_t *src)
+{
+    if (dst == src)
+        return;
+    memcpy(dst->entity, src->entity, sizeof dst->entity);
+    memcpy(dst->type, src->type, sizeof dst->type);
+    dst->nsegments = src->nsegments;
+    memmove(dst->seg, src->seg, (size_t)src->nsegments * sizeof *dst->seg);
 }
 
 void cdsr_library_free(cdsr_library_t *lib)
@@ -130,15 +149,21 @@ static bool case_has_entity(const cdsr_case_t *c, const char *entity)
     return false;
 }
 
-/* Only region facts are taken apart: the room's own facts pass through
- * untouched, whatever their shape. */
-static bool is_region_fact(const char *text)
+/* Whether fact text's functor is name. */
+static bool functor_is(const char *text, const char *name)
 {
     const char *p = text;
     while (*p == ' ' || *p == '(')
         p++;
     size_t n = strcspn(p, " ()\t");
-    return (n == 10 && strncmp(p, "regionType", 10) == 0) || (n == 15 && strncmp(p, "boundarySegment", 15) == 0);
+    return n == strlen(name) && strncmp(p, name, n) == 0;
+}
+
+/* Only region facts are taken apart: the room's own facts pass through
+ * untouched, whatever their shape. */
+static bool is_region_fact(const char *text)
+{
+    return functor_is(text, "regionType") || functor_is(text, "boundarySegment");
 }
 
 /* Checks a region against its room: names, segment count, anchors. */
@@ -158,7 +183,7 @@ static int check_region(const cdsr_library_region_t *r, const cdsr_case_t *room,
         return CDSR_LIBRARY_EBAD;
     }
     for (int i = 0; i < r->nsegments; i++) {
-        const char *ends[2] = {r->from[i], r->to[i]};
+        const char *ends[2] = {r->seg[i].from, r->seg[i].to};
         for (int k = 0; k < 2; k++) {
             char fn[CDSR_FACT_ARG_MAX], ent[CDSR_FACT_ARG_MAX];
             if (cdsr_fact_anchor(ends[k], fn, ent, sizeof fn) != 0) {
@@ -186,11 +211,39 @@ static cdsr_library_region_t *find_region_by_entity(cdsr_library_entry_t *e, con
     return NULL;
 }
 
-static int alloc_regions(cdsr_library_entry_t *e)
+/* Room for the regions c's regionType facts name (at most
+ * CDSR_LIBRARY_MAX_REGIONS; more are refused below), and no more: a
+ * library keeps a thousand rooms as long as it runs. */
+static int alloc_regions(cdsr_library_entry_t *e, const cdsr_case_t *c)
 {
+    int n = 0;
+    for (int i = 0; i < c->nfacts && n < CDSR_LIBRARY_MAX_REGIONS; i++)
+        if (functor_is(c->facts[i].text, "regionType"))
+            n++;
+    if (n < 1)
+        n = 1;
     if (!e->regions)
-        e->regions = calloc(CDSR_LIBRARY_MAX_REGIONS, sizeof *e->regions);
+        e->regions = malloc((size_t)n * sizeof *e->regions);
+    e->regions_cap = n;
     return e->regions ? 0 : -1;
+}
+
+/* The regions counted their segments: one block for them all, each
+ * region's seg its part, the counts back to 0 for the filling pass. */
+static int place_segments(cdsr_library_entry_t *e)
+{
+    int total = 0;
+    for (int i = 0; i < e->nregions; i++)
+        total += e->regions[i].nsegments;
+    e->segs = malloc(((size_t)total + 1) * sizeof *e->segs);
+    if (!e->segs)
+        return -1;
+    for (int i = 0, at = 0; i < e->nregions; i++) {
+        e->regions[i].seg = e->segs + at;
+        at += e->regions[i].nsegments;
+        e->regions[i].nsegments = 0;
+    }
+    return 0;
 }
 
 /* Where fact i is: its line in the file it was read from, else its index. */
@@ -201,23 +254,6 @@ static const char *fact_at(const cdsr_case_fact_t *f, int i, char at[32])
     else
         snprintf(at, 32, "fact %d", i + 1);
     return at;
-}
-
-/* A library holds up to a thousand rooms for as long as it runs: their
- * arrays cut to their lengths (a case grows them by doubling). Out of
- * memory for the smaller block: the larger is kept. */
-static void shrink(cdsr_case_t *c)
-{
-    if (c->nfacts > 0 && c->nfacts < c->facts_cap) {
-        cdsr_case_fact_t *f = realloc(c->facts, (size_t)c->nfacts * sizeof *f);
-        if (f)
-            c->facts = f, c->facts_cap = c->nfacts;
-    }
-    if (c->nanchors > 0 && c->nanchors < c->anchors_cap) {
-        cdsr_case_anchor_t *a = realloc(c->anchors, (size_t)c->nanchors * sizeof *a);
-        if (a)
-            c->anchors = a, c->anchors_cap = c->nanchors;
-    }
 }
 
 int cdsr_library_entry_from_case(cdsr_library_entry_t *e, const char *name, const cdsr_case_t *c, char *err,
@@ -231,7 +267,7 @@ int cdsr_library_entry_from_case(cdsr_library_entry_t *e, const char *name, cons
     }
     strcpy(e->name, name);
     e->version = next_generation();
-    if (alloc_regions(e) != 0) {
+    if (alloc_regions(e, c) != 0) {
         snprintf(err, errlen, "out of memory");
         return CDSR_LIBRARY_ELIMIT;
     }
@@ -243,9 +279,16 @@ int cdsr_library_entry_from_case(cdsr_library_entry_t *e, const char *name, cons
             snprintf(err, errlen, "anchor %d: too many anchors", i + 1);
             rc = CDSR_LIBRARY_ELIMIT;
         }
-    /* Two passes: regionType facts name the regions, then boundarySegment
-     * facts (anywhere in the case) are added to theirs in order. */
-    for (int pass = 0; pass < 3 && rc == 0; pass++) {
+    /* Passes: the room's facts; regionType facts name the regions; the
+     * boundarySegment facts (anywhere in the case) are counted for each
+     * region, so that one block holds every region's segments, exactly;
+     * then added to theirs in order. */
+    for (int pass = 0; pass < 4 && rc == 0; pass++) {
+        if (pass == 3 && place_segments(e) != 0) {
+            snprintf(err, errlen, "out of memory");
+            rc = CDSR_LIBRARY_ELIMIT;
+            break;
+        }
         for (int i = 0; i < c->nfacts && rc == 0; i++) {
             const cdsr_case_fact_t *f = &c->facts[i];
             bool region_fact = is_region_fact(f->text);
@@ -274,7 +317,7 @@ int cdsr_library_entry_from_case(cdsr_library_entry_t *e, const char *name, cons
                     snprintf(err, errlen, "%s: a second region %s or a second region of type %s", fact_at(f, i, at),
                              parts.args[0], parts.args[1]);
                     rc = CDSR_LIBRARY_EBAD;
-                } else if (e->nregions >= CDSR_LIBRARY_MAX_REGIONS) {
+                } else if (e->nregions >= CDSR_LIBRARY_MAX_REGIONS || e->nregions >= e->regions_cap) {
                     snprintf(err, errlen, "%s: more than %d regions", fact_at(f, i, at), CDSR_LIBRARY_MAX_REGIONS);
                     rc = CDSR_LIBRARY_ELIMIT;
                 } else if (strlen(parts.args[0]) >= CDSR_LIBRARY_NAME_MAX ||
@@ -284,11 +327,12 @@ int cdsr_library_entry_from_case(cdsr_library_entry_t *e, const char *name, cons
                     rc = CDSR_LIBRARY_EBAD;
                 } else {
                     cdsr_library_region_t *r = &e->regions[e->nregions++];
-                    memset(r, 0, sizeof *r);
+                    r->nsegments = 0;
+                    r->seg = NULL;
                     strcpy(r->entity, parts.args[0]);
                     strcpy(r->type, parts.args[1]);
                 }
-            } else if (pass == 2 && strcmp(parts.functor, "boundarySegment") == 0) {
+            } else if (pass >= 2 && strcmp(parts.functor, "boundarySegment") == 0) {
                 cdsr_library_region_t *r = parts.nargs == 3 ? find_region_by_entity(e, parts.args[0]) : NULL;
                 if (parts.nargs != 3) {
                     snprintf(err, errlen, "%s: expected (boundarySegment REGION FROM TO): %s", fact_at(f, i, at), f->text);
@@ -300,10 +344,12 @@ int cdsr_library_entry_from_case(cdsr_library_entry_t *e, const char *name, cons
                     snprintf(err, errlen, "%s: region %s has more than %d boundary segments", fact_at(f, i, at), r->entity,
                              CDSR_LIBRARY_MAX_SEGMENTS);
                     rc = CDSR_LIBRARY_ELIMIT;
+                } else if (pass == 2) {
+                    r->nsegments++;
                 } else {
                     /* cdsr_fact_split bounds each argument by CDSR_FACT_ARG_MAX. */
-                    strcpy(r->from[r->nsegments], parts.args[1]);
-                    strcpy(r->to[r->nsegments], parts.args[2]);
+                    strcpy(r->seg[r->nsegments].from, parts.args[1]);
+                    strcpy(r->seg[r->nsegments].to, parts.args[2]);
                     r->nsegments++;
                 }
             }
@@ -314,7 +360,7 @@ int cdsr_library_entry_from_case(cdsr_library_entry_t *e, const char *name, cons
     if (rc != 0)
         cdsr_library_entry_free(e);
     else
-        shrink(&e->room);
+        cdsr_case_compact(&e->room); /* a library keeps its rooms as long as it runs */
     return rc;
 }
 
@@ -325,7 +371,7 @@ static int add_region_facts(const cdsr_library_region_t *r, cdsr_case_t *out)
     if (cdsr_case_add_fact(out, buf, false, 0) != 0)
         return -1;
     for (int i = 0; i < r->nsegments; i++) {
-        int n = snprintf(buf, sizeof buf, "(boundarySegment %s %s %s)", r->entity, r->from[i], r->to[i]);
+        int n = snprintf(buf, sizeof buf, "(boundarySegment %s %s %s)", r->entity, r->seg[i].from, r->seg[i].to);
         if (n < 0 || (size_t)n >= sizeof buf || cdsr_case_add_fact(out, buf, false, 0) != 0)
             return -1;
     }

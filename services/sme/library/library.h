@@ -30,7 +30,8 @@
 #define CDSR_LIBRARY_MAX_ENTRIES 1024
 #define CDSR_LIBRARY_MAX_REGIONS 64
 #define CDSR_LIBRARY_NAME_MAX 64
-#define CDSR_LIBRARY_MAX_SEGMENTS 64    /* boundary segments of a taught region */
+#define CDSR_LIBRARY_MAX_SEGMENTS 32    /* boundary segments of a taught region: as many as a world
+                                           file's region and a drawing's encoding have */
 #define CDSR_LIBRARY_EXPR_MAX 128       /* an anchor expression, "(YMaxXFewestFn Room)" */
 #define CDSR_LIBRARY_PATH_MAX 1024
 #define CDSR_LIBRARY_ERROR_MAX 1024
@@ -45,19 +46,50 @@ enum {
     CDSR_LIBRARY_EIO = -4,      /* the directory or a file could not be read or written */
 };
 
+/* One boundary segment of a taught region: two anchor expressions. */
+typedef struct {
+    char from[CDSR_LIBRARY_EXPR_MAX];
+    char to[CDSR_LIBRARY_EXPR_MAX];
+} cdsr_library_segment_t;
+
+/* A taught region. Its segments are not in the struct: a library keeps a
+ * thousand rooms of about four regions of about six segments each, and
+ * room for CDSR_LIBRARY_MAX_SEGMENTS in every region held 30 MB of them.
+ * seg points at nsegments segments: for a library entry's region, into
+ * storage the entry owns (exactly what it has); for a region made
+ * elsewhere, at storage for CDSR_LIBRARY_MAX_SEGMENTS its maker owns
+ * (cdsr_library_region_buf_t). Assigning the struct shares the segments;
+ * cdsr_library_region_copy copies them. */
 typedef struct {
     char entity[CDSR_LIBRARY_NAME_MAX];   /* the region entity, "CDSR9" */
     char type[CDSR_LIBRARY_NAME_MAX];     /* "FrontRegion" */
     int nsegments;
-    char from[CDSR_LIBRARY_MAX_SEGMENTS][CDSR_LIBRARY_EXPR_MAX];
-    char to[CDSR_LIBRARY_MAX_SEGMENTS][CDSR_LIBRARY_EXPR_MAX];
+    cdsr_library_segment_t *seg;
 } cdsr_library_region_t;
+
+/* A region with room for every segment it may have, for working copies
+ * (on the heap where a stack frame must stay small: it is 8 KB). Not to
+ * be copied by assignment: its region points into itself. */
+typedef struct {
+    cdsr_library_region_t r;
+    cdsr_library_segment_t seg[CDSR_LIBRARY_MAX_SEGMENTS];
+} cdsr_library_region_buf_t;
+
+/* An empty region over b's storage: &b->r. */
+cdsr_library_region_t *cdsr_library_region_buf_init(cdsr_library_region_buf_t *b);
+/* dst becomes src: names and segments, into dst's own storage (room for
+ * src->nsegments). */
+void cdsr_library_region_copy(cdsr_library_region_t *dst, const cdsr_library_region_t *src);
 
 typedef struct {
     char name[CDSR_LIBRARY_NAME_MAX];     /* "classroom-a": the file's name without .case */
     cdsr_case_t room;                     /* the room's facts without the region facts */
     int nregions;
-    cdsr_library_region_t *regions;       /* CDSR_LIBRARY_MAX_REGIONS of them, allocated */
+    cdsr_library_region_t *regions;       /* nregions of them (room for regions_cap), allocated */
+    int regions_cap;
+    cdsr_library_segment_t *segs;         /* every region's segments, the regions' seg point into it:
+                                             allocated by cdsr_library_entry_from_case (NULL in an
+                                             entry put together by hand, which owns none) */
     long version;                         /* unique to this entry's making (load or teach), so that
                                              what is derived from it (retrieve.h) is derived once */
 } cdsr_library_entry_t;

@@ -97,10 +97,13 @@ int cdsr_library_write_entry(const cdsr_library_t *lib, const cdsr_library_entry
 
 /* Fills r from the taught facts; the region entity comes from the
  * regionType fact, else from the first boundarySegment. */
+/* r: a region with room for CDSR_LIBRARY_MAX_SEGMENTS. */
 static int region_from_facts(cdsr_library_region_t *r, const char *type, const char *const *facts, int nfacts,
                              char *msg, size_t msglen)
 {
-    memset(r, 0, sizeof *r);
+    memset(r->entity, 0, sizeof r->entity);
+    memset(r->type, 0, sizeof r->type);
+    r->nsegments = 0;
     if (!cdsr_fact_name_ok(type)) {
         snprintf(msg, msglen, "region type '%s' is not a name ([A-Za-z0-9_.-], 1..63 characters)", type);
         return CDSR_LIBRARY_EBAD;
@@ -139,8 +142,8 @@ static int region_from_facts(cdsr_library_region_t *r, const char *type, const c
                 snprintf(msg, msglen, "more than %d boundary segments", CDSR_LIBRARY_MAX_SEGMENTS);
                 return CDSR_LIBRARY_ELIMIT;
             }
-            strcpy(r->from[r->nsegments], p.args[1]);
-            strcpy(r->to[r->nsegments], p.args[2]);
+            strcpy(r->seg[r->nsegments].from, p.args[1]);
+            strcpy(r->seg[r->nsegments].to, p.args[2]);
             r->nsegments++;
         }
     }
@@ -200,11 +203,12 @@ static int teach(cdsr_library_t *lib, const char *name, const cdsr_case_t *room,
         snprintf(msg, msglen, "room name '%s' is not a name ([A-Za-z0-9_.-], 1..63 characters)", name);
         return CDSR_LIBRARY_EBAD;
     }
-    cdsr_library_region_t *r = malloc(sizeof *r);
-    if (!r) {
+    cdsr_library_region_buf_t *rb = malloc(sizeof *rb);
+    if (!rb) {
         snprintf(msg, msglen, "out of memory");
         return CDSR_LIBRARY_ELIMIT;
     }
+    cdsr_library_region_t *r = cdsr_library_region_buf_init(rb);
     int rc = region_from_facts(r, type, facts, nfacts, msg, msglen);
     const cdsr_library_entry_t *old = cdsr_library_find(lib, name);
     bool replaced = old && cdsr_library_entry_region(old, type);
@@ -213,7 +217,7 @@ static int teach(cdsr_library_t *lib, const char *name, const cdsr_case_t *room,
         rc = CDSR_LIBRARY_ENOROOM;
     }
     if (rc != 0) {
-        free(r);
+        free(rb);
         return rc;
     }
     /* Build the new entry as a case: the room (new or old) without region
@@ -222,7 +226,7 @@ static int teach(cdsr_library_t *lib, const char *name, const cdsr_case_t *room,
     cdsr_case_t *roomonly = &w->roomonly;
     if (room_without_regions(room ? room : &old->room, roomonly) != 0) {
         cdsr_case_clear(roomonly);
-        free(r);
+        free(rb);
         snprintf(msg, msglen, "the room's case exceeds the case bounds");
         return CDSR_LIBRARY_ELIMIT;
     }
@@ -230,7 +234,7 @@ static int teach(cdsr_library_t *lib, const char *name, const cdsr_case_t *room,
     char dropped[512] = "";
     if (!kept) {
         cdsr_case_clear(roomonly);
-        free(r);
+        free(rb);
         snprintf(msg, msglen, "out of memory");
         return CDSR_LIBRARY_ELIMIT;
     }
@@ -250,7 +254,7 @@ static int teach(cdsr_library_t *lib, const char *name, const cdsr_case_t *room,
             if (strcmp(kept[nkept].entity, r->entity) == 0) {
                 cdsr_case_clear(roomonly);
                 free(kept);
-                free(r);
+                free(rb);
                 snprintf(msg, msglen, "region entity %s already names the room's %s region", o->entity, o->type);
                 return CDSR_LIBRARY_EBAD;
             }
@@ -269,16 +273,17 @@ static int teach(cdsr_library_t *lib, const char *name, const cdsr_case_t *room,
             snprintf(msg, msglen, "room %s already has %d region types", name, CDSR_LIBRARY_MAX_REGIONS);
         cdsr_case_clear(roomonly);
         free(kept);
-        free(r);
+        free(rb);
         return dropped[0] ? CDSR_LIBRARY_EBAD : CDSR_LIBRARY_ELIMIT;
     }
+    /* The kept regions share the old entry's segments, the new one rb's. */
     kept[nkept++] = *r;
-    free(r);
     w->draft = (cdsr_library_entry_t){.room = *roomonly, .nregions = nkept, .regions = kept};
     cdsr_case_t *all = &w->all;
     rc = cdsr_library_entry_case(&w->draft, NULL, all);
     cdsr_case_clear(roomonly);
     free(kept);
+    free(rb);
     if (rc != 0) {
         cdsr_case_clear(all);
         snprintf(msg, msglen, "the room's case exceeds the case bounds");

@@ -142,23 +142,22 @@ int cdsr_orient_case(int v, cdsr_case_t *c)
         return 0;
     for (int i = 0; i < c->nfacts; i++) {
         char t[CDSR_CASE_FACT_MAX];
-        if (cdsr_orient_text(v, c->facts[i].text, t, sizeof t) != 0)
+        if (cdsr_orient_text(v, c->facts[i].text, t, sizeof t) != 0 || cdsr_case_set_fact_text(c, i, t) != 0)
             return -1;
-        strcpy(c->facts[i].text, t);
     }
     return 0;
 }
 
 int cdsr_orient_region(int v, const cdsr_library_region_t *in, cdsr_library_region_t *out)
 {
-    if (out != in)
-        *out = *in;
-    for (int s = 0; s < in->nsegments; s++) {
+    cdsr_library_region_copy(out, in);
+    for (int s = 0; s < out->nsegments; s++) {
         char a[CDSR_LIBRARY_EXPR_MAX], b[CDSR_LIBRARY_EXPR_MAX];
-        if (cdsr_orient_text(v, in->from[s], a, sizeof a) != 0 || cdsr_orient_text(v, in->to[s], b, sizeof b) != 0)
+        if (cdsr_orient_text(v, out->seg[s].from, a, sizeof a) != 0 ||
+            cdsr_orient_text(v, out->seg[s].to, b, sizeof b) != 0)
             return -1;
-        strcpy(out->from[s], a);
-        strcpy(out->to[s], b);
+        strcpy(out->seg[s].from, a);
+        strcpy(out->seg[s].to, b);
     }
     return 0;
 }
@@ -271,7 +270,10 @@ cdsr_orient_profile_t *cdsr_orient_profile_new(const cdsr_case_t *c)
             raw[n++] = raw[i];
     }
     p->n = n;
-    p->pairs = raw;
+    /* A library room's profile is kept as long as it runs: cut to the
+     * distinct type pairs (tens, where the room has hundreds of facts). */
+    pair_t *cut = realloc(raw, ((size_t)n + 1) * sizeof *raw);
+    p->pairs = cut ? cut : raw;
     return p;
 }
 

@@ -52,7 +52,8 @@ int cdsr_orient_text(int v, const char *in, char *out, size_t outlen);
  * SME sees facts only). 0, or -1 when a renamed fact would not fit (it
  * cannot: names map to names of equal-or-near length; checked anyway). */
 int cdsr_orient_case(int v, cdsr_case_t *c);
-/* The region with its boundary anchors renamed; 0 or -1 (too long). */
+/* The region with its boundary anchors renamed, into out's own segment
+ * storage (room for in's; out may be in); 0 or -1 (too long). */
 int cdsr_orient_region(int v, const cdsr_library_region_t *in, cdsr_library_region_t *out);
 /* Whether any fact of c is directional (no variant but 0 can differ
  * otherwise). */

@@ -148,7 +148,10 @@ cdsr_retrieve_vec_t *cdsr_retrieve_vec_new(const cdsr_case_t *c)
         len += f[i].w * f[i].w;
     v->norm = sqrt(len);
     v->n = m;
-    v->f = f;
+    /* Kept for every library room as long as it runs: cut to its length
+     * (a few dozen features where the room has hundreds of facts). */
+    feature_t *cut = realloc(f, ((size_t)m + 1) * sizeof *f);
+    v->f = cut ? cut : f;
     v->prof = cdsr_orient_profile_new(c);
     v->mass = v->prof ? cdsr_orient_profile_mass(v->prof) : 0;
     return v;

@@ -31,6 +31,9 @@ struct cdsr_transfer_cache {
     answer_t answers[CACHE_RESULTS];
     long generation;
     int nbases;
+    size_t base_bytes;   /* kept in all */
+    size_t base_budget;
+    bool base_refused;   /* a base case did not fit since the last reserve */
     slot_t bases[CACHE_BASES];
     int64_t target_key;
     cdsr_retrieve_index_t *index; /* made at the first ranking */
@@ -38,7 +41,29 @@ struct cdsr_transfer_cache {
     slot_t targets[CACHE_TARGETS];
 };
 
-cdsr_transfer_cache_t *cdsr_transfer_cache_new(void) { return calloc(1, sizeof(cdsr_transfer_cache_t)); }
+/* The base cases kept. Every room, type and orientation the dataset's 110
+ * instances try comes to about 550 cases and 30 MB; with the library of a
+ * thousand rooms, cases that a later query, about another room, seldom
+ * asked for again took cdsr-sme's peak from 205 MB (this budget) to 273 MB
+ * (cdsr-bench-first, 2026-12-24). Past the budget a case is built for its
+ * match and freed after: building one is a small part of matching it
+ * (cdsr-bench-transfer's mean first query, 2026-12-24: 70-72 ms with this
+ * budget and without). */
+cdsr_transfer_cache_t *cdsr_transfer_cache_new(void)
+{
+    cdsr_transfer_cache_t *c = calloc(1, sizeof *c);
+    if (c)
+        c->base_budget = CDSR_TRANSFER_CACHE_BASE_BYTES;
+    return c;
+}
+
+void cdsr_transfer_cache_set_base_budget(cdsr_transfer_cache_t *c, size_t bytes)
+{
+    c->base_budget = bytes;
+    c->base_refused = true; /* the next reserve makes the kept cases fit */
+}
+
+size_t cdsr_transfer_cache_base_bytes(const cdsr_transfer_cache_t *c) { return c->base_bytes; }
 
 static void drop(slot_t *s, int *n)
 {
@@ -47,11 +72,18 @@ static void drop(slot_t *s, int *n)
     *n = 0;
 }
 
+static void drop_bases(cdsr_transfer_cache_t *c)
+{
+    drop(c->bases, &c->nbases);
+    c->base_bytes = 0;
+    c->base_refused = false;
+}
+
 void cdsr_transfer_cache_free(cdsr_transfer_cache_t *c)
 {
     if (!c)
         return;
-    drop(c->bases, &c->nbases);
+    drop_bases(c);
     drop(c->targets, &c->ntargets);
     cdsr_retrieve_index_free(c->index);
     free(c);
@@ -85,16 +117,21 @@ static void keep(slot_t *tab, int *n, int max, const char *entry, const char *ty
     (*n)++;
 }
 
+/* Between a reserve and the use of the cases fetched after it nothing is
+ * dropped: a case that does not fit is the caller's (owned). So reserve
+ * makes room: when n more slots would not fit, or the budget refused a
+ * case since the last reserve, every kept case goes (a simple rule; which
+ * bases the next query asks for is not known here). */
 bool cdsr_transfer_cache_reserve(cdsr_transfer_cache_t *cache, long generation, int n)
 {
     if (!cache)
         return true;
     if (cache->generation != generation) {
-        drop(cache->bases, &cache->nbases);
+        drop_bases(cache);
         cache->generation = generation;
     }
-    if (cache->nbases + n > CACHE_BASES)
-        drop(cache->bases, &cache->nbases);
+    if (cache->nbases + n > CACHE_BASES || cache->base_refused)
+        drop_bases(cache);
     return n <= CACHE_BASES;
 }
 
@@ -104,7 +141,7 @@ int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const
 {
     if (cache) {
         if (cache->generation != generation) {
-            drop(cache->bases, &cache->nbases);
+            drop_bases(cache);
             cache->generation = generation;
         }
         for (int i = 0; i < cache->nbases; i++)
@@ -120,9 +157,17 @@ int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const
     if (rc != 0)
         return rc;
     *out = c;
-    *owned = cache == NULL;
-    if (cache)
+    *owned = true;
+    if (!cache)
+        return 0;
+    cdsr_sme_case_compact(c);
+    size_t bytes = cdsr_sme_case_bytes(c);
+    if (cache->nbases < CACHE_BASES && cache->base_bytes + bytes <= cache->base_budget) {
         keep(cache->bases, &cache->nbases, CACHE_BASES, e->name, r->type, variant, c);
+        cache->base_bytes += bytes;
+        *owned = false;
+    } else
+        cache->base_refused = true;
     return 0;
 }
 

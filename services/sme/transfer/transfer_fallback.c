@@ -157,7 +157,7 @@ int cdsr_transfer_fallback_segments(const cdsr_sme_mapping_t *m, const cdsr_libr
     const char *seen[2 * CDSR_TRANSFER_MAX_SEGMENTS]; /* the distinct points carried */
     for (int s = 0; s < turned->nsegments && rc == 0; s++)
         for (int k = 0; k < 2 && rc == 0; k++) {
-            const char *x = k ? turned->to[s] : turned->from[s];
+            const char *x = k ? turned->seg[s].to : turned->seg[s].from;
             char fn[CDSR_FACT_ARG_MAX], ent[CDSR_FACT_ARG_MAX];
             if (cdsr_fact_anchor(x, fn, ent, sizeof fn) != 0) {
                 snprintf(why, whylen, "fallback: %s is not an anchor expression", x);
@@ -177,7 +177,7 @@ int cdsr_transfer_fallback_segments(const cdsr_sme_mapping_t *m, const cdsr_libr
                 char tfn[CDSR_FACT_ARG_MAX], tent[CDSR_FACT_ARG_MAX];
                 cdsr_vec2_t ba;
                 int used = 0, how = 0;
-                if (cdsr_fact_anchor(k ? taught->to[s] : taught->from[s], tfn, tent, sizeof tfn) != 0 ||
+                if (cdsr_fact_anchor(k ? taught->seg[s].to : taught->seg[s].from, tfn, tent, sizeof tfn) != 0 ||
                     cdsr_anchor_derived_lookup(base, tent, tfn, &ba) != 0) {
                     snprintf(why, whylen, "fallback: %s cannot be carried (the base lacks it)", x);
                     rc = -1;

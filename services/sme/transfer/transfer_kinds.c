@@ -17,7 +17,7 @@ static bool anchors(const cdsr_library_region_t *region, const char *entity)
     for (int s = 0; s < region->nsegments; s++)
         for (int k = 0; k < 2; k++) {
             char fn[CDSR_FACT_ARG_MAX], ent[CDSR_FACT_ARG_MAX];
-            if (cdsr_fact_anchor(k ? region->to[s] : region->from[s], fn, ent, sizeof fn) == 0 &&
+            if (cdsr_fact_anchor(k ? region->seg[s].to : region->seg[s].from, fn, ent, sizeof fn) == 0 &&
                 strcmp(ent, entity) == 0)
                 return true;
         }

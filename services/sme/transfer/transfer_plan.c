@@ -35,7 +35,7 @@ static int taught_polygon(const cdsr_library_entry_t *base, const cdsr_library_r
 {
     for (int s = 0; s < region->nsegments; s++)
         for (int k = 0; k < 2; k++) {
-            const char *x = k ? region->to[s] : region->from[s];
+            const char *x = k ? region->seg[s].to : region->seg[s].from;
             char fn[CDSR_FACT_ARG_MAX], ent[CDSR_FACT_ARG_MAX];
             cdsr_vec2_t at;
             if (cdsr_fact_anchor(x, fn, ent, sizeof fn) != 0 ||

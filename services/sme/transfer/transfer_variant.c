@@ -29,7 +29,7 @@ static int segments_of_mapping(const cdsr_sme_mapping_t *m, const cdsr_library_r
             continue;
         int seg = -1;
         for (int s = 0; s < region->nsegments && seg < 0; s++)
-            if (!have[s] && strcmp(region->from[s], bp.args[1]) == 0 && strcmp(region->to[s], bp.args[2]) == 0)
+            if (!have[s] && strcmp(region->seg[s].from, bp.args[1]) == 0 && strcmp(region->seg[s].to, bp.args[2]) == 0)
                 seg = s;
         const cdsr_sme_term_t *e = inf->expr;
         if (seg < 0 || !e || e->kind != CDSR_SME_TERM_EXPR || e->nargs != 3)
@@ -67,7 +67,7 @@ static int segments_of_mapping(const cdsr_sme_mapping_t *m, const cdsr_library_r
     }
     for (int s = 0; s < region->nsegments; s++)
         if (!have[s]) {
-            snprintf(why, whylen, "no candidate inference for segment %s %s", region->from[s], region->to[s]);
+            snprintf(why, whylen, "no candidate inference for segment %s %s", region->seg[s].from, region->seg[s].to);
             return -1;
         }
     return 0;
@@ -108,7 +108,7 @@ static int anchor_entities(const cdsr_library_region_t *region, char names[][CDS
     for (int s = 0; s < region->nsegments; s++)
         for (int k = 0; k < 2; k++) {
             char fn[CDSR_FACT_ARG_MAX], ent[CDSR_FACT_ARG_MAX];
-            if (cdsr_fact_anchor(k ? region->to[s] : region->from[s], fn, ent, sizeof fn) != 0)
+            if (cdsr_fact_anchor(k ? region->seg[s].to : region->seg[s].from, fn, ent, sizeof fn) != 0)
                 continue;
             bool seen = false;
             for (int i = 0; i < n; i++)
@@ -238,6 +238,7 @@ void cdsr_transfer_variant_case_fetch(cdsr_transfer_cache_t *cache, long generat
  * thread's stack. */
 typedef struct {
     const cdsr_library_region_t *taught;
+    cdsr_library_region_buf_t turned_buf; /* turned's segments */
     cdsr_library_region_t turned;
     char names[2 * CDSR_TRANSFER_MAX_SEGMENTS][CDSR_FACT_ARG_MAX];
     const char *must[2 * CDSR_TRANSFER_MAX_SEGMENTS];
@@ -261,6 +262,7 @@ int cdsr_transfer_variant_run(const cdsr_library_entry_t *base, const cdsr_libra
     }
     int status = CDSR_TRANSFER_INTERNAL_ERROR;
     w->taught = taught;
+    w->turned = *cdsr_library_region_buf_init(&w->turned_buf);
     if (cdsr_orient_region(variant, taught, &w->turned) != 0)
         cdsr_transfer_note(r, "base %s: an anchor expression is too long to turn; ", base->name);
     else if (bc->rc != 0)
