@@ -84,14 +84,21 @@ static uint64_t quantise(double v, double top, int bits)
 static int sort_kernels(sme_ctx_t *x)
 {
     int n = x->nkernels;
+    /* The kernels are the largest array of a large match (150,000 of them,
+     * 9 MB, for the dataset's two largest classrooms): cut to their number
+     * where they grew by doubling past it by more than 1 MB, and reordered
+     * in place, not copied. */
+    if (n > 0 && (size_t)(x->kernels_cap - n) * sizeof *x->kernels > ((size_t)1 << 20)) {
+        sme_kernel_t *cut = realloc(x->kernels, (size_t)n * sizeof *cut);
+        if (cut)
+            x->kernels = cut, x->kernels_cap = n;
+    }
     kkey_t *a = malloc(((size_t)n + 1) * sizeof *a);
     int *ord = malloc(((size_t)n + 1) * sizeof *ord), *tmp = malloc(((size_t)n + 1) * sizeof *tmp);
-    sme_kernel_t *sorted = malloc(((size_t)n + 1) * sizeof *sorted);
-    if (!a || !ord || !tmp || !sorted) {
+    if (!a || !ord || !tmp) {
         free(a);
         free(ord);
         free(tmp);
-        free(sorted);
         return -1;
     }
     double top_island = 0, top_ev = 0;
@@ -110,19 +117,31 @@ static int sort_kernels(sme_ctx_t *x)
                          cdsr_sme_score_key(K->score) | above}}; /* above sits in the rounded-off bits */
         ord[i] = i;
     }
-    const int *r = kkey_sort(a, ord, tmp, n);
+    int *r = kkey_sort(a, ord, tmp, n);
     if (!r) {
         free(a);
         free(ord);
         free(tmp);
-        free(sorted);
         return -1;
     }
-    for (int i = 0; i < n; i++)
-        sorted[i] = x->kernels[r[i]];
-    free(x->kernels);
-    x->kernels = sorted;
-    x->kernels_cap = n + 1;
+    /* Position i takes kernel r[i]: each cycle of the permutation walked
+     * once, r[j] = j marking a position done. */
+    sme_kernel_t *K = x->kernels;
+    for (int i = 0; i < n; i++) {
+        if (r[i] == i)
+            continue;
+        sme_kernel_t first = K[i];
+        for (int j = i;;) {
+            int k = r[j];
+            r[j] = j;
+            if (k == i) {
+                K[j] = first;
+                break;
+            }
+            K[j] = K[k];
+            j = k;
+        }
+    }
     free(a);
     free(ord);
     free(tmp);
