@@ -234,12 +234,11 @@ void cdsr_transfer_variant_case_fetch(cdsr_transfer_cache_t *cache, long generat
     b->rc = cdsr_transfer_base_case(cache, generation, base, taught, variant, kinds, &b->c, &b->owned, b->err);
 }
 
-/* A variant's working storage, ~60 KB: on the heap, not on a matching
+/* A variant's working storage, ~26 KB: on the heap, not on a matching
  * thread's stack. */
 typedef struct {
     const cdsr_library_region_t *taught;
-    cdsr_library_region_buf_t turned_buf; /* turned's segments */
-    cdsr_library_region_t turned;
+    cdsr_library_region_buf_t turned; /* the taught region as the variant names it: turned.r */
     char names[2 * CDSR_TRANSFER_MAX_SEGMENTS][CDSR_FACT_ARG_MAX];
     const char *must[2 * CDSR_TRANSFER_MAX_SEGMENTS];
     cdsr_transfer_segment_t segs[CDSR_TRANSFER_MAX_SEGMENTS];
@@ -262,8 +261,7 @@ int cdsr_transfer_variant_run(const cdsr_library_entry_t *base, const cdsr_libra
     }
     int status = CDSR_TRANSFER_INTERNAL_ERROR;
     w->taught = taught;
-    w->turned = *cdsr_library_region_buf_init(&w->turned_buf);
-    if (cdsr_orient_region(variant, taught, &w->turned) != 0)
+    if (cdsr_orient_region(variant, taught, cdsr_library_region_buf_init(&w->turned)) != 0)
         cdsr_transfer_note(r, "base %s: an anchor expression is too long to turn; ", base->name);
     else if (bc->rc != 0)
         cdsr_transfer_note(r, "base %s: SME refused the case: %s; ", base->name, bc->err);
@@ -336,10 +334,10 @@ static int fall_back(const cdsr_library_entry_t *base, int variant, const cdsr_s
     int carried = 0, fitted = 0, reanchored = 0, status = CDSR_TRANSFER_NO_MAPPING;
     char why[512] = "";
     r->mappings_tried++;
-    if (cdsr_transfer_fallback_segments(m, &w->turned, w->taught, &base->room, target, variant, w->segs, &carried,
+    if (cdsr_transfer_fallback_segments(m, &w->turned.r, w->taught, &base->room, target, variant, w->segs, &carried,
                                         &fitted, &reanchored, why, sizeof why) == 0 &&
-        polygon_of(w->segs, w->turned.nsegments, target, r, why, sizeof why) == 0) {
-        accept(base, variant, m, 0, &w->turned, sbase, starget, target, opt, w->segs, w, r);
+        polygon_of(w->segs, w->turned.r.nsegments, target, r, why, sizeof why) == 0) {
+        accept(base, variant, m, 0, &w->turned.r, sbase, starget, target, opt, w->segs, w, r);
         r->ncarried = carried;
         r->score *= opt->fallback_cost;
         cdsr_transfer_note_how(r,
@@ -363,7 +361,7 @@ static int match_variant(const cdsr_library_entry_t *base, int variant, const cd
 {
     char err[CDSR_SME_ERROR_MAX] = "";
     const cdsr_sme_case_t *sbase = bc->c;
-    const cdsr_library_region_t *region = &w->turned;
+    const cdsr_library_region_t *region = &w->turned.r;
     int rc;
     char (*names)[CDSR_FACT_ARG_MAX] = w->names;
     const char **must = w->must;
