@@ -42,10 +42,10 @@ struct cdsr_transfer_cache {
 };
 
 /* The base cases kept. Every room, type and orientation the dataset's 110
- * instances try comes to about 550 cases and 30 MB; with the library of a
- * thousand rooms, cases that a later query, about another room, seldom
- * asked for again took cdsr-sme's peak from 205 MB (this budget) to 273 MB
- * (cdsr-bench-first, 2026-12-24). Past the budget a case is built for its
+ * instances try comes to about 550 cases and 30 MB. With the library of a
+ * thousand rooms, keeping every case (which a later query, about another
+ * room, seldom asks for again) put cdsr-sme's peak at 273 MB, this budget
+ * at 205 MB (cdsr-bench-first, 2026-12-24). Past the budget a case is built for its
  * match and freed after: building one is a small part of matching it
  * (cdsr-bench-transfer's mean first query, 2026-12-24: 70-72 ms with this
  * budget and without). */
