@@ -12,10 +12,20 @@
 #include "scans_file.h"
 #include "slam.h"
 
+/* The process's CPU time (the scan path and the pose graph's thread). */
 static double cpu_s(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+/* This thread's: a scan's own latency, without the pose graph's
+ * optimisation running beside it on its thread (reported apart). */
+static double thread_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
     return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
@@ -132,13 +142,21 @@ static void bench_update(const char *name, const cdsr_slam_params_t *p, const se
         free(lat);
         return;
     }
-    double t0 = cpu_s();
+    double t0 = cpu_s(), graph_ms = 0, graph_max_ms = 0, wait_max_ms = 0;
+    int graphs = 0;
     for (int i = 0; i < s->n; i++) {
-        double a = cpu_s();
+        double a = thread_s();
         cdsr_slam_process(slam, &s->scans[i], s->odom[i], err, sizeof err);
-        lat[i] = cpu_s() - a;
+        lat[i] = thread_s() - a;
         if (est)
             est[i] = cdsr_slam_pose(slam);
+        cdsr_slam_stats_t st = cdsr_slam_last_stats(slam);
+        if (st.graph_applied) {
+            graphs++;
+            graph_ms += st.graph_cpu_ms;
+            graph_max_ms = st.graph_cpu_ms > graph_max_ms ? st.graph_cpu_ms : graph_max_ms;
+            wait_max_ms = st.graph_wait_ms > wait_max_ms ? st.graph_wait_ms : wait_max_ms;
+        }
     }
     double t = cpu_s() - t0;
     qsort(lat, (size_t)s->n, sizeof *lat, cmp_double);
@@ -146,6 +164,10 @@ static void bench_update(const char *name, const cdsr_slam_params_t *p, const se
     printf("slam_update_p50_us_%s %.1f us\n", name, 1e6 * lat[s->n / 2]);
     printf("slam_update_p99_us_%s %.1f us\n", name, 1e6 * lat[(int)(0.99 * (s->n - 1))]);
     printf("slam_update_landmarks_%s %d lines\n", name, cdsr_slam_nlandmarks(slam));
+    printf("slam_graph_runs_%s %d optimisations (the map re-anchored on each)\n", name, graphs);
+    printf("slam_graph_ms_mean_%s %.2f ms (CPU time on its own thread)\n", name, graphs ? graph_ms / graphs : 0.0);
+    printf("slam_graph_ms_max_%s %.2f ms\n", name, graph_max_ms);
+    printf("slam_graph_wait_ms_max_%s %.3f ms (the longest a scan waited for one)\n", name, wait_max_ms);
     cdsr_slam_free(slam);
     free(lat);
 }
@@ -156,8 +178,10 @@ int main(int argc, char **argv)
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--help")) {
             printf("usage: cdsr-bench-slam [--datasets DIR]\n"
-                   "Prints name value unit lines: extraction and SLAM-step rates (CPU time) and p99\n"
-                   "latency for 361- and 1081-beam scans; ATE on DIR/simul (default %s).\n"
+                   "Prints name value unit lines: extraction and SLAM-step rates (CPU time of the\n"
+                   "process) and p50/p99 latency (the scan's own thread) for 361- and 1081-beam\n"
+                   "scans, the pose graph's optimisations (their own thread's CPU time) and the\n"
+                   "longest a scan waited for one; ATE on DIR/simul (default %s).\n"
                    "Exit: 0 (it reports, it does not judge), 2 bad usage.\n",
                    dir);
             return 0;

@@ -307,6 +307,45 @@ int cdsr_slam_ekf_add(cdsr_slam_ekf_t *e, const double z[2], const double R[4])
     return (l - 3) / 2;
 }
 
+int cdsr_slam_ekf_move(cdsr_slam_ekf_t *e, const double pose_move[3], const double *landmark_move)
+{
+    int n = e->n;
+    double c = std::cos(pose_move[2]), s = std::sin(pose_move[2]);
+    Eigen::Matrix3d J0;
+    J0 << c, -s, 0, s, c, 0, 0, 0, 1;
+    // A line's rho' = rho + cos(alpha') tx + sin(alpha') ty, alpha' = alpha +
+    // dtheta: its Jacobian's one off-diagonal term, at the moved alpha.
+    auto line_jacobian = [&](int i, double moved_alpha) {
+        const double *m = &landmark_move[3 * i];
+        Eigen::Matrix2d J;
+        J << 1, -std::sin(moved_alpha) * m[0] + std::cos(moved_alpha) * m[1], 0, 1;
+        return J;
+    };
+    try {
+        // P' = J P J^T with J block-diagonal: blocks of rows, then of columns.
+        e->P.block(0, 0, 3, n) = J0 * e->P.block(0, 0, 3, n);
+        for (int l = 3, i = 0; l < n; l += 2, i++)
+            e->P.block(l, 0, 2, n) = line_jacobian(i, e->X(l + 1) + landmark_move[3 * i + 2]) * e->P.block(l, 0, 2, n);
+        e->P.block(0, 0, n, 3) = e->P.block(0, 0, n, 3) * J0.transpose();
+        for (int l = 3, i = 0; l < n; l += 2, i++)
+            e->P.block(0, l, n, 2) =
+                e->P.block(0, l, n, 2) * line_jacobian(i, e->X(l + 1) + landmark_move[3 * i + 2]).transpose();
+    } catch (...) {
+        return -1;
+    }
+    double x = e->X(0), y = e->X(1);
+    e->X(0) = c * x - s * y + pose_move[0];
+    e->X(1) = s * x + c * y + pose_move[1];
+    e->X(2) = wrap(e->X(2) + pose_move[2]);
+    for (int l = 3, i = 0; l < n; l += 2, i++) {
+        const double *m = &landmark_move[3 * i];
+        double a = wrap(e->X(l + 1) + m[2]);
+        e->X(l) += std::cos(a) * m[0] + std::sin(a) * m[1];
+        e->X(l + 1) = a;
+    }
+    return 0;
+}
+
 static void difference(const cdsr_slam_ekf *e, int i, int j, int flip, double d[2], Row rows[2])
 {
     int a = 3 + 2 * i, b = 3 + 2 * j;

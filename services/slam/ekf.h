@@ -60,6 +60,14 @@ double cdsr_slam_ekf_landmark_chi2(const cdsr_slam_ekf_t *e, int i, int j, int *
  * definite, or out of memory). */
 int cdsr_slam_ekf_merge(cdsr_slam_ekf_t *e, int i, int j);
 
+/* Moves the map by a rigid motion of the plane per part, (tx, ty, dtheta):
+ * a point p goes to R(dtheta) p + t. The pose by pose_move, landmark i by
+ * landmark_move[3i..3i+2] (as a pose graph re-anchors each on its
+ * keyframe); the covariance goes through the motion's Jacobian, the
+ * motion itself taken as exact. Returns 0, or -1 when memory for the
+ * products' temporaries ran out (as for the updates: drop the filter). */
+int cdsr_slam_ekf_move(cdsr_slam_ekf_t *e, const double pose_move[3], const double *landmark_move);
+
 #ifdef __cplusplus
 }
 #endif

@@ -96,6 +96,20 @@ cdsr_slam_graph_t *cdsr_slam_graph_new(int max_nodes, int max_edges)
 
 void cdsr_slam_graph_free(cdsr_slam_graph_t *g) { delete g; }
 
+cdsr_slam_graph_t *cdsr_slam_graph_clone(const cdsr_slam_graph_t *g)
+{
+    try {
+        auto *c = new cdsr_slam_graph;
+        c->max_nodes = (int)g->x.size() > 0 ? (int)g->x.size() : 1;
+        c->max_edges = (int)g->edges.size() > 0 ? (int)g->edges.size() : 1;
+        c->x = g->x; // a copy's capacity is its size
+        c->edges = g->edges;
+        return c;
+    } catch (const std::bad_alloc &) {
+        return nullptr;
+    }
+}
+
 int cdsr_slam_graph_add_node(cdsr_slam_graph_t *g, const double pose[3])
 {
     if ((int)g->x.size() >= g->max_nodes || !std::isfinite(pose[0]) || !std::isfinite(pose[1]) ||

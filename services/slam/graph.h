@@ -47,6 +47,10 @@ typedef struct cdsr_slam_graph_result {
 /* NULL when a bound is < 1 or memory runs out. */
 cdsr_slam_graph_t *cdsr_slam_graph_new(int max_nodes, int max_edges);
 void cdsr_slam_graph_free(cdsr_slam_graph_t *g);
+/* A copy holding exactly g's nodes and edges (nothing more can be added to
+ * it), for an optimisation on another thread while g grows; NULL when
+ * memory runs out. */
+cdsr_slam_graph_t *cdsr_slam_graph_clone(const cdsr_slam_graph_t *g);
 
 /* Adds a node at pose (x, y, theta); returns its index, or -1 when the
  * graph is full or the pose is not finite. */

@@ -230,6 +230,80 @@ int cdsr_slam_icp_insert(cdsr_slam_icp_t *m, cdsr_pose2_t pose, const double pos
     return 0;
 }
 
+/* Where a moved cell goes: the cell its point lies in, else the free one
+ * of the eight around it whose centre is nearest the point (a match looks
+ * at the cells around a point's own, so it still finds it there), else
+ * nowhere (0). A cell's first point is anywhere in it, so moving every
+ * point by a few centimetres puts a good share of them into cells whose
+ * own point stayed: on simul's first loop, 40% of the map. */
+static int place_moved(const cdsr_slam_icp_t *m, double x, double y, int32_t *ix, int32_t *iy, uint32_t *slot)
+{
+    int32_t cx = (int32_t)floor(x / m->cell), cy = (int32_t)floor(y / m->cell);
+    double best = INFINITY;
+    for (int dx = -1; dx <= 1; dx++)
+        for (int dy = -1; dy <= 1; dy++) {
+            uint32_t h;
+            if (find(m, cx + dx, cy + dy, &h))
+                continue;
+            double ex = (cx + dx + 0.5) * m->cell - x, ey = (cy + dy + 0.5) * m->cell - y;
+            double d = (dx || dy) ? ex * ex + ey * ey : -1; /* its own cell first */
+            if (d < best) {
+                best = d;
+                *ix = cx + dx;
+                *iy = cy + dy;
+                *slot = h;
+            }
+        }
+    return best < INFINITY;
+}
+
+int cdsr_slam_icp_move(cdsr_slam_icp_t *m, const cdsr_pose2_t *move, int nmove)
+{
+    if (nmove < 1)
+        return 0;
+    memset(m->table, 0xff, sizeof *m->table << TABLE_BITS);
+    int kept = 0, dropped = 0;
+    for (int i = 0; i < m->n; i++) {
+        cell_t q = m->pts[i];
+        cdsr_pose2_t mv = move[q.key < 0 ? 0 : q.key >= nmove ? nmove - 1 : q.key];
+        double c = cos(mv.theta), s = sin(mv.theta);
+        double x = c * q.x - s * q.y + mv.x, y = s * q.x + c * q.y + mv.y;
+        int32_t ix = 0, iy = 0;
+        uint32_t slot = 0;
+        if (!place_moved(m, x, y, &ix, &iy, &slot)) {
+            dropped++; /* earlier keyframes' cells all around: they stay, as insert keeps them */
+            continue;
+        }
+        if (q.cnt > 0) {
+            /* The sums are of points relative to the cell's corner: with
+             * r = p - corner, the moved r' = R r + d, d the old corner
+             * moved less the new corner. */
+            double cx = q.ix * m->cell, cy = q.iy * m->cell;
+            double dx = c * cx - s * cy + mv.x - ix * m->cell, dy = s * cx + c * cy + mv.y - iy * m->cell;
+            double rx = c * q.sx - s * q.sy, ry = s * q.sx + c * q.sy; /* R s */
+            double Sxx = c * c * q.sxx - 2 * c * s * q.sxy + s * s * q.syy;
+            double Syy = s * s * q.sxx + 2 * c * s * q.sxy + c * c * q.syy;
+            double Sxy = c * s * (q.sxx - q.syy) + (c * c - s * s) * q.sxy;
+            q.sxx = (float)(Sxx + 2 * rx * dx + q.cnt * dx * dx);
+            q.syy = (float)(Syy + 2 * ry * dy + q.cnt * dy * dy);
+            q.sxy = (float)(Sxy + rx * dy + ry * dx + q.cnt * dx * dy);
+            q.sx = (float)(rx + q.cnt * dx);
+            q.sy = (float)(ry + q.cnt * dy);
+        }
+        double nx = c * q.nx - s * q.ny, ny = s * q.nx + c * q.ny;
+        q.x = (float)x;
+        q.y = (float)y;
+        q.nx = (float)nx;
+        q.ny = (float)ny;
+        q.ix = ix;
+        q.iy = iy;
+        m->table[slot] = kept;
+        m->pts[kept++] = q;
+    }
+    m->n = kept;
+    return dropped;
+}
+
 static int solve3(const double A[9], const double b[3], double x[3])
 {
     double det = A[0] * (A[4] * A[8] - A[5] * A[7]) - A[1] * (A[3] * A[8] - A[5] * A[6]) +

@@ -37,6 +37,12 @@ int cdsr_slam_icp_points(const cdsr_slam_params_t *p, const cdsr_slam_scan_t *sc
 int cdsr_slam_icp_insert(cdsr_slam_icp_t *m, cdsr_pose2_t pose, const double pose_cov[9], const double *xy,
                          const double *nxy, int n);
 
+/* Re-anchors the map on moved keyframes: every cell's point, normal and
+ * sums go by move[key] (a point p to R(theta) p + (x, y)) of the keyframe
+ * that laid it down (keys past nmove take the last), into the cell where
+ * it then lies, or when an earlier one took that, the nearest free one
+ * around it; with none free it is dropped. Returns how many were. */
+int cdsr_slam_icp_move(cdsr_slam_icp_t *m, const cdsr_pose2_t *move, int nmove);
 /* Aligns the points from the initial guess; writes the pose and its 3x3
  * covariance: the fit's, plus (icp_map_cov) the mean covariance of the
  * keyframes whose points it matched. Returns 0, or -1 when too few points

@@ -74,6 +74,7 @@ void cdsr_slam_params_default(cdsr_slam_params_t *p)
         .graph_loop_keys = 100,
         .graph_loop_frac = 0.3,
         .graph_loop_every = 10,
+        .graph_apply_scans = 40,
         .icp_key_dist = 0.3,
         .icp_key_angle = 0.15,
         .object_assoc_dist = 0.3,
@@ -95,7 +96,8 @@ static const struct {
     P_(new_min_length), P_(merge_chi2), P_(merge_dist), P_(merge_dalpha), P_(extent_shrink), P_(extent_join_gap), P_(extent_max_offset), P_(object_assoc_dist), PI_(icp_enable), P_(icp_cell), P_(icp_normal_radius), PI_(icp_normal_beams), PI_(icp_loss), P_(icp_scale_mad), PI_(icp_max_iter),
     PI_(icp_stride), PI_(icp_max_points), PI_(icp_search_cells), P_(icp_huber), PI_(icp_min_points), P_(icp_sigma_min), P_(icp_cov_scale),
     P_(icp_gate_chi2), P_(icp_map_cov), PI_(icp_accum_keys), P_(icp_seed_sigmas), P_(icp_key_dist), P_(icp_key_angle),
-    PI_(graph_enable), PI_(graph_loop_keys), P_(graph_loop_frac), PI_(graph_loop_every), P_(map_change_dist),
+    PI_(graph_enable), PI_(graph_loop_keys), P_(graph_loop_frac), PI_(graph_loop_every), PI_(graph_apply_scans),
+    P_(map_change_dist),
 };
 
 int cdsr_slam_params_set(cdsr_slam_params_t *p, const char *name, double value)

@@ -216,6 +216,12 @@ static void on_laser(state_t *s, const cdsr_laser_t *m)
         cdsr_runtime_error(s->rt, "LASER at %lld: %s", (long long)m->utime, err);
     } else {
         s->scans++;
+        cdsr_slam_stats_t st = cdsr_slam_last_stats(s->slam);
+        if (st.graph_applied)
+            CDSR_INFO("pose graph: %d keyframes, %d loops; the map re-anchored on it, moved %.3f m at most "
+                      "(optimised in %.2f ms CPU on its own thread; this scan waited %.2f ms for it)",
+                      st.graph_keyframes, cdsr_slam_loops(s->slam), st.graph_moved_m, st.graph_cpu_ms,
+                      st.graph_wait_ms);
     }
     s->data_seen++;
     s->last_data_utime = m->utime;

@@ -36,7 +36,7 @@ static int check(const cdsr_slam_detection_t *d, int i, char *err, size_t errlen
 }
 
 int cdsr_slam_objects_fuse(cdsr_slam_objects_t *t, cdsr_pose2_t robot, const cdsr_slam_detection_t *d,
-                           int n, double assoc_dist, char *err, size_t errlen)
+                           int n, double assoc_dist, int key, char *err, size_t errlen)
 {
     if (n < 0 || n > CDSR_SLAM_MAX_DETECTIONS) {
         snprintf(err, errlen, "detections: count %d outside 0..%d", n, CDSR_SLAM_MAX_DETECTIONS);
@@ -80,8 +80,29 @@ int cdsr_slam_objects_fuse(cdsr_slam_objects_t *t, cdsr_pose2_t robot, const cds
         o->ss += sin(th);
         o->count++;
         o->footprint = d[i].footprint;
+        o->key = key;
     }
     return 0;
+}
+
+double cdsr_slam_objects_move(cdsr_slam_objects_t *t, const cdsr_pose2_t *move, int nmove)
+{
+    double far = 0;
+    for (int k = 0; k < t->n && nmove > 0; k++) {
+        cdsr_slam_object_t *o = &t->o[k];
+        cdsr_pose2_t mv = move[o->key < 0 ? 0 : o->key >= nmove ? nmove - 1 : o->key];
+        double c = cos(mv.theta), s = sin(mv.theta);
+        cdsr_pose2_t before = cdsr_slam_object_pose(o);
+        /* Sums of positions and of unit headings: each moves as its mean does. */
+        double sx = o->sx, sy = o->sy, sc = o->sc, ss = o->ss;
+        o->sx = c * sx - s * sy + o->count * mv.x;
+        o->sy = s * sx + c * sy + o->count * mv.y;
+        o->sc = c * sc - s * ss;
+        o->ss = s * sc + c * ss;
+        cdsr_pose2_t after = cdsr_slam_object_pose(o);
+        far = fmax(far, hypot(after.x - before.x, after.y - before.y));
+    }
+    return far;
 }
 
 int cdsr_slam_objects_changed(const cdsr_slam_objects_t *t, double dist)

@@ -56,7 +56,9 @@ static void print_segments(const cdsr_slam_t *slam)
 
 typedef struct {
     int failed, icp_applied, icp_seeded, loops;
-    double loop_ms_max; /* the slowest scan that closed a loop (its optimisation in it) */
+    double loop_ms_max; /* the slowest scan that closed a loop */
+    int graph_applied;  /* pose graph optimisations the map was re-anchored on */
+    double graph_cpu_ms_max, graph_wait_ms_max, graph_moved_m_max, graph_apply_ms_max;
     long matched, lines;
 } run_stats_t;
 
@@ -80,6 +82,13 @@ static void run(cdsr_slam_t *slam, const cdsr_slam_scans_t *sc, cdsr_pose2_t *es
         if (st.loop_closed) {
             rs->loops++;
             rs->loop_ms_max = fmax(rs->loop_ms_max, 1e3 * (t1 - t0));
+        }
+        if (st.graph_applied) {
+            rs->graph_applied++;
+            rs->graph_cpu_ms_max = fmax(rs->graph_cpu_ms_max, st.graph_cpu_ms);
+            rs->graph_wait_ms_max = fmax(rs->graph_wait_ms_max, st.graph_wait_ms);
+            rs->graph_moved_m_max = fmax(rs->graph_moved_m_max, st.graph_moved_m);
+            rs->graph_apply_ms_max = fmax(rs->graph_apply_ms_max, 1e3 * (t1 - t0));
         }
         rs->matched += st.matched;
         rs->lines += st.lines;
@@ -388,6 +397,9 @@ int main(int argc, char **argv)
     printf("slam_replay_icp_applied %d scans\n", rs.icp_applied);
     printf("slam_replay_icp_seeded %d scans (the match also started from turned guesses)\n", rs.icp_seeded);
     printf("slam_replay_loops %d closures, the slowest scan with one %.2f ms (CPU time)\n", rs.loops, rs.loop_ms_max);
+    printf("slam_replay_graph_applied %d times (the map re-anchored on an optimised pose graph; per time at most: "
+           "%.2f ms CPU on its thread, %.2f ms waited for, the scan that applied it %.2f ms, the map moved %.4f m)\n",
+           rs.graph_applied, rs.graph_cpu_ms_max, rs.graph_wait_ms_max, rs.graph_apply_ms_max, rs.graph_moved_m_max);
     printf("slam_replay_lines_matched %.1f %%\n", rs.lines ? 100.0 * rs.matched / rs.lines : 0.0);
     printf("slam_replay_landmarks %d lines\n", cdsr_slam_nlandmarks(slam));
     printf("slam_replay_segments %d segments\n", cdsr_slam_segments(slam, NULL, 0));

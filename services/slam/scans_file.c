@@ -136,6 +136,21 @@ void cdsr_slam_scans_free(cdsr_slam_scans_t *s)
     memset(s, 0, sizeof *s);
 }
 
+void cdsr_slam_scans_write_header(FILE *f, cdsr_pose2_t sensor)
+{
+    fprintf(f, "# FORMAT: utime_us odom_x odom_y odom_theta n angle_min angle_step max_range r_1 ... r_n (0: no return)\n");
+    fprintf(f, "#SENSOR_POSE %.6f %.6f 0 0 0 0\n", sensor.x, sensor.y);
+}
+
+void cdsr_slam_scans_write_scan(FILE *f, int64_t utime, cdsr_pose2_t odom, const cdsr_slam_scan_t *scan)
+{
+    fprintf(f, "%lld %.6f %.6f %.6f %d %.9f %.9f %.3f", (long long)utime, odom.x, odom.y, odom.theta, scan->nranges,
+            scan->angle_min, scan->angle_step, scan->range_max);
+    for (int k = 0; k < scan->nranges; k++)
+        fprintf(f, " %.3f", isfinite(scan->ranges[k]) ? scan->ranges[k] : 0.0f);
+    fputc('\n', f);
+}
+
 int cdsr_slam_scans_write(const char *path, const cdsr_slam_scans_t *s, const char *header, char *err,
                           size_t errlen)
 {
@@ -146,16 +161,9 @@ int cdsr_slam_scans_write(const char *path, const cdsr_slam_scans_t *s, const ch
     }
     if (header)
         fputs(header, f);
-    fprintf(f, "# FORMAT: utime_us odom_x odom_y odom_theta n angle_min angle_step max_range r_1 ... r_n (0: no return)\n");
-    fprintf(f, "#SENSOR_POSE %.6f %.6f 0 0 0 0\n", s->sensor.x, s->sensor.y);
-    for (int i = 0; i < s->n; i++) {
-        const cdsr_slam_file_scan_t *sc = &s->scans[i];
-        fprintf(f, "%lld %.6f %.6f %.6f %d %.9f %.9f %.3f", (long long)sc->utime, sc->odom.x, sc->odom.y,
-                sc->odom.theta, sc->scan.nranges, sc->scan.angle_min, sc->scan.angle_step, sc->scan.range_max);
-        for (int k = 0; k < sc->scan.nranges; k++)
-            fprintf(f, " %.3f", sc->scan.ranges[k]);
-        fputc('\n', f);
-    }
+    cdsr_slam_scans_write_header(f, s->sensor);
+    for (int i = 0; i < s->n; i++)
+        cdsr_slam_scans_write_scan(f, s->scans[i].utime, s->scans[i].odom, &s->scans[i].scan);
     if (ferror(f) | (fclose(f) != 0)) {
         snprintf(err, errlen, "%s: write failed", path);
         return -1;

@@ -4,6 +4,8 @@
 #ifndef CDSR_SLAM_SCANS_FILE_H
 #define CDSR_SLAM_SCANS_FILE_H
 
+#include <stdio.h>
+
 #include "slam.h"
 
 #define CDSR_SLAM_FILE_MAX_SCANS 1000000
@@ -36,6 +38,10 @@ void cdsr_slam_scans_free(cdsr_slam_scans_t *s);
  * message naming the file. */
 int cdsr_slam_scans_write(const char *path, const cdsr_slam_scans_t *s, const char *header, char *err,
                           size_t errlen);
+/* The same a scan at a time (a recorder that keeps nothing): the format
+ * lines, then one line per scan (a range that is not finite as 0). */
+void cdsr_slam_scans_write_header(FILE *f, cdsr_pose2_t sensor);
+void cdsr_slam_scans_write_scan(FILE *f, int64_t utime, cdsr_pose2_t odom, const cdsr_slam_scan_t *scan);
 /* Lines "utime x y theta"; '#' lines are comments. */
 int cdsr_slam_traj_read(const char *path, cdsr_slam_traj_t *out, char *err, size_t errlen);
 void cdsr_slam_traj_free(cdsr_slam_traj_t *t);

@@ -38,6 +38,10 @@ static int check_params(const cdsr_slam_params_t *p, char *err, size_t errlen)
         snprintf(err, errlen, "params: need 3 <= min_points <= new_min_points");
         return -1;
     }
+    if (p->graph_apply_scans < 0) {
+        snprintf(err, errlen, "params: graph_apply_scans must be >= 0 (is %d)", p->graph_apply_scans);
+        return -1;
+    }
     if (p->new_chi2 < p->gate_chi2) {
         snprintf(err, errlen, "params: new_chi2 must be >= gate_chi2");
         return -1;
@@ -90,6 +94,7 @@ void cdsr_slam_free(cdsr_slam_t *s)
 {
     if (!s)
         return;
+    cdsr_slam_graph_job_drop(s);
     cdsr_slam_ekf_free(s->ekf);
     cdsr_slam_icp_free(s->icp);
     cdsr_slam_graph_free(s->graph);
@@ -188,6 +193,19 @@ static void add_piece(cdsr_slam_t *s, int i, cdsr_vec2_t a, cdsr_vec2_t b)
     L->npieces = m;
 }
 
+double cdsr_slam_landmark_pieces_move(cdsr_slam_t *s, int i, cdsr_pose2_t mv)
+{
+    double far = 0;
+    for (int k = 0; k < s->lm[i].npieces; k++) {
+        piece_t *q = &s->lm[i].pieces[k];
+        cdsr_vec2_t a = cdsr_pose2_to_world(mv, q->a), b = cdsr_pose2_to_world(mv, q->b);
+        far = fmax(far, fmax(cdsr_vec2_dist(a, q->a), cdsr_vec2_dist(b, q->b)));
+        q->a = a;
+        q->b = b;
+    }
+    return far;
+}
+
 /* How far the farther end of the map-frame piece ab lies from landmark i's line. */
 static double piece_offset(const cdsr_slam_t *s, int i, cdsr_vec2_t a, cdsr_vec2_t b)
 {
@@ -264,6 +282,8 @@ static void merge_pass(cdsr_slam_t *s, unsigned char *touched)
                 continue;
             landmark_t gone = s->lm[drop];
             s->lm[keep].observations += gone.observations;
+            if (gone.key > s->lm[keep].key)
+                s->lm[keep].key = gone.key;
             touched[keep] = 1;
             remove_landmark_meta(s, drop, n);
             memmove(&touched[drop], &touched[drop + 1], (size_t)(n - drop - 1));
@@ -404,6 +424,7 @@ int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t
         return -1;
     memset(&s->stats, 0, sizeof s->stats);
     s->stats.lines = nl;
+    cdsr_slam_graph_poll(s);
     if (!s->started) {
         /* The map frame is the odometry frame at the first scan. */
         double pose[3] = {odom.x, odom.y, cdsr_angle_wrap(odom.theta)}, cov[9] = {0};
@@ -531,6 +552,7 @@ int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t
             continue;
         }
         s->lm[i].observations++;
+        s->lm[i].key = s->nkeys - 1;
         /* The map's extent is the union of what was seen, and a union of
          * many noisy ends overshoots by their spread: take each piece in
          * by extent_shrink at both ends (a short piece stays a point). */
@@ -560,13 +582,14 @@ int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t
         }
     }
     update_version(s);
+    s->nscans++;
     return 0;
 }
 
 int cdsr_slam_detections(cdsr_slam_t *s, const cdsr_slam_detection_t *d, int n, char *err, size_t errlen)
 {
-    int rc = cdsr_slam_objects_fuse(&s->objects, cdsr_slam_pose(s), d, n, s->p.object_assoc_dist, err,
-                                    errlen);
+    int rc = cdsr_slam_objects_fuse(&s->objects, cdsr_slam_pose(s), d, n, s->p.object_assoc_dist, s->nkeys - 1,
+                                    err, errlen);
     update_version(s);
     return rc;
 }

@@ -39,12 +39,16 @@
  * The cost grows with the square of the number of landmarks, which is why
  * the number of landmarks is bounded. A keyframe pose graph (graph.h) is
  * kept beside the filter: each keyframe a node, loop edges where a
- * keyframe's scan matches the cells laid down long before; it is optimised
- * by cdsr_slam_graph_update(), not inside cdsr_slam_process(), and does not
- * (yet) move the filter's landmarks or the objects.
+ * keyframe's scan matches the cells laid down long before (and the filter
+ * took that match). When a loop closes, a copy of the graph is optimised
+ * on a thread of its own, and graph_apply_scans scans later the map is
+ * re-anchored on the result: each line, object and point-map cell moved as
+ * the keyframe it was last seen from (or laid down by) moved, the pose and
+ * its covariance as the newest keyframe did (slam_keyframes.c).
  *
- * Determinism: every function is a pure function of its inputs (no clock,
- * no randomness, no threads), so a replay gives the same map to the bit.
+ * Determinism: every function is a pure function of its inputs (no
+ * randomness; a clock only in the stats' timings): the pose graph's thread is joined at a fixed scan, not
+ * when it happens to finish, so a replay gives the same map to the bit.
  *
  * Ownership: cdsr_slam_new() allocates a cdsr_slam_t, cdsr_slam_free()
  * releases it; every other function writes into caller-owned memory. */
@@ -145,12 +149,16 @@ typedef struct cdsr_slam_params {
     double icp_key_angle;    /* ... or turn [rad], 0.15 */
     /* The keyframe pose graph (graph.h): every keyframe a node, odometry
      * between consecutive ones an edge, and a loop edge where a keyframe's
-     * scan matched cells laid down by keyframes long before; optimised when
-     * a loop closes. */
+     * scan matched cells laid down by keyframes long before; optimised on
+     * its own thread when a loop closes, and the map (lines, objects, the
+     * point map, the pose) re-anchored on the optimised keyframes. */
     int graph_enable;        /* 1 */
     int graph_loop_keys;     /* a loop needs cells from keyframes at least this many before, 100 */
     double graph_loop_frac;  /* ... matching at least this share of the scan's points, 0.3 */
     int graph_loop_every;    /* keyframes from one loop edge to the next, 10 */
+    int graph_apply_scans;   /* the optimisation is applied this many scans after it started
+                              * (waiting for it then if need be), so the map is the same however
+                              * fast the machine is; 0: at once, on the calling thread; 40 */
     /* Objects. */
     double object_assoc_dist;/* same type within this distance is the same object [m], 0.3 */
     /* Publishing: the map counts as changed when a landmark or object is
@@ -159,7 +167,7 @@ typedef struct cdsr_slam_params {
 } cdsr_slam_params_t;
 
 /* One scan, beams in the sensor frame: beam i at angle_min + i * angle_step. */
-typedef struct {
+typedef struct cdsr_slam_scan {
     int64_t utime;
     int nranges;             /* 1..CDSR_SLAM_MAX_BEAMS */
     const float *ranges;     /* metres; <= range_min or >= range_max: no return */
@@ -203,6 +211,12 @@ typedef struct {
     int icp;                 /* 1 when the scan-to-map pose measurement was applied */
     int icp_seeded;          /* 1 when the match also started from turned guesses (icp_seed_sigmas) */
     int loop_closed;         /* 1 when a loop edge was added to the pose graph */
+    /* On the scan where an optimised pose graph re-anchored the map: */
+    int graph_applied;       /* 1 */
+    int graph_keyframes;     /* keyframes it optimised */
+    double graph_cpu_ms;     /* the optimisation's CPU time (its own thread's) */
+    double graph_wait_ms;    /* how long this scan waited for it (0 when it was done) */
+    double graph_moved_m;    /* the farthest a line end, object or the pose moved */
 } cdsr_slam_stats_t;
 
 typedef struct cdsr_slam cdsr_slam_t;
@@ -256,15 +270,17 @@ uint64_t cdsr_slam_map_version(const cdsr_slam_t *s);
  * (so a return above max means the output was cut). */
 int cdsr_slam_segments(const cdsr_slam_t *s, cdsr_slam_segment_t *out, int max);
 
-/* Optimises the keyframe pose graph when a loop closed since the last
- * call (graph.h; tens of milliseconds for a few thousand keyframes, so it
- * is not done inside cdsr_slam_process(), whose latency stays that of a
- * scan; a caller may run it where that time does not matter). Returns 1
- * when it optimised, 0 when nothing had changed, -1 with a message. */
+/* The pose graph now: waits for an optimisation under way, runs one on
+ * this thread for loops closed since it started, and re-anchors the map on
+ * the result (cdsr_slam_process() does the same on its own, a thread and
+ * graph_apply_scans scans later; a replay calls this at its end). Returns
+ * 1 when it re-anchored the map, 0 when no loop had closed since the last
+ * time, -1 with a message (the optimisation failed: the map is as it was;
+ * or memory ran out). res (may be NULL) gets what the last optimisation
+ * did. */
 struct cdsr_slam_graph_result;
 int cdsr_slam_graph_update(cdsr_slam_t *s, struct cdsr_slam_graph_result *res, char *err, size_t errlen);
-/* The keyframes of the pose graph as last optimised (as put in before
- * the first loop): writes at most max poses and their scans' times;
+/* The keyframes of the pose graph, as last re-anchored: writes at most max poses and their scans' times;
  * returns how many there are in all. */
 int cdsr_slam_keyframes(const cdsr_slam_t *s, cdsr_pose2_t *pose, int64_t *utime, int max);
 /* Loop edges in the pose graph so far. */

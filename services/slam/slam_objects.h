@@ -14,6 +14,7 @@ typedef struct {
     cdsr_polygon_t footprint;    /* object frame, from the latest sighting */
     cdsr_pose2_t pub_pose;       /* pose last counted as published */
     int published;
+    int key;                     /* the latest keyframe at its latest sighting (-1: none yet) */
 } cdsr_slam_object_t;
 
 typedef struct {
@@ -30,7 +31,12 @@ cdsr_pose2_t cdsr_slam_object_pose(const cdsr_slam_object_t *o);
  * type), then fuses each: same type within assoc_dist of the fused pose,
  * nearest first, else a new object. Returns 0, or -1 with a message. */
 int cdsr_slam_objects_fuse(cdsr_slam_objects_t *t, cdsr_pose2_t robot, const cdsr_slam_detection_t *d,
-                           int n, double assoc_dist, char *err, size_t errlen);
+                           int n, double assoc_dist, int key, char *err, size_t errlen);
+
+/* Re-anchors each object on its keyframe: its fused pose goes by
+ * move[key] (keys outside 0..nmove-1 take the nearest), as the point map's
+ * cells do (icp.h). Returns the farthest an object moved [m]. */
+double cdsr_slam_objects_move(cdsr_slam_objects_t *t, const cdsr_pose2_t *move, int nmove);
 
 int cdsr_slam_objects_changed(const cdsr_slam_objects_t *t, double dist);
 void cdsr_slam_objects_mark_published(cdsr_slam_objects_t *t);

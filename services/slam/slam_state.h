@@ -13,6 +13,8 @@
 #include "graph.h"
 #include "slam_objects.h"
 
+#include <pthread.h>
+
 /* An observed piece of a landmark's line, kept as two map-frame points so
  * it can be projected again on the line as the estimate moves. */
 typedef struct {
@@ -23,10 +25,26 @@ typedef struct {
     int npieces;
     piece_t pieces[CDSR_SLAM_MAX_EXTENTS];
     int observations;
+    int key;                 /* the latest keyframe when it was last seen: the one it is re-anchored on */
     /* The span last counted as published, for map_version. */
     cdsr_vec2_t pub_a, pub_b;
     int pub_npieces;
 } landmark_t;
+
+/* One optimisation of the pose graph, on its own thread: a copy of the
+ * graph as it was when it started (the SLAM's own goes on growing), applied
+ * once the SLAM has processed apply_at scans. */
+typedef struct {
+    int pending;             /* started and not yet applied */
+    int threaded;            /* thread is to be joined */
+    pthread_t thread;
+    cdsr_slam_graph_t *g;    /* the copy, optimised in place */
+    int64_t apply_at;
+    int rc;                  /* of cdsr_slam_graph_optimize() */
+    cdsr_slam_graph_result_t res;
+    double cpu_ms;
+    char err[160];
+} cdsr_slam_graph_job_t;
 
 struct cdsr_slam {
     cdsr_slam_params_t p;
@@ -46,6 +64,9 @@ struct cdsr_slam {
     cdsr_pose2_t *key_pose;
     int64_t *key_utime;
     int nkeys, last_loop_key, loops, graph_dirty;
+    cdsr_slam_graph_job_t job;
+    cdsr_slam_graph_result_t last_res;
+    int64_t nscans;          /* processed, the clock an optimisation is applied by */
     int started;
     cdsr_pose2_t last_odom;
     int64_t last_utime;
@@ -66,5 +87,16 @@ void cdsr_slam_motion_noise(const cdsr_slam_params_t *p, cdsr_pose2_t u, double 
  * edge, and a loop edge when this scan's match closes one
  * (slam_keyframes.c). */
 void cdsr_slam_keyframe_add(cdsr_slam_t *s, cdsr_pose2_t pose, int64_t utime, int npts);
+
+/* At the start of each scan: applies the optimisation under way once its
+ * scan has come, waiting for its thread if need be (slam_keyframes.c). */
+void cdsr_slam_graph_poll(cdsr_slam_t *s);
+
+/* Waits for an optimisation under way and frees it unapplied (slam_keyframes.c). */
+void cdsr_slam_graph_job_drop(cdsr_slam_t *s);
+
+/* Line i (rho, alpha) and its observed pieces moved by mv, a rigid motion of
+ * the map (slam.c); returns the farthest a piece end moved. */
+double cdsr_slam_landmark_pieces_move(cdsr_slam_t *s, int i, cdsr_pose2_t mv);
 
 #endif

@@ -35,6 +35,25 @@ for run in classroom-islands24:1 classroom-islands24:2 classroom-hall40:1 classr
       awk -v v="$(val odometry_eval_ate_m "$E")" 'BEGIN { exit !(v > 0.2) }'
   }
 done
+# Issue 17's cluttered room: hall40's 40 desks and 80 chairs with the range
+# noise at 3 cm, 5% of the beams dropped and 3x the odometry noise, recorded
+# as a dataset (--write-scans) and replayed: MRPT icp-slam (LM) had 0.0731 m
+# ATE on these files (tools/mrpt/icp-slam-compare.sh, 2026-12-24), cdsr-slam
+# 0.0060 m in the run and 0.0063 m replayed.
+C=$CDSR_RUN_DIR/hall40-cluttered
+"$BIN/cdsr-slam-eval" --run --world "$ROOT/data/worlds/classroom-hall40.world" --laser-sigma 0.03 \
+  --laser-dropout 0.05 --odom-noise 3 --write-scans "$C" > "$C.eval.txt"
+check "cluttered hall40: cdsr-slam-eval --run --write-scans" test $? = 0
+check "cluttered hall40: ATE $(val slam_eval_ate_m "$C.eval.txt") m below icp-slam's 0.0731" \
+  below "$(val slam_eval_ate_m "$C.eval.txt")" 0.0731
+check "cluttered hall40: the recording has a line per scan and a true pose per scan" \
+  test "$(grep -vc '^#' "$C.scans.txt")" = "$(grep -vc '^#' "$C.gt.txt")"
+"$BIN/cdsr-slam-replay" "$C.scans.txt" --gt "$C.gt.txt" > "$C.replay.txt"
+check "cluttered hall40: the recording replays, ATE $(val slam_ate_m "$C.replay.txt") m below 0.0731" \
+  below "$(val slam_ate_m "$C.replay.txt")" 0.0731
+rm -f "$C.scans.txt"
+"$BIN/cdsr-slam-eval" --world "$ROOT/data/worlds/classroom-hall40.world" --write-scans "$C" x.log 2>/dev/null
+check "--write-scans without --run exits 2" test $? = 2
 "$BIN/cdsr-slam-eval" --run --world "$ROOT/data/worlds/classroom-u12.world" --set no_such_param=1 2>/dev/null
 check "an unknown --set exits 2" test $? = 2
 "$BIN/cdsr-slam-eval" --run 2>/dev/null

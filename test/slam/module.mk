@@ -18,3 +18,5 @@ $(eval $(call unit_test,slam-scans-file,test/slam/test_scans_file.c,$(LIB_cdsr_s
 $(eval $(call unit_test,slam-noise,test/slam/test_slam_noise.c,$(LIB_cdsr_slam) $(LIB_cdsr_core),-lz))
 # The keyframe pose graph (services/slam/graph.h) on a hand-made loop.
 $(eval $(call unit_test,slam-graph,test/slam/test_slam_graph.c,$(LIB_cdsr_slam) $(LIB_cdsr_core),-lz))
+# Re-anchoring the map on an optimised pose graph (EKF, point map, objects).
+$(eval $(call unit_test,slam-reanchor,test/slam/test_slam_reanchor.c,$(LIB_cdsr_slam) $(LIB_cdsr_core),-lz))

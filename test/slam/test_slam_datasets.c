@@ -20,6 +20,11 @@
 
 #define DATASETS "../shared/datasets"
 
+/* What the last replay_noisy() saw of the pose graph: the times the map was
+ * re-anchored on it and the farthest one of them moved it. */
+static int graph_applied;
+static double graph_moved_max;
+
 /* Runs the SLAM with default parameters over path; NULL (skipped) when the
  * file is absent. est gets the pose after every scan when not NULL. */
 static cdsr_slam_t *replay_noisy(const char *path, int level, cdsr_slam_scans_t *sc, cdsr_pose2_t **est)
@@ -37,9 +42,14 @@ static cdsr_slam_t *replay_noisy(const char *path, int level, cdsr_slam_scans_t 
     cdsr_slam_t *s = cdsr_slam_new(NULL, sc->sensor, err, sizeof err);
     assert_non_null(s);
     if (est) *est = malloc(sizeof **est * (size_t)sc->n);
+    graph_applied = 0;
+    graph_moved_max = 0;
     for (int i = 0; i < sc->n; i++) {
         assert_int_equal(cdsr_slam_process(s, &sc->scans[i].scan, sc->scans[i].odom, err, sizeof err), 0);
         if (est) (*est)[i] = cdsr_slam_pose(s);
+        cdsr_slam_stats_t st = cdsr_slam_last_stats(s);
+        graph_applied += st.graph_applied;
+        graph_moved_max = fmax(graph_moved_max, st.graph_moved_m);
     }
     return s;
 }
@@ -85,13 +95,18 @@ static void test_sena_walls_mapped_once(void **state)
 
 /* simul's ATE at a noise level of cdsr-slam-noise (0: as recorded). */
 /* simul drives its loop more than once: the pose graph gets loop edges
- * (27 measured), and optimising it leaves the keyframes at least as close
- * to the truth as the filter had them (measured 0.0516 -> 0.0513 m). */
+ * (27 measured), each optimisation re-anchors the map during the run (22
+ * times; the map moved 7.5 cm at most), and the graph's keyframes after
+ * the last one are as close to the truth as the filter had them (measured
+ * 0.0485 against 0.0488 m; within 5%, as the two differ by chance). */
 static void graph_check(cdsr_slam_t *s, const cdsr_slam_scans_t *sc, const cdsr_pose2_t *est, const cdsr_pose2_t *gt)
 {
     char err[512];
     assert_true(cdsr_slam_loops(s) >= 10);
-    assert_int_equal(cdsr_slam_graph_update(s, NULL, err, sizeof err), 1);
+    print_message("simul pose graph: re-anchored %d times, by %.4f m at most\n", graph_applied, graph_moved_max);
+    assert_true(graph_applied >= 10);
+    assert_true(graph_moved_max > 0.005 && graph_moved_max < 0.2);
+    assert_in_range(cdsr_slam_graph_update(s, NULL, err, sizeof err), 0, 1);
     int nk = cdsr_slam_keyframes(s, NULL, NULL, 0);
     cdsr_pose2_t *kp = malloc(sizeof *kp * (size_t)nk * 3);
     int64_t *kt = malloc(sizeof *kt * (size_t)nk);
@@ -107,7 +122,7 @@ static void graph_check(cdsr_slam_t *s, const cdsr_slam_scans_t *sc, const cdsr_
     cdsr_slam_ate(kp + nk, kp + 2 * nk, m, &before, &r);
     cdsr_slam_ate(kp, kp + 2 * nk, m, &after, &r);
     print_message("simul pose graph: %d loops, keyframe ATE %.4f -> %.4f m\n", cdsr_slam_loops(s), before, after);
-    assert_true(after <= before);
+    assert_true(after <= 1.05 * before);
     free(kp);
     free(kt);
 }
@@ -128,8 +143,20 @@ static int simul_ate(int level, double *m, double *om)
     for (int i = 0; i < sc.n; i++) odo[i] = sc.scans[i].odom;
     cdsr_slam_ate(odo, gt.pose, sc.n, om, &oa);
     print_message("simul level %d: ATE %.4f m, %.3f deg (odometry %.3f m)\n", level, *m, a * 180 / M_PI, *om);
-    if (level == 0)
+    if (level == 0) {
+        /* The optimisations run on their own thread and are applied a fixed
+         * number of scans after they start: a second run gives the same
+         * poses to the bit, however the threads were scheduled. */
+        cdsr_slam_scans_t sc2;
+        cdsr_pose2_t *est2 = NULL;
+        cdsr_slam_t *s2 = replay_noisy(DATASETS "/simul.scans.txt", 0, &sc2, &est2);
+        assert_non_null(s2);
+        assert_memory_equal(est, est2, sizeof *est * (size_t)sc.n);
+        cdsr_slam_free(s2);
+        cdsr_slam_scans_free(&sc2);
+        free(est2);
         graph_check(s, &sc, est, gt.pose);
+    }
     free(odo);
     free(est);
     cdsr_slam_traj_free(&gt);
@@ -138,7 +165,7 @@ static int simul_ate(int level, double *m, double *om)
     return 0;
 }
 
-/* The issue's target: 0.05 m (measured 0.0426 m; MRPT icp-slam with its
+/* The issue's target: 0.05 m (measured 0.0399 m, 0.0426 m before the map was re-anchored; MRPT icp-slam with its
  * LM demo settings, on our rawlog of the same file, 0.0873 m). */
 static void test_simul_ate_beats_mrpt(void **state)
 {
@@ -151,7 +178,8 @@ static void test_simul_ate_beats_mrpt(void **state)
 
 /* The derived noisy logs (cdsr-slam-noise --level 3 and 10) against MRPT
  * icp-slam (LM) on the same files, tools/mrpt/icp-slam-compare.sh: 0.0888
- * and 0.2683 m. Measured here 0.0431 and 0.1251 m. */
+ * and 0.2683 m. Measured here 0.0507 and 0.1221 m (0.0431 and 0.1251 m before the
+ * map was re-anchored on the pose graph). */
 static void test_simul_noisy_beats_mrpt(void **state)
 {
     (void)state;

@@ -73,6 +73,7 @@ int cdsr_eval_pipeline_map(const cdsr_world_t *world, const cdsr_eval_pipeline_o
         }
         cdsr_slam_scan_t scan = {frame->utime, frame->nranges, frame->ranges, frame->rad0, frame->radstep,
                                  frame->range_max};
+        if (o->on_scan) o->on_scan(o->user, &scan, frame->odom, frame->truth);
         if (cdsr_slam_process(slam, &scan, frame->odom, e, sizeof e) != 0) {
             snprintf(err, errlen, "%s: slam at tick %lld: %s", world->path, (long long)st.ticks, e);
             goto done;

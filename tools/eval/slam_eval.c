@@ -17,6 +17,7 @@
 #include "map.h"
 #include "map_msg.h"
 #include "services/slam/accuracy.h"
+#include "services/slam/scans_file.h"
 #include "services/slam/slam.h"
 #include "source.h"
 #include "world.h"
@@ -69,6 +70,7 @@ typedef struct {
     int failed;              /* a track outgrew MAX_POSES or memory */
     const cdsr_world_t *world;
     unsigned char seen[CDSR_WORLD_MAX_OBJECTS];
+    FILE *scans_out, *gt_out; /* --write-scans: the run as a dataset, or NULL */
 } run_tracks_t;
 
 static void mark_seen(run_tracks_t *r, const char *object_id)
@@ -96,12 +98,16 @@ static void usage(FILE *f)
     fprintf(f, "usage: cdsr-slam-eval LOG --world FILE [--print-map]\n"
                "       cdsr-slam-eval --run --world FILE [--seed N] [--set NAME=VALUE]... [--print-map]\n"
                "                      [--laser-sigma M] [--laser-dropout P] [--odom-noise K]\n"
+               "                      [--write-scans PREFIX]\n"
                "LOG: an lcm-logger log of a cdsr-sim + cdsr-slam run of FILE's tour.\n"
                "--run: instead, run the simulator and SLAM libraries over the tour in this\n"
                "  process (seed N, default 1; --set a cdsr_slam_params_t field by name,\n"
                "  services/slam/slam.h) and measure that run. A noisier room: --laser-sigma M\n"
                "  (range sd), --laser-dropout P, --odom-noise K (the four odometry noise terms\n"
-               "  times K); cdsr-sim's defaults otherwise.\n"
+               "  times K); cdsr-sim's defaults otherwise. --write-scans PREFIX: also write the\n"
+               "  run's scans and odometry to PREFIX.scans.txt and the true poses to\n"
+               "  PREFIX.gt.txt, in ../shared/datasets' format (for cdsr-slam-replay and\n"
+               "  tools/mrpt/icp-slam-compare.sh).\n"
                "Prints name value unit lines: ATE (RMSE after a best-fit rigid 2D alignment,\n"
                "and without alignment) of the SLAM pose and of odometry against the truth,\n"
                "the distance of each segment end of the last map (moved by the trajectory's\n"
@@ -179,6 +185,13 @@ static void on_frame(void *user, int64_t utime, cdsr_pose2_t truth, cdsr_pose2_t
     r->failed |= track_push(&r->estimate, utime, estimate);
 }
 
+static void on_scan(void *user, const cdsr_slam_scan_t *scan, cdsr_pose2_t odom, cdsr_pose2_t truth)
+{
+    run_tracks_t *r = user;
+    cdsr_slam_scans_write_scan(r->scans_out, scan->utime, odom, scan);
+    fprintf(r->gt_out, "%lld %.6f %.6f %.6f\n", (long long)scan->utime, truth.x, truth.y, truth.theta);
+}
+
 static int tracks_from_run(const cdsr_world_t *world, uint64_t seed, const cdsr_slam_params_t *params,
                            const double sim_noise[3], run_tracks_t *r, cdsr_map_t *map)
 {
@@ -190,6 +203,7 @@ static int tracks_from_run(const cdsr_world_t *world, uint64_t seed, const cdsr_
     o.odom_noise = sim_noise[2];
     o.slam_params = params;
     o.on_frame = on_frame;
+    o.on_scan = r->scans_out ? on_scan : NULL;
     o.user = r;
     char err[512];
     if (cdsr_eval_pipeline_map(world, &o, map, NULL, err, sizeof err) != 0) {
@@ -201,7 +215,7 @@ static int tracks_from_run(const cdsr_world_t *world, uint64_t seed, const cdsr_
 
 int main(int argc, char **argv)
 {
-    const char *log_path = NULL, *world_path = NULL;
+    const char *log_path = NULL, *world_path = NULL, *write_prefix = NULL;
     int print_map = 0, run = 0;
     unsigned long long seed = 1;
     double sim_noise[3] = {-1, -1, -1}; /* --laser-sigma, --laser-dropout, --odom-noise */
@@ -217,6 +231,8 @@ int main(int argc, char **argv)
             print_map = 1;
         } else if (!strcmp(argv[i], "--run")) {
             run = 1;
+        } else if (!strcmp(argv[i], "--write-scans") && i + 1 < argc) {
+            write_prefix = argv[++i];
         } else if (!strcmp(argv[i], "--world") && i + 1 < argc) {
             world_path = argv[++i];
         } else if (!strcmp(argv[i], "--seed") && i + 1 < argc) {
@@ -246,7 +262,7 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    if (!world_path || (run ? log_path != NULL : log_path == NULL)) {
+    if (!world_path || (run ? log_path != NULL : log_path == NULL) || (write_prefix && !run)) {
         usage(stderr);
         return 2;
     }
@@ -264,8 +280,27 @@ int main(int argc, char **argv)
         fprintf(stderr, "cdsr-slam-eval: %s exceeds a map bound, or out of memory\n", world_path);
         goto done;
     }
+    if (write_prefix) {
+        char path[2][4096];
+        snprintf(path[0], sizeof path[0], "%s.scans.txt", write_prefix);
+        snprintf(path[1], sizeof path[1], "%s.gt.txt", write_prefix);
+        r.scans_out = fopen(path[0], "w");
+        r.gt_out = fopen(path[1], "w");
+        if (!r.scans_out || !r.gt_out) {
+            fprintf(stderr, "cdsr-slam-eval: %s: cannot write\n", path[r.scans_out ? 1 : 0]);
+            goto done;
+        }
+        fprintf(r.scans_out, "# cdsr-slam-eval --run --world %s --seed %llu (laser sigma %g, dropout %g, odometry noise x%g; <0: the default)\n",
+                world_path, seed, sim_noise[0], sim_noise[1], sim_noise[2]);
+        cdsr_slam_scans_write_header(r.scans_out, (cdsr_pose2_t){0, 0, 0});
+        fprintf(r.gt_out, "# utime_us x y theta: the true pose of each scan of %s.scans.txt\n", write_prefix);
+    }
     if (run ? tracks_from_run(world, seed, &params, sim_noise, &r, map) : tracks_from_log(log_path, &r, map, &have_map))
         goto done;
+    if (r.scans_out && (ferror(r.scans_out) | ferror(r.gt_out))) {
+        fprintf(stderr, "cdsr-slam-eval: %s.*.txt: write failed\n", write_prefix);
+        goto done;
+    }
     if (r.failed) {
         fprintf(stderr, "cdsr-slam-eval: more than %d poses, or out of memory\n", MAX_POSES);
         goto done;
@@ -297,6 +332,10 @@ int main(int argc, char **argv)
     cdsr_slam_accuracy_print(stdout, &acc, have_map);
     rc = 0;
 done:
+    if (r.scans_out && fclose(r.scans_out) != 0)
+        rc = 1;
+    if (r.gt_out && fclose(r.gt_out) != 0)
+        rc = 1;
     free(e);
     free(g);
     free(o);

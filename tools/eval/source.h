@@ -47,6 +47,12 @@ struct cdsr_slam_detection;
 typedef void (*cdsr_eval_frame_fn)(void *user, int64_t utime, cdsr_pose2_t truth, cdsr_pose2_t odom,
                                    cdsr_pose2_t estimate, const struct cdsr_slam_detection *d, int n);
 
+/* Called before SLAM takes each scan, with the odometry and the true pose
+ * (the sensor at the robot's origin): what a scans file records. */
+struct cdsr_slam_scan;
+typedef void (*cdsr_eval_scan_fn)(void *user, const struct cdsr_slam_scan *scan, cdsr_pose2_t odom,
+                                  cdsr_pose2_t truth);
+
 typedef struct {
     uint64_t seed;                 /* the simulator's seed; 1 */
     int64_t max_ticks;             /* a tour longer than this is an error; 400000 (10000 s at 40 Hz) */
@@ -54,6 +60,7 @@ typedef struct {
                                       comparing with the last map a cdsr-slam process published */
     cdsr_eval_progress_fn progress;/* may be NULL */
     cdsr_eval_frame_fn on_frame;   /* may be NULL */
+    cdsr_eval_scan_fn on_scan;     /* may be NULL */
     void *user;
     const struct cdsr_slam_params *slam_params; /* NULL: the defaults */
     /* The simulator's noise, for measuring SLAM on noisier rooms (< 0: the
