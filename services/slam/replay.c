@@ -24,7 +24,7 @@ static void usage(FILE *f)
             "  --box X0,Y0,X1,Y1  draw only this part of the map (metres)\n"
             "  --draw-gt      draw points and trajectory at the ground-truth poses\n"
             "  --odometry     use raw odometry instead of the estimate for the picture and -o\n"
-            "  --print-map    also each map segment as a '# segment' line\n"
+            "  --print-map    also each map segment as a '# segment' line, and each doubled pair as '# doubled'\n"
             "  --set N=V      a parameter of cdsr_slam_params_t by field name (slam.h)\n"
             "  --perturb F    with --gt: instead, the ATE with each parameter changed by -F and +F\n"
             "                 in turn (e.g. 0.1), and their median and maximum\n"
@@ -409,8 +409,14 @@ int main(int argc, char **argv)
         if (segs) {
             cdsr_slam_segments(slam, segs, ns);
             /* The issue-17 test of one trace per wall. */
-            printf("slam_replay_doubled_walls %d pairs (parallel within 5 deg and 0.3 m, overlapping)\n",
-                   cdsr_slam_walls_doubled(segs, ns, 0.3, 5 * M_PI / 180, 0.0, NULL, 0));
+            int pairs[2 * 32];
+            int nd = cdsr_slam_walls_doubled(segs, ns, 0.3, 5 * M_PI / 180, 0.0, pairs, 32);
+            printf("slam_replay_doubled_walls %d pairs (parallel within 5 deg and 0.3 m, overlapping)\n", nd);
+            for (int k = 0; print_map && k < nd && k < 32; k++) {
+                const cdsr_segment_t *a = &segs[pairs[2 * k]].seg, *b = &segs[pairs[2 * k + 1]].seg;
+                printf("# doubled (%.2f, %.2f)-(%.2f, %.2f) and (%.2f, %.2f)-(%.2f, %.2f)\n", a->a.x, a->a.y, a->b.x,
+                       a->b.y, b->a.x, b->a.y, b->b.x, b->b.y);
+            }
             free(segs);
         }
     }
