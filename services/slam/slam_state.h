@@ -1,9 +1,10 @@
 /* The state of a cdsr_slam_t, shared by services/slam/slam.c (the
  * per-scan loop: predict, associate, update, add, merge, extents) and
  * services/slam/slam_keyframes.c (the keyframes' pose graph beside the
- * filter). Not part of the interface: slam.h is. cdsr_slam_new() allocates
- * it and its parts (ekf, icp, graph, key_pose, key_utime), and
- * cdsr_slam_free() frees them. */
+ * filter, its optimisation's thread and the map's re-anchoring). Not part
+ * of the interface: slam.h is. cdsr_slam_new() allocates it and its parts
+ * (ekf, icp, graph, key_pose, key_utime), and cdsr_slam_free() frees them,
+ * after joining an optimisation's thread still running. */
 #ifndef CDSR_SLAM_STATE_H
 #define CDSR_SLAM_STATE_H
 
@@ -95,8 +96,9 @@ void cdsr_slam_graph_poll(cdsr_slam_t *s);
 /* Waits for an optimisation under way and frees it unapplied (slam_keyframes.c). */
 void cdsr_slam_graph_job_drop(cdsr_slam_t *s);
 
-/* Line i (rho, alpha) and its observed pieces moved by mv, a rigid motion of
- * the map (slam.c); returns the farthest a piece end moved. */
+/* Landmark i's observed pieces moved by mv, a rigid motion of the map (its
+ * line moves in the EKF, cdsr_slam_ekf_move); returns the farthest a piece
+ * end moved (slam.c). */
 double cdsr_slam_landmark_pieces_move(cdsr_slam_t *s, int i, cdsr_pose2_t mv);
 
 #endif
