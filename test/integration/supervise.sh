@@ -90,6 +90,11 @@ heard_again() {
     [ -n "$new" ] && [ "$new" != "$2" ] && "$BIN/cdsr-status" --wait "$1" --timeout 0.5 --quiet 2>/dev/null && return 0
     sleep 0.5
   done
+  # Not heard: say what there was (this check has failed now and then
+  # with the restarted process up and touring; the cause is not known).
+  echo "# $1 not heard again: its pid file says '$(cat "$CDSR_RUN_DIR/$1.pid" 2>/dev/null)' (was '$2');" \
+    "running: $(ps -o pid=,stat=,etime= -C "$1" | tr -s ' \n' ' ')"
+  "$BIN/cdsr-status" --seconds 3 2>&1 | sed 's/^/# on the bus for 3 s: /'
   return 1
 }
 for s in cdsr-qsr cdsr-slam cdsr-sme; do
