@@ -282,7 +282,11 @@ int main(int argc, char **argv)
     }
     if (write_prefix) {
         char path[2][4096];
-        snprintf(path[0], sizeof path[0], "%s.scans.txt", write_prefix);
+        if ((size_t)snprintf(path[0], sizeof path[0], "%s.scans.txt", write_prefix) >= sizeof path[0]) {
+            fprintf(stderr, "cdsr-slam-eval: --write-scans %s: longer than %zu characters\n", write_prefix,
+                    sizeof path[0] - 16);
+            goto done;
+        }
         snprintf(path[1], sizeof path[1], "%s.gt.txt", write_prefix);
         r.scans_out = fopen(path[0], "w");
         r.gt_out = fopen(path[1], "w");
