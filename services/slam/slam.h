@@ -125,7 +125,7 @@ typedef struct cdsr_slam_params {
     double extent_max_offset;/* a matched piece farther off the line does not extend it [m], 0.12 */
     /* Scan-to-map matching (icp.h): a pose measurement from the points. */
     int icp_enable;          /* 1 */
-    double icp_cell;         /* point map cell [m], 0.15 */
+    double icp_cell;         /* point map cell [m], 0.2 */
     double icp_normal_radius;/* neighbours for a point's normal [m], 0.3 */
     int icp_normal_beams;    /* ... at most this many beams either side, 4 */
     int icp_max_iter;        /* 10 */
@@ -133,15 +133,15 @@ typedef struct cdsr_slam_params {
     int icp_max_points;      /* ... or fewer, so that at most this many are used (0: all), 400 */
     int icp_search_cells;    /* first iterations look this many cells around a point, 2 */
     double icp_huber;        /* residual where the weight starts falling [m], 0.05 */
-    int icp_loss;            /* robust loss: 0 Huber, 1 Cauchy (scale icp_huber), 0 */
+    int icp_loss;            /* robust loss: 0 Huber, 1 Cauchy (scale icp_huber), 1 */
     double icp_scale_mad;    /* the loss's scale is at least this times the residuals' robust
-                              * std. dev. (1.4826 MAD) of the last iteration; 0: fixed, 0 */
+                              * std. dev. (1.4826 MAD) of the last iteration; 0: fixed, 2 */
     int icp_min_points;      /* fewest matched points for a measurement, 40 */
     double icp_sigma_min;    /* floor of the residual std. dev. [m], 0.01 */
-    double icp_cov_scale;    /* covariance inflation for correlated points, 45 */
+    double icp_cov_scale;    /* covariance inflation for correlated points, 20 */
     double icp_gate_chi2;    /* measurement refused beyond this d^2 (3 dof), 30 */
     double icp_map_cov;      /* weight of the matched keyframes' pose covariance added (icp.h), 0.5 */
-    int icp_accum_keys;      /* map cells average points over this many keyframes (icp.h), 0 */
+    int icp_accum_keys;      /* map cells average points over this many keyframes (icp.h), 30 */
     double icp_seed_sigmas;  /* the match also starts from the guess turned by -+ this many
                               * predicted heading std. devs., and the start whose result fits
                               * most points wins (0: the guess only), 3 */
