@@ -80,8 +80,9 @@
  * Halves (qsr_rows.c, cdsr_qsr_row_halves): "the front rows" of a room are
  * as many of its rows as its back rows are, whatever their number, which
  * a chain of rows cannot say (SME maps a 4-row room's second row onto a
- * 2-row room's last). A set of rows (one type and axis, spans along the
- * axis overlapping) of n rows has a near half and a far half, the
+ * 2-row room's last). A set of rows (one type and axis, each behind the
+ * next: their spans along the axis overlap by at least half the longer)
+ * of n rows has a near half and a far half, the
  * floor(n / 2) rows at each end across the axis (a set of one row has one
  * half, that row), each a group entity (isa HalfN TYPERows) with its rows'
  * members. A half is related like a row (to the adjacent objects in no
@@ -244,7 +245,8 @@ int cdsr_qsr_rows(const cdsr_qsr_input_t *in, const cdsr_vec2_t *centroid, doubl
                   int **members);
 
 /* The halves of the rows' sets: a set is the rows of one type and axis
- * whose spans along the axis overlap (within tolerance), transitively;
+ * whose spans along the axis overlap (within tolerance) by at least half
+ * the longer, transitively;
  * its n rows, ordered across the axis, have a near half and a far half,
  * the floor(n / 2) rows from each end (at least one; a set of one row has
  * one half, that row). members[first .. first + nmembers - 1], in index

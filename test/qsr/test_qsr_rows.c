@@ -41,14 +41,16 @@ static const char *ROOM =
     "boundary (YMaxXFewestFn Front) (YMinXFewestFn Front)\nboundary (YMinXFewestFn Front) (YMinXMostFn Front)\n"
     "boundary (YMinXMostFn Front) (YMaxXFewestFn Front)\n";
 
-static cdsr_world_t *room_world(void)
+static cdsr_world_t *world_of(const char *text, const char *file)
 {
     cdsr_world_t *w = NULL;
     char err[CDSR_WORLD_ERROR_MAX] = "";
-    if (cdsr_world_parse(ROOM, "test-rows.world", &w, err) != CDSR_WORLD_OK)
+    if (cdsr_world_parse(text, file, &w, err) != CDSR_WORLD_OK)
         fail_msg("%s", err);
     return w;
 }
+
+static cdsr_world_t *room_world(void) { return world_of(ROOM, "test-rows.world"); }
 
 static bool has(const cdsr_case_t *c, const char *text)
 {
@@ -107,15 +109,22 @@ static void transform(cdsr_map_t *m, double angle, bool mirror)
 #undef T
 }
 
-static void check_rows(const cdsr_map_t *m)
+/* m's case into c with the default options (the test fails on an error). */
+static void check_extract(const cdsr_map_t *m, cdsr_case_t *c, cdsr_qsr_report_t *rep)
 {
     cdsr_qsr_options_t opt;
     cdsr_qsr_options_default(&opt);
+    char err[CDSR_QSR_ERROR_MAX] = "";
+    if (cdsr_qsr_extract(m, &opt, c, rep, err) != 0)
+        fail_msg("%s", err);
+}
+
+static void check_rows(const cdsr_map_t *m)
+{
     cdsr_case_t c;
     cdsr_case_init(&c);
     cdsr_qsr_report_t rep;
-    char err[CDSR_QSR_ERROR_MAX] = "";
-    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, &rep, err), 0);
+    check_extract(m, &c, &rep);
     /* Three rows of desks and three of chairs; no desk, chair, desk line. */
     assert_int_equal(rep.nrows, 6);
     char front[64], back[64], chairs[64];
@@ -235,12 +244,60 @@ static void test_regions_taught_on_rows(void **state)
     cdsr_world_free(w);
 }
 
+/* Which rows make one set (qsr_rows.c): a long row of six chairs, and in
+ * its span two short rows of three, as at a lab's meeting table beside its
+ * row of desk chairs; and, apart, two uneven rows of stools (four and
+ * three) one behind the other. */
+static const char *SETS =
+    "room test-sets\nkind lab\n"
+    "type Chair 0.30 0.30 unseen\ntype Stool 0.30 0.30 unseen\n"
+    "outline 0 0 16 0 16 6 0 6\n"
+    "object Long1 Chair 1.1 1 0\nobject Long2 Chair 2.1 1 0\nobject Long3 Chair 3.1 1 0\n"
+    "object Long4 Chair 4.1 1 0\nobject Long5 Chair 5.1 1 0\nobject Long6 Chair 6.1 1 0\n"
+    "object Near1 Chair 3 3 0\nobject Near2 Chair 4 3 0\nobject Near3 Chair 5 3 0\n"
+    "object Far1 Chair 3 4.5 0\nobject Far2 Chair 4 4.5 0\nobject Far3 Chair 5 4.5 0\n"
+    "object Four1 Stool 10 1 0\nobject Four2 Stool 11 1 0\nobject Four3 Stool 12 1 0\nobject Four4 Stool 13 1 0\n"
+    "object Three1 Stool 10 2.5 0\nobject Three2 Stool 11 2.5 0\nobject Three3 Stool 12 2.5 0\n";
+
+static void test_row_sets(void **state)
+{
+    (void)state;
+    cdsr_world_t *w = world_of(SETS, "test-sets.world");
+    cdsr_map_t *m = cdsr_map_new();
+    assert_int_equal(cdsr_map_from_world(m, w), 0);
+    cdsr_case_t c;
+    cdsr_case_init(&c);
+    cdsr_qsr_report_t rep;
+    check_extract(m, &c, &rep);
+    char lng[64], near[64], far[64], four[64], three[64];
+    assert_int_equal(rep.nrows, 5);
+    /* The short rows overlap the long one by 2 m of its 5: a set of their
+     * own, whose halves are each of them; the long row is a set of one.
+     * (Counted with the long row, the near short row was in no half.) */
+    assert_non_null(group_with(&c, "ChairRows", "Long1", lng));
+    assert_non_null(group_with(&c, "ChairRows", "Near1", near));
+    assert_non_null(group_with(&c, "ChairRows", "Far1", far));
+    assert_string_not_equal(near, far);
+    assert_string_not_equal(lng, near);
+    assert_string_not_equal(lng, far);
+    /* The uneven stools overlap by 2 m of the longer's 3: one set, whose
+     * halves are the two rows. */
+    assert_non_null(group_with(&c, "StoolRows", "Four1", four));
+    assert_non_null(group_with(&c, "StoolRows", "Three1", three));
+    assert_string_not_equal(four, three);
+    assert_int_equal(related(&c, four, three), 2);
+    cdsr_case_clear(&c);
+    cdsr_map_free(m);
+    cdsr_world_free(w);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_rows_in_any_frame),
         cmocka_unit_test(test_row_tolerance),
         cmocka_unit_test(test_regions_taught_on_rows),
+        cmocka_unit_test(test_row_sets),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
