@@ -108,7 +108,8 @@ static void test_strip_by_the_wall(void **state)
     char facts[CDSR_ENCODE_MAX_VERTICES][CDSR_CASE_FACT_MAX];
     assert_int_equal(cdsr_encode_facts(&r, "CDSR1", facts), r.n);
     /* A cycle: each segment ends where the next begins. */
-    char first[CDSR_CASE_FACT_MAX];
+    /* room for two whole expressions: the test's own buffer, not a fact's bound */
+    char first[2 * sizeof r.expr[0] + 64];
     snprintf(first, sizeof first, "(boundarySegment CDSR1 %s %s)", r.expr[0], r.expr[1]);
     assert_string_equal(facts[0], first);
     assert_non_null(strstr(facts[r.n - 1], r.expr[0]));
