@@ -103,12 +103,11 @@ static bool extent(const cdsr_polygon_t *const *polys, int npolys, int b, double
     return any;
 }
 
-static void setup(chooser_t *c, cdsr_anchor_fn_t fn, double band, double band_min, double lo, double hi,
-                  double aspan)
+static void setup(chooser_t *c, cdsr_anchor_fn_t fn, double band, double lo, double hi, double aspan)
 {
     memset(c, 0, sizeof *c);
     c->fn = fn;
-    double w = fmin(fmax(band * (hi - lo), band_min), hi - lo);
+    double w = band * (hi - lo);
     c->threshold = fn.most ? hi - w : lo + w;
     double scale = fmax(fmax(fabs(hi - lo), aspan), 1.0);
     c->tie = fmax(CDSR_ANCHOR_TIE * aspan, 1e-9 * scale);
@@ -163,10 +162,10 @@ static void offer_band(chooser_t *c, const cdsr_polygon_t *const *polys, int npo
 /* fn on polys, given the extents along the band axis (lo, hi) and the
  * picked axis (its span sets the tie tolerance). */
 static void eval_with_extent(const cdsr_polygon_t *const *polys, int npolys, cdsr_anchor_fn_t fn, double band,
-                             double band_min, double lo, double hi, double aspan, cdsr_vec2_t *out)
+                             double lo, double hi, double aspan, cdsr_vec2_t *out)
 {
     chooser_t c;
-    setup(&c, fn, band, band_min, lo, hi, aspan);
+    setup(&c, fn, band, lo, hi, aspan);
     offer_band(&c, polys, npolys);
     if (fn.pick != CDSR_ANCHOR_MID) {
         start_second_pass(&c);
@@ -185,20 +184,14 @@ int cdsr_anchor_eval_polygons(const cdsr_polygon_t *const *polys, int npolys, cd
     if (!extent(polys, npolys, b, &lo, &hi))
         return -1;
     extent(polys, npolys, a, &alo, &ahi);
-    eval_with_extent(polys, npolys, fn, band, 0.0, lo, hi, ahi - alo, out);
+    eval_with_extent(polys, npolys, fn, band, lo, hi, ahi - alo, out);
     return 0;
 }
 
 int cdsr_anchor_eval_all(const cdsr_polygon_t *const *polys, int npolys, double band,
                          cdsr_vec2_t out[CDSR_ANCHOR_NFUNCTIONS])
 {
-    return cdsr_anchor_eval_all_min(polys, npolys, band, 0.0, out);
-}
-
-int cdsr_anchor_eval_all_min(const cdsr_polygon_t *const *polys, int npolys, double band, double band_min,
-                             cdsr_vec2_t out[CDSR_ANCHOR_NFUNCTIONS])
-{
-    if (!(band >= 0.0 && band <= 1.0) || !(band_min >= 0.0))
+    if (!(band >= 0.0 && band <= 1.0))
         return -1;
     double lo[2] = {0, 0}, hi[2] = {0, 0};
     if (!extent(polys, npolys, 0, &lo[0], &hi[0]))
@@ -208,7 +201,7 @@ int cdsr_anchor_eval_all_min(const cdsr_polygon_t *const *polys, int npolys, dou
         cdsr_anchor_fn_t fn;
         cdsr_anchor_function(i, &fn);
         int a = fn.axis, b = 1 - a;
-        eval_with_extent(polys, npolys, fn, band, band_min, lo[b], hi[b], hi[a] - lo[a], &out[i]);
+        eval_with_extent(polys, npolys, fn, band, lo[b], hi[b], hi[a] - lo[a], &out[i]);
     }
     return 0;
 }
@@ -229,7 +222,7 @@ int cdsr_anchor_eval_points(const cdsr_vec2_t *pts, int npts, cdsr_anchor_fn_t f
         ahi = fmax(ahi, coord(pts[i], a));
     }
     chooser_t c;
-    setup(&c, fn, band, 0.0, lo, hi, ahi - alo);
+    setup(&c, fn, band, lo, hi, ahi - alo);
     for (int pass = 0; pass < (fn.pick == CDSR_ANCHOR_MID ? 1 : 2); pass++) {
         if (pass == 1)
             start_second_pass(&c);

@@ -65,11 +65,6 @@ int cdsr_anchor_eval_polygons(const cdsr_polygon_t *const *polys, int npolys, cd
  * -1 as above. */
 int cdsr_anchor_eval_all(const cdsr_polygon_t *const *polys, int npolys, double band,
                          cdsr_vec2_t out[CDSR_ANCHOR_NFUNCTIONS]);
-/* The same with a band at least band_min wide (metres, and at most the
- * extent): for a group of objects placed with a map's noise, whose
- * members a band thinner than that noise would pick among by chance. */
-int cdsr_anchor_eval_all_min(const cdsr_polygon_t *const *polys, int npolys, double band, double band_min,
-                             cdsr_vec2_t out[CDSR_ANCHOR_NFUNCTIONS]);
 /* The same over a set of points (-1 also when a point is not finite). */
 int cdsr_anchor_eval_points(const cdsr_vec2_t *pts, int npts, cdsr_anchor_fn_t fn, double band, cdsr_vec2_t *out);
 /* By name: -1 also for an unknown name. */

@@ -290,18 +290,10 @@ done:
     return rc;
 }
 
-/* A group's band is at least the row tolerance deep: its members stand
- * as the map placed them, and a row's (members within the tolerance of its
- * line) is 5% of one desk's depth, 3 cm, thinner than their offsets on a
- * SLAM map. Its anchors then fell on whichever member stood 2 cm further
- * out (YMaxXFewestFn of a row of five desks on its third), and a region
- * taught on the row came out a slanted strip. Objects keep the 5%: one
- * footprint has no members to choose among. */
-static int add_anchors(ctx_t *c, const char *entity, const cdsr_polygon_t *const *polys, int npolys,
-                       bool group)
+static int add_anchors(ctx_t *c, const char *entity, const cdsr_polygon_t *const *polys, int npolys)
 {
     cdsr_vec2_t p[CDSR_ANCHOR_NFUNCTIONS];
-    if (cdsr_anchor_eval_all_min(polys, npolys, c->opt->band, group ? c->opt->row_tolerance : 0.0, p) != 0)
+    if (cdsr_anchor_eval_all(polys, npolys, c->opt->band, p) != 0)
         return fail(c, "anchors: %s: cannot evaluate (no points, or band outside 0..1)", entity);
     for (int f = 0; f < CDSR_ANCHOR_NFUNCTIONS; f++)
         if (cdsr_case_add_anchor(c->out, entity, cdsr_anchor_name(f), p[f]) != 0)
@@ -313,11 +305,11 @@ static int emit_anchors(ctx_t *c)
 {
     const cdsr_qsr_input_t *m = c->map;
     const cdsr_polygon_t *room = &c->out->room_polygon;
-    if (add_anchors(c, c->opt->room_entity, &room, 1, false) != 0)
+    if (add_anchors(c, c->opt->room_entity, &room, 1) != 0)
         return -1;
     for (int i = 0; i < m->nobjects; i++) {
         const cdsr_polygon_t *fp = &m->objects[i].footprint;
-        if (add_anchors(c, m->objects[i].id, &fp, 1, false) != 0)
+        if (add_anchors(c, m->objects[i].id, &fp, 1) != 0)
             return -1;
     }
     if (c->ngroups == 0)
@@ -330,7 +322,7 @@ static int emit_anchors(ctx_t *c)
         const group_t *gr = &c->groups[g];
         for (int k = 0; k < gr->nmembers; k++)
             polys[k] = &m->objects[c->members[gr->first + k]].footprint;
-        rc = add_anchors(c, gr->name, polys, gr->nmembers, true);
+        rc = add_anchors(c, gr->name, polys, gr->nmembers);
     }
     free(polys);
     return rc;

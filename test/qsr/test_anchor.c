@@ -128,43 +128,6 @@ static void test_two_polygons(void **state)
     assert_float_equal(q.y, 1, 1e-12);
 }
 
-/* A row of two desks 0.6 deep as a map places them, the right one 0.04 m
- * higher. The 5% band at the top (0.032 m of the 0.64 m extent) holds only
- * the right desk, so the row's top-left anchor jumps to it, and the
- * bottom-right one to the left desk; a band at least 0.05 m deep holds
- * both desks and keeps the row's ends. */
-static void test_band_min(void **state)
-{
-    (void)state;
-    static const double a[] = {0, 0, 1, 0, 1, 0.6, 0, 0.6};
-    static const double b[] = {2, 0.04, 3, 0.04, 3, 0.64, 2, 0.64};
-    cdsr_polygon_t pa, pb;
-    polygon_of(&pa, a, 4);
-    polygon_of(&pb, b, 4);
-    const cdsr_polygon_t *polys[2] = {&pa, &pb};
-    cdsr_vec2_t plain[CDSR_ANCHOR_NFUNCTIONS], wide[CDSR_ANCHOR_NFUNCTIONS];
-    assert_int_equal(cdsr_anchor_eval_all(polys, 2, CDSR_ANCHOR_BAND, plain), 0);
-    assert_int_equal(cdsr_anchor_eval_all_min(polys, 2, CDSR_ANCHOR_BAND, 0.05, wide), 0);
-    int tl = cdsr_anchor_parse("XMinYMostFn", NULL), br = cdsr_anchor_parse("XMaxYFewestFn", NULL);
-    int right = cdsr_anchor_parse("YMaxXMostFn", NULL);
-    assert_true(tl >= 0 && br >= 0 && right >= 0);
-    assert_float_equal(plain[tl].x, 2, 1e-12);
-    assert_float_equal(plain[tl].y, 0.64, 1e-12);
-    assert_float_equal(wide[tl].x, 0, 1e-12);
-    assert_float_equal(wide[tl].y, 0.6, 1e-12);
-    assert_float_equal(plain[br].x, 1, 1e-12);
-    assert_float_equal(plain[br].y, 0, 1e-12);
-    assert_float_equal(wide[br].x, 3, 1e-12);
-    assert_float_equal(wide[br].y, 0.04, 1e-12);
-    /* Where the 5% is deeper than the minimum, the minimum changes
-     * nothing: the band at the right is 5% of 3 m. */
-    assert_float_equal(plain[right].x, wide[right].x, 1e-12);
-    assert_float_equal(plain[right].y, wide[right].y, 1e-12);
-    /* A minimum deeper than the extent is the whole extent; a negative one fails. */
-    assert_int_equal(cdsr_anchor_eval_all_min(polys, 2, CDSR_ANCHOR_BAND, 10.0, wide), 0);
-    assert_int_equal(cdsr_anchor_eval_all_min(polys, 2, CDSR_ANCHOR_BAND, -0.01, wide), -1);
-}
-
 /* A bare point set: only the points count, no edge crossings. */
 static void test_points(void **state)
 {
@@ -236,7 +199,7 @@ int main(void)
         cmocka_unit_test(test_rotated_rectangle), cmocka_unit_test(test_l_shape),
         cmocka_unit_test(test_two_polygons), cmocka_unit_test(test_points),
         cmocka_unit_test(test_leaning_side_ties_to_the_corner),
-        cmocka_unit_test(test_nan_vertex_fails), cmocka_unit_test(test_band_min),
+        cmocka_unit_test(test_nan_vertex_fails),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
