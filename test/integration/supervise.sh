@@ -37,17 +37,41 @@ check "--list from there names FrontRegion" grep -qx FrontRegion <<<"$out"
 check "cdsr-slam journals into the run directory" test -s "$CDSR_RUN_DIR/cdsr-slam.checkpoint"
 check "the supervisor is up" bash -c "'$L' status | grep -q '^up   supervisor'"
 
+# heard_again NAME OLDPID SECONDS: within SECONDS (scaled), NAME's pid file
+# names a new pid and a heartbeat of NAME is heard (OLDPID was killed, so
+# one heard now is the new one's; a resumed cdsr-slam heartbeats while it
+# replays its journal). Once the pid is new, one listener waits out the
+# rest of the time: a heartbeat comes once a second, and a 0.5 s listen
+# tried again every 1.01-1.03 s slid so slowly past it (10-20 ms a try)
+# that it missed a restarted cdsr-sim, heartbeating from 1 s after the
+# kill, up to 32 times in a row (of the 60 tries it had).
+heard_again() {
+  local t0 deadline left new
+  t0=$(( $(date +%s%N) / 1000000 ))
+  deadline=$(( t0 + $(awk -v s="$(scaled "$3")" 'BEGIN { printf "%d", s * 1000 }') ))
+  while left=$(( deadline - $(date +%s%N) / 1000000 )); [ "$left" -gt 0 ]; do
+    new=$(cat "$CDSR_RUN_DIR/$1.pid" 2>/dev/null)
+    if [ -n "$new" ] && [ "$new" != "$2" ]; then
+      if "$BIN/cdsr-status" --wait "$1" --timeout "$(awk -v ms="$left" 'BEGIN { print ms / 1000 }')" --quiet 2>/dev/null; then
+        echo "# $1 (pid $new) heard after $(( $(date +%s%N) / 1000000 - t0 )) ms of waiting"
+        return 0
+      fi
+      break
+    fi
+    sleep 0.25
+  done
+  # Not heard: say what there was.
+  echo "# $1 not heard again within $3 s: its pid file says '$(cat "$CDSR_RUN_DIR/$1.pid" 2>/dev/null)' (was '$2');" \
+    "running: $(ps -o pid=,stat=,etime= -C "$1" | tr -s ' \n' ' ')"
+  "$BIN/cdsr-status" --seconds 3 2>&1 | sed 's/^/# on the bus for 3 s: /'
+  return 1
+}
+
 # kill -9 of each service in turn during the tour; each comes back.
 for s in cdsr-sme cdsr-qsr cdsr-slam cdsr-sim; do
   old=$(cat "$CDSR_RUN_DIR/$s.pid")
   kill -9 "$old"
-  back=0
-  for _ in $(seq 40); do
-    sleep 0.25
-    new=$(cat "$CDSR_RUN_DIR/$s.pid" 2>/dev/null)
-    [ -n "$new" ] && [ "$new" != "$old" ] && "$BIN/cdsr-status" --wait "$s" --timeout 0.5 --quiet 2>/dev/null && { back=1; break; }
-  done
-  check "$s killed -9 during the tour: restarted with a new pid, heard again" test "$back" = 1
+  check "$s killed -9 during the tour: restarted with a new pid, heard again" heard_again "$s" "$old" 30
   check "... the supervisor logged it" grep -q "$s (pid $old) is gone; restart 1" "$CDSR_RUN_DIR/supervisor.log"
   check "... its log says so and keeps the old lines" grep -q "supervisor: restart 1 of $s" "$CDSR_RUN_DIR/$s.log"
   # It heartbeats while it replays (so it is heard before), and says so when done.
@@ -81,22 +105,6 @@ check "a second and a third restart of cdsr-qsr" grep -q "cdsr-qsr .*restart 3 (
 "$BIN/cdsr-status" --wait-tour --timeout "$(scaled 300)" --quiet
 "$L" status | sed 's/^/# before the queries: /'
 "$BIN/cdsr-query" --no-log --timeout 2 FrontRegion 2>&1 | head -2 | sed 's/^/# first query: /'
-# heard_again NAME OLDPID SECONDS: NAME has a new pid and a heartbeat (a
-# resumed cdsr-slam first replays its journal: a whole tour takes it 23 s
-# on this loaded machine).
-heard_again() {
-  for _ in $(seq $(($3 * 2))); do
-    new=$(cat "$CDSR_RUN_DIR/$1.pid" 2>/dev/null)
-    [ -n "$new" ] && [ "$new" != "$2" ] && "$BIN/cdsr-status" --wait "$1" --timeout 0.5 --quiet 2>/dev/null && return 0
-    sleep 0.5
-  done
-  # Not heard: say what there was (this check has failed now and then
-  # with the restarted process up and touring; the cause is not known).
-  echo "# $1 not heard again: its pid file says '$(cat "$CDSR_RUN_DIR/$1.pid" 2>/dev/null)' (was '$2');" \
-    "running: $(ps -o pid=,stat=,etime= -C "$1" | tr -s ' \n' ' ')"
-  "$BIN/cdsr-status" --seconds 3 2>&1 | sed 's/^/# on the bus for 3 s: /'
-  return 1
-}
 for s in cdsr-qsr cdsr-slam cdsr-sme; do
   old=$(cat "$CDSR_RUN_DIR/$s.pid")
   kill -9 "$old"
