@@ -290,19 +290,18 @@ done:
 /* The rows' sets (qsr.h, "Halves"): rows of one type and axis, each
  * behind the other, transitively (union-find over row indices). Two rows
  * stand behind one another when their spans along the axis overlap by at
- * least half the longer span. A short row within a long one's span is
+ * least half the longer span. A short row within a long one's span stands
  * beside it: the three chairs on one side of a lab's meeting table, in the
- * span of the lab's row of desk chairs. Counted in that set, they made
- * the table's two sides halves of the desk chairs, and "the meeting
- * chairs" of one lab halves of no other room. Uneven rows one behind the
- * other still overlap by most of the longer (every classroom of
- * data/worlds keeps its sets). */
+ * span of the lab's row of desk chairs. Counted in that set, the table's
+ * two sides became halves of the desk chairs' rows, which no meeting room
+ * has. Uneven rows one behind the other still overlap by most of the
+ * longer (every classroom of data/worlds keeps its sets). */
 #define ROWS_SET_OVERLAP 0.5
 
 static bool rows_one_set(double lo_a, double hi_a, double lo_b, double hi_b, double tolerance)
 {
     double overlap = fmin(hi_a, hi_b) - fmax(lo_a, lo_b) + tolerance;
-    return overlap >= 0 && overlap >= ROWS_SET_OVERLAP * fmax(hi_a - lo_a, hi_b - lo_b);
+    return overlap >= ROWS_SET_OVERLAP * fmax(hi_a - lo_a, hi_b - lo_b);
 }
 
 static int set_root(int *parent, int i)
