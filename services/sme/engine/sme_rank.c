@@ -16,17 +16,69 @@
  * in another order (a shuffled case) compare equal. A stable LSD radix
  * sort, least significant digit first, skipping the digits in which all
  * kernels agree (most of the score's: in a grid nearly every kernel has the
- * same): O(varying digits x kernels). */
+ * same): O(varying digits x kernels); a merge sort on small sets. */
 typedef struct {
     uint64_t w[3]; /* least significant first: the root's fingerprint (folded, 32 bits);
                       ties: affinity (16 bits), island, evidence (24 each); score | above */
 } kkey_t;
+
+/* Below this many kernels they are sorted by comparisons (a match of the
+ * 8-desk grid, 225 kernels, 9% faster than by radix), above it by radix
+ * (the 20-desk grid's 1,743 kernels 13% slower by comparisons): sme-ab,
+ * 2026-12-24. */
+#define KKEY_SORT_SMALL 1024
+
+/* Whether kernel key a goes before b: each word, most significant first,
+ * larger first. */
+static inline bool kkey_before(const kkey_t *a, const kkey_t *b)
+{
+    if (a->w[2] != b->w[2])
+        return a->w[2] > b->w[2];
+    if (a->w[1] != b->w[1])
+        return a->w[1] > b->w[1];
+    return a->w[0] > b->w[0];
+}
+
+/* The order kkey_sort gives, by comparisons: on a few hundred kernels a
+ * radix sort's 11 passes over 256 counts cost more. Insertion sorts of 8,
+ * then merges, stable. */
+static int *kkey_sort_small(const kkey_t *key, int *ord, int *tmp, int n)
+{
+    enum { RUN = 8 };
+    for (int lo = 0; lo < n; lo += RUN) {
+        int hi = lo + RUN < n ? lo + RUN : n;
+        for (int i = lo + 1; i < hi; i++) {
+            int k = ord[i], j = i;
+            for (; j > lo && kkey_before(&key[k], &key[ord[j - 1]]); j--)
+                ord[j] = ord[j - 1];
+            ord[j] = k;
+        }
+    }
+    for (int width = RUN; width < n; width *= 2) {
+        for (int lo = 0; lo < n; lo += 2 * width) {
+            int mid = lo + width < n ? lo + width : n, hi = lo + 2 * width < n ? lo + 2 * width : n;
+            int i = lo, j = mid, o = lo;
+            while (i < mid && j < hi) /* the left one on equal keys: stable */
+                tmp[o++] = kkey_before(&key[ord[j]], &key[ord[i]]) ? ord[j++] : ord[i++];
+            while (i < mid)
+                tmp[o++] = ord[i++];
+            while (j < hi)
+                tmp[o++] = ord[j++];
+        }
+        int *t = ord;
+        ord = tmp;
+        tmp = t;
+    }
+    return ord;
+}
 
 /* Orders 0..n-1 by their keys, best first (each word, most significant
  * first, descending), stably: ord and tmp hold n each, ord starts as the
  * identity; returns the one that holds the order, NULL on no memory. */
 static int *kkey_sort(const kkey_t *key, int *ord, int *tmp, int n)
 {
+    if (n < KKEY_SORT_SMALL)
+        return kkey_sort_small(key, ord, tmp, n);
     uint64_t vary[3];
     for (int w = 0; w < 3; w++) {
         uint64_t o = 0, an = ~(uint64_t)0;

@@ -217,7 +217,8 @@ typedef struct {
 static int memo_common(sig_memo_t *memo, size_t cap, int r, uint64_t cb, uint64_t ct, const uint64_t *a, int na,
                        const uint64_t *b, int nb)
 {
-    size_t h = (size_t)sme_mix64(cb * 31 + sme_mix64(ct + (uint64_t)r)) & (cap - 1);
+    /* colours are hashes already: one multiply spreads their sum */
+    size_t h = (size_t)((cb + ct * 31 + (uint64_t)r) * 0x9e3779b97f4a7c15ULL >> 32) & (cap - 1);
     for (; memo[h].round; h = (h + 1) & (cap - 1))
         if (memo[h].round == r + 1 && memo[h].cb == cb && memo[h].ct == ct)
             return memo[h].n;
