@@ -55,7 +55,7 @@ static void print_segments(const cdsr_slam_t *slam)
 }
 
 typedef struct {
-    int failed, icp_applied, icp_seeded, loops;
+    int failed, icp_applied, icp_seeded, key_deferred, loops;
     double loop_ms_max; /* the slowest scan that closed a loop */
     int graph_applied;  /* pose graph optimisations the map was re-anchored on */
     double graph_cpu_ms_max, graph_wait_ms_max, graph_moved_m_max, graph_apply_ms_max;
@@ -79,6 +79,7 @@ static void run(cdsr_slam_t *slam, const cdsr_slam_scans_t *sc, cdsr_pose2_t *es
         cdsr_slam_stats_t st = cdsr_slam_last_stats(slam);
         rs->icp_applied += st.icp;
         rs->icp_seeded += st.icp_seeded;
+        rs->key_deferred += st.key_deferred;
         if (st.loop_closed) {
             rs->loops++;
             rs->loop_ms_max = fmax(rs->loop_ms_max, 1e3 * (t1 - t0));
@@ -396,6 +397,8 @@ int main(int argc, char **argv)
     printf("slam_replay_failed %d scans\n", rs.failed);
     printf("slam_replay_icp_applied %d scans\n", rs.icp_applied);
     printf("slam_replay_icp_seeded %d scans (the match also started from turned guesses)\n", rs.icp_seeded);
+    printf("slam_replay_keyframes_deferred %d scans (a keyframe due, its pose unconfirmed and uncertain)\n",
+           rs.key_deferred);
     printf("slam_replay_loops %d closures, the slowest scan with one %.2f ms (CPU time)\n", rs.loops, rs.loop_ms_max);
     printf("slam_replay_graph_applied %d times (the map re-anchored on an optimised pose graph; per time at most: "
            "%.2f ms CPU on its thread, %.2f ms waited for, the scan that applied it %.2f ms, the map moved %.4f m)\n",

@@ -357,6 +357,15 @@ void cdsr_slam_motion_noise(const cdsr_slam_params_t *p, cdsr_pose2_t u, double 
  * predicted heading std. dev., and the result that puts most points on
  * the map's lines wins: a discrete choice between basins that is the same
  * for nearby parameters, where the outcome from one start was not. */
+/* The mean range of this scan's ICP points (npts > 0). */
+static double mean_range(const cdsr_slam_t *s, int npts)
+{
+    double sum = 0;
+    for (int i = 0; i < npts; i++)
+        sum += hypot(s->icp_xy[2 * i], s->icp_xy[2 * i + 1]);
+    return sum / npts;
+}
+
 static int match_scan(cdsr_slam_t *s, int npts, cdsr_pose2_t *got, double R[9])
 {
     cdsr_pose2_t guess = cdsr_slam_pose(s);
@@ -366,10 +375,7 @@ static int match_scan(cdsr_slam_t *s, int npts, cdsr_pose2_t *got, double R[9])
     /* Only where the turned starts put the points more than a cell away
      * (at their mean range) are they in another basin; elsewhere they
      * would converge to the same minimum, at twice the cost. */
-    double rsum = 0;
-    for (int i = 0; i < npts; i++)
-        rsum += hypot(s->icp_xy[2 * i], s->icp_xy[2 * i + 1]);
-    int nseeds = npts > 0 && dth * rsum / npts > s->p.icp_cell ? 3 : 1;
+    int nseeds = npts > 0 && dth * mean_range(s, npts) > s->p.icp_cell ? 3 : 1;
     s->stats.icp_seeded = nseeds > 1;
     cdsr_pose2_t x[3];
     double Rk[3][9], sigma[3], tol = INFINITY;
@@ -410,6 +416,22 @@ static int match_scan(cdsr_slam_t *s, int npts, cdsr_pose2_t *got, double R[9])
     return 0;
 }
 
+
+/* Whether this scan's points would be laid down from a pose nothing
+ * confirmed: the scan match did not take, and the pose is uncertain by
+ * more than a cell where the points are (its position, or its heading at
+ * their mean range). Laid down, they become the map the next scans match
+ * against, and the error stays: after a 2.3 s gap in a noisy log, every
+ * start of the match failed at a junction and the pose kept the
+ * odometry's 4.4 degrees from then on. A keyframe waits for a scan that
+ * matches (or an odometry that is sure enough). */
+static bool unconfirmed(const cdsr_slam_t *s, const double cov[9], int npts)
+{
+    if (s->stats.icp || !s->have_key || npts <= 0 || cdsr_slam_icp_npoints(s->icp) == 0)
+        return false;
+    double pos = sqrt(fmax(cov[0], 0) + fmax(cov[4], 0)), th = sqrt(fmax(cov[8], 0));
+    return pos > s->p.icp_cell || th * mean_range(s, npts) > s->p.icp_cell;
+}
 
 int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t odom, char *err,
                       size_t errlen)
@@ -569,10 +591,12 @@ int cdsr_slam_process(cdsr_slam_t *s, const cdsr_slam_scan_t *scan, cdsr_pose2_t
     merge_pass(s, touched);
     if (s->p.icp_enable) {
         pose = cdsr_slam_pose(s);
-        if (!s->have_key || hypot(pose.x - s->last_key.x, pose.y - s->last_key.y) > s->p.icp_key_dist ||
-            fabs(cdsr_angle_wrap(pose.theta - s->last_key.theta)) > s->p.icp_key_angle) {
-            double cov[9];
-            cdsr_slam_pose_cov(s, cov);
+        double cov[9];
+        cdsr_slam_pose_cov(s, cov);
+        bool due = !s->have_key || hypot(pose.x - s->last_key.x, pose.y - s->last_key.y) > s->p.icp_key_dist ||
+                   fabs(cdsr_angle_wrap(pose.theta - s->last_key.theta)) > s->p.icp_key_angle;
+        s->stats.key_deferred = due && unconfirmed(s, cov, npts);
+        if (due && !s->stats.key_deferred) {
             /* Out of memory: no keyframe this time; the next scan tries again. */
             if (cdsr_slam_icp_insert(s->icp, pose, cov, s->icp_xy, s->icp_nxy, npts) == 0) {
                 s->last_key = pose;

@@ -146,7 +146,8 @@ typedef struct cdsr_slam_params {
                               * predicted heading std. devs., and the start whose result fits
                               * most points wins (0: the guess only), 3 */
     double icp_key_dist;     /* points join the map after this much motion [m], 0.3 */
-    double icp_key_angle;    /* ... or turn [rad], 0.15 */
+    double icp_key_angle;    /* ... or turn [rad], 0.15; from a pose the scan match confirmed, or one
+                                certain to within icp_cell where the points are (key_deferred) */
     /* The keyframe pose graph (graph.h): every keyframe a node, odometry
      * between consecutive ones an edge, and a loop edge where a keyframe's
      * scan matched cells laid down by keyframes long before; optimised on
@@ -210,6 +211,8 @@ typedef struct {
     int merged;              /* landmark pairs merged */
     int icp;                 /* 1 when the scan-to-map pose measurement was applied */
     int icp_seeded;          /* 1 when the match also started from turned guesses (icp_seed_sigmas) */
+    int key_deferred;        /* 1 when a keyframe was due but its pose unconfirmed: the scan match did not
+                                take and the pose is uncertain by more than icp_cell where its points are */
     int loop_closed;         /* 1 when a loop edge was added to the pose graph */
     /* On the scan where an optimised pose graph re-anchored the map: */
     int graph_applied;       /* 1 */

@@ -21,13 +21,17 @@
 #define DATASETS "../shared/datasets"
 
 /* What the last replay_noisy() saw of the pose graph: the times the map was
- * re-anchored on it and the farthest one of them moved it. */
+ * re-anchored on it and the farthest one of them moved it; and the
+ * keyframes that waited for a confirmed pose. */
 static int graph_applied;
 static double graph_moved_max;
+static int keys_deferred;
 
-/* Runs the SLAM with default parameters over path; NULL (skipped) when the
- * file is absent. est gets the pose after every scan when not NULL. */
-static cdsr_slam_t *replay_noisy(const char *path, int level, cdsr_slam_scans_t *sc, cdsr_pose2_t **est)
+/* Runs the SLAM with parameters p (NULL: the defaults) over path; NULL
+ * (skipped) when the file is absent. est gets the pose after every scan
+ * when not NULL. */
+static cdsr_slam_t *replay_with(const char *path, int level, const cdsr_slam_params_t *p, cdsr_slam_scans_t *sc,
+                                cdsr_pose2_t **est)
 {
     char err[512];
     if (cdsr_slam_scans_read(path, sc, err, sizeof err) != 0) {
@@ -39,19 +43,26 @@ static cdsr_slam_t *replay_noisy(const char *path, int level, cdsr_slam_scans_t 
         assert_int_equal(cdsr_slam_noise_preset(level, &nz), 0);
         assert_int_equal(cdsr_slam_noise_apply(&nz, sc), 0);
     }
-    cdsr_slam_t *s = cdsr_slam_new(NULL, sc->sensor, err, sizeof err);
+    cdsr_slam_t *s = cdsr_slam_new(p, sc->sensor, err, sizeof err);
     assert_non_null(s);
     if (est) *est = malloc(sizeof **est * (size_t)sc->n);
     graph_applied = 0;
     graph_moved_max = 0;
+    keys_deferred = 0;
     for (int i = 0; i < sc->n; i++) {
         assert_int_equal(cdsr_slam_process(s, &sc->scans[i].scan, sc->scans[i].odom, err, sizeof err), 0);
         if (est) (*est)[i] = cdsr_slam_pose(s);
         cdsr_slam_stats_t st = cdsr_slam_last_stats(s);
         graph_applied += st.graph_applied;
         graph_moved_max = fmax(graph_moved_max, st.graph_moved_m);
+        keys_deferred += st.key_deferred;
     }
     return s;
+}
+
+static cdsr_slam_t *replay_noisy(const char *path, int level, cdsr_slam_scans_t *sc, cdsr_pose2_t **est)
+{
+    return replay_with(path, level, NULL, sc, est);
 }
 
 static cdsr_slam_t *replay(const char *path, cdsr_slam_scans_t *sc, cdsr_pose2_t **est)
@@ -127,11 +138,11 @@ static void graph_check(cdsr_slam_t *s, const cdsr_slam_scans_t *sc, const cdsr_
     free(kt);
 }
 
-static int simul_ate(int level, double *m, double *om)
+static int simul_ate_with(int level, const cdsr_slam_params_t *p, double *m, double *om)
 {
     cdsr_slam_scans_t sc;
     cdsr_pose2_t *est = NULL;
-    cdsr_slam_t *s = replay_noisy(DATASETS "/simul.scans.txt", level, &sc, &est);
+    cdsr_slam_t *s = replay_with(DATASETS "/simul.scans.txt", level, p, &sc, &est);
     if (!s) return -1;
     cdsr_slam_traj_t gt;
     char err[512];
@@ -143,7 +154,7 @@ static int simul_ate(int level, double *m, double *om)
     for (int i = 0; i < sc.n; i++) odo[i] = sc.scans[i].odom;
     cdsr_slam_ate(odo, gt.pose, sc.n, om, &oa);
     print_message("simul level %d: ATE %.4f m, %.3f deg (odometry %.3f m)\n", level, *m, a * 180 / M_PI, *om);
-    if (level == 0) {
+    if (level == 0 && !p) {
         /* The optimisations run on their own thread and are applied a fixed
          * number of scans after they start: a second run gives the same
          * poses to the bit, however the threads were scheduled. */
@@ -163,6 +174,11 @@ static int simul_ate(int level, double *m, double *om)
     cdsr_slam_free(s);
     cdsr_slam_scans_free(&sc);
     return 0;
+}
+
+static int simul_ate(int level, double *m, double *om)
+{
+    return simul_ate_with(level, NULL, m, om);
 }
 
 /* The issue's target: 0.05 m (measured 0.0399 m, 0.0426 m before the map was re-anchored; MRPT icp-slam with its
@@ -192,12 +208,35 @@ static void test_simul_noisy_beats_mrpt(void **state)
     assert_true(om > 10.0);
 }
 
+/* Level 10 with a one-cell search (a 10% change of icp_search_cells, the
+ * perturbation's worst on 2026-12-24): after the log's 2.3 s gap at scan
+ * 248 every start of the scan match fails at a junction, and the points
+ * laid down from the odometry's pose (4.4 degrees off) held the error for
+ * the rest of the tour, 0.80 m ATE. The keyframes that wait for a
+ * confirmed pose (5 measured) keep it to 0.168 m; at the defaults none
+ * waits and nothing changes (the level-10 test above). */
+static void test_simul_noisy_unconfirmed_keyframes_wait(void **state)
+{
+    (void)state;
+    cdsr_slam_params_t p;
+    cdsr_slam_params_default(&p);
+    p.icp_search_cells = 1;
+    double m, om;
+    if (simul_ate_with(10, &p, &m, &om) < 0) return;
+    print_message("simul level 10, icp_search_cells 1: %d keyframes waited\n", keys_deferred);
+    assert_true(keys_deferred >= 1);
+    assert_true(m < 0.3);
+    assert_int_equal(simul_ate(10, &m, &om), 0);
+    assert_int_equal(keys_deferred, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sena_walls_mapped_once),
         cmocka_unit_test(test_simul_ate_beats_mrpt),
         cmocka_unit_test(test_simul_noisy_beats_mrpt),
+        cmocka_unit_test(test_simul_noisy_unconfirmed_keyframes_wait),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
