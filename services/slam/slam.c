@@ -347,6 +347,15 @@ void cdsr_slam_motion_noise(const cdsr_slam_params_t *p, cdsr_pose2_t u, double 
     Q[8] = sth * sth + p->odo_var_th_per_rad * fabs(u.theta);
 }
 
+/* The mean range of this scan's ICP points (npts > 0). */
+static double mean_range(const cdsr_slam_t *s, int npts)
+{
+    double sum = 0;
+    for (int i = 0; i < npts; i++)
+        sum += hypot(s->icp_xy[2 * i], s->icp_xy[2 * i + 1]);
+    return sum / npts;
+}
+
 /* The scan-to-map match from the predicted pose. Nearest-neighbour ICP
  * converges only from within about a cell of the truth at the points'
  * range; a step whose odometry turned several of the motion model's
@@ -357,15 +366,6 @@ void cdsr_slam_motion_noise(const cdsr_slam_params_t *p, cdsr_pose2_t u, double 
  * predicted heading std. dev., and the result that puts most points on
  * the map's lines wins: a discrete choice between basins that is the same
  * for nearby parameters, where the outcome from one start was not. */
-/* The mean range of this scan's ICP points (npts > 0). */
-static double mean_range(const cdsr_slam_t *s, int npts)
-{
-    double sum = 0;
-    for (int i = 0; i < npts; i++)
-        sum += hypot(s->icp_xy[2 * i], s->icp_xy[2 * i + 1]);
-    return sum / npts;
-}
-
 static int match_scan(cdsr_slam_t *s, int npts, cdsr_pose2_t *got, double R[9])
 {
     cdsr_pose2_t guess = cdsr_slam_pose(s);
@@ -415,7 +415,6 @@ static int match_scan(cdsr_slam_t *s, int npts, cdsr_pose2_t *got, double R[9])
     memcpy(s->match_R, R, sizeof s->match_R);
     return 0;
 }
-
 
 /* Whether this scan's points would be laid down from a pose nothing
  * confirmed: the scan match did not take, and the pose is uncertain by
