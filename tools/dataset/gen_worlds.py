@@ -80,6 +80,12 @@ ROOMS = [
     ("studio-big", F.studio_big, False, 180, "more of everything: stools, two armchairs, two bookshelves"),
     ("flat-sofa", F.flat_sofa, False, 0, "held out: no armchair, no wardrobe"),
     ("flat-ell-bare", F.flat_ell_bare, True, 0, "held out: L-shaped, no bookshelf, cupboard, wardrobe or armchair"),
+    # more meeting rooms and labs (issue 15); meeting-u and lab-open are held
+    # out of any tuning of the transfer
+    ("meeting-huddle", O.meeting_huddle, False, 90, "small room, the table pointing at a screen on the short wall"),
+    ("meeting-u", O.meeting_u, False, 0, "held out: tables in a U open toward the screen"),
+    ("lab-benches", O.lab_benches, True, 0, "science lab, bench rows facing a whiteboard (mirrored top to bottom)"),
+    ("lab-open", O.lab_open, False, 270, "held out: two islands of desks, a meeting table, a screen"),
 ]
 
 REGION_TYPES = {

@@ -402,3 +402,144 @@ def lab_teaching(name, seed):
     })
     r.plan_tour((6.5, 0.8, 90))
     return r
+
+
+# More meeting rooms and labs (issue 15: "the labs and meeting rooms get
+# more examples"). meeting-u and lab-open are held out of any tuning of the
+# transfer (tools/eval/kept-out).
+
+def meeting_huddle(name, seed):
+    """A small meeting room: one table pointing at a screen on the short
+    wall, six chairs along its sides, a lectern by the screen."""
+    r = Room(name, "meeting", [(0, 0), (6, 0), (6, 4.5), (0, 4.5)], seed)
+    r.doors.append((1.0, 0.0, 0.9))
+    r.obj("MeetingTable1", "MeetingTable", 2.6, 2.25, 90)
+    chairs = chairs_around(r, 0, (1.8, 2.6, 3.4), 1.25, 3.25)
+    at_wall(r, "Screen1", "ProjectorScreen", "right", 2.25)
+    r.obj("Lectern1", "Lectern", 5.4, 0.8, 180)
+    at_wall(r, "Cupboard1", "Cupboard", "left", 2.25)
+    r.obj("Plant1", "Plant", 0.3, 4.2, 0)
+    r.group("Group1", "OfficeChair", chairs)
+    r.region("CDSR1", "PresentationRegion", [("YMaxXMostFn", "Room"), ("YMaxXMostFn", "MeetingTable1"),
+                                             ("YMinXMostFn", "MeetingTable1"), ("YMinXMostFn", "Room")])
+    r.region("CDSR2", "MeetingRegion", [("YMinXFewestFn", "Group1"), ("YMinXMostFn", "Group1"),
+                                        ("YMaxXMostFn", "Group1"), ("YMaxXFewestFn", "Group1")])
+    zones(r, {
+        "PresentationRegion": ((4.4, 0.4, 6.0, 4.1), [(4.3, 0.6), (5.95, 0.3), (5.95, 4.2), (4.5, 3.9)]),
+        "MeetingRegion": ((1.2, 0.9, 4.3, 3.6), [(1.1, 1.2), (3.9, 0.9), (4.4, 2.2), (3.9, 3.6), (1.2, 3.4)]),
+    })
+    r.plan_tour((1.0, 0.6, 90))
+    return r
+
+
+def meeting_u(name, seed):
+    """Held out: three tables in a U open toward a screen on the long wall,
+    the chairs outside the U, a lectern beside the screen."""
+    r = Room(name, "meeting", [(0, 0), (10, 0), (10, 7), (0, 7)], seed)
+    r.doors.append((10.0, 1.2, 0.9))
+    r.obj("MeetingTable1", "MeetingTable", 2.7, 3.2, 0)
+    r.obj("MeetingTable2", "MeetingTable", 5.0, 1.6, 90)
+    r.obj("MeetingTable3", "MeetingTable", 7.3, 3.2, 0)
+    chairs, n = [], 0
+    for y in (2.2, 3.2, 4.2):
+        n += 1
+        chairs.append(r.obj("OfficeChair%d" % n, "OfficeChair", 1.6, y, 0))
+        n += 1
+        chairs.append(r.obj("OfficeChair%d" % n, "OfficeChair", 8.4, y, 180))
+    for x in (4.1, 5.0, 5.9):
+        n += 1
+        chairs.append(r.obj("OfficeChair%d" % n, "OfficeChair", x, 0.7, 90))
+    at_wall(r, "Screen1", "ProjectorScreen", "top", 5.0)
+    r.obj("Lectern1", "Lectern", 7.4, 6.3, 270)
+    at_wall(r, "Whiteboard1", "Whiteboard", "right", 5.0)
+    at_wall(r, "Cupboard1", "Cupboard", "left", 5.8)
+    r.obj("Plant1", "Plant", 0.3, 0.3, 0)
+    r.group("Group1", "OfficeChair", chairs)
+    r.group("Group2", "MeetingTable", ["MeetingTable1", "MeetingTable2", "MeetingTable3"])
+    r.region("CDSR1", "PresentationRegion", [("XMaxYMostFn", "MeetingTable1"), ("XMinYMostFn", "MeetingTable3"),
+                                             ("XMaxYFewestFn", "Screen1"), ("XMinYFewestFn", "Screen1")])
+    r.region("CDSR2", "MeetingRegion", [("YMinXFewestFn", "Group1"), ("XMinYFewestFn", "Group1"),
+                                        ("XMaxYFewestFn", "Group1"), ("YMinXMostFn", "Group1"),
+                                        ("YMaxXMostFn", "Group1"), ("YMaxXFewestFn", "Group1")])
+    zones(r, {
+        "PresentationRegion": ((3.0, 5.2, 7.0, 7.0), [(2.8, 5.4), (7.2, 5.0), (7.6, 6.95), (2.6, 6.95)],
+                               [(3.6, 5.6), (6.4, 5.6), (6.4, 6.95), (3.6, 6.95)]),
+        "MeetingRegion": ((1.2, 0.3, 8.8, 4.9), [(1.1, 1.6), (3.4, 0.2), (6.6, 0.2), (8.9, 1.6), (8.9, 4.9),
+                                                 (1.1, 4.9)]),
+    })
+    r.plan_tour((9.2, 1.2, 180))
+    return r
+
+
+def lab_benches(name, seed):
+    """A science lab: three rows of lab benches with stools, all facing a
+    whiteboard and the teacher's desk on the left wall."""
+    r = Room(name, "lab", [(0, 0), (10, 0), (10, 8), (0, 8)], seed)
+    r.doors.append((8.5, 0.0, 1.0))
+    at_wall(r, "Whiteboard1", "Whiteboard", "left", 4.0)
+    r.obj("TeacherDesk1", "TeacherDesk", 1.8, 4.0, 0)
+    benches, stools = [], []
+    for x in (3.8, 6.2, 8.6):
+        for y in (2.6, 5.4):
+            benches.append(r.obj("LabBench%d" % (len(benches) + 1), "LabBench", x, y, 180))
+            for dy in (-0.45, 0.45):
+                stools.append(r.obj("Stool%d" % (len(stools) + 1), "Stool", x + 0.7, y + dy, 180))
+    at_wall(r, "Cupboard1", "Cupboard", "top", 2.0)
+    at_wall(r, "Cupboard2", "Cupboard", "top", 3.05)
+    at_wall(r, "Sink1", "Sink", "bottom", 5.0)
+    r.obj("Bin1", "Bin", 0.3, 0.3, 0)
+    r.group("Group1", "LabBench", benches)
+    r.group("Group2", "Stool", stools)
+    r.region("CDSR1", "PresentationRegion", [("YMaxXFewestFn", "Room"), ("YMinXFewestFn", "Room"),
+                                             ("YMinXFewestFn", "Group1"), ("YMaxXFewestFn", "Group1")])
+    r.region("CDSR2", "WorkstationRegion", [("YMaxXFewestFn", "Group1"), ("YMinXFewestFn", "Group1"),
+                                            ("YMinXMostFn", "Group2"), ("YMaxXMostFn", "Group2")])
+    zones(r, {
+        "PresentationRegion": ((0.0, 1.0, 3.2, 7.0), [(0.1, 1.4), (3.0, 0.9), (3.3, 7.0), (0.1, 6.6)],
+                               [(0.05, 2.2), (2.6, 2.2), (2.6, 5.8), (0.05, 5.8)]),
+        "WorkstationRegion": ((3.3, 1.3, 9.6, 6.7), [(3.2, 1.6), (9.5, 1.2), (9.7, 6.6), (3.4, 6.9)]),
+    })
+    r.plan_tour((8.5, 0.8, 90))
+    return r
+
+
+def lab_open(name, seed):
+    """Held out: an open-plan lab, two islands of four desks, a meeting
+    table at one end, a projector screen and lectern on the long wall."""
+    r = Room(name, "lab", [(0, 0), (12, 0), (12, 8), (0, 8)], seed)
+    r.doors.append((1.2, 0.0, 1.0))
+    desks, chairs = [], []
+    for cx in (2.6, 6.2):
+        for dx in (-0.8, 0.8):
+            for dy, cy, h in ((-0.4, 1.5, 90), (0.4, 4.5, 270)):
+                desks.append(r.obj("OfficeDesk%d" % (len(desks) + 1), "OfficeDesk", cx + dx, 3.0 + dy, h))
+                chairs.append(r.obj("OfficeChair%d" % (len(chairs) + 1), "OfficeChair", cx + dx, cy, h))
+    r.obj("MeetingTable1", "MeetingTable", 10.2, 3.0, 0)
+    meet = []
+    for x, h in ((9.2, 0), (11.2, 180)):
+        for y in (2.2, 3.8):
+            meet.append(r.obj("OfficeChair%d" % (len(chairs) + len(meet) + 1), "OfficeChair", x, y, h))
+    at_wall(r, "Screen1", "ProjectorScreen", "top", 4.4)
+    r.obj("Lectern1", "Lectern", 6.2, 7.3, 270)
+    at_wall(r, "Cupboard1", "Cupboard", "left", 6.0)
+    at_wall(r, "Bookshelf1", "Bookshelf", "top", 10.5)
+    r.obj("Plant1", "Plant", 11.7, 0.3, 0)
+    r.group("Group1", "OfficeDesk", desks)
+    r.group("Group2", "OfficeChair", chairs)
+    r.group("Group3", "OfficeChair", meet)
+    r.region("CDSR1", "WorkstationRegion", [("YMinXFewestFn", "Group2"), ("YMinXMostFn", "Group2"),
+                                            ("YMaxXMostFn", "Group2"), ("YMaxXFewestFn", "Group2")])
+    r.region("CDSR2", "MeetingRegion", [("YMinXFewestFn", "Group3"), ("XMinYFewestFn", "MeetingTable1"),
+                                        ("XMaxYFewestFn", "MeetingTable1"), ("YMinXMostFn", "Group3"),
+                                        ("YMaxXMostFn", "Group3"), ("XMaxYMostFn", "MeetingTable1"),
+                                        ("XMinYMostFn", "MeetingTable1"), ("YMaxXFewestFn", "Group3")])
+    r.region("CDSR3", "PresentationRegion", [("XMinYMostFn", "Group2"), ("XMaxYMostFn", "Group2"),
+                                             ("XMaxYFewestFn", "Screen1"), ("XMinYFewestFn", "Screen1")])
+    zones(r, {
+        "WorkstationRegion": ((0.8, 1.0, 8.0, 5.0), [(0.7, 1.3), (7.8, 0.9), (8.1, 4.9), (0.9, 5.1)]),
+        "MeetingRegion": ((8.7, 1.0, 11.8, 5.0), [(8.6, 1.4), (11.9, 1.0), (11.9, 5.0), (8.8, 4.8)]),
+        "PresentationRegion": ((2.2, 5.6, 6.8, 8.0), [(1.9, 5.8), (7.0, 5.4), (7.2, 7.95), (2.0, 7.95)],
+                               [(2.8, 6.0), (6.0, 6.0), (6.0, 7.95), (2.8, 7.95)]),
+    })
+    r.plan_tour((1.2, 0.8, 90))
+    return r
