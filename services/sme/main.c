@@ -59,7 +59,9 @@ static void usage(FILE *f)
             "  --min-iou X        a drawn region (REGION_TEACH with a polygon) whose best anchor\n"
             "                     encoding has an IoU with it below X is refused (default %.2f)\n"
             "  --orientations N   orientation variants SME matches per base, 1..8 (default 4;\n"
-            "                     fewer is faster, 1 = the best by pre-score only)\n"
+            "                     fewer is faster, 1 = the best by skeleton score only)\n"
+            "  --no-skeleton      rank a base's orientations by pre-score alone, not by SME on\n"
+            "                     the rooms' skeletons (services/sme/transfer/orient_skeleton.h)\n"
             "  --mappings N       SME mappings tried per base, 1..64 (default 3)\n"
             "  --retrieve all|K   MAC/FAC: SME matches only the K candidate bases most like the\n"
             "                     room by content vector and orientation pre-score\n"
@@ -358,7 +360,8 @@ int main(int argc, char **argv)
         {"no-type-guard", no_argument, NULL, 'g'},   {"orientations", required_argument, NULL, 'o'},
         {"retrieve", required_argument, NULL, 'r'},  {"types", required_argument, NULL, 't'},
         {"no-fallbacks", no_argument, NULL, 'f'},    {"min-iou", required_argument, NULL, 'i'},
-        {"no-combine", no_argument, NULL, 'C'},      {NULL, 0, NULL, 0}};
+        {"no-combine", no_argument, NULL, 'C'},      {"no-skeleton", no_argument, NULL, 'S'},
+        {NULL, 0, NULL, 0}};
     const char *types_path = NULL;
     int o;
     while ((o = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -395,6 +398,9 @@ int main(int argc, char **argv)
             s->topt.budget_us = (int64_t)(ms * 1000);
             break;
         }
+        case 'S':
+            s->topt.orient_skeleton = false;
+            break;
         case 'o':
             s->topt.orient_tries = (int)strtol(optarg, &end, 10);
             if (*end || s->topt.orient_tries < 1 || s->topt.orient_tries > 8) {

@@ -55,7 +55,10 @@ static const char USAGE[] =
     "  --no-fallbacks      transfer without the fallback for anchors a mapping leaves\n"
     "                      unplaced (such a base answers no-mapping), for comparison\n"
     "  --orientations N    SME matches N of a base's 8 orientations, the best by\n"
-    "                      pre-score (1-8; default cdsr-sme's, 4), for comparison\n"
+    "                      skeleton score, then pre-score (1-8; default cdsr-sme's, 4),\n"
+    "                      for comparison\n"
+    "  --no-skeleton       rank a base's orientations by pre-score alone, not by SME on\n"
+    "                      the rooms' skeletons (orient_skeleton.h), for comparison\n"
     "  --taught-from hand|drawing  the bases' regions: the world's hand-written\n"
     "                      boundaries (default), or re-made from the annotators'\n"
     "                      drawings (cdsr-library --from-annotations; services/sme/\n"
@@ -224,7 +227,7 @@ int main(int argc, char **argv)
 {
     cdsr_heap_keep(CDSR_HEAP_KEEP_SME); /* matches one after another: heap.h */
     enum { O_SOURCE = 1, O_WORLDS, O_TARGETS, O_LIBRARY, O_JSON, O_CSV, O_MD, O_FIGURES, O_SAMPLE, O_WORST, O_SEED,
-           O_QUIET, O_HELP, O_CHECK, O_JOBS, O_CASE_OUT, O_UNTIL, O_MACFAC, O_NO_KINDS, O_NO_FALLBACKS, O_TAUGHT, O_BASES_OUT, O_ORIENT };
+           O_QUIET, O_HELP, O_CHECK, O_JOBS, O_CASE_OUT, O_UNTIL, O_MACFAC, O_NO_KINDS, O_NO_FALLBACKS, O_TAUGHT, O_BASES_OUT, O_ORIENT, O_NO_SKELETON };
     static const struct option longopts[] = {
         {"source", required_argument, 0, O_SOURCE},   {"worlds", required_argument, 0, O_WORLDS},
         {"targets", required_argument, 0, O_TARGETS}, {"library", required_argument, 0, O_LIBRARY},
@@ -236,7 +239,7 @@ int main(int argc, char **argv)
         {"jobs", required_argument, 0, O_JOBS},       {"case-out", required_argument, 0, O_CASE_OUT},
         {"tour-until-us", required_argument, 0, O_UNTIL}, {"macfac", no_argument, 0, O_MACFAC},
         {"no-kinds", no_argument, 0, O_NO_KINDS},         {"no-fallbacks", no_argument, 0, O_NO_FALLBACKS},
-        {"orientations", required_argument, 0, O_ORIENT},
+        {"orientations", required_argument, 0, O_ORIENT}, {"no-skeleton", no_argument, 0, O_NO_SKELETON},
         {"taught-from", required_argument, 0, O_TAUGHT},  {"bases-out", required_argument, 0, O_BASES_OUT},
         {0, 0, 0, 0}};
     const char *worlds = "data/worlds", *targets_dir = NULL, *library_dir = NULL, *json = NULL, *csv = NULL,
@@ -249,6 +252,7 @@ int main(int argc, char **argv)
     progress_t pg = {isatty(2), false, "eval", now_s()};
     bool check_chosen = false, macfac = false, no_kinds = false, no_fallbacks = false, from_drawings = false;
     int orientations = 0; /* the transfer's default */
+    bool no_skeleton = false;
     int jobs = 1;
     const char *case_out = NULL, *bases_out = NULL;
     int c;
@@ -289,6 +293,9 @@ int main(int argc, char **argv)
         case O_MACFAC: macfac = true; break;
         case O_NO_KINDS: no_kinds = true; break;
         case O_NO_FALLBACKS: no_fallbacks = true; break;
+        case O_NO_SKELETON:
+            no_skeleton = true;
+            break;
         case O_ORIENT: {
             char *end;
             orientations = (int)strtol(optarg, &end, 10);
@@ -401,7 +408,7 @@ int main(int argc, char **argv)
     cdsr_eval_macfac_t mf;
     cdsr_eval_macfac_init(&mf);
     cdsr_eval_run_options_t opt = {bases_are_cases ? NULL : &bases, run_instance, run_progress, &ru, check_chosen, 0,
-                                   macfac ? &mf : NULL, no_kinds, no_fallbacks, orientations};
+                                   macfac ? &mf : NULL, no_kinds, no_fallbacks, orientations, no_skeleton};
     int ninst = cdsr_eval_run(tgt, &lib, &opt, &res, err, sizeof err);
     if (ninst < 0) {
         fprintf(stderr, "cdsr-eval: %s\n", err);

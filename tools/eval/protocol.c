@@ -278,6 +278,7 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
             topt.fallbacks = !(o && o->no_fallbacks);
             if (o && o->orientations > 0)
                 topt.orient_tries = o->orientations;
+            topt.orient_skeleton = !(o && o->no_skeleton);
             /* transferred: every other taught room with the type. The chosen
              * base is the query path's rule (cdsr_transfer_choose) applied to
              * these same transfers of the bases the query path matches (MAC's

@@ -133,7 +133,8 @@ typedef struct {
     cdsr_eval_macfac_t *macfac;        /* NULL, or filled with the MAC/FAC choices (macfac.h) */
     bool no_kinds;                     /* transfer without the type library's classes */
     bool no_fallbacks;                 /* transfer without the unplaced-anchor fallback */
-    int orientations;                  /* of a base's 8 SME matches (pre-score order); 0: the default */
+    int orientations;                  /* of a base's 8 SME matches (skeleton, pre-score order); 0: the default */
+    bool no_skeleton;                  /* rank the orientations by pre-score alone */
 } cdsr_eval_run_options_t;
 
 /* Evaluates every instance of the built target rooms against lib, adding

@@ -18,15 +18,16 @@ int main(int argc, char **argv)
 {
     cdsr_heap_keep(CDSR_HEAP_KEEP_SME); /* matches one after another: heap.h */
     const char *dir = "data/library", *targets = NULL;
-    bool fixed = false;
+    bool fixed = false, no_skeleton = false;
     int tries = 0;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0) {
-            printf("usage: cdsr-bench-transfer [--as-taught] [--orientations N] [--targets DIR] [LIBRARY_DIR]\n"
+            printf("usage: cdsr-bench-transfer [--as-taught] [--orientations N] [--no-skeleton] [--targets DIR] [LIBRARY_DIR]\n"
                    "Times cdsr_transfer_find for every (library room, taught type), the room\n"
                    "excluded as its own base (default data/library). --as-taught: no\n"
                    "orientation variants; --orientations N: N of them per base (default\n"
-                   "the transfer's, 4); --targets DIR: the target is DIR/ROOM.case when it\n"
+                   "the transfer's, 4); --no-skeleton: orientations by pre-score alone\n"
+                   "(orient_skeleton.h); --targets DIR: the target is DIR/ROOM.case when it\n"
                    "exists (cdsr-eval --case-out). Each query is asked twice with a cache, the second\n"
                    "timed as a repeat. Prints `name value unit`. Exit 0, or 1 when the\n"
                    "library does not load.\n");
@@ -34,6 +35,8 @@ int main(int argc, char **argv)
         }
         if (strcmp(argv[i], "--as-taught") == 0)
             fixed = true;
+        else if (strcmp(argv[i], "--no-skeleton") == 0)
+            no_skeleton = true;
         else if (strcmp(argv[i], "--orientations") == 0 && i + 1 < argc)
             tries = atoi(argv[++i]);
         else if (strcmp(argv[i], "--targets") == 0 && i + 1 < argc)
@@ -51,6 +54,7 @@ int main(int argc, char **argv)
     cdsr_transfer_options_t o;
     cdsr_transfer_options_default(&o);
     o.orientations = !fixed;
+    o.orient_skeleton = !no_skeleton;
     if (tries >= 1 && tries <= 8)
         o.orient_tries = tries;
     cdsr_transfer_result_t *r = malloc(sizeof *r);

@@ -11,6 +11,7 @@ TRANSFER_SRCS := services/sme/transfer/transfer.c services/sme/transfer/transfer
                  services/sme/transfer/transfer_content.c \
                  services/sme/transfer/transfer_kinds.c services/sme/transfer/transfer_fallback.c \
                  services/sme/transfer/transfer_poly.c services/sme/transfer/orient.c \
+                 services/sme/transfer/orient_skeleton.c \
                  services/sme/transfer/retrieve.c services/sme/transfer/encode.c services/sme/transfer/encode_world.c
 $(eval $(call library,cdsr_transfer,$(TRANSFER_SRCS)))
 # The matches run on threads: no frame here over 16 KB (the Makefile's

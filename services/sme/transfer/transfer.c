@@ -6,6 +6,7 @@
 
 #include "fact.h"
 #include "orient.h"
+#include "orient_skeleton.h"
 #include "retrieve.h"
 #include "services/sme/engine/sme.h"
 #include "transfer_cache.h"
@@ -22,8 +23,12 @@ void cdsr_transfer_options_default(cdsr_transfer_options_t *o)
     /* Four orientations, the best by pre-score: the content check
      * (orient_content_weight) picks among them better than the pre-score
      * or SME's score alone (truth-map evaluation, chosen base p/r: 1 tried
-     * .73/.63, 4 .76/.68, all 8 .77/.70 at twice the time of 4). */
+     * .73/.63, 4 .76/.68, all 8 .77/.70 at twice the time of 4). Ranked on
+     * the rooms' skeletons first (orient_skeleton.h; 33 rooms, combined:
+     * p .735 r .573 -> .804 / .631), one or two would lose on the rooms
+     * kept out of tuning (README, How cdsr-sme answers). */
     o->orient_tries = 4;
+    o->orient_skeleton = true;
     o->retrieve_k = CDSR_TRANSFER_RETRIEVE_K;
     o->score_norm = CDSR_TRANSFER_NORM_MAX_FACTS;
     o->consensus_power = 1;
@@ -137,7 +142,9 @@ int cdsr_transfer_from_base(const cdsr_library_entry_t *base, const cdsr_library
     }
     out->bases_tried = 1;
     cdsr_orient_profile_t *tprof = opt->orientations ? cdsr_orient_profile_new(target) : NULL;
-    out->status = cdsr_transfer_base_run(base, region, target, tprof, st, NULL, 0, opt, out);
+    cdsr_sme_case_t *tskel = tprof && opt->orient_skeleton ? cdsr_skeleton_sme_case(target) : NULL;
+    out->status = cdsr_transfer_base_run(base, region, target, tprof, tskel, st, NULL, 0, opt, out);
+    cdsr_sme_case_free(tskel);
     cdsr_orient_profile_free(tprof);
     cdsr_sme_case_free(st);
     out->elapsed_us = cdsr_transfer_now_us() - t0;
@@ -297,6 +304,8 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
     }
     /* Out of memory for the profile: the bases as taught only. */
     cdsr_orient_profile_t *tprof = opt->orientations ? cdsr_orient_profile_new(target) : NULL;
+    /* Out of memory for the skeleton: the pre-score's orientations. */
+    cdsr_sme_case_t *tskel = tprof && opt->orient_skeleton ? cdsr_skeleton_sme_case(target) : NULL;
     bool have = false, timed_out = false;
     int internal = 0;
     char failures[CDSR_TRANSFER_MESSAGE_MAX] = "";
@@ -316,14 +325,22 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
     }
     bool planned = plans != NULL;
     if (planned) {
-        int np = 0;
-        for (int i = 0; i < nsel && np < cap; i++) {
+        int np = nsel < cap ? nsel : cap;
+        const cdsr_library_entry_t **bases = tskel ? malloc((size_t)cap * sizeof *bases) : NULL;
+        double(*skeleton)[CDSR_ORIENT_NVARIANTS] = bases ? malloc((size_t)cap * sizeof *skeleton) : NULL;
+        for (int i = 0; skeleton && i < np; i++)
+            bases[i] = lib->entries[sel[i]];
+        if (skeleton)
+            cdsr_transfer_skeleton_scores(bases, np, tskel, opt, skeleton);
+        for (int i = 0; i < np; i++) {
             const cdsr_library_entry_t *e = lib->entries[sel[i]];
             const cdsr_library_region_t *region = candidate(e, type, only, opt);
-            cdsr_transfer_result_init(&buf[np], type);
-            cdsr_transfer_plan_base(&plans[np], e, region, tprof, opt->cache, lib->generation, opt, &buf[np]);
-            np++;
+            cdsr_transfer_result_init(&buf[i], type);
+            cdsr_transfer_plan_base(&plans[i], e, region, tprof, skeleton ? skeleton[i] : NULL, opt->cache,
+                                    lib->generation, opt, &buf[i]);
         }
+        free(bases);
+        free(skeleton);
         /* Tried most relevant first (a stable insertion sort), compared
          * in library order. */
         for (int k = 0; k < np; k++) {
@@ -356,7 +373,7 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
         }
         cdsr_transfer_result_t *trial = &buf[tried];
         cdsr_transfer_result_init(trial, type);
-        int s = cdsr_transfer_base_run(e, region, target, tprof, st, opt->cache, lib->generation, opt, trial);
+        int s = cdsr_transfer_base_run(e, region, target, tprof, tskel, st, opt->cache, lib->generation, opt, trial);
         all[tried++] = trial;
         tally(trial, s, &mappings, &internal, &have, failures, sizeof failures);
         if (have && opt->choice == CDSR_TRANSFER_CHOOSE_FIRST)
@@ -368,6 +385,7 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
     cdsr_polygon_t combined = {0};
     int ncombined = have && opt->combine ? cdsr_transfer_combine(all, tried, pick, opt, &target->room_polygon, &combined) : -1;
     cdsr_orient_profile_free(tprof);
+    cdsr_sme_case_free(tskel);
     if (st_owned)
         cdsr_sme_case_free((cdsr_sme_case_t *)st);
     if (have) {

@@ -34,7 +34,8 @@
  *
  * The SME matches of a query (every base's orientation variants) run on
  * two threads; bases are still compared in library order and variants in
- * pre-score order, so the answer is the one a single thread gives.
+ * their planned order (skeleton score, then pre-score), so the answer is
+ * the one a single thread gives.
  *
  * A library with no LCM in it; the evaluation calls it directly. Nothing
  * is allocated that outlives a call but what a cache keeps (the caller's,
@@ -142,7 +143,9 @@ typedef struct {
                                          (orient.h), its best-scoring orientation standing for it; true
                                          (beyond the paper, whose directions are absolute) */
     int orient_tries;                 /* how many of a base's 8 orientations SME matches, those with the
-                                         best structural pre-score first (orient.h), 1..8; 4 */
+                                         best skeleton score, then pre-score, first (orient.h), 1..8; 4 */
+    bool orient_skeleton;             /* rank the orientations by SME on the rooms' skeletons, the
+                                         pre-score breaking ties (orient_skeleton.h); true */
     int retrieve_k;                   /* MAC/FAC (retrieve.h): SME matches only the retrieve_k candidate
                                          bases most similar to the target by content vector and
                                          orientation pre-score (ranked by MAC, then compared in library

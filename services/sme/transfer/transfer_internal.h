@@ -2,8 +2,9 @@
  * header; transfer_cache.h the cache's, the kinds' and the fallback's).
  *   transfer.c          the search over bases: the target, the candidate
  *                       bases (MAC/FAC), the choice among their answers
- *   transfer_plan.c     one base: its orientation variants planned, run on
- *                       threads off a shared queue, the best one kept
+ *   transfer_plan.c     one base: its orientation variants planned (ranked
+ *                       on skeletons, orient_skeleton.h), run on threads off
+ *                       a shared queue, the best one kept
  *   transfer_variant.c  one variant of a base: SME's match under the
  *                       anchor and type constraints, a mapping's polygon
  *   transfer_result.c   a result's notes and starting state, the clock
@@ -67,7 +68,7 @@ int cdsr_transfer_variant_run(const cdsr_library_entry_t *base, const cdsr_libra
  * thread starts (the variants, their SME cases from the cache, which is
  * not thread-safe, and a result for each), the matches run on the
  * threads, each writing only its own result, and the results compared
- * afterwards in pre-score order, so the answer is the one a single thread
+ * afterwards in the planned order, so the answer is the one a single thread
  * gives (SME keeps no state outside its cases and results). */
 typedef struct {
     const cdsr_library_entry_t *base;
@@ -85,12 +86,20 @@ typedef struct {
 
 /* Plans base's variants into p (r: the base's result, variant 0's): only
  * the identity when tprof is NULL or the base has no directional facts,
- * else opt->orient_tries of them by pre-score. Their cases are fetched
- * here, before any thread starts. */
+ * else opt->orient_tries of them, the best by skeleton score (skeleton:
+ * the 8 variants' cdsr_skeleton_scores, or NULL) and then by pre-score.
+ * Their cases are fetched here, before any thread starts. */
 void cdsr_transfer_plan_base(cdsr_transfer_plan_t *p, const cdsr_library_entry_t *base,
                              const cdsr_library_region_t *region, const cdsr_orient_profile_t *tprof,
-                             cdsr_transfer_cache_t *cache, long generation, const cdsr_transfer_options_t *opt,
-                             cdsr_transfer_result_t *r);
+                             const double *skeleton, cdsr_transfer_cache_t *cache, long generation,
+                             const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r);
+/* The skeleton scores (orient_skeleton.h) of the n bases against the
+ * target's skeleton, into score[i][0..7], on two threads (each base's
+ * scores are its own, so the threads share nothing but the target's
+ * skeleton, read only). */
+void cdsr_transfer_skeleton_scores(const cdsr_library_entry_t *const *bases, int n,
+                                   const cdsr_sme_case_t *target_skeleton, const cdsr_transfer_options_t *opt,
+                                   double (*score)[CDSR_ORIENT_NVARIANTS]);
 /* Frees what a plan owns (a plan never started is freed with this). */
 void cdsr_transfer_plan_free(cdsr_transfer_plan_t *p);
 /* The base's status, also in r->status, and its best variant in r;
@@ -104,9 +113,10 @@ void cdsr_transfer_plans_run(cdsr_transfer_plan_t *plans, const int *order, int 
                              bool *timed_out);
 /* One base, planned, run and finished, with no budget: its status, its
  * best variant in r. tprof: the target's profile (NULL without
- * orientations). */
+ * orientations); tskel: the target's skeleton (NULL: pre-score only). */
 int cdsr_transfer_base_run(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
                            const cdsr_case_t *target, const cdsr_orient_profile_t *tprof,
+                           const cdsr_sme_case_t *tskel,
                            const cdsr_sme_case_t *starget, cdsr_transfer_cache_t *cache, long generation,
                            const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r);
 

@@ -9,6 +9,7 @@
 #include "anchor_derived.h"
 #include "fact.h"
 #include "orient.h"
+#include "orient_skeleton.h"
 #include "services/sme/engine/sme.h"
 #include "transfer_cache.h"
 
@@ -81,12 +82,13 @@ static int foreign(const cdsr_library_entry_t *base, const cdsr_library_region_t
 }
 
 /* Only the identity when the options say so (tprof NULL) or the base has
- * no directional facts, else the opt->orient_tries best by pre-score
+ * no directional facts, else the opt->orient_tries best by skeleton score
+ * (orient_skeleton.h; when skeleton is not NULL) and then by pre-score
  * (orient.h). r is the base's result, variant 0's. */
 void cdsr_transfer_plan_base(cdsr_transfer_plan_t *p, const cdsr_library_entry_t *base,
                              const cdsr_library_region_t *region, const cdsr_orient_profile_t *tprof,
-                             cdsr_transfer_cache_t *cache, long generation, const cdsr_transfer_options_t *opt,
-                             cdsr_transfer_result_t *r)
+                             const double *skeleton, cdsr_transfer_cache_t *cache, long generation,
+                             const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
 {
     p->base = base;
     p->region = region;
@@ -113,6 +115,8 @@ void cdsr_transfer_plan_base(cdsr_transfer_plan_t *p, const cdsr_library_entry_t
             return;
         }
         cdsr_orient_rank(bprof, tprof, pre, p->order);
+        if (skeleton)
+            cdsr_skeleton_order(skeleton, p->order);
         double mass = fmax(cdsr_orient_profile_mass(bprof), cdsr_orient_profile_mass(tprof));
         p->relevance = mass > 0 ? pre[p->order[0]] / mass : 0;
         cdsr_orient_profile_free(bprof);
@@ -155,7 +159,7 @@ static void run_variant(cdsr_transfer_plan_t *p, int i, const cdsr_case_t *targe
 
 /* The base's status, also in r->status, and its best variant in r
  * (cdsr_transfer_plan_base's): the best SME score discounted by content
- * wins, ties to the better pre-score, and a variant that is not a foreign
+ * wins, ties to the one planned first, and a variant that is not a foreign
  * guess beats every one that is. Only the first tried variant's failures are noted:
  * a turned base failing is expected. Frees the plan. */
 int cdsr_transfer_plan_finish(cdsr_transfer_plan_t *p, const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
@@ -276,19 +280,62 @@ void cdsr_transfer_plans_run(cdsr_transfer_plan_t *plans, const int *order, int 
     *timed_out = q.stopped;
 }
 
+/* The bases' skeleton scores, shared by the threads: each claims the
+ * next base. */
+typedef struct {
+    const cdsr_library_entry_t *const *bases;
+    int n, next;
+    const cdsr_sme_case_t *tskel;
+    bool use_strengths;
+    double (*score)[CDSR_ORIENT_NVARIANTS];
+    pthread_mutex_t lock;
+} skeleton_queue_t;
+
+static void *skeleton_worker(void *arg)
+{
+    skeleton_queue_t *q = arg;
+    for (;;) {
+        pthread_mutex_lock(&q->lock);
+        int i = q->next < q->n ? q->next++ : -1;
+        pthread_mutex_unlock(&q->lock);
+        if (i < 0)
+            return NULL;
+        /* out of memory: all 0, and the pre-score's order stands */
+        cdsr_skeleton_scores(&q->bases[i]->room, q->tskel, q->use_strengths, q->score[i]);
+    }
+}
+
+void cdsr_transfer_skeleton_scores(const cdsr_library_entry_t *const *bases, int n,
+                                   const cdsr_sme_case_t *target_skeleton, const cdsr_transfer_options_t *opt,
+                                   double (*score)[CDSR_ORIENT_NVARIANTS])
+{
+    skeleton_queue_t q = {.bases = bases, .n = n, .tskel = target_skeleton, .use_strengths = opt->use_strengths,
+                          .score = score};
+    pthread_mutex_init(&q.lock, NULL);
+    pthread_t th;
+    bool two = n > 1 && pthread_create(&th, NULL, skeleton_worker, &q) == 0;
+    skeleton_worker(&q);
+    if (two)
+        pthread_join(th, NULL);
+    pthread_mutex_destroy(&q.lock);
+}
+
 /* A base (cdsr_transfer_plan_base, cdsr_transfer_plan_finish): its
  * variants on two threads. tprof: the target's profile (NULL without
- * orientations). */
+ * orientations); tskel: the target's skeleton (NULL: pre-score only). */
 int cdsr_transfer_base_run(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
                            const cdsr_case_t *target, const cdsr_orient_profile_t *tprof,
-                           const cdsr_sme_case_t *starget, cdsr_transfer_cache_t *cache, long generation,
+                           const cdsr_sme_case_t *tskel, const cdsr_sme_case_t *starget, cdsr_transfer_cache_t *cache, long generation,
                            const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
 {
     cdsr_transfer_plan_t p;
     /* Room for every variant's case, so none fetched is dropped by a full
      * cache before it is used. */
     cdsr_transfer_cache_reserve(cache, generation, CDSR_ORIENT_NVARIANTS);
-    cdsr_transfer_plan_base(&p, base, region, tprof, cache, generation, opt, r);
+    double skeleton[CDSR_ORIENT_NVARIANTS];
+    if (tprof && tskel)
+        cdsr_skeleton_scores(&base->room, tskel, opt->use_strengths, skeleton);
+    cdsr_transfer_plan_base(&p, base, region, tprof, tprof && tskel ? skeleton : NULL, cache, generation, opt, r);
     cdsr_transfer_options_t o = *opt;
     o.budget_us = 0;
     bool timed_out;
