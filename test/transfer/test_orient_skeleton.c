@@ -17,6 +17,7 @@
 #include "services/sme/transfer/orient.h"
 #include "services/sme/transfer/orient_skeleton.h"
 #include "services/sme/transfer/transfer.h"
+#include "services/sme/transfer/transfer_cache.h"
 #include "tools/eval/source.h"
 
 static void test_skeleton_by_hand(void **state)
@@ -138,6 +139,36 @@ static void test_islands_front_at_the_whiteboard(void **state)
     cdsr_library_free(&lib);
 }
 
+/* A room's other region types rank the same bases the same way: the scores
+ * are kept per (generation, room key, base, strengths), and only so. */
+static void test_cache_keeps_scores(void **state)
+{
+    (void)state;
+    cdsr_transfer_cache_t *c = cdsr_transfer_cache_new();
+    const double s[CDSR_ORIENT_NVARIANTS] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8};
+    double got[CDSR_ORIENT_NVARIANTS] = {0};
+    assert_false(cdsr_transfer_cached_skeleton(c, 1, 7, "classroom-u12", true, got));
+    cdsr_transfer_keep_skeleton(c, 1, 7, "classroom-u12", true, s);
+    assert_true(cdsr_transfer_cached_skeleton(c, 1, 7, "classroom-u12", true, got));
+    for (int v = 0; v < CDSR_ORIENT_NVARIANTS; v++)
+        assert_float_equal(got[v], s[v], 0);
+    assert_false(cdsr_transfer_cached_skeleton(c, 2, 7, "classroom-u12", true, got)); /* library changed */
+    assert_false(cdsr_transfer_cached_skeleton(c, 1, 8, "classroom-u12", true, got)); /* another room */
+    assert_false(cdsr_transfer_cached_skeleton(c, 1, 7, "classroom-u12", false, got));
+    assert_false(cdsr_transfer_cached_skeleton(c, 1, 7, "classroom-row5", true, got));
+    cdsr_transfer_keep_skeleton(c, 1, 0, "classroom-row5", true, s); /* key 0: never kept */
+    assert_false(cdsr_transfer_cached_skeleton(c, 1, 0, "classroom-row5", true, got));
+    /* 1,024 newer ones push the first out */
+    char name[32];
+    for (int i = 0; i < 1024; i++) {
+        snprintf(name, sizeof name, "room%d", i);
+        cdsr_transfer_keep_skeleton(c, 1, 7, name, true, s);
+    }
+    assert_false(cdsr_transfer_cached_skeleton(c, 1, 7, "classroom-u12", true, got));
+    assert_true(cdsr_transfer_cached_skeleton(c, 1, 7, "room1023", true, got));
+    cdsr_transfer_cache_free(c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -145,6 +176,7 @@ int main(void)
         cmocka_unit_test(test_order_is_stable),
         cmocka_unit_test(test_turned_copy),
         cmocka_unit_test(test_islands_front_at_the_whiteboard),
+        cmocka_unit_test(test_cache_keeps_scores),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -186,6 +186,42 @@ static bool is_candidate(const cdsr_library_entry_t *e, void *user)
 
 static int by_int(const void *a, const void *b) { return (*(const int *)a > *(const int *)b) - (*(const int *)a < *(const int *)b); }
 
+/* The skeleton scores of the n bases sel[] names into score[]: the cache's
+ * for this room, the others computed (on two threads) and kept. 0, or -1
+ * out of memory. */
+static int rank_on_skeletons(const cdsr_library_t *lib, const int *sel, int n, const cdsr_sme_case_t *tskel,
+                             const cdsr_transfer_options_t *opt, double (*score)[CDSR_ORIENT_NVARIANTS])
+{
+    const cdsr_library_entry_t **todo = malloc(((size_t)n + 1) * sizeof *todo);
+    int *at = malloc(((size_t)n + 1) * sizeof *at);
+    double(*got)[CDSR_ORIENT_NVARIANTS] = malloc(((size_t)n + 1) * sizeof *got);
+    if (!todo || !at || !got) {
+        free(todo);
+        free(at);
+        free(got);
+        return -1;
+    }
+    int m = 0;
+    for (int i = 0; i < n; i++) {
+        const cdsr_library_entry_t *e = lib->entries[sel[i]];
+        if (!cdsr_transfer_cached_skeleton(opt->cache, lib->generation, opt->target_key, e->name, opt->use_strengths,
+                                           score[i])) {
+            todo[m] = e;
+            at[m++] = i;
+        }
+    }
+    cdsr_transfer_skeleton_scores(todo, m, tskel, opt, got);
+    for (int k = 0; k < m; k++) {
+        memcpy(score[at[k]], got[k], sizeof got[k]);
+        cdsr_transfer_keep_skeleton(opt->cache, lib->generation, opt->target_key, todo[k]->name, opt->use_strengths,
+                                    got[k]);
+    }
+    free(todo);
+    free(at);
+    free(got);
+    return 0;
+}
+
 /* The cache keeps the library's vectors. */
 int cdsr_transfer_select_bases(const cdsr_library_t *lib, const cdsr_case_t *target, const char *type,
                                const char *only, const cdsr_transfer_options_t *opt, int *sel)
@@ -326,12 +362,11 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
     bool planned = plans != NULL;
     if (planned) {
         int np = nsel < cap ? nsel : cap;
-        const cdsr_library_entry_t **bases = tskel ? malloc((size_t)cap * sizeof *bases) : NULL;
-        double(*skeleton)[CDSR_ORIENT_NVARIANTS] = bases ? malloc((size_t)cap * sizeof *skeleton) : NULL;
-        for (int i = 0; skeleton && i < np; i++)
-            bases[i] = lib->entries[sel[i]];
-        if (skeleton)
-            cdsr_transfer_skeleton_scores(bases, np, tskel, opt, skeleton);
+        double(*skeleton)[CDSR_ORIENT_NVARIANTS] = tskel ? malloc((size_t)cap * sizeof *skeleton) : NULL;
+        if (skeleton && rank_on_skeletons(lib, sel, np, tskel, opt, skeleton) != 0) {
+            free(skeleton);
+            skeleton = NULL;
+        }
         for (int i = 0; i < np; i++) {
             const cdsr_library_entry_t *e = lib->entries[sel[i]];
             const cdsr_library_region_t *region = candidate(e, type, only, opt);
@@ -339,7 +374,6 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
             cdsr_transfer_plan_base(&plans[i], e, region, tprof, skeleton ? skeleton[i] : NULL, opt->cache,
                                     lib->generation, opt, &buf[i]);
         }
-        free(bases);
         free(skeleton);
         /* Tried most relevant first (a stable insertion sort), compared
          * in library order. */

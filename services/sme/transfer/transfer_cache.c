@@ -17,6 +17,16 @@ typedef struct {
 } slot_t;
 
 #define CACHE_RESULTS 256
+#define CACHE_SKELETONS 1024 /* the bases of sixteen queries of a thousand-room library's k */
+
+/* A base's skeleton scores against one target (orient_skeleton.h). */
+typedef struct {
+    long generation;
+    int64_t key;
+    char entry[CDSR_LIBRARY_NAME_MAX];
+    bool use_strengths;
+    double score[CDSR_ORIENT_NVARIANTS];
+} skeleton_t;
 
 typedef struct {
     long generation;
@@ -29,6 +39,8 @@ typedef struct {
 struct cdsr_transfer_cache {
     int nanswers, next_answer;
     answer_t answers[CACHE_RESULTS];
+    int nskeletons, next_skeleton;
+    skeleton_t skeletons[CACHE_SKELETONS];
     long generation;
     int nbases;
     size_t base_bytes;   /* kept in all */
@@ -284,6 +296,47 @@ void cdsr_transfer_keep_result(cdsr_transfer_cache_t *cache, long generation, in
     snprintf(a->exclude, sizeof a->exclude, "%s", opt->exclude_base ? opt->exclude_base : "");
     key_options(opt, &a->opt);
     a->r = *r;
+}
+
+static skeleton_t *find_skeleton(cdsr_transfer_cache_t *c, long generation, int64_t key, const char *entry,
+                                 bool use_strengths)
+{
+    for (int i = 0; i < c->nskeletons; i++) {
+        skeleton_t *s = &c->skeletons[i];
+        if (s->generation == generation && s->key == key && s->use_strengths == use_strengths &&
+            strcmp(s->entry, entry) == 0)
+            return s;
+    }
+    return NULL;
+}
+
+bool cdsr_transfer_cached_skeleton(cdsr_transfer_cache_t *cache, long generation, int64_t key, const char *entry,
+                                   bool use_strengths, double score[CDSR_ORIENT_NVARIANTS])
+{
+    const skeleton_t *s = cache && key != 0 ? find_skeleton(cache, generation, key, entry, use_strengths) : NULL;
+    if (s)
+        memcpy(score, s->score, sizeof s->score);
+    return s != NULL;
+}
+
+void cdsr_transfer_keep_skeleton(cdsr_transfer_cache_t *cache, long generation, int64_t key, const char *entry,
+                                 bool use_strengths, const double score[CDSR_ORIENT_NVARIANTS])
+{
+    if (!cache || key == 0 || strlen(entry) >= CDSR_LIBRARY_NAME_MAX)
+        return;
+    skeleton_t *s = find_skeleton(cache, generation, key, entry, use_strengths);
+    if (!s) {
+        /* the oldest makes room */
+        s = &cache->skeletons[cache->next_skeleton];
+        cache->next_skeleton = (cache->next_skeleton + 1) % CACHE_SKELETONS;
+        if (cache->nskeletons < CACHE_SKELETONS)
+            cache->nskeletons++;
+    }
+    s->generation = generation;
+    s->key = key;
+    snprintf(s->entry, sizeof s->entry, "%s", entry);
+    s->use_strengths = use_strengths;
+    memcpy(s->score, score, sizeof s->score);
 }
 
 cdsr_retrieve_index_t *cdsr_transfer_cache_index(cdsr_transfer_cache_t *cache)

@@ -2,6 +2,7 @@
 #ifndef CDSR_TRANSFER_CACHE_H
 #define CDSR_TRANSFER_CACHE_H
 
+#include "orient.h"
 #include "services/sme/engine/sme.h"
 #include "transfer.h"
 
@@ -71,6 +72,16 @@ bool cdsr_transfer_cached_result(cdsr_transfer_cache_t *cache, long generation, 
 void cdsr_transfer_keep_result(cdsr_transfer_cache_t *cache, long generation, int64_t key, const char *type,
                                const char *base_room, const cdsr_transfer_options_t *opt,
                                const cdsr_transfer_result_t *r);
+
+/* A base's skeleton scores (orient_skeleton.h) against the target of key,
+ * per (library generation, target key, base, use_strengths): the other
+ * region types of a room rank the same bases' orientations the same way.
+ * Key 0 is never cached. Lookup copies into score and returns true on a
+ * hit. */
+bool cdsr_transfer_cached_skeleton(cdsr_transfer_cache_t *cache, long generation, int64_t key, const char *entry,
+                                   bool use_strengths, double score[CDSR_ORIENT_NVARIANTS]);
+void cdsr_transfer_keep_skeleton(cdsr_transfer_cache_t *cache, long generation, int64_t key, const char *entry,
+                                 bool use_strengths, const double score[CDSR_ORIENT_NVARIANTS]);
 
 /* The cache's retrieval index (retrieve.h), made at the first call;
  * NULL without a cache or out of memory. Owned by the cache. */
