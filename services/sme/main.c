@@ -62,6 +62,9 @@ static void usage(FILE *f)
             "                     fewer is faster, 1 = the best by skeleton score only)\n"
             "  --no-skeleton      rank a base's orientations by pre-score alone, not by SME on\n"
             "                     the rooms' skeletons (services/sme/transfer/orient_skeleton.h)\n"
+            "  --orient-near F    match whole only the orientations whose skeleton scores\n"
+            "                     within F of the best one's, 0..1 (default 0.03; 1: always\n"
+            "                     --orientations of them)\n"
             "  --mappings N       SME mappings tried per base, 1..64 (default 3)\n"
             "  --retrieve all|K   MAC/FAC: SME matches only the K candidate bases most like the\n"
             "                     room by content vector and orientation pre-score\n"
@@ -361,7 +364,7 @@ int main(int argc, char **argv)
         {"retrieve", required_argument, NULL, 'r'},  {"types", required_argument, NULL, 't'},
         {"no-fallbacks", no_argument, NULL, 'f'},    {"min-iou", required_argument, NULL, 'i'},
         {"no-combine", no_argument, NULL, 'C'},      {"no-skeleton", no_argument, NULL, 'S'},
-        {NULL, 0, NULL, 0}};
+        {"orient-near", required_argument, NULL, 'N'}, {NULL, 0, NULL, 0}};
     const char *types_path = NULL;
     int o;
     while ((o = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -400,6 +403,13 @@ int main(int argc, char **argv)
         }
         case 'S':
             s->topt.orient_skeleton = false;
+            break;
+        case 'N':
+            s->topt.orient_near = strtod(optarg, &end);
+            if (*end || !(s->topt.orient_near >= 0 && s->topt.orient_near <= 1)) {
+                fprintf(stderr, "cdsr-sme: --orient-near %s: expected 0..1\n", optarg);
+                return 2;
+            }
             break;
         case 'o':
             s->topt.orient_tries = (int)strtol(optarg, &end, 10);

@@ -76,6 +76,20 @@ static void test_order_is_stable(void **state)
         assert_int_equal(order[i], want[i]);
 }
 
+static void test_near_ones(void **state)
+{
+    (void)state;
+    const double score[CDSR_ORIENT_NVARIANTS] = {0.50, 0.49, 0.486, 0.48, 0.41, 0, 0, 0};
+    const int order[CDSR_ORIENT_NVARIANTS] = {0, 1, 2, 3, 4, 5, 6, 7};
+    assert_int_equal(cdsr_skeleton_near(score, order, 4, 0.03), 3);  /* 0.486 >= 0.485 > 0.48 */
+    assert_int_equal(cdsr_skeleton_near(score, order, 4, 0.01), 1);  /* 0.49 < 0.495 */
+    assert_int_equal(cdsr_skeleton_near(score, order, 2, 0.03), 2);  /* at most max */
+    assert_int_equal(cdsr_skeleton_near(score, order, 4, 1), 4);     /* 1: every one up to max */
+    assert_int_equal(cdsr_skeleton_near(score, order, 8, 0.2), 5);   /* 0.41 >= 0.40 */
+    const double none[CDSR_ORIENT_NVARIANTS] = {0};
+    assert_int_equal(cdsr_skeleton_near(none, order, 4, 0.03), 4);   /* nothing ranked */
+}
+
 /* classroom-u12's library case against itself turned by rot180: the base
  * turned the same way is the same skeleton, so it scores highest, and
  * above the base as taught (its front at the target's back). */
@@ -174,6 +188,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_skeleton_by_hand),
         cmocka_unit_test(test_order_is_stable),
+        cmocka_unit_test(test_near_ones),
         cmocka_unit_test(test_turned_copy),
         cmocka_unit_test(test_islands_front_at_the_whiteboard),
         cmocka_unit_test(test_cache_keeps_scores),

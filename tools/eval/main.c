@@ -59,6 +59,9 @@ static const char USAGE[] =
     "                      for comparison\n"
     "  --no-skeleton       rank a base's orientations by pre-score alone, not by SME on\n"
     "                      the rooms' skeletons (orient_skeleton.h), for comparison\n"
+    "  --orient-near F     SME matches whole only the orientations whose skeleton scores\n"
+    "                      within F of the best one's (0..1; default cdsr-sme's, 0.03;\n"
+    "                      1: always --orientations of them), for comparison\n"
     "  --taught-from hand|drawing  the bases' regions: the world's hand-written\n"
     "                      boundaries (default), or re-made from the annotators'\n"
     "                      drawings (cdsr-library --from-annotations; services/sme/\n"
@@ -227,7 +230,7 @@ int main(int argc, char **argv)
 {
     cdsr_heap_keep(CDSR_HEAP_KEEP_SME); /* matches one after another: heap.h */
     enum { O_SOURCE = 1, O_WORLDS, O_TARGETS, O_LIBRARY, O_JSON, O_CSV, O_MD, O_FIGURES, O_SAMPLE, O_WORST, O_SEED,
-           O_QUIET, O_HELP, O_CHECK, O_JOBS, O_CASE_OUT, O_UNTIL, O_MACFAC, O_NO_KINDS, O_NO_FALLBACKS, O_TAUGHT, O_BASES_OUT, O_ORIENT, O_NO_SKELETON };
+           O_QUIET, O_HELP, O_CHECK, O_JOBS, O_CASE_OUT, O_UNTIL, O_MACFAC, O_NO_KINDS, O_NO_FALLBACKS, O_TAUGHT, O_BASES_OUT, O_ORIENT, O_NO_SKELETON, O_NEAR };
     static const struct option longopts[] = {
         {"source", required_argument, 0, O_SOURCE},   {"worlds", required_argument, 0, O_WORLDS},
         {"targets", required_argument, 0, O_TARGETS}, {"library", required_argument, 0, O_LIBRARY},
@@ -240,6 +243,7 @@ int main(int argc, char **argv)
         {"tour-until-us", required_argument, 0, O_UNTIL}, {"macfac", no_argument, 0, O_MACFAC},
         {"no-kinds", no_argument, 0, O_NO_KINDS},         {"no-fallbacks", no_argument, 0, O_NO_FALLBACKS},
         {"orientations", required_argument, 0, O_ORIENT}, {"no-skeleton", no_argument, 0, O_NO_SKELETON},
+        {"orient-near", required_argument, 0, O_NEAR},
         {"taught-from", required_argument, 0, O_TAUGHT},  {"bases-out", required_argument, 0, O_BASES_OUT},
         {0, 0, 0, 0}};
     const char *worlds = "data/worlds", *targets_dir = NULL, *library_dir = NULL, *json = NULL, *csv = NULL,
@@ -253,6 +257,7 @@ int main(int argc, char **argv)
     bool check_chosen = false, macfac = false, no_kinds = false, no_fallbacks = false, from_drawings = false;
     int orientations = 0; /* the transfer's default */
     bool no_skeleton = false;
+    double orient_near = -1; /* the transfer's default */
     int jobs = 1;
     const char *case_out = NULL, *bases_out = NULL;
     int c;
@@ -295,6 +300,13 @@ int main(int argc, char **argv)
         case O_NO_FALLBACKS: no_fallbacks = true; break;
         case O_NO_SKELETON:
             no_skeleton = true;
+            break;
+        case O_NEAR:
+            orient_near = strtod(optarg, &end);
+            if (*end || !(orient_near >= 0 && orient_near <= 1)) {
+                fprintf(stderr, "cdsr-eval: --orient-near: expected 0 to 1, got '%s'\n", optarg);
+                return 2;
+            }
             break;
         case O_ORIENT: {
             char *end;
@@ -408,7 +420,7 @@ int main(int argc, char **argv)
     cdsr_eval_macfac_t mf;
     cdsr_eval_macfac_init(&mf);
     cdsr_eval_run_options_t opt = {bases_are_cases ? NULL : &bases, run_instance, run_progress, &ru, check_chosen, 0,
-                                   macfac ? &mf : NULL, no_kinds, no_fallbacks, orientations, no_skeleton};
+                                   macfac ? &mf : NULL, no_kinds, no_fallbacks, orientations, no_skeleton, orient_near};
     int ninst = cdsr_eval_run(tgt, &lib, &opt, &res, err, sizeof err);
     if (ninst < 0) {
         fprintf(stderr, "cdsr-eval: %s\n", err);

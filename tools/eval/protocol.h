@@ -135,6 +135,7 @@ typedef struct {
     bool no_fallbacks;                 /* transfer without the unplaced-anchor fallback */
     int orientations;                  /* of a base's 8 SME matches (skeleton, pre-score order); 0: the default */
     bool no_skeleton;                  /* rank the orientations by pre-score alone */
+    double orient_near;                /* the transfer's orient_near; < 0: its default */
 } cdsr_eval_run_options_t;
 
 /* Evaluates every instance of the built target rooms against lib, adding

@@ -170,3 +170,19 @@ void cdsr_skeleton_order(const double score[CDSR_ORIENT_NVARIANTS], int order[CD
         order[j] = v;
     }
 }
+
+int cdsr_skeleton_near(const double score[CDSR_ORIENT_NVARIANTS], const int order[CDSR_ORIENT_NVARIANTS], int max,
+                       double near)
+{
+    if (max > CDSR_ORIENT_NVARIANTS)
+        max = CDSR_ORIENT_NVARIANTS;
+    if (max < 1)
+        return 1;
+    double best = score[order[0]];
+    if (!(best > 0))
+        return max;
+    int n = 1;
+    while (n < max && score[order[n]] >= (1 - near) * best)
+        n++;
+    return n;
+}

@@ -53,5 +53,19 @@ int cdsr_skeleton_scores(const cdsr_case_t *base, const cdsr_sme_case_t *target_
 /* order[] (the 8 variants, the pre-score's best first) sorted by score,
  * best first; equal scores keep their order. */
 void cdsr_skeleton_order(const double score[CDSR_ORIENT_NVARIANTS], int order[CDSR_ORIENT_NVARIANTS]);
+/* How many of the first max (1..8) of order[] (sorted by
+ * cdsr_skeleton_order) score at least (1 - near) x the first's: at least
+ * 1, and max when the first scores 0 (nothing was ranked).
+ *
+ * Why: the whole match of an orientation costs about eight skeleton
+ * matches, and one whose skeleton matches clearly worse than the best
+ * rarely wins it. The scores of the runners-up fall off with no gap
+ * (second / best over 529 classroom, lab and meeting pairs here: median
+ * .98, a tenth below .89), so where to stop is a choice: within 3%,
+ * truth maps p .804 r .631 -> .795 / .628 and the first answer twice as
+ * fast; within 10%, .794 / .629 and a quarter faster; the rooms kept out
+ * of tuning the same all three ways (.81 / .65). */
+int cdsr_skeleton_near(const double score[CDSR_ORIENT_NVARIANTS], const int order[CDSR_ORIENT_NVARIANTS], int max,
+                       double near);
 
 #endif

@@ -221,6 +221,7 @@ static void key_options(const cdsr_transfer_options_t *opt, cdsr_transfer_option
     k->orientations = opt->orientations;
     k->orient_tries = opt->orient_tries;
     k->orient_skeleton = opt->orient_skeleton;
+    k->orient_near = opt->orient_near;
     k->retrieve_k = opt->retrieve_k;
     k->score_norm = opt->score_norm;
     k->consensus_power = opt->consensus_power;
@@ -237,7 +238,8 @@ static bool same_options(const cdsr_transfer_options_t *a, const cdsr_transfer_o
 {
     return a->choice == b->choice && a->max_mappings == b->max_mappings && a->use_strengths == b->use_strengths &&
            a->type_guard == b->type_guard && a->orientations == b->orientations &&
-           a->orient_tries == b->orient_tries && a->orient_skeleton == b->orient_skeleton && a->score_norm == b->score_norm &&
+           a->orient_tries == b->orient_tries && a->orient_skeleton == b->orient_skeleton &&
+           a->orient_near == b->orient_near && a->score_norm == b->score_norm &&
            a->consensus_power == b->consensus_power && a->consensus_own == b->consensus_own &&
            a->content_weight == b->content_weight && a->orient_content_weight == b->orient_content_weight &&
            a->kinds == b->kinds && a->kind_cost == b->kind_cost && a->fallbacks == b->fallbacks &&

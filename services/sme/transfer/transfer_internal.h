@@ -87,7 +87,8 @@ typedef struct {
 /* Plans base's variants into p (r: the base's result, variant 0's): only
  * the identity when tprof is NULL or the base has no directional facts,
  * else opt->orient_tries of them, the best by skeleton score (skeleton:
- * the 8 variants' cdsr_skeleton_scores, or NULL) and then by pre-score.
+ * the 8 variants' cdsr_skeleton_scores, or NULL; then only those within
+ * opt->orient_near of the best) and then by pre-score.
  * Their cases are fetched here, before any thread starts. */
 void cdsr_transfer_plan_base(cdsr_transfer_plan_t *p, const cdsr_library_entry_t *base,
                              const cdsr_library_region_t *region, const cdsr_orient_profile_t *tprof,

@@ -83,8 +83,9 @@ static int foreign(const cdsr_library_entry_t *base, const cdsr_library_region_t
 
 /* Only the identity when the options say so (tprof NULL) or the base has
  * no directional facts, else the opt->orient_tries best by skeleton score
- * (orient_skeleton.h; when skeleton is not NULL) and then by pre-score
- * (orient.h). r is the base's result, variant 0's. */
+ * (orient_skeleton.h; when skeleton is not NULL, only those near the best
+ * one's) and then by pre-score (orient.h). r is the base's result,
+ * variant 0's. */
 void cdsr_transfer_plan_base(cdsr_transfer_plan_t *p, const cdsr_library_entry_t *base,
                              const cdsr_library_region_t *region, const cdsr_orient_profile_t *tprof,
                              const double *skeleton, cdsr_transfer_cache_t *cache, long generation,
@@ -115,8 +116,10 @@ void cdsr_transfer_plan_base(cdsr_transfer_plan_t *p, const cdsr_library_entry_t
             return;
         }
         cdsr_orient_rank(bprof, tprof, pre, p->order);
-        if (skeleton)
+        if (skeleton) {
             cdsr_skeleton_order(skeleton, p->order);
+            ntry = cdsr_skeleton_near(skeleton, p->order, ntry, opt->orient_near);
+        }
         double mass = fmax(cdsr_orient_profile_mass(bprof), cdsr_orient_profile_mass(tprof));
         p->relevance = mass > 0 ? pre[p->order[0]] / mass : 0;
         cdsr_orient_profile_free(bprof);
