@@ -5,8 +5,13 @@ ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 BIN=${BIN:-$ROOT/build/bin}
 case $BIN in /*) ;; *) BIN=$ROOT/$BIN ;; esac
 export CDSR_BIN=$BIN
-# A port of its own, so that tests run at the same time do not hear each other.
-export LCM_DEFAULT_URL="udpm://239.255.76.67:$((20000 + RANDOM % 20000))?ttl=0&recv_buf_size=4194304"
+# A port of its own, so that tests run at the same time do not hear each
+# other: from the script's pid, which no other running test has, not from
+# $RANDOM, which gave slam_resume.sh and supervise.sh, started together, the
+# same port (28934, 2026-12-24: each heard the other's services). K (0..3)
+# numbers a test's further buses.
+cdsr_test_port() { echo $((20000 + (4 * $$ + ${1:-0}) % 20000)); }
+export LCM_DEFAULT_URL="udpm://239.255.76.67:$(cdsr_test_port 0)?ttl=0&recv_buf_size=4194304"
 export CDSR_RUN_DIR=$(mktemp -d /tmp/cdsr-itest.XXXXXX)
 # Under a sanitizer (the Makefile sets CDSR_TIME_FACTOR) every program is
 # slower: a time limit is `$(scaled S)`, and the launcher's start waits so.

@@ -8,7 +8,7 @@ PIDS=()
 trap 'for p in "${PIDS[@]}"; do kill $p 2>/dev/null; done; finish' EXIT
 WORLD=$ROOT/data/worlds/classroom-seminar6.world
 LIVE=$CDSR_RUN_DIR/live.lcmlog REPLAY=$CDSR_RUN_DIR/replay.lcmlog
-URL2="udpm://239.255.76.67:$((20000 + (RANDOM + 7) % 20000))?ttl=0&recv_buf_size=4194304"
+URL2="udpm://239.255.76.67:$(cdsr_test_port 1)?ttl=0&recv_buf_size=4194304"
 
 # One attempt: a live run recorded, then replayed; 0 when the final MAPs match.
 attempt() {

@@ -13,7 +13,7 @@ world=$root/data/worlds/classroom-rows16.world
 room=$(basename "$world" .world)
 tmp=$(mktemp -d /tmp/cdsr-e2e-XXXXXX)
 export CDSR_BIN=$BIN CDSR_RUN_DIR=$tmp/run
-export LCM_DEFAULT_URL="udpm://239.255.76.67:$((20000 + RANDOM % 20000))?ttl=0&recv_buf_size=4194304"
+export LCM_DEFAULT_URL="udpm://239.255.76.67:$((20000 + (4 * $$) % 20000))?ttl=0&recv_buf_size=4194304" # test/integration/lib.sh says why
 fails=0
 # Time limits scale under a sanitizer, as in test/integration/lib.sh.
 scaled() { awk -v s="$1" -v f="${CDSR_TIME_FACTOR:-1}" 'BEGIN { print s * f }'; }

@@ -6,7 +6,7 @@
 set -u
 BIN=${BIN:-build/bin}
 here=$(cd "$(dirname "$0")" && pwd)
-port=$((20000 + RANDOM % 20000))
+port=$((20000 + (4 * $$) % 20000)) # the pid's, as test/integration/lib.sh says why
 export LCM_DEFAULT_URL="udpm://239.255.76.67:$port?ttl=0&recv_buf_size=4194304"
 tmp=$(mktemp -d /tmp/cdsr-teach-restart-XXXXXX)
 lib=$tmp/library
