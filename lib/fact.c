@@ -117,13 +117,34 @@ int cdsr_fact_anchor(const char *expr, char *function, char *entity, size_t n)
     return 0;
 }
 
+bool cdsr_fact_name_char(char c)
+{
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.' ||
+           c == '-';
+}
+
+/* The functor of a fact, spaces and parentheses before it skipped. */
+static bool functor_is(const char *text, const char *name)
+{
+    const char *p = text;
+    while (*p == ' ' || *p == '(')
+        p++;
+    size_t n = strcspn(p, " ()\t");
+    return n == strlen(name) && strncmp(p, name, n) == 0;
+}
+
+bool cdsr_fact_is_region(const char *text)
+{
+    return functor_is(text, "regionType") || functor_is(text, "boundarySegment");
+}
+
 int cdsr_fact_name_ok(const char *s)
 {
     size_t n = strlen(s);
     if (n == 0 || n > 63 || s[0] == '.' || s[0] == '-')
         return 0;
     for (size_t i = 0; i < n; i++)
-        if (!isalnum((unsigned char)s[i]) && s[i] != '_' && s[i] != '.' && s[i] != '-')
+        if (!cdsr_fact_name_char(s[i]))
             return 0;
     return 1;
 }

@@ -6,6 +6,7 @@
 #ifndef CDSR_FACT_H
 #define CDSR_FACT_H
 
+#include <stdbool.h>
 #include <stddef.h>
 
 #define CDSR_FACT_MAX_ARGS 8
@@ -27,5 +28,11 @@ int cdsr_fact_anchor(const char *expr, char *function, char *entity, size_t n);
 /* A name usable as an entity, region type or library entry name:
  * [A-Za-z0-9_.-], 1..63 characters, not starting with '.' or '-'. */
 int cdsr_fact_name_ok(const char *s);
+/* Whether c may stand in such a name. */
+bool cdsr_fact_name_char(char c);
+/* Whether text is a region fact, (regionType ...) or (boundarySegment ...):
+ * what a taught room adds to its case, and what a target's case must not
+ * bring to its own question. */
+bool cdsr_fact_is_region(const char *text);
 
 #endif

@@ -159,12 +159,6 @@ static bool functor_is(const char *text, const char *name)
     return n == strlen(name) && strncmp(p, name, n) == 0;
 }
 
-/* Only region facts are taken apart: the room's own facts pass through
- * untouched, whatever their shape. */
-static bool is_region_fact(const char *text)
-{
-    return functor_is(text, "regionType") || functor_is(text, "boundarySegment");
-}
 
 /* Checks a region against its room: names, segment count, anchors. */
 static int check_region(const cdsr_library_region_t *r, const cdsr_case_t *room, char *err, size_t errlen)
@@ -291,7 +285,7 @@ int cdsr_library_entry_from_case(cdsr_library_entry_t *e, const char *name, cons
         }
         for (int i = 0; i < c->nfacts && rc == 0; i++) {
             const cdsr_case_fact_t *f = &c->facts[i];
-            bool region_fact = is_region_fact(f->text);
+            bool region_fact = cdsr_fact_is_region(f->text);
             cdsr_fact_parts_t parts;
             char why[256], at[32];
             if (pass == 0 && region_fact)

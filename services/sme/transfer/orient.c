@@ -5,6 +5,7 @@
 
 #include "anchor.h"
 #include "anchor_derived.h"
+#include "fact.h"
 
 static const char *const variant_names[CDSR_ORIENT_NVARIANTS] = {
     "identity", "rot90", "rot180", "rot270", "mirror", "mirror-rot90", "mirror-rot180", "mirror-rot270",
@@ -99,12 +100,6 @@ static const char *derived_name(int v, const char *name, char *buf, size_t n)
     return cdsr_anchor_derived_format(&d, buf, n) == 0 ? buf : NULL;
 }
 
-static bool name_char(char c)
-{
-    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.' ||
-           c == '-';
-}
-
 int cdsr_orient_text(int v, const char *in, char *out, size_t outlen)
 {
     size_t n = 0;
@@ -112,8 +107,8 @@ int cdsr_orient_text(int v, const char *in, char *out, size_t outlen)
         const char *s = p, *rep = NULL;
         char derived[64];
         size_t len = 1;
-        if (name_char(*p)) {
-            while (name_char(*p))
+        if (cdsr_fact_name_char(*p)) {
+            while (cdsr_fact_name_char(*p))
                 p++;
             len = (size_t)(p - s);
             char tok[64];
@@ -207,7 +202,7 @@ static const char *symbol(const char *p, char *out, size_t n)
     while (*p == ' ' || *p == '(')
         p++;
     size_t k = 0;
-    while (name_char(*p)) {
+    while (cdsr_fact_name_char(*p)) {
         if (k + 1 < n)
             out[k++] = *p;
         p++;

@@ -4,18 +4,14 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fact.h"
+
 typedef struct {
     char entity[CDSR_CASE_NAME_MAX], type[CDSR_CASE_NAME_MAX];
 } typed_t;
 
 static int by_type(const void *a, const void *b) { return strcmp(((const typed_t *)a)->type, ((const typed_t *)b)->type); }
 static int by_name(const void *a, const void *b) { return strcmp((const char *)a, (const char *)b); }
-
-static bool name_char(char ch)
-{
-    return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' || ch == '-' ||
-           ch == '.';
-}
 
 /* The entities of the types c has CDSR_SKELETON_REPEATS or more of, sorted
  * (malloc'd into *out, count *n): 0, or -1 out of memory. */
@@ -56,15 +52,15 @@ static bool names_any(const char *f, char (*names)[CDSR_CASE_NAME_MAX], int n)
     const char *p = f;
     while (*p == '(')
         p++;
-    while (name_char(*p)) /* the functor */
+    while (cdsr_fact_name_char(*p)) /* the functor */
         p++;
     while (*p) {
-        if (!name_char(*p)) {
+        if (!cdsr_fact_name_char(*p)) {
             p++;
             continue;
         }
         const char *s = p;
-        while (name_char(*p))
+        while (cdsr_fact_name_char(*p))
             p++;
         char tok[CDSR_CASE_NAME_MAX];
         size_t len = (size_t)(p - s);
@@ -78,11 +74,6 @@ static bool names_any(const char *f, char (*names)[CDSR_CASE_NAME_MAX], int n)
     return false;
 }
 
-static bool is_region_fact(const char *f)
-{
-    return strncmp(f, "(regionType ", 12) == 0 || strncmp(f, "(boundarySegment ", 17) == 0;
-}
-
 int cdsr_skeleton_make(const cdsr_case_t *c, cdsr_case_t *out)
 {
     cdsr_case_init(out);
@@ -94,7 +85,7 @@ int cdsr_skeleton_make(const cdsr_case_t *c, cdsr_case_t *out)
     int rc = 0;
     for (int i = 0; i < c->nfacts && rc == 0; i++) {
         const cdsr_case_fact_t *f = &c->facts[i];
-        if (!is_region_fact(f->text) && !names_any(f->text, rep, nrep))
+        if (!cdsr_fact_is_region(f->text) && !names_any(f->text, rep, nrep))
             rc = cdsr_case_add_fact(out, f->text, f->has_strength, f->strength);
     }
     free(rep);

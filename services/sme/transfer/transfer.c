@@ -60,11 +60,6 @@ const char *cdsr_transfer_status_name(int status)
     return status >= 0 && status <= CDSR_TRANSFER_INTERNAL_ERROR ? names[status] : "unknown-status";
 }
 
-static bool is_region_fact(const char *t)
-{
-    return strncmp(t, "(regionType ", 12) == 0 || strncmp(t, "(boundarySegment ", 17) == 0;
-}
-
 static bool mentions(const cdsr_case_t *c, const char *sym)
 {
     size_t n = strlen(sym);
@@ -86,7 +81,7 @@ int cdsr_transfer_make_target(const cdsr_case_t *target, const char *type, const
     cdsr_case_init(&t);
     strcpy(t.room, target->room);
     for (int i = 0; i < target->nfacts; i++)
-        if (!is_region_fact(target->facts[i].text) &&
+        if (!cdsr_fact_is_region(target->facts[i].text) &&
             cdsr_case_add_fact(&t, target->facts[i].text, target->facts[i].has_strength,
                                target->facts[i].strength) != 0) {
             cdsr_case_clear(&t);
@@ -194,9 +189,9 @@ static bool is_candidate(const cdsr_library_entry_t *e, void *user)
 static int by_int(const void *a, const void *b) { return (*(const int *)a > *(const int *)b) - (*(const int *)a < *(const int *)b); }
 
 /* The skeleton scores of the n bases sel[] names into score[]: the cache's
- * for this room, the others computed (on two threads) and kept. 0, or -1
- * out of memory. */
-static int rank_on_skeletons(const cdsr_library_t *lib, const int *sel, int n, const cdsr_sme_case_t *tskel,
+ * for this room, the others computed (on two threads, against the target's
+ * skeleton, made only then) and kept. 0, or -1 out of memory. */
+static int rank_on_skeletons(const cdsr_library_t *lib, const int *sel, int n, const cdsr_case_t *target,
                              const cdsr_transfer_options_t *opt, double (*score)[CDSR_ORIENT_NVARIANTS])
 {
     const cdsr_library_entry_t **todo = malloc(((size_t)n + 1) * sizeof *todo);
@@ -217,7 +212,15 @@ static int rank_on_skeletons(const cdsr_library_t *lib, const int *sel, int n, c
             at[m++] = i;
         }
     }
+    cdsr_sme_case_t *tskel = m > 0 ? cdsr_skeleton_sme_case(target) : NULL;
+    if (m > 0 && !tskel) {
+        free(todo);
+        free(at);
+        free(got);
+        return -1;
+    }
     cdsr_transfer_skeleton_scores(todo, m, tskel, opt, got);
+    cdsr_sme_case_free(tskel);
     for (int k = 0; k < m; k++) {
         memcpy(score[at[k]], got[k], sizeof got[k]);
         cdsr_transfer_keep_skeleton(opt->cache, lib->generation, opt->target_key, todo[k]->name, opt->use_strengths,
@@ -347,8 +350,9 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
     }
     /* Out of memory for the profile: the bases as taught only. */
     cdsr_orient_profile_t *tprof = opt->orientations ? cdsr_orient_profile_new(target) : NULL;
-    /* Out of memory for the skeleton: the pre-score's orientations. */
-    cdsr_sme_case_t *tskel = tprof && opt->orient_skeleton ? cdsr_skeleton_sme_case(target) : NULL;
+    /* Ranked on skeletons (orient_skeleton.h) when the options say so; out
+     * of memory for them, the pre-score's orientations. */
+    bool skeletons = tprof && opt->orient_skeleton;
     bool have = false, timed_out = false;
     int internal = 0;
     char failures[CDSR_TRANSFER_MESSAGE_MAX] = "";
@@ -369,8 +373,8 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
     bool planned = plans != NULL;
     if (planned) {
         int np = nsel < cap ? nsel : cap;
-        double(*skeleton)[CDSR_ORIENT_NVARIANTS] = tskel ? malloc((size_t)cap * sizeof *skeleton) : NULL;
-        if (skeleton && rank_on_skeletons(lib, sel, np, tskel, opt, skeleton) != 0) {
+        double(*skeleton)[CDSR_ORIENT_NVARIANTS] = skeletons ? malloc((size_t)cap * sizeof *skeleton) : NULL;
+        if (skeleton && rank_on_skeletons(lib, sel, np, target, opt, skeleton) != 0) {
             free(skeleton);
             skeleton = NULL;
         }
@@ -405,6 +409,7 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
         free(plans);
         free(plan_order);
     }
+    cdsr_sme_case_t *tskel = !planned && skeletons ? cdsr_skeleton_sme_case(target) : NULL;
     for (int i = 0; !planned && i < nsel && tried < cap; i++) {
         const cdsr_library_entry_t *e = lib->entries[sel[i]];
         const cdsr_library_region_t *region = candidate(e, type, only, opt);
