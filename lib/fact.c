@@ -123,8 +123,7 @@ bool cdsr_fact_name_char(char c)
            c == '-';
 }
 
-/* The functor of a fact, spaces and parentheses before it skipped. */
-static bool functor_is(const char *text, const char *name)
+bool cdsr_fact_functor_is(const char *text, const char *name)
 {
     const char *p = text;
     while (*p == ' ' || *p == '(')
@@ -135,7 +134,7 @@ static bool functor_is(const char *text, const char *name)
 
 bool cdsr_fact_is_region(const char *text)
 {
-    return functor_is(text, "regionType") || functor_is(text, "boundarySegment");
+    return cdsr_fact_functor_is(text, "regionType") || cdsr_fact_functor_is(text, "boundarySegment");
 }
 
 int cdsr_fact_name_ok(const char *s)

@@ -30,6 +30,9 @@ int cdsr_fact_anchor(const char *expr, char *function, char *entity, size_t n);
 int cdsr_fact_name_ok(const char *s);
 /* Whether c may stand in such a name. */
 bool cdsr_fact_name_char(char c);
+/* Whether the functor of text is name (spaces and parentheses before it
+ * skipped). */
+bool cdsr_fact_functor_is(const char *text, const char *name);
 /* Whether text is a region fact, (regionType ...) or (boundarySegment ...):
  * what a taught room adds to its case, and what a target's case must not
  * bring to its own question. */

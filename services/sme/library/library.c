@@ -149,17 +149,6 @@ static bool case_has_entity(const cdsr_case_t *c, const char *entity)
     return false;
 }
 
-/* Whether fact text's functor is name. */
-static bool functor_is(const char *text, const char *name)
-{
-    const char *p = text;
-    while (*p == ' ' || *p == '(')
-        p++;
-    size_t n = strcspn(p, " ()\t");
-    return n == strlen(name) && strncmp(p, name, n) == 0;
-}
-
-
 /* Checks a region against its room: names, segment count, anchors. */
 static int check_region(const cdsr_library_region_t *r, const cdsr_case_t *room, char *err, size_t errlen)
 {
@@ -212,7 +201,7 @@ static int alloc_regions(cdsr_library_entry_t *e, const cdsr_case_t *c)
 {
     int n = 0;
     for (int i = 0; i < c->nfacts && n < CDSR_LIBRARY_MAX_REGIONS; i++)
-        if (functor_is(c->facts[i].text, "regionType"))
+        if (cdsr_fact_functor_is(c->facts[i].text, "regionType"))
             n++;
     if (n < 1)
         n = 1;
