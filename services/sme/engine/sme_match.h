@@ -67,7 +67,9 @@ typedef struct {
     uint64_t *shash;                   /* MH -> structural fingerprint (sme_sig.c) */
     long nroots;
     /* merge state */
-    uint8_t *in_map, *kstate, *kused, *active;
+    uint8_t *in_map, *kstate, *kused;
+    int *live;                         /* kernels that may still join (build_one) */
+    int *must0, *must_k;               /* must[i]'s kernels: must_k[must0[i] .. must0[i + 1]) */
     double *isl;
     int *bpart, *tpart, *need, *freeq, *mlist;
     int nmlist, nfreeq;
@@ -86,9 +88,10 @@ int cdsr_sme_signatures(sme_ctx_t *x);
  * then x->kernels sorted best first and indexed by MH; -1 on no memory. */
 int cdsr_sme_rank_kernels(sme_ctx_t *x);
 int cdsr_sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err);
-/* Island weights (sme_rank.c) of the kernels with active[k] set (all
- * when active is NULL), into island[k]; -1 on no memory. */
-int cdsr_sme_islands(sme_ctx_t *x, const uint8_t *active, double *island);
+/* Island weights (sme_rank.c) of the kernels active[0 .. nactive), in
+ * ascending order (all when active is NULL), into island[k]; -1 on no
+ * memory. */
+int cdsr_sme_islands(sme_ctx_t *x, const int *active, int nactive, double *island);
 void cdsr_sme_merge_free(sme_ctx_t *x);
 /* Builds the result's mappings from x->gmaps (in sme_result.c). */
 int cdsr_sme_build_result(sme_ctx_t *x, cdsr_sme_result_t **out, char *err);

@@ -61,7 +61,9 @@ void cdsr_sme_merge_free(sme_ctx_t *x)
     free(x->gain);
     free(x->gained);
     free(x->heap);
-    free(x->active);
+    free(x->live);
+    free(x->must0);
+    free(x->must_k);
     free(x->isl);
     for (int i = 0; i < x->ngmaps; i++) {
         free(x->gmaps[i].mhs);
@@ -282,50 +284,80 @@ static int build_one(sme_ctx_t *x, int seed)
     if (add_kernel_to_map(x, seed) != 0 || grow(x) != 0)
         return -1;
     for (int i = 0; i < x->nmust; i++) {
-        int b = x->must[i];
-        if (x->bpart[b] >= 0)
+        if (x->bpart[x->must[i]] >= 0)
             continue;
-        for (int k = 0; k < x->nkernels; k++) {
-            if (x->kstate[k] != K_FREE || !kernel_has_base_item(x, k, b) || !kernel_live(x, k))
+        for (int j = x->must0[i]; j < x->must0[i + 1]; j++) {
+            int k = x->must_k[j];
+            if (!kernel_live(x, k))
                 continue;
             if (add_kernel_to_map(x, k) != 0 || grow(x) != 0)
                 return -1;
             break;
         }
     }
+    /* What is left to join: the live kernels, in rank order. A kernel that
+     * is not live never becomes live again, so each pass below only
+     * filters the list the last one left. */
+    int nlive = 0;
+    for (int k = 0; k < x->nkernels; k++)
+        if (kernel_live(x, k))
+            x->live[nlive++] = k;
     /* Unconnected parts: the first few new seeds come from the heaviest
      * island among the kernels still consistent with the mapping (what is
      * left of a grid after one placement is another placement, not the
      * globally best-ranked leftovers); after that, rank order. */
     for (int round = 0; round < RESEED_BY_ISLAND; round++) {
         int nact = 0;
-        for (int k = 0; k < x->nkernels; k++) {
-            x->active[k] = kernel_live(x, k);
-            if (!x->active[k])
-                continue;
-            nact++;
-        }
+        for (int i = 0; i < nlive; i++)
+            if (kernel_live(x, x->live[i]))
+                x->live[nact++] = x->live[i];
+        nlive = nact;
         if (nact < RESEED_MIN_KERNELS)
             break; /* too few left for islands to matter */
-        if (cdsr_sme_islands(x, x->active, x->isl) != 0)
+        if (cdsr_sme_islands(x, x->live, nact, x->isl) != 0)
             return -1;
-        int seed = -1;
-        for (int k = 0; k < x->nkernels; k++)
-            if (x->active[k] && (seed < 0 || x->isl[k] > x->isl[seed]))
-                seed = k;
+        int seed = x->live[0];
+        for (int i = 1; i < nact; i++)
+            if (x->isl[x->live[i]] > x->isl[seed])
+                seed = x->live[i];
         if (add_kernel_to_map(x, seed) != 0 || grow(x) != 0)
             return -1;
     }
-    for (int k = 0; k < x->nkernels; k++) {
-        if (!kernel_live(x, k))
+    for (int i = 0; i < nlive; i++) {
+        if (!kernel_live(x, x->live[i]))
             continue;
-        if (add_kernel_to_map(x, k) != 0 || grow(x) != 0)
+        if (add_kernel_to_map(x, x->live[i]) != 0 || grow(x) != 0)
             return -1;
     }
     for (int i = 0; i < x->nmust; i++)
         if (x->bpart[x->must[i]] < 0)
             return 0;
     return 1;
+}
+
+/* Kernels holding each must-map base item, ascending: must_k[must0[i] ..
+ * must0[i + 1]) for must[i]. */
+static int index_must(sme_ctx_t *x)
+{
+    x->must0 = calloc((size_t)x->nmust + 1, sizeof *x->must0);
+    if (!x->must0)
+        return -1;
+    for (int pass = 0; pass < 2; pass++) {
+        int n = 0;
+        for (int i = 0; i < x->nmust; i++) {
+            x->must0[i] = n;
+            for (int k = 0; k < x->nkernels; k++)
+                if (kernel_has_base_item(x, k, x->must[i])) {
+                    if (pass)
+                        x->must_k[n] = k;
+                    n++;
+                }
+        }
+        x->must0[x->nmust] = n;
+        if (!pass && !(x->must_k = malloc(((size_t)n + 1) * sizeof *x->must_k)))
+            return -1;
+    }
+    return 0;
 }
 
 /* Scores the current mapping (trickle-down among its own MHs) and keeps it
@@ -477,10 +509,10 @@ int cdsr_sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
     x->gained = malloc(nm * sizeof *x->gained);
     x->ngained = 0;
     x->gmaps = calloc((size_t)attempts + 1, sizeof *x->gmaps);
-    x->active = malloc(nk);
+    x->live = malloc(nk * sizeof *x->live);
     x->isl = malloc(nk * sizeof *x->isl);
     if (!x->in_map || !x->kstate || !x->kused || !x->bpart || !x->tpart || !x->need || !x->freeq || !x->mlist ||
-        !x->gain || !x->gained || !x->gmaps || !x->active || !x->isl)
+        !x->gain || !x->gained || !x->gmaps || !x->live || !x->isl || index_must(x) != 0)
         return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     /* Seeds: the best kernels not yet in an earlier mapping; with must-map
      * items, also the best unused kernels that hold them. The search tries
@@ -501,16 +533,21 @@ int cdsr_sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
             continue;
         }
         int seed = -1;
-        for (int k = 0; k < x->nkernels && seed < 0; k++) {
-            if (x->kused[k])
-                continue;
-            if (by_must) {
-                for (int i = 0; i < x->nmust && seed < 0; i++)
-                    if (kernel_has_base_item(x, k, x->must[i]))
+        if (by_must) {
+            for (int i = 0; i < x->nmust; i++)
+                for (int j = x->must0[i]; j < x->must0[i + 1]; j++) {
+                    int k = x->must_k[j];
+                    if (seed >= 0 && k >= seed)
+                        break;
+                    if (!x->kused[k]) {
                         seed = k;
-            } else {
-                seed = k;
-            }
+                        break;
+                    }
+                }
+        } else {
+            for (int k = 0; k < x->nkernels && seed < 0; k++)
+                if (!x->kused[k])
+                    seed = k;
         }
         if (seed < 0) {
             if (by_must)

@@ -358,7 +358,7 @@ static int islands_scratch(sme_ctx_t *x)
     return 0;
 }
 
-int cdsr_sme_islands(sme_ctx_t *x, const uint8_t *active, double *island)
+int cdsr_sme_islands(sme_ctx_t *x, const int *active, int nactive, double *island)
 {
     if (islands_scratch(x) != 0)
         return -1;
@@ -366,11 +366,11 @@ int cdsr_sme_islands(sme_ctx_t *x, const uint8_t *active, double *island)
     int *list = x->isl_list, *parent = x->isl_parent, *rep = x->isl_rep;
     double *wt = x->isl_wt, *wb = x->isl_wb, *best = x->isl_best;
     uint64_t *keys = x->isl_keys;
-    for (int k = 0; k < n; k++)
-        if (!active || active[k]) {
-            list[nact++] = k;
-            parent[k] = k;
-        }
+    for (int i = 0; i < (active ? nactive : n); i++) {
+        int k = active ? active[i] : i;
+        list[nact++] = k;
+        parent[k] = k;
+    }
     /* kernels that share a non-hub MH below their roots join; rep[m] is
      * the first such kernel seen for MH m */
     for (int i = 0; i < nact; i++) {
@@ -479,7 +479,7 @@ static int find_islands(sme_ctx_t *x)
     }
     free(bseen);
     free(tseen);
-    if (cdsr_sme_islands(x, NULL, w) != 0) {
+    if (cdsr_sme_islands(x, NULL, 0, w) != 0) {
         free(w);
         return -1;
     }
