@@ -456,6 +456,69 @@ static void test_pragmatic_excluded(void **state)
     cdsr_sme_case_free(t);
 }
 
+/* try_map: the merge seeds and fills for the items as must_map does, but
+ * a mapping that leaves one out is still returned, and a name the base
+ * lacks is no error. */
+static void test_try_map(void **state)
+{
+    (void)state;
+    cdsr_sme_case_t *b = parse(PRAG_BASE), *t = parse(PRAG_TARGET);
+    cdsr_sme_options_t o;
+    cdsr_sme_options_default(&o);
+    o.cutoff = 0;
+    const char *try[] = {"A", "Nowhere"};
+    o.try_map = try;
+    o.ntry_map = 2;
+    cdsr_sme_result_t *r = match(b, t, &o);
+    /* the best is still B -> P (must_map A keeps only the A mapping, 0.0085) */
+    assert_int_equal(cdsr_sme_result_nmappings(r), 2);
+    assert_string_equal(cdsr_sme_mapping_target_of(cdsr_sme_result_mapping(r, 0), "B"), "P");
+    assert_float_equal(cdsr_sme_mapping_score(cdsr_sme_result_mapping(r, 0)), 0.0085 + 2 * 0.0045, 1e-12);
+    assert_string_equal(cdsr_sme_mapping_target_of(cdsr_sme_result_mapping(r, 1), "A"), "P");
+    assert_float_equal(cdsr_sme_mapping_score(cdsr_sme_result_mapping(r, 1)), 0.0085, 1e-12);
+    cdsr_sme_result_free(r);
+    /* an entity that cannot map: the mapping without it (must_map: none) */
+    cdsr_sme_case_t *b2 = parse("(on A X)\n(under Z A)\n");
+    const char *try2[] = {"Z"};
+    o.try_map = try2;
+    o.ntry_map = 1;
+    r = match(b2, t, &o);
+    assert_int_equal(cdsr_sme_result_nmappings(r), 1);
+    assert_string_equal(cdsr_sme_mapping_target_of(cdsr_sme_result_mapping(r, 0), "A"), "P");
+    assert_null(cdsr_sme_mapping_target_of(cdsr_sme_result_mapping(r, 0), "Z"));
+    cdsr_sme_result_free(r);
+    cdsr_sme_case_free(b2);
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+}
+
+/* infer_only: the candidate inferences of one functor's facts only. */
+static void test_infer_only(void **state)
+{
+    (void)state;
+    cdsr_sme_case_t *b = parse("(on A X)\n(near A X)\n(red A)\n"), *t = parse("(on P Q)\n");
+    static const struct {
+        const char *only;
+        int n;
+        const char *first;
+    } cases[] = {{NULL, 2, "(near P Q)"}, {"near", 1, "(near P Q)"}, {"red", 1, "(red P)"}, {"under", 0, NULL}};
+    for (size_t c = 0; c < sizeof cases / sizeof *cases; c++) {
+        cdsr_sme_options_t o;
+        cdsr_sme_options_default(&o);
+        o.infer_only = cases[c].only;
+        cdsr_sme_result_t *r = match(b, t, &o);
+        const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(r, 0);
+        assert_non_null(m);
+        assert_string_equal(cdsr_sme_mapping_target_of(m, "A"), "P");
+        assert_int_equal(cdsr_sme_mapping_ninferences(m), cases[c].n);
+        if (cases[c].first)
+            assert_string_equal(cdsr_sme_mapping_inference(m, 0)->text, cases[c].first);
+        cdsr_sme_result_free(r);
+    }
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+}
+
 /* A constraint naming an item missing from its case is an error. */
 static void test_pragmatic_missing_item(void **state)
 {
@@ -1458,6 +1521,8 @@ int main(void)
         cmocka_unit_test(test_water_heat),
         cmocka_unit_test(test_solar_rutherford),
         cmocka_unit_test(test_pragmatic_must_map),
+        cmocka_unit_test(test_try_map),
+        cmocka_unit_test(test_infer_only),
         cmocka_unit_test(test_pragmatic_excluded),
         cmocka_unit_test(test_pragmatic_missing_item),
         cmocka_unit_test(test_strengths),

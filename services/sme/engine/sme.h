@@ -167,6 +167,15 @@ typedef struct {
     const cdsr_sme_pair_t *required;  int nrequired;
     const cdsr_sme_pair_t *excluded;  int nexcluded;
     const char *const *must_map;      int nmust_map;   /* base entities that must correspond */
+    /* Base entities the merge tries to map as it does must_map's (seeds
+     * and fills), without rejecting a mapping that leaves one out; names
+     * not in the base case are ignored. One match then serves several
+     * askers, each wanting some of them (transfer_shared.c). */
+    const char *const *try_map;       int ntry_map;
+    /* Candidate inferences only of base facts with this functor; NULL:
+     * of every fact. A caller that reads one kind of inference need not
+     * have the others made and kept. */
+    const char *infer_only;
 } cdsr_sme_options_t;
 
 void cdsr_sme_options_default(cdsr_sme_options_t *o);

@@ -553,7 +553,7 @@ static int setup_constraints(sme_ctx_t *x, char *err)
         return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     memset(x->req_t_of_b, 0xff, ((size_t)x->base->nitems + 1) * sizeof(int));
     memset(x->req_b_of_t, 0xff, ((size_t)x->target->nitems + 1) * sizeof(int));
-    x->must = malloc(((size_t)o->nmust_map + o->nrequired + 1) * sizeof *x->must);
+    x->must = malloc(((size_t)o->nmust_map + o->nrequired + o->ntry_map + 1) * sizeof *x->must);
     x->excl_cap = 16;
     while (x->excl_cap < 2 * (size_t)o->nexcluded + 2)
         x->excl_cap *= 2;
@@ -596,6 +596,17 @@ static int setup_constraints(sme_ctx_t *x, char *err)
             return b;
         x->must[x->nmust++] = b;
     }
+    x->nmust_hard = x->nmust;
+    x->infer_fn = -1;
+    if (o->infer_only) {
+        int f = cdsr_sme_case_find_functor(x->base, o->infer_only);
+        x->infer_fn = f >= 0 ? f : -2; /* a functor the base lacks: no inference */
+    }
+    for (int i = 0; i < o->ntry_map; i++) {
+        int b = o->try_map[i] ? cdsr_sme_case_find_item(x->base, o->try_map[i]) : -1;
+        if (b >= 0)
+            x->must[x->nmust++] = b;
+    }
     return 0;
 }
 
@@ -611,10 +622,10 @@ static int check_options(const cdsr_sme_options_t *o, char *err)
         return cdsr_sme_errf(err, CDSR_SME_EARG, "local scores must be finite and >= 0");
     if (!(o->max_score >= 0 && isfinite(o->max_score)))
         return cdsr_sme_errf(err, CDSR_SME_EARG, "max_score %g must be finite and >= 0", o->max_score);
-    if (o->nrequired < 0 || o->nexcluded < 0 || o->nmust_map < 0 || (o->nrequired && !o->required) ||
-        (o->nexcluded && !o->excluded) || (o->nmust_map && !o->must_map))
+    if (o->nrequired < 0 || o->nexcluded < 0 || o->nmust_map < 0 || o->ntry_map < 0 || (o->nrequired && !o->required) ||
+        (o->nexcluded && !o->excluded) || (o->nmust_map && !o->must_map) || (o->ntry_map && !o->try_map))
         return cdsr_sme_errf(err, CDSR_SME_EARG, "constraint arrays and counts disagree");
-    if (o->nrequired > CDSR_SME_MAX_ITEMS || o->nexcluded > CDSR_SME_MAX_ITEMS || o->nmust_map > CDSR_SME_MAX_ITEMS)
+    if (o->nrequired > CDSR_SME_MAX_ITEMS || o->nexcluded > CDSR_SME_MAX_ITEMS || o->nmust_map > CDSR_SME_MAX_ITEMS || o->ntry_map > CDSR_SME_MAX_ITEMS)
         return cdsr_sme_errf(err, CDSR_SME_ELIMIT, "more than %d constraints", CDSR_SME_MAX_ITEMS);
     return 0;
 }

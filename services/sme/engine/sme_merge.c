@@ -256,15 +256,6 @@ static int grow(sme_ctx_t *x)
     }
 }
 
-static bool kernel_has_base_item(const sme_ctx_t *x, int k, int b)
-{
-    const sme_kernel_t *K = &x->kernels[k];
-    for (int i = 0; i < K->n; i++)
-        if (x->mhs[x->kmhs[K->m0 + i]].b == b)
-            return true;
-    return false;
-}
-
 /* Adds the seed, grows, satisfies must-map items where it can, then fills
  * in every remaining consistent kernel. Returns 1 when the mapping meets
  * every constraint, 0 when it does not, -1 on no memory. */
@@ -329,34 +320,59 @@ static int build_one(sme_ctx_t *x, int seed)
         if (add_kernel_to_map(x, x->live[i]) != 0 || grow(x) != 0)
             return -1;
     }
-    for (int i = 0; i < x->nmust; i++)
+    for (int i = 0; i < x->nmust_hard; i++)
         if (x->bpart[x->must[i]] < 0)
             return 0;
     return 1;
 }
 
 /* Kernels holding each must-map base item, ascending: must_k[must0[i] ..
- * must0[i + 1]) for must[i]. */
+ * must0[i + 1]) for must[i]. One pass over the kernels, counting, then one
+ * filling. */
 static int index_must(sme_ctx_t *x)
 {
-    x->must0 = calloc((size_t)x->nmust + 1, sizeof *x->must0);
+    x->must0 = calloc((size_t)x->nmust + 2, sizeof *x->must0);
     if (!x->must0)
         return -1;
+    if (x->nmust == 0)
+        return 0;
+    int *slot = malloc(((size_t)x->base->nitems + 1) * sizeof *slot);
+    if (!slot)
+        return -1;
+    for (int b = 0; b < x->base->nitems; b++)
+        slot[b] = -1;
+    for (int i = x->nmust - 1; i >= 0; i--)
+        slot[x->must[i]] = i; /* an item named twice: its first place */
+    int *fill = NULL;
     for (int pass = 0; pass < 2; pass++) {
-        int n = 0;
-        for (int i = 0; i < x->nmust; i++) {
-            x->must0[i] = n;
-            for (int k = 0; k < x->nkernels; k++)
-                if (kernel_has_base_item(x, k, x->must[i])) {
-                    if (pass)
-                        x->must_k[n] = k;
-                    n++;
-                }
+        for (int k = 0; k < x->nkernels; k++) {
+            const sme_kernel_t *K = &x->kernels[k];
+            for (int q = 0; q < K->n; q++) {
+                int i = slot[x->mhs[x->kmhs[K->m0 + q]].b];
+                if (i < 0)
+                    continue;
+                /* a kernel holds an item in one MH at most: one-to-one */
+                if (pass)
+                    x->must_k[fill[i]++] = k;
+                else
+                    x->must0[i + 1]++;
+            }
         }
-        x->must0[x->nmust] = n;
-        if (!pass && !(x->must_k = malloc(((size_t)n + 1) * sizeof *x->must_k)))
+        if (pass)
+            break;
+        for (int i = 0; i < x->nmust; i++)
+            x->must0[i + 1] += x->must0[i];
+        x->must_k = malloc(((size_t)x->must0[x->nmust] + 1) * sizeof *x->must_k);
+        fill = malloc(((size_t)x->nmust + 1) * sizeof *fill);
+        if (!x->must_k || !fill) {
+            free(fill);
+            free(slot);
             return -1;
+        }
+        memcpy(fill, x->must0, (size_t)x->nmust * sizeof *fill);
     }
+    free(fill);
+    free(slot);
     return 0;
 }
 

@@ -196,6 +196,17 @@ static bool grounded(const sme_ctx_t *x, int b)
     return false;
 }
 
+/* Is base fact item b a candidate inference of the mapping in x->bpart
+ * (and of the functor asked for)? */
+static bool inferred(const sme_ctx_t *x, int b)
+{
+    if (x->base_npar[b] != 0 || x->bpart[b] >= 0)
+        return false;
+    if (x->infer_fn != -1 && (x->base->items[b].type != ITEM_EXPR || x->base->items[b].fn != x->infer_fn))
+        return false;
+    return grounded(x, b);
+}
+
 static int build_mapping(builder_t *B, const sme_gmap_t *g, cdsr_sme_mapping_t *out)
 {
     sme_ctx_t *x = B->x;
@@ -235,7 +246,7 @@ static int build_mapping(builder_t *B, const sme_gmap_t *g, cdsr_sme_mapping_t *
     int n = 0;
     for (int f = 0; f < C->nfacts; f++) {
         int b = C->facts[f];
-        if (x->base_npar[b] == 0 && x->bpart[b] < 0 && grounded(x, b))
+        if (inferred(x, b))
             n++;
     }
     d->infs = cdsr_sme_arena_alloc(&B->r->arena, ((size_t)n + 1) * sizeof *d->infs);
@@ -244,7 +255,7 @@ static int build_mapping(builder_t *B, const sme_gmap_t *g, cdsr_sme_mapping_t *
         return -1;
     for (int f = 0; f < C->nfacts; f++) {
         int b = C->facts[f];
-        if (x->base_npar[b] != 0 || x->bpart[b] >= 0 || !grounded(x, b))
+        if (!inferred(x, b))
             continue;
         cdsr_sme_inference_t *inf = &d->infs[d->ninfs];
         cdsr_sme_term_t *t = &terms[d->ninfs];
