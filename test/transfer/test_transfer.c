@@ -159,19 +159,29 @@ static const char *gap_region[] = {
     NULL,
 };
 
-static void gap_entry(cdsr_library_entry_t *e, const char *name)
+/* Figure 3's base room (its facts but the region, Desk1 and Desk2's
+ * boxes) taught the regions' facts: each of regions[] is a NULL-ended list,
+ * regions itself NULL-ended. */
+static void fig3_entry(cdsr_library_entry_t *e, const char *name, const char **const *regions)
 {
     cdsr_case_t b;
     cdsr_case_init(&b);
     strcpy(b.room, "Room3");
     for (int i = 0; i < 4; i++)
         cdsr_case_add_fact(&b, fig3_base[i], false, 0);
-    add_facts(&b, gap_region);
+    for (int k = 0; regions[k]; k++)
+        add_facts(&b, regions[k]);
     box_anchors(&b, "Desk1", 3, 1, 4, 2);
     box_anchors(&b, "Desk2", 1, 1, 2, 2);
     char err[CDSR_LIBRARY_ERROR_MAX];
     assert_int_equal(cdsr_library_entry_from_case(e, name, &b, err, sizeof err), 0);
     cdsr_case_clear(&b);
+}
+
+static void gap_entry(cdsr_library_entry_t *e, const char *name)
+{
+    const char **const regions[] = {gap_region, NULL};
+    fig3_entry(e, name, regions);
 }
 
 static void test_figure3_closed_region(void **state)
@@ -197,7 +207,7 @@ static void test_figure3_closed_region(void **state)
     assert_int_equal(r->mapping_rank, 0);
     assert_true(r->score > 0);
     assert_int_equal(r->ninferences, 4);
-    assert_true(r->ncorrespondences >= 5); /* 2 facts + the regionType, 3 entities */
+    assert_int_equal(r->ncorrespondences, 4); /* 2 facts, 2 desks: the target says nothing of the region */
     assert_true(r->clipped);
     /* A lower room clips it. */
     cdsr_case_clear(&target);
@@ -259,18 +269,9 @@ static void test_fallback_carries_derived_anchors(void **state)
         "(boundarySegment CDSR1 (XMinYFewestOut50CmFn Desk1) (XMinYMostOut50CmFn Desk1))",
         NULL,
     };
-    cdsr_case_t b;
-    cdsr_case_init(&b);
-    strcpy(b.room, "Room3");
-    for (int i = 0; i < 4; i++)
-        cdsr_case_add_fact(&b, fig3_base[i], false, 0);
-    add_facts(&b, margin_region);
-    box_anchors(&b, "Desk1", 3, 1, 4, 2);
-    box_anchors(&b, "Desk2", 1, 1, 2, 2);
     cdsr_library_entry_t e;
-    char err[CDSR_LIBRARY_ERROR_MAX];
-    assert_int_equal(cdsr_library_entry_from_case(&e, "margin", &b, err, sizeof err), 0);
-    cdsr_case_clear(&b);
+    const char **const regions[] = {margin_region, NULL};
+    fig3_entry(&e, "margin", regions);
     cdsr_case_t target;
     cdsr_case_init(&target);
     strcpy(target.room, "Room7");
@@ -432,16 +433,17 @@ static void test_choice_by_score(void **state)
     assert_true(r->score > r2->score);
     assert_float_equal(r->score, r->sme_score, 0);
     /* By default the score is divided by the larger case's facts: the
-     * target's 4 (3 + the query's regionType), c-more-desks's 10 (5 + 5
-     * region facts), a-chairs's 5. a-chairs maps half of c-more-desks's
-     * raw score with half its facts: a tie, which goes to library order. */
+     * target's 3, c-more-desks's 10 (5 + 5 region facts), a-chairs's 5.
+     * Each mapped fact scores s and gives each of its two desks 8 s: c
+     * maps 3 facts, 3 s + 2 x 24 s = 51 s; a-chairs one, s + 2 x 8 s =
+     * 17 s, a third of it with half the facts: c-more-desks wins. */
     double raw_c = r->sme_score;
-    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", "c-more-desks", NULL, r2), CDSR_TRANSFER_OK);
-    assert_float_equal(r2->score, raw_c / 10, 1e-12);
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", "a-chairs", NULL, r2), CDSR_TRANSFER_OK);
+    assert_float_equal(r2->score, r2->sme_score / 5, 1e-12);
+    assert_float_equal(r2->sme_score, raw_c / 3, 1e-12);
     assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, NULL, r), CDSR_TRANSFER_OK);
-    assert_string_equal(r->base_room, "a-chairs");
-    assert_float_equal(r->score, r->sme_score / 5, 1e-12);
-    assert_float_equal(r->sme_score, raw_c / 2, 1e-12);
+    assert_string_equal(r->base_room, "c-more-desks");
+    assert_float_equal(r->score, raw_c / 10, 1e-12);
     assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", "b-desks", &o, r2), CDSR_TRANSFER_OK);
     o.score_norm = CDSR_TRANSFER_NORM_RAW;
     o.choice = CDSR_TRANSFER_CHOOSE_FIRST;
@@ -601,6 +603,80 @@ static void test_cache_budget(void **state)
     cdsr_transfer_cache_free(o.cache);
     free(r);
     free(r0);
+    cdsr_case_clear(&target);
+    cdsr_library_free(&lib);
+}
+
+/* A base taught two region types, Front on the gap between its desks and
+ * Back on Desk2's box: one match per orientation serves both. The second
+ * type's query makes no match of its own (the cache holds the same
+ * matches, none added), and answers as a query without any cache does:
+ * Desk2 -> Desk12, the box (1,1)-(2,2). */
+static void test_cache_one_match_per_room(void **state)
+{
+    (void)state;
+    static const char *back[] = {
+        "(regionType CDSR2 BackRegion)",
+        "(boundarySegment CDSR2 (XMinYMostFn Desk2) (XMaxYMostFn Desk2))",
+        "(boundarySegment CDSR2 (XMaxYMostFn Desk2) (XMaxYFewestFn Desk2))",
+        "(boundarySegment CDSR2 (XMaxYFewestFn Desk2) (XMinYFewestFn Desk2))",
+        "(boundarySegment CDSR2 (XMinYFewestFn Desk2) (XMinYMostFn Desk2))",
+        NULL,
+    };
+    cdsr_library_t lib;
+    cdsr_library_init(&lib);
+    strcpy(lib.dir, "(in memory)");
+    cdsr_library_entry_t *e = calloc(1, sizeof *e);
+    const char **const regions[] = {gap_region, back, NULL};
+    fig3_entry(e, "two-types", regions);
+    lib.entries = calloc(1, sizeof *lib.entries);
+    lib.entries[0] = e;
+    lib.nentries = 1;
+    cdsr_case_t target;
+    fig3_target_case(&target, 3);
+    cdsr_transfer_options_t o;
+    cdsr_transfer_options_default(&o);
+    o.cache = cdsr_transfer_cache_new();
+    o.target_key = 1;
+    cdsr_transfer_result_t *r = malloc(sizeof *r), *alone = malloc(sizeof *alone);
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_OK);
+    assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 1.0, 1e-9);
+    const cdsr_sme_result_t *made[CDSR_ORIENT_NVARIANTS];
+    int nmade = 0;
+    for (int v = 0; v < CDSR_ORIENT_NVARIANTS; v++) {
+        made[v] = cdsr_transfer_cached_match(o.cache, lib.generation, 1, "two-types", v, &o);
+        nmade += made[v] != NULL;
+    }
+    assert_true(nmade >= 1);
+    assert_non_null(made[r->orientation]);
+    assert_int_equal(cdsr_transfer_cache_matches_made(o.cache), nmade);
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "BackRegion", NULL, &o, r), CDSR_TRANSFER_OK);
+    assert_int_equal(cdsr_transfer_cache_matches_made(o.cache), nmade);
+    for (int v = 0; v < CDSR_ORIENT_NVARIANTS; v++)
+        assert_ptr_equal(cdsr_transfer_cached_match(o.cache, lib.generation, 1, "two-types", v, &o), made[v]);
+    cdsr_transfer_options_t none;
+    cdsr_transfer_options_default(&none);
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "BackRegion", NULL, &none, alone), CDSR_TRANSFER_OK);
+    assert_float_equal(r->score, alone->score, 0);
+    assert_int_equal(r->orientation, alone->orientation);
+    assert_int_equal(r->polygon.n, 4);
+    assert_int_equal(r->polygon.n, alone->polygon.n);
+    for (int i = 0; i < r->polygon.n; i++) {
+        assert_float_equal(r->polygon.v[i].x, alone->polygon.v[i].x, 0);
+        assert_float_equal(r->polygon.v[i].y, alone->polygon.v[i].y, 0);
+        assert_true(r->polygon.v[i].x >= 1 - 1e-9 && r->polygon.v[i].x <= 2 + 1e-9);
+        assert_true(r->polygon.v[i].y >= 1 - 1e-9 && r->polygon.v[i].y <= 2 + 1e-9);
+    }
+    assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 1.0, 1e-9);
+    /* another room: its own matches */
+    o.target_key = 2;
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "BackRegion", NULL, &o, r), CDSR_TRANSFER_OK);
+    assert_int_equal(cdsr_transfer_cache_matches_made(o.cache), 2 * nmade);
+    for (int v = 0; v < CDSR_ORIENT_NVARIANTS; v++)
+        assert_null(cdsr_transfer_cached_match(o.cache, lib.generation, 1, "two-types", v, &o));
+    cdsr_transfer_cache_free(o.cache);
+    free(r);
+    free(alone);
     cdsr_case_clear(&target);
     cdsr_library_free(&lib);
 }
@@ -886,6 +962,7 @@ int main(void)
         cmocka_unit_test(test_choice_by_score),
         cmocka_unit_test(test_error_statuses),
         cmocka_unit_test(test_cache),
+        cmocka_unit_test(test_cache_one_match_per_room),
         cmocka_unit_test(test_cache_budget),
         cmocka_unit_test(test_type_guard),
         cmocka_unit_test(test_kinds),

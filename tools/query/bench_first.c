@@ -6,8 +6,11 @@
  *             copies are never its own base, as in the evaluation) is sent R's
  *             case (QSR_CASE: the room as perceived from its true geometry,
  *             the library entry without its regions) and asked for every
- *             region type R was taught: each is a first query (nothing of
- *             it cached). Then the last one again (the cached repeat),
+ *             region type R was taught: each is a first query (its answer
+ *             not cached), and the first of them the room's first
+ *             (query_room_first_*: none of R's matches made yet; the
+ *             others read their regions off the matches it made). Then the
+ *             last one again (the cached repeat),
  *             interleaved with bare PING/PONG round trips on the same bus.
  *   1000      one cdsr-sme with the 1,000-room library (make gen-libraries)
  *             asked the same about the first rooms of the dataset; its peak
@@ -106,8 +109,10 @@ static void stop(pid_t pid)
 }
 
 /* Sends room e as the current room and asks each of its region types
- * once, first answers into first[]; 0, or -1 when one failed. */
-static int ask_room(bus_t *b, const cdsr_library_entry_t *e, int64_t *first, int *nfirst)
+ * once, first answers into first[], the room's first one (its first
+ * region type: nothing of the room matched yet) also into room[]; 0, or
+ * -1 when one failed. */
+static int ask_room(bus_t *b, const cdsr_library_entry_t *e, int64_t *first, int *nfirst, int64_t *room, int *nroom)
 {
     cdsr_qsr_case_t tm;
     char err[CDSR_CASE_ERROR_MAX];
@@ -128,6 +133,8 @@ static int ask_room(bus_t *b, const cdsr_library_entry_t *e, int64_t *first, int
                 return -1;
             continue;
         }
+        if (k == 0 && *nroom < MAX_SAMPLES)
+            room[(*nroom)++] = us;
         first[(*nfirst)++] = us;
     }
     return 0;
@@ -199,8 +206,8 @@ int main(int argc, char **argv)
     }
     lcm_subscribe(b.l, "REGION_RESULT", cdsr_bench_on_result, &b.w);
     lcm_subscribe(b.l, "PONG", cdsr_bench_on_pong, &b.w);
-    static int64_t first[MAX_SAMPLES], rep[MAX_SAMPLES], pings[MAX_SAMPLES];
-    int nfirst = 0, nrep = 0, nping = 0;
+    static int64_t first[MAX_SAMPLES], room[MAX_SAMPLES], rep[MAX_SAMPLES], pings[MAX_SAMPLES];
+    int nfirst = 0, nroom = 0, nrep = 0, nping = 0;
     for (int i = 0; i < lib.nentries; i++) {
         const cdsr_library_entry_t *e = lib.entries[i];
         pid_t pid = start_sme(&b, sme, data, e->name);
@@ -208,7 +215,7 @@ int main(int argc, char **argv)
             fprintf(stderr, "cdsr-bench-first: cdsr-sme (%s) did not come up on %s\n", sme, url);
             goto out;
         }
-        int rc = ask_room(&b, e, first, &nfirst);
+        int rc = ask_room(&b, e, first, &nfirst, room, &nroom);
         for (int k = 0; rc == 0 && e->nregions > 0 && k < REPEATS && nrep < MAX_SAMPLES; k++) {
             int st;
             int64_t p = ping(&b), q = ask(&b, e->regions[e->nregions - 1].type, 1000000, &st);
@@ -225,6 +232,9 @@ int main(int argc, char **argv)
         printf("query_first_ms_p50 %.1f ms\n", cdsr_bench_pct(first, nfirst, 0.5) / 1000);
         printf("query_first_ms_p99 %.1f ms\n", cdsr_bench_pct(first, nfirst, 0.99) / 1000);
         printf("query_first_n %d instances\n", nfirst);
+        printf("query_room_first_ms_p50 %.1f ms\n", cdsr_bench_pct(room, nroom, 0.5) / 1000);
+        printf("query_room_first_ms_p99 %.1f ms\n", cdsr_bench_pct(room, nroom, 0.99) / 1000);
+        printf("query_room_first_n %d rooms\n", nroom);
     }
     if (nrep > 0 && nping > 0) {
         double r50 = cdsr_bench_pct(rep, nrep, 0.5), l50 = cdsr_bench_pct(pings, nping, 0.5);
@@ -280,16 +290,18 @@ int main(int argc, char **argv)
         fprintf(stderr, "cdsr-bench-first: cdsr-sme did not come up with %s\n", big);
         goto out;
     }
-    static int64_t first1000[MAX_SAMPLES];
-    int n1000 = 0, rc = 0;
+    static int64_t first1000[MAX_SAMPLES], room1000[MAX_SAMPLES];
+    int n1000 = 0, nroom1000 = 0, rc = 0;
     for (int i = 0; i < lib.nentries && i < ROOMS_1000 && rc == 0; i++)
-        rc = ask_room(&b, lib.entries[i], first1000, &n1000);
+        rc = ask_room(&b, lib.entries[i], first1000, &n1000, room1000, &nroom1000);
     long kb = peak_rss_kb(pid);
     stop(pid);
     if (rc != 0)
         goto out;
     if (n1000 > 0)
         printf("query_first_ms_p50_1000 %.1f ms\n", cdsr_bench_pct(first1000, n1000, 0.5) / 1000);
+    if (nroom1000 > 0)
+        printf("query_room_first_ms_p50_1000 %.1f ms\n", cdsr_bench_pct(room1000, nroom1000, 0.5) / 1000);
     if (kb > 0)
         printf("sme_peak_rss_mb_1000 %.1f MB\n", kb / 1024.0);
     status = 0;

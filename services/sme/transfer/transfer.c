@@ -60,22 +60,13 @@ const char *cdsr_transfer_status_name(int status)
     return status >= 0 && status <= CDSR_TRANSFER_INTERNAL_ERROR ? names[status] : "unknown-status";
 }
 
-static bool mentions(const cdsr_case_t *c, const char *sym)
-{
-    size_t n = strlen(sym);
-    for (int i = 0; i < c->nfacts; i++)
-        for (const char *p = strstr(c->facts[i].text, sym); p; p = strstr(p + 1, sym)) {
-            char b = p > c->facts[i].text ? p[-1] : ' ', a = p[n];
-            if ((b == ' ' || b == '(') && (a == ' ' || a == ')'))
-                return true;
-        }
-    return false;
-}
-
 /* The target as SME sees it: its facts without any region facts of its
- * own, plus (regionType <fresh> type). */
-int cdsr_transfer_make_target(const cdsr_case_t *target, const char *type, const cdsr_world_types_t *kinds,
-                              cdsr_sme_case_t **out, char *err)
+ * own. It says nothing of the region asked for: one match with a base
+ * serves every region type the base was taught (transfer_variant.c), and
+ * a (regionType <fresh> TYPE) fact would only add the same kernel to
+ * every mapping. */
+int cdsr_transfer_make_target(const cdsr_case_t *target, const cdsr_world_types_t *kinds, cdsr_sme_case_t **out,
+                              char *err)
 {
     cdsr_case_t t;
     cdsr_case_init(&t);
@@ -88,25 +79,13 @@ int cdsr_transfer_make_target(const cdsr_case_t *target, const char *type, const
             snprintf(err, CDSR_SME_ERROR_MAX, "target: too many facts");
             return CDSR_SME_ELIMIT;
         }
-    if (cdsr_transfer_add_kind_facts(kinds, NULL, &t) != 0) {
+    if (cdsr_transfer_add_kind_facts(kinds, NULL, 0, &t) != 0) {
         cdsr_case_clear(&t);
         snprintf(err, CDSR_SME_ERROR_MAX, "target: too many facts");
         return CDSR_SME_ELIMIT;
     }
-    char fresh[64] = "QueryRegion";
-    for (int k = 2; mentions(&t, fresh); k++)
-        snprintf(fresh, sizeof fresh, "QueryRegion%d", k);
     int rc = cdsr_sme_case_from_case(&t, "target", NULL, out, err);
     cdsr_case_clear(&t);
-    if (rc != 0)
-        return rc;
-    char fact[CDSR_CASE_FACT_MAX];
-    snprintf(fact, sizeof fact, "(regionType %s %s)", fresh, type);
-    rc = cdsr_sme_case_add_fact(*out, fact, 1.0, "query", 1, err);
-    if (rc != 0) {
-        cdsr_sme_case_free(*out);
-        *out = NULL;
-    }
     return rc;
 }
 
@@ -137,7 +116,7 @@ int cdsr_transfer_from_base(const cdsr_library_entry_t *base, const cdsr_library
     }
     char err[CDSR_SME_ERROR_MAX] = "";
     cdsr_sme_case_t *st = NULL;
-    if (cdsr_transfer_make_target(target, region->type, opt->kinds, &st, err) != 0) {
+    if (cdsr_transfer_make_target(target, opt->kinds, &st, err) != 0) {
         out->status = CDSR_TRANSFER_BAD_REQUEST;
         snprintf(out->message, sizeof out->message, "the target case is malformed: %s", err);
         return out->status;
@@ -324,7 +303,7 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
     char err[CDSR_SME_ERROR_MAX] = "";
     const cdsr_sme_case_t *st = NULL;
     bool st_owned = false;
-    if (cdsr_transfer_target_case(opt->cache, opt->target_key, target, type, opt->kinds, &st, &st_owned, err) != 0) {
+    if (cdsr_transfer_target_case(opt->cache, opt->target_key, target, opt->kinds, &st, &st_owned, err) != 0) {
         out->status = CDSR_TRANSFER_BAD_REQUEST;
         snprintf(out->message, sizeof out->message, "the target case is malformed: %s", err);
         return out->status;

@@ -2,18 +2,21 @@
  * region type in a target room by analogy with the library's taught rooms.
  *
  * For each base room that has a region of the type (every one, or the one
- * named), SME matches the base (its facts plus that region's regionType and
- * boundarySegment facts) with the target (its facts plus
- * (regionType <fresh> TYPE)), with the pragmatic constraint that the
- * entities of the region's anchor points must be mapped (and, with the
- * type guard, to entities of their own type). The candidate
+ * named), SME matches the base (its facts plus every taught region's
+ * regionType and boundarySegment facts) with the target (its facts), trying
+ * to map the entities of all the regions' anchor points (and, with the type
+ * guard, mapping entities only to entities of their own type). One match
+ * serves every region type of the base: how two rooms correspond does not
+ * depend on the region asked about, and with a cache and a target key the
+ * room's other region types are read off the same matches. The candidate
  * inferences from the region's boundarySegment facts are about target
  * entities; their anchor expressions are looked up in the target's anchor
  * table, the segments chained into a polygon, made simple and clipped to
  * the target room (transfer_poly.h). When a mapping leaves an anchor entity
- * unmapped (a skolem), lacks an inference or the target lacks the anchor,
- * or the polygon has no area, the next mapping is tried, then the next
- * base; the result's message says which fallbacks happened.
+ * of the region unmapped (a skolem), lacks an inference or the target lacks
+ * the anchor, or the polygon has no area, the next mapping is tried, then
+ * the fallback, then the next base; the result's message says which
+ * fallbacks happened.
  *
  * Checking content (beyond the paper, its future work): a transfer's region
  * is compared with the taught one by what it holds and where it lies
@@ -192,7 +195,9 @@ typedef struct {
     double score;                     /* the score bases are compared by: sme_score normalised
                                          (options' score_norm) */
     double sme_score;                 /* the mapping's structural score, as SME gives it */
-    int ncorrespondences, ninferences;
+    int ncorrespondences;
+    int ninferences;                  /* the mapping's boundarySegment inferences (every region of
+                                         the base's); SME makes no others for a transfer */
     int simple_how;                   /* cdsr_simple_how_t of the polygon */
     int orientation;                  /* the base's orientation variant (orient.h), 0 = as taught */
     bool clipped;                     /* the target had a room polygon to clip to */

@@ -8,7 +8,7 @@
 #include <string.h>
 
 #define CACHE_BASES 2048 /* rooms x region types x 8 orientations */
-#define CACHE_TARGETS 64
+#define CACHE_TARGETS 1 /* the current room's */
 
 typedef struct {
     char entry[CDSR_LIBRARY_NAME_MAX], type[CDSR_LIBRARY_NAME_MAX];
@@ -17,6 +17,18 @@ typedef struct {
 } slot_t;
 
 #define CACHE_RESULTS 256
+#define CACHE_MATCHES 256 /* one room's bases x orientations: the k retrieved per type, up to 4 each */
+
+/* A base's match against the target of the cache's match_key. */
+typedef struct {
+    long generation;
+    char entry[CDSR_LIBRARY_NAME_MAX];
+    int variant;
+    bool use_strengths, type_guard;
+    int max_mappings;
+    const cdsr_world_types_t *kinds;
+    cdsr_sme_result_t *res;
+} match_t;
 #define CACHE_SKELETONS 1024 /* the bases of sixteen queries of a thousand-room library's k */
 
 /* A base's skeleton scores against one target (orient_skeleton.h). */
@@ -51,6 +63,10 @@ struct cdsr_transfer_cache {
     cdsr_retrieve_index_t *index; /* made at the first ranking */
     int ntargets;
     slot_t targets[CACHE_TARGETS];
+    int64_t match_key;
+    long matches_made;
+    int nmatches;
+    match_t matches[CACHE_MATCHES];
 };
 
 /* The base cases kept. Every room, type and orientation the dataset's 110
@@ -84,6 +100,13 @@ static void drop(slot_t *s, int *n)
     *n = 0;
 }
 
+static void drop_matches(cdsr_transfer_cache_t *c)
+{
+    for (int i = 0; i < c->nmatches; i++)
+        cdsr_sme_result_free(c->matches[i].res);
+    c->nmatches = 0;
+}
+
 static void drop_bases(cdsr_transfer_cache_t *c)
 {
     drop(c->bases, &c->nbases);
@@ -97,16 +120,17 @@ void cdsr_transfer_cache_free(cdsr_transfer_cache_t *c)
         return;
     drop_bases(c);
     drop(c->targets, &c->ntargets);
+    drop_matches(c);
     cdsr_retrieve_index_free(c->index);
     free(c);
 }
 
-static int build_base(const cdsr_library_entry_t *e, const cdsr_library_region_t *r, int variant,
-                      const cdsr_world_types_t *kinds, cdsr_sme_case_t **out, char *err)
+static int build_base(const cdsr_library_entry_t *e, int variant, const cdsr_world_types_t *kinds,
+                      cdsr_sme_case_t **out, char *err)
 {
     cdsr_case_t bc;
-    if (cdsr_library_entry_case(e, r, &bc) != 0 || cdsr_orient_case(variant, &bc) != 0 ||
-        cdsr_transfer_add_kind_facts(kinds, r, &bc) != 0) {
+    if (cdsr_library_entry_case(e, NULL, &bc) != 0 || cdsr_orient_case(variant, &bc) != 0 ||
+        cdsr_transfer_add_kind_facts(kinds, e->regions, e->nregions, &bc) != 0) {
         cdsr_case_clear(&bc);
         snprintf(err, CDSR_SME_ERROR_MAX, "the base exceeds the case bounds");
         return CDSR_SME_ELIMIT;
@@ -147,9 +171,8 @@ bool cdsr_transfer_cache_reserve(cdsr_transfer_cache_t *cache, long generation, 
     return n <= CACHE_BASES;
 }
 
-int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *e,
-                            const cdsr_library_region_t *r, int variant, const cdsr_world_types_t *kinds,
-                            const cdsr_sme_case_t **out, bool *owned, char *err)
+int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *e, int variant,
+                            const cdsr_world_types_t *kinds, const cdsr_sme_case_t **out, bool *owned, char *err)
 {
     if (cache) {
         if (cache->generation != generation) {
@@ -157,15 +180,14 @@ int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const
             cache->generation = generation;
         }
         for (int i = 0; i < cache->nbases; i++)
-            if (strcmp(cache->bases[i].entry, e->name) == 0 && strcmp(cache->bases[i].type, r->type) == 0 &&
-                cache->bases[i].variant == variant) {
+            if (strcmp(cache->bases[i].entry, e->name) == 0 && cache->bases[i].variant == variant) {
                 *out = cache->bases[i].c;
                 *owned = false;
                 return 0;
             }
     }
     cdsr_sme_case_t *c = NULL;
-    int rc = build_base(e, r, variant, kinds, &c, err);
+    int rc = build_base(e, variant, kinds, &c, err);
     if (rc != 0)
         return rc;
     *out = c;
@@ -175,7 +197,7 @@ int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const
     cdsr_sme_case_compact(c);
     size_t bytes = cdsr_sme_case_bytes(c);
     if (cache->nbases < CACHE_BASES && cache->base_bytes + bytes <= cache->base_budget) {
-        keep(cache->bases, &cache->nbases, CACHE_BASES, e->name, r->type, variant, c);
+        keep(cache->bases, &cache->nbases, CACHE_BASES, e->name, "", variant, c);
         cache->base_bytes += bytes;
         *owned = false;
     } else
@@ -183,7 +205,7 @@ int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const
     return 0;
 }
 
-int cdsr_transfer_target_case(cdsr_transfer_cache_t *cache, int64_t key, const cdsr_case_t *target, const char *type,
+int cdsr_transfer_target_case(cdsr_transfer_cache_t *cache, int64_t key, const cdsr_case_t *target,
                               const cdsr_world_types_t *kinds, const cdsr_sme_case_t **out, bool *owned, char *err)
 {
     bool use = cache && key != 0;
@@ -192,22 +214,70 @@ int cdsr_transfer_target_case(cdsr_transfer_cache_t *cache, int64_t key, const c
             drop(cache->targets, &cache->ntargets);
             cache->target_key = key;
         }
-        for (int i = 0; i < cache->ntargets; i++)
-            if (strcmp(cache->targets[i].type, type) == 0) {
-                *out = cache->targets[i].c;
-                *owned = false;
-                return 0;
-            }
+        if (cache->ntargets > 0) {
+            *out = cache->targets[0].c;
+            *owned = false;
+            return 0;
+        }
     }
     cdsr_sme_case_t *c = NULL;
-    int rc = cdsr_transfer_make_target(target, type, kinds, &c, err);
+    int rc = cdsr_transfer_make_target(target, kinds, &c, err);
     if (rc != 0)
         return rc;
     *out = c;
     *owned = !use;
     if (use)
-        keep(cache->targets, &cache->ntargets, CACHE_TARGETS, "", type, 0, c);
+        keep(cache->targets, &cache->ntargets, CACHE_TARGETS, "", "", 0, c);
     return 0;
+}
+
+static match_t *find_match(cdsr_transfer_cache_t *c, long generation, const char *entry, int variant,
+                           const cdsr_transfer_options_t *opt)
+{
+    for (int i = 0; i < c->nmatches; i++) {
+        match_t *m = &c->matches[i];
+        if (m->generation == generation && m->variant == variant && m->use_strengths == opt->use_strengths &&
+            m->type_guard == opt->type_guard && m->max_mappings == opt->max_mappings && m->kinds == opt->kinds &&
+            strcmp(m->entry, entry) == 0)
+            return m;
+    }
+    return NULL;
+}
+
+long cdsr_transfer_cache_matches_made(const cdsr_transfer_cache_t *cache) { return cache->matches_made; }
+
+const cdsr_sme_result_t *cdsr_transfer_cached_match(cdsr_transfer_cache_t *cache, long generation, int64_t key,
+                                                    const char *entry, int variant,
+                                                    const cdsr_transfer_options_t *opt)
+{
+    if (!cache || key == 0)
+        return NULL;
+    if (cache->match_key != key) {
+        drop_matches(cache);
+        cache->match_key = key;
+    }
+    const match_t *m = find_match(cache, generation, entry, variant, opt);
+    return m ? m->res : NULL;
+}
+
+bool cdsr_transfer_keep_match(cdsr_transfer_cache_t *cache, long generation, int64_t key, const char *entry,
+                              int variant, const cdsr_transfer_options_t *opt, cdsr_sme_result_t *res)
+{
+    if (cache)
+        cache->matches_made++;
+    if (!cache || key == 0 || key != cache->match_key || cache->nmatches >= CACHE_MATCHES ||
+        strlen(entry) >= CDSR_LIBRARY_NAME_MAX || find_match(cache, generation, entry, variant, opt))
+        return false;
+    match_t *m = &cache->matches[cache->nmatches++];
+    m->generation = generation;
+    snprintf(m->entry, sizeof m->entry, "%s", entry);
+    m->variant = variant;
+    m->use_strengths = opt->use_strengths;
+    m->type_guard = opt->type_guard;
+    m->max_mappings = opt->max_mappings;
+    m->kinds = opt->kinds;
+    m->res = res;
+    return true;
 }
 
 /* The options as a cache key: what does not change an answer cleared. */

@@ -6,33 +6,53 @@
 #include "services/sme/engine/sme.h"
 #include "transfer.h"
 
-/* The SME case of a base (its room facts plus that region's, turned by
- * orientation variant, orient.h; r is the region as taught), from the cache
- * when it holds it for this library generation, else built (and kept when
- * cache is not NULL). *owned says whether the caller must free it. */
-int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *e,
-                            const cdsr_library_region_t *r, int variant, const cdsr_world_types_t *kinds,
-                            const cdsr_sme_case_t **out, bool *owned, char *err);
+/* The SME case of a base, the same for each of its region types: its room
+ * facts and every taught region's, turned by orientation variant
+ * (orient.h), with the kind facts of every region's anchor entities; from
+ * the cache when it holds it for this library generation, else built (and
+ * kept when cache is not NULL). *owned says whether the caller must free
+ * it. */
+int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *e, int variant,
+                            const cdsr_world_types_t *kinds, const cdsr_sme_case_t **out, bool *owned, char *err);
 /* Makes room for n more base cases of this library generation (dropping
  * the kept ones when fewer slots are free), so that n cases fetched in a
  * row all stay valid until used; false when n cannot fit. NULL cache:
  * nothing (true). */
 bool cdsr_transfer_cache_reserve(cdsr_transfer_cache_t *cache, long generation, int n);
-/* The same for the target with (regionType <fresh> type) added; key 0 is
- * never cached. */
-int cdsr_transfer_target_case(cdsr_transfer_cache_t *cache, int64_t key, const cdsr_case_t *target, const char *type,
+/* The same for the target: its facts without any region facts of its
+ * own, with its kind facts; key 0 is never cached. */
+int cdsr_transfer_target_case(cdsr_transfer_cache_t *cache, int64_t key, const cdsr_case_t *target,
                               const cdsr_world_types_t *kinds, const cdsr_sme_case_t **out, bool *owned, char *err);
 /* Builds the target's SME case (what the cache keeps). */
-int cdsr_transfer_make_target(const cdsr_case_t *target, const char *type, const cdsr_world_types_t *kinds,
-                              cdsr_sme_case_t **out, char *err);
+int cdsr_transfer_make_target(const cdsr_case_t *target, const cdsr_world_types_t *kinds, cdsr_sme_case_t **out,
+                              char *err);
+
+/* A base's match, in one orientation, against the target of key
+ * (transfer_variant.c): the other region types of the room read their
+ * regions off the same mappings. Kept per (library generation, target key,
+ * base, variant, and the options that change a match), for the latest key
+ * only: a new key drops the others, and nothing else is dropped, so a match
+ * looked up stays valid until a query about another room. Lookup returns
+ * NULL on a miss; keep takes res when it returns true, else res stays the
+ * caller's (key 0, or the table full). Not thread-safe: the plans look up
+ * before their threads start and keep after they end. */
+const cdsr_sme_result_t *cdsr_transfer_cached_match(cdsr_transfer_cache_t *cache, long generation, int64_t key,
+                                                    const char *entry, int variant,
+                                                    const cdsr_transfer_options_t *opt);
+bool cdsr_transfer_keep_match(cdsr_transfer_cache_t *cache, long generation, int64_t key, const char *entry,
+                              int variant, const cdsr_transfer_options_t *opt, cdsr_sme_result_t *res);
+/* How many matches were offered to cdsr_transfer_keep_match, kept or not
+ * (each one SME ran). */
+long cdsr_transfer_cache_matches_made(const cdsr_transfer_cache_t *cache);
 
 /* Kinds of things (transfer_kinds.c). (isaKind E KIND) added to c for each
- * of its (isa E T) whose T has a kind, E one of only's anchor entities
- * when only is not NULL (a base: only an anchor may be stood in for): 0, or
- * -1 when c is full. */
-int cdsr_transfer_add_kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region_t *only, cdsr_case_t *c);
+ * of its (isa E T) whose T has a kind, E an anchor entity of one of the
+ * nonly regions only when only is not NULL (a base: only an anchor may be
+ * stood in for): 0, or -1 when c is full. */
+int cdsr_transfer_add_kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region_t *only, int nonly,
+                                 cdsr_case_t *c);
 /* How many facts cdsr_transfer_add_kind_facts adds to c (c unchanged). */
-int cdsr_transfer_count_kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region_t *only,
+int cdsr_transfer_count_kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region_t *only, int nonly,
                                    const cdsr_case_t *c);
 /* Whether types a and b differ but share a kind. */
 bool cdsr_transfer_same_kind(const cdsr_world_types_t *kinds, const char *a, const char *b);

@@ -39,27 +39,34 @@ void cdsr_transfer_result_init(cdsr_transfer_result_t *r, const char *type);
 
 /* One orientation variant of a base (orient.h): taught is the region as
  * taught, its anchors renamed for the variant here. */
-/* The variant's SME case, fetched before any thread starts (the cache is
- * not thread-safe): rc and err are cdsr_transfer_base_case's. */
+/* The variant's SME case and, when the cache has it, its match against
+ * the room (made by another region type's query), fetched before any
+ * thread starts (the cache is not thread-safe): rc and err are
+ * cdsr_transfer_base_case's. A match the run makes is left in made, for
+ * the plan to keep in the cache or free once the threads are done. */
 typedef struct {
     int rc;
     char err[CDSR_SME_ERROR_MAX];
     const cdsr_sme_case_t *c;
     bool owned;
+    const cdsr_sme_result_t *match;
+    cdsr_sme_result_t *made;
 } cdsr_transfer_variant_case_t;
 
-/* Fetches into b the SME case of base's variant (taught turned by it),
- * from the cache or built (b->owned: the caller frees b->c). Not
- * thread-safe: called before the threads start. */
-void cdsr_transfer_variant_case_fetch(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *base,
-                                      const cdsr_library_region_t *taught, int variant,
-                                      const cdsr_world_types_t *kinds, cdsr_transfer_variant_case_t *b);
-/* One variant's match and transfer into r (its status returned, its
- * failures noted): reads only its arguments and writes only r, so it is
- * safe on a thread of its own. */
+/* Fetches into b the SME case of base's variant, from the cache or built
+ * (b->owned: the caller frees b->c), and the variant's match against the
+ * room of key when the cache holds one. Not thread-safe: called before the
+ * threads start. */
+void cdsr_transfer_variant_case_fetch(cdsr_transfer_cache_t *cache, long generation, int64_t key,
+                                      const cdsr_library_entry_t *base, int variant,
+                                      const cdsr_transfer_options_t *opt, cdsr_transfer_variant_case_t *b);
+/* One variant's transfer into r (its status returned, its failures
+ * noted), from bc's match, or from one it makes into bc->made: reads only
+ * its arguments and writes only r and bc, so it is safe on a thread of its
+ * own. */
 int cdsr_transfer_variant_run(const cdsr_library_entry_t *base, const cdsr_library_region_t *taught, int variant,
                               const cdsr_case_t *target, const cdsr_sme_case_t *starget,
-                              const cdsr_transfer_variant_case_t *bc, const cdsr_transfer_options_t *opt,
+                              cdsr_transfer_variant_case_t *bc, const cdsr_transfer_options_t *opt,
                               cdsr_transfer_result_t *r);
 
 /* ---- transfer_plan.c ---- */
@@ -82,6 +89,8 @@ typedef struct {
     int st[CDSR_ORIENT_NVARIANTS];
     double relevance; /* the best variant's pre-score / the larger profile mass; 0 unknown */
     bool started;     /* cdsr_transfer_plans_run began it */
+    cdsr_transfer_cache_t *cache; /* where the matches made are kept (plan_finish) */
+    long generation;
 } cdsr_transfer_plan_t;
 
 /* Plans base's variants into p (r: the base's result, variant 0's): only

@@ -11,22 +11,24 @@
 
 #include "fact.h"
 
-/* Whether entity anchors one of region's boundary points. */
-static bool anchors(const cdsr_library_region_t *region, const char *entity)
+/* Whether entity anchors one of the regions' boundary points. */
+static bool anchors(const cdsr_library_region_t *regions, int nregions, const char *entity)
 {
-    for (int s = 0; s < region->nsegments; s++)
-        for (int k = 0; k < 2; k++) {
-            char fn[CDSR_FACT_ARG_MAX], ent[CDSR_FACT_ARG_MAX];
-            if (cdsr_fact_anchor(k ? region->seg[s].to : region->seg[s].from, fn, ent, sizeof fn) == 0 &&
-                strcmp(ent, entity) == 0)
-                return true;
-        }
+    for (int r = 0; r < nregions; r++)
+        for (int s = 0; s < regions[r].nsegments; s++)
+            for (int k = 0; k < 2; k++) {
+                char fn[CDSR_FACT_ARG_MAX], ent[CDSR_FACT_ARG_MAX];
+                if (cdsr_fact_anchor(k ? regions[r].seg[s].to : regions[r].seg[s].from, fn, ent, sizeof fn) == 0 &&
+                    strcmp(ent, entity) == 0)
+                    return true;
+            }
     return false;
 }
 
 /* Adds (isaKind E KIND) facts to c (add) or counts them (!add): the count
  * added, or -1 when c is full. */
-static int kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region_t *only, cdsr_case_t *c, bool add)
+static int kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region_t *only, int nonly, cdsr_case_t *c,
+                      bool add)
 {
     if (!kinds)
         return 0;
@@ -39,7 +41,7 @@ static int kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region
         if (cdsr_fact_split(c->facts[i].text, &p, err, sizeof err) != 0 || p.nargs != 2 || p.args[0][0] == '(')
             continue;
         const char *kind = cdsr_world_types_kind(kinds, p.args[1]);
-        if (!kind || (only && !anchors(only, p.args[0])))
+        if (!kind || (only && !anchors(only, nonly, p.args[0])))
             continue;
         char fact[CDSR_CASE_FACT_MAX];
         snprintf(fact, sizeof fact, "(isaKind %s %s)", p.args[0], kind);
@@ -50,15 +52,16 @@ static int kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region
     return added;
 }
 
-int cdsr_transfer_add_kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region_t *only, cdsr_case_t *c)
+int cdsr_transfer_add_kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region_t *only, int nonly,
+                                 cdsr_case_t *c)
 {
-    return kind_facts(kinds, only, c, true) < 0 ? -1 : 0;
+    return kind_facts(kinds, only, nonly, c, true) < 0 ? -1 : 0;
 }
 
-int cdsr_transfer_count_kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region_t *only,
+int cdsr_transfer_count_kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region_t *only, int nonly,
                                    const cdsr_case_t *c)
 {
-    return kind_facts(kinds, only, (cdsr_case_t *)c, false);
+    return kind_facts(kinds, only, nonly, (cdsr_case_t *)c, false);
 }
 
 bool cdsr_transfer_same_kind(const cdsr_world_types_t *kinds, const char *a, const char *b)

@@ -99,6 +99,8 @@ void cdsr_transfer_plan_base(cdsr_transfer_plan_t *p, const cdsr_library_entry_t
     p->order[0] = 0;
     p->relevance = 0;
     p->started = false;
+    p->cache = cache;
+    p->generation = generation;
     if (tprof && cdsr_orient_case_has_directions(&base->room)) {
         double pre[CDSR_ORIENT_NVARIANTS];
         int ntry = opt->orient_tries < 1                       ? 1
@@ -126,7 +128,7 @@ void cdsr_transfer_plan_base(cdsr_transfer_plan_t *p, const cdsr_library_entry_t
         p->ntry = ntry;
     }
     for (int i = 0; i < p->ntry; i++) {
-        cdsr_transfer_variant_case_fetch(cache, generation, base, region, p->order[i], opt->kinds, &p->cases[i]);
+        cdsr_transfer_variant_case_fetch(cache, generation, opt->target_key, base, p->order[i], opt, &p->cases[i]);
         p->into[i] = i == 0 ? r : &p->trials[i];
         if (i > 0)
             cdsr_transfer_result_init(&p->trials[i], region->type);
@@ -135,9 +137,12 @@ void cdsr_transfer_plan_base(cdsr_transfer_plan_t *p, const cdsr_library_entry_t
 
 void cdsr_transfer_plan_free(cdsr_transfer_plan_t *p)
 {
-    for (int i = 0; i < p->ntry; i++)
+    for (int i = 0; i < p->ntry; i++) {
         if (p->cases[i].owned)
             cdsr_sme_case_free((cdsr_sme_case_t *)p->cases[i].c);
+        cdsr_sme_result_free(p->cases[i].made);
+        p->cases[i].made = NULL;
+    }
     p->ntry = 0;
     free(p->trials);
     p->trials = NULL;
@@ -197,6 +202,11 @@ int cdsr_transfer_plan_finish(cdsr_transfer_plan_t *p, const cdsr_transfer_optio
     /* The choice rule reads the trial's status: a failed base is never a
      * candidate (cdsr_transfer_result_init's OK is only a starting value). */
     r->status = status;
+    /* The matches made: the room's other region types read theirs off them. */
+    for (int i = 0; i < p->ntry; i++)
+        if (p->cases[i].made && cdsr_transfer_keep_match(p->cache, p->generation, opt->target_key, p->base->name,
+                                                         p->order[i], opt, p->cases[i].made))
+            p->cases[i].made = NULL;
     cdsr_transfer_plan_free(p);
     return status;
 }

@@ -101,21 +101,23 @@ static int polygon_of(const cdsr_transfer_segment_t *segs, int n, const cdsr_cas
     return 0;
 }
 
-/* The region's anchor entities, each once. */
-static int anchor_entities(const cdsr_library_region_t *region, char names[][CDSR_FACT_ARG_MAX], int max)
+/* The anchor entities of the nregions regions, each once. */
+static int anchor_entities(const cdsr_library_region_t *regions, int nregions, char names[][CDSR_FACT_ARG_MAX],
+                           int max)
 {
     int n = 0;
-    for (int s = 0; s < region->nsegments; s++)
-        for (int k = 0; k < 2; k++) {
-            char fn[CDSR_FACT_ARG_MAX], ent[CDSR_FACT_ARG_MAX];
-            if (cdsr_fact_anchor(k ? region->seg[s].to : region->seg[s].from, fn, ent, sizeof fn) != 0)
-                continue;
-            bool seen = false;
-            for (int i = 0; i < n; i++)
-                seen |= strcmp(names[i], ent) == 0;
-            if (!seen && n < max)
-                strcpy(names[n++], ent);
-        }
+    for (int r = 0; r < nregions; r++)
+        for (int s = 0; s < regions[r].nsegments; s++)
+            for (int k = 0; k < 2; k++) {
+                char fn[CDSR_FACT_ARG_MAX], ent[CDSR_FACT_ARG_MAX];
+                if (cdsr_fact_anchor(k ? regions[r].seg[s].to : regions[r].seg[s].from, fn, ent, sizeof fn) != 0)
+                    continue;
+                bool seen = false;
+                for (int i = 0; i < n; i++)
+                    seen |= strcmp(names[i], ent) == 0;
+                if (!seen && n < max)
+                    strcpy(names[n++], ent);
+            }
     return n;
 }
 
@@ -224,14 +226,16 @@ static double normalised(int norm, double score, const cdsr_sme_case_t *base, co
     }
 }
 
-void cdsr_transfer_variant_case_fetch(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *base,
-                                      const cdsr_library_region_t *taught, int variant, const cdsr_world_types_t *kinds,
-                                      cdsr_transfer_variant_case_t *b)
+void cdsr_transfer_variant_case_fetch(cdsr_transfer_cache_t *cache, long generation, int64_t key,
+                                      const cdsr_library_entry_t *base, int variant,
+                                      const cdsr_transfer_options_t *opt, cdsr_transfer_variant_case_t *b)
 {
     b->err[0] = '\0';
     b->c = NULL;
     b->owned = false;
-    b->rc = cdsr_transfer_base_case(cache, generation, base, taught, variant, kinds, &b->c, &b->owned, b->err);
+    b->made = NULL;
+    b->rc = cdsr_transfer_base_case(cache, generation, base, variant, opt->kinds, &b->c, &b->owned, b->err);
+    b->match = cdsr_transfer_cached_match(cache, generation, key, base->name, variant, opt);
 }
 
 /* A variant's working storage, ~26 KB: on the heap, not on a matching
@@ -240,18 +244,17 @@ typedef struct {
     const cdsr_library_region_t *taught;
     cdsr_library_region_buf_t turned; /* the taught region as the variant names it: turned.r */
     char names[2 * CDSR_TRANSFER_MAX_SEGMENTS][CDSR_FACT_ARG_MAX];
-    const char *must[2 * CDSR_TRANSFER_MAX_SEGMENTS];
     cdsr_transfer_segment_t segs[CDSR_TRANSFER_MAX_SEGMENTS];
 } variant_work_t;
 
 static int match_variant(const cdsr_library_entry_t *base, int variant, const cdsr_case_t *target,
-                         const cdsr_sme_case_t *starget, const cdsr_transfer_variant_case_t *bc,
+                         const cdsr_sme_case_t *starget, cdsr_transfer_variant_case_t *bc,
                          const cdsr_transfer_options_t *opt, variant_work_t *w, cdsr_transfer_result_t *r);
 
 /* Reads only its arguments and writes only r: safe on a thread of its own. */
 int cdsr_transfer_variant_run(const cdsr_library_entry_t *base, const cdsr_library_region_t *taught, int variant,
                               const cdsr_case_t *target, const cdsr_sme_case_t *starget,
-                              const cdsr_transfer_variant_case_t *bc, const cdsr_transfer_options_t *opt,
+                              cdsr_transfer_variant_case_t *bc, const cdsr_transfer_options_t *opt,
                               cdsr_transfer_result_t *r)
 {
     variant_work_t *w = malloc(sizeof *w);
@@ -283,8 +286,8 @@ static void accept(const cdsr_library_entry_t *base, int variant, const cdsr_sme
     r->mapping_rank = rank;
     r->sme_score = cdsr_sme_mapping_score(m);
     r->score = normalised(opt->score_norm, r->sme_score, sbase, starget,
-                          cdsr_transfer_count_kind_facts(opt->kinds, w->taught, &base->room),
-                          cdsr_transfer_count_kind_facts(opt->kinds, NULL, target));
+                          cdsr_transfer_count_kind_facts(opt->kinds, base->regions, base->nregions, &base->room),
+                          cdsr_transfer_count_kind_facts(opt->kinds, NULL, 0, target));
     r->ncorrespondences = cdsr_sme_mapping_ncorrespondences(m);
     r->ninferences = cdsr_sme_mapping_ninferences(m);
     r->nsegments = region->nsegments;
@@ -292,8 +295,8 @@ static void accept(const cdsr_library_entry_t *base, int variant, const cdsr_sme
     memcpy(r->segments, segs, (size_t)region->nsegments * sizeof segs[0]);
     r->nascended = 0;
     r->how[0] = '\0';
-    char (*names)[CDSR_FACT_ARG_MAX] = w->names; /* the must-map list's storage: the same names */
-    int n = anchor_entities(region, names, 2 * CDSR_TRANSFER_MAX_SEGMENTS);
+    char (*names)[CDSR_FACT_ARG_MAX] = w->names;
+    int n = anchor_entities(region, 1, names, 2 * CDSR_TRANSFER_MAX_SEGMENTS);
     for (int i = 0; i < n && opt->kinds; i++) {
         const char *te = cdsr_sme_mapping_target_of(m, names[i]);
         char bt[CDSR_FACT_ARG_MAX], tt[CDSR_FACT_ARG_MAX];
@@ -307,28 +310,16 @@ static void accept(const cdsr_library_entry_t *base, int variant, const cdsr_sme
     }
 }
 
-/* No mapping covered the anchors: the best mapping SME finds without the
- * pragmatic constraint (or res's best, when it had one), its unmapped
+/* No mapping places the region's anchors: res's best mapping, its unmapped
  * anchor points carried through the mapped objects around them
  * (transfer_fallback.c), at fallback_cost. */
 static int fall_back(const cdsr_library_entry_t *base, int variant, const cdsr_sme_result_t *res,
                      const cdsr_sme_case_t *sbase, const cdsr_sme_case_t *starget, const cdsr_case_t *target,
-                     const cdsr_sme_options_t *so, const cdsr_transfer_options_t *opt, variant_work_t *w,
-                     cdsr_transfer_result_t *r)
+                     const cdsr_transfer_options_t *opt, variant_work_t *w, cdsr_transfer_result_t *r)
 {
-    cdsr_sme_result_t *free_res = NULL;
-    char err[CDSR_SME_ERROR_MAX] = "";
     if (cdsr_sme_result_nmappings(res) == 0) {
-        cdsr_sme_options_t loose = *so;
-        loose.must_map = NULL;
-        loose.nmust_map = 0;
-        loose.max_mappings = 1;
-        if (cdsr_sme_match(sbase, starget, &loose, &free_res, err) != 0 || cdsr_sme_result_nmappings(free_res) == 0) {
-            cdsr_sme_result_free(free_res);
-            cdsr_transfer_note(r, "base %s: no fallback mapping%s%s; ", base->name, err[0] ? ": " : "", err);
-            return CDSR_TRANSFER_NO_MAPPING;
-        }
-        res = free_res;
+        cdsr_transfer_note(r, "base %s: no fallback mapping; ", base->name);
+        return CDSR_TRANSFER_NO_MAPPING;
     }
     const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(res, 0);
     int carried = 0, fitted = 0, reanchored = 0, status = CDSR_TRANSFER_NO_MAPPING;
@@ -350,83 +341,88 @@ static int fall_back(const cdsr_library_entry_t *base, int variant, const cdsr_s
     } else {
         cdsr_transfer_note(r, "base %s fallback: %s; ", base->name, why);
     }
-    cdsr_sme_result_free(free_res);
     return status;
 }
 
-/* cdsr_transfer_variant_run's matching, the turned region in w. */
-static int match_variant(const cdsr_library_entry_t *base, int variant, const cdsr_case_t *target,
-                         const cdsr_sme_case_t *starget, const cdsr_transfer_variant_case_t *bc,
-                         const cdsr_transfer_options_t *opt, variant_work_t *w, cdsr_transfer_result_t *r)
+/* The base's match, in this variant, against the room: one for every
+ * region type the base was taught, since how two rooms correspond does
+ * not depend on which region is asked about. SME tries to map the anchor
+ * entities of all the base's regions (try_map: seeds and fills, as a
+ * must-map would, without rejecting a mapping that leaves one out; each
+ * region then reads its anchors off the mappings, and falls back when none
+ * places them), and makes only the boundarySegment inferences the regions
+ * are read from. 0, or an SME status with err. */
+static int base_match(const cdsr_library_entry_t *base, const cdsr_case_t *target, const cdsr_sme_case_t *sbase,
+                      const cdsr_sme_case_t *starget, const cdsr_transfer_options_t *opt, cdsr_sme_result_t **out,
+                      char *err)
 {
-    char err[CDSR_SME_ERROR_MAX] = "";
-    const cdsr_sme_case_t *sbase = bc->c;
-    const cdsr_library_region_t *region = &w->turned.r;
-    int rc;
-    char (*names)[CDSR_FACT_ARG_MAX] = w->names;
-    const char **must = w->must;
-    int nmust = anchor_entities(region, names, 2 * CDSR_TRANSFER_MAX_SEGMENTS);
-    for (int i = 0; i < nmust; i++)
-        must[i] = names[i];
-    cdsr_sme_options_t so;
-    cdsr_sme_options_default(&so);
-    so.max_mappings = opt->max_mappings;
-    so.use_strengths = opt->use_strengths;
-    so.must_map = must;
-    so.nmust_map = nmust;
+    int max = 2 * CDSR_TRANSFER_MAX_SEGMENTS * (base->nregions > 0 ? base->nregions : 1);
+    char(*names)[CDSR_FACT_ARG_MAX] = malloc((size_t)max * sizeof *names);
+    const char **anchors = malloc((size_t)max * sizeof *anchors);
     isa_t *bi = NULL, *ti = NULL;
     cdsr_sme_pair_t *excl = NULL;
-    int nexcl = 0;
-    if (opt->type_guard && type_exclusions(&base->room, target, opt->kinds, names, nmust, &bi, &ti, &excl, &nexcl) != 0) {
-        free(bi);
-        free(ti);
-        free(excl);
-        cdsr_transfer_note(r, "base %s: out of memory; ", base->name);
-        return CDSR_TRANSFER_INTERNAL_ERROR;
+    int nexcl = 0, rc = CDSR_SME_ENOMEM;
+    int n = names && anchors ? anchor_entities(base->regions, base->nregions, names, max) : 0;
+    if (!names || !anchors ||
+        (opt->type_guard && type_exclusions(&base->room, target, opt->kinds, names, n, &bi, &ti, &excl, &nexcl) != 0)) {
+        snprintf(err, CDSR_SME_ERROR_MAX, "out of memory");
+    } else {
+        for (int i = 0; i < n; i++)
+            anchors[i] = names[i];
+        cdsr_sme_options_t so;
+        cdsr_sme_options_default(&so);
+        /* One match with every mapping asked for: asking for one first and
+         * the rest on failure is twice as fast, but SME's first greedy
+         * mapping is not always its best-scoring one (the truth-map
+         * evaluation's chosen-base precision fell from .51 to .47). */
+        so.max_mappings = opt->max_mappings;
+        so.use_strengths = opt->use_strengths;
+        so.try_map = anchors;
+        so.ntry_map = n;
+        so.excluded = excl;
+        so.nexcluded = nexcl;
+        so.infer_only = "boundarySegment";
+        rc = cdsr_sme_match(sbase, starget, &so, out, err);
     }
-    so.excluded = excl;
-    so.nexcluded = nexcl;
-    /* One match with every mapping asked for: asking for one first and
-     * the rest on failure is twice as fast, but SME's first greedy
-     * mapping is not always its best-scoring one (the truth-map
-     * evaluation's chosen-base precision fell from .51 to .47). */
-    int status = CDSR_TRANSFER_NO_MAPPING;
-    so.max_mappings = opt->max_mappings;
-    do { /* break: this base is done */
-        cdsr_sme_result_t *res = NULL;
-        rc = cdsr_sme_match(sbase, starget, &so, &res, err);
-        if (rc == CDSR_SME_ECONSTRAINT) {
-            /* An anchor entity with no facts in the base cannot be mapped. */
-            cdsr_transfer_note(r, "base %s: %s; ", base->name, err);
-            break;
-        }
-        if (rc != 0) {
-            cdsr_transfer_note(r, "base %s: SME failed: %s; ", base->name, err);
-            status = CDSR_TRANSFER_INTERNAL_ERROR;
-            break;
-        }
-        int nm = cdsr_sme_result_nmappings(res);
-        if (nm == 0)
-            cdsr_transfer_note(r, "base %s: no mapping maps every anchor entity; ", base->name);
-        for (int i = 0; i < nm; i++) {
-            const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(res, i);
-            cdsr_transfer_segment_t *segs = w->segs;
-            char why[512] = "";
-            r->mappings_tried++;
-            if (segments_of_mapping(m, region, target, segs, why, sizeof why) == 0 &&
-                polygon_of(segs, region->nsegments, target, r, why, sizeof why) == 0) {
-                accept(base, variant, m, i, region, sbase, starget, target, opt, segs, w, r);
-                status = CDSR_TRANSFER_OK;
-                break;
-            }
-            cdsr_transfer_note(r, "base %s mapping %d: %s; ", base->name, i, why);
-        }
-        if (status != CDSR_TRANSFER_OK && opt->fallbacks)
-            status = fall_back(base, variant, res, sbase, starget, target, &so, opt, w, r);
-        cdsr_sme_result_free(res);
-    } while (0);
     free(excl);
     free(bi);
     free(ti);
-    return status;
+    free(anchors);
+    free(names);
+    return rc;
+}
+
+/* cdsr_transfer_variant_run's transfer, the turned region in w: the first
+ * of the base's mappings (best first) that places every anchor of the
+ * region, else the fallback. */
+static int match_variant(const cdsr_library_entry_t *base, int variant, const cdsr_case_t *target,
+                         const cdsr_sme_case_t *starget, cdsr_transfer_variant_case_t *bc,
+                         const cdsr_transfer_options_t *opt, variant_work_t *w, cdsr_transfer_result_t *r)
+{
+    const cdsr_sme_case_t *sbase = bc->c;
+    const cdsr_library_region_t *region = &w->turned.r;
+    const cdsr_sme_result_t *res = bc->match;
+    if (!res) {
+        char err[CDSR_SME_ERROR_MAX] = "";
+        if (base_match(base, target, sbase, starget, opt, &bc->made, err) != 0) {
+            cdsr_transfer_note(r, "base %s: SME failed: %s; ", base->name, err);
+            return CDSR_TRANSFER_INTERNAL_ERROR;
+        }
+        res = bc->made;
+    }
+    int nm = cdsr_sme_result_nmappings(res);
+    if (nm == 0)
+        cdsr_transfer_note(r, "base %s: no mapping; ", base->name);
+    for (int i = 0; i < nm; i++) {
+        const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(res, i);
+        char why[512] = "";
+        r->mappings_tried++;
+        if (segments_of_mapping(m, region, target, w->segs, why, sizeof why) == 0 &&
+            polygon_of(w->segs, region->nsegments, target, r, why, sizeof why) == 0) {
+            accept(base, variant, m, i, region, sbase, starget, target, opt, w->segs, w, r);
+            return CDSR_TRANSFER_OK;
+        }
+        cdsr_transfer_note(r, "base %s mapping %d: %s; ", base->name, i, why);
+    }
+    return opt->fallbacks ? fall_back(base, variant, res, sbase, starget, target, opt, w, r) : CDSR_TRANSFER_NO_MAPPING;
 }
