@@ -432,18 +432,18 @@ static void test_choice_by_score(void **state)
     assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", "b-desks", &o, r2), CDSR_TRANSFER_OK);
     assert_true(r->score > r2->score);
     assert_float_equal(r->score, r->sme_score, 0);
-    /* By default the score is divided by the larger case's facts: the
-     * target's 3, c-more-desks's 10 (5 + 5 region facts), a-chairs's 5.
-     * Each mapped fact scores s and gives each of its two desks 8 s: c
-     * maps 3 facts, 3 s + 2 x 24 s = 51 s; a-chairs one, s + 2 x 8 s =
-     * 17 s, a third of it with half the facts: c-more-desks wins. */
+    /* By default the score is divided by the larger room's facts, the
+     * region facts not counted: the target's 3, c-more-desks's 5,
+     * a-chairs's 2. Each mapped fact scores s and gives each of its two
+     * desks 8 s: c maps 3 facts, 3 s + 2 x 24 s = 51 s, / 5; a-chairs
+     * one, s + 2 x 8 s = 17 s, / 3: c-more-desks wins. */
     double raw_c = r->sme_score;
     assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", "a-chairs", NULL, r2), CDSR_TRANSFER_OK);
-    assert_float_equal(r2->score, r2->sme_score / 5, 1e-12);
+    assert_float_equal(r2->score, r2->sme_score / 3, 1e-12);
     assert_float_equal(r2->sme_score, raw_c / 3, 1e-12);
     assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, NULL, r), CDSR_TRANSFER_OK);
     assert_string_equal(r->base_room, "c-more-desks");
-    assert_float_equal(r->score, raw_c / 10, 1e-12);
+    assert_float_equal(r->score, raw_c / 5, 1e-12);
     assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", "b-desks", &o, r2), CDSR_TRANSFER_OK);
     o.score_norm = CDSR_TRANSFER_NORM_RAW;
     o.choice = CDSR_TRANSFER_CHOOSE_FIRST;
@@ -679,6 +679,64 @@ static void test_cache_one_match_per_room(void **state)
     free(alone);
     cdsr_case_clear(&target);
     cdsr_library_free(&lib);
+}
+
+/* A region the shared mappings leave out. The base's best mapping pairs B
+ * with the target's P ((on B Y) (red B) (big Y) against (on P Q) (red P)
+ * (big Q): 0.0175), the one with A (0.0085) falls below the cutoff, so
+ * OnA, taught on A's box, finds A unmapped (so no inference about it) in
+ * every mapping of the base's match; the match that requires A (must-map) places it on P's box,
+ * [1,2] x [1,2]. OnB reads its region off the shared best mapping. */
+static void test_region_the_shared_mappings_leave_out(void **state)
+{
+    (void)state;
+    static const char *facts[] = {
+        "(on A X)", "(on B Y)", "(red B)", "(big Y)",
+        "(regionType R1 OnA)",
+        "(boundarySegment R1 (XMinYFewestFn A) (XMaxYFewestFn A))",
+        "(boundarySegment R1 (XMaxYFewestFn A) (XMaxYMostFn A))",
+        "(boundarySegment R1 (XMaxYMostFn A) (XMinYMostFn A))",
+        "(boundarySegment R1 (XMinYMostFn A) (XMinYFewestFn A))",
+        "(regionType R2 OnB)",
+        "(boundarySegment R2 (XMinYFewestFn B) (XMaxYFewestFn B))",
+        "(boundarySegment R2 (XMaxYFewestFn B) (XMaxYMostFn B))",
+        "(boundarySegment R2 (XMaxYMostFn B) (XMinYMostFn B))",
+        "(boundarySegment R2 (XMinYMostFn B) (XMinYFewestFn B))",
+        NULL,
+    };
+    static const char *tfacts[] = {"(on P Q)", "(red P)", "(big Q)", NULL};
+    cdsr_case_t b, t;
+    cdsr_case_init(&b);
+    strcpy(b.room, "RoomB");
+    add_facts(&b, facts);
+    box_anchors(&b, "A", 0, 0, 1, 1);
+    box_anchors(&b, "B", 3, 0, 4, 1);
+    cdsr_library_entry_t e;
+    char err[CDSR_LIBRARY_ERROR_MAX];
+    assert_int_equal(cdsr_library_entry_from_case(&e, "ab", &b, err, sizeof err), 0);
+    cdsr_case_clear(&b);
+    cdsr_case_init(&t);
+    strcpy(t.room, "RoomT");
+    add_facts(&t, tfacts);
+    box_anchors(&t, "P", 1, 1, 2, 2);
+    box_anchors(&t, "Q", 5, 5, 6, 6);
+    cdsr_transfer_result_t *r = malloc(sizeof *r);
+    for (int k = 0; k < 2; k++) {
+        assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[k], &t, NULL, r), CDSR_TRANSFER_OK);
+        assert_string_equal(r->region_type, k == 0 ? "OnA" : "OnB");
+        assert_int_equal(r->ncarried, 0);
+        assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 1.0, 1e-9);
+        for (int i = 0; i < r->polygon.n; i++) {
+            assert_true(r->polygon.v[i].x >= 1 - 1e-9 && r->polygon.v[i].x <= 2 + 1e-9);
+            assert_true(r->polygon.v[i].y >= 1 - 1e-9 && r->polygon.v[i].y <= 2 + 1e-9);
+        }
+        /* OnA: the shared best mapping had nothing about A to infer */
+        assert_true((strstr(r->message, "mapping 0: no candidate inference for segment (XMinYFewestFn A)") != NULL) ==
+                    (k == 0));
+    }
+    free(r);
+    cdsr_case_clear(&t);
+    cdsr_library_entry_free(&e);
 }
 
 /* With a cache the answers are the same; a new library generation or a new
@@ -963,6 +1021,7 @@ int main(void)
         cmocka_unit_test(test_error_statuses),
         cmocka_unit_test(test_cache),
         cmocka_unit_test(test_cache_one_match_per_room),
+        cmocka_unit_test(test_region_the_shared_mappings_leave_out),
         cmocka_unit_test(test_cache_budget),
         cmocka_unit_test(test_type_guard),
         cmocka_unit_test(test_kinds),

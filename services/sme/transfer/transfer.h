@@ -97,7 +97,8 @@ typedef enum {
  * (SME's raw score grows with the base, so the biggest room would win):
  * nothing, sqrt(base facts x target facts) (a stand-in for the geometric
  * mean of the two cases' self-match scores), the base's facts, the
- * target's facts, or the larger of the two. */
+ * target's facts, or the larger of the two. Facts of the rooms only: not
+ * the base's taught regions nor the kind facts. */
 typedef enum {
     CDSR_TRANSFER_NORM_RAW = 0,
     CDSR_TRANSFER_NORM_SQRT_FACTS = 1,

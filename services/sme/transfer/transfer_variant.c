@@ -211,12 +211,13 @@ static int type_exclusions(const cdsr_case_t *base, const cdsr_case_t *target, c
 
 /* The score bases are compared by (transfer.h, cdsr_transfer_norm_t). */
 static double normalised(int norm, double score, const cdsr_sme_case_t *base, const cdsr_sme_case_t *target,
-                         int base_kind_facts, int target_kind_facts)
+                         int base_other_facts, int target_kind_facts)
 {
-    /* The cases' own facts: the kind facts say what may stand in, they
-     * are not more of the room (counted, they would pull every base's
-     * divisor towards the target's and blur the comparison). */
-    double nb = cdsr_sme_case_nfacts(base) - base_kind_facts, nt = cdsr_sme_case_nfacts(target) - target_kind_facts;
+    /* The rooms' own facts: the kind facts say what may stand in and the
+     * base's region facts what was taught there; neither is more of the
+     * room (counted, kind facts would pull every base's divisor towards
+     * the target's, and a base taught more regions would score lower). */
+    double nb = cdsr_sme_case_nfacts(base) - base_other_facts, nt = cdsr_sme_case_nfacts(target) - target_kind_facts;
     switch (norm) {
     case CDSR_TRANSFER_NORM_SQRT_FACTS: return nb > 0 && nt > 0 ? score / sqrt(nb * nt) : score;
     case CDSR_TRANSFER_NORM_BASE_FACTS: return nb > 0 ? score / nb : score;
@@ -285,8 +286,12 @@ static void accept(const cdsr_library_entry_t *base, int variant, const cdsr_sme
     snprintf(r->base_room, sizeof r->base_room, "%s", base->name);
     r->mapping_rank = rank;
     r->sme_score = cdsr_sme_mapping_score(m);
+    int region_facts = 0; /* each region's regionType and boundarySegment facts */
+    for (int k = 0; k < base->nregions; k++)
+        region_facts += 1 + base->regions[k].nsegments;
     r->score = normalised(opt->score_norm, r->sme_score, sbase, starget,
-                          cdsr_transfer_count_kind_facts(opt->kinds, base->regions, base->nregions, &base->room),
+                          cdsr_transfer_count_kind_facts(opt->kinds, base->regions, base->nregions, &base->room) +
+                              region_facts,
                           cdsr_transfer_count_kind_facts(opt->kinds, NULL, 0, target));
     r->ncorrespondences = cdsr_sme_mapping_ncorrespondences(m);
     r->ninferences = cdsr_sme_mapping_ninferences(m);
@@ -344,25 +349,24 @@ static int fall_back(const cdsr_library_entry_t *base, int variant, const cdsr_s
     return status;
 }
 
-/* The base's match, in this variant, against the room: one for every
- * region type the base was taught, since how two rooms correspond does
- * not depend on which region is asked about. SME tries to map the anchor
- * entities of all the base's regions (try_map: seeds and fills, as a
- * must-map would, without rejecting a mapping that leaves one out; each
- * region then reads its anchors off the mappings, and falls back when none
- * places them), and makes only the boundarySegment inferences the regions
- * are read from. 0, or an SME status with err. */
-static int base_match(const cdsr_library_entry_t *base, const cdsr_case_t *target, const cdsr_sme_case_t *sbase,
-                      const cdsr_sme_case_t *starget, const cdsr_transfer_options_t *opt, cdsr_sme_result_t **out,
-                      char *err)
+/* SME on the base's case and the room's, each entity mapped only to one of
+ * its own type (the type guard), the anchor entities of the nregions
+ * regions tried (try_map: seeds and fills, without rejecting a mapping
+ * that leaves one out) or, with require, required (must_map: the paper's
+ * pragmatic constraint), and only the boundarySegment inferences the
+ * regions are read from made. 0, or an SME status with err. */
+static int match_anchored(const cdsr_library_entry_t *base, const cdsr_case_t *target, const cdsr_sme_case_t *sbase,
+                          const cdsr_sme_case_t *starget, const cdsr_transfer_options_t *opt,
+                          const cdsr_library_region_t *regions, int nregions, bool require, cdsr_sme_result_t **out,
+                          char *err)
 {
-    int max = 2 * CDSR_TRANSFER_MAX_SEGMENTS * (base->nregions > 0 ? base->nregions : 1);
+    int max = 2 * CDSR_TRANSFER_MAX_SEGMENTS * (nregions > 0 ? nregions : 1);
     char(*names)[CDSR_FACT_ARG_MAX] = malloc((size_t)max * sizeof *names);
     const char **anchors = malloc((size_t)max * sizeof *anchors);
     isa_t *bi = NULL, *ti = NULL;
     cdsr_sme_pair_t *excl = NULL;
     int nexcl = 0, rc = CDSR_SME_ENOMEM;
-    int n = names && anchors ? anchor_entities(base->regions, base->nregions, names, max) : 0;
+    int n = names && anchors ? anchor_entities(regions, nregions, names, max) : 0;
     if (!names || !anchors ||
         (opt->type_guard && type_exclusions(&base->room, target, opt->kinds, names, n, &bi, &ti, &excl, &nexcl) != 0)) {
         snprintf(err, CDSR_SME_ERROR_MAX, "out of memory");
@@ -377,8 +381,13 @@ static int base_match(const cdsr_library_entry_t *base, const cdsr_case_t *targe
          * evaluation's chosen-base precision fell from .51 to .47). */
         so.max_mappings = opt->max_mappings;
         so.use_strengths = opt->use_strengths;
-        so.try_map = anchors;
-        so.ntry_map = n;
+        if (require) {
+            so.must_map = anchors;
+            so.nmust_map = n;
+        } else {
+            so.try_map = anchors;
+            so.ntry_map = n;
+        }
         so.excluded = excl;
         so.nexcluded = nexcl;
         so.infer_only = "boundarySegment";
@@ -392,37 +401,107 @@ static int base_match(const cdsr_library_entry_t *base, const cdsr_case_t *targe
     return rc;
 }
 
-/* cdsr_transfer_variant_run's transfer, the turned region in w: the first
- * of the base's mappings (best first) that places every anchor of the
- * region, else the fallback. */
-static int match_variant(const cdsr_library_entry_t *base, int variant, const cdsr_case_t *target,
-                         const cdsr_sme_case_t *starget, cdsr_transfer_variant_case_t *bc,
-                         const cdsr_transfer_options_t *opt, variant_work_t *w, cdsr_transfer_result_t *r)
+/* The first of res's mappings (best first) that places every anchor of
+ * the region, into r: true, else false with each mapping's failure noted. */
+static bool place(const cdsr_library_entry_t *base, int variant, const cdsr_sme_result_t *res,
+                  const cdsr_sme_case_t *sbase, const cdsr_sme_case_t *starget, const cdsr_case_t *target,
+                  const cdsr_transfer_options_t *opt, variant_work_t *w, cdsr_transfer_result_t *r)
 {
-    const cdsr_sme_case_t *sbase = bc->c;
     const cdsr_library_region_t *region = &w->turned.r;
-    const cdsr_sme_result_t *res = bc->match;
-    if (!res) {
-        char err[CDSR_SME_ERROR_MAX] = "";
-        if (base_match(base, target, sbase, starget, opt, &bc->made, err) != 0) {
-            cdsr_transfer_note(r, "base %s: SME failed: %s; ", base->name, err);
-            return CDSR_TRANSFER_INTERNAL_ERROR;
-        }
-        res = bc->made;
-    }
-    int nm = cdsr_sme_result_nmappings(res);
-    if (nm == 0)
-        cdsr_transfer_note(r, "base %s: no mapping; ", base->name);
-    for (int i = 0; i < nm; i++) {
+    for (int i = 0; i < cdsr_sme_result_nmappings(res); i++) {
         const cdsr_sme_mapping_t *m = cdsr_sme_result_mapping(res, i);
         char why[512] = "";
         r->mappings_tried++;
         if (segments_of_mapping(m, region, target, w->segs, why, sizeof why) == 0 &&
             polygon_of(w->segs, region->nsegments, target, r, why, sizeof why) == 0) {
             accept(base, variant, m, i, region, sbase, starget, target, opt, w->segs, w, r);
-            return CDSR_TRANSFER_OK;
+            return true;
         }
         cdsr_transfer_note(r, "base %s mapping %d: %s; ", base->name, i, why);
     }
-    return opt->fallbacks ? fall_back(base, variant, res, sbase, starget, target, opt, w, r) : CDSR_TRANSFER_NO_MAPPING;
+    return false;
+}
+
+/* Whether the type guard leaves each anchor entity of the region a target
+ * entity to map to: one of its own type, or (with kinds) of its kind. A
+ * match that requires the anchors cannot succeed otherwise. */
+static bool anchors_placeable(const cdsr_library_entry_t *base, const cdsr_case_t *target,
+                              const cdsr_transfer_options_t *opt, variant_work_t *w)
+{
+    if (!opt->type_guard)
+        return true;
+    int n = anchor_entities(&w->turned.r, 1, w->names, 2 * CDSR_TRANSFER_MAX_SEGMENTS);
+    for (int i = 0; i < n; i++) {
+        char bt[CDSR_FACT_ARG_MAX];
+        if (cdsr_transfer_case_type(&base->room, w->names[i], bt, sizeof bt) != 0)
+            continue; /* untyped: the guard does not restrict it */
+        bool some = false;
+        for (int f = 0; f < target->nfacts && !some; f++) {
+            cdsr_fact_parts_t p;
+            char err[64];
+            if (strncmp(target->facts[f].text, "(isa ", 5) != 0 ||
+                cdsr_fact_split(target->facts[f].text, &p, err, sizeof err) != 0 || p.nargs != 2)
+                continue;
+            some = strcmp(p.args[1], bt) == 0 || (opt->kinds && cdsr_transfer_same_kind(opt->kinds, bt, p.args[1]));
+        }
+        if (!some)
+            return false;
+    }
+    return true;
+}
+
+/* cdsr_transfer_variant_run's transfer, the turned region in w. First the
+ * base's match against the room, one for every region type the base was
+ * taught (how two rooms correspond does not depend on which region is
+ * asked about), with the anchor entities of all its regions tried: its
+ * first mapping that places the region. Its best mappings may leave this
+ * region's anchors out where the room's structure is poor in what they
+ * stand on (a one-row room asked for the back rows: the base's back-row
+ * group maps nowhere in the best mappings); then a match that requires
+ * them, as the paper's must-map does, for this region alone; then the
+ * fallback. */
+static int match_variant(const cdsr_library_entry_t *base, int variant, const cdsr_case_t *target,
+                         const cdsr_sme_case_t *starget, cdsr_transfer_variant_case_t *bc,
+                         const cdsr_transfer_options_t *opt, variant_work_t *w, cdsr_transfer_result_t *r)
+{
+    const cdsr_sme_case_t *sbase = bc->c;
+    const cdsr_sme_result_t *res = bc->match;
+    char err[CDSR_SME_ERROR_MAX] = "";
+    if (!res) {
+        if (match_anchored(base, target, sbase, starget, opt, base->regions, base->nregions, false, &bc->made, err) !=
+            0) {
+            cdsr_transfer_note(r, "base %s: SME failed: %s; ", base->name, err);
+            return CDSR_TRANSFER_INTERNAL_ERROR;
+        }
+        res = bc->made;
+    }
+    if (cdsr_sme_result_nmappings(res) == 0)
+        cdsr_transfer_note(r, "base %s: no mapping; ", base->name);
+    if (place(base, variant, res, sbase, starget, target, opt, w, r))
+        return CDSR_TRANSFER_OK;
+    cdsr_sme_result_t *own = NULL;
+    int rc = 0;
+    if (!anchors_placeable(base, target, opt, w))
+        cdsr_transfer_note(r, "base %s: an anchor entity's type is not in the room; ", base->name);
+    else
+        rc = match_anchored(base, target, sbase, starget, opt, &w->turned.r, 1, true, &own, err);
+    if (!own && rc == 0) {
+        /* not matched: straight to the fallback */
+    } else if (rc == CDSR_SME_ECONSTRAINT) {
+        cdsr_transfer_note(r, "base %s: %s; ", base->name, err); /* an anchor entity with no facts */
+    } else if (rc != 0) {
+        cdsr_transfer_note(r, "base %s: SME failed: %s; ", base->name, err);
+        return CDSR_TRANSFER_INTERNAL_ERROR;
+    } else if (cdsr_sme_result_nmappings(own) == 0) {
+        cdsr_transfer_note(r, "base %s: no mapping maps every anchor entity; ", base->name);
+    } else if (place(base, variant, own, sbase, starget, target, opt, w, r)) {
+        cdsr_sme_result_free(own);
+        return CDSR_TRANSFER_OK;
+    }
+    /* the fallback carries the anchors through the best mapping there is */
+    const cdsr_sme_result_t *carry = own && cdsr_sme_result_nmappings(own) > 0 ? own : res;
+    int status = opt->fallbacks ? fall_back(base, variant, carry, sbase, starget, target, opt, w, r)
+                                : CDSR_TRANSFER_NO_MAPPING;
+    cdsr_sme_result_free(own);
+    return status;
 }
