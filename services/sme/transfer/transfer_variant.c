@@ -252,7 +252,8 @@ static int match_variant(const cdsr_library_entry_t *base, int variant, const cd
                          const cdsr_sme_case_t *starget, cdsr_transfer_variant_case_t *bc,
                          const cdsr_transfer_options_t *opt, variant_work_t *w, cdsr_transfer_result_t *r);
 
-/* Reads only its arguments and writes only r: safe on a thread of its own. */
+/* Reads only its arguments and writes only r and bc (its own variant's):
+ * safe on a thread of its own. */
 int cdsr_transfer_variant_run(const cdsr_library_entry_t *base, const cdsr_library_region_t *taught, int variant,
                               const cdsr_case_t *target, const cdsr_sme_case_t *starget,
                               cdsr_transfer_variant_case_t *bc, const cdsr_transfer_options_t *opt,
