@@ -7,11 +7,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define CACHE_BASES 2048 /* rooms x region types x 8 orientations */
+#define CACHE_BASES 2048 /* rooms x 8 orientations */
 #define CACHE_TARGETS 1 /* the current room's */
 
 typedef struct {
-    char entry[CDSR_LIBRARY_NAME_MAX], type[CDSR_LIBRARY_NAME_MAX];
+    char entry[CDSR_LIBRARY_NAME_MAX];
     int variant;
     cdsr_sme_case_t *c;
 } slot_t;
@@ -70,7 +70,8 @@ struct cdsr_transfer_cache {
 };
 
 /* The base cases kept. Every room, type and orientation the dataset's 110
- * instances try comes to about 550 cases and 30 MB. With the library of a
+ * instances try came to about 550 cases and 30 MB while each region type
+ * had a case of its own (one now serves all of a base's types). With the library of a
  * thousand rooms, keeping every case (which a later query, about another
  * room, seldom asks for again) put cdsr-sme's peak at 273 MB, this budget
  * at 205 MB (cdsr-bench-first, 2026-12-24). Past the budget a case is built for its
@@ -141,13 +142,12 @@ static int build_base(const cdsr_library_entry_t *e, int variant, const cdsr_wor
 }
 
 /* Keeps c in the table when there is room; a full table is emptied first
- * (it only fills with more rooms x types than a library has). */
-static void keep(slot_t *tab, int *n, int max, const char *entry, const char *type, int variant, cdsr_sme_case_t *c)
+ * (it only fills with more rooms x orientations than a library has). */
+static void keep(slot_t *tab, int *n, int max, const char *entry, int variant, cdsr_sme_case_t *c)
 {
     if (*n >= max)
         drop(tab, n);
     snprintf(tab[*n].entry, sizeof tab[*n].entry, "%s", entry);
-    snprintf(tab[*n].type, sizeof tab[*n].type, "%s", type);
     tab[*n].variant = variant;
     tab[*n].c = c;
     (*n)++;
@@ -197,7 +197,7 @@ int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const
     cdsr_sme_case_compact(c);
     size_t bytes = cdsr_sme_case_bytes(c);
     if (cache->nbases < CACHE_BASES && cache->base_bytes + bytes <= cache->base_budget) {
-        keep(cache->bases, &cache->nbases, CACHE_BASES, e->name, "", variant, c);
+        keep(cache->bases, &cache->nbases, CACHE_BASES, e->name, variant, c);
         cache->base_bytes += bytes;
         *owned = false;
     } else
@@ -227,7 +227,7 @@ int cdsr_transfer_target_case(cdsr_transfer_cache_t *cache, int64_t key, const c
     *out = c;
     *owned = !use;
     if (use)
-        keep(cache->targets, &cache->ntargets, CACHE_TARGETS, "", "", 0, c);
+        keep(cache->targets, &cache->ntargets, CACHE_TARGETS, "", 0, c);
     return 0;
 }
 
