@@ -49,6 +49,12 @@ check "must-map Desk3: the other xMinusYZero maps" grep -q "^  Desk3 <-> Desk11 
 out=$("$M" "$T/base.case" "$T/target.case" --exclude Desk1=Desk11 --cutoff 0)
 check "exclude Desk1=Desk11: no mapping pairs them" bash -c '! grep -q "^  Desk1 <-> Desk11 " <<<"$1"' _ "$out"
 
+# try-map: a name the base lacks is no error, and the mapping stays the best
+out=$("$M" "$T/base.case" "$T/target.case" --try-map Desk3 --try-map Nobody); rc=$?
+check "try-map Desk3 and Nobody: exit 0, Desk1 <-> Desk11 kept" bash -c '[ "$1" -eq 0 ] && grep -q "^  Desk1 <-> Desk11 " <<<"$2"' _ "$rc" "$out"
+out=$("$M" "$T/base.case" "$T/target.case" --infer-only regionType)
+check "infer-only regionType: no boundarySegment inference" bash -c '! grep -q "from (boundarySegment" <<<"$1"' _ "$out"
+
 err=$("$M" "$T/bad.case" "$T/target.case" 2>&1 >/dev/null); rc=$?
 check "malformed case: exit 1" [ "$rc" -eq 1 ]
 check "malformed case: names line and column" grep -q "bad.case:2:1: unbalanced" <<<"$err"

@@ -19,6 +19,9 @@ static void usage(FILE *f)
             "  -n, --mappings N       at most N mappings (default 3)\n"
             "  --cutoff X             keep mappings scoring at least X x the best (default 0.8)\n"
             "  --must-map ENTITY      base entity that must be in every mapping (repeatable)\n"
+            "  --try-map ENTITY       base entity the merge tries to map as it does a must-map one,\n"
+            "                         keeping mappings that leave it out (repeatable)\n"
+            "  --infer-only FUNCTOR   candidate inferences only of base facts with this functor\n"
             "  --require B=T          required correspondence of base item B and target item T\n"
             "  --exclude B=T          excluded correspondence (repeatable)\n"
             "  --no-strengths         ignore fact strengths in scores\n"
@@ -74,9 +77,9 @@ int main(int argc, char **argv)
     const char *vocab_path = NULL;
     cdsr_sme_options_t o;
     cdsr_sme_options_default(&o);
-    static const char *must[MAX_CONSTRAINTS];
+    static const char *must[MAX_CONSTRAINTS], *try[MAX_CONSTRAINTS];
     static cdsr_sme_pair_t req[MAX_CONSTRAINTS], exc[MAX_CONSTRAINTS];
-    int nmust = 0, nreq = 0, nexc = 0;
+    int nmust = 0, ntry = 0, nreq = 0, nexc = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         bool has_next = i + 1 < argc;
@@ -136,12 +139,18 @@ int main(int argc, char **argv)
             o.max_score = v;
         } else if (strcmp(a, "--vocab") == 0 && has_next) {
             vocab_path = argv[++i];
-        } else if (strcmp(a, "--must-map") == 0 && has_next) {
-            if (nmust >= MAX_CONSTRAINTS) {
-                fprintf(stderr, "cdsr-match: more than %d --must-map\n", MAX_CONSTRAINTS);
+        } else if ((strcmp(a, "--must-map") == 0 || strcmp(a, "--try-map") == 0) && has_next) {
+            bool hard = a[2] == 'm';
+            if ((hard ? nmust : ntry) >= MAX_CONSTRAINTS) {
+                fprintf(stderr, "cdsr-match: more than %d %s\n", MAX_CONSTRAINTS, a);
                 return 2;
             }
-            must[nmust++] = argv[++i];
+            if (hard)
+                must[nmust++] = argv[++i];
+            else
+                try[ntry++] = argv[++i];
+        } else if (strcmp(a, "--infer-only") == 0 && has_next) {
+            o.infer_only = argv[++i];
         } else if ((strcmp(a, "--require") == 0 || strcmp(a, "--exclude") == 0) && has_next) {
             bool r = a[2] == 'r';
             if ((r ? nreq : nexc) >= MAX_CONSTRAINTS) {
@@ -169,6 +178,8 @@ int main(int argc, char **argv)
     }
     o.must_map = must;
     o.nmust_map = nmust;
+    o.try_map = try;
+    o.ntry_map = ntry;
     o.required = req;
     o.nrequired = nreq;
     o.excluded = exc;
