@@ -672,6 +672,11 @@ static void test_cache_one_match_per_room(void **state)
     o.target_key = 2;
     assert_int_equal(cdsr_transfer_find(&lib, &target, "BackRegion", NULL, &o, r), CDSR_TRANSFER_OK);
     assert_int_equal(cdsr_transfer_cache_matches_made(o.cache), 2 * nmade);
+    /* the same room after the library changed (a region taught at run
+     * time): matched again */
+    cdsr_library_touch(&lib);
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "BackRegion", NULL, &o, r), CDSR_TRANSFER_OK);
+    assert_int_equal(cdsr_transfer_cache_matches_made(o.cache), 3 * nmade);
     for (int v = 0; v < CDSR_ORIENT_NVARIANTS; v++)
         assert_null(cdsr_transfer_cached_match(o.cache, lib.generation, 1, "two-types", v, &o));
     cdsr_transfer_cache_free(o.cache);

@@ -19,9 +19,9 @@ typedef struct {
 #define CACHE_RESULTS 256
 #define CACHE_MATCHES 256 /* one room's bases x orientations: the k retrieved per type, up to 4 each */
 
-/* A base's match against the target of the cache's match_key. */
+/* A base's match against the target of the cache's match_key and
+ * match_generation. */
 typedef struct {
-    long generation;
     char entry[CDSR_LIBRARY_NAME_MAX];
     int variant;
     bool use_strengths, type_guard;
@@ -63,7 +63,8 @@ struct cdsr_transfer_cache {
     cdsr_retrieve_index_t *index; /* made at the first ranking */
     int ntargets;
     slot_t targets[CACHE_TARGETS];
-    int64_t match_key;
+    int64_t match_key;    /* the matches kept are of this key and generation */
+    long match_generation;
     long matches_made;
     int nmatches;
     match_t matches[CACHE_MATCHES];
@@ -231,12 +232,11 @@ int cdsr_transfer_target_case(cdsr_transfer_cache_t *cache, int64_t key, const c
     return 0;
 }
 
-static match_t *find_match(cdsr_transfer_cache_t *c, long generation, const char *entry, int variant,
-                           const cdsr_transfer_options_t *opt)
+static match_t *find_match(cdsr_transfer_cache_t *c, const char *entry, int variant, const cdsr_transfer_options_t *opt)
 {
     for (int i = 0; i < c->nmatches; i++) {
         match_t *m = &c->matches[i];
-        if (m->generation == generation && m->variant == variant && m->use_strengths == opt->use_strengths &&
+        if (m->variant == variant && m->use_strengths == opt->use_strengths &&
             m->type_guard == opt->type_guard && m->max_mappings == opt->max_mappings && m->kinds == opt->kinds &&
             strcmp(m->entry, entry) == 0)
             return m;
@@ -252,11 +252,12 @@ const cdsr_sme_result_t *cdsr_transfer_cached_match(cdsr_transfer_cache_t *cache
 {
     if (!cache || key == 0)
         return NULL;
-    if (cache->match_key != key) {
+    if (cache->match_key != key || cache->match_generation != generation) {
         drop_matches(cache);
         cache->match_key = key;
+        cache->match_generation = generation;
     }
-    const match_t *m = find_match(cache, generation, entry, variant, opt);
+    const match_t *m = find_match(cache, entry, variant, opt);
     return m ? m->res : NULL;
 }
 
@@ -265,11 +266,11 @@ bool cdsr_transfer_keep_match(cdsr_transfer_cache_t *cache, long generation, int
 {
     if (cache)
         cache->matches_made++;
-    if (!cache || key == 0 || key != cache->match_key || cache->nmatches >= CACHE_MATCHES ||
-        strlen(entry) >= CDSR_LIBRARY_NAME_MAX || find_match(cache, generation, entry, variant, opt))
+    if (!cache || key == 0 || key != cache->match_key || generation != cache->match_generation ||
+        cache->nmatches >= CACHE_MATCHES ||
+        strlen(entry) >= CDSR_LIBRARY_NAME_MAX || find_match(cache, entry, variant, opt))
         return false;
     match_t *m = &cache->matches[cache->nmatches++];
-    m->generation = generation;
     snprintf(m->entry, sizeof m->entry, "%s", entry);
     m->variant = variant;
     m->use_strengths = opt->use_strengths;

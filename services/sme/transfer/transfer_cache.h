@@ -31,8 +31,9 @@ int cdsr_transfer_make_target(const cdsr_case_t *target, const cdsr_world_types_
  * (transfer_variant.c): the other region types of the room read their
  * regions off the same mappings. Kept per (library generation, target key,
  * base, variant, and the options that change a match), for the latest key
- * only: a new key drops the others, and nothing else is dropped, so a match
- * looked up stays valid until a query about another room. Lookup returns
+ * and library generation only: a new one drops the others, and nothing else
+ * is dropped, so a match looked up stays valid until a query about another
+ * room or library. Lookup returns
  * NULL on a miss; keep takes res when it returns true, else res stays the
  * caller's (key 0, or the table full). Not thread-safe: the plans look up
  * before their threads start and keep after they end. */
