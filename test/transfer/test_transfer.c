@@ -736,7 +736,8 @@ static void test_region_the_shared_mappings_leave_out(void **state)
             assert_true(r->polygon.v[i].y >= 1 - 1e-9 && r->polygon.v[i].y <= 2 + 1e-9);
         }
         /* OnA: the shared best mapping had nothing about A to infer */
-        assert_true((strstr(r->message, "mapping 0: no candidate inference for segment (XMinYFewestFn A)") != NULL) ==
+        assert_true((strstr(r->message, "mapping 0: no candidate inference for segment (XMinYFewestFn A) "
+                                        "(XMaxYFewestFn A) (anchor entity A unmapped)") != NULL) ==
                     (k == 0));
     }
     free(r);

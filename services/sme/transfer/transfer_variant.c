@@ -67,7 +67,18 @@ static int segments_of_mapping(const cdsr_sme_mapping_t *m, const cdsr_library_r
     }
     for (int s = 0; s < region->nsegments; s++)
         if (!have[s]) {
+            /* SME infers a fact only when something in it is mapped: say
+             * which anchor entity the mapping left out */
+            const char *unmapped = NULL;
+            char fn[CDSR_FACT_ARG_MAX], ent[2][CDSR_FACT_ARG_MAX];
+            for (int k = 0; k < 2 && !unmapped; k++)
+                if (cdsr_fact_anchor(k ? region->seg[s].to : region->seg[s].from, fn, ent[k], sizeof fn) == 0 &&
+                    !cdsr_sme_mapping_target_of(m, ent[k]))
+                    unmapped = ent[k];
             snprintf(why, whylen, "no candidate inference for segment %s %s", region->seg[s].from, region->seg[s].to);
+            size_t len = strlen(why);
+            if (unmapped && len + 1 < whylen)
+                snprintf(why + len, whylen - len, " (anchor entity %.64s unmapped)", unmapped);
             return -1;
         }
     return 0;
