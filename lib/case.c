@@ -239,7 +239,7 @@ int cdsr_case_write(const cdsr_case_t *c, FILE *f)
     for (int i = 0; i < c->nfacts; i++) {
         const cdsr_case_fact_t *fa = &c->facts[i];
         if (fa->has_strength)
-            fprintf(f, "%s %.6g\n", fa->text, fa->strength);
+            fprintf(f, "%s %.17g\n", fa->text, fa->strength); /* as the bus carries it: exact */
         else
             fprintf(f, "%s\n", fa->text);
     }

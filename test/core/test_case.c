@@ -74,7 +74,7 @@ static void test_write_then_read_is_identity(void **state)
     cdsr_case_init(&d);
     strcpy(c.room, "Room");
     c.room_polygon = (cdsr_polygon_t){3, {{0, 0}, {1, 0}, {0.1, 0.7}}};
-    assert_int_equal(cdsr_case_add_fact(&c, "(xZeroYPlus A B)", true, 0.25), 0);
+    assert_int_equal(cdsr_case_add_fact(&c, "(xZeroYPlus A B)", true, 0.836154123456789), 0);
     assert_int_equal(cdsr_case_add_anchor(&c, "A", "XMaxYMostFn", (cdsr_vec2_t){0.1, 1.0 / 3.0}), 0);
     FILE *f = tmpfile();
     assert_int_equal(cdsr_case_write(&c, f), 0);
@@ -82,7 +82,7 @@ static void test_write_then_read_is_identity(void **state)
     char err[CDSR_CASE_ERROR_MAX];
     assert_int_equal(cdsr_case_read(&d, f, "x", err), 0);
     assert_int_equal(d.nfacts, 1);
-    assert_float_equal(d.facts[0].strength, 0.25, 1e-9);
+    assert_true(d.facts[0].strength == 0.836154123456789); /* written exactly (was %.6g: 0.836154) */
     assert_float_equal(d.anchors[0].point.y, 1.0 / 3.0, 0);
     assert_float_equal(d.room_polygon.v[2].x, 0.1, 0);
     assert_string_equal(d.room, "Room");
@@ -92,7 +92,7 @@ static void test_write_then_read_is_identity(void **state)
     d.anchors[0].point.x = 0.1;
     d.facts[0].strength = 0.5;
     assert_false(cdsr_case_equal(&c, &d));
-    d.facts[0].strength = 0.25;
+    d.facts[0].strength = 0.836154123456789;
     assert_int_equal(cdsr_case_add_fact(&d, "(isa B Desk)", false, 0), 0);
     assert_false(cdsr_case_equal(&c, &d));
     fclose(f);
