@@ -317,6 +317,16 @@ static bool same_options(const cdsr_transfer_options_t *a, const cdsr_transfer_o
            a->fallback_cost == b->fallback_cost;
 }
 
+/* The slot a ring of cap entries gives next (the oldest once full). */
+static int ring_next(int *next, int *n, int cap)
+{
+    int i = *next;
+    *next = (*next + 1) % cap;
+    if (*n < cap)
+        (*n)++;
+    return i;
+}
+
 static answer_t *find_answer(cdsr_transfer_cache_t *c, long generation, int64_t key, const char *type,
                              const char *base, const cdsr_transfer_options_t *opt)
 {
@@ -355,13 +365,8 @@ void cdsr_transfer_keep_result(cdsr_transfer_cache_t *cache, long generation, in
         (opt->exclude_base && strlen(opt->exclude_base) >= CDSR_LIBRARY_NAME_MAX))
         return;
     answer_t *a = find_answer(cache, generation, key, type, base_room, opt);
-    if (!a) {
-        /* the oldest answer makes room */
-        a = &cache->answers[cache->next_answer];
-        cache->next_answer = (cache->next_answer + 1) % CACHE_RESULTS;
-        if (cache->nanswers < CACHE_RESULTS)
-            cache->nanswers++;
-    }
+    if (!a)
+        a = &cache->answers[ring_next(&cache->next_answer, &cache->nanswers, CACHE_RESULTS)];
     a->generation = generation;
     a->key = key;
     snprintf(a->type, sizeof a->type, "%s", type);
@@ -398,13 +403,8 @@ void cdsr_transfer_keep_skeleton(cdsr_transfer_cache_t *cache, long generation, 
     if (!cache || key == 0 || strlen(entry) >= CDSR_LIBRARY_NAME_MAX)
         return;
     skeleton_t *s = find_skeleton(cache, generation, key, entry, use_strengths);
-    if (!s) {
-        /* the oldest makes room */
-        s = &cache->skeletons[cache->next_skeleton];
-        cache->next_skeleton = (cache->next_skeleton + 1) % CACHE_SKELETONS;
-        if (cache->nskeletons < CACHE_SKELETONS)
-            cache->nskeletons++;
-    }
+    if (!s)
+        s = &cache->skeletons[ring_next(&cache->next_skeleton, &cache->nskeletons, CACHE_SKELETONS)];
     s->generation = generation;
     s->key = key;
     snprintf(s->entry, sizeof s->entry, "%s", entry);

@@ -55,9 +55,9 @@ typedef struct {
 
 /* Fetches into b the SME case of base's variant, from the cache or built
  * (b->owned: the caller frees b->c), and the variant's match against the
- * room of key when the cache holds one. Not thread-safe: called before the
- * threads start. */
-void cdsr_transfer_variant_case_fetch(cdsr_transfer_cache_t *cache, long generation, int64_t key,
+ * room of opt->target_key when the cache holds one. Not thread-safe:
+ * called before the threads start. */
+void cdsr_transfer_variant_case_fetch(cdsr_transfer_cache_t *cache, long generation,
                                       const cdsr_library_entry_t *base, int variant,
                                       const cdsr_transfer_options_t *opt, cdsr_transfer_variant_case_t *b);
 /* One variant's transfer into r (its status returned, its failures

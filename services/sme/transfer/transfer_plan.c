@@ -128,7 +128,7 @@ void cdsr_transfer_plan_base(cdsr_transfer_plan_t *p, const cdsr_library_entry_t
         p->ntry = ntry;
     }
     for (int i = 0; i < p->ntry; i++) {
-        cdsr_transfer_variant_case_fetch(cache, generation, opt->target_key, base, p->order[i], opt, &p->cases[i]);
+        cdsr_transfer_variant_case_fetch(cache, generation, base, p->order[i], opt, &p->cases[i]);
         p->into[i] = i == 0 ? r : &p->trials[i];
         if (i > 0)
             cdsr_transfer_result_init(&p->trials[i], region->type);

@@ -238,7 +238,7 @@ static double normalised(int norm, double score, const cdsr_sme_case_t *base, co
     }
 }
 
-void cdsr_transfer_variant_case_fetch(cdsr_transfer_cache_t *cache, long generation, int64_t key,
+void cdsr_transfer_variant_case_fetch(cdsr_transfer_cache_t *cache, long generation,
                                       const cdsr_library_entry_t *base, int variant,
                                       const cdsr_transfer_options_t *opt, cdsr_transfer_variant_case_t *b)
 {
@@ -247,7 +247,7 @@ void cdsr_transfer_variant_case_fetch(cdsr_transfer_cache_t *cache, long generat
     b->owned = false;
     b->made = NULL;
     b->rc = cdsr_transfer_base_case(cache, generation, base, variant, opt->kinds, &b->c, &b->owned, b->err);
-    b->match = cdsr_transfer_cached_match(cache, generation, key, base->name, variant, opt);
+    b->match = cdsr_transfer_cached_match(cache, generation, opt->target_key, base->name, variant, opt);
 }
 
 /* A variant's working storage, ~26 KB: on the heap, not on a matching
