@@ -25,6 +25,7 @@ void cdsr_qsr_options_default(cdsr_qsr_options_t *opt)
     opt->square_objects = 5.0 * M_PI / 180.0;
     opt->add_world_groups = true;
     opt->rows = true;
+    opt->facing = true;
     opt->row_tolerance = CDSR_QSR_ROW_TOLERANCE;
     strcpy(opt->room_entity, "Room");
     opt->names = NULL;
@@ -175,6 +176,48 @@ static int build_adjacency(ctx_t *c, const cdsr_qsr_pair_t *pairs, int npairs)
                 l[y] = l[y - 1];
                 l[y - 1] = t;
             }
+    }
+    return 0;
+}
+
+/* Which way an object faces (its heading, in the room's frame), as the
+ * axis direction nearest it: (xMinusYZeroFacing Desk1) for a desk whose
+ * user looks towards -x. Where a room has no whiteboard in view (the robot
+ * never looked at it), which end of a desk block is the front is told only
+ * by how the desks and chairs face; and in every room it ties a seat to
+ * what it faces. The name is a direction's (the paper's eight) with
+ * "Facing", so a base turned or mirrored (orient.h) renames it with the
+ * directions. Every object gets one, a table or a plant too: its heading
+ * is whatever its footprint's was, and like-typed objects alone can
+ * correspond through it (the truth and pipeline evaluations scored the
+ * same with a list of front-less types left out). */
+static const char *const facing_names[4] = {"xPlusYZeroFacing", "xZeroYPlusFacing", "xMinusYZeroFacing",
+                                            "xZeroYMinusFacing"};
+
+static int facing_of(double heading)
+{
+    int k = (int)lround(heading / (M_PI / 2));
+    return ((k % 4) + 4) % 4;
+}
+
+/* A group faces where all its members do, when they do. */
+static int emit_facing(ctx_t *c)
+{
+    const cdsr_qsr_input_t *m = c->map;
+    if (!c->opt->facing)
+        return 0;
+    for (int i = 0; i < m->nobjects; i++)
+        if (add_fact(c, false, 0, "(%s %s)", facing_names[facing_of(m->objects[i].pose.theta)], m->objects[i].id) != 0)
+            return -1;
+    for (int g = 0; g < c->ngroups; g++) {
+        const group_t *gr = &c->groups[g];
+        int f = -1;
+        for (int k = 0; k < gr->nmembers && f != -2; k++) {
+            int fk = facing_of(m->objects[c->members[gr->first + k]].pose.theta);
+            f = f < 0 || fk == f ? fk : -2;
+        }
+        if (f >= 0 && add_fact(c, false, 0, "(%s %s)", facing_names[f], gr->name) != 0)
+            return -1;
     }
     return 0;
 }
@@ -418,7 +461,7 @@ static int extract_in_frame(const cdsr_qsr_input_t *map, const cdsr_qsr_options_
     if (cdsr_qsr_groups_name(c) != 0 || cdsr_qsr_groups_memberships(c) != 0)
         goto done;
     c->rep->ngroups = c->ngroups;
-    if (emit_entities(c) != 0 || emit_relations(c) != 0 || emit_anchors(c) != 0)
+    if (emit_entities(c) != 0 || emit_facing(c) != 0 || emit_relations(c) != 0 || emit_anchors(c) != 0)
         goto done;
     rc = 0;
 done:

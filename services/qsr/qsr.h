@@ -7,6 +7,8 @@
  *   (isa ID TYPE)                      every map object; its entity name is its map id
  *   (isa GROUP TYPEGroup)              every group, e.g. (isa Group1 DeskGroup)
  *   (groupMember GROUP ID)             its members
+ *   (DIRFacing E)                      which way every object faces, and every group
+ *                                      whose members all face one way (below)
  *   (REL LANDMARK NEIGHBOUR) S         directional relations with strength S
  * plus the anchor table (all 12 functions of lib/anchor.h for the room, every
  * object and every group) and the room polygon.
@@ -91,6 +93,15 @@
  * is the other end of the same rows. In data/worlds the taught front and
  * back rows are these halves in every rowed classroom.
  *
+ * Facing: an object's heading (the way its user looks, or its front faces:
+ * data/types.txt's conventions), in the room's canonical frame, as the
+ * axis direction nearest it, named like the directional relation of that
+ * canonical vector: (xMinusYZeroFacing Desk1) for a desk whose user looks
+ * towards -x. A group faces that way when all its members do. The front of
+ * a classroom whose whiteboard the robot never had in view is told by how
+ * its desks face; a turned or mirrored base renames these with the
+ * directions (services/sme/transfer/orient.h).
+ *
  * Group names: when options.names is a world, a computed group whose members
  * are exactly a world `group` statement's members takes that group's name
  * (the world's taught regions refer to it); every other computed group gets
@@ -153,6 +164,8 @@ typedef struct {
     bool group_relations;     /* relate groups as above; default true */
     bool add_world_groups;    /* with names: add world groups no computed group equals; default true */
     bool rows;                /* perceive rows (above); default true */
+    bool facing;              /* which way objects and groups face (above); default true
+                                 (false: the paper's facts) */
     double row_tolerance;     /* metres across a row's line; default CDSR_QSR_ROW_TOLERANCE */
     char room_entity[CDSR_NAME_MAX]; /* default "Room" */
     const cdsr_world_t *names; /* optional (NULL): groups named after this world's */

@@ -63,7 +63,7 @@ static void usage(FILE *f)
             "  --no-skeleton      rank a base's orientations by pre-score alone, not by SME on\n"
             "                     the rooms' skeletons (services/sme/transfer/orient_skeleton.h)\n"
             "  --orient-near F    match whole only the orientations whose skeleton scores\n"
-            "                     within F of the best one's, 0..1 (default 0.03; 1: always\n"
+            "                     within F of the best one's, 0..1 (default 0.10; 1: always\n"
             "                     --orientations of them)\n"
             "  --mappings N       SME mappings tried per base, 1..64 (default 3)\n"
             "  --retrieve all|K   MAC/FAC: SME matches only the K candidate bases most like the\n"

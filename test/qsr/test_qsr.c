@@ -155,7 +155,9 @@ static void test_extract_45_degrees(void **state)
     assert_int_equal(rep.nrelations, 6);
     assert_non_null(fact(&c, "(isa Room Room)"));
     assert_non_null(fact(&c, "(isa BoxA Box)"));
-    assert_int_equal(c.nfacts, 3 + 6);
+    /* 3 isa, 2 facing (heading 0: +x), 6 relations */
+    assert_non_null(fact(&c, "(xPlusYZeroFacing BinB)"));
+    assert_int_equal(c.nfacts, 3 + 2 + 6);
     /* The default keeps only the strongest of each ordered pair; a floor
      * above 0.25 keeps the 0.5 ones only as well. */
     opt.per_pair = 1;
@@ -544,10 +546,20 @@ static void test_paper_sized_classroom(void **state)
     assert_int_equal(rep.nrelations, 20);
     assert_int_equal(count_prefix(&c, "(regionType "), 1);
     assert_int_equal(count_prefix(&c, "(boundarySegment "), 5);
-    /* 1 + 8 + 1 isa, 8 members, 20 relations, 6 region facts: 44, near the
-     * paper's 50 (its grid was not perfect, so some diagonals counted). */
-    assert_int_equal(c.nfacts, 44);
+    /* 1 + 8 + 1 isa, 8 members, 20 relations, 6 region facts and which
+     * way the 8 desks and their group face: 53. */
+    assert_int_equal(c.nfacts, 53);
+    assert_int_equal(count_prefix(&c, "(xPlusYZeroFacing "), 9);
     assert_int_equal(count_entities(&c), 20);
+    /* Without facing, the paper's facts: 44, near its 50 (its grid was not
+     * perfect, so some diagonals counted). */
+    cdsr_case_t paper;
+    cdsr_case_init(&paper);
+    opt.facing = false;
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &paper, NULL, err), 0);
+    assert_int_equal(cdsr_qsr_add_regions(&paper, w, err), 0);
+    assert_int_equal(paper.nfacts, 44);
+    cdsr_case_clear(&paper);
     /* Every anchor the region uses is in the table. */
     assert_non_null(cdsr_case_find_anchor(&c, "Group1", "YMidXFewestFn"));
     assert_non_null(cdsr_case_find_anchor(&c, "Room3", "YMaxXFewestFn"));
@@ -697,6 +709,20 @@ static cdsr_vec2_t rot(cdsr_vec2_t p, double a)
 
 /* A 10 x 6 room with a whiteboard and five desks set irregularly (no
  * Voronoi ties), and the same map turned by angle about the origin. */
+/* m turned about the origin by angle: walls, footprints and poses. */
+static void turn_map(cdsr_map_t *m, double angle)
+{
+    for (int i = 0; i < m->nsegments; i++)
+        m->segments[i] = (cdsr_segment_t){rot(m->segments[i].a, angle), rot(m->segments[i].b, angle)};
+    for (int i = 0; i < m->nobjects; i++) {
+        cdsr_map_object_t *o = &m->objects[i];
+        for (int k = 0; k < o->footprint.n; k++)
+            o->footprint.v[k] = rot(o->footprint.v[k], angle);
+        cdsr_vec2_t p = rot((cdsr_vec2_t){o->pose.x, o->pose.y}, angle);
+        o->pose = (cdsr_pose2_t){p.x, p.y, o->pose.theta + angle};
+    }
+}
+
 static void frame_room(cdsr_map_t *m, double angle)
 {
     memset(m, 0, sizeof *m);
@@ -707,11 +733,76 @@ static void frame_room(cdsr_map_t *m, double angle)
     add_object(m, "Desk3", "Desk", 6.6, 3.8, 0.6, 0.4);
     add_object(m, "Desk4", "Desk", 3.2, 1.7, 0.6, 0.4);
     add_object(m, "Desk5", "Desk", 7.4, 1.9, 0.6, 0.4);
-    for (int i = 0; i < m->nsegments; i++)
-        m->segments[i] = (cdsr_segment_t){rot(m->segments[i].a, angle), rot(m->segments[i].b, angle)};
+    turn_map(m, angle);
+}
+
+/* Which way things face: the axis direction nearest each heading, in the
+ * room's frame; a group faces where all its members do. Desks whose users
+ * look at the whiteboard (+y), the whiteboard facing into the room (-y),
+ * two chairs that face different ways, a bin at 44 degrees (nearer +x) and
+ * a cupboard at 136 (nearer -x). The same room turned by 30 degrees, its
+ * headings with it, faces the same ways. */
+static void facing_room(cdsr_map_t *m, double angle)
+{
+    memset(m, 0, sizeof *m);
+    add_wall_box(m, 10, 6);
+    add_object(m, "Whiteboard1", "Whiteboard", 5, 5.8, 1.5, 0.1);
+    add_object(m, "Desk1", "Desk", 3.0, 3.2, 0.6, 0.4);
+    add_object(m, "Desk2", "Desk", 4.3, 3.2, 0.6, 0.4);
+    add_object(m, "Chair1", "Chair", 3.0, 2.2, 0.25, 0.25);
+    add_object(m, "Chair2", "Chair", 3.7, 2.2, 0.25, 0.25);
+    add_object(m, "Bin1", "Bin", 9.0, 0.5, 0.2, 0.2);
+    add_object(m, "Cupboard1", "Cupboard", 0.5, 0.5, 0.3, 0.3);
+    const double deg[] = {-90, 90, 90, 90, 0, 44, 136};
     for (int i = 0; i < m->nobjects; i++)
-        for (int k = 0; k < m->objects[i].footprint.n; k++)
-            m->objects[i].footprint.v[k] = rot(m->objects[i].footprint.v[k], angle);
+        m->objects[i].pose.theta = deg[i] * M_PI / 180.0;
+    turn_map(m, angle);
+}
+
+static void test_facing(void **state)
+{
+    (void)state;
+    cdsr_map_t *m = cdsr_map_new();
+    cdsr_qsr_options_t o;
+    cdsr_qsr_options_default(&o);
+    char err[CDSR_QSR_ERROR_MAX];
+    for (int turned = 0; turned < 2; turned++) {
+        facing_room(m, turned ? 30.0 * M_PI / 180.0 : 0);
+        cdsr_case_t c;
+        cdsr_case_init(&c);
+        cdsr_qsr_report_t r;
+        assert_int_equal(cdsr_qsr_extract(m, &o, &c, &r, err), 0);
+        assert_int_equal(r.ngroups, 2);
+        assert_non_null(fact(&c, "(xZeroYMinusFacing Whiteboard1)"));
+        assert_non_null(fact(&c, "(xZeroYPlusFacing Desk1)"));
+        assert_non_null(fact(&c, "(xZeroYPlusFacing Desk2)"));
+        assert_non_null(fact(&c, "(xZeroYPlusFacing Chair1)"));
+        assert_non_null(fact(&c, "(xPlusYZeroFacing Chair2)"));
+        assert_non_null(fact(&c, "(xPlusYZeroFacing Bin1)"));
+        assert_non_null(fact(&c, "(xMinusYZeroFacing Cupboard1)"));
+        /* the desks' group faces +y; the chairs' faces no one way */
+        assert_non_null(fact(&c, "(isa Group1 DeskGroup)"));
+        assert_non_null(fact(&c, "(isa Group2 ChairGroup)"));
+        assert_non_null(fact(&c, "(xZeroYPlusFacing Group1)"));
+        int n = 0;
+        for (int i = 0; i < c.nfacts; i++) {
+            const char *t = c.facts[i].text;
+            size_t len = strlen(t);
+            if (len > 8 && strcmp(t + len - 8, " Group2)") == 0 && strstr(t, "Facing "))
+                fail_msg("the chairs' group faces: %s", t);
+            n += strstr(t, "Facing ") != NULL;
+            assert_false(strstr(t, "Facing ") && c.facts[i].has_strength);
+        }
+        assert_int_equal(n, 8);
+        cdsr_case_clear(&c);
+    }
+    o.facing = false;
+    cdsr_case_t c;
+    cdsr_case_init(&c);
+    assert_int_equal(cdsr_qsr_extract(m, &o, &c, NULL, err), 0);
+    assert_null(fact(&c, "(xZeroYPlusFacing Desk1)"));
+    cdsr_case_clear(&c);
+    cdsr_map_free(m);
 }
 
 /* Turned by 30 degrees, the room is described as it stands: the same facts
@@ -863,6 +954,7 @@ int main(void)
         cmocka_unit_test(test_coincident_sites_keep_the_first_label),
         cmocka_unit_test(test_canonical_frame),
         cmocka_unit_test(test_mapped_objects_are_squared),
+        cmocka_unit_test(test_facing),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -31,6 +31,14 @@ static void test_names_by_hand(void **state)
     assert_string_equal(cdsr_orient_name(3, "xPlusYPlus"), "xPlusYMinus");
     assert_string_equal(cdsr_orient_name(4, "xPlusYPlus"), "xMinusYPlus");
     assert_string_equal(cdsr_orient_name(5, "xPlusYZero"), "xZeroYMinus"); /* mirror: -x, then rot90: -y */
+    /* the facing attributes (qsr.h) turn as their directions do */
+    assert_string_equal(cdsr_orient_name(1, "xPlusYZeroFacing"), "xZeroYPlusFacing");
+    assert_string_equal(cdsr_orient_name(2, "xZeroYMinusFacing"), "xZeroYPlusFacing");
+    assert_string_equal(cdsr_orient_name(4, "xPlusYZeroFacing"), "xMinusYZeroFacing");
+    assert_string_equal(cdsr_orient_name(4, "xZeroYPlusFacing"), "xZeroYPlusFacing");
+    assert_string_equal(cdsr_orient_name(5, "xPlusYZeroFacing"), "xZeroYMinusFacing");
+    assert_null(cdsr_orient_name(1, "Facing"));
+    assert_null(cdsr_orient_name(1, "xPlusYZeroFacings"));
     assert_null(cdsr_orient_name(1, "Desk1"));
     assert_null(cdsr_orient_name(1, "boundarySegment"));
     char out[128];

@@ -60,7 +60,7 @@ static const char USAGE[] =
     "  --no-skeleton       rank a base's orientations by pre-score alone, not by SME on\n"
     "                      the rooms' skeletons (orient_skeleton.h), for comparison\n"
     "  --orient-near F     SME matches whole only the orientations whose skeleton scores\n"
-    "                      within F of the best one's (0..1; default cdsr-sme's, 0.03;\n"
+    "                      within F of the best one's (0..1; default cdsr-sme's, 0.10;\n"
     "                      1: always --orientations of them), for comparison\n"
     "  --taught-from hand|drawing  the bases' regions: the world's hand-written\n"
     "                      boundaries (default), or re-made from the annotators'\n"

@@ -27,12 +27,13 @@ BENCHES += $(BIN)/cdsr-bench-first
 # make gen-libraries: libraries of 100 and 1,000 varied rooms under
 # build/gen/ (tools/dataset/gen_library.py; not committed), which `make
 # bench` uses. A world whose variant cdsr-library refuses is named on stderr
-# and left out.
+# and left out. They are remade when cdsr-library is (its cases are what
+# cdsr-qsr extracts, which changes with it).
 GEN_LIBRARIES := $(BUILD)/gen/library-100 $(BUILD)/gen/library-1000
 BENCH_DATA += $(GEN_LIBRARIES)
 .PHONY: gen-libraries
 gen-libraries: $(GEN_LIBRARIES)
-$(BUILD)/gen/library-%: tools/dataset/gen_library.py tools/dataset/room.py $(wildcard data/worlds/*.world) | $(BIN)/cdsr-library
+$(BUILD)/gen/library-%: tools/dataset/gen_library.py tools/dataset/room.py $(wildcard data/worlds/*.world) $(BIN)/cdsr-library
 	tools/dataset/gen_library.py --count $* --out $(BUILD)/gen/worlds-$*
 	$(BIN)/cdsr-library --quiet --out $@.tmp $(BUILD)/gen/worlds-$*/*.world || true
 	rm -rf $@ && mv $@.tmp $@

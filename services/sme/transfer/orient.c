@@ -73,11 +73,21 @@ static const char *fn_name(int band, int pick)
     return i < 0 ? NULL : cdsr_anchor_name(i);
 }
 
+/* cdsr-qsr's facing attributes (qsr.h): a direction's name + "Facing",
+ * turned as the direction is. */
+static const char *const facing_names[8] = {
+    "xPlusYZeroFacing",  "xPlusYPlusFacing",   "xZeroYPlusFacing",  "xMinusYPlusFacing",
+    "xMinusYZeroFacing", "xMinusYMinusFacing", "xZeroYMinusFacing", "xPlusYMinusFacing",
+};
+
 const char *cdsr_orient_name(int v, const char *name)
 {
     int k = cdsr_orient_direction_index(name);
     if (k >= 0)
         return direction_names[turn(v, k)];
+    for (k = 0; k < 8; k++)
+        if (strcmp(name, facing_names[k]) == 0)
+            return facing_names[turn(v, k)];
     cdsr_anchor_fn_t fn;
     if (cdsr_anchor_parse(name, &fn) < 0)
         return NULL;

@@ -13,7 +13,8 @@
  * or Mid; both turn with the frame, and anchor.h's 5% band and tie rule are
  * symmetric). So the variant's facts are the facts cdsr-qsr would extract
  * from the turned room, and its boundarySegment anchors name the same
- * points of the turned room.
+ * points of the turned room. The facing attributes (xMinusYZeroFacing E,
+ * qsr.h) turn as their direction does.
  *
  * Variant v (0..7): mirror x -> -x when v >= 4, then rotate counter-
  * clockwise by (v & 3) x 90 degrees. Variant 0 is the identity.
@@ -42,8 +43,9 @@ cdsr_vec2_t cdsr_orient_point(int v, cdsr_vec2_t p);
  * name, -1 when it is not one. */
 const char *cdsr_orient_direction_name(int k);
 int cdsr_orient_direction_index(const char *name);
-/* A directional predicate's or anchor function's name under variant v, or
- * NULL when name is neither (so it does not turn). */
+/* A directional predicate's, facing attribute's or anchor function's name
+ * under variant v, or NULL when name is none of these (so it does not
+ * turn). */
 const char *cdsr_orient_name(int v, const char *name);
 /* in with every directional token (a maximal run of [A-Za-z0-9_.-])
  * renamed: 0, or -1 when out (outlen bytes) is too short. */

@@ -64,7 +64,8 @@ void cdsr_skeleton_order(const double score[CDSR_ORIENT_NVARIANTS], int order[CD
  * .98, a tenth below .89), so where to stop is a choice: within 3%,
  * truth maps p .804 r .631 -> .795 / .628 and the first answer twice as
  * fast; within 10%, .794 / .629 and a quarter faster; the rooms kept out
- * of tuning the same all three ways (.81 / .65). */
+ * of tuning the same all three ways (.81 / .65). The default, 10% since
+ * cases say which way things face, is transfer.c's orient_near. */
 int cdsr_skeleton_near(const double score[CDSR_ORIENT_NVARIANTS], const int order[CDSR_ORIENT_NVARIANTS], int max,
                        double near);
 

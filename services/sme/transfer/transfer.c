@@ -29,13 +29,14 @@ void cdsr_transfer_options_default(cdsr_transfer_options_t *o)
      * kept out of tuning (README, How cdsr-sme answers). */
     o->orient_tries = 4;
     o->orient_skeleton = true;
-    /* An orientation whose skeleton matches more than 3% worse than the
-     * best one's is not matched whole: half the first answer's time
-     * (cdsr-bench-first p50 86-87 -> 45-52 ms) for p .795 r .584 ->
-     * .789 / .582 (pipeline maps; the rooms kept out .804 / .639 ->
-     * .805 / .639, but taught from drawings .818 / .700 -> .782 / .692;
-     * README, How cdsr-sme answers). */
-    o->orient_near = 0.03;
+    /* An orientation whose skeleton matches more than 10% worse than the
+     * best one's is not matched whole. The skeleton leaves out the desks
+     * and chairs, so it cannot see which way they face (qsr.h, Facing),
+     * and within 3% it dropped the orientation their facing makes right:
+     * per-base transfers, pipeline maps, p .673 r .496 with 3%, .710 /
+     * .520 with 10%, .715 / .521 matching all four (README, How cdsr-sme
+     * answers). */
+    o->orient_near = 0.10;
     o->retrieve_k = CDSR_TRANSFER_RETRIEVE_K;
     o->score_norm = CDSR_TRANSFER_NORM_MAX_FACTS;
     o->consensus_power = 1;

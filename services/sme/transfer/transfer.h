@@ -152,7 +152,7 @@ typedef struct {
                                          pre-score breaking ties (orient_skeleton.h); true */
     double orient_near;               /* with orient_skeleton: match whole only the orientations whose
                                          skeleton score is within this fraction of the best one's (at
-                                         most orient_tries); 1 = orient_tries always; 0.03 */
+                                         most orient_tries); 1 = orient_tries always; 0.10 */
     int retrieve_k;                   /* MAC/FAC (retrieve.h): SME matches only the retrieve_k candidate
                                          bases most similar to the target by content vector and
                                          orientation pre-score (ranked by MAC, then compared in library
