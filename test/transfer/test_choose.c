@@ -64,8 +64,9 @@ static void test_consensus(void **state)
     cdsr_transfer_options_t o;
     cdsr_transfer_options_default(&o);
     o.content_weight = 0;
+    o.choice = CDSR_TRANSFER_CHOOSE_BEST_SCORE;
     assert_int_equal(cdsr_transfer_choose(p, 3, &o, NULL), 2);
-    o.choice = CDSR_TRANSFER_CHOOSE_CONSENSUS;
+    o.choice = CDSR_TRANSFER_CHOOSE_CONSENSUS; /* the default */
     double agree[3];
     assert_int_equal(cdsr_transfer_choose(p, 3, &o, agree), 0);
     assert_float_equal(agree[0], 0.5 * (3.6 / 4.4) / 1.5, 0.02); /* a 64x64 raster */

@@ -427,6 +427,7 @@ static void test_choice_by_score(void **state)
     cdsr_transfer_options_t o;
     cdsr_transfer_options_default(&o);
     o.score_norm = CDSR_TRANSFER_NORM_RAW;
+    o.choice = CDSR_TRANSFER_CHOOSE_BEST_SCORE; /* the rule this tests (not the default) */
     assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_OK);
     assert_string_equal(r->base_room, "c-more-desks");
     assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", "b-desks", &o, r2), CDSR_TRANSFER_OK);
@@ -441,7 +442,10 @@ static void test_choice_by_score(void **state)
     assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", "a-chairs", NULL, r2), CDSR_TRANSFER_OK);
     assert_float_equal(r2->score, r2->sme_score / 3, 1e-12);
     assert_float_equal(r2->sme_score, raw_c / 3, 1e-12);
-    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, NULL, r), CDSR_TRANSFER_OK);
+    cdsr_transfer_options_t by_score;
+    cdsr_transfer_options_default(&by_score);
+    by_score.choice = CDSR_TRANSFER_CHOOSE_BEST_SCORE;
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &by_score, r), CDSR_TRANSFER_OK);
     assert_string_equal(r->base_room, "c-more-desks");
     assert_float_equal(r->score, raw_c / 5, 1e-12);
     assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", "b-desks", &o, r2), CDSR_TRANSFER_OK);

@@ -15,7 +15,17 @@
 void cdsr_transfer_options_default(cdsr_transfer_options_t *o)
 {
     memset(o, 0, sizeof *o);
-    o->choice = CDSR_TRANSFER_CHOOSE_BEST_SCORE;
+    /* The answer the other bases agree with most, not the best score: SME's
+     * score says how well two rooms match, not whether the region landed
+     * at the right end (transfer_choose.c). Since cases say which way
+     * things face, most bases answer each end right where one
+     * well-scoring base does not (classroom-rows2-bare's Front: 10 of 14):
+     * what cdsr-query answers, pipeline maps, p .807 r .582 -> .835 / .602,
+     * truth .807 / .630 -> .815 / .642, taught from drawings .736 / .637 ->
+     * .748 / .642 and .752 / .655 -> .757 / .666; the rooms kept out of
+     * tuning about the same (pipeline .800 / .635 -> .793 / .637; README,
+     * Asking for regions). */
+    o->choice = CDSR_TRANSFER_CHOOSE_CONSENSUS;
     o->max_mappings = 3;
     o->use_strengths = true;
     o->type_guard = true;

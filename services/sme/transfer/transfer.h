@@ -24,12 +24,13 @@
  * a base's orientation variants compete by score discounted by it, and
  * bases by relative score minus it.
  *
- * Choosing among bases (cdsr_transfer_choose): by default every candidate
- * base is tried and the successful transfer with the best normalised
- * structural score relative to the best, minus content_weight x its content
- * disagreement, wins, ties going to the first in library order (names
- * sorted); CDSR_TRANSFER_CHOOSE_CONSENSUS takes the one the others overlap
- * most; CDSR_TRANSFER_CHOOSE_FIRST stops at the first base that succeeds.
+ * Choosing among bases (cdsr_transfer_choose): every candidate base is
+ * tried, and by default (CDSR_TRANSFER_CHOOSE_CONSENSUS) the successful
+ * transfer the others overlap most wins; CDSR_TRANSFER_CHOOSE_BEST_SCORE
+ * takes the one with the best normalised structural score relative to the
+ * best, minus content_weight x its content disagreement, ties going to the
+ * first in library order (names sorted); CDSR_TRANSFER_CHOOSE_FIRST stops
+ * at the first base that succeeds.
  *
  * With a cache and a target key, a whole answer is kept per (library
  * generation, target key, type, base room, options), so a repeated query
@@ -132,7 +133,7 @@ typedef struct {
     cdsr_transfer_cache_t *cache;     /* NULL */
     int64_t target_key;               /* with a cache: names the target case; a new key for a new
                                          case, 0 = do not cache this target; 0 */
-    cdsr_transfer_choice_t choice;    /* CDSR_TRANSFER_CHOOSE_BEST_SCORE */
+    cdsr_transfer_choice_t choice;    /* CDSR_TRANSFER_CHOOSE_CONSENSUS */
     int max_mappings;                 /* SME mappings per base, 1..64; 3 */
     bool use_strengths;               /* SME's strength factor; true */
     bool type_guard;                  /* an entity with (isa E T) may only map to a target
