@@ -88,8 +88,12 @@ typedef enum {
  * p .654 (pipeline: 94.5% at 8, p .633 against .636), and only k = 12
  * keeps them (100%, both sources). On 86 instances, by hand, it
  * was 12 too. Other scores measured worse at small k (k = 4: cosine alone
- * 66%, pre-score alone 93%). */
-#define CDSR_TRANSFER_RETRIEVE_K 12
+ * 66%, pre-score alone 93%). Since the choice is the answer the other
+ * bases agree with most (2026-12-25), it depends on every base's answer,
+ * not on the best one's alone: k = 12 chose as all do on 95.8% (truth) and
+ * 92.4% (pipeline) of 119 instances, k = 16 on 100% of both; a classroom
+ * has 13 or 14 classroom bases. */
+#define CDSR_TRANSFER_RETRIEVE_K 16
 
 /* Bases compared by cdsr_transfer_choose(); more are compared by score alone. */
 #define CDSR_TRANSFER_CHOOSE_MAX 256
