@@ -87,6 +87,8 @@ static int check_map(ctx_t *c)
         for (int k = 0; k < o->footprint.n; k++)
             if (!finite2(o->footprint.v[k]))
                 return fail(c, "map: object %s (index %d): a footprint coordinate is not finite", o->id, i);
+        if (!isfinite(o->pose.theta))
+            return fail(c, "map: object %s (index %d): the heading is not finite", o->id, i);
     }
     return 0;
 }
@@ -187,16 +189,17 @@ static int build_adjacency(ctx_t *c, const cdsr_qsr_pair_t *pairs, int npairs)
  * by how the desks and chairs face; and in every room it ties a seat to
  * what it faces. The name is a direction's (the paper's eight) with
  * "Facing", so a base turned or mirrored (orient.h) renames it with the
- * directions. Every object gets one, a table or a plant too: its heading
- * is whatever its footprint's was, and like-typed objects alone can
- * correspond through it (the truth and pipeline evaluations scored the
- * same with a list of front-less types left out). */
+ * directions. Every object gets one, a table or a plant too, whose
+ * heading says only how its footprint lies: like-typed objects alone
+ * correspond through it, and the evaluations scored the same with a list
+ * of front-less types left out. */
 static const char *const facing_names[4] = {"xPlusYZeroFacing", "xZeroYPlusFacing", "xMinusYZeroFacing",
                                             "xZeroYMinusFacing"};
 
 static int facing_of(double heading)
 {
-    int k = (int)lround(heading / (M_PI / 2));
+    /* into [-pi, pi] first: any finite heading, however many turns */
+    int k = (int)lround(atan2(sin(heading), cos(heading)) / (M_PI / 2));
     return ((k % 4) + 4) % 4;
 }
 

@@ -610,6 +610,12 @@ static void test_bad_maps_are_refused(void **state)
     assert_non_null(strstr(err, "Desk4"));
     m->objects[3].footprint.n = 4;
 
+    m->objects[0].pose.theta = INFINITY; /* which way it faces (Facing) */
+    assert_int_equal(cdsr_qsr_extract(m, &opt, &c, NULL, err), -1);
+    assert_non_null(strstr(err, "Desk1"));
+    assert_non_null(strstr(err, "heading"));
+    m->objects[0].pose.theta = 0;
+
     opt.sample_spacing = 0;
     assert_int_equal(cdsr_qsr_extract(m, &opt, &c, NULL, err), -1);
     assert_non_null(strstr(err, "sample_spacing"));
@@ -739,8 +745,8 @@ static void frame_room(cdsr_map_t *m, double angle)
 /* Which way things face: the axis direction nearest each heading, in the
  * room's frame; a group faces where all its members do. Desks whose users
  * look at the whiteboard (+y), the whiteboard facing into the room (-y),
- * two chairs that face different ways, a bin at 44 degrees (nearer +x) and
- * a cupboard at 136 (nearer -x). The same room turned by 30 degrees, its
+ * two chairs that face different ways (one given five turns more than
+ * +y), a bin at 44 degrees (nearer +x) and a cupboard at 136 (nearer -x). The same room turned by 30 degrees, its
  * headings with it, faces the same ways. */
 static void facing_room(cdsr_map_t *m, double angle)
 {
@@ -753,7 +759,7 @@ static void facing_room(cdsr_map_t *m, double angle)
     add_object(m, "Chair2", "Chair", 3.7, 2.2, 0.25, 0.25);
     add_object(m, "Bin1", "Bin", 9.0, 0.5, 0.2, 0.2);
     add_object(m, "Cupboard1", "Cupboard", 0.5, 0.5, 0.3, 0.3);
-    const double deg[] = {-90, 90, 90, 90, 0, 44, 136};
+    const double deg[] = {-90, 90, 90, 90 + 5 * 360, 0, 44, 136}; /* Chair1: five turns more */
     for (int i = 0; i < m->nobjects; i++)
         m->objects[i].pose.theta = deg[i] * M_PI / 180.0;
     turn_map(m, angle);
