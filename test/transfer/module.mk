@@ -13,9 +13,9 @@ $(eval $(call unit_test,encode,test/transfer/test_encode.c,$(TRANSFER_LIBS) $(LI
 $(eval $(call integration_test,draw-teach,test/transfer/draw_teach.sh))
 # Issue 23 item 7: a perceived room's answer is independent of fact order and names (makes its
 # target as the evaluation does, so it links what cdsr-eval links).
-$(eval $(call unit_test,transfer-invariance,test/transfer/test_invariance.c,$(EVAL_LIBS),$(EVAL_LDFLAGS)))
+$(eval $(call unit_test,transfer-invariance,test/transfer/test_invariance.c test/transfer/perceived.c,$(EVAL_LIBS),$(EVAL_LDFLAGS)))
 # Which way the desks face tells a perceived room's front from its back.
-$(eval $(call unit_test,transfer-facing,test/transfer/test_facing.c,$(EVAL_LIBS),$(EVAL_LDFLAGS)))
+$(eval $(call unit_test,transfer-facing,test/transfer/test_facing.c test/transfer/perceived.c,$(EVAL_LIBS),$(EVAL_LDFLAGS)))
 $(eval $(call unit_test,orient-skeleton,test/transfer/test_orient_skeleton.c,$(EVAL_LIBS),$(EVAL_LDFLAGS)))
 $(eval $(call unit_test,retrieve,test/transfer/test_retrieve.c,$(TRANSFER_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS) -lm))
 $(eval $(call integration_test,retrieve-sme,test/transfer/retrieve_sme.sh))

@@ -17,25 +17,15 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "perceived.h"
 #include "services/sme/library/library.h"
 #include "services/sme/transfer/transfer.h"
-#include "tools/eval/source.h"
 
 #define ROOM "classroom-rows2-bare"
 #define ROOM_DEPTH 7.5
 
 static cdsr_library_t lib;
 static cdsr_case_t target, target_unfacing;
-
-static void drop_object(cdsr_map_t *m, const char *id)
-{
-    for (int i = 0; i < m->nobjects; i++)
-        if (strcmp(m->objects[i].id, id) == 0) {
-            m->objects[i] = m->objects[--m->nobjects];
-            return;
-        }
-    fail_msg("%s: no object %s", ROOM, id);
-}
 
 static bool is_facing(const char *fact)
 {
@@ -46,30 +36,13 @@ static bool is_facing(const char *fact)
 static int setup(void **state)
 {
     (void)state;
-    char err[CDSR_LIBRARY_ERROR_MAX] = "";
-    cdsr_library_init(&lib);
-    if (cdsr_library_load(&lib, "data/library", err, sizeof err) != CDSR_LIBRARY_OK) {
-        fprintf(stderr, "data/library: %s\n", err);
+    static const char *const unseen[] = {"Whiteboard1", "TeacherDesk1", "TeacherChair"};
+    if (test_library_load(&lib) != 0 || test_perceived_room("data/worlds/" ROOM ".world", unseen, 3, &target) != 0)
         return -1;
-    }
-    cdsr_world_t *w = NULL;
-    if (cdsr_world_load("data/worlds/" ROOM ".world", &w, err) != CDSR_WORLD_OK) {
-        fprintf(stderr, "%s\n", err);
-        return -1;
-    }
-    cdsr_map_t *map = cdsr_map_new();
-    int rc = map ? cdsr_eval_map(w, CDSR_EVAL_SOURCE_TRUTH, NULL, map, err, sizeof err) : -1;
-    if (rc == 0) {
-        drop_object(map, "Whiteboard1");
-        drop_object(map, "TeacherDesk1");
-        drop_object(map, "TeacherChair");
-        rc = cdsr_eval_target_case_of_map(w->path, map, &target, err, sizeof err);
-    }
-    if (rc != 0)
-        fprintf(stderr, "%s\n", err);
     cdsr_case_init(&target_unfacing);
     target_unfacing.room_polygon = target.room_polygon;
     strcpy(target_unfacing.room, target.room);
+    int rc = 0;
     for (int i = 0; rc == 0 && i < target.nfacts; i++)
         if (!is_facing(target.facts[i].text))
             rc = cdsr_case_add_fact(&target_unfacing, target.facts[i].text, target.facts[i].has_strength,
@@ -77,8 +50,6 @@ static int setup(void **state)
     for (int i = 0; rc == 0 && i < target.nanchors; i++)
         rc = cdsr_case_add_anchor(&target_unfacing, target.anchors[i].entity, target.anchors[i].function,
                                   target.anchors[i].point);
-    cdsr_map_free(map);
-    cdsr_world_free(w);
     return rc;
 }
 

@@ -18,9 +18,9 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "perceived.h"
 #include "services/sme/library/library.h"
 #include "services/sme/transfer/transfer.h"
-#include "tools/eval/source.h"
 
 #define ROOM "classroom-seminar6"
 
@@ -30,24 +30,9 @@ static cdsr_case_t target;
 static int setup(void **state)
 {
     (void)state;
-    char err[CDSR_LIBRARY_ERROR_MAX] = "";
-    cdsr_library_init(&lib);
-    if (cdsr_library_load(&lib, "data/library", err, sizeof err) != CDSR_LIBRARY_OK) {
-        fprintf(stderr, "data/library: %s\n", err);
+    if (test_library_load(&lib) != 0)
         return -1;
-    }
-    cdsr_world_t *w = NULL;
-    if (cdsr_world_load("data/worlds/" ROOM ".world", &w, err) != CDSR_WORLD_OK) {
-        fprintf(stderr, "%s\n", err);
-        return -1;
-    }
-    cdsr_map_t *map = cdsr_map_new();
-    int rc = map ? cdsr_eval_map(w, CDSR_EVAL_SOURCE_TRUTH, NULL, map, err, sizeof err) : -1;
-    if (rc == 0) rc = cdsr_eval_target_case_of_map(w->path, map, &target, err, sizeof err);
-    if (rc != 0) fprintf(stderr, "%s\n", err);
-    cdsr_map_free(map);
-    cdsr_world_free(w);
-    return rc;
+    return test_perceived_room("data/worlds/" ROOM ".world", NULL, 0, &target);
 }
 
 static int teardown(void **state)
