@@ -7,7 +7,9 @@
  * rows6, each alone: with the cases' facing facts their Front lands at
  * the -x end; with the target's facing facts struck out (as a case was
  * before), at the +x end, the wrong one (measured, pipeline maps too:
- * both bases answered p = 0 there before). */
+ * both bases answered p = 0 there before). From every base, as cdsr-query
+ * asks, the answer is at the front only with both the facing facts and
+ * the consensus choice. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stdbool.h>
@@ -62,11 +64,14 @@ static int teardown(void **state)
     return 0;
 }
 
-/* The mean x of the answer's vertices, from base alone. */
-static double front_x(const cdsr_case_t *t, const char *base)
+/* The mean x of the answer's vertices, from base alone (NULL: every
+ * base but the room itself, as cdsr-query asks). */
+static double front_x_by(const cdsr_case_t *t, const char *base, cdsr_transfer_choice_t choice)
 {
     cdsr_transfer_options_t o;
     cdsr_transfer_options_default(&o);
+    o.exclude_base = ROOM;
+    o.choice = choice;
     cdsr_transfer_result_t *r = malloc(sizeof *r);
     assert_non_null(r);
     assert_int_equal(cdsr_transfer_find(&lib, t, "FrontRegion", base, &o, r), CDSR_TRANSFER_OK);
@@ -74,10 +79,17 @@ static double front_x(const cdsr_case_t *t, const char *base)
     double x = 0;
     for (int i = 0; i < r->polygon.n; i++)
         x += r->polygon.v[i].x / r->polygon.n;
-    print_message("%s from %s: variant %d, mean x %.2f\n", t == &target ? "facing" : "without facing", base,
-                  r->orientation, x);
+    print_message("%s from %s (%s): base %s variant %d, %d combined, mean x %.2f\n",
+                  t == &target ? "facing" : "without facing", base ? base : "every base",
+                  choice == CDSR_TRANSFER_CHOOSE_CONSENSUS ? "consensus" : "best score", r->base_room,
+                  r->orientation, r->combined, x);
     free(r);
     return x;
+}
+
+static double front_x(const cdsr_case_t *t, const char *base)
+{
+    return front_x_by(t, base, CDSR_TRANSFER_CHOOSE_CONSENSUS);
 }
 
 static void test_front_where_the_desks_face(void **state)
@@ -95,6 +107,14 @@ static void test_front_where_the_desks_face(void **state)
         assert_true(front_x(&target, bases[b]) < ROOM_DEPTH / 2);
         assert_true(front_x(&target_unfacing, bases[b]) > ROOM_DEPTH / 2);
     }
+    /* What cdsr-query answers, from every base: the answer most of them
+     * agree with (transfer.c, consensus) is at the front only with the
+     * facing facts; the best-scoring base's (row5's, measured) is at the
+     * back with them or without. */
+    assert_true(front_x(&target, NULL) < ROOM_DEPTH / 2);
+    assert_true(front_x(&target_unfacing, NULL) > ROOM_DEPTH / 2);
+    assert_true(front_x_by(&target, NULL, CDSR_TRANSFER_CHOOSE_BEST_SCORE) > ROOM_DEPTH / 2);
+    assert_true(front_x_by(&target_unfacing, NULL, CDSR_TRANSFER_CHOOSE_BEST_SCORE) > ROOM_DEPTH / 2);
 }
 
 int main(void)
