@@ -192,15 +192,14 @@ static int build_adjacency(ctx_t *c, const cdsr_qsr_pair_t *pairs, int npairs)
  * directions. Every object gets one, a table or a plant too, whose
  * heading says only how its footprint lies: like-typed objects alone
  * correspond through it, and the evaluations scored the same with a list
- * of front-less types left out. */
-static const char *const facing_names[4] = {"xPlusYZeroFacing", "xZeroYPlusFacing", "xMinusYZeroFacing",
-                                            "xZeroYMinusFacing"};
-
+ * of front-less types left out. facing_of gives the index, into
+ * cdsr_qsr_relation_name, of the axis direction nearest a heading. */
 static int facing_of(double heading)
 {
+    static const int relation_of_axis[4] = {2, 0, 6, 4}; /* +x xPlusYZero, +y, -x, -y */
     /* into [-pi, pi] first: any finite heading, however many turns */
     int k = (int)lround(atan2(sin(heading), cos(heading)) / (M_PI / 2));
-    return ((k % 4) + 4) % 4;
+    return relation_of_axis[((k % 4) + 4) % 4];
 }
 
 /* A group faces where all its members do, when they do. */
@@ -210,7 +209,8 @@ static int emit_facing(ctx_t *c)
     if (!c->opt->facing)
         return 0;
     for (int i = 0; i < m->nobjects; i++)
-        if (add_fact(c, false, 0, "(%s %s)", facing_names[facing_of(m->objects[i].pose.theta)], m->objects[i].id) != 0)
+        if (add_fact(c, false, 0, "(%sFacing %s)", cdsr_qsr_relation_name(facing_of(m->objects[i].pose.theta)),
+                     m->objects[i].id) != 0)
             return -1;
     for (int g = 0; g < c->ngroups; g++) {
         const group_t *gr = &c->groups[g];
@@ -219,7 +219,7 @@ static int emit_facing(ctx_t *c)
             int fk = facing_of(m->objects[c->members[gr->first + k]].pose.theta);
             f = f < 0 || fk == f ? fk : -2;
         }
-        if (f >= 0 && add_fact(c, false, 0, "(%s %s)", facing_names[f], gr->name) != 0)
+        if (f >= 0 && add_fact(c, false, 0, "(%sFacing %s)", cdsr_qsr_relation_name(f), gr->name) != 0)
             return -1;
     }
     return 0;
