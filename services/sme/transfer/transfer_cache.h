@@ -78,7 +78,8 @@ int cdsr_transfer_fallback_segments(const cdsr_sme_mapping_t *m, const cdsr_libr
  * holds none of, nor of that type's kind (kinds may be NULL); else 0.
  * Groups (entities with groupMember facts) are left to their members. A
  * region carried through a loose fit must not reach over objects that do
- * not define it (the kitchen's wedge across the living room). */
+ * not define it (the kitchen's wedge across the living room). Out of
+ * memory it is 1 too: a check not made is not passed. */
 int cdsr_transfer_foreign_content(const cdsr_case_t *base, const cdsr_polygon_t *taught, const cdsr_case_t *target,
                                   const cdsr_polygon_t *found, const cdsr_world_types_t *kinds, char *why,
                                   size_t whylen);

@@ -16,15 +16,15 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "centroids.h"
 #include "fact.h"
 
 #define MAX_TYPES 64
 
 typedef struct {
-    char name[CDSR_CASE_NAME_MAX];
-    cdsr_vec2_t sum;
-    int n;
-    int type; /* index into the type table, -1 untyped */
+    cdsr_vec2_t sum;  /* the centroid (centroids.h) */
+    int type;         /* index into the type table, -1 untyped */
+    bool room;        /* the room entity itself: never counted */
 } ent_t;
 
 typedef struct {
@@ -34,34 +34,24 @@ typedef struct {
     double diag;
 } profile_t;
 
-static int find_ent(const profile_t *p, const char *name)
-{
-    for (int i = p->nents - 1; i >= 0; i--) /* anchors come grouped by entity */
-        if (strcmp(p->ents[i].name, name) == 0)
-            return i;
-    return -1;
-}
-
 static int profile(const cdsr_case_t *c, profile_t *p)
 {
     memset(p, 0, sizeof *p);
-    p->ents = calloc((size_t)c->nanchors + 1, sizeof *p->ents);
-    if (!p->ents)
+    cdsr_centroids_t cent;
+    if (cdsr_centroids_make(c, &cent) != 0)
         return -1;
-    for (int i = 0; i < c->nanchors; i++) {
-        const cdsr_case_anchor_t *a = &c->anchors[i];
-        if (strcmp(a->entity, c->room) == 0)
-            continue;
-        int k = find_ent(p, a->entity);
-        if (k < 0) {
-            k = p->nents++;
-            snprintf(p->ents[k].name, sizeof p->ents[k].name, "%s", a->entity);
-            p->ents[k].type = -1;
-        }
-        p->ents[k].sum.x += a->point.x;
-        p->ents[k].sum.y += a->point.y;
-        p->ents[k].n++;
+    p->ents = calloc((size_t)cent.n + 1, sizeof *p->ents);
+    if (!p->ents) {
+        cdsr_centroids_free(&cent);
+        return -1;
     }
+    /* ents[k] is cent.v[k]'s entity, the room's left untyped (it has no isa) */
+    for (int k = 0; k < cent.n; k++) {
+        p->ents[k].sum = cent.v[k].point;
+        p->ents[k].type = -1;
+        p->ents[k].room = strcmp(cent.v[k].entity, c->room) == 0;
+    }
+    p->nents = cent.n;
     for (int i = 0; i < c->nfacts; i++) {
         if (strncmp(c->facts[i].text, "(isa ", 5) != 0)
             continue;
@@ -69,8 +59,9 @@ static int profile(const cdsr_case_t *c, profile_t *p)
         char err[64];
         if (cdsr_fact_split(c->facts[i].text, &f, err, sizeof err) != 0 || f.nargs != 2)
             continue;
-        int k = find_ent(p, f.args[0]);
-        if (k < 0 || p->ents[k].type >= 0)
+        const cdsr_centroid_t *e = cdsr_centroids_find(&cent, f.args[0]);
+        int k = e ? (int)(e - cent.v) : -1;
+        if (k < 0 || p->ents[k].room || p->ents[k].type >= 0)
             continue;
         int t = 0;
         while (t < p->ntypes && strcmp(p->types[t], f.args[1]) != 0)
@@ -82,18 +73,16 @@ static int profile(const cdsr_case_t *c, profile_t *p)
         }
         p->ents[k].type = t;
     }
+    cdsr_centroids_free(&cent);
     double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
     for (int i = 0; i < c->room_polygon.n; i++) {
         cdsr_vec2_t v = c->room_polygon.v[i];
         x0 = fmin(x0, v.x), x1 = fmax(x1, v.x), y0 = fmin(y0, v.y), y1 = fmax(y1, v.y);
     }
-    for (int i = 0; i < p->nents; i++) {
-        p->ents[i].sum.x /= p->ents[i].n;
-        p->ents[i].sum.y /= p->ents[i].n;
-        if (c->room_polygon.n < 3) {
-            cdsr_vec2_t v = p->ents[i].sum;
+    for (int i = 0; i < p->nents && c->room_polygon.n < 3; i++) {
+        cdsr_vec2_t v = p->ents[i].sum;
+        if (!p->ents[i].room)
             x0 = fmin(x0, v.x), x1 = fmax(x1, v.x), y0 = fmin(y0, v.y), y1 = fmax(y1, v.y);
-        }
     }
     p->diag = x1 > x0 && y1 > y0 ? hypot(x1 - x0, y1 - y0) : 1;
     return 0;

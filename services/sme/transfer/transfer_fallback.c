@@ -21,6 +21,7 @@
 #include <string.h>
 
 #include "anchor_derived.h"
+#include "centroids.h"
 #include "fact.h"
 
 /* The mapped objects the fit uses around a carried point: enough to fix a
@@ -36,21 +37,13 @@ typedef struct {
     double d;         /* its base distance to the point being carried */
 } pair_t;
 
-/* The mean of an entity's anchor points: its centroid, near enough. */
-static bool centroid(const cdsr_case_t *c, const char *entity, cdsr_vec2_t *out)
+/* The mean of an entity's anchor points (centroids.h): its centroid, near enough. */
+static bool centroid(const cdsr_centroids_t *t, const char *entity, cdsr_vec2_t *out)
 {
-    double x = 0, y = 0;
-    int n = 0;
-    for (int i = 0; i < c->nanchors; i++)
-        if (strcmp(c->anchors[i].entity, entity) == 0) {
-            x += c->anchors[i].point.x;
-            y += c->anchors[i].point.y;
-            n++;
-        }
-    if (n == 0)
-        return false;
-    *out = (cdsr_vec2_t){x / n, y / n};
-    return true;
+    const cdsr_centroid_t *c = cdsr_centroids_find(t, entity);
+    if (c)
+        *out = c->point;
+    return c != NULL;
 }
 
 /* The mapping's entity pairs with a place in both rooms (type symbols have
@@ -59,17 +52,28 @@ static int mapped_pairs(const cdsr_sme_mapping_t *m, const cdsr_case_t *base, co
                         pair_t **pairs)
 {
     int nc = cdsr_sme_mapping_ncorrespondences(m), n = 0;
+    cdsr_centroids_t bc, tc;
     *pairs = malloc(((size_t)nc + 1) * sizeof **pairs);
-    if (!*pairs)
+    bool made = *pairs && cdsr_centroids_make(base, &bc) == 0;
+    if (made && cdsr_centroids_make(target, &tc) != 0) {
+        cdsr_centroids_free(&bc);
+        made = false;
+    }
+    if (!made) {
+        free(*pairs);
+        *pairs = NULL;
         return -1;
+    }
     for (int i = 0; i < nc; i++) {
         const cdsr_sme_corr_t *c = cdsr_sme_mapping_correspondence(m, i);
         if (!c->is_entity || strcmp(c->base, base->room) == 0)
             continue;
         pair_t p;
-        if (centroid(base, c->base, &p.b) && centroid(target, c->target, &p.t))
+        if (centroid(&bc, c->base, &p.b) && centroid(&tc, c->target, &p.t))
             (*pairs)[n++] = p;
     }
+    cdsr_centroids_free(&bc);
+    cdsr_centroids_free(&tc);
     return n;
 }
 
@@ -204,15 +208,16 @@ int cdsr_transfer_fallback_segments(const cdsr_sme_mapping_t *m, const cdsr_libr
     return rc;
 }
 
-/* Whether any of c's typed objects of type `type` has its centroid in p. */
-static bool holds_type(const cdsr_case_t *c, const cdsr_polygon_t *p, const char *type)
+/* Whether any of c's typed objects of type `type` has its centroid
+ * (cent, c's) in p. */
+static bool holds_type(const cdsr_case_t *c, const cdsr_centroids_t *cent, const cdsr_polygon_t *p, const char *type)
 {
     for (int i = 0; i < c->nfacts; i++) {
         cdsr_fact_parts_t f;
         char err[64];
         cdsr_vec2_t q;
         if (strncmp(c->facts[i].text, "(isa ", 5) == 0 && cdsr_fact_split(c->facts[i].text, &f, err, sizeof err) == 0 &&
-            f.nargs == 2 && strcmp(f.args[1], type) == 0 && centroid(c, f.args[0], &q) && cdsr_polygon_contains(p, q))
+            f.nargs == 2 && strcmp(f.args[1], type) == 0 && centroid(cent, f.args[0], &q) && cdsr_polygon_contains(p, q))
             return true;
     }
     return false;
@@ -240,9 +245,10 @@ static bool is_group(const cdsr_case_t *c, const char *e)
     return false;
 }
 
-int cdsr_transfer_foreign_content(const cdsr_case_t *base, const cdsr_polygon_t *taught, const cdsr_case_t *target,
-                                  const cdsr_polygon_t *found, const cdsr_world_types_t *kinds, char *why,
-                                  size_t whylen)
+/* cdsr_transfer_foreign_content with the two rooms' centroids. */
+static int foreign_content(const cdsr_case_t *base, const cdsr_centroids_t *bc, const cdsr_polygon_t *taught,
+                           const cdsr_case_t *target, const cdsr_centroids_t *tc, const cdsr_polygon_t *found,
+                           const cdsr_world_types_t *kinds, char *why, size_t whylen)
 {
     for (int i = 0; i < target->nfacts; i++) {
         cdsr_fact_parts_t f;
@@ -250,7 +256,7 @@ int cdsr_transfer_foreign_content(const cdsr_case_t *base, const cdsr_polygon_t 
         cdsr_vec2_t q;
         if (strncmp(target->facts[i].text, "(isa ", 5) != 0 ||
             cdsr_fact_split(target->facts[i].text, &f, err, sizeof err) != 0 || f.nargs != 2 ||
-            !centroid(target, f.args[0], &q) || !cdsr_polygon_contains(found, q))
+            !centroid(tc, f.args[0], &q) || !cdsr_polygon_contains(found, q))
             continue;
         /* A group is judged by its members, which are objects here too: its
          * centre need not lie on any of them (an L of chairs has it in the
@@ -259,7 +265,7 @@ int cdsr_transfer_foreign_content(const cdsr_case_t *base, const cdsr_polygon_t 
             continue;
         const char *type = f.args[1];
         /* A type the base room lacks says nothing either way. */
-        if (!has_type(base, type) || holds_type(base, taught, type))
+        if (!has_type(base, type) || holds_type(base, bc, taught, type))
             continue;
         /* Nor does one whose kind the taught region holds (a sofa where
          * it held an armchair). */
@@ -268,7 +274,7 @@ int cdsr_transfer_foreign_content(const cdsr_case_t *base, const cdsr_polygon_t 
         for (int k = 0; kind && k < kinds->ntypes && !kin; k++) {
             const char *other = kinds->types[k].name;
             kin = strcmp(other, type) != 0 && cdsr_transfer_same_kind(kinds, type, other) &&
-                  holds_type(base, taught, other);
+                  holds_type(base, bc, taught, other);
         }
         if (kin)
             continue;
@@ -277,4 +283,24 @@ int cdsr_transfer_foreign_content(const cdsr_case_t *base, const cdsr_polygon_t 
         return 1;
     }
     return 0;
+}
+
+int cdsr_transfer_foreign_content(const cdsr_case_t *base, const cdsr_polygon_t *taught, const cdsr_case_t *target,
+                                  const cdsr_polygon_t *found, const cdsr_world_types_t *kinds, char *why,
+                                  size_t whylen)
+{
+    cdsr_centroids_t bc, tc;
+    bool made = cdsr_centroids_make(base, &bc) == 0;
+    if (made && cdsr_centroids_make(target, &tc) != 0) {
+        cdsr_centroids_free(&bc);
+        made = false;
+    }
+    if (!made) {
+        snprintf(why, whylen, "fallback: out of memory for the content check");
+        return 1;
+    }
+    int rc = foreign_content(base, &bc, taught, target, &tc, found, kinds, why, whylen);
+    cdsr_centroids_free(&bc);
+    cdsr_centroids_free(&tc);
+    return rc;
 }
