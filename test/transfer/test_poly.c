@@ -150,6 +150,42 @@ static void test_clip_square(void **state)
     assert_int_equal(out.n, 0);
 }
 
+/* A subject inside the room, or on its walls, is its own clip: the same
+ * vertices (counter-clockwise), not CGAL's rounding of them. The L of
+ * area 7 fills two walls of [0,4]^2; a square given clockwise sits in a
+ * corner. A vertex a micrometre outside is cut off. */
+static void test_clip_inside_kept_whole(void **state)
+{
+    (void)state;
+    cdsr_polygon_t room = poly(4, (double[]){0, 0, 4, 0, 4, 4, 0, 4});
+    cdsr_polygon_t l = poly(6, (double[]){0, 0, 4, 0, 4, 1, 1, 1, 1, 4, 0, 4});
+    cdsr_polygon_t out;
+    assert_int_equal(cdsr_transfer_clip(&l, &room, &out), 1);
+    assert_int_equal(out.n, 6);
+    for (int i = 0; i < 6; i++) {
+        assert_true(out.v[i].x == l.v[i].x);
+        assert_true(out.v[i].y == l.v[i].y);
+    }
+    assert_float_equal(cdsr_polygon_signed_area(&out), 7.0, 0);
+    double third = 1.0 / 3.0;
+    cdsr_polygon_t cw = poly(4, (double[]){0, 0, 0, 2 + third, 2 + third, 2 + third, 2 + third, 0});
+    assert_int_equal(cdsr_transfer_clip(&cw, &room, &out), 1);
+    assert_int_equal(out.n, 4);
+    assert_true(cdsr_polygon_signed_area(&out) > 0);
+    for (int i = 0; i < 4; i++) {
+        bool same = false;
+        for (int k = 0; k < 4; k++)
+            same |= out.v[i].x == cw.v[k].x && out.v[i].y == cw.v[k].y;
+        assert_true(same);
+    }
+    cdsr_polygon_t over = poly(4, (double[]){0, 0, 2, 0, 2, 2, -1e-6, 2});
+    assert_int_equal(cdsr_transfer_clip(&over, &room, &out), 1);
+    assert_float_equal(cdsr_polygon_signed_area(&out), 4.0, 1e-9);
+    assert_true(cdsr_polygon_signed_area(&out) < cdsr_polygon_signed_area(&over));
+    for (int i = 0; i < out.n; i++)
+        assert_true(out.v[i].x >= 0);
+}
+
 /* A concave subject, the L (0,0) (4,0) (4,1) (1,1) (1,4) (0,4) of area 7,
  * clipped to the triangle x + y <= 4: the bottom bar loses the corner
  * triangle (3,1) (4,0) (4,1) of area 0.5, the upright bar the triangle
@@ -261,6 +297,7 @@ int main(void)
         cmocka_unit_test(test_untangle_bow_tie),
         cmocka_unit_test(test_clean_and_orient),
         cmocka_unit_test(test_clip_square),
+        cmocka_unit_test(test_clip_inside_kept_whole),
         cmocka_unit_test(test_clip_concave_subject),
         cmocka_unit_test(test_clip_to_hull_of_concave_room),
         cmocka_unit_test(test_hull),

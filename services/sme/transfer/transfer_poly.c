@@ -159,6 +159,24 @@ int cdsr_transfer_make_simple(cdsr_polygon_t *p)
     return how;
 }
 
+/* Whether p is inside the convex polygon clip (either winding) or on its
+ * boundary: no side's orientation test says it is outside beyond the
+ * rounding of a 2x2 determinant of differences (Shewchuk's first error
+ * bound), so a point that is outside is so by less than about 1e-15 of
+ * the room's size. */
+static bool inside_convex(cdsr_vec2_t p, const cdsr_polygon_t *clip, double winding)
+{
+    const double bound = 3.3306690738754716e-16; /* (3 + 16 eps) eps */
+    for (int i = 0; i < clip->n; i++) {
+        cdsr_vec2_t a = clip->v[i], b = clip->v[(i + 1) % clip->n];
+        double l = (b.x - a.x) * (p.y - a.y), r = (b.y - a.y) * (p.x - a.x);
+        double det = winding * (l - r);
+        if (!(det >= -bound * (fabs(l) + fabs(r))))
+            return false;
+    }
+    return true;
+}
+
 int cdsr_transfer_clip(const cdsr_polygon_t *subject, const cdsr_polygon_t *room, cdsr_polygon_t *out)
 {
     out->n = 0;
@@ -171,9 +189,23 @@ int cdsr_transfer_clip(const cdsr_polygon_t *subject, const cdsr_polygon_t *room
     } else {
         cdsr_transfer_convex_hull(room, &clip);
     }
+    /* A subject whose every vertex is inside the convex clip or on its
+     * boundary is its own intersection with it, whole: exact arithmetic
+     * would give back its vertices (or, for a vertex outside by a rounding
+     * error, one as close). Most transferred regions lie inside their room,
+     * many with vertices on its walls; CGAL's exact clip was a twentieth of
+     * a room's first query. */
     int npieces = 0;
-    if (cdsr_overlap_intersection(subject, &clip, &piece, &npieces) != CDSR_OVERLAP_OK || npieces == 0)
+    double winding = cdsr_polygon_signed_area(&clip) < 0 ? -1.0 : 1.0;
+    bool inside = clip.n >= 3 && subject->n >= 3;
+    for (int i = 0; i < subject->n && inside; i++)
+        inside = inside_convex(subject->v[i], &clip, winding);
+    if (inside && !cdsr_polygon_self_intersects(subject)) {
+        piece = *subject;
+        npieces = 1;
+    } else if (cdsr_overlap_intersection(subject, &clip, &piece, &npieces) != CDSR_OVERLAP_OK || npieces == 0) {
         return -1;
+    }
     cdsr_transfer_clean(&piece);
     /* Rounding CGAL's exact vertices to doubles could, in principle, make
      * two edges touch. */
