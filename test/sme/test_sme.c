@@ -456,6 +456,53 @@ static void test_pragmatic_excluded(void **state)
     cdsr_sme_case_free(t);
 }
 
+/* Sorts: the same constraint as excluding (B, P), given as classes of
+ * entities, and a name no case has is refused with the name. */
+static void test_pragmatic_sorts(void **state)
+{
+    (void)state;
+    cdsr_sme_case_t *b = parse(PRAG_BASE), *t = parse(PRAG_TARGET);
+    cdsr_sme_options_t o;
+    cdsr_sme_options_default(&o);
+    o.cutoff = 0;
+    /* B is of sort 1, P of sort 2: never paired; the others unlisted: any */
+    cdsr_sme_sorts_t bs[] = {{"B", 1}}, ts[] = {{"P", 2}};
+    o.base_sorts = bs;
+    o.nbase_sorts = 1;
+    o.target_sorts = ts;
+    o.ntarget_sorts = 1;
+    cdsr_sme_result_t *r = match(b, t, &o);
+    assert_true(cdsr_sme_result_nmappings(r) > 0);
+    for (int i = 0; i < cdsr_sme_result_nmappings(r); i++)
+        assert_null(cdsr_sme_mapping_target_of(cdsr_sme_result_mapping(r, i), "B"));
+    assert_string_equal(cdsr_sme_mapping_target_of(cdsr_sme_result_mapping(r, 0), "A"), "P");
+    cdsr_sme_result_free(r);
+    /* sharing a bit, B may go to P again: the best mapping of no constraint */
+    bs[0].sorts = 3;
+    r = match(b, t, &o);
+    assert_string_equal(cdsr_sme_mapping_target_of(cdsr_sme_result_mapping(r, 0), "B"), "P");
+    cdsr_sme_result_free(r);
+    /* A of a sort P lacks too: neither maps to P */
+    cdsr_sme_sorts_t bs2[] = {{"B", 1}, {"A", 4}};
+    o.base_sorts = bs2;
+    o.nbase_sorts = 2;
+    r = match(b, t, &o);
+    for (int i = 0; i < cdsr_sme_result_nmappings(r); i++) {
+        assert_null(cdsr_sme_mapping_target_of(cdsr_sme_result_mapping(r, i), "A"));
+        assert_null(cdsr_sme_mapping_target_of(cdsr_sme_result_mapping(r, i), "B"));
+    }
+    cdsr_sme_result_free(r);
+    cdsr_sme_sorts_t bad[] = {{"Nobody", 1}};
+    o.base_sorts = bad;
+    o.nbase_sorts = 1;
+    char err[CDSR_SME_ERROR_MAX];
+    cdsr_sme_result_t *none = NULL;
+    assert_int_equal(cdsr_sme_match(b, t, &o, &none, err), CDSR_SME_ECONSTRAINT);
+    assert_non_null(strstr(err, "Nobody"));
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+}
+
 /* try_map: the merge seeds and fills for the items as must_map does, but
  * a mapping that leaves one out is still returned, and a name the base
  * lacks is no error. */
@@ -1524,6 +1571,7 @@ int main(void)
         cmocka_unit_test(test_try_map),
         cmocka_unit_test(test_infer_only),
         cmocka_unit_test(test_pragmatic_excluded),
+        cmocka_unit_test(test_pragmatic_sorts),
         cmocka_unit_test(test_pragmatic_missing_item),
         cmocka_unit_test(test_strengths),
         cmocka_unit_test(test_skolems),

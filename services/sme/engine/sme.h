@@ -60,6 +60,7 @@
 #define CDSR_SME_H
 
 #include <stdbool.h>
+#include <stdint.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -150,6 +151,15 @@ typedef struct {
     const char *target;
 } cdsr_sme_pair_t;
 
+/* An entity's sorts, as bits: an entity of the base and one of the target
+ * may correspond only when their sorts share a bit (a desk only with a
+ * desk, or with a kin type standing in). An entity not listed has every
+ * bit. */
+typedef struct {
+    const char *entity;
+    uint64_t sorts;
+} cdsr_sme_sorts_t;
+
 typedef struct {
     int max_mappings;        /* at most this many mappings (1..CDSR_SME_MAX_MAPPINGS); 3 */
     double cutoff;           /* keep mappings scoring >= cutoff x best; 0.8 */
@@ -167,6 +177,11 @@ typedef struct {
     const cdsr_sme_pair_t *required;  int nrequired;
     const cdsr_sme_pair_t *excluded;  int nexcluded;
     const char *const *must_map;      int nmust_map;   /* base entities that must correspond */
+    /* The entities' sorts (above), a cheaper excluded list for whole
+     * classes of pairs: the type guard's every typed entity against every
+     * other-typed one. */
+    const cdsr_sme_sorts_t *base_sorts;   int nbase_sorts;
+    const cdsr_sme_sorts_t *target_sorts; int ntarget_sorts;
     /* Base entities the merge tries to map as it does must_map's (seeds
      * and fills), without rejecting a mapping that leaves one out; names
      * not in the base case are ignored. One match then serves several

@@ -104,6 +104,8 @@ static bool pair_allowed(const sme_ctx_t *x, int b, int t)
         return false;
     if (x->req_b_of_t[t] >= 0 && x->req_b_of_t[t] != b)
         return false;
+    if (x->bsorts && !(x->bsorts[b] & x->tsorts[t]))
+        return false;
     if (x->excl_b[b]) {
         uint64_t k = pair_key(b, t);
         if (x->excl[excl_slot(x, k)] == k)
@@ -506,6 +508,8 @@ void cdsr_sme_ctx_free(sme_ctx_t *x)
     free(x->req_b_of_t);
     free(x->excl);
     free(x->excl_b);
+    free(x->bsorts);
+    free(x->tsorts);
     free(x->must);
     free(x->bstamp);
     free(x->bmark);
@@ -589,7 +593,26 @@ static int setup_constraints(sme_ctx_t *x, char *err)
         x->excl[h] = pair_key(b, t);
         x->excl_b[b] = 1;
     }
-    x->constrained = o->nrequired > 0 || x->nexcl > 0;
+    if (o->nbase_sorts > 0 || o->ntarget_sorts > 0) {
+        x->bsorts = malloc(((size_t)x->base->nitems + 1) * sizeof *x->bsorts);
+        x->tsorts = malloc(((size_t)x->target->nitems + 1) * sizeof *x->tsorts);
+        if (!x->bsorts || !x->tsorts)
+            return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+        memset(x->bsorts, 0xff, ((size_t)x->base->nitems + 1) * sizeof *x->bsorts);
+        memset(x->tsorts, 0xff, ((size_t)x->target->nitems + 1) * sizeof *x->tsorts);
+        for (int side = 0; side < 2; side++) {
+            const cdsr_sme_sorts_t *list = side ? o->target_sorts : o->base_sorts;
+            int n = side ? o->ntarget_sorts : o->nbase_sorts;
+            for (int i = 0; i < n; i++) {
+                int it = resolve_item(side ? x->target : x->base, list[i].entity, "sorts", side ? "target" : "base",
+                                      err);
+                if (it < 0)
+                    return it;
+                (side ? x->tsorts : x->bsorts)[it] = list[i].sorts;
+            }
+        }
+    }
+    x->constrained = o->nrequired > 0 || x->nexcl > 0 || x->bsorts;
     for (int i = 0; i < o->nmust_map; i++) {
         int b = resolve_item(x->base, o->must_map[i], "must-map entity", "base", err);
         if (b < 0)

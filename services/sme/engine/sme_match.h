@@ -49,6 +49,7 @@ typedef struct {
     int *req_t_of_b, *req_b_of_t;
     uint64_t *excl; int nexcl; size_t excl_cap; /* a set (sme_match.c) */
     unsigned char *excl_b;             /* base item -> it has an excluded pair */
+    uint64_t *bsorts, *tsorts;         /* item -> its sorts (cdsr_sme_sorts_t); NULL: none given */
     int *must; int nmust;              /* base items to map: the first nmust_hard */
     int nmust_hard;                    /* must be (the rest: options' try_map) */
     int infer_fn;                      /* base functor of the inferences asked for; -1 all, -2 none */
