@@ -75,6 +75,8 @@ typedef struct {
     int *must0, *must_k;               /* must[i]'s kernels: must_k[must0[i] .. must0[i + 1]) */
     double *isl;
     int *bpart, *tpart, *need, *freeq, *mlist;
+    int *kpair;                        /* parallel to kmhs: each MH's base and target item, two ints,
+                                          so that checking a kernel reads one run of memory */
     int nmlist, nfreeq;
     double *gain;
     int *gained; int ngained;          /* the MHs whose gain is not zero */

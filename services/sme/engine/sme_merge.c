@@ -55,6 +55,7 @@ void cdsr_sme_merge_free(sme_ctx_t *x)
     free(x->kused);
     free(x->bpart);
     free(x->tpart);
+    free(x->kpair);
     free(x->need);
     free(x->freeq);
     free(x->mlist);
@@ -148,12 +149,20 @@ static bool mh_ok(const sme_ctx_t *x, int m)
     return x->bpart[h->b] < 0 && x->tpart[h->t] < 0;
 }
 
+/* Every MH of kernel k can join: each pairs items that are paired with
+ * each other already (an MH is the only one of its two items, so that is
+ * the MH itself in the mapping) or with nothing yet. mh_ok's test, read off
+ * the kernel's own copy of its item pairs: the scans over every kernel
+ * below touch no MH. */
 static inline bool kernel_ok(const sme_ctx_t *x, int k)
 {
     const sme_kernel_t *K = &x->kernels[k];
-    for (int i = 0; i < K->n; i++)
-        if (!mh_ok(x, x->kmhs[K->m0 + i]))
+    const int *p = x->kpair + 2 * (size_t)K->m0;
+    for (int i = 0; i < K->n; i++) {
+        int b = p[2 * i], t = p[2 * i + 1], bt = x->bpart[b];
+        if (bt != t && (bt >= 0 || x->tpart[t] >= 0))
             return false;
+    }
     return true;
 }
 
@@ -519,6 +528,11 @@ int cdsr_sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
     x->bpart = malloc(((size_t)x->base->nitems + 1) * sizeof *x->bpart);
     x->tpart = malloc(((size_t)x->target->nitems + 1) * sizeof *x->tpart);
     x->need = malloc(nk * sizeof *x->need);
+    x->kpair = malloc((2 * (size_t)x->nkmhs + 1) * sizeof *x->kpair);
+    for (int i = 0; x->kpair && i < x->nkmhs; i++) {
+        x->kpair[2 * i] = x->mhs[x->kmhs[i]].b;
+        x->kpair[2 * i + 1] = x->mhs[x->kmhs[i]].t;
+    }
     x->freeq = malloc(nk * sizeof *x->freeq);
     x->mlist = malloc(nm * sizeof *x->mlist);
     x->gain = calloc(nm, sizeof *x->gain);
@@ -527,7 +541,7 @@ int cdsr_sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
     x->gmaps = calloc((size_t)attempts + 1, sizeof *x->gmaps);
     x->live = malloc(nk * sizeof *x->live);
     x->isl = malloc(nk * sizeof *x->isl);
-    if (!x->in_map || !x->kstate || !x->kused || !x->bpart || !x->tpart || !x->need || !x->freeq || !x->mlist ||
+    if (!x->in_map || !x->kstate || !x->kused || !x->bpart || !x->tpart || !x->kpair || !x->need || !x->freeq || !x->mlist ||
         !x->gain || !x->gained || !x->gmaps || !x->live || !x->isl || index_must(x) != 0)
         return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     /* Seeds: the best kernels not yet in an earlier mapping; with must-map
