@@ -1009,6 +1009,21 @@ static void test_type_guard_every_entity(void **state)
     cdsr_transfer_result_t *r = malloc(sizeof *r);
     assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &t, &o, r), CDSR_TRANSFER_OK);
     assert_string_equal(r->segments[0].from, "(XMinYMostFn X2)");
+    /* A target of more types than SME's sorts have bits: the guard falls
+     * back to a list of excluded pairs, with the same answer. */
+    cdsr_case_t many;
+    cdsr_case_init(&many);
+    add_facts(&many, tf);
+    box_anchors(&many, "X1", 3, 1, 4, 2);
+    box_anchors(&many, "X2", 6, 1, 7, 2);
+    for (int k = 0; k < 70; k++) {
+        char f[64];
+        snprintf(f, sizeof f, "(isa Thing%d Kind%d)", k, k);
+        assert_int_equal(cdsr_case_add_fact(&many, f, false, 0), 0);
+    }
+    assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &many, &o, r), CDSR_TRANSFER_OK);
+    assert_string_equal(r->segments[0].from, "(XMinYMostFn X2)");
+    cdsr_case_clear(&many);
     o.type_guard = false;
     assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[0], &t, &o, r), CDSR_TRANSFER_OK);
     assert_string_equal(r->segments[0].from, "(XMinYMostFn X1)");

@@ -159,6 +159,85 @@ static int isa_facts(const cdsr_case_t *c, isa_t **out, int *n)
     return 0;
 }
 
+/* Whether isa fact m of the table is its entity's first: a base entity
+ * with several types is guarded by its first. */
+static bool first_type_of(const isa_t *tab, int m)
+{
+    for (int k = 0; k < m; k++)
+        if (strcmp(tab[k].e, tab[m].e) == 0)
+            return false;
+    return true;
+}
+
+/* The type guard as SME's entity sorts (sme.h): the rule of
+ * type_exclusions below without a list of every excluded pair (thousands
+ * between two classrooms; looking them up was a tenth of a room's first
+ * query). A bit for each type the target has, and one (the top) for "may
+ * map to an untyped entity". A target entity has the bits of all its
+ * types (so one of several types may stand in by any of them, not only
+ * its first); a typed base entity its first type's bit, the untyped bit
+ * and, when it is an anchor whose type the target lacks, the bits of the
+ * target's types of the same kind. Returns 0 with the two lists (into the
+ * isa tables), 1 when the target has more types than bits (the caller
+ * then excludes pairs), -1 out of memory. */
+#define SORT_UNTYPED ((uint64_t)1 << 63)
+static int type_sorts(const cdsr_case_t *base, const cdsr_case_t *target, const cdsr_world_types_t *kinds,
+                      char (*anchor)[CDSR_FACT_ARG_MAX], int nanchor, isa_t **bi, isa_t **ti,
+                      cdsr_sme_sorts_t **bs, int *nbs, cdsr_sme_sorts_t **ts, int *nts)
+{
+    int nb = 0, nt = 0;
+    *bs = *ts = NULL;
+    *nbs = *nts = 0;
+    if (isa_facts(base, bi, &nb) != 0 || isa_facts(target, ti, &nt) != 0)
+        return -1;
+    const char *types[63];
+    int ntypes = 0;
+    *bs = malloc(((size_t)nb + 1) * sizeof **bs);
+    *ts = malloc(((size_t)nt + 1) * sizeof **ts);
+    if (!*bs || !*ts)
+        return -1;
+    /* the target's entities, each once, with the bits of all its types */
+    for (int j = 0; j < nt; j++) {
+        int k = 0;
+        while (k < ntypes && strcmp(types[k], (*ti)[j].t) != 0)
+            k++;
+        if (k == ntypes) {
+            if (ntypes == 63)
+                return 1;
+            types[ntypes++] = (*ti)[j].t;
+        }
+        int e = 0;
+        while (e < *nts && strcmp((*ts)[e].entity, (*ti)[j].e) != 0)
+            e++;
+        if (e == *nts)
+            (*ts)[(*nts)++] = (cdsr_sme_sorts_t){(*ti)[j].e, 0};
+        (*ts)[e].sorts |= (uint64_t)1 << k;
+    }
+    for (int m = 0; m < nb; m++) {
+        if (!first_type_of(*bi, m))
+            continue;
+        const char *type = (*bi)[m].t;
+        uint64_t sorts = SORT_UNTYPED;
+        bool lacked = true;
+        for (int k = 0; k < ntypes; k++)
+            if (strcmp(types[k], type) == 0) {
+                sorts |= (uint64_t)1 << k;
+                lacked = false;
+            }
+        /* Another type of the same kind may stand in (kind_cost) for an
+         * anchor entity whose own type the target lacks: a substitute is
+         * for what is missing, not a rival to what is there. */
+        bool is_anchor = false;
+        for (int a = 0; a < nanchor && kinds && lacked && !is_anchor; a++)
+            is_anchor = strcmp(anchor[a], (*bi)[m].e) == 0;
+        for (int k = 0; k < ntypes && is_anchor; k++)
+            if (cdsr_transfer_same_kind(kinds, type, types[k]))
+                sorts |= (uint64_t)1 << k;
+        (*bs)[(*nbs)++] = (cdsr_sme_sorts_t){(*bi)[m].e, sorts};
+    }
+    return 0;
+}
+
 /* The type guard's excluded pairs: every typed base entity against every
  * target entity whose type differs, so that SME cannot map the desks of
  * one room onto the rows of another (the types are constants to SME, and
@@ -189,10 +268,7 @@ static int type_exclusions(const cdsr_case_t *base, const cdsr_case_t *target, c
                 first[j] = false, multi[k] = multi[j] = true;
     }
     for (int m = 0; m < nb; m++) {
-        bool seen = false;   /* a base entity with several types: its first type guards it */
-        for (int k = 0; k < m && !seen; k++)
-            seen = strcmp((*bi)[k].e, (*bi)[m].e) == 0;
-        if (seen)
+        if (!first_type_of(*bi, m))
             continue;
         const char *type = (*bi)[m].t;
         /* Another type of the same kind may stand in (kind_cost) for an
@@ -377,10 +453,23 @@ static int match_anchored(const cdsr_library_entry_t *base, const cdsr_case_t *t
     const char **anchors = malloc((size_t)max * sizeof *anchors);
     isa_t *bi = NULL, *ti = NULL;
     cdsr_sme_pair_t *excl = NULL;
-    int nexcl = 0, rc = CDSR_SME_ENOMEM;
+    cdsr_sme_sorts_t *bs = NULL, *ts = NULL;
+    int nexcl = 0, nbs = 0, nts = 0, rc = CDSR_SME_ENOMEM, guard = 0;
     int n = names && anchors ? anchor_entities(regions, nregions, names, max) : 0;
-    if (!names || !anchors ||
-        (opt->type_guard && type_exclusions(&base->room, target, opt->kinds, names, n, &bi, &ti, &excl, &nexcl) != 0)) {
+    if (names && anchors && opt->type_guard) {
+        guard = type_sorts(&base->room, target, opt->kinds, names, n, &bi, &ti, &bs, &nbs, &ts, &nts);
+        if (guard == 1) { /* more types than bits */
+            free(bi);
+            free(ti);
+            free(bs);
+            free(ts);
+            bi = ti = NULL;
+            bs = ts = NULL;
+            nbs = nts = 0;
+            guard = type_exclusions(&base->room, target, opt->kinds, names, n, &bi, &ti, &excl, &nexcl);
+        }
+    }
+    if (!names || !anchors || guard != 0) {
         snprintf(err, CDSR_SME_ERROR_MAX, "out of memory");
     } else {
         for (int i = 0; i < n; i++)
@@ -402,10 +491,16 @@ static int match_anchored(const cdsr_library_entry_t *base, const cdsr_case_t *t
         }
         so.excluded = excl;
         so.nexcluded = nexcl;
+        so.base_sorts = bs;
+        so.nbase_sorts = nbs;
+        so.target_sorts = ts;
+        so.ntarget_sorts = nts;
         so.infer_only = "boundarySegment";
         rc = cdsr_sme_match(sbase, starget, &so, out, err);
     }
     free(excl);
+    free(bs);
+    free(ts);
     free(bi);
     free(ti);
     free(anchors);
