@@ -143,13 +143,23 @@ static void test_rank(void **state)
     assert_int_equal(hits[0].entry, 2);
     assert_int_equal(cdsr_retrieve_rank(x, &lib, target, not_b, NULL, hits, 3), 2);
     assert_int_equal(hits[1].entry, 0);
+    /* The index keeps each entry's orientation profile for the transfer:
+     * the turned copy's one directional fact of strength 0.5, C's the same;
+     * E has none. */
+    const cdsr_orient_profile_t *pc = cdsr_retrieve_index_profile(x, lib.entries[2]);
+    assert_non_null(pc);
+    assert_float_equal(cdsr_orient_profile_mass(pc), 0.5, 1e-12);
+    assert_float_equal(cdsr_orient_profile_mass(cdsr_retrieve_index_profile(x, lib.entries[1])), 0, 0);
+    assert_null(cdsr_retrieve_index_profile(NULL, lib.entries[2]));
     /* Teaching "a" anew (a new entry, same name) makes its vector again:
      * now it is A itself, tied with the turned copy, first by library order. */
     put(&lib, "a", A, 5);
+    assert_null(cdsr_retrieve_index_profile(x, lib.entries[0])); /* not synced to the new entry yet */
     assert_int_equal(cdsr_retrieve_rank(x, &lib, target, NULL, NULL, hits, 3), 3);
     assert_int_equal(hits[0].entry, 0);
     assert_int_equal(hits[1].entry, 2);
     assert_true(fabs(hits[0].similarity - 1) < 1e-9);
+    assert_non_null(cdsr_retrieve_index_profile(x, lib.entries[0]));
     /* A new room in the middle of the order. */
     put(&lib, "ab", E, 3);
     assert_int_equal(cdsr_retrieve_rank(x, &lib, target, NULL, NULL, hits, 3), 4);

@@ -266,6 +266,25 @@ int cdsr_retrieve_index_sync(cdsr_retrieve_index_t *x, const cdsr_library_t *lib
     return rc;
 }
 
+const cdsr_orient_profile_t *cdsr_retrieve_index_profile(const cdsr_retrieve_index_t *x, const cdsr_library_entry_t *e)
+{
+    if (!x)
+        return NULL;
+    int lo = 0, hi = x->n - 1; /* slots in name order, as the library's entries */
+    while (lo <= hi) {
+        int mid = lo + (hi - lo) / 2, c = strcmp(x->slots[mid].name, e->name);
+        if (c == 0)
+            return x->slots[mid].e == e && x->slots[mid].version == e->version && x->slots[mid].v
+                       ? x->slots[mid].v->prof
+                       : NULL;
+        if (c < 0)
+            lo = mid + 1;
+        else
+            hi = mid - 1;
+    }
+    return NULL;
+}
+
 static int by_similarity(const void *a, const void *b)
 {
     const cdsr_retrieve_hit_t *x = a, *y = b;

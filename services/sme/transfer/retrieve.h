@@ -53,6 +53,13 @@ void cdsr_retrieve_index_free(cdsr_retrieve_index_t *x);
  * index is then empty). Cheap when lib's generation is unchanged. */
 int cdsr_retrieve_index_sync(cdsr_retrieve_index_t *x, const cdsr_library_t *lib);
 
+/* The orientation profile (orient.h) the index keeps for library entry e
+ * (that entry, that version), or NULL when it has none (the caller makes
+ * its own). Owned by the index, valid until its next sync. */
+struct cdsr_orient_profile;
+const struct cdsr_orient_profile *cdsr_retrieve_index_profile(const cdsr_retrieve_index_t *x,
+                                                              const cdsr_library_entry_t *e);
+
 /* One ranked entry. */
 typedef struct {
     int entry;          /* index into lib->entries */

@@ -10,6 +10,7 @@
 #include "fact.h"
 #include "orient.h"
 #include "orient_skeleton.h"
+#include "retrieve.h"
 #include "services/sme/engine/sme.h"
 #include "transfer_cache.h"
 
@@ -106,12 +107,18 @@ void cdsr_transfer_plan_base(cdsr_transfer_plan_t *p, const cdsr_library_entry_t
         int ntry = opt->orient_tries < 1                       ? 1
                    : opt->orient_tries > CDSR_ORIENT_NVARIANTS ? CDSR_ORIENT_NVARIANTS
                                                                : opt->orient_tries;
-        cdsr_orient_profile_t *bprof = cdsr_orient_profile_new(&base->room);
+        /* The base's profile as MAC's index keeps it (retrieve.h), made
+         * once per library entry; else one of its own. */
+        const cdsr_orient_profile_t *bprof =
+            cache ? cdsr_retrieve_index_profile(cdsr_transfer_cache_index(cache), base) : NULL;
+        cdsr_orient_profile_t *own = bprof ? NULL : cdsr_orient_profile_new(&base->room);
+        if (own)
+            bprof = own;
         p->trials = malloc((size_t)ntry * sizeof *p->trials);
         if (!p->trials || !bprof) {
             free(p->trials);
             p->trials = NULL;
-            cdsr_orient_profile_free(bprof);
+            cdsr_orient_profile_free(own);
             cdsr_transfer_note(r, "base %s: out of memory; ", base->name);
             p->early = CDSR_TRANSFER_INTERNAL_ERROR;
             p->ntry = 0;
@@ -124,7 +131,7 @@ void cdsr_transfer_plan_base(cdsr_transfer_plan_t *p, const cdsr_library_entry_t
         }
         double mass = fmax(cdsr_orient_profile_mass(bprof), cdsr_orient_profile_mass(tprof));
         p->relevance = mass > 0 ? pre[p->order[0]] / mass : 0;
-        cdsr_orient_profile_free(bprof);
+        cdsr_orient_profile_free(own);
         p->ntry = ntry;
     }
     for (int i = 0; i < p->ntry; i++) {
