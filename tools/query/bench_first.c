@@ -43,6 +43,7 @@
 #define MAC_ROUNDS 20   /* rankings per dataset room over the 1,000 */
 
 static const char *retrieve; /* cdsr-sme --retrieve, NULL: its default */
+static bool each;             /* --each: every first answer's time on stderr */
 
 typedef struct {
     lcm_t *l;
@@ -133,6 +134,9 @@ static int ask_room(bus_t *b, const cdsr_library_entry_t *e, int64_t *first, int
                 return -1;
             continue;
         }
+        if (each)
+            fprintf(stderr, "# %s %s %.1f ms%s\n", e->name, e->regions[k].type, us / 1000.0,
+                    k == 0 ? " (room first)" : "");
         if (k == 0 && *nroom < MAX_SAMPLES)
             room[(*nroom)++] = us;
         first[(*nfirst)++] = us;
@@ -161,13 +165,14 @@ int main(int argc, char **argv)
     const char *data = "data/library", *big = "build/gen/library-1000";
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0) {
-            printf("usage: cdsr-bench-first [--library DIR] [--library-1000 DIR] [--retrieve all|K]\n"
+            printf("usage: cdsr-bench-first [--library DIR] [--library-1000 DIR] [--retrieve all|K] [--each]\n"
                    "Times first answers through the bus (cdsr-query's path) to cdsr-sme (next\n"
                    "to this program): every instance of the dataset's library (default %s),\n"
                    "each room excluded from its own bases; %d of its rooms against the\n"
                    "1,000-room library (default %s, `make gen-libraries`); the cached\n"
                    "repeat against bare PING/PONG; MAC's ranking alone. Prints name value\n"
-                   "unit lines. --retrieve goes to cdsr-sme.\nExit status: 0 measured; 1 a process did not come up or answer.\n",
+                   "unit lines. --retrieve goes to cdsr-sme; --each also prints every first\n"
+                   "answer's time on stderr (\"# room type ms\").\nExit status: 0 measured; 1 a process did not come up or answer.\n",
                    data, ROOMS_1000, big);
             return 0;
         }
@@ -175,6 +180,8 @@ int main(int argc, char **argv)
             data = argv[++i];
         else if (i + 1 < argc && strcmp(argv[i], "--library-1000") == 0)
             big = argv[++i];
+        else if (strcmp(argv[i], "--each") == 0)
+            each = true;
         else if (i + 1 < argc && strcmp(argv[i], "--retrieve") == 0)
             retrieve = argv[++i];
         else {
