@@ -274,8 +274,13 @@ static int build_mhs(sme_ctx_t *x, char *err)
                         "match: these cases could make up to %.0f match hypotheses, above the limit of %d", estimate,
                         CDSR_SME_MAX_MHS);
     }
-    /* size the MH map once for the likely count, so it rarely rehashes */
-    while ((double)x->map_cap < estimate && x->map_cap < ((size_t)1 << 22))
+    /* Size the MH map once for the likely count, so that it rarely
+     * rehashes; but not under constraints: the estimate counts every pair
+     * of facts of one functor, and where sorts or exclusions refuse most
+     * of them (the type guard between two classrooms: 48,000 MHs of an
+     * estimated 594,000) a map of its size is a million slots, 12 MB a
+     * match, nearly all empty. It grows as the MHs come. */
+    while (!x->constrained && (double)x->map_cap < estimate && x->map_cap < ((size_t)1 << 22))
         if (map_grow(x) != 0) {
             free(start);
             free(list);
