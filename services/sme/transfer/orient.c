@@ -186,21 +186,37 @@ typedef struct {
     char e[CDSR_CASE_NAME_MAX], t[CDSR_CASE_NAME_MAX];
 } typing_t;
 
+/* A type pair's directional weights while a profile is made. */
 typedef struct {
     char ta[CDSR_CASE_NAME_MAX], tb[CDSR_CASE_NAME_MAX];
+    double w[8];
+} raw_pair_t;
+
+/* The same as kept: the names in the profile's own pool (a library of a
+ * thousand rooms keeps a profile each, and two names of 64 bytes a pair
+ * were most of its 12 MB). */
+typedef struct {
+    const char *ta, *tb;
     double w[8];
 } pair_t;
 
 struct cdsr_orient_profile {
     int n;
     pair_t *pairs; /* sorted by (ta, tb) */
+    char *names;   /* the pool ta and tb point into */
 };
 
 static int by_entity(const void *a, const void *b) { return strcmp(((const typing_t *)a)->e, ((const typing_t *)b)->e); }
 
 static int by_types(const void *a, const void *b)
 {
-    const pair_t *x = a, *y = b;
+    const raw_pair_t *x = a, *y = b;
+    int c = strcmp(x->ta, y->ta);
+    return c ? c : strcmp(x->tb, y->tb);
+}
+
+static int by_kept_types(const pair_t *x, const pair_t *y)
+{
     int c = strcmp(x->ta, y->ta);
     return c ? c : strcmp(x->tb, y->tb);
 }
@@ -233,7 +249,7 @@ cdsr_orient_profile_t *cdsr_orient_profile_new(const cdsr_case_t *c)
 {
     cdsr_orient_profile_t *p = calloc(1, sizeof *p);
     typing_t *tab = malloc(((size_t)c->nfacts + 1) * sizeof *tab);
-    pair_t *raw = malloc(((size_t)c->nfacts + 1) * sizeof *raw);
+    raw_pair_t *raw = malloc(((size_t)c->nfacts + 1) * sizeof *raw);
     if (!p || !tab || !raw) {
         free(p);
         free(tab);
@@ -258,7 +274,7 @@ cdsr_orient_profile_t *cdsr_orient_profile_new(const cdsr_case_t *c)
         int k = q ? cdsr_orient_direction_index(f) : -1;
         if (k < 0 || !(q = symbol(q, a, sizeof a)) || !symbol(q, b, sizeof b))
             continue;
-        pair_t *r = &raw[nr++];
+        raw_pair_t *r = &raw[nr++];
         memset(r->w, 0, sizeof r->w);
         snprintf(r->ta, sizeof r->ta, "%s", type_of(tab, nt, a));
         snprintf(r->tb, sizeof r->tb, "%s", type_of(tab, nt, b));
@@ -274,11 +290,32 @@ cdsr_orient_profile_t *cdsr_orient_profile_new(const cdsr_case_t *c)
         } else
             raw[n++] = raw[i];
     }
+    /* A library room's profile is kept as long as it runs: the distinct
+     * type pairs (tens, where the room has hundreds of facts), their names
+     * in one pool. */
+    size_t pool = 0;
+    for (int i = 0; i < n; i++)
+        pool += strlen(raw[i].ta) + strlen(raw[i].tb) + 2;
+    p->pairs = malloc(((size_t)n + 1) * sizeof *p->pairs);
+    p->names = malloc(pool + 1);
+    if (!p->pairs || !p->names) {
+        free(raw);
+        cdsr_orient_profile_free(p);
+        return NULL;
+    }
+    size_t used = 0;
+    for (int i = 0; i < n; i++) {
+        const char *name[2] = {raw[i].ta, raw[i].tb};
+        for (int k = 0; k < 2; k++) {
+            size_t len = strlen(name[k]) + 1;
+            memcpy(p->names + used, name[k], len);
+            *(k ? &p->pairs[i].tb : &p->pairs[i].ta) = p->names + used;
+            used += len;
+        }
+        memcpy(p->pairs[i].w, raw[i].w, sizeof p->pairs[i].w);
+    }
     p->n = n;
-    /* A library room's profile is kept as long as it runs: cut to the
-     * distinct type pairs (tens, where the room has hundreds of facts). */
-    pair_t *cut = realloc(raw, ((size_t)n + 1) * sizeof *raw);
-    p->pairs = cut ? cut : raw;
+    free(raw);
     return p;
 }
 
@@ -287,6 +324,7 @@ void cdsr_orient_profile_free(cdsr_orient_profile_t *p)
     if (!p)
         return;
     free(p->pairs);
+    free(p->names);
     free(p);
 }
 
@@ -305,7 +343,7 @@ void cdsr_orient_rank(const cdsr_orient_profile_t *base, const cdsr_orient_profi
     for (int v = 0; v < CDSR_ORIENT_NVARIANTS; v++)
         score[v] = 0;
     for (int i = 0, j = 0; i < base->n && j < target->n;) {
-        int c = by_types(&base->pairs[i], &target->pairs[j]);
+        int c = by_kept_types(&base->pairs[i], &target->pairs[j]);
         if (c < 0) {
             i++;
             continue;
