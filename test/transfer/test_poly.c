@@ -151,7 +151,7 @@ static void test_clip_square(void **state)
 }
 
 /* A subject inside the room, or on its walls, is its own clip: the same
- * vertices (counter-clockwise), not CGAL's rounding of them. The L of
+ * vertices (counter-clockwise), where CGAL's exact clip starts elsewhere. The L of
  * area 7 fills two walls of [0,4]^2; a square given clockwise sits in a
  * corner. A vertex a micrometre outside is cut off. */
 static void test_clip_inside_kept_whole(void **state)
@@ -167,6 +167,13 @@ static void test_clip_inside_kept_whole(void **state)
         assert_true(out.v[i].y == l.v[i].y);
     }
     assert_float_equal(cdsr_polygon_signed_area(&out), 7.0, 0);
+    /* CGAL's clip: the same six vertices, from the leftmost top one */
+    cdsr_polygon_t exact;
+    assert_int_equal(cdsr_transfer_clip_exact(&l, &room, &exact), 1);
+    assert_int_equal(exact.n, 6);
+    assert_true(exact.v[0].x == 0 && exact.v[0].y == 4);
+    for (int i = 0; i < 6; i++)
+        assert_true(exact.v[(i + 1) % 6].x == l.v[i].x && exact.v[(i + 1) % 6].y == l.v[i].y);
     double third = 1.0 / 3.0;
     cdsr_polygon_t cw = poly(4, (double[]){0, 0, 0, 2 + third, 2 + third, 2 + third, 2 + third, 0});
     assert_int_equal(cdsr_transfer_clip(&cw, &room, &out), 1);

@@ -249,7 +249,7 @@ static double evaluate(ctx_t *x, const int *idx, int n, cdsr_polygon_t *poly)
         return -1;
     cdsr_polygon_t piece;
     if (x->c->room_polygon.n >= 3) {
-        if (cdsr_transfer_clip(&p, &x->c->room_polygon, &piece) < 0)
+        if (cdsr_transfer_clip_exact(&p, &x->c->room_polygon, &piece) < 0)
             return -1;
     } else {
         piece = p;
@@ -447,7 +447,7 @@ static int encode(ctx_t *xp, const cdsr_case_t *c, const cdsr_polygon_t *drawing
     }
     cdsr_polygon_make_ccw(&xp->drawing);
     if (c->room_polygon.n >= 3) {
-        if (cdsr_transfer_clip(&xp->drawing, &c->room_polygon, &xp->target) < 0) {
+        if (cdsr_transfer_clip_exact(&xp->drawing, &c->room_polygon, &xp->target) < 0) {
             snprintf(msg, msglen, "the drawing lies outside the room");
             return CDSR_ENCODE_EBAD;
         }

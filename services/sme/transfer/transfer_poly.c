@@ -177,33 +177,35 @@ static bool inside_convex(cdsr_vec2_t p, const cdsr_polygon_t *clip, double wind
     return true;
 }
 
-int cdsr_transfer_clip(const cdsr_polygon_t *subject, const cdsr_polygon_t *room, cdsr_polygon_t *out)
+/* Both clips: with whole_inside, a subject inside the convex room (or on
+ * its walls) is returned as it is, without CGAL. */
+static int clip(const cdsr_polygon_t *subject, const cdsr_polygon_t *room, bool whole_inside, cdsr_polygon_t *out)
 {
     out->n = 0;
     if (!cdsr_polygon_finite(subject) || !cdsr_polygon_finite(room))
         return -1;
-    cdsr_polygon_t clip, piece;
+    cdsr_polygon_t hull, piece;
     if (cdsr_transfer_is_convex(room)) {
-        clip = *room;
-        cdsr_transfer_clean(&clip);
+        hull = *room;
+        cdsr_transfer_clean(&hull);
     } else {
-        cdsr_transfer_convex_hull(room, &clip);
+        cdsr_transfer_convex_hull(room, &hull);
     }
     /* A subject whose every vertex is inside the convex clip or on its
      * boundary is its own intersection with it, whole: exact arithmetic
      * would give back its vertices (or, for a vertex outside by a rounding
-     * error, one as close). Most transferred regions lie inside their room,
-     * many with vertices on its walls; CGAL's exact clip was a twentieth of
-     * a room's first query. */
+     * error, one as close), from another start. Most transferred regions
+     * lie inside their room, many with vertices on its walls; CGAL's exact
+     * clip was a twentieth of a room's first query. */
     int npieces = 0;
-    double winding = cdsr_polygon_signed_area(&clip) < 0 ? -1.0 : 1.0;
-    bool inside = clip.n >= 3 && subject->n >= 3;
+    double winding = cdsr_polygon_signed_area(&hull) < 0 ? -1.0 : 1.0;
+    bool inside = whole_inside && hull.n >= 3 && subject->n >= 3;
     for (int i = 0; i < subject->n && inside; i++)
-        inside = inside_convex(subject->v[i], &clip, winding);
+        inside = inside_convex(subject->v[i], &hull, winding);
     if (inside && !cdsr_polygon_self_intersects(subject)) {
         piece = *subject;
         npieces = 1;
-    } else if (cdsr_overlap_intersection(subject, &clip, &piece, &npieces) != CDSR_OVERLAP_OK || npieces == 0) {
+    } else if (cdsr_overlap_intersection(subject, &hull, &piece, &npieces) != CDSR_OVERLAP_OK || npieces == 0) {
         return -1;
     }
     cdsr_transfer_clean(&piece);
@@ -214,4 +216,14 @@ int cdsr_transfer_clip(const cdsr_polygon_t *subject, const cdsr_polygon_t *room
     cdsr_polygon_make_ccw(&piece);
     *out = piece;
     return npieces;
+}
+
+int cdsr_transfer_clip(const cdsr_polygon_t *subject, const cdsr_polygon_t *room, cdsr_polygon_t *out)
+{
+    return clip(subject, room, true, out);
+}
+
+int cdsr_transfer_clip_exact(const cdsr_polygon_t *subject, const cdsr_polygon_t *room, cdsr_polygon_t *out)
+{
+    return clip(subject, room, false, out);
 }

@@ -70,7 +70,16 @@ bool cdsr_transfer_is_convex(const cdsr_polygon_t *p);
  * area, its largest piece rounded to doubles is not simple, or CGAL fails
  * (out of memory) (out is then empty). A room that is not convex is replaced by its
  * convex hull (the room of a QSR case is the convex hull of the map
- * anyway). Exact (lib/overlap.h, CGAL), then rounded to doubles. */
+ * anyway). Exact (lib/overlap.h, CGAL), then rounded to doubles; a
+ * subject inside the room or on its walls is returned as it is (cleaned,
+ * CCW), without CGAL. */
 int cdsr_transfer_clip(const cdsr_polygon_t *subject, const cdsr_polygon_t *room, cdsr_polygon_t *out);
+/* The same, always through CGAL, whose result starts at another vertex.
+ * For the drawing encoder (encode.c): its search among equally good
+ * encodings depends on where the drawing's vertex list starts, and the
+ * regions it taught changed with the start (the drawing-taught
+ * evaluation moved by up to .04), so it keeps the start it was tuned
+ * with until that dependence is gone. */
+int cdsr_transfer_clip_exact(const cdsr_polygon_t *subject, const cdsr_polygon_t *room, cdsr_polygon_t *out);
 
 #endif
