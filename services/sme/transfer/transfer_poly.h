@@ -74,12 +74,12 @@ bool cdsr_transfer_is_convex(const cdsr_polygon_t *p);
  * subject inside the room or on its walls is returned as it is (cleaned,
  * CCW), without CGAL. */
 int cdsr_transfer_clip(const cdsr_polygon_t *subject, const cdsr_polygon_t *room, cdsr_polygon_t *out);
-/* The same, always through CGAL, whose result starts at another vertex.
- * For the drawing encoder (encode.c): its search among equally good
- * encodings depends on where the drawing's vertex list starts, and the
- * regions it taught changed with the start (the drawing-taught
- * evaluation moved by up to .04), so it keeps the start it was tuned
- * with until that dependence is gone. */
+/* The same, always through CGAL, whose result starts at one vertex
+ * whichever vertex the subject starts at. For the drawing encoder
+ * (encode.c): its search among equally good encodings follows the vertex
+ * order, so a drawing must reach it with one start; the subject's own,
+ * which the shortcut keeps, moved the drawing-taught evaluation by up to
+ * .04. */
 int cdsr_transfer_clip_exact(const cdsr_polygon_t *subject, const cdsr_polygon_t *room, cdsr_polygon_t *out);
 
 #endif
