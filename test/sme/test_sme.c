@@ -499,6 +499,9 @@ static void test_pragmatic_sorts(void **state)
     cdsr_sme_result_t *none = NULL;
     assert_int_equal(cdsr_sme_match(b, t, &o, &none, err), CDSR_SME_ECONSTRAINT);
     assert_non_null(strstr(err, "Nobody"));
+    /* a count without its array */
+    o.base_sorts = NULL;
+    assert_int_equal(cdsr_sme_match(b, t, &o, &none, err), CDSR_SME_EARG);
     cdsr_sme_case_free(b);
     cdsr_sme_case_free(t);
 }

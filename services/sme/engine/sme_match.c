@@ -650,8 +650,10 @@ static int check_options(const cdsr_sme_options_t *o, char *err)
         return cdsr_sme_errf(err, CDSR_SME_EARG, "local scores must be finite and >= 0");
     if (!(o->max_score >= 0 && isfinite(o->max_score)))
         return cdsr_sme_errf(err, CDSR_SME_EARG, "max_score %g must be finite and >= 0", o->max_score);
-    if (o->nrequired < 0 || o->nexcluded < 0 || o->nmust_map < 0 || o->ntry_map < 0 || (o->nrequired && !o->required) ||
-        (o->nexcluded && !o->excluded) || (o->nmust_map && !o->must_map) || (o->ntry_map && !o->try_map))
+    if (o->nrequired < 0 || o->nexcluded < 0 || o->nmust_map < 0 || o->ntry_map < 0 || o->nbase_sorts < 0 ||
+        o->ntarget_sorts < 0 || (o->nrequired && !o->required) || (o->nexcluded && !o->excluded) ||
+        (o->nmust_map && !o->must_map) || (o->ntry_map && !o->try_map) || (o->nbase_sorts && !o->base_sorts) ||
+        (o->ntarget_sorts && !o->target_sorts))
         return cdsr_sme_errf(err, CDSR_SME_EARG, "constraint arrays and counts disagree");
     if (o->nrequired > CDSR_SME_MAX_ITEMS || o->nexcluded > CDSR_SME_MAX_ITEMS || o->nmust_map > CDSR_SME_MAX_ITEMS || o->ntry_map > CDSR_SME_MAX_ITEMS)
         return cdsr_sme_errf(err, CDSR_SME_ELIMIT, "more than %d constraints", CDSR_SME_MAX_ITEMS);
