@@ -320,6 +320,12 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
         return out->status;
     }
     const char *only = named ? base_room : NULL;
+    /* What the cache keeps per library room (MAC's vectors, the bases'
+     * orientation profiles) follows the library; a no-op when it already
+     * does (cdsr-sme prepares it at load and teach). Out of memory, the
+     * plans make their own profiles. */
+    if (opt->cache)
+        (void)cdsr_transfer_cache_prepare(opt->cache, lib);
     /* The bases SME will match, in library order: every candidate, or
      * MAC's retrieve_k most similar. */
     int *sel = malloc((size_t)lib->nentries * sizeof *sel);
