@@ -208,17 +208,17 @@ struct cdsr_orient_profile {
 
 static int by_entity(const void *a, const void *b) { return strcmp(((const typing_t *)a)->e, ((const typing_t *)b)->e); }
 
+/* Type pairs in name order: (ta, tb) against (ua, ub). */
+static int type_pair_order(const char *ta, const char *tb, const char *ua, const char *ub)
+{
+    int c = strcmp(ta, ua);
+    return c ? c : strcmp(tb, ub);
+}
+
 static int by_types(const void *a, const void *b)
 {
     const raw_pair_t *x = a, *y = b;
-    int c = strcmp(x->ta, y->ta);
-    return c ? c : strcmp(x->tb, y->tb);
-}
-
-static int by_kept_types(const pair_t *x, const pair_t *y)
-{
-    int c = strcmp(x->ta, y->ta);
-    return c ? c : strcmp(x->tb, y->tb);
+    return type_pair_order(x->ta, x->tb, y->ta, y->tb);
 }
 
 /* The next symbol of a fact after p into out (at most n - 1 characters);
@@ -303,15 +303,12 @@ cdsr_orient_profile_t *cdsr_orient_profile_new(const cdsr_case_t *c)
         cdsr_orient_profile_free(p);
         return NULL;
     }
-    size_t used = 0;
+    char *at = p->names;
     for (int i = 0; i < n; i++) {
-        const char *name[2] = {raw[i].ta, raw[i].tb};
-        for (int k = 0; k < 2; k++) {
-            size_t len = strlen(name[k]) + 1;
-            memcpy(p->names + used, name[k], len);
-            *(k ? &p->pairs[i].tb : &p->pairs[i].ta) = p->names + used;
-            used += len;
-        }
+        p->pairs[i].ta = strcpy(at, raw[i].ta);
+        at += strlen(at) + 1;
+        p->pairs[i].tb = strcpy(at, raw[i].tb);
+        at += strlen(at) + 1;
         memcpy(p->pairs[i].w, raw[i].w, sizeof p->pairs[i].w);
     }
     p->n = n;
@@ -343,7 +340,7 @@ void cdsr_orient_rank(const cdsr_orient_profile_t *base, const cdsr_orient_profi
     for (int v = 0; v < CDSR_ORIENT_NVARIANTS; v++)
         score[v] = 0;
     for (int i = 0, j = 0; i < base->n && j < target->n;) {
-        int c = by_kept_types(&base->pairs[i], &target->pairs[j]);
+        int c = type_pair_order(base->pairs[i].ta, base->pairs[i].tb, target->pairs[j].ta, target->pairs[j].tb);
         if (c < 0) {
             i++;
             continue;
