@@ -214,6 +214,14 @@ void cdsr_case_compact(cdsr_case_t *c)
     c->strings = nb;
 }
 
+size_t cdsr_case_bytes(const cdsr_case_t *c)
+{
+    size_t n = (size_t)c->facts_cap * sizeof *c->facts + (size_t)c->anchors_cap * sizeof *c->anchors;
+    for (const cdsr_case_block_t *b = c->strings; b; b = b->next)
+        n += sizeof *b + b->cap;
+    return n;
+}
+
 const cdsr_case_anchor_t *cdsr_case_find_anchor(const cdsr_case_t *c, const char *entity, const char *function)
 {
     for (int i = 0; i < c->nanchors; i++)

@@ -67,6 +67,9 @@ int cdsr_case_add_anchor(cdsr_case_t *c, const char *entity, const char *functio
  * for a case kept a long time (a library room); pointers into the case's
  * strings taken before are invalid after. Out of memory: left as it was. */
 void cdsr_case_compact(cdsr_case_t *c);
+/* The heap memory the case holds: its arrays and string blocks as
+ * allocated (the struct itself not counted). */
+size_t cdsr_case_bytes(const cdsr_case_t *c);
 /* True when a and b have the same room, outline, facts and anchors in the
  * same order (a case sent again). */
 bool cdsr_case_equal(const cdsr_case_t *a, const cdsr_case_t *b);

@@ -43,6 +43,11 @@ typedef struct {
     double min_iou;             /* a drawn region encoded worse is refused */
 } state_t;
 
+/* The library's rooms kept unpacked: the dataset's (about 1 MB) all,
+ * of a thousand (about 40 MB unpacked) a hundred or so, the bases of the
+ * last few rooms asked about (a query reads its 16 retrieved bases). */
+#define AWAKE_MB 4
+
 static void usage(FILE *f)
 {
     fprintf(f,
@@ -88,6 +93,10 @@ static void usage(FILE *f)
             "                     theirs combined: the area most of them cover, as large as\n"
             "                     their median answer (the message says so; README, Asking\n"
             "                     for regions)\n"
+            "  --awake-mb MB      library rooms kept unpacked, in MB of their cases (default %d;\n"
+            "                     0: every room); the others are kept packed, a third to a fifth\n"
+            "                     of the size, and unpacked when a query retrieves them\n"
+            "                     (services/sme/library/library.h)\n"
             "  --exclude-base ROOM never use library room ROOM, nor its turned or mirrored\n"
             "                     copies (ROOM-rotDDD, ROOM-mirror), as a base (e.g. the\n"
             "                     room being shown, so its own taught regions do not answer)\n"
@@ -95,7 +104,8 @@ static void usage(FILE *f)
             "\n"
             "Exit status: 0 stopped by SIGINT/SIGTERM; 1 the bus failed; 2 bad options;\n"
             "3 the library could not be loaded (the message names file and line).\n",
-            CDSR_LIBRARY_DEFAULT_DIR, CDSR_ENCODE_MIN_IOU, CDSR_TRANSFER_RETRIEVE_K, cdsr_runtime_options_help());
+            CDSR_LIBRARY_DEFAULT_DIR, CDSR_ENCODE_MIN_IOU, CDSR_TRANSFER_RETRIEVE_K, AWAKE_MB,
+            cdsr_runtime_options_help());
 }
 
 static void publish(state_t *s, cdsr_region_result_t *r)
@@ -190,6 +200,7 @@ static void on_query(state_t *s, const cdsr_region_query_t *q)
         answer_list(s, q);
     else
         answer_find(s, q);
+    cdsr_library_rest(&s->lib); /* between requests: nothing holds a room */
 }
 
 /* A taught region given as a drawing: its best anchor encoding on room is
@@ -333,7 +344,12 @@ static void on_case(state_t *s, const cdsr_qsr_case_t *m)
 
 CDSR_RUNTIME_HANDLER(handle_case, cdsr_qsr_case_t, state_t, cdsr_validate_qsr_case, on_case)
 CDSR_RUNTIME_HANDLER(handle_query, cdsr_region_query_t, state_t, cdsr_validate_region_query, on_query)
-CDSR_RUNTIME_HANDLER(handle_teach, cdsr_region_teach_t, state_t, cdsr_validate_region_teach, on_teach)
+static void on_teach_then_rest(state_t *s, const cdsr_region_teach_t *t)
+{
+    on_teach(s, t);
+    cdsr_library_rest(&s->lib);
+}
+CDSR_RUNTIME_HANDLER(handle_teach, cdsr_region_teach_t, state_t, cdsr_validate_region_teach, on_teach_then_rest)
 
 int main(int argc, char **argv)
 {
@@ -364,7 +380,9 @@ int main(int argc, char **argv)
         {"retrieve", required_argument, NULL, 'r'},  {"types", required_argument, NULL, 't'},
         {"no-fallbacks", no_argument, NULL, 'f'},    {"min-iou", required_argument, NULL, 'i'},
         {"no-combine", no_argument, NULL, 'C'},      {"no-skeleton", no_argument, NULL, 'S'},
-        {"orient-near", required_argument, NULL, 'N'}, {NULL, 0, NULL, 0}};
+        {"orient-near", required_argument, NULL, 'N'}, {"awake-mb", required_argument, NULL, 'A'},
+        {NULL, 0, NULL, 0}};
+    double awake_mb = AWAKE_MB;
     const char *types_path = NULL;
     int o;
     while ((o = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -448,6 +466,13 @@ int main(int argc, char **argv)
         case 'C':
             s->topt.combine = false;
             break;
+        case 'A':
+            awake_mb = strtod(optarg, &end);
+            if (*end || !(awake_mb >= 0 && awake_mb <= 1e6)) {
+                fprintf(stderr, "cdsr-sme: --awake-mb %s: expected 0..1000000\n", optarg);
+                return 2;
+            }
+            break;
         case 'i':
             s->min_iou = strtod(optarg, &end);
             if (*end || !(s->min_iou >= 0 && s->min_iou <= 1)) {
@@ -465,6 +490,8 @@ int main(int argc, char **argv)
         return 2;
     }
     cdsr_library_init(&s->lib);
+    /* At least a byte: 0 in the library means no budget at all. */
+    s->lib.awake_budget = awake_mb > 0 ? (size_t)(awake_mb * 1048576) + 1 : 0;
     if (cdsr_library_load(&s->lib, libdir, err, sizeof err) != 0) {
         CDSR_ERROR("library: %s", err);
         return 3;

@@ -2,6 +2,7 @@
 $(eval $(call unit_test,geom,test/core/test_geom.c,$(LIB_cdsr_core)))
 $(eval $(call unit_test,case,test/core/test_case.c,$(LIB_cdsr_core)))
 $(eval $(call unit_test,centroids,test/core/test_centroids.c,$(LIB_cdsr_core)))
+$(eval $(call unit_test,case_pack,test/core/test_case_pack.c,$(LIB_cdsr_core),-lm))
 $(eval $(call unit_test,anchor_derived,test/core/test_anchor_derived.c,$(LIB_cdsr_core)))
 $(eval $(call unit_test,json,test/core/test_json.c,$(LIB_cdsr_core)))
 $(eval $(call unit_test,file,test/core/test_file.c,$(LIB_cdsr_core)))

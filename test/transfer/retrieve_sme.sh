@@ -3,7 +3,8 @@
 # candidates most like the room and says so; with all, every candidate; a
 # bad K is refused. The room is studio-ell's perceived case (its library
 # entry without its regions), the bases the other rooms taught a Kitchen
-# (studios and flats).
+# (studios and flats). Rooms kept packed between requests (--awake-mb)
+# answer as rooms kept unpacked.
 source "$(dirname "$0")/../integration/lib.sh"
 trap 'stop_sme; finish' EXIT
 pid=
@@ -32,6 +33,25 @@ out=$("$BIN/cdsr-query" --no-log --timeout 60 --target-case "$target" KitchenReg
 check "all: ok, every candidate tried, no MAC/FAC note" \
   test "$rc" = 0 -a -n "$(echo "$out" | grep "$((nkitchens - 1)) bases tried")" -a -z "$(echo "$out" | grep "MAC/FAC")"
 stop_sme
+
+# Rooms kept asleep (--awake-mb: every room packed between requests, each
+# woken when retrieved) answer the same: base, score and polygon. Two
+# types, so that the second query wakes rooms the first put back to sleep.
+answer() { python3 -c 'import json,sys; q=json.load(sys.stdin); print(q["status"], q["base_room"], q["score"], q["polygon"])'; }
+for awake in 0 0.0001; do
+  check "cdsr-sme --awake-mb $awake starts" start_sme --retrieve 2 --awake-mb $awake
+  for t in KitchenRegion SleepingRegion; do
+    "$BIN/cdsr-query" --no-log --json --timeout 60 --target-case "$target" $t | answer > "$CDSR_RUN_DIR/awake-$awake-$t.txt"
+  done
+  stop_sme
+done
+for t in KitchenRegion SleepingRegion; do
+  check "$t: rooms asleep answer as rooms awake ($(cut -c1-40 "$CDSR_RUN_DIR/awake-0-$t.txt"))" \
+    cmp -s "$CDSR_RUN_DIR/awake-0-$t.txt" "$CDSR_RUN_DIR/awake-0.0001-$t.txt"
+  check "$t: answered ok" test "$(cut -d' ' -f1 "$CDSR_RUN_DIR/awake-0-$t.txt")" = 0
+done
+"$BIN/cdsr-sme" --awake-mb -1 >/dev/null 2>&1; rc=$?
+check "--awake-mb -1 is bad usage (exit 2)" test "$rc" = 2
 
 "$BIN/cdsr-sme" --retrieve 0 >/dev/null 2>&1; rc=$?
 check "--retrieve 0 is bad usage (exit 2)" test "$rc" = 2

@@ -181,6 +181,103 @@ static void test_teach_then_load(void **state)
     cdsr_case_clear(&room);
 }
 
+static int awake_rooms(const cdsr_library_t *lib)
+{
+    int n = 0;
+    for (int i = 0; i < lib->nentries; i++)
+        n += !lib->entries[i]->asleep;
+    return n;
+}
+
+/* With an awake budget, the rooms beyond it sleep from the load on; a
+ * woken room is the room loaded without one, the oldest woken sleeps
+ * first, a room asleep gives no case, and a teach without a room case
+ * wakes the room it keeps. */
+static void test_rooms_sleep_and_wake(void **state)
+{
+    (void)state;
+    char err[CDSR_LIBRARY_ERROR_MAX];
+    cdsr_library_t all, kept;
+    cdsr_library_init(&all);
+    cdsr_library_init(&kept);
+    assert_int_equal(cdsr_library_load(&all, "data/library", err, sizeof err), 0);
+    kept.awake_budget = 1; /* no room fits: all asleep */
+    assert_int_equal(cdsr_library_load(&kept, "data/library", err, sizeof err), 0);
+    assert_int_equal(kept.awake_budget, 1);
+    assert_int_equal(kept.nentries, all.nentries);
+    assert_int_equal(awake_rooms(&kept), 0);
+    assert_int_equal(awake_rooms(&all), all.nentries);
+    for (int i = 0; i < kept.nentries; i++) {
+        cdsr_library_entry_t *e = kept.entries[i];
+        /* Asleep: the name and outline only, and no case to read. */
+        assert_string_equal(e->room.room, all.entries[i]->room.room);
+        assert_int_equal(e->room.room_polygon.n, all.entries[i]->room.room_polygon.n);
+        assert_int_equal(e->room.nfacts, 0);
+        cdsr_case_t c;
+        assert_int_equal(cdsr_library_entry_case(e, NULL, &c), -1);
+        cdsr_case_clear(&c);
+        assert_int_equal(cdsr_library_entry_bytes(e), 0);
+        assert_int_equal(e->nregions, all.entries[i]->nregions);
+        assert_null(e->segs);
+        assert_int_equal(cdsr_library_entry_wake(e), 0);
+        assert_true(cdsr_case_equal(&e->room, &all.entries[i]->room));
+        assert_true(cdsr_library_entry_bytes(e) > cdsr_case_bytes(&e->room));
+        /* Its regions and segments come back: the file's case again. */
+        cdsr_case_t woke, loaded;
+        assert_int_equal(cdsr_library_entry_case(e, NULL, &woke), 0);
+        assert_int_equal(cdsr_library_entry_case(all.entries[i], NULL, &loaded), 0);
+        assert_true(cdsr_case_equal(&woke, &loaded));
+        cdsr_case_clear(&woke);
+        cdsr_case_clear(&loaded);
+    }
+    assert_int_equal(awake_rooms(&kept), kept.nentries);
+    /* A budget of the two rooms woken last: the others sleep. */
+    size_t two = cdsr_library_entry_bytes(kept.entries[3]) + cdsr_library_entry_bytes(kept.entries[1]);
+    assert_int_equal(cdsr_library_entry_wake(kept.entries[3]), 0);
+    assert_int_equal(cdsr_library_entry_wake(kept.entries[1]), 0);
+    kept.awake_budget = two;
+    cdsr_library_rest(&kept);
+    assert_int_equal(awake_rooms(&kept), 2);
+    assert_false(kept.entries[1]->asleep);
+    assert_false(kept.entries[3]->asleep);
+    /* Without a budget, rest keeps everything. */
+    cdsr_library_rest(&all);
+    assert_int_equal(awake_rooms(&all), all.nentries);
+    cdsr_library_free(&kept);
+    assert_int_equal(kept.nentries, 0);
+    cdsr_library_free(&all);
+
+    /* A teach without a room case, into a room asleep, keeps its facts. */
+    cdsr_library_t lib;
+    cdsr_library_init(&lib);
+    lib.awake_budget = 1;
+    assert_int_equal(cdsr_library_load(&lib, dir, err, sizeof err), 0);
+    cdsr_case_t room;
+    small_room(&room, "Room");
+    assert_int_equal(cdsr_library_teach(&lib, "room-s", &room, "FrontRegion", front_facts, 4, err, sizeof err), 0);
+    cdsr_library_rest(&lib);
+    cdsr_library_entry_t *s = NULL;
+    for (int i = 0; i < lib.nentries; i++)
+        if (strcmp(lib.entries[i]->name, "room-s") == 0)
+            s = lib.entries[i];
+    assert_non_null(s);
+    assert_true(s->asleep);
+    const char *back[] = {"(boundarySegment R2 (YMaxXFewestFn Desk1) (YMinXFewestFn Desk1))",
+                          "(boundarySegment R2 (YMinXFewestFn Desk1) (YMinXFewestFn Room))"};
+    assert_int_equal(cdsr_library_teach(&lib, "room-s", NULL, "BackRegion", back, 2, err, sizeof err), 0);
+    cdsr_library_t again;
+    cdsr_library_init(&again);
+    assert_int_equal(cdsr_library_load(&again, dir, err, sizeof err), 0);
+    const cdsr_library_entry_t *b = cdsr_library_find(&again, "room-s");
+    assert_non_null(b);
+    assert_int_equal(b->nregions, 2);
+    assert_int_equal(b->room.nfacts, 4);
+    assert_int_equal(b->room.nanchors, 4);
+    cdsr_library_free(&again);
+    cdsr_library_free(&lib);
+    cdsr_case_clear(&room);
+}
+
 static void test_teach_errors(void **state)
 {
     (void)state;
@@ -395,6 +492,7 @@ int main(void)
         cmocka_unit_test(test_same_room),
         cmocka_unit_test(test_fact_split),
         cmocka_unit_test(test_teach_then_load),
+        cmocka_unit_test(test_rooms_sleep_and_wake),
         cmocka_unit_test(test_teach_errors),
         cmocka_unit_test(test_teach_keeps_regions),
         cmocka_unit_test(test_load_errors_and_leftovers),

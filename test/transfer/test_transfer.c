@@ -611,6 +611,59 @@ static void test_cache_budget(void **state)
     cdsr_library_free(&lib);
 }
 
+/* A library whose rooms sleep (library.h) answers as one that keeps them
+ * all unpacked: the bases MAC retrieves are woken, and the rooms indexed
+ * are put back to sleep as they are indexed. classroom-rows6's front
+ * and back, from the dataset's other rooms. */
+static void test_sleeping_rooms_answer_the_same(void **state)
+{
+    (void)state;
+    char err[CDSR_LIBRARY_ERROR_MAX];
+    cdsr_library_t all, kept;
+    cdsr_library_init(&all);
+    cdsr_library_init(&kept);
+    kept.awake_budget = 1;
+    assert_int_equal(cdsr_library_load(&all, "data/library", err, sizeof err), 0);
+    assert_int_equal(cdsr_library_load(&kept, "data/library", err, sizeof err), 0);
+    const cdsr_library_entry_t *room = cdsr_library_find(&all, "classroom-rows6");
+    assert_non_null(room);
+    static const char *types[] = {"FrontRegion", "BackRegion"};
+    cdsr_transfer_result_t *a = malloc(sizeof *a), *k = malloc(sizeof *k);
+    for (int t = 0; t < 2; t++) {
+        cdsr_transfer_options_t oa, ok;
+        cdsr_transfer_options_default(&oa);
+        oa.exclude_base = "classroom-rows6";
+        oa.retrieve_k = 4; /* fewer than the candidates: MAC chooses */
+        ok = oa;
+        oa.cache = cdsr_transfer_cache_new();
+        ok.cache = cdsr_transfer_cache_new();
+        oa.target_key = ok.target_key = 1;
+        assert_int_equal(cdsr_transfer_find(&all, &room->room, types[t], NULL, &oa, a), CDSR_TRANSFER_OK);
+        assert_int_equal(cdsr_transfer_find(&kept, &room->room, types[t], NULL, &ok, k), CDSR_TRANSFER_OK);
+        assert_string_equal(k->base_room, a->base_room);
+        assert_float_equal(k->score, a->score, 0);
+        assert_int_equal(k->polygon.n, a->polygon.n);
+        for (int i = 0; i < a->polygon.n; i++) {
+            assert_float_equal(k->polygon.v[i].x, a->polygon.v[i].x, 0);
+            assert_float_equal(k->polygon.v[i].y, a->polygon.v[i].y, 0);
+        }
+        /* The query woke its four bases, and only those. */
+        int awake = 0;
+        for (int i = 0; i < kept.nentries; i++)
+            awake += !kept.entries[i]->asleep;
+        assert_int_equal(awake, 4);
+        cdsr_library_rest(&kept);
+        for (int i = 0; i < kept.nentries; i++)
+            assert_true(kept.entries[i]->asleep);
+        cdsr_transfer_cache_free(oa.cache);
+        cdsr_transfer_cache_free(ok.cache);
+    }
+    free(a);
+    free(k);
+    cdsr_library_free(&all);
+    cdsr_library_free(&kept);
+}
+
 /* A base taught two region types, Front on the gap between its desks and
  * Back on Desk2's box: one match per orientation serves both. The second
  * type's query makes no match of its own (the cache holds the same
@@ -1048,6 +1101,7 @@ int main(void)
         cmocka_unit_test(test_cache_one_match_per_room),
         cmocka_unit_test(test_region_the_shared_mappings_leave_out),
         cmocka_unit_test(test_cache_budget),
+        cmocka_unit_test(test_sleeping_rooms_answer_the_same),
         cmocka_unit_test(test_type_guard),
         cmocka_unit_test(test_kinds),
         cmocka_unit_test(test_failed_base_never_chosen),

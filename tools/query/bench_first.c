@@ -14,7 +14,8 @@
  *             interleaved with bare PING/PONG round trips on the same bus.
  *   1000      one cdsr-sme with the 1,000-room library (make gen-libraries)
  *             asked the same about the first rooms of the dataset; its peak
- *             resident memory afterwards.
+ *             resident memory (VmHWM) and its resident memory then (VmRSS,
+ *             the measure of issue 19's "41 MB with 18 after 4,000 queries").
  *   mac       the MAC ranking alone over the 1,000-room library, in process.
  *
  * Prints `name value unit` lines; a part whose library is missing prints a
@@ -144,15 +145,18 @@ static int ask_room(bus_t *b, const cdsr_library_entry_t *e, int64_t *first, int
     return 0;
 }
 
-static long peak_rss_kb(pid_t pid)
+/* A figure of /proc/PID/status in kB ("VmHWM:", the peak resident set,
+ * or "VmRSS:", the resident set now), or -1. */
+static long status_kb(pid_t pid, const char *field)
 {
     char path[64], line[256];
+    size_t n = strlen(field);
     snprintf(path, sizeof path, "/proc/%d/status", (int)pid);
     FILE *f = fopen(path, "r");
     long kb = -1;
     while (f && fgets(line, sizeof line, f))
-        if (strncmp(line, "VmHWM:", 6) == 0)
-            kb = strtol(line + 6, NULL, 10);
+        if (strncmp(line, field, n) == 0)
+            kb = strtol(line + n, NULL, 10);
     if (f)
         fclose(f);
     return kb;
@@ -301,7 +305,7 @@ int main(int argc, char **argv)
     int n1000 = 0, nroom1000 = 0, rc = 0;
     for (int i = 0; i < lib.nentries && i < ROOMS_1000 && rc == 0; i++)
         rc = ask_room(&b, lib.entries[i], first1000, &n1000, room1000, &nroom1000);
-    long kb = peak_rss_kb(pid);
+    long kb = status_kb(pid, "VmHWM:"), now_kb = status_kb(pid, "VmRSS:");
     stop(pid);
     if (rc != 0)
         goto out;
@@ -311,6 +315,8 @@ int main(int argc, char **argv)
         printf("query_room_first_ms_p50_1000 %.1f ms\n", cdsr_bench_pct(room1000, nroom1000, 0.5) / 1000);
     if (kb > 0)
         printf("sme_peak_rss_mb_1000 %.1f MB\n", kb / 1024.0);
+    if (now_kb > 0)
+        printf("sme_rss_mb_1000 %.1f MB\n", now_kb / 1024.0);
     status = 0;
 out:
     if (ponger > 0) {

@@ -26,6 +26,11 @@ void cdsr_library_init(cdsr_library_t *lib)
 void cdsr_library_entry_free(cdsr_library_entry_t *e)
 {
     cdsr_case_clear(&e->room);
+    cdsr_case_pack_free(e->packed);
+    free(e->packed_segs);
+    e->packed = NULL;
+    e->packed_segs = NULL;
+    e->asleep = false;
     free(e->regions);
     free(e->segs);
     e->regions = NULL;
@@ -48,6 +53,130 @@ void cdsr_library_region_copy(cdsr_library_region_t *dst, const cdsr_library_reg
     memcpy(dst->type, src->type, sizeof dst->type);
     dst->nsegments = src->nsegments;
     memmove(dst->seg, src->seg, (size_t)src->nsegments * sizeof *dst->seg);
+}
+
+static int segment_count(const cdsr_library_entry_t *e)
+{
+    int n = 0;
+    for (int i = 0; i < e->nregions; i++)
+        n += e->regions[i].nsegments;
+    return n;
+}
+
+size_t cdsr_library_entry_bytes(const cdsr_library_entry_t *e)
+{
+    if (e->asleep)
+        return 0;
+    return cdsr_case_bytes(&e->room) + (e->segs ? (size_t)segment_count(e) * sizeof *e->segs : 0);
+}
+
+/* A sleeping entry's segments as their texts, "from\0to\0" each in
+ * order: about 50 bytes a segment, for the 256 of the struct. NULL out of
+ * memory. */
+static char *pack_segments(const cdsr_library_entry_t *e)
+{
+    size_t bytes = 1;
+    for (int i = 0; i < e->nregions; i++)
+        for (int k = 0; k < e->regions[i].nsegments; k++)
+            bytes += strlen(e->regions[i].seg[k].from) + strlen(e->regions[i].seg[k].to) + 2;
+    char *p = malloc(bytes), *at = p;
+    for (int i = 0; p && i < e->nregions; i++)
+        for (int k = 0; k < e->regions[i].nsegments; k++) {
+            at = stpcpy(at, e->regions[i].seg[k].from) + 1;
+            at = stpcpy(at, e->regions[i].seg[k].to) + 1;
+        }
+    return p;
+}
+
+static int unpack_segments(cdsr_library_entry_t *e)
+{
+    cdsr_library_segment_t *segs = malloc(((size_t)segment_count(e) + 1) * sizeof *segs);
+    if (!segs)
+        return -1;
+    const char *at = e->packed_segs;
+    for (int i = 0, n = 0; i < e->nregions; i++) {
+        e->regions[i].seg = segs + n;
+        for (int k = 0; k < e->regions[i].nsegments; k++, n++) {
+            strcpy(segs[n].from, at);
+            at += strlen(at) + 1;
+            strcpy(segs[n].to, at);
+            at += strlen(at) + 1;
+        }
+    }
+    e->segs = segs;
+    return 0;
+}
+
+/* The clock of wakes: atomic, as readers on several threads may wake
+ * the same awake entries (only rest, between requests, puts to sleep). */
+static long wake_clock(void)
+{
+    static long clock;
+    return __atomic_add_fetch(&clock, 1, __ATOMIC_RELAXED);
+}
+
+int cdsr_library_entry_wake(cdsr_library_entry_t *e)
+{
+    if (e->asleep) {
+        cdsr_case_t room;
+        if (cdsr_case_unpack(e->packed, &room) != 0)
+            return -1;
+        if (e->packed_segs && unpack_segments(e) != 0) {
+            cdsr_case_clear(&room);
+            return -1;
+        }
+        cdsr_case_clear(&e->room);
+        e->room = room;
+        e->asleep = false;
+    }
+    __atomic_store_n(&e->woken, wake_clock(), __ATOMIC_RELAXED);
+    return 0;
+}
+
+/* Sleeping keeps the room's name and outline, which listings read, and
+ * the regions' names; their segments sleep too when the entry owns them
+ * (an entry put together by hand keeps its own). */
+static int entry_sleep(cdsr_library_entry_t *e)
+{
+    if (!e->packed && !(e->packed = cdsr_case_pack(&e->room)))
+        return -1;
+    if (e->segs && !e->packed_segs && !(e->packed_segs = pack_segments(e)))
+        return -1;
+    if (e->segs) {
+        free(e->segs);
+        e->segs = NULL;
+        for (int i = 0; i < e->nregions; i++)
+            e->regions[i].seg = NULL;
+    }
+    cdsr_case_t shell;
+    cdsr_case_init(&shell);
+    strcpy(shell.room, e->room.room);
+    shell.room_polygon = e->room.room_polygon;
+    cdsr_case_clear(&e->room);
+    e->room = shell;
+    e->asleep = true;
+    return 0;
+}
+
+void cdsr_library_rest(const cdsr_library_t *lib)
+{
+    if (lib->awake_budget == 0)
+        return;
+    size_t awake = 0;
+    for (int i = 0; i < lib->nentries; i++)
+        awake += cdsr_library_entry_bytes(lib->entries[i]);
+    while (awake > lib->awake_budget) {
+        cdsr_library_entry_t *oldest = NULL;
+        for (int i = 0; i < lib->nentries; i++) {
+            cdsr_library_entry_t *e = lib->entries[i];
+            if (!e->asleep && (!oldest || e->woken < oldest->woken))
+                oldest = e;
+        }
+        size_t bytes = oldest ? cdsr_library_entry_bytes(oldest) : 0;
+        if (!oldest || entry_sleep(oldest) != 0)
+            return;
+        awake -= bytes;
+    }
 }
 
 void cdsr_library_free(cdsr_library_t *lib)
@@ -364,6 +493,8 @@ static int add_region_facts(const cdsr_library_region_t *r, cdsr_case_t *out)
 int cdsr_library_entry_case(const cdsr_library_entry_t *e, const cdsr_library_region_t *region, cdsr_case_t *out)
 {
     cdsr_case_init(out);
+    if (e->asleep)
+        return -1; /* a reader that did not wake it: never a case without its facts */
     strcpy(out->room, e->room.room);
     out->room_polygon = e->room.room_polygon;
     for (int i = 0; i < e->room.nanchors; i++)
@@ -404,7 +535,9 @@ void cdsr_library_touch(cdsr_library_t *lib) { lib->generation = next_generation
 
 int cdsr_library_load(cdsr_library_t *lib, const char *dir, char *err, size_t errlen)
 {
+    size_t budget = lib->awake_budget;
     cdsr_library_free(lib);
+    lib->awake_budget = budget;
     if (strlen(dir) >= sizeof lib->dir - CDSR_LIBRARY_NAME_MAX - 16) {
         snprintf(err, errlen, "library directory path too long");
         return CDSR_LIBRARY_EBAD;
@@ -465,6 +598,11 @@ int cdsr_library_load(cdsr_library_t *lib, const char *dir, char *err, size_t er
                 cdsr_library_entry_free(e);
                 free(e);
                 rc = CDSR_LIBRARY_ELIMIT;
+            } else {
+                /* Loaded awake: the rooms beyond the budget sleep as they come,
+                 * never all unpacked at once. */
+                cdsr_library_entry_wake(e);
+                cdsr_library_rest(lib);
             }
         }
         cdsr_case_clear(&c);
@@ -475,6 +613,7 @@ int cdsr_library_load(cdsr_library_t *lib, const char *dir, char *err, size_t er
         strcpy(keep, lib->dir);
         cdsr_library_free(lib);
         strcpy(lib->dir, keep);
+        lib->awake_budget = budget;
     }
     return rc;
 }

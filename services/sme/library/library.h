@@ -26,6 +26,7 @@
 #include <stddef.h>
 
 #include "case.h"
+#include "case_pack.h"
 
 #define CDSR_LIBRARY_MAX_ENTRIES 1024
 #define CDSR_LIBRARY_MAX_REGIONS 64
@@ -92,6 +93,13 @@ typedef struct {
                                              entry put together by hand, which owns none) */
     long version;                         /* unique to this entry's making (load or teach), so that
                                              what is derived from it (retrieve.h) is derived once */
+    /* Kept small (cdsr_library_rest): while asleep, room holds only its
+     * name and outline, packed the rest, the regions their names and
+     * counts (seg NULL, segs NULL), and packed_segs their segments. */
+    bool asleep;
+    cdsr_case_pack_t *packed;             /* made at the first sleep, kept while awake; owned */
+    char *packed_segs;                    /* likewise: "from\0to\0" a segment, in region order */
+    long woken;                           /* when last woken: the longest asleep goes first */
 } cdsr_library_entry_t;
 
 typedef struct {
@@ -99,6 +107,8 @@ typedef struct {
     int nentries;
     cdsr_library_entry_t **entries;       /* sorted by name */
     long generation;                      /* changes at every load and teach (for caches) */
+    size_t awake_budget;                  /* bytes of unpacked room cases cdsr_library_rest keeps; 0 (the
+                                             default): every room unpacked, never asleep. Kept by load */
 } cdsr_library_t;
 
 void cdsr_library_init(cdsr_library_t *lib);
@@ -143,6 +153,27 @@ int cdsr_library_entry_case(const cdsr_library_entry_t *e, const cdsr_library_re
  * says what happened or what is wrong. */
 int cdsr_library_teach(cdsr_library_t *lib, const char *name, const cdsr_case_t *room, const char *type,
                        const char *const *facts, int nfacts, char *msg, size_t msglen);
+
+/* A large library kept small. A thousand rooms unpacked take about 40 MB,
+ * and a query reads the few MAC retrieves. With an awake budget, a room
+ * case beyond it sleeps, packed (lib/case_pack.h, a third to a fifth of
+ * its size), and is unpacked when it is next read. The packing is exact:
+ * a woken room is the room that slept.
+ *
+ * Whoever reads an entry's room in a library with a budget wakes it first
+ * (the transfer wakes the bases it selected, the retrieve index each entry
+ * it indexes, a teach the room it changes), and calls rest only when no
+ * pointer into a room case is held (cdsr-sme: between requests). */
+
+/* e's room ready to read (a no-op when awake); 0, or -1 out of memory,
+ * e then still asleep. */
+int cdsr_library_entry_wake(cdsr_library_entry_t *e);
+/* What e holds unpacked: its room case and segments (0 asleep). */
+size_t cdsr_library_entry_bytes(const cdsr_library_entry_t *e);
+/* Puts the rooms woken longest ago to sleep until the awake ones fit
+ * lib's budget (out of memory to pack one, it stays awake). Invalidates
+ * pointers into those rooms' cases. */
+void cdsr_library_rest(const cdsr_library_t *lib);
 
 /* Marks the library changed (a new generation), after editing it by hand. */
 void cdsr_library_touch(cdsr_library_t *lib);

@@ -210,8 +210,15 @@ static int teach(cdsr_library_t *lib, const char *name, const cdsr_case_t *room,
     }
     cdsr_library_region_t *r = cdsr_library_region_buf_init(rb);
     int rc = region_from_facts(r, type, facts, nfacts, msg, msglen);
-    const cdsr_library_entry_t *old = cdsr_library_find(lib, name);
+    cdsr_library_entry_t *old = NULL;
+    for (int i = 0; i < lib->nentries; i++)
+        if (strcmp(lib->entries[i]->name, name) == 0)
+            old = lib->entries[i];
     bool replaced = old && cdsr_library_entry_region(old, type);
+    if (rc == 0 && old && cdsr_library_entry_wake(old) != 0) {
+        snprintf(msg, msglen, "out of memory");
+        rc = CDSR_LIBRARY_ELIMIT;
+    }
     if (rc == 0 && !room && !old) {
         snprintf(msg, msglen, "room %s is not in the library and no room case was given", name);
         rc = CDSR_LIBRARY_ENOROOM;
@@ -297,6 +304,7 @@ static int teach(cdsr_library_t *lib, const char *name, const cdsr_case_t *room,
     }
     rc = cdsr_library_entry_from_case(e, name, all, msg, msglen);
     cdsr_case_clear(all);
+    cdsr_library_entry_wake(e); /* awake, and the latest woken */
     if (rc == 0)
         rc = cdsr_library_write_entry(lib, e, msg, msglen);
     if (rc != 0) {

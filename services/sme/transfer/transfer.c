@@ -330,6 +330,11 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
      * MAC's retrieve_k most similar. */
     int *sel = malloc((size_t)lib->nentries * sizeof *sel);
     int nsel = sel ? cdsr_transfer_select_bases(lib, target, type, only, opt, sel) : -1;
+    /* Their rooms unpacked (library.h; a no-op unless the library keeps
+     * rooms asleep), read until this query returns. */
+    for (int i = 0; i < nsel; i++)
+        if (cdsr_library_entry_wake(lib->entries[sel[i]]) != 0)
+            nsel = -1;
     /* Every selected base's result is kept (each is ~25 KB) for the choice
      * rule, which may look at all of them (cdsr_transfer_choose). */
     int cap = nsel > 0 ? nsel : 1;
