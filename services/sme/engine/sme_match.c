@@ -660,6 +660,37 @@ static int check_options(const cdsr_sme_options_t *o, char *err)
     return 0;
 }
 
+/* The walks over the MHs (consistency, kernels) are done once the
+ * kernels are found: their stamps and stacks are freed before the
+ * ranking and the merge take their memory. */
+static void free_walks(sme_ctx_t *x)
+{
+    free(x->bstamp);
+    free(x->bmark);
+    free(x->tstamp);
+    free(x->tmark);
+    free(x->visit);
+    free(x->stack);
+    free(x->scratch);
+    x->bstamp = x->bmark = x->tstamp = x->tmark = NULL;
+    x->visit = NULL;
+    x->stack = x->scratch = NULL;
+}
+
+/* An array grown by doubling, cut to its n items when that frees more
+ * than 1 MB (the MHs of two large classrooms: 8 MB of room for 5 MB of
+ * them), for the kernels and the merge to use. */
+static void cut_to_length(void **items, int *cap, int n, size_t size)
+{
+    if (n > 0 && (size_t)(*cap - n) * size > ((size_t)1 << 20)) {
+        void *p = realloc(*items, (size_t)n * size);
+        if (p) {
+            *items = p;
+            *cap = n;
+        }
+    }
+}
+
 int cdsr_sme_match(const cdsr_sme_case_t *base, const cdsr_sme_case_t *target, const cdsr_sme_options_t *opt,
                    cdsr_sme_result_t **out, char *err)
 {
@@ -697,6 +728,16 @@ int cdsr_sme_match(const cdsr_sme_case_t *base, const cdsr_sme_case_t *target, c
         rc = cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     if (rc == 0)
         rc = build_mhs(&x, err);
+    /* The (base, target) -> MH map serves building the MHs only: freed
+     * before the kernels, islands and merge take their memory (6 MB of a
+     * 63 MB peak between the dataset's two largest classrooms). */
+    free(x.map_key);
+    free(x.map_val);
+    x.map_key = NULL;
+    x.map_val = NULL;
+    x.map_cap = 0;
+    cut_to_length((void **)&x.mhs, &x.mhs_cap, x.nmhs, sizeof *x.mhs);
+    cut_to_length((void **)&x.kids, &x.kids_cap, x.nkids, sizeof *x.kids);
     if (rc == 0) {
         size_t n = (size_t)x.nmhs + 1;
         x.bstamp = calloc(nb, sizeof *x.bstamp);
@@ -712,7 +753,10 @@ int cdsr_sme_match(const cdsr_sme_case_t *base, const cdsr_sme_case_t *target, c
     }
     if (rc == 0) {
         check_consistency(&x);
-        if (cdsr_sme_signatures(&x) != 0 || find_kernels(&x) != 0 || cdsr_sme_rank_kernels(&x) != 0)
+        if (cdsr_sme_signatures(&x) != 0 || find_kernels(&x) != 0)
+            rc = cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
+        free_walks(&x);
+        if (rc == 0 && cdsr_sme_rank_kernels(&x) != 0)
             rc = cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     }
     if (rc == 0)

@@ -343,8 +343,10 @@ static int islands_scratch(sme_ctx_t *x)
 {
     if (x->isl_list)
         return 0;
+    /* The table's size for all n kernels, as cdsr_sme_islands sizes it
+     * for the ones it is given (at most 2/3 full). */
     size_t n = (size_t)x->nkernels + 1, cap = 16;
-    while (cap < n * 2 + 2)
+    while (cap < n + n / 2 + 2)
         cap *= 2;
     x->isl_list = malloc(n * sizeof *x->isl_list);
     x->isl_parent = malloc(n * sizeof *x->isl_parent);
