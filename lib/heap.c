@@ -20,3 +20,12 @@ int cdsr_heap_keep(size_t bytes)
     return -1;
 #endif
 }
+
+int cdsr_heap_release(void)
+{
+#ifdef __GLIBC__
+    return malloc_trim(0);
+#else
+    return -1;
+#endif
+}

@@ -10,7 +10,9 @@
  *
  * cdsr-sme calls it once its library is loaded (called first, the
  * loading of 1,000 rooms left 130 MB more resident: its growing arrays
- * came from the heap instead of their own mappings), and the programs
+ * came from the heap instead of their own mappings), and gives what it
+ * keeps back after a second without requests (cdsr_heap_release: the
+ * 1,000-room library's 88 MB peak, 59 MB when idle), and the programs
  * that time or evaluate the libraries in one process (cdsr-bench-sme,
  * cdsr-eval, ...) call it first thing, so that they match as the
  * service does. */
@@ -28,5 +30,11 @@
  * Returns 0, or -1 when the C library has no such setting (not glibc) or
  * refused it; the process then runs as before. */
 int cdsr_heap_keep(size_t bytes);
+
+/* Gives the freed heap kept back to the system (every arena's free pages),
+ * for a process that has gone quiet: the next match faults its scratch in
+ * again. Returns 1 when memory was released, 0 when none was, -1 when the
+ * C library cannot (not glibc). */
+int cdsr_heap_release(void);
 
 #endif

@@ -41,7 +41,14 @@ typedef struct {
     int64_t case_key;           /* names the current room for the transfer cache */
     int64_t queries, teaches;
     double min_iou;             /* a drawn region encoded worse is refused */
+    int64_t idle_release_us;    /* quiet this long after a request: the kept heap goes back (0: never) */
+    int64_t quiet_since_us;     /* the first tick after the last request (the tick's clock); 0: a
+                                   request since the last tick, -1: released, nothing since */
 } state_t;
+
+/* A robot asks about a room in a burst (each region type, one after the
+ * other); a second without a request ends it. */
+#define IDLE_RELEASE_MS 1000
 
 /* The library's rooms kept unpacked: the dataset's (about 1 MB) all,
  * of a thousand (about 40 MB unpacked) a hundred or so, the bases of the
@@ -97,6 +104,9 @@ static void usage(FILE *f)
             "                     0: every room); the others are kept packed, a third to a fifth\n"
             "                     of the size, and unpacked when a query retrieves them\n"
             "                     (services/sme/library/library.h)\n"
+            "  --idle-release-ms MS  after MS ms without a request, give the memory the\n"
+            "                     matches freed back to the system (default %d; 0: keep it for\n"
+            "                     the next match, lib/heap.h)\n"
             "  --exclude-base ROOM never use library room ROOM, nor its turned or mirrored\n"
             "                     copies (ROOM-rotDDD, ROOM-mirror), as a base (e.g. the\n"
             "                     room being shown, so its own taught regions do not answer)\n"
@@ -104,7 +114,7 @@ static void usage(FILE *f)
             "\n"
             "Exit status: 0 stopped by SIGINT/SIGTERM; 1 the bus failed; 2 bad options;\n"
             "3 the library could not be loaded (the message names file and line).\n",
-            CDSR_LIBRARY_DEFAULT_DIR, CDSR_ENCODE_MIN_IOU, CDSR_TRANSFER_RETRIEVE_K, AWAKE_MB,
+            CDSR_LIBRARY_DEFAULT_DIR, CDSR_ENCODE_MIN_IOU, CDSR_TRANSFER_RETRIEVE_K, AWAKE_MB, IDLE_RELEASE_MS,
             cdsr_runtime_options_help());
 }
 
@@ -201,6 +211,22 @@ static void on_query(state_t *s, const cdsr_region_query_t *q)
     else
         answer_find(s, q);
     cdsr_library_rest(&s->lib); /* between requests: nothing holds a room */
+    s->quiet_since_us = 0;
+}
+
+/* The matches' scratch is kept while requests come (lib/heap.h: faulting
+ * it in again cost a third of a match) and given back once they stop. */
+static int release_when_idle(void *user, int64_t now_us)
+{
+    state_t *s = user;
+    if (s->quiet_since_us == 0)
+        s->quiet_since_us = now_us;
+    else if (s->quiet_since_us > 0 && s->idle_release_us > 0 && now_us - s->quiet_since_us >= s->idle_release_us) {
+        s->quiet_since_us = -1;
+        if (cdsr_heap_release() > 0)
+            CDSR_DEBUG("idle: freed heap given back to the system");
+    }
+    return 0;
 }
 
 /* A taught region given as a drawing: its best anchor encoding on room is
@@ -348,6 +374,7 @@ static void on_teach_then_rest(state_t *s, const cdsr_region_teach_t *t)
 {
     on_teach(s, t);
     cdsr_library_rest(&s->lib);
+    s->quiet_since_us = 0;
 }
 CDSR_RUNTIME_HANDLER(handle_teach, cdsr_region_teach_t, state_t, cdsr_validate_region_teach, on_teach_then_rest)
 
@@ -381,7 +408,8 @@ int main(int argc, char **argv)
         {"no-fallbacks", no_argument, NULL, 'f'},    {"min-iou", required_argument, NULL, 'i'},
         {"no-combine", no_argument, NULL, 'C'},      {"no-skeleton", no_argument, NULL, 'S'},
         {"orient-near", required_argument, NULL, 'N'}, {"awake-mb", required_argument, NULL, 'A'},
-        {NULL, 0, NULL, 0}};
+        {"idle-release-ms", required_argument, NULL, 'I'}, {NULL, 0, NULL, 0}};
+    s->idle_release_us = (int64_t)IDLE_RELEASE_MS * 1000;
     double awake_mb = AWAKE_MB;
     const char *types_path = NULL;
     int o;
@@ -466,6 +494,15 @@ int main(int argc, char **argv)
         case 'C':
             s->topt.combine = false;
             break;
+        case 'I': {
+            double ms = strtod(optarg, &end);
+            if (*end || !(ms >= 0 && ms <= 3.6e6)) {
+                fprintf(stderr, "cdsr-sme: --idle-release-ms %s: expected 0..3600000\n", optarg);
+                return 2;
+            }
+            s->idle_release_us = (int64_t)(ms * 1000);
+            break;
+        }
         case 'A':
             awake_mb = strtod(optarg, &end);
             if (*end || !(awake_mb >= 0 && awake_mb <= 1e6)) {
@@ -542,7 +579,7 @@ int main(int argc, char **argv)
               : s->topt.choice == CDSR_TRANSFER_CHOOSE_CONSENSUS ? "consensus"
                                                                  : "best",
               s->topt.combine ? " and combine" : "", (long long)(s->topt.budget_us / 1000));
-    rc = cdsr_runtime_run(s->rt, NULL, s, 100);
+    rc = cdsr_runtime_run(s->rt, release_when_idle, s, 100);
     cdsr_runtime_destroy(s->rt);
     cdsr_transfer_cache_free(s->topt.cache);
     cdsr_library_free(&s->lib);

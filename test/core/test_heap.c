@@ -1,10 +1,11 @@
 /* Unit tests of lib/heap.c: after cdsr_heap_keep(), a block of a few
  * megabytes comes from the heap and stays there once freed, where glibc's
  * defaults map it anew each time (what made every SME match fault its
- * scratch in again). */
+ * scratch in again); cdsr_heap_release() gives it back. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <cmocka.h>
@@ -49,11 +50,46 @@ static void test_keep_serves_from_heap_and_keeps(void **state)
     assert_true(mallinfo2().keepcost >= ((size_t)4 << 20));
 }
 
+static long resident_kb(void)
+{
+    FILE *f = fopen("/proc/self/status", "r");
+    char line[256];
+    long kb = -1;
+    while (f && fgets(line, sizeof line, f))
+        if (strncmp(line, "VmRSS:", 6) == 0)
+            kb = strtol(line + 6, NULL, 10);
+    if (f)
+        fclose(f);
+    return kb;
+}
+
+/* What keep kept, release gives back: the top of the heap, and a freed
+ * block below a live one (in the middle, where only malloc_trim reaches). */
+static void test_release_gives_back(void **state)
+{
+    (void)state;
+    SKIP_UNDER_ASAN();
+    assert_int_equal(cdsr_heap_keep(CDSR_HEAP_KEEP_SME), 0);
+    char *low = malloc((size_t)4 << 20), *high = malloc(1024);
+    assert_non_null(low);
+    assert_non_null(high);
+    memset(low, 1, (size_t)4 << 20);
+    free(low);
+    assert_true(mallinfo2().fordblks >= ((size_t)4 << 20));
+    long before = resident_kb();
+    assert_int_equal(cdsr_heap_release(), 1);
+    /* Still the heap's (fordblks counts it), no longer resident. */
+    assert_true(mallinfo2().fordblks >= ((size_t)4 << 20));
+    assert_true(before - resident_kb() >= 3 * 1024);
+    free(high);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_defaults_map_large_blocks),
         cmocka_unit_test(test_keep_serves_from_heap_and_keeps),
+        cmocka_unit_test(test_release_gives_back),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -19,3 +19,5 @@ $(eval $(call unit_test,transfer-facing,test/transfer/test_facing.c test/transfe
 $(eval $(call unit_test,orient-skeleton,test/transfer/test_orient_skeleton.c,$(EVAL_LIBS),$(EVAL_LDFLAGS)))
 $(eval $(call unit_test,retrieve,test/transfer/test_retrieve.c,$(TRANSFER_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS) -lm))
 $(eval $(call integration_test,retrieve-sme,test/transfer/retrieve_sme.sh))
+# cdsr-sme gives back its matches' freed memory when requests stop.
+$(eval $(call integration_test,sme-idle,test/transfer/sme_idle.sh))

@@ -14,8 +14,10 @@
  *             interleaved with bare PING/PONG round trips on the same bus.
  *   1000      one cdsr-sme with the 1,000-room library (make gen-libraries)
  *             asked the same about the first rooms of the dataset; its peak
- *             resident memory (VmHWM) and its resident memory then (VmRSS,
- *             the measure of issue 19's "41 MB with 18 after 4,000 queries").
+ *             resident memory (VmHWM), its resident memory then (VmRSS,
+ *             the measure of issue 19's "41 MB with 18 after 4,000 queries")
+ *             and after 1.6 s without a request (once it gave back the
+ *             memory its matches freed: --idle-release-ms).
  *   mac       the MAC ranking alone over the 1,000-room library, in process.
  *
  * Prints `name value unit` lines; a part whose library is missing prints a
@@ -306,6 +308,10 @@ int main(int argc, char **argv)
     for (int i = 0; i < lib.nentries && i < ROOMS_1000 && rc == 0; i++)
         rc = ask_room(&b, lib.entries[i], first1000, &n1000, room1000, &nroom1000);
     long kb = status_kb(pid, "VmHWM:"), now_kb = status_kb(pid, "VmRSS:");
+    /* Quiet for longer than cdsr-sme's --idle-release-ms (1 s): what it
+     * holds between bursts of requests. */
+    usleep(1600 * 1000);
+    long idle_kb = status_kb(pid, "VmRSS:");
     stop(pid);
     if (rc != 0)
         goto out;
@@ -317,6 +323,8 @@ int main(int argc, char **argv)
         printf("sme_peak_rss_mb_1000 %.1f MB\n", kb / 1024.0);
     if (now_kb > 0)
         printf("sme_rss_mb_1000 %.1f MB\n", now_kb / 1024.0);
+    if (idle_kb > 0)
+        printf("sme_idle_rss_mb_1000 %.1f MB\n", idle_kb / 1024.0);
     status = 0;
 out:
     if (ponger > 0) {
