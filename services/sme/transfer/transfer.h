@@ -124,7 +124,7 @@ void cdsr_transfer_cache_free(cdsr_transfer_cache_t *c);
 /* The bases' SME cases it keeps are held within a budget (default
  * CDSR_TRANSFER_CACHE_BASE_BYTES; past it a base case is built for its
  * match and freed after); what they hold now. */
-#define CDSR_TRANSFER_CACHE_BASE_BYTES ((size_t)24 << 20)
+#define CDSR_TRANSFER_CACHE_BASE_BYTES ((size_t)8 << 20)
 void cdsr_transfer_cache_set_base_budget(cdsr_transfer_cache_t *c, size_t bytes);
 size_t cdsr_transfer_cache_base_bytes(const cdsr_transfer_cache_t *c);
 /* Derives now what the cache keeps per library room (MAC's content

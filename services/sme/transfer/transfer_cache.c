@@ -76,9 +76,12 @@ struct cdsr_transfer_cache {
  * thousand rooms, keeping every case (which a later query, about another
  * room, seldom asks for again) put cdsr-sme's peak at 273 MB, this budget
  * at 205 MB (cdsr-bench-first, 2026-12-24). Past the budget a case is built for its
- * match and freed after: building one is a small part of matching it
- * (cdsr-bench-transfer's mean first query, 2026-12-24: 70-72 ms with this
- * budget and without). */
+ * match and freed after. Since a base's case serves all its region types,
+ * 8 MB hold what the dataset's queries reuse: cdsr-bench-transfer
+ * --targets build/eval/cases-pipeline took the same CPU with 8 MB as with
+ * 24 (4.0-4.5 s, three runs interleaved, 2026-12-25), 3-5% more with 4 MB
+ * and 35% more with none; with the 1,000-room library, cdsr-sme held 6 MB
+ * less between bursts of requests (sme_idle_rss_mb_1000 58.9 -> 52.4 MB). */
 cdsr_transfer_cache_t *cdsr_transfer_cache_new(void)
 {
     cdsr_transfer_cache_t *c = calloc(1, sizeof *c);
