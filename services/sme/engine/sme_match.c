@@ -502,6 +502,23 @@ static int find_kernels(sme_ctx_t *x)
 
 /* ---- setup and teardown ---- */
 
+/* The walks over the MHs (consistency, kernels) are done once the
+ * kernels are found: their stamps and stacks are freed before the
+ * ranking and the merge take their memory. */
+static void free_walks(sme_ctx_t *x)
+{
+    free(x->bstamp);
+    free(x->bmark);
+    free(x->tstamp);
+    free(x->tmark);
+    free(x->visit);
+    free(x->stack);
+    free(x->scratch);
+    x->bstamp = x->bmark = x->tstamp = x->tmark = NULL;
+    x->visit = NULL;
+    x->stack = x->scratch = NULL;
+}
+
 void cdsr_sme_ctx_free(sme_ctx_t *x)
 {
     free(x->fmap);
@@ -516,13 +533,7 @@ void cdsr_sme_ctx_free(sme_ctx_t *x)
     free(x->bsorts);
     free(x->tsorts);
     free(x->must);
-    free(x->bstamp);
-    free(x->bmark);
-    free(x->tstamp);
-    free(x->tmark);
-    free(x->visit);
-    free(x->stack);
-    free(x->scratch);
+    free_walks(x);
     free(x->acc);
     free(x->kernels);
     free(x->kmhs);
@@ -658,23 +669,6 @@ static int check_options(const cdsr_sme_options_t *o, char *err)
     if (o->nrequired > CDSR_SME_MAX_ITEMS || o->nexcluded > CDSR_SME_MAX_ITEMS || o->nmust_map > CDSR_SME_MAX_ITEMS || o->ntry_map > CDSR_SME_MAX_ITEMS)
         return cdsr_sme_errf(err, CDSR_SME_ELIMIT, "more than %d constraints", CDSR_SME_MAX_ITEMS);
     return 0;
-}
-
-/* The walks over the MHs (consistency, kernels) are done once the
- * kernels are found: their stamps and stacks are freed before the
- * ranking and the merge take their memory. */
-static void free_walks(sme_ctx_t *x)
-{
-    free(x->bstamp);
-    free(x->bmark);
-    free(x->tstamp);
-    free(x->tmark);
-    free(x->visit);
-    free(x->stack);
-    free(x->scratch);
-    x->bstamp = x->bmark = x->tstamp = x->tmark = NULL;
-    x->visit = NULL;
-    x->stack = x->scratch = NULL;
 }
 
 /* An array grown by doubling, cut to its n items when that frees more
