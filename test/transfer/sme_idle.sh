@@ -20,14 +20,21 @@ rss_kb() { awk '/^VmRSS:/ { print $2 }' "/proc/$pid/status"; }
 target=$CDSR_RUN_DIR/hall40.case
 grep -v -e '^(regionType ' -e '^(boundarySegment ' "$ROOT/data/library/classroom-hall40.case" > "$target"
 
+# An instrumented build (make SAN=...) has its sanitizer's allocator, not
+# glibc's: what it keeps is its own, and only the answers are checked.
+sanitized=false
+case $BIN in */san-*) sanitized=true ;; esac
+
 for release in 1000 0; do
   check "cdsr-sme --idle-release-ms $release starts" start_sme --idle-release-ms $release
-  "$BIN/cdsr-query" --no-log --timeout 120 --target-case "$target" FrontRegion > /dev/null; rc=$?
+  "$BIN/cdsr-query" --no-log --timeout "$(scaled 120)" --target-case "$target" FrontRegion > /dev/null; rc=$?
   after=$(rss_kb)
   sleep 1.8 # over the second of quiet, plus a tick
   idle=$(rss_kb)
   check "--idle-release-ms $release: the query answers" test "$rc" = 0
-  if [ "$release" = 0 ]; then
+  if $sanitized; then
+    ok "# skip: resident ${after} -> ${idle} kB under a sanitizer's allocator"
+  elif [ "$release" = 0 ]; then
     check "kept: resident ${after} kB after the answer, ${idle} kB a second later (within 1 MB)" \
       test $((after - idle)) -lt 1024 -a $((idle - after)) -lt 1024
   else
