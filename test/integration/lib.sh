@@ -33,6 +33,20 @@ eventually() {
   done
 }
 
+# sme_start ARGS...: a cdsr-sme with ARGS in the background (its pid in
+# SME_PID, its stderr appended to $CDSR_RUN_DIR/sme.log), up once it
+# answers a list query; sme_stop stops it.
+SME_PID=
+sme_start() {
+  "$BIN/cdsr-sme" "$@" 2>>"$CDSR_RUN_DIR/sme.log" &
+  SME_PID=$!
+  for _ in $(seq 100); do
+    "$BIN/cdsr-query" --no-log --timeout 0.2 --list >/dev/null 2>&1 && return 0
+  done
+  return 1
+}
+sme_stop() { [ -n "$SME_PID" ] && { kill "$SME_PID" 2>/dev/null; wait "$SME_PID" 2>/dev/null; }; SME_PID=; }
+
 cleanup_pipeline() {
   "$ROOT/tools/cdsr-launch" stop >/dev/null 2>&1 || true
 }

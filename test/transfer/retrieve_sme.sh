@@ -6,17 +6,8 @@
 # (studios and flats). Rooms kept packed between requests (--awake-mb)
 # answer as rooms kept unpacked.
 source "$(dirname "$0")/../integration/lib.sh"
-trap 'stop_sme; finish' EXIT
-pid=
-stop_sme() { [ -n "$pid" ] && { kill "$pid" 2>/dev/null; wait "$pid" 2>/dev/null; }; pid=; }
-start_sme() {
-  "$BIN/cdsr-sme" --library "$ROOT/data/library" --exclude-base studio-ell "$@" 2>>"$CDSR_RUN_DIR/sme.log" &
-  pid=$!
-  for _ in $(seq 100); do
-    "$BIN/cdsr-query" --no-log --timeout 0.2 --list >/dev/null 2>&1 && return 0
-  done
-  return 1
-}
+trap 'sme_stop; finish' EXIT
+start_sme() { sme_start --library "$ROOT/data/library" --exclude-base studio-ell "$@"; }
 target=$CDSR_RUN_DIR/studio-ell.case
 grep -v -e '^(regionType ' -e '^(boundarySegment ' "$ROOT/data/library/studio-ell.case" > "$target"
 nkitchens=$(grep -l '^(regionType [^ ]* KitchenRegion)' "$ROOT"/data/library/*.case | wc -l)
@@ -26,13 +17,13 @@ out=$("$BIN/cdsr-query" --no-log --timeout 60 --target-case "$target" KitchenReg
 check "K=2: ok, 2 bases tried of the $((nkitchens - 1)) candidates, by MAC/FAC" \
   test "$rc" = 0 -a -n "$(echo "$out" | grep "2 bases tried")" \
        -a -n "$(echo "$out" | grep "the 2 of $((nkitchens - 1)) candidate bases most like the room (MAC/FAC)")"
-stop_sme
+sme_stop
 
 check "cdsr-sme --retrieve all starts" start_sme --retrieve all
 out=$("$BIN/cdsr-query" --no-log --timeout 60 --target-case "$target" KitchenRegion); rc=$?
 check "all: ok, every candidate tried, no MAC/FAC note" \
   test "$rc" = 0 -a -n "$(echo "$out" | grep "$((nkitchens - 1)) bases tried")" -a -z "$(echo "$out" | grep "MAC/FAC")"
-stop_sme
+sme_stop
 
 # Rooms kept asleep (--awake-mb: every room packed between requests, each
 # woken when retrieved) answer the same: base, score and polygon. Two
@@ -43,7 +34,7 @@ for awake in 0 0.0001; do
   for t in KitchenRegion SleepingRegion; do
     "$BIN/cdsr-query" --no-log --json --timeout 60 --target-case "$target" $t | answer > "$CDSR_RUN_DIR/awake-$awake-$t.txt"
   done
-  stop_sme
+  sme_stop
 done
 for t in KitchenRegion SleepingRegion; do
   check "$t: rooms asleep answer as rooms awake ($(cut -c1-40 "$CDSR_RUN_DIR/awake-0-$t.txt"))" \

@@ -5,18 +5,9 @@
 # without its regions) and its FrontRegion, matched against the dataset's
 # other classrooms, whose scratch is about 15 MB on this machine.
 source "$(dirname "$0")/../integration/lib.sh"
-trap 'stop_sme; finish' EXIT
-pid=
-stop_sme() { [ -n "$pid" ] && { kill "$pid" 2>/dev/null; wait "$pid" 2>/dev/null; }; pid=; }
-start_sme() {
-  "$BIN/cdsr-sme" --library "$ROOT/data/library" --exclude-base classroom-hall40 "$@" 2>>"$CDSR_RUN_DIR/sme.log" &
-  pid=$!
-  for _ in $(seq 100); do
-    "$BIN/cdsr-query" --no-log --timeout 0.2 --list >/dev/null 2>&1 && return 0
-  done
-  return 1
-}
-rss_kb() { awk '/^VmRSS:/ { print $2 }' "/proc/$pid/status"; }
+trap 'sme_stop; finish' EXIT
+start_sme() { sme_start --library "$ROOT/data/library" --exclude-base classroom-hall40 "$@"; }
+rss_kb() { awk '/^VmRSS:/ { print $2 }' "/proc/$SME_PID/status"; }
 target=$CDSR_RUN_DIR/hall40.case
 grep -v -e '^(regionType ' -e '^(boundarySegment ' "$ROOT/data/library/classroom-hall40.case" > "$target"
 
@@ -41,7 +32,7 @@ for release in 1000 0; do
     check "given back: resident ${after} kB after the answer, ${idle} kB a second later (5 MB less at least)" \
       test $((after - idle)) -gt 5120
   fi
-  stop_sme
+  sme_stop
 done
 "$BIN/cdsr-sme" --idle-release-ms -5 >/dev/null 2>&1; rc=$?
 check "--idle-release-ms -5 is bad usage (exit 2)" test "$rc" = 2
