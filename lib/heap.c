@@ -14,6 +14,11 @@ int cdsr_heap_keep(size_t bytes)
         bytes = 0x7fffffff;
     int ok = mallopt(M_TRIM_THRESHOLD, (int)bytes);
     ok &= mallopt(M_MMAP_THRESHOLD, (int)(bytes < mmap_max ? bytes : mmap_max));
+    /* One arena: a worker thread's own arena gives its top back only on a
+     * free past M_TRIM_THRESHOLD, just raised, and malloc_trim trims only
+     * the main arena's top, so the matches' scratch stayed resident there
+     * (heap.h). */
+    ok &= mallopt(M_ARENA_MAX, 1);
     return ok ? 0 : -1;
 #else
     (void)bytes;

@@ -26,7 +26,12 @@
 #define CDSR_HEAP_KEEP_SME ((size_t)32 << 20)
 
 /* Keeps up to bytes of freed heap mapped, and serves blocks up to bytes
- * (at most glibc's 32 MB bound) from the heap rather than fresh mappings.
+ * (at most glibc's 32 MB bound) from the heap rather than fresh mappings,
+ * all threads from one arena, so that cdsr_heap_release reaches what the
+ * worker threads freed: with an arena each, cdsr-sme with the 1,000-room
+ * library held 65.6 MB a second after 119 queries, 46.2 MB with one
+ * (cdsr-bench-first, every dataset room asked; its first answers and
+ * cdsr-bench-transfer's CPU time alike, 2026-12-25).
  * Returns 0, or -1 when the C library has no such setting (not glibc) or
  * refused it; the process then runs as before. */
 int cdsr_heap_keep(size_t bytes);

@@ -10,6 +10,7 @@
 #include <string.h>
 #include <cmocka.h>
 #include <malloc.h>
+#include <pthread.h>
 
 #include "heap.h"
 
@@ -84,12 +85,49 @@ static void test_release_gives_back(void **state)
     free(high);
 }
 
+/* The heaps malloc_info lists while this thread holds a block of its own. */
+static void *count_heaps_in_thread(void *arg)
+{
+    int *heaps = arg;
+    char *p = malloc((size_t)256 << 10);
+    char *xml = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&xml, &len);
+    if (p && f) {
+        memset(p, 1, (size_t)256 << 10);
+        malloc_info(0, f);
+    }
+    if (f)
+        fclose(f);
+    for (const char *q = xml; q && (q = strstr(q, "<heap nr=")); q++)
+        (*heaps)++;
+    free(xml);
+    free(p);
+    return NULL;
+}
+
+/* After keep, a thread allocates from the main arena: malloc_info lists
+ * one heap, where glibc's default gives the thread an arena of its own
+ * (whose top cdsr_heap_release could not give back). */
+static void test_threads_share_one_arena(void **state)
+{
+    (void)state;
+    SKIP_UNDER_ASAN();
+    assert_int_equal(cdsr_heap_keep(CDSR_HEAP_KEEP_SME), 0);
+    int heaps = 0;
+    pthread_t th;
+    assert_int_equal(pthread_create(&th, NULL, count_heaps_in_thread, &heaps), 0);
+    pthread_join(th, NULL);
+    assert_int_equal(heaps, 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_defaults_map_large_blocks),
         cmocka_unit_test(test_keep_serves_from_heap_and_keeps),
         cmocka_unit_test(test_release_gives_back),
+        cmocka_unit_test(test_threads_share_one_arena),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
