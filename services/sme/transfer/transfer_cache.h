@@ -52,7 +52,8 @@ long cdsr_transfer_cache_matches_made(const cdsr_transfer_cache_t *cache);
  * stood in for): 0, or -1 when c is full. */
 int cdsr_transfer_add_kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region_t *only, int nonly,
                                  cdsr_case_t *c);
-/* How many facts cdsr_transfer_add_kind_facts adds to c (c unchanged). */
+/* How many facts cdsr_transfer_add_kind_facts adds to c (c unchanged), or
+ * -1 out of memory. */
 int cdsr_transfer_count_kind_facts(const cdsr_world_types_t *kinds, const cdsr_library_region_t *only, int nonly,
                                    const cdsr_case_t *c);
 /* Whether types a and b differ but share a kind. */

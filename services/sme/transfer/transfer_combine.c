@@ -54,6 +54,47 @@ static double weighted_median(const int *size, const double *w, int m)
     return isfinite(best) ? best : 0;
 }
 
+/* Whether a vertex of a lies inside b, farther than OVERLAP_SURE_M from
+ * its boundary: then a disk around it lies in b and meets a's interior
+ * (a simple polygon has area next to each vertex), so the two share area
+ * for certain, without the exact overlap (CGAL, ~0.2 ms a pair, and a
+ * query combines tens of answers). */
+#define OVERLAP_SURE_M 1e-6
+
+static bool vertex_deep_inside(const cdsr_polygon_t *a, const cdsr_polygon_t *b)
+{
+    for (int v = 0; v < a->n; v++) {
+        if (!cdsr_polygon_contains(b, a->v[v]))
+            continue;
+        bool deep = true;
+        for (int e = 0; e < b->n && deep; e++)
+            deep = cdsr_point_segment_dist(a->v[v], b->v[e], b->v[(e + 1) % b->n]) > OVERLAP_SURE_M;
+        if (deep)
+            return true;
+    }
+    return false;
+}
+
+/* Whether a and b share area: for certain when a vertex of one lies deep
+ * inside the other, never when their bounding boxes share no interior,
+ * else as the exact overlap says. */
+static bool share_area(const cdsr_polygon_t *a, const cdsr_polygon_t *b)
+{
+    double ba[4] = {INFINITY, INFINITY, -INFINITY, -INFINITY}, bb[4] = {INFINITY, INFINITY, -INFINITY, -INFINITY};
+    for (int v = 0; v < a->n; v++)
+        ba[0] = fmin(ba[0], a->v[v].x), ba[1] = fmin(ba[1], a->v[v].y), ba[2] = fmax(ba[2], a->v[v].x),
+        ba[3] = fmax(ba[3], a->v[v].y);
+    for (int v = 0; v < b->n; v++)
+        bb[0] = fmin(bb[0], b->v[v].x), bb[1] = fmin(bb[1], b->v[v].y), bb[2] = fmax(bb[2], b->v[v].x),
+        bb[3] = fmax(bb[3], b->v[v].y);
+    if (!(ba[0] < bb[2] && bb[0] < ba[2] && ba[1] < bb[3] && bb[1] < ba[3]))
+        return false;
+    if (vertex_deep_inside(a, b) || vertex_deep_inside(b, a))
+        return true;
+    double shared = 0;
+    return cdsr_overlap_area(a, b, &shared) == CDSR_OVERLAP_OK && shared > 0;
+}
+
 /* The candidates of cdsr_transfer_choose() that overlap r[chosen]'s
  * polygon (all when chosen < 0) into idx; returns how many and their
  * bounding box and best score. */
@@ -68,9 +109,7 @@ static int candidates(const cdsr_transfer_result_t *const *r, int n, int chosen,
     for (int i = 0; i < n && m < CDSR_TRANSFER_CHOOSE_MAX; i++) {
         if (!cdsr_transfer_is_candidate(r, i, plain) || r[i]->polygon.n < 3)
             continue;
-        double shared = 0;
-        if (chosen >= 0 && i != chosen &&
-            (cdsr_overlap_area(&r[i]->polygon, &r[chosen]->polygon, &shared) != CDSR_OVERLAP_OK || !(shared > 0)))
+        if (chosen >= 0 && i != chosen && !share_area(&r[i]->polygon, &r[chosen]->polygon))
             continue;
         idx[m++] = i;
         for (int v = 0; v < r[i]->polygon.n; v++) {
