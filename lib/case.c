@@ -403,6 +403,23 @@ int cdsr_case_load(cdsr_case_t *c, const char *path, char *err)
     return rc;
 }
 
+int cdsr_case_copy(cdsr_case_t *dst, const cdsr_case_t *src)
+{
+    for (int i = 0; i < src->nfacts; i++) {
+        const cdsr_case_fact_t *f = &src->facts[i];
+        if (cdsr_case_add_fact(dst, f->text, f->has_strength, f->strength) != 0)
+            return -1;
+    }
+    for (int i = 0; i < src->nanchors; i++) {
+        const cdsr_case_anchor_t *a = &src->anchors[i];
+        if (cdsr_case_add_anchor(dst, a->entity, a->function, a->point) != 0)
+            return -1;
+    }
+    snprintf(dst->room, sizeof dst->room, "%s", src->room);
+    dst->room_polygon = src->room_polygon;
+    return 0;
+}
+
 bool cdsr_case_equal(const cdsr_case_t *a, const cdsr_case_t *b)
 {
     if (strcmp(a->room, b->room) != 0 || a->nfacts != b->nfacts || a->nanchors != b->nanchors ||

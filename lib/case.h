@@ -73,6 +73,10 @@ size_t cdsr_case_bytes(const cdsr_case_t *c);
 /* True when a and b have the same room, outline, facts and anchors in the
  * same order (a case sent again). */
 bool cdsr_case_equal(const cdsr_case_t *a, const cdsr_case_t *b);
+/* Appends src's facts and anchors to dst and gives it src's room name and
+ * polygon (dst empty: a copy, cdsr_case_equal to src but for the facts'
+ * line numbers). 0, or -1 when a bound is reached (dst then holds part). */
+int cdsr_case_copy(cdsr_case_t *dst, const cdsr_case_t *src);
 /* The anchor's point, or NULL. Linear; callers that look up many build an index. */
 const cdsr_case_anchor_t *cdsr_case_find_anchor(const cdsr_case_t *c, const char *entity, const char *function);
 

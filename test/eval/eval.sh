@@ -63,8 +63,9 @@ a = [r for r in csv.DictReader(open('$D/t.csv')) if r['room'] == '$name' and r['
 b = [r for r in csv.DictReader(open('$D/tg.csv')) if r['kind'] in ('transferred', 'chosen')]
 key = lambda r: (r['region_type'], r['kind'], r['base'], r['annotator'])
 assert sorted(map(key, a)) == sorted(map(key, b)), 'different comparisons'
-da = {key(r): (r['p'], r['r']) for r in a}
-assert all(da[key(r)] == (r['p'], r['r']) for r in b), 'different scores'"
+# a base teaches each type twice (by hand and from drawings): rows repeat a key
+scored = lambda rows: sorted(key(r) + (r['p'], r['r']) for r in rows)
+assert scored(a) == scored(b), 'different scores'"
 
 # The target is known only through perception: without its world's group
 # lines (and with them, above) the results are the same, row for row.
@@ -74,8 +75,9 @@ check "the target room has group lines to remove" bash -c "grep -q '^group ' '$D
 CDSR_TYPES=$ROOT/data/types.txt "$E" --quiet --targets "$D/nogroups" --csv "$D/ng.csv" > "$D/ng.txt"
 check "--targets without the target's group lines gives identical results" cmp -s "$D/tg.csv" "$D/ng.csv"
 
-# --library of .case files, as cdsr-library writes them.
-"$BIN/cdsr-library" --out "$D/lib" data/worlds/*.world > /dev/null 2>&1
+# --library of .case files, as cdsr-library writes them (each type taught by
+# hand and from the drawings, as the evaluation's bases are by default).
+"$BIN/cdsr-library" --out "$D/lib" --with-annotations data/worlds/*.world > /dev/null 2>&1
 CDSR_TYPES=$ROOT/data/types.txt "$E" --quiet --targets "$D/targets" --library "$D/lib" --json "$D/tl.json" --csv "$D/tl.csv" > "$D/tl.txt"
 check "--targets with a case library exits 0" test $? = 0
 check "the case library gives the same transfers as the world library" python3 -c "

@@ -166,6 +166,16 @@ static void test_rows_and_hand_computed_scores(void **state)
 /* The chosen base is derived from the per-base transfers; it must be what
  * the query path answers itself, and so must the combined row (two bases
  * answer here: too few to combine, so the chosen base's polygon). */
+/* What the query path answers for room's front, the room kept out of its
+ * bases as the evaluation keeps it. */
+static void query_front(const cdsr_library_t *lib, const cdsr_eval_room_t *room, cdsr_transfer_result_t *t)
+{
+    cdsr_transfer_options_t o;
+    cdsr_transfer_options_default(&o);
+    o.exclude_base = room->world->name;
+    assert_int_equal(cdsr_transfer_find(lib, &room->target, "FrontRegion", NULL, &o, t), CDSR_TRANSFER_OK);
+}
+
 static void test_chosen_is_what_the_query_path_answers(void **state)
 {
     (void)state;
@@ -178,16 +188,65 @@ static void test_chosen_is_what_the_query_path_answers(void **state)
     assert_int_equal(cdsr_eval_run(&rooms, &lib, NULL, &res, err, sizeof err), 3);
     for (int i = 0; i < rooms.nrooms; i++) {
         const cdsr_eval_room_t *room = &rooms.rooms[i];
-        cdsr_transfer_options_t o;
-        cdsr_transfer_options_default(&o);
-        o.exclude_base = room->world->name;
         cdsr_transfer_result_t t;
-        assert_int_equal(cdsr_transfer_find(&lib, &room->target, "FrontRegion", NULL, &o, &t), CDSR_TRANSFER_OK);
+        query_front(&lib, room, &t);
         const cdsr_eval_row_t *r = find_row(&res, room->world->name, CDSR_EVAL_CHOSEN, t.base_room, "u1");
         assert_string_equal(r->status, "ok");
         assert_float_equal(r->found_area, cdsr_polygon_area(&t.polygon), 1e-9);
         assert_int_equal(t.combined, 0);
         r = find_row(&res, room->world->name, CDSR_EVAL_COMBINED, t.base_room, "u1");
+        assert_float_equal(r->found_area, cdsr_polygon_area(&t.polygon), 1e-9);
+    }
+    cdsr_eval_results_clear(&res);
+    cdsr_library_free(&lib);
+    cdsr_eval_rooms_free(&rooms);
+}
+
+/* Taught both ways (cdsr-eval --taught-from both, its default), each base
+ * teaches the front twice: by hand as CDSR1 and from its drawings as
+ * CDSR1Drawn (library.h's teachings), and each teaching answers. */
+static void test_taught_both_ways(void **state)
+{
+    (void)state;
+    cdsr_eval_rooms_t rooms;
+    cdsr_library_t lib;
+    char err[CDSR_EVAL_ERROR_MAX] = "";
+    assert_int_equal(cdsr_eval_rooms_load(&rooms, dir, err, sizeof err), 3);
+    assert_int_equal(cdsr_eval_rooms_build(&rooms, CDSR_EVAL_SOURCE_TRUTH, NULL, 1, NULL, NULL), 3);
+    rooms.with_drawings = true;
+    int n = cdsr_eval_library_of_rooms(&rooms, &lib, err, sizeof err);
+    if (n < 0) fail_msg("%s", err);
+    assert_int_equal(n, 3);
+    for (int i = 0; i < 3; i++) {
+        const cdsr_library_region_t *t[4];
+        assert_int_equal(cdsr_library_entry_teachings(lib.entries[i], "FrontRegion", t, 4), 2);
+        assert_string_equal(t[0]->entity, "CDSR1");
+        assert_string_equal(t[1]->entity, "CDSR1Drawn");
+        /* by hand the room's left half, 5 m of its width, on the room's
+         * anchors; the drawings' teaching follows u1's 4 m or u2's 5 m on
+         * the desks' and the room's anchors: another boundary */
+        bool same = t[0]->nsegments == t[1]->nsegments;
+        for (int k = 0; same && k < t[0]->nsegments; k++)
+            same = strcmp(t[0]->seg[k].from, t[1]->seg[k].from) == 0 && strcmp(t[0]->seg[k].to, t[1]->seg[k].to) == 0;
+        assert_false(same);
+    }
+    cdsr_eval_results_t res;
+    cdsr_eval_results_init(&res, "truth");
+    assert_int_equal(cdsr_eval_run(&rooms, &lib, NULL, &res, err, sizeof err), 3);
+    /* each room from the other two, each teaching, each annotator */
+    int transferred = 0;
+    for (int i = 0; i < res.nrows; i++)
+        transferred += res.rows[i].kind == CDSR_EVAL_TRANSFERRED;
+    assert_int_equal(transferred, 3 * 2 * 2 * 2);
+    /* and the chosen and combined answers are the query path's over the
+     * teachings */
+    for (int i = 0; i < rooms.nrooms; i++) {
+        const cdsr_eval_room_t *room = &rooms.rooms[i];
+        cdsr_transfer_result_t t;
+        query_front(&lib, room, &t);
+        assert_int_equal(t.bases_tried, 2);
+        assert_non_null(strstr(t.message, "2 bases tried (4 teachings)"));
+        const cdsr_eval_row_t *r = find_row(&res, room->world->name, CDSR_EVAL_COMBINED, t.base_room, "u1");
         assert_float_equal(r->found_area, cdsr_polygon_area(&t.polygon), 1e-9);
     }
     cdsr_eval_results_clear(&res);
@@ -244,6 +303,7 @@ int main(void)
         cmocka_unit_test(test_rows_and_hand_computed_scores),
         cmocka_unit_test(test_chosen_is_what_the_query_path_answers),
         cmocka_unit_test(test_target_case_holds_nothing_of_the_world),
+        cmocka_unit_test(test_taught_both_ways),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

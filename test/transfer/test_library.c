@@ -422,6 +422,29 @@ static void test_load_errors_and_leftovers(void **state)
                      "(boundarySegment R (XMaxYMostFn Desk1) (XMinYMostFn Desk1))\n");
     assert_int_equal(cdsr_library_load(&lib, sub, err, sizeof err), CDSR_LIBRARY_EBAD);
     assert_non_null(strstr(err, "broken.case: line 5: a second region R"));
+    /* A type taught twice, by two region entities: two teachings, in the
+     * file's order, the first of them the entry's region of that type. */
+    write_text(path, "(isa Desk1 Desk)\n(regionType R Front)\n(regionType R2 Front)\n(regionType B Back)\n"
+                     "(boundarySegment R (XMaxYMostFn Desk1) (XMinYMostFn Desk1))\n"
+                     "(boundarySegment R (XMinYMostFn Desk1) (XMinYFewestFn Desk1))\n"
+                     "(boundarySegment R2 (XMaxYMostFn Desk1) (XMinYFewestFn Desk1))\n"
+                     "(boundarySegment R2 (XMinYFewestFn Desk1) (XMaxYFewestFn Desk1))\n"
+                     "(boundarySegment B (XMaxYMostFn Desk1) (XMinYMostFn Desk1))\n"
+                     "(boundarySegment B (XMinYMostFn Desk1) (XMinYFewestFn Desk1))\n");
+    assert_int_equal(cdsr_library_load(&lib, sub, err, sizeof err), CDSR_LIBRARY_OK);
+    const cdsr_library_entry_t *two = cdsr_library_find(&lib, "broken");
+    assert_non_null(two);
+    const cdsr_library_region_t *t[4];
+    assert_int_equal(cdsr_library_entry_teachings(two, "Front", t, 4), 2);
+    assert_string_equal(t[0]->entity, "R");
+    assert_string_equal(t[1]->entity, "R2");
+    assert_string_equal(t[1]->seg[1].to, "(XMaxYFewestFn Desk1)");
+    assert_ptr_equal(cdsr_library_entry_region(two, "Front"), t[0]);
+    assert_int_equal(cdsr_library_entry_teachings(two, "Back", t, 4), 1);
+    assert_int_equal(cdsr_library_entry_teachings(two, "Side", t, 4), 0);
+    assert_int_equal(cdsr_library_entry_teachings(two, "Front", t, 1), 2); /* counts past max */
+    const char *types[8];
+    assert_int_equal(cdsr_library_types(&lib, types, 8), 2); /* Back, Front: each once */
     /* A 0-byte or comments-only .case is not a taught room: an error that
      * names it (issue 18: it was counted as one). */
     write_text(path, "");

@@ -664,6 +664,27 @@ static void test_sleeping_rooms_answer_the_same(void **state)
     cdsr_library_free(&kept);
 }
 
+/* The default options with a cache of their own, the target named 1. */
+static void options_with_cache(cdsr_transfer_options_t *o)
+{
+    cdsr_transfer_options_default(o);
+    o->cache = cdsr_transfer_cache_new();
+    o->target_key = 1;
+}
+
+/* An in-memory library of one room, fig3_entry's: its entry. */
+static cdsr_library_entry_t *fig3_library(cdsr_library_t *lib, const char *name, const char **const *regions)
+{
+    cdsr_library_init(lib);
+    strcpy(lib->dir, "(in memory)");
+    cdsr_library_entry_t *e = calloc(1, sizeof *e);
+    fig3_entry(e, name, regions);
+    lib->entries = calloc(1, sizeof *lib->entries);
+    lib->entries[0] = e;
+    lib->nentries = 1;
+    return e;
+}
+
 /* A base taught two region types, Front on the gap between its desks and
  * Back on Desk2's box: one match per orientation serves both. The second
  * type's query makes no match of its own (the cache holds the same
@@ -681,20 +702,12 @@ static void test_cache_one_match_per_room(void **state)
         NULL,
     };
     cdsr_library_t lib;
-    cdsr_library_init(&lib);
-    strcpy(lib.dir, "(in memory)");
-    cdsr_library_entry_t *e = calloc(1, sizeof *e);
     const char **const regions[] = {gap_region, back, NULL};
-    fig3_entry(e, "two-types", regions);
-    lib.entries = calloc(1, sizeof *lib.entries);
-    lib.entries[0] = e;
-    lib.nentries = 1;
+    fig3_library(&lib, "two-types", regions);
     cdsr_case_t target;
     fig3_target_case(&target, 3);
     cdsr_transfer_options_t o;
-    cdsr_transfer_options_default(&o);
-    o.cache = cdsr_transfer_cache_new();
-    o.target_key = 1;
+    options_with_cache(&o);
     cdsr_transfer_result_t *r = malloc(sizeof *r), *alone = malloc(sizeof *alone);
     assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_OK);
     assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 1.0, 1e-9);
@@ -739,6 +752,58 @@ static void test_cache_one_match_per_room(void **state)
     cdsr_transfer_cache_free(o.cache);
     free(r);
     free(alone);
+    cdsr_case_clear(&target);
+    cdsr_library_free(&lib);
+}
+
+/* A type taught twice in one room (library.h's teachings): the gap between
+ * the two desks (gap_region) and, second, both desks with the gap. Each teaching
+ * answers, from the same matches: SME runs once a variant, as for one
+ * teaching, and the query names one base and two teachings. */
+static void test_teachings_share_the_matches(void **state)
+{
+    (void)state;
+    static const char *pair[] = {
+        "(regionType CDSR2 FrontRegion)",
+        "(boundarySegment CDSR2 (XMinYMostFn Desk2) (XMaxYMostFn Desk1))",
+        "(boundarySegment CDSR2 (XMaxYMostFn Desk1) (XMaxYFewestFn Desk1))",
+        "(boundarySegment CDSR2 (XMaxYFewestFn Desk1) (XMinYFewestFn Desk2))",
+        "(boundarySegment CDSR2 (XMinYFewestFn Desk2) (XMinYMostFn Desk2))",
+        NULL,
+    };
+    cdsr_library_t lib;
+    const char **const regions[] = {gap_region, pair, NULL};
+    cdsr_library_entry_t *e = fig3_library(&lib, "twice", regions);
+    const cdsr_library_region_t *t[4];
+    assert_int_equal(cdsr_library_entry_teachings(e, "FrontRegion", t, 4), 2);
+    cdsr_case_t target;
+    fig3_target_case(&target, 3);
+    cdsr_transfer_options_t o;
+    options_with_cache(&o);
+    cdsr_transfer_result_t *r = malloc(sizeof *r), *each = malloc(sizeof *each);
+    assert_int_equal(cdsr_transfer_find(&lib, &target, "FrontRegion", NULL, &o, r), CDSR_TRANSFER_OK);
+    int nmade = 0;
+    for (int v = 0; v < CDSR_ORIENT_NVARIANTS; v++)
+        nmade += cdsr_transfer_cached_match(o.cache, lib.generation, 1, "twice", v, &o) != NULL;
+    assert_true(nmade >= 1);
+    assert_int_equal(cdsr_transfer_cache_matches_made(o.cache), nmade);
+    assert_int_equal(r->bases_tried, 1);
+    assert_non_null(strstr(r->message, "1 bases tried (2 teachings)"));
+    /* the answer is one teaching's own transfer: in the target the gap,
+     * [2,3] x [1,2], or the desks with it, [1,4] x [1,2] */
+    bool found = false;
+    for (int k = 0; k < 2; k++) {
+        cdsr_transfer_options_t none;
+        cdsr_transfer_options_default(&none);
+        assert_int_equal(cdsr_transfer_from_base(e, t[k], &target, &none, each), CDSR_TRANSFER_OK);
+        assert_float_equal(cdsr_polygon_signed_area(&each->polygon), k == 0 ? 1.0 : 3.0, 1e-9);
+        found |= each->polygon.n == r->polygon.n && cdsr_polygon_signed_area(&each->polygon) ==
+                                                        cdsr_polygon_signed_area(&r->polygon);
+    }
+    assert_true(found);
+    cdsr_transfer_cache_free(o.cache);
+    free(r);
+    free(each);
     cdsr_case_clear(&target);
     cdsr_library_free(&lib);
 }
@@ -1099,6 +1164,7 @@ int main(void)
         cmocka_unit_test(test_error_statuses),
         cmocka_unit_test(test_cache),
         cmocka_unit_test(test_cache_one_match_per_room),
+        cmocka_unit_test(test_teachings_share_the_matches),
         cmocka_unit_test(test_region_the_shared_mappings_leave_out),
         cmocka_unit_test(test_cache_budget),
         cmocka_unit_test(test_sleeping_rooms_answer_the_same),

@@ -37,30 +37,31 @@ static void note_base(cdsr_eval_room_t *r, const char *fmt, ...)
 
 /* The room as a target perceives it, plus its taught regions restated on
  * that case's entities (cdsr-library's rule, cdsr_qsr_add_perceived_regions),
- * so a base speaks the vocabulary of the targets. */
-static int base_case(cdsr_eval_room_t *r, cdsr_case_t *c, bool from_drawings)
+ * so a base speaks the vocabulary of the targets: by hand, from the
+ * drawings, or both (each type taught twice). */
+static int base_case(cdsr_eval_room_t *r, cdsr_case_t *c, bool hand, bool drawn)
 {
-    const cdsr_case_t *room = &r->target;
-    for (int k = 0; k < room->nfacts; k++) {
-        const cdsr_case_fact_t *f = &room->facts[k];
-        if (cdsr_case_add_fact(c, f->text, f->has_strength, f->strength) != 0) return -1;
-    }
-    for (int k = 0; k < room->nanchors; k++) {
-        const cdsr_case_anchor_t *a = &room->anchors[k];
-        if (cdsr_case_add_anchor(c, a->entity, a->function, a->point) != 0) return -1;
-    }
-    snprintf(c->room, sizeof c->room, "%s", room->room);
-    c->room_polygon = room->room_polygon;
+    if (cdsr_case_copy(c, &r->target) != 0) return -1;
     cdsr_qsr_options_t opt;
     cdsr_qsr_options_default(&opt);   /* as the target case was made (source.h) */
     cdsr_qsr_input_t in = cdsr_qsr_input_of_map(r->map);
     char notes[CDSR_EVAL_ERROR_MAX], qerr[CDSR_QSR_ERROR_MAX] = "";
-    int nrep = 0;
-    int n = from_drawings ? cdsr_encode_world_regions(c, r->world, NULL, NULL, 0, &nrep, notes, sizeof notes)
-                          : cdsr_qsr_add_perceived_regions(c, &in, r->world, &opt, notes, sizeof notes, qerr);
-    char *save = NULL;
-    for (char *line = notes[0] ? strtok_r(notes, "\n", &save) : NULL; line; line = strtok_r(NULL, "\n", &save))
+    int nrep = 0, n = 0;
+    notes[0] = '\0';
+    if (hand)
+        n = cdsr_qsr_add_perceived_regions(c, &in, r->world, &opt, notes, sizeof notes, qerr);
+    else
+        n = cdsr_encode_world_regions(c, r->world, NULL, NULL, 0, &nrep, notes, sizeof notes);
+    for (char *save = NULL, *line = notes[0] ? strtok_r(notes, "\n", &save) : NULL; line;
+         line = strtok_r(NULL, "\n", &save))
         note_base(r, "left out as a base: %s", line);
+    if (hand && drawn && n >= 0) {
+        int k = cdsr_encode_world_add_teachings(c, r->world, NULL, NULL, 0, &nrep, notes, sizeof notes);
+        for (char *save = NULL, *line = notes[0] ? strtok_r(notes, "\n", &save) : NULL; line;
+             line = strtok_r(NULL, "\n", &save))
+            note_base(r, "its drawings left out as a base: %s", line);
+        n = k < 0 ? -1 : n + k;
+    }
     return n;
 }
 
@@ -113,6 +114,7 @@ static int round_trip(cdsr_library_t *lib, const char *keep, char *err, size_t e
 int cdsr_eval_library_of_rooms(cdsr_eval_rooms_t *rooms, cdsr_library_t *lib, char *err, size_t errlen)
 {
     cdsr_library_init(lib);
+    bool hand = !rooms->from_drawings || rooms->with_drawings, drawn = rooms->from_drawings || rooms->with_drawings;
     for (int i = 0; i < rooms->nrooms; i++) {
         cdsr_eval_room_t *r = &rooms->rooms[i];
         r->base_notes[0] = '\0';
@@ -128,7 +130,7 @@ int cdsr_eval_library_of_rooms(cdsr_eval_rooms_t *rooms, cdsr_library_t *lib, ch
         cdsr_case_t c;
         cdsr_case_init(&c);
         char e[CDSR_LIBRARY_ERROR_MAX] = "";
-        int rc = -1, nregions = base_case(r, &c, rooms->from_drawings);
+        int rc = -1, nregions = base_case(r, &c, hand, drawn);
         if (nregions == 0) {
             cdsr_case_clear(&c);
             continue;

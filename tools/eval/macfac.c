@@ -26,7 +26,6 @@ static bool only(const cdsr_library_entry_t *e, void *user)
     return false;
 }
 
-static int by_int(const void *a, const void *b) { return (*(const int *)a > *(const int *)b) - (*(const int *)a < *(const int *)b); }
 
 static double now_us(void)
 {
@@ -42,33 +41,41 @@ int cdsr_eval_macfac_instance(cdsr_eval_macfac_t *m, cdsr_retrieve_index_t *x, c
 {
     if (ncand == 0)
         return 0;
+    /* in[e]: entry e is a candidate; later, among MAC's first k. A room
+     * that teaches the type more than once is one candidate entry with
+     * several transfers (library.h's teachings), retrieved together. */
     char *in = calloc((size_t)lib->nentries + 1, 1);
-    int *cand_of = malloc(((size_t)lib->nentries + 1) * sizeof *cand_of);
     int *sub = malloc((size_t)ncand * sizeof *sub);
     const cdsr_transfer_result_t **subr = malloc((size_t)ncand * sizeof *subr);
     cdsr_retrieve_hit_t *hits = malloc((size_t)ncand * sizeof *hits);
     double t0 = now_us();
     cdsr_retrieve_vec_t *tv = cdsr_retrieve_vec_new(target);
     int rc = -1;
-    if (!in || !cand_of || !sub || !subr || !hits || !tv)
+    if (!in || !sub || !subr || !hits || !tv)
         goto out;
+    int nent = 0;
     for (int i = 0; i < ncand; i++) {
+        nent += !in[entry[i]];
         in[entry[i]] = 1;
-        cand_of[entry[i]] = i;
     }
     only_t o = {lib, in};
-    int nh = cdsr_retrieve_rank(x, lib, tv, only, &o, hits, ncand);
+    int nh = cdsr_retrieve_rank(x, lib, tv, only, &o, hits, nent);
     m->retrieve_us += now_us() - t0;
-    if (nh != ncand)
+    if (nh != nent)
         goto out;
     int exh = cdsr_transfer_choose(r, ncand, opt, NULL);
     m->instances++;
     m->weight += annotators;
     for (int j = 0; j < m->nk; j++) {
-        int k = m->k[j] <= 0 || m->k[j] > ncand ? ncand : m->k[j];
-        for (int i = 0; i < k; i++)
-            sub[i] = cand_of[hits[i].entry];
-        qsort(sub, (size_t)k, sizeof *sub, by_int);
+        int ke = m->k[j] <= 0 || m->k[j] > nent ? nent : m->k[j];
+        for (int i = 0; i < ncand; i++)
+            in[entry[i]] = 1;
+        for (int i = ke; i < nent; i++)
+            in[hits[i].entry] = 2; /* past MAC's first k */
+        int k = 0;
+        for (int i = 0; i < ncand; i++) /* the transfers in library order, as the query path has them */
+            if (in[entry[i]] == 1)
+                sub[k++] = i;
         bool hit = false;
         for (int i = 0; i < k; i++) {
             subr[i] = r[sub[i]];
@@ -87,7 +94,6 @@ int cdsr_eval_macfac_instance(cdsr_eval_macfac_t *m, cdsr_retrieve_index_t *x, c
 out:
     cdsr_retrieve_vec_free(tv);
     free(in);
-    free(cand_of);
     free(sub);
     free(subr);
     free(hits);

@@ -62,10 +62,14 @@ static const char USAGE[] =
     "  --orient-near F     SME matches whole only the orientations whose skeleton scores\n"
     "                      within F of the best one's (0..1; default cdsr-sme's, 0.10;\n"
     "                      1: always --orientations of them), for comparison\n"
-    "  --taught-from hand|drawing  the bases' regions: the world's hand-written\n"
-    "                      boundaries (default), or re-made from the annotators'\n"
-    "                      drawings (cdsr-library --from-annotations; services/sme/\n"
-    "                      encode_world.h). The manually encoded column stays by hand\n"
+    "  --taught-from both|hand|drawing  the bases' regions: each type taught twice,\n"
+    "                      by the world's hand-written boundary and from the annotators'\n"
+    "                      drawings, each teaching answering (default; as make library\n"
+    "                      ships data/library: cdsr-library --with-annotations,\n"
+    "                      services/sme/library/library.h), or the hand-written ones only,\n"
+    "                      or the drawings' only (cdsr-library --from-annotations;\n"
+    "                      services/sme/transfer/encode_world.h). The manually encoded\n"
+    "                      column stays by hand\n"
     "  --bases-out DIR     keep the bases as the case library cdsr-sme would load, in DIR\n"
     "                      (made when missing; must hold no .case file), to replay an\n"
     "                      instance: cdsr-sme --library DIR --exclude-base ROOM, and\n"
@@ -254,7 +258,8 @@ int main(int argc, char **argv)
     cdsr_eval_pipeline_options_t po;
     cdsr_eval_pipeline_options_default(&po);
     progress_t pg = {isatty(2), false, "eval", now_s()};
-    bool check_chosen = false, macfac = false, no_kinds = false, no_fallbacks = false, from_drawings = false;
+    bool check_chosen = false, macfac = false, no_kinds = false, no_fallbacks = false, from_drawings = false,
+         with_drawings = true;
     int orientations = 0; /* the transfer's default */
     bool no_skeleton = false;
     double orient_near = -1; /* the transfer's default */
@@ -318,11 +323,12 @@ int main(int argc, char **argv)
             break;
         }
         case O_TAUGHT:
-            if (strcmp(optarg, "hand") != 0 && strcmp(optarg, "drawing") != 0) {
-                fprintf(stderr, "cdsr-eval: --taught-from: expected hand or drawing, got '%s'\n", optarg);
+            if (strcmp(optarg, "hand") != 0 && strcmp(optarg, "drawing") != 0 && strcmp(optarg, "both") != 0) {
+                fprintf(stderr, "cdsr-eval: --taught-from: expected hand, drawing or both, got '%s'\n", optarg);
                 return 2;
             }
             from_drawings = strcmp(optarg, "drawing") == 0;
+            with_drawings = strcmp(optarg, "both") == 0;
             break;
         case O_CASE_OUT: case_out = optarg; break;
         case O_BASES_OUT:
@@ -393,6 +399,7 @@ int main(int argc, char **argv)
         }
         cdsr_eval_rooms_build(&bases, source, &po, jobs, on_room, &pg);
         bases.from_drawings = from_drawings;
+        bases.with_drawings = with_drawings;
         bases.bases_out = bases_out;
         if (cdsr_eval_library_of_rooms(&bases, &lib, err, sizeof err) < 0) {
             fprintf(stderr, "cdsr-eval: %s\n", err);
@@ -428,8 +435,12 @@ int main(int argc, char **argv)
         goto out;
     }
     char title[1024];
-    snprintf(title, sizeof title, "cdsr-eval: targets %s, bases %s (%d taught rooms)", targets_dir ? targets_dir : worlds,
-             bdir, lib.nentries);
+    const char *taught = bases_are_cases ? "as their library files teach them"
+                         : with_drawings ? "taught by hand and from drawings"
+                         : from_drawings ? "taught from drawings"
+                                         : "taught by hand";
+    snprintf(title, sizeof title, "cdsr-eval: targets %s, bases %s (%d taught rooms, %s)",
+             targets_dir ? targets_dir : worlds, bdir, lib.nentries, taught);
     ro.title = title;
     rc = 0;
     if (cdsr_eval_report_text(&res, &ro, stdout) != 0) rc = 1;

@@ -31,24 +31,29 @@ BENCHES += $(BIN)/cdsr-bench-eval
 # figures under build/eval/, then the README's results section. The
 # pipeline run (the long one: a simulated tour per room) builds its maps on
 # two threads and runs beside the truth run; each one's tables go to
-# build/eval/SOURCE.txt and are printed when both are done. Each source runs
-# a second time with the bases taught from the annotators' drawings
-# (--taught-from drawing, issue 22): SOURCE-drawing.{txt,json,csv}, the
-# README's "taught by hand and from a drawing" tables.
+# build/eval/SOURCE.txt and are printed when both are done. The main runs
+# teach every base's regions by hand and from its annotators' drawings, as
+# data/library does (cdsr-eval's default, --taught-from both); each source
+# runs again taught from drawings only (SOURCE-drawing.*) and by hand only
+# (SOURCE-hand.*), the README's "taught by hand, from a drawing, and both"
+# tables.
 EVAL_OUT := $(BUILD)/eval
 EVAL_ARGS = --json $(EVAL_OUT)/$$s.json --csv $(EVAL_OUT)/$$s.csv --markdown $(EVAL_OUT)/$$s.md \
             --figures $(EVAL_OUT)/figures-$$s --case-out $(EVAL_OUT)/cases-$$s
+EVAL_HAND_ARGS = --taught-from hand --quiet --json $(EVAL_OUT)/$$s-hand.json --csv $(EVAL_OUT)/$$s-hand.csv
 EVAL_DRAWING_ARGS = --taught-from drawing --quiet --json $(EVAL_OUT)/$$s-drawing.json --csv $(EVAL_OUT)/$$s-drawing.csv
 eval: all $(BIN)/cdsr-eval
 	@mkdir -p $(EVAL_OUT)
 	@rm -rf $(EVAL_OUT)/figures-truth $(EVAL_OUT)/figures-pipeline
 	@start=$$(date +%s); \
 	( s=pipeline; $(BIN)/cdsr-eval --source pipeline --jobs 2 $(EVAL_ARGS) > $(EVAL_OUT)/pipeline.txt && \
-	  $(BIN)/cdsr-eval --source pipeline --jobs 2 $(EVAL_DRAWING_ARGS) > $(EVAL_OUT)/pipeline-drawing.txt ) & pid=$$!; \
+	  $(BIN)/cdsr-eval --source pipeline --jobs 2 $(EVAL_DRAWING_ARGS) > $(EVAL_OUT)/pipeline-drawing.txt && \
+	  $(BIN)/cdsr-eval --source pipeline --jobs 2 $(EVAL_HAND_ARGS) > $(EVAL_OUT)/pipeline-hand.txt ) & pid=$$!; \
 	s=truth; $(BIN)/cdsr-eval --source truth --quiet $(EVAL_ARGS) > $(EVAL_OUT)/truth.txt && \
-	  $(BIN)/cdsr-eval --source truth $(EVAL_DRAWING_ARGS) > $(EVAL_OUT)/truth-drawing.txt; rt=$$?; \
+	  $(BIN)/cdsr-eval --source truth $(EVAL_DRAWING_ARGS) > $(EVAL_OUT)/truth-drawing.txt && \
+	  $(BIN)/cdsr-eval --source truth $(EVAL_HAND_ARGS) > $(EVAL_OUT)/truth-hand.txt; rt=$$?; \
 	wait $$pid; rp=$$?; \
 	for s in truth pipeline; do echo; echo "== cdsr-eval --source $$s"; cat $(EVAL_OUT)/$$s.txt; done; \
-	echo; echo "make eval: both sources, taught by hand and from drawings, in $$(( $$(date +%s) - start )) s; outputs in $(EVAL_OUT)/"; \
+	echo; echo "make eval: both sources, taught both ways, from drawings and by hand, in $$(( $$(date +%s) - start )) s; outputs in $(EVAL_OUT)/"; \
 	test $$rt = 0 && test $$rp = 0
 	@tools/eval/readme-results --eval $(EVAL_OUT)

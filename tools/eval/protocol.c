@@ -188,12 +188,13 @@ static int choose_as_queried(const cdsr_library_t *lib, const cdsr_case_t *targe
     int nsel = sel && idx && subr ? cdsr_transfer_select_bases(lib, target, type, NULL, topt, sel) : -1;
     int n = 0, pick = -1;
     *oom = nsel < 0;
+    /* every teaching of each selected base, in the order the query path
+     * tries them: library order, then the room's */
     for (int i = 0; i < nsel; i++)
         for (int j = 0; j < ncand; j++)
             if (entry_of[j] == sel[i]) {
                 idx[n] = j;
                 subr[n++] = allp[j];
-                break;
             }
     if (!*oom) {
         pick = cdsr_transfer_choose(subr, n, topt, NULL);
@@ -235,13 +236,17 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
         if (targets->rooms[i].ok) total += annotated_types(targets->rooms[i].world, types, CDSR_WORLD_MAX_ANNOTATIONS);
     }
     cdsr_transfer_result_t *t = malloc(sizeof *t);
-    cdsr_transfer_result_t *all = malloc(((size_t)lib->nentries + 1) * sizeof *all);
-    const cdsr_transfer_result_t **allp = malloc(((size_t)lib->nentries + 1) * sizeof *allp);
-    const char **names = malloc(((size_t)lib->nentries + 1) * sizeof *names);
+    /* a transfer per teaching (library.h): at most one per region */
+    size_t nteach = 1;
+    for (int b = 0; b < lib->nentries; b++)
+        nteach += (size_t)lib->entries[b]->nregions;
+    cdsr_transfer_result_t *all = malloc(nteach * sizeof *all);
+    const cdsr_transfer_result_t **allp = malloc(nteach * sizeof *allp);
+    const char **names = malloc(nteach * sizeof *names);
     cdsr_eval_instance_view_t *view = malloc(sizeof *view);
     cdsr_transfer_cache_t *cache = cdsr_transfer_cache_new();
-    int *entry_of = malloc(((size_t)lib->nentries + 1) * sizeof *entry_of);
-    double *bp = malloc(((size_t)lib->nentries + 1) * sizeof *bp), *br = malloc(((size_t)lib->nentries + 1) * sizeof *br);
+    int *entry_of = malloc(nteach * sizeof *entry_of);
+    double *bp = malloc(nteach * sizeof *bp), *br = malloc(nteach * sizeof *br);
     cdsr_retrieve_index_t *index = o && o->macfac ? cdsr_retrieve_index_new() : NULL;
     if (!t || !all || !allp || !names || !view || !cache || !entry_of || !bp || !br || (o && o->macfac && !index)) {
         free(entry_of);
@@ -296,20 +301,23 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
             for (int b = 0; b < lib->nentries && rc == 0; b++) {
                 const cdsr_library_entry_t *e = lib->entries[b];
                 if (cdsr_library_same_room(e->name, w->name)) continue;
-                const cdsr_library_region_t *region = cdsr_library_entry_region(e, type);
-                if (!region) continue;
-                cdsr_transfer_result_t *tb = &all[ncand];
-                names[ncand] = e->name;
-                entry_of[ncand] = b;
-                bp[ncand] = br[ncand] = 0;
-                allp[ncand] = tb;
-                cdsr_transfer_from_base(e, region, &room->target, &topt, tb);
-                transfer_status(tb, st, sizeof st);
-                bool ok = tb->status == CDSR_TRANSFER_OK;
-                rc = compare(res, w, type, CDSR_EVAL_TRANSFERRED, e->name, ok ? &tb->polygon : NULL, st, tb->message,
-                             &bp[ncand], &br[ncand], err, errlen);
-                ncand++;
-                if (!ok && tb->status == CDSR_TRANSFER_INTERNAL_ERROR) snprintf(chosen_status, sizeof chosen_status, "%s", st);
+                const cdsr_library_region_t *teach[CDSR_LIBRARY_MAX_REGIONS];
+                int nt = cdsr_library_entry_teachings(e, type, teach, CDSR_LIBRARY_MAX_REGIONS);
+                for (int k = 0; k < nt && k < CDSR_LIBRARY_MAX_REGIONS && rc == 0; k++) {
+                    cdsr_transfer_result_t *tb = &all[ncand];
+                    names[ncand] = e->name;
+                    entry_of[ncand] = b;
+                    bp[ncand] = br[ncand] = 0;
+                    allp[ncand] = tb;
+                    cdsr_transfer_from_base(e, teach[k], &room->target, &topt, tb);
+                    transfer_status(tb, st, sizeof st);
+                    bool ok = tb->status == CDSR_TRANSFER_OK;
+                    rc = compare(res, w, type, CDSR_EVAL_TRANSFERRED, e->name, ok ? &tb->polygon : NULL, st,
+                                 tb->message, &bp[ncand], &br[ncand], err, errlen);
+                    ncand++;
+                    if (!ok && tb->status == CDSR_TRANSFER_INTERNAL_ERROR)
+                        snprintf(chosen_status, sizeof chosen_status, "%s", st);
+                }
             }
             bool oom = false;
             int pick = rc ? -1 : choose_as_queried(lib, &room->target, type, &topt, entry_of, allp, ncand,

@@ -64,6 +64,10 @@ typedef struct {
      * (services/sme/transfer/encode_world.h) instead of the world's hand-written
      * boundaries: `cdsr-eval --taught-from drawing`. */
     bool from_drawings;
+    /* Both: each region type taught twice in a base (library.h's
+     * teachings), by hand and from the drawings (the region entity plus
+     * "Drawn"): `cdsr-eval --taught-from both`. */
+    bool with_drawings;
     /* Where the bases' library files are written and kept, to replay an
      * instance with cdsr-sme --library DIR (`cdsr-eval --bases-out DIR`;
      * made when missing, must hold no .case file); NULL: a temporary

@@ -128,6 +128,9 @@ static int ask_room(bus_t *b, const cdsr_library_entry_t *e, int64_t *first, int
     cdsr_qsr_case_t_publish(b->l, "QSR_CASE", &tm);
     cdsr_case_msg_free(&tm);
     for (int k = 0; k < e->nregions && *nfirst < MAX_SAMPLES; k++) {
+        /* a type taught twice (library.h's teachings) is one question */
+        if (cdsr_library_entry_region(e, e->regions[k].type) != &e->regions[k])
+            continue;
         int st;
         int64_t us = ask(b, e->regions[k].type, 600 * 1000000LL, &st);
         if (us < 0 || st != 0) {

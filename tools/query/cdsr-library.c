@@ -22,7 +22,8 @@
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: cdsr-library --out DIR [--exclude NAME]... [--from-annotations] WORLD...\n"
+    fprintf(f, "usage: cdsr-library --out DIR [--exclude NAME]... [--from-annotations | --with-annotations]\n"
+               "                    WORLD...\n"
                "Writes DIR/NAME.case for each world file that has taught regions: the case of\n"
                "its true geometry (cdsr-qsr) with the regions as regionType/boundarySegment\n"
                "facts (format: data/library/README.md). NAME is the world's room name. Other\n"
@@ -37,8 +38,13 @@ static void usage(FILE *f)
                "                   on the perceived case (services/sme/transfer/encode.h) and the encoding\n"
                "                   that agrees best with all the type's drawings is taught; a\n"
                "                   line per drawing (the IoU of its encoding) unless --quiet\n"
-               "  --no-derived     with --from-annotations: plain anchors only (lib/anchor.h)\n"
-               "  --min-iou X      with --from-annotations: refuse encodings below X (default %.2f)\n"
+               "  --with-annotations  both: each region taught by its hand-written boundary and,\n"
+               "                   beside it, from its drawings as above (the region entity\n"
+               "                   plus \"Drawn\"): a room teaches each type twice and each\n"
+               "                   teaching answers a query (services/sme/library/library.h)\n"
+               "  --no-derived     with --from- or --with-annotations: plain anchors only\n"
+               "  --min-iou X      with --from- or --with-annotations: refuse encodings below X\n"
+               "                   (default %.2f)\n"
                "\n"
                "A region is taught on what cdsr-qsr perceives in the room (services/qsr/qsr.h,\n"
                "cdsr_qsr_add_perceived_regions): an anchor on a world group becomes one on the\n"
@@ -61,13 +67,15 @@ static const char *stem(const char *path, char *buf, size_t n)
     return buf;
 }
 
-/* --from-annotations: the regions of w from its drawings, a line each. */
-static int from_drawings(cdsr_case_t *c, const cdsr_world_t *w, const cdsr_encode_options_t *eo, bool quiet,
-                         char *notes, size_t n)
+/* --from-annotations: the regions of w from its drawings, a line each;
+ * beside (--with-annotations): added to c's own as second teachings. */
+static int from_drawings(cdsr_case_t *c, const cdsr_world_t *w, const cdsr_encode_options_t *eo, bool beside,
+                         bool quiet, char *notes, size_t n)
 {
     static cdsr_encode_drawing_t rep[CDSR_ENCODE_WORLD_MAX_DRAWINGS];
     int nrep = 0;
-    int k = cdsr_encode_world_regions(c, w, eo, rep, CDSR_ENCODE_WORLD_MAX_DRAWINGS, &nrep, notes, n);
+    int k = beside ? cdsr_encode_world_add_teachings(c, w, eo, rep, CDSR_ENCODE_WORLD_MAX_DRAWINGS, &nrep, notes, n)
+                   : cdsr_encode_world_regions(c, w, eo, rep, CDSR_ENCODE_WORLD_MAX_DRAWINGS, &nrep, notes, n);
     for (int i = 0; i < nrep && !quiet; i++)
         printf("drawing %s %s %s iou %.3f vertices %d room %d derived %d agreement %.3f%s%s\n", w->name,
                rep[i].type, rep[i].annotator, rep[i].iou, rep[i].nvertices, rep[i].nroom, rep[i].nderived,
@@ -80,13 +88,14 @@ int main(int argc, char **argv)
     const char *out = NULL;
     const char *exclude[MAX_EXCLUDE];
     int nexclude = 0;
-    bool quiet = false, from_annotations = false;
+    bool quiet = false, from_annotations = false, with_annotations = false;
     cdsr_encode_options_t eo;
     cdsr_encode_defaults(&eo);
     static const struct option longopts[] = {{"out", required_argument, NULL, 'o'},
                                              {"exclude", required_argument, NULL, 'x'},
                                              {"quiet", no_argument, NULL, 'q'},
                                              {"from-annotations", no_argument, NULL, 'a'},
+                                             {"with-annotations", no_argument, NULL, 'w'},
                                              {"no-derived", no_argument, NULL, 'D'},
                                              {"min-iou", required_argument, NULL, 'm'},
                                              {"help", no_argument, NULL, 'h'},
@@ -104,6 +113,7 @@ int main(int argc, char **argv)
             break;
         case 'q': quiet = true; break;
         case 'a': from_annotations = true; break;
+        case 'w': with_annotations = true; break;
         case 'D': eo.derived = false; break;
         case 'm': {
             char *end;
@@ -120,6 +130,10 @@ int main(int argc, char **argv)
     }
     if (!out || optind >= argc) {
         usage(stderr);
+        return 2;
+    }
+    if (from_annotations && with_annotations) {
+        fprintf(stderr, "cdsr-library: --from-annotations and --with-annotations: give one\n");
         return 2;
     }
     cdsr_library_t lib;
@@ -171,7 +185,10 @@ int main(int argc, char **argv)
                     cdsr_qsr_add_perceived_regions(&c, &in, w, &qo, notes, NOTES_MAX, err) < 0)) {
             fprintf(stderr, "cdsr-library: %s: %s\n", argv[i], err);
             status = 1;
-        } else if (from_annotations && from_drawings(&c, w, &eo, quiet, notes, NOTES_MAX) < 0) {
+        } else if (from_annotations && from_drawings(&c, w, &eo, false, quiet, notes, NOTES_MAX) < 0) {
+            fprintf(stderr, "cdsr-library: %s: %s\n", argv[i], notes);
+            status = 1;
+        } else if (with_annotations && !notes[0] && from_drawings(&c, w, &eo, true, quiet, notes, NOTES_MAX) < 0) {
             fprintf(stderr, "cdsr-library: %s: %s\n", argv[i], notes);
             status = 1;
         } else if (notes[0]) {

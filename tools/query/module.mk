@@ -16,7 +16,7 @@ BENCHES += $(BIN)/cdsr-bench-query
 LIBRARY_DIR ?= data/library
 LIBRARY_EXCLUDE ?=
 library: $(BIN)/cdsr-library
-	$(BIN)/cdsr-library --out $(LIBRARY_DIR) $(addprefix --exclude ,$(LIBRARY_EXCLUDE)) \
+	$(BIN)/cdsr-library --out $(LIBRARY_DIR) --with-annotations --quiet $(addprefix --exclude ,$(LIBRARY_EXCLUDE)) \
 	    $(sort $(wildcard data/worlds/*.world))
 
 # cdsr-bench-first: first answers through the bus, with the dataset's library
@@ -35,5 +35,5 @@ BENCH_DATA += $(GEN_LIBRARIES)
 gen-libraries: $(GEN_LIBRARIES)
 $(BUILD)/gen/library-%: tools/dataset/gen_library.py tools/dataset/room.py $(wildcard data/worlds/*.world) $(BIN)/cdsr-library
 	tools/dataset/gen_library.py --count $* --out $(BUILD)/gen/worlds-$*
-	$(BIN)/cdsr-library --quiet --out $@.tmp $(BUILD)/gen/worlds-$*/*.world || true
+	$(BIN)/cdsr-library --quiet --with-annotations --out $@.tmp $(BUILD)/gen/worlds-$*/*.world || true
 	rm -rf $@ && mv $@.tmp $@

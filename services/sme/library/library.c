@@ -226,6 +226,19 @@ const cdsr_library_region_t *cdsr_library_entry_region(const cdsr_library_entry_
 
 static int cmp_str(const void *a, const void *b) { return strcmp(*(const char *const *)a, *(const char *const *)b); }
 
+int cdsr_library_entry_teachings(const cdsr_library_entry_t *e, const char *type, const cdsr_library_region_t **out,
+                                 int max)
+{
+    int n = 0;
+    for (int i = 0; i < e->nregions; i++)
+        if (strcmp(e->regions[i].type, type) == 0) {
+            if (n < max)
+                out[n] = &e->regions[i];
+            n++;
+        }
+    return n;
+}
+
 int cdsr_library_types(const cdsr_library_t *lib, const char **types, int max)
 {
     int n = 0, cap = 0;
@@ -424,10 +437,8 @@ int cdsr_library_entry_from_case(cdsr_library_entry_t *e, const char *name, cons
                 if (parts.nargs != 2 || parts.args[0][0] == '(' || parts.args[1][0] == '(') {
                     snprintf(err, errlen, "%s: expected (regionType REGION TYPE): %s", fact_at(f, i, at), f->text);
                     rc = CDSR_LIBRARY_EBAD;
-                } else if (find_region_by_entity(e, parts.args[0]) ||
-                           cdsr_library_entry_region(e, parts.args[1])) {
-                    snprintf(err, errlen, "%s: a second region %s or a second region of type %s", fact_at(f, i, at),
-                             parts.args[0], parts.args[1]);
+                } else if (find_region_by_entity(e, parts.args[0])) {
+                    snprintf(err, errlen, "%s: a second region %s", fact_at(f, i, at), parts.args[0]);
                     rc = CDSR_LIBRARY_EBAD;
                 } else if (e->nregions >= CDSR_LIBRARY_MAX_REGIONS || e->nregions >= e->regions_cap) {
                     snprintf(err, errlen, "%s: more than %d regions", fact_at(f, i, at), CDSR_LIBRARY_MAX_REGIONS);

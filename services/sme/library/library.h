@@ -125,7 +125,16 @@ const cdsr_library_entry_t *cdsr_library_find(const cdsr_library_t *lib, const c
  * or mirrored). A room asked about keeps its copies out of the bases, as it
  * keeps itself out: a copy holds the very facts and regions asked for. */
 bool cdsr_library_same_room(const char *a, const char *b);
+/* A region type may be taught more than once in a room (teachings: by
+ * hand and from a drawing, `cdsr-library --with-annotations`), each its
+ * own region entity. The first teaching of type, NULL when the room has
+ * none. */
 const cdsr_library_region_t *cdsr_library_entry_region(const cdsr_library_entry_t *e, const char *type);
+/* Every teaching of type, in the room's order (the first is
+ * cdsr_library_entry_region's), into out (up to max). Returns how many
+ * there are. */
+int cdsr_library_entry_teachings(const cdsr_library_entry_t *e, const char *type, const cdsr_library_region_t **out,
+                                 int max);
 /* The region types the library knows, sorted, each once: up to max names
  * into types (pointers into the library). Returns how many there are. */
 int cdsr_library_types(const cdsr_library_t *lib, const char **types, int max);

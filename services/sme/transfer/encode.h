@@ -42,6 +42,9 @@ typedef struct {
     double min_iou;              /* refuse below this (CDSR_ENCODE_MIN_IOU) */
     bool derived;                /* consider derived anchors (default true) */
     int margins_cm[8];           /* the Out<N>Cm margins tried, 0-terminated */
+    const char *entity_suffix;   /* cdsr_encode_world_regions: appended to the world region's name,
+                                    so the drawings' teaching can sit beside the hand-written one
+                                    (NULL: none) */
 } cdsr_encode_options_t;
 
 /* The defaults: CDSR_ENCODE_MIN_IOU, derived anchors, margins 10..150 cm. */

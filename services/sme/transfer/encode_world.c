@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fact.h"
 #include "overlap.h"
 
 static void note(char *notes, size_t n, const char *type, const char *why)
@@ -83,9 +84,10 @@ static int one_type(cdsr_case_t *c, const cdsr_world_t *w, const cdsr_world_regi
     } else {
         if (rep[best] >= 0)
             report[rep[best]].taught = true;
-        char facts[CDSR_ENCODE_MAX_VERTICES][CDSR_CASE_FACT_MAX], type[CDSR_CASE_FACT_MAX];
-        snprintf(type, sizeof type, "(regionType %s %s)", region->name, region->type);
-        int n = cdsr_encode_facts(&enc[best], region->name, facts);
+        char facts[CDSR_ENCODE_MAX_VERTICES][CDSR_CASE_FACT_MAX], type[CDSR_CASE_FACT_MAX], entity[160];
+        snprintf(entity, sizeof entity, "%s%s", region->name, opt->entity_suffix ? opt->entity_suffix : "");
+        snprintf(type, sizeof type, "(regionType %s %s)", entity, region->type);
+        int n = cdsr_encode_facts(&enc[best], entity, facts);
         rc = n > 0 && cdsr_case_add_fact(c, type, false, 0) == 0 ? 1 : -1;
         for (int i = 0; i < n && rc == 1; i++)
             if (cdsr_case_add_fact(c, facts[i], false, 0) != 0)
@@ -117,4 +119,41 @@ int cdsr_encode_world_regions(cdsr_case_t *c, const cdsr_world_t *w, const cdsr_
         added += k;
     }
     return added;
+}
+
+int cdsr_encode_world_add_teachings(cdsr_case_t *c, const cdsr_world_t *w, const cdsr_encode_options_t *opt,
+                                    cdsr_encode_drawing_t *report, int max, int *nreport, char *notes,
+                                    size_t noteslen)
+{
+    cdsr_encode_options_t o;
+    if (opt)
+        o = *opt;
+    else
+        cdsr_encode_defaults(&o);
+    if (!o.entity_suffix)
+        o.entity_suffix = "Drawn";
+    cdsr_case_t d;
+    cdsr_case_init(&d);
+    int k = 0;
+    for (int i = 0; i < c->nfacts && k == 0; i++) {
+        const cdsr_case_fact_t *f = &c->facts[i];
+        if (!cdsr_fact_is_region(f->text) && cdsr_case_add_fact(&d, f->text, f->has_strength, f->strength) != 0)
+            k = -1;
+    }
+    for (int i = 0; i < c->nanchors && k == 0; i++)
+        if (cdsr_case_add_anchor(&d, c->anchors[i].entity, c->anchors[i].function, c->anchors[i].point) != 0)
+            k = -1;
+    snprintf(d.room, sizeof d.room, "%s", c->room);
+    d.room_polygon = c->room_polygon;
+    if (k == 0)
+        k = cdsr_encode_world_regions(&d, w, &o, report, max, nreport, notes, noteslen);
+    else
+        snprintf(notes, noteslen, "the room's case exceeds the case bounds");
+    for (int i = 0; i < d.nfacts && k > 0; i++)
+        if (cdsr_fact_is_region(d.facts[i].text) && cdsr_case_add_fact(c, d.facts[i].text, false, 0) != 0) {
+            snprintf(notes, noteslen, "a region fact exceeds the case's bounds");
+            k = -1;
+        }
+    cdsr_case_clear(&d);
+    return k;
 }

@@ -4,7 +4,8 @@
  * drawing is encoded on the room's perceived case (encode.h), and the
  * encoding that agrees best with all of that type's drawings (the mean
  * IoU of its polygon with each) becomes the taught region, under the world
- * region's entity name. The world's hand-written boundary is not read.
+ * region's entity name (plus opt->entity_suffix). The world's hand-written
+ * boundary is not read.
  *
  * Teaching a base from its own annotations is teaching; a room asked about
  * never gets this (the evaluation keeps it and its copies out of the bases).
@@ -35,5 +36,15 @@ typedef struct {
  * case's bounds). */
 int cdsr_encode_world_regions(cdsr_case_t *c, const cdsr_world_t *w, const cdsr_encode_options_t *opt,
                               cdsr_encode_drawing_t *report, int max, int *nreport, char *notes, size_t noteslen);
+
+/* The drawings' teachings beside c's own regions (a type taught twice,
+ * library.h; `cdsr-library --with-annotations`, `cdsr-eval --taught-from
+ * both`): encoded on c without its region facts, as cdsr_encode_world_regions
+ * encodes on a perceived case, and added to c under the world region's
+ * name plus opt->entity_suffix ("Drawn" when opt or its suffix is NULL).
+ * Returns the number of teachings added, or -1 as above. */
+int cdsr_encode_world_add_teachings(cdsr_case_t *c, const cdsr_world_t *w, const cdsr_encode_options_t *opt,
+                                    cdsr_encode_drawing_t *report, int max, int *nreport, char *notes,
+                                    size_t noteslen);
 
 #endif

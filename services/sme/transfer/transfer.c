@@ -100,6 +100,13 @@ int cdsr_transfer_make_target(const cdsr_case_t *target, const cdsr_world_types_
     return rc;
 }
 
+/* One teaching a query tries: of the selected base i, its k-th teaching
+ * of the type. */
+typedef struct {
+    int i, k;
+    const cdsr_library_region_t *region;
+} teaching_t;
+
 /* Whether a library entry is a base this query may use. */
 static const cdsr_library_region_t *candidate(const cdsr_library_entry_t *e, const char *type, const char *named,
                                               const cdsr_transfer_options_t *opt)
@@ -335,12 +342,19 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
     for (int i = 0; i < nsel; i++)
         if (cdsr_library_entry_wake(lib->entries[sel[i]]) != 0)
             nsel = -1;
-    /* Every selected base's result is kept (each is ~25 KB) for the choice
-     * rule, which may look at all of them (cdsr_transfer_choose). */
-    int cap = nsel > 0 ? nsel : 1;
+    /* What is tried: each selected base's teachings of the type (a room
+     * may teach one type more than once, library.h), in library order and
+     * the room's order. Every result is kept (each is ~25 KB) for the
+     * choice rule, which may look at all of them (cdsr_transfer_choose). */
+    int nteach = 0;
+    for (int i = 0; i < nsel; i++)
+        nteach += cdsr_library_entry_teachings(lib->entries[sel[i]], type, NULL, 0);
+    int cap = nteach > 0 ? nteach : 1;
     cdsr_transfer_result_t *buf = nsel >= 0 ? malloc((size_t)cap * sizeof *buf) : NULL;
     const cdsr_transfer_result_t **all = buf ? calloc((size_t)cap, sizeof *all) : NULL;
-    if (!all) {
+    teaching_t *teach = all ? malloc((size_t)cap * sizeof *teach) : NULL;
+    if (!teach) {
+        free(all);
         free(buf);
         free(sel);
         if (st_owned)
@@ -348,6 +362,17 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
         out->status = CDSR_TRANSFER_INTERNAL_ERROR;
         snprintf(out->message, sizeof out->message, "out of memory");
         return out->status;
+    }
+    int nt = 0, rounds = 0;
+    for (int i = 0; i < nsel; i++) {
+        const cdsr_library_region_t *r[CDSR_LIBRARY_MAX_REGIONS];
+        int n = candidate(lib->entries[sel[i]], type, only, opt)
+                    ? cdsr_library_entry_teachings(lib->entries[sel[i]], type, r, CDSR_LIBRARY_MAX_REGIONS)
+                    : 0;
+        for (int k = 0; k < n && k < CDSR_LIBRARY_MAX_REGIONS; k++)
+            teach[nt++] = (teaching_t){i, k, r[k]};
+        if (n > rounds)
+            rounds = n;
     }
     /* Out of memory for the profile: the bases as taught only. */
     cdsr_orient_profile_t *tprof = opt->orientations ? cdsr_orient_profile_new(target) : NULL;
@@ -357,71 +382,93 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
     bool have = false, timed_out = false;
     int internal = 0;
     char failures[CDSR_TRANSFER_MESSAGE_MAX] = "";
-    int tried = 0, mappings = 0;
+    int tried = 0, mappings = 0, bases_tried = 0;
     /* Every base's variants at once on two threads
      * (cdsr_transfer_plans_run), the bases then taken in library order as
      * one at a time would be; the first success stops the one-at-a-time
-     * loop below, so it keeps it. */
+     * loop below, so it keeps it. A base's second teaching is planned
+     * after its first has run: its variants' matches are the first's,
+     * kept by the cache (the match is the room's, whichever of its
+     * regions is read off it), so SME runs once a variant. */
     cdsr_transfer_plan_t *plans = opt->choice != CDSR_TRANSFER_CHOOSE_FIRST &&
-                            cdsr_transfer_cache_reserve(opt->cache, lib->generation, cap * CDSR_ORIENT_NVARIANTS)
-                        ? malloc((size_t)cap * sizeof *plans)
-                        : NULL;
+                                          /* the teachings of a base share its cases */
+                                          cdsr_transfer_cache_reserve(opt->cache, lib->generation,
+                                                                      (nsel > 0 ? nsel : 1) * CDSR_ORIENT_NVARIANTS)
+                                      ? malloc((size_t)cap * sizeof *plans)
+                                      : NULL;
     int *plan_order = plans ? malloc((size_t)cap * sizeof *plan_order) : NULL;
-    if (!plan_order) {
+    int *of = plan_order ? malloc((size_t)cap * sizeof *of) : NULL;
+    bool *started = of ? calloc((size_t)cap, sizeof *started) : NULL;
+    if (!started) {
         free(plans);
+        free(plan_order);
+        free(of);
         plans = NULL;
     }
     bool planned = plans != NULL;
     if (planned) {
-        int np = nsel < cap ? nsel : cap;
-        double(*skeleton)[CDSR_ORIENT_NVARIANTS] = skeletons ? malloc((size_t)cap * sizeof *skeleton) : NULL;
+        int np = nsel;
+        double(*skeleton)[CDSR_ORIENT_NVARIANTS] = skeletons && np > 0 ? malloc((size_t)np * sizeof *skeleton) : NULL;
         if (skeleton && rank_on_skeletons(lib, sel, np, target, opt, skeleton) != 0) {
             free(skeleton);
             skeleton = NULL;
         }
-        for (int i = 0; i < np; i++) {
-            const cdsr_library_entry_t *e = lib->entries[sel[i]];
-            const cdsr_library_region_t *region = candidate(e, type, only, opt);
-            cdsr_transfer_result_init(&buf[i], type);
-            cdsr_transfer_plan_base(&plans[i], e, region, tprof, skeleton ? skeleton[i] : NULL, opt->cache,
-                                    lib->generation, opt, &buf[i]);
+        for (int round = 0; round < rounds && !timed_out; round++) {
+            int n = 0;
+            for (int c = 0; c < nt; c++) {
+                if (teach[c].k != round)
+                    continue;
+                const cdsr_library_entry_t *e = lib->entries[sel[teach[c].i]];
+                cdsr_transfer_result_init(&buf[c], type);
+                cdsr_transfer_plan_base(&plans[n], e, teach[c].region, tprof, skeleton ? skeleton[teach[c].i] : NULL,
+                                        opt->cache, lib->generation, opt, &buf[c]);
+                of[n++] = c;
+            }
+            /* Tried most relevant first (a stable insertion sort), compared
+             * in library order. */
+            for (int k = 0; k < n; k++) {
+                int j = k;
+                for (; j > 0 && plans[plan_order[j - 1]].relevance < plans[k].relevance; j--)
+                    plan_order[j] = plan_order[j - 1];
+                plan_order[j] = k;
+            }
+            cdsr_transfer_plans_run(plans, plan_order, n, target, st, opt, t0, &timed_out);
+            for (int k = 0; k < n; k++) {
+                if (!plans[k].started) {
+                    cdsr_transfer_plan_free(&plans[k]);
+                    continue;
+                }
+                /* buf[of[k]] is where cdsr_transfer_plan_base put the base's variant 0. */
+                (void)cdsr_transfer_plan_finish(&plans[k], opt, &buf[of[k]]);
+                started[of[k]] = true;
+            }
         }
         free(skeleton);
-        /* Tried most relevant first (a stable insertion sort), compared
-         * in library order. */
-        for (int k = 0; k < np; k++) {
-            int j = k;
-            for (; j > 0 && plans[plan_order[j - 1]].relevance < plans[k].relevance; j--)
-                plan_order[j] = plan_order[j - 1];
-            plan_order[j] = k;
-        }
-        cdsr_transfer_plans_run(plans, plan_order, np, target, st, opt, t0, &timed_out);
-        for (int k = 0; k < np; k++) {
-            if (!plans[k].started) {
-                cdsr_transfer_plan_free(&plans[k]);
+        for (int c = 0; c < nt; c++) {
+            if (!started[c])
                 continue;
-            }
-            /* buf[k] is where cdsr_transfer_plan_base put the base's variant 0. */
-            cdsr_transfer_result_t *trial = &buf[k];
-            int s = cdsr_transfer_plan_finish(&plans[k], opt, trial);
-            all[tried++] = trial;
-            tally(trial, s, &mappings, &internal, &have, failures, sizeof failures);
+            all[tried++] = &buf[c];
+            bases_tried += teach[c].k == 0;
+            tally(&buf[c], buf[c].status, &mappings, &internal, &have, failures, sizeof failures);
         }
         free(plans);
         free(plan_order);
+        free(of);
+        free(started);
     }
     cdsr_sme_case_t *tskel = !planned && skeletons ? cdsr_skeleton_sme_case(target) : NULL;
-    for (int i = 0; !planned && i < nsel && tried < cap; i++) {
-        const cdsr_library_entry_t *e = lib->entries[sel[i]];
-        const cdsr_library_region_t *region = candidate(e, type, only, opt);
+    for (int c = 0; !planned && c < nt; c++) {
+        const cdsr_library_entry_t *e = lib->entries[sel[teach[c].i]];
         if (opt->budget_us > 0 && cdsr_transfer_now_us() - t0 >= opt->budget_us && tried > 0) {
             timed_out = true;
             break;
         }
         cdsr_transfer_result_t *trial = &buf[tried];
         cdsr_transfer_result_init(trial, type);
-        int s = cdsr_transfer_base_run(e, region, target, tprof, tskel, st, opt->cache, lib->generation, opt, trial);
+        int s = cdsr_transfer_base_run(e, teach[c].region, target, tprof, tskel, st, opt->cache, lib->generation, opt,
+                                       trial);
         all[tried++] = trial;
+        bases_tried += teach[c].k == 0;
         tally(trial, s, &mappings, &internal, &have, failures, sizeof failures);
         if (have && opt->choice == CDSR_TRANSFER_CHOOSE_FIRST)
             break;
@@ -456,15 +503,18 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
         if (ncombined >= 3) {
             out->polygon = combined;
             out->combined = ncombined;
-            cdsr_transfer_note(out, "; the answers of %d bases combined (the area most of them cover, as large as "
-                                    "their median answer)", ncombined);
+            cdsr_transfer_note(out, "; the answers of %d %s combined (the area most of them cover, as large as "
+                                    "their median answer)", ncombined, tried > bases_tried ? "teachings" : "bases");
         }
+        char taught_twice[64] = "";
+        if (tried > bases_tried)
+            snprintf(taught_twice, sizeof taught_twice, " (%d teachings)", tried);
         if (tried > 1 && opt->choice == CDSR_TRANSFER_CHOOSE_CONSENSUS && tried <= CDSR_TRANSFER_CHOOSE_MAX &&
             agreement[pick] > 0)
-            cdsr_transfer_note(out, "; %d bases tried, chosen by agreement with the others (mean overlap %.2f)", tried,
-                               agreement[pick]);
+            cdsr_transfer_note(out, "; %d bases tried%s, chosen by agreement with the others (mean overlap %.2f)",
+                               bases_tried, taught_twice, agreement[pick]);
         else if (tried > 1)
-            cdsr_transfer_note(out, "; %d bases tried, chosen by %s", tried,
+            cdsr_transfer_note(out, "; %d bases tried%s, chosen by %s", bases_tried, taught_twice,
                                opt->choice == CDSR_TRANSFER_CHOOSE_FIRST ? "first success" : "best structural score");
         int nc = ncandidates(lib, type, only, opt);
         if (nsel < nc)
@@ -473,7 +523,7 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
             cdsr_transfer_note(out,
                                "; TIMED OUT: the %lld ms budget cut the search after %d of %d bases, so this is the "
                                "best of those tried, not the search's answer (raise --budget-ms)",
-                               (long long)(opt->budget_us / 1000), tried, ncandidates(lib, type, only, opt));
+                               (long long)(opt->budget_us / 1000), bases_tried, ncandidates(lib, type, only, opt));
         if (failures[0])
             cdsr_transfer_note(out, "; fallbacks: %s", failures);
         /* A cut search's answer depends on the machine's speed: its status
@@ -495,8 +545,9 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
     }
     free(buf);
     free(all);
+    free(teach);
     free(sel);
-    out->bases_tried = tried;
+    out->bases_tried = bases_tried;
     out->mappings_tried = mappings;
     out->elapsed_us = cdsr_transfer_now_us() - t0;
     /* A timed-out answer depends on the machine's load, not the question. */

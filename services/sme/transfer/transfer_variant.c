@@ -377,10 +377,10 @@ static void accept(const cdsr_library_entry_t *base, int variant, const cdsr_sme
     int region_facts = 0; /* each region's regionType and boundarySegment facts */
     for (int k = 0; k < base->nregions; k++)
         region_facts += 1 + base->regions[k].nsegments;
-    r->score = normalised(opt->score_norm, r->sme_score, sbase, starget,
-                          cdsr_transfer_count_kind_facts(opt->kinds, base->regions, base->nregions, &base->room) +
-                              region_facts,
-                          cdsr_transfer_count_kind_facts(opt->kinds, NULL, 0, target));
+    int base_kinds = cdsr_transfer_count_kind_facts(opt->kinds, base->regions, base->nregions, &base->room);
+    int target_kinds = cdsr_transfer_count_kind_facts(opt->kinds, NULL, 0, target);
+    r->score = normalised(opt->score_norm, r->sme_score, sbase, starget, (base_kinds > 0 ? base_kinds : 0) + region_facts,
+                          target_kinds > 0 ? target_kinds : 0);
     r->ncorrespondences = cdsr_sme_mapping_ncorrespondences(m);
     r->ninferences = cdsr_sme_mapping_ninferences(m);
     r->nsegments = region->nsegments;
@@ -586,6 +586,15 @@ static int match_variant(const cdsr_library_entry_t *base, int variant, const cd
         cdsr_transfer_note(r, "base %s: no mapping; ", base->name);
     if (place(base, variant, res, sbase, starget, target, opt, w, r))
         return CDSR_TRANSFER_OK;
+    /* A type's second teaching (library.h) answers from the room's shared
+     * matches only: the first already has the must-map match and the
+     * fallback, each an SME run of its own, and a first query that paid
+     * for them twice took 3-7 times as long for the room's later types. */
+    if (cdsr_library_entry_region(base, w->taught->type) != w->taught) {
+        cdsr_transfer_note(r, "base %s: its mappings leave the %s teaching %s unplaced; ", base->name,
+                           w->taught->type, w->taught->entity);
+        return CDSR_TRANSFER_NO_MAPPING;
+    }
     cdsr_sme_result_t *own = NULL;
     int rc = 0;
     if (!anchors_placeable(base, target, opt, w))
