@@ -9,6 +9,7 @@ $(eval $(call unit_test,orient,test/transfer/test_orient.c,$(TRANSFER_LIBS) $(LI
 $(eval $(call unit_test,transfer-choose,test/transfer/test_choose.c,$(TRANSFER_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS) -lm))
 $(eval $(call unit_test,transfer-combine,test/transfer/test_combine.c,$(TRANSFER_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS) -lm))
 $(eval $(call integration_test,library-fresh,test/transfer/library_fresh.sh))
+$(eval $(call integration_test,library-drawings,test/transfer/library_drawings.sh))
 $(eval $(call unit_test,encode,test/transfer/test_encode.c,$(TRANSFER_LIBS) $(LIB_cdsr_core),$(OVERLAP_LDFLAGS) -lm))
 $(eval $(call integration_test,draw-teach,test/transfer/draw_teach.sh))
 # Issue 23 item 7: a perceived room's answer is independent of fact order and names (makes its

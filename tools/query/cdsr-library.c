@@ -83,6 +83,22 @@ static int from_drawings(cdsr_case_t *c, const cdsr_world_t *w, const cdsr_encod
     return k;
 }
 
+/* --with-annotations: the drawings' teachings beside the hand-written
+ * ones. A type whose drawings give none keeps its hand-written teaching:
+ * said on stderr, not an error (notes cleared). -1 on a case bound. */
+static int beside_drawings(cdsr_case_t *c, const cdsr_world_t *w, const cdsr_encode_options_t *eo, bool quiet,
+                           const char *path, char *notes, size_t n)
+{
+    int k = from_drawings(c, w, eo, true, quiet, notes, n);
+    if (k < 0)
+        return -1;
+    for (char *line = notes[0] ? strtok(notes, "\n") : NULL; line; line = strtok(NULL, "\n"))
+        fprintf(stderr, "cdsr-library: %s: no teaching from the drawings beside the hand-written one: region %s\n",
+                path, line);
+    notes[0] = '\0';
+    return k;
+}
+
 int main(int argc, char **argv)
 {
     const char *out = NULL;
@@ -188,7 +204,7 @@ int main(int argc, char **argv)
         } else if (from_annotations && from_drawings(&c, w, &eo, false, quiet, notes, NOTES_MAX) < 0) {
             fprintf(stderr, "cdsr-library: %s: %s\n", argv[i], notes);
             status = 1;
-        } else if (with_annotations && !notes[0] && from_drawings(&c, w, &eo, true, quiet, notes, NOTES_MAX) < 0) {
+        } else if (with_annotations && !notes[0] && beside_drawings(&c, w, &eo, quiet, argv[i], notes, NOTES_MAX) < 0) {
             fprintf(stderr, "cdsr-library: %s: %s\n", argv[i], notes);
             status = 1;
         } else if (notes[0]) {

@@ -590,7 +590,8 @@ static int match_variant(const cdsr_library_entry_t *base, int variant, const cd
      * matches only: the first already has the must-map match and the
      * fallback, each an SME run of its own, and a first query that paid
      * for them twice took 3-7 times as long for the room's later types. */
-    if (cdsr_library_entry_region(base, w->taught->type) != w->taught) {
+    const cdsr_library_region_t *first = cdsr_library_entry_region(base, w->taught->type);
+    if (first && strcmp(first->entity, w->taught->entity) != 0) {
         cdsr_transfer_note(r, "base %s: its mappings leave the %s teaching %s unplaced; ", base->name,
                            w->taught->type, w->taught->entity);
         return CDSR_TRANSFER_NO_MAPPING;
