@@ -63,6 +63,7 @@ struct cdsr_transfer_cache {
     cdsr_retrieve_index_t *index; /* made at the first ranking */
     int ntargets;
     slot_t targets[CACHE_TARGETS];
+    int target_kinds; /* the kept target's kind facts (cdsr_transfer_count_kind_facts) */
     int64_t match_key;    /* the matches kept are of this key and generation */
     long match_generation;
     long matches_made;
@@ -230,9 +231,19 @@ int cdsr_transfer_target_case(cdsr_transfer_cache_t *cache, int64_t key, const c
         return rc;
     *out = c;
     *owned = !use;
-    if (use)
+    if (use) {
         keep(cache->targets, &cache->ntargets, CACHE_TARGETS, "", 0, c);
+        cache->target_kinds = cdsr_transfer_count_kind_facts(kinds, NULL, 0, target);
+    }
     return 0;
+}
+
+int cdsr_transfer_target_kind_facts(const cdsr_transfer_cache_t *cache, int64_t key, const cdsr_case_t *target,
+                                    const cdsr_world_types_t *kinds)
+{
+    if (cache && key != 0 && cache->target_key == key && cache->ntargets > 0)
+        return cache->target_kinds;
+    return cdsr_transfer_count_kind_facts(kinds, NULL, 0, target);
 }
 
 static match_t *find_match(cdsr_transfer_cache_t *c, const char *entry, int variant, const cdsr_transfer_options_t *opt)

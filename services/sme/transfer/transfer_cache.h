@@ -23,6 +23,12 @@ bool cdsr_transfer_cache_reserve(cdsr_transfer_cache_t *cache, long generation, 
  * own, with its kind facts; key 0 is never cached. */
 int cdsr_transfer_target_case(cdsr_transfer_cache_t *cache, int64_t key, const cdsr_case_t *target,
                               const cdsr_world_types_t *kinds, const cdsr_sme_case_t **out, bool *owned, char *err);
+/* How many kind facts the target's SME case has
+ * (cdsr_transfer_count_kind_facts): counted when the cache made the case
+ * of key, else counted now. Only reads the cache, so the plans' threads may
+ * call it (nothing writes the cache while they run). */
+int cdsr_transfer_target_kind_facts(const cdsr_transfer_cache_t *cache, int64_t key, const cdsr_case_t *target,
+                                    const cdsr_world_types_t *kinds);
 /* Builds the target's SME case (what the cache keeps). */
 int cdsr_transfer_make_target(const cdsr_case_t *target, const cdsr_world_types_t *kinds, cdsr_sme_case_t **out,
                               char *err);

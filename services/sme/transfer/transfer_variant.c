@@ -378,7 +378,8 @@ static void accept(const cdsr_library_entry_t *base, int variant, const cdsr_sme
     for (int k = 0; k < base->nregions; k++)
         region_facts += 1 + base->regions[k].nsegments;
     int base_kinds = cdsr_transfer_count_kind_facts(opt->kinds, base->regions, base->nregions, &base->room);
-    int target_kinds = cdsr_transfer_count_kind_facts(opt->kinds, NULL, 0, target);
+    /* counted once per room asked about: each answer scored re-read its isa facts */
+    int target_kinds = cdsr_transfer_target_kind_facts(opt->cache, opt->target_key, target, opt->kinds);
     r->score = normalised(opt->score_norm, r->sme_score, sbase, starget, (base_kinds > 0 ? base_kinds : 0) + region_facts,
                           target_kinds > 0 ? target_kinds : 0);
     r->ncorrespondences = cdsr_sme_mapping_ncorrespondences(m);
