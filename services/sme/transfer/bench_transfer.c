@@ -87,7 +87,10 @@ int main(int argc, char **argv)
                 nfiles++;
             }
         }
-        for (int k = 0; k < e->nregions; k++)
+        for (int k = 0; k < e->nregions; k++) {
+            /* a type taught twice (library.h's teachings) is one question */
+            if (cdsr_library_entry_region(e, e->regions[k].type) != &e->regions[k])
+                continue;
             for (int pass = 0; pass < 2; pass++) {
                 o.exclude_base = e->name;
                 o.target_key = i + 1;
@@ -103,6 +106,7 @@ int main(int argc, char **argv)
                     cmax = ms > cmax ? ms : cmax;
                 }
             }
+        }
         cdsr_case_clear(&file);
     }
     if (targets)
