@@ -224,9 +224,20 @@ size_t cdsr_case_bytes(const cdsr_case_t *c)
 
 const cdsr_case_anchor_t *cdsr_case_find_anchor(const cdsr_case_t *c, const char *entity, const char *function)
 {
-    for (int i = 0; i < c->nanchors; i++)
-        if (strcmp(c->anchors[i].entity, entity) == 0 && strcmp(c->anchors[i].function, function) == 0)
+    /* An entity's rows come together and share its name's storage
+     * (anchor_string), so one comparison rules out all of them. */
+    const char *other = NULL;
+    for (int i = 0; i < c->nanchors; i++) {
+        const char *e = c->anchors[i].entity;
+        if (e == other)
+            continue;
+        if (strcmp(e, entity) != 0) {
+            other = e;
+            continue;
+        }
+        if (strcmp(c->anchors[i].function, function) == 0)
             return &c->anchors[i];
+    }
     return NULL;
 }
 
