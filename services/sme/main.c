@@ -98,8 +98,8 @@ static void usage(FILE *f)
             "  --no-combine       answer the chosen base's own polygon; by default, when three\n"
             "                     or more bases' answers overlap the chosen one, the answer is\n"
             "                     theirs combined: the area most of them cover, as large as\n"
-            "                     their median answer (the message says so; README, Asking\n"
-            "                     for regions)\n"
+            "                     their median answer (of those taught from drawings, when\n"
+            "                     any are; the message says so; README, Asking for regions)\n"
             "  --awake-mb MB      library rooms kept unpacked, in MB of their cases (default %d;\n"
             "                     0: every room); the others are kept packed, a third to a fifth\n"
             "                     of the size, and unpacked when a query retrieves them\n"
@@ -259,7 +259,8 @@ static void teach_drawing(state_t *s, const cdsr_region_teach_t *t, const cdsr_c
         static char facts[CDSR_ENCODE_MAX_VERTICES + 1][CDSR_CASE_FACT_MAX];
         const char *fp[CDSR_ENCODE_MAX_VERTICES + 1];
         char entity[96];
-        snprintf(entity, sizeof entity, "CDSR%s", t->region_type);
+        /* named as a drawing's teaching (library.h): the combination sizes its answers by such */
+        snprintf(entity, sizeof entity, "CDSR%s%s", t->region_type, CDSR_LIBRARY_DRAWN_SUFFIX);
         snprintf(facts[0], sizeof facts[0], "(regionType %s %s)", entity, t->region_type);
         int n = cdsr_encode_facts(&enc, entity, facts + 1);
         for (int i = 0; i <= n; i++)

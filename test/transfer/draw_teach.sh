@@ -34,7 +34,7 @@ check "a drawing around the desk is taught (exit 0)" test "$rc" = 0
 iou=$(echo "$out" | sed -n 's/^encoding: IoU \([0-9.]*\).*/\1/p')
 check "its encoding's IoU is printed and above 0.98" awk -v v="${iou:-0}" 'BEGIN { exit !(v > 0.98) }'
 check "the library stores it on the desk's anchors pushed out 50 cm" \
-  grep -q 'boundarySegment CDSROfficeRegion (.*Out50CmFn Desk1)' "$lib/office.case"
+  grep -q 'boundarySegment CDSROfficeRegionDrawn (.*Out50CmFn Desk1)' "$lib/office.case"
 
 # A small triangle in the empty middle of the room: refused.
 out=$(teach EmptyRegion --polygon '6,5 7,5 6.5,6'); rc=$?

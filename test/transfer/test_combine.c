@@ -1,5 +1,6 @@
 /* cdsr_transfer_combine on hand-made transfers: the Vorob'ev expectation
- * of shifted answers, the weights, who takes part. */
+ * of shifted answers, the weights, the drawn teachings' size, who takes
+ * part. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -120,6 +121,34 @@ static void test_agrees_with_the_choice(void **state)
     free(r);
 }
 
+/* Three hand-written teachings answer [0,2] and two drawn ones [0,4],
+ * all x [0,2], equal scores: every answer votes, so [0,2] is covered five
+ * times and [2,4] twice, but the size is the drawn answers' (8 m2), so the
+ * level set is [0,4] x [0,2]. Taught by hand alone, the median answer is
+ * 4 m2 and the answer [0,2] x [0,2]. */
+static void test_as_large_as_the_drawings(void **state)
+{
+    (void)state;
+    cdsr_transfer_result_t *r = malloc(5 * sizeof *r);
+    for (int k = 0; k < 5; k++) {
+        ok_result(&r[k], 1, 0, k < 3 ? 2 : 4);
+        r[k].drawn = k >= 3;
+    }
+    const cdsr_transfer_result_t *p[5] = {&r[0], &r[1], &r[2], &r[3], &r[4]};
+    cdsr_polygon_t out;
+    double cell = 4.0 / CDSR_TRANSFER_COMBINE_GRID, b[4];
+    assert_int_equal(cdsr_transfer_combine(p, 5, -1, NULL, NULL, &out), 5);
+    box_of(&out, b);
+    assert_true(fabs(b[0]) <= cell && fabs(b[2] - 4) <= cell);
+    assert_true(fabs(cdsr_polygon_signed_area(&out) - 8) <= 2 * 2 * cell);
+    r[3].drawn = r[4].drawn = false;
+    assert_int_equal(cdsr_transfer_combine(p, 5, -1, NULL, NULL, &out), 5);
+    box_of(&out, b);
+    assert_true(fabs(b[2] - 2) <= cell);
+    assert_true(fabs(cdsr_polygon_signed_area(&out) - 4) <= 2 * 2 * cell);
+    free(r);
+}
+
 /* Two answers have no majority; failures and, while a plain answer
  * exists, foreign guesses take no part. */
 static void test_who_takes_part(void **state)
@@ -153,6 +182,7 @@ int main(void)
         cmocka_unit_test(test_as_large_as_the_answers),
         cmocka_unit_test(test_weighted),
         cmocka_unit_test(test_agrees_with_the_choice),
+        cmocka_unit_test(test_as_large_as_the_drawings),
         cmocka_unit_test(test_who_takes_part),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -116,6 +116,38 @@ static void test_strip_by_the_wall(void **state)
     cdsr_case_clear(&c);
 }
 
+/* Two desks side by side, perceived as a row: the drawing of the pair has
+ * its corners on the row and on the desks alike, and the encoding takes
+ * the row's, which another room's row has wherever its desks stand. With
+ * no groupMember facts the same entities are three unrelated objects, and
+ * the desks (first by name) are taken. */
+static void test_drawn_on_the_row(void **state)
+{
+    (void)state;
+    for (int grouped = 1; grouped >= 0; grouped--) {
+        cdsr_case_t c;
+        office(&c);
+        add_entity(&c, "Desk2", box(4, 3, 6, 4));
+        add_entity(&c, "Row1", box(2, 3, 6, 4));
+        if (grouped) {
+            assert_int_equal(cdsr_case_add_fact(&c, "(groupMember Row1 Desk1)", false, 0), 0);
+            assert_int_equal(cdsr_case_add_fact(&c, "(groupMember Row1 Desk2)", false, 0), 0);
+        }
+        cdsr_polygon_t d = box(2, 3, 6, 4);
+        cdsr_encode_result_t r;
+        char msg[CDSR_ENCODE_MSG_MAX];
+        assert_int_equal(cdsr_encode_polygon(&c, &d, NULL, &r, msg, sizeof msg), CDSR_ENCODE_OK);
+        assert_true(r.iou > 0.999);
+        if (grouped) {
+            for (int i = 0; i < r.n; i++)
+                assert_non_null(strstr(r.expr[i], " Row1)"));
+        } else {
+            assert_true(uses(&r, "Desk1") || uses(&r, "Desk2"));
+        }
+        cdsr_case_clear(&c);
+    }
+}
+
 /* A small triangle in the empty middle of the room: nothing reproduces it. */
 static void test_refused(void **state)
 {
@@ -142,6 +174,7 @@ int main(void)
         cmocka_unit_test(test_rectangle_around_the_desk),
         cmocka_unit_test(test_area_around_the_desk),
         cmocka_unit_test(test_strip_by_the_wall),
+        cmocka_unit_test(test_drawn_on_the_row),
         cmocka_unit_test(test_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -443,6 +443,10 @@ static void test_load_errors_and_leftovers(void **state)
     assert_int_equal(cdsr_library_entry_teachings(two, "Back", t, 4), 1);
     assert_int_equal(cdsr_library_entry_teachings(two, "Side", t, 4), 0);
     assert_int_equal(cdsr_library_entry_teachings(two, "Front", t, 1), 2); /* counts past max */
+    /* A teaching encoded from a drawing says so by its entity's name. */
+    assert_false(cdsr_library_region_drawn(t[1]));
+    cdsr_library_region_t drawn = {.entity = "CDSR1" CDSR_LIBRARY_DRAWN_SUFFIX};
+    assert_true(cdsr_library_region_drawn(&drawn));
     const char *types[8];
     assert_int_equal(cdsr_library_types(&lib, types, 8), 2); /* Back, Front: each once */
     /* A 0-byte or comments-only .case is not a taught room: an error that

@@ -808,6 +808,28 @@ static void test_teachings_share_the_matches(void **state)
     cdsr_library_free(&lib);
 }
 
+/* The base "ab" (its facts and regions, A's unit box at the origin and
+ * B's at x 3..4) and the target (on P Q) (red P) (big Q), P's unit box at
+ * (1, 1), Q's at (5, 5): the pair of the two tests below. */
+static void ab_entry_and_target(const char *const *facts, cdsr_library_entry_t *e, cdsr_case_t *t)
+{
+    static const char *tfacts[] = {"(on P Q)", "(red P)", "(big Q)", NULL};
+    cdsr_case_t b;
+    cdsr_case_init(&b);
+    strcpy(b.room, "RoomB");
+    add_facts(&b, facts);
+    box_anchors(&b, "A", 0, 0, 1, 1);
+    box_anchors(&b, "B", 3, 0, 4, 1);
+    char err[CDSR_LIBRARY_ERROR_MAX];
+    assert_int_equal(cdsr_library_entry_from_case(e, "ab", &b, err, sizeof err), 0);
+    cdsr_case_clear(&b);
+    cdsr_case_init(t);
+    strcpy(t->room, "RoomT");
+    add_facts(t, tfacts);
+    box_anchors(t, "P", 1, 1, 2, 2);
+    box_anchors(t, "Q", 5, 5, 6, 6);
+}
+
 /* A region the shared mappings leave out. The base's best mapping pairs B
  * with the target's P ((on B Y) (red B) (big Y) against (on P Q) (red P)
  * (big Q): 0.0175), the one with A (0.0085) falls below the cutoff, so
@@ -831,22 +853,9 @@ static void test_region_the_shared_mappings_leave_out(void **state)
         "(boundarySegment R2 (XMinYMostFn B) (XMinYFewestFn B))",
         NULL,
     };
-    static const char *tfacts[] = {"(on P Q)", "(red P)", "(big Q)", NULL};
-    cdsr_case_t b, t;
-    cdsr_case_init(&b);
-    strcpy(b.room, "RoomB");
-    add_facts(&b, facts);
-    box_anchors(&b, "A", 0, 0, 1, 1);
-    box_anchors(&b, "B", 3, 0, 4, 1);
     cdsr_library_entry_t e;
-    char err[CDSR_LIBRARY_ERROR_MAX];
-    assert_int_equal(cdsr_library_entry_from_case(&e, "ab", &b, err, sizeof err), 0);
-    cdsr_case_clear(&b);
-    cdsr_case_init(&t);
-    strcpy(t.room, "RoomT");
-    add_facts(&t, tfacts);
-    box_anchors(&t, "P", 1, 1, 2, 2);
-    box_anchors(&t, "Q", 5, 5, 6, 6);
+    cdsr_case_t t;
+    ab_entry_and_target(facts, &e, &t);
     cdsr_transfer_result_t *r = malloc(sizeof *r);
     for (int k = 0; k < 2; k++) {
         assert_int_equal(cdsr_transfer_from_base(&e, &e.regions[k], &t, NULL, r), CDSR_TRANSFER_OK);
@@ -862,6 +871,58 @@ static void test_region_the_shared_mappings_leave_out(void **state)
                                         "(XMaxYFewestFn A) (anchor entity A unmapped)") != NULL) ==
                     (k == 0));
     }
+    free(r);
+    cdsr_case_clear(&t);
+    cdsr_library_entry_free(&e);
+}
+
+/* A type's second teaching that the shared mappings leave unplaced: the
+ * base teaches OnX on B's box, then on A's (as a drawing might), and its
+ * best mapping pairs B with P and leaves A out (as above). The second
+ * teaching then falls back on that mapping, without a match of its own:
+ * A's four anchor points carried through the mapped B (re-anchored on it),
+ * A's unit box moved as B moved to P, by (-2, +1): [-2,-1] x [1,2]. With
+ * the fallback off it does not answer. */
+static void test_second_teaching_falls_back(void **state)
+{
+    (void)state;
+    static const char *facts[] = {
+        "(on A X)", "(on B Y)", "(red B)", "(big Y)",
+        "(regionType R1 OnX)",
+        "(boundarySegment R1 (XMinYFewestFn B) (XMaxYFewestFn B))",
+        "(boundarySegment R1 (XMaxYFewestFn B) (XMaxYMostFn B))",
+        "(boundarySegment R1 (XMaxYMostFn B) (XMinYMostFn B))",
+        "(boundarySegment R1 (XMinYMostFn B) (XMinYFewestFn B))",
+        "(regionType R1Drawn OnX)",
+        "(boundarySegment R1Drawn (XMinYFewestFn A) (XMaxYFewestFn A))",
+        "(boundarySegment R1Drawn (XMaxYFewestFn A) (XMaxYMostFn A))",
+        "(boundarySegment R1Drawn (XMaxYMostFn A) (XMinYMostFn A))",
+        "(boundarySegment R1Drawn (XMinYMostFn A) (XMinYFewestFn A))",
+        NULL,
+    };
+    cdsr_library_entry_t e;
+    cdsr_case_t t;
+    ab_entry_and_target(facts, &e, &t);
+    const cdsr_library_region_t *teach[2];
+    assert_int_equal(cdsr_library_entry_teachings(&e, "OnX", teach, 2), 2);
+    cdsr_transfer_result_t *r = malloc(sizeof *r);
+    assert_int_equal(cdsr_transfer_from_base(&e, teach[0], &t, NULL, r), CDSR_TRANSFER_OK);
+    assert_int_equal(r->ncarried, 0);
+    assert_false(r->drawn);
+    assert_int_equal(cdsr_transfer_from_base(&e, teach[1], &t, NULL, r), CDSR_TRANSFER_OK);
+    assert_true(r->drawn);
+    assert_int_equal(r->ncarried, 4);
+    assert_non_null(strstr(r->how, "FALLBACK"));
+    assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 1.0, 1e-9);
+    for (int i = 0; i < r->polygon.n; i++) {
+        assert_true(r->polygon.v[i].x >= -2 - 1e-9 && r->polygon.v[i].x <= -1 + 1e-9);
+        assert_true(r->polygon.v[i].y >= 1 - 1e-9 && r->polygon.v[i].y <= 2 + 1e-9);
+    }
+    cdsr_transfer_options_t o;
+    cdsr_transfer_options_default(&o);
+    o.fallbacks = false;
+    assert_int_equal(cdsr_transfer_from_base(&e, teach[1], &t, &o, r), CDSR_TRANSFER_NO_MAPPING);
+    assert_non_null(strstr(r->message, "leave the OnX teaching R1Drawn unplaced"));
     free(r);
     cdsr_case_clear(&t);
     cdsr_library_entry_free(&e);
@@ -1166,6 +1227,7 @@ int main(void)
         cmocka_unit_test(test_cache_one_match_per_room),
         cmocka_unit_test(test_teachings_share_the_matches),
         cmocka_unit_test(test_region_the_shared_mappings_leave_out),
+        cmocka_unit_test(test_second_teaching_falls_back),
         cmocka_unit_test(test_cache_budget),
         cmocka_unit_test(test_sleeping_rooms_answer_the_same),
         cmocka_unit_test(test_type_guard),

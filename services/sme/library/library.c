@@ -226,6 +226,12 @@ const cdsr_library_region_t *cdsr_library_entry_region(const cdsr_library_entry_
 
 static int cmp_str(const void *a, const void *b) { return strcmp(*(const char *const *)a, *(const char *const *)b); }
 
+bool cdsr_library_region_drawn(const cdsr_library_region_t *r)
+{
+    size_t n = strlen(r->entity), k = strlen(CDSR_LIBRARY_DRAWN_SUFFIX);
+    return n > k && strcmp(r->entity + n - k, CDSR_LIBRARY_DRAWN_SUFFIX) == 0;
+}
+
 int cdsr_library_entry_teachings(const cdsr_library_entry_t *e, const char *type, const cdsr_library_region_t **out,
                                  int max)
 {

@@ -130,6 +130,14 @@ bool cdsr_library_same_room(const char *a, const char *b);
  * own region entity. The first teaching of type, NULL when the room has
  * none. */
 const cdsr_library_region_t *cdsr_library_entry_region(const cdsr_library_entry_t *e, const char *type);
+/* A teaching encoded from a person's drawing (encode.h): its region
+ * entity ends in CDSR_LIBRARY_DRAWN_SUFFIX, as `cdsr-library
+ * --with-annotations` and a teach by drawing name it ("CDSR1Drawn",
+ * "CDSROfficeRegionDrawn"). Such a teaching says how far people take the
+ * region; one written by hand says which things define it, and people draw
+ * more than that (transfer_combine.c). */
+#define CDSR_LIBRARY_DRAWN_SUFFIX "Drawn"
+bool cdsr_library_region_drawn(const cdsr_library_region_t *r);
 /* Every teaching of type, in the room's order (the first is
  * cdsr_library_entry_region's), into out (up to max). Returns how many
  * there are. */

@@ -16,6 +16,14 @@
 #define PENALTY_FAR 0.015
 #define PENALTY_DERIVED 0.003
 #define PENALTY_VERTEX 0.002
+/* An object that belongs to a perceived group (a row, a half of the rows,
+ * a block) shares its outer corners with the group: a drawing's corner
+ * there is the group's, which another room's group has wherever its
+ * members stand, while which desk stands at the corner is this room's
+ * accident. So a point on a member costs this much more than as good a
+ * point on its group (the least penalty: it decides between points about
+ * equally good). */
+#define PENALTY_MEMBER 0.001
 /* An entity touches the drawing when one of its anchors is this near it (m). */
 #define TOUCH_M 0.3
 /* Metres per unit of penalty when picking a drawn vertex's first anchor. */
@@ -42,6 +50,8 @@ typedef struct {
     cand_t *cand;
     int ncand;
     int entity_start;           /* the first candidate of the entity being added */
+    char (*members)[CDSR_CASE_NAME_MAX]; /* every group member of the case, sorted */
+    int nmembers;
     int evaluations;
 } ctx_t;
 
@@ -87,6 +97,27 @@ static int add_cand(ctx_t *x, const char *fn, const char *entity, cdsr_vec2_t p,
     return 0;
 }
 
+static int cmp_name(const void *a, const void *b) { return strcmp(a, b); }
+
+/* The case's group members (the M of every (groupMember G M)) into
+ * x->members, sorted: 0, or -1 out of memory. */
+static int collect_members(ctx_t *x)
+{
+    const cdsr_case_t *c = x->c;
+    x->members = malloc((size_t)(c->nfacts > 0 ? c->nfacts : 1) * sizeof *x->members);
+    if (!x->members)
+        return -1;
+    x->nmembers = 0;
+    for (int i = 0; i < c->nfacts; i++) {
+        char g[CDSR_CASE_NAME_MAX], m[CDSR_CASE_NAME_MAX];
+        if (strncmp(c->facts[i].text, "(groupMember ", 13) == 0 &&
+            sscanf(c->facts[i].text, "(groupMember %63s %63[^) ])", g, m) == 2)
+            memcpy(x->members[x->nmembers++], m, sizeof m);
+    }
+    qsort(x->members, (size_t)x->nmembers, sizeof x->members[0], cmp_name);
+    return 0;
+}
+
 /* One entity's candidates, its rows rows[0..nrows) of the anchor table. */
 static int entity_cands(ctx_t *x, const cdsr_encode_options_t *opt, const char *entity,
                         const cdsr_case_anchor_t *const *rows, int nrows)
@@ -108,6 +139,8 @@ static int entity_cands(ctx_t *x, const cdsr_encode_options_t *opt, const char *
     bool room = strcmp(entity, x->c->room) == 0;
     x->entity_start = x->ncand;
     double base = room ? PENALTY_ROOM : touches ? 0.0 : PENALTY_FAR;
+    if (x->nmembers > 0 && bsearch(entity, x->members, (size_t)x->nmembers, sizeof x->members[0], cmp_name))
+        base += PENALTY_MEMBER;
     for (int k = 0; k < CDSR_ANCHOR_NFUNCTIONS; k++)
         if (have[k] && add_cand(x, cdsr_anchor_name(k), entity, plain[k], base, room, false) != 0)
             return -1;
@@ -150,7 +183,7 @@ static int make_cands(ctx_t *x, const cdsr_encode_options_t *opt)
     /* By entity (stable enough: the table lists an entity's rows together,
      * and the order of candidates only breaks exact ties). */
     qsort(rows, (size_t)c->nanchors, sizeof *rows, cmp_rows);
-    int rc = 0;
+    int rc = collect_members(x);
     for (int i = 0; i < c->nanchors && rc == 0;) {
         int j = i;
         while (j < c->nanchors && strcmp(rows[j]->entity, rows[i]->entity) == 0)
@@ -159,6 +192,8 @@ static int make_cands(ctx_t *x, const cdsr_encode_options_t *opt)
         i = j;
     }
     free(rows);
+    free(x->members);
+    x->members = NULL;
     return rc;
 }
 

@@ -6,6 +6,7 @@
 
 #include "fact.h"
 #include "overlap.h"
+#include "services/sme/library/library.h"
 
 static void note(char *notes, size_t n, const char *type, const char *why)
 {
@@ -131,7 +132,7 @@ int cdsr_encode_world_add_teachings(cdsr_case_t *c, const cdsr_world_t *w, const
     else
         cdsr_encode_defaults(&o);
     if (!o.entity_suffix)
-        o.entity_suffix = "Drawn";
+        o.entity_suffix = CDSR_LIBRARY_DRAWN_SUFFIX;
     cdsr_case_t d;
     cdsr_case_init(&d);
     int k = 0;

@@ -219,6 +219,9 @@ typedef struct {
     bool foreign_guess;               /* a guess (ncarried or nascended > 0) whose region holds a type
                                          the taught one does not (cdsr_transfer_foreign_content): the
                                          choice takes it only when every answer is one */
+    bool drawn;                       /* the teaching was encoded from a drawing
+                                         (cdsr_library_region_drawn): the combination is as
+                                         large as such answers */
     char how[512];                    /* which substitutes and fallback the answer used ("" for none);
                                          cdsr_transfer_find's message ends with it */
     int combined;                     /* cdsr_transfer_find: how many bases' answers the polygon combines

@@ -11,10 +11,17 @@
  * far corner of the room (issue 15) does not inflate the answer with a
  * tail toward it. (The set covered by half the weight instead shrinks to
  * the few cells the guesses share when they are shifted against each
- * other.) The weights are the choice's votes, so both rules see the same
- * evidence. Only answers that overlap the chosen one vote: the choice,
- * with its content check, decides where the region is, and the others
- * only how it is shaped there; when most bases put a classroom's front at
+ * other.) When some answers come from teachings encoded from people's
+ * drawings (library.h, cdsr_library_region_drawn), the median is of
+ * theirs alone: a boundary written by hand names the things that define
+ * the region and hugs them (the evaluation's rooms, answered with their
+ * own hand-written regions, cover about 0.6 of what their annotators draw
+ * for Front Rows, Kitchen or Office), while a drawing says how far people
+ * take it; every answer still votes on where the region lies. The
+ * weights are the choice's votes, so both rules see the same evidence.
+ * Only answers that overlap the chosen one vote: the choice, with its
+ * content check, decides where the region is, and the others only how it
+ * is shaped there; when most bases put a classroom's front at
  * its back, as in classroom-islands24, the vote of all would follow them
  * (pipeline maps: Front p .61 -> .54 with every answer voting, .63 with
  * those that agree with the choice). */
@@ -27,6 +34,13 @@
 #include "overlap.h"
 #include "transfer_internal.h"
 #include "transfer_poly.h"
+
+/* The grid's box, outward to a whole number of these (m): the answers'
+ * vertices may differ in their last bits when the same room's entities
+ * are named or listed otherwise (SME sums scores, and so picks among equal
+ * mappings, in another order), and the outline's vertices, which the
+ * simplification compares, are the grid's. */
+#define GRID_SNAP_M 1e-6
 
 static int by_vote_descending(const void *a, const void *b)
 {
@@ -163,6 +177,8 @@ int cdsr_transfer_combine(const cdsr_transfer_result_t *const *r, int n, int cho
         free(idx);
         return -1;
     }
+    for (int k = 0; k < 4; k++)
+        box[k] = (k < 2 ? floor(box[k] / GRID_SNAP_M) : ceil(box[k] / GRID_SNAP_M)) * GRID_SNAP_M;
     cdsr_outline_grid_t g = {.x0 = box[0], .y0 = box[1]};
     g.cell = fmax(box[2] - box[0], box[3] - box[1]) / CDSR_TRANSFER_COMBINE_GRID;
     g.nx = (int)fmax(1, ceil((box[2] - box[0]) / g.cell - 1e-9));
@@ -189,7 +205,17 @@ int cdsr_transfer_combine(const cdsr_transfer_result_t *const *r, int n, int cho
         w[a] = cdsr_transfer_vote(r[idx[a]]->score, smax, opt);
         size[a] = add_votes(&g, &r[idx[a]]->polygon, w[a], vote);
     }
-    double typical = weighted_median(size, w, m);
+    /* Drawn answers first: when there are any, the size is theirs. */
+    int ndrawn = 0;
+    for (int a = 0; a < m; a++)
+        if (r[idx[a]]->drawn) {
+            int ks = size[ndrawn];
+            double kw = w[ndrawn];
+            size[ndrawn] = size[a], w[ndrawn] = w[a];
+            size[a] = ks, w[a] = kw;
+            ndrawn++;
+        }
+    double typical = weighted_median(size, w, ndrawn > 0 ? ndrawn : m);
     free(w);
     free(size);
     /* the level: the vote of the cell that makes the set as large as the

@@ -373,6 +373,7 @@ static void accept(const cdsr_library_entry_t *base, int variant, const cdsr_sme
 {
     snprintf(r->base_room, sizeof r->base_room, "%s", base->name);
     r->mapping_rank = rank;
+    r->drawn = cdsr_library_region_drawn(region);
     r->sme_score = cdsr_sme_mapping_score(m);
     int region_facts = 0; /* each region's regionType and boundarySegment facts */
     for (int k = 0; k < base->nregions; k++)
@@ -588,14 +589,17 @@ static int match_variant(const cdsr_library_entry_t *base, int variant, const cd
     if (place(base, variant, res, sbase, starget, target, opt, w, r))
         return CDSR_TRANSFER_OK;
     /* A type's second teaching (library.h) answers from the room's shared
-     * matches only: the first already has the must-map match and the
-     * fallback, each an SME run of its own, and a first query that paid
-     * for them twice took 3-7 times as long for the room's later types. */
+     * matches only: the first already has the must-map match, an SME run
+     * of its own, and a first query that paid for it twice took 3-7 times
+     * as long for the room's later types. Where the shared mappings leave
+     * its anchors unplaced it falls back on their best one (no SME run):
+     * most drawn teachings that answer at all answer so. */
     const cdsr_library_region_t *first = cdsr_library_entry_region(base, w->taught->type);
     if (first && strcmp(first->entity, w->taught->entity) != 0) {
         cdsr_transfer_note(r, "base %s: its mappings leave the %s teaching %s unplaced; ", base->name,
                            w->taught->type, w->taught->entity);
-        return CDSR_TRANSFER_NO_MAPPING;
+        return opt->fallbacks ? fall_back(base, variant, res, sbase, starget, target, opt, w, r)
+                              : CDSR_TRANSFER_NO_MAPPING;
     }
     cdsr_sme_result_t *own = NULL;
     int rc = 0;
