@@ -139,6 +139,12 @@ static void test_content(void **state)
     rect(&moved, 6, 3, 9, 7);
     assert_float_equal(cdsr_transfer_content_disagreement(&c, &taught, &c, &taught), 0, 1e-12);
     assert_float_equal(cdsr_transfer_content_disagreement(&c, &taught, &c, &moved), 5 / (2 * sqrt(200)), 1e-9);
+    /* the rooms read once and compared with each answer: the same */
+    cdsr_transfer_content_t *room = cdsr_transfer_content_new(&c);
+    assert_non_null(room);
+    assert_float_equal(cdsr_transfer_content_compare(room, &taught, room, &moved), 5 / (2 * sqrt(200)), 1e-9);
+    assert_float_equal(cdsr_transfer_content_compare(NULL, &taught, room, &moved), 0, 1e-12);
+    cdsr_transfer_content_free(room);
     moved.n = 2;
     assert_float_equal(cdsr_transfer_content_disagreement(&c, &taught, &c, &moved), 0, 1e-12);
     cdsr_case_clear(&c);

@@ -291,6 +291,15 @@ int cdsr_transfer_combine(const cdsr_transfer_result_t *const *r, int n, int cho
  * polygon is degenerate or out of memory. */
 double cdsr_transfer_content_disagreement(const cdsr_case_t *base, const cdsr_polygon_t *base_region,
                                           const cdsr_case_t *target, const cdsr_polygon_t *found);
+/* The same with each room's objects (their centroids and types) read once:
+ * a query compares every answer with its taught region, and reading the
+ * rooms for each was a fifth of a later question's time. A profile is made
+ * from a case (NULL out of memory) and owned by the caller. */
+typedef struct cdsr_transfer_content cdsr_transfer_content_t;
+cdsr_transfer_content_t *cdsr_transfer_content_new(const cdsr_case_t *c);
+void cdsr_transfer_content_free(cdsr_transfer_content_t *p);
+double cdsr_transfer_content_compare(const cdsr_transfer_content_t *base, const cdsr_polygon_t *base_region,
+                                     const cdsr_transfer_content_t *target, const cdsr_polygon_t *found);
 
 /* The status's name, "ok", "no-target-case", ... */
 const char *cdsr_transfer_status_name(int status);

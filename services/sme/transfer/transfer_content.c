@@ -27,7 +27,7 @@ typedef struct {
     bool room;        /* the room entity itself: never counted */
 } ent_t;
 
-typedef struct {
+typedef struct cdsr_transfer_content {
     int nents, ntypes;
     ent_t *ents;
     char types[MAX_TYPES][CDSR_CASE_NAME_MAX];
@@ -106,35 +106,56 @@ static void measure(const profile_t *p, const cdsr_polygon_t *poly, int t, doubl
     *dist = n ? best / p->diag : -1;
 }
 
-double cdsr_transfer_content_disagreement(const cdsr_case_t *base, const cdsr_polygon_t *base_region,
-                                          const cdsr_case_t *target, const cdsr_polygon_t *found)
+cdsr_transfer_content_t *cdsr_transfer_content_new(const cdsr_case_t *c)
 {
-    if (!base || !target || !base_region || !found || base_region->n < 3 || found->n < 3)
-        return 0;
-    profile_t b, t;
-    if (profile(base, &b) != 0)
-        return 0;
-    if (profile(target, &t) != 0) {
-        free(b.ents);
-        return 0;
+    profile_t *p = c ? malloc(sizeof *p) : NULL;
+    if (p && profile(c, p) != 0) {
+        free(p);
+        p = NULL;
     }
+    return p;
+}
+
+void cdsr_transfer_content_free(cdsr_transfer_content_t *p)
+{
+    if (!p)
+        return;
+    free(p->ents);
+    free(p);
+}
+
+double cdsr_transfer_content_compare(const cdsr_transfer_content_t *b, const cdsr_polygon_t *base_region,
+                                     const cdsr_transfer_content_t *t, const cdsr_polygon_t *found)
+{
+    if (!b || !t || !base_region || !found || base_region->n < 3 || found->n < 3)
+        return 0;
     double sum = 0;
     int n = 0;
-    for (int i = 0; i < b.ntypes; i++) {
+    for (int i = 0; i < b->ntypes; i++) {
         int j = 0;
-        while (j < t.ntypes && strcmp(b.types[i], t.types[j]) != 0)
+        while (j < t->ntypes && strcmp(b->types[i], t->types[j]) != 0)
             j++;
-        if (j == t.ntypes)
+        if (j == t->ntypes)
             continue;
         double bi, bd, ti, td;
-        measure(&b, base_region, i, &bi, &bd);
-        measure(&t, found, j, &ti, &td);
+        measure(b, base_region, i, &bi, &bd);
+        measure(t, found, j, &ti, &td);
         if (bi < 0 || ti < 0)
             continue;
         sum += fabs(bi - ti) + fabs(bd - td);
         n++;
     }
-    free(b.ents);
-    free(t.ents);
     return n ? sum / n : 0;
+}
+
+double cdsr_transfer_content_disagreement(const cdsr_case_t *base, const cdsr_polygon_t *base_region,
+                                          const cdsr_case_t *target, const cdsr_polygon_t *found)
+{
+    if (!base || !target || !base_region || !found || base_region->n < 3 || found->n < 3)
+        return 0;
+    cdsr_transfer_content_t *b = cdsr_transfer_content_new(base), *t = b ? cdsr_transfer_content_new(target) : NULL;
+    double d = cdsr_transfer_content_compare(b, base_region, t, found);
+    cdsr_transfer_content_free(b);
+    cdsr_transfer_content_free(t);
+    return d;
 }

@@ -91,6 +91,11 @@ typedef struct {
     bool started;     /* cdsr_transfer_plans_run began it */
     cdsr_transfer_cache_t *cache; /* where the matches made are kept (plan_finish) */
     long generation;
+    /* The region as taught in its base (taught_ok: it could be made) and
+     * the base's objects, read once for every variant's content check. */
+    cdsr_polygon_t taught;
+    bool taught_ok;
+    cdsr_transfer_content_t *content; /* owned; NULL out of memory (no check) */
 } cdsr_transfer_plan_t;
 
 /* Plans base's variants into p (r: the base's result, variant 0's): only

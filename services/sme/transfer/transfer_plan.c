@@ -14,22 +14,6 @@
 #include "services/sme/engine/sme.h"
 #include "transfer_cache.h"
 
-static double taught_content(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
-                             const cdsr_case_t *target, const cdsr_polygon_t *found, cdsr_transfer_segment_t *segs);
-
-/* The content disagreement of a transferred polygon with the region as
- * taught in its base (0 when the taught polygon cannot be made or out of
- * memory). */
-static double content_of(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
-                         const cdsr_case_t *target, const cdsr_polygon_t *found)
-{
-    /* ~18 KB: on the heap, not on a matching thread's stack */
-    cdsr_transfer_segment_t *segs = malloc(CDSR_TRANSFER_MAX_SEGMENTS * sizeof *segs);
-    double content = segs ? taught_content(base, region, target, found, segs) : 0;
-    free(segs);
-    return content;
-}
-
 /* The region as taught, in its base (segs: working storage): 0, or -1
  * when its anchors or polygon cannot be made. */
 static int taught_polygon(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
@@ -55,30 +39,17 @@ static int taught_polygon(const cdsr_library_entry_t *base, const cdsr_library_r
     return 0;
 }
 
-static double taught_content(const cdsr_library_entry_t *base, const cdsr_library_region_t *region,
-                             const cdsr_case_t *target, const cdsr_polygon_t *found, cdsr_transfer_segment_t *segs)
-{
-    cdsr_polygon_t p;
-    if (taught_polygon(base, region, segs, &p) != 0)
-        return 0;
-    return cdsr_transfer_content_disagreement(&base->room, &p, target, found);
-}
-
 /* Whether a guessed answer (a fallback's carried points, or an anchor on
  * a stand-in of the same kind) holds what the taught region does not
  * (cdsr_transfer_foreign_content): 1 (noted), 0 not or unknown. */
-static int foreign(const cdsr_library_entry_t *base, const cdsr_library_region_t *region, const cdsr_case_t *target,
-                   const cdsr_transfer_options_t *opt, cdsr_transfer_result_t *r)
+static int foreign(const cdsr_transfer_plan_t *p, const cdsr_case_t *target, const cdsr_transfer_options_t *opt,
+                   cdsr_transfer_result_t *r)
 {
-    cdsr_transfer_segment_t *segs = malloc(CDSR_TRANSFER_MAX_SEGMENTS * sizeof *segs);
-    cdsr_polygon_t *p = malloc(sizeof *p);
     char why[256] = "";
-    int bad = segs && p && taught_polygon(base, region, segs, p) == 0 &&
-              cdsr_transfer_foreign_content(&base->room, p, target, &r->polygon, opt->kinds, why, sizeof why);
-    free(segs);
-    free(p);
+    int bad = p->taught_ok && cdsr_transfer_foreign_content(&p->base->room, &p->taught, target, &r->polygon,
+                                                            opt->kinds, why, sizeof why);
     if (bad)
-        cdsr_transfer_note(r, "base %s: %s; ", base->name, why);
+        cdsr_transfer_note(r, "base %s: %s; ", p->base->name, why);
     return bad;
 }
 
@@ -102,6 +73,11 @@ void cdsr_transfer_plan_base(cdsr_transfer_plan_t *p, const cdsr_library_entry_t
     p->started = false;
     p->cache = cache;
     p->generation = generation;
+    /* ~18 KB of segments: on the heap, not on a matching thread's stack */
+    cdsr_transfer_segment_t *segs = malloc(CDSR_TRANSFER_MAX_SEGMENTS * sizeof *segs);
+    p->taught_ok = segs && taught_polygon(base, region, segs, &p->taught) == 0;
+    free(segs);
+    p->content = p->taught_ok ? cdsr_transfer_content_new(&base->room) : NULL;
     if (tprof && cdsr_orient_case_has_directions(&base->room)) {
         double pre[CDSR_ORIENT_NVARIANTS];
         int ntry = opt->orient_tries < 1                       ? 1
@@ -153,10 +129,12 @@ void cdsr_transfer_plan_free(cdsr_transfer_plan_t *p)
     p->ntry = 0;
     free(p->trials);
     p->trials = NULL;
+    cdsr_transfer_content_free(p->content);
+    p->content = NULL;
 }
 
 static void run_variant(cdsr_transfer_plan_t *p, int i, const cdsr_case_t *target, const cdsr_sme_case_t *starget,
-                        const cdsr_transfer_options_t *opt)
+                        const cdsr_transfer_content_t *tcontent, const cdsr_transfer_options_t *opt)
 {
     cdsr_transfer_result_t *into = p->into[i];
     int s = cdsr_transfer_variant_run(p->base, p->region, p->order[i], target, starget, &p->cases[i], opt, into);
@@ -166,9 +144,11 @@ static void run_variant(cdsr_transfer_plan_t *p, int i, const cdsr_case_t *targe
      * the bedroom) loses to every answer that is not such a guess, and
      * still answers when nothing else does. */
     if (s == CDSR_TRANSFER_OK && (into->ncarried > 0 || into->nascended > 0))
-        into->foreign_guess = foreign(p->base, p->region, target, opt, into);
+        into->foreign_guess = foreign(p, target, opt, into);
+    /* how far what it holds differs from the region as taught (0 when that
+     * cannot be made or out of memory) */
     if (s == CDSR_TRANSFER_OK)
-        into->content = content_of(p->base, p->region, target, &into->polygon);
+        into->content = cdsr_transfer_content_compare(p->content, &p->taught, tcontent, &into->polygon);
     p->st[i] = s;
 }
 
@@ -229,6 +209,7 @@ typedef struct {
     int nplans;
     const cdsr_case_t *target;
     const cdsr_sme_case_t *starget;
+    const cdsr_transfer_content_t *tcontent; /* the target's objects, read once */
     const cdsr_transfer_options_t *opt;
     int64_t t0;
     int p, slot;
@@ -268,7 +249,7 @@ static void *queue_worker(void *arg)
     queue_t *q = arg;
     int p, i;
     while (claim(q, &p, &i))
-        run_variant(&q->plans[p], i, q->target, q->starget, q->opt);
+        run_variant(&q->plans[p], i, q->target, q->starget, q->tcontent, q->opt);
     return NULL;
 }
 
@@ -282,8 +263,9 @@ void cdsr_transfer_plans_run(cdsr_transfer_plan_t *plans, const int *order, int 
                              const cdsr_sme_case_t *starget, const cdsr_transfer_options_t *opt, int64_t t0,
                              bool *timed_out)
 {
+    cdsr_transfer_content_t *tcontent = cdsr_transfer_content_new(target);
     queue_t q = {.plans = plans, .order = order, .nplans = nplans, .target = target,
-                 .starget = starget, .opt = opt, .t0 = t0};
+                 .starget = starget, .tcontent = tcontent, .opt = opt, .t0 = t0};
     int ntasks = 0;
     for (int i = 0; i < nplans; i++)
         ntasks += plans[i].ntry;
@@ -297,6 +279,7 @@ void cdsr_transfer_plans_run(cdsr_transfer_plan_t *plans, const int *order, int 
     for (int k = 0; k < nth; k++)
         pthread_join(th[k], NULL);
     pthread_mutex_destroy(&q.lock);
+    cdsr_transfer_content_free(tcontent);
     *timed_out = q.stopped;
 }
 
