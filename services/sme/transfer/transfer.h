@@ -292,9 +292,10 @@ int cdsr_transfer_combine(const cdsr_transfer_result_t *const *r, int n, int cho
 double cdsr_transfer_content_disagreement(const cdsr_case_t *base, const cdsr_polygon_t *base_region,
                                           const cdsr_case_t *target, const cdsr_polygon_t *found);
 /* The same with each room's objects (their centroids and types) read once:
- * a query compares every answer with its taught region, and reading the
- * rooms for each was a fifth of a later question's time. A profile is made
- * from a case (NULL out of memory) and owned by the caller. */
+ * a query compares every answer with its taught region, and reading both
+ * rooms for each answer took 5.5% of cdsr-bench-transfer's CPU (perf; 1.2%
+ * read once). A profile is made from a case (NULL out of memory) and owned
+ * by the caller; cdsr_transfer_content_compare gives 0 when either is NULL. */
 typedef struct cdsr_transfer_content cdsr_transfer_content_t;
 cdsr_transfer_content_t *cdsr_transfer_content_new(const cdsr_case_t *c);
 void cdsr_transfer_content_free(cdsr_transfer_content_t *p);
