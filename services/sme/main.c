@@ -262,13 +262,21 @@ static void teach_drawing(state_t *s, const cdsr_region_teach_t *t, const cdsr_c
         /* named as a drawing's teaching (library.h): the combination sizes its answers by such */
         snprintf(entity, sizeof entity, "CDSR%s%s", t->region_type, CDSR_LIBRARY_DRAWN_SUFFIX);
         snprintf(facts[0], sizeof facts[0], "(regionType %s %s)", entity, t->region_type);
-        int n = cdsr_encode_facts(&enc, entity, facts + 1);
+        /* the entity is a name of the library's (at most CDSR_LIBRARY_NAME_MAX - 1) */
+        bool named = strlen(entity) < CDSR_LIBRARY_NAME_MAX;
+        int n = named ? cdsr_encode_facts(&enc, entity, facts + 1) : 0;
         for (int i = 0; i <= n; i++)
             fp[i] = facts[i];
         int rc = n > 0 ? cdsr_library_teach(&s->lib, t->room_name, room, t->region_type, fp, n + 1, lmsg,
                                             sizeof lmsg)
                        : CDSR_LIBRARY_EBAD;
-        if (n <= 0)
+        if (!named)
+            snprintf(lmsg, sizeof lmsg,
+                     "region_type '%s' is %zu characters: a drawn teaching is named CDSR<type>%s, at most %d "
+                     "characters, so the type may have %zu",
+                     t->region_type, strlen(t->region_type), CDSR_LIBRARY_DRAWN_SUFFIX, CDSR_LIBRARY_NAME_MAX - 1,
+                     CDSR_LIBRARY_NAME_MAX - 1 - strlen("CDSR" CDSR_LIBRARY_DRAWN_SUFFIX));
+        else if (n <= 0)
             snprintf(lmsg, sizeof lmsg, "an encoded boundary segment is over %d characters", CDSR_CASE_FACT_MAX - 1);
         r->status = rc == CDSR_LIBRARY_OK ? CDSR_TRANSFER_OK
                     : rc == CDSR_LIBRARY_EIO  ? CDSR_TRANSFER_INTERNAL_ERROR

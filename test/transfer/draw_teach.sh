@@ -43,6 +43,14 @@ check "a drawing no encoding reproduces is refused (exit 5, not-encodable, best 
   test "$rc" = 5 -a -n "$(echo "$out" | grep 'not-encodable.*IoU 0\.')"
 check "the refused region is not in the library" test -z "$(grep EmptyRegion "$lib/office.case")"
 
+# A region type too long for its drawn teaching's name (CDSR<type>Drawn, at
+# most 63 characters): refused, the message says the limit (54).
+long=$(printf 'R%.0s' $(seq 56))Region
+out=$(teach "$long" --polygon '1.52,2.49 4.5,2.5 4.49,3.6 4.5,4.52 1.5,4.5' 2>&1); rc=$?
+check "a region type of 62 characters is refused for its drawn name (exit 1, the limit said)" \
+  test "$rc" = 1 -a -n "$(echo "$out" | grep 'bad-request: region_type .* is 62 characters.*may have 54')"
+check "nothing of it is in the library" test -z "$(grep "$long" "$lib/office.case")"
+
 out=$(teach OfficeRegion --polygon '1,2 3' 2>&1); rc=$?
 check "a malformed polygon is bad usage (exit 2)" test "$rc" = 2
 
