@@ -149,6 +149,34 @@ static void test_as_large_as_the_drawings(void **state)
     free(r);
 }
 
+/* Drawn answers say their size twice: [0,2], [0,2] and [0,4] x [0,2]
+ * (4, 4, 8 m2: the median 4, answered [0,2]); people drew each 8 m2 in
+ * its base, scaled to this room (drawn_area), and the pooled median 8
+ * answers [0,4], where the cells [2,4] have the most votes after [0,2]. */
+static void test_as_large_as_drawn_in_the_bases(void **state)
+{
+    (void)state;
+    cdsr_transfer_result_t *r = malloc(3 * sizeof *r);
+    ok_result(&r[0], 1, 0, 2);
+    ok_result(&r[1], 1, 0, 2);
+    ok_result(&r[2], 1, 0, 4);
+    for (int k = 0; k < 3; k++)
+        r[k].drawn = true;
+    const cdsr_transfer_result_t *p[3] = {&r[0], &r[1], &r[2]};
+    cdsr_polygon_t out;
+    double cell = 4.0 / CDSR_TRANSFER_COMBINE_GRID, b[4];
+    assert_int_equal(cdsr_transfer_combine(p, 3, -1, NULL, NULL, &out), 3);
+    box_of(&out, b);
+    assert_true(fabs(b[0]) <= cell && fabs(b[2] - 2) <= cell);
+    for (int k = 0; k < 3; k++)
+        r[k].drawn_area = 8;
+    assert_int_equal(cdsr_transfer_combine(p, 3, -1, NULL, NULL, &out), 3);
+    box_of(&out, b);
+    assert_true(fabs(b[0]) <= cell && fabs(b[2] - 4) <= cell);
+    assert_true(fabs(cdsr_polygon_signed_area(&out) - 8) <= 2 * 2 * cell);
+    free(r);
+}
+
 /* Two answers have no majority; failures and, while a plain answer
  * exists, foreign guesses take no part. */
 static void test_who_takes_part(void **state)
@@ -183,6 +211,7 @@ int main(void)
         cmocka_unit_test(test_weighted),
         cmocka_unit_test(test_agrees_with_the_choice),
         cmocka_unit_test(test_as_large_as_the_drawings),
+        cmocka_unit_test(test_as_large_as_drawn_in_the_bases),
         cmocka_unit_test(test_who_takes_part),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -881,8 +881,9 @@ static void test_region_the_shared_mappings_leave_out(void **state)
  * best mapping pairs B with P and leaves A out (as above). The second
  * teaching then falls back on that mapping, without a match of its own:
  * A's four anchor points carried through the mapped B (re-anchored on it),
- * A's unit box moved as B moved to P, by (-2, +1): [-2,-1] x [1,2]. With
- * the fallback off it does not answer. */
+ * A's unit box moved as B moved to P, by (-2, +1): [-2,-1] x [1,2], and
+ * its size as drawn is scaled by the rooms' areas. With the fallback off
+ * it does not answer. */
 static void test_second_teaching_falls_back(void **state)
 {
     (void)state;
@@ -918,6 +919,17 @@ static void test_second_teaching_falls_back(void **state)
         assert_true(r->polygon.v[i].x >= -2 - 1e-9 && r->polygon.v[i].x <= -1 + 1e-9);
         assert_true(r->polygon.v[i].y >= 1 - 1e-9 && r->polygon.v[i].y <= 2 + 1e-9);
     }
+    assert_float_equal(r->drawn_area, 0, 0); /* no rooms to scale by */
+    /* The drawn teaching, A's unit box, in a base room of 5 x 2 m; the
+     * target's room is 10 x 7: people would draw it 1 * 70 / 10 m2 there. */
+    cdsr_polygon_t broom = {4, {{0, 0}, {5, 0}, {5, 2}, {0, 2}}}, troom = {4, {{-3, 0}, {7, 0}, {7, 7}, {-3, 7}}};
+    e.room.room_polygon = broom;
+    t.room_polygon = troom;
+    assert_int_equal(cdsr_transfer_from_base(&e, teach[1], &t, NULL, r), CDSR_TRANSFER_OK);
+    assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 1.0, 1e-9);
+    assert_float_equal(r->drawn_area, 7.0, 1e-9);
+    assert_int_equal(cdsr_transfer_from_base(&e, teach[0], &t, NULL, r), CDSR_TRANSFER_OK);
+    assert_float_equal(r->drawn_area, 0, 0); /* taught by hand */
     cdsr_transfer_options_t o;
     cdsr_transfer_options_default(&o);
     o.fallbacks = false;

@@ -504,7 +504,8 @@ int cdsr_transfer_find(const cdsr_library_t *lib, const cdsr_case_t *target, con
             out->polygon = combined;
             out->combined = ncombined;
             cdsr_transfer_note(out, "; the answers of %d %s combined (the area most of them cover, as large as "
-                                    "their median answer, of those taught from a drawing when there are)",
+                                    "their median answer, of those taught from a drawing, and as drawn in "
+                                    "their bases, when there are)",
                                ncombined, tried > bases_tried ? "teachings" : "bases");
         }
         char taught_twice[64] = "";

@@ -222,6 +222,9 @@ typedef struct {
     bool drawn;                       /* the teaching was encoded from a drawing
                                          (cdsr_library_region_drawn): the combination is as
                                          large as such answers */
+    double drawn_area;                /* a drawn teaching's area in its base (clipped to that room)
+                                         times this room's area over the base's, m2; 0 unknown or
+                                         not drawn: the combination's second guess at the size */
     char how[512];                    /* which substitutes and fallback the answer used ("" for none);
                                          cdsr_transfer_find's message ends with it */
     int combined;                     /* cdsr_transfer_find: how many bases' answers the polygon combines
@@ -271,7 +274,8 @@ int cdsr_transfer_choose(const cdsr_transfer_result_t *const *r, int n, const cd
  * each weighted as its vote is there ((score / the best)^consensus_power);
  * the answer is the points covered by the most weight, as many as the
  * weighted median answer covers (a Vorob'ev expectation of a random set,
- * with a robust size; transfer_combine.c says why). Made on a raster of
+ * with a robust size; of the drawn answers and their drawn_area when any
+ * answer is drawn; transfer_combine.c says why). Made on a raster of
  * CDSR_TRANSFER_COMBINE_GRID cells along the longer side of the voters'
  * bounding box, outlined as one simple polygon (lib/outline.h: the
  * heaviest connected piece, holes filled), then clipped to room as every

@@ -17,7 +17,15 @@
  * the region and hugs them (the evaluation's rooms, answered with their
  * own hand-written regions, cover about 0.6 of what their annotators draw
  * for Front Rows, Kitchen or Office), while a drawing says how far people
- * take it; every answer still votes on where the region lies. The
+ * take it; every answer still votes on where the region lies. Each drawn
+ * answer gives two sizes to that median: the area its polygon covers
+ * here, and the area people drew in its base scaled by the rooms' areas
+ * (cdsr_transfer_result_t.drawn_area). The first a wrong correspondence
+ * squeezes (a bed's margin anchored on a nightstand that maps to the
+ * wrong corner: drawn answers covered 0.63 of the drawn area for
+ * Sleeping, 0.68 for Kitchen), the second knows nothing of the room's
+ * furniture; the median of both was nearer the drawings for most region
+ * types (README, "Sized by the drawings"). The
  * weights are the choice's votes, so both rules see the same evidence.
  * Only answers that overlap the chosen one vote: the choice, with its
  * content check, decides where the region is, and the others only how it
@@ -191,8 +199,9 @@ int cdsr_transfer_combine(const cdsr_transfer_result_t *const *r, int n, int cho
         free(sorted);
         return -1;
     }
-    double *w = malloc((size_t)m * sizeof *w);
-    int *size = malloc((size_t)m * sizeof *size);
+    /* each answer's size, then the drawn ones' sizes and second guesses */
+    double *w = malloc(3 * (size_t)m * sizeof *w);
+    int *size = malloc(3 * (size_t)m * sizeof *size);
     if (!w || !size) {
         free(idx);
         free(vote);
@@ -205,17 +214,21 @@ int cdsr_transfer_combine(const cdsr_transfer_result_t *const *r, int n, int cho
         w[a] = cdsr_transfer_vote(r[idx[a]]->score, smax, opt);
         size[a] = add_votes(&g, &r[idx[a]]->polygon, w[a], vote);
     }
-    /* Drawn answers first: when there are any, the size is theirs. */
-    int ndrawn = 0;
-    for (int a = 0; a < m; a++)
-        if (r[idx[a]]->drawn) {
-            int ks = size[ndrawn];
-            double kw = w[ndrawn];
-            size[ndrawn] = size[a], w[ndrawn] = w[a];
-            size[a] = ks, w[a] = kw;
-            ndrawn++;
-        }
-    double typical = weighted_median(size, w, ndrawn > 0 ? ndrawn : m);
+    /* When some answers are drawn, the size is theirs, each saying it
+     * twice: the area its polygon covers here, and the area people drew in
+     * its base scaled to this room (drawn_area), which a wrong
+     * correspondence stretching or squeezing the polygon does not move. */
+    int *dsize = size + m, nd = 0;
+    double *dw = w + m;
+    for (int a = 0; a < m; a++) {
+        const cdsr_transfer_result_t *x = r[idx[a]];
+        if (!x->drawn)
+            continue;
+        dsize[nd] = size[a], dw[nd++] = w[a];
+        if (x->drawn_area > 0)
+            dsize[nd] = (int)fmin((double)ncells, ceil(x->drawn_area / (g.cell * g.cell))), dw[nd++] = w[a];
+    }
+    double typical = nd > 0 ? weighted_median(dsize, dw, nd) : weighted_median(size, w, m);
     free(w);
     free(size);
     /* the level: the vote of the cell that makes the set as large as the

@@ -78,6 +78,11 @@ void cdsr_transfer_plan_base(cdsr_transfer_plan_t *p, const cdsr_library_entry_t
     p->taught_ok = segs && taught_polygon(base, region, segs, &p->taught) == 0;
     free(segs);
     p->content = p->taught_ok ? cdsr_transfer_content_new(&base->room) : NULL;
+    p->taught_area = 0;
+    cdsr_polygon_t clipped;
+    if (p->taught_ok && cdsr_library_region_drawn(region) && base->room.room_polygon.n >= 3 &&
+        cdsr_transfer_clip(&p->taught, &base->room.room_polygon, &clipped) >= 1)
+        p->taught_area = cdsr_polygon_area(&clipped);
     if (tprof && cdsr_orient_case_has_directions(&base->room)) {
         double pre[CDSR_ORIENT_NVARIANTS];
         int ntry = opt->orient_tries < 1                       ? 1
@@ -149,6 +154,13 @@ static void run_variant(cdsr_transfer_plan_t *p, int i, const cdsr_case_t *targe
      * cannot be made or out of memory) */
     if (s == CDSR_TRANSFER_OK)
         into->content = cdsr_transfer_content_compare(p->content, &p->taught, tcontent, &into->polygon);
+    /* How large people drew it in the base, scaled by how much larger this
+     * room is: a guess at the size that a wrong correspondence, which
+     * stretches or squeezes the carried polygon, does not distort. */
+    double base_room = cdsr_polygon_area(&p->base->room.room_polygon);
+    double target_room = cdsr_polygon_area(&target->room_polygon);
+    if (s == CDSR_TRANSFER_OK && into->drawn && p->taught_area > 0 && base_room > 0 && target_room > 0)
+        into->drawn_area = p->taught_area * target_room / base_room;
     p->st[i] = s;
 }
 

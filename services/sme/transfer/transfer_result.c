@@ -63,6 +63,7 @@ void cdsr_transfer_result_init(cdsr_transfer_result_t *r, const char *type)
     r->nascended = r->ncarried = 0;
     r->foreign_guess = false;
     r->drawn = false;
+    r->drawn_area = 0;
     r->how[0] = '\0';
     r->combined = 0;
 }
