@@ -1,6 +1,6 @@
 /* cdsr_transfer_combine on hand-made transfers: the Vorob'ev expectation
  * of shifted answers, the weights, the drawn teachings' size, who takes
- * part. */
+ * part, the blurred votes. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -21,6 +21,16 @@ static void ok_result(cdsr_transfer_result_t *r, double score, double x0, double
     r->polygon.v[1] = (cdsr_vec2_t){x1, 0};
     r->polygon.v[2] = (cdsr_vec2_t){x1, 2};
     r->polygon.v[3] = (cdsr_vec2_t){x0, 2};
+}
+
+/* The raster's rules on their own, without the blur of the votes (the
+ * last test has it): exact edges, to within a cell. */
+static const cdsr_transfer_options_t *unblurred(void)
+{
+    static cdsr_transfer_options_t o;
+    cdsr_transfer_options_default(&o);
+    o.combine_blur_m = 0;
+    return &o;
 }
 
 static void box_of(const cdsr_polygon_t *p, double b[4])
@@ -46,7 +56,7 @@ static void test_shifted_answers(void **state)
     ok_result(&r[2], 1, 2, 6);
     const cdsr_transfer_result_t *p[3] = {&r[0], &r[1], &r[2]};
     cdsr_polygon_t out;
-    assert_int_equal(cdsr_transfer_combine(p, 3, -1, NULL, NULL, &out), 3);
+    assert_int_equal(cdsr_transfer_combine(p, 3, -1, unblurred(), NULL, &out), 3);
     double cell = 6.0 / CDSR_TRANSFER_COMBINE_GRID, b[4];
     box_of(&out, b);
     assert_true(fabs(b[0] - 1) <= cell && fabs(b[2] - 5) <= cell);
@@ -68,7 +78,7 @@ static void test_as_large_as_the_answers(void **state)
     ok_result(&r[2], 1, 3, 5);
     const cdsr_transfer_result_t *p[3] = {&r[0], &r[1], &r[2]};
     cdsr_polygon_t out;
-    assert_int_equal(cdsr_transfer_combine(p, 3, -1, NULL, NULL, &out), 3);
+    assert_int_equal(cdsr_transfer_combine(p, 3, -1, unblurred(), NULL, &out), 3);
     double cell = 5.0 / CDSR_TRANSFER_COMBINE_GRID;
     assert_true(fabs(cdsr_polygon_signed_area(&out) - 10) <= 2 * 2 * cell);
     free(r);
@@ -86,7 +96,7 @@ static void test_weighted(void **state)
     ok_result(&r[2], 1, 0, 4);
     const cdsr_transfer_result_t *p[3] = {&r[0], &r[1], &r[2]};
     cdsr_polygon_t out;
-    assert_int_equal(cdsr_transfer_combine(p, 3, -1, NULL, NULL, &out), 3);
+    assert_int_equal(cdsr_transfer_combine(p, 3, -1, unblurred(), NULL, &out), 3);
     double cell = 10.0 / CDSR_TRANSFER_COMBINE_GRID, b[4];
     box_of(&out, b);
     assert_true(b[2] <= 4 + cell);
@@ -111,11 +121,11 @@ static void test_agrees_with_the_choice(void **state)
     ok_result(&r[5], 0.5, 21, 25);
     const cdsr_transfer_result_t *p[6] = {&r[0], &r[1], &r[2], &r[3], &r[4], &r[5]};
     cdsr_polygon_t out;
-    assert_int_equal(cdsr_transfer_combine(p, 6, 4, NULL, NULL, &out), 3);
+    assert_int_equal(cdsr_transfer_combine(p, 6, 4, unblurred(), NULL, &out), 3);
     double cell = 25.0 / CDSR_TRANSFER_COMBINE_GRID, b[4];
     box_of(&out, b);
     assert_true(fabs(b[0] - 20) <= cell && fabs(b[2] - 24) <= cell);
-    assert_int_equal(cdsr_transfer_combine(p, 6, -1, NULL, NULL, &out), 6); /* all vote: the left three win */
+    assert_int_equal(cdsr_transfer_combine(p, 6, -1, unblurred(), NULL, &out), 6); /* all vote: the left three win */
     box_of(&out, b);
     assert_true(b[2] < 10);
     free(r);
@@ -137,12 +147,12 @@ static void test_as_large_as_the_drawings(void **state)
     const cdsr_transfer_result_t *p[5] = {&r[0], &r[1], &r[2], &r[3], &r[4]};
     cdsr_polygon_t out;
     double cell = 4.0 / CDSR_TRANSFER_COMBINE_GRID, b[4];
-    assert_int_equal(cdsr_transfer_combine(p, 5, -1, NULL, NULL, &out), 5);
+    assert_int_equal(cdsr_transfer_combine(p, 5, -1, unblurred(), NULL, &out), 5);
     box_of(&out, b);
     assert_true(fabs(b[0]) <= cell && fabs(b[2] - 4) <= cell);
     assert_true(fabs(cdsr_polygon_signed_area(&out) - 8) <= 2 * 2 * cell);
     r[3].drawn = r[4].drawn = false;
-    assert_int_equal(cdsr_transfer_combine(p, 5, -1, NULL, NULL, &out), 5);
+    assert_int_equal(cdsr_transfer_combine(p, 5, -1, unblurred(), NULL, &out), 5);
     box_of(&out, b);
     assert_true(fabs(b[2] - 2) <= cell);
     assert_true(fabs(cdsr_polygon_signed_area(&out) - 4) <= 2 * 2 * cell);
@@ -165,12 +175,12 @@ static void test_as_large_as_drawn_in_the_bases(void **state)
     const cdsr_transfer_result_t *p[3] = {&r[0], &r[1], &r[2]};
     cdsr_polygon_t out;
     double cell = 4.0 / CDSR_TRANSFER_COMBINE_GRID, b[4];
-    assert_int_equal(cdsr_transfer_combine(p, 3, -1, NULL, NULL, &out), 3);
+    assert_int_equal(cdsr_transfer_combine(p, 3, -1, unblurred(), NULL, &out), 3);
     box_of(&out, b);
     assert_true(fabs(b[0]) <= cell && fabs(b[2] - 2) <= cell);
     for (int k = 0; k < 3; k++)
         r[k].drawn_area = 8;
-    assert_int_equal(cdsr_transfer_combine(p, 3, -1, NULL, NULL, &out), 3);
+    assert_int_equal(cdsr_transfer_combine(p, 3, -1, unblurred(), NULL, &out), 3);
     box_of(&out, b);
     assert_true(fabs(b[0]) <= cell && fabs(b[2] - 4) <= cell);
     assert_true(fabs(cdsr_polygon_signed_area(&out) - 8) <= 2 * 2 * cell);
@@ -190,16 +200,61 @@ static void test_who_takes_part(void **state)
     ok_result(&r[4], 1, 40, 50);
     const cdsr_transfer_result_t *p[5] = {&r[0], &r[1], &r[2], &r[3], &r[4]};
     cdsr_polygon_t out;
-    assert_int_equal(cdsr_transfer_combine(p, 2, -1, NULL, NULL, &out), -1);
+    assert_int_equal(cdsr_transfer_combine(p, 2, -1, unblurred(), NULL, &out), -1);
     assert_int_equal(out.n, 0);
     r[3].status = CDSR_TRANSFER_NO_MAPPING;
     r[4].foreign_guess = true;
-    assert_int_equal(cdsr_transfer_combine(p, 5, -1, NULL, NULL, &out), 3);
+    assert_int_equal(cdsr_transfer_combine(p, 5, -1, unblurred(), NULL, &out), 3);
     double b[4];
     box_of(&out, b);
     assert_true(b[2] < 6);
     r[0].foreign_guess = r[1].foreign_guess = r[2].foreign_guess = true; /* only guesses: all take part */
-    assert_int_equal(cdsr_transfer_combine(p, 5, -1, NULL, NULL, &out), 4);
+    assert_int_equal(cdsr_transfer_combine(p, 5, -1, unblurred(), NULL, &out), 4);
+    free(r);
+}
+
+/* Four answers on the square [0,2] x [0,2], three of them with a spike
+ * [2,4] x [0.95,1.05] (4.2 m2). The median size, 4.2 m2, is the square and
+ * the 0.2 m2 of the spike, whose cells three of the four votes cover, as
+ * the raster alone takes it. Blurred by 0.2 m, how far people's
+ * boundaries differ, a spike a tenth of a metre wide keeps under a
+ * fifth of its votes, less than the square's keep a few centimetres
+ * outside its edge: the answer is the square, grown by a few
+ * centimetres all round, with no spike, and its corners rounded off. */
+static void test_blurred_votes(void **state)
+{
+    (void)state;
+    cdsr_transfer_result_t *r = malloc(4 * sizeof *r);
+    for (int k = 0; k < 4; k++) {
+        ok_result(&r[k], 1, 0, 2);
+        if (k > 0) {
+            cdsr_polygon_t *q = &r[k].polygon;
+            q->n = 8;
+            q->v[0] = (cdsr_vec2_t){0, 0};
+            q->v[1] = (cdsr_vec2_t){2, 0};
+            q->v[2] = (cdsr_vec2_t){2, 0.95};
+            q->v[3] = (cdsr_vec2_t){4, 0.95};
+            q->v[4] = (cdsr_vec2_t){4, 1.05};
+            q->v[5] = (cdsr_vec2_t){2, 1.05};
+            q->v[6] = (cdsr_vec2_t){2, 2};
+            q->v[7] = (cdsr_vec2_t){0, 2};
+        }
+    }
+    const cdsr_transfer_result_t *p[4] = {&r[0], &r[1], &r[2], &r[3]};
+    cdsr_polygon_t out;
+    double cell = 4.0 / CDSR_TRANSFER_COMBINE_GRID, b[4];
+    assert_int_equal(cdsr_transfer_combine(p, 4, -1, unblurred(), NULL, &out), 4);
+    box_of(&out, b);
+    assert_true(fabs(b[2] - 4) <= cell); /* the spike, as three votes say */
+    assert_true(fabs(cdsr_polygon_signed_area(&out) - 4.2) <= 0.2);
+    assert_int_equal(cdsr_transfer_combine(p, 4, -1, NULL, NULL, &out), 4); /* the defaults: blurred */
+    box_of(&out, b);
+    assert_true(b[2] < 2.25);                                 /* no spike */
+    assert_true(b[0] > -0.15 && b[1] > -0.15 && b[3] < 2.15); /* the square, a little grown */
+    assert_true(fabs(cdsr_polygon_signed_area(&out) - 4.2) <= 0.2);
+    assert_true(cdsr_polygon_contains(&out, (cdsr_vec2_t){1, 1}));
+    assert_true(cdsr_polygon_contains(&out, (cdsr_vec2_t){-0.02, 1}));  /* past the edge's middle */
+    assert_false(cdsr_polygon_contains(&out, (cdsr_vec2_t){0.01, 0.01})); /* the corner cut */
     free(r);
 }
 
@@ -213,6 +268,7 @@ int main(void)
         cmocka_unit_test(test_as_large_as_the_drawings),
         cmocka_unit_test(test_as_large_as_drawn_in_the_bases),
         cmocka_unit_test(test_who_takes_part),
+        cmocka_unit_test(test_blurred_votes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

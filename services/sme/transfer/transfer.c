@@ -62,6 +62,7 @@ void cdsr_transfer_options_default(cdsr_transfer_options_t *o)
     o->fallbacks = true;
     o->fallback_cost = 0.5;
     o->combine = true;
+    o->combine_blur_m = CDSR_TRANSFER_COMBINE_BLUR_M;
 }
 
 const char *cdsr_transfer_status_name(int status)

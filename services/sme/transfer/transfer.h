@@ -185,6 +185,10 @@ typedef struct {
                                          (cdsr_transfer_combine) when three or more answered, the
                                          chosen base's otherwise; true (beyond the paper: the
                                          evaluation's combined column against its chosen one) */
+    double combine_blur_m;            /* the combination's votes are blurred by a Gaussian of this
+                                         standard deviation (m) before its level is taken: how far
+                                         people's boundaries of one region differ
+                                         (transfer_combine.c); 0 = none; CDSR_TRANSFER_COMBINE_BLUR_M */
 } cdsr_transfer_options_t;
 
 void cdsr_transfer_options_default(cdsr_transfer_options_t *o);
@@ -277,13 +281,15 @@ int cdsr_transfer_choose(const cdsr_transfer_result_t *const *r, int n, const cd
  * with a robust size; of the drawn answers and their drawn_area when any
  * answer is drawn; transfer_combine.c says why). Made on a raster of
  * CDSR_TRANSFER_COMBINE_GRID cells along the longer side of the voters'
- * bounding box, outlined as one simple polygon (lib/outline.h: the
+ * bounding box (padded for the votes blurred by opt->combine_blur_m),
+ * outlined as one simple polygon (lib/outline.h: the
  * heaviest connected piece, holes filled), then clipped to room as every
  * answer is (NULL or fewer than 3 vertices: not clipped). Returns how many
  * answers were combined (into out, counter-clockwise), or -1 with out
  * empty when fewer than three vote (two that disagree have no majority),
  * the clip leaves nothing, or out of memory. */
 #define CDSR_TRANSFER_COMBINE_GRID 128
+#define CDSR_TRANSFER_COMBINE_BLUR_M 0.2
 int cdsr_transfer_combine(const cdsr_transfer_result_t *const *r, int n, int chosen,
                           const cdsr_transfer_options_t *opt, const cdsr_polygon_t *room, cdsr_polygon_t *out);
 

@@ -6,8 +6,10 @@
  * that more of the weighted guesses cover is likelier in the region. The
  * bases agree on how large the region is far better than on where it is,
  * so the answer is the level set of the coverage that is as large as a
- * typical guess: the Vorob'ev expectation of a random set, whose size is
- * the mean area; here the weighted median area, so that one wedge to the
+ * typical guess (the votes blurred first by how far people's outlines
+ * of a region differ: blur(), below): the Vorob'ev expectation of a
+ * random set, whose size is the mean area; here the weighted median
+ * area, so that one wedge to the
  * far corner of the room (issue 15) does not inflate the answer with a
  * tail toward it. (The set covered by half the weight instead shrinks to
  * the few cells the guesses share when they are shifted against each
@@ -50,10 +52,81 @@
  * simplification compares, are the grid's. */
 #define GRID_SNAP_M 1e-6
 
-static int by_vote_descending(const void *a, const void *b)
+/* The k-th largest of v[0..n) (k from 0), v reordered: a selection by
+ * three-way partitions, expected O(n), where sorting the raster's cells
+ * took about a sixth of the combination. */
+static double kth_largest(double *v, size_t n, size_t k)
 {
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x < y) - (x > y);
+    size_t lo = 0, hi = n; /* the answer lies in v[lo..hi) */
+    while (hi - lo > 1) {
+        double pivot = v[lo + (hi - lo) / 2], t;
+        /* [lo,a) above the pivot, [a,b) equal to it, [c,hi) below */
+        size_t a = lo, b = lo, c = hi;
+        while (b < c) {
+            if (v[b] > pivot)
+                t = v[a], v[a++] = v[b], v[b++] = t;
+            else if (v[b] < pivot)
+                t = v[--c], v[c] = v[b], v[b] = t;
+            else
+                b++;
+        }
+        if (k < a)
+            hi = a;
+        else if (k < b)
+            return pivot;
+        else
+            lo = b;
+    }
+    return v[lo];
+}
+
+/* How far past the voters' box the blurred votes are kept, in blur
+ * standard deviations: 3 keeps all but 0.3% of an answer's vote. */
+#define BLUR_REACH 3.0
+
+/* One pass of a box filter of radius r along rows (step 1, nx per line)
+ * or columns (step nx, ny per line) of the grid: a running sum, zero
+ * beyond the grid. */
+static void box_pass(const double *in, double *out, int nlines, int len, int step, int line_step, int r)
+{
+    double norm = 1.0 / (2 * r + 1);
+    for (int l = 0; l < nlines; l++) {
+        const double *a = in + (size_t)l * line_step;
+        double *b = out + (size_t)l * line_step;
+        double sum = 0;
+        for (int i = 0; i < r && i < len; i++)
+            sum += a[(size_t)i * step];
+        for (int i = 0; i < len; i++) {
+            if (i + r < len)
+                sum += a[(size_t)(i + r) * step];
+            if (i - r - 1 >= 0)
+                sum -= a[(size_t)(i - r - 1) * step];
+            b[(size_t)i * step] = sum * norm;
+        }
+    }
+}
+
+/* The votes blurred by a Gaussian of standard deviation sigma_m (three
+ * box filters each way, whose variance is the Gaussian's to within the
+ * box's whole cells), tmp as large as vote. Why: an answer's boundary
+ * is no surer than people's boundaries of the same region, which differ
+ * by 0.23 m at the median between two annotators of one room (the mean
+ * distance between their outlines, the symmetric difference over the
+ * mean perimeter, 246 pairs of the dataset's drawings, the rooms kept
+ * out of tuning left out; README, Combining): about 0.2 m each. So each
+ * answer votes for a point as likely as that uncertainty makes it to lie
+ * inside, and a sliver one answer's edge leaves between others, or a
+ * spike a few of them share, no longer decides the outline. */
+static void blur(const cdsr_outline_grid_t *g, double sigma_m, double *vote, double *tmp)
+{
+    double s = sigma_m / g->cell; /* in cells */
+    int r = (int)lround((sqrt(4 * s * s + 1) - 1) / 2); /* 3 boxes of 2r+1: variance (2r+1)^2-1)/4 */
+    if (!(sigma_m > 0) || r < 1)
+        return;
+    for (int k = 0; k < 3; k++) {
+        box_pass(vote, tmp, g->ny, g->nx, 1, g->nx, r);
+        box_pass(tmp, vote, g->nx, g->ny, g->nx, 1, r);
+    }
 }
 
 /* The size (in cells) at which half the weight lies on either side: one
@@ -189,14 +262,17 @@ int cdsr_transfer_combine(const cdsr_transfer_result_t *const *r, int n, int cho
         box[k] = (k < 2 ? floor(box[k] / GRID_SNAP_M) : ceil(box[k] / GRID_SNAP_M)) * GRID_SNAP_M;
     cdsr_outline_grid_t g = {.x0 = box[0], .y0 = box[1]};
     g.cell = fmax(box[2] - box[0], box[3] - box[1]) / CDSR_TRANSFER_COMBINE_GRID;
-    g.nx = (int)fmax(1, ceil((box[2] - box[0]) / g.cell - 1e-9));
-    g.ny = (int)fmax(1, ceil((box[3] - box[1]) / g.cell - 1e-9));
+    /* room around the voters for the blurred votes to spread into */
+    int pad = opt->combine_blur_m > 0 ? (int)ceil(BLUR_REACH * opt->combine_blur_m / g.cell) : 0;
+    g.x0 -= pad * g.cell, g.y0 -= pad * g.cell;
+    g.nx = (int)fmax(1, ceil((box[2] - box[0]) / g.cell - 1e-9)) + 2 * pad;
+    g.ny = (int)fmax(1, ceil((box[3] - box[1]) / g.cell - 1e-9)) + 2 * pad;
     size_t ncells = (size_t)g.nx * g.ny;
-    double *vote = calloc(ncells, sizeof *vote), *sorted = malloc(ncells * sizeof *sorted);
-    if (!vote || !sorted) {
+    double *vote = calloc(ncells, sizeof *vote), *work = malloc(ncells * sizeof *work);
+    if (!vote || !work) {
         free(idx);
         free(vote);
-        free(sorted);
+        free(work);
         return -1;
     }
     /* each answer's size, then the drawn ones' sizes and second guesses */
@@ -205,7 +281,7 @@ int cdsr_transfer_combine(const cdsr_transfer_result_t *const *r, int n, int cho
     if (!w || !size) {
         free(idx);
         free(vote);
-        free(sorted);
+        free(work);
         free(w);
         free(size);
         return -1;
@@ -231,18 +307,18 @@ int cdsr_transfer_combine(const cdsr_transfer_result_t *const *r, int n, int cho
     double typical = nd > 0 ? weighted_median(dsize, dw, nd) : weighted_median(size, w, m);
     free(w);
     free(size);
+    blur(&g, opt->combine_blur_m, vote, work);
     /* the level: the vote of the cell that makes the set as large as the
      * typical answer (ties at that vote are all kept) */
     for (size_t k = 0; k < ncells; k++)
-        sorted[k] = vote[k];
-    qsort(sorted, ncells, sizeof *sorted, by_vote_descending);
+        work[k] = vote[k];
     size_t want = (size_t)fmin((double)ncells, fmax(1, ceil(typical)));
-    double level = sorted[want - 1];
+    double level = kth_largest(work, ncells, want - 1);
     for (size_t k = 0; k < ncells; k++)
         vote[k] = level > 0 && vote[k] >= level ? vote[k] : 0;
     int cells = cdsr_outline_trace(&g, vote, out);
     free(vote);
-    free(sorted);
+    free(work);
     free(idx);
     if (cells > 0 && room && room->n >= 3) {
         cdsr_polygon_t whole = *out;
