@@ -27,10 +27,10 @@ import csv, json, sys
 j = json.load(open(sys.argv[1]))
 rows = list(csv.DictReader(open(sys.argv[2])))
 keys = ("p", "p_sd", "r", "r_sd", "n")
-ok = j["source"] == "truth" and all(all(k in j[kind] for k in keys) for kind in ("transferred", "chosen", "combined", "manual", "room"))
+ok = j["source"] == "truth" and all(all(k in j[kind] for k in keys) for kind in ("transferred", "chosen", "combined", "manual", "room", "person"))
 ok = ok and all(all(k in v[kind] for k in keys) for v in j["by_type"].values() for kind in ("transferred", "manual", "room"))
 print("shape", int(ok))
-n = sum(j[k]["n"] for k in ("transferred", "chosen", "combined", "manual", "room"))
+n = sum(j[k]["n"] for k in ("transferred", "chosen", "combined", "manual", "room", "person"))
 print("rows", int(n == len(rows) and n > 0))
 tr = [r for r in rows if r["kind"] == "transferred"]
 mean = sum(float(r["p"]) for r in tr) / len(tr)

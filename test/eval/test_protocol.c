@@ -132,8 +132,9 @@ static void test_rows_and_hand_computed_scores(void **state)
     int n = cdsr_eval_run(&rooms, &lib, NULL, &res, err, sizeof err);
     if (n < 0) fail_msg("%s", err);
     assert_int_equal(n, 3);
-    /* per room: 2 bases x 2 annotators transferred, 2 chosen, 2 combined, 2 manual, 2 room */
-    assert_int_equal(res.nrows, 3 * (4 + 2 + 2 + 2 + 2));
+    /* per room: 2 bases x 2 annotators transferred, 2 chosen, 2 combined, 2 manual, 2 room,
+     * and each annotator's drawing against the other's */
+    assert_int_equal(res.nrows, 3 * (4 + 2 + 2 + 2 + 2 + 2));
 
     /* manual in alpha: 32/40 and 32/32; 40/40 and 40/40 */
     const cdsr_eval_row_t *r = find_row(&res, "alpha", CDSR_EVAL_MANUAL, "alpha", "u1");
@@ -149,6 +150,13 @@ static void test_rows_and_hand_computed_scores(void **state)
     assert_float_equal(r->r, 1.0, 1e-12);
     r = find_row(&res, "gamma", CDSR_EVAL_ROOM, "", "u2");
     assert_float_equal(r->p, 40.0 / 96.0, 1e-12);
+    /* another person: u1's 32 m2 against u2's 40, u2's against u1's */
+    r = find_row(&res, "alpha", CDSR_EVAL_PERSON, "u1", "u2");
+    assert_float_equal(r->p, 1.0, 1e-12);
+    assert_float_equal(r->r, 0.8, 1e-12);
+    r = find_row(&res, "alpha", CDSR_EVAL_PERSON, "u2", "u1");
+    assert_float_equal(r->p, 0.8, 1e-12);
+    assert_float_equal(r->r, 1.0, 1e-12);
     /* transferred into alpha from beta: anchors evaluated in alpha give
      * alpha's own half; into gamma (12 wide) the half is 48 m²: u1 32/48. */
     r = find_row(&res, "alpha", CDSR_EVAL_TRANSFERRED, "beta", "u1");

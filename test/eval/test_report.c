@@ -157,7 +157,7 @@ static void test_text_tables(void **state)
 }
 
 /* Every Markdown line of a table has the head's number of cells: a
- * column per kind (five) and the label. */
+ * column per kind (six) and the label. */
 static void test_markdown_columns(void **state)
 {
     (void)state;
@@ -165,8 +165,9 @@ static void test_markdown_columns(void **state)
     fill(&res);
     add(&res, "A", "FrontRegion", CDSR_EVAL_COMBINED, "B", "u1", 0.9, 0.7);
     char *s = render(cdsr_eval_report_markdown, &res);
-    assert_non_null(strstr(s, "| | Transferred | Chosen base | Combined bases | Manually encoded | Entire room |\n"
-                              "|---|---|---|---|---|---|\n"));
+    assert_non_null(strstr(s, "| | Transferred | Chosen base | Combined bases | Manually encoded | Entire room | "
+                              "Another person |\n"
+                              "|---|---|---|---|---|---|---|\n"));
     assert_non_null(strstr(s, "| Region | Transferred | Chosen base | Combined bases |"));
     int lines = 0;
     for (char *line = strtok(s, "\n"); line; line = strtok(NULL, "\n")) {
@@ -175,7 +176,7 @@ static void test_markdown_columns(void **state)
         int bars = 0;
         for (char *c = line; *c; c++)
             bars += *c == '|';
-        assert_int_equal(bars, 7);
+        assert_int_equal(bars, 8);
         lines++;
     }
     assert_true(lines >= 8); /* two heads, two rules, ours and the paper's rows */

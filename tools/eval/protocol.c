@@ -96,6 +96,8 @@ static int compare(cdsr_eval_results_t *res, const cdsr_world_t *w, const char *
     for (int a = 0; a < w->nannotations; a++) {
         const cdsr_world_annotation_t *ann = &w->annotations[a];
         if (strcmp(ann->region_type, type) != 0) continue;
+        /* a person's drawing is scored against the others', not its own */
+        if (kind == CDSR_EVAL_PERSON && strcmp(ann->annotator, base) == 0) continue;
         cdsr_eval_row_t row;
         memset(&row, 0, sizeof row);
         snprintf(row.room, sizeof row.room, "%s", w->name);
@@ -368,6 +370,13 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
             /* room */
             rc = compare(res, w, type, CDSR_EVAL_ROOM, "", room->target.room_polygon.n >= 3 ? &room->target.room_polygon : NULL,
                          "no room polygon", NULL, NULL, NULL, err, errlen);
+            if (rc) break;
+            /* each annotator's drawing against the others': how well any
+             * answer could agree with people who disagree among themselves */
+            for (int a = 0; a < w->nannotations && rc == 0; a++)
+                if (strcmp(w->annotations[a].region_type, type) == 0)
+                    rc = compare(res, w, type, CDSR_EVAL_PERSON, w->annotations[a].annotator,
+                                 &w->annotations[a].polygon, "", NULL, NULL, NULL, err, errlen);
             if (rc) break;
             if (o && o->check_chosen && !query_agrees(lib, room, type, &topt, view, t)) {
                 o->chosen_disagreements++;

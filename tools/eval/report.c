@@ -10,7 +10,8 @@
 #define CELL_MAX 96
 
 static const char *const kind_titles[CDSR_EVAL_NKINDS] = {"Transferred", "Chosen base", "Combined bases",
-                                                          "Manually encoded", "Entire room"};
+                                                          "Manually encoded", "Entire room",
+                                                          "Another person"};
 
 void cdsr_eval_report_options_default(cdsr_eval_report_options_t *o)
 {

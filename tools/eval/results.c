@@ -4,7 +4,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const kind_names[CDSR_EVAL_NKINDS] = {"transferred", "chosen", "combined", "manual", "room"};
+static const char *const kind_names[CDSR_EVAL_NKINDS] = {"transferred", "chosen", "combined", "manual", "room",
+                                                                 "person"};
 
 const char *cdsr_eval_kind_name(cdsr_eval_kind_t k)
 {

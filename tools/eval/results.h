@@ -23,10 +23,12 @@ typedef enum {
     CDSR_EVAL_COMBINED,         /* the answers of the bases it matches, combined (cdsr_transfer_combine) */
     CDSR_EVAL_MANUAL,           /* the room's own taught region */
     CDSR_EVAL_ROOM,             /* the room polygon */
+    CDSR_EVAL_PERSON,           /* another annotator's polygon (base: whose): how far people agree,
+                                   the ceiling of any answer scored against them */
     CDSR_EVAL_NKINDS
 } cdsr_eval_kind_t;
 
-/* "transferred", "chosen", "combined", "manual", "room"; NULL out of range. */
+/* "transferred", "chosen", "combined", "manual", "room", "person"; NULL out of range. */
 const char *cdsr_eval_kind_name(cdsr_eval_kind_t k);
 
 #define CDSR_EVAL_STATUS_MAX 96
