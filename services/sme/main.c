@@ -102,6 +102,9 @@ static void usage(FILE *f)
             "                     large as their median answer (of those taught from drawings,\n"
             "                     when any are, with the area drawn in their bases scaled to\n"
             "                     this room; the message says so; README, Asking for regions)\n"
+            "  --blur M           the combination's votes blurred by a Gaussian of M metres\n"
+            "                     (default %g: how far people's outlines of a region differ;\n"
+            "                     0: not blurred)\n"
             "  --awake-mb MB      library rooms kept unpacked, in MB of their cases (default %d;\n"
             "                     0: every room); the others are kept packed, a third to a fifth\n"
             "                     of the size, and unpacked when a query retrieves them\n"
@@ -116,7 +119,8 @@ static void usage(FILE *f)
             "\n"
             "Exit status: 0 stopped by SIGINT/SIGTERM; 1 the bus failed; 2 bad options;\n"
             "3 the library could not be loaded (the message names file and line).\n",
-            CDSR_LIBRARY_DEFAULT_DIR, CDSR_ENCODE_MIN_IOU, CDSR_TRANSFER_RETRIEVE_K, AWAKE_MB, IDLE_RELEASE_MS,
+            CDSR_LIBRARY_DEFAULT_DIR, CDSR_ENCODE_MIN_IOU, CDSR_TRANSFER_RETRIEVE_K, CDSR_TRANSFER_COMBINE_BLUR_M,
+            AWAKE_MB, IDLE_RELEASE_MS,
             cdsr_runtime_options_help());
 }
 
@@ -419,7 +423,8 @@ int main(int argc, char **argv)
         {"no-fallbacks", no_argument, NULL, 'f'},    {"min-iou", required_argument, NULL, 'i'},
         {"no-combine", no_argument, NULL, 'C'},      {"no-skeleton", no_argument, NULL, 'S'},
         {"orient-near", required_argument, NULL, 'N'}, {"awake-mb", required_argument, NULL, 'A'},
-        {"idle-release-ms", required_argument, NULL, 'I'}, {NULL, 0, NULL, 0}};
+        {"idle-release-ms", required_argument, NULL, 'I'}, {"blur", required_argument, NULL, 'B'},
+        {NULL, 0, NULL, 0}};
     s->idle_release_us = (int64_t)IDLE_RELEASE_MS * 1000;
     double awake_mb = AWAKE_MB;
     const char *types_path = NULL;
@@ -460,6 +465,13 @@ int main(int argc, char **argv)
         }
         case 'S':
             s->topt.orient_skeleton = false;
+            break;
+        case 'B':
+            s->topt.combine_blur_m = strtod(optarg, &end);
+            if (*end || !(s->topt.combine_blur_m >= 0 && s->topt.combine_blur_m <= 10)) {
+                fprintf(stderr, "cdsr-sme: --blur %s: expected 0..10 (m)\n", optarg);
+                return 2;
+            }
             break;
         case 'N':
             s->topt.orient_near = strtod(optarg, &end);

@@ -4,7 +4,7 @@
 # bad K is refused. The room is studio-ell's perceived case (its library
 # entry without its regions), the bases the other rooms taught a Kitchen
 # (studios and flats). Rooms kept packed between requests (--awake-mb)
-# answer as rooms kept unpacked.
+# answer as rooms kept unpacked; --blur changes the combined outline only.
 source "$(dirname "$0")/../integration/lib.sh"
 trap 'sme_stop; finish' EXIT
 start_sme() { sme_start --library "$ROOT/data/library" --exclude-base studio-ell "$@"; }
@@ -41,6 +41,19 @@ for t in KitchenRegion SleepingRegion; do
     cmp -s "$CDSR_RUN_DIR/awake-0-$t.txt" "$CDSR_RUN_DIR/awake-0.0001-$t.txt"
   check "$t: answered ok" test "$(cut -d' ' -f1 "$CDSR_RUN_DIR/awake-0-$t.txt")" = 0
 done
+# The combined answer's votes blurred (--blur, default 0.2 m) or not: the
+# same chosen base and score, another outline.
+for b in 0 0.2; do
+  check "cdsr-sme --blur $b starts" start_sme --retrieve all --blur $b
+  "$BIN/cdsr-query" --no-log --json --timeout 60 --target-case "$target" KitchenRegion | answer > "$CDSR_RUN_DIR/blur-$b.txt"
+  sme_stop
+done
+check "--blur 0 and 0.2: the same base and score ($(cut -d' ' -f1-3 "$CDSR_RUN_DIR/blur-0.txt"))" \
+  test "$(cut -d' ' -f1-3 "$CDSR_RUN_DIR/blur-0.txt")" = "$(cut -d' ' -f1-3 "$CDSR_RUN_DIR/blur-0.2.txt")"
+check "--blur 0 and 0.2: another polygon" bash -c "! cmp -s '$CDSR_RUN_DIR/blur-0.txt' '$CDSR_RUN_DIR/blur-0.2.txt'"
+"$BIN/cdsr-sme" --blur -1 >/dev/null 2>&1; rc=$?
+check "--blur -1 is bad usage (exit 2)" test "$rc" = 2
+
 "$BIN/cdsr-sme" --awake-mb -1 >/dev/null 2>&1; rc=$?
 check "--awake-mb -1 is bad usage (exit 2)" test "$rc" = 2
 

@@ -64,6 +64,8 @@ static const char USAGE[] =
     "  --orient-near F     SME matches whole only the orientations whose skeleton scores\n"
     "                      within F of the best one's (0..1; default cdsr-sme's, 0.10;\n"
     "                      1: always --orientations of them), for comparison\n"
+    "  --blur M            the combined answer's votes blurred by a Gaussian of M metres\n"
+    "                      (default cdsr-sme's, 0.2; 0: not blurred), for comparison\n"
     "  --taught-from both|hand|drawing  the bases' regions: each type taught twice,\n"
     "                      by the world's hand-written boundary and from the annotators'\n"
     "                      drawings, each teaching answering (default; as make library\n"
@@ -236,7 +238,7 @@ int main(int argc, char **argv)
 {
     cdsr_heap_keep(CDSR_HEAP_KEEP_SME); /* matches one after another: heap.h */
     enum { O_SOURCE = 1, O_WORLDS, O_TARGETS, O_LIBRARY, O_JSON, O_CSV, O_MD, O_FIGURES, O_SAMPLE, O_WORST, O_SEED,
-           O_QUIET, O_HELP, O_CHECK, O_JOBS, O_CASE_OUT, O_UNTIL, O_MACFAC, O_NO_KINDS, O_NO_FALLBACKS, O_TAUGHT, O_BASES_OUT, O_ORIENT, O_NO_SKELETON, O_NEAR };
+           O_QUIET, O_HELP, O_CHECK, O_JOBS, O_CASE_OUT, O_UNTIL, O_MACFAC, O_NO_KINDS, O_NO_FALLBACKS, O_TAUGHT, O_BASES_OUT, O_ORIENT, O_NO_SKELETON, O_NEAR, O_BLUR };
     static const struct option longopts[] = {
         {"source", required_argument, 0, O_SOURCE},   {"worlds", required_argument, 0, O_WORLDS},
         {"targets", required_argument, 0, O_TARGETS}, {"library", required_argument, 0, O_LIBRARY},
@@ -250,6 +252,7 @@ int main(int argc, char **argv)
         {"no-kinds", no_argument, 0, O_NO_KINDS},         {"no-fallbacks", no_argument, 0, O_NO_FALLBACKS},
         {"orientations", required_argument, 0, O_ORIENT}, {"no-skeleton", no_argument, 0, O_NO_SKELETON},
         {"orient-near", required_argument, 0, O_NEAR},
+        {"blur", required_argument, 0, O_BLUR},
         {"taught-from", required_argument, 0, O_TAUGHT},  {"bases-out", required_argument, 0, O_BASES_OUT},
         {0, 0, 0, 0}};
     const char *worlds = "data/worlds", *targets_dir = NULL, *library_dir = NULL, *json = NULL, *csv = NULL,
@@ -265,6 +268,7 @@ int main(int argc, char **argv)
     int orientations = 0; /* the transfer's default */
     bool no_skeleton = false;
     double orient_near = -1; /* the transfer's default */
+    double blur = -1;        /* the transfer's default */
     int jobs = 1;
     const char *case_out = NULL, *bases_out = NULL;
     int c;
@@ -312,6 +316,13 @@ int main(int argc, char **argv)
             orient_near = strtod(optarg, &end);
             if (*end || !(orient_near >= 0 && orient_near <= 1)) {
                 fprintf(stderr, "cdsr-eval: --orient-near: expected 0 to 1, got '%s'\n", optarg);
+                return 2;
+            }
+            break;
+        case O_BLUR:
+            blur = strtod(optarg, &end);
+            if (*end || !(blur >= 0 && blur <= 10)) {
+                fprintf(stderr, "cdsr-eval: --blur: expected 0 to 10 (m), got '%s'\n", optarg);
                 return 2;
             }
             break;
@@ -429,7 +440,8 @@ int main(int argc, char **argv)
     cdsr_eval_macfac_t mf;
     cdsr_eval_macfac_init(&mf);
     cdsr_eval_run_options_t opt = {bases_are_cases ? NULL : &bases, run_instance, run_progress, &ru, check_chosen, 0,
-                                   macfac ? &mf : NULL, no_kinds, no_fallbacks, orientations, no_skeleton, orient_near};
+                                   macfac ? &mf : NULL, no_kinds, no_fallbacks, orientations, no_skeleton, orient_near,
+                                   blur};
     int ninst = cdsr_eval_run(tgt, &lib, &opt, &res, err, sizeof err);
     if (ninst < 0) {
         fprintf(stderr, "cdsr-eval: %s\n", err);

@@ -288,6 +288,8 @@ int cdsr_eval_run(const cdsr_eval_rooms_t *targets, const cdsr_library_t *lib, c
             topt.orient_skeleton = !(o && o->no_skeleton);
             if (o && o->orient_near >= 0)
                 topt.orient_near = o->orient_near;
+            if (o && o->combine_blur_m >= 0)
+                topt.combine_blur_m = o->combine_blur_m;
             /* transferred: every other taught room with the type. The chosen
              * base is the query path's rule (cdsr_transfer_choose) applied to
              * these same transfers of the bases the query path matches (MAC's

@@ -140,6 +140,7 @@ typedef struct {
     int orientations;                  /* of a base's 8 SME matches (skeleton, pre-score order); 0: the default */
     bool no_skeleton;                  /* rank the orientations by pre-score alone */
     double orient_near;                /* the transfer's orient_near; < 0: its default */
+    double combine_blur_m;             /* the transfer's combine_blur_m; < 0: its default */
 } cdsr_eval_run_options_t;
 
 /* Evaluates every instance of the built target rooms against lib, adding
