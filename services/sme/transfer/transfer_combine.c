@@ -27,7 +27,7 @@
  * wrong corner: drawn answers covered 0.63 of the drawn area for
  * Sleeping, 0.68 for Kitchen), the second knows nothing of the room's
  * furniture; the median of both was nearer the drawings for most region
- * types (README, "Sized by the drawings"). The
+ * types (README, Asking for regions, "As drawn in the bases"). The
  * weights are the choice's votes, so both rules see the same evidence.
  * Only answers that overlap the chosen one vote: the choice, with its
  * content check, decides where the region is, and the others only how it
@@ -113,14 +113,14 @@ static void box_pass(const double *in, double *out, int nlines, int len, int ste
  * by 0.23 m at the median between two annotators of one room (the mean
  * distance between their outlines, the symmetric difference over the
  * mean perimeter, 246 pairs of the dataset's drawings, the rooms kept
- * out of tuning left out; README, Combining): about 0.2 m each. So each
+ * out of tuning left out; README, "Blurred votes"): about 0.2 m each. So each
  * answer votes for a point as likely as that uncertainty makes it to lie
  * inside, and a sliver one answer's edge leaves between others, or a
  * spike a few of them share, no longer decides the outline. */
 static void blur(const cdsr_outline_grid_t *g, double sigma_m, double *vote, double *tmp)
 {
     double s = sigma_m / g->cell; /* in cells */
-    int r = (int)lround((sqrt(4 * s * s + 1) - 1) / 2); /* 3 boxes of 2r+1: variance (2r+1)^2-1)/4 */
+    int r = (int)lround((sqrt(4 * s * s + 1) - 1) / 2); /* 3 boxes of 2r+1: variance ((2r+1)^2 - 1) / 4 */
     if (!(sigma_m > 0) || r < 1)
         return;
     for (int k = 0; k < 3; k++) {

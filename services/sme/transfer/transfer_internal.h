@@ -95,7 +95,8 @@ typedef struct {
      * the base's objects, read once for every variant's content check. */
     cdsr_polygon_t taught;
     bool taught_ok;
-    double taught_area; /* a drawn teaching's, clipped to its room (m2); 0: not drawn or unknown */
+    double taught_share; /* a drawn teaching's area, clipped to its room, over the room's; 0: not
+                            drawn or unknown */
     cdsr_transfer_content_t *content; /* owned; NULL out of memory (no check) */
 } cdsr_transfer_plan_t;
 

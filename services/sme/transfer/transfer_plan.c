@@ -78,11 +78,12 @@ void cdsr_transfer_plan_base(cdsr_transfer_plan_t *p, const cdsr_library_entry_t
     p->taught_ok = segs && taught_polygon(base, region, segs, &p->taught) == 0;
     free(segs);
     p->content = p->taught_ok ? cdsr_transfer_content_new(&base->room) : NULL;
-    p->taught_area = 0;
+    p->taught_share = 0;
     cdsr_polygon_t clipped;
-    if (p->taught_ok && cdsr_library_region_drawn(region) && base->room.room_polygon.n >= 3 &&
+    double room_area = cdsr_polygon_area(&base->room.room_polygon);
+    if (p->taught_ok && cdsr_library_region_drawn(region) && base->room.room_polygon.n >= 3 && room_area > 0 &&
         cdsr_transfer_clip(&p->taught, &base->room.room_polygon, &clipped) >= 1)
-        p->taught_area = cdsr_polygon_area(&clipped);
+        p->taught_share = cdsr_polygon_area(&clipped) / room_area;
     if (tprof && cdsr_orient_case_has_directions(&base->room)) {
         double pre[CDSR_ORIENT_NVARIANTS];
         int ntry = opt->orient_tries < 1                       ? 1
@@ -157,10 +158,8 @@ static void run_variant(cdsr_transfer_plan_t *p, int i, const cdsr_case_t *targe
     /* How large people drew it in the base, scaled by how much larger this
      * room is: a guess at the size that a wrong correspondence, which
      * stretches or squeezes the carried polygon, does not distort. */
-    double base_room = cdsr_polygon_area(&p->base->room.room_polygon);
-    double target_room = cdsr_polygon_area(&target->room_polygon);
-    if (s == CDSR_TRANSFER_OK && into->drawn && p->taught_area > 0 && base_room > 0 && target_room > 0)
-        into->drawn_area = p->taught_area * target_room / base_room;
+    if (s == CDSR_TRANSFER_OK && into->drawn && p->taught_share > 0)
+        into->drawn_area = p->taught_share * cdsr_polygon_area(&target->room_polygon);
     p->st[i] = s;
 }
 
