@@ -139,9 +139,21 @@ int cdsr_anchor_derived_lookup(const cdsr_case_t *c, const char *entity, const c
     cdsr_vec2_t plain[CDSR_ANCHOR_NFUNCTIONS];
     bool have[CDSR_ANCHOR_NFUNCTIONS] = {false};
     int nhave = 0;
+    /* An entity's rows share its name's storage (lib/case.h): one
+     * comparison settles each run of another entity's rows, and the
+     * entity's own are known by their pointer once one matched. */
+    const char *other = NULL, *mine = NULL;
     for (int i = 0; i < c->nanchors && nhave < CDSR_ANCHOR_NFUNCTIONS; i++) {
-        if (strcmp(c->anchors[i].entity, entity) != 0)
+        const char *e = c->anchors[i].entity;
+        if (e == other)
             continue;
+        if (e != mine) {
+            if (strcmp(e, entity) != 0) {
+                other = e;
+                continue;
+            }
+            mine = e;
+        }
         int k = cdsr_anchor_parse(c->anchors[i].function, NULL);
         if (k >= 0 && !have[k]) {
             plain[k] = c->anchors[i].point;
