@@ -19,18 +19,21 @@ int main(int argc, char **argv)
     cdsr_heap_keep(CDSR_HEAP_KEEP_SME); /* matches one after another: heap.h */
     const char *dir = "data/library", *targets = NULL;
     bool fixed = false, no_skeleton = false;
-    int tries = 0;
+    int tries = 0, nonly = 0;
+    const char *only[64];
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0) {
-            printf("usage: cdsr-bench-transfer [--as-taught] [--orientations N] [--no-skeleton] [--targets DIR] [LIBRARY_DIR]\n"
+            printf("usage: cdsr-bench-transfer [--as-taught] [--orientations N] [--no-skeleton] [--targets DIR]\n"
+                   "                           [--room NAME]... [LIBRARY_DIR]\n"
                    "Times cdsr_transfer_find for every (library room, taught type), the room\n"
                    "excluded as its own base (default data/library). --as-taught: no\n"
                    "orientation variants; --orientations N: N of them per base (default\n"
                    "the transfer's, 4); --no-skeleton: orientations by pre-score alone\n"
                    "(orient_skeleton.h); --targets DIR: the target is DIR/ROOM.case when it\n"
-                   "exists (cdsr-eval --case-out). Each query is asked twice with a cache, the second\n"
-                   "timed as a repeat. Prints `name value unit`. Exit 0, or 1 when the\n"
-                   "library does not load.\n");
+                   "exists (cdsr-eval --case-out); --room NAME: ask about that library room\n"
+                   "only (repeatable, up to 64: the largest ones, say, for a profile). Each\n"
+                   "query is asked twice with a cache, the second timed as a repeat. Prints\n"
+                   "`name value unit`. Exit 0, 1 when the library does not load, 2 bad usage.\n");
             return 0;
         }
         if (strcmp(argv[i], "--as-taught") == 0)
@@ -41,6 +44,12 @@ int main(int argc, char **argv)
             tries = atoi(argv[++i]);
         else if (strcmp(argv[i], "--targets") == 0 && i + 1 < argc)
             targets = argv[++i];
+        else if (strcmp(argv[i], "--room") == 0 && i + 1 < argc && nonly < 64)
+            only[nonly++] = argv[++i];
+        else if (argv[i][0] == '-') {
+            fprintf(stderr, "cdsr-bench-transfer: unknown or incomplete option %s (see --help)\n", argv[i]);
+            return 2;
+        }
         else
             dir = argv[i];
     }
@@ -68,6 +77,11 @@ int main(int argc, char **argv)
     int nfiles = 0;
     for (int i = 0; i < lib.nentries && r && cache; i++) {
         const cdsr_library_entry_t *e = lib.entries[i];
+        bool asked = nonly == 0;
+        for (int k = 0; k < nonly && !asked; k++)
+            asked = strcmp(only[k], e->name) == 0;
+        if (!asked)
+            continue;
         cdsr_case_t file;
         cdsr_case_init(&file);
         const cdsr_case_t *target = &e->room;
