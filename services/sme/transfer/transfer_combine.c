@@ -218,7 +218,11 @@ static int candidates(const cdsr_transfer_result_t *const *r, int n, int chosen,
 }
 
 /* Adds w to the vote of every cell whose centre p holds; returns the
- * number of such cells. */
+ * number of such cells. A row at a time: where the row's centre line
+ * crosses p's edges, computed as cdsr_polygon_contains computes them
+ * (the same expression, so the same cells), and a centre is inside when
+ * an odd number of crossings lie to its right. A cell at a time, the
+ * polygon's every edge was tested for every cell of its box. */
 static int add_votes(const cdsr_outline_grid_t *g, const cdsr_polygon_t *p, double w, double *vote)
 {
     double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
@@ -229,14 +233,30 @@ static int add_votes(const cdsr_outline_grid_t *g, const cdsr_polygon_t *p, doub
     int i0 = (int)fmax(0, floor((x0 - g->x0) / g->cell)), i1 = (int)fmin(g->nx - 1, floor((x1 - g->x0) / g->cell));
     int j0 = (int)fmax(0, floor((y0 - g->y0) / g->cell)), j1 = (int)fmin(g->ny - 1, floor((y1 - g->y0) / g->cell));
     int cells = 0;
-    for (int j = j0; j <= j1; j++)
-        for (int i = i0; i <= i1; i++) {
-            cdsr_vec2_t c = {g->x0 + (i + 0.5) * g->cell, g->y0 + (j + 0.5) * g->cell};
-            if (cdsr_polygon_contains(p, c)) {
+    double cross[CDSR_POLYGON_MAX];
+    for (int j = j0; j <= j1; j++) {
+        double y = g->y0 + (j + 0.5) * g->cell;
+        int k = 0;
+        for (int i = 0, h = p->n - 1; i < p->n; h = i++) {
+            const cdsr_vec2_t *a = &p->v[i], *b = &p->v[h];
+            if ((a->y > y) != (b->y > y)) {
+                double x = (b->x - a->x) * (y - a->y) / (b->y - a->y) + a->x;
+                int at = k++;
+                for (; at > 0 && cross[at - 1] > x; at--) /* kept sorted: a row crosses few edges */
+                    cross[at] = cross[at - 1];
+                cross[at] = x;
+            }
+        }
+        for (int i = i0, left = 0; i <= i1 && k > 0; i++) {
+            double x = g->x0 + (i + 0.5) * g->cell;
+            while (left < k && !(x < cross[left])) /* crossings not to the right of the centre */
+                left++;
+            if ((k - left) & 1) {
                 vote[j * g->nx + i] += w;
                 cells++;
             }
         }
+    }
     return cells;
 }
 
