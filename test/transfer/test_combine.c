@@ -258,6 +258,29 @@ static void test_blurred_votes(void **state)
     free(r);
 }
 
+/* Answers a centimetre across (cells of 80 µm): the blur's margin is
+ * bounded, so the raster stays a few hundred cells a side rather than
+ * tens of thousands, and the answer is still about the answers' size,
+ * where they are. */
+static void test_tiny_answers(void **state)
+{
+    (void)state;
+    cdsr_transfer_result_t *r = malloc(3 * sizeof *r);
+    for (int k = 0; k < 3; k++) {
+        ok_result(&r[k], 1, 0, 0.01);
+        for (int v = 0; v < 4; v++)
+            r[k].polygon.v[v].y *= 0.005; /* [0,0.01] x [0,0.01] */
+    }
+    const cdsr_transfer_result_t *p[3] = {&r[0], &r[1], &r[2]};
+    cdsr_polygon_t out;
+    assert_int_equal(cdsr_transfer_combine(p, 3, -1, NULL, NULL, &out), 3);
+    double b[4];
+    box_of(&out, b);
+    assert_true(fabs(cdsr_polygon_signed_area(&out) - 1e-4) <= 0.2e-4);
+    assert_true(b[0] > -0.002 && b[2] < 0.012 && b[1] > -0.002 && b[3] < 0.012);
+    free(r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -269,6 +292,7 @@ int main(void)
         cmocka_unit_test(test_as_large_as_drawn_in_the_bases),
         cmocka_unit_test(test_who_takes_part),
         cmocka_unit_test(test_blurred_votes),
+        cmocka_unit_test(test_tiny_answers),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -81,8 +81,14 @@ static double kth_largest(double *v, size_t n, size_t k)
 }
 
 /* How far past the voters' box the blurred votes are kept, in blur
- * standard deviations: 3 keeps all but 0.3% of an answer's vote. */
+ * standard deviations: 3 keeps all but 0.3% of an answer's vote. But
+ * never more than this many cells each side: answers a few centimetres
+ * across have cells of a few hundredths of a millimetre, and 3 blurs of
+ * them would be a raster of gigabytes. The blur is then narrowed to what
+ * the margin holds (a third of it), else it would spread every answer
+ * evenly over the whole raster. */
 #define BLUR_REACH 3.0
+#define BLUR_PAD_MAX (CDSR_TRANSFER_COMBINE_GRID * 3 / 2)
 
 /* One pass of a box filter of radius r along rows (step 1, nx per line)
  * or columns (step nx, ny per line) of the grid: a running sum, zero
@@ -283,7 +289,8 @@ int cdsr_transfer_combine(const cdsr_transfer_result_t *const *r, int n, int cho
     cdsr_outline_grid_t g = {.x0 = box[0], .y0 = box[1]};
     g.cell = fmax(box[2] - box[0], box[3] - box[1]) / CDSR_TRANSFER_COMBINE_GRID;
     /* room around the voters for the blurred votes to spread into */
-    int pad = opt->combine_blur_m > 0 ? (int)ceil(BLUR_REACH * opt->combine_blur_m / g.cell) : 0;
+    int pad = opt->combine_blur_m > 0 ? (int)fmin(BLUR_PAD_MAX, ceil(BLUR_REACH * opt->combine_blur_m / g.cell)) : 0;
+    double sigma = fmin(opt->combine_blur_m, pad * g.cell / BLUR_REACH);
     g.x0 -= pad * g.cell, g.y0 -= pad * g.cell;
     g.nx = (int)fmax(1, ceil((box[2] - box[0]) / g.cell - 1e-9)) + 2 * pad;
     g.ny = (int)fmax(1, ceil((box[3] - box[1]) / g.cell - 1e-9)) + 2 * pad;
@@ -327,7 +334,7 @@ int cdsr_transfer_combine(const cdsr_transfer_result_t *const *r, int n, int cho
     double typical = nd > 0 ? weighted_median(dsize, dw, nd) : weighted_median(size, w, m);
     free(w);
     free(size);
-    blur(&g, opt->combine_blur_m, vote, work);
+    blur(&g, sigma, vote, work);
     /* the level: the vote of the cell that makes the set as large as the
      * typical answer (ties at that vote are all kept) */
     for (size_t k = 0; k < ncells; k++)
