@@ -548,7 +548,9 @@ void cdsr_sme_ctx_free(sme_ctx_t *x)
     free(x->isl_rep);
     free(x->isl_wt);
     free(x->isl_wb);
-    free(x->isl_keys);
+    free(x->isl_order);
+    free(x->isl_start);
+    free(x->isl_seen);
     free(x->isl_best);
     cdsr_sme_merge_free(x);
     memset(x, 0, sizeof *x);
@@ -673,7 +675,7 @@ static int check_options(const cdsr_sme_options_t *o, char *err)
 
 /* An array grown by doubling, cut to its n items when that frees more
  * than 1 MB (the MHs of two large classrooms: 8 MB of room for 5 MB of
- * them), for the kernels and the merge to use. */
+ * them), for the kernels, the ranking and the merge to use. */
 static void cut_to_length(void **items, int *cap, int n, size_t size)
 {
     if (n > 0 && (size_t)(*cap - n) * size > ((size_t)1 << 20)) {
@@ -750,6 +752,8 @@ int cdsr_sme_match(const cdsr_sme_case_t *base, const cdsr_sme_case_t *target, c
         if (cdsr_sme_signatures(&x) != 0 || find_kernels(&x) != 0)
             rc = cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
         free_walks(&x);
+        cut_to_length((void **)&x.kernels, &x.kernels_cap, x.nkernels, sizeof *x.kernels);
+        cut_to_length((void **)&x.kmhs, &x.kmhs_cap, x.nkmhs, sizeof *x.kmhs);
         if (rc == 0 && cdsr_sme_rank_kernels(&x) != 0)
             rc = cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
     }

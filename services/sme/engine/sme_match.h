@@ -64,8 +64,9 @@ typedef struct {
     int *base_npar;
     uint8_t *hub;                      /* MHs shared widely and unspecifically (sme_rank.c) */
     int *isl_list, *isl_parent, *isl_rep;  /* scratch of cdsr_sme_islands */
+    int *isl_order, *isl_start;
     double *isl_wt, *isl_wb, *isl_best;
-    uint64_t *isl_keys;
+    unsigned *isl_seen, isl_stamp;
     double *aff;                       /* MH -> structural affinity (sme_sig.c) */
     uint64_t *shash;                   /* MH -> structural fingerprint (sme_sig.c) */
     long nroots;

@@ -2,6 +2,7 @@
  * hub MHs that would join everything), and the sort by those and their
  * scores that the merge seeds and grows mappings in (sme_merge.c). Every
  * key is a function of the facts' shape, not of names or fact order. */
+#include <limits.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -338,26 +339,42 @@ static int uf_find(int *parent, int r)
 }
 
 /* Scratch for cdsr_sme_islands, kept in the context across calls (the merge
- * calls it several times a mapping). */
+ * calls it several times a mapping). Per kernel: the islands' union-find
+ * and weights, and their kernels in runs; per fact (either side's items):
+ * the island that last saw it and its best kernel's score there. */
 static int islands_scratch(sme_ctx_t *x)
 {
     if (x->isl_list)
         return 0;
-    /* The table's size for all n kernels, as cdsr_sme_islands sizes it
-     * for the ones it is given (at most 2/3 full). */
-    size_t n = (size_t)x->nkernels + 1, cap = 16;
-    while (cap < n + n / 2 + 2)
-        cap *= 2;
+    size_t n = (size_t)x->nkernels + 1;
+    size_t nf = (size_t)(x->base->nitems > x->target->nitems ? x->base->nitems : x->target->nitems) + 1;
     x->isl_list = malloc(n * sizeof *x->isl_list);
     x->isl_parent = malloc(n * sizeof *x->isl_parent);
-    x->isl_rep = malloc(((size_t)x->nmhs + 1) * sizeof *x->isl_rep);
+    /* rep: per MH, then per kernel (there are no more kernels than MHs) */
+    x->isl_rep = malloc(((size_t)(x->nmhs > x->nkernels ? x->nmhs : x->nkernels) + 1) * sizeof *x->isl_rep);
+    x->isl_order = malloc(n * sizeof *x->isl_order);
+    x->isl_start = malloc((n + 1) * sizeof *x->isl_start);
     x->isl_wt = calloc(n, sizeof *x->isl_wt);
     x->isl_wb = calloc(n, sizeof *x->isl_wb);
-    x->isl_keys = malloc(cap * sizeof *x->isl_keys);
-    x->isl_best = malloc(cap * sizeof *x->isl_best);
-    if (!x->isl_list || !x->isl_parent || !x->isl_rep || !x->isl_wt || !x->isl_wb || !x->isl_keys || !x->isl_best)
+    x->isl_seen = calloc(nf, sizeof *x->isl_seen);
+    x->isl_best = malloc(nf * sizeof *x->isl_best);
+    x->isl_stamp = 0;
+    if (!x->isl_list || !x->isl_parent || !x->isl_rep || !x->isl_order || !x->isl_start || !x->isl_wt ||
+        !x->isl_wb || !x->isl_seen || !x->isl_best)
         return -1;
     return 0;
+}
+
+/* A fresh mark for isl_seen; the marks restart (all cleared) before they
+ * would wrap. */
+static unsigned islands_mark(sme_ctx_t *x)
+{
+    if (x->isl_stamp == UINT_MAX) {
+        size_t nf = (size_t)(x->base->nitems > x->target->nitems ? x->base->nitems : x->target->nitems) + 1;
+        memset(x->isl_seen, 0, nf * sizeof *x->isl_seen);
+        x->isl_stamp = 0;
+    }
+    return ++x->isl_stamp;
 }
 
 int cdsr_sme_islands(sme_ctx_t *x, const int *active, int nactive, double *island)
@@ -367,7 +384,6 @@ int cdsr_sme_islands(sme_ctx_t *x, const int *active, int nactive, double *islan
     int n = x->nkernels, nact = 0;
     int *list = x->isl_list, *parent = x->isl_parent, *rep = x->isl_rep;
     double *wt = x->isl_wt, *wb = x->isl_wb, *best = x->isl_best;
-    uint64_t *keys = x->isl_keys;
     for (int i = 0; i < (active ? nactive : n); i++) {
         int k = active ? active[i] : i;
         list[nact++] = k;
@@ -400,35 +416,56 @@ int cdsr_sme_islands(sme_ctx_t *x, const int *active, int nactive, double *islan
             }
         }
     }
+    /* Each island's kernels in a run of order[], in the order given (a
+     * stable counting sort; rep, whose MHs are done with, numbers the
+     * islands by their root kernel): O(nact), as the merge asks about a
+     * few kernels at a time. */
+    int nisl = 0, *order = x->isl_order, *start = x->isl_start;
     for (int i = 0; i < nact; i++) {
-        parent[list[i]] = uf_find(parent, list[i]);
-        wt[parent[list[i]]] = wb[parent[list[i]]] = 0;
+        int r = parent[list[i]] = uf_find(parent, list[i]);
+        wt[r] = wb[r] = 0;
+        rep[r] = -1;
     }
+    for (int i = 0; i < nact; i++) {
+        int r = parent[list[i]];
+        if (rep[r] < 0) {
+            rep[r] = nisl;
+            start[nisl++] = 0;
+        }
+        start[rep[r]]++;
+    }
+    for (int s = 0, at = 0; s <= nisl; s++) {
+        int c = s < nisl ? start[s] : 0;
+        start[s] = at;
+        at += c;
+    }
+    for (int i = 0; i < nact; i++)
+        order[start[rep[parent[list[i]]]]++] = list[i];
+    for (int s = nisl; s > 0; s--) /* back to each run's first */
+        start[s] = start[s - 1];
+    start[0] = 0;
     /* An island's weight bounds what one consistent mapping can take from
      * it: each base fact and each target fact counts once (its best
      * kernel), and the smaller side is the bound. Kernels that all pair
      * different base facts with one target fact weigh one fact, not many. */
-    size_t cap = 16; /* load at most 2/3: clearing the table costs more than probing */
-    while (cap < (size_t)nact + (size_t)nact / 2 + 2)
-        cap *= 2;
     for (int side = 0; side < 2; side++) {
         double *acc = side ? wb : wt;
-        memset(keys, 0xff, cap * sizeof *keys);
-        for (int i = 0; i < nact; i++) {
-            int k = list[i];
-            const sme_mh_t *h = &x->mhs[x->kernels[k].root];
-            uint64_t key = ((uint64_t)(uint32_t)parent[k] << 32) | (uint32_t)(side ? h->b : h->t);
-            size_t j = (size_t)sme_mix64(key) & (cap - 1);
-            while (keys[j] != UINT64_MAX && keys[j] != key)
-                j = (j + 1) & (cap - 1);
-            double sc = x->kernels[k].score;
-            if (keys[j] == UINT64_MAX) {
-                keys[j] = key;
-                best[j] = sc;
-                acc[parent[k]] += sc;
-            } else if (sc > best[j]) {
-                acc[parent[k]] += sc - best[j];
-                best[j] = sc;
+        for (int s = 0; s < nisl; s++) {
+            unsigned mark = islands_mark(x);
+            int r = parent[order[start[s]]];
+            for (int j = start[s]; j < start[s + 1]; j++) {
+                int k = order[j];
+                const sme_mh_t *h = &x->mhs[x->kernels[k].root];
+                int f = side ? h->b : h->t;
+                double sc = x->kernels[k].score;
+                if (x->isl_seen[f] != mark) {
+                    x->isl_seen[f] = mark;
+                    best[f] = sc;
+                    acc[r] += sc;
+                } else if (sc > best[f]) {
+                    acc[r] += sc - best[f];
+                    best[f] = sc;
+                }
             }
         }
     }
