@@ -187,6 +187,36 @@ static void test_as_large_as_drawn_in_the_bases(void **state)
     free(r);
 }
 
+/* A drawn answer whose anchors the fallback carried (ncarried > 0) is
+ * sized by that guess: it votes on where the region lies, not on how
+ * large it is. Of the three drawn answers of the test above, the two
+ * [0,2] ones carried leave the size to the [0,4] one: 8 m2, the square
+ * all three cover and the half only it does. Counted, they made it 4. */
+static void test_carried_answers_say_no_size(void **state)
+{
+    (void)state;
+    cdsr_transfer_result_t *r = malloc(3 * sizeof *r);
+    ok_result(&r[0], 1, 0, 2);
+    ok_result(&r[1], 1, 0, 2);
+    ok_result(&r[2], 1, 0, 4);
+    for (int k = 0; k < 3; k++)
+        r[k].drawn = true;
+    r[0].ncarried = r[1].ncarried = 1;
+    const cdsr_transfer_result_t *p[3] = {&r[0], &r[1], &r[2]};
+    cdsr_polygon_t out;
+    double cell = 4.0 / CDSR_TRANSFER_COMBINE_GRID, b[4];
+    assert_int_equal(cdsr_transfer_combine(p, 3, -1, unblurred(), NULL, &out), 3);
+    box_of(&out, b);
+    assert_true(fabs(b[0]) <= cell && fabs(b[2] - 4) <= cell);
+    assert_true(fabs(cdsr_polygon_signed_area(&out) - 8) <= 2 * 2 * cell);
+    /* their second guesses, as drawn in their bases, still count */
+    r[0].drawn_area = r[1].drawn_area = 4;
+    assert_int_equal(cdsr_transfer_combine(p, 3, -1, unblurred(), NULL, &out), 3);
+    box_of(&out, b);
+    assert_true(fabs(b[2] - 2) <= cell);
+    free(r);
+}
+
 /* Two answers have no majority; failures and, while a plain answer
  * exists, foreign guesses take no part. */
 static void test_who_takes_part(void **state)
@@ -290,6 +320,7 @@ int main(void)
         cmocka_unit_test(test_agrees_with_the_choice),
         cmocka_unit_test(test_as_large_as_the_drawings),
         cmocka_unit_test(test_as_large_as_drawn_in_the_bases),
+        cmocka_unit_test(test_carried_answers_say_no_size),
         cmocka_unit_test(test_who_takes_part),
         cmocka_unit_test(test_blurred_votes),
         cmocka_unit_test(test_tiny_answers),

@@ -27,7 +27,12 @@
  * wrong corner: drawn answers covered 0.63 of the drawn area for
  * Sleeping, 0.68 for Kitchen), the second knows nothing of the room's
  * furniture; the median of both was nearer the drawings for most region
- * types (README, Asking for regions, "As drawn in the bases"). The
+ * types (README, Asking for regions, "As drawn in the bases"). A drawn
+ * answer whose anchors the fallback carried (transfer_fallback.c) gives
+ * only the second: where a carried corner lands is a guess, and so is
+ * the area it encloses (Workstation's answers, carried in most labs, came
+ * out 0.72 of the drawings' size by the geometric mean, 0.86 without
+ * their own areas: README, "Carried answers say no size"). The
  * weights are the choice's votes, so both rules see the same evidence.
  * Only answers that overlap the chosen one vote: the choice, with its
  * content check, decides where the region is, and the others only how it
@@ -318,16 +323,18 @@ int cdsr_transfer_combine(const cdsr_transfer_result_t *const *r, int n, int cho
         size[a] = add_votes(&g, &r[idx[a]]->polygon, w[a], vote);
     }
     /* When some answers are drawn, the size is theirs, each saying it
-     * twice: the area its polygon covers here, and the area people drew in
-     * its base scaled to this room (drawn_area), which a wrong
-     * correspondence stretching or squeezing the polygon does not move. */
+     * twice: the area its polygon covers here (unless carried anchors
+     * make it), and the area people drew in its base scaled to this room
+     * (drawn_area), which a wrong correspondence stretching or squeezing
+     * the polygon does not move. */
     int *dsize = size + m, nd = 0;
     double *dw = w + m;
     for (int a = 0; a < m; a++) {
         const cdsr_transfer_result_t *x = r[idx[a]];
         if (!x->drawn)
             continue;
-        dsize[nd] = size[a], dw[nd++] = w[a];
+        if (x->ncarried == 0)
+            dsize[nd] = size[a], dw[nd++] = w[a];
         if (x->drawn_area > 0)
             dsize[nd] = (int)fmin((double)ncells, ceil(x->drawn_area / (g.cell * g.cell))), dw[nd++] = w[a];
     }
