@@ -14,7 +14,14 @@
  * object and every group) and the room polygon.
  *
  * The room is the convex hull of the map's segment endpoints, as in the
- * paper (of the objects' footprints when the map has no segment yet);
+ * paper, and of its objects' footprints (furniture stands inside the room,
+ * also where the tour never saw the wall behind it). Where the walls seen
+ * end short of a corner (a bed or a wardrobe against it) and the hull cuts
+ * it with a chord, the two walls are extended to meet there, unless one
+ * turns where it ends (an L-shaped room's notch): qsr_room.c. On the
+ * dataset's pipeline maps this put back the part of people's drawings
+ * that the outline cut off in six of the nine rooms where it did; truth
+ * maps, whose walls are whole, are unchanged;
  * d_max is its diameter.
  *
  * Adjacency: two objects are adjacent when their cells in a Voronoi diagram

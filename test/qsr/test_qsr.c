@@ -189,6 +189,69 @@ static cdsr_map_t *row_of_desks(double y)
     return m;
 }
 
+/* The room's outline from the walls seen (qsr_room.c). An 8 x 5 room
+ * whose walls end short of the corner (8, 0), where a bed would hide them: the bottom wall seen to x = 6, the right one from
+ * y = 2. The hull of what was seen cuts the corner with the chord
+ * (6, 0)-(8, 2) (38 m2); the room puts it back (40 m2). A wall unseen
+ * whole (the top one) leaves parallel walls around the chord, which meet
+ * nowhere: that side stays as the hull has it. */
+static void test_room_corner_hidden(void **state)
+{
+    (void)state;
+    cdsr_map_t *m = cdsr_map_new();
+    assert_non_null(m);
+    const cdsr_segment_t walls[] = {{{0, 0}, {6, 0}}, {{8, 2}, {8, 5}}, {{8, 5}, {0, 5}}, {{0, 5}, {0, 0}}};
+    for (int i = 0; i < 4; i++)
+        m->segments[m->nsegments++] = walls[i];
+    cdsr_qsr_input_t in = cdsr_qsr_input_of_map(m);
+    cdsr_polygon_t room;
+    char err[CDSR_QSR_ERROR_MAX] = "";
+    assert_int_equal(cdsr_qsr_room(&in, &room, err), 0);
+    assert_int_equal(room.n, 4);
+    assert_float_equal(cdsr_polygon_area(&room), 40, 1e-9);
+    bool corner = false;
+    for (int i = 0; i < room.n; i++)
+        corner = corner || (fabs(room.v[i].x - 8) < 1e-9 && fabs(room.v[i].y) < 1e-9);
+    assert_true(corner);
+    /* the top wall unseen: the chord (0, 5)-(8, 5) between two parallel walls stays;
+     * the corner (8, 0) is still put back */
+    m->segments[2] = (cdsr_segment_t){{8, 4.9}, {8, 5}};
+    m->segments[3] = (cdsr_segment_t){{0, 5}, {0, 0}};
+    assert_int_equal(cdsr_qsr_room(&in, &room, err), 0);
+    assert_float_equal(cdsr_polygon_area(&room), 40, 1e-9);
+    /* every wall seen in pieces, a door gap in the bottom one: the hull, unchanged */
+    m->nsegments = 0;
+    const cdsr_segment_t pieces[] = {{{0, 0}, {3, 0}}, {{4, 0}, {8, 0}}, {{8, 0}, {8, 5}}, {{8, 5}, {0, 5}}, {{0, 5}, {0, 0}}};
+    for (int i = 0; i < 5; i++)
+        m->segments[m->nsegments++] = pieces[i];
+    in = cdsr_qsr_input_of_map(m);
+    assert_int_equal(cdsr_qsr_room(&in, &room, err), 0);
+    assert_float_equal(cdsr_polygon_area(&room), 40, 1e-9);
+    /* an L-shaped room, every wall seen: the hull's chord (4.5, 8)-(0, 4)
+     * across the notch is between walls that turn inward where they end,
+     * and stays (the hull's 55 m2); extended, they would meet at (0, 8),
+     * outside the room */
+    m->nsegments = 0;
+    const cdsr_segment_t ell[] = {{{0, 0}, {8, 0}}, {{8, 0}, {8, 8}}, {{8, 8}, {4.5, 8}},
+                                  {{4.5, 8}, {4.5, 4}}, {{4.5, 4}, {0, 4}}, {{0, 4}, {0, 0}}};
+    for (int i = 0; i < 6; i++)
+        m->segments[m->nsegments++] = ell[i];
+    in = cdsr_qsr_input_of_map(m);
+    assert_int_equal(cdsr_qsr_room(&in, &room, err), 0);
+    assert_float_equal(cdsr_polygon_area(&room), 55, 1e-9);
+    /* walls turning by more than a corner's 120 degrees meet at no wall
+     * corner: the chord (4, 0)-(9, 2) stays, the hull's 17.5 m2 */
+    m->nsegments = 0;
+    const cdsr_segment_t wedge[] = {{{0, 0}, {4, 0}}, {{9, 2}, {0, 3}}, {{0, 3}, {0, 0}}};
+    for (int i = 0; i < 3; i++)
+        m->segments[m->nsegments++] = wedge[i];
+    in = cdsr_qsr_input_of_map(m);
+    assert_int_equal(cdsr_qsr_room(&in, &room, err), 0);
+    assert_int_equal(room.n, 4);
+    assert_float_equal(cdsr_polygon_area(&room), 17.5, 1e-9);
+    cdsr_map_free(m);
+}
+
 static void test_row_of_four_desks(void **state)
 {
     (void)state;
@@ -949,6 +1012,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_strength_45_degrees_half_dmax),
         cmocka_unit_test(test_extract_45_degrees),
+        cmocka_unit_test(test_room_corner_hidden),
         cmocka_unit_test(test_row_of_four_desks),
         cmocka_unit_test(test_long_whiteboard_is_adjacent_to_every_desk),
         cmocka_unit_test(test_groups_split_by_another_type),
