@@ -213,6 +213,23 @@ static void test_room_corner_hidden(void **state)
     for (int i = 0; i < room.n; i++)
         corner = corner || (fabs(room.v[i].x - 8) < 1e-9 && fabs(room.v[i].y) < 1e-9);
     assert_true(corner);
+    /* the same corner hidden at each corner of the room in turn (the room
+     * turned by 90 degrees about its centre): wherever the hull's vertex
+     * order starts, even when the run of chords closes it, 40 m2 */
+    for (int turn = 1; turn < 4; turn++) {
+        for (int i = 0; i < 4; i++) {
+            cdsr_vec2_t e[2] = {walls[i].a, walls[i].b};
+            for (int k = 0; k < 2; k++)
+                for (int q = 0; q < turn; q++) /* (x, y) -> (4 - (y - 2.5), 2.5 + (x - 4)) */
+                    e[k] = (cdsr_vec2_t){4 - (e[k].y - 2.5), 2.5 + (e[k].x - 4)};
+            m->segments[i] = (cdsr_segment_t){e[0], e[1]};
+        }
+        assert_int_equal(cdsr_qsr_room(&in, &room, err), 0);
+        assert_int_equal(room.n, 4);
+        assert_float_equal(cdsr_polygon_area(&room), 40, 1e-9);
+    }
+    for (int i = 0; i < 4; i++)
+        m->segments[i] = walls[i];
     /* the top wall unseen: the chord (0, 5)-(8, 5) between two parallel walls stays;
      * the corner (8, 0) is still put back */
     m->segments[2] = (cdsr_segment_t){{8, 4.9}, {8, 5}};
