@@ -189,83 +189,79 @@ static cdsr_map_t *row_of_desks(double y)
     return m;
 }
 
+/* The room of a map with walls segs[0 .. n) and no object: its area, its
+ * vertex count in *nv (NULL: not asked), and whether it has vertex at. */
+static double room_of_walls(cdsr_map_t *m, const cdsr_segment_t *segs, int n, int *nv, cdsr_vec2_t at, bool *has_at)
+{
+    m->nsegments = 0;
+    m->nobjects = 0;
+    for (int i = 0; i < n; i++)
+        m->segments[m->nsegments++] = segs[i];
+    cdsr_qsr_input_t in = cdsr_qsr_input_of_map(m);
+    cdsr_polygon_t room;
+    char err[CDSR_QSR_ERROR_MAX] = "";
+    assert_int_equal(cdsr_qsr_room(&in, &room, err), 0);
+    if (nv)
+        *nv = room.n;
+    if (has_at) {
+        *has_at = false;
+        for (int i = 0; i < room.n; i++)
+            *has_at = *has_at || cdsr_vec2_dist(room.v[i], at) < 1e-9;
+    }
+    return cdsr_polygon_area(&room);
+}
+
 /* The room's outline from the walls seen (qsr_room.c). An 8 x 5 room
- * whose walls end short of the corner (8, 0), where a bed would hide them: the bottom wall seen to x = 6, the right one from
- * y = 2. The hull of what was seen cuts the corner with the chord
- * (6, 0)-(8, 2) (38 m2); the room puts it back (40 m2). A wall unseen
- * whole (the top one) leaves parallel walls around the chord, which meet
- * nowhere: that side stays as the hull has it. */
+ * whose walls end short of the corner (8, 0), where a bed would hide
+ * them: the bottom wall seen to x = 6, the right one from y = 2. The hull
+ * of what was seen cuts the corner with the chord (6, 0)-(8, 2) (38 m2);
+ * the room puts it back (40 m2). */
 static void test_room_corner_hidden(void **state)
 {
     (void)state;
     cdsr_map_t *m = cdsr_map_new();
     assert_non_null(m);
+    int nv;
+    bool corner;
     const cdsr_segment_t walls[] = {{{0, 0}, {6, 0}}, {{8, 2}, {8, 5}}, {{8, 5}, {0, 5}}, {{0, 5}, {0, 0}}};
-    for (int i = 0; i < 4; i++)
-        m->segments[m->nsegments++] = walls[i];
-    cdsr_qsr_input_t in = cdsr_qsr_input_of_map(m);
-    cdsr_polygon_t room;
-    char err[CDSR_QSR_ERROR_MAX] = "";
-    assert_int_equal(cdsr_qsr_room(&in, &room, err), 0);
-    assert_int_equal(room.n, 4);
-    assert_float_equal(cdsr_polygon_area(&room), 40, 1e-9);
-    bool corner = false;
-    for (int i = 0; i < room.n; i++)
-        corner = corner || (fabs(room.v[i].x - 8) < 1e-9 && fabs(room.v[i].y) < 1e-9);
+    assert_float_equal(room_of_walls(m, walls, 4, &nv, (cdsr_vec2_t){8, 0}, &corner), 40, 1e-9);
+    assert_int_equal(nv, 4);
     assert_true(corner);
     /* the same corner hidden at each corner of the room in turn (the room
      * turned by 90 degrees about its centre): wherever the hull's vertex
      * order starts, even when the run of chords closes it, 40 m2 */
     for (int turn = 1; turn < 4; turn++) {
+        cdsr_segment_t turned[4];
         for (int i = 0; i < 4; i++) {
             cdsr_vec2_t e[2] = {walls[i].a, walls[i].b};
             for (int k = 0; k < 2; k++)
                 for (int q = 0; q < turn; q++) /* (x, y) -> (4 - (y - 2.5), 2.5 + (x - 4)) */
                     e[k] = (cdsr_vec2_t){4 - (e[k].y - 2.5), 2.5 + (e[k].x - 4)};
-            m->segments[i] = (cdsr_segment_t){e[0], e[1]};
+            turned[i] = (cdsr_segment_t){e[0], e[1]};
         }
-        assert_int_equal(cdsr_qsr_room(&in, &room, err), 0);
-        assert_int_equal(room.n, 4);
-        assert_float_equal(cdsr_polygon_area(&room), 40, 1e-9);
+        assert_float_equal(room_of_walls(m, turned, 4, &nv, (cdsr_vec2_t){0, 0}, NULL), 40, 1e-9);
+        assert_int_equal(nv, 4);
     }
-    for (int i = 0; i < 4; i++)
-        m->segments[i] = walls[i];
-    /* the top wall unseen: the chord (0, 5)-(8, 5) between two parallel walls stays;
-     * the corner (8, 0) is still put back */
-    m->segments[2] = (cdsr_segment_t){{8, 4.9}, {8, 5}};
-    m->segments[3] = (cdsr_segment_t){{0, 5}, {0, 0}};
-    assert_int_equal(cdsr_qsr_room(&in, &room, err), 0);
-    assert_float_equal(cdsr_polygon_area(&room), 40, 1e-9);
-    /* every wall seen in pieces, a door gap in the bottom one: the hull, unchanged */
-    m->nsegments = 0;
+    /* the top wall unseen but for its last 10 cm: the chord (0, 5)-(8, 5)
+     * lies between parallel walls, which meet nowhere, and the corner
+     * (8, 0) is still put back */
+    const cdsr_segment_t no_top[] = {{{0, 0}, {6, 0}}, {{8, 2}, {8, 5}}, {{8, 4.9}, {8, 5}}, {{0, 5}, {0, 0}}};
+    assert_float_equal(room_of_walls(m, no_top, 4, NULL, (cdsr_vec2_t){0, 0}, NULL), 40, 1e-9);
+    /* every wall seen, the bottom one in pieces around a door gap: the hull */
     const cdsr_segment_t pieces[] = {{{0, 0}, {3, 0}}, {{4, 0}, {8, 0}}, {{8, 0}, {8, 5}}, {{8, 5}, {0, 5}}, {{0, 5}, {0, 0}}};
-    for (int i = 0; i < 5; i++)
-        m->segments[m->nsegments++] = pieces[i];
-    in = cdsr_qsr_input_of_map(m);
-    assert_int_equal(cdsr_qsr_room(&in, &room, err), 0);
-    assert_float_equal(cdsr_polygon_area(&room), 40, 1e-9);
+    assert_float_equal(room_of_walls(m, pieces, 5, NULL, (cdsr_vec2_t){0, 0}, NULL), 40, 1e-9);
     /* an L-shaped room, every wall seen: the hull's chord (4.5, 8)-(0, 4)
      * across the notch is between walls that turn inward where they end,
      * and stays (the hull's 55 m2); extended, they would meet at (0, 8),
      * outside the room */
-    m->nsegments = 0;
     const cdsr_segment_t ell[] = {{{0, 0}, {8, 0}}, {{8, 0}, {8, 8}}, {{8, 8}, {4.5, 8}},
                                   {{4.5, 8}, {4.5, 4}}, {{4.5, 4}, {0, 4}}, {{0, 4}, {0, 0}}};
-    for (int i = 0; i < 6; i++)
-        m->segments[m->nsegments++] = ell[i];
-    in = cdsr_qsr_input_of_map(m);
-    assert_int_equal(cdsr_qsr_room(&in, &room, err), 0);
-    assert_float_equal(cdsr_polygon_area(&room), 55, 1e-9);
+    assert_float_equal(room_of_walls(m, ell, 6, NULL, (cdsr_vec2_t){0, 0}, NULL), 55, 1e-9);
     /* walls turning by more than a corner's 120 degrees meet at no wall
      * corner: the chord (4, 0)-(9, 2) stays, the hull's 17.5 m2 */
-    m->nsegments = 0;
     const cdsr_segment_t wedge[] = {{{0, 0}, {4, 0}}, {{9, 2}, {0, 3}}, {{0, 3}, {0, 0}}};
-    for (int i = 0; i < 3; i++)
-        m->segments[m->nsegments++] = wedge[i];
-    in = cdsr_qsr_input_of_map(m);
-    assert_int_equal(cdsr_qsr_room(&in, &room, err), 0);
-    assert_int_equal(room.n, 4);
-    assert_float_equal(cdsr_polygon_area(&room), 17.5, 1e-9);
+    assert_float_equal(room_of_walls(m, wedge, 3, &nv, (cdsr_vec2_t){0, 0}, NULL), 17.5, 1e-9);
+    assert_int_equal(nv, 4);
     cdsr_map_free(m);
 }
 

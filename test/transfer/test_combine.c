@@ -159,6 +159,20 @@ static void test_as_large_as_the_drawings(void **state)
     free(r);
 }
 
+/* Three drawn answers, [0,2], [0,2] and [0,4] x [0,2] (4, 4 and 8 m2),
+ * on the heap (the caller frees them). */
+static cdsr_transfer_result_t *three_drawn(void)
+{
+    cdsr_transfer_result_t *r = malloc(3 * sizeof *r);
+    assert_non_null(r);
+    ok_result(&r[0], 1, 0, 2);
+    ok_result(&r[1], 1, 0, 2);
+    ok_result(&r[2], 1, 0, 4);
+    for (int k = 0; k < 3; k++)
+        r[k].drawn = true;
+    return r;
+}
+
 /* Drawn answers say their size twice: [0,2], [0,2] and [0,4] x [0,2]
  * (4, 4, 8 m2: the median 4, answered [0,2]); people drew each 8 m2 in
  * its base, scaled to this room (drawn_area), and the pooled median 8
@@ -166,12 +180,7 @@ static void test_as_large_as_the_drawings(void **state)
 static void test_as_large_as_drawn_in_the_bases(void **state)
 {
     (void)state;
-    cdsr_transfer_result_t *r = malloc(3 * sizeof *r);
-    ok_result(&r[0], 1, 0, 2);
-    ok_result(&r[1], 1, 0, 2);
-    ok_result(&r[2], 1, 0, 4);
-    for (int k = 0; k < 3; k++)
-        r[k].drawn = true;
+    cdsr_transfer_result_t *r = three_drawn();
     const cdsr_transfer_result_t *p[3] = {&r[0], &r[1], &r[2]};
     cdsr_polygon_t out;
     double cell = 4.0 / CDSR_TRANSFER_COMBINE_GRID, b[4];
@@ -195,12 +204,7 @@ static void test_as_large_as_drawn_in_the_bases(void **state)
 static void test_carried_answers_say_no_size(void **state)
 {
     (void)state;
-    cdsr_transfer_result_t *r = malloc(3 * sizeof *r);
-    ok_result(&r[0], 1, 0, 2);
-    ok_result(&r[1], 1, 0, 2);
-    ok_result(&r[2], 1, 0, 4);
-    for (int k = 0; k < 3; k++)
-        r[k].drawn = true;
+    cdsr_transfer_result_t *r = three_drawn();
     r[0].ncarried = r[1].ncarried = 1;
     const cdsr_transfer_result_t *p[3] = {&r[0], &r[1], &r[2]};
     cdsr_polygon_t out;
