@@ -70,7 +70,12 @@
  * down the wall is not: in data/worlds the rows' spacings differ by at
  * most 2.0 times, across the aisles of islands24 and hall40, and the
  * nearest aligned object that is no part of a row, OfficeChair9 of
- * lab-computers, is 4.1 times the spacing away). Two objects always
+ * lab-computers, is 4.1 times the spacing away). The bound sits at
+ * islands24's aisle, so mapped desks a few centimetres off break its rows
+ * on pipeline maps (none of its six desk rows there); 3.0 was tried
+ * (2026-12-25) and found them, but joined rows across classroom-u12's
+ * open side, and its Front Rows answer fell from .48 / .37 to .28 / .19
+ * (pipeline; all rooms the same within .004). Two objects always
  * make a line, so a row needs three. The tolerance, 0.05 m, is measured:
  * in the axis-aligned rooms of data/worlds, same-type objects meant as a
  * line share a coordinate exactly, and the nearest ones not meant as one
