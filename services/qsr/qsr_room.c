@@ -18,7 +18,9 @@ cdsr_qsr_input_t cdsr_qsr_input_of_map(const cdsr_map_t *map)
 /* A hull edge runs along a wall when a map segment lies on it: parallel
  * within WALL_ANGLE, both ends within WALL_TOL of its line, and along it
  * for more than WALL_TOL (a wall seen in pieces, a door gap between them,
- * is still the wall). */
+ * is still the wall). cdsr-slam maps a segment's ends 0.012 m from the
+ * truth on average, 0.041 m at most (README, cdsr-slam-eval): 0.10 m
+ * holds the pieces of one wall and no furniture face a chair's depth in. */
 #define WALL_TOL 0.10
 #define WALL_ANGLE (5.0 * M_PI / 180.0)
 /* A corner the hull cut is put back only at a wall corner's angle: the
@@ -47,15 +49,11 @@ static bool edge_on_wall(cdsr_vec2_t a, cdsr_vec2_t b, const cdsr_qsr_input_t *m
     return false;
 }
 
-/* Where the wall of edge i (v[i] -> v[i+1]) and the wall of edge i + j
- * meet beyond the run between them, at a turn of at most
- * CORNER_TURN_MAX: on the first wall's line past v[i+1] and the second's
- * before v[i+j]; nowhere when either wall turns where it ends. */
 /* Whether a seen wall not along direction d (another wall, an object's
  * face) ends within TURN_M of p: the walls turn there, as at the inner
  * corner of an L-shaped room, whose hull is a chord across the notch
  * between walls that, extended, meet outside the room. */
-#define TURN_M 0.25
+#define TURN_M 0.25 /* a wall's mapped end, a few scans' gap short of the corner it turns at */
 static bool wall_turns_at(cdsr_vec2_t p, cdsr_vec2_t d, const cdsr_qsr_input_t *map)
 {
     double dl = hypot(d.x, d.y);
@@ -70,6 +68,10 @@ static bool wall_turns_at(cdsr_vec2_t p, cdsr_vec2_t d, const cdsr_qsr_input_t *
     return false;
 }
 
+/* Where the wall of edge i (v[i] -> v[i+1]) and the wall of edge i + j
+ * meet beyond the run between them, at a turn of at most
+ * CORNER_TURN_MAX: on the first wall's line past v[i+1] and the second's
+ * before v[i+j]; nowhere when either wall turns where it ends. */
 static bool walls_meet(const cdsr_vec2_t *v, int n, int i, int j, const cdsr_qsr_input_t *map, cdsr_vec2_t *corner)
 {
     cdsr_vec2_t a = v[(i + 1) % n], b = v[(i + j) % n];
