@@ -20,7 +20,7 @@ cdsr_qsr_input_t cdsr_qsr_input_of_map(const cdsr_map_t *map)
  * for more than WALL_TOL (a wall seen in pieces, a door gap between them,
  * is still the wall). cdsr-slam maps a segment's ends 0.012 m from the
  * truth on average, 0.041 m at most (README, cdsr-slam-eval): 0.10 m
- * holds the pieces of one wall and no furniture face a chair's depth in. */
+ * holds the pieces of one wall with room to spare. */
 #define WALL_TOL 0.10
 #define WALL_ANGLE (5.0 * M_PI / 180.0)
 /* A corner the hull cut is put back only at a wall corner's angle: the
