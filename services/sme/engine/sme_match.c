@@ -432,25 +432,11 @@ static int add_kernel(sme_ctx_t *x, int root)
         for (int k = 0; k < h->nkids; k++)
             x->acc[x->kids[h->kid0 + k]] += x->opt.trickle_down * s;
     }
-    /* base ancestors of the root: systematicity beyond the mapping, used to
-     * prefer, among equal scores, kernels that sanction inferences */
     sme_kernel_t *k = &x->kernels[x->nkernels++];
     k->root = root;
     k->m0 = x->nkmhs;
     k->n = n;
     k->score = score;
-    k->above = x->base_npar[x->mhs[root].b];
-    /* a flat root with distinct arguments holds exactly its argument MHs,
-     * whose affinities its own already sums (whole numbers: exact) */
-    if (x->mhs[root].flat && n - 1 == x->mhs[root].nkids) {
-        k->aff = x->aff[root];
-    } else {
-        k->aff = 0;
-        for (int i = 0; i < n; i++)
-            if (x->mhs[dst[i]].type == MH_ENTITY)
-                k->aff += x->aff[dst[i]];
-    }
-    k->shash = x->shash[root];
     x->nkmhs += n;
     return 0;
 }

@@ -17,15 +17,14 @@ typedef struct {
     double local;      /* local score */
 } sme_mh_t;
 
+/* What the merge reads of a kernel. The ranking's keys (its island,
+ * structural evidence, affinity, systematicity and fingerprint: sme_rank.c)
+ * are made from these and the MHs when the kernels are sorted, not kept
+ * with each: the kernels are the largest array of a large match. */
 typedef struct {
     double score;      /* score of the kernel alone */
-    double evidence;   /* structural evidence from kernels around it (see sme_rank.c) */
-    double island;     /* total score of the kernels connected to it (see sme_rank.c) */
     int root;
     int m0, n;         /* its MHs, parents first: kmhs[m0 .. m0 + n) */
-    int above;         /* parents of the root's base item in the base */
-    double aff;        /* affinity of its entity MHs (sme_sig.c) */
-    uint64_t shash;    /* structural fingerprint of its root (sme_sig.c) */
 } sme_kernel_t;
 
 /* One global mapping while it is being built and scored. */

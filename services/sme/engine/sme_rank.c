@@ -134,7 +134,24 @@ static uint64_t quantise(double v, double top, int bits)
     return q >= (double)((1u << bits) - 1) ? (1u << bits) - 1 : (uint64_t)q;
 }
 
-static int sort_kernels(sme_ctx_t *x)
+/* A kernel's affinity: of its entity MHs (sme_sig.c). A flat root with
+ * distinct arguments holds exactly its argument MHs, whose affinities its
+ * own already sums (whole numbers: exact). */
+static double kernel_affinity(const sme_ctx_t *x, const sme_kernel_t *K)
+{
+    const sme_mh_t *root = &x->mhs[K->root];
+    if (root->flat && K->n - 1 == root->nkids)
+        return x->aff[K->root];
+    double a = 0;
+    for (int i = 0; i < K->n; i++)
+        if (x->mhs[x->kmhs[K->m0 + i]].type == MH_ENTITY)
+            a += x->aff[x->kmhs[K->m0 + i]];
+    return a;
+}
+
+/* island and evidence: each kernel's (find_islands, kernel_evidence), in
+ * creation order, read for the keys. */
+static int sort_kernels(sme_ctx_t *x, const double *island, const double *evidence)
 {
     int n = x->nkernels;
     /* The kernels are the largest array of a large match (150,000 of them,
@@ -156,17 +173,22 @@ static int sort_kernels(sme_ctx_t *x)
     }
     double top_island = 0, top_ev = 0;
     for (int i = 0; i < n; i++) {
-        if (x->kernels[i].island > top_island)
-            top_island = x->kernels[i].island;
-        if (x->kernels[i].evidence > top_ev)
-            top_ev = x->kernels[i].evidence;
+        if (island[i] > top_island)
+            top_island = island[i];
+        if (evidence[i] > top_ev)
+            top_ev = evidence[i];
     }
     for (int i = 0; i < n; i++) {
         const sme_kernel_t *K = &x->kernels[i];
-        uint64_t above = K->above > 255 ? 255 : (uint64_t)K->above;
-        uint64_t aff = K->aff > 65535 ? 65535 : (uint64_t)K->aff;
-        a[i] = (kkey_t){{(uint32_t)(K->shash ^ K->shash >> 32),
-                         aff << 48 | quantise(K->island, top_island, 24) << 24 | quantise(K->evidence, top_ev, 24),
+        /* base ancestors of the root: systematicity beyond the mapping, so
+         * that among equal scores kernels that sanction inferences go first */
+        int up = x->base_npar[x->mhs[K->root].b];
+        uint64_t above = up > 255 ? 255 : (uint64_t)up;
+        double ka = kernel_affinity(x, K);
+        uint64_t aff = ka > 65535 ? 65535 : (uint64_t)ka;
+        uint64_t shash = x->shash[K->root]; /* the root's structural fingerprint */
+        a[i] = (kkey_t){{(uint32_t)(shash ^ shash >> 32),
+                         aff << 48 | quantise(island[i], top_island, 24) << 24 | quantise(evidence[i], top_ev, 24),
                          cdsr_sme_score_key(K->score) | above}}; /* above sits in the rounded-off bits */
         ord[i] = i;
     }
@@ -243,7 +265,7 @@ static int index_kernels(sme_ctx_t *x)
  * it. O(rounds x kernel sizes). */
 #define EVIDENCE_ROUNDS 4
 
-static int kernel_evidence(sme_ctx_t *x)
+static int kernel_evidence(sme_ctx_t *x, double **evidence)
 {
     double *ev = malloc(((size_t)x->nmhs + 1) * sizeof *ev);
     double *kev = malloc(((size_t)x->nkernels + 1) * sizeof *kev);
@@ -299,10 +321,8 @@ static int kernel_evidence(sme_ctx_t *x)
             ev[m] *= scale * w[m];
     }
     free(w);
-    for (int k = 0; k < x->nkernels; k++)
-        x->kernels[k].evidence = kev[k];
     free(ev);
-    free(kev);
+    *evidence = kev;
     return 0;
 }
 
@@ -476,7 +496,7 @@ int cdsr_sme_islands(sme_ctx_t *x, const int *active, int nactive, double *islan
     return 0;
 }
 
-static int find_islands(sme_ctx_t *x)
+static int find_islands(sme_ctx_t *x, double **island)
 {
     double *w = malloc(((size_t)x->nkernels + 1) * sizeof *w);
     x->hub = calloc((size_t)x->nmhs + 1, 1);
@@ -522,17 +542,18 @@ static int find_islands(sme_ctx_t *x)
         free(w);
         return -1;
     }
-    for (int k = 0; k < x->nkernels; k++)
-        x->kernels[k].island = w[k];
-    free(w);
+    *island = w;
     return 0;
 }
 
 int cdsr_sme_rank_kernels(sme_ctx_t *x)
 {
-    if (index_kernels(x) != 0 || find_islands(x) != 0 || kernel_evidence(x) != 0)
-        return -1;
-    if (sort_kernels(x) != 0)
-        return -1;
-    return index_kernels(x);
+    double *island = NULL, *evidence = NULL;
+    int rc = index_kernels(x) != 0 || find_islands(x, &island) != 0 || kernel_evidence(x, &evidence) != 0 ||
+                     sort_kernels(x, island, evidence) != 0
+                 ? -1
+                 : 0;
+    free(island);
+    free(evidence);
+    return rc == 0 ? index_kernels(x) : -1;
 }

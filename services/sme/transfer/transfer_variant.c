@@ -138,14 +138,22 @@ typedef struct {
     char e[CDSR_FACT_ARG_MAX], t[CDSR_FACT_ARG_MAX];
 } isa_t;
 
+static bool is_isa(const cdsr_case_fact_t *f) { return strncmp(f->text, "(isa ", 5) == 0; }
+
 static int isa_facts(const cdsr_case_t *c, isa_t **out, int *n)
 {
+    /* room for the isa facts alone: an entry is two names, 1.6 MB at a
+     * large classroom's peak when made for every fact of both cases on
+     * both matching threads */
+    int nisa = 0;
+    for (int i = 0; i < c->nfacts; i++)
+        nisa += is_isa(&c->facts[i]);
     *n = 0;
-    *out = malloc(((size_t)c->nfacts + 1) * sizeof **out);
+    *out = malloc(((size_t)nisa + 1) * sizeof **out);
     if (!*out)
         return -1;
     for (int i = 0; i < c->nfacts; i++) {
-        if (strncmp(c->facts[i].text, "(isa ", 5) != 0)
+        if (!is_isa(&c->facts[i]))
             continue;
         cdsr_fact_parts_t p;
         char err[64];
