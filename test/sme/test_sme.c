@@ -207,18 +207,20 @@ static void test_score_formula_arity(void **state)
 }
 
 /* The cdsr paper's Figure 3: six base expressions, three target ones. */
-static void test_paper_figure3(void **state)
-{
-    (void)state;
-    cdsr_sme_case_t *b = parse("(group Desk1 Desk2)\n"
+static const char *FIG3_BASE = "(group Desk1 Desk2)\n"
                                "(xMinusYZero Desk1 Desk2)\n"
                                "(xMinusYZero Desk3 Desk4)\n"
                                "(regionType CDSR1 FrontRegion)\n"
                                "(boundarySegment CDSR1 (XMaxYMostFn Desk1) (XMinYMostFn Desk2))\n"
-                               "(touches Desk3 Desk4)\n");
-    cdsr_sme_case_t *t = parse("(group Desk11 Desk12)\n"
-                               "(xMinusYZero Desk11 Desk12)\n"
-                               "(regionType CDSR2 FrontRegion)\n");
+                               "(touches Desk3 Desk4)\n";
+static const char *FIG3_TARGET = "(group Desk11 Desk12)\n"
+                                 "(xMinusYZero Desk11 Desk12)\n"
+                                 "(regionType CDSR2 FrontRegion)\n";
+
+static void test_paper_figure3(void **state)
+{
+    (void)state;
+    cdsr_sme_case_t *b = parse(FIG3_BASE), *t = parse(FIG3_TARGET);
     cdsr_sme_result_t *r = match(b, t, NULL);
     /* the mapping of the other xMinusYZero (with regionType) scores 2/3 of
      * the best, below the 0.8 cut-off */
@@ -256,6 +258,46 @@ static void test_paper_figure3(void **state)
     assert_float_equal(cdsr_sme_mapping_score(m), 2 * 0.0085, 1e-12);
     assert_string_equal(cdsr_sme_mapping_target_of(m, "Desk3"), "Desk11");
     cdsr_sme_result_free(r);
+    cdsr_sme_case_free(b);
+    cdsr_sme_case_free(t);
+}
+
+/* Figure 3 again, keeping only the entity correspondences (what a transfer
+ * reads): the same mapping, score and inference; its four entity pairs
+ * (the desks, the regions, and FrontRegion, an argument of regionType)
+ * kept, and its three fact pairs counted but not kept. */
+static void test_entities_only(void **state)
+{
+    (void)state;
+    cdsr_sme_case_t *b = parse(FIG3_BASE), *t = parse(FIG3_TARGET);
+    cdsr_sme_options_t o;
+    cdsr_sme_options_default(&o);
+    cdsr_sme_result_t *full = match(b, t, &o);
+    o.entities_only = true;
+    cdsr_sme_result_t *r = match(b, t, &o);
+    const cdsr_sme_mapping_t *mf = cdsr_sme_result_mapping(full, 0), *m = cdsr_sme_result_mapping(r, 0);
+    assert_int_equal(cdsr_sme_result_nmappings(r), cdsr_sme_result_nmappings(full));
+    assert_int_equal(cdsr_sme_mapping_ncorrespondences(mf), 7);
+    assert_int_equal(cdsr_sme_mapping_nmapped(mf), 7);
+    assert_int_equal(cdsr_sme_mapping_nmapped(m), 7);
+    assert_int_equal(cdsr_sme_mapping_ncorrespondences(m), 4);
+    for (int i = 0; i < 4; i++) {
+        const cdsr_sme_corr_t *c = cdsr_sme_mapping_correspondence(m, i), *cf = cdsr_sme_mapping_correspondence(mf, 3 + i);
+        assert_true(c->is_entity);
+        assert_string_equal(c->base, cf->base);
+        assert_string_equal(c->target, cf->target);
+        assert_float_equal(c->score, cf->score, 0);
+    }
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "Desk1"), "Desk11");
+    assert_string_equal(cdsr_sme_mapping_target_of(m, "FrontRegion"), "FrontRegion");
+    assert_null(cdsr_sme_mapping_target_of(m, "(xMinusYZero Desk1 Desk2)"));
+    assert_float_equal(cdsr_sme_mapping_score(m), 3 * 0.0085, 1e-12);
+    assert_int_equal(cdsr_sme_mapping_ntarget_facts(m), 3);
+    assert_int_equal(cdsr_sme_mapping_ninferences(m), 1);
+    assert_string_equal(cdsr_sme_mapping_inference(m, 0)->text,
+                        "(boundarySegment CDSR2 (XMaxYMostFn Desk11) (XMinYMostFn Desk12))");
+    cdsr_sme_result_free(r);
+    cdsr_sme_result_free(full);
     cdsr_sme_case_free(b);
     cdsr_sme_case_free(t);
 }
@@ -1568,6 +1610,7 @@ int main(void)
         cmocka_unit_test(test_score_formula_larger),
         cmocka_unit_test(test_score_formula_arity),
         cmocka_unit_test(test_paper_figure3),
+        cmocka_unit_test(test_entities_only),
         cmocka_unit_test(test_water_heat),
         cmocka_unit_test(test_solar_rutherford),
         cmocka_unit_test(test_pragmatic_must_map),

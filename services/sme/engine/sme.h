@@ -191,6 +191,10 @@ typedef struct {
      * of every fact. A caller that reads one kind of inference need not
      * have the others made and kept. */
     const char *infer_only;
+    /* Results keep only the entity correspondences (what a transfer reads:
+     * anchors are functions of entities); cdsr_sme_mapping_nmapped still
+     * counts every one. A large room's result is then a tenth of the size. */
+    bool entities_only;
 } cdsr_sme_options_t;
 
 void cdsr_sme_options_default(cdsr_sme_options_t *o);
@@ -224,8 +228,11 @@ typedef struct {
 } cdsr_sme_corr_t;
 
 /* Correspondences: expressions first, then entities, each in the order
- * they first appear in the base. */
+ * they first appear in the base (the entities alone under the options'
+ * entities_only). */
 int cdsr_sme_mapping_ncorrespondences(const cdsr_sme_mapping_t *m);
+/* Every correspondence of the mapping, kept or not: its MHs. */
+int cdsr_sme_mapping_nmapped(const cdsr_sme_mapping_t *m);
 const cdsr_sme_corr_t *cdsr_sme_mapping_correspondence(const cdsr_sme_mapping_t *m, int i);
 /* The target item a base item (entity name or expression text) maps to, or
  * NULL. Linear in the correspondences. */

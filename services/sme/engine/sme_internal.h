@@ -9,8 +9,8 @@
 
 enum { ITEM_ENTITY = 0, ITEM_NUMBER = 1, ITEM_EXPR = 2 };
 
-/* NUL-separated strings addressed by offset, so a whole pool can be copied
- * into a result with one memcpy and its offsets stay valid. */
+/* NUL-separated strings addressed by offset: an item or functor keeps an
+ * offset, which stays valid as the pool grows. */
 typedef struct {
     char *buf;
     size_t len, cap;
@@ -121,11 +121,10 @@ int cdsr_sme_errf(char *err, int code, const char *fmt, ...) __attribute__((form
 
 typedef struct {
     cdsr_sme_corr_t *corrs; int ncorrs;
+    int nmapped;                 /* the mapping's MHs, kept as corrs or not (options' entities_only) */
     cdsr_sme_inference_t *infs; int ninfs;
     double score;
     int ntarget_facts;
-    /* name -> correspondence lookups: open-addressed on the item text */
-    int *by_base, *by_target; size_t lookup_cap;
 } sme_mapping_data_t;
 
 struct cdsr_sme_mapping {

@@ -52,6 +52,7 @@ const cdsr_sme_mapping_t *cdsr_sme_result_mapping(const cdsr_sme_result_t *r, in
 
 double cdsr_sme_mapping_score(const cdsr_sme_mapping_t *m) { return m->d.score; }
 int cdsr_sme_mapping_ncorrespondences(const cdsr_sme_mapping_t *m) { return m->d.ncorrs; }
+int cdsr_sme_mapping_nmapped(const cdsr_sme_mapping_t *m) { return m->d.nmapped; }
 int cdsr_sme_mapping_ntarget_facts(const cdsr_sme_mapping_t *m) { return m->d.ntarget_facts; }
 int cdsr_sme_mapping_ninferences(const cdsr_sme_mapping_t *m) { return m->d.ninfs; }
 
@@ -112,11 +113,38 @@ int cdsr_sme_term_format(const cdsr_sme_term_t *t, char *buf, size_t n)
 
 /* ---- building ---- */
 
+/* The result owns copies of the strings it names, each copied once, when
+ * first named: a result the transfer keeps names a few hundred of a large
+ * room's thousands of items, and whole copies of both cases' pools were a
+ * third of the results kept while a room's first query runs. */
 typedef struct {
     sme_ctx_t *x;
     cdsr_sme_result_t *r;
-    const char *bp, *tp;   /* the cases' pools, copied into the result */
+    const char **btext, **ttext;  /* per item of each case: its text's copy, or NULL */
+    const char **bfn, **tfn;      /* per functor: its name's copy, or NULL */
 } builder_t;
+
+static const char *copy_text(builder_t *B, const char **memo, const sme_pool_t *pool, int off)
+{
+    if (*memo)
+        return *memo;
+    const char *s = pool->buf + off;
+    size_t n = strlen(s) + 1;
+    char *c = cdsr_sme_arena_alloc(&B->r->arena, n);
+    if (c)
+        memcpy(c, s, n);
+    return *memo = c;
+}
+
+static const char *base_text(builder_t *B, int b)
+{
+    return copy_text(B, &B->btext[b], &B->x->base->pool, B->x->base->items[b].text);
+}
+
+static const char *target_text(builder_t *B, int t)
+{
+    return copy_text(B, &B->ttext[t], &B->x->target->pool, B->x->target->items[t].text);
+}
 
 static int fill_target(builder_t *B, cdsr_sme_term_t *out, int t)
 {
@@ -125,12 +153,14 @@ static int fill_target(builder_t *B, cdsr_sme_term_t *out, int t)
     memset(out, 0, sizeof *out);
     if (it->type != ITEM_EXPR) {
         out->kind = it->type == ITEM_NUMBER ? CDSR_SME_TERM_NUMBER : CDSR_SME_TERM_ENTITY;
-        out->name = B->tp + it->text;
+        out->name = target_text(B, t);
         out->number = it->number;
-        return 0;
+        return out->name ? 0 : -1;
     }
     out->kind = CDSR_SME_TERM_EXPR;
-    out->name = B->tp + T->functors[it->fn].name;
+    out->name = copy_text(B, &B->tfn[it->fn], &T->pool, T->functors[it->fn].name);
+    if (!out->name)
+        return -1;
     out->nargs = it->nargs;
     cdsr_sme_term_t *args = cdsr_sme_arena_alloc(&B->r->arena, (size_t)it->nargs * sizeof *args);
     if (!args)
@@ -151,7 +181,9 @@ static int fill_inference(builder_t *B, cdsr_sme_term_t *out, int b, int *nsk)
     const sme_item_t *it = &C->items[b];
     memset(out, 0, sizeof *out);
     if (it->type == ITEM_ENTITY) {
-        const char *name = B->bp + it->text;
+        const char *name = base_text(B, b);
+        if (!name)
+            return -1;
         size_t n = strlen(name) + 12;
         char *s = cdsr_sme_arena_alloc(&B->r->arena, n);
         if (!s)
@@ -165,12 +197,14 @@ static int fill_inference(builder_t *B, cdsr_sme_term_t *out, int b, int *nsk)
     }
     if (it->type == ITEM_NUMBER) {
         out->kind = CDSR_SME_TERM_NUMBER;
-        out->name = B->bp + it->text;
+        out->name = base_text(B, b);
         out->number = it->number;
-        return 0;
+        return out->name ? 0 : -1;
     }
     out->kind = CDSR_SME_TERM_EXPR;
-    out->name = B->bp + C->functors[it->fn].name;
+    out->name = copy_text(B, &B->bfn[it->fn], &C->pool, C->functors[it->fn].name);
+    if (!out->name)
+        return -1;
     out->nargs = it->nargs;
     cdsr_sme_term_t *args = cdsr_sme_arena_alloc(&B->r->arena, (size_t)it->nargs * sizeof *args);
     if (!args)
@@ -224,17 +258,23 @@ static int build_mapping(builder_t *B, const sme_gmap_t *g, cdsr_sme_mapping_t *
         if (h->type != MH_ENTITY && x->target->items[h->t].fact >= 0)
             d->ntarget_facts++;
     }
-    d->corrs = cdsr_sme_arena_alloc(&B->r->arena, ((size_t)g->n + 1) * sizeof *d->corrs);
+    d->nmapped = g->n;
+    int nkept = 0;
+    for (int i = 0; i < g->n; i++)
+        nkept += !x->opt.entities_only || x->mhs[g->mhs[i]].type == MH_ENTITY;
+    d->corrs = cdsr_sme_arena_alloc(&B->r->arena, ((size_t)nkept + 1) * sizeof *d->corrs);
     if (!d->corrs)
         return -1;
-    for (int pass = 0; pass < 2; pass++)
+    for (int pass = x->opt.entities_only ? 1 : 0; pass < 2; pass++)
         for (int b = 0; b < nb; b++) {
             if (bmh[b] < 0 || (x->base->items[b].type == ITEM_EXPR) != (pass == 0))
                 continue;
             const sme_mh_t *h = &x->mhs[g->mhs[bmh[b]]];
             cdsr_sme_corr_t *c = &d->corrs[d->ncorrs++];
-            c->base = B->bp + x->base->items[h->b].text;
-            c->target = B->tp + x->target->items[h->t].text;
+            c->base = base_text(B, h->b);
+            c->target = target_text(B, h->t);
+            if (!c->base || !c->target)
+                return -1;
             c->is_entity = h->type == MH_ENTITY;
             c->score = g->mh_score[bmh[b]];
         }
@@ -269,7 +309,9 @@ static int build_mapping(builder_t *B, const sme_gmap_t *g, cdsr_sme_mapping_t *
         cdsr_sme_term_format(t, s, (size_t)len + 1);
         inf->expr = t;
         inf->text = s;
-        inf->base_text = B->bp + C->items[b].text;
+        inf->base_text = base_text(B, b);
+        if (!inf->base_text)
+            return -1;
         inf->strength = C->items[b].strength;
         inf->nskolems = nsk;
         d->ninfs++;
@@ -294,25 +336,23 @@ int cdsr_sme_build_result(sme_ctx_t *x, cdsr_sme_result_t **out, char *err)
     while (keep < n && keep < x->opt.max_mappings && x->gmaps[order[keep]].score >= x->opt.cutoff * x->gmaps[order[0]].score)
         keep++;
     builder_t B = {.x = x, .r = r};
-    char *bp = cdsr_sme_arena_alloc(&r->arena, x->base->pool.len + 1);
-    char *tp = cdsr_sme_arena_alloc(&r->arena, x->target->pool.len + 1);
+    B.btext = calloc((size_t)x->base->nitems + 1, sizeof *B.btext);
+    B.ttext = calloc((size_t)x->target->nitems + 1, sizeof *B.ttext);
+    B.bfn = calloc((size_t)x->base->nfunctors + 1, sizeof *B.bfn);
+    B.tfn = calloc((size_t)x->target->nfunctors + 1, sizeof *B.tfn);
     r->mappings = cdsr_sme_arena_alloc(&r->arena, ((size_t)keep + 1) * sizeof *r->mappings);
-    if (!bp || !tp || !r->mappings) {
+    bool ok = B.btext && B.ttext && B.bfn && B.tfn && r->mappings;
+    for (int i = 0; ok && i < keep; i++) {
+        ok = build_mapping(&B, &x->gmaps[order[i]], &r->mappings[i]) == 0;
+        r->nmappings += ok;
+    }
+    free(B.btext);
+    free(B.ttext);
+    free(B.bfn);
+    free(B.tfn);
+    if (!ok) {
         cdsr_sme_result_free(r);
         return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
-    }
-    if (x->base->pool.len)
-        memcpy(bp, x->base->pool.buf, x->base->pool.len);
-    if (x->target->pool.len)
-        memcpy(tp, x->target->pool.buf, x->target->pool.len);
-    B.bp = bp;
-    B.tp = tp;
-    for (int i = 0; i < keep; i++) {
-        if (build_mapping(&B, &x->gmaps[order[i]], &r->mappings[i]) != 0) {
-            cdsr_sme_result_free(r);
-            return cdsr_sme_errf(err, CDSR_SME_ENOMEM, "match: out of memory");
-        }
-        r->nmappings++;
     }
     *out = r;
     return 0;

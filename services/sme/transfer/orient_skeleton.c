@@ -139,6 +139,7 @@ int cdsr_skeleton_scores(const cdsr_case_t *base, const cdsr_sme_case_t *target_
     cdsr_sme_options_default(&so);
     so.max_mappings = 1;
     so.use_strengths = use_strengths;
+    so.entities_only = true; /* only the score is read */
     for (int v = 0; v < CDSR_ORIENT_NVARIANTS; v++) {
         cdsr_sme_case_t *b = turned_case(&skel, v);
         cdsr_sme_result_t *res = NULL;

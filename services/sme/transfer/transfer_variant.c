@@ -391,7 +391,7 @@ static void accept(const cdsr_library_entry_t *base, int variant, const cdsr_sme
     int target_kinds = cdsr_transfer_target_kind_facts(opt->cache, opt->target_key, target, opt->kinds);
     r->score = normalised(opt->score_norm, r->sme_score, sbase, starget, (base_kinds > 0 ? base_kinds : 0) + region_facts,
                           target_kinds > 0 ? target_kinds : 0);
-    r->ncorrespondences = cdsr_sme_mapping_ncorrespondences(m);
+    r->ncorrespondences = cdsr_sme_mapping_nmapped(m);
     r->ninferences = cdsr_sme_mapping_ninferences(m);
     r->nsegments = region->nsegments;
     r->orientation = variant;
@@ -506,6 +506,7 @@ static int match_anchored(const cdsr_library_entry_t *base, const cdsr_case_t *t
         so.target_sorts = ts;
         so.ntarget_sorts = nts;
         so.infer_only = "boundarySegment";
+        so.entities_only = true; /* the anchors' entities are all a transfer reads */
         rc = cdsr_sme_match(sbase, starget, &so, out, err);
     }
     free(excl);
