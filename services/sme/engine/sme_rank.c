@@ -305,6 +305,8 @@ static int kernel_evidence(sme_ctx_t *x, double **evidence)
                 s += ev[km[i]];
             kev[k] = K->score * s;
         }
+        if (round == EVIDENCE_ROUNDS - 1)
+            break; /* the kernels' evidence is made; the MHs' would feed no further round */
         double top = 0;
         for (int m = 0; m < x->nmhs; m++) {
             double s = 0;

@@ -184,11 +184,14 @@ static int fill_inference(builder_t *B, cdsr_sme_term_t *out, int b, int *nsk)
         const char *name = base_text(B, b);
         if (!name)
             return -1;
-        size_t n = strlen(name) + 12;
-        char *s = cdsr_sme_arena_alloc(&B->r->arena, n);
+        static const char pre[] = "(:skolem ";
+        size_t l = strlen(name), p = sizeof pre - 1;
+        char *s = cdsr_sme_arena_alloc(&B->r->arena, p + l + 2);
         if (!s)
             return -1;
-        snprintf(s, n, "(:skolem %s)", name);
+        memcpy(s, pre, p);
+        memcpy(s + p, name, l);
+        memcpy(s + p + l, ")", 2);
         out->kind = CDSR_SME_TERM_SKOLEM;
         out->name = s;
         out->base_name = name;
@@ -302,11 +305,16 @@ static int build_mapping(builder_t *B, const sme_gmap_t *g, cdsr_sme_mapping_t *
         int nsk = 0;
         if (fill_inference(B, t, b, &nsk) != 0)
             return -1;
-        int len = cdsr_sme_term_format(t, NULL, 0);
+        /* printed once where it fits the line buffer, as nearly all do */
+        char line[512];
+        int len = cdsr_sme_term_format(t, line, sizeof line);
         char *s = cdsr_sme_arena_alloc(&B->r->arena, (size_t)len + 1);
         if (!s)
             return -1;
-        cdsr_sme_term_format(t, s, (size_t)len + 1);
+        if ((size_t)len < sizeof line)
+            memcpy(s, line, (size_t)len + 1);
+        else
+            cdsr_sme_term_format(t, s, (size_t)len + 1);
         inf->expr = t;
         inf->text = s;
         inf->base_text = base_text(B, b);

@@ -115,6 +115,17 @@ static int sig_case(const cdsr_sme_case_t *c, sme_sig_case_t *s)
             }
     }
     uint64_t *c0 = s->col;
+    /* a functor's colour, hashed once per arity it is used with: a case
+     * has a few functors and hundreds of expressions */
+    int *fn_nargs = malloc(((size_t)c->nfunctors + 1) * sizeof *fn_nargs);
+    uint64_t *fn_col = malloc(((size_t)c->nfunctors + 1) * sizeof *fn_col);
+    if (!fn_nargs || !fn_col) {
+        free(fn_nargs);
+        free(fn_col);
+        goto fail;
+    }
+    for (int f = 0; f < c->nfunctors; f++)
+        fn_nargs[f] = -1;
     for (int i = 0; i < n; i++) {
         const sme_item_t *it = &c->items[i];
         if (it->type == ITEM_ENTITY) {
@@ -123,10 +134,16 @@ static int sig_case(const cdsr_sme_case_t *c, sme_sig_case_t *s)
             double v = it->number + 0.0; /* -0 and 0 alike */
             c0[i] = cdsr_sme_hash_bytes(&v, sizeof v, 2);
         } else {
-            const char *f = sme_fname(c, it->fn);
-            c0[i] = cdsr_sme_hash_bytes(f, strlen(f), 3 + (uint64_t)it->nargs);
+            if (fn_nargs[it->fn] != it->nargs) {
+                const char *f = sme_fname(c, it->fn);
+                fn_col[it->fn] = cdsr_sme_hash_bytes(f, strlen(f), 3 + (uint64_t)it->nargs);
+                fn_nargs[it->fn] = it->nargs;
+            }
+            c0[i] = fn_col[it->fn];
         }
     }
+    free(fn_nargs);
+    free(fn_col);
     for (int r = 1; r <= SIG_ROUNDS; r++) {
         const uint64_t *prev = s->col + (size_t)(r - 1) * n;
         uint64_t *cur = s->col + (size_t)r * n, *feat = s->feat + (size_t)(r - 1) * s->ninc;
