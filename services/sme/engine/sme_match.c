@@ -660,11 +660,13 @@ static int check_options(const cdsr_sme_options_t *o, char *err)
 }
 
 /* An array grown by doubling, cut to its n items when that frees more
- * than 1 MB (the MHs of two large classrooms: 8 MB of room for 5 MB of
- * them), for the kernels, the ranking and the merge to use. */
+ * than 64 KB (the MHs of two large classrooms: 8 MB of room for 5 MB of
+ * them; the kernels and their MH lists of the transfer's large matches,
+ * 0.5-1 MB of room each, two matches at once at cdsr-sme's peak), for the
+ * kernels, the ranking and the merge to use. */
 static void cut_to_length(void **items, int *cap, int n, size_t size)
 {
-    if (n > 0 && (size_t)(*cap - n) * size > ((size_t)1 << 20)) {
+    if (n > 0 && (size_t)(*cap - n) * size > ((size_t)64 << 10)) {
         void *p = realloc(*items, (size_t)n * size);
         if (p) {
             *items = p;

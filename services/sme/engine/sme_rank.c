@@ -154,15 +154,9 @@ static double kernel_affinity(const sme_ctx_t *x, const sme_kernel_t *K)
 static int sort_kernels(sme_ctx_t *x, const double *island, const double *evidence)
 {
     int n = x->nkernels;
-    /* The kernels are the largest array of a large match (150,000 of them,
-     * 9 MB, for the dataset's two largest classrooms): cut to their number
-     * where they grew by doubling past it by more than 1 MB, and reordered
-     * in place, not copied. */
-    if (n > 0 && (size_t)(x->kernels_cap - n) * sizeof *x->kernels > ((size_t)1 << 20)) {
-        sme_kernel_t *cut = realloc(x->kernels, (size_t)n * sizeof *cut);
-        if (cut)
-            x->kernels = cut, x->kernels_cap = n;
-    }
+    /* The kernels are the largest array of a large match (150,000 of them
+     * for the dataset's two largest classrooms, cut to their number once
+     * found: sme_match.c), so they are reordered in place, not copied. */
     kkey_t *a = malloc(((size_t)n + 1) * sizeof *a);
     int *ord = malloc(((size_t)n + 1) * sizeof *ord), *tmp = malloc(((size_t)n + 1) * sizeof *tmp);
     if (!a || !ord || !tmp) {
