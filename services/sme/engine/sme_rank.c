@@ -544,12 +544,11 @@ static int find_islands(sme_ctx_t *x, double **island)
 
 int cdsr_sme_rank_kernels(sme_ctx_t *x)
 {
+    /* each kernel's island weight and evidence, for the sort's keys alone */
     double *island = NULL, *evidence = NULL;
-    int rc = index_kernels(x) != 0 || find_islands(x, &island) != 0 || kernel_evidence(x, &evidence) != 0 ||
-                     sort_kernels(x, island, evidence) != 0
-                 ? -1
-                 : 0;
+    bool ok = index_kernels(x) == 0 && find_islands(x, &island) == 0 && kernel_evidence(x, &evidence) == 0 &&
+              sort_kernels(x, island, evidence) == 0;
     free(island);
     free(evidence);
-    return rc == 0 ? index_kernels(x) : -1;
+    return ok ? index_kernels(x) : -1;
 }
