@@ -11,6 +11,7 @@
 #include "services/sme/library/library.h"
 #include "services/sme/engine/sme.h"
 #include "services/sme/transfer/transfer.h"
+#include "services/sme/transfer/transfer_internal.h" /* a result packed for the cache */
 #include "services/sme/transfer/transfer_cache.h"
 
 static void add_facts(cdsr_case_t *c, const char *const *facts)
@@ -984,6 +985,50 @@ static void test_cache(void **state)
     cdsr_library_free(&lib);
 }
 
+/* A result packed for the cache comes back the same, its arrays' unused
+ * tails zero, in a fraction of the struct's size; at full size too. */
+static void test_result_packed(void **state)
+{
+    (void)state;
+    cdsr_transfer_result_t *r = malloc(sizeof *r), *back = malloc(sizeof *back);
+    memset(r, 0xab, sizeof *r); /* what init leaves alone is not zero */
+    cdsr_transfer_result_init(r, "FrontRegion");
+    cdsr_transfer_note(r, "from b-desks");
+    strcpy(r->base_room, "b-desks");
+    r->polygon.n = 3;
+    r->polygon.v[0] = (cdsr_vec2_t){2, 1}, r->polygon.v[1] = (cdsr_vec2_t){3, 2}, r->polygon.v[2] = (cdsr_vec2_t){2, 2};
+    r->nsegments = 2;
+    strcpy(r->segments[1].to, "(XMinYMostFn Desk1)");
+    r->segments[1].b = (cdsr_vec2_t){2, 2};
+    r->score = 0.25;
+    r->combined = 7;
+    void *p = cdsr_transfer_result_pack(r);
+    assert_non_null(p);
+    cdsr_transfer_result_unpack(p, back);
+    assert_string_equal(back->region_type, "FrontRegion");
+    assert_string_equal(back->message, "from b-desks");
+    assert_string_equal(back->base_room, "b-desks");
+    assert_int_equal(back->polygon.n, 3);
+    assert_memory_equal(back->polygon.v, r->polygon.v, 3 * sizeof r->polygon.v[0]);
+    assert_float_equal(back->polygon.v[3].x, 0, 0); /* the tail: zero, not 0xab */
+    assert_int_equal(back->nsegments, 2);
+    assert_memory_equal(back->segments, r->segments, 2 * sizeof r->segments[0]);
+    assert_int_equal(back->segments[2].from[0], 0);
+    assert_float_equal(back->score, 0.25, 0);
+    assert_int_equal(back->combined, 7);
+    free(p);
+    /* every vertex and segment in use: the whole struct, byte for byte */
+    memset(r, 0x5c, sizeof *r);
+    r->polygon.n = CDSR_POLYGON_MAX;
+    r->nsegments = CDSR_TRANSFER_MAX_SEGMENTS;
+    p = cdsr_transfer_result_pack(r);
+    cdsr_transfer_result_unpack(p, back);
+    assert_memory_equal(back, r, sizeof *r);
+    free(p);
+    free(r);
+    free(back);
+}
+
 /* The type guard: the region is anchored on chair A; the target has only
  * desks. Without the guard SME maps A to desk X through (left A B) and the
  * type symbols (Chair <-> Desk), and the region lands on X: the triangle
@@ -1236,6 +1281,7 @@ int main(void)
         cmocka_unit_test(test_choice_by_score),
         cmocka_unit_test(test_error_statuses),
         cmocka_unit_test(test_cache),
+        cmocka_unit_test(test_result_packed),
         cmocka_unit_test(test_cache_one_match_per_room),
         cmocka_unit_test(test_teachings_share_the_matches),
         cmocka_unit_test(test_region_the_shared_mappings_leave_out),

@@ -2,6 +2,7 @@
 
 #include "orient.h"
 #include "retrieve.h"
+#include "transfer_internal.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -45,7 +46,8 @@ typedef struct {
     int64_t key;
     char type[CDSR_LIBRARY_NAME_MAX], base[CDSR_LIBRARY_NAME_MAX], exclude[CDSR_LIBRARY_NAME_MAX];
     cdsr_transfer_options_t opt; /* cache, target_key, budget_us and exclude_base cleared */
-    cdsr_transfer_result_t r;
+    void *r;                     /* the answer packed (cdsr_transfer_result_pack): a ring of
+                                    whole results held 4 MB once full */
 } answer_t;
 
 struct cdsr_transfer_cache {
@@ -127,6 +129,8 @@ void cdsr_transfer_cache_free(cdsr_transfer_cache_t *c)
     drop_bases(c);
     drop(c->targets, &c->ntargets);
     drop_matches(c);
+    for (int i = 0; i < c->nanswers; i++)
+        free(c->answers[i].r);
     cdsr_retrieve_index_free(c->index);
     free(c);
 }
@@ -365,7 +369,7 @@ bool cdsr_transfer_cached_result(cdsr_transfer_cache_t *cache, long generation, 
     const answer_t *a = find_answer(cache, generation, key, type, base_room, opt);
     if (!a)
         return false;
-    *out = a->r;
+    cdsr_transfer_result_unpack(a->r, out);
     return true;
 }
 
@@ -378,16 +382,20 @@ void cdsr_transfer_keep_result(cdsr_transfer_cache_t *cache, long generation, in
     if (strlen(type) >= CDSR_LIBRARY_NAME_MAX || (base_room && strlen(base_room) >= CDSR_LIBRARY_NAME_MAX) ||
         (opt->exclude_base && strlen(opt->exclude_base) >= CDSR_LIBRARY_NAME_MAX))
         return;
+    void *packed = cdsr_transfer_result_pack(r);
+    if (!packed)
+        return; /* out of memory: not kept */
     answer_t *a = find_answer(cache, generation, key, type, base_room, opt);
     if (!a)
         a = &cache->answers[ring_next(&cache->next_answer, &cache->nanswers, CACHE_RESULTS)];
+    free(a->r);
+    a->r = packed;
     a->generation = generation;
     a->key = key;
     snprintf(a->type, sizeof a->type, "%s", type);
     snprintf(a->base, sizeof a->base, "%s", base_room ? base_room : "");
     snprintf(a->exclude, sizeof a->exclude, "%s", opt->exclude_base ? opt->exclude_base : "");
     key_options(opt, &a->opt);
-    a->r = *r;
 }
 
 static skeleton_t *find_skeleton(cdsr_transfer_cache_t *c, long generation, int64_t key, const char *entry,

@@ -34,6 +34,12 @@ void cdsr_transfer_note_how(cdsr_transfer_result_t *r, const char *fmt, ...) __a
 /* Every field a transfer reads or reports, without clearing the large
  * arrays (polygon, segments): their counts say what is valid. */
 void cdsr_transfer_result_init(cdsr_transfer_result_t *r, const char *type);
+/* A result packed for keeping, without the unused tails of its polygon and
+ * segments (an answer kept by the cache: about 3 KB of the struct's 15);
+ * malloc'd, freed by the caller; NULL out of memory. Unpacked, it is the
+ * same result, the tails zero. */
+void *cdsr_transfer_result_pack(const cdsr_transfer_result_t *r);
+void cdsr_transfer_result_unpack(const void *packed, cdsr_transfer_result_t *out);
 
 /* ---- transfer_variant.c ---- */
 
