@@ -62,9 +62,12 @@ typedef struct {
     int *inv0, *inv;                   /* MH -> kernels holding it below the root */
     int *base_npar;
     uint8_t *hub;                      /* MHs shared widely and unspecifically (sme_rank.c) */
-    int *isl_list, *isl_parent, *isl_rep;  /* scratch of cdsr_sme_islands */
-    int *isl_order, *isl_start;
-    double *isl_wt, *isl_wb, *isl_best;
+    /* scratch of cdsr_sme_islands: per kernel asked about (isl_cap of them),
+     * per MH, per fact */
+    int *isl_list, *isl_parent, *isl_order, *isl_start; int isl_cap;
+    double *isl_wt, *isl_wb;
+    int *isl_rep;
+    double *isl_best;
     unsigned *isl_seen, isl_stamp;
     double *aff;                       /* MH -> structural affinity (sme_sig.c) */
     uint64_t *shash;                   /* MH -> structural fingerprint (sme_sig.c) */

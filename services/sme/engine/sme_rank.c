@@ -354,30 +354,56 @@ static int uf_find(int *parent, int r)
     return r;
 }
 
-/* Scratch for cdsr_sme_islands, kept in the context across calls (the merge
- * calls it several times a mapping). Per kernel: the islands' union-find
- * and weights, and their kernels in runs; per fact (either side's items):
- * the island that last saw it and its best kernel's score there. */
-static int islands_scratch(sme_ctx_t *x)
+/* The per-kernel scratch of cdsr_sme_islands (below) given back: made for
+ * every kernel by the ranking, it would be most of the merge's memory. */
+static void islands_shrink(sme_ctx_t *x)
 {
-    if (x->isl_list)
+    free(x->isl_list);
+    free(x->isl_parent);
+    free(x->isl_order);
+    free(x->isl_start);
+    free(x->isl_wt);
+    free(x->isl_wb);
+    x->isl_list = x->isl_parent = x->isl_order = x->isl_start = NULL;
+    x->isl_wt = x->isl_wb = NULL;
+    x->isl_cap = 0;
+}
+
+/* Scratch for cdsr_sme_islands, kept in the context across calls (the merge
+ * calls it several times a mapping). Per kernel asked about, by its
+ * position in the list: the islands' union-find, their kernels in runs and
+ * their weights; per MH, the first kernel seen to hold it (then per
+ * island); per fact (either side's items), the island that last saw it and
+ * its best kernel's score there. The ranking asks about every kernel, the
+ * merge about the few still consistent with a mapping (a few thousand of a
+ * large match's 170,000), so the per-kernel part is sized to the largest
+ * list asked about since islands_shrink. */
+static int islands_scratch(sme_ctx_t *x, int nact)
+{
+    if (!x->isl_rep) {
+        size_t nf = (size_t)(x->base->nitems > x->target->nitems ? x->base->nitems : x->target->nitems) + 1;
+        x->isl_rep = malloc(((size_t)x->nmhs + 1) * sizeof *x->isl_rep);
+        x->isl_seen = calloc(nf, sizeof *x->isl_seen);
+        x->isl_best = malloc(nf * sizeof *x->isl_best);
+        x->isl_stamp = 0;
+        if (!x->isl_rep || !x->isl_seen || !x->isl_best)
+            return -1;
+    }
+    if (nact <= x->isl_cap && x->isl_list)
         return 0;
-    size_t n = (size_t)x->nkernels + 1;
-    size_t nf = (size_t)(x->base->nitems > x->target->nitems ? x->base->nitems : x->target->nitems) + 1;
+    islands_shrink(x);
+    size_t n = (size_t)nact + 1;
     x->isl_list = malloc(n * sizeof *x->isl_list);
     x->isl_parent = malloc(n * sizeof *x->isl_parent);
-    /* rep: per MH, then per kernel (there are no more kernels than MHs) */
-    x->isl_rep = malloc(((size_t)(x->nmhs > x->nkernels ? x->nmhs : x->nkernels) + 1) * sizeof *x->isl_rep);
     x->isl_order = malloc(n * sizeof *x->isl_order);
     x->isl_start = malloc((n + 1) * sizeof *x->isl_start);
-    x->isl_wt = calloc(n, sizeof *x->isl_wt);
-    x->isl_wb = calloc(n, sizeof *x->isl_wb);
-    x->isl_seen = calloc(nf, sizeof *x->isl_seen);
-    x->isl_best = malloc(nf * sizeof *x->isl_best);
-    x->isl_stamp = 0;
-    if (!x->isl_list || !x->isl_parent || !x->isl_rep || !x->isl_order || !x->isl_start || !x->isl_wt ||
-        !x->isl_wb || !x->isl_seen || !x->isl_best)
+    x->isl_wt = malloc(n * sizeof *x->isl_wt);
+    x->isl_wb = malloc(n * sizeof *x->isl_wb);
+    x->isl_cap = nact;
+    if (!x->isl_list || !x->isl_parent || !x->isl_order || !x->isl_start || !x->isl_wt || !x->isl_wb) {
+        x->isl_cap = 0;
         return -1;
+    }
     return 0;
 }
 
@@ -393,17 +419,19 @@ static unsigned islands_mark(sme_ctx_t *x)
     return ++x->isl_stamp;
 }
 
+/* Kernels are named by their position i in the list (list[i] is the
+ * kernel): the list is in ascending kernel order, so joining the later
+ * root under the earlier one is the same by position as by kernel. */
 int cdsr_sme_islands(sme_ctx_t *x, const int *active, int nactive, double *island)
 {
-    if (islands_scratch(x) != 0)
+    int nact = active ? nactive : x->nkernels;
+    if (islands_scratch(x, nact) != 0)
         return -1;
-    int n = x->nkernels, nact = 0;
     int *list = x->isl_list, *parent = x->isl_parent, *rep = x->isl_rep;
     double *wt = x->isl_wt, *wb = x->isl_wb, *best = x->isl_best;
-    for (int i = 0; i < (active ? nactive : n); i++) {
-        int k = active ? active[i] : i;
-        list[nact++] = k;
-        parent[k] = k;
+    for (int i = 0; i < nact; i++) {
+        list[i] = active ? active[i] : i;
+        parent[i] = i;
     }
     /* kernels that share a non-hub MH below their roots join; rep[m] is
      * the first such kernel seen for MH m */
@@ -413,17 +441,16 @@ int cdsr_sme_islands(sme_ctx_t *x, const int *active, int nactive, double *islan
             rep[x->kmhs[K->m0 + q]] = -1;
     }
     for (int i = 0; i < nact; i++) {
-        int k = list[i];
-        const sme_kernel_t *K = &x->kernels[k];
+        const sme_kernel_t *K = &x->kernels[list[i]];
         for (int q = 1; q < K->n; q++) {
             int m = x->kmhs[K->m0 + q];
             if (x->hub[m])
                 continue;
             if (rep[m] < 0) {
-                rep[m] = k;
+                rep[m] = i;
                 continue;
             }
-            int a = uf_find(parent, k), b = uf_find(parent, rep[m]);
+            int a = uf_find(parent, i), b = uf_find(parent, rep[m]);
             if (a != b) {
                 if (a < b)
                     parent[b] = a;
@@ -434,16 +461,16 @@ int cdsr_sme_islands(sme_ctx_t *x, const int *active, int nactive, double *islan
     }
     /* Each island's kernels in a run of order[], in the order given (a
      * stable counting sort; rep, whose MHs are done with, numbers the
-     * islands by their root kernel): O(nact), as the merge asks about a
-     * few kernels at a time. */
+     * islands by their root): O(nact), as the merge asks about a few
+     * kernels at a time. */
     int nisl = 0, *order = x->isl_order, *start = x->isl_start;
     for (int i = 0; i < nact; i++) {
-        int r = parent[list[i]] = uf_find(parent, list[i]);
+        int r = parent[i] = uf_find(parent, i);
         wt[r] = wb[r] = 0;
         rep[r] = -1;
     }
     for (int i = 0; i < nact; i++) {
-        int r = parent[list[i]];
+        int r = parent[i];
         if (rep[r] < 0) {
             rep[r] = nisl;
             start[nisl++] = 0;
@@ -456,7 +483,7 @@ int cdsr_sme_islands(sme_ctx_t *x, const int *active, int nactive, double *islan
         at += c;
     }
     for (int i = 0; i < nact; i++)
-        order[start[rep[parent[list[i]]]]++] = list[i];
+        order[start[rep[parent[i]]]++] = i;
     for (int s = nisl; s > 0; s--) /* back to each run's first */
         start[s] = start[s - 1];
     start[0] = 0;
@@ -470,7 +497,7 @@ int cdsr_sme_islands(sme_ctx_t *x, const int *active, int nactive, double *islan
             unsigned mark = islands_mark(x);
             int r = parent[order[start[s]]];
             for (int j = start[s]; j < start[s + 1]; j++) {
-                int k = order[j];
+                int k = list[order[j]];
                 const sme_mh_t *h = &x->mhs[x->kernels[k].root];
                 int f = side ? h->b : h->t;
                 double sc = x->kernels[k].score;
@@ -486,7 +513,7 @@ int cdsr_sme_islands(sme_ctx_t *x, const int *active, int nactive, double *islan
         }
     }
     for (int i = 0; i < nact; i++) {
-        int r = parent[list[i]];
+        int r = parent[i];
         island[list[i]] = wt[r] < wb[r] ? wt[r] : wb[r];
     }
     return 0;
@@ -538,6 +565,7 @@ static int find_islands(sme_ctx_t *x, double **island)
         free(w);
         return -1;
     }
+    islands_shrink(x);
     *island = w;
     return 0;
 }
