@@ -8,14 +8,17 @@
 
 enum { MH_ENTITY = 0, MH_EXPR = 1, MH_FUNCTION = 2 /* non-identical functions */ };
 
+/* 24 bytes: a large match makes hundreds of thousands. */
 typedef struct {
     int b, t;          /* base item, target item */
+    int kid0;          /* argument MHs: kids[kid0 .. kid0 + nkids) */
+    uint8_t nkids;     /* one per argument: at most CDSR_SME_MAX_ARITY */
     uint8_t type;      /* MH_* */
     uint8_t consistent;
     uint8_t flat;      /* every argument MH is an entity MH */
-    int kid0, nkids;   /* argument MHs: kids[kid0 .. kid0 + nkids) */
     double local;      /* local score */
 } sme_mh_t;
+_Static_assert(CDSR_SME_MAX_ARITY <= UINT8_MAX, "an MH's argument count fits its byte");
 
 /* What the merge reads of a kernel. The ranking's keys (its island,
  * structural evidence, affinity, systematicity and fingerprint: sme_rank.c)
