@@ -193,7 +193,8 @@ typedef struct {
     const char *infer_only;
     /* Results keep only the entity correspondences (what a transfer reads:
      * anchors are functions of entities); cdsr_sme_mapping_nmapped still
-     * counts every one. A large room's result is then a tenth of the size. */
+     * counts every one. The results kept while a large room's first query
+     * runs then take two fifths of the memory. */
     bool entities_only;
 } cdsr_sme_options_t;
 
