@@ -180,38 +180,43 @@ bool cdsr_transfer_cache_reserve(cdsr_transfer_cache_t *cache, long generation, 
     return n <= CACHE_BASES;
 }
 
-int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *e, int variant,
-                            const cdsr_world_types_t *kinds, const cdsr_sme_case_t **out, bool *owned, char *err)
+const cdsr_sme_case_t *cdsr_transfer_cached_base(cdsr_transfer_cache_t *cache, long generation,
+                                                 const cdsr_library_entry_t *e, int variant)
 {
-    if (cache) {
-        if (cache->generation != generation) {
-            drop_bases(cache);
-            cache->generation = generation;
-        }
-        for (int i = 0; i < cache->nbases; i++)
-            if (strcmp(cache->bases[i].entry, e->name) == 0 && cache->bases[i].variant == variant) {
-                *out = cache->bases[i].c;
-                *owned = false;
-                return 0;
-            }
-    }
-    cdsr_sme_case_t *c = NULL;
-    int rc = build_base(e, variant, kinds, &c, err);
-    if (rc != 0)
-        return rc;
-    *out = c;
-    *owned = true;
     if (!cache)
-        return 0;
-    cdsr_sme_case_compact(c);
+        return NULL;
+    if (cache->generation != generation) {
+        drop_bases(cache);
+        cache->generation = generation;
+    }
+    for (int i = 0; i < cache->nbases; i++)
+        if (strcmp(cache->bases[i].entry, e->name) == 0 && cache->bases[i].variant == variant)
+            return cache->bases[i].c;
+    return NULL;
+}
+
+int cdsr_transfer_make_base(const cdsr_library_entry_t *e, int variant, const cdsr_world_types_t *kinds,
+                            cdsr_sme_case_t **out, char *err)
+{
+    int rc = build_base(e, variant, kinds, out, err);
+    if (rc == 0)
+        cdsr_sme_case_compact(*out);
+    return rc;
+}
+
+bool cdsr_transfer_offer_base(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *e,
+                              int variant, cdsr_sme_case_t *c)
+{
+    if (!cache || cache->generation != generation)
+        return false;
     size_t bytes = cdsr_sme_case_bytes(c);
     if (cache->nbases < CACHE_BASES && cache->base_bytes + bytes <= cache->base_budget) {
         keep(cache->bases, &cache->nbases, CACHE_BASES, e->name, variant, c);
         cache->base_bytes += bytes;
-        *owned = false;
-    } else
-        cache->base_refused = true;
-    return 0;
+        return true;
+    }
+    cache->base_refused = true;
+    return false;
 }
 
 int cdsr_transfer_target_case(cdsr_transfer_cache_t *cache, int64_t key, const cdsr_case_t *target,

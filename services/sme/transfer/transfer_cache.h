@@ -8,12 +8,21 @@
 
 /* The SME case of a base, the same for each of its region types: its room
  * facts and every taught region's, turned by orientation variant
- * (orient.h), with the kind facts of every region's anchor entities; from
- * the cache when it holds it for this library generation, else built (and
- * kept when cache is not NULL). *owned says whether the caller must free
- * it. */
-int cdsr_transfer_base_case(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *e, int variant,
-                            const cdsr_world_types_t *kinds, const cdsr_sme_case_t **out, bool *owned, char *err);
+ * (orient.h), with the kind facts of every region's anchor entities. The
+ * cache's for this library generation, or NULL (cache NULL too). */
+const cdsr_sme_case_t *cdsr_transfer_cached_base(cdsr_transfer_cache_t *cache, long generation,
+                                                 const cdsr_library_entry_t *e, int variant);
+/* The same case built (and compacted) into *out, the caller's: 0, or an
+ * SME error code with err. Reads only its arguments, so a matching thread
+ * may build the case it matches (building them one after another before
+ * the threads started was an eighth of a large room's first query). */
+int cdsr_transfer_make_base(const cdsr_library_entry_t *e, int variant, const cdsr_world_types_t *kinds,
+                            cdsr_sme_case_t **out, char *err);
+/* Offers a case made by cdsr_transfer_make_base to the cache: true when
+ * kept (the cache then owns it), false when the budget refuses it (the
+ * next reserve then makes room) or cache is NULL. Not thread-safe. */
+bool cdsr_transfer_offer_base(cdsr_transfer_cache_t *cache, long generation, const cdsr_library_entry_t *e,
+                              int variant, cdsr_sme_case_t *c);
 /* Makes room for n more base cases of this library generation (dropping
  * the kept ones when fewer slots are free), so that n cases fetched in a
  * row all stay valid until used; false when n cannot fit. NULL cache:

@@ -45,11 +45,12 @@ void cdsr_transfer_result_unpack(const void *packed, cdsr_transfer_result_t *out
 
 /* One orientation variant of a base (orient.h): taught is the region as
  * taught, its anchors renamed for the variant here. */
-/* The variant's SME case and, when the cache has it, its match against
+/* The variant's SME case and, when the cache has them, its match against
  * the room (made by another region type's query), fetched before any
- * thread starts (the cache is not thread-safe): rc and err are
- * cdsr_transfer_base_case's. A match the run makes is left in made, for
- * the plan to keep in the cache or free once the threads are done. */
+ * thread starts (the cache is not thread-safe). A case the cache lacks
+ * the run makes (owned; rc and err are cdsr_transfer_make_base's), and a
+ * match it makes is left in made, for the plan to offer to the cache or
+ * free once the threads are done. */
 typedef struct {
     int rc;
     char err[CDSR_SME_ERROR_MAX];
@@ -59,10 +60,10 @@ typedef struct {
     cdsr_sme_result_t *made;
 } cdsr_transfer_variant_case_t;
 
-/* Fetches into b the SME case of base's variant, from the cache or built
- * (b->owned: the caller frees b->c), and the variant's match against the
- * room of opt->target_key when the cache holds one. Not thread-safe:
- * called before the threads start. */
+/* Fetches into b the SME case of base's variant when the cache holds it
+ * (else b->c is NULL, for the run to make), and the variant's match
+ * against the room of opt->target_key when the cache holds one. Not
+ * thread-safe: called before the threads start. */
 void cdsr_transfer_variant_case_fetch(cdsr_transfer_cache_t *cache, long generation,
                                       const cdsr_library_entry_t *base, int variant,
                                       const cdsr_transfer_options_t *opt, cdsr_transfer_variant_case_t *b);

@@ -200,11 +200,16 @@ int cdsr_transfer_plan_finish(cdsr_transfer_plan_t *p, const cdsr_transfer_optio
     /* The choice rule reads the trial's status: a failed base is never a
      * candidate (cdsr_transfer_result_init's OK is only a starting value). */
     r->status = status;
-    /* The matches made: the room's other region types read theirs off them. */
-    for (int i = 0; i < p->ntry; i++)
+    /* The matches made: the room's other region types read theirs off them;
+     * and the cases made, which every later query about this base reads. */
+    for (int i = 0; i < p->ntry; i++) {
         if (p->cases[i].made && cdsr_transfer_keep_match(p->cache, p->generation, opt->target_key, p->base->name,
                                                          p->order[i], opt, p->cases[i].made))
             p->cases[i].made = NULL;
+        if (p->cases[i].owned && cdsr_transfer_offer_base(p->cache, p->generation, p->base, p->order[i],
+                                                          (cdsr_sme_case_t *)p->cases[i].c))
+            p->cases[i].owned = false;
+    }
     cdsr_transfer_plan_free(p);
     return status;
 }

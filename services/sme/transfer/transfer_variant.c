@@ -327,10 +327,10 @@ void cdsr_transfer_variant_case_fetch(cdsr_transfer_cache_t *cache, long generat
                                       const cdsr_transfer_options_t *opt, cdsr_transfer_variant_case_t *b)
 {
     b->err[0] = '\0';
-    b->c = NULL;
+    b->rc = 0;
     b->owned = false;
     b->made = NULL;
-    b->rc = cdsr_transfer_base_case(cache, generation, base, variant, opt->kinds, &b->c, &b->owned, b->err);
+    b->c = cdsr_transfer_cached_base(cache, generation, base, variant); /* else the run makes it */
     b->match = cdsr_transfer_cached_match(cache, generation, opt->target_key, base->name, variant, opt);
 }
 
@@ -361,6 +361,12 @@ int cdsr_transfer_variant_run(const cdsr_library_entry_t *base, const cdsr_libra
     }
     int status = CDSR_TRANSFER_INTERNAL_ERROR;
     w->taught = taught;
+    if (!bc->c) {
+        cdsr_sme_case_t *made = NULL;
+        bc->rc = cdsr_transfer_make_base(base, variant, opt->kinds, &made, bc->err);
+        bc->c = made;
+        bc->owned = made != NULL;
+    }
     if (cdsr_orient_region(variant, taught, cdsr_library_region_buf_init(&w->turned)) != 0)
         cdsr_transfer_note(r, "base %s: an anchor expression is too long to turn; ", base->name);
     else if (bc->rc != 0)
