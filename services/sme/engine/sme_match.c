@@ -529,15 +529,7 @@ void cdsr_sme_ctx_free(sme_ctx_t *x)
     free(x->hub);
     free(x->aff);
     free(x->shash);
-    free(x->isl_list);
-    free(x->isl_parent);
-    free(x->isl_rep);
-    free(x->isl_wt);
-    free(x->isl_wb);
-    free(x->isl_order);
-    free(x->isl_start);
-    free(x->isl_seen);
-    free(x->isl_best);
+    cdsr_sme_islands_free(x);
     cdsr_sme_merge_free(x);
     memset(x, 0, sizeof *x);
 }

@@ -103,6 +103,8 @@ int cdsr_sme_merge(sme_ctx_t *x, cdsr_sme_result_t **out, char *err);
  * ascending order (all when active is NULL), into island[k]; -1 on no
  * memory. */
 int cdsr_sme_islands(sme_ctx_t *x, const int *active, int nactive, double *island);
+/* Frees cdsr_sme_islands' scratch (x's isl_ fields). */
+void cdsr_sme_islands_free(sme_ctx_t *x);
 void cdsr_sme_merge_free(sme_ctx_t *x);
 /* Builds the result's mappings from x->gmaps (in sme_result.c). */
 int cdsr_sme_build_result(sme_ctx_t *x, cdsr_sme_result_t **out, char *err);

@@ -407,6 +407,17 @@ static int islands_scratch(sme_ctx_t *x, int nact)
     return 0;
 }
 
+void cdsr_sme_islands_free(sme_ctx_t *x)
+{
+    islands_shrink(x);
+    free(x->isl_rep);
+    free(x->isl_seen);
+    free(x->isl_best);
+    x->isl_rep = NULL;
+    x->isl_seen = NULL;
+    x->isl_best = NULL;
+}
+
 /* A fresh mark for isl_seen; the marks restart (all cleared) before they
  * would wrap. */
 static unsigned islands_mark(sme_ctx_t *x)
