@@ -1,5 +1,6 @@
 #include "orient.h"
 
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -192,19 +193,32 @@ typedef struct {
     double w[8];
 } raw_pair_t;
 
-/* The same as kept: the names in the profile's own pool (a library of a
- * thousand rooms keeps a profile each, and two names of 64 bytes a pair
- * were most of its 12 MB). */
+/* The same as kept, small: a library of a thousand rooms keeps a profile
+ * each, about 60 type pairs a room with about 100 weights that are not 0
+ * among their 480. A pair names its types by offset into the profile's
+ * pool and keeps only its weights that are not 0 (strengths are never
+ * negative, so a 0 adds nothing to a mass or a pre-score: leaving it out
+ * changes no sum). 80 bytes a pair were 5 MB at a thousand rooms. */
 typedef struct {
-    const char *ta, *tb;
-    double w[8];
+    uint32_t ta, tb;  /* the type names' offsets in names */
+    uint32_t w_at;    /* its first weight in w */
+    uint8_t dirs;     /* bit k set: a weight in direction k; they follow w_at in k order */
 } pair_t;
 
 struct cdsr_orient_profile {
     int n;
     pair_t *pairs; /* sorted by (ta, tb) */
-    char *names;   /* the pool ta and tb point into */
+    double *w;     /* the pairs' weights that are not 0 */
+    char *names;   /* the pool ta and tb are offsets into */
 };
+
+/* Pair i's weights in all 8 directions. */
+static void pair_weights(const cdsr_orient_profile_t *p, int i, double w[8])
+{
+    const double *at = p->w + p->pairs[i].w_at;
+    for (int k = 0; k < 8; k++)
+        w[k] = p->pairs[i].dirs & (1u << k) ? *at++ : 0;
+}
 
 static int by_entity(const void *a, const void *b) { return strcmp(((const typing_t *)a)->e, ((const typing_t *)b)->e); }
 
@@ -293,23 +307,35 @@ cdsr_orient_profile_t *cdsr_orient_profile_new(const cdsr_case_t *c)
     /* A library room's profile is kept as long as it runs: the distinct
      * type pairs (tens, where the room has hundreds of facts), their names
      * in one pool. */
-    size_t pool = 0;
-    for (int i = 0; i < n; i++)
+    size_t pool = 0, nw = 0;
+    for (int i = 0; i < n; i++) {
         pool += strlen(raw[i].ta) + strlen(raw[i].tb) + 2;
+        for (int k = 0; k < 8; k++)
+            nw += raw[i].w[k] != 0;
+    }
     p->pairs = malloc(((size_t)n + 1) * sizeof *p->pairs);
+    p->w = malloc((nw + 1) * sizeof *p->w);
     p->names = malloc(pool + 1);
-    if (!p->pairs || !p->names) {
+    if (!p->pairs || !p->w || !p->names || pool + nw > UINT32_MAX) {
         free(raw);
         cdsr_orient_profile_free(p);
         return NULL;
     }
     char *at = p->names;
+    uint32_t w_at = 0;
     for (int i = 0; i < n; i++) {
-        p->pairs[i].ta = strcpy(at, raw[i].ta);
-        at += strlen(at) + 1;
-        p->pairs[i].tb = strcpy(at, raw[i].tb);
-        at += strlen(at) + 1;
-        memcpy(p->pairs[i].w, raw[i].w, sizeof p->pairs[i].w);
+        pair_t *q = &p->pairs[i];
+        q->ta = (uint32_t)(at - p->names);
+        at = stpcpy(at, raw[i].ta) + 1;
+        q->tb = (uint32_t)(at - p->names);
+        at = stpcpy(at, raw[i].tb) + 1;
+        q->w_at = w_at;
+        q->dirs = 0;
+        for (int k = 0; k < 8; k++)
+            if (raw[i].w[k] != 0) {
+                q->dirs |= (uint8_t)(1u << k);
+                p->w[w_at++] = raw[i].w[k];
+            }
     }
     p->n = n;
     free(raw);
@@ -321,6 +347,7 @@ void cdsr_orient_profile_free(cdsr_orient_profile_t *p)
     if (!p)
         return;
     free(p->pairs);
+    free(p->w);
     free(p->names);
     free(p);
 }
@@ -328,9 +355,12 @@ void cdsr_orient_profile_free(cdsr_orient_profile_t *p)
 double cdsr_orient_profile_mass(const cdsr_orient_profile_t *p)
 {
     double m = 0;
-    for (int i = 0; i < p->n; i++)
+    for (int i = 0; i < p->n; i++) {
+        double w[8];
+        pair_weights(p, i, w);
         for (int k = 0; k < 8; k++)
-            m += p->pairs[i].w[k];
+            m += w[k];
+    }
     return m;
 }
 
@@ -340,7 +370,9 @@ void cdsr_orient_rank(const cdsr_orient_profile_t *base, const cdsr_orient_profi
     for (int v = 0; v < CDSR_ORIENT_NVARIANTS; v++)
         score[v] = 0;
     for (int i = 0, j = 0; i < base->n && j < target->n;) {
-        int c = type_pair_order(base->pairs[i].ta, base->pairs[i].tb, target->pairs[j].ta, target->pairs[j].tb);
+        const pair_t *b = &base->pairs[i], *t = &target->pairs[j];
+        int c = type_pair_order(base->names + b->ta, base->names + b->tb, target->names + t->ta,
+                                target->names + t->tb);
         if (c < 0) {
             i++;
             continue;
@@ -349,11 +381,12 @@ void cdsr_orient_rank(const cdsr_orient_profile_t *base, const cdsr_orient_profi
             j++;
             continue;
         }
+        double wb[8], wt[8];
+        pair_weights(base, i, wb);
+        pair_weights(target, j, wt);
         for (int v = 0; v < CDSR_ORIENT_NVARIANTS; v++)
-            for (int k = 0; k < 8; k++) {
-                double wb = base->pairs[i].w[k], wt = target->pairs[j].w[turn(v, k)];
-                score[v] += wb < wt ? wb : wt;
-            }
+            for (int k = 0; k < 8; k++)
+                score[v] += wb[k] < wt[turn(v, k)] ? wb[k] : wt[turn(v, k)];
         i++;
         j++;
     }
