@@ -133,11 +133,11 @@ static void test_teach_then_load(void **state)
     const cdsr_library_entry_t *b = cdsr_library_find(&again, "room-b");
     assert_non_null(b);
     assert_int_equal(b->nregions, 2);
-    assert_int_equal(b->room.nfacts, 4); /* the room's facts only */
-    assert_int_equal(b->room.nanchors, 4);
-    assert_int_equal(b->room.room_polygon.n, 4);
-    assert_string_equal(b->room.room, "Room");
-    assert_float_equal(b->room.facts[3].strength, 0.75, 1e-9);
+    assert_int_equal(b->room->nfacts, 4); /* the room's facts only */
+    assert_int_equal(b->room->nanchors, 4);
+    assert_int_equal(b->room->room_polygon.n, 4);
+    assert_string_equal(b->room->room, "Room");
+    assert_float_equal(b->room->facts[3].strength, 0.75, 1e-9);
     const cdsr_library_region_t *r = cdsr_library_entry_region(b, "BackRegion");
     assert_non_null(r);
     assert_string_equal(r->entity, "R2");
@@ -209,10 +209,8 @@ static void test_rooms_sleep_and_wake(void **state)
     assert_int_equal(awake_rooms(&all), all.nentries);
     for (int i = 0; i < kept.nentries; i++) {
         cdsr_library_entry_t *e = kept.entries[i];
-        /* Asleep: the name and outline only, and no case to read. */
-        assert_string_equal(e->room.room, all.entries[i]->room.room);
-        assert_int_equal(e->room.room_polygon.n, all.entries[i]->room.room_polygon.n);
-        assert_int_equal(e->room.nfacts, 0);
+        /* Asleep: no room case at all, and none to read. */
+        assert_null(e->room);
         cdsr_case_t c;
         assert_int_equal(cdsr_library_entry_case(e, NULL, &c), -1);
         cdsr_case_clear(&c);
@@ -220,8 +218,8 @@ static void test_rooms_sleep_and_wake(void **state)
         assert_int_equal(e->nregions, all.entries[i]->nregions);
         assert_null(e->segs);
         assert_int_equal(cdsr_library_entry_wake(e), 0);
-        assert_true(cdsr_case_equal(&e->room, &all.entries[i]->room));
-        assert_true(cdsr_library_entry_bytes(e) > cdsr_case_bytes(&e->room));
+        assert_true(cdsr_case_equal(e->room, all.entries[i]->room));
+        assert_true(cdsr_library_entry_bytes(e) > sizeof *e->room + cdsr_case_bytes(e->room));
         /* Its regions and segments come back: the file's case again. */
         cdsr_case_t woke, loaded;
         assert_int_equal(cdsr_library_entry_case(e, NULL, &woke), 0);
@@ -271,8 +269,8 @@ static void test_rooms_sleep_and_wake(void **state)
     const cdsr_library_entry_t *b = cdsr_library_find(&again, "room-s");
     assert_non_null(b);
     assert_int_equal(b->nregions, 2);
-    assert_int_equal(b->room.nfacts, 4);
-    assert_int_equal(b->room.nanchors, 4);
+    assert_int_equal(b->room->nfacts, 4);
+    assert_int_equal(b->room->nanchors, 4);
     cdsr_library_free(&again);
     cdsr_library_free(&lib);
     cdsr_case_clear(&room);
@@ -353,7 +351,7 @@ static void test_teach_keeps_regions(void **state)
     const cdsr_library_entry_t *e = cdsr_library_find(&lib, "k");
     assert_int_equal(e->nregions, 2);
     assert_non_null(cdsr_library_entry_region(e, "FrontRegion"));
-    assert_int_equal(e->room.nfacts, 4);
+    assert_int_equal(e->room->nfacts, 4);
 
     /* A room without Desk1: FrontRegion and BackRegion would be lost. */
     cdsr_case_t bare;
@@ -500,7 +498,7 @@ static void test_atomic_write_under_kill(void **state)
         assert_int_equal(cdsr_library_load(&back, sub, err, sizeof err), 0);
         assert_int_equal(back.nentries, 1);
         const cdsr_library_entry_t *e = back.entries[0];
-        assert_int_equal(e->room.nfacts, room.nfacts);
+        assert_int_equal(e->room->nfacts, room.nfacts);
         int nseg = cdsr_library_entry_region(e, "FrontRegion")->nsegments;
         assert_true(nseg == 2 || nseg == 3);
         seen[nseg - 2]++;

@@ -190,7 +190,7 @@ static void test_library_copies_first(void **state)
                 copy = j;
         if (copy < 0)
             continue;
-        cdsr_retrieve_vec_t *t = cdsr_retrieve_vec_new(&lib.entries[i]->room);
+        cdsr_retrieve_vec_t *t = cdsr_retrieve_vec_new(lib.entries[i]->room);
         assert_int_equal(cdsr_retrieve_rank(x, &lib, t, NULL, NULL, hits, lib.nentries), lib.nentries);
         assert_true(fabs(hits[0].similarity - 1) < 1e-9 || hits[0].entry == i);
         int pos_self = -1, pos_copy = -1;

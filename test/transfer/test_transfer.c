@@ -131,7 +131,7 @@ static void test_figure3_transfer_single_segment(void **state)
     cdsr_library_region_t reg = {.entity = "CDSR1", .type = "FrontRegion", .nsegments = 1, .seg = &seg};
     memset(&e, 0, sizeof e);
     strcpy(e.name, "fig3");
-    e.room = roomonly;
+    e.room = &roomonly; /* borrowed */
     e.nregions = 1;
     e.regions = &reg;
     cdsr_transfer_result_t *r = malloc(sizeof *r);
@@ -639,8 +639,8 @@ static void test_sleeping_rooms_answer_the_same(void **state)
         oa.cache = cdsr_transfer_cache_new();
         ok.cache = cdsr_transfer_cache_new();
         oa.target_key = ok.target_key = 1;
-        assert_int_equal(cdsr_transfer_find(&all, &room->room, types[t], NULL, &oa, a), CDSR_TRANSFER_OK);
-        assert_int_equal(cdsr_transfer_find(&kept, &room->room, types[t], NULL, &ok, k), CDSR_TRANSFER_OK);
+        assert_int_equal(cdsr_transfer_find(&all, room->room, types[t], NULL, &oa, a), CDSR_TRANSFER_OK);
+        assert_int_equal(cdsr_transfer_find(&kept, room->room, types[t], NULL, &ok, k), CDSR_TRANSFER_OK);
         assert_string_equal(k->base_room, a->base_room);
         assert_float_equal(k->score, a->score, 0);
         assert_int_equal(k->polygon.n, a->polygon.n);
@@ -924,7 +924,7 @@ static void test_second_teaching_falls_back(void **state)
     /* The drawn teaching, A's unit box, in a base room of 5 x 2 m; the
      * target's room is 10 x 7: people would draw it 1 * 70 / 10 m2 there. */
     cdsr_polygon_t broom = {4, {{0, 0}, {5, 0}, {5, 2}, {0, 2}}}, troom = {4, {{-3, 0}, {7, 0}, {7, 7}, {-3, 7}}};
-    e.room.room_polygon = broom;
+    e.room->room_polygon = broom;
     t.room_polygon = troom;
     assert_int_equal(cdsr_transfer_from_base(&e, teach[1], &t, NULL, r), CDSR_TRANSFER_OK);
     assert_float_equal(cdsr_polygon_signed_area(&r->polygon), 1.0, 1e-9);
@@ -1139,7 +1139,7 @@ static void test_failed_base_never_chosen(void **state)
     (void)state;
     cdsr_library_t lib;
     two_base_library(&lib);
-    box_anchors(&lib.entries[1]->room, "Desk3", 3, 4, 4, 5);
+    box_anchors(lib.entries[1]->room, "Desk3", 3, 4, 4, 5);
     cdsr_case_t target;
     fig3_target_case(&target, 3);
     cdsr_case_add_fact(&target, "(isa Desk11 Desk)", false, 0);

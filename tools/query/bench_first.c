@@ -120,7 +120,7 @@ static int ask_room(bus_t *b, const cdsr_library_entry_t *e, int64_t *first, int
 {
     cdsr_qsr_case_t tm;
     char err[CDSR_CASE_ERROR_MAX];
-    if (cdsr_case_to_msg(&e->room, cdsr_runtime_now_us(), &tm, err) != 0) {
+    if (cdsr_case_to_msg(e->room, cdsr_runtime_now_us(), &tm, err) != 0) {
         fprintf(stderr, "cdsr-bench-first: %s: %s\n", e->name, err);
         return -1;
     }
@@ -286,7 +286,7 @@ int main(int argc, char **argv)
             continue;
         for (int k = 0; k < MAC_ROUNDS; k++) {
             t0 = cdsr_bench_mono_us();
-            cdsr_retrieve_vec_t *tv = cdsr_retrieve_vec_new(&e->room);
+            cdsr_retrieve_vec_t *tv = cdsr_retrieve_vec_new(e->room);
             int n = tv ? cdsr_retrieve_rank(x, &lib1000, tv, has_type, e->regions[0].type, hits, lib1000.nentries)
                        : -1;
             cdsr_retrieve_vec_free(tv);

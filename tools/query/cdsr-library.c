@@ -223,7 +223,7 @@ int main(int argc, char **argv)
                 status = 1;
             } else {
                 if (!quiet)
-                    printf("%-32s %4d facts %4d anchors %2d regions\n", e.name, e.room.nfacts, e.room.nanchors,
+                    printf("%-32s %4d facts %4d anchors %2d regions\n", e.name, e.room->nfacts, e.room->nanchors,
                            e.nregions);
                 if (nwritten < MAX_WORLDS)
                     snprintf(written[nwritten++], CDSR_LIBRARY_NAME_MAX, "%s", e.name);

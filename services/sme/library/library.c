@@ -25,7 +25,10 @@ void cdsr_library_init(cdsr_library_t *lib)
 
 void cdsr_library_entry_free(cdsr_library_entry_t *e)
 {
-    cdsr_case_clear(&e->room);
+    if (e->room)
+        cdsr_case_clear(e->room);
+    free(e->room);
+    e->room = NULL;
     cdsr_case_pack_free(e->packed);
     free(e->packed_segs);
     e->packed = NULL;
@@ -67,7 +70,7 @@ size_t cdsr_library_entry_bytes(const cdsr_library_entry_t *e)
 {
     if (e->asleep)
         return 0;
-    return cdsr_case_bytes(&e->room) + (e->segs ? (size_t)segment_count(e) * sizeof *e->segs : 0);
+    return sizeof *e->room + cdsr_case_bytes(e->room) + (e->segs ? (size_t)segment_count(e) * sizeof *e->segs : 0);
 }
 
 /* A sleeping entry's segments as their texts, "from\0to\0" each in
@@ -118,14 +121,16 @@ static long wake_clock(void)
 int cdsr_library_entry_wake(cdsr_library_entry_t *e)
 {
     if (e->asleep) {
-        cdsr_case_t room;
-        if (cdsr_case_unpack(e->packed, &room) != 0)
-            return -1;
-        if (e->packed_segs && unpack_segments(e) != 0) {
-            cdsr_case_clear(&room);
+        cdsr_case_t *room = malloc(sizeof *room);
+        if (!room || cdsr_case_unpack(e->packed, room) != 0) {
+            free(room);
             return -1;
         }
-        cdsr_case_clear(&e->room);
+        if (e->packed_segs && unpack_segments(e) != 0) {
+            cdsr_case_clear(room);
+            free(room);
+            return -1;
+        }
         e->room = room;
         e->asleep = false;
     }
@@ -133,12 +138,11 @@ int cdsr_library_entry_wake(cdsr_library_entry_t *e)
     return 0;
 }
 
-/* Sleeping keeps the room's name and outline, which listings read, and
- * the regions' names; their segments sleep too when the entry owns them
- * (an entry put together by hand keeps its own). */
+/* Sleeping keeps the regions' names; their segments sleep too when the
+ * entry owns them (an entry put together by hand keeps its own). */
 static int entry_sleep(cdsr_library_entry_t *e)
 {
-    if (!e->packed && !(e->packed = cdsr_case_pack(&e->room)))
+    if (!e->packed && !(e->packed = cdsr_case_pack(e->room)))
         return -1;
     if (e->segs && !e->packed_segs && !(e->packed_segs = pack_segments(e)))
         return -1;
@@ -148,12 +152,9 @@ static int entry_sleep(cdsr_library_entry_t *e)
         for (int i = 0; i < e->nregions; i++)
             e->regions[i].seg = NULL;
     }
-    cdsr_case_t shell;
-    cdsr_case_init(&shell);
-    strcpy(shell.room, e->room.room);
-    shell.room_polygon = e->room.room_polygon;
-    cdsr_case_clear(&e->room);
-    e->room = shell;
+    cdsr_case_clear(e->room);
+    free(e->room);
+    e->room = NULL;
     e->asleep = true;
     return 0;
 }
@@ -391,22 +392,24 @@ int cdsr_library_entry_from_case(cdsr_library_entry_t *e, const char *name, cons
                                  size_t errlen)
 {
     memset(e, 0, sizeof *e);
-    cdsr_case_init(&e->room);
     if (!cdsr_fact_name_ok(name)) {
         snprintf(err, errlen, "library entry name '%s' is not a name ([A-Za-z0-9_.-], 1..63 characters)", name);
         return CDSR_LIBRARY_EBAD;
     }
     strcpy(e->name, name);
     e->version = next_generation();
-    if (alloc_regions(e, c) != 0) {
+    if ((e->room = malloc(sizeof *e->room)))
+        cdsr_case_init(e->room);
+    if (!e->room || alloc_regions(e, c) != 0) {
+        cdsr_library_entry_free(e);
         snprintf(err, errlen, "out of memory");
         return CDSR_LIBRARY_ELIMIT;
     }
-    strcpy(e->room.room, c->room);
-    e->room.room_polygon = c->room_polygon;
+    strcpy(e->room->room, c->room);
+    e->room->room_polygon = c->room_polygon;
     int rc = CDSR_LIBRARY_OK;
     for (int i = 0; i < c->nanchors && rc == 0; i++)
-        if (cdsr_case_add_anchor(&e->room, c->anchors[i].entity, c->anchors[i].function, c->anchors[i].point) != 0) {
+        if (cdsr_case_add_anchor(e->room, c->anchors[i].entity, c->anchors[i].function, c->anchors[i].point) != 0) {
             snprintf(err, errlen, "anchor %d: too many anchors", i + 1);
             rc = CDSR_LIBRARY_ELIMIT;
         }
@@ -435,7 +438,7 @@ int cdsr_library_entry_from_case(cdsr_library_entry_t *e, const char *name, cons
                 break;
             }
             if (pass == 0) {
-                if (cdsr_case_add_fact(&e->room, f->text, f->has_strength, f->strength) != 0) {
+                if (cdsr_case_add_fact(e->room, f->text, f->has_strength, f->strength) != 0) {
                     snprintf(err, errlen, "%s: too many facts", fact_at(f, i, at));
                     rc = CDSR_LIBRARY_ELIMIT;
                 }
@@ -485,11 +488,11 @@ int cdsr_library_entry_from_case(cdsr_library_entry_t *e, const char *name, cons
         }
     }
     for (int i = 0; i < e->nregions && rc == 0; i++)
-        rc = check_region(&e->regions[i], &e->room, err, errlen);
+        rc = check_region(&e->regions[i], e->room, err, errlen);
     if (rc != 0)
         cdsr_library_entry_free(e);
     else
-        cdsr_case_compact(&e->room); /* a library keeps its rooms as long as it runs */
+        cdsr_case_compact(e->room); /* a library keeps its rooms as long as it runs */
     return rc;
 }
 
@@ -512,15 +515,14 @@ int cdsr_library_entry_case(const cdsr_library_entry_t *e, const cdsr_library_re
     cdsr_case_init(out);
     if (e->asleep)
         return -1; /* a reader that did not wake it: never a case without its facts */
-    strcpy(out->room, e->room.room);
-    out->room_polygon = e->room.room_polygon;
-    for (int i = 0; i < e->room.nanchors; i++)
-        if (cdsr_case_add_anchor(out, e->room.anchors[i].entity, e->room.anchors[i].function,
-                                 e->room.anchors[i].point) != 0)
+    const cdsr_case_t *room = e->room;
+    strcpy(out->room, room->room);
+    out->room_polygon = room->room_polygon;
+    for (int i = 0; i < room->nanchors; i++)
+        if (cdsr_case_add_anchor(out, room->anchors[i].entity, room->anchors[i].function, room->anchors[i].point) != 0)
             return -1;
-    for (int i = 0; i < e->room.nfacts; i++)
-        if (cdsr_case_add_fact(out, e->room.facts[i].text, e->room.facts[i].has_strength,
-                               e->room.facts[i].strength) != 0)
+    for (int i = 0; i < room->nfacts; i++)
+        if (cdsr_case_add_fact(out, room->facts[i].text, room->facts[i].has_strength, room->facts[i].strength) != 0)
             return -1;
     for (int i = 0; i < e->nregions; i++)
         if ((!region || region == &e->regions[i]) && add_region_facts(&e->regions[i], out) != 0)

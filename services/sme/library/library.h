@@ -84,7 +84,9 @@ void cdsr_library_region_copy(cdsr_library_region_t *dst, const cdsr_library_reg
 
 typedef struct {
     char name[CDSR_LIBRARY_NAME_MAX];     /* "classroom-a": the file's name without .case */
-    cdsr_case_t room;                     /* the room's facts without the region facts */
+    cdsr_case_t *room;                    /* the room's facts without the region facts: owned (made by
+                                             cdsr_library_entry_from_case, freed by _entry_free); NULL while
+                                             asleep. An entry put together by hand may borrow a case */
     int nregions;
     cdsr_library_region_t *regions;       /* nregions of them (room for regions_cap), allocated */
     int regions_cap;
@@ -93,9 +95,10 @@ typedef struct {
                                              entry put together by hand, which owns none) */
     long version;                         /* unique to this entry's making (load or teach), so that
                                              what is derived from it (retrieve.h) is derived once */
-    /* Kept small (cdsr_library_rest): while asleep, room holds only its
-     * name and outline, packed the rest, the regions their names and
-     * counts (seg NULL, segs NULL), and packed_segs their segments. */
+    /* Kept small (cdsr_library_rest): while asleep, room is NULL and
+     * packed holds it (a case struct is 4 KB of room outline alone: 4 MB
+     * at a thousand rooms), the regions keep their names and counts (seg
+     * NULL, segs NULL), and packed_segs their segments. */
     bool asleep;
     cdsr_case_pack_t *packed;             /* made at the first sleep, kept while awake; owned */
     char *packed_segs;                    /* likewise: "from\0to\0" a segment, in region order */

@@ -175,7 +175,8 @@ static int room_without_regions(const cdsr_case_t *room, cdsr_case_t *out)
     return rc;
 }
 
-/* A teach's working cases (each holds a room polygon, ~4 KB), on the heap. */
+/* A teach's working cases (each holds a room polygon, ~4 KB), on the heap;
+ * its entries borrow cases. */
 typedef struct {
     cdsr_case_t roomonly, all, fit;
     cdsr_library_entry_t draft, probe, tmp;
@@ -187,7 +188,7 @@ static bool region_fits(const cdsr_library_region_t *r, const cdsr_case_t *room,
     cdsr_case_init(&w->fit);
     bool ok = false;
     /* Reuse the loader's checks: a case of the room plus this region. */
-    w->tmp = (cdsr_library_entry_t){.room = *room, .nregions = 1, .regions = (cdsr_library_region_t *)r};
+    w->tmp = (cdsr_library_entry_t){.room = (cdsr_case_t *)room, .nregions = 1, .regions = (cdsr_library_region_t *)r};
     if (cdsr_library_entry_case(&w->tmp, NULL, &w->fit) == 0)
         ok = cdsr_library_entry_from_case(&w->probe, "probe", &w->fit, err, sizeof err) == 0;
     if (ok)
@@ -231,7 +232,7 @@ static int teach(cdsr_library_t *lib, const char *name, const cdsr_case_t *room,
      * facts, the old regions except the one replaced, the new region.
      * Parsing it back runs every check the loader runs. */
     cdsr_case_t *roomonly = &w->roomonly;
-    if (room_without_regions(room ? room : &old->room, roomonly) != 0) {
+    if (room_without_regions(room ? room : old->room, roomonly) != 0) {
         cdsr_case_clear(roomonly);
         free(rb);
         snprintf(msg, msglen, "the room's case exceeds the case bounds");
@@ -285,7 +286,7 @@ static int teach(cdsr_library_t *lib, const char *name, const cdsr_case_t *room,
     }
     /* The kept regions share the old entry's segments, the new one rb's. */
     kept[nkept++] = *r;
-    w->draft = (cdsr_library_entry_t){.room = *roomonly, .nregions = nkept, .regions = kept};
+    w->draft = (cdsr_library_entry_t){.room = roomonly, .nregions = nkept, .regions = kept};
     cdsr_case_t *all = &w->all;
     rc = cdsr_library_entry_case(&w->draft, NULL, all);
     cdsr_case_clear(roomonly);

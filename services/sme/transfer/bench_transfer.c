@@ -84,7 +84,7 @@ int main(int argc, char **argv)
             continue;
         cdsr_case_t file;
         cdsr_case_init(&file);
-        const cdsr_case_t *target = &e->room;
+        const cdsr_case_t *target = e->room;
         if (targets) {
             char path[4096], cerr[512] = "";
             snprintf(path, sizeof path, "%s/%s.case", targets, e->name);

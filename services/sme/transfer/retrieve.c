@@ -258,7 +258,7 @@ int cdsr_retrieve_index_sync(cdsr_retrieve_index_t *x, const cdsr_library_t *lib
         } else {
             /* A sleeping room is woken for its vector and put back at once:
              * indexing a thousand rooms never holds them all unpacked. */
-            if (cdsr_library_entry_wake(lib->entries[i]) != 0 || !(s[i].v = cdsr_retrieve_vec_new(&e->room)))
+            if (cdsr_library_entry_wake(lib->entries[i]) != 0 || !(s[i].v = cdsr_retrieve_vec_new(e->room)))
                 rc = -1;
             cdsr_library_rest(lib);
         }

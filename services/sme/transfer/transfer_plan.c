@@ -25,7 +25,7 @@ static int taught_polygon(const cdsr_library_entry_t *base, const cdsr_library_r
             char fn[CDSR_FACT_ARG_MAX], ent[CDSR_FACT_ARG_MAX];
             cdsr_vec2_t at;
             if (cdsr_fact_anchor(x, fn, ent, sizeof fn) != 0 ||
-                cdsr_anchor_derived_lookup(&base->room, ent, fn, &at) != 0)
+                cdsr_anchor_derived_lookup(base->room, ent, fn, &at) != 0)
                 return -1;
             snprintf(k ? segs[s].to : segs[s].from, CDSR_TRANSFER_EXPR_MAX, "%s", x);
             if (k)
@@ -46,7 +46,7 @@ static int foreign(const cdsr_transfer_plan_t *p, const cdsr_case_t *target, con
                    cdsr_transfer_result_t *r)
 {
     char why[256] = "";
-    int bad = p->taught_ok && cdsr_transfer_foreign_content(&p->base->room, &p->taught, target, &r->polygon,
+    int bad = p->taught_ok && cdsr_transfer_foreign_content(p->base->room, &p->taught, target, &r->polygon,
                                                             opt->kinds, why, sizeof why);
     if (bad)
         cdsr_transfer_note(r, "base %s: %s; ", p->base->name, why);
@@ -77,14 +77,14 @@ void cdsr_transfer_plan_base(cdsr_transfer_plan_t *p, const cdsr_library_entry_t
     cdsr_transfer_segment_t *segs = malloc(CDSR_TRANSFER_MAX_SEGMENTS * sizeof *segs);
     p->taught_ok = segs && taught_polygon(base, region, segs, &p->taught) == 0;
     free(segs);
-    p->content = p->taught_ok ? cdsr_transfer_content_new(&base->room) : NULL;
+    p->content = p->taught_ok ? cdsr_transfer_content_new(base->room) : NULL;
     p->taught_share = 0;
     cdsr_polygon_t clipped;
-    double room_area = cdsr_polygon_area(&base->room.room_polygon);
-    if (p->taught_ok && cdsr_library_region_drawn(region) && base->room.room_polygon.n >= 3 && room_area > 0 &&
-        cdsr_transfer_clip(&p->taught, &base->room.room_polygon, &clipped) >= 1)
+    double room_area = cdsr_polygon_area(&base->room->room_polygon);
+    if (p->taught_ok && cdsr_library_region_drawn(region) && base->room->room_polygon.n >= 3 && room_area > 0 &&
+        cdsr_transfer_clip(&p->taught, &base->room->room_polygon, &clipped) >= 1)
         p->taught_share = cdsr_polygon_area(&clipped) / room_area;
-    if (tprof && cdsr_orient_case_has_directions(&base->room)) {
+    if (tprof && cdsr_orient_case_has_directions(base->room)) {
         double pre[CDSR_ORIENT_NVARIANTS];
         int ntry = opt->orient_tries < 1                       ? 1
                    : opt->orient_tries > CDSR_ORIENT_NVARIANTS ? CDSR_ORIENT_NVARIANTS
@@ -93,7 +93,7 @@ void cdsr_transfer_plan_base(cdsr_transfer_plan_t *p, const cdsr_library_entry_t
          * once per library entry; else one of its own. */
         const cdsr_orient_profile_t *bprof =
             cache ? cdsr_retrieve_index_profile(cdsr_transfer_cache_index(cache), base) : NULL;
-        cdsr_orient_profile_t *own = bprof ? NULL : cdsr_orient_profile_new(&base->room);
+        cdsr_orient_profile_t *own = bprof ? NULL : cdsr_orient_profile_new(base->room);
         if (own)
             bprof = own;
         p->trials = malloc((size_t)ntry * sizeof *p->trials);
@@ -320,7 +320,7 @@ static void *skeleton_worker(void *arg)
         if (i < 0)
             return NULL;
         /* out of memory: all 0, and the pre-score's order stands */
-        cdsr_skeleton_scores(&q->bases[i]->room, q->tskel, q->use_strengths, q->score[i]);
+        cdsr_skeleton_scores(q->bases[i]->room, q->tskel, q->use_strengths, q->score[i]);
     }
 }
 
@@ -353,7 +353,7 @@ int cdsr_transfer_base_run(const cdsr_library_entry_t *base, const cdsr_library_
     cdsr_transfer_cache_reserve(cache, generation, CDSR_ORIENT_NVARIANTS);
     double skeleton[CDSR_ORIENT_NVARIANTS];
     if (tprof && tskel)
-        cdsr_skeleton_scores(&base->room, tskel, opt->use_strengths, skeleton);
+        cdsr_skeleton_scores(base->room, tskel, opt->use_strengths, skeleton);
     cdsr_transfer_plan_base(&p, base, region, tprof, tprof && tskel ? skeleton : NULL, cache, generation, opt, r);
     cdsr_transfer_options_t o = *opt;
     o.budget_us = 0;

@@ -392,7 +392,7 @@ static void accept(const cdsr_library_entry_t *base, int variant, const cdsr_sme
     int region_facts = 0; /* each region's regionType and boundarySegment facts */
     for (int k = 0; k < base->nregions; k++)
         region_facts += 1 + base->regions[k].nsegments;
-    int base_kinds = cdsr_transfer_count_kind_facts(opt->kinds, base->regions, base->nregions, &base->room);
+    int base_kinds = cdsr_transfer_count_kind_facts(opt->kinds, base->regions, base->nregions, base->room);
     /* counted once per room asked about: each answer scored re-read its isa facts */
     int target_kinds = cdsr_transfer_target_kind_facts(opt->cache, opt->target_key, target, opt->kinds);
     r->score = normalised(opt->score_norm, r->sme_score, sbase, starget, (base_kinds > 0 ? base_kinds : 0) + region_facts,
@@ -409,7 +409,7 @@ static void accept(const cdsr_library_entry_t *base, int variant, const cdsr_sme
     for (int i = 0; i < n && opt->kinds; i++) {
         const char *te = cdsr_sme_mapping_target_of(m, names[i]);
         char bt[CDSR_FACT_ARG_MAX], tt[CDSR_FACT_ARG_MAX];
-        if (!te || cdsr_transfer_case_type(&base->room, names[i], bt, sizeof bt) != 0 ||
+        if (!te || cdsr_transfer_case_type(base->room, names[i], bt, sizeof bt) != 0 ||
             cdsr_transfer_case_type(target, te, tt, sizeof tt) != 0 || !cdsr_transfer_same_kind(opt->kinds, bt, tt))
             continue;
         r->nascended++;
@@ -434,7 +434,7 @@ static int fall_back(const cdsr_library_entry_t *base, int variant, const cdsr_s
     int carried = 0, fitted = 0, reanchored = 0, status = CDSR_TRANSFER_NO_MAPPING;
     char why[512] = "";
     r->mappings_tried++;
-    if (cdsr_transfer_fallback_segments(m, &w->turned.r, w->taught, &base->room, target, variant, w->segs, &carried,
+    if (cdsr_transfer_fallback_segments(m, &w->turned.r, w->taught, base->room, target, variant, w->segs, &carried,
                                         &fitted, &reanchored, why, sizeof why) == 0 &&
         polygon_of(w->segs, w->turned.r.nsegments, target, r, why, sizeof why) == 0) {
         accept(base, variant, m, 0, &w->turned.r, sbase, starget, target, opt, w->segs, w, r);
@@ -473,7 +473,7 @@ static int match_anchored(const cdsr_library_entry_t *base, const cdsr_case_t *t
     int nexcl = 0, nbs = 0, nts = 0, rc = CDSR_SME_ENOMEM, guard = 0;
     int n = names && anchors ? anchor_entities(regions, nregions, names, max) : 0;
     if (names && anchors && opt->type_guard) {
-        guard = type_sorts(&base->room, target, opt->kinds, names, n, &bi, &ti, &bs, &nbs, &ts, &nts);
+        guard = type_sorts(base->room, target, opt->kinds, names, n, &bi, &ti, &bs, &nbs, &ts, &nts);
         if (guard == 1) { /* more types than bits */
             free(bi);
             free(ti);
@@ -482,7 +482,7 @@ static int match_anchored(const cdsr_library_entry_t *base, const cdsr_case_t *t
             bi = ti = NULL;
             bs = ts = NULL;
             nbs = nts = 0;
-            guard = type_exclusions(&base->room, target, opt->kinds, names, n, &bi, &ti, &excl, &nexcl);
+            guard = type_exclusions(base->room, target, opt->kinds, names, n, &bi, &ti, &excl, &nexcl);
         }
     }
     if (!names || !anchors || guard != 0) {
@@ -557,7 +557,7 @@ static bool anchors_placeable(const cdsr_library_entry_t *base, const cdsr_case_
     int n = anchor_entities(&w->turned.r, 1, w->names, 2 * CDSR_TRANSFER_MAX_SEGMENTS);
     for (int i = 0; i < n; i++) {
         char bt[CDSR_FACT_ARG_MAX];
-        if (cdsr_transfer_case_type(&base->room, w->names[i], bt, sizeof bt) != 0)
+        if (cdsr_transfer_case_type(base->room, w->names[i], bt, sizeof bt) != 0)
             continue; /* untyped: the guard does not restrict it */
         bool some = false;
         for (int f = 0; f < target->nfacts && !some; f++) {
