@@ -56,7 +56,7 @@ CPPFLAGS := -Ilib -I$(GEN) -I. -D_DEFAULT_SOURCE -D_GNU_SOURCE
 CFLAGS   := -std=c11 -Wall -Wextra -g $(OPT) $(SAN_FLAGS) $(PKG_CFLAGS)
 CXXFLAGS := -std=c++17 -Wall -Wextra -g $(OPT) $(SAN_FLAGS) $(SAN_CXX_FLAGS) -isystem /usr/include/eigen3
 LDFLAGS  := $(SAN_FLAGS)
-LDLIBS   := -lm -lpthread
+LDLIBS   := -lm -lpthread -lz
 
 # Stack frames (issue 23 item 9): no C function of ours needs more than
 # 64 KB of stack, nor more than 16 KB in the libraries of lib/ and the

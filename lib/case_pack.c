@@ -4,20 +4,23 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <zlib.h>
 
-/* The block: this header, then the symbols (NUL-terminated, in number
- * order), the values (raw doubles, each distinct bit pattern once), then
- * the body: the polygon's vertices, the facts and the anchors, numbers as
- * LEB128 varints. A fact is its line and column (zigzag; the line as the
- * step from the fact before, mostly 1), a flag byte, the strength's value
+/* The block: this header, then its data deflated (zlib: a room's 9.5 KB
+ * of data in 5.7, its anchors' repeated points and symbols taken once).
+ * The data: the symbols (NUL-terminated, in number order), the values
+ * (raw doubles, each distinct bit pattern once), then the body: the
+ * polygon's vertices, the facts and the anchors, numbers as LEB128
+ * varints. A fact is its line and column (zigzag; the line as the step
+ * from the fact before, mostly 1), a flag byte, the strength's value
  * number, then its tokens ('(' 0, ')' 1, symbol s as s + 2) up to the
  * parenthesis that closes the first, or its raw text. */
 struct cdsr_case_pack {
-    size_t bytes;
+    size_t bytes, zbytes, raw_bytes;  /* the pack's; data's; data's inflated */
     char room[CDSR_CASE_NAME_MAX];
     int nfacts, nanchors, nsyms, nvals, npoly;
-    size_t sym_off, val_off, body_off;
-    unsigned char data[];
+    size_t val_off, body_off;         /* where they start in the data inflated (the symbols at 0) */
+    unsigned char data[];             /* deflated */
 };
 
 enum { FLAG_STRENGTH = 1, FLAG_RAW = 2 };
@@ -286,38 +289,39 @@ static int pack_body(const cdsr_case_t *c, set_t *syms, set_t *vals, bytes_t *bo
 cdsr_case_pack_t *cdsr_case_pack(const cdsr_case_t *c)
 {
     set_t syms = {.strings = true}, vals = {.strings = false};
-    bytes_t body = {0};
+    bytes_t body = {0}, raw = {0};
     cdsr_case_pack_t *p = NULL;
     if (pack_body(c, &syms, &vals, &body) == 0) {
-        size_t symbytes = 0;
-        for (int k = 0; k < syms.n; k++)
-            symbytes += syms.symlen[k] + 1;
-        size_t valbytes = (size_t)vals.n * sizeof(double);
-        size_t bytes = sizeof *p + symbytes + valbytes + body.n;
-        p = malloc(bytes);
-        if (p) {
-            p->bytes = bytes;
+        for (int k = 0; k < syms.n; k++) {
+            put(&raw, syms.sym[k], syms.symlen[k]); /* a symbol is a piece of a fact's text */
+            put(&raw, "", 1);
+        }
+        size_t val_off = raw.n;
+        put(&raw, vals.val, (size_t)vals.n * sizeof *vals.val);
+        size_t body_off = raw.n;
+        put(&raw, body.b, body.n);
+        uLongf zbytes = compressBound(raw.n);
+        p = raw.oom ? NULL : malloc(sizeof *p + zbytes);
+        if (p && compress2(p->data, &zbytes, raw.b, raw.n, Z_DEFAULT_COMPRESSION) == Z_OK) {
+            cdsr_case_pack_t *cut = realloc(p, sizeof *p + zbytes);
+            p = cut ? cut : p;
+            p->bytes = sizeof *p + zbytes;
+            p->zbytes = zbytes;
+            p->raw_bytes = raw.n;
             memcpy(p->room, c->room, sizeof p->room);
             p->nfacts = c->nfacts;
             p->nanchors = c->nanchors;
             p->nsyms = syms.n;
             p->nvals = vals.n;
             p->npoly = c->room_polygon.n;
-            p->sym_off = 0;
-            unsigned char *d = p->data;
-            for (int k = 0; k < syms.n; k++) {
-                memcpy(d, syms.sym[k], syms.symlen[k]);
-                d[syms.symlen[k]] = '\0';
-                d += syms.symlen[k] + 1;
-            }
-            p->val_off = symbytes;
-            if (valbytes)
-                memcpy(p->data + p->val_off, vals.val, valbytes);
-            p->body_off = symbytes + valbytes;
-            if (body.n)
-                memcpy(p->data + p->body_off, body.b, body.n);
+            p->val_off = val_off;
+            p->body_off = body_off;
+        } else {
+            free(p);
+            p = NULL;
         }
     }
+    free(raw.b);
     free(body.b);
     set_free(&syms);
     set_free(&vals);
@@ -328,6 +332,7 @@ cdsr_case_pack_t *cdsr_case_pack(const cdsr_case_t *c)
 typedef struct {
     const unsigned char *at;
     const cdsr_case_pack_t *p;
+    const unsigned char *data;   /* the pack's data inflated */
     const char **sym;
     size_t *symlen;
 } reader_t;
@@ -346,7 +351,7 @@ static uint64_t get_varint(reader_t *r)
 static double get_value(reader_t *r)
 {
     double v;
-    memcpy(&v, r->p->data + r->p->val_off + get_varint(r) * sizeof v, sizeof v);
+    memcpy(&v, r->data + r->p->val_off + get_varint(r) * sizeof v, sizeof v);
     return v;
 }
 
@@ -405,20 +410,24 @@ static int unpack_body(reader_t *r, cdsr_case_t *out)
 int cdsr_case_unpack(const cdsr_case_pack_t *p, cdsr_case_t *out)
 {
     cdsr_case_init(out);
-    reader_t r = {.at = p->data + p->body_off, .p = p};
+    unsigned char *data = malloc(p->raw_bytes + 1);
+    reader_t r = {.p = p, .data = data};
     r.sym = malloc(((size_t)p->nsyms + 1) * sizeof *r.sym);
     r.symlen = malloc(((size_t)p->nsyms + 1) * sizeof *r.symlen);
+    uLongf n = p->raw_bytes;
     int rc = -1;
-    if (r.sym && r.symlen) {
-        const char *s = (const char *)p->data + p->sym_off;
+    if (data && r.sym && r.symlen && uncompress(data, &n, p->data, p->zbytes) == Z_OK && n == p->raw_bytes) {
+        const char *s = (const char *)data;
         for (int k = 0; k < p->nsyms; k++) {
             r.sym[k] = s;
             r.symlen[k] = strlen(s);
             s += r.symlen[k] + 1;
         }
         memcpy(out->room, p->room, sizeof out->room);
+        r.at = data + p->body_off;
         rc = unpack_body(&r, out);
     }
+    free(data);
     free(r.sym);
     free(r.symlen);
     if (rc != 0) {

@@ -1,5 +1,5 @@
 /* A case packed for keeping: the same facts, anchors and room polygon in
- * about a quarter of the memory, for a library of a thousand rooms of which
+ * a fifth to a ninth of the memory, for a library of a thousand rooms of which
  * a query reads a few (cdsr-sme keeps the others packed: library.h).
  *
  * The packing is exact: unpacking gives a case equal to the packed one
@@ -7,7 +7,8 @@
  * refuses. Symbols (functors, entities, anchor functions) are stored once
  * a case and facts as their token numbers, in the spacing DESIGN.md's
  * notation writes ("(f a (g b))"); a fact written otherwise is kept as its
- * text. Coordinates and strengths are stored once each value.
+ * text. Coordinates and strengths are stored once each value. The whole
+ * is then deflated (zlib): the anchors' points and symbols repeat.
  *
  * Ownership: cdsr_case_pack returns a block the caller frees with
  * cdsr_case_pack_free; it holds no pointer into the case it came from. */

@@ -114,10 +114,10 @@ static void test_every_library_room(void **state)
         assert_non_null(p);
         assert_int_equal(cdsr_case_unpack(p, &back), 0);
         assert_same_case(&c, &back);
-        /* Under 40% of the case (2.96 to 4.66 times smaller here, a turned
-         * room's coordinates shared least), the anchor names not even counted. */
+        /* Under a quarter of the case (4.4 to 9.1 times smaller here,
+         * deflated), the anchor names not even counted. */
         if (c.nfacts > 100)
-            assert_true(cdsr_case_pack_bytes(p) * 5 < case_bytes(&c) * 2);
+            assert_true(cdsr_case_pack_bytes(p) * 4 < case_bytes(&c));
         cdsr_case_pack_free(p);
         cdsr_case_clear(&back);
         cdsr_case_clear(&c);

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include "fact.h"
 
@@ -73,39 +74,69 @@ size_t cdsr_library_entry_bytes(const cdsr_library_entry_t *e)
     return sizeof *e->room + cdsr_case_bytes(e->room) + (e->segs ? (size_t)segment_count(e) * sizeof *e->segs : 0);
 }
 
-/* A sleeping entry's segments as their texts, "from\0to\0" each in
- * order: about 50 bytes a segment, for the 256 of the struct. NULL out of
- * memory. */
-static char *pack_segments(const cdsr_library_entry_t *e)
+/* A sleeping entry's segments: their texts, "from\0to\0" each in order,
+ * deflated (zlib: about 40 a room, 2 KB of text in about 0.3, for the
+ * 10 KB of their structs). */
+struct cdsr_library_segs_pack {
+    size_t raw_bytes, zbytes;
+    unsigned char data[];
+};
+
+/* NULL out of memory. */
+static cdsr_library_segs_pack_t *pack_segments(const cdsr_library_entry_t *e)
 {
     size_t bytes = 1;
     for (int i = 0; i < e->nregions; i++)
         for (int k = 0; k < e->regions[i].nsegments; k++)
             bytes += strlen(e->regions[i].seg[k].from) + strlen(e->regions[i].seg[k].to) + 2;
-    char *p = malloc(bytes), *at = p;
-    for (int i = 0; p && i < e->nregions; i++)
+    char *text = malloc(bytes), *at = text;
+    uLongf zbytes = compressBound(bytes);
+    cdsr_library_segs_pack_t *p = text ? malloc(sizeof *p + zbytes) : NULL;
+    if (!p) {
+        free(text);
+        return NULL;
+    }
+    for (int i = 0; i < e->nregions; i++)
         for (int k = 0; k < e->regions[i].nsegments; k++) {
             at = stpcpy(at, e->regions[i].seg[k].from) + 1;
             at = stpcpy(at, e->regions[i].seg[k].to) + 1;
         }
+    *at = '\0';
+    int rc = compress2(p->data, &zbytes, (const Bytef *)text, bytes, Z_DEFAULT_COMPRESSION);
+    free(text);
+    if (rc != Z_OK) {
+        free(p);
+        return NULL;
+    }
+    cdsr_library_segs_pack_t *cut = realloc(p, sizeof *p + zbytes);
+    p = cut ? cut : p;
+    p->raw_bytes = bytes;
+    p->zbytes = zbytes;
     return p;
 }
 
 static int unpack_segments(cdsr_library_entry_t *e)
 {
+    const cdsr_library_segs_pack_t *p = e->packed_segs;
     cdsr_library_segment_t *segs = malloc(((size_t)segment_count(e) + 1) * sizeof *segs);
-    if (!segs)
+    char *text = malloc(p->raw_bytes);
+    uLongf n = p->raw_bytes;
+    if (!segs || !text || uncompress((Bytef *)text, &n, p->data, p->zbytes) != Z_OK || n != p->raw_bytes) {
+        free(segs);
+        free(text);
         return -1;
-    const char *at = e->packed_segs;
-    for (int i = 0, n = 0; i < e->nregions; i++) {
-        e->regions[i].seg = segs + n;
-        for (int k = 0; k < e->regions[i].nsegments; k++, n++) {
-            strcpy(segs[n].from, at);
+    }
+    const char *at = text;
+    for (int i = 0, k = 0; i < e->nregions; i++) {
+        e->regions[i].seg = segs + k;
+        for (int j = 0; j < e->regions[i].nsegments; j++, k++) {
+            strcpy(segs[k].from, at);
             at += strlen(at) + 1;
-            strcpy(segs[n].to, at);
+            strcpy(segs[k].to, at);
             at += strlen(at) + 1;
         }
     }
+    free(text);
     e->segs = segs;
     return 0;
 }

@@ -82,6 +82,8 @@ cdsr_library_region_t *cdsr_library_region_buf_init(cdsr_library_region_buf_t *b
  * src->nsegments). */
 void cdsr_library_region_copy(cdsr_library_region_t *dst, const cdsr_library_region_t *src);
 
+typedef struct cdsr_library_segs_pack cdsr_library_segs_pack_t;
+
 typedef struct {
     char name[CDSR_LIBRARY_NAME_MAX];     /* "classroom-a": the file's name without .case */
     cdsr_case_t *room;                    /* the room's facts without the region facts: owned (made by
@@ -101,7 +103,7 @@ typedef struct {
      * NULL, segs NULL), and packed_segs their segments. */
     bool asleep;
     cdsr_case_pack_t *packed;             /* made at the first sleep, kept while awake; owned */
-    char *packed_segs;                    /* likewise: "from\0to\0" a segment, in region order */
+    cdsr_library_segs_pack_t *packed_segs;  /* likewise: the regions' segments (library.c) */
     long woken;                           /* when last woken: the longest asleep goes first */
 } cdsr_library_entry_t;
 
