@@ -195,29 +195,46 @@ typedef struct {
 
 /* The same as kept, small: a library of a thousand rooms keeps a profile
  * each, about 60 type pairs a room with about 100 weights that are not 0
- * among their 480. A pair names its types by offset into the profile's
- * pool and keeps only its weights that are not 0 (strengths are never
- * negative, so a 0 adds nothing to a mass or a pre-score: leaving it out
- * changes no sum). 80 bytes a pair were 5 MB at a thousand rooms. */
+ * among their 480, over about 10 type names. One block holds the
+ * weights that are not 0, the pairs and each type name once. A pair
+ * names its types by offset into the names and keeps only its weights
+ * that are not 0, in pair order (strengths are never negative, so a 0
+ * adds nothing to a mass or a pre-score: leaving it out changes no sum).
+ * 80 bytes a pair were 5 MB at a thousand rooms; 1.3 KB a room now. */
 typedef struct {
-    uint32_t ta, tb;  /* the type names' offsets in names */
-    uint32_t w_at;    /* its first weight in w */
-    uint8_t dirs;     /* bit k set: a weight in direction k; they follow w_at in k order */
+    uint16_t ta, tb;  /* the type names' offsets in names */
+    uint8_t dirs;     /* bit k set: a weight in direction k, the pair's in k order */
 } pair_t;
 
 struct cdsr_orient_profile {
     int n;
-    pair_t *pairs; /* sorted by (ta, tb) */
-    double *w;     /* the pairs' weights that are not 0 */
-    char *names;   /* the pool ta and tb are offsets into */
+    const double *w;      /* the pairs' weights that are not 0, pair by pair */
+    const pair_t *pairs;  /* sorted by (ta, tb) */
+    const char *names;    /* each type name once */
+    double block[];       /* the three above */
 };
 
-/* Pair i's weights in all 8 directions. */
-static void pair_weights(const cdsr_orient_profile_t *p, int i, double w[8])
+/* A pair's weights in all 8 directions from at, its first; returns the
+ * next pair's first. */
+static const double *pair_weights(const pair_t *q, const double *at, double w[8])
 {
-    const double *at = p->w + p->pairs[i].w_at;
     for (int k = 0; k < 8; k++)
-        w[k] = p->pairs[i].dirs & (1u << k) ? *at++ : 0;
+        w[k] = q->dirs & (1u << k) ? *at++ : 0;
+    return at;
+}
+
+/* The offset of name in the pool's first *len bytes, added when new;
+ * -1 when the pool would outgrow a pair's offsets. */
+static long intern(char *pool, size_t *len, const char *name)
+{
+    for (size_t at = 0; at < *len; at += strlen(pool + at) + 1)
+        if (strcmp(pool + at, name) == 0)
+            return (long)at;
+    if (*len > UINT16_MAX)
+        return -1;
+    long at = (long)*len;
+    *len = (size_t)(stpcpy(pool + *len, name) + 1 - pool);
+    return at;
 }
 
 static int by_entity(const void *a, const void *b) { return strcmp(((const typing_t *)a)->e, ((const typing_t *)b)->e); }
@@ -261,12 +278,9 @@ static const char *type_of(const typing_t *tab, int n, const char *e)
 
 cdsr_orient_profile_t *cdsr_orient_profile_new(const cdsr_case_t *c)
 {
-    cdsr_orient_profile_t *p = calloc(1, sizeof *p);
     typing_t *tab = malloc(((size_t)c->nfacts + 1) * sizeof *tab);
     raw_pair_t *raw = malloc(((size_t)c->nfacts + 1) * sizeof *raw);
-    if (!p || !tab || !raw) {
-        free(p);
-        free(tab);
+    if (!tab || !raw) {
         free(raw);
         return NULL;
     }
@@ -305,59 +319,59 @@ cdsr_orient_profile_t *cdsr_orient_profile_new(const cdsr_case_t *c)
             raw[n++] = raw[i];
     }
     /* A library room's profile is kept as long as it runs: the distinct
-     * type pairs (tens, where the room has hundreds of facts), their names
-     * in one pool. */
-    size_t pool = 0, nw = 0;
+     * type pairs (tens, where the room has hundreds of facts). */
+    size_t pool = 1, nw = 0;
     for (int i = 0; i < n; i++) {
         pool += strlen(raw[i].ta) + strlen(raw[i].tb) + 2;
         for (int k = 0; k < 8; k++)
             nw += raw[i].w[k] != 0;
     }
-    p->pairs = malloc(((size_t)n + 1) * sizeof *p->pairs);
-    p->w = malloc((nw + 1) * sizeof *p->w);
-    p->names = malloc(pool + 1);
-    if (!p->pairs || !p->w || !p->names || pool + nw > UINT32_MAX) {
-        free(raw);
-        cdsr_orient_profile_free(p);
-        return NULL;
+    char *names = malloc(pool);
+    uint16_t(*off)[2] = malloc(((size_t)n + 1) * sizeof *off);
+    size_t len = 0;
+    bool fits = names && off;
+    for (int i = 0; fits && i < n; i++) {
+        long ta = intern(names, &len, raw[i].ta), tb = intern(names, &len, raw[i].tb);
+        fits = ta >= 0 && tb >= 0;
+        off[i][0] = (uint16_t)ta;
+        off[i][1] = (uint16_t)tb;
     }
-    char *at = p->names;
-    uint32_t w_at = 0;
-    for (int i = 0; i < n; i++) {
-        pair_t *q = &p->pairs[i];
-        q->ta = (uint32_t)(at - p->names);
-        at = stpcpy(at, raw[i].ta) + 1;
-        q->tb = (uint32_t)(at - p->names);
-        at = stpcpy(at, raw[i].tb) + 1;
-        q->w_at = w_at;
-        q->dirs = 0;
-        for (int k = 0; k < 8; k++)
-            if (raw[i].w[k] != 0) {
-                q->dirs |= (uint8_t)(1u << k);
-                p->w[w_at++] = raw[i].w[k];
-            }
+    cdsr_orient_profile_t *p = fits ? malloc(sizeof *p + nw * sizeof(double) + (size_t)n * sizeof(pair_t) + len + 1) : NULL;
+    if (p) {
+        double *w = p->block;
+        pair_t *pairs = (pair_t *)(w + nw);
+        char *pnames = (char *)(pairs + n);
+        memcpy(pnames, names, len);
+        pnames[len] = '\0';
+        size_t w_at = 0;
+        for (int i = 0; i < n; i++) {
+            pairs[i] = (pair_t){.ta = off[i][0], .tb = off[i][1], .dirs = 0};
+            for (int k = 0; k < 8; k++)
+                if (raw[i].w[k] != 0) {
+                    pairs[i].dirs |= (uint8_t)(1u << k);
+                    w[w_at++] = raw[i].w[k];
+                }
+        }
+        p->n = n;
+        p->w = w;
+        p->pairs = pairs;
+        p->names = pnames;
     }
-    p->n = n;
+    free(off);
+    free(names);
     free(raw);
     return p;
 }
 
-void cdsr_orient_profile_free(cdsr_orient_profile_t *p)
-{
-    if (!p)
-        return;
-    free(p->pairs);
-    free(p->w);
-    free(p->names);
-    free(p);
-}
+void cdsr_orient_profile_free(cdsr_orient_profile_t *p) { free(p); }
 
 double cdsr_orient_profile_mass(const cdsr_orient_profile_t *p)
 {
     double m = 0;
+    const double *at = p->w;
     for (int i = 0; i < p->n; i++) {
         double w[8];
-        pair_weights(p, i, w);
+        at = pair_weights(&p->pairs[i], at, w);
         for (int k = 0; k < 8; k++)
             m += w[k];
     }
@@ -369,26 +383,21 @@ void cdsr_orient_rank(const cdsr_orient_profile_t *base, const cdsr_orient_profi
 {
     for (int v = 0; v < CDSR_ORIENT_NVARIANTS; v++)
         score[v] = 0;
+    const double *bw = base->w, *tw = target->w;
     for (int i = 0, j = 0; i < base->n && j < target->n;) {
         const pair_t *b = &base->pairs[i], *t = &target->pairs[j];
         int c = type_pair_order(base->names + b->ta, base->names + b->tb, target->names + t->ta,
                                 target->names + t->tb);
-        if (c < 0) {
-            i++;
-            continue;
-        }
-        if (c > 0) {
-            j++;
-            continue;
-        }
         double wb[8], wt[8];
-        pair_weights(base, i, wb);
-        pair_weights(target, j, wt);
+        if (c <= 0)
+            bw = pair_weights(b, bw, wb), i++;
+        if (c >= 0)
+            tw = pair_weights(t, tw, wt), j++;
+        if (c != 0)
+            continue;
         for (int v = 0; v < CDSR_ORIENT_NVARIANTS; v++)
             for (int k = 0; k < 8; k++)
                 score[v] += wb[k] < wt[turn(v, k)] ? wb[k] : wt[turn(v, k)];
-        i++;
-        j++;
     }
     for (int v = 0; v < CDSR_ORIENT_NVARIANTS; v++)
         order[v] = v;
