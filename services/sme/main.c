@@ -106,7 +106,7 @@ static void usage(FILE *f)
             "                     (default %g: how far people's outlines of a region differ;\n"
             "                     0: not blurred)\n"
             "  --awake-mb MB      library rooms kept unpacked, in MB of their cases (default %d;\n"
-            "                     0: every room); the others are kept packed, a third to a fifth\n"
+            "                     0: every room); the others are kept packed, a fifth to a ninth\n"
             "                     of the size, and unpacked when a query retrieves them\n"
             "                     (services/sme/library/library.h)\n"
             "  --idle-release-ms MS  after MS ms without a request, give the memory the\n"

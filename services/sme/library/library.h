@@ -178,7 +178,7 @@ int cdsr_library_teach(cdsr_library_t *lib, const char *name, const cdsr_case_t 
 
 /* A large library kept small. A thousand rooms unpacked take about 40 MB,
  * and a query reads the few MAC retrieves. With an awake budget, a room
- * case beyond it sleeps, packed (lib/case_pack.h, a third to a fifth of
+ * case beyond it sleeps, packed (lib/case_pack.h, a fifth to a ninth of
  * its size), and is unpacked when it is next read. The packing is exact:
  * a woken room is the room that slept.
  *
