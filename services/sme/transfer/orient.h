@@ -72,7 +72,8 @@ bool cdsr_orient_case_has_directions(const cdsr_case_t *c);
  * mapping of the same facts would reward. Allocated; free with
  * cdsr_orient_profile_free. */
 typedef struct cdsr_orient_profile cdsr_orient_profile_t;
-/* The profile of c's facts, or NULL out of memory. */
+/* The profile of c's facts, or NULL out of memory (or past 64 KB of
+ * distinct type names, which no room comes near). */
 cdsr_orient_profile_t *cdsr_orient_profile_new(const cdsr_case_t *c);
 void cdsr_orient_profile_free(cdsr_orient_profile_t *p);
 /* The summed strengths of the profile: a pre-score is at most the smaller
