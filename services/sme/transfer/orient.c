@@ -281,6 +281,7 @@ cdsr_orient_profile_t *cdsr_orient_profile_new(const cdsr_case_t *c)
     typing_t *tab = malloc(((size_t)c->nfacts + 1) * sizeof *tab);
     raw_pair_t *raw = malloc(((size_t)c->nfacts + 1) * sizeof *raw);
     if (!tab || !raw) {
+        free(tab);
         free(raw);
         return NULL;
     }
@@ -388,11 +389,17 @@ void cdsr_orient_rank(const cdsr_orient_profile_t *base, const cdsr_orient_profi
         const pair_t *b = &base->pairs[i], *t = &target->pairs[j];
         int c = type_pair_order(base->names + b->ta, base->names + b->tb, target->names + t->ta,
                                 target->names + t->tb);
+        /* each side's weights are read in pair order, whether or not
+         * the other side has the pair */
         double wb[8], wt[8];
-        if (c <= 0)
-            bw = pair_weights(b, bw, wb), i++;
-        if (c >= 0)
-            tw = pair_weights(t, tw, wt), j++;
+        if (c <= 0) {
+            bw = pair_weights(b, bw, wb);
+            i++;
+        }
+        if (c >= 0) {
+            tw = pair_weights(t, tw, wt);
+            j++;
+        }
         if (c != 0)
             continue;
         for (int v = 0; v < CDSR_ORIENT_NVARIANTS; v++)
